@@ -1,0 +1,11 @@
+# grainlab::ddsolver: data-driven solvers over material data sets.
+file(GLOB GRAINLAB_DDSOLVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(grainlab_ddsolver ${GRAINLAB_DDSOLVER_SOURCES})
+add_library(grainlab::ddsolver ALIAS grainlab_ddsolver)
+set_target_properties(grainlab_ddsolver PROPERTIES EXPORT_NAME ddsolver POSITION_INDEPENDENT_CODE ON LINKER_LANGUAGE CXX)
+target_link_libraries(grainlab_ddsolver PUBLIC grainlab::search grainlab::host)
+grainlab_target_defaults(grainlab_ddsolver)
+install(TARGETS grainlab_ddsolver EXPORT grainlabTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/grainlab/ddsolver
+        FILES_MATCHING PATTERN "*.hpp")

@@ -1,0 +1,25 @@
+/// \file main.cpp
+/// \brief Entry point of the `grainlab` program: parses sub-commands, runs the
+///        handler inside a Kokkos scope, turns grainlab::Error into exit code 1.
+#include <Kokkos_Core.hpp>
+
+#include <cstdio>
+#include <iostream>
+
+#include "host/cli/Commands.hpp"
+#include "host/common/Error.hpp"
+#include "host/common/Version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"grainlab: level-set DEM and data-driven mechanics for granular materials", "grainlab"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", [] { return grainlab::build_info(); });
+  grainlab::cli::add_info_command(app);
+  //GRAINS grainlab::cli::add_grains_commands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return 0;
+}

@@ -1,0 +1,46 @@
+#include "host/io/AtomicFile.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+
+#include "host/common/Error.hpp"
+
+namespace grainlab {
+
+AtomicFile::AtomicFile(std::string target)
+    : target_(std::move(target)), temp_(target_ + ".tmp-" + std::to_string(::getpid())) {
+  std::remove(temp_.c_str());
+}
+
+AtomicFile::~AtomicFile() {
+  if (!committed_) std::remove(temp_.c_str());
+}
+
+void AtomicFile::commit() {
+  const int fd = ::open(temp_.c_str(), O_RDONLY);
+  if (fd < 0) throw Error(cat("cannot open '", temp_, "' to commit '", target_, "': ", std::strerror(errno)));
+  ::fsync(fd);
+  ::close(fd);
+  if (std::rename(temp_.c_str(), target_.c_str()) != 0)
+    throw Error(cat("cannot rename '", temp_, "' to '", target_, "': ", std::strerror(errno)));
+  committed_ = true;
+}
+
+void write_text_file_atomic(const std::string& path, const std::string& contents) {
+  AtomicFile f(path);
+  {
+    std::ofstream os(f.temp_path(), std::ios::binary);
+    if (!os) throw Error(cat("cannot write '", f.temp_path(), "'"));
+    os << contents;
+    os.close();
+    if (!os) throw Error(cat("write to '", f.temp_path(), "' failed (disk full?)"));
+  }
+  f.commit();
+}
+
+}  // namespace grainlab

@@ -1,0 +1,251 @@
+#include "host/io/Hdf5.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+#include "host/common/Error.hpp"
+
+namespace grainlab {
+namespace h5 {
+namespace {
+
+struct SilenceHdf5 {
+  SilenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+};
+const SilenceHdf5 silence_hdf5_once;
+
+template <class T>
+hid_t native_type();
+template <> hid_t native_type<double>() { return H5T_NATIVE_DOUBLE; }
+template <> hid_t native_type<float>() { return H5T_NATIVE_FLOAT; }
+template <> hid_t native_type<int32_t>() { return H5T_NATIVE_INT32; }
+template <> hid_t native_type<int64_t>() { return H5T_NATIVE_INT64; }
+template <> hid_t native_type<uint8_t>() { return H5T_NATIVE_UINT8; }
+template <> hid_t native_type<uint16_t>() { return H5T_NATIVE_UINT16; }
+template <> hid_t native_type<uint32_t>() { return H5T_NATIVE_UINT32; }
+template <> hid_t native_type<uint64_t>() { return H5T_NATIVE_UINT64; }
+
+Handle checked(hid_t id, const std::string& what) {
+  if (id < 0) throw Error(what);
+  return Handle(id);
+}
+
+}  // namespace
+
+void Handle::reset() {
+  if (id_ < 0) return;
+  switch (H5Iget_type(id_)) {
+    case H5I_FILE: H5Fclose(id_); break;
+    case H5I_GROUP: H5Gclose(id_); break;
+    case H5I_DATASET: H5Dclose(id_); break;
+    case H5I_DATASPACE: H5Sclose(id_); break;
+    case H5I_DATATYPE: H5Tclose(id_); break;
+    case H5I_ATTR: H5Aclose(id_); break;
+    case H5I_GENPROP_LST: H5Pclose(id_); break;
+    default: break;
+  }
+  id_ = H5I_INVALID_HID;
+}
+
+std::string Location::where(const std::string& name) const {
+  std::string p = path_;
+  if (!name.empty()) p += (p == "/" ? "" : "/") + name;
+  return file_ + ":" + p;
+}
+
+bool Location::has(const std::string& name) const {
+  return H5Lexists(id(), name.c_str(), H5P_DEFAULT) > 0;
+}
+
+Location Location::create_group(const std::string& name) const {
+  Handle g = checked(H5Gcreate2(id(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                     "cannot create group " + where(name));
+  return Location(std::move(g), file_, where(name).substr(file_.size() + 1));
+}
+
+Location Location::open_group(const std::string& name) const {
+  if (!has(name)) throw Error("missing group " + where(name));
+  Handle g = checked(H5Gopen2(id(), name.c_str(), H5P_DEFAULT), "cannot open group " + where(name));
+  return Location(std::move(g), file_, where(name).substr(file_.size() + 1));
+}
+
+template <class T>
+void Location::write(const std::string& name, const std::vector<T>& data, std::vector<hsize_t> dims) const {
+  if (dims.empty()) dims = {static_cast<hsize_t>(data.size())};
+  const hsize_t n = std::accumulate(dims.begin(), dims.end(), hsize_t(1), std::multiplies<hsize_t>());
+  require(n == data.size(), "internal: dataset ", where(name), " has ", data.size(),
+          " values for shape of ", n);
+  Handle space = checked(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
+                         "cannot create dataspace for " + where(name));
+  Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+  // Chunked + deflate for large arrays (level-set grids compress well).
+  if (n >= 4096) {
+    std::vector<hsize_t> chunk = dims;
+    hsize_t total = n;
+    for (size_t i = 0; i < chunk.size() && total > (1u << 18); ++i) {
+      while (chunk[i] > 1 && total > (1u << 18)) { total /= chunk[i]; chunk[i] = (chunk[i] + 1) / 2; total *= chunk[i]; }
+    }
+    H5Pset_chunk(dcpl.id(), static_cast<int>(chunk.size()), chunk.data());
+    H5Pset_shuffle(dcpl.id());
+    H5Pset_deflate(dcpl.id(), 1);
+  }
+  Handle ds = checked(H5Dcreate2(id(), name.c_str(), native_type<T>(), space.id(), H5P_DEFAULT,
+                                 dcpl.id(), H5P_DEFAULT),
+                      "cannot create dataset " + where(name));
+  if (n > 0 && H5Dwrite(ds.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
+    throw Error("cannot write dataset " + where(name));
+}
+
+std::vector<hsize_t> Location::shape(const std::string& name) const {
+  if (!has(name)) throw Error("missing dataset " + where(name));
+  Handle ds = checked(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), "cannot open dataset " + where(name));
+  Handle space = checked(H5Dget_space(ds.id()), "cannot read shape of " + where(name));
+  const int rank = H5Sget_simple_extent_ndims(space.id());
+  if (rank < 0) throw Error("cannot read shape of " + where(name));
+  std::vector<hsize_t> dims(static_cast<size_t>(rank));
+  H5Sget_simple_extent_dims(space.id(), dims.data(), nullptr);
+  return dims;
+}
+
+template <class T>
+std::vector<T> Location::read(const std::string& name, std::vector<hsize_t>* dims_out) const {
+  std::vector<hsize_t> dims = shape(name);
+  const hsize_t n = std::accumulate(dims.begin(), dims.end(), hsize_t(1), std::multiplies<hsize_t>());
+  Handle ds = checked(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), "cannot open dataset " + where(name));
+  std::vector<T> out(n);
+  if (n > 0 && H5Dread(ds.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+    throw Error("cannot read dataset " + where(name) + " (file truncated or corrupt?)");
+  if (dims_out) *dims_out = dims;
+  return out;
+}
+
+#define GRAINLAB_H5_INSTANTIATE(T)                                                                \
+  template void Location::write<T>(const std::string&, const std::vector<T>&, std::vector<hsize_t>) \
+      const;                                                                                      \
+  template std::vector<T> Location::read<T>(const std::string&, std::vector<hsize_t>*) const;
+GRAINLAB_H5_INSTANTIATE(double)
+GRAINLAB_H5_INSTANTIATE(float)
+GRAINLAB_H5_INSTANTIATE(int32_t)
+GRAINLAB_H5_INSTANTIATE(int64_t)
+GRAINLAB_H5_INSTANTIATE(uint8_t)
+GRAINLAB_H5_INSTANTIATE(uint16_t)
+GRAINLAB_H5_INSTANTIATE(uint32_t)
+GRAINLAB_H5_INSTANTIATE(uint64_t)
+#undef GRAINLAB_H5_INSTANTIATE
+
+namespace {
+template <class Writer>
+void replace_attr(hid_t loc, const std::string& name, hid_t type, const std::string& where, Writer&& w) {
+  if (H5Aexists(loc, name.c_str()) > 0) H5Adelete(loc, name.c_str());
+  Handle space(H5Screate(H5S_SCALAR));
+  Handle a = checked(H5Acreate2(loc, name.c_str(), type, space.id(), H5P_DEFAULT, H5P_DEFAULT),
+                     "cannot create attribute " + where);
+  if (w(a.id()) < 0) throw Error("cannot write attribute " + where);
+}
+}  // namespace
+
+void Location::write_attr(const std::string& name, const std::string& value) const {
+  Handle t(H5Tcopy(H5T_C_S1));
+  H5Tset_size(t.id(), std::max<size_t>(1, value.size()));
+  H5Tset_strpad(t.id(), H5T_STR_NULLTERM);
+  replace_attr(id(), name, t.id(), where() + "@" + name,
+               [&](hid_t a) { return H5Awrite(a, t.id(), value.c_str()); });
+}
+void Location::write_attr(const std::string& name, int64_t value) const {
+  replace_attr(id(), name, H5T_NATIVE_INT64, where() + "@" + name,
+               [&](hid_t a) { return H5Awrite(a, H5T_NATIVE_INT64, &value); });
+}
+void Location::write_attr(const std::string& name, double value) const {
+  replace_attr(id(), name, H5T_NATIVE_DOUBLE, where() + "@" + name,
+               [&](hid_t a) { return H5Awrite(a, H5T_NATIVE_DOUBLE, &value); });
+}
+
+bool Location::has_attr(const std::string& name) const { return H5Aexists(id(), name.c_str()) > 0; }
+
+namespace {
+Handle open_attr(const Location& l, const std::string& name) {
+  if (!l.has_attr(name)) throw Error("missing attribute " + l.where() + "@" + name);
+  return checked(H5Aopen(l.id(), name.c_str(), H5P_DEFAULT), "cannot open attribute " + l.where() + "@" + name);
+}
+}  // namespace
+
+std::string Location::read_attr_string(const std::string& name) const {
+  Handle a = open_attr(*this, name);
+  Handle t(H5Aget_type(a.id()));
+  if (H5Tget_class(t.id()) != H5T_STRING) throw Error("attribute " + where() + "@" + name + " is not a string");
+  if (H5Tis_variable_str(t.id()) > 0) {
+    char* s = nullptr;
+    Handle mt(H5Tcopy(H5T_C_S1));
+    H5Tset_size(mt.id(), H5T_VARIABLE);
+    if (H5Aread(a.id(), mt.id(), &s) < 0) throw Error("cannot read attribute " + where() + "@" + name);
+    std::string out = s ? s : "";
+    H5free_memory(s);
+    return out;
+  }
+  const size_t n = H5Tget_size(t.id());
+  std::string buf(n, '\0');
+  if (H5Aread(a.id(), t.id(), &buf[0]) < 0) throw Error("cannot read attribute " + where() + "@" + name);
+  buf.erase(std::find(buf.begin(), buf.end(), '\0'), buf.end());
+  return buf;
+}
+
+int64_t Location::read_attr_int(const std::string& name) const {
+  Handle a = open_attr(*this, name);
+  int64_t v = 0;
+  if (H5Aread(a.id(), H5T_NATIVE_INT64, &v) < 0) throw Error("cannot read attribute " + where() + "@" + name);
+  return v;
+}
+
+double Location::read_attr_double(const std::string& name) const {
+  Handle a = open_attr(*this, name);
+  double v = 0;
+  if (H5Aread(a.id(), H5T_NATIVE_DOUBLE, &v) < 0) throw Error("cannot read attribute " + where() + "@" + name);
+  return v;
+}
+
+std::vector<std::string> Location::children() const {
+  std::vector<std::string> names;
+  H5Literate(id(), H5_INDEX_NAME, H5_ITER_INC, nullptr,
+             [](hid_t, const char* n, const H5L_info_t*, void* op) -> herr_t {
+               static_cast<std::vector<std::string>*>(op)->push_back(n);
+               return 0;
+             },
+             &names);
+  return names;
+}
+
+Location create_file(const std::string& path) {
+  Handle f = checked(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
+                     "cannot create HDF5 file '" + path + "'");
+  return Location(std::move(f), path, "/");
+}
+
+Location open_file(const std::string& path) {
+  FILE* probe = std::fopen(path.c_str(), "rb");
+  if (!probe) throw Error("cannot open '" + path + "': no such file or not readable");
+  std::fclose(probe);
+  if (H5Fis_hdf5(path.c_str()) <= 0)
+    throw Error("'" + path + "' is not an HDF5 file (or it is truncated/corrupt)");
+  Handle f = checked(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT),
+                     "cannot open HDF5 file '" + path + "' (truncated or corrupt?)");
+  return Location(std::move(f), path, "/");
+}
+
+void write_schema(const Location& root, const std::string& format, int64_t version) {
+  root.write_attr("format", format);
+  root.write_attr("schema_version", version);
+}
+
+void check_schema(const Location& root, const std::string& format, int64_t supported_version) {
+  if (!root.has_attr("format") || !root.has_attr("schema_version"))
+    throw Error("'" + root.file() + "' is not a grainlab " + format + " file (no format/schema_version attributes)");
+  const std::string f = root.read_attr_string("format");
+  if (f != format) throw Error("'" + root.file() + "' holds '" + f + "', expected '" + format + "'");
+  const int64_t v = root.read_attr_int("schema_version");
+  if (v != supported_version)
+    throw Error(cat("'", root.file(), "' has ", format, " schema version ", v, "; this grainlab reads version ",
+                    supported_version, " only"));
+}
+
+}  // namespace h5
+}  // namespace grainlab

@@ -1,0 +1,88 @@
+/// \file Hdf5.hpp
+/// \brief Thin RAII layer over the HDF5 C API: files, groups, typed datasets and
+///        attributes, with errors that name the file and the object.
+#pragma once
+
+#include <hdf5.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace grainlab {
+namespace h5 {
+
+/// \brief Owning HDF5 identifier (file, group, dataset, dataspace, type, attribute).
+class Handle {
+ public:
+  Handle() = default;
+  explicit Handle(hid_t id) : id_(id) {}
+  ~Handle() { reset(); }
+  Handle(Handle&& o) noexcept : id_(o.id_) { o.id_ = H5I_INVALID_HID; }
+  Handle& operator=(Handle&& o) noexcept {
+    if (this != &o) { reset(); id_ = o.id_; o.id_ = H5I_INVALID_HID; }
+    return *this;
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  hid_t id() const { return id_; }
+  bool valid() const { return id_ >= 0; }
+  void reset();
+
+ private:
+  hid_t id_ = H5I_INVALID_HID;
+};
+
+/// \brief An open HDF5 file (or a group inside one); remembers the file name for messages.
+class Location {
+ public:
+  Location(Handle h, std::string file, std::string path)
+      : h_(std::move(h)), file_(std::move(file)), path_(std::move(path)) {}
+  hid_t id() const { return h_.id(); }
+  const std::string& file() const { return file_; }
+  const std::string& path() const { return path_; }
+  /// \brief "file:/group/name" for error messages.
+  std::string where(const std::string& name = "") const;
+
+  bool has(const std::string& name) const;
+  Location create_group(const std::string& name) const;
+  Location open_group(const std::string& name) const;
+
+  /// \brief Write a dataset of shape dims (row-major; product(dims) == data.size()).
+  template <class T>
+  void write(const std::string& name, const std::vector<T>& data, std::vector<hsize_t> dims = {}) const;
+  /// \brief Read a whole dataset; its shape goes to *dims when given.
+  template <class T>
+  std::vector<T> read(const std::string& name, std::vector<hsize_t>* dims = nullptr) const;
+  /// \brief Shape of a dataset.
+  std::vector<hsize_t> shape(const std::string& name) const;
+
+  void write_attr(const std::string& name, const std::string& value) const;
+  void write_attr(const std::string& name, int64_t value) const;
+  void write_attr(const std::string& name, double value) const;
+  std::string read_attr_string(const std::string& name) const;
+  int64_t read_attr_int(const std::string& name) const;
+  double read_attr_double(const std::string& name) const;
+  bool has_attr(const std::string& name) const;
+
+  /// \brief Names of the direct children (groups and datasets), sorted.
+  std::vector<std::string> children() const;
+
+ private:
+  Handle h_;
+  std::string file_;
+  std::string path_;
+};
+
+/// \brief Create (truncate) a file for writing.
+Location create_file(const std::string& path);
+/// \brief Open an existing file read-only; throws a clear error if it is not HDF5.
+Location open_file(const std::string& path);
+
+/// \brief Stamp the root with attributes "format" and "schema_version".
+void write_schema(const Location& root, const std::string& format, int64_t version);
+/// \brief Refuse a file whose "format" differs or whose "schema_version" is not supported.
+void check_schema(const Location& root, const std::string& format, int64_t supported_version);
+
+}  // namespace h5
+}  // namespace grainlab

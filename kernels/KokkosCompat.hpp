@@ -1,0 +1,88 @@
+/// \file KokkosCompat.hpp
+/// \brief The one place where Kokkos 3.x / 4.x differences and backend checks live.
+#pragma once
+
+#include <Kokkos_Core.hpp>
+
+#include <string>
+#include <type_traits>
+
+#ifndef KOKKOS_VERSION
+#error "grainlab: Kokkos_Core.hpp did not define KOKKOS_VERSION"
+#endif
+static_assert(KOKKOS_VERSION >= 30400, "grainlab needs Kokkos 3.4 or newer");
+
+namespace grainlab {
+namespace kmath {
+#if KOKKOS_VERSION >= 40000
+using Kokkos::sqrt;
+using Kokkos::cbrt;
+using Kokkos::fabs;
+using Kokkos::floor;
+using Kokkos::exp;
+using Kokkos::sin;
+using Kokkos::cos;
+using Kokkos::acos;
+using Kokkos::atan2;
+using Kokkos::fmin;
+using Kokkos::fmax;
+#else
+using Kokkos::Experimental::sqrt;
+using Kokkos::Experimental::cbrt;
+using Kokkos::Experimental::fabs;
+using Kokkos::Experimental::floor;
+using Kokkos::Experimental::exp;
+using Kokkos::Experimental::sin;
+using Kokkos::Experimental::cos;
+using Kokkos::Experimental::acos;
+using Kokkos::Experimental::atan2;
+using Kokkos::Experimental::fmin;
+using Kokkos::Experimental::fmax;
+#endif
+}  // namespace kmath
+
+/// \brief RAII profiling region (shows up in Kokkos tools / nsys).
+struct ProfilingRegion {
+  explicit ProfilingRegion(const char* name) { Kokkos::Profiling::pushRegion(name); }
+  ~ProfilingRegion() { Kokkos::Profiling::popRegion(); }
+  ProfilingRegion(const ProfilingRegion&) = delete;
+  ProfilingRegion& operator=(const ProfilingRegion&) = delete;
+};
+
+/// \brief Human-readable name of an execution space ("Serial", "OpenMP", "Cuda").
+template <class ExecSpace>
+inline const char* backend_name() {
+  return ExecSpace::name();
+}
+
+/// \brief Whether ExecSpace is a GPU backend (used to pick atomics vs gathers).
+template <class ExecSpace>
+struct IsDeviceBackend : std::false_type {};
+#if defined(KOKKOS_ENABLE_CUDA)
+template <>
+struct IsDeviceBackend<Kokkos::Cuda> : std::true_type {};
+#endif
+
+/// \brief Kokkos version as "major.minor.patch".
+inline std::string kokkos_version_string() {
+  const int v = KOKKOS_VERSION;
+  return std::to_string(v / 10000) + "." + std::to_string((v / 100) % 100) + "." +
+         std::to_string(v % 100);
+}
+
+/// \brief Names of the Kokkos backends compiled into this build.
+inline std::string enabled_backends() {
+  std::string s;
+#if defined(KOKKOS_ENABLE_SERIAL)
+  s += "Serial ";
+#endif
+#if defined(KOKKOS_ENABLE_OPENMP)
+  s += "OpenMP ";
+#endif
+#if defined(KOKKOS_ENABLE_CUDA)
+  s += "Cuda ";
+#endif
+  if (!s.empty()) s.pop_back();
+  return s;
+}
+}  // namespace grainlab

@@ -1,0 +1,68 @@
+# grainlab's test suite.
+#
+#  grainlab_add_test(NAME SOURCES...)   host-only test (no execution space): one binary.
+#  grainlab_add_backend_test(NAME)      tests/tst${NAME}.hpp compiled once per enabled Kokkos
+#                                       backend (Cabana-style translation units with
+#                                       TEST_EXECSPACE / TEST_MEMSPACE), registered as
+#                                       ${NAME}_serial, ${NAME}_openmp_1t, ${NAME}_openmp_2t, ${NAME}_cuda.
+include(GoogleTest)
+
+add_library(grainlab_test_main STATIC KokkosTestMain.cpp)
+target_link_libraries(grainlab_test_main PUBLIC GTest::gtest grainlab::kernels)
+target_include_directories(grainlab_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+set(GRAINLAB_TEST_ENV "OMP_PROC_BIND=false")
+
+function(grainlab_add_test name)
+  add_executable(test_${name} ${ARGN})
+  target_link_libraries(test_${name} PRIVATE grainlab_test_main grainlab::host grainlab::search grainlab::ddsolver)
+  grainlab_target_defaults(test_${name})
+  add_test(NAME ${name} COMMAND test_${name})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${GRAINLAB_TEST_ENV};OMP_NUM_THREADS=2" LABELS host)
+endfunction()
+
+function(grainlab_add_backend_test name)
+  foreach(backend ${GRAINLAB_BACKENDS})
+    string(TOLOWER ${backend} lower)
+    set(src ${CMAKE_CURRENT_BINARY_DIR}/generated/tst${name}_${lower}.cpp)
+    file(WRITE ${src}.in "#include <backend/Test${backend}_Category.hpp>\n#include <tst${name}.hpp>\n")
+    configure_file(${src}.in ${src} COPYONLY)
+    add_executable(test_${name}_${lower} ${src})
+    target_link_libraries(test_${name}_${lower} PRIVATE grainlab_test_main grainlab::host grainlab::search
+                          grainlab::ddsolver)
+    grainlab_target_defaults(test_${name}_${lower})
+    if(backend STREQUAL "OPENMP")
+      foreach(nt 1 2)
+        add_test(NAME ${name}_openmp_${nt}t COMMAND test_${name}_${lower})
+        set_tests_properties(${name}_openmp_${nt}t PROPERTIES
+          ENVIRONMENT "${GRAINLAB_TEST_ENV};OMP_NUM_THREADS=${nt}" LABELS "openmp" PROCESSORS ${nt})
+      endforeach()
+    else()
+      add_test(NAME ${name}_${lower} COMMAND test_${name}_${lower})
+      set_tests_properties(${name}_${lower} PROPERTIES ENVIRONMENT "${GRAINLAB_TEST_ENV};OMP_NUM_THREADS=1"
+                           LABELS "${lower}")
+    endif()
+  endforeach()
+endfunction()
+
+file(GLOB GRAINLAB_BACKEND_TESTS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/tst*.hpp)
+foreach(t ${GRAINLAB_BACKEND_TESTS})
+  string(REGEX REPLACE "^tst(.*)\\.hpp$" "\\1" name ${t})
+  grainlab_add_backend_test(${name})
+endforeach()
+
+file(GLOB GRAINLAB_HOST_TESTS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/host_*.cpp)
+foreach(t ${GRAINLAB_HOST_TESTS})
+  string(REGEX REPLACE "^host_(.*)\\.cpp$" "\\1" name ${t})
+  grainlab_add_test(${name} ${t})
+endforeach()
+
+# CLI behaviour: exit codes and messages of the installed program.
+add_test(NAME cli_help COMMAND grainlab --help)
+set_tests_properties(cli_help PROPERTIES PASS_REGULAR_EXPRESSION "grains" LABELS cli)
+add_test(NAME cli_version COMMAND grainlab --version)
+set_tests_properties(cli_version PROPERTIES PASS_REGULAR_EXPRESSION "Kokkos 3\\.[0-9]+\\.[0-9]+" LABELS cli)
+add_test(NAME cli_unknown_subcommand COMMAND grainlab no-such-command)
+set_tests_properties(cli_unknown_subcommand PROPERTIES WILL_FAIL ON LABELS cli)
