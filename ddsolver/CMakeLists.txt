@@ -3,7 +3,8 @@ file(GLOB GRAINLAB_DDSOLVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_library(grainlab_ddsolver ${GRAINLAB_DDSOLVER_SOURCES})
 add_library(grainlab::ddsolver ALIAS grainlab_ddsolver)
 set_target_properties(grainlab_ddsolver PROPERTIES EXPORT_NAME ddsolver POSITION_INDEPENDENT_CODE ON LINKER_LANGUAGE CXX)
-target_link_libraries(grainlab_ddsolver PUBLIC grainlab::search grainlab::host)
+target_link_libraries(grainlab_ddsolver PUBLIC grainlab::search grainlab::host PRIVATE OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
+# toml11 is header-only and found in the system include path (not exported).
 grainlab_target_defaults(grainlab_ddsolver)
 install(TARGETS grainlab_ddsolver EXPORT grainlabTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

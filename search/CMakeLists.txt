@@ -1,4 +1,5 @@
 # grainlab::search: closest-point indices over material data (FAISS, Kokkos brute force).
+# Depends on FAISS and Kokkos only (never on grainlab::host).
 file(GLOB GRAINLAB_SEARCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(grainlab_search ${GRAINLAB_SEARCH_SOURCES})
 add_library(grainlab::search ALIAS grainlab_search)

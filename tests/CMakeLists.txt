@@ -66,3 +66,8 @@ add_test(NAME cli_version COMMAND grainlab --version)
 set_tests_properties(cli_version PROPERTIES PASS_REGULAR_EXPRESSION "Kokkos 3\\.[0-9]+\\.[0-9]+" LABELS cli)
 add_test(NAME cli_unknown_subcommand COMMAND grainlab no-such-command)
 set_tests_properties(cli_unknown_subcommand PROPERTIES WILL_FAIL ON LABELS cli)
+
+# Install + find_package(grainlab) from a separate project.
+add_test(NAME install_find_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(install_find_package PROPERTIES LABELS install
+                     RUN_SERIAL ON)

@@ -6,6 +6,7 @@
 #include <Kokkos_Core.hpp>
 
 #include <cstdlib>
+#include <stdlib.h>
 #include <exception>
 #include <iostream>
 
@@ -18,6 +19,10 @@ namespace cli {
 template <class F>
 [[noreturn]] void run_in_kokkos(F&& f) {
   int rc = 0;
+  // Thread binding: unbound by default (several grainlab processes often share a
+  // machine in batch sampling); set OMP_PROC_BIND=spread OMP_PLACES=threads for a
+  // dedicated machine.
+  ::setenv("OMP_PROC_BIND", "false", 0);
   Kokkos::initialize();
   try {
     rc = f();

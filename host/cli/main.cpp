@@ -6,7 +6,9 @@
 #include <cstdio>
 #include <iostream>
 
+#include "host/cli/BenchDdCommand.hpp"
 #include "host/cli/Commands.hpp"
+#include "host/cli/DdCommand.hpp"
 #include "host/common/Error.hpp"
 #include "host/common/Version.hpp"
 
@@ -15,7 +17,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", [] { return grainlab::build_info(); });
   grainlab::cli::add_info_command(app);
-  //GRAINS grainlab::cli::add_grains_commands(app);
+  grainlab::cli::add_grains_commands(app);
+  grainlab::cli::add_dd_commands(app);
+  grainlab::cli::add_bench_dd_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

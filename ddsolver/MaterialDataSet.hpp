@@ -1,0 +1,74 @@
+/// \file MaterialDataSet.hpp
+/// \brief Material data sets: trajectories (one per unit-cell run or loading path) of
+///        local states, rows with NAMED columns (strain and stress in Mandel notation
+///        eps_1..eps_6, sig_1..sig_6; optional free energy A, dissipation D, internal
+///        variables), with provenance. HDF5 layout "grainlab-material-dataset" version 1
+///        (docs/formats/material-dataset.md); trajectories are extendible so that long
+///        runs can append rows.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace grainlab {
+namespace dd {
+
+/// \brief Format name and schema version of material data set files.
+constexpr const char* kMaterialDatasetFormat = "grainlab-material-dataset";
+constexpr int64_t kMaterialDatasetSchemaVersion = 1;
+
+/// \brief Key/value string attributes (provenance).
+using Attributes = std::vector<std::pair<std::string, std::string>>;
+
+/// \brief The Mandel strain and stress column names eps_1..eps_6, sig_1..sig_6.
+const std::vector<std::string>& cauchy_state_columns();
+
+/// \brief One trajectory: rows x columns values, row-major.
+struct Trajectory {
+  std::string name;
+  Attributes attributes;
+  std::vector<double> values;
+};
+
+/// \brief A material data set: column names shared by all trajectories.
+struct MaterialDataSet {
+  std::vector<std::string> columns;
+  Attributes provenance;
+  std::vector<Trajectory> trajectories;
+
+  /// \brief Number of columns.
+  int64_t column_count() const { return static_cast<int64_t>(columns.size()); }
+  /// \brief Rows of trajectory t.
+  int64_t rows(size_t t) const;
+  /// \brief Total rows over all trajectories.
+  int64_t total_rows() const;
+  /// \brief Index of a column, -1 when absent.
+  int column_index(const std::string& name) const;
+  /// \brief Index of a column; throws naming `where`, the column and the available ones.
+  int require_column(const std::string& name, const std::string& where) const;
+  /// \brief Append a trajectory (values row-major with column_count() per row).
+  Trajectory& add_trajectory(const std::string& name, std::vector<double> values = {}, Attributes attributes = {});
+  /// \brief Check column names (non-empty, [A-Za-z0-9_.] only, unique), that every
+  ///        trajectory holds whole rows, and that every value is finite; messages name
+  ///        `where`, the trajectory, the row and the column.
+  void validate(const std::string& where) const;
+};
+
+/// \brief Write a data set (temporary file, then rename); trajectories are written as
+///        extendible datasets. Validates first.
+void write_material_dataset(const std::string& path, const MaterialDataSet& ds);
+
+/// \brief Read and validate a data set file (schema, shapes, names, NaN/inf).
+MaterialDataSet read_material_dataset(const std::string& path);
+
+/// \brief Append rows to trajectory `name` of an existing file, creating the trajectory
+///        (with `attributes`) when absent. The file is modified in place (see the format
+///        document); rows are validated (whole rows, finite) before anything is written.
+///        Returns the new row count of the trajectory.
+int64_t append_material_rows(const std::string& path, const std::string& name, const std::vector<double>& values,
+                             const Attributes& attributes = {});
+
+}  // namespace dd
+}  // namespace grainlab

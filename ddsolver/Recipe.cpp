@@ -1,0 +1,325 @@
+#include "ddsolver/Recipe.hpp"
+
+#include <toml.hpp>
+
+#include <cmath>
+#include <set>
+
+#include "host/common/Error.hpp"
+#include "host/fem/GmshReader.hpp"
+#include "host/fem/StructuredMesh.hpp"
+
+namespace grainlab {
+namespace dd {
+namespace {
+
+/// Read access to one TOML table with messages naming the file and the key.
+class Node {
+ public:
+  Node(const toml::value& v, std::string where) : v_(v), where_(std::move(where)) {
+    require(v.is_table(), where_, " must be a table");
+  }
+  const std::string& where() const { return where_; }
+  bool has(const std::string& k) const { return v_.contains(k); }
+  std::string key(const std::string& k) const { return where_ + " key '" + k + "'"; }
+
+  void allow(std::initializer_list<const char*> keys) const {
+    std::set<std::string> ok(keys.begin(), keys.end());
+    for (const auto& kv : v_.as_table()) {
+      if (ok.count(kv.first)) continue;
+      std::string known;
+      for (const auto& s : ok) known += (known.empty() ? "" : ", ") + s;
+      throw Error(cat(where_, ": unknown key '", kv.first, "' (known: ", known, ")"));
+    }
+  }
+  const toml::value& at(const std::string& k) const {
+    require(has(k), where_, ": missing key '", k, "'");
+    return v_.at(k);
+  }
+  static double as_number(const toml::value& x, const std::string& what) {
+    if (x.is_integer()) return static_cast<double>(x.as_integer());
+    require(x.is_floating(), what, " must be a number");
+    return x.as_floating();
+  }
+  double number(const std::string& k) const {
+    const double d = as_number(at(k), key(k));
+    require(std::isfinite(d), key(k), " is not finite");
+    return d;
+  }
+  double number_or(const std::string& k, double d) const { return has(k) ? number(k) : d; }
+  int64_t integer(const std::string& k) const {
+    require(at(k).is_integer(), key(k), " must be an integer");
+    return at(k).as_integer();
+  }
+  int64_t integer_or(const std::string& k, int64_t d) const { return has(k) ? integer(k) : d; }
+  std::string string(const std::string& k) const {
+    require(at(k).is_string(), key(k), " must be a string");
+    return at(k).as_string().str;
+  }
+  std::string string_or(const std::string& k, const std::string& d) const { return has(k) ? string(k) : d; }
+  bool boolean_or(const std::string& k, bool d) const {
+    if (!has(k)) return d;
+    require(at(k).is_boolean(), key(k), " must be true or false");
+    return at(k).as_boolean();
+  }
+  std::vector<double> numbers(const std::string& k) const {
+    require(at(k).is_array(), key(k), " must be an array of numbers");
+    std::vector<double> out;
+    for (const auto& x : at(k).as_array()) {
+      out.push_back(as_number(x, key(k) + " entry"));
+      require(std::isfinite(out.back()), key(k), " has a non-finite entry");
+    }
+    return out;
+  }
+  std::vector<std::string> strings(const std::string& k) const {
+    require(at(k).is_array(), key(k), " must be an array of strings");
+    std::vector<std::string> out;
+    for (const auto& x : at(k).as_array()) {
+      require(x.is_string(), key(k), " entries must be strings");
+      out.push_back(x.as_string().str);
+    }
+    return out;
+  }
+  Node table(const std::string& k) const { return Node(at(k), where_ == "recipe" ? cat("[", k, "]") : where_ + "." + k); }
+  std::vector<Node> tables(const std::string& k, const std::string& label) const {
+    std::vector<Node> out;
+    if (!has(k)) return out;
+    require(at(k).is_array(), where_, ": '", k, "' must be an array of tables ([[", label, "]])");
+    int i = 0;
+    for (const auto& x : at(k).as_array()) out.emplace_back(x, cat("[[", label, "]] #", ++i));
+    return out;
+  }
+
+ private:
+  const toml::value& v_;
+  std::string where_;
+};
+
+std::string resolve(const std::string& dir, const std::string& p) {
+  if (p.empty() || p[0] == '/') return p;
+  return dir.empty() ? p : dir + "/" + p;
+}
+
+int parse_component(const Node& n) {
+  const toml::value& c = n.at("component");
+  if (c.is_integer()) {
+    require(c.as_integer() >= 0 && c.as_integer() <= 2, n.key("component"), " must be 0, 1, 2 or x, y, z");
+    return static_cast<int>(c.as_integer());
+  }
+  require(c.is_string(), n.key("component"), " must be \"x\", \"y\", \"z\" or 0, 1, 2");
+  const std::string s = c.as_string().str;
+  if (s == "x") return 0;
+  if (s == "y") return 1;
+  if (s == "z") return 2;
+  throw Error(n.key("component") + " must be \"x\", \"y\" or \"z\", got '" + s + "'");
+}
+
+/// `value` (constant) or `values` (one per load step).
+std::vector<double> history_values(const Node& n, const char* one, const char* many, double fallback, int steps) {
+  require(!(n.has(one) && n.has(many)), n.where(), ": give either '", one, "' or '", many, "', not both");
+  if (n.has(many)) {
+    std::vector<double> v = n.numbers(many);
+    require(static_cast<int>(v.size()) == steps, n.key(many), " has ", v.size(), " entries, [load] steps = ", steps);
+    return v;
+  }
+  return {n.number_or(one, fallback)};
+}
+
+}  // namespace
+
+DdRecipe parse_dd_recipe(const std::string& path) {
+  toml::value root;
+  try {
+    root = toml::parse(path);
+  } catch (const std::exception& e) {
+    throw Error(cat("cannot read recipe '", path, "': ", e.what()));
+  }
+  DdRecipe r;
+  r.path = path;
+  const auto slash = path.find_last_of('/');
+  r.directory = slash == std::string::npos ? std::string(".") : path.substr(0, slash);
+  try {
+    const Node top(root, "recipe");
+    top.allow({"version", "mesh", "load", "dirichlet", "neumann", "data", "metric", "search", "history", "solver",
+               "output", "reference"});
+    require(top.has("version"), "missing key 'version' (this grainlab reads version ", kDdRecipeVersion, ")");
+    require(top.integer("version") == kDdRecipeVersion, "version ", top.integer("version"),
+            " is not supported; this grainlab reads version ", kDdRecipeVersion, " only");
+
+    const Node mesh = top.table("mesh");
+    mesh.allow({"type", "elements", "size", "cells", "half_width", "radius", "n_arc", "n_radial", "grading", "file"});
+    MeshRecipe& m = r.mesh;
+    m.type = mesh.string("type");
+    if (m.type == "rectangle" || m.type == "box") {
+      m.size = mesh.numbers("size");
+      for (double c : mesh.numbers("cells")) m.cells.push_back(static_cast<int>(c));
+      const size_t d = m.type == "rectangle" ? 2 : 3;
+      require(m.size.size() == d && m.cells.size() == d, "[mesh] ", m.type, " needs size and cells with ", d, " entries");
+      m.elements = mesh.string_or("elements", m.type == "rectangle" ? "quad" : "hex");
+    } else if (m.type == "plate_with_hole") {
+      m.half_width = mesh.number("half_width");
+      m.radius = mesh.number("radius");
+      m.n_arc = static_cast<int>(mesh.integer_or("n_arc", 8));
+      m.n_radial = static_cast<int>(mesh.integer_or("n_radial", 8));
+      m.grading = mesh.number_or("grading", 1.0);
+      m.elements = mesh.string_or("elements", "quad");
+    } else if (m.type == "gmsh") {
+      m.file = resolve(r.directory, mesh.string("file"));
+    } else {
+      throw Error("[mesh] key 'type': unknown mesh type '" + m.type + "' (known: rectangle, box, plate_with_hole, gmsh)");
+    }
+    if (m.type != "gmsh") {
+      const bool two_d = m.type != "box";
+      require(two_d ? (m.elements == "quad" || m.elements == "triangle") : (m.elements == "hex" || m.elements == "tet"),
+              "[mesh] key 'elements': '", m.elements, "' is not valid for ", m.type, " (",
+              two_d ? "quad, triangle" : "hex, tet", ")");
+    }
+
+    if (top.has("load")) {
+      const Node load = top.table("load");
+      load.allow({"steps"});
+      r.steps = static_cast<int>(load.integer_or("steps", 1));
+    }
+    require(r.steps >= 1 && r.steps <= 1000000, "[load] key 'steps' must be in [1, 1e6], got ", r.steps);
+
+    for (const Node& d : top.tables("dirichlet", "dirichlet")) {
+      d.allow({"boundary", "component", "value", "values"});
+      r.dirichlet.push_back({d.string("boundary"), parse_component(d), history_values(d, "value", "values", 0.0, r.steps)});
+    }
+    require(!r.dirichlet.empty(), "no [[dirichlet]] condition (rigid-body motion unconstrained)");
+    for (const Node& n : top.tables("neumann", "neumann")) {
+      n.allow({"boundary", "traction", "factor", "factors"});
+      fem::NeumannCondition c;
+      c.boundary = n.string("boundary");
+      const std::vector<double> t = n.numbers("traction");
+      require(t.size() == 2 || t.size() == 3, n.key("traction"), " needs 2 or 3 components [Pa]");
+      for (size_t i = 0; i < t.size(); ++i) c.traction[i] = t[i];
+      c.factors = history_values(n, "factor", "factors", 1.0, r.steps);
+      r.neumann.push_back(c);
+    }
+
+    const Node data = top.table("data");
+    data.allow({"file"});
+    r.data_file = resolve(r.directory, data.string("file"));
+
+    const Node metric = top.table("metric");
+    metric.allow({"type", "young", "poisson", "matrix"});
+    r.metric.type = metric.string_or("type", "isotropic");
+    if (r.metric.type == "isotropic") {
+      r.metric.young = metric.number("young");
+      r.metric.poisson = metric.number("poisson");
+    } else if (r.metric.type == "matrix") {
+      const toml::value& rows = metric.at("matrix");
+      require(rows.is_array() && rows.as_array().size() == 6, metric.key("matrix"), " must be 6 rows of 6 numbers (Mandel)");
+      for (int i = 0; i < 6; ++i) {
+        const toml::value& row = rows.as_array()[static_cast<size_t>(i)];
+        require(row.is_array() && row.as_array().size() == 6, metric.key("matrix"), " row ", i + 1, " must have 6 numbers");
+        for (int j = 0; j < 6; ++j)
+          r.metric.matrix(i, j) = Node::as_number(row.as_array()[static_cast<size_t>(j)], metric.key("matrix"));
+      }
+    } else {
+      throw Error("[metric] key 'type': unknown metric '" + r.metric.type + "' (known: isotropic, matrix)");
+    }
+
+    if (top.has("search")) {
+      const Node s = top.table("search");
+      s.allow({"index", "warm_start", "index_file"});
+      r.index = s.string_or("index", "flat");
+      r.warm_start = s.boolean_or("warm_start", true);
+      if (s.has("index_file")) r.index_file = resolve(r.directory, s.string("index_file"));
+    }
+
+    if (top.has("history")) {
+      const Node h = top.table("history");
+      h.allow({"mode", "free_energy_column", "dissipation_column", "dissipation_rel_tol", "dissipation_abs_tol",
+               "energy_weight", "monotone_dissipation_column", "group"});
+      r.history.mode = parse_history_mode(h.string_or("mode", "none"));
+      r.history.free_energy_column = h.string_or("free_energy_column", "A");
+      r.history.dissipation_column = h.string_or("dissipation_column", "D");
+      r.history.dissipation_rel_tol = h.number_or("dissipation_rel_tol", 1e-3);
+      r.history.dissipation_abs_tol = h.number_or("dissipation_abs_tol", 0.0);
+      r.history.energy_weight = h.number_or("energy_weight", 1.0);
+      r.history.monotone_dissipation_column = h.boolean_or("monotone_dissipation_column", true);
+      require(r.history.dissipation_rel_tol >= 0 && r.history.dissipation_abs_tol >= 0,
+              "[history]: dissipation tolerances must be >= 0");
+      for (const Node& g : h.tables("group", "history.group")) {
+        g.allow({"name", "columns", "weight"});
+        r.history.groups.push_back({g.string_or("name", "group"), g.strings("columns"), g.number_or("weight", 0.0)});
+      }
+      require(r.history.mode != HistoryMode::InternalVariables || !r.history.groups.empty(),
+              "[history] mode 'internal_variables' needs at least one [[history.group]] with columns");
+    }
+
+    if (top.has("solver")) {
+      const Node s = top.table("solver");
+      s.allow({"max_iterations", "distance_tolerance", "initial", "seed"});
+      r.solver.max_iterations = static_cast<int>(s.integer_or("max_iterations", 1000));
+      r.solver.distance_tolerance = s.number_or("distance_tolerance", 0.0);
+      r.solver.initial = parse_initial_assignment(s.string_or("initial", "random"));
+      r.solver.seed = static_cast<uint64_t>(s.integer_or("seed", 1));
+      require(r.solver.initial != InitialAssignment::Given, "[solver] key 'initial': 'given' is an API option only "
+              "(use random or elastic_predictor)");
+    }
+
+    r.output_dir = resolve(r.directory, "output");
+    if (top.has("output")) {
+      const Node o = top.table("output");
+      o.allow({"directory", "vtk", "plots"});
+      r.output_dir = resolve(r.directory, o.string_or("directory", "output"));
+      r.write_vtk = o.boolean_or("vtk", true);
+      r.write_plots = o.boolean_or("plots", true);
+    }
+    if (top.has("reference")) {
+      const Node ref = top.table("reference");
+      ref.allow({"young", "poisson"});
+      r.has_reference = true;
+      r.reference_young = ref.number("young");
+      r.reference_poisson = ref.number("poisson");
+    }
+  } catch (const Error& e) {
+    throw Error(cat("recipe '", path, "': ", e.what()));
+  }
+  return r;
+}
+
+fem::Mesh build_recipe_mesh(const DdRecipe& r) {
+  const MeshRecipe& m = r.mesh;
+  fem::Mesh mesh;
+  if (m.type == "rectangle") {
+    mesh = fem::rectangle_mesh(m.size[0], m.size[1], m.cells[0], m.cells[1], m.elements == "triangle");
+  } else if (m.type == "box") {
+    mesh = fem::box_mesh(m.size[0], m.size[1], m.size[2], m.cells[0], m.cells[1], m.cells[2], m.elements == "tet");
+  } else if (m.type == "plate_with_hole") {
+    fem::PlateWithHoleSpec s;
+    s.half_width = m.half_width;
+    s.radius = m.radius;
+    s.n_arc = m.n_arc;
+    s.n_radial = m.n_radial;
+    s.grading = m.grading;
+    s.triangles = m.elements == "triangle";
+    mesh = fem::plate_with_hole_mesh(s);
+  } else {
+    mesh = fem::read_gmsh(m.file);
+  }
+  mesh.validate("recipe '" + r.path + "' [mesh]");
+  for (const auto& n : r.neumann)
+    for (int c = mesh.dim; c < 3; ++c)
+      require(n.traction[static_cast<size_t>(c)] == 0, "recipe '", r.path, "': traction on '", n.boundary,
+              "' has a z component in a 2D mesh");
+  return mesh;
+}
+
+Metric build_recipe_metric(const DdRecipe& r) {
+  const std::string where = "recipe '" + r.path + "' [metric]";
+  if (r.metric.type == "isotropic") {
+    try {
+      return Metric::isotropic(r.metric.young, r.metric.poisson);
+    } catch (const Error& e) {
+      throw Error(where + ": " + e.what());
+    }
+  }
+  return Metric::from_matrix(r.metric.matrix, where);
+}
+
+}  // namespace dd
+}  // namespace grainlab

@@ -1,0 +1,286 @@
+/// \file DdCommand.cpp
+/// \brief `grainlab dd solve | generate | drive | info | index build | index info`.
+#include "host/cli/DdCommand.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "ddsolver/DataAssigner.hpp"
+#include "ddsolver/MaterialDataSet.hpp"
+#include "ddsolver/MaterialPointDriver.hpp"
+#include "ddsolver/Recipe.hpp"
+#include "ddsolver/RecipeRun.hpp"
+#include "ddsolver/Synthetic.hpp"
+#include "host/cli/Run.hpp"
+#include "host/common/Error.hpp"
+#include "host/io/AtomicFile.hpp"
+#include "host/viz/Plot2D.hpp"
+#include "search/SearchError.hpp"
+
+namespace grainlab {
+namespace cli {
+namespace {
+
+/// Map search-module errors to grainlab errors (exit code 1 with the message).
+template <class F>
+int guarded(F&& f) {
+  try {
+    return f();
+  } catch (const search::SearchError& e) {
+    throw Error(e.what());
+  }
+}
+
+dd::Vec6 vec6(const std::vector<double>& v, const char* opt) {
+  require(v.size() == 6, opt, " takes 6 Mandel components (11,22,33,sqrt2*23,sqrt2*13,sqrt2*12), got ", v.size());
+  dd::Vec6 x;
+  for (int i = 0; i < 6; ++i) x[i] = v[static_cast<size_t>(i)];
+  return x;
+}
+
+// ---------------------------------------------------------------- solve
+int solve(const std::string& recipe, const std::string& output) {
+  const dd::DdRecipe r = dd::parse_dd_recipe(recipe);
+  const dd::RecipeRunSummary s = dd::run_dd_recipe(r, output, &std::cout);
+  std::cout << "outputs in " << s.output_dir << " (solution.pvd, convergence.csv, steps.csv, summary.json, *.png)\n";
+  if (!s.converged) {
+    std::cerr << "grainlab: dd solve: NOT CONVERGED at load step " << s.steps.back().step << ": "
+              << s.steps.back().reason << "\n";
+    return 3;
+  }
+  return 0;
+}
+
+// ---------------------------------------------------------------- generate
+struct GenerateArgs {
+  std::string kind;
+  std::string output;
+  double young = 100e6, poisson = 0.3;
+  std::vector<int> components{0, 1, 5};
+  std::vector<double> lo{-1e-3, -1e-3, -1e-3}, hi{1e-3, 1e-3, 1e-3};
+  int points = 11;
+  double yield_stress = 200e3, hardening = 20e6, step = 2.5e-4;
+  std::vector<double> direction{1, 0, 0, 0, 0, 0};
+  std::vector<double> peaks{2e-3, 4e-3, 6e-3};
+  double noise = 0;
+  uint64_t seed = 1;
+};
+
+int generate(const GenerateArgs& a) {
+  dd::MaterialDataSet ds;
+  if (a.kind == "elastic") {
+    ds = dd::elastic_grid_dataset(dd::isotropic_stiffness_young(a.young, a.poisson), a.components, a.lo, a.hi, a.points);
+    ds.provenance.emplace_back("young", cat(a.young));
+    ds.provenance.emplace_back("poisson", cat(a.poisson));
+  } else if (a.kind == "j2") {
+    dd::J2Parameters p;
+    p.young = a.young;
+    p.poisson = a.poisson;
+    p.yield_stress = a.yield_stress;
+    p.hardening = a.hardening;
+    ds = dd::j2_cycle_dataset(p, vec6(a.direction, "--direction"), a.peaks, a.step);
+  } else {
+    throw Error("dd generate: unknown kind '" + a.kind + "' (known: elastic, j2)");
+  }
+  if (a.noise > 0) {
+    dd::add_noise(ds, dd::cauchy_state_columns(), a.noise, a.seed);
+    ds.provenance.emplace_back("noise_relative_sd", cat(a.noise));
+  }
+  dd::write_material_dataset(a.output, ds);
+  std::cout << "wrote " << a.output << ": " << ds.trajectories.size() << " trajectories, " << ds.total_rows()
+            << " rows, columns " << ds.columns.size() << "\n";
+  return 0;
+}
+
+// ---------------------------------------------------------------- info
+int info(const std::string& path) {
+  const dd::MaterialDataSet ds = dd::read_material_dataset(path);
+  std::cout << path << ": material data set, schema version " << dd::kMaterialDatasetSchemaVersion << "\n  columns ("
+            << ds.columns.size() << "):";
+  for (const auto& c : ds.columns) std::cout << " " << c;
+  std::cout << "\n  trajectories: " << ds.trajectories.size() << ", rows: " << ds.total_rows() << "\n";
+  for (const auto& a : ds.provenance) std::cout << "  provenance " << a.first << " = " << a.second << "\n";
+  for (size_t t = 0; t < ds.trajectories.size() && t < 20; ++t)
+    std::cout << "  " << ds.trajectories[t].name << ": " << ds.rows(t) << " rows\n";
+  if (ds.trajectories.size() > 20) std::cout << "  ... (" << ds.trajectories.size() - 20 << " more)\n";
+  return 0;
+}
+
+// ---------------------------------------------------------------- drive
+struct DriveArgs {
+  std::string data;
+  std::string output = "dd_drive";
+  std::string mode = "strain";
+  std::string history = "none";
+  std::vector<std::string> iv_columns;
+  double energy_weight = 1.0, rel_tol = 1e-3;
+  double young = 0, poisson = 0.3;
+  std::vector<double> direction{1, 0, 0, 0, 0, 0};
+  double peak = 1e-3, end = 0, step = 1e-4;
+  std::string index = "flat";
+};
+
+int drive(const DriveArgs& a) {
+  require(a.young > 0, "dd drive: --young (metric Young's modulus [Pa]) is required");
+  const dd::Metric metric = dd::Metric::isotropic(a.young, a.poisson);
+  dd::HistorySpec h;
+  h.mode = dd::parse_history_mode(a.history);
+  h.energy_weight = a.energy_weight;
+  h.dissipation_rel_tol = a.rel_tol;
+  if (h.mode == dd::HistoryMode::InternalVariables) {
+    require(!a.iv_columns.empty(), "dd drive: --history internal_variables needs --iv-columns");
+    h.groups = {{"internal variables", a.iv_columns, 0.0}};
+  }
+  require(a.mode == "strain" || a.mode == "stress", "dd drive: --mode must be strain or stress, got '", a.mode, "'");
+  const dd::DrivingMode mode = a.mode == "strain" ? dd::DrivingMode::Strain : dd::DrivingMode::Stress;
+  const dd::MaterialDataSet ds = dd::read_material_dataset(a.data);
+  const dd::DataPoints data = dd::gather_data_points(ds, h, metric, "material data set '" + a.data + "'");
+  dd::DataAssigner assigner(data, metric, h,
+                            mode == dd::DrivingMode::Strain ? dd::StateCoordinates::Strain : dd::StateCoordinates::Stress,
+                            a.index);
+  const dd::Vec6 dir = vec6(a.direction, "--direction");
+  const std::vector<dd::Vec6> path = dd::linear_cycle_path(dir, a.peak, a.end, a.step);
+  const std::vector<dd::DriverStep> steps = dd::drive_material_point(assigner, metric, mode, path);
+  std::filesystem::create_directories(a.output);
+  std::ostringstream csv;
+  csv.precision(10);
+  csv << "step";
+  for (int i = 1; i <= 6; ++i) csv << ",imposed_" << i;
+  for (int i = 1; i <= 6; ++i) csv << ",eps_" << i;
+  for (int i = 1; i <= 6; ++i) csv << ",sig_" << i;
+  csv << ",distance,trajectory,row,A,D,dD,D_accumulated\n";
+  int c = 0;
+  for (int i = 1; i < 6; ++i)
+    if (std::abs(dir[i]) > std::abs(dir[c])) c = i;
+  PlotSeries ss, dd_series;
+  for (size_t k = 0; k < steps.size(); ++k) {
+    const dd::DriverStep& s = steps[k];
+    csv << k;
+    for (int i = 0; i < 6; ++i) csv << "," << s.imposed[i];
+    for (int i = 0; i < 6; ++i) csv << "," << s.eps[i];
+    for (int i = 0; i < 6; ++i) csv << "," << s.sig[i];
+    csv << "," << s.distance << "," << data.trajectory_names[static_cast<size_t>(s.trajectory)] << "," << s.row << ","
+        << s.A << "," << s.D << "," << s.dD << "," << s.D_accumulated << "\n";
+    ss.x.push_back(s.eps[c]);
+    ss.y.push_back(s.sig[c]);
+    dd_series.x.push_back(static_cast<double>(k));
+    dd_series.y.push_back(s.D_accumulated);
+  }
+  write_text_file_atomic(a.output + "/driver.csv", csv.str());
+  ss.label = "data-driven path";
+  ss.markers = true;
+  PlotOptions o;
+  o.title = "material-point path";
+  o.x_label = cat("strain component ", dd::mandel_component_name(c));
+  o.y_label = cat("stress component ", dd::mandel_component_name(c), " [Pa]");
+  write_line_plot(a.output + "/stress_strain.png", {ss}, o);
+  if (data.has_energy()) {
+    dd_series.label = "dissipation (Eq. 4.15)";
+    PlotOptions od;
+    od.title = "dissipation along the path";
+    od.x_label = "step";
+    od.y_label = "D [Pa]";
+    write_line_plot(a.output + "/dissipation.png", {dd_series}, od);
+  }
+  std::cout << "drove " << steps.size() << " steps through " << data.n << " data points ("
+            << dd::history_mode_name(h.mode) << " history); wrote " << a.output << "/driver.csv and plots\n";
+  return 0;
+}
+
+// ---------------------------------------------------------------- index
+int index_build(const std::string& recipe, const std::string& output) {
+  const dd::DdRecipe r = dd::parse_dd_recipe(recipe);
+  const dd::Metric metric = dd::build_recipe_metric(r);
+  const dd::MaterialDataSet ds = dd::read_material_dataset(r.data_file);
+  const dd::DataPoints data = dd::gather_data_points(ds, r.history, metric, "material data set '" + r.data_file + "'");
+  dd::DataAssigner a(data, metric, r.history, dd::StateCoordinates::StrainStress, r.index, r.warm_start);
+  a.index().save(output, dd::index_provenance(a.phase_space(), data, r.data_file));
+  std::cout << "wrote " << output << ": index " << a.index().name() << ", " << a.index().size() << " points, "
+            << a.index().dims() << " dims, built in " << a.build_ms() << " ms\n";
+  return 0;
+}
+
+int index_info(const std::string& path) {
+  const search::SavedIndexInfo i = search::read_index_info(path);
+  std::cout << path << ": closest-point index, schema version " << i.schema_version << "\n  spec " << i.spec
+            << "\n  dims " << i.dims << "\n  points " << i.size << "\n  metric " << i.metric << "\n  coordinates "
+            << i.transform << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void add_dd_commands(CLI::App& app) {
+  auto* group = app.add_subcommand("dd", "Data-driven mechanics: solve, generate data, drive a material point, indices");
+  group->require_subcommand(1);
+
+  auto recipe = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto* solve_cmd = group->add_subcommand("solve", "Solve a boundary value problem from a TOML recipe (docs/formats/dd-recipe.md)");
+  solve_cmd->add_option("recipe", *recipe, "Recipe file")->required()->check(CLI::ExistingFile);
+  solve_cmd->add_option("-o,--output", *out, "Output folder (default: the recipe's [output] directory)");
+  solve_cmd->callback([recipe, out] { run_in_kokkos([&] { return guarded([&] { return solve(*recipe, *out); }); }); });
+
+  auto g = std::make_shared<GenerateArgs>();
+  auto* gen = group->add_subcommand("generate", "Write a synthetic material data set (elastic grid or J2 cycles)");
+  gen->add_option("kind", g->kind, "elastic | j2")->required();
+  gen->add_option("-o,--output", g->output, "Output .h5 file")->required();
+  gen->add_option("--young", g->young, "Young's modulus [Pa]");
+  gen->add_option("--poisson", g->poisson, "Poisson's ratio");
+  gen->add_option("--components", g->components, "elastic: Mandel strain components varied (0..5)")->delimiter(',');
+  gen->add_option("--lo", g->lo, "elastic: lower strain bound per component")->delimiter(',');
+  gen->add_option("--hi", g->hi, "elastic: upper strain bound per component")->delimiter(',');
+  gen->add_option("--points", g->points, "elastic: grid points per component");
+  gen->add_option("--yield-stress", g->yield_stress, "j2: initial yield stress [Pa]");
+  gen->add_option("--hardening", g->hardening, "j2: isotropic hardening modulus [Pa]");
+  gen->add_option("--direction", g->direction, "j2: Mandel strain direction (6 values)")->delimiter(',');
+  gen->add_option("--peaks", g->peaks, "j2: peak strain amplitude of each trajectory")->delimiter(',');
+  gen->add_option("--step", g->step, "j2: strain amplitude increment");
+  gen->add_option("--noise", g->noise, "relative standard deviation of Gaussian noise on strain and stress");
+  gen->add_option("--seed", g->seed, "noise seed");
+  gen->callback([g] { run_in_kokkos([&] { return generate(*g); }); });
+
+  auto info_path = std::make_shared<std::string>();
+  auto* inf = group->add_subcommand("info", "Summary of a material data set file");
+  inf->add_option("file", *info_path, "Material data set (.h5)")->required()->check(CLI::ExistingFile);
+  inf->callback([info_path] { run_in_kokkos([&] { return info(*info_path); }); });
+
+  auto d = std::make_shared<DriveArgs>();
+  auto* drv = group->add_subcommand("drive", "Drive one material point along a strain or stress cycle through the data (Eq. 4.21)");
+  drv->add_option("data", d->data, "Material data set (.h5)")->required()->check(CLI::ExistingFile);
+  drv->add_option("-o,--output", d->output, "Output folder (driver.csv, PNG plots)");
+  drv->add_option("--mode", d->mode, "strain | stress (which part of the state the path imposes)");
+  drv->add_option("--history", d->history, "none | energy | internal_variables");
+  drv->add_option("--iv-columns", d->iv_columns, "internal-variable columns (one group)")->delimiter(',');
+  drv->add_option("--energy-weight", d->energy_weight, "weight of the dissipation coordinate (energy history)");
+  drv->add_option("--dissipation-rel-tol", d->rel_tol, "relative tolerance of Eq. 4.15");
+  drv->add_option("--young", d->young, "metric Young's modulus [Pa]")->required();
+  drv->add_option("--poisson", d->poisson, "metric Poisson's ratio");
+  drv->add_option("--direction", d->direction, "Mandel direction of the path (6 values)")->delimiter(',');
+  drv->add_option("--peak", d->peak, "peak amplitude");
+  drv->add_option("--end", d->end, "final amplitude after unloading");
+  drv->add_option("--step", d->step, "amplitude increment");
+  drv->add_option("--index", d->index, "index spec (flat, hnsw:..., ivf:..., bruteforce)");
+  drv->callback([d] { run_in_kokkos([&] { return guarded([&] { return drive(*d); }); }); });
+
+  auto* idx = group->add_subcommand("index", "Build or inspect closest-point index files");
+  idx->require_subcommand(1);
+  auto ib_recipe = std::make_shared<std::string>();
+  auto ib_out = std::make_shared<std::string>();
+  auto* ib = idx->add_subcommand("build", "Build the index of a recipe's data/metric/history/[search] index and save it");
+  ib->add_option("recipe", *ib_recipe, "Recipe file")->required()->check(CLI::ExistingFile);
+  ib->add_option("-o,--output", *ib_out, "Index file")->required();
+  ib->callback([ib_recipe, ib_out] {
+    run_in_kokkos([&] { return guarded([&] { return index_build(*ib_recipe, *ib_out); }); });
+  });
+  auto ii_path = std::make_shared<std::string>();
+  auto* ii = idx->add_subcommand("info", "Print the header of a saved index file");
+  ii->add_option("file", *ii_path, "Index file")->required()->check(CLI::ExistingFile);
+  ii->callback([ii_path] { run_in_kokkos([&] { return guarded([&] { return index_info(*ii_path); }); }); });
+}
+
+}  // namespace cli
+}  // namespace grainlab

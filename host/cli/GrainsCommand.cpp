@@ -1,0 +1,367 @@
+/// \file GrainsCommand.cpp
+/// \brief `grainlab grains generate | import | info | export`: morphology libraries.
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+
+#include "host/cli/Commands.hpp"
+#include "host/cli/Run.hpp"
+#include "host/common/Error.hpp"
+#include "host/io/AtomicFile.hpp"
+#include "host/morphology/Descriptors.hpp"
+#include "host/morphology/GrainBuilder.hpp"
+#include "host/io/SurfaceExport.hpp"
+#include "host/morphology/MorphologyLibrary.hpp"
+#include "host/morphology/SandGrain.hpp"
+#include "host/morphology/SurfaceMesh.hpp"
+#include "host/morphology/VoxelImport.hpp"
+#include "host/viz/MeshRender.hpp"
+
+namespace grainlab {
+namespace cli {
+namespace {
+
+struct GenerateArgs {
+  std::string kind = "sand";
+  int count = 100;
+  uint64_t seed = 1;
+  double cells_per_diameter = 40;
+  int nodes = 500;
+  double diameter = 1e-3;
+  double diameter_std = 0;
+  std::vector<double> radii;      // ellipsoid / superellipsoid semi-axes
+  std::vector<double> exponents;  // superellipsoid e1, e2
+  int vertices = 20;              // random convex polyhedron
+  double elongation = 0.8, elongation_std = 0.05;
+  double flatness = 0.8, flatness_std = 0.05;
+  double irregularity = 0.1, roughness = 0.02;
+  std::string output;
+};
+
+BuildOptions build_options(const GenerateArgs& a) {
+  BuildOptions o;
+  o.cells_per_diameter = a.cells_per_diameter;
+  o.nodes = a.nodes;
+  o.seed = a.seed;
+  return o;
+}
+
+void check_generate_args(const GenerateArgs& a) {
+  require(a.count >= 1, "--count must be at least 1, got ", a.count);
+  require(a.cells_per_diameter >= 4 && a.cells_per_diameter <= 400,
+          "--cells-per-diameter must be in [4, 400], got ", a.cells_per_diameter);
+  require(a.nodes >= 4 && a.nodes <= 100000, "--nodes must be in [4, 100000], got ", a.nodes);
+  require(a.diameter > 0 && std::isfinite(a.diameter), "--diameter must be positive [m], got ", a.diameter);
+  require(a.diameter_std >= 0, "--diameter-std must be >= 0, got ", a.diameter_std);
+  require(a.elongation > 0 && a.elongation <= 1, "--elongation must be in (0, 1], got ", a.elongation);
+  require(a.flatness > 0 && a.flatness <= 1, "--flatness must be in (0, 1], got ", a.flatness);
+  require(a.elongation_std >= 0 && a.flatness_std >= 0, "--elongation-std/--flatness-std must be >= 0");
+  require(a.irregularity >= 0 && a.irregularity < 0.5, "--irregularity must be in [0, 0.5), got ",
+          a.irregularity);
+  require(a.roughness >= 0 && a.roughness < 0.2, "--roughness must be in [0, 0.2), got ", a.roughness);
+  require(a.radii.empty() || a.radii.size() == 3, "--radii takes three semi-axes a,b,c [m]");
+  for (double r : a.radii) require(r > 0 && std::isfinite(r), "--radii must be positive, got ", r);
+  require(a.exponents.empty() || a.exponents.size() == 2, "--exponents takes two values e1,e2");
+  for (double e : a.exponents) require(e > 0.1 && e <= 4, "--exponents must be in (0.1, 4], got ", e);
+  require(a.vertices >= 4, "--vertices must be at least 4, got ", a.vertices);
+}
+
+/// Grain i's diameter: deterministic in (seed, i), log-normal spread around --diameter.
+double diameter_of(const GenerateArgs& a, int i) {
+  if (a.diameter_std <= 0) return a.diameter;
+  std::mt19937_64 rng(a.seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(i) + 17);
+  const double s2 = std::log(1.0 + a.diameter_std * a.diameter_std / (a.diameter * a.diameter));
+  std::lognormal_distribution<double> ln(std::log(a.diameter) - 0.5 * s2, std::sqrt(s2));
+  return ln(rng);
+}
+
+std::vector<LevelSetGrain> generate(const GenerateArgs& a) {
+  check_generate_args(a);
+  BuildOptions opt = build_options(a);
+  std::vector<LevelSetGrain> grains;
+  if (a.kind == "sand") {
+    SandPopulation pop;
+    pop.d_eq_mean = a.diameter;
+    pop.d_eq_std = a.diameter_std;
+    pop.elongation_mean = a.elongation;
+    pop.elongation_std = a.elongation_std;
+    pop.flatness_mean = a.flatness;
+    pop.flatness_std = a.flatness_std;
+    pop.irregularity = a.irregularity;
+    pop.roughness = a.roughness;
+    return make_sand_population(pop, a.count, a.seed, opt);
+  }
+  for (int i = 0; i < a.count; ++i) {
+    opt.seed = a.seed + static_cast<uint64_t>(i);
+    const double d = diameter_of(a, i);
+    const double scale = a.radii.empty() ? 1.0 : d / (2.0 * std::cbrt(a.radii[0] * a.radii[1] * a.radii[2]));
+    const std::vector<double> r =
+        a.radii.empty() ? std::vector<double>{0.5 * d, 0.4 * d, 0.3 * d}
+                        : std::vector<double>{scale * a.radii[0], scale * a.radii[1], scale * a.radii[2]};
+    if (a.kind == "sphere") {
+      grains.push_back(make_sphere(0.5 * d, opt));
+    } else if (a.kind == "ellipsoid") {
+      grains.push_back(make_ellipsoid(r[0], r[1], r[2], opt));
+    } else if (a.kind == "superellipsoid") {
+      const double e1 = a.exponents.empty() ? 0.5 : a.exponents[0];
+      const double e2 = a.exponents.empty() ? 0.5 : a.exponents[1];
+      grains.push_back(make_superellipsoid(r[0], r[1], r[2], e1, e2, opt));
+    } else if (a.kind == "polyhedron") {
+      std::mt19937_64 rng(a.seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(i));
+      std::normal_distribution<double> g(0.0, 1.0);
+      std::vector<Vec3d> pts(static_cast<size_t>(a.vertices));
+      for (auto& p : pts) {
+        Vec3d v{g(rng), g(rng), g(rng)};
+        const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        p = {r[0] * v[0] / n, r[1] * v[1] / n, r[2] * v[2] / n};
+      }
+      grains.push_back(make_convex_polyhedron(pts, opt));
+    } else {
+      throw Error("--kind '" + a.kind + "' is unknown (sphere, ellipsoid, superellipsoid, polyhedron, sand)");
+    }
+  }
+  return grains;
+}
+
+std::vector<int> parse_ids(const std::string& spec, int count) {
+  std::vector<int> ids;
+  if (spec.empty() || spec == "all") {
+    for (int i = 0; i < count; ++i) ids.push_back(i);
+    return ids;
+  }
+  std::stringstream ss(spec);
+  std::string tok;
+  while (std::getline(ss, tok, ',')) {
+    const size_t dash = tok.find('-');
+    try {
+      const int lo = std::stoi(tok.substr(0, dash));
+      const int hi = dash == std::string::npos ? lo : std::stoi(tok.substr(dash + 1));
+      for (int i = lo; i <= hi; ++i) {
+        require(i >= 0 && i < count, "--ids: morphology ", i, " does not exist (library has ", count, ")");
+        ids.push_back(i);
+      }
+    } catch (const std::logic_error&) {
+      throw Error("--ids: cannot parse '" + tok + "' (use e.g. 0,3,5-9 or all)");
+    }
+  }
+  return ids;
+}
+
+std::string format_bytes(double b) {
+  const char* unit[] = {"B", "KiB", "MiB", "GiB"};
+  int u = 0;
+  while (b >= 1024 && u < 3) { b /= 1024; ++u; }
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(u ? 1 : 0) << b << " " << unit[u];
+  return os.str();
+}
+
+std::string format_statistics(const LibraryStatistics& s) {
+  std::ostringstream os;
+  os << std::fixed;
+  auto row = [&](const char* name, const DescriptorStatistics& d, double scale, int prec) {
+    os << "  " << std::left << std::setw(22) << name << std::right << std::setprecision(prec) << " mean "
+       << std::setw(9) << scale * d.mean << "  std " << std::setw(9) << scale * d.std << "  min " << std::setw(9)
+       << scale * d.min << "  max " << std::setw(9) << scale * d.max << "\n";
+  };
+  row("d_eq [mm]", s.equivalent_diameter, 1e3, 4);
+  row("sphericity", s.sphericity, 1, 3);
+  row("elongation I/L", s.elongation, 1, 3);
+  row("flatness S/I", s.flatness, 1, 3);
+  row("convexity", s.convexity, 1, 3);
+  row("bounding radius [mm]", s.bounding_radius, 1e3, 4);
+  row("nodes", s.nodes, 1, 0);
+  row("grid points", s.grid_points, 1, 0);
+  return os.str();
+}
+
+int info(const std::string& path, bool json) {
+  const MorphologyLibrary lib = read_morphology_library(path);
+  const auto& g = lib.grains;
+  double grid_bytes = 0, node_bytes = 0;
+  for (const auto& m : g) {
+    grid_bytes += sizeof(float) * static_cast<double>(m.phi.size());
+    node_bytes += 3 * sizeof(float) * static_cast<double>(m.nodes.size());
+  }
+  if (json) {
+    nlohmann::json j;
+    j["file"] = path;
+    j["morphologies"] = g.size();
+    j["grid_bytes"] = grid_bytes;
+    j["node_bytes_float"] = node_bytes;
+    j["specimen_grains"] = lib.specimen ? lib.specimen->positions.size() : 0;
+    j["statistics"] = nlohmann::json::parse(to_json(library_statistics(g)));
+    for (const auto& m : g) {
+      const auto& d = m.descriptors;
+      j["grains"].push_back({{"kind", m.kind}, {"d_eq", d.equivalent_diameter}, {"volume", m.volume},
+                             {"surface_area", d.surface_area}, {"sphericity", d.sphericity},
+                             {"elongation", d.elongation}, {"flatness", d.flatness}, {"convexity", d.convexity},
+                             {"nodes", m.nodes.size()},
+                             {"grid", {m.grid.dims[0], m.grid.dims[1], m.grid.dims[2]}},
+                             {"spacing", m.grid.spacing}, {"bounding_radius", m.bounding_radius}});
+    }
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << path << ": " << g.size() << " morphologies";
+  if (lib.specimen) std::cout << ", specimen of " << lib.specimen->positions.size() << " grains";
+  std::cout << "\n";
+  std::cout << "  id  kind            d_eq[mm]  sphericity  elong.  flat.  convex.  nodes  grid        \n";
+  const size_t shown = std::min<size_t>(g.size(), 40);
+  for (size_t i = 0; i < shown; ++i) {
+    const auto& m = g[i];
+    const auto& d = m.descriptors;
+    std::ostringstream grid;
+    grid << m.grid.dims[0] << "x" << m.grid.dims[1] << "x" << m.grid.dims[2];
+    std::cout << std::setw(4) << i << "  " << std::left << std::setw(14) << m.kind << std::right << std::fixed
+              << std::setprecision(4) << std::setw(10) << 1e3 * d.equivalent_diameter << std::setprecision(3)
+              << std::setw(12) << d.sphericity << std::setw(8) << d.elongation << std::setw(7) << d.flatness
+              << std::setw(9) << d.convexity << std::setw(7) << m.nodes.size() << "  " << grid.str() << "\n";
+  }
+  if (shown < g.size()) std::cout << "  ... (" << g.size() - shown << " more; --json lists all)\n";
+  const LibraryStatistics s = library_statistics(g);
+  std::cout << "summary:\n" << format_statistics(s);
+  std::cout << "memory: grids " << format_bytes(grid_bytes) << " (float), nodes " << format_bytes(node_bytes)
+            << " (float xyz), " << format_bytes((grid_bytes + node_bytes) / std::max<size_t>(1, g.size()))
+            << " per morphology\n";
+  return 0;
+}
+
+int export_meshes(const std::string& path, const std::string& ids_spec, const std::string& format,
+                  const std::string& output, int width) {
+  const MorphologyLibrary lib = read_morphology_library(path);
+  const std::vector<int> ids = parse_ids(ids_spec, static_cast<int>(lib.grains.size()));
+  require(!ids.empty(), "--ids selects no morphology");
+  std::vector<TriangleMesh> meshes;
+  for (int id : ids) meshes.push_back(extract_surface(lib.grains[static_cast<size_t>(id)]));
+  // Lay the grains out on a grid, spaced by the largest bounding radius.
+  double rmax = 0;
+  for (int id : ids) rmax = std::max(rmax, lib.grains[static_cast<size_t>(id)].bounding_radius);
+  const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(ids.size()))));
+  std::vector<Vec3d> offsets;
+  for (size_t i = 0; i < ids.size(); ++i)
+    offsets.push_back({2.2 * rmax * static_cast<double>(i % cols), 0.0, -2.2 * rmax * static_cast<double>(i / cols)});
+  if (format == "png") {
+    std::vector<RenderMesh> rm;
+    const std::array<std::array<uint8_t, 3>, 5> palette = {
+        {{196, 164, 116}, {181, 142, 98}, {210, 184, 140}, {160, 130, 100}, {188, 150, 110}}};
+    for (size_t i = 0; i < meshes.size(); ++i) {
+      RenderMesh m;
+      for (const auto& v : meshes[i].vertices)
+        m.vertices.push_back({v[0] + offsets[i][0], v[1] + offsets[i][1], v[2] + offsets[i][2]});
+      m.triangles = meshes[i].triangles;
+      m.color = palette[i % palette.size()];
+      rm.push_back(std::move(m));
+    }
+    const Camera cam = frame_meshes(rm, {0.35, 1.0, -0.45});
+    write_png(output, render_meshes(rm, cam, width, width * 3 / 4));
+  } else if (format == "obj" || format == "vtk") {
+    std::vector<SurfacePatch> patches;
+    for (size_t i = 0; i < meshes.size(); ++i) {
+      SurfacePatch p;
+      p.id = ids[i];
+      for (const auto& v : meshes[i].vertices)
+        p.vertices.push_back({v[0] + offsets[i][0], v[1] + offsets[i][1], v[2] + offsets[i][2]});
+      p.triangles = meshes[i].triangles;
+      patches.push_back(std::move(p));
+    }
+    write_surfaces(output, format, patches);
+  } else {
+    throw Error("--format '" + format + "' is unknown (obj, vtk, png)");
+  }
+  std::cout << "wrote " << output << " (" << ids.size() << " grains)\n";
+  return 0;
+}
+
+}  // namespace
+
+void add_grains_commands(CLI::App& app) {
+  auto* grains = app.add_subcommand("grains", "Grain morphology: generate, import, inspect and export shapes");
+  grains->require_subcommand(1);
+
+  auto a = std::make_shared<GenerateArgs>();
+  auto* gen = grains->add_subcommand("generate", "Generate a morphology library of level-set grains");
+  gen->add_option("--kind", a->kind, "sphere | ellipsoid | superellipsoid | polyhedron | sand")
+      ->capture_default_str();
+  gen->add_option("-n,--count", a->count, "number of morphologies")->capture_default_str();
+  gen->add_option("--seed", a->seed, "random seed (results are reproducible)")->capture_default_str();
+  gen->add_option("--cells-per-diameter", a->cells_per_diameter, "grid cells per equivalent diameter")
+      ->capture_default_str();
+  gen->add_option("--nodes", a->nodes, "surface nodes per grain")->capture_default_str();
+  gen->add_option("--diameter", a->diameter, "volume-equivalent diameter [m]")->capture_default_str();
+  gen->add_option("--diameter-std", a->diameter_std, "standard deviation of the diameter [m]")
+      ->capture_default_str();
+  gen->add_option("--radii", a->radii, "ellipsoid semi-axes a,b,c (rescaled to --diameter)")->delimiter(',');
+  gen->add_option("--exponents", a->exponents, "superellipsoid exponents e1,e2")->delimiter(',');
+  gen->add_option("--vertices", a->vertices, "points of a random convex polyhedron")->capture_default_str();
+  gen->add_option("--elongation", a->elongation, "sand: mean elongation I/L")->capture_default_str();
+  gen->add_option("--elongation-std", a->elongation_std, "sand: std of elongation")->capture_default_str();
+  gen->add_option("--flatness", a->flatness, "sand: mean flatness S/I")->capture_default_str();
+  gen->add_option("--flatness-std", a->flatness_std, "sand: std of flatness")->capture_default_str();
+  gen->add_option("--irregularity", a->irregularity, "sand: low-order radius perturbation")->capture_default_str();
+  gen->add_option("--roughness", a->roughness, "sand: high-order radius perturbation")->capture_default_str();
+  gen->add_option("-o,--output", a->output, "library file (HDF5)")->required();
+  gen->callback([a] {
+    run_in_kokkos([a] {
+      MorphologyLibrary lib;
+      lib.grains = generate(*a);
+      lib.provenance = "grainlab grains generate --kind " + a->kind + " --count " + std::to_string(a->count) +
+                       " --seed " + std::to_string(a->seed);
+      write_morphology_library(a->output, lib);
+      std::cout << "wrote " << a->output << " (" << lib.grains.size() << " " << a->kind << " morphologies)\n";
+      return 0;
+    });
+  });
+
+  auto imp_in = std::make_shared<std::string>();
+  auto imp_out = std::make_shared<std::string>();
+  auto imp = std::make_shared<VoxelImportOptions>();
+  auto* im = grains->add_subcommand("import", "Import a labelled voxel volume (segmented XRCT) as a library");
+  im->add_option("volume", *imp_in, "labelled volume (grainlab raw or HDF5, see docs/formats)")->required();
+  im->add_option("-o,--output", *imp_out, "library file (HDF5)")->required();
+  im->add_option("--spacing", imp->spacing, "level-set grid spacing [m] (0: from --cells-per-diameter)")
+      ->capture_default_str();
+  im->add_option("--cells-per-diameter", imp->build.cells_per_diameter, "grid cells per diameter")
+      ->capture_default_str();
+  im->add_option("--nodes", imp->build.nodes, "surface nodes per grain")->capture_default_str();
+  im->add_option("--min-voxels", imp->min_voxels, "smallest label accepted as a grain")->capture_default_str();
+  im->add_option("--labels", imp->only_labels, "import only these labels")->delimiter(',');
+  im->callback([imp_in, imp_out, imp] {
+    run_in_kokkos([&] {
+      const LabelVolume vol = read_label_volume(*imp_in);
+      MorphologyLibrary lib = import_label_volume(vol, *imp);
+      lib.provenance = "grainlab grains import " + *imp_in;
+      write_morphology_library(*imp_out, lib);
+      std::cout << "wrote " << *imp_out << " (" << lib.grains.size() << " grains from " << *imp_in << ")\n";
+      return 0;
+    });
+  });
+
+  auto info_in = std::make_shared<std::string>();
+  auto info_json = std::make_shared<bool>(false);
+  auto* inf = grains->add_subcommand("info", "Table of shape descriptors and memory use of a library");
+  inf->add_option("library", *info_in, "library file")->required();
+  inf->add_flag("--json", *info_json, "print JSON instead of a table");
+  inf->callback([info_in, info_json] { run_in_kokkos([&] { return info(*info_in, *info_json); }); });
+
+  struct ExportArgs {
+    std::string in, ids = "0-3", format = "vtk", out;
+    int width = 1200;
+  };
+  auto e = std::make_shared<ExportArgs>();
+  auto* ex = grains->add_subcommand("export", "Export grain surfaces as OBJ/VTK (ParaView) or a PNG render");
+  ex->add_option("library", e->in, "library file")->required();
+  ex->add_option("--ids", e->ids, "morphology ids, e.g. 0,3,5-9 or all")->capture_default_str();
+  ex->add_option("--format", e->format, "obj | vtk | png")->capture_default_str();
+  ex->add_option("--width", e->width, "PNG width in pixels")->capture_default_str();
+  ex->add_option("-o,--output", e->out, "output file")->required();
+  ex->callback([e] {
+    run_in_kokkos([&] { return export_meshes(e->in, e->ids, e->format, e->out, e->width); });
+  });
+}
+
+}  // namespace cli
+}  // namespace grainlab

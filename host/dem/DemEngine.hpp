@@ -1,0 +1,530 @@
+/// \file DemEngine.hpp
+/// \brief The LS-DEM engine: a batch of independent specimens in one set of device
+///        arrays, stepped with velocity Verlet / NO_SQUISH, Verlet candidate lists with
+///        per-node tangential history, planar walls and per-specimen energy accounting.
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "host/common/Error.hpp"
+#include "host/dem/DemSetup.hpp"
+#include "host/dem/DemTypes.hpp"
+#include "host/dem/MorphologyUpload.hpp"
+#include "kernels/BroadPhase.hpp"
+#include "kernels/ContactLaw.hpp"
+#include "kernels/EnergyTally.hpp"
+#include "kernels/ForceScatter.hpp"
+#include "kernels/GrainPairForces.hpp"
+#include "kernels/HistoryRemap.hpp"
+#include "kernels/Integrator.hpp"
+#include "kernels/WallForces.hpp"
+
+namespace grainlab {
+
+/// \brief Host copy of the grain state (for tests, output and checkpoints).
+struct DemHostGrains {
+  std::vector<Vec3d> position, velocity, angular_velocity, force, torque;
+  std::vector<std::array<double, 4>> orientation;
+};
+
+/// \brief Host copy of the candidate grain pairs that are in contact.
+struct DemHostContacts {
+  std::vector<int> first, second, node_count;
+  std::vector<Vec3d> force;   ///< on first [N]
+  std::vector<Vec3d> point;   ///< mean contact point [m]
+  std::vector<Vec3d> normal;  ///< unit, acting on first
+  std::vector<double> elastic_energy;
+};
+
+/// \brief LS-DEM engine on ExecSpace with the Hookean-Coulomb law.
+template <class ExecSpace = Kokkos::DefaultExecutionSpace>
+class DemEngine {
+ public:
+  using execution_space = ExecSpace;
+  using memory_space = typename ExecSpace::memory_space;
+  using Law = HookeanCoulomb;
+  static_assert(Kokkos::SpaceAccessibility<ExecSpace, memory_space>::accessible,
+                "grainlab::DemEngine: execution space cannot access its memory space");
+
+  /// \brief Validate `setup`, upload morphologies and state, build the candidate lists
+  ///        and evaluate the initial forces.
+  DemEngine(const std::vector<LevelSetGrain>& morphologies, const DemSetup& setup)
+      : setup_(setup) {
+    validate_dem_setup(setup, morphologies);
+    morph_ = upload_morphologies<memory_space>(morphologies);
+    n_ = static_cast<int>(setup.grains.size());
+    n_mat_ = static_cast<int>(setup.materials.size());
+    dt_ = dem_time_step(setup, morphologies);
+    symmetric_ = setup.config.symmetric_contacts;
+    smooth_ = setup.config.smooth_normals;
+    profile_ = setup.config.profile;
+    upload_state(morphologies);
+    upload_walls_and_specimens();
+    skin_ = setup.config.skin;
+    if (!(skin_ > 0.0)) {
+      double rmin = 1e300;
+      for (const DemGrain& g : setup.grains) rmin = std::min(rmin, morphologies[g.morphology].bounding_radius);
+      skin_ = n_ > 0 ? 0.1 * rmin : 0.0;
+    }
+    hist_ = ContactHistory<memory_space>::empty();
+    whist_ = ContactHistory<memory_space>::empty();
+    rebuild_lists();
+    evaluate_forces(0.0);
+    VerletNoSquish<ExecSpace>::second_half(grains_, loads_, pairs_, pres_, wpairs_, wres_, 0.0, false);
+    const auto e0 = EnergyTally<ExecSpace>::specimens(grains_, spec_off_d_, wall_spec_off_d_, pairs_, pres_, wpairs_,
+                                                      wres_);
+    initial_balance_.resize(e0.size());
+    initial_scale_.resize(e0.size());
+    initial_power_.resize(e0.size());
+    for (size_t s = 0; s < e0.size(); ++s) {
+      initial_power_[s] = e0[s].boundary_power;
+      const DemEnergyReport r = make_energy_report(e0[s], 0.0, 0.0);
+      initial_balance_[s] = r.balance();
+      initial_scale_[s] = r.kinetic() + r.elastic;
+    }
+  }
+
+  /// \brief Advance one time step.
+  void step() {
+    ProfilingRegion region("grainlab::DemEngine::step");
+    Stopwatch sw(profile_);
+    const double max_d2 = VerletNoSquish<ExecSpace>::first_half(grains_, loads_, dt_);
+    move_walls();
+    times_.integrate_first += sw.lap();
+    const double half = 0.5 * skin_;
+    if (max_d2 > half * half || max_wall_shift() > half) rebuild_lists();
+    times_.rebuild += sw.lap();
+    evaluate_forces(dt_, &sw);
+    VerletNoSquish<ExecSpace>::second_half(grains_, loads_, pairs_, pres_, wpairs_, wres_, dt_, true);
+    times_.integrate_second += sw.lap();
+    time_ += dt_;
+    ++steps_;
+  }
+
+  /// \brief Accumulated phase times (all zero unless config.profile).
+  const DemPhaseTimes& phase_times() const { return times_; }
+
+  /// \brief Rebuild the candidate lists now (tangential history carried over) and
+  ///        re-evaluate the forces at the current configuration without advancing the
+  ///        history. Needed after positions were changed outside step().
+  void rebuild() {
+    rebuild_lists();
+    evaluate_forces(0.0);
+    VerletNoSquish<ExecSpace>::second_half(grains_, loads_, pairs_, pres_, wpairs_, wres_, 0.0, false);
+  }
+
+  /// \brief Advance n steps.
+  void run(int64_t n) {
+    for (int64_t k = 0; k < n; ++k) step();
+  }
+
+  /// \brief Energies of every specimen, with the balance residual since t = 0. The work
+  ///        of walls and fixed grains is integrated with the trapezoidal rule.
+  std::vector<DemEnergyReport> energies() const {
+    auto e = EnergyTally<ExecSpace>::specimens(grains_, spec_off_d_, wall_spec_off_d_, pairs_, pres_, wpairs_,
+                                               wres_);
+    for (size_t s = 0; s < e.size(); ++s) e[s].work_boundary -= 0.5 * dt_ * (e[s].boundary_power - initial_power_[s]);
+    std::vector<DemEnergyReport> out(e.size());
+    for (size_t s = 0; s < e.size(); ++s) out[s] = make_energy_report(e[s], initial_balance_[s], initial_scale_[s]);
+    return out;
+  }
+
+  /// \brief Force exerted by the grains on each wall at the last evaluation [N].
+  std::vector<Vec3d> wall_forces() const {
+    const auto f = EnergyTally<ExecSpace>::wall_forces(n_walls(), wpairs_, wres_);
+    std::vector<Vec3d> out(f.size());
+    for (size_t w = 0; w < f.size(); ++w) out[w] = {f[w].x, f[w].y, f[w].z};
+    return out;
+  }
+
+  /// \brief Prescribe the velocity of wall w from now on [m/s].
+  void set_wall_velocity(int w, const Vec3d& v) {
+    require(w >= 0 && w < n_walls(), "DemEngine::set_wall_velocity: wall ", w, " out of range (", n_walls(), ")");
+    for (int d = 0; d < 3; ++d) wall_vel_h_(w, d) = v[d];
+    Kokkos::deep_copy(walls_.velocity, wall_vel_h_);
+  }
+  /// \brief Move wall w to a point of its plane (takes effect at the next step) [m].
+  void set_wall_position(int w, const Vec3d& p) {
+    require(w >= 0 && w < n_walls(), "DemEngine::set_wall_position: wall ", w, " out of range (", n_walls(), ")");
+    for (int d = 0; d < 3; ++d) wall_point_h_(w, d) = p[d];
+    Kokkos::deep_copy(walls_.point, wall_point_h_);
+  }
+  /// \brief Current point of wall w [m].
+  Vec3d wall_position(int w) const { return {wall_point_h_(w, 0), wall_point_h_(w, 1), wall_point_h_(w, 2)}; }
+
+  /// \brief Copy the grain state to the host.
+  DemHostGrains grains_to_host() const {
+    DemHostGrains h;
+    auto cp = [&](const typename GrainState<memory_space>::Vec3View& v, std::vector<Vec3d>& out) {
+      auto m = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
+      out.resize(n_);
+      for (int g = 0; g < n_; ++g) out[g] = {m(g, 0), m(g, 1), m(g, 2)};
+    };
+    cp(grains_.position, h.position);
+    cp(grains_.velocity, h.velocity);
+    cp(grains_.angular_velocity, h.angular_velocity);
+    cp(grains_.force, h.force);
+    cp(grains_.torque, h.torque);
+    auto q = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), grains_.orientation);
+    h.orientation.resize(n_);
+    for (int g = 0; g < n_; ++g) h.orientation[g] = {q(g, 0), q(g, 1), q(g, 2), q(g, 3)};
+    return h;
+  }
+
+  /// \brief Host copy of the grain pairs with at least one contacting node.
+  DemHostContacts contacts_to_host() const {
+    DemHostContacts c;
+    if (pairs_.count == 0) return c;
+    auto first = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pairs_.first);
+    auto second = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pairs_.second);
+    auto cnt = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pres_.node_count);
+    auto f = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pres_.force);
+    auto pt = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pres_.point);
+    auto nr = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pres_.normal);
+    auto el = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pres_.elastic_energy);
+    for (int p = 0; p < pairs_.count; ++p) {
+      if (cnt(p) == 0) continue;
+      c.first.push_back(first(p));
+      c.second.push_back(second(p));
+      c.node_count.push_back(cnt(p));
+      c.force.push_back({f(p, 0), f(p, 1), f(p, 2)});
+      c.point.push_back({pt(p, 0), pt(p, 1), pt(p, 2)});
+      c.normal.push_back({nr(p, 0), nr(p, 1), nr(p, 2)});
+      c.elastic_energy.push_back(el(p));
+    }
+    return c;
+  }
+
+  /// \brief Total number of contacting nodes over all grain pairs and wall pairs.
+  int64_t contact_node_count() const {
+    int64_t total = 0;
+    auto pc = pres_.node_count;
+    auto wc = wres_.node_count;
+    int64_t a = 0, b = 0;
+    if (pairs_.count > 0)
+      Kokkos::parallel_reduce("grainlab::DemEngine::count_pair_nodes", Kokkos::RangePolicy<ExecSpace>(0, pairs_.count),
+                              KOKKOS_LAMBDA(const int p, int64_t& s) { s += pc(p); }, a);
+    if (wpairs_.count > 0)
+      Kokkos::parallel_reduce("grainlab::DemEngine::count_wall_nodes", Kokkos::RangePolicy<ExecSpace>(0, wpairs_.count),
+                              KOKKOS_LAMBDA(const int p, int64_t& s) { s += wc(p); }, b);
+    total = a + b;
+    return total;
+  }
+
+  /// \brief Time step [s].
+  double dt() const { return dt_; }
+  /// \brief Simulated time [s].
+  double time() const { return time_; }
+  /// \brief Steps taken.
+  int64_t steps() const { return steps_; }
+  /// \brief Verlet skin [m].
+  double skin() const { return skin_; }
+  /// \brief Number of candidate-list builds so far (the first one included).
+  int rebuilds() const { return rebuilds_; }
+  /// \brief Grains, walls, specimens, candidate grain pairs.
+  int n_grains() const { return n_; }
+  int n_walls() const { return walls_.size(); }
+  int n_specimens() const { return static_cast<int>(spec_off_.size()) - 1; }
+  int n_pairs() const { return pairs_.count; }
+  /// \brief Tangential-history slots held for the grain pairs (one buffer).
+  int64_t history_slots() const { return hist_.slots; }
+
+  /// \brief Device state (views are shallow handles: reading is fine, writing position
+  ///        or velocity between steps is allowed, the lists adapt on the next rebuild).
+  const GrainState<memory_space>& grains() const { return grains_; }
+  const DeviceMorphology<memory_space>& morphology() const { return morph_; }
+  const PairList<memory_space>& pairs() const { return pairs_; }
+  const PairResults<memory_space>& pair_results() const { return pres_; }
+  const ContactHistory<memory_space>& pair_history() const { return hist_; }
+  const WallPairList<memory_space>& wall_pairs() const { return wpairs_; }
+  const PairResults<memory_space>& wall_pair_results() const { return wres_; }
+  const WallSet<memory_space>& walls() const { return walls_; }
+
+  /// \brief Device bytes held by the engine (state, morphology, lists, history, results).
+  size_t device_bytes() const {
+    size_t b = size_t(n_) * GrainState<memory_space>::bytes_per_grain() + 2 * sizeof(double) * n_;  // + radius, volume
+    b += bytes(morph_.phi) + bytes(morph_.grid) + bytes(morph_.node) + bytes(morph_.node_offset) +
+         bytes(morph_.cluster_center) + bytes(morph_.cluster_radius) + bytes(morph_.cluster_node_offset) +
+         bytes(morph_.cluster_offset) + bytes(morph_.volume) + bytes(morph_.inertia) + bytes(morph_.bounding_radius);
+    b += list_bytes(pairs_) + 2 * hist_.bytes() + size_t(pairs_.count) * PairResults<memory_space>::bytes_per_pair(false);
+    b += 4 * sizeof(int32_t) * wpairs_.count + 2 * sizeof(int32_t) * (n_walls() + n_ + 2) + 2 * whist_.bytes() +
+         size_t(wpairs_.count) * PairResults<memory_space>::bytes_per_pair(true);
+    b += bytes(morph_.cull) + bytes(morph_.coarse_min);
+    return b;
+  }
+
+ private:
+  /// \brief Fenced lap timer (inactive unless profiling).
+  class Stopwatch {
+   public:
+    explicit Stopwatch(bool on) : on_(on), last_(on ? now() : 0.0) {}
+    double lap() {
+      if (!on_) return 0.0;
+      Kokkos::fence();
+      const double t = now(), d = t - last_;
+      last_ = t;
+      return d;
+    }
+
+   private:
+    static double now() {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    }
+    bool on_;
+    double last_;
+  };
+
+  template <class V>
+  static size_t bytes(const V& v) {
+    return v.span() * sizeof(typename V::value_type);
+  }
+  static size_t list_bytes(const PairList<memory_space>& l) {
+    return bytes(l.first) + bytes(l.second) + bytes(l.nodes_from_second) + bytes(l.row_offset) + bytes(l.col_offset) +
+           bytes(l.col_pair) + bytes(l.order);
+  }
+
+  void upload_state(const std::vector<LevelSetGrain>& morph) {
+    grains_.allocate(n_);
+    radius_ = Kokkos::View<double*, memory_space>("grainlab::DemEngine::radius", n_);
+    volume_ = Kokkos::View<double*, memory_space>("grainlab::DemEngine::volume", n_);
+    auto pos = Kokkos::create_mirror_view(grains_.position);
+    auto ori = Kokkos::create_mirror_view(grains_.orientation);
+    auto vel = Kokkos::create_mirror_view(grains_.velocity);
+    auto om = Kokkos::create_mirror_view(grains_.angular_velocity);
+    auto mo = Kokkos::create_mirror_view(grains_.morphology);
+    auto ma = Kokkos::create_mirror_view(grains_.material);
+    auto sp = Kokkos::create_mirror_view(grains_.specimen);
+    auto fl = Kokkos::create_mirror_view(grains_.flags);
+    auto mass = Kokkos::create_mirror_view(grains_.mass);
+    auto inr = Kokkos::create_mirror_view(grains_.inertia);
+    auto rad = Kokkos::create_mirror_view(radius_);
+    auto vol = Kokkos::create_mirror_view(volume_);
+    auto br = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), morph_.bounding_radius);
+    for (int g = 0; g < n_; ++g) {
+      const DemGrain& gr = setup_.grains[g];
+      const LevelSetGrain& m = morph[gr.morphology];
+      const double rho = setup_.materials[gr.material].density;
+      for (int d = 0; d < 3; ++d) {
+        pos(g, d) = gr.position[d];
+        vel(g, d) = gr.velocity[d];
+        om(g, d) = gr.angular_velocity[d];
+        inr(g, d) = rho * m.principal_inertia[d];
+      }
+      for (int d = 0; d < 4; ++d) ori(g, d) = gr.orientation[d];
+      mo(g) = gr.morphology;
+      ma(g) = gr.material;
+      sp(g) = gr.specimen;
+      fl(g) = gr.flags;
+      mass(g) = rho * m.volume;
+      rad(g) = br(gr.morphology);
+      vol(g) = m.volume;
+    }
+    Kokkos::deep_copy(grains_.position, pos);
+    Kokkos::deep_copy(grains_.orientation, ori);
+    Kokkos::deep_copy(grains_.velocity, vel);
+    Kokkos::deep_copy(grains_.angular_velocity, om);
+    Kokkos::deep_copy(grains_.morphology, mo);
+    Kokkos::deep_copy(grains_.material, ma);
+    Kokkos::deep_copy(grains_.specimen, sp);
+    Kokkos::deep_copy(grains_.flags, fl);
+    Kokkos::deep_copy(grains_.mass, mass);
+    Kokkos::deep_copy(grains_.inertia, inr);
+    Kokkos::deep_copy(radius_, rad);
+    Kokkos::deep_copy(volume_, vol);
+    const auto table = dem_law_table(setup_);
+    law_table_ = Kokkos::View<Law::Params*, memory_space>("grainlab::DemEngine::law_table", table.size());
+    auto lt = Kokkos::create_mirror_view(law_table_);
+    for (size_t k = 0; k < table.size(); ++k) lt(k) = table[k];
+    Kokkos::deep_copy(law_table_, lt);
+  }
+
+  void upload_walls_and_specimens() {
+    const int ns = static_cast<int>(setup_.specimens.size());
+    const int nw = static_cast<int>(setup_.walls.size());
+    spec_off_.assign(ns + 1, 0);
+    for (const DemGrain& g : setup_.grains) ++spec_off_[g.specimen + 1];
+    for (int s = 0; s < ns; ++s) spec_off_[s + 1] += spec_off_[s];
+    std::vector<int> wso(ns + 1, 0);
+    wall_spec_.resize(nw);
+    for (int w = 0; w < nw; ++w) {
+      ++wso[setup_.walls[w].specimen + 1];
+      wall_spec_[w] = setup_.walls[w].specimen;
+    }
+    for (int s = 0; s < ns; ++s) wso[s + 1] += wso[s];
+    spec_off_d_ = Kokkos::View<int32_t*, memory_space>("grainlab::DemEngine::specimen_offset", ns + 1);
+    wall_spec_off_d_ = Kokkos::View<int32_t*, memory_space>("grainlab::DemEngine::wall_specimen_offset", ns + 1);
+    auto so = Kokkos::create_mirror_view(spec_off_d_);
+    auto wo = Kokkos::create_mirror_view(wall_spec_off_d_);
+    for (int s = 0; s <= ns; ++s) {
+      so(s) = spec_off_[s];
+      wo(s) = wso[s];
+    }
+    Kokkos::deep_copy(spec_off_d_, so);
+    Kokkos::deep_copy(wall_spec_off_d_, wo);
+
+    loads_.gravity = decltype(loads_.gravity)("grainlab::DemEngine::gravity", ns);
+    loads_.global_damping = decltype(loads_.global_damping)("grainlab::DemEngine::global_damping", ns);
+    auto gh = Kokkos::create_mirror_view(loads_.gravity);
+    auto dh = Kokkos::create_mirror_view(loads_.global_damping);
+    for (int s = 0; s < ns; ++s) {
+      for (int d = 0; d < 3; ++d) gh(s, d) = setup_.specimens[s].gravity[d];
+      dh(s) = setup_.specimens[s].global_damping;
+    }
+    Kokkos::deep_copy(loads_.gravity, gh);
+    Kokkos::deep_copy(loads_.global_damping, dh);
+
+    walls_.point = typename WallSet<memory_space>::Vec3View("grainlab::DemEngine::wall_point", nw);
+    walls_.normal = typename WallSet<memory_space>::Vec3View("grainlab::DemEngine::wall_normal", nw);
+    walls_.velocity = typename WallSet<memory_space>::Vec3View("grainlab::DemEngine::wall_velocity", nw);
+    walls_.specimen = Kokkos::View<int32_t*, memory_space>("grainlab::DemEngine::wall_specimen", nw);
+    walls_.material = Kokkos::View<int32_t*, memory_space>("grainlab::DemEngine::wall_material", nw);
+    wall_point_h_ = Kokkos::create_mirror_view(walls_.point);
+    wall_vel_h_ = Kokkos::create_mirror_view(walls_.velocity);
+    wall_point_at_build_.assign(size_t(nw) * 3, 0.0);
+    auto nh = Kokkos::create_mirror_view(walls_.normal);
+    auto sh = Kokkos::create_mirror_view(walls_.specimen);
+    auto mh = Kokkos::create_mirror_view(walls_.material);
+    for (int w = 0; w < nw; ++w) {
+      const DemWall& wl = setup_.walls[w];
+      for (int d = 0; d < 3; ++d) {
+        wall_point_h_(w, d) = wl.point[d];
+        wall_vel_h_(w, d) = wl.velocity[d];
+        nh(w, d) = wl.normal[d];
+      }
+      sh(w) = wl.specimen;
+      mh(w) = wl.material;
+    }
+    Kokkos::deep_copy(walls_.point, wall_point_h_);
+    Kokkos::deep_copy(walls_.velocity, wall_vel_h_);
+    Kokkos::deep_copy(walls_.normal, nh);
+    Kokkos::deep_copy(walls_.specimen, sh);
+    Kokkos::deep_copy(walls_.material, mh);
+  }
+
+  void move_walls() {
+    bool moved = false;
+    for (int w = 0; w < n_walls(); ++w)
+      for (int d = 0; d < 3; ++d)
+        if (wall_vel_h_(w, d) != 0.0) {
+          wall_point_h_(w, d) += dt_ * wall_vel_h_(w, d);
+          moved = true;
+        }
+    if (moved) Kokkos::deep_copy(walls_.point, wall_point_h_);
+  }
+
+  double max_wall_shift() const {
+    double m = 0.0;
+    for (int w = 0; w < n_walls(); ++w) {
+      double s = 0.0;
+      for (int d = 0; d < 3; ++d) {
+        const double e = wall_point_h_(w, d) - wall_point_at_build_[size_t(w) * 3 + d];
+        s += e * e;
+      }
+      m = std::max(m, std::sqrt(s));
+    }
+    return m;
+  }
+
+  void rebuild_lists() {
+    ProfilingRegion region("grainlab::DemEngine::rebuild_lists");
+    auto np = BroadPhase<ExecSpace>::build_pairs(grains_.position, radius_, volume_, grains_.morphology,
+                                                  morph_.size(), spec_off_, skin_);
+    auto nwp = BroadPhase<ExecSpace>::build_wall_pairs(grains_.position, radius_, walls_, wall_spec_, spec_off_, skin_);
+    // History slots: none for frictionless material pairs, else max(minimum, 2 x carried).
+    const int min_slots = setup_.config.history_slots;
+    const int nm = n_mat_;
+    auto lt = law_table_;
+    auto gmat = grains_.material;
+    auto wmat = walls_.material;
+    auto pf = np.first;
+    auto ps = np.second;
+    auto wg = nwp.grain;
+    auto ww = nwp.wall;
+    hist_ = HistoryRemap<ExecSpace>::grain_pairs(pairs_, hist_, np, KOKKOS_LAMBDA(const int p, const int carried) {
+      const bool friction = lt(gmat(pf(p)) * nm + gmat(ps(p))).mu > 0.0;
+      return friction ? (2 * carried > min_slots ? 2 * carried : min_slots) : 0;
+    });
+    whist_ = HistoryRemap<ExecSpace>::wall_pairs(wpairs_, whist_, nwp, KOKKOS_LAMBDA(const int p, const int carried) {
+      const bool friction = lt(gmat(wg(p)) * nm + wmat(ww(p))).mu > 0.0;
+      return friction ? (2 * carried > min_slots ? 2 * carried : min_slots) : 0;
+    });
+    pairs_ = np;
+    wpairs_ = nwp;
+    hist_next_ = ContactHistory<memory_space>(hist_.offset);
+    whist_next_ = ContactHistory<memory_space>(whist_.offset);
+    pres_ = PairResults<memory_space>(pairs_.count, false);
+    wres_ = PairResults<memory_space>(wpairs_.count, true);
+    Kokkos::deep_copy(grains_.position_at_build, grains_.position);
+    for (int w = 0; w < n_walls(); ++w)
+      for (int d = 0; d < 3; ++d) wall_point_at_build_[size_t(w) * 3 + d] = wall_point_h_(w, d);
+    ++rebuilds_;
+  }
+
+  template <bool Symmetric, LevelSetGradient Scheme>
+  int launch_pairs(double dt_inc) {
+    GrainPairForces<ExecSpace, Law, Symmetric, Scheme> k{grains_, morph_, pairs_, hist_, hist_next_, pres_,
+                                                 law_table_, n_mat_, dt_inc};
+    return k.launch();
+  }
+
+  /// \brief Contact forces at the current configuration; the tangential history
+  ///        advances by dt_inc (0: initial evaluation). Redone with wider history on overflow.
+  void evaluate_forces(double dt_inc, Stopwatch* sw = nullptr) {
+    ProfilingRegion region("grainlab::DemEngine::evaluate_forces");
+    for (;;) {
+      constexpr auto tri = LevelSetGradient::Trilinear;
+      constexpr auto smooth = LevelSetGradient::Smooth;
+      const int need = symmetric_ ? (smooth_ ? launch_pairs<true, smooth>(dt_inc) : launch_pairs<true, tri>(dt_inc))
+                                  : (smooth_ ? launch_pairs<false, smooth>(dt_inc) : launch_pairs<false, tri>(dt_inc));
+      if (need <= 0) break;
+      hist_ = HistoryRemap<ExecSpace>::widen(hist_, hist_next_.count);
+      hist_next_ = ContactHistory<memory_space>(hist_.offset);
+    }
+    if (sw) times_.grain_pairs += sw->lap();
+    for (;;) {
+      WallForces<ExecSpace, Law> k{grains_, morph_, walls_, wpairs_, whist_, whist_next_, wres_,
+                                   law_table_, n_mat_, dt_inc};
+      const int need = k.launch();
+      if (need <= 0) break;
+      whist_ = HistoryRemap<ExecSpace>::widen(whist_, whist_next_.count);
+      whist_next_ = ContactHistory<memory_space>(whist_.offset);
+    }
+    if (sw) times_.walls += sw->lap();
+    std::swap(hist_, hist_next_);
+    std::swap(whist_, whist_next_);
+    if (ForceAccumulationTraits<ExecSpace>::use_atomics) {
+      Kokkos::deep_copy(grains_.force, 0.0);
+      Kokkos::deep_copy(grains_.torque, 0.0);
+      ForceScatter<ExecSpace>::scatter(grains_, pairs_, pres_, wpairs_, wres_, dt_inc);
+    }
+  }
+
+  DemSetup setup_;
+  DeviceMorphology<memory_space> morph_;
+  GrainState<memory_space> grains_;
+  Kokkos::View<double*, memory_space> radius_, volume_;
+  Kokkos::View<Law::Params*, memory_space> law_table_;
+  SpecimenLoads<memory_space> loads_;
+  WallSet<memory_space> walls_;
+  typename WallSet<memory_space>::Vec3View::HostMirror wall_point_h_, wall_vel_h_;
+  std::vector<double> wall_point_at_build_;
+  std::vector<int> spec_off_, wall_spec_;
+  Kokkos::View<int32_t*, memory_space> spec_off_d_, wall_spec_off_d_;
+  PairList<memory_space> pairs_;
+  WallPairList<memory_space> wpairs_;
+  ContactHistory<memory_space> hist_, hist_next_, whist_, whist_next_;
+  PairResults<memory_space> pres_, wres_;
+  std::vector<double> initial_balance_, initial_scale_, initial_power_;
+  int n_ = 0, n_mat_ = 0, rebuilds_ = 0;
+  double dt_ = 0, skin_ = 0, time_ = 0;
+  int64_t steps_ = 0;
+  bool symmetric_ = false, smooth_ = false, profile_ = false;
+  DemPhaseTimes times_;
+};
+
+}  // namespace grainlab

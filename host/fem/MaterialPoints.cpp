@@ -1,0 +1,103 @@
+#include "host/fem/MaterialPoints.hpp"
+
+#include <cmath>
+
+#include "host/common/Error.hpp"
+#include "host/fem/Element.hpp"
+
+namespace grainlab {
+namespace fem {
+
+double MaterialPoints::volume() const {
+  double v = 0;
+  for (double w : weight) v += w;
+  return v;
+}
+
+Mandel6 MaterialPoints::strain(int64_t e, const Eigen::VectorXd& u) const {
+  const int64_t o = dof_offset[static_cast<size_t>(e)];
+  const int64_t n = dof_offset[static_cast<size_t>(e) + 1] - o;
+  const double* b = &B[static_cast<size_t>(6 * o)];
+  Mandel6 s = Mandel6::Zero();
+  for (int64_t k = 0; k < n; ++k) {
+    const double uk = u[dofs[static_cast<size_t>(o + k)]];
+    for (int r = 0; r < 6; ++r) s[r] += b[r * n + k] * uk;
+  }
+  return s;
+}
+
+void MaterialPoints::add_transpose(int64_t e, const Mandel6& s, double scale, Eigen::VectorXd& f) const {
+  const int64_t o = dof_offset[static_cast<size_t>(e)];
+  const int64_t n = dof_offset[static_cast<size_t>(e) + 1] - o;
+  const double* b = &B[static_cast<size_t>(6 * o)];
+  for (int64_t k = 0; k < n; ++k) {
+    double v = 0;
+    for (int r = 0; r < 6; ++r) v += b[r * n + k] * s[r];
+    f[dofs[static_cast<size_t>(o + k)]] += scale * v;
+  }
+}
+
+MaterialPoints build_material_points(const Mesh& mesh) {
+  const int d = mesh.dim;
+  const double r2 = 1.0 / std::sqrt(2.0);
+  MaterialPoints mp;
+  mp.dim = d;
+  for (int64_t el = 0; el < mesh.element_count(); ++el) {
+    const ElementType t = mesh.types[static_cast<size_t>(el)];
+    const int npe = nodes_per_element(t);
+    const int64_t* nodes = &mesh.conn[static_cast<size_t>(mesh.offsets[static_cast<size_t>(el)])];
+    double N[8], dN[24];
+    for (const GaussPoint& g : gauss_rule(t)) {
+      shape_functions(t, g.xi, N, dN);
+      Eigen::Matrix3d J = Eigen::Matrix3d::Identity();
+      for (int i = 0; i < d; ++i)
+        for (int j = 0; j < d; ++j) {
+          double s = 0;
+          for (int a = 0; a < npe; ++a) s += mesh.x(nodes[a], i) * dN[a * d + j];
+          J(i, j) = s;
+        }
+      const double detJ = J.determinant();
+      require(detJ > 0, "mesh element ", el, " (", element_name(t), ") has a non-positive Jacobian ", detJ);
+      const Eigen::Matrix3d Jinv = J.inverse();
+      // Physical gradients dN_a/dx_j = sum_k dN_a/dxi_k (J^-1)_kj.
+      double G[8][3] = {};
+      for (int a = 0; a < npe; ++a)
+        for (int j = 0; j < d; ++j) {
+          double s = 0;
+          for (int k = 0; k < d; ++k) s += dN[a * d + k] * Jinv(k, j);
+          G[a][j] = s;
+        }
+      double pos[3] = {0, 0, 0};
+      for (int a = 0; a < npe; ++a)
+        for (int c = 0; c < d; ++c) pos[c] += N[a] * mesh.x(nodes[a], c);
+      const int64_t n = static_cast<int64_t>(npe) * d;
+      std::vector<double> b(static_cast<size_t>(6 * n), 0.0);
+      auto at = [&](int row, int64_t col) -> double& { return b[static_cast<size_t>(row * n + col)]; };
+      for (int a = 0; a < npe; ++a) {
+        const int64_t cx = a * d, cy = a * d + 1, cz = a * d + 2;
+        at(0, cx) = G[a][0];
+        at(1, cy) = G[a][1];
+        at(5, cx) = r2 * G[a][1];
+        at(5, cy) = r2 * G[a][0];
+        if (d == 3) {
+          at(2, cz) = G[a][2];
+          at(3, cy) = r2 * G[a][2];
+          at(3, cz) = r2 * G[a][1];
+          at(4, cx) = r2 * G[a][2];
+          at(4, cz) = r2 * G[a][0];
+        }
+      }
+      mp.weight.push_back(g.weight * detJ);
+      mp.position.insert(mp.position.end(), pos, pos + 3);
+      mp.element.push_back(el);
+      for (int a = 0; a < npe; ++a)
+        for (int c = 0; c < d; ++c) mp.dofs.push_back(nodes[a] * d + c);
+      mp.B.insert(mp.B.end(), b.begin(), b.end());
+      mp.dof_offset.push_back(static_cast<int64_t>(mp.dofs.size()));
+    }
+  }
+  return mp;
+}
+
+}  // namespace fem
+}  // namespace grainlab

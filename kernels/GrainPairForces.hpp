@@ -1,0 +1,232 @@
+/// \file GrainPairForces.hpp
+/// \brief LS-DEM narrow phase and contact forces for candidate grain pairs (Kawamoto et
+///        al. 2016): one team per pair, the node grain's surface-node clusters over team
+///        threads and each cluster's nodes over vector lanes.
+///
+/// For a pair (a, b) with a supplying the nodes, one relative transform
+/// y = R_b^T R_a p + R_b^T (x_a - x_b) maps a's body-frame node p into b's body frame.
+/// Culling, cheapest first: the pair's bounding spheres; each cluster's bounding sphere
+/// against b's bounding sphere and b's body box; each node against b's bounding sphere,
+/// b's body box and b's coarse grid of block minima (small, cache resident); the grid
+/// probe's nearest-corner early exit. A node with interpolated phi_b(y) < 0 is a contact point
+/// with penetration -phi_b, normal R_b grad(phi_b) / |grad(phi_b)| and the law's force.
+///
+/// Which grain supplies the nodes: the one with the smaller volume (ties: the pair's
+/// first grain); in Symmetric mode both do, each direction weighted 1/2 (validation).
+///
+/// Gradient scheme: with LevelSetGradient::Trilinear (the default) the normal force
+/// k_n delta grad(phi) is the exact derivative of the node potential k_n delta^2 / 2 of
+/// the trilinear interpolant, so frictionless undamped runs conserve energy; the
+/// Smooth scheme gives more accurate normals (continuous across cells) but its
+/// gradient is not the derivative of the interpolated value, so energy is not
+/// conserved exactly (errors ~1e-2 of the contact energy per collision at 20 cells
+/// per diameter).
+#pragma once
+
+#include "kernels/ContactLaw.hpp"
+#include "kernels/ContactLists.hpp"
+#include "kernels/DeviceMorphology.hpp"
+#include "kernels/ForceAccumulationTraits.hpp"
+#include "kernels/GrainState.hpp"
+#include "kernels/PairContactSums.hpp"
+#include "kernels/Quaternion.hpp"
+
+namespace grainlab {
+
+/// \brief Reduced mass of a pair; a fixed grain counts as infinitely heavy.
+KOKKOS_INLINE_FUNCTION double effective_mass(double m1, bool fixed1, double m2, bool fixed2) {
+  if (fixed1 && !fixed2) return m2;
+  if (fixed2 && !fixed1) return m1;
+  return m1 * m2 / (m1 + m2);
+}
+
+/// \brief Look up node `id` in the `n` old slots starting at `base`; returns its shear
+///        history or zero.
+template <class History>
+KOKKOS_INLINE_FUNCTION Vec3 find_shear(const History& h, int64_t base, int n, int id) {
+  for (int s = 0; s < n; ++s)
+    if (h.node(base + s) == id) return Vec3{h.shear(base + s, 0), h.shear(base + s, 1), h.shear(base + s, 2)};
+  return Vec3{0.0, 0.0, 0.0};
+}
+
+/// \brief Store node `id`'s new shear history in the next free slot of pair p.
+template <class History>
+KOKKOS_INLINE_FUNCTION void store_shear(const History& h, int p, int id, const Vec3& s) {
+  const int slot = Kokkos::atomic_fetch_add(&h.count(p), 1);
+  if (slot < h.capacity(p)) {
+    const int64_t k = h.offset(p) + slot;
+    h.node(k) = id;
+    h.shear(k, 0) = s.x;
+    h.shear(k, 1) = s.y;
+    h.shear(k, 2) = s.z;
+  }
+}
+
+/// \brief Force evaluation of all candidate grain pairs (functor of a TeamPolicy
+///        parallel_reduce whose Max value is the largest history-slot shortfall).
+template <class ExecSpace, class Law, bool Symmetric, LevelSetGradient Scheme = LevelSetGradient::Trilinear>
+struct GrainPairForces {
+  using memory_space = typename ExecSpace::memory_space;
+  static_assert(Kokkos::SpaceAccessibility<ExecSpace, memory_space>::accessible,
+                "grainlab::GrainPairForces: execution space cannot access its memory space");
+  using policy_type = typename ForceAccumulationTraits<ExecSpace>::team_policy_type;
+  using member_type = typename policy_type::member_type;
+  using Traits = ForceAccumulationTraits<ExecSpace>;
+
+  GrainState<memory_space> grains;
+  DeviceMorphology<memory_space> morph;
+  PairList<memory_space> pairs;
+  ContactHistory<memory_space> history_in;
+  ContactHistory<memory_space> history_out;
+  PairResults<memory_space> results;
+  Kokkos::View<typename Law::Params*, memory_space> law_table;  ///< n_mat x n_mat
+  int n_materials;
+  double dt;  ///< time over which relative velocities act (0: no history/dissipation increments)
+
+  /// \brief Launch over all pairs; returns the largest shortfall of history slots of any
+  ///        pair (0: no overflow).
+  int launch() const {
+    int max_slots = 0;
+    if (pairs.count == 0) return 0;
+    Kokkos::parallel_reduce("grainlab::GrainPairForces::evaluate", Traits::team_policy(pairs.count), *this,
+                            Kokkos::Max<int>(max_slots));
+    return max_slots;
+  }
+
+  KOKKOS_INLINE_FUNCTION void operator()(const member_type& team, int& max_slots) const {
+    const int p = pairs.order(team.league_rank());
+    const int i = pairs.first(p), j = pairs.second(p);
+    Kokkos::single(Kokkos::PerTeam(team), [&]() { history_out.count(p) = 0; });
+    team.team_barrier();
+    const Vec3 xi{grains.position(i, 0), grains.position(i, 1), grains.position(i, 2)};
+    const Vec3 xj{grains.position(j, 0), grains.position(j, 1), grains.position(j, 2)};
+    const double ri = morph.bounding_radius(grains.morphology(i)), rj = morph.bounding_radius(grains.morphology(j));
+    const typename Law::Params prm = law_table(grains.material(i) * n_materials + grains.material(j));
+    PairContactSums sums;
+    if (norm2(xi - xj) < (ri + rj) * (ri + rj)) {
+      if (Symmetric) {
+        direction(team, p, i, j, 0, 0.5, true, prm, sums);
+        const int ni = morph.node_offset(grains.morphology(i) + 1) - morph.node_offset(grains.morphology(i));
+        direction(team, p, j, i, ni, 0.5, false, prm, sums);
+      } else if (pairs.nodes_from_second(p)) {
+        direction(team, p, j, i, 0, 1.0, false, prm, sums);
+      } else {
+        direction(team, p, i, j, 0, 1.0, true, prm, sums);
+      }
+    }
+    team.team_barrier();
+    Kokkos::single(Kokkos::PerTeam(team), [&]() { finish(p, i, j, xi, prm, sums); });
+    team.team_barrier();
+    const int over = history_out.count(p) - history_out.capacity(p);
+    if (over > max_slots) max_slots = over;
+  }
+
+  /// \brief Nodes of a against the level set of b, accumulated into sums (on `first`).
+  KOKKOS_INLINE_FUNCTION void direction(const member_type& team, int p, int a, int b, int id_base, double weight,
+                                        bool a_is_first, const typename Law::Params& prm,
+                                        PairContactSums& sums) const {
+    const int ma = grains.morphology(a), mb = grains.morphology(b);
+    const Quat qa{grains.orientation(a, 0), grains.orientation(a, 1), grains.orientation(a, 2), grains.orientation(a, 3)};
+    const Quat qb{grains.orientation(b, 0), grains.orientation(b, 1), grains.orientation(b, 2), grains.orientation(b, 3)};
+    const Mat3 Ra = rotation_matrix(qa), Rb = rotation_matrix(qb);
+    const Mat3 Rrel = transpose_times(Rb, Ra);
+    const Vec3 xa{grains.position(a, 0), grains.position(a, 1), grains.position(a, 2)};
+    const Vec3 xb{grains.position(b, 0), grains.position(b, 1), grains.position(b, 2)};
+    const Vec3 dab = xa - xb;
+    const Vec3 trel = transpose_times(Rb, dab);
+    const Vec3 va{grains.velocity(a, 0), grains.velocity(a, 1), grains.velocity(a, 2)};
+    const Vec3 vb{grains.velocity(b, 0), grains.velocity(b, 1), grains.velocity(b, 2)};
+    const Vec3 wa{grains.angular_velocity(a, 0), grains.angular_velocity(a, 1), grains.angular_velocity(a, 2)};
+    const Vec3 wb{grains.angular_velocity(b, 0), grains.angular_velocity(b, 1), grains.angular_velocity(b, 2)};
+    const LevelSetHeader hb = morph.grid(mb);
+    const MorphologyCull cb = morph.cull(mb);
+    const double reach = morph.bounding_radius(mb) + hb.h;
+    const double reach2 = reach * reach;
+    // Nearest-corner exit: the interpolant is a convex combination of the corner values,
+    // each at least (nearest value - its distance to the nearest corner) for a signed
+    // distance; the weighted distance is at most 1.12 h (point at the cell centre). 1.3 h
+    // leaves room for a gradient norm up to ~1.15 in the sampled field.
+    const double threshold = 1.3 * hb.h;
+    const int node0 = morph.node_offset(ma);
+    const int c0 = morph.cluster_offset(ma), c1 = morph.cluster_offset(ma + 1);
+    const int64_t hbase = history_in.offset(p);
+    const int hcap = history_in.capacity(p);
+    const int hcount = history_in.count(p) < hcap ? history_in.count(p) : hcap;
+    const double step = dt;
+    const auto& m = morph;
+    const auto& hin = history_in;
+    const auto& hout = history_out;
+    PairContactSums part;
+    Kokkos::parallel_reduce(
+        Kokkos::TeamThreadRange(team, c0, c1),
+        [&](const int c, PairContactSums& acc) {
+          const Vec3 cc{m.cluster_center(c, 0), m.cluster_center(c, 1), m.cluster_center(c, 2)};
+          const Vec3 yc = Rrel * cc + trel;
+          const double rc = reach + m.cluster_radius(c);
+          if (norm2(yc) > rc * rc) return;
+          // Cluster sphere against b's box.
+          const double rcl = m.cluster_radius(c);
+          const double ex = kmath::fmax(kmath::fmax(cb.box_lo[0] - yc.x, yc.x - cb.box_hi[0]), 0.0);
+          const double ey = kmath::fmax(kmath::fmax(cb.box_lo[1] - yc.y, yc.y - cb.box_hi[1]), 0.0);
+          const double ez = kmath::fmax(kmath::fmax(cb.box_lo[2] - yc.z, yc.z - cb.box_hi[2]), 0.0);
+          if (ex * ex + ey * ey + ez * ez > rcl * rcl) return;
+          PairContactSums local;
+          Kokkos::parallel_reduce(
+              Kokkos::ThreadVectorRange(team, m.cluster_node_offset(c), m.cluster_node_offset(c + 1)),
+              [&](const int k, PairContactSums& lacc) {
+                const Vec3 pk{m.node(k, 0), m.node(k, 1), m.node(k, 2)};
+                const Vec3 y = Rrel * pk + trel;
+                if (norm2(y) > reach2 || m.certainly_outside(cb, hb, y.x, y.y, y.z)) return;
+                LevelSetSample s;
+                if (!LevelSetInterp::probe<Scheme>(m.phi, hb, y.x, y.y, y.z, threshold, s) || !(s.value < 0.0)) return;
+                const Vec3 grad = Rb * Vec3{s.grad[0], s.grad[1], s.grad[2]};
+                const double gl = norm(grad);
+                if (!(gl > 0.0)) return;
+                const Vec3 n = (1.0 / gl) * grad;
+                const Vec3 r_a = Ra * pk;
+                const Vec3 r_b = dab + r_a;
+                const Vec3 v_rel = (va + cross(wa, r_a)) - (vb + cross(wb, r_b));
+                const int id = id_base + (k - node0);
+                Vec3 shear = find_shear(hin, hbase, hcount, id);
+                const NodeContactResult res = Law::node(prm, -s.value, grad, n, v_rel, step, shear);
+                if (prm.mu > 0.0) store_shear(hout, p, id, shear);
+                lacc.add_node(weight * res.force, r_a, r_b, n, dot(v_rel, n), weight * res.normal_stiffness,
+                              weight * res.elastic_energy, weight * res.friction_dissipation, a_is_first);
+              },
+              local);
+          acc += local;
+        },
+        part);
+    sums += part;
+  }
+
+  /// \brief Apply the pair damping and write the pair's results.
+  KOKKOS_INLINE_FUNCTION void finish(int p, int i, int j, const Vec3& xi, const typename Law::Params& prm,
+                                     const PairContactSums& s) const {
+    const double meff = effective_mass(grains.mass(i), grains.flags(i) & kGrainFixed, grains.mass(j),
+                                       grains.flags(j) & kGrainFixed);
+    const double F = Law::pair_damping_factor(prm, meff, s.stiffness);
+    double f[3], ti[3], tj[3];
+    for (int d = 0; d < 3; ++d) {
+      f[d] = s.force[d] - F * s.damp_force[d];
+      ti[d] = s.torque_first[d] - F * s.damp_torque_first[d];
+      tj[d] = s.torque_second[d] - F * s.damp_torque_second[d];
+      results.force(p, d) = f[d];
+      results.torque_first(p, d) = ti[d];
+      results.torque_second(p, d) = tj[d];
+    }
+    const double nn = kmath::sqrt(s.normal[0] * s.normal[0] + s.normal[1] * s.normal[1] + s.normal[2] * s.normal[2]);
+    const double inv_c = s.count > 0 ? 1.0 / s.count : 0.0;
+    for (int d = 0; d < 3; ++d) {
+      results.point(p, d) = (d == 0 ? xi.x : (d == 1 ? xi.y : xi.z)) + s.point[d] * inv_c;
+      results.normal(p, d) = nn > 0.0 ? s.normal[d] / nn : 0.0;
+    }
+    results.node_count(p) = s.count;
+    results.elastic_energy(p) = s.elastic_energy;
+    results.friction_increment(p) = s.friction;
+    const double damp = F * s.damp_power * dt;
+    results.damping_increment(p) = damp;
+  }
+};
+
+}  // namespace grainlab

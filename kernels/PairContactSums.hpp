@@ -1,0 +1,122 @@
+/// \file PairContactSums.hpp
+/// \brief Team-reduction value of one contact pair: elastic force and torques, the
+///        pair's damping sums (scaled once the pair's stiffness is known), mean contact
+///        point and normal, energies.
+#pragma once
+
+#include "kernels/Vec3.hpp"
+
+namespace grainlab {
+
+/// \brief Sums over the contacting nodes of one pair, expressed on the pair's first
+///        grain (or the grain of a grain-wall pair).
+///
+/// The viscous force of node k is -F k_k (v_rel,k . n_k) n_k with a pair factor F that
+/// depends on sum_k k_k, so the node loop accumulates the unscaled sums damp_* and the
+/// pair applies -F damp_* afterwards.
+struct PairContactSums {
+  double force[3];          ///< elastic + frictional force on first [N]
+  double torque_first[3];   ///< [N m]
+  double torque_second[3];  ///< [N m]
+  double damp_force[3];     ///< sum k (v.n) n, on first
+  double damp_torque_first[3];
+  double damp_torque_second[3];
+  double stiffness;         ///< sum of nodes' normal stiffness [N/m]
+  double damp_power;        ///< sum k (v.n)^2
+  double point[3];          ///< sum of contact points relative to first's centroid [m]
+  double normal[3];         ///< sum of unit normals acting on first
+  double elastic_energy;    ///< [J]
+  double friction;          ///< slip dissipation [J]
+  int count;                ///< contacting nodes
+
+  KOKKOS_INLINE_FUNCTION PairContactSums() { clear(); }
+  KOKKOS_INLINE_FUNCTION void clear() {
+    for (int d = 0; d < 3; ++d) {
+      force[d] = torque_first[d] = torque_second[d] = 0.0;
+      damp_force[d] = damp_torque_first[d] = damp_torque_second[d] = 0.0;
+      point[d] = normal[d] = 0.0;
+    }
+    stiffness = damp_power = elastic_energy = friction = 0.0;
+    count = 0;
+  }
+  KOKKOS_INLINE_FUNCTION PairContactSums& operator+=(const PairContactSums& o) {
+    for (int d = 0; d < 3; ++d) {
+      force[d] += o.force[d];
+      torque_first[d] += o.torque_first[d];
+      torque_second[d] += o.torque_second[d];
+      damp_force[d] += o.damp_force[d];
+      damp_torque_first[d] += o.damp_torque_first[d];
+      damp_torque_second[d] += o.damp_torque_second[d];
+      point[d] += o.point[d];
+      normal[d] += o.normal[d];
+    }
+    stiffness += o.stiffness;
+    damp_power += o.damp_power;
+    elastic_energy += o.elastic_energy;
+    friction += o.friction;
+    count += o.count;
+    return *this;
+  }
+  KOKKOS_INLINE_FUNCTION void operator+=(const volatile PairContactSums& o) volatile {
+    for (int d = 0; d < 3; ++d) {
+      force[d] += o.force[d];
+      torque_first[d] += o.torque_first[d];
+      torque_second[d] += o.torque_second[d];
+      damp_force[d] += o.damp_force[d];
+      damp_torque_first[d] += o.damp_torque_first[d];
+      damp_torque_second[d] += o.damp_torque_second[d];
+      point[d] += o.point[d];
+      normal[d] += o.normal[d];
+    }
+    stiffness += o.stiffness;
+    damp_power += o.damp_power;
+    elastic_energy += o.elastic_energy;
+    friction += o.friction;
+    count += o.count;
+  }
+
+  /// \brief Add one contacting node whose force `f` acts on the node grain a.
+  /// \param r_a, r_b contact point relative to a's and b's centroids (world) [m]
+  /// \param n unit normal on a; vn = v_rel . n; k weighted normal stiffness
+  /// \param a_is_first whether the node grain is the pair's first grain
+  KOKKOS_INLINE_FUNCTION void add_node(const Vec3& f, const Vec3& r_a, const Vec3& r_b, const Vec3& n, double vn,
+                                       double k, double energy, double slip, bool a_is_first) {
+    const Vec3 ta = cross(r_a, f), tb = cross(r_b, -f);
+    const double dv = k * vn;
+    const Vec3 dta = dv * cross(r_a, n), dtb = (-dv) * cross(r_b, n);
+    const double s = a_is_first ? 1.0 : -1.0;
+    const Vec3& tf = a_is_first ? ta : tb;
+    const Vec3& ts = a_is_first ? tb : ta;
+    const Vec3& dtf = a_is_first ? dta : dtb;
+    const Vec3& dts = a_is_first ? dtb : dta;
+    const Vec3& rf = a_is_first ? r_a : r_b;
+    const double fv[3] = {f.x, f.y, f.z}, nv[3] = {n.x, n.y, n.z};
+    const double tfv[3] = {tf.x, tf.y, tf.z}, tsv[3] = {ts.x, ts.y, ts.z};
+    const double dtfv[3] = {dtf.x, dtf.y, dtf.z}, dtsv[3] = {dts.x, dts.y, dts.z}, rfv[3] = {rf.x, rf.y, rf.z};
+    for (int d = 0; d < 3; ++d) {
+      force[d] += s * fv[d];
+      torque_first[d] += tfv[d];
+      torque_second[d] += tsv[d];
+      damp_force[d] += s * dv * nv[d];
+      damp_torque_first[d] += dtfv[d];
+      damp_torque_second[d] += dtsv[d];
+      point[d] += rfv[d];
+      normal[d] += s * nv[d];
+    }
+    stiffness += k;
+    damp_power += k * vn * vn;
+    elastic_energy += energy;
+    friction += slip;
+    count += 1;
+  }
+};
+
+}  // namespace grainlab
+
+namespace Kokkos {
+/// \brief Identity of the sum reduction over PairContactSums (all zero).
+template <>
+struct reduction_identity<grainlab::PairContactSums> {
+  KOKKOS_FORCEINLINE_FUNCTION static grainlab::PairContactSums sum() { return grainlab::PairContactSums(); }
+};
+}  // namespace Kokkos

@@ -1,0 +1,129 @@
+/// \file WallForces.hpp
+/// \brief Contact of grains' surface nodes with infinite planar walls: one team per
+///        grain-wall candidate pair, clusters over team threads, nodes over vector lanes.
+///        A node at signed distance d = (x - point) . normal < 0 penetrates by -d along
+///        the wall normal; the wall moves with its prescribed velocity.
+#pragma once
+
+#include "kernels/GrainPairForces.hpp"
+
+namespace grainlab {
+
+/// \brief Force evaluation of all grain-wall candidate pairs (TeamPolicy
+///        parallel_reduce; Max value = largest history slot count asked for).
+template <class ExecSpace, class Law>
+struct WallForces {
+  using memory_space = typename ExecSpace::memory_space;
+  static_assert(Kokkos::SpaceAccessibility<ExecSpace, memory_space>::accessible,
+                "grainlab::WallForces: execution space cannot access its memory space");
+  using policy_type = typename ForceAccumulationTraits<ExecSpace>::team_policy_type;
+  using member_type = typename policy_type::member_type;
+  using Traits = ForceAccumulationTraits<ExecSpace>;
+
+  GrainState<memory_space> grains;
+  DeviceMorphology<memory_space> morph;
+  WallSet<memory_space> walls;
+  WallPairList<memory_space> pairs;
+  ContactHistory<memory_space> history_in;
+  ContactHistory<memory_space> history_out;
+  PairResults<memory_space> results;
+  Kokkos::View<typename Law::Params*, memory_space> law_table;  ///< n_mat x n_mat (grain material, wall material)
+  int n_materials;
+  double dt;
+
+  /// \brief Launch over all wall pairs; returns the largest history-slot shortfall.
+  int launch() const {
+    int max_slots = 0;
+    if (pairs.count == 0) return 0;
+    Kokkos::parallel_reduce("grainlab::WallForces::evaluate", Traits::team_policy(pairs.count), *this,
+                            Kokkos::Max<int>(max_slots));
+    return max_slots;
+  }
+
+  KOKKOS_INLINE_FUNCTION void operator()(const member_type& team, int& max_slots) const {
+    const int p = team.league_rank();
+    const int w = pairs.wall(p), g = pairs.grain(p);
+    Kokkos::single(Kokkos::PerTeam(team), [&]() { history_out.count(p) = 0; });
+    team.team_barrier();
+    const Vec3 x{grains.position(g, 0), grains.position(g, 1), grains.position(g, 2)};
+    const Vec3 wp{walls.point(w, 0), walls.point(w, 1), walls.point(w, 2)};
+    const Vec3 wn{walls.normal(w, 0), walls.normal(w, 1), walls.normal(w, 2)};
+    const Vec3 wv{walls.velocity(w, 0), walls.velocity(w, 1), walls.velocity(w, 2)};
+    const int mg = grains.morphology(g);
+    const double dist = dot(x - wp, wn);
+    const typename Law::Params prm = law_table(grains.material(g) * n_materials + walls.material(w));
+    PairContactSums sums;
+    if (dist < morph.bounding_radius(mg)) {
+      const Quat q{grains.orientation(g, 0), grains.orientation(g, 1), grains.orientation(g, 2), grains.orientation(g, 3)};
+      const Mat3 R = rotation_matrix(q);
+      const Vec3 nb = transpose_times(R, wn);  // wall normal in the body frame
+      const Vec3 v{grains.velocity(g, 0), grains.velocity(g, 1), grains.velocity(g, 2)};
+      const Vec3 om{grains.angular_velocity(g, 0), grains.angular_velocity(g, 1), grains.angular_velocity(g, 2)};
+      const int node0 = morph.node_offset(mg);
+      const int c0 = morph.cluster_offset(mg), c1 = morph.cluster_offset(mg + 1);
+      const int64_t hbase = history_in.offset(p);
+      const int hcap = history_in.capacity(p);
+      const int hcount = history_in.count(p) < hcap ? history_in.count(p) : hcap;
+      const double step = dt;
+      const auto& m = morph;
+      const auto& hin = history_in;
+      const auto& hout = history_out;
+      Kokkos::parallel_reduce(
+          Kokkos::TeamThreadRange(team, c0, c1),
+          [&](const int c, PairContactSums& acc) {
+            const Vec3 cc{m.cluster_center(c, 0), m.cluster_center(c, 1), m.cluster_center(c, 2)};
+            if (dist + dot(nb, cc) > m.cluster_radius(c)) return;
+            PairContactSums local;
+            Kokkos::parallel_reduce(
+                Kokkos::ThreadVectorRange(team, m.cluster_node_offset(c), m.cluster_node_offset(c + 1)),
+                [&](const int k, PairContactSums& lacc) {
+                  const Vec3 pk{m.node(k, 0), m.node(k, 1), m.node(k, 2)};
+                  const double d = dist + dot(nb, pk);
+                  if (!(d < 0.0)) return;
+                  const Vec3 r = R * pk;
+                  const Vec3 v_rel = (v + cross(om, r)) - wv;
+                  const int id = k - node0;
+                  Vec3 shear = find_shear(hin, hbase, hcount, id);
+                  const NodeContactResult res = Law::node(prm, -d, wn, wn, v_rel, step, shear);
+                  if (prm.mu > 0.0) store_shear(hout, p, id, shear);
+                  lacc.add_node(res.force, r, r, wn, dot(v_rel, wn), res.normal_stiffness, res.elastic_energy,
+                                res.friction_dissipation, true);
+                },
+                local);
+            acc += local;
+          },
+          sums);
+    }
+    team.team_barrier();
+    Kokkos::single(Kokkos::PerTeam(team), [&]() { finish(p, g, x, wv, prm, sums); });
+    team.team_barrier();
+    const int over = history_out.count(p) - history_out.capacity(p);
+    if (over > max_slots) max_slots = over;
+  }
+
+  KOKKOS_INLINE_FUNCTION void finish(int p, int g, const Vec3& x, const Vec3& wv, const typename Law::Params& prm,
+                                     const PairContactSums& s) const {
+    const double F = Law::pair_damping_factor(prm, grains.mass(g), s.stiffness);
+    double f[3], t[3];
+    for (int d = 0; d < 3; ++d) {
+      f[d] = s.force[d] - F * s.damp_force[d];
+      t[d] = s.torque_first[d] - F * s.damp_torque_first[d];
+      results.force(p, d) = f[d];
+      results.torque_first(p, d) = t[d];
+    }
+    const double nn = kmath::sqrt(s.normal[0] * s.normal[0] + s.normal[1] * s.normal[1] + s.normal[2] * s.normal[2]);
+    const double inv_c = s.count > 0 ? 1.0 / s.count : 0.0;
+    for (int d = 0; d < 3; ++d) {
+      results.point(p, d) = (d == 0 ? x.x : (d == 1 ? x.y : x.z)) + s.point[d] * inv_c;
+      results.normal(p, d) = nn > 0.0 ? s.normal[d] / nn : 0.0;
+    }
+    results.node_count(p) = s.count;
+    results.elastic_energy(p) = s.elastic_energy;
+    results.friction_increment(p) = s.friction;
+    const double damp = F * s.damp_power * dt;
+    results.damping_increment(p) = damp;
+    results.boundary_power(p) = f[0] * wv.x + f[1] * wv.y + f[2] * wv.z;
+  }
+};
+
+}  // namespace grainlab

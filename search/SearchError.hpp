@@ -1,0 +1,45 @@
+/// \file SearchError.hpp
+/// \brief Exception type of grainlab::search (the module must not depend on host/,
+///        so it carries its own small error helpers).
+#pragma once
+
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace grainlab {
+namespace search {
+
+/// \brief Error raised by the search module: bad index spec or parameter, NaN in the
+///        data, unreadable or mismatching index file. The message names the spec, the
+///        parameter, the row or the file involved.
+class SearchError : public std::runtime_error {
+ public:
+  explicit SearchError(const std::string& what) : std::runtime_error(what) {}
+};
+
+namespace detail {
+/// \brief Concatenate the arguments with operator<<.
+template <class... Args>
+std::string concat(const Args&... args) {
+  std::ostringstream os;
+  os.precision(10);
+  (os << ... << args);
+  return os.str();
+}
+}  // namespace detail
+
+/// \brief Throw SearchError with the concatenated message.
+template <class... Args>
+[[noreturn]] void fail(const Args&... args) {
+  throw SearchError(detail::concat(args...));
+}
+
+/// \brief Throw SearchError with the concatenated message when cond is false.
+template <class... Args>
+void check(bool cond, const Args&... args) {
+  if (!cond) fail(args...);
+}
+
+}  // namespace search
+}  // namespace grainlab

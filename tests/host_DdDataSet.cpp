@@ -1,0 +1,152 @@
+/// \file host_DdDataSet.cpp
+/// \brief Material data set files: round trip with provenance and trajectory order,
+///        appending to extendible trajectories, and the refusal of bad files (schema
+///        version, NaN naming trajectory/row/column, shapes, columns).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "ddsolver/MaterialDataSet.hpp"
+#include "ddsolver/Synthetic.hpp"
+#include "host/common/Error.hpp"
+#include "host/io/Hdf5.hpp"
+#include "host/io/Hdf5Append.hpp"
+
+using namespace grainlab;
+using namespace grainlab::dd;
+
+namespace {
+std::string tmp_path(const std::string& name) {
+  return ::testing::TempDir() + "grainlab_dd_" + std::to_string(::getpid()) + "_" + name;
+}
+void expect_error(const std::function<void()>& f, const std::string& needle) {
+  try {
+    f();
+    ADD_FAILURE() << "no error, expected: " << needle;
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+MaterialDataSet small() {
+  J2Parameters p;
+  Vec6 d = Vec6::Zero();
+  d[5] = 1.0;  // simple shear (Mandel sqrt2*12)
+  MaterialDataSet ds = j2_cycle_dataset(p, d, {3e-3, 1e-3}, 5e-4);
+  ds.provenance.emplace_back("source", "unit test");
+  return ds;
+}
+}  // namespace
+
+TEST(DdDataSet, round_trip_keeps_columns_values_order_and_provenance) {
+  const std::string p = tmp_path("rt.h5");
+  MaterialDataSet ds = small();
+  ds.trajectories[0].name = "zeta";  // not alphabetical: order must survive
+  ds.trajectories[1].name = "alpha";
+  write_material_dataset(p, ds);
+  const MaterialDataSet r = read_material_dataset(p);
+  EXPECT_EQ(r.columns, ds.columns);
+  ASSERT_EQ(r.trajectories.size(), 2u);
+  EXPECT_EQ(r.trajectories[0].name, "zeta");
+  EXPECT_EQ(r.trajectories[1].name, "alpha");
+  EXPECT_EQ(r.trajectories[0].values, ds.trajectories[0].values);  // bitwise (float64)
+  EXPECT_EQ(r.total_rows(), ds.total_rows());
+  bool found = false;
+  for (const auto& a : r.provenance) found = found || (a.first == "source" && a.second == "unit test");
+  EXPECT_TRUE(found);
+  bool peak = false;
+  for (const auto& a : r.trajectories[0].attributes) peak = peak || a.first == "peak";
+  EXPECT_TRUE(peak);
+  std::remove(p.c_str());
+}
+
+TEST(DdDataSet, append_extends_trajectories_in_place) {
+  const std::string p = tmp_path("append.h5");
+  MaterialDataSet ds = small();
+  write_material_dataset(p, ds);
+  const size_t nc = ds.columns.size();
+  const std::vector<double> extra(ds.trajectories[1].values.begin(), ds.trajectories[1].values.begin() + 2 * nc);
+  const int64_t before = ds.rows(0);
+  EXPECT_EQ(append_material_rows(p, ds.trajectories[0].name, extra), before + 2);
+  EXPECT_EQ(append_material_rows(p, "new_run", extra, {{"specimen", "7"}}), 2);
+  EXPECT_EQ(append_material_rows(p, "new_run", extra), 4);
+  const MaterialDataSet r = read_material_dataset(p);
+  ASSERT_EQ(r.trajectories.size(), 3u);
+  EXPECT_EQ(r.rows(0), before + 2);
+  EXPECT_EQ(r.trajectories[2].name, "new_run");
+  EXPECT_EQ(r.rows(2), 4);
+  EXPECT_EQ(r.trajectories[0].values[static_cast<size_t>(before) * nc + 3], extra[3]);
+  // Not whole rows / NaN rows are refused before anything is written.
+  expect_error([&] { append_material_rows(p, "new_run", std::vector<double>(nc + 1, 0.0)); }, "not whole rows");
+  std::vector<double> nan_row(nc, 0.0);
+  nan_row[7] = std::numeric_limits<double>::quiet_NaN();
+  expect_error([&] { append_material_rows(p, "new_run", nan_row); }, "trajectory 'new_run' row 4 column 'sig_2'");
+  EXPECT_EQ(read_material_dataset(p).rows(2), 4);
+  std::remove(p.c_str());
+}
+
+TEST(DdDataSet, bad_files_are_refused_with_clear_messages) {
+  const std::string p = tmp_path("bad.h5");
+  MaterialDataSet ds = small();
+  // NaN written by another tool (bypassing the writer's validation).
+  write_material_dataset(p, ds);
+  {
+    h5::Location root = h5::open_file_rw(p);
+    h5::Location g = root.open_group("trajectories").open_group(ds.trajectories[1].name);
+    std::vector<double> row(ds.columns.size(), 1.0);
+    row[2] = std::numeric_limits<double>::infinity();
+    h5::append_rows(g, "states", row);
+  }
+  expect_error([&] { read_material_dataset(p); },
+               "trajectory '" + ds.trajectories[1].name + "' row " + std::to_string(ds.rows(1)) + " column 'eps_3'");
+  // Unknown schema version.
+  write_material_dataset(p, ds);
+  {
+    h5::Location root = h5::open_file_rw(p);
+    root.write_attr("schema_version", int64_t(99));
+  }
+  expect_error([&] { read_material_dataset(p); }, "schema version 99");
+  // Another grainlab format.
+  {
+    h5::Location root = h5::create_file(p);
+    h5::write_schema(root, "grainlab-morphology-library", 1);
+  }
+  expect_error([&] { read_material_dataset(p); }, "expected 'grainlab-material-dataset'");
+  // Shape that does not match the column list.
+  write_material_dataset(p, ds);
+  {
+    h5::Location root = h5::open_file_rw(p);
+    root.write_attr("columns", std::string("eps_1,eps_2"));
+  }
+  expect_error([&] { read_material_dataset(p); }, "expected rows x 2");
+  // Writer-side validation: duplicate and invalid column names.
+  MaterialDataSet dup = ds;
+  dup.columns[1] = "eps_1";
+  expect_error([&] { write_material_dataset(p, dup); }, "appears twice");
+  MaterialDataSet badname = ds;
+  badname.columns[0] = "eps 1";
+  expect_error([&] { write_material_dataset(p, badname); }, "invalid column name");
+  expect_error([&] { read_material_dataset(tmp_path("missing.h5")); }, "no such file");
+  std::remove(p.c_str());
+}
+
+TEST(DdDataSet, extendible_dataset_primitive) {
+  const std::string p = tmp_path("ext.h5");
+  {
+    h5::Location root = h5::create_file(p);
+    h5::create_extendible_rows(root, "x", 3, {}, 4);
+    EXPECT_TRUE(h5::is_extendible(root, "x"));
+    EXPECT_EQ(h5::append_rows(root, "x", {1, 2, 3, 4, 5, 6}), 2);
+    EXPECT_EQ(h5::append_rows(root, "x", {7, 8, 9}), 3);
+    root.write<double>("fixed", {1, 2, 3, 4}, {2, 2});
+    EXPECT_FALSE(h5::is_extendible(root, "fixed"));
+    EXPECT_THROW(h5::append_rows(root, "fixed", {1, 2}), Error);
+  }
+  h5::Location r = h5::open_file(p);
+  std::vector<hsize_t> dims;
+  EXPECT_EQ(r.read<double>("x", &dims), (std::vector<double>{1, 2, 3, 4, 5, 6, 7, 8, 9}));
+  EXPECT_EQ(dims, (std::vector<hsize_t>{3, 3}));
+  std::remove(p.c_str());
+}

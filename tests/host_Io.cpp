@@ -1,0 +1,147 @@
+/// \file host_Io.cpp
+/// \brief Atomic writes, the HDF5 layer (round trip, schema refusal, corrupt files),
+///        the PNG encoder and the mesh renderer.
+#include <gtest/gtest.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+
+#include "host/common/Error.hpp"
+#include "host/io/AtomicFile.hpp"
+#include "host/io/Hdf5.hpp"
+#include "host/io/Png.hpp"
+#include "host/viz/MeshRender.hpp"
+
+using namespace grainlab;
+
+namespace {
+std::string tmp_path(const std::string& name) {
+  return ::testing::TempDir() + "grainlab_io_" + std::to_string(::getpid()) + "_" + name;
+}
+std::string slurp(const std::string& p) {
+  std::ifstream is(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(is), {});
+}
+}  // namespace
+
+TEST(AtomicFile, uncommitted_write_leaves_previous_file_intact) {
+  const std::string p = tmp_path("atomic.txt");
+  write_text_file_atomic(p, "first");
+  {
+    AtomicFile f(p);
+    std::ofstream(f.temp_path()) << "partial second version";
+    // no commit: simulates a crash/exception during the write
+  }
+  EXPECT_EQ(slurp(p), "first");
+  std::ifstream leftover(p + ".tmp-" + std::to_string(::getpid()));
+  EXPECT_FALSE(leftover.good()) << "temporary file must be removed";
+  write_text_file_atomic(p, "second");
+  EXPECT_EQ(slurp(p), "second");
+  std::remove(p.c_str());
+}
+
+TEST(Hdf5, round_trip_is_exact_and_schema_is_checked) {
+  const std::string p = tmp_path("rt.h5");
+  std::vector<double> d = {1.0, -2.5, 3.141592653589793, 1e-300};
+  std::vector<float> f(10000);
+  for (size_t i = 0; i < f.size(); ++i) f[i] = 0.001f * static_cast<float>(i) - 3.0f;  // chunked+deflate path
+  std::vector<int32_t> ids = {7, 8, 9, -1, 0, 5};
+  {
+    auto root = h5::create_file(p);
+    h5::write_schema(root, "grainlab.test", 3);
+    auto g = root.create_group("grp");
+    g.write("d", d);
+    g.write("f", f, {100, 100});
+    g.write("ids", ids, {2, 3});
+    g.write_attr("name", std::string("hello"));
+    g.write_attr("pi", 3.25);
+  }
+  auto root = h5::open_file(p);
+  EXPECT_NO_THROW(h5::check_schema(root, "grainlab.test", 3));
+  EXPECT_THROW(h5::check_schema(root, "grainlab.test", 4), Error);
+  EXPECT_THROW(h5::check_schema(root, "grainlab.other", 3), Error);
+  auto g = root.open_group("grp");
+  std::vector<hsize_t> dims;
+  EXPECT_EQ(g.read<double>("d"), d);
+  EXPECT_EQ(g.read<float>("f", &dims), f);
+  EXPECT_EQ(dims, (std::vector<hsize_t>{100, 100}));
+  EXPECT_EQ(g.read<int32_t>("ids", &dims), ids);
+  EXPECT_EQ(g.read_attr_string("name"), "hello");
+  EXPECT_EQ(g.read_attr_double("pi"), 3.25);
+  try {
+    g.read<double>("missing");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/grp/missing"), std::string::npos) << e.what();
+  }
+  std::remove(p.c_str());
+}
+
+TEST(Hdf5, truncated_and_foreign_files_are_refused_with_their_name) {
+  const std::string p = tmp_path("trunc.h5");
+  {
+    auto root = h5::create_file(p);
+    h5::write_schema(root, "grainlab.test", 1);
+    root.write("big", std::vector<double>(50000, 1.0));
+  }
+  std::string bytes = slurp(p);
+  write_text_file_atomic(p, bytes.substr(0, bytes.size() / 3));
+  try {
+    auto root = h5::open_file(p);
+    root.read<double>("big");
+    FAIL() << "expected an error for a truncated file";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+  }
+  write_text_file_atomic(p, "this is not HDF5");
+  EXPECT_THROW(h5::open_file(p), Error);
+  EXPECT_THROW(h5::open_file(p + ".does-not-exist"), Error);
+  std::remove(p.c_str());
+}
+
+TEST(Png, encodes_a_valid_image) {
+  RgbImage img(5, 3, 10, 20, 30);
+  img.set(4, 2, 255, 0, 128);
+  const std::vector<uint8_t> png = encode_png(img);
+  ASSERT_GT(png.size(), 8u + 25u);
+  EXPECT_EQ(std::vector<uint8_t>(png.begin(), png.begin() + 8),
+            (std::vector<uint8_t>{0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'}));
+  // IHDR: width 5, height 3, 8-bit RGB.
+  EXPECT_EQ(png[16 + 3], 5);
+  EXPECT_EQ(png[20 + 3], 3);
+  EXPECT_EQ(png[24], 8);
+  EXPECT_EQ(png[25], 2);
+  // Decompress IDAT and compare with the filter-0 scanlines.
+  const size_t idat = 8 + 25;
+  const uint32_t len = (png[idat] << 24) | (png[idat + 1] << 16) | (png[idat + 2] << 8) | png[idat + 3];
+  ASSERT_EQ(std::string(png.begin() + idat + 4, png.begin() + idat + 8), "IDAT");
+  std::vector<uint8_t> raw(3 * (3 * 5 + 1));
+  uLongf rawlen = raw.size();
+  ASSERT_EQ(uncompress(raw.data(), &rawlen, png.data() + idat + 8, len), Z_OK);
+  ASSERT_EQ(rawlen, raw.size());
+  EXPECT_EQ(raw[0], 0);
+  EXPECT_EQ(raw[1], 10);
+  EXPECT_EQ(raw[2 * 16 + 1 + 3 * 4], 255);
+  EXPECT_EQ(raw[2 * 16 + 1 + 3 * 4 + 2], 128);
+}
+
+TEST(MeshRender, square_facing_the_camera_covers_the_centre_only) {
+  // A unit square at the origin in the x-z plane, camera on -y looking at it.
+  RenderMesh m;
+  m.vertices = {{-0.5, 0, -0.5}, {0.5, 0, -0.5}, {0.5, 0, 0.5}, {-0.5, 0, 0.5}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  m.color = {200, 0, 0};
+  Camera cam;
+  cam.eye = {0, -4, 0};
+  cam.target = {0, 0, 0};
+  cam.fov_deg = 30;  // half-height at distance 4: 4 tan 15deg = 1.07 > 0.5
+  const RgbImage img = render_meshes({m}, cam, 64, 64);
+  const uint8_t* centre = &img.rgb[3 * (32 * 64 + 32)];
+  EXPECT_GT(centre[0], 100);
+  EXPECT_EQ(centre[1], 0);
+  const uint8_t* corner = &img.rgb[0];
+  EXPECT_GT(corner[1], 200) << "corner must show the background";
+}

@@ -1,0 +1,277 @@
+/// \file tstDemEngine.hpp
+/// \brief DEM engine machinery: the contact law in isolation, the broad phase against
+///        brute force, history carry-over across rebuilds, bitwise reproducibility,
+///        independence of the specimens of a batch, and work done by a moving wall.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+#include <tuple>
+
+#include "host/dem/DemEngine.hpp"
+#include "host/morphology/GrainBuilder.hpp"
+#include "support/DemTestSupport.hpp"
+
+namespace {
+
+using namespace grainlab;
+
+TEST(TEST_CATEGORY, dem_contact_law_spring_cap_and_history_rotation) {
+  const HookeanCoulomb::Params p{1.0e4, 8.0e3, 0.5, 0.0};
+  const Vec3 n{0, 0, 1};
+  // Sticking: trial force below the cap; history = v_t dt, force -k_t ds.
+  Vec3 shear{0, 0, 0};
+  auto r = HookeanCoulomb::node(p, 1e-5, n, n, Vec3{1e-3, 0, 0}, 1e-3, shear);
+  EXPECT_DOUBLE_EQ(r.force.z, 0.1);
+  EXPECT_DOUBLE_EQ(shear.x, 1e-6);
+  EXPECT_DOUBLE_EQ(r.force.x, -8.0e-3);
+  EXPECT_DOUBLE_EQ(r.friction_dissipation, 0.0);
+  EXPECT_DOUBLE_EQ(r.elastic_energy, 0.5 * 1e4 * 1e-10 + 0.5 * 8e3 * 1e-12);
+  // Sliding: trial |f_t| = 8e3 * 2e-5 = 0.16 > mu f_n = 0.05: capped, slip work mu f_n |slip|.
+  shear = Vec3{0, 0, 0};
+  r = HookeanCoulomb::node(p, 1e-5, n, n, Vec3{2e-2, 0, 0}, 1e-3, shear);
+  EXPECT_NEAR(r.force.x, -0.05, 1e-15);
+  EXPECT_NEAR(shear.x, 0.05 / 8e3, 1e-18);
+  EXPECT_NEAR(r.friction_dissipation, 0.05 * (2e-5 - 0.05 / 8e3), 1e-18);
+  // A turned normal: the history is projected into the new tangent plane with its
+  // length kept (no spurious elastic energy from the rotation).
+  shear = Vec3{3e-6, 0, 0};
+  const double a = 0.1;
+  const Vec3 n2{std::sin(a), 0, std::cos(a)};
+  r = HookeanCoulomb::node(p, 1e-5, n2, n2, Vec3{0, 0, 0}, 1e-3, shear);
+  EXPECT_NEAR(norm(shear), 3e-6, 1e-20);
+  EXPECT_NEAR(dot(shear, n2), 0.0, 1e-20);
+  // Frictionless material: no tangential force, history cleared.
+  const HookeanCoulomb::Params q{1.0e4, 8.0e3, 0.0, 0.0};
+  shear = Vec3{1e-6, 0, 0};
+  r = HookeanCoulomb::node(q, 1e-5, n, n, Vec3{1.0, 0, 0}, 1e-3, shear);
+  EXPECT_EQ(r.force.x, 0.0);
+  EXPECT_EQ(norm(shear), 0.0);
+  // Pair dashpot: critical damping of the pair's total stiffness.
+  EXPECT_DOUBLE_EQ(HookeanCoulomb::pair_damping_factor(HookeanCoulomb::Params{1, 1, 0, 0.5}, 2.0, 8.0),
+                   2.0 * 0.5 * std::sqrt(2.0 / 8.0));
+  EXPECT_NEAR(damping_ratio_from_restitution(std::exp(-M_PI * 0.3 / std::sqrt(1 - 0.09))), 0.3, 1e-12);
+}
+
+TEST(TEST_CATEGORY, dem_broad_phase_matches_brute_force) {
+  using Exec = TEST_EXECSPACE;
+  using Mem = typename Exec::memory_space;
+  // Three specimens occupying the same region (one of them empty), grains of three sizes.
+  const int n0 = 300, n1 = 250;
+  const std::vector<int> spec = {0, n0, n0, n0 + n1};
+  const int n = n0 + n1;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Kokkos::View<double* [3], Kokkos::LayoutRight, Mem> pos("pos", n);
+  Kokkos::View<double*, Mem> rad("rad", n), vol("vol", n);
+  auto hp = Kokkos::create_mirror_view(pos);
+  auto hr = Kokkos::create_mirror_view(rad);
+  auto hv = Kokkos::create_mirror_view(vol);
+  for (int g = 0; g < n; ++g) {
+    for (int d = 0; d < 3; ++d) hp(g, d) = 10.0 * u(rng);
+    hr(g) = 0.3 + 0.3 * (g % 3);
+    hv(g) = hr(g) * hr(g) * hr(g);
+  }
+  Kokkos::deep_copy(pos, hp);
+  Kokkos::deep_copy(rad, hr);
+  Kokkos::deep_copy(vol, hv);
+  const double skin = 0.05;
+  Kokkos::View<int32_t*, Mem> morph("morph", n);
+  Kokkos::deep_copy(morph, 0);
+  const auto pl = BroadPhase<Exec>::build_pairs(pos, rad, vol, morph, 1, spec, skin);
+  std::set<std::pair<int, int>> ref;
+  for (int s = 0; s + 1 < static_cast<int>(spec.size()); ++s)
+    for (int i = spec[s]; i < spec[s + 1]; ++i)
+      for (int j = i + 1; j < spec[s + 1]; ++j) {
+        double d2 = 0;
+        for (int d = 0; d < 3; ++d) d2 += (hp(i, d) - hp(j, d)) * (hp(i, d) - hp(j, d));
+        const double reach = hr(i) + hr(j) + skin;
+        if (d2 < reach * reach) ref.insert({i, j});
+      }
+  ASSERT_EQ(pl.count, static_cast<int>(ref.size()));
+  auto f = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pl.first);
+  auto sc = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pl.second);
+  auto fl = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pl.nodes_from_second);
+  auto row = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pl.row_offset);
+  auto col = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pl.col_offset);
+  auto colp = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pl.col_pair);
+  int k = 0;
+  for (const auto& pr : ref) {  // std::set order = (first, second) order
+    EXPECT_EQ(f(k), pr.first);
+    EXPECT_EQ(sc(k), pr.second);
+    EXPECT_EQ(fl(k), hv(pr.second) < hv(pr.first) ? 1 : 0);
+    ++k;
+  }
+  for (int g = 0; g < n; ++g) {
+    for (int p = row(g); p < row(g + 1); ++p) EXPECT_EQ(f(p), g);
+    for (int c = col(g); c < col(g + 1); ++c) {
+      EXPECT_EQ(sc(colp(c)), g);
+      if (c > col(g)) {
+        EXPECT_LT(colp(c - 1), colp(c));
+      }
+    }
+  }
+  EXPECT_EQ(row(n), pl.count);
+  EXPECT_EQ(col(n), pl.count);
+}
+
+// A frictional, damped packing of 3 x 3 x 2 ellipsoids in a box (used by several tests).
+DemSetup frictional_packing(uint64_t seed) {
+  DemSetup s;
+  s.materials = {test::material(2650.0, 1.0e4, 0.8e4, 0.5, 0.5)};
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double semi[3] = {1.2e-3, 1.0e-3, 0.8e-3};
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i) {
+        DemGrain g;
+        const int idx[3] = {i, j, k};
+        for (int d = 0; d < 3; ++d) g.position[d] = idx[d] * (2.0 * semi[d] - 5e-6);
+        g.orientation = test::axis_angle({0.6, 0.0, 0.8}, 0.05 * u(rng));
+        g.velocity = {0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng)};
+        g.angular_velocity = {100 * u(rng), 100 * u(rng), 100 * u(rng)};
+        s.grains.push_back(g);
+      }
+  const int n[3] = {3, 3, 2};
+  for (int d = 0; d < 3; ++d) {
+    DemWall lo, hi;
+    lo.normal = {0, 0, 0};
+    hi.normal = {0, 0, 0};
+    lo.normal[d] = 1.0;
+    hi.normal[d] = -1.0;
+    lo.point[d] = -semi[d] + 2e-6;
+    hi.point[d] = (n[d] - 1) * (2.0 * semi[d] - 5e-6) + semi[d] - 2e-6;
+    s.walls.push_back(lo);
+    s.walls.push_back(hi);
+  }
+  s.specimens[0].gravity = {0, 0, -9.81};
+  s.config.dt_safety = 0.02;
+  return s;
+}
+
+LevelSetGrain small_ellipsoid() {
+  BuildOptions opt;
+  opt.cells_per_diameter = 20;
+  opt.nodes = 200;
+  return make_ellipsoid(1.2e-3, 1.0e-3, 0.8e-3, opt);
+}
+
+bool same_state(const DemHostGrains& a, const DemHostGrains& b, int first, int count, int b_first) {
+  for (int g = 0; g < count; ++g)
+    for (int d = 0; d < 3; ++d) {
+      if (a.position[first + g][d] != b.position[b_first + g][d]) return false;
+      if (a.velocity[first + g][d] != b.velocity[b_first + g][d]) return false;
+      if (a.angular_velocity[first + g][d] != b.angular_velocity[b_first + g][d]) return false;
+    }
+  return true;
+}
+
+TEST(TEST_CATEGORY, dem_rebuilds_carry_history_exactly_and_runs_are_reproducible) {
+  const LevelSetGrain ell = small_ellipsoid();
+  const DemSetup s = frictional_packing(11);
+  DemSetup tight = s;
+  tight.config.skin = 1e-12;  // rebuild after every step in which anything moved
+  DemEngine<TEST_EXECSPACE> a({ell}, s), b({ell}, s), c({ell}, tight);
+  for (int k = 0; k < 150; ++k) {
+    a.step();
+    b.step();
+    c.step();
+  }
+  ASSERT_GT(c.rebuilds(), 100);
+  const auto ha = a.grains_to_host(), hb = b.grains_to_host(), hc = c.grains_to_host();
+  EXPECT_GT(a.energies()[0].friction, 0.0) << "the test needs sliding contacts";
+  // Bitwise: a repeated run (fixed thread count) and a run whose lists are rebuilt every
+  // step (history carried over by merge, candidate sets differ only by pairs without
+  // contact, whose zero contributions do not change any sum).
+  EXPECT_TRUE(same_state(ha, hb, 0, a.n_grains(), 0));
+  EXPECT_TRUE(same_state(ha, hc, 0, a.n_grains(), 0));
+  const auto wa = a.wall_forces(), wc = c.wall_forces();
+  for (size_t w = 0; w < wa.size(); ++w)
+    for (int d = 0; d < 3; ++d) EXPECT_EQ(wa[w][d], wc[w][d]);
+}
+
+TEST(TEST_CATEGORY, dem_specimens_of_a_batch_do_not_interact) {
+  const LevelSetGrain ell = small_ellipsoid();
+  const DemSetup one = frictional_packing(11);
+  // Batch: the same packing twice at the same place (specimen 1 with other velocities
+  // and gravity), plus an empty specimen in between.
+  DemSetup batch = one;
+  batch.specimens = {one.specimens[0], DemSpecimen{}, DemSpecimen{}};
+  batch.specimens[2].gravity = {0, 0, 9.81};
+  const DemSetup other = frictional_packing(12);
+  for (DemGrain g : other.grains) {
+    g.specimen = 2;
+    batch.grains.push_back(g);
+  }
+  for (DemWall w : other.walls) {
+    w.specimen = 2;
+    batch.walls.push_back(w);
+  }
+  DemEngine<TEST_EXECSPACE> e1({ell}, one), eb({ell}, batch);
+  for (int k = 0; k < 150; ++k) {
+    e1.step();
+    eb.step();
+  }
+  const int n = e1.n_grains();
+  const auto h1 = e1.grains_to_host(), hb = eb.grains_to_host();
+  // Specimen 0 of the batch evolves bit for bit like the packing alone.
+  EXPECT_TRUE(same_state(h1, hb, 0, n, 0));
+  const auto r1 = e1.energies()[0];
+  const auto rb = eb.energies();
+  ASSERT_EQ(rb.size(), 3u);
+  EXPECT_EQ(r1.kinetic(), rb[0].kinetic());
+  EXPECT_EQ(r1.elastic, rb[0].elastic);
+  EXPECT_EQ(rb[1].kinetic(), 0.0);
+  const auto w1 = e1.wall_forces(), wb = eb.wall_forces();
+  for (size_t w = 0; w < w1.size(); ++w)
+    for (int d = 0; d < 3; ++d) EXPECT_EQ(w1[w][d], wb[w][d]);
+  // Specimen 2 (upward gravity, other velocities) differs.
+  EXPECT_FALSE(same_state(hb, hb, n, n, 0));
+}
+
+TEST(TEST_CATEGORY, dem_moving_wall_does_work_and_reflects_a_sphere) {
+  // A wall moving at V hits a resting sphere head-on (frictionless, e = 1): in the wall
+  // frame the sphere bounces elastically, so it leaves at 2V, and the wall did work
+  // 1/2 m (2V)^2 on it.
+  BuildOptions opt;
+  opt.cells_per_diameter = 20;
+  opt.nodes = 300;
+  const LevelSetGrain sph = make_sphere(1.0e-3, opt);
+  DemSetup s;
+  s.materials = {test::material(2650.0, 1.0e4, 0.8e4, 0.0, 1.0)};
+  DemGrain g;
+  // Put the node nearest to -x exactly on the line of motion.
+  const int k0 = test::node_closest_to_direction(sph, {-1, 0, 0});
+  const Vec3d& p0 = sph.nodes[k0];
+  const double r0 = std::sqrt(p0[0] * p0[0] + p0[1] * p0[1] + p0[2] * p0[2]);
+  g.orientation = test::rotation_between({p0[0] / r0, p0[1] / r0, p0[2] / r0}, {-1, 0, 0});
+  s.grains = {g};
+  const double V = 0.05;
+  DemWall w;
+  w.normal = {1, 0, 0};
+  w.point = {-r0 - 2e-6, 0, 0};
+  w.velocity = {V, 0, 0};
+  s.walls = {w};
+  s.config.dt_safety = 0.005;
+  DemEngine<TEST_EXECSPACE> e({sph}, s);
+  bool touched = false;
+  for (int k = 0; k < 100000; ++k) {
+    e.step();
+    const bool c = e.contact_node_count() > 0;
+    if (c) touched = true;
+    if (touched && !c) break;
+  }
+  ASSERT_TRUE(touched);
+  const auto h = e.grains_to_host();
+  const auto r = e.energies()[0];
+  const double m = 2650.0 * sph.volume;
+  // Verlet over a ~400-step contact: 1e-3.
+  EXPECT_NEAR(h.velocity[0][0], 2 * V, 1e-3 * 2 * V);
+  EXPECT_NEAR(r.work_boundary, 0.5 * m * 4 * V * V, 2e-3 * 0.5 * m * 4 * V * V);
+  EXPECT_LT(r.relative_residual, 2e-3);
+}
+
+}  // namespace
