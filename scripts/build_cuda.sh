@@ -38,7 +38,7 @@ while [ $# -gt 0 ]; do
     --jobs) jobs="${2:?--jobs needs a number}"; shift 2 ;;
     --keep-going) keep_going=(-- -k); shift ;;
     --) shift; extra=("$@"); break ;;
-    -h|--help) sed -n '2,23p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
     *) echo "build_cuda: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -75,8 +75,9 @@ ksrc="$(cd "$ksrc" && pwd)"
 cache_args=()
 if [ -n "$prefix" ]; then
   prefix="$(cd "$prefix" && pwd)"
-  [ -f "$prefix/grainlab-deps.cmake" ] && [ -f "$prefix/env.sh" ] || {
-    log "$prefix has no grainlab-deps.cmake/env.sh: run scripts/device_setup.sh --prefix $prefix first"; exit 1; }
+  if [ ! -f "$prefix/grainlab-deps.cmake" ] || [ ! -f "$prefix/env.sh" ]; then
+    log "$prefix has no grainlab-deps.cmake/env.sh: run scripts/device_setup.sh --prefix $prefix first"; exit 1
+  fi
   # shellcheck disable=SC1091
   . "$prefix/env.sh"
   cache_args=(-C "$prefix/grainlab-deps.cmake")

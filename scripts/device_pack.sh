@@ -99,7 +99,7 @@ tar -C "$ksrc" --exclude=.git -cf - . | tar -C "$out/kokkos-3.4.1.tmp" -xf -
 rm -rf "$out/kokkos-3.4.1"; mv "$out/kokkos-3.4.1.tmp" "$out/kokkos-3.4.1"
 
 size_kib=$(du -sk "$out" | cut -f1)
-log "$out holds $(( size_kib / 1024 )) MiB ($(ls "$out/debs"/*.deb | wc -l) .deb files + Kokkos source)"
+log "$out holds $(( size_kib / 1024 )) MiB ($(find "$out/debs" -name "*.deb" | wc -l) .deb files + Kokkos source)"
 if [ "$size_kib" -gt $(( limit_mib * 1024 )) ]; then
   log "ERROR: $out is over $limit_mib MiB; the device tool carries at most 64 MiB"
   exit 1

@@ -41,11 +41,17 @@ multiarch=x86_64-linux-gnu
 shopt -s nullglob
 pkgs=("$debs"/*.deb)
 [ ${#pkgs[@]} -gt 0 ] || { log "no .deb files in $debs: run scripts/device_pack.sh on a Debian 12 machine first"; exit 1; }
+# Only an empty folder or one this script made before: the prefix is wiped and refilled.
+if [ -d "$prefix" ] && [ -n "$(ls -A "$prefix")" ] && [ ! -f "$prefix/.grainlab-deps-prefix" ]; then
+  log "refusing to unpack into $prefix: it is not empty and was not made by device_setup.sh"; exit 1
+fi
 mkdir -p "$prefix"
 prefix="$(cd "$prefix" && pwd)"
+[ "$prefix" != / ] || { log "refusing to use / as the prefix"; exit 1; }
+touch "$prefix/.grainlab-deps-prefix"
 
 log "unpacking ${#pkgs[@]} packages into $prefix"
-rm -rf "$prefix/usr" "$prefix/lib" "$prefix/etc" "$prefix/runtime-lib"
+rm -rf "${prefix:?}/usr" "${prefix:?}/lib" "${prefix:?}/etc" "${prefix:?}/runtime-lib"
 for deb in "${pkgs[@]}"; do
   if command -v dpkg >/dev/null 2>&1; then
     dpkg -x "$deb" "$prefix"

@@ -64,8 +64,34 @@ add_test(NAME cli_help COMMAND grainlab --help)
 set_tests_properties(cli_help PROPERTIES PASS_REGULAR_EXPRESSION "grains" LABELS cli)
 add_test(NAME cli_version COMMAND grainlab --version)
 set_tests_properties(cli_version PROPERTIES PASS_REGULAR_EXPRESSION "Kokkos 3\\.[0-9]+\\.[0-9]+" LABELS cli)
-add_test(NAME cli_unknown_subcommand COMMAND grainlab no-such-command)
-set_tests_properties(cli_unknown_subcommand PROPERTIES WILL_FAIL ON LABELS cli)
+add_test(NAME cli_unknown_subcommand COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.sh "no-such-command"
+         $<TARGET_FILE:grainlab> no-such-command)
+set_tests_properties(cli_unknown_subcommand PROPERTIES LABELS cli)
+
+# `grainlab grains`: generate -> info -> export, and bad input refused with a named key.
+set(_lib ${CMAKE_CURRENT_BINARY_DIR}/cli_grains.h5)
+add_test(NAME cli_grains_generate COMMAND grainlab grains generate --kind sand --count 4 --seed 7
+         --cells-per-diameter 16 --nodes 80 -o ${_lib})
+set_tests_properties(cli_grains_generate PROPERTIES FIXTURES_SETUP cli_grains LABELS cli
+                     ENVIRONMENT "OMP_NUM_THREADS=2")
+add_test(NAME cli_grains_info COMMAND grainlab grains info ${_lib})
+set_tests_properties(cli_grains_info PROPERTIES FIXTURES_REQUIRED cli_grains LABELS cli
+                     PASS_REGULAR_EXPRESSION "4 morphologies.*sphericity")
+foreach(fmt obj vtk png)
+  add_test(NAME cli_grains_export_${fmt} COMMAND grainlab grains export ${_lib} --ids 0-3 --format ${fmt}
+           -o ${CMAKE_CURRENT_BINARY_DIR}/cli_grains.${fmt})
+  set_tests_properties(cli_grains_export_${fmt} PROPERTIES FIXTURES_REQUIRED cli_grains LABELS cli
+                       PASS_REGULAR_EXPRESSION "wrote .*4 grains")
+endforeach()
+set(_fail bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.sh)
+add_test(NAME cli_grains_bad_count COMMAND ${_fail} "--count must be at least 1"
+         $<TARGET_FILE:grainlab> grains generate --count 0 -o ${CMAKE_CURRENT_BINARY_DIR}/x.h5)
+add_test(NAME cli_grains_bad_ids COMMAND ${_fail} "morphology 9 does not exist"
+         $<TARGET_FILE:grainlab> grains export ${_lib} --ids 9 --format obj -o x.obj)
+set_tests_properties(cli_grains_bad_ids PROPERTIES FIXTURES_REQUIRED cli_grains)
+add_test(NAME cli_grains_missing_file COMMAND ${_fail} "no-such.h5"
+         $<TARGET_FILE:grainlab> grains info ${CMAKE_CURRENT_BINARY_DIR}/no-such.h5)
+set_tests_properties(cli_grains_bad_count cli_grains_bad_ids cli_grains_missing_file PROPERTIES LABELS cli)
 
 # Install + find_package(grainlab) from a separate project.
 add_test(NAME install_find_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.sh ${PROJECT_BINARY_DIR})

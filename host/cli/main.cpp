@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <iostream>
+#include <string>
 
 #include "host/cli/BenchDdCommand.hpp"
 #include "host/cli/Commands.hpp"
@@ -20,6 +21,19 @@ int main(int argc, char** argv) {
   grainlab::cli::add_grains_commands(app);
   grainlab::cli::add_dd_commands(app);
   grainlab::cli::add_bench_dd_command(app);
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    std::string names;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      known = known || sub->get_name() == argv[1];
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::cerr << "grainlab: unknown sub-command '" << argv[1] << "' (known: " << names
+                << "; see grainlab --help)\n";
+      return 106;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
