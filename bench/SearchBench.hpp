@@ -40,10 +40,11 @@ struct SearchBenchOptions {
   int64_t exact_sample = 0;              ///< queries checked against exact search (0: all)
   double move = 0.25;                    ///< warm test: query displacement, in units of the median NN distance
   bool fixed_point = true;               ///< run the fixed-point loop
+  bool warm_test = true;                 ///< run the displaced-query warm-start test
   int64_t material_points = 2000;        ///< fixed-point loop: material points
   int max_iterations = 60;               ///< fixed-point loop: iteration cap
   std::vector<std::string> fixed_point_modes = {"exact", "cold", "warm", "tracked", "tracked-exact"};
-  int64_t tracker_list = 32;             ///< ClosestPointTracker list size K
+  int64_t tracker_list = 16;             ///< ClosestPointTracker list size K
   std::string warm_index;                ///< index used by the warm/cold modes (default: first non-exact)
   std::string load_index;                ///< load this index file instead of building warm_index
   std::string save_index;                ///< save the built warm_index here
@@ -336,6 +337,7 @@ inline SearchBenchOptions parse_search_bench_args(int argc, char** argv) {
     else if (a == "--exact-sample") o.exact_sample = static_cast<int64_t>(number());
     else if (a == "--move") o.move = number();
     else if (a == "--no-fixed-point") o.fixed_point = false;
+    else if (a == "--no-warm-test") o.warm_test = false;
     else if (a == "--material-points") o.material_points = static_cast<int64_t>(number());
     else if (a == "--max-iterations") o.max_iterations = static_cast<int>(number());
     else if (a == "--fixed-point-modes") o.fixed_point_modes = split(value());
@@ -357,10 +359,11 @@ inline SearchBenchOptions parse_search_bench_args(int argc, char** argv) {
           "  --exact-sample N      queries checked against exact search (default all)\n"
           "  --move X              warm test displacement / median NN distance (default 0.25)\n"
           "  --no-fixed-point      skip the fixed-point loop\n"
+          "  --no-warm-test        skip the displaced-query warm-start test\n"
           "  --material-points N   fixed-point material points (default 2000)\n"
           "  --max-iterations N    fixed-point iteration cap (default 60)\n"
           "  --fixed-point-modes   subset of 'exact;cold;warm;tracked;tracked-exact'\n"
-          "  --tracker-list K      candidates kept per material point by the tracker (default 32)\n"
+          "  --tracker-list K      candidates kept per material point by the tracker (default 16)\n"
           "  --warm-index SPEC     index of the warm/cold modes (default: first approximate of --indexes)\n"
           "  --load-index FILE     load the warm index instead of building it\n"
           "  --save-index FILE     save the built warm index\n"
@@ -470,7 +473,7 @@ inline nlohmann::json run_search_bench(const SearchBenchOptions& o,
     warm->save(o.save_index, "bench_search " + o.distribution);
     out["save_s"] = now_s() - t0;
   }
-  if (warm) {
+  if (warm && o.warm_test) {
     const search::KnnResult start = warm->query(queries.data(), o.queries, 1);
     std::vector<int64_t> previous(start.ids.begin(), start.ids.end());
     std::vector<float> moved_q(queries.size());

@@ -3,7 +3,8 @@
 ///        Hookean-Coulomb contacts with the thesis' Table 3.1 parameters. Prints a JSON
 ///        array with one object per (grains, threads) run: grains, nodes_per_grain,
 ///        node_checks_per_s, grain_steps_per_s, device_bytes_per_grain, threads,
-///        backend, plus contacts and a per-phase time breakdown. The thread counts of
+///        backend, plus contacts, CPU time (grain_steps_per_cpu_s: robust to other jobs on a
+///        shared machine) and a per-phase time breakdown. The thread counts of
 ///        one invocation (default 1 and 2: the 1-thread run is the baseline) run as child
 ///        processes of the same binary, so they are measured in the same run.
 ///
@@ -23,6 +24,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <iostream>
 #include <random>
 #include <sstream>
@@ -58,6 +60,13 @@ std::vector<int> parse_list(const std::string& s) {
   return v;
 }
 
+// CPU time of the whole process (all threads) [s].
+double process_cpu_seconds() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 double seconds_since(const std::chrono::steady_clock::time_point& t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -67,7 +76,7 @@ double seconds_since(const std::chrono::steady_clock::time_point& t0) {
 // spheres overlap (a per-node loop without culling), [1] nodes in clusters passing the
 // cluster tests (transformed), [2] nodes inside the other grain's bounding sphere,
 // [3] nodes passing its box and coarse grid (fine-grid probes), [4] probes past the
-// nearest-corner exit (8-corner interpolations), [5] contacting nodes.
+// nearest-corner exit (8-corner interpolations), [5] contacting nodes (tricubic).
 std::array<double, 6> node_work(const DemEngine<Exec>& e) {
   const auto& pl = e.pairs();
   const auto& g = e.grains();
@@ -108,7 +117,7 @@ std::array<double, 6> node_work(const DemEngine<Exec>& e) {
         LevelSetSample smp;
         if (!LevelSetInterp::probe(m.phi, hb, y.x, y.y, y.z, 1.3 * hb.h, smp)) continue;
         w[4] += 1;
-        if (smp.value < 0.0) w[5] += 1;
+        if (contact_sample<ContactInterpolation::Cubic>(m.phi, hb, y, smp)) w[5] += 1;
       }
     }
   }
@@ -206,8 +215,10 @@ nlohmann::json run_child(const Options& o, int n_grains) {
   const DemPhaseTimes before = e.phase_times();
   const int rebuilds_before = e.rebuilds();
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = process_cpu_seconds();
   e.run(o.steps);
   const double wall = seconds_since(t0);
+  const double cpu = process_cpu_seconds() - cpu0;
   const DemPhaseTimes after = e.phase_times();
   const auto work = node_work(e);
   const double steps_per_s = o.steps / wall;
@@ -221,6 +232,9 @@ nlohmann::json run_child(const Options& o, int n_grains) {
   j["steps"] = o.steps;
   j["seconds"] = wall;
   j["grain_steps_per_s"] = n_grains * steps_per_s;
+  // CPU seconds of all threads: on a shared machine wall time also counts other jobs.
+  j["cpu_seconds"] = cpu;
+  j["grain_steps_per_cpu_s"] = n_grains * o.steps / cpu;
   j["node_checks_per_step"] = work[0];
   j["node_checks_per_s"] = work[0] * steps_per_s;
   j["nodes_tested_per_step"] = work[1];

@@ -16,6 +16,41 @@
 
 namespace grainlab {
 
+/// \brief Calls emit(j) for every candidate partner j > i of grain i in the 27 cells
+///        around i's cell (same specimen, |x_i - x_j| < r_i + r_j + skin).
+template <class MemorySpace>
+struct CandidateVisitor {
+  Kokkos::View<double* [3], Kokkos::LayoutRight, MemorySpace> pos;
+  Kokkos::View<double*, MemorySpace> rad;
+  Kokkos::View<int32_t*, MemorySpace> grain_spec;
+  Kokkos::View<int32_t*, MemorySpace> cell_of;
+  Kokkos::View<int32_t* [4], Kokkos::LayoutRight, MemorySpace> dims;  ///< per specimen: nx, ny, nz, first cell
+  Kokkos::View<int32_t*, MemorySpace> cell_offset;
+  Kokkos::View<int32_t*, MemorySpace> cell_grain;
+  double skin;
+
+  template <class Emit>
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, const Emit& emit) const {
+    const int s = grain_spec(i);
+    const int c = cell_of(i) - dims(s, 3);
+    const int cx = c % dims(s, 0), cy = (c / dims(s, 0)) % dims(s, 1), cz = c / (dims(s, 0) * dims(s, 1));
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = cx + dx, y = cy + dy, z = cz + dz;
+          if (x < 0 || y < 0 || z < 0 || x >= dims(s, 0) || y >= dims(s, 1) || z >= dims(s, 2)) continue;
+          const int cc = dims(s, 3) + x + dims(s, 0) * (y + dims(s, 1) * z);
+          for (int m = cell_offset(cc); m < cell_offset(cc + 1); ++m) {
+            const int j = cell_grain(m);
+            if (j <= i) continue;
+            const double ex = pos(i, 0) - pos(j, 0), ey = pos(i, 1) - pos(j, 1), ez = pos(i, 2) - pos(j, 2);
+            const double reach = rad(i) + rad(j) + skin;
+            if (ex * ex + ey * ey + ez * ez < reach * reach) emit(j);
+          }
+        }
+  }
+};
+
 /// \brief Builds candidate lists on ExecSpace.
 template <class ExecSpace>
 class BroadPhase {
@@ -145,25 +180,7 @@ class BroadPhase {
     // --- candidate pairs: count, scan, fill, sort rows ----------------------------------
     auto rad = radius;
     auto row = out.row_offset;
-    auto visit = [=] KOKKOS_FUNCTION(const int i, auto&& emit) {
-      const int s = grain_spec(i);
-      const int c = cell_of(i) - dims(s, 3);
-      const int cx = c % dims(s, 0), cy = (c / dims(s, 0)) % dims(s, 1), cz = c / (dims(s, 0) * dims(s, 1));
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int x = cx + dx, y = cy + dy, z = cz + dz;
-            if (x < 0 || y < 0 || z < 0 || x >= dims(s, 0) || y >= dims(s, 1) || z >= dims(s, 2)) continue;
-            const int cc = dims(s, 3) + x + dims(s, 0) * (y + dims(s, 1) * z);
-            for (int m = cell_offset(cc); m < cell_offset(cc + 1); ++m) {
-              const int j = cell_grain(m);
-              if (j <= i) continue;
-              const double ex = pos(i, 0) - pos(j, 0), ey = pos(i, 1) - pos(j, 1), ez = pos(i, 2) - pos(j, 2);
-              const double reach = rad(i) + rad(j) + skin;
-              if (ex * ex + ey * ey + ez * ez < reach * reach) emit(j);
-            }
-          }
-    };
+    const CandidateVisitor<memory_space> visit{pos, rad, grain_spec, cell_of, dims, cell_offset, cell_grain, skin};
     Kokkos::parallel_for(
         "grainlab::BroadPhase::count_pairs", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(const int i) {
           int cnt = 0;

@@ -14,13 +14,16 @@
 /// Which grain supplies the nodes: the one with the smaller volume (ties: the pair's
 /// first grain); in Symmetric mode both do, each direction weighted 1/2 (validation).
 ///
-/// Gradient scheme: with LevelSetGradient::Trilinear (the default) the normal force
-/// k_n delta grad(phi) is the exact derivative of the node potential k_n delta^2 / 2 of
-/// the trilinear interpolant, so frictionless undamped runs conserve energy; the
-/// Smooth scheme gives more accurate normals (continuous across cells) but its
-/// gradient is not the derivative of the interpolated value, so energy is not
-/// conserved exactly (errors ~1e-2 of the contact energy per collision at 20 cells
-/// per diameter).
+/// Interpolation of the level set at the nodes (ContactInterpolation, a template
+/// parameter): Cubic (default) probes the trilinear value first (cheap exits) and, for
+/// nodes within h/2 of the surface, takes value and gradient from the C1 tricubic
+/// (LevelSetCubic): the normal force k_n delta grad(phi) is the exact derivative of
+/// k_n delta^2 / 2 of a C1 potential (energy conserved) and the normal is second-order
+/// accurate. Trilinear uses the trilinear value and its exact gradient (conservative,
+/// cheaper, but normals off by up to ~h/(2R) radians, which e.g. deflects a head-on
+/// sphere collision by ~1% of its energy at 40 cells per diameter).
+/// TrilinearSmoothGradient pairs the trilinear value with the smooth gradient of
+/// LevelSetInterp (accurate normals, not conservative).
 #pragma once
 
 #include "kernels/ContactLaw.hpp"
@@ -28,10 +31,38 @@
 #include "kernels/DeviceMorphology.hpp"
 #include "kernels/ForceAccumulationTraits.hpp"
 #include "kernels/GrainState.hpp"
+#include "kernels/LevelSetCubic.hpp"
 #include "kernels/PairContactSums.hpp"
 #include "kernels/Quaternion.hpp"
 
 namespace grainlab {
+
+/// \brief How the contact kernels interpolate a level set at a node (see above).
+enum class ContactInterpolation { Cubic, Trilinear, TrilinearSmoothGradient };
+
+/// \brief Level-set sample at body-frame point y for a contact test: false when the
+///        point is certainly not inside (grid probe exits, or value >= 0).
+template <ContactInterpolation Interp, class GridPtr>
+KOKKOS_INLINE_FUNCTION bool contact_sample(const GridPtr& phi, const LevelSetHeader& g, const Vec3& y,
+                                           LevelSetSample& s) {
+  // Nearest-corner exit: the interpolant is a convex combination of the corner values,
+  // each at least (nearest value - its distance to the nearest corner) for a signed
+  // distance; the weighted distance is at most 1.12 h (point at the cell centre). 1.3 h
+  // leaves room for a gradient norm up to ~1.15 in the sampled field.
+  const double threshold = 1.3 * g.h;
+  constexpr LevelSetGradient scheme = Interp == ContactInterpolation::TrilinearSmoothGradient
+                                          ? LevelSetGradient::Smooth
+                                          : LevelSetGradient::Trilinear;
+  if (!LevelSetInterp::probe<scheme>(phi, g, y.x, y.y, y.z, threshold, s)) return false;
+  if (Interp == ContactInterpolation::Cubic) {
+    // Tricubic and trilinear values differ by the trilinear error (~h^2 / (8 r) for a
+    // surface curvature radius r): h/2 is a safe margin.
+    if (!(s.value < 0.5 * g.h)) return false;
+    LevelSetSample c;
+    if (LevelSetCubic::sample(phi, g, y.x, y.y, y.z, c)) s = c;
+  }
+  return s.value < 0.0;
+}
 
 /// \brief Reduced mass of a pair; a fixed grain counts as infinitely heavy.
 KOKKOS_INLINE_FUNCTION double effective_mass(double m1, bool fixed1, double m2, bool fixed2) {
@@ -64,7 +95,7 @@ KOKKOS_INLINE_FUNCTION void store_shear(const History& h, int p, int id, const V
 
 /// \brief Force evaluation of all candidate grain pairs (functor of a TeamPolicy
 ///        parallel_reduce whose Max value is the largest history-slot shortfall).
-template <class ExecSpace, class Law, bool Symmetric, LevelSetGradient Scheme = LevelSetGradient::Trilinear>
+template <class ExecSpace, class Law, bool Symmetric, ContactInterpolation Interp = ContactInterpolation::Cubic>
 struct GrainPairForces {
   using memory_space = typename ExecSpace::memory_space;
   static_assert(Kokkos::SpaceAccessibility<ExecSpace, memory_space>::accessible,
@@ -142,11 +173,6 @@ struct GrainPairForces {
     const MorphologyCull cb = morph.cull(mb);
     const double reach = morph.bounding_radius(mb) + hb.h;
     const double reach2 = reach * reach;
-    // Nearest-corner exit: the interpolant is a convex combination of the corner values,
-    // each at least (nearest value - its distance to the nearest corner) for a signed
-    // distance; the weighted distance is at most 1.12 h (point at the cell centre). 1.3 h
-    // leaves room for a gradient norm up to ~1.15 in the sampled field.
-    const double threshold = 1.3 * hb.h;
     const int node0 = morph.node_offset(ma);
     const int c0 = morph.cluster_offset(ma), c1 = morph.cluster_offset(ma + 1);
     const int64_t hbase = history_in.offset(p);
@@ -178,7 +204,7 @@ struct GrainPairForces {
                 const Vec3 y = Rrel * pk + trel;
                 if (norm2(y) > reach2 || m.certainly_outside(cb, hb, y.x, y.y, y.z)) return;
                 LevelSetSample s;
-                if (!LevelSetInterp::probe<Scheme>(m.phi, hb, y.x, y.y, y.z, threshold, s) || !(s.value < 0.0)) return;
+                if (!contact_sample<Interp>(m.phi, hb, y, s)) return;
                 const Vec3 grad = Rb * Vec3{s.grad[0], s.grad[1], s.grad[2]};
                 const double gl = norm(grad);
                 if (!(gl > 0.0)) return;

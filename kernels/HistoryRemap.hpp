@@ -109,7 +109,10 @@ struct HistoryRemap {
     return out;
   }
 
- private:
+  // Building blocks below are public: CUDA extended lambdas cannot live in private
+  // member functions.
+
+  /// \brief History of n pairs whose old index is old_index(p) (-1: new pair).
   template <class Capacity>
   static ContactHistory<memory_space> carry(int n, const ContactHistory<memory_space>& from, const IntView& old_index,
                                             const Capacity& capacity) {
@@ -130,6 +133,7 @@ struct HistoryRemap {
     return out;
   }
 
+  /// \brief Copy the slots of pair old_index(p) of `from` into pair p of `to`.
   template <class OldIndex>
   static void copy_slots(const char* label, const ContactHistory<memory_space>& from,
                          const ContactHistory<memory_space>& to, const OldIndex& old_index) {

@@ -26,7 +26,7 @@ enum class TrackerRefresh {
 /// \brief Options of a ClosestPointTracker.
 struct TrackerOptions {
   int64_t k = 1;                                ///< nearest points returned per query
-  int64_t list_size = 32;                       ///< K: candidates kept per query (>= k)
+  int64_t list_size = 16;                       ///< K: candidates kept per query (>= k)
   TrackerRefresh refresh = TrackerRefresh::warm;
   double relative_margin = 1e-5;                ///< R is shrunk by this relative amount (float rounding of the search)
 };

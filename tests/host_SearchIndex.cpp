@@ -8,6 +8,7 @@
 
 #include "search/ClosestPointIndex.hpp"
 #include "search/IndexSpec.hpp"
+#include "search/LocalityOrder.hpp"
 #include "search/SearchError.hpp"
 #include "support/SearchTestSupport.hpp"
 
@@ -153,6 +154,28 @@ TEST(SearchIndex, ivf_probing_every_cell_is_exact) {
   EXPECT_EQ(auto_nlist->name(), "ivf:nlist=219,nprobe=16");  // 4 sqrt(3000) = 219.1
   expect_error([&] { search::make_index("ivf:nlist=50", d)->build(data.data(), 10); },
                "nlist = 50 cells need at least as many data points, got 10");
+}
+
+TEST(SearchIndex, locality_order_is_a_deterministic_local_permutation) {
+  const int d = 12;
+  const int64_t n = 20000;
+  const auto x = search_test::random_points(n, d, 13);
+  const auto p = search::locality_order(x.data(), n, d);
+  std::vector<char> seen(n, 0);
+  for (const int64_t i : p) {
+    ASSERT_TRUE(i >= 0 && i < n);
+    EXPECT_FALSE(seen[i]);
+    seen[i] = 1;
+  }
+  EXPECT_EQ(search::locality_order(x.data(), n, d), p);
+  // Consecutive rows of the order lie in the same k-d leaf (32 rows) most of the time:
+  // their mean distance is well below that of random pairs (about 1.41 here).
+  double consecutive = 0.0, random_pairs = 0.0;
+  for (int64_t i = 0; i + 1 < n; ++i) {
+    consecutive += std::sqrt(search_test::sq_dist(&x[p[i] * d], &x[p[i + 1] * d], d));
+    random_pairs += std::sqrt(search_test::sq_dist(&x[i * d], &x[(i + 1) * d], d));
+  }
+  EXPECT_LT(consecutive, 0.75 * random_pairs);
 }
 
 TEST(SearchIndex, query_on_empty_index_returns_padding) {

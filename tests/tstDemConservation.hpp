@@ -119,7 +119,15 @@ TEST(TEST_CATEGORY, dem_torque_free_asymmetric_grain_conserves_energy_and_moment
   };
   const Vec3 L0 = momentum(e.grains_to_host());
   const double K0 = e.energies()[0].kinetic_rotational;
-  e.run(100000);
+  double min_share = 1.0;  // smallest share of the spin about the intermediate axis
+  for (int chunk = 0; chunk < 100; ++chunk) {
+    e.run(1000);
+    const auto hc = e.grains_to_host();
+    const Quat qc{hc.orientation[0][0], hc.orientation[0][1], hc.orientation[0][2], hc.orientation[0][3]};
+    const Vec3 wc = rotate_inverse(
+        qc, Vec3{hc.angular_velocity[0][0], hc.angular_velocity[0][1], hc.angular_velocity[0][2]});
+    min_share = std::min(min_share, std::fabs(wc.y) / norm(wc));
+  }
   const auto h = e.grains_to_host();
   const Vec3 L1 = momentum(h);
   const double K1 = e.energies()[0].kinetic_rotational;
@@ -130,9 +138,7 @@ TEST(TEST_CATEGORY, dem_torque_free_asymmetric_grain_conserves_energy_and_moment
   // The vector too (not required, but NO_SQUISH gives it): 1e-9.
   EXPECT_LT(norm(L1 - L0), 1e-9 * norm(L0));
   // The grain really tumbled: the body-frame spin left the intermediate axis.
-  const Quat q{h.orientation[0][0], h.orientation[0][1], h.orientation[0][2], h.orientation[0][3]};
-  const Vec3 wb1 = rotate_inverse(q, Vec3{h.angular_velocity[0][0], h.angular_velocity[0][1], h.angular_velocity[0][2]});
-  (void)wb1;
+  EXPECT_LT(min_share, 0.5);
 }
 
 TEST(TEST_CATEGORY, dem_settled_column_wall_reactions_equal_weight) {
@@ -160,11 +166,13 @@ TEST(TEST_CATEGORY, dem_settled_column_wall_reactions_equal_weight) {
   add_box(s, {-1.3e-3, -1.1e-3, 0.0}, {1.3e-3, 1.1e-3, 30e-3}, 0);
   s.walls.pop_back();  // open top
   s.specimens[0].gravity = {0, 0, -9.81};
-  s.specimens[0].global_damping = 50.0;
+  // Background damping also removes the tangential-spring vibrations (there is no
+  // tangential dashpot): gamma = 100/s.
+  s.specimens[0].global_damping = 100.0;
   s.config.dt_safety = 0.05;
   DemEngine<TEST_EXECSPACE> e(morph, s);
-  // Landed by ~30 ms, at rest (kinetic energy < 1e-13 J) by ~70 ms.
-  e.run(static_cast<int64_t>(0.1 / e.dt()));
+  // Landed by ~30 ms; wall reactions within 0.05% of the weight from ~110 ms on.
+  e.run(static_cast<int64_t>(0.13 / e.dt()));
   const auto f = e.wall_forces();
   double fz = 0.0, fh = 0.0;
   for (const auto& w : f) {

@@ -11,6 +11,8 @@
 #include <tuple>
 
 #include "host/dem/DemEngine.hpp"
+#include "host/morphology/GridInterp.hpp"
+#include "kernels/LevelSetCubic.hpp"
 #include "host/morphology/GrainBuilder.hpp"
 #include "support/DemTestSupport.hpp"
 
@@ -53,6 +55,58 @@ TEST(TEST_CATEGORY, dem_contact_law_spring_cap_and_history_rotation) {
   EXPECT_DOUBLE_EQ(HookeanCoulomb::pair_damping_factor(HookeanCoulomb::Params{1, 1, 0, 0.5}, 2.0, 8.0),
                    2.0 * 0.5 * std::sqrt(2.0 / 8.0));
   EXPECT_NEAR(damping_ratio_from_restitution(std::exp(-M_PI * 0.3 / std::sqrt(1 - 0.09))), 0.3, 1e-12);
+}
+
+TEST(TEST_CATEGORY, dem_tricubic_level_set_interpolates_is_c1_and_accurate) {
+  // Sphere of radius R sampled exactly on a grid with R / h = 10.
+  const double R = 1e-3, h = 1e-4;
+  LevelSetGrain g;
+  g.grid.spacing = h;
+  g.grid.dims = {31, 31, 31};
+  g.grid.origin = {-15 * h, -15 * h, -15 * h};
+  g.phi.resize(g.grid.size());
+  for (int k = 0; k < 31; ++k)
+    for (int j = 0; j < 31; ++j)
+      for (int i = 0; i < 31; ++i) {
+        const Vec3d p = g.grid.point(i, j, k);
+        g.phi[g.grid.index(i, j, k)] = static_cast<float>(std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) - R);
+      }
+  const LevelSetHeader hd = make_level_set_header(g.grid);
+  LevelSetSample s, a, b;
+  // Interpolates: exact at grid points.
+  ASSERT_TRUE(LevelSetCubic::sample(g.phi.data(), hd, 3 * h, -2 * h, 7 * h, s));
+  EXPECT_DOUBLE_EQ(s.value, double(g.phi[g.grid.index(18, 13, 22)]));
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double max_angle = 0.0, max_gap = 0.0;
+  for (int t = 0; t < 200; ++t) {
+    // Points on the sphere surface: value ~ 0, gradient ~ radial unit vector.
+    Vec3 d{u(rng), u(rng), u(rng)};
+    d = (1.0 / norm(d)) * d;
+    const Vec3 x = R * d;
+    ASSERT_TRUE(LevelSetCubic::sample(g.phi.data(), hd, x.x, x.y, x.z, s));
+    max_gap = std::max(max_gap, std::fabs(s.value));
+    const Vec3 gr{s.grad[0], s.grad[1], s.grad[2]};
+    max_angle = std::max(max_angle, std::acos(std::min(1.0, dot(gr, d) / norm(gr))));
+    // Exact derivative of the interpolated value (central differences, 1e-9 m).
+    for (int c = 0; c < 3; ++c) {
+      double p[3] = {x.x, x.y, x.z}, q[3] = {x.x, x.y, x.z};
+      p[c] += 1e-9;
+      q[c] -= 1e-9;
+      LevelSetCubic::sample(g.phi.data(), hd, p[0], p[1], p[2], a);
+      LevelSetCubic::sample(g.phi.data(), hd, q[0], q[1], q[2], b);
+      EXPECT_NEAR((a.value - b.value) / 2e-9, s.grad[c], 1e-5);
+    }
+  }
+  // Third-order value (float grid values limit it to ~1e-9 m here), second-order normal:
+  // errors far below the trilinear ones (h^2/(8R) = 1.25 um, h/(2R) = 0.05 rad).
+  EXPECT_LT(max_gap, 0.2e-6);
+  EXPECT_LT(max_angle, 0.01);
+  // C1: value and gradient continuous across a cell face (x = 2h).
+  LevelSetCubic::sample(g.phi.data(), hd, 2 * h - 1e-12, 0.37 * h, 8.6 * h, a);
+  LevelSetCubic::sample(g.phi.data(), hd, 2 * h + 1e-12, 0.37 * h, 8.6 * h, b);
+  EXPECT_NEAR(a.value, b.value, 1e-11);  // the value itself changes by ~grad x 2e-12
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(a.grad[c], b.grad[c], 1e-7);
 }
 
 TEST(TEST_CATEGORY, dem_broad_phase_matches_brute_force) {

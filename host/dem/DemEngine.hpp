@@ -41,6 +41,22 @@ struct DemHostContacts {
   std::vector<double> elastic_energy;
 };
 
+/// \brief Tangential-history slots of candidate pair p (first/second index the material
+///        arrays a/b): none for a frictionless material pair, else max(minimum, 2 x the
+///        slots its history carries over).
+template <class MemorySpace>
+struct HistorySlots {
+  Kokkos::View<HookeanCoulomb::Params*, MemorySpace> law;
+  Kokkos::View<int32_t*, MemorySpace> material_a, material_b;
+  Kokkos::View<int32_t*, MemorySpace> first, second;
+  int n_materials;
+  int min_slots;
+  KOKKOS_INLINE_FUNCTION int operator()(const int p, const int carried) const {
+    const bool friction = law(material_a(first(p)) * n_materials + material_b(second(p))).mu > 0.0;
+    return friction ? (2 * carried > min_slots ? 2 * carried : min_slots) : 0;
+  }
+};
+
 /// \brief LS-DEM engine on ExecSpace with the Hookean-Coulomb law.
 template <class ExecSpace = Kokkos::DefaultExecutionSpace>
 class DemEngine {
@@ -61,7 +77,7 @@ class DemEngine {
     n_mat_ = static_cast<int>(setup.materials.size());
     dt_ = dem_time_step(setup, morphologies);
     symmetric_ = setup.config.symmetric_contacts;
-    smooth_ = setup.config.smooth_normals;
+    interp_ = setup.config.interpolation;
     profile_ = setup.config.profile;
     upload_state(morphologies);
     upload_walls_and_specimens();
@@ -445,14 +461,10 @@ class DemEngine {
     auto ps = np.second;
     auto wg = nwp.grain;
     auto ww = nwp.wall;
-    hist_ = HistoryRemap<ExecSpace>::grain_pairs(pairs_, hist_, np, KOKKOS_LAMBDA(const int p, const int carried) {
-      const bool friction = lt(gmat(pf(p)) * nm + gmat(ps(p))).mu > 0.0;
-      return friction ? (2 * carried > min_slots ? 2 * carried : min_slots) : 0;
-    });
-    whist_ = HistoryRemap<ExecSpace>::wall_pairs(wpairs_, whist_, nwp, KOKKOS_LAMBDA(const int p, const int carried) {
-      const bool friction = lt(gmat(wg(p)) * nm + wmat(ww(p))).mu > 0.0;
-      return friction ? (2 * carried > min_slots ? 2 * carried : min_slots) : 0;
-    });
+    hist_ = HistoryRemap<ExecSpace>::grain_pairs(pairs_, hist_, np,
+                                                 HistorySlots<memory_space>{lt, gmat, gmat, pf, ps, nm, min_slots});
+    whist_ = HistoryRemap<ExecSpace>::wall_pairs(wpairs_, whist_, nwp,
+                                                 HistorySlots<memory_space>{lt, gmat, wmat, wg, ww, nm, min_slots});
     pairs_ = np;
     wpairs_ = nwp;
     hist_next_ = ContactHistory<memory_space>(hist_.offset);
@@ -465,11 +477,21 @@ class DemEngine {
     ++rebuilds_;
   }
 
-  template <bool Symmetric, LevelSetGradient Scheme>
+  template <bool Symmetric, ContactInterpolation Interp>
   int launch_pairs(double dt_inc) {
-    GrainPairForces<ExecSpace, Law, Symmetric, Scheme> k{grains_, morph_, pairs_, hist_, hist_next_, pres_,
+    GrainPairForces<ExecSpace, Law, Symmetric, Interp> k{grains_, morph_, pairs_, hist_, hist_next_, pres_,
                                                  law_table_, n_mat_, dt_inc};
     return k.launch();
+  }
+
+  template <bool Symmetric>
+  int launch_pairs_for(double dt_inc) {
+    switch (interp_) {
+      case ContactInterpolation::Trilinear: return launch_pairs<Symmetric, ContactInterpolation::Trilinear>(dt_inc);
+      case ContactInterpolation::TrilinearSmoothGradient:
+        return launch_pairs<Symmetric, ContactInterpolation::TrilinearSmoothGradient>(dt_inc);
+      default: return launch_pairs<Symmetric, ContactInterpolation::Cubic>(dt_inc);
+    }
   }
 
   /// \brief Contact forces at the current configuration; the tangential history
@@ -477,10 +499,7 @@ class DemEngine {
   void evaluate_forces(double dt_inc, Stopwatch* sw = nullptr) {
     ProfilingRegion region("grainlab::DemEngine::evaluate_forces");
     for (;;) {
-      constexpr auto tri = LevelSetGradient::Trilinear;
-      constexpr auto smooth = LevelSetGradient::Smooth;
-      const int need = symmetric_ ? (smooth_ ? launch_pairs<true, smooth>(dt_inc) : launch_pairs<true, tri>(dt_inc))
-                                  : (smooth_ ? launch_pairs<false, smooth>(dt_inc) : launch_pairs<false, tri>(dt_inc));
+      const int need = symmetric_ ? launch_pairs_for<true>(dt_inc) : launch_pairs_for<false>(dt_inc);
       if (need <= 0) break;
       hist_ = HistoryRemap<ExecSpace>::widen(hist_, hist_next_.count);
       hist_next_ = ContactHistory<memory_space>(hist_.offset);
@@ -523,7 +542,8 @@ class DemEngine {
   int n_ = 0, n_mat_ = 0, rebuilds_ = 0;
   double dt_ = 0, skin_ = 0, time_ = 0;
   int64_t steps_ = 0;
-  bool symmetric_ = false, smooth_ = false, profile_ = false;
+  bool symmetric_ = false, profile_ = false;
+  ContactInterpolation interp_ = ContactInterpolation::Cubic;
   DemPhaseTimes times_;
 };
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "host/morphology/LevelSetGrain.hpp"
+#include "kernels/GrainPairForces.hpp"
 
 namespace grainlab {
 
@@ -64,10 +65,11 @@ struct DemConfig {
   double dt_safety = 0.1;      ///< safety factor of the automatic time step
   double skin = 0;             ///< Verlet skin [m]; 0: 0.1 x the smallest bounding radius
   bool symmetric_contacts = false;  ///< both grains supply nodes, forces halved (validation mode)
-  /// \brief Contact normals from the smooth (continuous, second-order) level-set
-  ///        gradient instead of the exact trilinear derivative: more accurate normals,
-  ///        but the normal force is then not conservative (energy is not conserved).
-  bool smooth_normals = false;
+  /// \brief Level-set interpolation at the nodes: Cubic (C1 tricubic near the surface:
+  ///        conservative and accurate normals; default), Trilinear (conservative, cheaper,
+  ///        first-order normals) or TrilinearSmoothGradient (accurate normals, not
+  ///        conservative). See kernels/GrainPairForces.hpp.
+  ContactInterpolation interpolation = ContactInterpolation::Cubic;
   int history_slots = 8;       ///< minimum tangential-history slots of a frictional pair (grows on demand)
   bool profile = false;        ///< fence and time each phase of step() (DemEngine::phase_times)
 };

@@ -13,22 +13,25 @@
 #include "host/dem/DemTypes.hpp"
 #include "host/morphology/GridInterp.hpp"
 #include "host/morphology/LevelSetGrain.hpp"
+#include "kernels/LevelSetCubic.hpp"
 #include "kernels/LevelSetInterp.hpp"
 
 namespace grainlab {
 namespace test {
 
-/// \brief Interpolated level set of `g` at body-frame point x (+inf outside the grid).
+/// \brief Level set of `g` at body-frame point x as the contact kernels interpolate it by
+///        default (tricubic where its stencil fits, else trilinear; +inf outside the grid).
 inline double grain_phi(const LevelSetGrain& g, const Vec3d& x) {
   const LevelSetHeader h = make_level_set_header(g.grid);
   LevelSetSample s;
+  if (LevelSetCubic::sample(g.phi.data(), h, x[0], x[1], x[2], s)) return s.value;
   if (!LevelSetInterp::probe(g.phi.data(), h, x[0], x[1], x[2], std::numeric_limits<double>::infinity(), s))
     return std::numeric_limits<double>::infinity();
   return s.value;
 }
 
 /// \brief Point where the ray from the centroid along unit `dir` crosses the grain's
-///        interpolated zero set (bisection to 1e-12 of the grid spacing).
+///        interpolated zero set (grain_phi; bisection to 1e-12 of the grid spacing).
 inline Vec3d surface_point_along(const LevelSetGrain& g, const Vec3d& dir) {
   double lo = 0.0, hi = 2.0 * g.bounding_radius + 2.0 * g.grid.spacing;
   for (int it = 0; it < 200 && hi - lo > 1e-12 * g.grid.spacing; ++it) {
