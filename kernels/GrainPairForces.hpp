@@ -241,17 +241,7 @@ struct GrainPairForces {
       results.torque_first(p, d) = ti[d];
       results.torque_second(p, d) = tj[d];
     }
-    const double nn = kmath::sqrt(s.normal[0] * s.normal[0] + s.normal[1] * s.normal[1] + s.normal[2] * s.normal[2]);
-    const double inv_c = s.count > 0 ? 1.0 / s.count : 0.0;
-    for (int d = 0; d < 3; ++d) {
-      results.point(p, d) = (d == 0 ? xi.x : (d == 1 ? xi.y : xi.z)) + s.point[d] * inv_c;
-      results.normal(p, d) = nn > 0.0 ? s.normal[d] / nn : 0.0;
-    }
-    results.node_count(p) = s.count;
-    results.elastic_energy(p) = s.elastic_energy;
-    results.friction_increment(p) = s.friction;
-    const double damp = F * s.damp_power * dt;
-    results.damping_increment(p) = damp;
+    s.write_summary(results, p, xi, F, dt);
   }
 };
 

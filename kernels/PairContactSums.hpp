@@ -40,40 +40,11 @@ struct PairContactSums {
     count = 0;
   }
   KOKKOS_INLINE_FUNCTION PairContactSums& operator+=(const PairContactSums& o) {
-    for (int d = 0; d < 3; ++d) {
-      force[d] += o.force[d];
-      torque_first[d] += o.torque_first[d];
-      torque_second[d] += o.torque_second[d];
-      damp_force[d] += o.damp_force[d];
-      damp_torque_first[d] += o.damp_torque_first[d];
-      damp_torque_second[d] += o.damp_torque_second[d];
-      point[d] += o.point[d];
-      normal[d] += o.normal[d];
-    }
-    stiffness += o.stiffness;
-    damp_power += o.damp_power;
-    elastic_energy += o.elastic_energy;
-    friction += o.friction;
-    count += o.count;
+    add_into(*this, o);
     return *this;
   }
-  KOKKOS_INLINE_FUNCTION void operator+=(const volatile PairContactSums& o) volatile {
-    for (int d = 0; d < 3; ++d) {
-      force[d] += o.force[d];
-      torque_first[d] += o.torque_first[d];
-      torque_second[d] += o.torque_second[d];
-      damp_force[d] += o.damp_force[d];
-      damp_torque_first[d] += o.damp_torque_first[d];
-      damp_torque_second[d] += o.damp_torque_second[d];
-      point[d] += o.point[d];
-      normal[d] += o.normal[d];
-    }
-    stiffness += o.stiffness;
-    damp_power += o.damp_power;
-    elastic_energy += o.elastic_energy;
-    friction += o.friction;
-    count += o.count;
-  }
+  /// Kokkos 3.4 team reductions join through volatile references.
+  KOKKOS_INLINE_FUNCTION void operator+=(const volatile PairContactSums& o) volatile { add_into(*this, o); }
 
   /// \brief Add one contacting node whose force `f` acts on the node grain a.
   /// \param r_a, r_b contact point relative to a's and b's centroids (world) [m]
@@ -109,6 +80,46 @@ struct PairContactSums {
     friction += slip;
     count += 1;
   }
+
+  /// \brief a += o field by field (shared by the plain and the volatile join).
+  template <class A, class B>
+  KOKKOS_INLINE_FUNCTION static void add_into(A& a, const B& o) {
+    for (int d = 0; d < 3; ++d) {
+      a.force[d] += o.force[d];
+      a.torque_first[d] += o.torque_first[d];
+      a.torque_second[d] += o.torque_second[d];
+      a.damp_force[d] += o.damp_force[d];
+      a.damp_torque_first[d] += o.damp_torque_first[d];
+      a.damp_torque_second[d] += o.damp_torque_second[d];
+      a.point[d] += o.point[d];
+      a.normal[d] += o.normal[d];
+    }
+    a.stiffness += o.stiffness;
+    a.damp_power += o.damp_power;
+    a.elastic_energy += o.elastic_energy;
+    a.friction += o.friction;
+    a.count += o.count;
+  }
+
+  /// \brief Write the pair summary shared by grain-grain and grain-wall results: mean
+  ///        contact point (world, from the first grain's centroid x), unit mean normal,
+  ///        node count, elastic energy, slip dissipation and the damping dissipation
+  ///        F * damp_power * dt of this step.
+  template <class Results>
+  KOKKOS_INLINE_FUNCTION void write_summary(const Results& results, int p, const Vec3& x, double F,
+                                            double dt) const {
+    const double nn = kmath::sqrt(normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]);
+    const double inv_c = count > 0 ? 1.0 / count : 0.0;
+    const double xc[3] = {x.x, x.y, x.z};
+    for (int d = 0; d < 3; ++d) {
+      results.point(p, d) = xc[d] + point[d] * inv_c;
+      results.normal(p, d) = nn > 0.0 ? normal[d] / nn : 0.0;
+    }
+    results.node_count(p) = count;
+    results.elastic_energy(p) = elastic_energy;
+    results.friction_increment(p) = friction;
+    results.damping_increment(p) = F * damp_power * dt;
+  }
 };
 
 }  // namespace grainlab
@@ -119,4 +130,5 @@ template <>
 struct reduction_identity<grainlab::PairContactSums> {
   KOKKOS_FORCEINLINE_FUNCTION static grainlab::PairContactSums sum() { return grainlab::PairContactSums(); }
 };
+
 }  // namespace Kokkos

@@ -30,6 +30,8 @@ namespace grainlab {
 struct DemHostGrains {
   std::vector<Vec3d> position, velocity, angular_velocity, force, torque;
   std::vector<std::array<double, 4>> orientation;
+  std::vector<int> morphology, material, specimen;
+  std::vector<uint32_t> flags;
 };
 
 /// \brief Host copy of the candidate grain pairs that are in contact.
@@ -189,6 +191,15 @@ class DemEngine {
     auto q = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), grains_.orientation);
     h.orientation.resize(n_);
     for (int g = 0; g < n_; ++g) h.orientation[g] = {q(g, 0), q(g, 1), q(g, 2), q(g, 3)};
+    auto ids = [&](const typename GrainState<memory_space>::IntView& v, std::vector<int>& out) {
+      auto m = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
+      out.assign(m.data(), m.data() + n_);
+    };
+    ids(grains_.morphology, h.morphology);
+    ids(grains_.material, h.material);
+    ids(grains_.specimen, h.specimen);
+    auto fl = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), grains_.flags);
+    h.flags.assign(fl.data(), fl.data() + n_);
     return h;
   }
 
@@ -232,6 +243,9 @@ class DemEngine {
     return total;
   }
 
+  /// \brief The setup the engine was built from (initial state; walls, materials,
+  ///        specimens and settings).
+  const DemSetup& setup() const { return setup_; }
   /// \brief Time step [s].
   double dt() const { return dt_; }
   /// \brief Simulated time [s].
