@@ -5,8 +5,9 @@
 ///        converged assignments are compared across search modes. Prints JSON.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <sys/resource.h>
+
+#include <nlohmann/json.hpp>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -38,18 +39,18 @@ struct SearchBenchOptions {
                                       "ivf:nlist=0,nprobe=16"};
   std::string distribution = "uniform";  ///< "uniform" in [0,1]^d or "paths" (random-walk loading paths)
   int64_t exact_sample = 0;              ///< queries checked against exact search (0: all)
-  double move = 0.25;                    ///< warm test: query displacement, in units of the median NN distance
-  bool fixed_point = true;               ///< run the fixed-point loop
-  bool warm_test = true;                 ///< run the displaced-query warm-start test
-  int64_t material_points = 2000;        ///< fixed-point loop: material points
-  int max_iterations = 60;               ///< fixed-point loop: iteration cap
+  double move = 0.25;              ///< warm test: query displacement, in units of the median NN distance
+  bool fixed_point = true;         ///< run the fixed-point loop
+  bool warm_test = true;           ///< run the displaced-query warm-start test
+  int64_t material_points = 2000;  ///< fixed-point loop: material points
+  int max_iterations = 60;         ///< fixed-point loop: iteration cap
   std::vector<std::string> fixed_point_modes = {"exact", "cold", "warm", "tracked", "tracked-exact"};
-  int64_t tracker_list = 16;             ///< ClosestPointTracker list size K
-  std::string warm_index;                ///< index used by the warm/cold modes (default: first non-exact)
-  std::string load_index;                ///< load this index file instead of building warm_index
-  std::string save_index;                ///< save the built warm_index here
-  int build_threads = 0;                 ///< OpenMP threads for index builds (0: as for queries)
-  std::string output;                    ///< write the JSON here instead of stdout
+  int64_t tracker_list = 16;  ///< ClosestPointTracker list size K
+  std::string warm_index;     ///< index used by the warm/cold modes (default: first non-exact)
+  std::string load_index;     ///< load this index file instead of building warm_index
+  std::string save_index;     ///< save the built warm_index here
+  int build_threads = 0;      ///< OpenMP threads for index builds (0: as for queries)
+  std::string output;         ///< write the JSON here instead of stdout
   uint64_t seed = 42;
 };
 
@@ -136,7 +137,8 @@ inline std::vector<float> gather(const std::vector<float>& q, const std::vector<
 /// Fraction of sampled rows whose nearest id equals the exact one, or whose distance
 /// equals the exact distance within float rounding (an exact tie; FAISS computes
 /// |x|^2 + |y|^2 - 2 x.y in float, a few ulp of 2d for unit-cube data: 1e-5).
-inline double agreement(const search::KnnResult& r, const std::vector<int64_t>& rows, const search::KnnResult& exact) {
+inline double agreement(const search::KnnResult& r, const std::vector<int64_t>& rows,
+                        const search::KnnResult& exact) {
   if (rows.empty()) return 1.0;
   int64_t ok = 0;
   for (size_t i = 0; i < rows.size(); ++i) {
@@ -155,7 +157,8 @@ inline int& build_threads() {
 }
 
 inline std::unique_ptr<search::ClosestPointIndex> timed_build(const std::string& spec, int d,
-                                                              const std::vector<float>& data, double& build_s) {
+                                                              const std::vector<float>& data,
+                                                              double& build_s) {
   auto index = search::make_index(spec, d);
 #ifdef _OPENMP
   const int query_threads = omp_get_max_threads();
@@ -236,8 +239,8 @@ inline ConstraintSets make_constraints(int64_t nmp, int d, uint64_t seed) {
 }
 
 /// z = P_E(y) for the assigned data points y (least squares over t_i and s).
-inline void project(const ConstraintSets& s, const std::vector<float>& data, const std::vector<int64_t>& assigned,
-                    std::vector<float>& z) {
+inline void project(const ConstraintSets& s, const std::vector<float>& data,
+                    const std::vector<int64_t>& assigned, std::vector<float>& z) {
   const int d = s.d, m = s.m, ns = s.ns;
   const int64_t nmp = static_cast<int64_t>(assigned.size());
   // g = sum_i C_i^T (I - B_i B_i^T)(y_i - c_i), reduced in a fixed order (deterministic).
@@ -326,28 +329,48 @@ inline SearchBenchOptions parse_search_bench_args(int argc, char** argv) {
       const std::string v = value();
       char* end = nullptr;
       const double x = std::strtod(v.c_str(), &end);
-      if (end == v.c_str() || *end != '\0') throw std::runtime_error("bench_search: " + a + " expects a number, got '" + v + "'");
+      if (end == v.c_str() || *end != '\0')
+        throw std::runtime_error("bench_search: " + a + " expects a number, got '" + v + "'");
       return x;
     };
-    if (a == "--data") o.data_points = static_cast<int64_t>(number());
-    else if (a == "--queries") o.queries = static_cast<int64_t>(number());
-    else if (a == "--dims") o.dims = static_cast<int>(number());
-    else if (a == "--indexes") o.indexes = split(value());
-    else if (a == "--distribution") o.distribution = value();
-    else if (a == "--exact-sample") o.exact_sample = static_cast<int64_t>(number());
-    else if (a == "--move") o.move = number();
-    else if (a == "--no-fixed-point") o.fixed_point = false;
-    else if (a == "--no-warm-test") o.warm_test = false;
-    else if (a == "--material-points") o.material_points = static_cast<int64_t>(number());
-    else if (a == "--max-iterations") o.max_iterations = static_cast<int>(number());
-    else if (a == "--fixed-point-modes") o.fixed_point_modes = split(value());
-    else if (a == "--warm-index") o.warm_index = value();
-    else if (a == "--tracker-list") o.tracker_list = static_cast<int64_t>(number());
-    else if (a == "--load-index") o.load_index = value();
-    else if (a == "--save-index") o.save_index = value();
-    else if (a == "--seed") o.seed = static_cast<uint64_t>(number());
-    else if (a == "--build-threads") o.build_threads = static_cast<int>(number());
-    else if (a == "--output") o.output = value();
+    if (a == "--data")
+      o.data_points = static_cast<int64_t>(number());
+    else if (a == "--queries")
+      o.queries = static_cast<int64_t>(number());
+    else if (a == "--dims")
+      o.dims = static_cast<int>(number());
+    else if (a == "--indexes")
+      o.indexes = split(value());
+    else if (a == "--distribution")
+      o.distribution = value();
+    else if (a == "--exact-sample")
+      o.exact_sample = static_cast<int64_t>(number());
+    else if (a == "--move")
+      o.move = number();
+    else if (a == "--no-fixed-point")
+      o.fixed_point = false;
+    else if (a == "--no-warm-test")
+      o.warm_test = false;
+    else if (a == "--material-points")
+      o.material_points = static_cast<int64_t>(number());
+    else if (a == "--max-iterations")
+      o.max_iterations = static_cast<int>(number());
+    else if (a == "--fixed-point-modes")
+      o.fixed_point_modes = split(value());
+    else if (a == "--warm-index")
+      o.warm_index = value();
+    else if (a == "--tracker-list")
+      o.tracker_list = static_cast<int64_t>(number());
+    else if (a == "--load-index")
+      o.load_index = value();
+    else if (a == "--save-index")
+      o.save_index = value();
+    else if (a == "--seed")
+      o.seed = static_cast<uint64_t>(number());
+    else if (a == "--build-threads")
+      o.build_threads = static_cast<int>(number());
+    else if (a == "--output")
+      o.output = value();
     else if (a == "--help" || a == "-h") {
       std::printf(
           "bench_search: closest-point search benchmark (JSON on stdout)\n"
@@ -416,7 +439,8 @@ inline nlohmann::json run_search_bench(const SearchBenchOptions& o,
 
   // Median NN distance: the unit of the warm-start displacement.
   std::vector<float> nn;
-  for (size_t i = 0; i < rows.size(); ++i) nn.push_back(std::sqrt(exact.sq_distance(static_cast<int64_t>(i))));
+  for (size_t i = 0; i < rows.size(); ++i)
+    nn.push_back(std::sqrt(exact.sq_distance(static_cast<int64_t>(i))));
   std::nth_element(nn.begin(), nn.begin() + nn.size() / 2, nn.end());
   const double median_nn = nn[nn.size() / 2];
   out["median_nn_distance"] = median_nn;
@@ -436,8 +460,8 @@ inline nlohmann::json run_search_bench(const SearchBenchOptions& o,
       e["build_s"] = build_s;
     }
     const search::ClosestPointIndex& idx = index ? *index : *flat;
-    const bool is_warm = o.load_index.empty() && !warm && index && !idx.is_exact() &&
-                         (warm_spec.empty() || warm_spec == spec);
+    const bool is_warm =
+        o.load_index.empty() && !warm && index && !idx.is_exact() && (warm_spec.empty() || warm_spec == spec);
     t0 = now_s();
     const search::KnnResult r = idx.query(queries.data(), o.queries, 1);
     const double qs = now_s() - t0;
@@ -489,7 +513,8 @@ inline nlohmann::json run_search_bench(const SearchBenchOptions& o,
         moved_q[i * d + j] = static_cast<float>(queries[i * d + j] + o.move * median_nn * g[j] / norm);
     }
     const std::vector<float> moved_sample = gather(moved_q, rows, d);
-    const search::KnnResult moved_exact = flat->query(moved_sample.data(), static_cast<int64_t>(rows.size()), 1);
+    const search::KnnResult moved_exact =
+        flat->query(moved_sample.data(), static_cast<int64_t>(rows.size()), 1);
     json w;
     w["index"] = warm->name();
     w["move_in_median_nn"] = o.move;
@@ -549,10 +574,14 @@ inline nlohmann::json run_search_bench(const SearchBenchOptions& o,
         search::KnnResult r;
         search::WarmStats ws;
         search::TrackerStats ts;
-        if (tracked) r = tracker->assign(z.data(), &ts);
-        else if (mode == "exact") r = flat->query(z.data(), nmp, 1);
-        else if (mode == "cold" || it == 1) r = warm->query(z.data(), nmp, 1);
-        else r = warm->query_warm(z.data(), nmp, 1, assigned.data(), &ws);
+        if (tracked)
+          r = tracker->assign(z.data(), &ts);
+        else if (mode == "exact")
+          r = flat->query(z.data(), nmp, 1);
+        else if (mode == "cold" || it == 1)
+          r = warm->query(z.data(), nmp, 1);
+        else
+          r = warm->query_warm(z.data(), nmp, 1, assigned.data(), &ws);
         const double s = now_s() - t0;
         (it == 1 ? first_s : rest_s) += s;
         last_s = s;

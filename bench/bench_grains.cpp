@@ -35,12 +35,18 @@ Args parse(int argc, char** argv) {
     const std::string key = argv[i];
     grainlab::require(i + 1 < argc, "bench_grains: option ", key, " needs a value");
     const char* v = argv[++i];
-    if (key == "--grains") a.grains = std::atoi(v);
-    else if (key == "--cells") a.cells = std::atof(v);
-    else if (key == "--nodes") a.nodes = std::atoi(v);
-    else if (key == "--threads") a.threads = std::atoi(v);
-    else if (key == "--seed") a.seed = std::strtoull(v, nullptr, 10);
-    else throw grainlab::Error(grainlab::cat("bench_grains: unknown option ", key));
+    if (key == "--grains")
+      a.grains = std::atoi(v);
+    else if (key == "--cells")
+      a.cells = std::atof(v);
+    else if (key == "--nodes")
+      a.nodes = std::atoi(v);
+    else if (key == "--threads")
+      a.threads = std::atoi(v);
+    else if (key == "--seed")
+      a.seed = std::strtoull(v, nullptr, 10);
+    else
+      throw grainlab::Error(grainlab::cat("bench_grains: unknown option ", key));
   }
   grainlab::require(a.grains > 0 && a.nodes > 0 && a.threads > 0 && a.cells > 0,
                     "bench_grains: --grains, --cells, --nodes and --threads must be positive");
@@ -84,7 +90,8 @@ Run run(const Args& a, const grainlab::SandPopulation& pop, int threads) {
   opt.nodes = a.nodes;
   const double c0 = cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<grainlab::LevelSetGrain> grains = grainlab::make_sand_population(pop, a.grains, a.seed, opt, threads);
+  const std::vector<grainlab::LevelSetGrain> grains =
+      grainlab::make_sand_population(pop, a.grains, a.seed, opt, threads);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = cpu_seconds() - c0;
   Run r;
@@ -124,10 +131,14 @@ int main(int argc, char** argv) {
     const Run par = run(a, pop, a.threads);
     nlohmann::json out;
     out["benchmark"] = "grains";
-    out["population"] = {{"d_eq_mean", pop.d_eq_mean},         {"d_eq_std", pop.d_eq_std},
-                         {"elongation_mean", pop.elongation_mean}, {"elongation_std", pop.elongation_std},
-                         {"flatness_mean", pop.flatness_mean},   {"flatness_std", pop.flatness_std},
-                         {"irregularity", pop.irregularity},     {"roughness", pop.roughness},
+    out["population"] = {{"d_eq_mean", pop.d_eq_mean},
+                         {"d_eq_std", pop.d_eq_std},
+                         {"elongation_mean", pop.elongation_mean},
+                         {"elongation_std", pop.elongation_std},
+                         {"flatness_mean", pop.flatness_mean},
+                         {"flatness_std", pop.flatness_std},
+                         {"irregularity", pop.irregularity},
+                         {"roughness", pop.roughness},
                          {"seed", a.seed}};
     out["runs"] = {base.figures, par.figures};
     out["speedup"] = base.figures["seconds"].get<double>() / par.figures["seconds"].get<double>();

@@ -4,7 +4,6 @@
 ///        assignments. Prints one JSON object (or writes it to --output); `--help`
 ///        lists the flags.
 #include <Kokkos_Core.hpp>
-
 #include <cstdio>
 #include <exception>
 

@@ -14,15 +14,19 @@ DataPoints gather_data_points(const MaterialDataSet& ds, const HistorySpec& hist
   int col[12];
   for (int c = 0; c < 12; ++c) col[c] = ds.require_column(names[static_cast<size_t>(c)], where);
   const bool energy = history.mode == HistoryMode::Energy;
-  const int colA = energy ? ds.require_column(history.free_energy_column, where + " (energy-based history)") : -1;
-  const int colD = energy ? ds.require_column(history.dissipation_column, where + " (energy-based history)") : -1;
+  const int colA =
+      energy ? ds.require_column(history.free_energy_column, where + " (energy-based history)") : -1;
+  const int colD =
+      energy ? ds.require_column(history.dissipation_column, where + " (energy-based history)") : -1;
   std::vector<int> qcol;
   DataPoints d;
   if (history.mode == HistoryMode::InternalVariables) {
-    require(!history.groups.empty(), where, ": internal-variable history needs at least one group of columns");
+    require(!history.groups.empty(), where,
+            ": internal-variable history needs at least one group of columns");
     for (const auto& g : history.groups) {
       require(!g.columns.empty(), where, ": internal-variable group '", g.name, "' has no columns");
-      require(std::isfinite(g.weight), where, ": internal-variable group '", g.name, "' has a non-finite weight");
+      require(std::isfinite(g.weight), where, ": internal-variable group '", g.name,
+              "' has a non-finite weight");
       const double w = g.weight > 0 ? g.weight : std::sqrt(metric.scale());
       for (const auto& c : g.columns) {
         qcol.push_back(ds.require_column(c, where + " (internal-variable group '" + g.name + "')"));
@@ -32,7 +36,8 @@ DataPoints gather_data_points(const MaterialDataSet& ds, const HistorySpec& hist
   }
   d.nq = static_cast<int>(qcol.size());
   d.n = ds.total_rows();
-  require(d.n > 0, where, ": the material data set is empty (", ds.trajectories.size(), " trajectories, no rows)");
+  require(d.n > 0, where, ": the material data set is empty (", ds.trajectories.size(),
+          " trajectories, no rows)");
   const size_t n = static_cast<size_t>(d.n), nc = ds.columns.size();
   d.eps.reserve(6 * n);
   d.sig.reserve(6 * n);
@@ -65,7 +70,8 @@ HistoryState initial_history_state(const DataPoints& data) {
   int64_t count = 0;
   for (int64_t i = 0; i < data.n; ++i) {
     if (data.row[static_cast<size_t>(i)] != 0) continue;
-    for (int c = 0; c < data.nq; ++c) h.q[static_cast<size_t>(c)] += data.q[static_cast<size_t>(i * data.nq + c)];
+    for (int c = 0; c < data.nq; ++c)
+      h.q[static_cast<size_t>(c)] += data.q[static_cast<size_t>(i * data.nq + c)];
     ++count;
   }
   for (double& v : h.q) v /= static_cast<double>(count);

@@ -18,13 +18,13 @@ namespace dd {
 /// \brief Data points in row order (trajectory by trajectory).
 struct DataPoints {
   int64_t n = 0;
-  std::vector<double> eps;      ///< 6 per point (Mandel)
-  std::vector<double> sig;      ///< 6 per point (Mandel) [Pa]
-  std::vector<double> A;        ///< free energy density per point [Pa] (energy mode)
-  std::vector<double> D;        ///< dissipation density per point [Pa] (energy mode)
-  int nq = 0;                   ///< internal-variable components per point
-  std::vector<double> q;        ///< nq per point (internal-variable mode)
-  std::vector<double> q_weight; ///< weight of each q component [sqrt(Pa)]
+  std::vector<double> eps;          ///< 6 per point (Mandel)
+  std::vector<double> sig;          ///< 6 per point (Mandel) [Pa]
+  std::vector<double> A;            ///< free energy density per point [Pa] (energy mode)
+  std::vector<double> D;            ///< dissipation density per point [Pa] (energy mode)
+  int nq = 0;                       ///< internal-variable components per point
+  std::vector<double> q;            ///< nq per point (internal-variable mode)
+  std::vector<double> q_weight;     ///< weight of each q component [sqrt(Pa)]
   std::vector<int32_t> trajectory;  ///< trajectory index of each point
   std::vector<int64_t> row;         ///< row within its trajectory
   std::vector<std::string> trajectory_names;

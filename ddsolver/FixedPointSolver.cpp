@@ -1,8 +1,8 @@
 #include "ddsolver/FixedPointSolver.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <algorithm>
 #include <random>
 
 #include "host/common/Error.hpp"
@@ -19,9 +19,12 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 
 const char* initial_assignment_name(InitialAssignment a) {
   switch (a) {
-    case InitialAssignment::Random: return "random";
-    case InitialAssignment::ElasticPredictor: return "elastic_predictor";
-    case InitialAssignment::Given: return "given";
+    case InitialAssignment::Random:
+      return "random";
+    case InitialAssignment::ElasticPredictor:
+      return "elastic_predictor";
+    case InitialAssignment::Given:
+      return "given";
   }
   return "?";
 }
@@ -33,10 +36,12 @@ InitialAssignment parse_initial_assignment(const std::string& name) {
   throw Error("unknown initial assignment '" + name + "' (known: random, elastic_predictor, given)");
 }
 
-FixedPointSolver::FixedPointSolver(const fem::MaterialPoints& mp, int64_t n_dofs, std::vector<int64_t> fixed_dofs,
-                                   const Metric& metric, DataAssigner& assigner, const SolverOptions& options)
+FixedPointSolver::FixedPointSolver(const fem::MaterialPoints& mp, int64_t n_dofs,
+                                   std::vector<int64_t> fixed_dofs, const Metric& metric,
+                                   DataAssigner& assigner, const SolverOptions& options)
     : mp_(mp), metric_(metric), assigner_(assigner), opt_(options) {
-  require(options.max_iterations >= 1, "data-driven solver: max_iterations must be >= 1, got ", options.max_iterations);
+  require(options.max_iterations >= 1, "data-driven solver: max_iterations must be >= 1, got ",
+          options.max_iterations);
   require(options.distance_tolerance >= 0 && std::isfinite(options.distance_tolerance),
           "data-driven solver: distance_tolerance must be >= 0, got ", options.distance_tolerance);
   require(mp.count() > 0, "data-driven solver: the mesh has no material points");
@@ -57,8 +62,8 @@ void FixedPointSolver::set_initial_assignment(const std::vector<int64_t>& ids) {
           " entries for ", assignment_.size(), " material points");
   const int64_t n = assigner_.data().n;
   for (size_t e = 0; e < ids.size(); ++e)
-    require(ids[e] >= 0 && ids[e] < n, "data-driven solver: initial assignment of material point ", e, " is ", ids[e],
-            ", outside the data set [0, ", n, ")");
+    require(ids[e] >= 0 && ids[e] < n, "data-driven solver: initial assignment of material point ", e, " is ",
+            ids[e], ", outside the data set [0, ", n, ")");
   assignment_ = ids;
 }
 
@@ -68,7 +73,8 @@ void FixedPointSolver::set_random_assignment(uint64_t seed) {
   for (auto& a : assignment_) a = pick(rng);
 }
 
-void FixedPointSolver::set_elastic_predictor_assignment(const Eigen::VectorXd& f, const Eigen::VectorXd& u_prescribed) {
+void FixedPointSolver::set_elastic_predictor_assignment(const Eigen::VectorXd& f,
+                                                        const Eigen::VectorXd& u_prescribed) {
   const Eigen::VectorXd u = system_->solve(f, u_prescribed);
   std::vector<Vec6> eps(assignment_.size()), sig(assignment_.size());
   for (int64_t e = 0; e < mp_.count(); ++e) {
@@ -79,12 +85,13 @@ void FixedPointSolver::set_elastic_predictor_assignment(const Eigen::VectorXd& f
   assigner_.assign(eps, sig, history_, assignment_, sqd_);
 }
 
-StepResult FixedPointSolver::solve_step(int step, const Eigen::VectorXd& f, const Eigen::VectorXd& u_prescribed) {
+StepResult FixedPointSolver::solve_step(int step, const Eigen::VectorXd& f,
+                                        const Eigen::VectorXd& u_prescribed) {
   const DataPoints& data = assigner_.data();
   const int64_t m = mp_.count();
   const int64_t nd = system_->dof_count();
-  require(f.size() == nd && u_prescribed.size() == nd, "data-driven solver: load vectors of size ", f.size(), "/",
-          u_prescribed.size(), " for ", nd, " dofs");
+  require(f.size() == nd && u_prescribed.size() == nd, "data-driven solver: load vectors of size ", f.size(),
+          "/", u_prescribed.size(), " for ", nd, " dofs");
   if (assignment_[0] < 0) {
     require(opt_.initial != InitialAssignment::Given,
             "data-driven solver: initial assignment 'given' but none was set before the first step");
@@ -166,7 +173,8 @@ void FixedPointSolver::commit_step() {
     const HistoryState& h = history_[e];
     double dD = 0;
     if (data.has_energy())
-      dD = dissipation_increment(h.eps, h.sig, h.A, data.strain(id), data.stress(id), data.A[static_cast<size_t>(id)]);
+      dD = dissipation_increment(h.eps, h.sig, h.A, data.strain(id), data.stress(id),
+                                 data.A[static_cast<size_t>(id)]);
     last_dD_[e] = dD;
     history_[e] = history_state_of(data, id, h.D_accumulated + dD);
   }

@@ -36,44 +36,43 @@ InitialAssignment parse_initial_assignment(const std::string& name);
 /// \brief Iteration control.
 struct SolverOptions {
   InitialAssignment initial = InitialAssignment::Random;
-  int max_iterations = 1000;       ///< cap per load step
+  int max_iterations = 1000;  ///< cap per load step
   /// Relative global distance d / |z| below which a step counts as converged even if
   /// some assignments still change (0: only "no assignment changes" converges).
   double distance_tolerance = 0;
-  uint64_t seed = 1;               ///< random initial assignment
+  uint64_t seed = 1;  ///< random initial assignment
 };
 
 /// \brief One fixed-point iteration.
 struct IterationRecord {
   int step = 0;
-  int iteration = 0;               ///< 1-based within the step
-  int64_t changed = 0;             ///< assignments changed by this iteration's search
-  double global_distance = 0;      ///< Eq. 4.7 between the local states and their new data points [sqrt(J)]
-  double relative_distance = 0;    ///< global_distance / |z| (Eq. 4.6 norm of the local states)
-  double solve_ms = 0;             ///< the two linear solves and the local states
-  double search_ms = 0;            ///< the batched closest-point assignment
+  int iteration = 0;             ///< 1-based within the step
+  int64_t changed = 0;           ///< assignments changed by this iteration's search
+  double global_distance = 0;    ///< Eq. 4.7 between the local states and their new data points [sqrt(J)]
+  double relative_distance = 0;  ///< global_distance / |z| (Eq. 4.6 norm of the local states)
+  double solve_ms = 0;           ///< the two linear solves and the local states
+  double search_ms = 0;          ///< the batched closest-point assignment
 };
 
 /// \brief Outcome of one load step.
 struct StepResult {
   int step = 0;
   bool converged = false;
-  std::string reason;              ///< "assignment unchanged", "distance below tolerance",
-                                   ///< or "not converged: iteration cap N reached"
+  std::string reason;  ///< "assignment unchanged", "distance below tolerance",
+                       ///< or "not converged: iteration cap N reached"
   int iterations = 0;
   double global_distance = 0;
   double relative_distance = 0;
-  double solve_ms = 0;             ///< summed over the iterations
+  double solve_ms = 0;  ///< summed over the iterations
   double search_ms = 0;
 };
 
 /// \brief Called after every batched assignment with the local states that were
 ///        queried, the history states, the new assignment and its squared search
 ///        distances (for diagnostics such as comparing against an exact search; not timed).
-using AssignmentObserver = std::function<void(const std::vector<Vec6>& eps, const std::vector<Vec6>& sig,
-                                              const std::vector<HistoryState>& history,
-                                              const std::vector<int64_t>& assignment,
-                                              const std::vector<double>& sq_distance)>;
+using AssignmentObserver = std::function<void(
+    const std::vector<Vec6>& eps, const std::vector<Vec6>& sig, const std::vector<HistoryState>& history,
+    const std::vector<int64_t>& assignment, const std::vector<double>& sq_distance)>;
 
 /// \brief Fixed-point solver over one mesh and one data set.
 class FixedPointSolver {

@@ -7,9 +7,12 @@ namespace dd {
 
 const char* history_mode_name(HistoryMode m) {
   switch (m) {
-    case HistoryMode::None: return "none";
-    case HistoryMode::Energy: return "energy";
-    case HistoryMode::InternalVariables: return "internal_variables";
+    case HistoryMode::None:
+      return "none";
+    case HistoryMode::Energy:
+      return "energy";
+    case HistoryMode::InternalVariables:
+      return "internal_variables";
   }
   return "?";
 }

@@ -74,16 +74,16 @@ struct HistoryState {
 
 /// \brief Dissipation increment of Eq. 4.15 from state (eps0, sig0, A0) to (eps1, sig1, A1):
 ///        (sig0 + sig1)/2 : (eps1 - eps0) - (A1 - A0) [Pa].
-inline double dissipation_increment(const Vec6& eps0, const Vec6& sig0, double A0, const Vec6& eps1, const Vec6& sig1,
-                                    double A1) {
+inline double dissipation_increment(const Vec6& eps0, const Vec6& sig0, double A0, const Vec6& eps1,
+                                    const Vec6& sig1, double A1) {
   return 0.5 * (sig0 + sig1).dot(eps1 - eps0) - (A1 - A0);
 }
 
 /// \brief Whether the transition from (eps0, sig0, A0, D0) to data point (eps1, sig1, A1, D1)
 ///        is admissible within the tolerances of `h`: Eq. 4.15, and, with
 ///        h.monotone_dissipation_column, D1 >= D0 - (abs_tol + rel_tol |D0|).
-inline bool dissipation_admissible(const HistorySpec& h, const Vec6& eps0, const Vec6& sig0, double A0, double D0,
-                                   const Vec6& eps1, const Vec6& sig1, double A1, double D1) {
+inline bool dissipation_admissible(const HistorySpec& h, const Vec6& eps0, const Vec6& sig0, double A0,
+                                   double D0, const Vec6& eps1, const Vec6& sig1, double A1, double D1) {
   const double work = 0.5 * (sig0 + sig1).dot(eps1 - eps0);
   const double dA = A1 - A0;
   const double tol = h.dissipation_abs_tol + h.dissipation_rel_tol * (std::abs(work) + std::abs(dA));

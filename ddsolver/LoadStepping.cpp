@@ -11,8 +11,8 @@ std::vector<int64_t> dirichlet_dofs(const fem::Mesh& mesh, const std::vector<fem
 
 RunResult run_load_steps(FixedPointSolver& solver, const fem::Mesh& mesh,
                          const std::vector<fem::DirichletCondition>& dirichlet,
-                         const std::vector<fem::NeumannCondition>& neumann, int steps, const StepCallback& callback,
-                         bool stop_on_failure) {
+                         const std::vector<fem::NeumannCondition>& neumann, int steps,
+                         const StepCallback& callback, bool stop_on_failure) {
   require(steps >= 1, "load stepping: need at least one load step, got ", steps);
   RunResult run;
   for (int k = 0; k < steps; ++k) {

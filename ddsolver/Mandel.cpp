@@ -34,8 +34,8 @@ Mat6 isotropic_stiffness_mandel(double lambda, double mu) {
 
 Mat6 isotropic_stiffness_young(double E, double nu) {
   require(std::isfinite(E) && E > 0, "isotropic stiffness: Young's modulus must be positive, got ", E);
-  require(std::isfinite(nu) && nu > -1.0 && nu < 0.5, "isotropic stiffness: Poisson's ratio must be in (-1, 0.5), got ",
-          nu);
+  require(std::isfinite(nu) && nu > -1.0 && nu < 0.5,
+          "isotropic stiffness: Poisson's ratio must be in (-1, 0.5), got ", nu);
   const double lambda = E * nu / ((1 + nu) * (1 - 2 * nu));
   const double mu = E / (2 * (1 + nu));
   return isotropic_stiffness_mandel(lambda, mu);

@@ -48,12 +48,13 @@ std::vector<std::string> split(const std::string& s) {
 Attributes read_attributes(const h5::Location& loc, const std::set<std::string>& skip) {
   std::vector<std::string> names;
   hsize_t idx = 0;
-  H5Aiterate2(loc.id(), H5_INDEX_NAME, H5_ITER_INC, &idx,
-              [](hid_t, const char* n, const H5A_info_t*, void* op) -> herr_t {
-                static_cast<std::vector<std::string>*>(op)->push_back(n);
-                return 0;
-              },
-              &names);
+  H5Aiterate2(
+      loc.id(), H5_INDEX_NAME, H5_ITER_INC, &idx,
+      [](hid_t, const char* n, const H5A_info_t*, void* op) -> herr_t {
+        static_cast<std::vector<std::string>*>(op)->push_back(n);
+        return 0;
+      },
+      &names);
   Attributes out;
   for (const auto& n : names) {
     if (skip.count(n)) continue;
@@ -77,8 +78,9 @@ void check_rows(const std::vector<std::string>& columns, const std::string& wher
   require(values.size() % nc == 0, where, ": trajectory '", traj, "' holds ", values.size(),
           " values, not whole rows of ", nc, " columns");
   for (size_t i = 0; i < values.size(); ++i)
-    require(std::isfinite(values[i]), where, ": trajectory '", traj, "' row ", first_row + static_cast<int64_t>(i / nc),
-            " column '", columns[i % nc], "' is ", values[i], " (NaN or infinity)");
+    require(std::isfinite(values[i]), where, ": trajectory '", traj, "' row ",
+            first_row + static_cast<int64_t>(i / nc), " column '", columns[i % nc], "' is ", values[i],
+            " (NaN or infinity)");
 }
 
 }  // namespace
@@ -106,12 +108,13 @@ int MaterialDataSet::column_index(const std::string& name) const {
 
 int MaterialDataSet::require_column(const std::string& name, const std::string& where) const {
   const int i = column_index(name);
-  require(i >= 0, where, ": material data set has no column '", name, "' (columns: ",
-          columns.empty() ? std::string("none") : join(columns), ")");
+  require(i >= 0, where, ": material data set has no column '", name,
+          "' (columns: ", columns.empty() ? std::string("none") : join(columns), ")");
   return i;
 }
 
-Trajectory& MaterialDataSet::add_trajectory(const std::string& name, std::vector<double> values, Attributes attributes) {
+Trajectory& MaterialDataSet::add_trajectory(const std::string& name, std::vector<double> values,
+                                            Attributes attributes) {
   trajectories.push_back(Trajectory{name, std::move(attributes), std::move(values)});
   return trajectories.back();
 }
@@ -120,7 +123,8 @@ void MaterialDataSet::validate(const std::string& where) const {
   require(!columns.empty(), where, ": material data set has no columns");
   std::set<std::string> seen;
   for (const auto& c : columns) {
-    require(valid_name(c, false), where, ": invalid column name '", c, "' (letters, digits, '_' and '.' only)");
+    require(valid_name(c, false), where, ": invalid column name '", c,
+            "' (letters, digits, '_' and '.' only)");
     require(seen.insert(c).second, where, ": column '", c, "' appears twice");
   }
   std::set<std::string> tnames;
@@ -129,8 +133,8 @@ void MaterialDataSet::validate(const std::string& where) const {
             "' (letters, digits, '_', '.', '-' only)");
     require(tnames.insert(t.name).second, where, ": trajectory '", t.name, "' appears twice");
     for (const auto& a : t.attributes)
-      require(a.first != kOrderAttr && !a.first.empty(), where, ": trajectory '", t.name, "' attribute name '",
-              a.first, "' is reserved or empty");
+      require(a.first != kOrderAttr && !a.first.empty(), where, ": trajectory '", t.name,
+              "' attribute name '", a.first, "' is reserved or empty");
     check_rows(columns, where, t.name, t.values, 0);
   }
 }
@@ -171,14 +175,16 @@ MaterialDataSet read_material_dataset(const std::string& path) {
   for (const std::string& name : trajs.children()) {
     h5::Location g = trajs.open_group(name);
     const std::vector<hsize_t> shape = g.shape("states");
-    require(shape.size() == 2 && shape[1] == ds.columns.size(), where, ": trajectory '", name, "' has states of shape ",
-            shape.size() == 2 ? cat(shape[0], " x ", shape[1]) : cat("rank ", shape.size()), ", expected rows x ",
-            ds.columns.size(), " (columns: ", join(ds.columns), ")");
+    require(shape.size() == 2 && shape[1] == ds.columns.size(), where, ": trajectory '", name,
+            "' has states of shape ",
+            shape.size() == 2 ? cat(shape[0], " x ", shape[1]) : cat("rank ", shape.size()),
+            ", expected rows x ", ds.columns.size(), " (columns: ", join(ds.columns), ")");
     Trajectory t;
     t.name = name;
     t.attributes = read_attributes(g, {kOrderAttr});
     t.values = g.read<double>("states");
-    const int64_t order = g.has_attr(kOrderAttr) ? g.read_attr_int(kOrderAttr) : static_cast<int64_t>(ordered.size());
+    const int64_t order =
+        g.has_attr(kOrderAttr) ? g.read_attr_int(kOrderAttr) : static_cast<int64_t>(ordered.size());
     ordered.emplace_back(order, std::move(t));
   }
   std::stable_sort(ordered.begin(), ordered.end(),
@@ -188,8 +194,8 @@ MaterialDataSet read_material_dataset(const std::string& path) {
   return ds;
 }
 
-int64_t append_material_rows(const std::string& path, const std::string& name, const std::vector<double>& values,
-                             const Attributes& attributes) {
+int64_t append_material_rows(const std::string& path, const std::string& name,
+                             const std::vector<double>& values, const Attributes& attributes) {
   const std::string where = "material data set '" + path + "'";
   h5::Location root = h5::open_file_rw(path);
   h5::check_schema(root, kMaterialDatasetFormat, kMaterialDatasetSchemaVersion);
@@ -202,7 +208,8 @@ int64_t append_material_rows(const std::string& path, const std::string& name, c
     h5::Location g = trajs.create_group(name);
     g.write_attr(kOrderAttr, index);
     for (const auto& a : attributes) {
-      require(a.first != kOrderAttr && !a.first.empty(), where, ": attribute name '", a.first, "' is reserved or empty");
+      require(a.first != kOrderAttr && !a.first.empty(), where, ": attribute name '", a.first,
+              "' is reserved or empty");
       g.write_attr(a.first, a.second);
     }
     h5::create_extendible_rows(g, "states", static_cast<int64_t>(columns.size()), values);
@@ -210,7 +217,8 @@ int64_t append_material_rows(const std::string& path, const std::string& name, c
   }
   h5::Location g = trajs.open_group(name);
   const std::vector<hsize_t> shape = g.shape("states");
-  require(shape.size() == 2 && shape[1] == columns.size(), where, ": trajectory '", name, "' has a wrong shape");
+  require(shape.size() == 2 && shape[1] == columns.size(), where, ": trajectory '", name,
+          "' has a wrong shape");
   check_rows(columns, where, name, values, static_cast<int64_t>(shape[0]));
   return h5::append_rows(g, "states", values);
 }

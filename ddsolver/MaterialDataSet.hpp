@@ -49,7 +49,8 @@ struct MaterialDataSet {
   /// \brief Index of a column; throws naming `where`, the column and the available ones.
   int require_column(const std::string& name, const std::string& where) const;
   /// \brief Append a trajectory (values row-major with column_count() per row).
-  Trajectory& add_trajectory(const std::string& name, std::vector<double> values = {}, Attributes attributes = {});
+  Trajectory& add_trajectory(const std::string& name, std::vector<double> values = {},
+                             Attributes attributes = {});
   /// \brief Check column names (non-empty, [A-Za-z0-9_.] only, unique), that every
   ///        trajectory holds whole rows, and that every value is finite; messages name
   ///        `where`, the trajectory, the row and the column.
@@ -67,8 +68,8 @@ MaterialDataSet read_material_dataset(const std::string& path);
 ///        (with `attributes`) when absent. The file is modified in place (see the format
 ///        document); rows are validated (whole rows, finite) before anything is written.
 ///        Returns the new row count of the trajectory.
-int64_t append_material_rows(const std::string& path, const std::string& name, const std::vector<double>& values,
-                             const Attributes& attributes = {});
+int64_t append_material_rows(const std::string& path, const std::string& name,
+                             const std::vector<double>& values, const Attributes& attributes = {});
 
 }  // namespace dd
 }  // namespace grainlab

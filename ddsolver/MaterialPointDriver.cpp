@@ -30,7 +30,8 @@ std::vector<DriverStep> drive_material_point(DataAssigner& assigner, const Metri
   std::vector<DriverStep> out;
   for (size_t k = 0; k < path.size(); ++k) {
     const Vec6& x = path[k];
-    for (int c = 0; c < 6; ++c) require(std::isfinite(x[c]), "material-point driver: path step ", k, " is not finite");
+    for (int c = 0; c < 6; ++c)
+      require(std::isfinite(x[c]), "material-point driver: path step ", k, " is not finite");
     const std::vector<Vec6> eps{mode == DrivingMode::Strain ? x : Vec6::Zero()};
     const std::vector<Vec6> sig{mode == DrivingMode::Stress ? x : Vec6::Zero()};
     assigner.assign(eps, sig, hist, assignment, sqd);

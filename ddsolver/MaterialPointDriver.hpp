@@ -18,17 +18,17 @@ enum class DrivingMode { Strain, Stress };
 
 /// \brief One step of the material-point path.
 struct DriverStep {
-  Vec6 imposed = Vec6::Zero();   ///< imposed strain or stress
-  int64_t data_id = -1;          ///< selected data point
-  int trajectory = -1;           ///< its trajectory
-  int64_t row = -1;              ///< its row
-  Vec6 eps = Vec6::Zero();       ///< strain of the selected point
-  Vec6 sig = Vec6::Zero();       ///< stress of the selected point [Pa]
-  double distance = 0;           ///< distance in the imposed part, |C^1/2 d_eps| or |C^-1/2 d_sig| [sqrt(Pa)]
-  double A = 0;                  ///< free energy of the selected point (energy data)
-  double D = 0;                  ///< dissipation column of the selected point
-  double dD = 0;                 ///< Eq. 4.15 increment from the previous step
-  double D_accumulated = 0;      ///< sum of the increments
+  Vec6 imposed = Vec6::Zero();  ///< imposed strain or stress
+  int64_t data_id = -1;         ///< selected data point
+  int trajectory = -1;          ///< its trajectory
+  int64_t row = -1;             ///< its row
+  Vec6 eps = Vec6::Zero();      ///< strain of the selected point
+  Vec6 sig = Vec6::Zero();      ///< stress of the selected point [Pa]
+  double distance = 0;          ///< distance in the imposed part, |C^1/2 d_eps| or |C^-1/2 d_sig| [sqrt(Pa)]
+  double A = 0;                 ///< free energy of the selected point (energy data)
+  double D = 0;                 ///< dissipation column of the selected point
+  double dD = 0;                ///< Eq. 4.15 increment from the previous step
+  double D_accumulated = 0;     ///< sum of the increments
 };
 
 /// \brief Piecewise-linear path direction * a with a going 0 -> peak -> end in steps of

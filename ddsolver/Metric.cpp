@@ -38,7 +38,8 @@ void Metric::finish(const std::string& where) {
   const double cmax = C_.cwiseAbs().maxCoeff();
   require(cmax > 0, where, ": metric C is zero");
   require((C_ - C_.transpose()).cwiseAbs().maxCoeff() <= 1e-10 * cmax, where,
-          ": metric C is not symmetric (largest asymmetry ", (C_ - C_.transpose()).cwiseAbs().maxCoeff(), ")");
+          ": metric C is not symmetric (largest asymmetry ", (C_ - C_.transpose()).cwiseAbs().maxCoeff(),
+          ")");
   const Mat6 Cs = 0.5 * (C_ + C_.transpose());
   Eigen::SelfAdjointEigenSolver<Mat6> es(Cs);
   const Vec6 ev = es.eigenvalues();

@@ -26,7 +26,8 @@ enum class StateCoordinates { StrainStress, Strain, Stress };
 /// \brief The coordinate map of one solver.
 class PhaseSpace {
  public:
-  PhaseSpace(const Metric& metric, const HistorySpec& history, const DataPoints& data, StateCoordinates state);
+  PhaseSpace(const Metric& metric, const HistorySpec& history, const DataPoints& data,
+             StateCoordinates state);
 
   /// \brief Dimension of the search coordinates.
   int dims() const { return dims_; }

@@ -1,9 +1,8 @@
 #include "ddsolver/Recipe.hpp"
 
-#include <toml.hpp>
-
 #include <cmath>
 #include <set>
+#include <toml.hpp>
 
 #include "host/common/Error.hpp"
 #include "host/fem/GmshReader.hpp"
@@ -80,7 +79,9 @@ class Node {
     }
     return out;
   }
-  Node table(const std::string& k) const { return Node(at(k), where_ == "recipe" ? cat("[", k, "]") : where_ + "." + k); }
+  Node table(const std::string& k) const {
+    return Node(at(k), where_ == "recipe" ? cat("[", k, "]") : where_ + "." + k);
+  }
   std::vector<Node> tables(const std::string& k, const std::string& label) const {
     std::vector<Node> out;
     if (!has(k)) return out;
@@ -115,11 +116,13 @@ int parse_component(const Node& n) {
 }
 
 /// `value` (constant) or `values` (one per load step).
-std::vector<double> history_values(const Node& n, const char* one, const char* many, double fallback, int steps) {
+std::vector<double> history_values(const Node& n, const char* one, const char* many, double fallback,
+                                   int steps) {
   require(!(n.has(one) && n.has(many)), n.where(), ": give either '", one, "' or '", many, "', not both");
   if (n.has(many)) {
     std::vector<double> v = n.numbers(many);
-    require(static_cast<int>(v.size()) == steps, n.key(many), " has ", v.size(), " entries, [load] steps = ", steps);
+    require(static_cast<int>(v.size()) == steps, n.key(many), " has ", v.size(),
+            " entries, [load] steps = ", steps);
     return v;
   }
   return {n.number_or(one, fallback)};
@@ -140,21 +143,23 @@ DdRecipe parse_dd_recipe(const std::string& path) {
   r.directory = slash == std::string::npos ? std::string(".") : path.substr(0, slash);
   try {
     const Node top(root, "recipe");
-    top.allow({"version", "mesh", "load", "dirichlet", "neumann", "data", "metric", "search", "history", "solver",
-               "output", "reference"});
+    top.allow({"version", "mesh", "load", "dirichlet", "neumann", "data", "metric", "search", "history",
+               "solver", "output", "reference"});
     require(top.has("version"), "missing key 'version' (this grainlab reads version ", kDdRecipeVersion, ")");
     require(top.integer("version") == kDdRecipeVersion, "version ", top.integer("version"),
             " is not supported; this grainlab reads version ", kDdRecipeVersion, " only");
 
     const Node mesh = top.table("mesh");
-    mesh.allow({"type", "elements", "size", "cells", "half_width", "radius", "n_arc", "n_radial", "grading", "file"});
+    mesh.allow({"type", "elements", "size", "cells", "half_width", "radius", "n_arc", "n_radial", "grading",
+                "file"});
     MeshRecipe& m = r.mesh;
     m.type = mesh.string("type");
     if (m.type == "rectangle" || m.type == "box") {
       m.size = mesh.numbers("size");
       for (double c : mesh.numbers("cells")) m.cells.push_back(static_cast<int>(c));
       const size_t d = m.type == "rectangle" ? 2 : 3;
-      require(m.size.size() == d && m.cells.size() == d, "[mesh] ", m.type, " needs size and cells with ", d, " entries");
+      require(m.size.size() == d && m.cells.size() == d, "[mesh] ", m.type, " needs size and cells with ", d,
+              " entries");
       m.elements = mesh.string_or("elements", m.type == "rectangle" ? "quad" : "hex");
     } else if (m.type == "plate_with_hole") {
       m.half_width = mesh.number("half_width");
@@ -166,11 +171,13 @@ DdRecipe parse_dd_recipe(const std::string& path) {
     } else if (m.type == "gmsh") {
       m.file = resolve(r.directory, mesh.string("file"));
     } else {
-      throw Error("[mesh] key 'type': unknown mesh type '" + m.type + "' (known: rectangle, box, plate_with_hole, gmsh)");
+      throw Error("[mesh] key 'type': unknown mesh type '" + m.type +
+                  "' (known: rectangle, box, plate_with_hole, gmsh)");
     }
     if (m.type != "gmsh") {
       const bool two_d = m.type != "box";
-      require(two_d ? (m.elements == "quad" || m.elements == "triangle") : (m.elements == "hex" || m.elements == "tet"),
+      require(two_d ? (m.elements == "quad" || m.elements == "triangle")
+                    : (m.elements == "hex" || m.elements == "tet"),
               "[mesh] key 'elements': '", m.elements, "' is not valid for ", m.type, " (",
               two_d ? "quad, triangle" : "hex, tet", ")");
     }
@@ -184,7 +191,8 @@ DdRecipe parse_dd_recipe(const std::string& path) {
 
     for (const Node& d : top.tables("dirichlet", "dirichlet")) {
       d.allow({"boundary", "component", "value", "values"});
-      r.dirichlet.push_back({d.string("boundary"), parse_component(d), history_values(d, "value", "values", 0.0, r.steps)});
+      r.dirichlet.push_back(
+          {d.string("boundary"), parse_component(d), history_values(d, "value", "values", 0.0, r.steps)});
     }
     require(!r.dirichlet.empty(), "no [[dirichlet]] condition (rigid-body motion unconstrained)");
     for (const Node& n : top.tables("neumann", "neumann")) {
@@ -210,12 +218,15 @@ DdRecipe parse_dd_recipe(const std::string& path) {
       r.metric.poisson = metric.number("poisson");
     } else if (r.metric.type == "matrix") {
       const toml::value& rows = metric.at("matrix");
-      require(rows.is_array() && rows.as_array().size() == 6, metric.key("matrix"), " must be 6 rows of 6 numbers (Mandel)");
+      require(rows.is_array() && rows.as_array().size() == 6, metric.key("matrix"),
+              " must be 6 rows of 6 numbers (Mandel)");
       for (int i = 0; i < 6; ++i) {
         const toml::value& row = rows.as_array()[static_cast<size_t>(i)];
-        require(row.is_array() && row.as_array().size() == 6, metric.key("matrix"), " row ", i + 1, " must have 6 numbers");
+        require(row.is_array() && row.as_array().size() == 6, metric.key("matrix"), " row ", i + 1,
+                " must have 6 numbers");
         for (int j = 0; j < 6; ++j)
-          r.metric.matrix(i, j) = Node::as_number(row.as_array()[static_cast<size_t>(j)], metric.key("matrix"));
+          r.metric.matrix(i, j) =
+              Node::as_number(row.as_array()[static_cast<size_t>(j)], metric.key("matrix"));
       }
     } else {
       throw Error("[metric] key 'type': unknown metric '" + r.metric.type + "' (known: isotropic, matrix)");
@@ -231,8 +242,8 @@ DdRecipe parse_dd_recipe(const std::string& path) {
 
     if (top.has("history")) {
       const Node h = top.table("history");
-      h.allow({"mode", "free_energy_column", "dissipation_column", "dissipation_rel_tol", "dissipation_abs_tol",
-               "energy_weight", "monotone_dissipation_column", "group"});
+      h.allow({"mode", "free_energy_column", "dissipation_column", "dissipation_rel_tol",
+               "dissipation_abs_tol", "energy_weight", "monotone_dissipation_column", "group"});
       r.history.mode = parse_history_mode(h.string_or("mode", "none"));
       r.history.free_energy_column = h.string_or("free_energy_column", "A");
       r.history.dissipation_column = h.string_or("dissipation_column", "D");
@@ -244,7 +255,8 @@ DdRecipe parse_dd_recipe(const std::string& path) {
               "[history]: dissipation tolerances must be >= 0");
       for (const Node& g : h.tables("group", "history.group")) {
         g.allow({"name", "columns", "weight"});
-        r.history.groups.push_back({g.string_or("name", "group"), g.strings("columns"), g.number_or("weight", 0.0)});
+        r.history.groups.push_back(
+            {g.string_or("name", "group"), g.strings("columns"), g.number_or("weight", 0.0)});
       }
       require(r.history.mode != HistoryMode::InternalVariables || !r.history.groups.empty(),
               "[history] mode 'internal_variables' needs at least one [[history.group]] with columns");
@@ -257,7 +269,8 @@ DdRecipe parse_dd_recipe(const std::string& path) {
       r.solver.distance_tolerance = s.number_or("distance_tolerance", 0.0);
       r.solver.initial = parse_initial_assignment(s.string_or("initial", "random"));
       r.solver.seed = static_cast<uint64_t>(s.integer_or("seed", 1));
-      require(r.solver.initial != InitialAssignment::Given, "[solver] key 'initial': 'given' is an API option only "
+      require(r.solver.initial != InitialAssignment::Given,
+              "[solver] key 'initial': 'given' is an API option only "
               "(use random or elastic_predictor)");
     }
 
@@ -288,7 +301,8 @@ fem::Mesh build_recipe_mesh(const DdRecipe& r) {
   if (m.type == "rectangle") {
     mesh = fem::rectangle_mesh(m.size[0], m.size[1], m.cells[0], m.cells[1], m.elements == "triangle");
   } else if (m.type == "box") {
-    mesh = fem::box_mesh(m.size[0], m.size[1], m.size[2], m.cells[0], m.cells[1], m.cells[2], m.elements == "tet");
+    mesh = fem::box_mesh(m.size[0], m.size[1], m.size[2], m.cells[0], m.cells[1], m.cells[2],
+                         m.elements == "tet");
   } else if (m.type == "plate_with_hole") {
     fem::PlateWithHoleSpec s;
     s.half_width = m.half_width;

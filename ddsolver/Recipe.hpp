@@ -48,17 +48,17 @@ struct DdRecipe {
   int steps = 1;
   std::vector<fem::DirichletCondition> dirichlet;
   std::vector<fem::NeumannCondition> neumann;
-  std::string data_file;      ///< material data set (resolved)
+  std::string data_file;  ///< material data set (resolved)
   MetricRecipe metric;
   std::string index = "flat";
   bool warm_start = true;
-  std::string index_file;     ///< optional saved index (resolved), from `dd index build`
+  std::string index_file;  ///< optional saved index (resolved), from `dd index build`
   HistorySpec history;
   SolverOptions solver;
-  std::string output_dir;     ///< resolved
+  std::string output_dir;  ///< resolved
   bool write_vtk = true;
   bool write_plots = true;
-  bool has_reference = false; ///< [reference]: linear elastic FEM solution for comparison
+  bool has_reference = false;  ///< [reference]: linear elastic FEM solution for comparison
   double reference_young = 0, reference_poisson = 0;
 };
 

@@ -1,9 +1,8 @@
 #include "ddsolver/RecipeRun.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "ddsolver/LoadStepping.hpp"
@@ -37,9 +36,11 @@ std::string index_provenance(const PhaseSpace& space, const DataPoints& data, co
   return cat(space.describe(), "; data ", base_name(data_file), " (", data.n, " points)");
 }
 
-std::unique_ptr<DataAssigner> make_recipe_assigner(const DdRecipe& r, const DataPoints& data, const Metric& metric) {
+std::unique_ptr<DataAssigner> make_recipe_assigner(const DdRecipe& r, const DataPoints& data,
+                                                   const Metric& metric) {
   if (r.index_file.empty())
-    return std::make_unique<DataAssigner>(data, metric, r.history, StateCoordinates::StrainStress, r.index, r.warm_start);
+    return std::make_unique<DataAssigner>(data, metric, r.history, StateCoordinates::StrainStress, r.index,
+                                          r.warm_start);
   const PhaseSpace space(metric, r.history, data, StateCoordinates::StrainStress);
   const std::string expected = index_provenance(space, data, r.data_file);
   search::SavedIndexInfo info;
@@ -52,8 +53,8 @@ std::unique_ptr<DataAssigner> make_recipe_assigner(const DdRecipe& r, const Data
   require(info.transform == expected, "recipe '", r.path, "' [search] index_file '", r.index_file,
           "' was built for other coordinates or data:\n  index: ", info.transform, "\n  recipe: ", expected,
           "\nrebuild it with `grainlab dd index build`");
-  return std::make_unique<DataAssigner>(data, metric, r.history, StateCoordinates::StrainStress, std::move(idx),
-                                        r.warm_start);
+  return std::make_unique<DataAssigner>(data, metric, r.history, StateCoordinates::StrainStress,
+                                        std::move(idx), r.warm_start);
 }
 
 RecipeRunSummary run_dd_recipe(const DdRecipe& r, const std::string& output_dir, std::ostream* log) {
@@ -61,17 +62,18 @@ RecipeRunSummary run_dd_recipe(const DdRecipe& r, const std::string& output_dir,
   sum.output_dir = output_dir.empty() ? r.output_dir : output_dir;
   std::error_code ec;
   std::filesystem::create_directories(sum.output_dir, ec);
-  require(!ec && std::filesystem::is_directory(sum.output_dir), "cannot create output folder '", sum.output_dir,
-          "': ", ec.message());
+  require(!ec && std::filesystem::is_directory(sum.output_dir), "cannot create output folder '",
+          sum.output_dir, "': ", ec.message());
 
   const fem::Mesh mesh = build_recipe_mesh(r);
   const fem::MaterialPoints mp = fem::build_material_points(mesh);
   const Metric metric = build_recipe_metric(r);
   const MaterialDataSet ds = read_material_dataset(r.data_file);
-  const DataPoints data = gather_data_points(ds, r.history, metric, "material data set '" + r.data_file + "'");
+  const DataPoints data =
+      gather_data_points(ds, r.history, metric, "material data set '" + r.data_file + "'");
   std::unique_ptr<DataAssigner> assigner = make_recipe_assigner(r, data, metric);
-  FixedPointSolver solver(mp, mesh.node_count() * mesh.dim, dirichlet_dofs(mesh, r.dirichlet), metric, *assigner,
-                          r.solver);
+  FixedPointSolver solver(mp, mesh.node_count() * mesh.dim, dirichlet_dofs(mesh, r.dirichlet), metric,
+                          *assigner, r.solver);
   sum.material_points = mp.count();
   sum.data_points = data.n;
   sum.search_dims = assigner->phase_space().dims();
@@ -79,8 +81,8 @@ RecipeRunSummary run_dd_recipe(const DdRecipe& r, const std::string& output_dir,
   sum.setup_ms = solver.system().setup_ms();
   sum.index_ms = assigner->build_ms();
   if (log)
-    *log << "dd solve: " << mesh.element_count() << " elements, " << mp.count() << " material points, " << data.n
-         << " data points, index " << sum.index << " (" << sum.search_dims << " dims), history "
+    *log << "dd solve: " << mesh.element_count() << " elements, " << mp.count() << " material points, "
+         << data.n << " data points, index " << sum.index << " (" << sum.search_dims << " dims), history "
          << history_mode_name(r.history.mode) << "\n";
 
   std::unique_ptr<fem::ConstrainedSystem> ref_sys;
@@ -97,15 +99,17 @@ RecipeRunSummary run_dd_recipe(const DdRecipe& r, const std::string& output_dir,
   std::ostringstream steps_csv;
   steps_csv.precision(10);
   steps_csv << "step,converged,iterations,global_distance,relative_distance,solve_ms,search_ms";
-  for (const auto& c : r.dirichlet) steps_csv << ",reaction_" << c.boundary << "_" << "xyz"[c.component];
+  for (const auto& c : r.dirichlet)
+    steps_csv << ",reaction_" << c.boundary << "_"
+              << "xyz"[c.component];
   if (r.has_reference) steps_csv << ",rms_strain,rms_stress";
   steps_csv << ",reason\n";
 
   auto on_step = [&](const StepResult& s, const FixedPointSolver& fp) {
     sum.steps.push_back(s);
     const Eigen::VectorXd fint = fp.internal_forces();
-    steps_csv << s.step << "," << (s.converged ? 1 : 0) << "," << s.iterations << "," << s.global_distance << ","
-              << s.relative_distance << "," << s.solve_ms << "," << s.search_ms;
+    steps_csv << s.step << "," << (s.converged ? 1 : 0) << "," << s.iterations << "," << s.global_distance
+              << "," << s.relative_distance << "," << s.solve_ms << "," << s.search_ms;
     for (size_t i = 0; i < r.dirichlet.size(); ++i) {
       reactions[i].push_back(reaction(mesh, r.dirichlet[i], fint));
       steps_csv << "," << reactions[i].back();
@@ -137,8 +141,9 @@ RecipeRunSummary run_dd_recipe(const DdRecipe& r, const std::string& output_dir,
       fem::write_pvd(sum.output_dir + "/solution.pvd", pvd, parts);
     }
     if (log)
-      *log << "  step " << s.step << ": " << s.reason << " after " << s.iterations << " iterations, d/|z| = "
-           << s.relative_distance << " (solve " << s.solve_ms << " ms, search " << s.search_ms << " ms)\n";
+      *log << "  step " << s.step << ": " << s.reason << " after " << s.iterations
+           << " iterations, d/|z| = " << s.relative_distance << " (solve " << s.solve_ms << " ms, search "
+           << s.search_ms << " ms)\n";
   };
   const RunResult run = run_load_steps(solver, mesh, r.dirichlet, r.neumann, r.steps, on_step, true);
   sum.converged = run.converged;

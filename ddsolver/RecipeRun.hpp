@@ -25,9 +25,9 @@ struct RecipeRunSummary {
   int64_t material_points = 0;
   int64_t data_points = 0;
   int search_dims = 0;
-  std::string index;                 ///< canonical index spec used
-  double setup_ms = 0;               ///< assembly + factorization
-  double index_ms = 0;               ///< index build (0 when loaded)
+  std::string index;    ///< canonical index spec used
+  double setup_ms = 0;  ///< assembly + factorization
+  double index_ms = 0;  ///< index build (0 when loaded)
   std::string output_dir;
 };
 
@@ -37,11 +37,13 @@ std::string index_provenance(const PhaseSpace& space, const DataPoints& data, co
 
 /// \brief The assigner of a recipe: loads [search] index_file when given (refusing one
 ///        built for other coordinates or data), else builds [search] index.
-std::unique_ptr<DataAssigner> make_recipe_assigner(const DdRecipe& r, const DataPoints& data, const Metric& metric);
+std::unique_ptr<DataAssigner> make_recipe_assigner(const DdRecipe& r, const DataPoints& data,
+                                                   const Metric& metric);
 
 /// \brief Run the recipe, writing outputs to `output_dir` (empty: the recipe's); progress
 ///        lines go to `log` when given.
-RecipeRunSummary run_dd_recipe(const DdRecipe& r, const std::string& output_dir = "", std::ostream* log = nullptr);
+RecipeRunSummary run_dd_recipe(const DdRecipe& r, const std::string& output_dir = "",
+                               std::ostream* log = nullptr);
 
 }  // namespace dd
 }  // namespace grainlab

@@ -76,8 +76,8 @@ std::string convergence_csv(const std::vector<IterationRecord>& records) {
   os.precision(10);
   os << "step,iteration,changed,global_distance,relative_distance,solve_ms,search_ms\n";
   for (const auto& r : records)
-    os << r.step << "," << r.iteration << "," << r.changed << "," << r.global_distance << "," << r.relative_distance
-       << "," << r.solve_ms << "," << r.search_ms << "\n";
+    os << r.step << "," << r.iteration << "," << r.changed << "," << r.global_distance << ","
+       << r.relative_distance << "," << r.solve_ms << "," << r.search_ms << "\n";
   return os.str();
 }
 

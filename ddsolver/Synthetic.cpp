@@ -30,16 +30,17 @@ std::string vec_string(const Vec6& d) {
 
 }  // namespace
 
-MaterialDataSet elastic_grid_dataset(const Mat6& C, const std::vector<int>& components, const std::vector<double>& lo,
-                                     const std::vector<double>& hi, int n) {
+MaterialDataSet elastic_grid_dataset(const Mat6& C, const std::vector<int>& components,
+                                     const std::vector<double>& lo, const std::vector<double>& hi, int n) {
   const size_t k = components.size();
   require(k >= 1 && k <= 6, "elastic grid: 1 to 6 strain components, got ", k);
   require(lo.size() == k && hi.size() == k, "elastic grid: need one lower and upper bound per component");
   require(n >= 1, "elastic grid: points per dimension must be >= 1, got ", n);
   for (size_t i = 0; i < k; ++i) {
-    require(components[i] >= 0 && components[i] < 6, "elastic grid: Mandel component ", components[i], " outside 0..5");
-    require(std::isfinite(lo[i]) && std::isfinite(hi[i]) && hi[i] >= lo[i], "elastic grid: bad range [", lo[i], ", ",
-            hi[i], "] for component ", components[i]);
+    require(components[i] >= 0 && components[i] < 6, "elastic grid: Mandel component ", components[i],
+            " outside 0..5");
+    require(std::isfinite(lo[i]) && std::isfinite(hi[i]) && hi[i] >= lo[i], "elastic grid: bad range [",
+            lo[i], ", ", hi[i], "] for component ", components[i]);
   }
   const double total = std::pow(static_cast<double>(n), static_cast<double>(k));
   require(total <= 5e7, "elastic grid: ", n, "^", k, " points exceed the 5e7 limit");
@@ -74,11 +75,12 @@ MaterialDataSet elastic_dataset_from_strains(const Mat6& C, const std::vector<Ve
 
 void J2Parameters::validate() const {
   require(std::isfinite(young) && young > 0, "J2 parameters: Young's modulus must be positive, got ", young);
-  require(std::isfinite(poisson) && poisson > -1 && poisson < 0.5, "J2 parameters: Poisson's ratio must be in (-1, 0.5), got ",
-          poisson);
-  require(std::isfinite(yield_stress) && yield_stress > 0, "J2 parameters: yield stress must be positive, got ",
-          yield_stress);
-  require(std::isfinite(hardening) && hardening >= 0, "J2 parameters: hardening modulus must be >= 0, got ", hardening);
+  require(std::isfinite(poisson) && poisson > -1 && poisson < 0.5,
+          "J2 parameters: Poisson's ratio must be in (-1, 0.5), got ", poisson);
+  require(std::isfinite(yield_stress) && yield_stress > 0,
+          "J2 parameters: yield stress must be positive, got ", yield_stress);
+  require(std::isfinite(hardening) && hardening >= 0, "J2 parameters: hardening modulus must be >= 0, got ",
+          hardening);
 }
 
 J2MaterialPoint::J2MaterialPoint(const J2Parameters& p) : p_(p) {
@@ -139,7 +141,8 @@ std::vector<double> j2_rows(const J2Parameters& p, const std::vector<Vec6>& path
 
 std::vector<Vec6> j2_cycle_path(const J2Parameters& p, const Vec6& direction, double peak, double step) {
   require(direction.norm() > 0, "J2 cycle: zero strain direction");
-  require(peak > 0 && step > 0 && step <= peak, "J2 cycle: need 0 < step <= peak, got step ", step, ", peak ", peak);
+  require(peak > 0 && step > 0 && step <= peak, "J2 cycle: need 0 < step <= peak, got step ", step, ", peak ",
+          peak);
   const int n = static_cast<int>(std::llround(peak / step));
   require(n <= 1000000, "J2 cycle: ", n, " steps exceed the limit of 1e6");
   J2MaterialPoint mp(p);
@@ -160,18 +163,15 @@ std::vector<Vec6> j2_cycle_path(const J2Parameters& p, const Vec6& direction, do
   return path;
 }
 
-MaterialDataSet j2_cycle_dataset(const J2Parameters& p, const Vec6& direction, const std::vector<double>& peaks,
-                                 double step) {
+MaterialDataSet j2_cycle_dataset(const J2Parameters& p, const Vec6& direction,
+                                 const std::vector<double>& peaks, double step) {
   p.validate();
   require(!peaks.empty(), "J2 cycle data set: no peaks given");
   MaterialDataSet ds;
   ds.columns = j2_columns();
-  ds.provenance = {{"generator", "j2_cycles"},
-                   {"young", cat(p.young)},
-                   {"poisson", cat(p.poisson)},
-                   {"yield_stress", cat(p.yield_stress)},
-                   {"hardening", cat(p.hardening)},
-                   {"step", cat(step)}};
+  ds.provenance = {{"generator", "j2_cycles"},      {"young", cat(p.young)},
+                   {"poisson", cat(p.poisson)},     {"yield_stress", cat(p.yield_stress)},
+                   {"hardening", cat(p.hardening)}, {"step", cat(step)}};
   for (size_t i = 0; i < peaks.size(); ++i) {
     ds.add_trajectory(cat("cycle_", i), j2_rows(p, j2_cycle_path(p, direction, peaks[i], step)),
                       {{"peak", cat(peaks[i])}, {"direction", vec_string(direction)}});
@@ -179,7 +179,8 @@ MaterialDataSet j2_cycle_dataset(const J2Parameters& p, const Vec6& direction, c
   return ds;
 }
 
-void add_noise(MaterialDataSet& ds, const std::vector<std::string>& columns, double relative_sd, uint64_t seed) {
+void add_noise(MaterialDataSet& ds, const std::vector<std::string>& columns, double relative_sd,
+               uint64_t seed) {
   require(std::isfinite(relative_sd) && relative_sd >= 0, "noise: relative standard deviation must be >= 0");
   if (relative_sd == 0) return;
   std::mt19937_64 rng(seed);
@@ -190,7 +191,8 @@ void add_noise(MaterialDataSet& ds, const std::vector<std::string>& columns, dou
     double s2 = 0;
     int64_t n = 0;
     for (const auto& t : ds.trajectories)
-      for (size_t r = 0; r < t.values.size() / nc; ++r, ++n) s2 += t.values[r * nc + c] * t.values[r * nc + c];
+      for (size_t r = 0; r < t.values.size() / nc; ++r, ++n)
+        s2 += t.values[r * nc + c] * t.values[r * nc + c];
     const double sd = relative_sd * (n > 0 ? std::sqrt(s2 / n) : 0.0);
     for (auto& t : ds.trajectories)
       for (size_t r = 0; r < t.values.size() / nc; ++r) t.values[r * nc + c] += sd * normal(rng);

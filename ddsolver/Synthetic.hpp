@@ -28,10 +28,10 @@ MaterialDataSet elastic_dataset_from_strains(const Mat6& C, const std::vector<Ve
 
 /// \brief J2 plasticity with isotropic linear hardening.
 struct J2Parameters {
-  double young = 200e6;        ///< E [Pa]
-  double poisson = 0.3;        ///< nu
-  double yield_stress = 200e3; ///< initial uniaxial yield stress sigma_y [Pa]
-  double hardening = 20e6;     ///< isotropic hardening modulus H [Pa]
+  double young = 200e6;         ///< E [Pa]
+  double poisson = 0.3;         ///< nu
+  double yield_stress = 200e3;  ///< initial uniaxial yield stress sigma_y [Pa]
+  double hardening = 20e6;      ///< isotropic hardening modulus H [Pa]
   /// \brief Throws unless E > 0, -1 < nu < 0.5, sigma_y > 0, H >= 0.
   void validate() const;
 };
@@ -73,12 +73,13 @@ std::vector<Vec6> j2_cycle_path(const J2Parameters& p, const Vec6& direction, do
 
 /// \brief One trajectory per peak ("cycle_<i>"), each j2_cycle_path; attributes
 ///        "peak" and "direction".
-MaterialDataSet j2_cycle_dataset(const J2Parameters& p, const Vec6& direction, const std::vector<double>& peaks,
-                                 double step);
+MaterialDataSet j2_cycle_dataset(const J2Parameters& p, const Vec6& direction,
+                                 const std::vector<double>& peaks, double step);
 
 /// \brief Add Gaussian noise of standard deviation relative_sd x (RMS of the column over
 ///        the data set) to each named column; seeded.
-void add_noise(MaterialDataSet& ds, const std::vector<std::string>& columns, double relative_sd, uint64_t seed);
+void add_noise(MaterialDataSet& ds, const std::vector<std::string>& columns, double relative_sd,
+               uint64_t seed);
 
 }  // namespace dd
 }  // namespace grainlab

@@ -24,7 +24,8 @@ struct CandidateVisitor {
   Kokkos::View<double*, MemorySpace> rad;
   Kokkos::View<int32_t*, MemorySpace> grain_spec;
   Kokkos::View<int32_t*, MemorySpace> cell_of;
-  Kokkos::View<int32_t* [4], Kokkos::LayoutRight, MemorySpace> dims;  ///< per specimen: nx, ny, nz, first cell
+  Kokkos::View<int32_t* [4], Kokkos::LayoutRight, MemorySpace>
+      dims;  ///< per specimen: nx, ny, nz, first cell
   Kokkos::View<int32_t*, MemorySpace> cell_offset;
   Kokkos::View<int32_t*, MemorySpace> cell_grain;
   double skin;
@@ -78,7 +79,8 @@ class BroadPhase {
     if (n == 0 || ns <= 0) {
       out.first = IntView("grainlab::BroadPhase::first", 0);
       out.second = IntView("grainlab::BroadPhase::second", 0);
-      out.nodes_from_second = Kokkos::View<uint8_t*, memory_space>("grainlab::BroadPhase::nodes_from_second", 0);
+      out.nodes_from_second =
+          Kokkos::View<uint8_t*, memory_space>("grainlab::BroadPhase::nodes_from_second", 0);
       out.col_offset = IntView("grainlab::BroadPhase::col_offset", n + 1);
       out.col_pair = IntView("grainlab::BroadPhase::col_pair", 0);
       out.order = IntView("grainlab::BroadPhase::order", 0);
@@ -88,7 +90,8 @@ class BroadPhase {
     double r_max = 0.0;
     Kokkos::parallel_reduce(
         "grainlab::BroadPhase::max_radius", Kokkos::RangePolicy<ExecSpace>(0, n),
-        KOKKOS_LAMBDA(const int i, double& m) { m = radius(i) > m ? radius(i) : m; }, Kokkos::Max<double>(r_max));
+        KOKKOS_LAMBDA(const int i, double& m) { m = radius(i) > m ? radius(i) : m; },
+        Kokkos::Max<double>(r_max));
     const double cell_min = 2.0 * r_max + skin;
     Kokkos::View<double* [6], Kokkos::LayoutRight, memory_space> box("grainlab::BroadPhase::box", ns);
     Kokkos::View<int32_t*, memory_space> spec_off("grainlab::BroadPhase::specimen_offset", ns + 1);
@@ -180,9 +183,11 @@ class BroadPhase {
     // --- candidate pairs: count, scan, fill, sort rows ----------------------------------
     auto rad = radius;
     auto row = out.row_offset;
-    const CandidateVisitor<memory_space> visit{pos, rad, grain_spec, cell_of, dims, cell_offset, cell_grain, skin};
+    const CandidateVisitor<memory_space> visit{pos,  rad,         grain_spec, cell_of,
+                                               dims, cell_offset, cell_grain, skin};
     Kokkos::parallel_for(
-        "grainlab::BroadPhase::count_pairs", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(const int i) {
+        "grainlab::BroadPhase::count_pairs", Kokkos::RangePolicy<ExecSpace>(0, n),
+        KOKKOS_LAMBDA(const int i) {
           int cnt = 0;
           visit(i, [&](int) { ++cnt; });
           row(i) = cnt;
@@ -191,7 +196,8 @@ class BroadPhase {
     out.count = np;
     out.first = IntView("grainlab::BroadPhase::first", np);
     out.second = IntView("grainlab::BroadPhase::second", np);
-    out.nodes_from_second = Kokkos::View<uint8_t*, memory_space>("grainlab::BroadPhase::nodes_from_second", np);
+    out.nodes_from_second =
+        Kokkos::View<uint8_t*, memory_space>("grainlab::BroadPhase::nodes_from_second", np);
     auto first = out.first;
     auto second = out.second;
     auto flip = out.nodes_from_second;
@@ -257,7 +263,10 @@ class BroadPhase {
       int lo = 0, hi = nw - 1;  // last wall with flat(w) <= k
       while (lo < hi) {
         const int mid = (lo + hi + 1) / 2;
-        if (flat_d(mid) <= k) lo = mid; else hi = mid - 1;
+        if (flat_d(mid) <= k)
+          lo = mid;
+        else
+          hi = mid - 1;
       }
       w = lo;
       g = wall_first_grain(w) + static_cast<int>(k - flat_d(w));
@@ -270,7 +279,8 @@ class BroadPhase {
     int32_t np = 0;
     if (n_flat > 0) {
       Kokkos::parallel_reduce(
-          "grainlab::BroadPhase::count_wall_pairs", Kokkos::RangePolicy<ExecSpace, Kokkos::IndexType<int64_t>>(0, n_flat),
+          "grainlab::BroadPhase::count_wall_pairs",
+          Kokkos::RangePolicy<ExecSpace, Kokkos::IndexType<int64_t>>(0, n_flat),
           KOKKOS_LAMBDA(const int64_t k, int32_t& c) {
             int w, g;
             locate(k, w, g);
@@ -285,7 +295,8 @@ class BroadPhase {
     auto og = out.grain;
     if (n_flat > 0) {
       Kokkos::parallel_scan(
-          "grainlab::BroadPhase::fill_wall_pairs", Kokkos::RangePolicy<ExecSpace, Kokkos::IndexType<int64_t>>(0, n_flat),
+          "grainlab::BroadPhase::fill_wall_pairs",
+          Kokkos::RangePolicy<ExecSpace, Kokkos::IndexType<int64_t>>(0, n_flat),
           KOKKOS_LAMBDA(const int64_t k, int32_t& partial, const bool final) {
             int w, g;
             locate(k, w, g);

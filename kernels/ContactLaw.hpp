@@ -21,9 +21,9 @@ namespace grainlab {
 
 /// \brief What a law returns for one contacting node.
 struct NodeContactResult {
-  Vec3 force;                ///< elastic + frictional force on the node-supplying grain [N]
-  double normal_stiffness;   ///< d|f_n|/d(penetration) of this node [N/m] (weights the damping)
-  double elastic_energy;     ///< energy stored in the node's springs after the update [J] (Eq. 4.25)
+  Vec3 force;                   ///< elastic + frictional force on the node-supplying grain [N]
+  double normal_stiffness;      ///< d|f_n|/d(penetration) of this node [N/m] (weights the damping)
+  double elastic_energy;        ///< energy stored in the node's springs after the update [J] (Eq. 4.25)
   double friction_dissipation;  ///< energy dissipated by Coulomb slip during this update [J] (Eq. 4.24)
 };
 
@@ -59,7 +59,8 @@ struct HookeanCoulomb {
   /// \param v_rel velocity of the node-grain material point minus the other's [m/s]
   /// \param dt time over which v_rel acts [s] (0 for a force evaluation without motion)
   KOKKOS_INLINE_FUNCTION static NodeContactResult node(const Params& p, double delta, const Vec3& grad,
-                                                       const Vec3& n, const Vec3& v_rel, double dt, Vec3& shear) {
+                                                       const Vec3& n, const Vec3& v_rel, double dt,
+                                                       Vec3& shear) {
     NodeContactResult r;
     const Vec3 fn = (p.kn * delta) * grad;
     const double fn_mag = p.kn * delta * norm(grad);
@@ -98,7 +99,8 @@ struct HookeanCoulomb {
 
   /// \brief Factor F of the pair's viscous force -F k_node (v_rel . n) n per node:
   ///        F = 2 zeta sqrt(m_eff / K), K = sum of the nodes' normal stiffness.
-  KOKKOS_INLINE_FUNCTION static double pair_damping_factor(const Params& p, double m_eff, double stiffness_sum) {
+  KOKKOS_INLINE_FUNCTION static double pair_damping_factor(const Params& p, double m_eff,
+                                                           double stiffness_sum) {
     if (!(stiffness_sum > 0.0) || p.damping_ratio == 0.0) return 0.0;
     return 2.0 * p.damping_ratio * kmath::sqrt(m_eff / stiffness_sum);
   }

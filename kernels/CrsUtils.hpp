@@ -55,14 +55,16 @@ void sort_rows(const OffsetView& offset, const ValueView& values, int n_rows) {
 /// e.g. grains per cell): counts and fill with atomics, then each row sorted.
 template <class ExecSpace, class MemorySpace>
 void transpose_keys(const Kokkos::View<int32_t*, MemorySpace>& key, int n_entries, int n_keys,
-                    Kokkos::View<int32_t*, MemorySpace>& offset, Kokkos::View<int32_t*, MemorySpace>& entries) {
+                    Kokkos::View<int32_t*, MemorySpace>& offset,
+                    Kokkos::View<int32_t*, MemorySpace>& entries) {
   offset = Kokkos::View<int32_t*, MemorySpace>("grainlab::Crs::offset", n_keys + 1);
   auto off = offset;
   auto k = key;
   constexpr int chunks = 64;
   if (int64_t(n_keys) * chunks <= (int64_t(1) << 20)) {
     const int len = (n_entries + chunks - 1) / chunks;
-    Kokkos::View<int32_t**, Kokkos::LayoutRight, MemorySpace> base("grainlab::Crs::chunk_base", chunks, n_keys);
+    Kokkos::View<int32_t**, Kokkos::LayoutRight, MemorySpace> base("grainlab::Crs::chunk_base", chunks,
+                                                                   n_keys);
     Kokkos::parallel_for(
         "grainlab::Crs::chunk_count", Kokkos::RangePolicy<ExecSpace>(0, chunks), KOKKOS_LAMBDA(const int c) {
           const int e1 = (c + 1) * len < n_entries ? (c + 1) * len : n_entries;

@@ -38,19 +38,19 @@ constexpr int kCoarseBlock = 4;
 template <class MemorySpace>
 struct DeviceMorphology {
   using memory_space = MemorySpace;
-  Kokkos::View<float*, MemorySpace> phi;              ///< concatenated grids [m]
-  Kokkos::View<LevelSetHeader*, MemorySpace> grid;    ///< one header per morphology
-  Kokkos::View<float* [3], MemorySpace> node;         ///< body-frame node positions [m]
-  Kokkos::View<int32_t*, MemorySpace> node_offset;    ///< size n_morph + 1
-  Kokkos::View<float* [3], MemorySpace> cluster_center;  ///< body frame [m]
-  Kokkos::View<float*, MemorySpace> cluster_radius;      ///< [m], rounded up
+  Kokkos::View<float*, MemorySpace> phi;                    ///< concatenated grids [m]
+  Kokkos::View<LevelSetHeader*, MemorySpace> grid;          ///< one header per morphology
+  Kokkos::View<float* [3], MemorySpace> node;               ///< body-frame node positions [m]
+  Kokkos::View<int32_t*, MemorySpace> node_offset;          ///< size n_morph + 1
+  Kokkos::View<float* [3], MemorySpace> cluster_center;     ///< body frame [m]
+  Kokkos::View<float*, MemorySpace> cluster_radius;         ///< [m], rounded up
   Kokkos::View<int32_t*, MemorySpace> cluster_node_offset;  ///< size n_clusters + 1 (global node index)
   Kokkos::View<int32_t*, MemorySpace> cluster_offset;       ///< size n_morph + 1
-  Kokkos::View<double*, MemorySpace> volume;           ///< [m^3]
-  Kokkos::View<double* [3], MemorySpace> inertia;      ///< principal moments per unit density [m^5]
+  Kokkos::View<double*, MemorySpace> volume;                ///< [m^3]
+  Kokkos::View<double* [3], MemorySpace> inertia;           ///< principal moments per unit density [m^5]
   Kokkos::View<double*, MemorySpace> bounding_radius;  ///< max distance of the surface from the centroid [m]
   Kokkos::View<MorphologyCull*, MemorySpace> cull;     ///< box and coarse-grid header per morphology
-  Kokkos::View<float*, MemorySpace> coarse_min;         ///< concatenated coarse grids (block minima) [m]
+  Kokkos::View<float*, MemorySpace> coarse_min;        ///< concatenated coarse grids (block minima) [m]
 
   /// \brief True when body-frame point y is certainly outside morphology m's grain
   ///        (outside its box or in a coarse block whose minimum is positive).
@@ -59,12 +59,14 @@ struct DeviceMorphology {
     if (x < c.box_lo[0] || y < c.box_lo[1] || z < c.box_lo[2] || x > c.box_hi[0] || y > c.box_hi[1] ||
         z > c.box_hi[2])
       return true;
-    const double fx = (x - g.origin[0]) * g.inv_h, fy = (y - g.origin[1]) * g.inv_h, fz = (z - g.origin[2]) * g.inv_h;
+    const double fx = (x - g.origin[0]) * g.inv_h, fy = (y - g.origin[1]) * g.inv_h,
+                 fz = (z - g.origin[2]) * g.inv_h;
     if (!(fx >= 0.0 && fy >= 0.0 && fz >= 0.0)) return true;
     const int bx = static_cast<int>(fx) / kCoarseBlock, by = static_cast<int>(fy) / kCoarseBlock,
               bz = static_cast<int>(fz) / kCoarseBlock;
     if (bx >= c.coarse_dims[0] || by >= c.coarse_dims[1] || bz >= c.coarse_dims[2]) return true;
-    return coarse_min(c.coarse_offset + bx + int64_t(c.coarse_dims[0]) * (by + int64_t(c.coarse_dims[1]) * bz)) > 0.0f;
+    return coarse_min(c.coarse_offset + bx +
+                      int64_t(c.coarse_dims[0]) * (by + int64_t(c.coarse_dims[1]) * bz)) > 0.0f;
   }
 
   /// \brief Number of morphologies.

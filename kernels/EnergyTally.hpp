@@ -24,30 +24,33 @@ struct SpecimenEnergySums {
   double boundary_power;   ///< current power of walls and fixed grains on the specimen [W]
 
   KOKKOS_INLINE_FUNCTION SpecimenEnergySums()
-      : kinetic_translational(0), kinetic_rotational(0), elastic(0), friction(0), contact_damping(0),
-        global_damping(0), work_body(0), work_boundary(0), boundary_power(0) {}
+      : kinetic_translational(0),
+        kinetic_rotational(0),
+        elastic(0),
+        friction(0),
+        contact_damping(0),
+        global_damping(0),
+        work_body(0),
+        work_boundary(0),
+        boundary_power(0) {}
   KOKKOS_INLINE_FUNCTION SpecimenEnergySums& operator+=(const SpecimenEnergySums& o) {
-    kinetic_translational += o.kinetic_translational;
-    kinetic_rotational += o.kinetic_rotational;
-    elastic += o.elastic;
-    friction += o.friction;
-    contact_damping += o.contact_damping;
-    global_damping += o.global_damping;
-    work_body += o.work_body;
-    work_boundary += o.work_boundary;
-    boundary_power += o.boundary_power;
+    add_into(*this, o);
     return *this;
   }
-  KOKKOS_INLINE_FUNCTION void operator+=(const volatile SpecimenEnergySums& o) volatile {
-    kinetic_translational += o.kinetic_translational;
-    kinetic_rotational += o.kinetic_rotational;
-    elastic += o.elastic;
-    friction += o.friction;
-    contact_damping += o.contact_damping;
-    global_damping += o.global_damping;
-    work_body += o.work_body;
-    work_boundary += o.work_boundary;
-    boundary_power += o.boundary_power;
+  /// Kokkos 3.4 reductions join through volatile references.
+  KOKKOS_INLINE_FUNCTION void operator+=(const volatile SpecimenEnergySums& o) volatile { add_into(*this, o); }
+  /// \brief a += o term by term (shared by the plain and the volatile join).
+  template <class A, class B>
+  KOKKOS_INLINE_FUNCTION static void add_into(A& a, const B& o) {
+    a.kinetic_translational += o.kinetic_translational;
+    a.kinetic_rotational += o.kinetic_rotational;
+    a.elastic += o.elastic;
+    a.friction += o.friction;
+    a.contact_damping += o.contact_damping;
+    a.global_damping += o.global_damping;
+    a.work_body += o.work_body;
+    a.work_boundary += o.work_boundary;
+    a.boundary_power += o.boundary_power;
   }
 };
 
@@ -57,7 +60,9 @@ namespace Kokkos {
 /// \brief Identity of the sum reduction over SpecimenEnergySums.
 template <>
 struct reduction_identity<grainlab::SpecimenEnergySums> {
-  KOKKOS_FORCEINLINE_FUNCTION static grainlab::SpecimenEnergySums sum() { return grainlab::SpecimenEnergySums(); }
+  KOKKOS_FORCEINLINE_FUNCTION static grainlab::SpecimenEnergySums sum() {
+    return grainlab::SpecimenEnergySums();
+  }
 };
 }  // namespace Kokkos
 
@@ -74,13 +79,11 @@ struct EnergyTally {
   /// \brief Energies of every specimen.
   /// \param specimen_offset specimen s owns grains [offset(s), offset(s+1))
   /// \param wall_specimen_offset specimen s owns walls [offset(s), offset(s+1))
-  static std::vector<SpecimenEnergySums> specimens(const GrainState<memory_space>& s,
-                                                   const Kokkos::View<int32_t*, memory_space>& specimen_offset,
-                                                   const Kokkos::View<int32_t*, memory_space>& wall_specimen_offset,
-                                                   const PairList<memory_space>& pairs,
-                                                   const PairResults<memory_space>& pr,
-                                                   const WallPairList<memory_space>& wpairs,
-                                                   const PairResults<memory_space>& wr) {
+  static std::vector<SpecimenEnergySums> specimens(
+      const GrainState<memory_space>& s, const Kokkos::View<int32_t*, memory_space>& specimen_offset,
+      const Kokkos::View<int32_t*, memory_space>& wall_specimen_offset, const PairList<memory_space>& pairs,
+      const PairResults<memory_space>& pr, const WallPairList<memory_space>& wpairs,
+      const PairResults<memory_space>& wr) {
     const int ns = static_cast<int>(specimen_offset.extent(0)) - 1;
     Kokkos::View<SpecimenEnergySums*, memory_space> out("grainlab::EnergyTally::out", ns);
     auto st = s;
@@ -101,26 +104,28 @@ struct EnergyTally {
               Kokkos::TeamThreadRange(team, so(sp), so(sp + 1)),
               [&](const int g, SpecimenEnergySums& acc) {
                 const double m = st.mass(g);
-                acc.kinetic_translational += 0.5 * m *
-                                             (st.velocity(g, 0) * st.velocity(g, 0) +
-                                              st.velocity(g, 1) * st.velocity(g, 1) +
-                                              st.velocity(g, 2) * st.velocity(g, 2));
-                const Quat q{st.orientation(g, 0), st.orientation(g, 1), st.orientation(g, 2), st.orientation(g, 3)};
-                const Vec3 wb =
-                    rotate_inverse(q, Vec3{st.angular_velocity(g, 0), st.angular_velocity(g, 1), st.angular_velocity(g, 2)});
+                acc.kinetic_translational +=
+                    0.5 * m *
+                    (st.velocity(g, 0) * st.velocity(g, 0) + st.velocity(g, 1) * st.velocity(g, 1) +
+                     st.velocity(g, 2) * st.velocity(g, 2));
+                const Quat q{st.orientation(g, 0), st.orientation(g, 1), st.orientation(g, 2),
+                             st.orientation(g, 3)};
+                const Vec3 wb = rotate_inverse(
+                    q, Vec3{st.angular_velocity(g, 0), st.angular_velocity(g, 1), st.angular_velocity(g, 2)});
                 acc.kinetic_rotational +=
-                    0.5 * (st.inertia(g, 0) * wb.x * wb.x + st.inertia(g, 1) * wb.y * wb.y + st.inertia(g, 2) * wb.z * wb.z);
+                    0.5 * (st.inertia(g, 0) * wb.x * wb.x + st.inertia(g, 1) * wb.y * wb.y +
+                           st.inertia(g, 2) * wb.z * wb.z);
                 acc.friction += st.dissipated_friction(g);
                 acc.contact_damping += st.dissipated_contact_damping(g);
                 acc.global_damping += st.dissipated_global_damping(g);
                 acc.work_body += st.work_body(g);
                 acc.work_boundary += st.work_boundary(g);
                 if (st.flags(g) & kGrainFixed)
-                  acc.boundary_power -= st.force(g, 0) * st.velocity(g, 0) + st.force(g, 1) * st.velocity(g, 1) +
-                                        st.force(g, 2) * st.velocity(g, 2) +
-                                        st.torque(g, 0) * st.angular_velocity(g, 0) +
-                                        st.torque(g, 1) * st.angular_velocity(g, 1) +
-                                        st.torque(g, 2) * st.angular_velocity(g, 2);
+                  acc.boundary_power -=
+                      st.force(g, 0) * st.velocity(g, 0) + st.force(g, 1) * st.velocity(g, 1) +
+                      st.force(g, 2) * st.velocity(g, 2) + st.torque(g, 0) * st.angular_velocity(g, 0) +
+                      st.torque(g, 1) * st.angular_velocity(g, 1) +
+                      st.torque(g, 2) * st.angular_velocity(g, 2);
               },
               e);
           double el = 0.0;
@@ -155,11 +160,13 @@ struct EnergyTally {
                                        const PairResults<memory_space>& wr) {
     std::vector<Vec3> v(n_walls, Vec3{0.0, 0.0, 0.0});
     if (n_walls == 0 || wpairs.count == 0) return v;
-    Kokkos::View<double* [3], Kokkos::LayoutRight, memory_space> out("grainlab::EnergyTally::wall_force", n_walls);
+    Kokkos::View<double* [3], Kokkos::LayoutRight, memory_space> out("grainlab::EnergyTally::wall_force",
+                                                                     n_walls);
     auto woff = wpairs.wall_offset;
     auto wf = wr.force;
     Kokkos::parallel_for(
-        "grainlab::EnergyTally::wall_forces", Kokkos::RangePolicy<ExecSpace>(0, n_walls), KOKKOS_LAMBDA(const int w) {
+        "grainlab::EnergyTally::wall_forces", Kokkos::RangePolicy<ExecSpace>(0, n_walls),
+        KOKKOS_LAMBDA(const int w) {
           double f[3] = {0.0, 0.0, 0.0};
           for (int p = woff(w); p < woff(w + 1); ++p)
             for (int d = 0; d < 3; ++d) f[d] -= wf(p, d);

@@ -30,23 +30,23 @@ struct GrainState {
   using IntView = Kokkos::View<int32_t*, MemorySpace>;
   using FlagView = Kokkos::View<uint32_t*, MemorySpace>;
 
-  Vec3View position;          ///< centroid [m]
-  Vec4View orientation;       ///< unit quaternion (w, x, y, z)
-  Vec3View velocity;          ///< [m/s]
-  Vec3View angular_velocity;  ///< world frame [rad/s]
-  Vec3View force;             ///< contact + wall force [N]
-  Vec3View torque;            ///< contact + wall torque about the centroid, world frame [N m]
-  IntView morphology;         ///< index into the morphology library
-  IntView material;           ///< index into the material table
-  IntView specimen;           ///< which specimen of the batch
-  FlagView flags;             ///< GrainFlags bits
-  ScalarView mass;            ///< [kg] (density x volume, derived)
-  Vec3View inertia;           ///< principal moments [kg m^2] (derived)
-  Vec3View position_at_build; ///< position when the candidate-pair list was last built [m]
+  Vec3View position;           ///< centroid [m]
+  Vec4View orientation;        ///< unit quaternion (w, x, y, z)
+  Vec3View velocity;           ///< [m/s]
+  Vec3View angular_velocity;   ///< world frame [rad/s]
+  Vec3View force;              ///< contact + wall force [N]
+  Vec3View torque;             ///< contact + wall torque about the centroid, world frame [N m]
+  IntView morphology;          ///< index into the morphology library
+  IntView material;            ///< index into the material table
+  IntView specimen;            ///< which specimen of the batch
+  FlagView flags;              ///< GrainFlags bits
+  ScalarView mass;             ///< [kg] (density x volume, derived)
+  Vec3View inertia;            ///< principal moments [kg m^2] (derived)
+  Vec3View position_at_build;  ///< position when the candidate-pair list was last built [m]
   // Cumulative energy tallies of this grain [J].
-  ScalarView work_body;        ///< work of body forces (gravity)
-  ScalarView work_boundary;    ///< work done on the grain by walls and fixed grains
-  ScalarView dissipated_friction;  ///< share of frictional (Coulomb slip) dissipation
+  ScalarView work_body;                   ///< work of body forces (gravity)
+  ScalarView work_boundary;               ///< work done on the grain by walls and fixed grains
+  ScalarView dissipated_friction;         ///< share of frictional (Coulomb slip) dissipation
   ScalarView dissipated_contact_damping;  ///< share of viscous contact damping dissipation
   ScalarView dissipated_global_damping;   ///< background (global) damping dissipation
 

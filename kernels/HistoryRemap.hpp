@@ -27,7 +27,10 @@ struct HistoryRemap {
       const int mid = (lo + hi) / 2;
       const int v = values(mid);
       if (v == key) return mid;
-      if (v < key) lo = mid + 1; else hi = mid - 1;
+      if (v < key)
+        lo = mid + 1;
+      else
+        hi = mid - 1;
     }
     return -1;
   }
@@ -52,22 +55,10 @@ struct HistoryRemap {
   template <class Capacity>
   static ContactHistory<memory_space> grain_pairs(const PairList<memory_space>& old_list,
                                                   const ContactHistory<memory_space>& old_hist,
-                                                  const PairList<memory_space>& new_list, const Capacity& capacity) {
-    IntView old_index("grainlab::HistoryRemap::old_index", new_list.count);
-    if (new_list.count > 0 && old_list.count > 0) {
-      auto orow = old_list.row_offset;
-      auto osec = old_list.second;
-      auto nfirst = new_list.first;
-      auto nsec = new_list.second;
-      Kokkos::parallel_for(
-          "grainlab::HistoryRemap::grain_pairs", Kokkos::RangePolicy<ExecSpace>(0, new_list.count),
-          KOKKOS_LAMBDA(const int p) {
-            const int i = nfirst(p);
-            old_index(p) = find_sorted(osec, orow(i), orow(i + 1), nsec(p));
-          });
-    } else {
-      Kokkos::deep_copy(old_index, -1);
-    }
+                                                  const PairList<memory_space>& new_list,
+                                                  const Capacity& capacity) {
+    const IntView old_index = match_rows("grainlab::HistoryRemap::grain_pairs", new_list.count, new_list.first,
+                                         new_list.second, old_list.count, old_list.row_offset, old_list.second);
     return carry(new_list.count, old_hist, old_index, capacity);
   }
 
@@ -75,23 +66,29 @@ struct HistoryRemap {
   template <class Capacity>
   static ContactHistory<memory_space> wall_pairs(const WallPairList<memory_space>& old_list,
                                                  const ContactHistory<memory_space>& old_hist,
-                                                 const WallPairList<memory_space>& new_list, const Capacity& capacity) {
-    IntView old_index("grainlab::HistoryRemap::old_index", new_list.count);
-    if (new_list.count > 0 && old_list.count > 0) {
-      auto ooff = old_list.wall_offset;
-      auto ograin = old_list.grain;
-      auto nwall = new_list.wall;
-      auto ngrain = new_list.grain;
+                                                 const WallPairList<memory_space>& new_list,
+                                                 const Capacity& capacity) {
+    const IntView old_index = match_rows("grainlab::HistoryRemap::wall_pairs", new_list.count, new_list.wall,
+                                         new_list.grain, old_list.count, old_list.wall_offset, old_list.grain);
+    return carry(new_list.count, old_hist, old_index, capacity);
+  }
+
+  /// \brief For each new pair p = (row(p), col(p)), the index of the same pair in an old
+  ///        CRS list (old row r holds the ascending columns old_col[old_offset(r) ..
+  ///        old_offset(r+1))), or -1 when the old list does not have it.
+  static IntView match_rows(const char* label, const int n_new, const IntView& row, const IntView& col,
+                            const int n_old, const IntView& old_offset, const IntView& old_col) {
+    IntView old_index("grainlab::HistoryRemap::old_index", n_new);
+    if (n_new > 0 && n_old > 0) {
       Kokkos::parallel_for(
-          "grainlab::HistoryRemap::wall_pairs", Kokkos::RangePolicy<ExecSpace>(0, new_list.count),
-          KOKKOS_LAMBDA(const int p) {
-            const int w = nwall(p);
-            old_index(p) = find_sorted(ograin, ooff(w), ooff(w + 1), ngrain(p));
+          label, Kokkos::RangePolicy<ExecSpace>(0, n_new), KOKKOS_LAMBDA(const int p) {
+            const int r = row(p);
+            old_index(p) = find_sorted(old_col, old_offset(r), old_offset(r + 1), col(p));
           });
     } else {
       Kokkos::deep_copy(old_index, -1);
     }
-    return carry(new_list.count, old_hist, old_index, capacity);
+    return old_index;
   }
 
   /// \brief The same pairs with per-pair capacities max(old, 2 x asked) where a pair
@@ -100,12 +97,14 @@ struct HistoryRemap {
                                             const Kokkos::View<int32_t*, memory_space>& asked) {
     auto hoff = h.offset;
     auto a = asked;
-    auto off = layout(h.size(), KOKKOS_LAMBDA(const int p) {
-      const int c = static_cast<int>(hoff(p + 1) - hoff(p));
-      return a(p) > c ? 2 * a(p) : c;
-    });
+    auto off = layout(
+        h.size(), KOKKOS_LAMBDA(const int p) {
+          const int c = static_cast<int>(hoff(p + 1) - hoff(p));
+          return a(p) > c ? 2 * a(p) : c;
+        });
     ContactHistory<memory_space> out(off);
-    copy_slots("grainlab::HistoryRemap::widen", h, out, KOKKOS_LAMBDA(const int p) { return p; });
+    copy_slots(
+        "grainlab::HistoryRemap::widen", h, out, KOKKOS_LAMBDA(const int p) { return p; });
     return out;
   }
 
@@ -114,22 +113,24 @@ struct HistoryRemap {
 
   /// \brief History of n pairs whose old index is old_index(p) (-1: new pair).
   template <class Capacity>
-  static ContactHistory<memory_space> carry(int n, const ContactHistory<memory_space>& from, const IntView& old_index,
-                                            const Capacity& capacity) {
+  static ContactHistory<memory_space> carry(int n, const ContactHistory<memory_space>& from,
+                                            const IntView& old_index, const Capacity& capacity) {
     auto fc = from.count;
     auto foff = from.offset;
     auto oi = old_index;
-    auto off = layout(n, KOKKOS_LAMBDA(const int p) {
-      const int q = oi(p);
-      int c = 0;
-      if (q >= 0) {
-        const int cap = static_cast<int>(foff(q + 1) - foff(q));
-        c = fc(q) < cap ? fc(q) : cap;
-      }
-      return capacity(p, c);
-    });
+    auto off = layout(
+        n, KOKKOS_LAMBDA(const int p) {
+          const int q = oi(p);
+          int c = 0;
+          if (q >= 0) {
+            const int cap = static_cast<int>(foff(q + 1) - foff(q));
+            c = fc(q) < cap ? fc(q) : cap;
+          }
+          return capacity(p, c);
+        });
     ContactHistory<memory_space> out(off);
-    copy_slots("grainlab::HistoryRemap::carry", from, out, KOKKOS_LAMBDA(const int p) { return oi(p); });
+    copy_slots(
+        "grainlab::HistoryRemap::carry", from, out, KOKKOS_LAMBDA(const int p) { return oi(p); });
     return out;
   }
 
@@ -154,7 +155,8 @@ struct HistoryRemap {
             tc(p) = 0;
             return;
           }
-          const int fcap = static_cast<int>(foff(q + 1) - foff(q)), tcap = static_cast<int>(toff(p + 1) - toff(p));
+          const int fcap = static_cast<int>(foff(q + 1) - foff(q)),
+                    tcap = static_cast<int>(toff(p + 1) - toff(p));
           int c = fc(q) < fcap ? fc(q) : fcap;
           c = c < tcap ? c : tcap;
           tc(p) = c;

@@ -20,7 +20,8 @@ namespace grainlab {
 template <class MemorySpace>
 struct SpecimenLoads {
   Kokkos::View<double* [3], Kokkos::LayoutRight, MemorySpace> gravity;  ///< [m/s^2]
-  Kokkos::View<double*, MemorySpace> global_damping;  ///< gamma [1/s]: dv/dt = ... - gamma v, d(pi)/dt = ... - gamma pi
+  Kokkos::View<double*, MemorySpace>
+      global_damping;  ///< gamma [1/s]: dv/dt = ... - gamma v, d(pi)/dt = ... - gamma pi
 };
 
 /// \brief Half kick of one free grain: translational and body-frame angular momentum
@@ -30,8 +31,10 @@ struct SpecimenLoads {
 ///        the work of the forces over the drift to second order in gamma dt, and the
 ///        energy the damping removes is its exact dissipation.
 struct HalfKick {
-  KOKKOS_INLINE_FUNCTION static double kinetic(double mass, const Vec3& inertia, const Vec3& v, const Vec3& pi) {
-    return 0.5 * mass * norm2(v) + 0.5 * (pi.x * pi.x / inertia.x + pi.y * pi.y / inertia.y + pi.z * pi.z / inertia.z);
+  KOKKOS_INLINE_FUNCTION static double kinetic(double mass, const Vec3& inertia, const Vec3& v,
+                                               const Vec3& pi) {
+    return 0.5 * mass * norm2(v) +
+           0.5 * (pi.x * pi.x / inertia.x + pi.y * pi.y / inertia.y + pi.z * pi.z / inertia.z);
   }
   /// \brief Damping over time t; returns the kinetic energy removed.
   KOKKOS_INLINE_FUNCTION static double damp(double t, double gamma, double mass, const Vec3& inertia, Vec3& v,
@@ -65,7 +68,8 @@ struct VerletNoSquish {
 
   /// \brief Half kick, drift, free rotation. Returns the largest squared displacement of
   ///        any grain since the candidate lists were built.
-  static double first_half(const GrainState<memory_space>& s, const SpecimenLoads<memory_space>& loads, double dt) {
+  static double first_half(const GrainState<memory_space>& s, const SpecimenLoads<memory_space>& loads,
+                           double dt) {
     const int n = s.size();
     double max_d2 = 0.0;
     if (n == 0) return 0.0;
@@ -92,7 +96,8 @@ struct VerletNoSquish {
             Mat3 R = rotation_matrix(q);
             const Vec3 wb = transpose_times(R, om);
             Vec3 pi{I.x * wb.x, I.y * wb.y, I.z * wb.z};
-            st.dissipated_global_damping(g) += HalfKick::apply(0.5 * dt, m, I, R, F, T, gv, gam(sp), true, v, pi);
+            st.dissipated_global_damping(g) +=
+                HalfKick::apply(0.5 * dt, m, I, R, F, T, gv, gam(sp), true, v, pi);
             const Vec3 dx = dt * v;
             x += dx;
             st.work_body(g) += m * dot(gv, dx);
@@ -123,8 +128,8 @@ struct VerletNoSquish {
   ///        second half kick.
   static void second_half(const GrainState<memory_space>& s, const SpecimenLoads<memory_space>& loads,
                           const PairList<memory_space>& pairs, const PairResults<memory_space>& pr,
-                          const WallPairList<memory_space>& wpairs, const PairResults<memory_space>& wr, double dt,
-                          bool kick) {
+                          const WallPairList<memory_space>& wpairs, const PairResults<memory_space>& wr,
+                          double dt, bool kick) {
     const int n = s.size();
     if (n == 0) return;
     auto st = s;
@@ -149,7 +154,8 @@ struct VerletNoSquish {
     const bool have_walls = wpairs.count > 0;
     constexpr bool gather = !Traits::use_atomics;
     Kokkos::parallel_for(
-        "grainlab::Integrator::second_half", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(const int g) {
+        "grainlab::Integrator::second_half", Kokkos::RangePolicy<ExecSpace>(0, n),
+        KOKKOS_LAMBDA(const int g) {
           Vec3 F{0.0, 0.0, 0.0}, T{0.0, 0.0, 0.0};
           if (gather) {
             double fric = 0.0, damp = 0.0, work = 0.0;
@@ -202,12 +208,14 @@ struct VerletNoSquish {
           const int sp = st.specimen(g);
           const Vec3 gv{grav(sp, 0), grav(sp, 1), grav(sp, 2)};
           const Vec3 I{st.inertia(g, 0), st.inertia(g, 1), st.inertia(g, 2)};
-          const Quat q{st.orientation(g, 0), st.orientation(g, 1), st.orientation(g, 2), st.orientation(g, 3)};
+          const Quat q{st.orientation(g, 0), st.orientation(g, 1), st.orientation(g, 2),
+                       st.orientation(g, 3)};
           const Mat3 R = rotation_matrix(q);
           Vec3 v = v0;
           const Vec3 wb = transpose_times(R, om0);
           Vec3 pi{I.x * wb.x, I.y * wb.y, I.z * wb.z};
-          st.dissipated_global_damping(g) += HalfKick::apply(0.5 * dt, st.mass(g), I, R, F, T, gv, gam(sp), false, v, pi);
+          st.dissipated_global_damping(g) +=
+              HalfKick::apply(0.5 * dt, st.mass(g), I, R, F, T, gv, gam(sp), false, v, pi);
           const Vec3 om = R * Vec3{pi.x / I.x, pi.y / I.y, pi.z / I.z};
           st.velocity(g, 0) = v.x;
           st.velocity(g, 1) = v.y;

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <Kokkos_Core.hpp>
-
 #include <string>
 #include <type_traits>
 
@@ -15,29 +14,29 @@ static_assert(KOKKOS_VERSION >= 30400, "grainlab needs Kokkos 3.4 or newer");
 namespace grainlab {
 namespace kmath {
 #if KOKKOS_VERSION >= 40000
-using Kokkos::sqrt;
-using Kokkos::cbrt;
-using Kokkos::fabs;
-using Kokkos::floor;
-using Kokkos::exp;
-using Kokkos::sin;
-using Kokkos::cos;
 using Kokkos::acos;
 using Kokkos::atan2;
-using Kokkos::fmin;
+using Kokkos::cbrt;
+using Kokkos::cos;
+using Kokkos::exp;
+using Kokkos::fabs;
+using Kokkos::floor;
 using Kokkos::fmax;
+using Kokkos::fmin;
+using Kokkos::sin;
+using Kokkos::sqrt;
 #else
-using Kokkos::Experimental::sqrt;
-using Kokkos::Experimental::cbrt;
-using Kokkos::Experimental::fabs;
-using Kokkos::Experimental::floor;
-using Kokkos::Experimental::exp;
-using Kokkos::Experimental::sin;
-using Kokkos::Experimental::cos;
 using Kokkos::Experimental::acos;
 using Kokkos::Experimental::atan2;
-using Kokkos::Experimental::fmin;
+using Kokkos::Experimental::cbrt;
+using Kokkos::Experimental::cos;
+using Kokkos::Experimental::exp;
+using Kokkos::Experimental::fabs;
+using Kokkos::Experimental::floor;
 using Kokkos::Experimental::fmax;
+using Kokkos::Experimental::fmin;
+using Kokkos::Experimental::sin;
+using Kokkos::Experimental::sqrt;
 #endif
 }  // namespace kmath
 
@@ -66,8 +65,7 @@ struct IsDeviceBackend<Kokkos::Cuda> : std::true_type {};
 /// \brief Kokkos version as "major.minor.patch".
 inline std::string kokkos_version_string() {
   const int v = KOKKOS_VERSION;
-  return std::to_string(v / 10000) + "." + std::to_string((v / 100) % 100) + "." +
-         std::to_string(v % 100);
+  return std::to_string(v / 10000) + "." + std::to_string((v / 100) % 100) + "." + std::to_string(v % 100);
 }
 
 /// \brief Names of the Kokkos backends compiled into this build.

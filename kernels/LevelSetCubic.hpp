@@ -41,7 +41,8 @@ struct LevelSetCubic {
     const double fx = (x - g.origin[0]) * g.inv_h;
     const double fy = (y - g.origin[1]) * g.inv_h;
     const double fz = (z - g.origin[2]) * g.inv_h;
-    if (!(fx >= 1.0 && fy >= 1.0 && fz >= 1.0 && fx < g.dims[0] - 2 && fy < g.dims[1] - 2 && fz < g.dims[2] - 2))
+    if (!(fx >= 1.0 && fy >= 1.0 && fz >= 1.0 && fx < g.dims[0] - 2 && fy < g.dims[1] - 2 &&
+          fz < g.dims[2] - 2))
       return false;
     const int i = static_cast<int>(fx), j = static_cast<int>(fy), k = static_cast<int>(fz);
     double wx[4], wy[4], wz[4], dwx[4], dwy[4], dwz[4];

@@ -12,16 +12,16 @@ namespace grainlab {
 ///        values are x-fastest starting at `offset`.
 struct LevelSetHeader {
   double origin[3];
-  double inv_h;   ///< 1 / spacing
-  double h;       ///< spacing
+  double inv_h;  ///< 1 / spacing
+  double h;      ///< spacing
   int dims[3];
-  int64_t offset; ///< first value in the concatenated grid array
+  int64_t offset;  ///< first value in the concatenated grid array
 };
 
 /// \brief Result of a level-set probe.
 struct LevelSetSample {
-  double value;     ///< interpolated signed distance [m]
-  double grad[3];   ///< interpolated gradient (not normalised)
+  double value;    ///< interpolated signed distance [m]
+  double grad[3];  ///< interpolated gradient (not normalised)
 };
 
 /// \brief How probe() computes the gradient.
@@ -76,8 +76,8 @@ struct LevelSetInterp {
     const double c01 = c001 + tx * (c101 - c001), c11 = c011 + tx * (c111 - c011);
     const double c0 = c00 + ty * (c10 - c00), c1 = c01 + ty * (c11 - c01);
     out.value = c0 + tz * (c1 - c0);
-    const bool interior = i >= 1 && j >= 1 && k >= 1 && i + 2 < g.dims[0] && j + 2 < g.dims[1] &&
-                          k + 2 < g.dims[2];
+    const bool interior =
+        i >= 1 && j >= 1 && k >= 1 && i + 2 < g.dims[0] && j + 2 < g.dims[1] && k + 2 < g.dims[2];
     if (Scheme == LevelSetGradient::Smooth && interior) {
       // Central-difference gradients at the eight corners, blended with the trilinear
       // weights; the corner values are reused, so 24 more reads.

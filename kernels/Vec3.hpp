@@ -12,8 +12,12 @@ struct Vec3 {
   double x, y, z;
 };
 
-KOKKOS_INLINE_FUNCTION Vec3 operator+(const Vec3& a, const Vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-KOKKOS_INLINE_FUNCTION Vec3 operator-(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+KOKKOS_INLINE_FUNCTION Vec3 operator+(const Vec3& a, const Vec3& b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+KOKKOS_INLINE_FUNCTION Vec3 operator-(const Vec3& a, const Vec3& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
 KOKKOS_INLINE_FUNCTION Vec3 operator-(const Vec3& a) { return {-a.x, -a.y, -a.z}; }
 KOKKOS_INLINE_FUNCTION Vec3 operator*(double s, const Vec3& a) { return {s * a.x, s * a.y, s * a.z}; }
 KOKKOS_INLINE_FUNCTION Vec3 operator*(const Vec3& a, double s) { return {s * a.x, s * a.y, s * a.z}; }
@@ -47,19 +51,22 @@ struct Mat3 {
 
 /// \brief A v.
 KOKKOS_INLINE_FUNCTION Vec3 operator*(const Mat3& A, const Vec3& v) {
-  return {A.m[0][0] * v.x + A.m[0][1] * v.y + A.m[0][2] * v.z, A.m[1][0] * v.x + A.m[1][1] * v.y + A.m[1][2] * v.z,
+  return {A.m[0][0] * v.x + A.m[0][1] * v.y + A.m[0][2] * v.z,
+          A.m[1][0] * v.x + A.m[1][1] * v.y + A.m[1][2] * v.z,
           A.m[2][0] * v.x + A.m[2][1] * v.y + A.m[2][2] * v.z};
 }
 /// \brief A^T v.
 KOKKOS_INLINE_FUNCTION Vec3 transpose_times(const Mat3& A, const Vec3& v) {
-  return {A.m[0][0] * v.x + A.m[1][0] * v.y + A.m[2][0] * v.z, A.m[0][1] * v.x + A.m[1][1] * v.y + A.m[2][1] * v.z,
+  return {A.m[0][0] * v.x + A.m[1][0] * v.y + A.m[2][0] * v.z,
+          A.m[0][1] * v.x + A.m[1][1] * v.y + A.m[2][1] * v.z,
           A.m[0][2] * v.x + A.m[1][2] * v.y + A.m[2][2] * v.z};
 }
 /// \brief A^T B.
 KOKKOS_INLINE_FUNCTION Mat3 transpose_times(const Mat3& A, const Mat3& B) {
   Mat3 C;
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) C.m[r][c] = A.m[0][r] * B.m[0][c] + A.m[1][r] * B.m[1][c] + A.m[2][r] * B.m[2][c];
+    for (int c = 0; c < 3; ++c)
+      C.m[r][c] = A.m[0][r] * B.m[0][c] + A.m[1][r] * B.m[1][c] + A.m[2][r] * B.m[2][c];
   return C;
 }
 

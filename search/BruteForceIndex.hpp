@@ -63,7 +63,8 @@ class BruteForceIndex final : public ClosestPointIndex {
 
   int64_t do_scan_admissible(const float* query, int64_t query_row, int64_t k, const AdmissibleFn& admissible,
                              int64_t* ids, float* sqd) const override {
-    return scan_admissible_rows(host_.data(), size(), dims_, nullptr, query, query_row, k, admissible, ids, sqd);
+    return scan_admissible_rows(host_.data(), size(), dims_, nullptr, query, query_row, k, admissible, ids,
+                                sqd);
   }
 
   void do_get_point(int64_t id, float* out) const override {

@@ -73,10 +73,12 @@ class BruteForceKnn {
   /// \brief k nearest data points of each query row (queries: nq x d; ids, sqd: nq x k).
   void query(const points_type& queries, int k, const ids_type& ids, const dist_type& sqd) const {
     const int64_t nq = static_cast<int64_t>(queries.extent(0));
-    Kokkos::View<double**, Kokkos::LayoutRight, MemSpace> best("grainlab::search::BruteForceKnn::best", nq, k);
+    Kokkos::View<double**, Kokkos::LayoutRight, MemSpace> best("grainlab::search::BruteForceKnn::best", nq,
+                                                               k);
     using Kernel = BruteForceKnnKernel<points_type, ids_type, dist_type, decltype(best)>;
     const Kernel kernel{points_, queries, ids, sqd, best, size(), static_cast<int>(points_.extent(1)), k};
-    Kokkos::parallel_for("grainlab::search::BruteForceKnn::query", Kokkos::RangePolicy<ExecSpace>(0, nq), kernel);
+    Kokkos::parallel_for("grainlab::search::BruteForceKnn::query", Kokkos::RangePolicy<ExecSpace>(0, nq),
+                         kernel);
     Kokkos::fence();
   }
 

@@ -116,7 +116,8 @@ void ClosestPointIndex::do_query_warm(const float* queries, int64_t nq, int64_t 
 }
 
 int64_t ClosestPointIndex::do_scan_admissible(const float* query, int64_t query_row, int64_t k,
-                                              const AdmissibleFn& admissible, int64_t* ids, float* sqd) const {
+                                              const AdmissibleFn& admissible, int64_t* ids,
+                                              float* sqd) const {
   const int64_t n = size();
   std::vector<int64_t> cid;
   std::vector<float> cd;
@@ -138,7 +139,8 @@ KnnResult ClosestPointIndex::query_admissible(const float* queries, int64_t nq, 
 }
 
 KnnResult ClosestPointIndex::query_admissible_exact(const float* queries, int64_t nq, int64_t k,
-                                                    const AdmissibleFn& admissible, RestrictedStats* stats) const {
+                                                    const AdmissibleFn& admissible,
+                                                    RestrictedStats* stats) const {
   return restricted_search(queries, nq, k, admissible, nullptr, stats, true);
 }
 
@@ -182,8 +184,7 @@ KnnResult ClosestPointIndex::restricted_search(const float* queries, int64_t nq,
       const size_t c1 = std::min(pending.size(), c0 + static_cast<size_t>(chunk));
       const int64_t m = static_cast<int64_t>(c1 - c0);
       sub_q.resize(static_cast<size_t>(m * d));
-      for (int64_t i = 0; i < m; ++i)
-        std::copy_n(queries + pending[c0 + i] * d, d, sub_q.data() + i * d);
+      for (int64_t i = 0; i < m; ++i) std::copy_n(queries + pending[c0 + i] * d, d, sub_q.data() + i * d);
       cid.assign(static_cast<size_t>(m * kc), -1);
       cd.assign(static_cast<size_t>(m * kc), 0.0f);
       if (exact_candidates) {
@@ -216,8 +217,10 @@ KnnResult ClosestPointIndex::restricted_search(const float* queries, int64_t nq,
           still.push_back(pending[c0 + i]);
           continue;
         }
-        if (first_round) ++st.first_pass;
-        else ++st.widened;
+        if (first_round)
+          ++st.first_pass;
+        else
+          ++st.widened;
         if (r.ids[pending[c0 + i] * k + k - 1] < 0) ++st.incomplete;
       }
     }
@@ -230,8 +233,8 @@ KnnResult ClosestPointIndex::restricted_search(const float* queries, int64_t nq,
   // Exact fallback, query by query (the scans parallelize over the data inside).
   st.exact_fallback = static_cast<int64_t>(pending.size());
   for (const int64_t q : pending) {
-    const int64_t found =
-        do_scan_admissible(queries + q * d, q, k, admissible, r.ids.data() + q * k, r.sq_distances.data() + q * k);
+    const int64_t found = do_scan_admissible(queries + q * d, q, k, admissible, r.ids.data() + q * k,
+                                             r.sq_distances.data() + q * k);
     if (found < k) ++st.incomplete;
   }
   normalize(r);
@@ -240,7 +243,8 @@ KnnResult ClosestPointIndex::restricted_search(const float* queries, int64_t nq,
 }
 
 void ClosestPointIndex::get_point(int64_t id, float* out) const {
-  check(id >= 0 && id < size(), "search index '", name(), "': point id ", id, " is outside [0, ", size(), ")");
+  check(id >= 0 && id < size(), "search index '", name(), "': point id ", id, " is outside [0, ", size(),
+        ")");
   do_get_point(id, out);
 }
 

@@ -111,8 +111,8 @@ class ClosestPointIndex {
 
   /// \brief Exact k nearest admissible neighbours whatever the index kind (exact
   ///        candidate lists, then the exact fallback).
-  KnnResult query_admissible_exact(const float* queries, int64_t nq, int64_t k, const AdmissibleFn& admissible,
-                                   RestrictedStats* stats = nullptr) const;
+  KnnResult query_admissible_exact(const float* queries, int64_t nq, int64_t k,
+                                   const AdmissibleFn& admissible, RestrictedStats* stats = nullptr) const;
 
   /// \brief Copy the coordinates of data point `id` (dims() floats) to `out`.
   void get_point(int64_t id, float* out) const;
@@ -127,15 +127,16 @@ class ClosestPointIndex {
   /// \brief Approximate (or exact) search; ids -1 where nothing was found.
   virtual void do_query(const float* queries, int64_t nq, int64_t k, int64_t* ids, float* sqd) const = 0;
   /// \brief Exact search.
-  virtual void do_query_exact(const float* queries, int64_t nq, int64_t k, int64_t* ids, float* sqd) const = 0;
+  virtual void do_query_exact(const float* queries, int64_t nq, int64_t k, int64_t* ids,
+                              float* sqd) const = 0;
   /// \brief Warm-started search; previous ids validated (in range or -1). Default: do_query.
-  virtual void do_query_warm(const float* queries, int64_t nq, int64_t k, const int64_t* previous, int64_t* ids,
-                             float* sqd, WarmStats& stats) const;
+  virtual void do_query_warm(const float* queries, int64_t nq, int64_t k, const int64_t* previous,
+                             int64_t* ids, float* sqd, WarmStats& stats) const;
   /// \brief Exact restricted search of one query (k nearest admissible points, written
   ///        to ids/sqd, rest -1/+inf); returns the number found. Default: exact
   ///        candidate lists widened x4 up to size().
-  virtual int64_t do_scan_admissible(const float* query, int64_t query_row, int64_t k, const AdmissibleFn& admissible,
-                                     int64_t* ids, float* sqd) const;
+  virtual int64_t do_scan_admissible(const float* query, int64_t query_row, int64_t k,
+                                     const AdmissibleFn& admissible, int64_t* ids, float* sqd) const;
   /// \brief Coordinates of a valid id.
   virtual void do_get_point(int64_t id, float* out) const = 0;
   /// \brief Write the index content after the grainlab header.

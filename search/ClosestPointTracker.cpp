@@ -24,10 +24,12 @@ double distance_d(const float* a, const float* b, int d) {
 
 }  // namespace
 
-ClosestPointTracker::ClosestPointTracker(const ClosestPointIndex& index, int64_t nq, const TrackerOptions& options)
+ClosestPointTracker::ClosestPointTracker(const ClosestPointIndex& index, int64_t nq,
+                                         const TrackerOptions& options)
     : index_(index), nq_(nq), d_(index.dims()), opt_(options) {
   check(nq >= 0, "closest-point tracker: negative query count ", nq);
-  check(opt_.k >= 1 && opt_.list_size >= opt_.k, "closest-point tracker: need 1 <= k <= list_size, got k = ", opt_.k,
+  check(opt_.k >= 1 && opt_.list_size >= opt_.k,
+        "closest-point tracker: need 1 <= k <= list_size, got k = ", opt_.k,
         ", list_size = ", opt_.list_size);
   check(opt_.relative_margin >= 0.0 && opt_.relative_margin < 0.5,
         "closest-point tracker: relative_margin must lie in [0, 0.5), got ", opt_.relative_margin);
@@ -145,17 +147,31 @@ void ClosestPointTracker::refresh_rows(const float* queries, const std::vector<i
   KnnResult r;
   if (admissible != nullptr) {
     const AdmissibleFn& ok = *admissible;
-    const AdmissibleFn sub_ok = [&ok, &rows](int64_t i, int64_t id) { return ok(rows[static_cast<size_t>(i)], id); };
+    const AdmissibleFn sub_ok = [&ok, &rows](int64_t i, int64_t id) {
+      return ok(rows[static_cast<size_t>(i)], id);
+    };
     switch (opt_.refresh) {
-      case TrackerRefresh::exact: r = index_.query_admissible_exact(sub.data(), m, K, sub_ok); break;
-      case TrackerRefresh::warm: r = index_.query_admissible(sub.data(), m, K, sub_ok, start.data()); break;
-      case TrackerRefresh::cold: r = index_.query_admissible(sub.data(), m, K, sub_ok); break;
+      case TrackerRefresh::exact:
+        r = index_.query_admissible_exact(sub.data(), m, K, sub_ok);
+        break;
+      case TrackerRefresh::warm:
+        r = index_.query_admissible(sub.data(), m, K, sub_ok, start.data());
+        break;
+      case TrackerRefresh::cold:
+        r = index_.query_admissible(sub.data(), m, K, sub_ok);
+        break;
     }
   } else {
     switch (opt_.refresh) {
-      case TrackerRefresh::exact: r = index_.query_exact(sub.data(), m, K); break;
-      case TrackerRefresh::warm: r = index_.query_warm(sub.data(), m, K, start.data()); break;
-      case TrackerRefresh::cold: r = index_.query(sub.data(), m, K); break;
+      case TrackerRefresh::exact:
+        r = index_.query_exact(sub.data(), m, K);
+        break;
+      case TrackerRefresh::warm:
+        r = index_.query_warm(sub.data(), m, K, start.data());
+        break;
+      case TrackerRefresh::cold:
+        r = index_.query(sub.data(), m, K);
+        break;
     }
   }
 #pragma omp parallel for schedule(dynamic, 64)

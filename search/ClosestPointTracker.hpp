@@ -25,18 +25,18 @@ enum class TrackerRefresh {
 
 /// \brief Options of a ClosestPointTracker.
 struct TrackerOptions {
-  int64_t k = 1;                                ///< nearest points returned per query
-  int64_t list_size = 16;                       ///< K: candidates kept per query (>= k)
+  int64_t k = 1;           ///< nearest points returned per query
+  int64_t list_size = 16;  ///< K: candidates kept per query (>= k)
   TrackerRefresh refresh = TrackerRefresh::warm;
-  double relative_margin = 1e-5;                ///< R is shrunk by this relative amount (float rounding of the search)
+  double relative_margin = 1e-5;  ///< R is shrunk by this relative amount (float rounding of the search)
 };
 
 /// \brief Counters of one assign() call.
 struct TrackerStats {
   int64_t queries = 0;
-  int64_t certified = 0;  ///< answered from the kept list, proven to be the list's true k nearest
-  int64_t refreshed = 0;  ///< searched again (first call: all)
-  int64_t moved = 0;      ///< nearest id differs from the previous call's
+  int64_t certified = 0;             ///< answered from the kept list, proven to be the list's true k nearest
+  int64_t refreshed = 0;             ///< searched again (first call: all)
+  int64_t moved = 0;                 ///< nearest id differs from the previous call's
   int64_t distance_evaluations = 0;  ///< distances computed for the certificates
 };
 
@@ -59,7 +59,8 @@ class ClosestPointTracker {
   ///        The predicate must stay the same between calls (e.g. within one load step
   ///        of the energy-based history): call reset() when it changes. Switching
   ///        between assign and assign_admissible resets automatically.
-  KnnResult assign_admissible(const float* queries, const AdmissibleFn& admissible, TrackerStats* stats = nullptr);
+  KnnResult assign_admissible(const float* queries, const AdmissibleFn& admissible,
+                              TrackerStats* stats = nullptr);
 
   /// \brief Forget all lists (the next assign() searches every query).
   void reset();
@@ -79,10 +80,11 @@ class ClosestPointTracker {
   std::vector<float> anchors_;      // nq x d: query where the list was computed
   std::vector<int64_t> lists_;      // nq x K candidate ids (-1: unused)
   std::vector<float> list_points_;  // nq x K x d coordinates of the candidates (cache-friendly certificates)
-  std::vector<double> radius_;      // nq: lower bound on |anchor - x| for x outside the list (+inf: list holds all)
-  std::vector<char> valid_;         // nq: list present
-  std::vector<int64_t> last_;       // nq: previous nearest id (-1: none)
-  int mode_ = 0;                    // lists made by: 0 nothing, 1 assign, 2 assign_admissible
+  std::vector<double>
+      radius_;               // nq: lower bound on |anchor - x| for x outside the list (+inf: list holds all)
+  std::vector<char> valid_;  // nq: list present
+  std::vector<int64_t> last_;  // nq: previous nearest id (-1: none)
+  int mode_ = 0;               // lists made by: 0 nothing, 1 assign, 2 assign_admissible
 };
 
 }  // namespace search

@@ -35,12 +35,24 @@ inline float squared_distance(const float* a, const float* b, int d) {
 template <class F>
 inline void dispatch_dims(int d, F&& f) {
   switch (d) {
-    case 6: f(std::integral_constant<int, 6>{}); break;
-    case 9: f(std::integral_constant<int, 9>{}); break;
-    case 12: f(std::integral_constant<int, 12>{}); break;
-    case 18: f(std::integral_constant<int, 18>{}); break;
-    case 24: f(std::integral_constant<int, 24>{}); break;
-    default: f(std::integral_constant<int, 0>{}); break;
+    case 6:
+      f(std::integral_constant<int, 6>{});
+      break;
+    case 9:
+      f(std::integral_constant<int, 9>{});
+      break;
+    case 12:
+      f(std::integral_constant<int, 12>{});
+      break;
+    case 18:
+      f(std::integral_constant<int, 18>{});
+      break;
+    case 24:
+      f(std::integral_constant<int, 24>{});
+      break;
+    default:
+      f(std::integral_constant<int, 0>{});
+      break;
   }
 }
 

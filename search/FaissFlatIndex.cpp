@@ -45,8 +45,8 @@ class FaissFlatIndex final : public ClosestPointIndex {
   void read_payload(std::FILE* file, const std::string& path, const SavedIndexInfo& info) override {
     auto loaded = detail::read_faiss_index<faiss::IndexFlatL2>(file, path, "IndexFlatL2");
     check(loaded->d == info.dims && loaded->ntotal == info.size, "search index file '", path,
-          "': FAISS payload (d=", loaded->d, ", n=", loaded->ntotal, ") disagrees with the header (dims=",
-          info.dims, ", size=", info.size, ")");
+          "': FAISS payload (d=", loaded->d, ", n=", loaded->ntotal,
+          ") disagrees with the header (dims=", info.dims, ", size=", info.size, ")");
     index_ = std::move(loaded);
   }
 

@@ -92,8 +92,8 @@ class FaissHnswIndex final : public ClosestPointIndex {
 #pragma omp for schedule(dynamic, 128)
       for (int64_t i = 0; i < nq; ++i) {
         if (previous[i] < 0) continue;
-        walker.search(g, q + i * dims_, to_internal(previous[i]), ef, static_cast<int>(k), ids + i * k, sqd + i * k,
-                      c);
+        walker.search(g, q + i * dims_, to_internal(previous[i]), ef, static_cast<int>(k), ids + i * k,
+                      sqd + i * k, c);
         to_external(ids + i * k, k);
         if (ids[i * k] != previous[i]) ++moved;
       }
@@ -137,8 +137,8 @@ class FaissHnswIndex final : public ClosestPointIndex {
   void read_payload(std::FILE* file, const std::string& path, const SavedIndexInfo& info) override {
     auto loaded = detail::read_faiss_index<faiss::IndexHNSWFlat>(file, path, "IndexHNSWFlat");
     check(loaded->d == info.dims && loaded->ntotal == info.size, "search index file '", path,
-          "': FAISS payload (d=", loaded->d, ", n=", loaded->ntotal, ") disagrees with the header (dims=",
-          info.dims, ", size=", info.size, ")");
+          "': FAISS payload (d=", loaded->d, ", n=", loaded->ntotal,
+          ") disagrees with the header (dims=", info.dims, ", size=", info.size, ")");
     check(dynamic_cast<const faiss::IndexFlat*>(loaded->storage) != nullptr, "search index file '", path,
           "': HNSW storage is not a flat index");
     uint8_t has_order = 0;
@@ -170,7 +170,9 @@ class FaissHnswIndex final : public ClosestPointIndex {
     }
   }
 
-  const float* storage_rows() const { return static_cast<const faiss::IndexFlat*>(index_->storage)->get_xb(); }
+  const float* storage_rows() const {
+    return static_cast<const faiss::IndexFlat*>(index_->storage)->get_xb();
+  }
 
   Level0Graph level0_graph() const {
     Level0Graph g;

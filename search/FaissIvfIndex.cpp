@@ -29,9 +29,11 @@ class FaissIvfIndex final : public ClosestPointIndex {
  protected:
   void do_build(const float* points, int64_t n) override {
     const int64_t nlist =
-        nlist_param_ > 0 ? nlist_param_ : std::max<int64_t>(1, static_cast<int64_t>(std::lround(4.0 * std::sqrt(double(n)))));
-    check(nlist <= n, "search index '", name(), "': nlist = ", nlist, " cells need at least as many data points, got ",
-          n);
+        nlist_param_ > 0
+            ? nlist_param_
+            : std::max<int64_t>(1, static_cast<int64_t>(std::lround(4.0 * std::sqrt(double(n)))));
+    check(nlist <= n, "search index '", name(), "': nlist = ", nlist,
+          " cells need at least as many data points, got ", n);
     auto quantizer = std::make_unique<faiss::IndexFlatL2>(dims_);
     auto index = std::make_unique<faiss::IndexIVFFlat>(quantizer.get(), dims_, static_cast<size_t>(nlist));
     quantizer.release();
@@ -58,8 +60,8 @@ class FaissIvfIndex final : public ClosestPointIndex {
   void read_payload(std::FILE* file, const std::string& path, const SavedIndexInfo& info) override {
     auto loaded = detail::read_faiss_index<faiss::IndexIVFFlat>(file, path, "IndexIVFFlat");
     check(loaded->d == info.dims && loaded->ntotal == info.size, "search index file '", path,
-          "': FAISS payload (d=", loaded->d, ", n=", loaded->ntotal, ") disagrees with the header (dims=",
-          info.dims, ", size=", info.size, ")");
+          "': FAISS payload (d=", loaded->d, ", n=", loaded->ntotal,
+          ") disagrees with the header (dims=", info.dims, ", size=", info.size, ")");
     if (loaded->direct_map.type == faiss::DirectMap::NoMap) loaded->make_direct_map(true);
     index_ = std::move(loaded);
   }

@@ -56,8 +56,8 @@ void GraphWalker::grow_visited() {
 }
 
 template <int D>
-void GraphWalker::search_dim(const Level0Graph& g, const float* query, int32_t start, int ef, int k, int64_t* ids,
-                             float* sqd, WalkCounters& counters) {
+void GraphWalker::search_dim(const Level0Graph& g, const float* query, int32_t start, int ef, int k,
+                             int64_t* ids, float* sqd, WalkCounters& counters) {
   const int d = g.dims;
   auto cand_after = [](const Entry& a, const Entry& b) { return a.d > b.d; };  // min-heap
   auto res_before = [](const Entry& a, const Entry& b) { return a.d < b.d || (a.d == b.d && a.id < b.id); };

@@ -35,8 +35,8 @@ class GraphWalker {
   /// \brief The k nearest nodes to query found by a beam search of width ef >= k from
   ///        node `start`; writes k (internal) ids and squared distances sorted by
   ///        (distance, id), -1 / +inf where fewer were reached.
-  void search(const Level0Graph& g, const float* query, int32_t start, int ef, int k, int64_t* ids, float* sqd,
-              WalkCounters& counters);
+  void search(const Level0Graph& g, const float* query, int32_t start, int ef, int k, int64_t* ids,
+              float* sqd, WalkCounters& counters);
 
  private:
   struct Entry {
@@ -44,17 +44,17 @@ class GraphWalker {
     int32_t id;
   };
   template <int D>
-  void search_dim(const Level0Graph& g, const float* query, int32_t start, int ef, int k, int64_t* ids, float* sqd,
-                  WalkCounters& counters);
+  void search_dim(const Level0Graph& g, const float* query, int32_t start, int ef, int k, int64_t* ids,
+                  float* sqd, WalkCounters& counters);
   bool visit(int32_t id);
   void clear_visited();
   void grow_visited();
 
-  std::vector<int32_t> slots_;    // open-addressing set of visited ids (-1: empty)
-  std::vector<int32_t> touched_;  // occupied slots, for O(visited) clearing
-  std::vector<Entry> candidates_; // min-heap on d
-  std::vector<Entry> results_;    // max-heap on (d, id), at most ef entries
-  std::vector<int32_t> fresh_;    // unvisited neighbours of the node being expanded
+  std::vector<int32_t> slots_;     // open-addressing set of visited ids (-1: empty)
+  std::vector<int32_t> touched_;   // occupied slots, for O(visited) clearing
+  std::vector<Entry> candidates_;  // min-heap on d
+  std::vector<Entry> results_;     // max-heap on (d, id), at most ef entries
+  std::vector<int32_t> fresh_;     // unvisited neighbours of the node being expanded
 };
 
 }  // namespace search

@@ -25,9 +25,9 @@ void scan_chunk(const float* rows, int64_t begin, int64_t end, int d, const int6
 
 }  // namespace
 
-int64_t scan_admissible_rows(const float* rows, int64_t n, int d, const int64_t* external_ids, const float* query,
-                             int64_t query_row, int64_t k, const AdmissibleFn& admissible, int64_t* ids,
-                             float* sqd) {
+int64_t scan_admissible_rows(const float* rows, int64_t n, int d, const int64_t* external_ids,
+                             const float* query, int64_t query_row, int64_t k, const AdmissibleFn& admissible,
+                             int64_t* ids, float* sqd) {
   const int nt = omp_get_max_threads();
   std::vector<int64_t> part_ids(static_cast<size_t>(nt * k), -1);
   std::vector<float> part_d(static_cast<size_t>(nt * k));

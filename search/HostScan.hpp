@@ -15,9 +15,9 @@ namespace search {
 ///        admissible is asked only for rows that would enter the current k best.
 ///        Parallel over row chunks with a deterministic merge (order: distance, id).
 ///        Writes k slots (-1 / +inf where unfilled) and returns the number found.
-int64_t scan_admissible_rows(const float* rows, int64_t n, int d, const int64_t* external_ids, const float* query,
-                             int64_t query_row, int64_t k, const AdmissibleFn& admissible, int64_t* ids,
-                             float* sqd);
+int64_t scan_admissible_rows(const float* rows, int64_t n, int d, const int64_t* external_ids,
+                             const float* query, int64_t query_row, int64_t k, const AdmissibleFn& admissible,
+                             int64_t* ids, float* sqd);
 
 }  // namespace search
 }  // namespace grainlab

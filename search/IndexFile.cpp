@@ -33,8 +33,8 @@ int64_t parse_int(const std::string& value, const std::string& key, const std::s
   errno = 0;
   char* end = nullptr;
   const long long v = std::strtoll(value.c_str(), &end, 10);
-  check(errno == 0 && end != value.c_str() && *end == '\0', "search index file '", path, "': header key '", key,
-        "' is not an integer: '", value, "'");
+  check(errno == 0 && end != value.c_str() && *end == '\0', "search index file '", path, "': header key '",
+        key, "' is not an integer: '", value, "'");
   return static_cast<int64_t>(v);
 }
 
@@ -82,8 +82,8 @@ InputFile::~InputFile() {
 
 void write_bytes(std::FILE* file, const std::string& path, const void* data, size_t bytes) {
   if (bytes == 0) return;
-  check(std::fwrite(data, 1, bytes, file) == bytes, "search index file '", path, "': write failed: ",
-        std::strerror(errno));
+  check(std::fwrite(data, 1, bytes, file) == bytes, "search index file '", path,
+        "': write failed: ", std::strerror(errno));
 }
 
 void read_bytes(std::FILE* file, const std::string& path, void* data, size_t bytes) {
@@ -95,9 +95,9 @@ void write_index_header(std::FILE* file, const std::string& path, const SavedInd
   for (const std::string* s : {&info.spec, &info.metric, &info.transform})
     check(s->find('\n') == std::string::npos, "search index file '", path,
           "': header values must be single lines, got '", *s, "'");
-  const std::string text = concat(kMagic, "\nschema_version=", info.schema_version, "\nspec=", info.spec,
-                                  "\ndims=", info.dims, "\nsize=", info.size, "\nmetric=", info.metric,
-                                  "\ntransform=", info.transform, "\nend\n");
+  const std::string text =
+      concat(kMagic, "\nschema_version=", info.schema_version, "\nspec=", info.spec, "\ndims=", info.dims,
+             "\nsize=", info.size, "\nmetric=", info.metric, "\ntransform=", info.transform, "\nend\n");
   write_bytes(file, path, text.data(), text.size());
 }
 
@@ -129,8 +129,8 @@ SavedIndexInfo read_index_header(std::FILE* file, const std::string& path) {
   info.size = parse_int(get("size"), "size", path);
   info.metric = get("metric");
   info.transform = get("transform");
-  check(info.dims > 0 && info.size >= 0, "search index file '", path, "': invalid dims ", info.dims, " or size ",
-        info.size);
+  check(info.dims > 0 && info.size >= 0, "search index file '", path, "': invalid dims ", info.dims,
+        " or size ", info.size);
   check(info.metric == "L2", "search index file '", path, "': metric '", info.metric,
         "' is not supported (this build reads L2)");
   return info;

@@ -31,7 +31,8 @@ IndexSpec IndexSpec::parse(const std::string& text) {
   size_t pos = 0;
   while (pos <= rest.size()) {
     const auto comma = rest.find(',', pos);
-    const std::string item = trim(rest.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos));
+    const std::string item =
+        trim(rest.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos));
     const auto eq = item.find('=');
     check(eq != std::string::npos && eq > 0 && eq + 1 < item.size(), "search index spec '", text,
           "': parameter '", item, "' is not of the form key=value");

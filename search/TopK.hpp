@@ -20,9 +20,7 @@ class TopKRow {
     }
   }
   /// \brief Whether (d, id) would enter the row.
-  bool accepts(float d, int64_t id) const {
-    return count_ < k_ || before(d, id, sqd_[k_ - 1], ids_[k_ - 1]);
-  }
+  bool accepts(float d, int64_t id) const { return count_ < k_ || before(d, id, sqd_[k_ - 1], ids_[k_ - 1]); }
   /// \brief Insert (d, id), dropping the worst entry when the row is full.
   void insert(float d, int64_t id) {
     int64_t j = count_ < k_ ? count_++ : k_ - 1;

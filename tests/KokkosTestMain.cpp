@@ -1,7 +1,8 @@
 /// \file KokkosTestMain.cpp
 /// \brief GoogleTest main that brackets all tests with Kokkos::initialize/finalize.
-#include <Kokkos_Core.hpp>
 #include <gtest/gtest.h>
+
+#include <Kokkos_Core.hpp>
 
 int main(int argc, char** argv) {
   Kokkos::initialize(argc, argv);

@@ -67,7 +67,8 @@ TEST(DdDataSet, append_extends_trajectories_in_place) {
   MaterialDataSet ds = small();
   write_material_dataset(p, ds);
   const size_t nc = ds.columns.size();
-  const std::vector<double> extra(ds.trajectories[1].values.begin(), ds.trajectories[1].values.begin() + 2 * nc);
+  const std::vector<double> extra(ds.trajectories[1].values.begin(),
+                                  ds.trajectories[1].values.begin() + 2 * nc);
   const int64_t before = ds.rows(0);
   EXPECT_EQ(append_material_rows(p, ds.trajectories[0].name, extra), before + 2);
   EXPECT_EQ(append_material_rows(p, "new_run", extra, {{"specimen", "7"}}), 2);
@@ -79,10 +80,12 @@ TEST(DdDataSet, append_extends_trajectories_in_place) {
   EXPECT_EQ(r.rows(2), 4);
   EXPECT_EQ(r.trajectories[0].values[static_cast<size_t>(before) * nc + 3], extra[3]);
   // Not whole rows / NaN rows are refused before anything is written.
-  expect_error([&] { append_material_rows(p, "new_run", std::vector<double>(nc + 1, 0.0)); }, "not whole rows");
+  expect_error([&] { append_material_rows(p, "new_run", std::vector<double>(nc + 1, 0.0)); },
+               "not whole rows");
   std::vector<double> nan_row(nc, 0.0);
   nan_row[7] = std::numeric_limits<double>::quiet_NaN();
-  expect_error([&] { append_material_rows(p, "new_run", nan_row); }, "trajectory 'new_run' row 4 column 'sig_2'");
+  expect_error([&] { append_material_rows(p, "new_run", nan_row); },
+               "trajectory 'new_run' row 4 column 'sig_2'");
   EXPECT_EQ(read_material_dataset(p).rows(2), 4);
   std::remove(p.c_str());
 }
@@ -99,8 +102,8 @@ TEST(DdDataSet, bad_files_are_refused_with_clear_messages) {
     row[2] = std::numeric_limits<double>::infinity();
     h5::append_rows(g, "states", row);
   }
-  expect_error([&] { read_material_dataset(p); },
-               "trajectory '" + ds.trajectories[1].name + "' row " + std::to_string(ds.rows(1)) + " column 'eps_3'");
+  expect_error([&] { read_material_dataset(p); }, "trajectory '" + ds.trajectories[1].name + "' row " +
+                                                      std::to_string(ds.rows(1)) + " column 'eps_3'");
   // Unknown schema version.
   write_material_dataset(p, ds);
   {

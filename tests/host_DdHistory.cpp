@@ -50,7 +50,8 @@ std::vector<Vec6> validation(const std::vector<Vec6>& path) {
   return s;
 }
 
-std::vector<DriverStep> drive(const MaterialDataSet& ds, const HistorySpec& h, const std::vector<Vec6>& path) {
+std::vector<DriverStep> drive(const MaterialDataSet& ds, const HistorySpec& h,
+                              const std::vector<Vec6>& path) {
   const Metric metric = Metric::isotropic(j2().young, j2().poisson);
   const DataPoints data = gather_data_points(ds, h, metric, "J2 data");
   DataAssigner a(data, metric, h, StateCoordinates::Strain, "flat");
@@ -111,8 +112,10 @@ TEST(DdHistory, energy_based_intermediate_peak_never_returns_along_loading_curve
                              << dd[k].trajectory;
     EXPECT_LE(dd[k].sig[0], dd[k - 1].sig[0] + 1e-9) << "step " << k;
     EXPECT_GE(dd[k].D, dd[k - 1].D) << "step " << k;
-    EXPECT_GE(dd[k].dD, -1e-3 * (std::abs(dd[k].sig.dot(dd[k].eps)) + std::abs(dd[k].A)) - 1e-9) << "step " << k;
-    if (plain[k].row < loading_rows[plain[k].trajectory] && plain[k].eps[0] < 5e-3 - 1e-12) ++plain_on_loading;
+    EXPECT_GE(dd[k].dD, -1e-3 * (std::abs(dd[k].sig.dot(dd[k].eps)) + std::abs(dd[k].A)) - 1e-9)
+        << "step " << k;
+    if (plain[k].row < loading_rows[plain[k].trajectory] && plain[k].eps[0] < 5e-3 - 1e-12)
+      ++plain_on_loading;
   }
   EXPECT_GT(plain_on_loading, 3);
 }
@@ -126,15 +129,17 @@ TEST(DdHistory, internal_variable_material_point_follows_the_unloading_branch) {
   // J2 with isotropic hardening: after reverse yielding, states of a higher cycle share
   // its plastic strain but not its yield radius, and the metric cannot tell them apart.
   const InternalVariableGroup alpha{"equivalent plastic strain", {"alpha"}, 0.0};
-  const InternalVariableGroup epsp{"plastic strain tensor",
-                                   {"epsp_1", "epsp_2", "epsp_3", "epsp_4", "epsp_5", "epsp_6"}, 0.0};
-  for (const auto& groups : {std::vector<InternalVariableGroup>{alpha}, std::vector<InternalVariableGroup>{alpha, epsp}}) {
+  const InternalVariableGroup epsp{
+      "plastic strain tensor", {"epsp_1", "epsp_2", "epsp_3", "epsp_4", "epsp_5", "epsp_6"}, 0.0};
+  for (const auto& groups :
+       {std::vector<InternalVariableGroup>{alpha}, std::vector<InternalVariableGroup>{alpha, epsp}}) {
     HistorySpec h;
     h.mode = HistoryMode::InternalVariables;
     h.groups = groups;
     const std::vector<DriverStep> dd = drive(ds, h, path);
     for (size_t k = 0; k < path.size(); ++k)
-      EXPECT_NEAR((dd[k].sig - ref[k]).norm(), 0.0, 1e-9 * j2().yield_stress) << groups.size() << " groups, step " << k;
+      EXPECT_NEAR((dd[k].sig - ref[k]).norm(), 0.0, 1e-9 * j2().yield_stress)
+          << groups.size() << " groups, step " << k;
   }
   HistorySpec bad;
   bad.mode = HistoryMode::InternalVariables;
@@ -183,7 +188,8 @@ TEST(DdHistory, energy_based_boundary_value_problem_unloads_along_the_data_branc
   for (size_t k = 0; k < path.size(); ++k) {
     EXPECT_NEAR((with.first[k] - ref[k]).norm(), 0.0, 1e-6 * j2().yield_stress) << "step " << k;
     if (k > 0) {
-      EXPECT_GE(with.second[k], with.second[k - 1] - 1e-3 * std::abs(with.second[k - 1]) - 1e-9) << "step " << k;
+      EXPECT_GE(with.second[k], with.second[k - 1] - 1e-3 * std::abs(with.second[k - 1]) - 1e-9)
+          << "step " << k;
     }
     if (k > 16 && without.first[k][0] > ref[k][0] + 0.1 * j2().yield_stress) ++spurious;
   }

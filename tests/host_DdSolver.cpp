@@ -43,7 +43,8 @@ struct Plate {
     mp = fem::build_material_points(mesh);
     C = isotropic_stiffness_young(kE, kNu);
     const fem::ConstrainedSystem sys(mp, C, mesh.node_count() * 2, fem::constrained_dofs(mesh, bcs));
-    const Eigen::VectorXd u = sys.solve(fem::neumann_forces(mesh, loads, 0), fem::prescribed_displacements(mesh, bcs, 0));
+    const Eigen::VectorXd u =
+        sys.solve(fem::neumann_forces(mesh, loads, 0), fem::prescribed_displacements(mesh, bcs, 0));
     for (int64_t e = 0; e < mp.count(); ++e) {
       eps_ref.push_back(mp.strain(e, u));
       sig_ref.push_back(C * eps_ref.back());
@@ -72,12 +73,14 @@ struct Plate {
     std::vector<IterationRecord> records;
   };
 
-  Outcome solve(const MaterialDataSet& ds, const SolverOptions& opt = {}, const std::string& index = "flat") const {
+  Outcome solve(const MaterialDataSet& ds, const SolverOptions& opt = {},
+                const std::string& index = "flat") const {
     const Metric metric = Metric::isotropic(kE, kNu);
     const HistorySpec none;
     const DataPoints data = gather_data_points(ds, none, metric, "test data");
     DataAssigner assigner(data, metric, none, StateCoordinates::StrainStress, index);
-    FixedPointSolver solver(mp, mesh.node_count() * 2, fem::constrained_dofs(mesh, bcs), metric, assigner, opt);
+    FixedPointSolver solver(mp, mesh.node_count() * 2, fem::constrained_dofs(mesh, bcs), metric, assigner,
+                            opt);
     const RunResult run = run_load_steps(solver, mesh, bcs, loads, 1);
     return {run.steps.back(), energy_errors(mp.weight, C, solver.strain(), solver.stress(), eps_ref, sig_ref),
             solver.iterations()};
@@ -93,10 +96,11 @@ TEST(DdSolver, plate_with_hole_converges_to_fem_reference_with_data_density) {
   for (int n : {5, 9, 17, 25}) {
     const Plate::Outcome o = p.solve(p.grid(n));
     ASSERT_TRUE(o.step.converged) << "n=" << n << ": " << o.step.reason;
-    std::printf("[plate-with-hole] n=%2d |D|=%6d iterations=%3d rel.distance=%.3e RMS_W=%.4e RMS_W*=%.4e "
-                "(solve %.1f ms, search %.1f ms)\n",
-                n, n * n * n, o.step.iterations, o.step.relative_distance, o.err.strain, o.err.stress, o.step.solve_ms,
-                o.step.search_ms);
+    std::printf(
+        "[plate-with-hole] n=%2d |D|=%6d iterations=%3d rel.distance=%.3e RMS_W=%.4e RMS_W*=%.4e "
+        "(solve %.1f ms, search %.1f ms)\n",
+        n, n * n * n, o.step.iterations, o.step.relative_distance, o.err.strain, o.err.stress,
+        o.step.solve_ms, o.step.search_ms);
     // Alternating projections never increase the global distance (exact search; the
     // 1e-12 relative slack covers the double re-evaluation of float search results).
     for (size_t i = 1; i < o.records.size(); ++i)
@@ -116,10 +120,12 @@ TEST(DdSolver, plate_with_hole_converges_to_fem_reference_with_data_density) {
     for (size_t i = 0; i < h.size(); ++i) mx += std::log(h[i]) / h.size(), my += std::log(y[i]) / h.size();
     double num = 0, den = 0;
     for (size_t i = 0; i < h.size(); ++i)
-      num += (std::log(h[i]) - mx) * (std::log(y[i]) - my), den += (std::log(h[i]) - mx) * (std::log(h[i]) - mx);
+      num += (std::log(h[i]) - mx) * (std::log(y[i]) - my),
+          den += (std::log(h[i]) - mx) * (std::log(h[i]) - mx);
     return num / den;
   };
-  std::printf("[plate-with-hole] convergence rate in grid spacing: RMS_W %.2f, RMS_W* %.2f\n", slope(es), slope(ss));
+  std::printf("[plate-with-hole] convergence rate in grid spacing: RMS_W %.2f, RMS_W* %.2f\n", slope(es),
+              slope(ss));
   // Kirchdoerfer & Ortiz (2016) report linear convergence in the data spacing; a rate
   // of at least 0.7 shows convergence at about that order (not a fit to our numbers).
   EXPECT_GT(slope(es), 0.7);
@@ -161,8 +167,8 @@ TEST(DdSolver, three_d_tetrahedra_exact_fit_under_prescribed_displacement) {
       {"xmin", 0, {0.0}}, {"ymin", 1, {0.0}}, {"zmin", 2, {0.0}}, {"zmax", 2, {-2e-3}}, {"zmax", 0, {0.0}}};
   const Mat6 C = isotropic_stiffness_young(kE, kNu);
   const fem::ConstrainedSystem ref(mp, C, mesh.node_count() * 3, fem::constrained_dofs(mesh, bcs));
-  const Eigen::VectorXd u = ref.solve(Eigen::VectorXd::Zero(mesh.node_count() * 3),
-                                      fem::prescribed_displacements(mesh, bcs, 0));
+  const Eigen::VectorXd u =
+      ref.solve(Eigen::VectorXd::Zero(mesh.node_count() * 3), fem::prescribed_displacements(mesh, bcs, 0));
   std::vector<Vec6> eref, sref;
   for (int64_t e = 0; e < mp.count(); ++e) {
     eref.push_back(mp.strain(e, u));
@@ -170,7 +176,8 @@ TEST(DdSolver, three_d_tetrahedra_exact_fit_under_prescribed_displacement) {
   }
   const Metric metric = Metric::isotropic(kE, kNu);
   const HistorySpec none;
-  const DataPoints data = gather_data_points(elastic_dataset_from_strains(C, eref), none, metric, "exact 3D data");
+  const DataPoints data =
+      gather_data_points(elastic_dataset_from_strains(C, eref), none, metric, "exact 3D data");
   DataAssigner assigner(data, metric, none, StateCoordinates::StrainStress, "flat");
   SolverOptions opt;
   opt.initial = InitialAssignment::ElasticPredictor;

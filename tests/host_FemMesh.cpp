@@ -52,7 +52,8 @@ TEST(FemMesh, box_hexahedra_and_kuhn_tetrahedra_fill_the_box) {
     EXPECT_EQ(m.element_count(), tet ? 6 * 12 : 12);
     const MaterialPoints mp = build_material_points(m);
     EXPECT_NEAR(mp.volume(), 6.0, 1e-12);
-    for (const char* b : {"xmin", "xmax", "ymin", "ymax", "zmin", "zmax"}) EXPECT_TRUE(m.boundaries.count(b)) << b;
+    for (const char* b : {"xmin", "xmax", "ymin", "ymax", "zmin", "zmax"})
+      EXPECT_TRUE(m.boundaries.count(b)) << b;
     EXPECT_EQ(m.boundary_nodes("zmax").size(), 3u * 4u);
     for (int64_t n : m.boundary_nodes("ymax")) EXPECT_DOUBLE_EQ(m.x(n, 1), 2.0);
   }
@@ -74,8 +75,7 @@ TEST(FemMesh, plate_with_hole_area_equals_square_minus_inscribed_polygon) {
     const int N = 2 * s.n_arc;
     const double hole = 0.5 * s.radius * s.radius * N * std::sin(std::acos(-1.0) / (2 * N));
     EXPECT_NEAR(build_material_points(m).volume(), 1.0 - hole, 1e-12);
-    for (int64_t n : m.boundary_nodes("hole"))
-      EXPECT_NEAR(std::hypot(m.x(n, 0), m.x(n, 1)), s.radius, 1e-14);
+    for (int64_t n : m.boundary_nodes("hole")) EXPECT_NEAR(std::hypot(m.x(n, 0), m.x(n, 1)), s.radius, 1e-14);
     for (int64_t n : m.boundary_nodes("xmin")) EXPECT_EQ(m.x(n, 0), 0.0);
     for (int64_t n : m.boundary_nodes("ymin")) EXPECT_EQ(m.x(n, 1), 0.0);
     for (int64_t n : m.boundary_nodes("xmax")) EXPECT_DOUBLE_EQ(m.x(n, 0), 1.0);

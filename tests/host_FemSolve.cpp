@@ -113,7 +113,8 @@ TEST(FemSolve, three_d_uniaxial_traction_with_load_history) {
     const ConstrainedSystem sys(mp, C, m.node_count() * 3, constrained_dofs(m, bcs));
     for (int step = 0; step < 3; ++step) {
       const double t = 1e6 * loads[0].factor(step);
-      const Eigen::VectorXd u = sys.solve(neumann_forces(m, loads, step), prescribed_displacements(m, bcs, step));
+      const Eigen::VectorXd u =
+          sys.solve(neumann_forces(m, loads, step), prescribed_displacements(m, bcs, step));
       for (int64_t e = 0; e < mp.count(); ++e) {
         const dd::Vec6 eps = mp.strain(e, u);
         // Uniaxial stress: eps11 = t/E, eps22 = eps33 = -nu t/E (round-off only).
@@ -127,7 +128,8 @@ TEST(FemSolve, three_d_uniaxial_traction_with_load_history) {
 
 TEST(FemSolve, prescribed_displacement_history_and_bad_conditions) {
   const Mesh m = rectangle_mesh(1.0, 1.0, 2, 2);
-  const std::vector<DirichletCondition> bcs{{"xmin", 0, {0.0}}, {"ymin", 1, {0.0}}, {"xmax", 0, {0.0, 1e-3, -2e-3}}};
+  const std::vector<DirichletCondition> bcs{
+      {"xmin", 0, {0.0}}, {"ymin", 1, {0.0}}, {"xmax", 0, {0.0, 1e-3, -2e-3}}};
   const Eigen::VectorXd u2 = prescribed_displacements(m, bcs, 2);
   for (int64_t n : m.boundary_nodes("xmax")) EXPECT_EQ(u2[n * 2], -2e-3);
   EXPECT_THROW(prescribed_displacements(m, bcs, 3), Error);  // history too short
@@ -136,5 +138,6 @@ TEST(FemSolve, prescribed_displacement_history_and_bad_conditions) {
   const MaterialPoints mp = build_material_points(m);
   const dd::Mat6 C = dd::isotropic_stiffness_young(kE, kNu);
   // Only x fixed on one edge: rigid motion in y remains, K_ff singular.
-  EXPECT_THROW(ConstrainedSystem(mp, C, m.node_count() * 2, constrained_dofs(m, {{"xmin", 0, {0.0}}})), Error);
+  EXPECT_THROW(ConstrainedSystem(mp, C, m.node_count() * 2, constrained_dofs(m, {{"xmin", 0, {0.0}}})),
+               Error);
 }

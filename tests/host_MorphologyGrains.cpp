@@ -64,7 +64,8 @@ TEST(MorphologyGrains, sphere_nodes_on_the_analytic_surface_and_uniform) {
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
       if (i != j) {
-        const Vec3d d{g.nodes[i][0] - g.nodes[j][0], g.nodes[i][1] - g.nodes[j][1], g.nodes[i][2] - g.nodes[j][2]};
+        const Vec3d d{g.nodes[i][0] - g.nodes[j][0], g.nodes[i][1] - g.nodes[j][1],
+                      g.nodes[i][2] - g.nodes[j][2]};
         nn[i] = std::min(nn[i], norm(d));
       }
   EXPECT_GT(*std::min_element(nn.begin(), nn.end()), 0.6 * ideal);
@@ -144,8 +145,10 @@ TEST(MorphologyGrains, surface_mesh_is_closed_and_outward) {
   // Outward: every non-degenerate triangle's normal points away from the centre.
   for (const auto& t : mesh.triangles) {
     const Vec3d& p = mesh.vertices[t[0]];
-    const Vec3d u{mesh.vertices[t[1]][0] - p[0], mesh.vertices[t[1]][1] - p[1], mesh.vertices[t[1]][2] - p[2]};
-    const Vec3d v{mesh.vertices[t[2]][0] - p[0], mesh.vertices[t[2]][1] - p[1], mesh.vertices[t[2]][2] - p[2]};
+    const Vec3d u{mesh.vertices[t[1]][0] - p[0], mesh.vertices[t[1]][1] - p[1],
+                  mesh.vertices[t[1]][2] - p[2]};
+    const Vec3d v{mesh.vertices[t[2]][0] - p[0], mesh.vertices[t[2]][1] - p[1],
+                  mesh.vertices[t[2]][2] - p[2]};
     const Vec3d n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
     if (norm(n) < 1e-12) continue;
     EXPECT_GT(n[0] * p[0] + n[1] * p[1] + n[2] * p[2], 0.0);
@@ -200,15 +203,15 @@ TEST(MorphologyGrains, generation_is_reproducible) {
   auto o = cells(20, 100);
   o.seed = 2;
   const auto c = grainlab::make_superellipsoid(1.0, 0.8, 0.6, 0.4, 1.2, o);
-  EXPECT_EQ(a.phi, c.phi);       // the grid does not depend on the node seed
-  EXPECT_NE(a.nodes, c.nodes);   // the nodes do
+  EXPECT_EQ(a.phi, c.phi);      // the grid does not depend on the node seed
+  EXPECT_NE(a.nodes, c.nodes);  // the nodes do
 }
 
 TEST(MorphologyGrains, too_coarse_grid_for_the_node_count_names_the_grain) {
   // 8 cells per diameter: A = pi d^2 = 201 h^2 supports 4 A / h^2 = 804 nodes.
   const std::string m = error_of([] {
-    grainlab::build_grain([](const Vec3d& x) { return grainlab::sphere_sdf(x, 1.0); }, {-1, -1, -1}, {1, 1, 1},
-                          cells(8, 5000), "sphere", "{}", "grain 17");
+    grainlab::build_grain([](const Vec3d& x) { return grainlab::sphere_sdf(x, 1.0); }, {-1, -1, -1},
+                          {1, 1, 1}, cells(8, 5000), "sphere", "{}", "grain 17");
   });
   EXPECT_NE(m.find("grain 17"), std::string::npos) << m;
   EXPECT_NE(m.find("5000 surface nodes"), std::string::npos) << m;
@@ -220,20 +223,24 @@ TEST(MorphologyGrains, too_coarse_grid_for_the_node_count_names_the_grain) {
 
 TEST(MorphologyGrains, invalid_input_is_reported) {
   auto sphere = [](const Vec3d& x) { return grainlab::sphere_sdf(x, 1.0); };
-  EXPECT_NE(error_of([&] { grainlab::build_grain(sphere, {-1, -1, -1}, {1, 1, 1}, cells(2, 50), "s", "{}", "grain 4"); })
-                .find("grain 4: cells_per_diameter"),
+  EXPECT_NE(error_of([&] {
+              grainlab::build_grain(sphere, {-1, -1, -1}, {1, 1, 1}, cells(2, 50), "s", "{}", "grain 4");
+            }).find("grain 4: cells_per_diameter"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { grainlab::build_grain(sphere, {-1, -1, -1}, {1, 1, 1}, cells(20, 0), "s", "{}", "grain 4"); })
-                .find("grain 4"),
+  EXPECT_NE(error_of([&] {
+              grainlab::build_grain(sphere, {-1, -1, -1}, {1, 1, 1}, cells(20, 0), "s", "{}", "grain 4");
+            }).find("grain 4"),
             std::string::npos);
   auto o = cells(20, 50);
   o.margin_cells = 1;
-  EXPECT_NE(error_of([&] { grainlab::build_grain(sphere, {-1, -1, -1}, {1, 1, 1}, o, "s", "{}", "grain 4"); })
-                .find("margin_cells"),
+  EXPECT_NE(error_of([&] {
+              grainlab::build_grain(sphere, {-1, -1, -1}, {1, 1, 1}, o, "s", "{}", "grain 4");
+            }).find("margin_cells"),
             std::string::npos);
   // A bounding box that cuts the shape.
-  const std::string cut =
-      error_of([&] { grainlab::build_grain(sphere, {-0.5, -1, -1}, {0.5, 1, 1}, cells(20, 50), "s", "{}", "grain 4"); });
+  const std::string cut = error_of([&] {
+    grainlab::build_grain(sphere, {-0.5, -1, -1}, {0.5, 1, 1}, cells(20, 50), "s", "{}", "grain 4");
+  });
   EXPECT_NE(cut.find("grain 4"), std::string::npos) << cut;
   EXPECT_NE(cut.find("bounding box"), std::string::npos) << cut;
   EXPECT_THROW(grainlab::make_sphere(-1.0, cells(20, 50)), grainlab::Error);

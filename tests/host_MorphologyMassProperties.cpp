@@ -53,12 +53,14 @@ TEST(MorphologyMassProperties, ellipsoid_at_40_cells_per_diameter) {
   const double t = 0.3;
   const auto rotated = grainlab::build_grain(
       [=](const Vec3d& x) {
-        const Vec3d y{std::cos(t) * x[0] + std::sin(t) * x[1], -std::sin(t) * x[0] + std::cos(t) * x[1], x[2]};
+        const Vec3d y{std::cos(t) * x[0] + std::sin(t) * x[1], -std::sin(t) * x[0] + std::cos(t) * x[1],
+                      x[2]};
         return grainlab::ellipsoid_sdf(y, c, b, a);
       },
       {-b, -b, -a}, {b, b, a}, cells(40), "ellipsoid", "{}", "rotated ellipsoid");
   EXPECT_LT(rel(rotated.grain.volume, v), 0.005);
-  for (int k = 0; k < 3; ++k) EXPECT_LT(rel(rotated.grain.principal_inertia[k], want[k]), 0.005) << "axis " << k;
+  for (int k = 0; k < 3; ++k)
+    EXPECT_LT(rel(rotated.grain.principal_inertia[k], want[k]), 0.005) << "axis " << k;
 }
 
 TEST(MorphologyMassProperties, bare_grid_of_a_rotated_shifted_ellipsoid) {
@@ -89,8 +91,15 @@ TEST(MorphologyMassProperties, bare_grid_of_a_rotated_shifted_ellipsoid) {
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(mp.centroid[k], shift[k], 1e-3 * grid.spacing) << "axis " << k;
   // Analytic tensor R diag(Ix, Iy, Iz) R^T.
   const double ix = v * (b * b + c * c) / 5, iy = v * (a * a + c * c) / 5, iz = v * (a * a + b * b) / 5;
-  const std::array<double, 9> want{ix, 0, 0, 0, co * co * iy + si * si * iz, co * si * (iy - iz),
-                                   0, co * si * (iy - iz), si * si * iy + co * co * iz};
+  const std::array<double, 9> want{ix,
+                                   0,
+                                   0,
+                                   0,
+                                   co * co * iy + si * si * iz,
+                                   co * si * (iy - iz),
+                                   0,
+                                   co * si * (iy - iz),
+                                   si * si * iy + co * co * iz};
   for (int k = 0; k < 9; ++k) EXPECT_NEAR(mp.inertia[k], want[k], 0.005 * ix) << "component " << k;
   const grainlab::PrincipalAxes axes = grainlab::principal_axes(mp.inertia);
   // Long axis (smallest moment) along grid x; the third axis along (0, -si, co).
@@ -98,7 +107,8 @@ TEST(MorphologyMassProperties, bare_grid_of_a_rotated_shifted_ellipsoid) {
   EXPECT_GT(std::fabs(-si * axes.rotation[5] + co * axes.rotation[8]), std::cos(0.1 * kPi / 180));
   // Right-handed.
   const auto& r = axes.rotation;
-  const double det = r[0] * (r[4] * r[8] - r[5] * r[7]) - r[1] * (r[3] * r[8] - r[5] * r[6]) + r[2] * (r[3] * r[7] - r[4] * r[6]);
+  const double det = r[0] * (r[4] * r[8] - r[5] * r[7]) - r[1] * (r[3] * r[8] - r[5] * r[6]) +
+                     r[2] * (r[3] * r[7] - r[4] * r[6]);
   EXPECT_NEAR(det, 1.0, 1e-12);
 }
 
@@ -115,7 +125,9 @@ TEST(MorphologyMassProperties, polyhedron_and_superellipsoid) {
   EXPECT_LT(rel(box.principal_inertia[2], v * (1.0 + 0.49) / 12), 0.005);
   // Superellipsoid (first-order distance field) against V = 2abc e1 e2 B(e1/2+1, e1) B(e2/2, e2/2).
   const double a = 1.2, b = 1.0, c = 0.8, e1 = 0.5, e2 = 0.7;
-  auto beta = [](double x, double y) { return std::exp(std::lgamma(x) + std::lgamma(y) - std::lgamma(x + y)); };
+  auto beta = [](double x, double y) {
+    return std::exp(std::lgamma(x) + std::lgamma(y) - std::lgamma(x + y));
+  };
   const double vs = 2 * a * b * c * e1 * e2 * beta(e1 / 2 + 1, e1) * beta(e2 / 2, e2 / 2);
   const auto se = grainlab::make_superellipsoid(a, b, c, e1, e2, cells(40));
   EXPECT_LT(rel(se.volume, vs), 0.005);
@@ -137,7 +149,8 @@ TEST(MorphologyMassProperties, rejects_a_body_touching_the_grid_boundary) {
   std::vector<float> phi(grid.size());
   for (int k = 0; k < 10; ++k)
     for (int j = 0; j < 10; ++j)
-      for (int i = 0; i < 10; ++i) phi[grid.index(i, j, k)] = float(grainlab::sphere_sdf(grid.point(i, j, k), 0.5));
+      for (int i = 0; i < 10; ++i)
+        phi[grid.index(i, j, k)] = float(grainlab::sphere_sdf(grid.point(i, j, k), 0.5));
   try {
     grainlab::compute_mass_properties(grid, phi, "label 5");
     FAIL() << "the sphere at the grid corner must be rejected";

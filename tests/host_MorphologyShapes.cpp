@@ -41,7 +41,12 @@ double brute_ellipsoid_distance(const Vec3d& p, double a, double b, double c) {
     for (bool improved = true; improved;) {
       improved = false;
       for (int k = 0; k < 4; ++k) {
-        const double t = bt + (k == 0 ? step : k == 1 ? -step : 0), f = bf + (k == 2 ? step : k == 3 ? -step : 0);
+        const double t = bt + (k == 0   ? step
+                               : k == 1 ? -step
+                                        : 0),
+                     f = bf + (k == 2   ? step
+                               : k == 3 ? -step
+                                        : 0);
         const double d = norm(sub(point(t, f), p));
         if (d < best) best = d, bt = t, bf = f, improved = true;
       }
@@ -58,11 +63,23 @@ TEST(MorphologyShapes, ellipsoid_sdf_matches_brute_force) {
   const double a = 1.5, b = 1.0, c = 0.6;
   grainlab::Rng rng(11);
   std::vector<Vec3d> pts;
-  for (int i = 0; i < 40; ++i) pts.push_back({3 * (2 * rng.uniform() - 1), 2 * (2 * rng.uniform() - 1), 1.5 * (2 * rng.uniform() - 1)});
-  for (int i = 0; i < 20; ++i) pts.push_back({1.4 * (2 * rng.uniform() - 1), 0.9 * (2 * rng.uniform() - 1), 0.5 * (2 * rng.uniform() - 1)});
+  for (int i = 0; i < 40; ++i)
+    pts.push_back({3 * (2 * rng.uniform() - 1), 2 * (2 * rng.uniform() - 1), 1.5 * (2 * rng.uniform() - 1)});
+  for (int i = 0; i < 20; ++i)
+    pts.push_back(
+        {1.4 * (2 * rng.uniform() - 1), 0.9 * (2 * rng.uniform() - 1), 0.5 * (2 * rng.uniform() - 1)});
   // Degenerate points: symmetry planes, axes, centre (handled by dedicated branches).
-  pts.insert(pts.end(), {{0.3, 0.2, 0}, {0.3, 0, 0.1}, {0, 0.2, 0.1}, {0.5, 0, 0}, {0, 0.5, 0}, {0, 0, 0.3},
-                         {0, 0, 0}, {2.0, 0, 0}, {0, 0, 1.0}, {1.2, 0.3, 0}, {0.1, 0.05, 0}});
+  pts.insert(pts.end(), {{0.3, 0.2, 0},
+                         {0.3, 0, 0.1},
+                         {0, 0.2, 0.1},
+                         {0.5, 0, 0},
+                         {0, 0.5, 0},
+                         {0, 0, 0.3},
+                         {0, 0, 0},
+                         {2.0, 0, 0},
+                         {0, 0, 1.0},
+                         {1.2, 0.3, 0},
+                         {0.1, 0.05, 0}});
   for (const auto& p : pts) {
     Vec3d q;
     const double s = grainlab::ellipsoid_sdf(p, a, b, c, &q);
@@ -72,7 +89,8 @@ TEST(MorphologyShapes, ellipsoid_sdf_matches_brute_force) {
     const double level = (p[0] / a) * (p[0] / a) + (p[1] / b) * (p[1] / b) + (p[2] / c) * (p[2] / c);
     EXPECT_EQ(s < 0, level < 1) << p[0] << " " << p[1] << " " << p[2];
     // Global optimality against the brute force (refined to ~1e-12).
-    EXPECT_NEAR(std::fabs(s), brute_ellipsoid_distance(p, a, b, c), 1e-9) << p[0] << " " << p[1] << " " << p[2];
+    EXPECT_NEAR(std::fabs(s), brute_ellipsoid_distance(p, a, b, c), 1e-9)
+        << p[0] << " " << p[1] << " " << p[2];
   }
   // Centre: the nearest surface point is the end of the shortest semi-axis.
   EXPECT_NEAR(grainlab::ellipsoid_sdf({0, 0, 0}, a, b, c), -c, 1e-15);
@@ -86,7 +104,8 @@ TEST(MorphologyShapes, superellipsoid_zero_set_sign_and_unit_gradient) {
   grainlab::Rng rng(5);
   for (int i = 0; i < 500; ++i) {
     const Vec3d p{2 * (2 * rng.uniform() - 1), 2 * (2 * rng.uniform() - 1), 2 * (2 * rng.uniform() - 1)};
-    const double se = grainlab::superellipsoid_sdf(p, a, b, c, 1.0, 1.0), el = grainlab::ellipsoid_sdf(p, a, b, c);
+    const double se = grainlab::superellipsoid_sdf(p, a, b, c, 1.0, 1.0),
+                 el = grainlab::ellipsoid_sdf(p, a, b, c);
     EXPECT_EQ(se < 0, el < 0);
     // First-order estimate near the surface: the error is O(d^2 / rho) with rho the
     // smallest radius of curvature c^2/a; bound 2 d^2 / rho.
@@ -100,22 +119,25 @@ TEST(MorphologyShapes, superellipsoid_zero_set_sign_and_unit_gradient) {
         // Parametric surface point (Barr): signed powers of sin/cos.
         const double eta = kPi * (rng.uniform() - 0.5) * 0.98, om = 2 * kPi * rng.uniform();
         auto sp = [](double v, double e) { return std::copysign(std::pow(std::fabs(v), e), v); };
-        const Vec3d x{a * sp(std::cos(eta), e1) * sp(std::cos(om), e2), b * sp(std::cos(eta), e1) * sp(std::sin(om), e2),
-                      c * sp(std::sin(eta), e1)};
+        const Vec3d x{a * sp(std::cos(eta), e1) * sp(std::cos(om), e2),
+                      b * sp(std::cos(eta), e1) * sp(std::sin(om), e2), c * sp(std::sin(eta), e1)};
         EXPECT_NEAR(grainlab::superellipsoid_sdf(x, a, b, c, e1, e2), 0.0, 1e-12);
         // Inside along the ray, outside beyond it.
         EXPECT_LT(grainlab::superellipsoid_sdf({0.9 * x[0], 0.9 * x[1], 0.9 * x[2]}, a, b, c, e1, e2), 0.0);
         EXPECT_GT(grainlab::superellipsoid_sdf({1.1 * x[0], 1.1 * x[1], 1.1 * x[2]}, a, b, c, e1, e2), 0.0);
         // phi = f/|grad f| has a unit gradient on the zero set (away from the
         // non-smooth e = 2 creases and the parametric poles).
-        if (e1 < 1.9 && e2 < 1.9 && std::fabs(x[0]) > 0.05 && std::fabs(x[1]) > 0.05 && std::fabs(x[2]) > 0.05) {
+        if (e1 < 1.9 && e2 < 1.9 && std::fabs(x[0]) > 0.05 && std::fabs(x[1]) > 0.05 &&
+            std::fabs(x[2]) > 0.05) {
           const double d = 1e-6;
           double g2 = 0;
           for (int k = 0; k < 3; ++k) {
             Vec3d xp = x, xm = x;
             xp[k] += d;
             xm[k] -= d;
-            const double gk = (grainlab::superellipsoid_sdf(xp, a, b, c, e1, e2) - grainlab::superellipsoid_sdf(xm, a, b, c, e1, e2)) / (2 * d);
+            const double gk = (grainlab::superellipsoid_sdf(xp, a, b, c, e1, e2) -
+                               grainlab::superellipsoid_sdf(xm, a, b, c, e1, e2)) /
+                              (2 * d);
             g2 += gk * gk;
           }
           EXPECT_NEAR(std::sqrt(g2), 1.0, 1e-4) << "e1 " << e1 << " e2 " << e2;
@@ -139,10 +161,12 @@ double box_sdf(const Vec3d& p, const Vec3d& size) {
 TEST(MorphologyShapes, convex_polyhedron_sdf_matches_exact_box_distance) {
   const Vec3d size{1.0, 0.7, 0.4};
   std::vector<Vec3d> pts;
-  for (int i = 0; i < 8; ++i) pts.push_back({size[0] * (i & 1), size[1] * ((i >> 1) & 1), size[2] * ((i >> 2) & 1)});
+  for (int i = 0; i < 8; ++i)
+    pts.push_back({size[0] * (i & 1), size[1] * ((i >> 1) & 1), size[2] * ((i >> 2) & 1)});
   grainlab::Rng rng(2);
   // Interior and face points must not change the hull.
-  for (int i = 0; i < 50; ++i) pts.push_back({size[0] * rng.uniform(), size[1] * rng.uniform(), size[2] * rng.uniform()});
+  for (int i = 0; i < 50; ++i)
+    pts.push_back({size[0] * rng.uniform(), size[1] * rng.uniform(), size[2] * rng.uniform()});
   for (int i = 0; i < 20; ++i) pts.push_back({size[0] * rng.uniform(), size[1] * rng.uniform(), 0.0});
   const grainlab::ConvexPolyhedronSdf poly(pts);
   EXPECT_NEAR(poly.hull().volume, size[0] * size[1] * size[2], 1e-14);
@@ -156,7 +180,7 @@ TEST(MorphologyShapes, convex_polyhedron_sdf_matches_exact_box_distance) {
 TEST(MorphologyShapes, closest_point_on_triangle_regions) {
   const Vec3d a{0, 0, 0}, b{1, 0, 0}, c{0, 1, 0};
   auto eq = [](const Vec3d& u, const Vec3d& v) { return norm(sub(u, v)) < 1e-15; };
-  EXPECT_TRUE(eq(grainlab::closest_point_on_triangle({0.2, 0.2, 3}, a, b, c), {0.2, 0.2, 0}));   // face
+  EXPECT_TRUE(eq(grainlab::closest_point_on_triangle({0.2, 0.2, 3}, a, b, c), {0.2, 0.2, 0}));  // face
   EXPECT_TRUE(eq(grainlab::closest_point_on_triangle({-1, -1, 0}, a, b, c), a));                // vertex
   EXPECT_TRUE(eq(grainlab::closest_point_on_triangle({2, -0.5, 1}, a, b, c), b));               // vertex
   EXPECT_TRUE(eq(grainlab::closest_point_on_triangle({0.5, -2, 0}, a, b, c), {0.5, 0, 0}));     // edge ab
@@ -212,7 +236,8 @@ TEST(MorphologyShapes, convex_hull_of_sphere_points) {
 
 TEST(MorphologyShapes, convex_hull_rejects_degenerate_input) {
   EXPECT_THROW(grainlab::convex_hull({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}), grainlab::Error);
-  EXPECT_THROW(grainlab::convex_hull({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0.5, 0.2, 0}}), grainlab::Error);
+  EXPECT_THROW(grainlab::convex_hull({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0.5, 0.2, 0}}),
+               grainlab::Error);
   EXPECT_THROW(grainlab::convex_hull({{0, 0, 0}, {1, 1, 1}, {2, 2, 2}, {3, 3, 3}}), grainlab::Error);
   try {
     grainlab::ConvexPolyhedronSdf flat({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}}, "grain 3");

@@ -34,10 +34,12 @@ constexpr double kFaissDistanceTolerance = 1e-5;
 
 /// Fraction of queries whose nearest id is the exact one, or at the exact distance
 /// within FAISS' float rounding (an exact tie).
-double recall_at_1(const search::KnnResult& r, const std::vector<std::vector<std::pair<double, int64_t>>>& ref) {
+double recall_at_1(const search::KnnResult& r,
+                   const std::vector<std::vector<std::pair<double, int64_t>>>& ref) {
   int64_t ok = 0;
   for (size_t q = 0; q < ref.size(); ++q)
-    ok += (r.id(q) == ref[q][0].second || std::fabs(r.sq_distance(q) - ref[q][0].first) <= kFaissDistanceTolerance)
+    ok += (r.id(q) == ref[q][0].second ||
+           std::fabs(r.sq_distance(q) - ref[q][0].first) <= kFaissDistanceTolerance)
               ? 1
               : 0;
   return double(ok) / double(ref.size());
@@ -54,10 +56,14 @@ TEST(SearchSpec, parses_kind_and_parameters) {
 }
 
 TEST(SearchSpec, errors_name_the_kind_or_parameter) {
-  expect_error([] { search::make_index("kdtree", 3); }, "unknown index kind 'kdtree' (known: flat, hnsw, ivf, bruteforce)");
-  expect_error([] { search::make_index("hnsw:ef=3", 3); }, "unknown parameter 'ef' for index 'hnsw' (known: M, efConstruction");
-  expect_error([] { search::make_index("flat:nprobe=3", 3); }, "unknown parameter 'nprobe' for index 'flat' (known: none)");
-  expect_error([] { search::make_index("ivf:nprobe=abc", 3); }, "parameter 'nprobe' must be an integer, got 'abc'");
+  expect_error([] { search::make_index("kdtree", 3); },
+               "unknown index kind 'kdtree' (known: flat, hnsw, ivf, bruteforce)");
+  expect_error([] { search::make_index("hnsw:ef=3", 3); },
+               "unknown parameter 'ef' for index 'hnsw' (known: M, efConstruction");
+  expect_error([] { search::make_index("flat:nprobe=3", 3); },
+               "unknown parameter 'nprobe' for index 'flat' (known: none)");
+  expect_error([] { search::make_index("ivf:nprobe=abc", 3); },
+               "parameter 'nprobe' must be an integer, got 'abc'");
   expect_error([] { search::make_index("hnsw:M=1", 3); }, "parameter 'M' = 1 is out of range [2, 512]");
   expect_error([] { search::make_index("hnsw:M=8,M=9", 3); }, "parameter 'M' given twice");
   expect_error([] { search::make_index("hnsw:M", 3); }, "parameter 'M' is not of the form key=value");
@@ -70,14 +76,16 @@ TEST(SearchSpec, names_are_canonical_and_round_trip) {
     const auto b = search::make_index(a->name(), 4);
     EXPECT_EQ(a->name(), b->name()) << spec;
   }
-  EXPECT_EQ(search::make_index("hnsw:M=8", 4)->name(), "hnsw:M=8,efConstruction=40,efSearch=64,efWarm=16,reorder=1");
+  EXPECT_EQ(search::make_index("hnsw:M=8", 4)->name(),
+            "hnsw:M=8,efConstruction=40,efSearch=64,efWarm=16,reorder=1");
 }
 
 TEST(SearchIndex, non_finite_data_and_queries_are_refused_naming_the_row) {
   auto data = search_test::random_points(10, 3, 5);
   data[3 * 3 + 1] = std::numeric_limits<float>::quiet_NaN();
   auto index = search::make_index("flat", 3);
-  expect_error([&] { index->build(data.data(), 10); }, "data row 3 holds a non-finite value (nan in column 1)");
+  expect_error([&] { index->build(data.data(), 10); },
+               "data row 3 holds a non-finite value (nan in column 1)");
   data[3 * 3 + 1] = 0.5f;
   index->build(data.data(), 10);
   std::vector<float> q = {0.1f, std::numeric_limits<float>::infinity(), 0.2f};

@@ -3,7 +3,6 @@
 ///        grainlab header (schema version, provenance), and clear refusals of wrong
 ///        dimensions, foreign, truncated or newer files.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <cstdio>
@@ -46,12 +45,14 @@ TEST(SearchPersistence, every_kind_round_trips_with_identical_answers) {
   const int64_t n = 3000, nq = 60;
   const auto data = search_test::random_points(n, d, 61);
   const auto queries = search_test::random_points(nq, d, 62);
-  for (const char* spec : {"flat", "hnsw:M=12,efSearch=40", "hnsw:M=8,reorder=0", "ivf:nlist=30,nprobe=3", "bruteforce"}) {
+  for (const char* spec :
+       {"flat", "hnsw:M=12,efSearch=40", "hnsw:M=8,reorder=0", "ivf:nlist=30,nprobe=3", "bruteforce"}) {
     auto index = search::make_index(spec, d);
     index->build(data.data(), n);
     const std::string path = temp_path("roundtrip.idx");
     index->save(path, "mandel-6+6 C=1e8 Pa");
-    EXPECT_FALSE(std::ifstream(path + ".tmp-" + std::to_string(::getpid())).good()) << "temporary left behind";
+    EXPECT_FALSE(std::ifstream(path + ".tmp-" + std::to_string(::getpid())).good())
+        << "temporary left behind";
     const auto info = search::read_index_info(path);
     EXPECT_EQ(info.schema_version, 1);
     EXPECT_EQ(info.spec, index->name());
@@ -94,7 +95,8 @@ TEST(SearchPersistence, refuses_wrong_dimension_foreign_truncated_and_newer_file
   std::string newer = bytes;
   newer.replace(newer.find("schema_version=1"), 16, "schema_version=7");
   write_all(bad, newer);
-  expect_error([&] { search::load_index(bad, d); }, "schema version 7 is not supported (this build reads version 1)");
+  expect_error([&] { search::load_index(bad, d); },
+               "schema version 7 is not supported (this build reads version 1)");
   std::string unknown = bytes;
   unknown.replace(unknown.find("spec=hnsw"), 9, "spec=xnsw");
   write_all(bad, unknown);

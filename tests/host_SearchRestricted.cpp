@@ -33,7 +33,8 @@ search::AdmissibleFn monotone(const Fixture& f) {
 
 /// Compares with the exact restricted answer; ties within FAISS' float rounding of
 /// |x|^2 + |y|^2 - 2 x.y (a few ulp of 2d = 12 for unit-cube points: 1e-5) count as equal.
-void expect_exact(const search::KnnResult& r, const Fixture& f, const search::AdmissibleFn& ok, const char* what) {
+void expect_exact(const search::KnnResult& r, const Fixture& f, const search::AdmissibleFn& ok,
+                  const char* what) {
   const auto ref = search_test::naive_knn(f.data, f.queries, kDims, kK, ok);
   for (int64_t q = 0; q < kQueries; ++q)
     for (int64_t j = 0; j < kK; ++j) {
@@ -43,7 +44,8 @@ void expect_exact(const search::KnnResult& r, const Fixture& f, const search::Ad
       }
       const double rd = ref[q][j].first;
       EXPECT_TRUE(r.id(q, j) == ref[q][j].second || std::fabs(r.sq_distance(q, j) - rd) <= 1e-5)
-          << what << " query " << q << " rank " << j << ": got " << r.id(q, j) << ", exact " << ref[q][j].second;
+          << what << " query " << q << " rank " << j << ": got " << r.id(q, j) << ", exact "
+          << ref[q][j].second;
     }
 }
 

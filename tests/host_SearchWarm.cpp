@@ -16,8 +16,8 @@ namespace {
 using namespace grainlab;
 
 /// queries + scale * (uniform direction per row), scale in units of `unit`.
-std::vector<float> displaced(const std::vector<float>& q, int d, const std::vector<double>& scale, double unit,
-                             uint64_t seed) {
+std::vector<float> displaced(const std::vector<float>& q, int d, const std::vector<double>& scale,
+                             double unit, uint64_t seed) {
   std::vector<float> out(q.size());
   const int64_t nq = static_cast<int64_t>(q.size()) / d;
   for (int64_t i = 0; i < nq; ++i) {
@@ -105,7 +105,8 @@ TEST(SearchWarm, tracker_with_exact_refresh_is_exact_under_any_motion) {
       const auto ref = search_test::naive_knn(data, x, d, k);
       for (int64_t i = 0; i < nq; ++i)
         for (int64_t j = 0; j < k; ++j)  // the certificate is a proof: no tolerance on ids
-          EXPECT_EQ(r.id(i, j), ref[i][j].second) << spec << " iteration " << it << " row " << i << " rank " << j;
+          EXPECT_EQ(r.id(i, j), ref[i][j].second)
+              << spec << " iteration " << it << " row " << i << " rank " << j;
       EXPECT_EQ(st.certified + st.refreshed, nq);
       if (it == 0) {
         EXPECT_EQ(st.refreshed, nq);
@@ -172,7 +173,8 @@ struct FixedPoint {
       for (int j = 0; j < d; ++j) c[i * d + j] = 0.2 + 0.6 * search_test::uniform01(seed, i * d + j);
       double* b = &B[i * d * m];
       for (int a = 0; a < m; ++a) {
-        for (int j = 0; j < d; ++j) b[j * m + a] = search_test::uniform01(seed + 1, (i * m + a) * d + j) - 0.5;
+        for (int j = 0; j < d; ++j)
+          b[j * m + a] = search_test::uniform01(seed + 1, (i * m + a) * d + j) - 0.5;
         for (int e = 0; e < a; ++e) {
           double dot = 0;
           for (int j = 0; j < d; ++j) dot += b[j * m + a] * b[j * m + e];
@@ -199,7 +201,8 @@ struct FixedPoint {
   }
   /// Iterates with `search(z, previous)` until the assignment repeats; returns it.
   template <class Search>
-  std::vector<int64_t> solve(const std::vector<float>& data, int64_t nmp, Search&& search, int& iterations) const {
+  std::vector<int64_t> solve(const std::vector<float>& data, int64_t nmp, Search&& search,
+                             int& iterations) const {
     std::vector<float> z(c.begin(), c.end());
     std::vector<int64_t> y(static_cast<size_t>(nmp), -1);
     for (iterations = 1; iterations <= 100; ++iterations) {
@@ -222,21 +225,31 @@ TEST(SearchWarm, fixed_point_assignments_agree_across_search_modes) {
   hnsw->build(data.data(), n);
   const FixedPoint fp(nmp, d, 52);
   int it_exact = 0, it_cold = 0, it_warm = 0, it_tracked = 0;
-  const auto exact = fp.solve(data, nmp, [&](const std::vector<float>& z, const std::vector<int64_t>&) {
-    return flat->query(z.data(), nmp, 1).ids;
-  }, it_exact);
-  const auto cold = fp.solve(data, nmp, [&](const std::vector<float>& z, const std::vector<int64_t>&) {
-    return hnsw->query(z.data(), nmp, 1).ids;
-  }, it_cold);
-  const auto warm = fp.solve(data, nmp, [&](const std::vector<float>& z, const std::vector<int64_t>& prev) {
-    return hnsw->query_warm(z.data(), nmp, 1, prev.data()).ids;
-  }, it_warm);
+  const auto exact = fp.solve(
+      data, nmp,
+      [&](const std::vector<float>& z, const std::vector<int64_t>&) {
+        return flat->query(z.data(), nmp, 1).ids;
+      },
+      it_exact);
+  const auto cold = fp.solve(
+      data, nmp,
+      [&](const std::vector<float>& z, const std::vector<int64_t>&) {
+        return hnsw->query(z.data(), nmp, 1).ids;
+      },
+      it_cold);
+  const auto warm = fp.solve(
+      data, nmp,
+      [&](const std::vector<float>& z, const std::vector<int64_t>& prev) {
+        return hnsw->query_warm(z.data(), nmp, 1, prev.data()).ids;
+      },
+      it_warm);
   search::TrackerOptions opt;
   opt.refresh = search::TrackerRefresh::exact;
   search::ClosestPointTracker tracker(*hnsw, nmp, opt);
-  const auto tracked = fp.solve(data, nmp, [&](const std::vector<float>& z, const std::vector<int64_t>&) {
-    return tracker.assign(z.data()).ids;
-  }, it_tracked);
+  const auto tracked = fp.solve(
+      data, nmp,
+      [&](const std::vector<float>& z, const std::vector<int64_t>&) { return tracker.assign(z.data()).ids; },
+      it_tracked);
   EXPECT_LE(it_exact, 100);
   auto differ = [&](const std::vector<int64_t>& a) {
     int64_t c = 0;

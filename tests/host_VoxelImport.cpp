@@ -16,9 +16,9 @@
 #include "host/common/Error.hpp"
 #include "host/io/Hdf5.hpp"
 #include "host/morphology/DistanceTransform.hpp"
+#include "host/morphology/GridInterp.hpp"
 #include "host/morphology/LabelVolume.hpp"
 #include "host/morphology/MorphologyLibrary.hpp"
-#include "host/morphology/GridInterp.hpp"
 #include "host/morphology/VoxelImport.hpp"
 #include "kernels/LevelSetInterp.hpp"
 
@@ -39,8 +39,9 @@ std::string error_of(const std::function<void()>& f) {
   return "(no grainlab::Error thrown)";
 }
 
-#define EXPECT_MESSAGE_HAS(msg, needle) \
-  EXPECT_NE(std::string(msg).find(needle), std::string::npos) << "message lacks '" << (needle) << "': " << (msg)
+#define EXPECT_MESSAGE_HAS(msg, needle)                       \
+  EXPECT_NE(std::string(msg).find(needle), std::string::npos) \
+      << "message lacks '" << (needle) << "': " << (msg)
 
 }  // namespace
 
@@ -57,11 +58,13 @@ TEST(DistanceTransform, matches_brute_force_on_anisotropic_voxels) {
   mask[5] = 1;  // at least one feature
   const DistanceTransformResult r = euclidean_distance_transform(mask, dims, h);
   auto coords = [&](int64_t v) {
-    return Vec3d{h[0] * double(v % dims[0]), h[1] * double((v / dims[0]) % dims[1]), h[2] * double(v / (dims[0] * dims[1]))};
+    return Vec3d{h[0] * double(v % dims[0]), h[1] * double((v / dims[0]) % dims[1]),
+                 h[2] * double(v / (dims[0] * dims[1]))};
   };
   auto d2 = [&](int64_t a, int64_t b) {
     const Vec3d pa = coords(a), pb = coords(b);
-    return (pa[0] - pb[0]) * (pa[0] - pb[0]) + (pa[1] - pb[1]) * (pa[1] - pb[1]) + (pa[2] - pb[2]) * (pa[2] - pb[2]);
+    return (pa[0] - pb[0]) * (pa[0] - pb[0]) + (pa[1] - pb[1]) * (pa[1] - pb[1]) +
+           (pa[2] - pb[2]) * (pa[2] - pb[2]);
   };
   for (int64_t v = 0; v < n; ++v) {
     double best = std::numeric_limits<double>::infinity();
@@ -74,7 +77,8 @@ TEST(DistanceTransform, matches_brute_force_on_anisotropic_voxels) {
     EXPECT_NEAR(d2(v, r.nearest_feature[size_t(v)]), best, 1e-12 * best + 1e-30) << "voxel " << v;
   }
   // No feature at all: infinite distance, no nearest feature.
-  const DistanceTransformResult none = euclidean_distance_transform(std::vector<uint8_t>(size_t(n), 0), dims, h);
+  const DistanceTransformResult none =
+      euclidean_distance_transform(std::vector<uint8_t>(size_t(n), 0), dims, h);
   EXPECT_TRUE(std::isinf(none.squared_distance[17]));
   EXPECT_EQ(none.nearest_feature[17], -1);
 }
@@ -116,7 +120,8 @@ LabelVolume small_volume(uint32_t top_label) {
   v.voxel_size = {1.25e-5, 1.0 / 3.0 * 1e-5, 2e-5};  // 1/3 checks full-precision header numbers
   v.origin = {-1e-4, 0.1 / 7.0, 3e-3};
   v.labels.resize(size_t(v.size()));
-  for (size_t i = 0; i < v.labels.size(); ++i) v.labels[i] = uint32_t((i * 2654435761u) % (uint64_t(top_label) + 1));
+  for (size_t i = 0; i < v.labels.size(); ++i)
+    v.labels[i] = uint32_t((i * 2654435761u) % (uint64_t(top_label) + 1));
   v.labels[7] = top_label;
   return v;
 }
@@ -231,8 +236,8 @@ struct Ellipsoid {
     return s <= 1.0;
   }
   Vec3d surface_point(double theta, double phi) const {
-    const Vec3d y = {semi_axes[0] * std::sin(theta) * std::cos(phi), semi_axes[1] * std::sin(theta) * std::sin(phi),
-                     semi_axes[2] * std::cos(theta)};
+    const Vec3d y = {semi_axes[0] * std::sin(theta) * std::cos(phi),
+                     semi_axes[1] * std::sin(theta) * std::sin(phi), semi_axes[2] * std::cos(theta)};
     const Vec3d x = mul(rotation, y);
     return {centre[0] + x[0], centre[1] + x[1], centre[2] + x[2]};
   }
@@ -263,9 +268,11 @@ Scene make_scene(const Vec3d& voxel_size) {
   for (int a = 0; a < 3; ++a) s.volume.dims[a] = int(std::ceil((a == 0 ? 64 : 48) * h / voxel_size[a]));
   s.volume.labels.assign(size_t(s.volume.size()), 0);
   const Vec3d& o = s.volume.origin;
-  s.ellipsoid = {{o[0] + 20.3 * h, o[1] + 24.6 * h, o[2] + 23.8 * h}, {14 * h, 9 * h, 6 * h},
+  s.ellipsoid = {{o[0] + 20.3 * h, o[1] + 24.6 * h, o[2] + 23.8 * h},
+                 {14 * h, 9 * h, 6 * h},
                  axis_angle({1.0, 2.0, 3.0}, 0.7)};
-  s.sphere = {{o[0] + 52.4 * h, o[1] + 10.2 * h, o[2] + 12.7 * h}, {5 * h, 5 * h, 5 * h}, axis_angle({0, 0, 1}, 0)};
+  s.sphere = {
+      {o[0] + 52.4 * h, o[1] + 10.2 * h, o[2] + 12.7 * h}, {5 * h, 5 * h, 5 * h}, axis_angle({0, 0, 1}, 0)};
   paint(s.volume, s.ellipsoid, 1);
   paint(s.volume, s.sphere, 2);
   for (int i = 0; i < 3; ++i) s.volume.labels[size_t(s.volume.index(s.volume.dims[0] - 2 - i, 1, 1))] = 7;
@@ -282,8 +289,9 @@ Mat3 rotation_of(const std::array<double, 4>& q) {
 
 double interpolate(const LevelSetGrain& g, const Vec3d& x_body) {
   LevelSetSample sample{};
-  const bool inside_grid = LevelSetInterp::probe(g.phi.data(), make_level_set_header(g.grid), x_body[0], x_body[1],
-                                                 x_body[2], std::numeric_limits<double>::infinity(), sample);
+  const bool inside_grid =
+      LevelSetInterp::probe(g.phi.data(), make_level_set_header(g.grid), x_body[0], x_body[1], x_body[2],
+                            std::numeric_limits<double>::infinity(), sample);
   return inside_grid ? sample.value : std::numeric_limits<double>::infinity();
 }
 
@@ -298,8 +306,8 @@ void check_ellipsoid(const LevelSetGrain& g, const Vec3d& position, const std::a
   // axes, i.e. the columns of R are the ellipsoid's a/b/c directions (up to sign).
   for (int a = 0; a < 3; ++a) {
     const double cosine = std::abs(dot(column(R, a), column(e.rotation, a)));
-    EXPECT_GE(cosine, std::cos(2.0 * M_PI / 180.0)) << "axis " << a << " off by "
-                                                     << std::acos(std::min(1.0, cosine)) * 180 / M_PI << " deg";
+    EXPECT_GE(cosine, std::cos(2.0 * M_PI / 180.0))
+        << "axis " << a << " off by " << std::acos(std::min(1.0, cosine)) * 180 / M_PI << " deg";
   }
   // Position: the voxel set's centroid is the ellipsoid centre up to voxelization noise,
   // which averages out over ~3000 boundary voxels: a tenth of a voxel is generous.
@@ -312,8 +320,8 @@ void check_ellipsoid(const LevelSetGrain& g, const Vec3d& position, const std::a
   for (int it = 1; it < 12; ++it)
     for (int ip = 0; ip < 24; ++ip) {
       const Vec3d x_image = e.surface_point(M_PI * it / 12.0, 2 * M_PI * ip / 24.0);
-      const Vec3d x_body = mul_transposed(R, {x_image[0] - position[0], x_image[1] - position[1],
-                                              x_image[2] - position[2]});
+      const Vec3d x_body =
+          mul_transposed(R, {x_image[0] - position[0], x_image[1] - position[1], x_image[2] - position[2]});
       const double phi = interpolate(g, x_body);
       worst = std::max(worst, std::abs(phi));
       sum2 += phi * phi;
@@ -371,7 +379,8 @@ TEST(VoxelImport, anisotropic_voxels_and_requested_spacing) {
   const MorphologyLibrary lib = import_label_volume(s.volume, opt);
   ASSERT_EQ(lib.grains.size(), 1u);
   EXPECT_NEAR(lib.grains[0].grid.spacing, opt.spacing, 1e-12 * opt.spacing);
-  check_ellipsoid(lib.grains[0], lib.specimen->positions[0], lib.specimen->quaternions[0], s.ellipsoid, 1.3e-5);
+  check_ellipsoid(lib.grains[0], lib.specimen->positions[0], lib.specimen->quaternions[0], s.ellipsoid,
+                  1.3e-5);
 }
 
 TEST(VoxelImport, empty_or_tiny_labels_are_errors_naming_the_label) {

@@ -109,8 +109,8 @@ TEST(TEST_CATEGORY, dem_sphere_head_on_restitution_and_duration) {
   ASSERT_LT(overlap_peak, 0.5 * second) << "set-up error: a second node would engage";
 
   const auto mat = test::material(rho, kn, 0.8 * kn, 0.0, e_req);
-  const CollisionOutcome c = collide(sphere, qa, sphere, {1, 0, 0, 0}, touch + 20 * 0.005 * std::sqrt(m / kn) * v0,
-                                     v0, mat, 0.005, false);
+  const CollisionOutcome c = collide(sphere, qa, sphere, {1, 0, 0, 0},
+                                     touch + 20 * 0.005 * std::sqrt(m / kn) * v0, v0, mat, 0.005, false);
   EXPECT_EQ(c.max_nodes, 1);
   const double zeta = damping_ratio_from_restitution(e_req);
   const double t_ref = M_PI / (omega0 * std::sqrt(1.0 - zeta * zeta));
@@ -175,8 +175,8 @@ TEST(TEST_CATEGORY, dem_ellipsoid_head_on_along_long_axis) {
   ASSERT_LT(v0 / omega0, 0.5 * second) << "set-up error: a second node would engage";
 
   const auto mat = test::material(rho, kn, 0.8 * kn, 0.0, e_req);
-  const CollisionOutcome c = collide(ell, {1, 0, 0, 0}, ell, {1, 0, 0, 0}, touch + 20 * 0.005 * std::sqrt(m / kn) * v0,
-                                     v0, mat, 0.005, false);
+  const CollisionOutcome c = collide(ell, {1, 0, 0, 0}, ell, {1, 0, 0, 0},
+                                     touch + 20 * 0.005 * std::sqrt(m / kn) * v0, v0, mat, 0.005, false);
   EXPECT_EQ(c.max_nodes, 1);
   const double zeta = damping_ratio_from_restitution(e_req);
   const double t_ref = M_PI / (omega0 * std::sqrt(1.0 - zeta * zeta));

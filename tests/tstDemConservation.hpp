@@ -111,7 +111,8 @@ TEST(TEST_CATEGORY, dem_torque_free_asymmetric_grain_conserves_energy_and_moment
   auto momentum = [&](const DemHostGrains& h) {
     const auto& q = h.orientation[0];
     const Quat qq{q[0], q[1], q[2], q[3]};
-    const Vec3 wbody = rotate_inverse(qq, Vec3{h.angular_velocity[0][0], h.angular_velocity[0][1], h.angular_velocity[0][2]});
+    const Vec3 wbody = rotate_inverse(
+        qq, Vec3{h.angular_velocity[0][0], h.angular_velocity[0][1], h.angular_velocity[0][2]});
     const double rho = 2650.0;
     const Vec3 pi{rho * ell.principal_inertia[0] * wbody.x, rho * ell.principal_inertia[1] * wbody.y,
                   rho * ell.principal_inertia[2] * wbody.z};

@@ -11,9 +11,9 @@
 #include <tuple>
 
 #include "host/dem/DemEngine.hpp"
+#include "host/morphology/GrainBuilder.hpp"
 #include "host/morphology/GridInterp.hpp"
 #include "kernels/LevelSetCubic.hpp"
-#include "host/morphology/GrainBuilder.hpp"
 #include "support/DemTestSupport.hpp"
 
 namespace {
@@ -69,7 +69,8 @@ TEST(TEST_CATEGORY, dem_tricubic_level_set_interpolates_is_c1_and_accurate) {
     for (int j = 0; j < 31; ++j)
       for (int i = 0; i < 31; ++i) {
         const Vec3d p = g.grid.point(i, j, k);
-        g.phi[g.grid.index(i, j, k)] = static_cast<float>(std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) - R);
+        g.phi[g.grid.index(i, j, k)] =
+            static_cast<float>(std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) - R);
       }
   const LevelSetHeader hd = make_level_set_header(g.grid);
   LevelSetSample s, a, b;

@@ -28,7 +28,8 @@ TEST(TEST_CATEGORY, compat_math_matches_cmath) {
   auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), evaluate_compat_math(n));
   for (int i = 0; i < n; ++i) {
     const double x = 0.001 * (i + 1);
-    const double ref = std::sqrt(x) + std::cbrt(x) + std::exp(-x) + std::atan2(x, 1.0 - x) + std::fmax(x, 0.5);
+    const double ref =
+        std::sqrt(x) + std::cbrt(x) + std::exp(-x) + std::atan2(x, 1.0 - x) + std::fmax(x, 0.5);
     // Device libm may differ from glibc by a few ulp per function: 1e-14 relative.
     EXPECT_NEAR(h(i), ref, 1e-14 * std::fabs(ref)) << "i=" << i;
   }

@@ -112,7 +112,8 @@ TEST(TEST_CATEGORY, level_set_sphere_nodes_value_and_normal) {
   // sqrt(2) h / (2 R) radians (two tangential components, each off by up to h / (2R)).
   const Probed t = probe_on_device<LevelSetGradient::Trilinear>(g, g.nodes, h);
   double trilinear_angle = 0;
-  for (size_t i = 0; i < g.nodes.size(); ++i) trilinear_angle = std::max(trilinear_angle, angle_degrees(t.sample[i], g.nodes[i]));
+  for (size_t i = 0; i < g.nodes.size(); ++i)
+    trilinear_angle = std::max(trilinear_angle, angle_degrees(t.sample[i], g.nodes[i]));
   EXPECT_LT(trilinear_angle, std::sqrt(2.0) * h / (2 * radius) * 180 / kPi * 1.05);
   EXPECT_GT(trilinear_angle, worst_angle);
   // Trilinear interpolation error bound h^2/8 * |sum of second derivatives| = h^2/8 * 2/R
@@ -159,7 +160,8 @@ TEST(TEST_CATEGORY, level_set_sphere_band_points) {
   for (size_t i = 0; i < pts.size(); ++i) {
     ASSERT_EQ(p.hit[i], 1) << "point " << i;
     // Bound h^2/8 * 2/r with r >= R - h = 19 h, plus float storage.
-    EXPECT_NEAR(p.sample[i][0], grainlab::sphere_sdf(pts[i], radius), h / 76.0 + 1e-6 * radius) << "point " << i;
+    EXPECT_NEAR(p.sample[i][0], grainlab::sphere_sdf(pts[i], radius), h / 76.0 + 1e-6 * radius)
+        << "point " << i;
     EXPECT_LT(angle_degrees(p.sample[i], pts[i]), 1.0) << "point " << i;
   }
 }
@@ -169,13 +171,14 @@ TEST(TEST_CATEGORY, level_set_early_exits_leave_sample_untouched) {
   const LevelSetGrain g = grainlab::make_sphere(radius, forty_cells(100));
   const double h = g.grid.spacing;
   const Vec3d o = g.grid.origin;
-  const Vec3d top{o[0] + h * (g.grid.dims[0] - 1), o[1] + h * (g.grid.dims[1] - 1), o[2] + h * (g.grid.dims[2] - 1)};
+  const Vec3d top{o[0] + h * (g.grid.dims[0] - 1), o[1] + h * (g.grid.dims[1] - 1),
+                  o[2] + h * (g.grid.dims[2] - 1)};
   const std::vector<Vec3d> pts{
-      {o[0] - 1e-3 * h, 0, 0},                     // just outside the box (below)
-      {top[0], 0, 0},                              // on the upper face: outside [0, dims-1)
-      {0, 0, 10 * radius},                         // far outside
+      {o[0] - 1e-3 * h, 0, 0},                           // just outside the box (below)
+      {top[0], 0, 0},                                    // on the upper face: outside [0, dims-1)
+      {0, 0, 10 * radius},                               // far outside
       {o[0] + 0.2 * h, o[1] + 0.2 * h, o[2] + 0.2 * h},  // grid corner: phi ~ 0.9 R > threshold
-      {0, 0, 0},                                   // centre: phi = -R <= threshold
+      {0, 0, 0},                                         // centre: phi = -R <= threshold
   };
   const Probed p = probe_on_device<LevelSetGradient::Smooth>(g, pts, 0.5 * h);
   for (int i = 0; i < 4; ++i) {
@@ -187,7 +190,8 @@ TEST(TEST_CATEGORY, level_set_early_exits_leave_sample_untouched) {
   // Deep inside, the stored value is the exact distance of the grid point (float).
   EXPECT_NEAR(p.sample[4][0], -radius, 1e-3 * h);
   // With an infinite threshold the grid corner is reported.
-  const Probed q = probe_on_device<LevelSetGradient::Smooth>(g, {pts[3]}, std::numeric_limits<double>::infinity());
+  const Probed q =
+      probe_on_device<LevelSetGradient::Smooth>(g, {pts[3]}, std::numeric_limits<double>::infinity());
   EXPECT_EQ(q.hit[0], 1);
 }
 
@@ -215,7 +219,8 @@ TEST(TEST_CATEGORY, level_set_trilinear_gradient_is_derivative_of_value) {
       pts.push_back(xm);
     }
   }
-  const Probed p = probe_on_device<LevelSetGradient::Trilinear>(g, pts, std::numeric_limits<double>::infinity());
+  const Probed p =
+      probe_on_device<LevelSetGradient::Trilinear>(g, pts, std::numeric_limits<double>::infinity());
   for (size_t i = 0; i < base.size(); ++i) {
     const auto& s = p.sample[7 * i];
     ASSERT_EQ(p.hit[7 * i], 1);
@@ -240,7 +245,8 @@ TEST(TEST_CATEGORY, level_set_smooth_gradient_is_continuous_across_cells) {
     pts.push_back({xf + 1e-9 * h, yz, yz});
   }
   const Probed s = probe_on_device<LevelSetGradient::Smooth>(g, pts, std::numeric_limits<double>::infinity());
-  const Probed t = probe_on_device<LevelSetGradient::Trilinear>(g, pts, std::numeric_limits<double>::infinity());
+  const Probed t =
+      probe_on_device<LevelSetGradient::Trilinear>(g, pts, std::numeric_limits<double>::infinity());
   double smooth_jump = 0, trilinear_jump = 0;
   for (size_t i = 0; i < pts.size(); i += 2)
     for (int a = 1; a < 4; ++a) {
@@ -263,10 +269,12 @@ TEST(TEST_CATEGORY, level_set_smooth_falls_back_to_trilinear_at_grid_boundary) {
   const std::vector<Vec3d> pts{{o[0] + 0.3 * h, 0.1 * h, 0.2 * h},
                                {o[0] + h * (g.grid.dims[0] - 1.7), 0.1 * h, 0.2 * h}};
   const Probed s = probe_on_device<LevelSetGradient::Smooth>(g, pts, std::numeric_limits<double>::infinity());
-  const Probed t = probe_on_device<LevelSetGradient::Trilinear>(g, pts, std::numeric_limits<double>::infinity());
+  const Probed t =
+      probe_on_device<LevelSetGradient::Trilinear>(g, pts, std::numeric_limits<double>::infinity());
   for (size_t i = 0; i < pts.size(); ++i) {
     ASSERT_EQ(s.hit[i], 1);
-    for (int a = 0; a < 4; ++a) EXPECT_EQ(s.sample[i][a], t.sample[i][a]) << "point " << i << " component " << a;
+    for (int a = 0; a < 4; ++a)
+      EXPECT_EQ(s.sample[i][a], t.sample[i][a]) << "point " << i << " component " << a;
   }
 }
 

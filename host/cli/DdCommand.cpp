@@ -35,7 +35,8 @@ int guarded(F&& f) {
 }
 
 dd::Vec6 vec6(const std::vector<double>& v, const char* opt) {
-  require(v.size() == 6, opt, " takes 6 Mandel components (11,22,33,sqrt2*23,sqrt2*13,sqrt2*12), got ", v.size());
+  require(v.size() == 6, opt, " takes 6 Mandel components (11,22,33,sqrt2*23,sqrt2*13,sqrt2*12), got ",
+          v.size());
   dd::Vec6 x;
   for (int i = 0; i < 6; ++i) x[i] = v[static_cast<size_t>(i)];
   return x;
@@ -45,7 +46,8 @@ dd::Vec6 vec6(const std::vector<double>& v, const char* opt) {
 int solve(const std::string& recipe, const std::string& output) {
   const dd::DdRecipe r = dd::parse_dd_recipe(recipe);
   const dd::RecipeRunSummary s = dd::run_dd_recipe(r, output, &std::cout);
-  std::cout << "outputs in " << s.output_dir << " (solution.pvd, convergence.csv, steps.csv, summary.json, *.png)\n";
+  std::cout << "outputs in " << s.output_dir
+            << " (solution.pvd, convergence.csv, steps.csv, summary.json, *.png)\n";
   if (!s.converged) {
     std::cerr << "grainlab: dd solve: NOT CONVERGED at load step " << s.steps.back().step << ": "
               << s.steps.back().reason << "\n";
@@ -72,7 +74,8 @@ struct GenerateArgs {
 int generate(const GenerateArgs& a) {
   dd::MaterialDataSet ds;
   if (a.kind == "elastic") {
-    ds = dd::elastic_grid_dataset(dd::isotropic_stiffness_young(a.young, a.poisson), a.components, a.lo, a.hi, a.points);
+    ds = dd::elastic_grid_dataset(dd::isotropic_stiffness_young(a.young, a.poisson), a.components, a.lo, a.hi,
+                                  a.points);
     ds.provenance.emplace_back("young", cat(a.young));
     ds.provenance.emplace_back("poisson", cat(a.poisson));
   } else if (a.kind == "j2") {
@@ -98,8 +101,8 @@ int generate(const GenerateArgs& a) {
 // ---------------------------------------------------------------- info
 int info(const std::string& path) {
   const dd::MaterialDataSet ds = dd::read_material_dataset(path);
-  std::cout << path << ": material data set, schema version " << dd::kMaterialDatasetSchemaVersion << "\n  columns ("
-            << ds.columns.size() << "):";
+  std::cout << path << ": material data set, schema version " << dd::kMaterialDatasetSchemaVersion
+            << "\n  columns (" << ds.columns.size() << "):";
   for (const auto& c : ds.columns) std::cout << " " << c;
   std::cout << "\n  trajectories: " << ds.trajectories.size() << ", rows: " << ds.total_rows() << "\n";
   for (const auto& a : ds.provenance) std::cout << "  provenance " << a.first << " = " << a.second << "\n";
@@ -134,13 +137,14 @@ int drive(const DriveArgs& a) {
     require(!a.iv_columns.empty(), "dd drive: --history internal_variables needs --iv-columns");
     h.groups = {{"internal variables", a.iv_columns, 0.0}};
   }
-  require(a.mode == "strain" || a.mode == "stress", "dd drive: --mode must be strain or stress, got '", a.mode, "'");
+  require(a.mode == "strain" || a.mode == "stress", "dd drive: --mode must be strain or stress, got '",
+          a.mode, "'");
   const dd::DrivingMode mode = a.mode == "strain" ? dd::DrivingMode::Strain : dd::DrivingMode::Stress;
   const dd::MaterialDataSet ds = dd::read_material_dataset(a.data);
   const dd::DataPoints data = dd::gather_data_points(ds, h, metric, "material data set '" + a.data + "'");
-  dd::DataAssigner assigner(data, metric, h,
-                            mode == dd::DrivingMode::Strain ? dd::StateCoordinates::Strain : dd::StateCoordinates::Stress,
-                            a.index);
+  dd::DataAssigner assigner(
+      data, metric, h,
+      mode == dd::DrivingMode::Strain ? dd::StateCoordinates::Strain : dd::StateCoordinates::Stress, a.index);
   const dd::Vec6 dir = vec6(a.direction, "--direction");
   const std::vector<dd::Vec6> path = dd::linear_cycle_path(dir, a.peak, a.end, a.step);
   const std::vector<dd::DriverStep> steps = dd::drive_material_point(assigner, metric, mode, path);
@@ -162,8 +166,8 @@ int drive(const DriveArgs& a) {
     for (int i = 0; i < 6; ++i) csv << "," << s.imposed[i];
     for (int i = 0; i < 6; ++i) csv << "," << s.eps[i];
     for (int i = 0; i < 6; ++i) csv << "," << s.sig[i];
-    csv << "," << s.distance << "," << data.trajectory_names[static_cast<size_t>(s.trajectory)] << "," << s.row << ","
-        << s.A << "," << s.D << "," << s.dD << "," << s.D_accumulated << "\n";
+    csv << "," << s.distance << "," << data.trajectory_names[static_cast<size_t>(s.trajectory)] << ","
+        << s.row << "," << s.A << "," << s.D << "," << s.dD << "," << s.D_accumulated << "\n";
     ss.x.push_back(s.eps[c]);
     ss.y.push_back(s.sig[c]);
     dd_series.x.push_back(static_cast<double>(k));
@@ -195,7 +199,8 @@ int index_build(const std::string& recipe, const std::string& output) {
   const dd::DdRecipe r = dd::parse_dd_recipe(recipe);
   const dd::Metric metric = dd::build_recipe_metric(r);
   const dd::MaterialDataSet ds = dd::read_material_dataset(r.data_file);
-  const dd::DataPoints data = dd::gather_data_points(ds, r.history, metric, "material data set '" + r.data_file + "'");
+  const dd::DataPoints data =
+      dd::gather_data_points(ds, r.history, metric, "material data set '" + r.data_file + "'");
   dd::DataAssigner a(data, metric, r.history, dd::StateCoordinates::StrainStress, r.index, r.warm_start);
   a.index().save(output, dd::index_provenance(a.phase_space(), data, r.data_file));
   std::cout << "wrote " << output << ": index " << a.index().name() << ", " << a.index().size() << " points, "
@@ -206,31 +211,36 @@ int index_build(const std::string& recipe, const std::string& output) {
 int index_info(const std::string& path) {
   const search::SavedIndexInfo i = search::read_index_info(path);
   std::cout << path << ": closest-point index, schema version " << i.schema_version << "\n  spec " << i.spec
-            << "\n  dims " << i.dims << "\n  points " << i.size << "\n  metric " << i.metric << "\n  coordinates "
-            << i.transform << "\n";
+            << "\n  dims " << i.dims << "\n  points " << i.size << "\n  metric " << i.metric
+            << "\n  coordinates " << i.transform << "\n";
   return 0;
 }
 
 }  // namespace
 
 void add_dd_commands(CLI::App& app) {
-  auto* group = app.add_subcommand("dd", "Data-driven mechanics: solve, generate data, drive a material point, indices");
+  auto* group = app.add_subcommand(
+      "dd", "Data-driven mechanics: solve, generate data, drive a material point, indices");
   group->require_subcommand(1);
 
   auto recipe = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
-  auto* solve_cmd = group->add_subcommand("solve", "Solve a boundary value problem from a TOML recipe (docs/formats/dd-recipe.md)");
+  auto* solve_cmd = group->add_subcommand(
+      "solve", "Solve a boundary value problem from a TOML recipe (docs/formats/dd-recipe.md)");
   solve_cmd->add_option("recipe", *recipe, "Recipe file")->required()->check(CLI::ExistingFile);
   solve_cmd->add_option("-o,--output", *out, "Output folder (default: the recipe's [output] directory)");
-  solve_cmd->callback([recipe, out] { run_in_kokkos([&] { return guarded([&] { return solve(*recipe, *out); }); }); });
+  solve_cmd->callback(
+      [recipe, out] { run_in_kokkos([&] { return guarded([&] { return solve(*recipe, *out); }); }); });
 
   auto g = std::make_shared<GenerateArgs>();
-  auto* gen = group->add_subcommand("generate", "Write a synthetic material data set (elastic grid or J2 cycles)");
+  auto* gen =
+      group->add_subcommand("generate", "Write a synthetic material data set (elastic grid or J2 cycles)");
   gen->add_option("kind", g->kind, "elastic | j2")->required();
   gen->add_option("-o,--output", g->output, "Output .h5 file")->required();
   gen->add_option("--young", g->young, "Young's modulus [Pa]");
   gen->add_option("--poisson", g->poisson, "Poisson's ratio");
-  gen->add_option("--components", g->components, "elastic: Mandel strain components varied (0..5)")->delimiter(',');
+  gen->add_option("--components", g->components, "elastic: Mandel strain components varied (0..5)")
+      ->delimiter(',');
   gen->add_option("--lo", g->lo, "elastic: lower strain bound per component")->delimiter(',');
   gen->add_option("--hi", g->hi, "elastic: upper strain bound per component")->delimiter(',');
   gen->add_option("--points", g->points, "elastic: grid points per component");
@@ -249,13 +259,15 @@ void add_dd_commands(CLI::App& app) {
   inf->callback([info_path] { run_in_kokkos([&] { return info(*info_path); }); });
 
   auto d = std::make_shared<DriveArgs>();
-  auto* drv = group->add_subcommand("drive", "Drive one material point along a strain or stress cycle through the data (Eq. 4.21)");
+  auto* drv = group->add_subcommand(
+      "drive", "Drive one material point along a strain or stress cycle through the data (Eq. 4.21)");
   drv->add_option("data", d->data, "Material data set (.h5)")->required()->check(CLI::ExistingFile);
   drv->add_option("-o,--output", d->output, "Output folder (driver.csv, PNG plots)");
   drv->add_option("--mode", d->mode, "strain | stress (which part of the state the path imposes)");
   drv->add_option("--history", d->history, "none | energy | internal_variables");
   drv->add_option("--iv-columns", d->iv_columns, "internal-variable columns (one group)")->delimiter(',');
-  drv->add_option("--energy-weight", d->energy_weight, "weight of the dissipation coordinate (energy history)");
+  drv->add_option("--energy-weight", d->energy_weight,
+                  "weight of the dissipation coordinate (energy history)");
   drv->add_option("--dissipation-rel-tol", d->rel_tol, "relative tolerance of Eq. 4.15");
   drv->add_option("--young", d->young, "metric Young's modulus [Pa]")->required();
   drv->add_option("--poisson", d->poisson, "metric Poisson's ratio");
@@ -270,7 +282,8 @@ void add_dd_commands(CLI::App& app) {
   idx->require_subcommand(1);
   auto ib_recipe = std::make_shared<std::string>();
   auto ib_out = std::make_shared<std::string>();
-  auto* ib = idx->add_subcommand("build", "Build the index of a recipe's data/metric/history/[search] index and save it");
+  auto* ib = idx->add_subcommand(
+      "build", "Build the index of a recipe's data/metric/history/[search] index and save it");
   ib->add_option("recipe", *ib_recipe, "Recipe file")->required()->check(CLI::ExistingFile);
   ib->add_option("-o,--output", *ib_out, "Index file")->required();
   ib->callback([ib_recipe, ib_out] {

@@ -11,9 +11,9 @@
 #include "host/cli/Run.hpp"
 #include "host/common/Error.hpp"
 #include "host/io/AtomicFile.hpp"
+#include "host/io/SurfaceExport.hpp"
 #include "host/morphology/Descriptors.hpp"
 #include "host/morphology/GrainBuilder.hpp"
-#include "host/io/SurfaceExport.hpp"
 #include "host/morphology/MorphologyLibrary.hpp"
 #include "host/morphology/SandGrain.hpp"
 #include "host/morphology/SurfaceMesh.hpp"
@@ -153,7 +153,10 @@ std::vector<int> parse_ids(const std::string& spec, int count) {
 std::string format_bytes(double b) {
   const char* unit[] = {"B", "KiB", "MiB", "GiB"};
   int u = 0;
-  while (b >= 1024 && u < 3) { b /= 1024; ++u; }
+  while (b >= 1024 && u < 3) {
+    b /= 1024;
+    ++u;
+  }
   std::ostringstream os;
   os << std::fixed << std::setprecision(u ? 1 : 0) << b << " " << unit[u];
   return os.str();
@@ -164,8 +167,8 @@ std::string format_statistics(const LibraryStatistics& s) {
   os << std::fixed;
   auto row = [&](const char* name, const DescriptorStatistics& d, double scale, int prec) {
     os << "  " << std::left << std::setw(22) << name << std::right << std::setprecision(prec) << " mean "
-       << std::setw(9) << scale * d.mean << "  std " << std::setw(9) << scale * d.std << "  min " << std::setw(9)
-       << scale * d.min << "  max " << std::setw(9) << scale * d.max << "\n";
+       << std::setw(9) << scale * d.mean << "  std " << std::setw(9) << scale * d.std << "  min "
+       << std::setw(9) << scale * d.min << "  max " << std::setw(9) << scale * d.max << "\n";
   };
   row("d_eq [mm]", s.equivalent_diameter, 1e3, 4);
   row("sphericity", s.sphericity, 1, 3);
@@ -196,12 +199,18 @@ int info(const std::string& path, bool json) {
     j["statistics"] = nlohmann::json::parse(to_json(library_statistics(g)));
     for (const auto& m : g) {
       const auto& d = m.descriptors;
-      j["grains"].push_back({{"kind", m.kind}, {"d_eq", d.equivalent_diameter}, {"volume", m.volume},
-                             {"surface_area", d.surface_area}, {"sphericity", d.sphericity},
-                             {"elongation", d.elongation}, {"flatness", d.flatness}, {"convexity", d.convexity},
+      j["grains"].push_back({{"kind", m.kind},
+                             {"d_eq", d.equivalent_diameter},
+                             {"volume", m.volume},
+                             {"surface_area", d.surface_area},
+                             {"sphericity", d.sphericity},
+                             {"elongation", d.elongation},
+                             {"flatness", d.flatness},
+                             {"convexity", d.convexity},
                              {"nodes", m.nodes.size()},
                              {"grid", {m.grid.dims[0], m.grid.dims[1], m.grid.dims[2]}},
-                             {"spacing", m.grid.spacing}, {"bounding_radius", m.bounding_radius}});
+                             {"spacing", m.grid.spacing},
+                             {"bounding_radius", m.bounding_radius}});
     }
     std::cout << j.dump(2) << "\n";
     return 0;
@@ -243,7 +252,8 @@ int export_meshes(const std::string& path, const std::string& ids_spec, const st
   const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(ids.size()))));
   std::vector<Vec3d> offsets;
   for (size_t i = 0; i < ids.size(); ++i)
-    offsets.push_back({2.2 * rmax * static_cast<double>(i % cols), 0.0, -2.2 * rmax * static_cast<double>(i / cols)});
+    offsets.push_back(
+        {2.2 * rmax * static_cast<double>(i % cols), 0.0, -2.2 * rmax * static_cast<double>(i / cols)});
   if (format == "png") {
     std::vector<RenderMesh> rm;
     const std::array<std::array<uint8_t, 3>, 5> palette = {
@@ -279,7 +289,8 @@ int export_meshes(const std::string& path, const std::string& ids_spec, const st
 }  // namespace
 
 void add_grains_commands(CLI::App& app) {
-  auto* grains = app.add_subcommand("grains", "Grain morphology: generate, import, inspect and export shapes");
+  auto* grains =
+      app.add_subcommand("grains", "Grain morphology: generate, import, inspect and export shapes");
   grains->require_subcommand(1);
 
   auto a = std::make_shared<GenerateArgs>();
@@ -301,7 +312,8 @@ void add_grains_commands(CLI::App& app) {
   gen->add_option("--elongation-std", a->elongation_std, "sand: std of elongation")->capture_default_str();
   gen->add_option("--flatness", a->flatness, "sand: mean flatness S/I")->capture_default_str();
   gen->add_option("--flatness-std", a->flatness_std, "sand: std of flatness")->capture_default_str();
-  gen->add_option("--irregularity", a->irregularity, "sand: low-order radius perturbation")->capture_default_str();
+  gen->add_option("--irregularity", a->irregularity, "sand: low-order radius perturbation")
+      ->capture_default_str();
   gen->add_option("--roughness", a->roughness, "sand: high-order radius perturbation")->capture_default_str();
   gen->add_option("-o,--output", a->output, "library file (HDF5)")->required();
   gen->callback([a] {
@@ -327,7 +339,8 @@ void add_grains_commands(CLI::App& app) {
   im->add_option("--cells-per-diameter", imp->build.cells_per_diameter, "grid cells per diameter")
       ->capture_default_str();
   im->add_option("--nodes", imp->build.nodes, "surface nodes per grain")->capture_default_str();
-  im->add_option("--min-voxels", imp->min_voxels, "smallest label accepted as a grain")->capture_default_str();
+  im->add_option("--min-voxels", imp->min_voxels, "smallest label accepted as a grain")
+      ->capture_default_str();
   im->add_option("--labels", imp->only_labels, "import only these labels")->delimiter(',');
   im->callback([imp_in, imp_out, imp] {
     run_in_kokkos([&] {
@@ -358,9 +371,8 @@ void add_grains_commands(CLI::App& app) {
   ex->add_option("--format", e->format, "obj | vtk | png")->capture_default_str();
   ex->add_option("--width", e->width, "PNG width in pixels")->capture_default_str();
   ex->add_option("-o,--output", e->out, "output file")->required();
-  ex->callback([e] {
-    run_in_kokkos([&] { return export_meshes(e->in, e->ids, e->format, e->out, e->width); });
-  });
+  ex->callback(
+      [e] { run_in_kokkos([&] { return export_meshes(e->in, e->ids, e->format, e->out, e->width); }); });
 }
 
 }  // namespace cli

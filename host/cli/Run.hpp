@@ -3,10 +3,10 @@
 ///        grainlab::Error to a message on stderr and exit code 1.
 #pragma once
 
-#include <Kokkos_Core.hpp>
-
-#include <cstdlib>
 #include <stdlib.h>
+
+#include <Kokkos_Core.hpp>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 

@@ -9,9 +9,12 @@ namespace grainlab {
 std::string format_duration(double s) {
   char buf[32];
   if (!std::isfinite(s) || s < 0) return "?";
-  if (s < 60) std::snprintf(buf, sizeof buf, "%.1fs", s);
-  else if (s < 3600) std::snprintf(buf, sizeof buf, "%dm%02ds", int(s) / 60, int(s) % 60);
-  else std::snprintf(buf, sizeof buf, "%dh%02dm", int(s) / 3600, (int(s) % 3600) / 60);
+  if (s < 60)
+    std::snprintf(buf, sizeof buf, "%.1fs", s);
+  else if (s < 3600)
+    std::snprintf(buf, sizeof buf, "%dm%02ds", int(s) / 60, int(s) % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%dh%02dm", int(s) / 3600, (int(s) % 3600) / 60);
   return buf;
 }
 
@@ -49,8 +52,9 @@ void Progress::print(int64_t done, double sim_time, const std::string& extra, bo
     const double rate = t > 0 ? done / t : 0.0;
     if (total_ > 0) {
       const double eta = rate > 0 ? (total_ - done) / rate : -1.0;
-      std::snprintf(buf, sizeof buf, "step %lld/%lld (%.1f%%)  %.3g steps/s  ETA %s", static_cast<long long>(done),
-                    static_cast<long long>(total_), 100.0 * done / total_, rate, format_duration(eta).c_str());
+      std::snprintf(buf, sizeof buf, "step %lld/%lld (%.1f%%)  %.3g steps/s  ETA %s",
+                    static_cast<long long>(done), static_cast<long long>(total_), 100.0 * done / total_, rate,
+                    format_duration(eta).c_str());
     } else {
       std::snprintf(buf, sizeof buf, "step %lld  %.3g steps/s", static_cast<long long>(done), rate);
     }
@@ -61,8 +65,10 @@ void Progress::print(int64_t done, double sim_time, const std::string& extra, bo
     }
   }
   if (!extra.empty()) line += "  " + extra;
-  if (tty_) std::fprintf(stderr, "\r\033[K%s%s", line.c_str(), final_line ? "\n" : "");
-  else std::fprintf(stderr, "%s\n", line.c_str());
+  if (tty_)
+    std::fprintf(stderr, "\r\033[K%s%s", line.c_str(), final_line ? "\n" : "");
+  else
+    std::fprintf(stderr, "%s\n", line.c_str());
   std::fflush(stderr);
 }
 

@@ -1,7 +1,8 @@
 #include "host/common/Version.hpp"
 
-#include <Eigen/Core>
 #include <hdf5.h>
+
+#include <Eigen/Core>
 
 #include "kernels/KokkosCompat.hpp"
 

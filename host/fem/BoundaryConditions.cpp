@@ -13,7 +13,8 @@ double DirichletCondition::value(int step) const {
   require(!values.empty(), "Dirichlet condition on '", boundary, "' has no values");
   if (values.size() == 1) return values[0];
   require(step >= 0 && step < static_cast<int>(values.size()), "Dirichlet condition on '", boundary,
-          "' component ", component, ": history has ", values.size(), " values, load step ", step, " requested");
+          "' component ", component, ": history has ", values.size(), " values, load step ", step,
+          " requested");
   return values[static_cast<size_t>(step)];
 }
 
@@ -59,7 +60,8 @@ Eigen::VectorXd neumann_forces(const Mesh& mesh, const std::vector<NeumannCondit
         }
         for (int a = 0; a < nn; ++a)
           for (int k = 0; k < d; ++k)
-            f[facet[static_cast<size_t>(a)] * d + k] += g.weight * measure * N[a] * s * c.traction[static_cast<size_t>(k)];
+            f[facet[static_cast<size_t>(a)] * d + k] +=
+                g.weight * measure * N[a] * s * c.traction[static_cast<size_t>(k)];
       }
     }
   }
@@ -69,8 +71,8 @@ Eigen::VectorXd neumann_forces(const Mesh& mesh, const std::vector<NeumannCondit
 std::vector<int64_t> constrained_dofs(const Mesh& mesh, const std::vector<DirichletCondition>& bcs) {
   std::vector<int64_t> dofs;
   for (const DirichletCondition& c : bcs) {
-    require(c.component >= 0 && c.component < mesh.dim, "Dirichlet condition on '", c.boundary, "': component ",
-            c.component, " outside the ", mesh.dim, "D mesh (0 = x, 1 = y, 2 = z)");
+    require(c.component >= 0 && c.component < mesh.dim, "Dirichlet condition on '", c.boundary,
+            "': component ", c.component, " outside the ", mesh.dim, "D mesh (0 = x, 1 = y, 2 = z)");
     for (int64_t n : mesh.boundary_nodes(c.boundary)) dofs.push_back(n * mesh.dim + c.component);
   }
   std::sort(dofs.begin(), dofs.end());
@@ -78,7 +80,8 @@ std::vector<int64_t> constrained_dofs(const Mesh& mesh, const std::vector<Dirich
   return dofs;
 }
 
-Eigen::VectorXd prescribed_displacements(const Mesh& mesh, const std::vector<DirichletCondition>& bcs, int step) {
+Eigen::VectorXd prescribed_displacements(const Mesh& mesh, const std::vector<DirichletCondition>& bcs,
+                                         int step) {
   Eigen::VectorXd u = Eigen::VectorXd::Zero(mesh.node_count() * mesh.dim);
   for (const DirichletCondition& c : bcs) {
     const double v = c.value(step);

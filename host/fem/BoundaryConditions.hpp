@@ -45,7 +45,8 @@ std::vector<int64_t> constrained_dofs(const Mesh& mesh, const std::vector<Dirich
 
 /// \brief Full dof vector holding the prescribed values of step k (zero at free dofs).
 ///        A dof named by several conditions takes the last one.
-Eigen::VectorXd prescribed_displacements(const Mesh& mesh, const std::vector<DirichletCondition>& bcs, int step);
+Eigen::VectorXd prescribed_displacements(const Mesh& mesh, const std::vector<DirichletCondition>& bcs,
+                                         int step);
 
 }  // namespace fem
 }  // namespace grainlab

@@ -20,8 +20,10 @@ Eigen::SparseMatrix<double> assemble_stiffness(const MaterialPoints& mp, const M
   std::vector<Eigen::Triplet<double>> trip;
   size_t total = 0;
   for (int64_t e = 0; e < mp.count(); ++e) {
-    if (e + 1 < mp.count() && mp.element[static_cast<size_t>(e) + 1] == mp.element[static_cast<size_t>(e)]) continue;
-    const size_t n = static_cast<size_t>(mp.dof_offset[static_cast<size_t>(e) + 1] - mp.dof_offset[static_cast<size_t>(e)]);
+    if (e + 1 < mp.count() && mp.element[static_cast<size_t>(e) + 1] == mp.element[static_cast<size_t>(e)])
+      continue;
+    const size_t n = static_cast<size_t>(mp.dof_offset[static_cast<size_t>(e) + 1] -
+                                         mp.dof_offset[static_cast<size_t>(e)]);
     total += n * n;
   }
   trip.reserve(total);
@@ -46,7 +48,8 @@ Eigen::SparseMatrix<double> assemble_stiffness(const MaterialPoints& mp, const M
         for (int r = 0; r < 6; ++r) v += B[r * n + i] * CB[r * n + j];
         k[i * n + j] += v;
       }
-    fresh = !(e + 1 < mp.count() && mp.element[static_cast<size_t>(e) + 1] == mp.element[static_cast<size_t>(e)]);
+    fresh =
+        !(e + 1 < mp.count() && mp.element[static_cast<size_t>(e) + 1] == mp.element[static_cast<size_t>(e)]);
     if (!fresh) continue;
     const int64_t* dof = &mp.dofs[static_cast<size_t>(o)];
     for (int64_t i = 0; i < n; ++i)
@@ -78,7 +81,8 @@ ConstrainedSystem::ConstrainedSystem(const MaterialPoints& mp, const Mandel66& C
   require(!free_.empty(), "finite-element system: every dof is constrained");
   K_ = assemble_stiffness(mp, C, n_dofs);
   std::vector<int64_t> fixed_index(static_cast<size_t>(n_dofs), -1);
-  for (size_t i = 0; i < fixed_.size(); ++i) fixed_index[static_cast<size_t>(fixed_[i])] = static_cast<int64_t>(i);
+  for (size_t i = 0; i < fixed_.size(); ++i)
+    fixed_index[static_cast<size_t>(fixed_[i])] = static_cast<int64_t>(i);
   std::vector<Eigen::Triplet<double>> tff, tfc;
   for (int col = 0; col < K_.outerSize(); ++col)
     for (Eigen::SparseMatrix<double>::InnerIterator it(K_, col); it; ++it) {
@@ -109,7 +113,8 @@ ConstrainedSystem::ConstrainedSystem(const MaterialPoints& mp, const Mandel66& C
 
 ConstrainedSystem::~ConstrainedSystem() = default;
 
-Eigen::VectorXd ConstrainedSystem::solve(const Eigen::VectorXd& rhs, const Eigen::VectorXd& prescribed) const {
+Eigen::VectorXd ConstrainedSystem::solve(const Eigen::VectorXd& rhs,
+                                         const Eigen::VectorXd& prescribed) const {
   require(rhs.size() == n_dofs_ && prescribed.size() == n_dofs_, "internal: solve with vectors of size ",
           rhs.size(), "/", prescribed.size(), " for ", n_dofs_, " dofs");
   const int64_t nf = static_cast<int64_t>(free_.size());

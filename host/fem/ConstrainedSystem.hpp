@@ -26,7 +26,8 @@ class ConstrainedSystem {
  public:
   /// \brief Assemble and factorize. Throws if K_ff is singular (the constraints do not
   ///        remove the rigid-body motions) or C is not positive definite.
-  ConstrainedSystem(const MaterialPoints& mp, const Mandel66& C, int64_t n_dofs, std::vector<int64_t> fixed_dofs);
+  ConstrainedSystem(const MaterialPoints& mp, const Mandel66& C, int64_t n_dofs,
+                    std::vector<int64_t> fixed_dofs);
   ~ConstrainedSystem();
   ConstrainedSystem(const ConstrainedSystem&) = delete;
   ConstrainedSystem& operator=(const ConstrainedSystem&) = delete;
@@ -48,8 +49,8 @@ class ConstrainedSystem {
   struct Factor;
   int64_t n_dofs_;
   std::vector<int64_t> fixed_;
-  std::vector<int64_t> free_;       ///< free dof ids in order
-  std::vector<int64_t> free_index_; ///< dof -> index among free dofs, -1 if constrained
+  std::vector<int64_t> free_;        ///< free dof ids in order
+  std::vector<int64_t> free_index_;  ///< dof -> index among free dofs, -1 if constrained
   Eigen::SparseMatrix<double> K_, Kfc_;
   std::unique_ptr<Factor> factor_;
   double setup_ms_ = 0;

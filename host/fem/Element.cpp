@@ -39,10 +39,14 @@ const std::vector<GaussPoint>& gauss_rule(ElementType t) {
   static const std::vector<GaussPoint> tet{{{0.25, 0.25, 0.25}, 1.0 / 6.0}};
   static const std::vector<GaussPoint> hex = tensor_rule(3);
   switch (t) {
-    case ElementType::Tri3: return tri;
-    case ElementType::Quad4: return quad;
-    case ElementType::Tet4: return tet;
-    case ElementType::Hex8: return hex;
+    case ElementType::Tri3:
+      return tri;
+    case ElementType::Quad4:
+      return quad;
+    case ElementType::Tet4:
+      return tet;
+    case ElementType::Hex8:
+      return hex;
   }
   throw Error("internal: unknown element type");
 }
@@ -50,8 +54,15 @@ const std::vector<GaussPoint>& gauss_rule(ElementType t) {
 void shape_functions(ElementType t, const double* xi, double* N, double* dN) {
   switch (t) {
     case ElementType::Tri3:
-      N[0] = 1 - xi[0] - xi[1]; N[1] = xi[0]; N[2] = xi[1];
-      dN[0] = -1; dN[1] = -1; dN[2] = 1; dN[3] = 0; dN[4] = 0; dN[5] = 1;
+      N[0] = 1 - xi[0] - xi[1];
+      N[1] = xi[0];
+      N[2] = xi[1];
+      dN[0] = -1;
+      dN[1] = -1;
+      dN[2] = 1;
+      dN[3] = 0;
+      dN[4] = 0;
+      dN[5] = 1;
       return;
     case ElementType::Quad4:
       for (int a = 0; a < 4; ++a) {
@@ -62,9 +73,15 @@ void shape_functions(ElementType t, const double* xi, double* N, double* dN) {
       }
       return;
     case ElementType::Tet4:
-      N[0] = 1 - xi[0] - xi[1] - xi[2]; N[1] = xi[0]; N[2] = xi[1]; N[3] = xi[2];
+      N[0] = 1 - xi[0] - xi[1] - xi[2];
+      N[1] = xi[0];
+      N[2] = xi[1];
+      N[3] = xi[2];
       for (int i = 0; i < 12; ++i) dN[i] = 0;
-      dN[0] = dN[1] = dN[2] = -1; dN[3] = 1; dN[7] = 1; dN[11] = 1;
+      dN[0] = dN[1] = dN[2] = -1;
+      dN[3] = 1;
+      dN[7] = 1;
+      dN[11] = 1;
       return;
     case ElementType::Hex8:
       for (int a = 0; a < 8; ++a) {
@@ -87,24 +104,38 @@ const std::vector<GaussPoint>& facet_gauss_rule(int nodes) {
                                            {{1.0 / 6.0, 2.0 / 3.0, 0}, 1.0 / 6.0}};
   static const std::vector<GaussPoint> quad = tensor_rule(2);
   switch (nodes) {
-    case 1: return point;
-    case 2: return line;
-    case 3: return tri;
-    case 4: return quad;
-    default: throw Error(cat("boundary facet with ", nodes, " nodes is not a linear facet (1 to 4 nodes)"));
+    case 1:
+      return point;
+    case 2:
+      return line;
+    case 3:
+      return tri;
+    case 4:
+      return quad;
+    default:
+      throw Error(cat("boundary facet with ", nodes, " nodes is not a linear facet (1 to 4 nodes)"));
   }
 }
 
 void facet_shape_functions(int nodes, const double* xi, double* N, double* dN) {
   switch (nodes) {
-    case 1: N[0] = 1; return;
-    case 2:
-      N[0] = 0.5 * (1 - xi[0]); N[1] = 0.5 * (1 + xi[0]);
-      dN[0] = -0.5; dN[1] = 0.5;
+    case 1:
+      N[0] = 1;
       return;
-    case 3: shape_functions(ElementType::Tri3, xi, N, dN); return;
-    case 4: shape_functions(ElementType::Quad4, xi, N, dN); return;
-    default: throw Error(cat("boundary facet with ", nodes, " nodes is not a linear facet (1 to 4 nodes)"));
+    case 2:
+      N[0] = 0.5 * (1 - xi[0]);
+      N[1] = 0.5 * (1 + xi[0]);
+      dN[0] = -0.5;
+      dN[1] = 0.5;
+      return;
+    case 3:
+      shape_functions(ElementType::Tri3, xi, N, dN);
+      return;
+    case 4:
+      shape_functions(ElementType::Quad4, xi, N, dN);
+      return;
+    default:
+      throw Error(cat("boundary facet with ", nodes, " nodes is not a linear facet (1 to 4 nodes)"));
   }
 }
 

@@ -24,13 +24,32 @@ struct RawElement {
 /// Linear Gmsh element types: number of nodes and dimension.
 bool linear_type(int t, int& nodes, int& dim) {
   switch (t) {
-    case 15: nodes = 1; dim = 0; return true;  // point
-    case 1: nodes = 2; dim = 1; return true;   // line
-    case 2: nodes = 3; dim = 2; return true;   // triangle
-    case 3: nodes = 4; dim = 2; return true;   // quadrangle
-    case 4: nodes = 4; dim = 3; return true;   // tetrahedron
-    case 5: nodes = 8; dim = 3; return true;   // hexahedron
-    default: return false;
+    case 15:
+      nodes = 1;
+      dim = 0;
+      return true;  // point
+    case 1:
+      nodes = 2;
+      dim = 1;
+      return true;  // line
+    case 2:
+      nodes = 3;
+      dim = 2;
+      return true;  // triangle
+    case 3:
+      nodes = 4;
+      dim = 2;
+      return true;  // quadrangle
+    case 4:
+      nodes = 4;
+      dim = 3;
+      return true;  // tetrahedron
+    case 5:
+      nodes = 8;
+      dim = 3;
+      return true;  // hexahedron
+    default:
+      return false;
   }
 }
 
@@ -43,7 +62,8 @@ class Parser {
   template <class T>
   T next(const char* what) {
     T v;
-    if (!(is_ >> v)) throw Error(cat("Gmsh mesh '", path_, "': truncated or malformed ", what, " in section ", section_));
+    if (!(is_ >> v))
+      throw Error(cat("Gmsh mesh '", path_, "': truncated or malformed ", what, " in section ", section_));
     return v;
   }
   bool next_section(std::string& name) {
@@ -92,7 +112,8 @@ double signed_measure(const std::vector<double>& xyz, int mesh_dim, const std::v
   double e[3][3];
   for (int k = 0; k < 3; ++k)
     for (int j = 0; j < 3; ++j) e[k][j] = X(idx[k], j) - X(0, j);
-  return e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) - e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+  return e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
+         e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
          e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
 }
 
@@ -100,10 +121,10 @@ double signed_measure(const std::vector<double>& xyz, int mesh_dim, const std::v
 
 Mesh read_gmsh(const std::string& path) {
   Parser p(path);
-  std::map<std::pair<int, int>, std::string> names;               // (dim, tag) -> name
-  std::map<std::pair<int, int>, std::vector<int>> entity_phys;     // (dim, entity) -> physical tags
-  std::unordered_map<int64_t, int64_t> node_index;                 // gmsh tag -> raw index
-  std::vector<double> xyz;                                         // raw nodes, 3 per node
+  std::map<std::pair<int, int>, std::string> names;             // (dim, tag) -> name
+  std::map<std::pair<int, int>, std::vector<int>> entity_phys;  // (dim, entity) -> physical tags
+  std::unordered_map<int64_t, int64_t> node_index;              // gmsh tag -> raw index
+  std::vector<double> xyz;                                      // raw nodes, 3 per node
   std::vector<RawElement> elements;
   bool have_format = false;
 
@@ -115,7 +136,8 @@ Mesh read_gmsh(const std::string& path) {
       p.next<int>("data size");
       require(version.rfind("4.1", 0) == 0, "Gmsh mesh '", path, "': format version ", version,
               " is not supported (need 4.1; re-export with gmsh -format msh41)");
-      require(file_type == 0, "Gmsh mesh '", path, "': binary .msh files are not supported (export as ASCII)");
+      require(file_type == 0, "Gmsh mesh '", path,
+              "': binary .msh files are not supported (export as ASCII)");
       p.expect_end(sec);
       have_format = true;
     } else if (sec == "PhysicalNames") {
@@ -166,7 +188,8 @@ Mesh read_gmsh(const std::string& path) {
           require(node_index.emplace(t, static_cast<int64_t>(xyz.size() / 3)).second, "Gmsh mesh '", path,
                   "': duplicate node tag ", t);
           for (int c = 0; c < 3; ++c) xyz.push_back(p.next<double>("node coordinate"));
-          if (parametric) throw Error(cat("Gmsh mesh '", path, "': parametric node coordinates are not supported"));
+          if (parametric)
+            throw Error(cat("Gmsh mesh '", path, "': parametric node coordinates are not supported"));
         }
       }
       p.expect_end(sec);
@@ -184,7 +207,8 @@ Mesh read_gmsh(const std::string& path) {
         require(linear_type(type, nn, tdim), "Gmsh mesh '", path, "': element type ", type,
                 " is not a linear element (supported: point 15, line 1, triangle 2, quadrangle 3, "
                 "tetrahedron 4, hexahedron 5)");
-        require(tdim == edim, "Gmsh mesh '", path, "': element block of type ", type, " on a ", edim, "D entity");
+        require(tdim == edim, "Gmsh mesh '", path, "': element block of type ", type, " on a ", edim,
+                "D entity");
         auto it = entity_phys.find({edim, etag});
         const std::vector<int> phys = it == entity_phys.end() ? std::vector<int>{} : it->second;
         for (int64_t e = 0; e < n; ++e) {

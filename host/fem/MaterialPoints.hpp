@@ -21,12 +21,12 @@ using Mandel6 = Eigen::Matrix<double, 6, 1>;
 ///        rows 33, 23 and 13 of B_e are zero.
 struct MaterialPoints {
   int dim = 2;
-  std::vector<double> weight;      ///< w_e [m^3] (2D: m^2 x 1 m)
-  std::vector<double> position;    ///< 3 coordinates per point [m]
-  std::vector<int64_t> element;    ///< owning element
+  std::vector<double> weight;          ///< w_e [m^3] (2D: m^2 x 1 m)
+  std::vector<double> position;        ///< 3 coordinates per point [m]
+  std::vector<int64_t> element;        ///< owning element
   std::vector<int64_t> dof_offset{0};  ///< point e's dofs: dofs[dof_offset[e] .. dof_offset[e+1])
-  std::vector<int64_t> dofs;       ///< global dof ids, node * dim + component
-  std::vector<double> B;           ///< per point 6 x n_e, row-major, at 6 * dof_offset[e]
+  std::vector<int64_t> dofs;           ///< global dof ids, node * dim + component
+  std::vector<double> B;               ///< per point 6 x n_e, row-major, at 6 * dof_offset[e]
 
   /// \brief Number of material points.
   int64_t count() const { return static_cast<int64_t>(weight.size()); }

@@ -12,10 +12,14 @@ namespace fem {
 
 int nodes_per_element(ElementType t) {
   switch (t) {
-    case ElementType::Tri3: return 3;
-    case ElementType::Quad4: return 4;
-    case ElementType::Tet4: return 4;
-    case ElementType::Hex8: return 8;
+    case ElementType::Tri3:
+      return 3;
+    case ElementType::Quad4:
+      return 4;
+    case ElementType::Tet4:
+      return 4;
+    case ElementType::Hex8:
+      return 8;
   }
   return 0;
 }
@@ -24,10 +28,14 @@ int element_dim(ElementType t) { return (t == ElementType::Tri3 || t == ElementT
 
 const char* element_name(ElementType t) {
   switch (t) {
-    case ElementType::Tri3: return "tri3";
-    case ElementType::Quad4: return "quad4";
-    case ElementType::Tet4: return "tet4";
-    case ElementType::Hex8: return "hex8";
+    case ElementType::Tri3:
+      return "tri3";
+    case ElementType::Quad4:
+      return "quad4";
+    case ElementType::Tet4:
+      return "tet4";
+    case ElementType::Hex8:
+      return "hex8";
   }
   return "?";
 }
@@ -58,10 +66,11 @@ std::string Mesh::boundary_names() const {
 
 void Mesh::validate(const std::string& where) const {
   require(dim == 2 || dim == 3, where, ": mesh dimension must be 2 or 3, got ", dim);
-  require(coords.size() % static_cast<size_t>(dim) == 0, where, ": coordinate array is not a multiple of ", dim);
+  require(coords.size() % static_cast<size_t>(dim) == 0, where, ": coordinate array is not a multiple of ",
+          dim);
   require(!types.empty(), where, ": mesh has no elements");
-  require(offsets.size() == types.size() + 1 && offsets.back() == static_cast<int64_t>(conn.size()),
-          where, ": inconsistent element connectivity");
+  require(offsets.size() == types.size() + 1 && offsets.back() == static_cast<int64_t>(conn.size()), where,
+          ": inconsistent element connectivity");
   for (double c : coords) require(std::isfinite(c), where, ": non-finite node coordinate");
   const int64_t nn = node_count();
   for (int64_t e = 0; e < element_count(); ++e) {
@@ -69,7 +78,8 @@ void Mesh::validate(const std::string& where) const {
     require(element_dim(t) == dim, where, ": element ", e, " (", element_name(t), ") in a ", dim, "D mesh");
     const int64_t o = offsets[static_cast<size_t>(e)];
     const int npe = nodes_per_element(t);
-    require(offsets[static_cast<size_t>(e) + 1] - o == npe, where, ": element ", e, " has a wrong node count");
+    require(offsets[static_cast<size_t>(e) + 1] - o == npe, where, ": element ", e,
+            " has a wrong node count");
     for (int a = 0; a < npe; ++a) {
       const int64_t n = conn[static_cast<size_t>(o + a)];
       require(n >= 0 && n < nn, where, ": element ", e, " references node ", n, " of ", nn);
@@ -91,7 +101,8 @@ void Mesh::validate(const std::string& where) const {
   }
   for (const auto& kv : boundaries)
     for (const auto& f : kv.second.facets) {
-      require(!f.empty() && f.size() <= 4, where, ": boundary '", kv.first, "' has a facet with ", f.size(), " nodes");
+      require(!f.empty() && f.size() <= 4, where, ": boundary '", kv.first, "' has a facet with ", f.size(),
+              " nodes");
       for (int64_t n : f)
         require(n >= 0 && n < nn, where, ": boundary '", kv.first, "' references node ", n, " of ", nn);
     }

@@ -30,11 +30,11 @@ struct BoundaryGroup {
 
 /// \brief A mesh: node coordinates, elements (CRS connectivity) and boundary groups.
 struct Mesh {
-  int dim = 2;                                    ///< 2 (plane strain, unit thickness) or 3
-  std::vector<double> coords;                     ///< dim values per node [m]
-  std::vector<ElementType> types;                 ///< element types
-  std::vector<int64_t> offsets{0};                ///< element e's nodes: conn[offsets[e] .. offsets[e+1])
-  std::vector<int64_t> conn;                      ///< node ids
+  int dim = 2;                                      ///< 2 (plane strain, unit thickness) or 3
+  std::vector<double> coords;                       ///< dim values per node [m]
+  std::vector<ElementType> types;                   ///< element types
+  std::vector<int64_t> offsets{0};                  ///< element e's nodes: conn[offsets[e] .. offsets[e+1])
+  std::vector<int64_t> conn;                        ///< node ids
   std::map<std::string, BoundaryGroup> boundaries;  ///< named boundary groups
 
   /// \brief Number of nodes.

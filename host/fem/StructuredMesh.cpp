@@ -27,8 +27,10 @@ double signed_tet_volume(const Mesh& m, const std::vector<int64_t>& t) {
   double e[3][3];
   for (int k = 0; k < 3; ++k)
     for (int c = 0; c < 3; ++c) e[k][c] = m.x(t[static_cast<size_t>(k) + 1], c) - m.x(t[0], c);
-  return (e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) - e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
-          e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0])) / 6.0;
+  return (e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
+          e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+          e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0])) /
+         6.0;
 }
 
 }  // namespace
@@ -61,9 +63,7 @@ Mesh box_mesh(double lx, double ly, double lz, int nx, int ny, int nz, bool tetr
   require(nx >= 1 && ny >= 1 && nz >= 1, "box mesh: cell counts must be >= 1");
   Mesh m;
   m.dim = 3;
-  auto id = [nx, ny](int i, int j, int k) {
-    return (static_cast<int64_t>(k) * (ny + 1) + j) * (nx + 1) + i;
-  };
+  auto id = [nx, ny](int i, int j, int k) { return (static_cast<int64_t>(k) * (ny + 1) + j) * (nx + 1) + i; };
   for (int k = 0; k <= nz; ++k)
     for (int j = 0; j <= ny; ++j)
       for (int i = 0; i <= nx; ++i) {
@@ -77,9 +77,9 @@ Mesh box_mesh(double lx, double ly, double lz, int nx, int ny, int nz, bool tetr
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
         if (!tetrahedra) {
-          m.add_element(ElementType::Hex8, {id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k),
-                                            id(i, j, k + 1), id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1),
-                                            id(i, j + 1, k + 1)});
+          m.add_element(ElementType::Hex8,
+                        {id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k), id(i, j, k + 1),
+                         id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1)});
           continue;
         }
         for (const auto& p : perms) {

@@ -20,12 +20,12 @@ Mesh box_mesh(double lx, double ly, double lz, int nx, int ny, int nz, bool tetr
 
 /// \brief Quarter of a square plate [0,L]^2 with a hole of radius a at the origin.
 struct PlateWithHoleSpec {
-  double half_width = 1.0;   ///< L [m]
-  double radius = 0.2;       ///< a [m], 0 < a < L
-  int n_arc = 8;             ///< elements along each half of the hole arc (0-45 deg, 45-90 deg)
-  int n_radial = 8;          ///< elements from the hole to the outer edge
-  double grading = 1.0;      ///< ratio of the outermost to the innermost radial element size
-  bool triangles = false;    ///< split each quad into two triangles
+  double half_width = 1.0;  ///< L [m]
+  double radius = 0.2;      ///< a [m], 0 < a < L
+  int n_arc = 8;            ///< elements along each half of the hole arc (0-45 deg, 45-90 deg)
+  int n_radial = 8;         ///< elements from the hole to the outer edge
+  double grading = 1.0;     ///< ratio of the outermost to the innermost radial element size
+  bool triangles = false;   ///< split each quad into two triangles
 };
 
 /// \brief Mesh of the quarter plate: one mapped grid from the hole arc to the outer

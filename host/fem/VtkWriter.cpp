@@ -12,10 +12,14 @@ namespace {
 
 int vtk_cell_type(ElementType t) {
   switch (t) {
-    case ElementType::Tri3: return 5;
-    case ElementType::Quad4: return 9;
-    case ElementType::Tet4: return 10;
-    case ElementType::Hex8: return 12;
+    case ElementType::Tri3:
+      return 5;
+    case ElementType::Quad4:
+      return 9;
+    case ElementType::Tet4:
+      return 10;
+    case ElementType::Hex8:
+      return 12;
   }
   return 0;
 }
@@ -25,11 +29,11 @@ void write_fields(std::ostringstream& os, const char* tag, const std::vector<Vtk
   if (fields.empty()) return;
   os << "      <" << tag << ">\n";
   for (const VtkField& f : fields) {
-    require(f.components >= 1 && static_cast<int64_t>(f.values.size()) == n * f.components, "VTK output '", path,
-            "': field '", f.name, "' has ", f.values.size(), " values for ", n, " entities x ", f.components,
-            " components");
-    os << "        <DataArray type=\"Float64\" Name=\"" << f.name << "\" NumberOfComponents=\"" << f.components
-       << "\" format=\"ascii\">\n";
+    require(f.components >= 1 && static_cast<int64_t>(f.values.size()) == n * f.components, "VTK output '",
+            path, "': field '", f.name, "' has ", f.values.size(), " values for ", n, " entities x ",
+            f.components, " components");
+    os << "        <DataArray type=\"Float64\" Name=\"" << f.name << "\" NumberOfComponents=\""
+       << f.components << "\" format=\"ascii\">\n";
     for (size_t i = 0; i < f.values.size(); ++i)
       os << f.values[i] << ((i + 1) % static_cast<size_t>(f.components) == 0 ? "\n" : " ");
     os << "        </DataArray>\n";
@@ -40,7 +44,8 @@ void write_fields(std::ostringstream& os, const char* tag, const std::vector<Vtk
 std::ostringstream header() {
   std::ostringstream os;
   os << std::setprecision(12);
-  os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+  os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
+        "byte_order=\"LittleEndian\">\n"
      << "  <UnstructuredGrid>\n";
   return os;
 }
@@ -78,7 +83,8 @@ void write_vtu_mesh(const std::string& path, const Mesh& mesh, const std::vector
   write_text_file_atomic(path, os.str());
 }
 
-void write_vtu_points(const std::string& path, const std::vector<double>& xyz, const std::vector<VtkField>& point_data) {
+void write_vtu_points(const std::string& path, const std::vector<double>& xyz,
+                      const std::vector<VtkField>& point_data) {
   require(xyz.size() % 3 == 0, "VTK output '", path, "': point coordinates are not triples");
   const int64_t n = static_cast<int64_t>(xyz.size() / 3);
   std::ostringstream os = header();

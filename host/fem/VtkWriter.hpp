@@ -25,7 +25,8 @@ void write_vtu_mesh(const std::string& path, const Mesh& mesh, const std::vector
                     const std::vector<VtkField>& cell_data);
 
 /// \brief Write points (3 coordinates each) as vertex cells with per-point fields.
-void write_vtu_points(const std::string& path, const std::vector<double>& xyz, const std::vector<VtkField>& point_data);
+void write_vtu_points(const std::string& path, const std::vector<double>& xyz,
+                      const std::vector<VtkField>& point_data);
 
 /// \brief Write a ParaView collection: (time, file relative to the .pvd) per entry; entries
 ///        with the same time but different `part` are shown together.

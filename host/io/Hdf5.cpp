@@ -16,14 +16,38 @@ const SilenceHdf5 silence_hdf5_once;
 
 template <class T>
 hid_t native_type();
-template <> hid_t native_type<double>() { return H5T_NATIVE_DOUBLE; }
-template <> hid_t native_type<float>() { return H5T_NATIVE_FLOAT; }
-template <> hid_t native_type<int32_t>() { return H5T_NATIVE_INT32; }
-template <> hid_t native_type<int64_t>() { return H5T_NATIVE_INT64; }
-template <> hid_t native_type<uint8_t>() { return H5T_NATIVE_UINT8; }
-template <> hid_t native_type<uint16_t>() { return H5T_NATIVE_UINT16; }
-template <> hid_t native_type<uint32_t>() { return H5T_NATIVE_UINT32; }
-template <> hid_t native_type<uint64_t>() { return H5T_NATIVE_UINT64; }
+template <>
+hid_t native_type<double>() {
+  return H5T_NATIVE_DOUBLE;
+}
+template <>
+hid_t native_type<float>() {
+  return H5T_NATIVE_FLOAT;
+}
+template <>
+hid_t native_type<int32_t>() {
+  return H5T_NATIVE_INT32;
+}
+template <>
+hid_t native_type<int64_t>() {
+  return H5T_NATIVE_INT64;
+}
+template <>
+hid_t native_type<uint8_t>() {
+  return H5T_NATIVE_UINT8;
+}
+template <>
+hid_t native_type<uint16_t>() {
+  return H5T_NATIVE_UINT16;
+}
+template <>
+hid_t native_type<uint32_t>() {
+  return H5T_NATIVE_UINT32;
+}
+template <>
+hid_t native_type<uint64_t>() {
+  return H5T_NATIVE_UINT64;
+}
 
 Handle checked(hid_t id, const std::string& what) {
   if (id < 0) throw Error(what);
@@ -35,14 +59,29 @@ Handle checked(hid_t id, const std::string& what) {
 void Handle::reset() {
   if (id_ < 0) return;
   switch (H5Iget_type(id_)) {
-    case H5I_FILE: H5Fclose(id_); break;
-    case H5I_GROUP: H5Gclose(id_); break;
-    case H5I_DATASET: H5Dclose(id_); break;
-    case H5I_DATASPACE: H5Sclose(id_); break;
-    case H5I_DATATYPE: H5Tclose(id_); break;
-    case H5I_ATTR: H5Aclose(id_); break;
-    case H5I_GENPROP_LST: H5Pclose(id_); break;
-    default: break;
+    case H5I_FILE:
+      H5Fclose(id_);
+      break;
+    case H5I_GROUP:
+      H5Gclose(id_);
+      break;
+    case H5I_DATASET:
+      H5Dclose(id_);
+      break;
+    case H5I_DATASPACE:
+      H5Sclose(id_);
+      break;
+    case H5I_DATATYPE:
+      H5Tclose(id_);
+      break;
+    case H5I_ATTR:
+      H5Aclose(id_);
+      break;
+    case H5I_GENPROP_LST:
+      H5Pclose(id_);
+      break;
+    default:
+      break;
   }
   id_ = H5I_INVALID_HID;
 }
@@ -53,9 +92,7 @@ std::string Location::where(const std::string& name) const {
   return file_ + ":" + p;
 }
 
-bool Location::has(const std::string& name) const {
-  return H5Lexists(id(), name.c_str(), H5P_DEFAULT) > 0;
-}
+bool Location::has(const std::string& name) const { return H5Lexists(id(), name.c_str(), H5P_DEFAULT) > 0; }
 
 Location Location::create_group(const std::string& name) const {
   Handle g = checked(H5Gcreate2(id(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
@@ -73,8 +110,8 @@ template <class T>
 void Location::write(const std::string& name, const std::vector<T>& data, std::vector<hsize_t> dims) const {
   if (dims.empty()) dims = {static_cast<hsize_t>(data.size())};
   const hsize_t n = std::accumulate(dims.begin(), dims.end(), hsize_t(1), std::multiplies<hsize_t>());
-  require(n == data.size(), "internal: dataset ", where(name), " has ", data.size(),
-          " values for shape of ", n);
+  require(n == data.size(), "internal: dataset ", where(name), " has ", data.size(), " values for shape of ",
+          n);
   Handle space = checked(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
                          "cannot create dataspace for " + where(name));
   Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
@@ -83,15 +120,19 @@ void Location::write(const std::string& name, const std::vector<T>& data, std::v
     std::vector<hsize_t> chunk = dims;
     hsize_t total = n;
     for (size_t i = 0; i < chunk.size() && total > (1u << 18); ++i) {
-      while (chunk[i] > 1 && total > (1u << 18)) { total /= chunk[i]; chunk[i] = (chunk[i] + 1) / 2; total *= chunk[i]; }
+      while (chunk[i] > 1 && total > (1u << 18)) {
+        total /= chunk[i];
+        chunk[i] = (chunk[i] + 1) / 2;
+        total *= chunk[i];
+      }
     }
     H5Pset_chunk(dcpl.id(), static_cast<int>(chunk.size()), chunk.data());
     H5Pset_shuffle(dcpl.id());
     H5Pset_deflate(dcpl.id(), 1);
   }
-  Handle ds = checked(H5Dcreate2(id(), name.c_str(), native_type<T>(), space.id(), H5P_DEFAULT,
-                                 dcpl.id(), H5P_DEFAULT),
-                      "cannot create dataset " + where(name));
+  Handle ds = checked(
+      H5Dcreate2(id(), name.c_str(), native_type<T>(), space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
+      "cannot create dataset " + where(name));
   if (n > 0 && H5Dwrite(ds.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
     throw Error("cannot write dataset " + where(name));
 }
@@ -119,9 +160,8 @@ std::vector<T> Location::read(const std::string& name, std::vector<hsize_t>* dim
   return out;
 }
 
-#define GRAINLAB_H5_INSTANTIATE(T)                                                                \
-  template void Location::write<T>(const std::string&, const std::vector<T>&, std::vector<hsize_t>) \
-      const;                                                                                      \
+#define GRAINLAB_H5_INSTANTIATE(T)                                                                         \
+  template void Location::write<T>(const std::string&, const std::vector<T>&, std::vector<hsize_t>) const; \
   template std::vector<T> Location::read<T>(const std::string&, std::vector<hsize_t>*) const;
 GRAINLAB_H5_INSTANTIATE(double)
 GRAINLAB_H5_INSTANTIATE(float)
@@ -165,14 +205,16 @@ bool Location::has_attr(const std::string& name) const { return H5Aexists(id(), 
 namespace {
 Handle open_attr(const Location& l, const std::string& name) {
   if (!l.has_attr(name)) throw Error("missing attribute " + l.where() + "@" + name);
-  return checked(H5Aopen(l.id(), name.c_str(), H5P_DEFAULT), "cannot open attribute " + l.where() + "@" + name);
+  return checked(H5Aopen(l.id(), name.c_str(), H5P_DEFAULT),
+                 "cannot open attribute " + l.where() + "@" + name);
 }
 }  // namespace
 
 std::string Location::read_attr_string(const std::string& name) const {
   Handle a = open_attr(*this, name);
   Handle t(H5Aget_type(a.id()));
-  if (H5Tget_class(t.id()) != H5T_STRING) throw Error("attribute " + where() + "@" + name + " is not a string");
+  if (H5Tget_class(t.id()) != H5T_STRING)
+    throw Error("attribute " + where() + "@" + name + " is not a string");
   if (H5Tis_variable_str(t.id()) > 0) {
     char* s = nullptr;
     Handle mt(H5Tcopy(H5T_C_S1));
@@ -199,18 +241,20 @@ int64_t Location::read_attr_int(const std::string& name) const {
 double Location::read_attr_double(const std::string& name) const {
   Handle a = open_attr(*this, name);
   double v = 0;
-  if (H5Aread(a.id(), H5T_NATIVE_DOUBLE, &v) < 0) throw Error("cannot read attribute " + where() + "@" + name);
+  if (H5Aread(a.id(), H5T_NATIVE_DOUBLE, &v) < 0)
+    throw Error("cannot read attribute " + where() + "@" + name);
   return v;
 }
 
 std::vector<std::string> Location::children() const {
   std::vector<std::string> names;
-  H5Literate(id(), H5_INDEX_NAME, H5_ITER_INC, nullptr,
-             [](hid_t, const char* n, const H5L_info_t*, void* op) -> herr_t {
-               static_cast<std::vector<std::string>*>(op)->push_back(n);
-               return 0;
-             },
-             &names);
+  H5Literate(
+      id(), H5_INDEX_NAME, H5_ITER_INC, nullptr,
+      [](hid_t, const char* n, const H5L_info_t*, void* op) -> herr_t {
+        static_cast<std::vector<std::string>*>(op)->push_back(n);
+        return 0;
+      },
+      &names);
   return names;
 }
 
@@ -238,13 +282,14 @@ void write_schema(const Location& root, const std::string& format, int64_t versi
 
 void check_schema(const Location& root, const std::string& format, int64_t supported_version) {
   if (!root.has_attr("format") || !root.has_attr("schema_version"))
-    throw Error("'" + root.file() + "' is not a grainlab " + format + " file (no format/schema_version attributes)");
+    throw Error("'" + root.file() + "' is not a grainlab " + format +
+                " file (no format/schema_version attributes)");
   const std::string f = root.read_attr_string("format");
   if (f != format) throw Error("'" + root.file() + "' holds '" + f + "', expected '" + format + "'");
   const int64_t v = root.read_attr_int("schema_version");
   if (v != supported_version)
-    throw Error(cat("'", root.file(), "' has ", format, " schema version ", v, "; this grainlab reads version ",
-                    supported_version, " only"));
+    throw Error(cat("'", root.file(), "' has ", format, " schema version ", v,
+                    "; this grainlab reads version ", supported_version, " only"));
 }
 
 }  // namespace h5

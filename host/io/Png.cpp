@@ -12,7 +12,11 @@ namespace grainlab {
 RgbImage::RgbImage(int w, int h, uint8_t r, uint8_t g, uint8_t b) : width(w), height(h) {
   require(w > 0 && h > 0, "image size must be positive, got ", w, "x", h);
   rgb.resize(3 * static_cast<size_t>(w) * h);
-  for (size_t i = 0; i < rgb.size(); i += 3) { rgb[i] = r; rgb[i + 1] = g; rgb[i + 2] = b; }
+  for (size_t i = 0; i < rgb.size(); i += 3) {
+    rgb[i] = r;
+    rgb[i + 1] = g;
+    rgb[i + 2] = b;
+  }
 }
 
 namespace {

@@ -18,7 +18,9 @@ struct RgbImage {
   void set(int x, int y, uint8_t r, uint8_t g, uint8_t b) {
     if (x < 0 || y < 0 || x >= width || y >= height) return;
     uint8_t* p = &rgb[3 * (static_cast<size_t>(y) * width + x)];
-    p[0] = r; p[1] = g; p[2] = b;
+    p[0] = r;
+    p[1] = g;
+    p[2] = b;
   }
 };
 

@@ -8,14 +8,18 @@
 
 namespace grainlab {
 
-void write_surfaces(const std::string& path, const std::string& format, const std::vector<SurfacePatch>& patches) {
+void write_surfaces(const std::string& path, const std::string& format,
+                    const std::vector<SurfacePatch>& patches) {
   require(format == "obj" || format == "vtk", "surface export: unknown format '", format, "' (obj, vtk)");
   AtomicFile file(path);
   std::ofstream os(file.temp_path());
   require(static_cast<bool>(os), "cannot write '", file.temp_path(), "'");
   os << std::setprecision(9);
   size_t nv = 0, nt = 0;
-  for (const auto& p : patches) { nv += p.vertices.size(); nt += p.triangles.size(); }
+  for (const auto& p : patches) {
+    nv += p.vertices.size();
+    nt += p.triangles.size();
+  }
   if (format == "obj") {
     os << "# grainlab grain surfaces: " << patches.size() << " grains, units m\n";
     size_t base = 1;
@@ -34,7 +38,8 @@ void write_surfaces(const std::string& path, const std::string& format, const st
     os << "POLYGONS " << nt << " " << 4 * nt << "\n";
     size_t base = 0;
     for (const auto& p : patches) {
-      for (const auto& t : p.triangles) os << "3 " << base + t[0] << " " << base + t[1] << " " << base + t[2] << "\n";
+      for (const auto& t : p.triangles)
+        os << "3 " << base + t[0] << " " << base + t[1] << " " << base + t[2] << "\n";
       base += p.vertices.size();
     }
     os << "CELL_DATA " << nt << "\nSCALARS grain_id int 1\nLOOKUP_TABLE default\n";

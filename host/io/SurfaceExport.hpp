@@ -19,6 +19,7 @@ struct SurfacePatch {
 };
 
 /// \brief Write all patches to one file; format is "obj" or "vtk". Atomic (temp + rename).
-void write_surfaces(const std::string& path, const std::string& format, const std::vector<SurfacePatch>& patches);
+void write_surfaces(const std::string& path, const std::string& format,
+                    const std::vector<SurfacePatch>& patches);
 
 }  // namespace grainlab

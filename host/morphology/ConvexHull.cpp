@@ -205,8 +205,8 @@ class Quickhull {
     const int last_new = int(faces_.size());
     for (int nf = first_new; nf < last_new; ++nf) {
       Face& f = faces_[nf];
-      f.adj[1] = start_of_[f.v[1]];                 // edge b -> eye is shared with the face starting at b
-      faces_[start_of_[f.v[1]]].adj[2] = nf;        // whose edge eye -> b is this one
+      f.adj[1] = start_of_[f.v[1]];           // edge b -> eye is shared with the face starting at b
+      faces_[start_of_[f.v[1]]].adj[2] = nf;  // whose edge eye -> b is this one
     }
     for (int i : orphans_)
       for (int nf = first_new; nf < last_new; ++nf)

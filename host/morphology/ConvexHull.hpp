@@ -13,9 +13,9 @@ namespace grainlab {
 ///        counter-clockwise seen from outside (outward normals); coplanar facets are
 ///        left triangulated.
 struct ConvexHull {
-  std::vector<Vec3d> vertices;                 ///< hull vertices (a subset of the input)
-  std::vector<std::array<int, 3>> triangles;   ///< outward-oriented faces
-  double volume = 0.0;                         ///< enclosed volume
+  std::vector<Vec3d> vertices;                ///< hull vertices (a subset of the input)
+  std::vector<std::array<int, 3>> triangles;  ///< outward-oriented faces
+  double volume = 0.0;                        ///< enclosed volume
 };
 
 /// \brief Quickhull with a relative tolerance: points closer than

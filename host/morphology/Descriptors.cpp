@@ -36,7 +36,8 @@ ShapeDescriptors compute_descriptors(double volume, double surface_area, const T
   d.extents = ext;
   d.elongation = ext[1] / ext[0];
   d.flatness = ext[2] / ext[1];
-  const double hull = convex_hull(body_mesh.vertices, "shape descriptors (convex hull of the surface)").volume;
+  const double hull =
+      convex_hull(body_mesh.vertices, "shape descriptors (convex hull of the surface)").volume;
   d.convexity = std::min(1.0, mesh_volume(body_mesh) / hull);
   return d;
 }

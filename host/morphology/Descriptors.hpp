@@ -36,9 +36,9 @@ struct LibraryStatistics {
   DescriptorStatistics elongation;
   DescriptorStatistics flatness;
   DescriptorStatistics convexity;
-  DescriptorStatistics bounding_radius;      ///< [m]
-  DescriptorStatistics nodes;                ///< surface nodes per grain
-  DescriptorStatistics grid_points;          ///< level-set grid points per grain
+  DescriptorStatistics bounding_radius;  ///< [m]
+  DescriptorStatistics nodes;            ///< surface nodes per grain
+  DescriptorStatistics grid_points;      ///< level-set grid points per grain
 };
 
 /// \brief Statistics of the stored descriptors of each grain. Throws grainlab::Error

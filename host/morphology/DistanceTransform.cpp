@@ -19,7 +19,12 @@ struct EnvelopeScratch {
   std::vector<double> d;         // output squared distances
   std::vector<int64_t> out_feature;
   void resize(int n) {
-    f.resize(n); feature.resize(n); vertex.resize(n); boundary.resize(n + 1); d.resize(n); out_feature.resize(n);
+    f.resize(n);
+    feature.resize(n);
+    vertex.resize(n);
+    boundary.resize(n + 1);
+    d.resize(n);
+    out_feature.resize(n);
   }
 };
 
@@ -50,7 +55,10 @@ void lower_envelope_1d(int n, double h, EnvelopeScratch& s) {
     s.boundary[k + 1] = kInfinity;
   }
   if (k < 0) {
-    for (int q = 0; q < n; ++q) { s.d[q] = kInfinity; s.out_feature[q] = -1; }
+    for (int q = 0; q < n; ++q) {
+      s.d[q] = kInfinity;
+      s.out_feature[q] = -1;
+    }
     return;
   }
   k = 0;
@@ -89,8 +97,8 @@ void nearest_feature_1d(int n, double h, EnvelopeScratch& s) {
 }
 
 /// One pass along `axis` over every line of the grid, in place.
-void transform_axis(int axis, const std::array<int, 3>& dims, double h, bool binary_input, std::vector<double>& d2,
-                    std::vector<int64_t>& feature) {
+void transform_axis(int axis, const std::array<int, 3>& dims, double h, bool binary_input,
+                    std::vector<double>& d2, std::vector<int64_t>& feature) {
   const int64_t stride[3] = {1, dims[0], int64_t(dims[0]) * dims[1]};
   const int n = dims[axis];
   // Consecutive lines are neighbours along the fastest remaining axis, so the strided
@@ -124,11 +132,12 @@ void transform_axis(int axis, const std::array<int, 3>& dims, double h, bool bin
 }  // namespace
 
 DistanceTransformResult euclidean_distance_transform(const std::vector<uint8_t>& is_feature,
-                                                     const std::array<int, 3>& dims, const Vec3d& voxel_size) {
+                                                     const std::array<int, 3>& dims,
+                                                     const Vec3d& voxel_size) {
   for (int a = 0; a < 3; ++a) {
     require(dims[a] > 0, "distance transform: dimension ", a, " is ", dims[a], "; must be positive");
-    require(voxel_size[a] > 0 && std::isfinite(voxel_size[a]), "distance transform: voxel size along axis ", a,
-            " is ", voxel_size[a], "; must be positive and finite");
+    require(voxel_size[a] > 0 && std::isfinite(voxel_size[a]), "distance transform: voxel size along axis ",
+            a, " is ", voxel_size[a], "; must be positive and finite");
   }
   const int64_t n = int64_t(dims[0]) * dims[1] * dims[2];
   require(int64_t(is_feature.size()) == n, "distance transform: mask has ", is_feature.size(),
@@ -145,8 +154,8 @@ DistanceTransformResult euclidean_distance_transform(const std::vector<uint8_t>&
   return r;
 }
 
-std::vector<double> signed_distance_of_mask(const std::vector<uint8_t>& inside, const std::array<int, 3>& dims,
-                                            const Vec3d& voxel_size) {
+std::vector<double> signed_distance_of_mask(const std::vector<uint8_t>& inside,
+                                            const std::array<int, 3>& dims, const Vec3d& voxel_size) {
   int64_t count = 0;
   for (uint8_t m : inside) count += m ? 1 : 0;
   require(count > 0, "signed distance of a voxel mask: the mask has no inside voxel");

@@ -32,8 +32,7 @@ struct DistanceTransformResult {
 /// (OpenMP); every line is independent, so the result does not depend on the thread
 /// count. \p is_feature holds one byte per voxel (non-zero = feature).
 DistanceTransformResult euclidean_distance_transform(const std::vector<uint8_t>& is_feature,
-                                                     const std::array<int, 3>& dims,
-                                                     const Vec3d& voxel_size);
+                                                     const std::array<int, 3>& dims, const Vec3d& voxel_size);
 
 /// \brief Signed distance [m] at voxel centres of the solid made of the voxels with
 ///        inside[v] != 0 (negative inside).
@@ -48,7 +47,7 @@ DistanceTransformResult euclidean_distance_transform(const std::vector<uint8_t>&
 /// the voxel count's volume. Voxels beyond the array are not considered: callers pad
 /// the mask with at least one layer of outside voxels. Throws grainlab::Error when the
 /// mask is all inside or all outside (no surface).
-std::vector<double> signed_distance_of_mask(const std::vector<uint8_t>& inside, const std::array<int, 3>& dims,
-                                            const Vec3d& voxel_size);
+std::vector<double> signed_distance_of_mask(const std::vector<uint8_t>& inside,
+                                            const std::array<int, 3>& dims, const Vec3d& voxel_size);
 
 }  // namespace grainlab

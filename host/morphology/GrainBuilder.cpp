@@ -35,8 +35,8 @@ GridGeometry box_grid(const Vec3d& lo, const Vec3d& hi, double h, int margin, co
     g.origin[a] = lo[a] - 0.5 * extra - margin * h;
     g.dims[a] = cells + 1 + 2 * margin;
   }
-  require(g.size() <= kMaxGridPoints, name, ": the level-set grid would have ", g.size(),
-          " points (", g.dims[0], "x", g.dims[1], "x", g.dims[2], "), more than the limit ", kMaxGridPoints,
+  require(g.size() <= kMaxGridPoints, name, ": the level-set grid would have ", g.size(), " points (",
+          g.dims[0], "x", g.dims[1], "x", g.dims[2], "), more than the limit ", kMaxGridPoints,
           "; lower cells_per_diameter");
   return g;
 }
@@ -57,17 +57,17 @@ void require_inside_box(const GridGeometry& g, const std::vector<float>& phi, co
         if (!(i == 0 || j == 0 || k == 0 || i == g.dims[0] - 1 || j == g.dims[1] - 1 || k == g.dims[2] - 1))
           continue;
         const float v = phi[g.index(i, j, k)];
-        require(std::isfinite(v), name, ": the signed-distance function is not finite at ", what, " point (", i,
-                ",", j, ",", k, ")");
-        require(v > 0, name, ": the shape extends beyond its ", what,
-                " bounding box (phi = ", v, " <= 0 on the grid boundary); enlarge the bounding box");
+        require(std::isfinite(v), name, ": the signed-distance function is not finite at ", what, " point (",
+                i, ",", j, ",", k, ")");
+        require(v > 0, name, ": the shape extends beyond its ", what, " bounding box (phi = ", v,
+                " <= 0 on the grid boundary); enlarge the bounding box");
       }
 }
 
 /// Bounding box in the frame x_b = R^T (x - c) of the grid points near or inside the
 /// surface (phi < h), widened by h.
-void body_box(const GridGeometry& g, const std::vector<float>& phi, const Vec3d& c, const std::array<double, 9>& r,
-              Vec3d& lo, Vec3d& hi) {
+void body_box(const GridGeometry& g, const std::vector<float>& phi, const Vec3d& c,
+              const std::array<double, 9>& r, Vec3d& lo, Vec3d& hi) {
   const double h = g.spacing;
   lo = {1e300, 1e300, 1e300};
   hi = {-1e300, -1e300, -1e300};
@@ -105,8 +105,8 @@ bool is_principal(const std::array<double, 9>& inertia, const PrincipalAxes& pa)
 
 }  // namespace
 
-BuiltGrain build_grain_with_diameter(const SignedDistanceFn& sdf, const Vec3d& bbox_min, const Vec3d& bbox_max,
-                                     const BuildOptions& opt, const std::string& kind,
+BuiltGrain build_grain_with_diameter(const SignedDistanceFn& sdf, const Vec3d& bbox_min,
+                                     const Vec3d& bbox_max, const BuildOptions& opt, const std::string& kind,
                                      const std::string& parameters_json, const std::string& name,
                                      double equivalent_diameter) {
   require(bool(sdf), name, ": no signed-distance function given");
@@ -120,7 +120,8 @@ BuiltGrain build_grain_with_diameter(const SignedDistanceFn& sdf, const Vec3d& b
 
   double d_eq = equivalent_diameter;
   if (!(d_eq > 0)) {
-    const double longest = std::max(bbox_max[0] - bbox_min[0], std::max(bbox_max[1] - bbox_min[1], bbox_max[2] - bbox_min[2]));
+    const double longest =
+        std::max(bbox_max[0] - bbox_min[0], std::max(bbox_max[1] - bbox_min[1], bbox_max[2] - bbox_min[2]));
     const GridGeometry coarse = box_grid(bbox_min, bbox_max, longest / 24.0, 2, name);
     const std::vector<float> phi0 = sample(coarse, sdf);
     require_inside_box(coarse, phi0, name, "given");
@@ -156,7 +157,8 @@ BuiltGrain build_grain_with_diameter(const SignedDistanceFn& sdf, const Vec3d& b
     body_box(shape_grid, shape_phi, frame.centroid, frame.rotation, lo, hi);
     grid = box_grid(lo, hi, h, opt.margin_cells, name);
     const PrincipalFrame f = frame;
-    phi = sample(grid, [&sdf, f](const Vec3d& x) { return sdf(vec::add(f.centroid, vec::mul(f.rotation, x))); });
+    phi = sample(grid,
+                 [&sdf, f](const Vec3d& x) { return sdf(vec::add(f.centroid, vec::mul(f.rotation, x))); });
     require_inside_box(grid, phi, name, "principal-frame");
     mp = compute_mass_properties(grid, phi, name);
   }
@@ -206,17 +208,21 @@ LevelSetGrain make_ellipsoid(double a, double b, double c, const BuildOptions& o
   const std::string name = cat("ellipsoid (", a, ", ", b, ", ", c, " m)");
   require(a > 0 && b > 0 && c > 0 && std::isfinite(a * b * c), name, ": the semi-axes must be positive");
   const nlohmann::json params{{"a", a}, {"b", b}, {"c", c}};
-  return build_grain_with_diameter([a, b, c](const Vec3d& x) { return ellipsoid_sdf(x, a, b, c); }, {-a, -b, -c},
-                                   {a, b, c}, opt, "ellipsoid", params.dump(), name, 2 * std::cbrt(a * b * c))
+  return build_grain_with_diameter([a, b, c](const Vec3d& x) { return ellipsoid_sdf(x, a, b, c); },
+                                   {-a, -b, -c}, {a, b, c}, opt, "ellipsoid", params.dump(), name,
+                                   2 * std::cbrt(a * b * c))
       .grain;
 }
 
-LevelSetGrain make_superellipsoid(double a, double b, double c, double e1, double e2, const BuildOptions& opt) {
+LevelSetGrain make_superellipsoid(double a, double b, double c, double e1, double e2,
+                                  const BuildOptions& opt) {
   const std::string name = cat("superellipsoid (", a, ", ", b, ", ", c, " m; e1 ", e1, ", e2 ", e2, ")");
   require(a > 0 && b > 0 && c > 0 && std::isfinite(a * b * c), name, ": the semi-axes must be positive");
   require(e1 >= 0.1 && e1 <= 2.0 && e2 >= 0.1 && e2 <= 2.0, name, ": the exponents must lie in [0.1, 2]");
   // V = 2 a b c e1 e2 B(e1/2 + 1, e1) B(e2/2, e2/2) (Jaklic, Leonardis & Solina 2000).
-  auto beta = [](double x, double y) { return std::exp(std::lgamma(x) + std::lgamma(y) - std::lgamma(x + y)); };
+  auto beta = [](double x, double y) {
+    return std::exp(std::lgamma(x) + std::lgamma(y) - std::lgamma(x + y));
+  };
   const double volume = 2 * a * b * c * e1 * e2 * beta(0.5 * e1 + 1, e1) * beta(0.5 * e2, 0.5 * e2);
   const nlohmann::json params{{"a", a}, {"b", b}, {"c", c}, {"e1", e1}, {"e2", e2}};
   return build_grain_with_diameter([=](const Vec3d& x) { return superellipsoid_sdf(x, a, b, c, e1, e2); },

@@ -50,8 +50,8 @@ BuiltGrain build_grain(const SignedDistanceFn& sdf, const Vec3d& bbox_min, const
 
 /// \brief As build_grain, with the equivalent diameter that sets h known in advance
 ///        (skips the coarse pre-sampling; pass 0 to estimate it).
-BuiltGrain build_grain_with_diameter(const SignedDistanceFn& sdf, const Vec3d& bbox_min, const Vec3d& bbox_max,
-                                     const BuildOptions& opt, const std::string& kind,
+BuiltGrain build_grain_with_diameter(const SignedDistanceFn& sdf, const Vec3d& bbox_min,
+                                     const Vec3d& bbox_max, const BuildOptions& opt, const std::string& kind,
                                      const std::string& parameters_json, const std::string& name,
                                      double equivalent_diameter);
 

@@ -72,7 +72,8 @@ RawHeader parse_raw_header(const std::string& path, const std::string& head, Lab
     is >> key;
     if (line_no == 1) {
       int version = 0;
-      require(key == kLabelRawMagic, "label file '", path, "': first line must start with '", kLabelRawMagic, "'");
+      require(key == kLabelRawMagic, "label file '", path, "': first line must start with '", kLabelRawMagic,
+              "'");
       require(static_cast<bool>(is >> version), "label file '", path, "': no version after '", kLabelRawMagic,
               "'");
       require(version == kLabelRawVersion, "label file '", path, "' has header version ", version,
@@ -101,14 +102,19 @@ RawHeader parse_raw_header(const std::string& path, const std::string& head, Lab
     } else if (key == "endian") {
       std::string e;
       is >> e;
-      require(e == "little", "label file '", path, "': header key 'endian' is '", e, "'; only 'little' is defined");
+      require(e == "little", "label file '", path, "': header key 'endian' is '", e,
+              "'; only 'little' is defined");
       h.has_endian = true;
     } else {
       throw Error(cat("label file '", path, "': unknown header key '", key, "' on line ", line_no));
     }
   }
-  const char* missing = !h.has_dims ? "dims" : !h.has_voxel_size ? "voxel_size" : !h.has_origin ? "origin"
-                        : !h.has_dtype ? "dtype" : !h.has_endian ? "endian" : nullptr;
+  const char* missing = !h.has_dims         ? "dims"
+                        : !h.has_voxel_size ? "voxel_size"
+                        : !h.has_origin     ? "origin"
+                        : !h.has_dtype      ? "dtype"
+                        : !h.has_endian     ? "endian"
+                                            : nullptr;
   if (missing) throw Error(cat("label file '", path, "': header lacks key '", missing, "'"));
   h.header_bytes = pos;
   return h;
@@ -183,8 +189,9 @@ LabelVolume read_h5(const std::string& path) {
 
 void validate_label_volume(const LabelVolume& volume, const std::string& what) {
   validate_label_geometry(volume, what);
-  require(int64_t(volume.labels.size()) == volume.size(), what, ": ", volume.labels.size(), " labels for dims ",
-          volume.dims[0], "x", volume.dims[1], "x", volume.dims[2], " (", volume.size(), " voxels)");
+  require(int64_t(volume.labels.size()) == volume.size(), what, ": ", volume.labels.size(),
+          " labels for dims ", volume.dims[0], "x", volume.dims[1], "x", volume.dims[2], " (", volume.size(),
+          " voxels)");
 }
 
 LabelVolume read_label_volume(const std::string& path) {
@@ -216,8 +223,8 @@ void write_label_volume_raw(const std::string& path, const LabelVolume& volume, 
   header.precision(std::numeric_limits<double>::max_digits10);
   header << kLabelRawMagic << ' ' << kLabelRawVersion << '\n'
          << "dims " << volume.dims[0] << ' ' << volume.dims[1] << ' ' << volume.dims[2] << '\n'
-         << "voxel_size " << volume.voxel_size[0] << ' ' << volume.voxel_size[1] << ' ' << volume.voxel_size[2]
-         << '\n'
+         << "voxel_size " << volume.voxel_size[0] << ' ' << volume.voxel_size[1] << ' '
+         << volume.voxel_size[2] << '\n'
          << "origin " << volume.origin[0] << ' ' << volume.origin[1] << ' ' << volume.origin[2] << '\n'
          << "dtype " << dtype_name(bytes_per_label) << '\n'
          << "endian little\n"
@@ -225,7 +232,8 @@ void write_label_volume_raw(const std::string& path, const LabelVolume& volume, 
   std::vector<unsigned char> raw(volume.labels.size() * size_t(bytes_per_label));
   for (size_t v = 0; v < volume.labels.size(); ++v)
     for (int byte = 0; byte < bytes_per_label; ++byte)
-      raw[v * size_t(bytes_per_label) + size_t(byte)] = static_cast<unsigned char>(volume.labels[v] >> (8 * byte));
+      raw[v * size_t(bytes_per_label) + size_t(byte)] =
+          static_cast<unsigned char>(volume.labels[v] >> (8 * byte));
   AtomicFile file(path);
   {
     std::ofstream os(file.temp_path(), std::ios::binary);
@@ -242,7 +250,8 @@ void write_label_volume_raw(const std::string& path, const LabelVolume& volume, 
 void write_label_volume_h5(const std::string& path, const LabelVolume& volume) {
   validate_label_volume(volume, "label volume for '" + path + "'");
   const uint32_t top = max_label(volume);
-  const std::vector<hsize_t> shape = {hsize_t(volume.dims[2]), hsize_t(volume.dims[1]), hsize_t(volume.dims[0])};
+  const std::vector<hsize_t> shape = {hsize_t(volume.dims[2]), hsize_t(volume.dims[1]),
+                                      hsize_t(volume.dims[0])};
   AtomicFile file(path);
   {
     const h5::Location root = h5::create_file(file.temp_path());

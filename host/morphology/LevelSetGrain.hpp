@@ -41,14 +41,14 @@ struct ShapeDescriptors {
 ///        i.e. x is the long axis).
 struct LevelSetGrain {
   GridGeometry grid;
-  std::vector<float> phi;     ///< signed distance [m], negative inside, size grid.size()
-  std::vector<Vec3d> nodes;   ///< body-frame surface nodes (phi = 0) [m]
-  double volume = 0;          ///< [m^3]
+  std::vector<float> phi;            ///< signed distance [m], negative inside, size grid.size()
+  std::vector<Vec3d> nodes;          ///< body-frame surface nodes (phi = 0) [m]
+  double volume = 0;                 ///< [m^3]
   Vec3d principal_inertia{0, 0, 0};  ///< principal moments per unit density [m^5]
   double bounding_radius = 0;        ///< max |node| (and of the zero set) [m]
   ShapeDescriptors descriptors;
-  std::string kind;           ///< generator name: sphere, ellipsoid, superellipsoid, polyhedron, sand, voxel
-  std::string parameters;     ///< generator parameters as JSON text (provenance)
+  std::string kind;        ///< generator name: sphere, ellipsoid, superellipsoid, polyhedron, sand, voxel
+  std::string parameters;  ///< generator parameters as JSON text (provenance)
 };
 
 }  // namespace grainlab

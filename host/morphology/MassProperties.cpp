@@ -17,8 +17,10 @@ constexpr double kPi = 3.14159265358979323846;
 void check_grid(const GridGeometry& grid, const std::vector<float>& phi, const std::string& name) {
   require(grid.spacing > 0 && std::isfinite(grid.spacing), name, ": grid spacing must be positive, got ",
           grid.spacing);
-  require(grid.dims[0] >= 3 && grid.dims[1] >= 3 && grid.dims[2] >= 3, name, ": grid must have at least 3 points "
-          "per direction, got ", grid.dims[0], "x", grid.dims[1], "x", grid.dims[2]);
+  require(grid.dims[0] >= 3 && grid.dims[1] >= 3 && grid.dims[2] >= 3, name,
+          ": grid must have at least 3 points "
+          "per direction, got ",
+          grid.dims[0], "x", grid.dims[1], "x", grid.dims[2]);
   require(int64_t(phi.size()) == grid.size(), name, ": ", phi.size(), " level-set values for a grid of ",
           grid.size(), " points");
   const int nx = grid.dims[0], ny = grid.dims[1], nz = grid.dims[2];
@@ -28,8 +30,8 @@ void check_grid(const GridGeometry& grid, const std::vector<float>& phi, const s
         const bool boundary = i == 0 || j == 0 || k == 0 || i == nx - 1 || j == ny - 1 || k == nz - 1;
         if (!boundary) continue;
         const float v = phi[grid.index(i, j, k)];
-        require(v > 0 && std::isfinite(v), name, ": the body reaches the grid boundary at point (", i, ",", j, ",",
-                k, ") where phi = ", v, "; the grid needs padding beyond the shape");
+        require(v > 0 && std::isfinite(v), name, ": the body reaches the grid boundary at point (", i, ",", j,
+                ",", k, ") where phi = ", v, "; the grid needs padding beyond the shape");
       }
 }
 
@@ -41,7 +43,7 @@ MassProperties compute_mass_properties(const GridGeometry& grid, const std::vect
   const int nx = grid.dims[0], ny = grid.dims[1], nz = grid.dims[2];
   const double h = grid.spacing, inv_h = 1.0 / h, h3 = h * h * h;
   const double eps = kHeavisideHalfWidthCells * h;
-  const double band = 3.0 * eps;                       // in phi units; covers |grad phi| >= 1/3
+  const double band = 3.0 * eps;                                  // in phi units; covers |grad phi| >= 1/3
   const double m1 = (1.0 / 6.0 - 1.0 / (kPi * kPi)) * eps * eps;  // int D(s) s ds
   const double kappa_max = inv_h;
   // Moments about the grid centre for conditioning.
@@ -102,8 +104,8 @@ MassProperties compute_mass_properties(const GridGeometry& grid, const std::vect
           H = 0.5 * (1 - t - std::sin(kPi * t) / kPi);
           delta = 0.5 / eps * (1 + std::cos(kPi * t));
         }
-        const double wc = H - m1 * delta * kappa;   // weight of f
-        const double wn = -m1 * delta;              // weight of grad f . n
+        const double wc = H - m1 * delta * kappa;  // weight of f
+        const double wn = -m1 * delta;             // weight of grad f . n
         w0 += wc;
         w1[0] += wc * x + wn * n[0], w1[1] += wc * y + wn * n[1], w1[2] += wc * z + wn * n[2];
         w2[0] += wc * x * x + wn * 2 * n[0] * x;
@@ -135,7 +137,8 @@ PrincipalAxes principal_axes(const std::array<double, 9>& inertia) {
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) m(r, c) = 0.5 * (inertia[3 * r + c] + inertia[3 * c + r]);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(m);
-  require(solver.info() == Eigen::Success, "principal axes: eigen-decomposition of the inertia tensor failed");
+  require(solver.info() == Eigen::Success,
+          "principal axes: eigen-decomposition of the inertia tensor failed");
   Eigen::Matrix3d v = solver.eigenvectors();
   for (int c = 0; c < 2; ++c) {
     int big = 0;

@@ -13,10 +13,10 @@ namespace grainlab {
 
 /// \brief Mass properties per unit density, in the grid's frame.
 struct MassProperties {
-  double volume = 0;                       ///< [m^3]
-  Vec3d centroid{0, 0, 0};                 ///< [m]
-  std::array<double, 9> inertia{};         ///< inertia tensor about the centroid, row-major [m^5]
-  double surface_area = 0;                 ///< area of the zero level set [m^2]
+  double volume = 0;                ///< [m^3]
+  Vec3d centroid{0, 0, 0};          ///< [m]
+  std::array<double, 9> inertia{};  ///< inertia tensor about the centroid, row-major [m^5]
+  double surface_area = 0;          ///< area of the zero level set [m^2]
 };
 
 /// \brief Half-width of the smoothed Heaviside, in grid spacings (eps = 1.5 h).

@@ -15,8 +15,12 @@ constexpr double kPi = 3.14159265358979323846;
 }
 
 RadiusTable::RadiusTable(int n_theta, int n_phi)
-    : n_theta_(n_theta), n_phi_(n_phi), dtheta_(kPi / n_theta), dphi_(2 * kPi / n_phi),
-      r_(size_t(n_theta + 1) * n_phi, 1.0), weights_(n_theta + 1) {
+    : n_theta_(n_theta),
+      n_phi_(n_phi),
+      dtheta_(kPi / n_theta),
+      dphi_(2 * kPi / n_phi),
+      r_(size_t(n_theta + 1) * n_phi, 1.0),
+      weights_(n_theta + 1) {
   require(n_theta >= 4 && n_phi >= 8, "radius table: needs at least 4 x 8 intervals");
   const double cap = 2 * kPi * (1 - std::cos(0.5 * dtheta_)) / n_phi;
   for (int i = 0; i <= n_theta; ++i) {
@@ -104,11 +108,13 @@ RadiusTable random_radius_table(const RadiusSpectrum& sp, uint64_t seed, int n_t
     plm[0] = std::sqrt(1.0 / (4 * kPi));
     for (int m = 1; m <= L; ++m)
       plm[m * (L + 1) + m] = std::sqrt((2.0 * m + 1) / (2.0 * m)) * s * plm[(m - 1) * (L + 1) + (m - 1)];
-    for (int m = 0; m < L; ++m) plm[(m + 1) * (L + 1) + m] = std::sqrt(2.0 * m + 3) * x * plm[m * (L + 1) + m];
+    for (int m = 0; m < L; ++m)
+      plm[(m + 1) * (L + 1) + m] = std::sqrt(2.0 * m + 3) * x * plm[m * (L + 1) + m];
     for (int m = 0; m <= L; ++m)
       for (int l = m + 2; l <= L; ++l) {
         const double al = std::sqrt((4.0 * l * l - 1) / (double(l) * l - double(m) * m));
-        const double bl = std::sqrt(((l - 1.0) * (l - 1.0) - double(m) * m) / (4.0 * (l - 1.0) * (l - 1.0) - 1));
+        const double bl =
+            std::sqrt(((l - 1.0) * (l - 1.0) - double(m) * m) / (4.0 * (l - 1.0) * (l - 1.0) - 1));
         plm[l * (L + 1) + m] = al * (x * plm[(l - 1) * (L + 1) + m] - bl * plm[(l - 2) * (L + 1) + m]);
       }
     for (int m = 0; m <= L; ++m) {

@@ -49,6 +49,7 @@ class RadiusTable {
 };
 
 /// \brief Sample the random field with seeded Gaussian coefficients on a table.
-RadiusTable random_radius_table(const RadiusSpectrum& spectrum, uint64_t seed, int n_theta = 96, int n_phi = 192);
+RadiusTable random_radius_table(const RadiusSpectrum& spectrum, uint64_t seed, int n_theta = 96,
+                                int n_phi = 192);
 
 }  // namespace grainlab

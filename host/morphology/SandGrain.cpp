@@ -12,8 +12,8 @@
 #include <nlohmann/json.hpp>
 
 #include "host/common/Error.hpp"
-#include "host/morphology/Random.hpp"
 #include "host/morphology/RadiusField.hpp"
+#include "host/morphology/Random.hpp"
 #include "host/morphology/VecMath.hpp"
 
 namespace grainlab {
@@ -24,7 +24,8 @@ constexpr double kMinRadius = 0.3;  // smallest admissible r / r0 of the radius 
 
 void validate(const SandParameters& p, const std::string& name) {
   require(p.d_eq > 0 && std::isfinite(p.d_eq), name, ": d_eq must be positive, got ", p.d_eq);
-  require(p.elongation >= 0.3 && p.elongation <= 1.0, name, ": elongation must be in [0.3, 1], got ", p.elongation);
+  require(p.elongation >= 0.3 && p.elongation <= 1.0, name, ": elongation must be in [0.3, 1], got ",
+          p.elongation);
   require(p.flatness >= 0.3 && p.flatness <= 1.0, name, ": flatness must be in [0.3, 1], got ", p.flatness);
   require(p.irregularity >= 0 && p.irregularity <= 0.3, name, ": irregularity must be in [0, 0.3], got ",
           p.irregularity);
@@ -97,7 +98,8 @@ Stretched analyse(const StarBody& b, const Vec3d& s) {
   for (int k = 0; k < 3; ++k) {
     double lo = 1e300, hi = -1e300;
     for (const auto& p : b.points) {
-      const double q = out.axes(0, k) * s[0] * p[0] + out.axes(1, k) * s[1] * p[1] + out.axes(2, k) * s[2] * p[2];
+      const double q =
+          out.axes(0, k) * s[0] * p[0] + out.axes(1, k) * s[1] * p[1] + out.axes(2, k) * s[2] * p[2];
       lo = std::min(lo, q);
       hi = std::max(hi, q);
     }
@@ -134,7 +136,8 @@ StarFrame calibrate(const RadiusTable& table, double elongation, double flatness
       used |= 1 << best;
     }
     double error = 0;
-    for (int k = 1; k < 3; ++k) error = std::max(error, std::fabs(st.extents[k] / (target[k] * st.extents[0]) - 1));
+    for (int k = 1; k < 3; ++k)
+      error = std::max(error, std::fabs(st.extents[k] / (target[k] * st.extents[0]) - 1));
     if (error < best_error) best_error = error, best_s = s;
     if (error < 1e-5 || used != 7) break;
     for (int k = 1; k < 3; ++k) s[axis_of[k]] *= std::sqrt(target[k] * st.extents[0] / st.extents[k]);
@@ -153,8 +156,10 @@ StarFrame calibrate(const RadiusTable& table, double elongation, double flatness
   frame.lo = {1e300, 1e300, 1e300};
   frame.hi = {-1e300, -1e300, -1e300};
   for (const auto& p : body.points) {
-    const Vec3d x = vec::mul_transpose(frame.rotation, vec::sub({s[0] * p[0], s[1] * p[1], s[2] * p[2]}, frame.centroid));
-    for (int a = 0; a < 3; ++a) frame.lo[a] = std::min(frame.lo[a], x[a]), frame.hi[a] = std::max(frame.hi[a], x[a]);
+    const Vec3d x =
+        vec::mul_transpose(frame.rotation, vec::sub({s[0] * p[0], s[1] * p[1], s[2] * p[2]}, frame.centroid));
+    for (int a = 0; a < 3; ++a)
+      frame.lo[a] = std::min(frame.lo[a], x[a]), frame.hi[a] = std::max(frame.hi[a], x[a]);
   }
   const double pad = 0.02 * d_eq;
   for (int a = 0; a < 3; ++a) frame.lo[a] -= pad, frame.hi[a] += pad;
@@ -206,8 +211,8 @@ LevelSetGrain make_sand_grain(const SandParameters& p, uint64_t seed, const Buil
     if (table->min_radius() >= kMinRadius) break;
   }
   require(attempt < 8, name, ": the radius field came out below ", kMinRadius,
-          " of its mean radius in 8 draws; lower irregularity (", p.irregularity, ") or roughness (", p.roughness,
-          ")");
+          " of its mean radius in 8 draws; lower irregularity (", p.irregularity, ") or roughness (",
+          p.roughness, ")");
   SandSdf sdf{table, calibrate(*table, p.elongation, p.flatness, p.d_eq), 0.0};
   sdf.inner = kMinRadius * std::min(sdf.frame.s[0], std::min(sdf.frame.s[1], sdf.frame.s[2]));
   const nlohmann::json params{{"d_eq", p.d_eq},

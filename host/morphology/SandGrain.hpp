@@ -39,7 +39,8 @@ struct SandPopulation {
 LevelSetGrain make_sand_grain(const SandParameters&, uint64_t seed, const BuildOptions&);
 
 /// \brief As make_sand_grain with the name used in error messages (e.g. "grain 17").
-LevelSetGrain make_sand_grain(const SandParameters&, uint64_t seed, const BuildOptions&, const std::string& name);
+LevelSetGrain make_sand_grain(const SandParameters&, uint64_t seed, const BuildOptions&,
+                              const std::string& name);
 
 /// \brief Deterministic for any thread count: grain i is seeded from (seed, i) (its node
 ///        seed from (opt.seed, i)). Generated in parallel with OpenMP over grains.

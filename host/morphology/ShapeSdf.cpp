@@ -33,7 +33,10 @@ double ellipsoid_root(const double (&r)[N], const double (&n)[N], double hi) {
       dg -= 2.0 * q * q / (s + r[i]);
     }
     if (g == 0.0) return s;
-    if (g > 0) lo = s; else hi = s;
+    if (g > 0)
+      lo = s;
+    else
+      hi = s;
     double next = s - g / dg;
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
     if (std::fabs(next - s) <= 4 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::fabs(s)))
@@ -136,7 +139,8 @@ double ellipsoid_sdf(const Vec3d& p, double a, double b, double c, Vec3d* closes
     y[i] = std::fabs(p[perm[i]]);
   }
   const double dist = ellipsoid_distance(e, y, x);
-  const double level = (y[0] / e[0]) * (y[0] / e[0]) + (y[1] / e[1]) * (y[1] / e[1]) + (y[2] / e[2]) * (y[2] / e[2]);
+  const double level =
+      (y[0] / e[0]) * (y[0] / e[0]) + (y[1] / e[1]) * (y[1] / e[1]) + (y[2] / e[2]) * (y[2] / e[2]);
   if (closest)
     for (int i = 0; i < 3; ++i) (*closest)[perm[i]] = std::copysign(x[i], p[perm[i]]);
   return level < 1.0 ? -dist : dist;
@@ -204,13 +208,15 @@ ConvexPolyhedronSdf::ConvexPolyhedronSdf(const std::vector<Vec3d>& points, const
 
 double ConvexPolyhedronSdf::operator()(const Vec3d& x) const {
   double inside = -std::numeric_limits<double>::infinity();
-  for (size_t f = 0; f < normals_.size(); ++f) inside = std::max(inside, vec::dot(normals_[f], x) - offsets_[f]);
+  for (size_t f = 0; f < normals_.size(); ++f)
+    inside = std::max(inside, vec::dot(normals_[f], x) - offsets_[f]);
   if (inside <= 0) return inside;
   double best2 = std::numeric_limits<double>::infinity();
   for (size_t f = 0; f < normals_.size(); ++f) {
     if (vec::dot(normals_[f], x) - offsets_[f] <= 0) continue;
     const auto& t = hull_.triangles[f];
-    const Vec3d q = closest_point_on_triangle(x, hull_.vertices[t[0]], hull_.vertices[t[1]], hull_.vertices[t[2]]);
+    const Vec3d q =
+        closest_point_on_triangle(x, hull_.vertices[t[0]], hull_.vertices[t[1]], hull_.vertices[t[2]]);
     best2 = std::min(best2, vec::norm2(vec::sub(x, q)));
   }
   return std::sqrt(best2);

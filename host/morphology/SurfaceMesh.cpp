@@ -49,7 +49,9 @@ class MarchingTets {
     for (const auto& t : kTets) tet(t, v);
   }
 
-  Vec3d corner_point(int c) const { return g_.point(ci_ + (c & 1), cj_ + ((c >> 1) & 1), ck_ + ((c >> 2) & 1)); }
+  Vec3d corner_point(int c) const {
+    return g_.point(ci_ + (c & 1), cj_ + ((c >> 1) & 1), ck_ + ((c >> 2) & 1));
+  }
 
   int edge_vertex(int a, int b, const double* v) {
     if (a > b) std::swap(a, b);  // masks are nested: a is the lower corner
@@ -89,8 +91,10 @@ class MarchingTets {
   void tet(const int (&t)[4], const double* v) {
     int in[4], out[4], ni = 0, no = 0;
     for (int m = 0; m < 4; ++m) {
-      if (v[t[m]] < 0) in[ni++] = t[m];
-      else out[no++] = t[m];
+      if (v[t[m]] < 0)
+        in[ni++] = t[m];
+      else
+        out[no++] = t[m];
     }
     if (ni == 0 || no == 0) return;
     if (ni == 1 || ni == 3) {

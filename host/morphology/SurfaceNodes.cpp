@@ -26,7 +26,8 @@ double project_onto_grid_surface(const GridGeometry& grid, const std::vector<flo
   Vec3d best_x = x;
   for (int it = 0; it < 20; ++it) {
     LevelSetSample s;
-    if (!LevelSetInterp::probe(phi.data(), header, x[0], x[1], x[2], std::numeric_limits<double>::infinity(), s))
+    if (!LevelSetInterp::probe(phi.data(), header, x[0], x[1], x[2], std::numeric_limits<double>::infinity(),
+                               s))
       break;
     if (std::fabs(s.value) < best) best = std::fabs(s.value), best_x = x;
     if (std::fabs(s.value) < 1e-7 * h) break;
@@ -91,7 +92,8 @@ std::vector<Vec3d> place_surface_nodes(const TriangleMesh& mesh, const GridGeome
   for (size_t t = 0; t < mesh.triangles.size(); ++t) {
     const auto& tri = mesh.triangles[t];
     const Vec3d& a = mesh.vertices[tri[0]];
-    total += 0.5 * vec::norm(vec::cross(vec::sub(mesh.vertices[tri[1]], a), vec::sub(mesh.vertices[tri[2]], a)));
+    total +=
+        0.5 * vec::norm(vec::cross(vec::sub(mesh.vertices[tri[1]], a), vec::sub(mesh.vertices[tri[2]], a)));
     cumulative[t] = total;
   }
   require(total > 0, name, ": the zero-set mesh has no area");

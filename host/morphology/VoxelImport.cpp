@@ -94,12 +94,14 @@ VoxelDistanceField label_distance_field(const LabelVolume& v, uint32_t label, co
     for (int j = std::max(lo[1], 0); j < std::min(lo[1] + f.dims[1], v.dims[1]); ++j)
       for (int i = std::max(lo[0], 0); i < std::min(lo[0] + f.dims[0], v.dims[0]); ++i)
         if (v.labels[size_t(v.index(i, j, k))] == label)
-          mask[size_t(i - lo[0]) + size_t(f.dims[0]) * (size_t(j - lo[1]) + size_t(f.dims[1]) * size_t(k - lo[2]))] = 1;
+          mask[size_t(i - lo[0]) +
+               size_t(f.dims[0]) * (size_t(j - lo[1]) + size_t(f.dims[1]) * size_t(k - lo[2]))] = 1;
   f.phi = signed_distance_of_mask(mask, f.dims, f.voxel_size);
   return f;
 }
 
-BuiltGrain import_label(const LabelVolume& v, uint32_t label, const LabelStats& s, const VoxelImportOptions& opt) {
+BuiltGrain import_label(const LabelVolume& v, uint32_t label, const LabelStats& s,
+                        const VoxelImportOptions& opt) {
   const VoxelDistanceField field = label_distance_field(v, label, s);
   Vec3d box_min, box_max;
   for (int a = 0; a < 3; ++a) {
@@ -138,8 +140,8 @@ std::array<double, 4> quaternion_from_rotation(const std::array<double, 9>& r) {
   const double det = R(0, 0) * (R(1, 1) * R(2, 2) - R(1, 2) * R(2, 1)) -
                      R(0, 1) * (R(1, 0) * R(2, 2) - R(1, 2) * R(2, 0)) +
                      R(0, 2) * (R(1, 0) * R(2, 1) - R(1, 1) * R(2, 0));
-  require(std::isfinite(err) && err <= 1e-6 && det > 0, "rotation matrix is not a proper rotation (|R R^T - I| = ",
-          err, ", det = ", det, ")");
+  require(std::isfinite(err) && err <= 1e-6 && det > 0,
+          "rotation matrix is not a proper rotation (|R R^T - I| = ", err, ", det = ", det, ")");
   std::array<double, 4> q;  // (w, x, y, z), Shepperd's method: divide by the largest component
   const double trace = R(0, 0) + R(1, 1) + R(2, 2);
   if (trace > 0) {
@@ -163,9 +165,10 @@ std::array<double, 4> quaternion_from_rotation(const std::array<double, 9>& r) {
 
 MorphologyLibrary import_label_volume(const LabelVolume& volume, const VoxelImportOptions& options) {
   validate_label_volume(volume, "voxel import");
-  require(options.min_voxels >= 1, "voxel import: min_voxels is ", options.min_voxels, "; must be at least 1");
-  require(options.spacing >= 0 && std::isfinite(options.spacing), "voxel import: spacing is ", options.spacing,
-          "; must be positive (or 0 for cells_per_diameter)");
+  require(options.min_voxels >= 1, "voxel import: min_voxels is ", options.min_voxels,
+          "; must be at least 1");
+  require(options.spacing >= 0 && std::isfinite(options.spacing), "voxel import: spacing is ",
+          options.spacing, "; must be positive (or 0 for cells_per_diameter)");
   const std::unordered_map<uint32_t, LabelStats> stats = scan_labels(volume);
 
   std::vector<uint32_t> labels = options.only_labels;
@@ -174,7 +177,8 @@ MorphologyLibrary import_label_volume(const LabelVolume& volume, const VoxelImpo
     std::sort(labels.begin(), labels.end());
   }
   require(!labels.empty(), "voxel import: the volume has no non-zero label, so no grain");
-  require(labels.size() <= size_t(INT32_MAX), "voxel import: ", labels.size(), " labels exceed int32 morphology ids");
+  require(labels.size() <= size_t(INT32_MAX), "voxel import: ", labels.size(),
+          " labels exceed int32 morphology ids");
   std::set<uint32_t> seen;
   std::vector<const LabelStats*> label_stats;
   for (uint32_t l : labels) {
@@ -196,7 +200,8 @@ MorphologyLibrary import_label_volume(const LabelVolume& volume, const VoxelImpo
     try {
       built[size_t(g)] = import_label(volume, labels[size_t(g)], *label_stats[size_t(g)], options);
     } catch (const Error& e) {
-      errors[size_t(g)] = std::make_exception_ptr(Error(cat("voxel import, label ", labels[size_t(g)], ": ", e.what())));
+      errors[size_t(g)] =
+          std::make_exception_ptr(Error(cat("voxel import, label ", labels[size_t(g)], ": ", e.what())));
     } catch (...) {
       errors[size_t(g)] = std::current_exception();
     }
@@ -215,8 +220,8 @@ MorphologyLibrary import_label_volume(const LabelVolume& volume, const VoxelImpo
     specimen.labels.push_back(int64_t(labels[size_t(g)]));
   }
   lib.specimen = std::move(specimen);
-  lib.provenance = cat("grainlab voxel import of ", n, " labels", options.source.empty() ? "" : " from ",
-                       options.source);
+  lib.provenance =
+      cat("grainlab voxel import of ", n, " labels", options.source.empty() ? "" : " from ", options.source);
   return lib;
 }
 

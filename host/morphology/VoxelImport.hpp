@@ -41,8 +41,8 @@ struct VoxelImportOptions {
 /// transform of the mask and of its complement (signed_distance_of_mask: the zero set
 /// lies on the voxel faces). build_grain_with_diameter (d_eq from the voxel count)
 /// samples its trilinear interpolant in image coordinates [m] and returns the grain in
-/// its principal frame, with that frame's centroid and rotation in the image. Labels are processed in parallel (OpenMP); each
-/// label's work is independent, so the result does not depend on the thread count.
+/// its principal frame, with that frame's centroid and rotation in the image. Labels are processed in
+/// parallel (OpenMP); each label's work is independent, so the result does not depend on the thread count.
 /// Label 0 (background) requested, a requested label without voxels, or a label with
 /// fewer than min_voxels voxels throws grainlab::Error naming the label.
 MorphologyLibrary import_label_volume(const LabelVolume& volume, const VoxelImportOptions& options);

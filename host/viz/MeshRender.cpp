@@ -25,13 +25,17 @@ Camera frame_meshes(const std::vector<RenderMesh>& meshes, const Vec3d& view_dir
   Vec3d lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
   for (const auto& m : meshes)
     for (const auto& v : m.vertices)
-      for (int d = 0; d < 3; ++d) { lo[d] = std::min(lo[d], v[d]); hi[d] = std::max(hi[d], v[d]); }
+      for (int d = 0; d < 3; ++d) {
+        lo[d] = std::min(lo[d], v[d]);
+        hi[d] = std::max(hi[d], v[d]);
+      }
   require(lo[0] <= hi[0], "frame_meshes: nothing to render");
   Camera c;
   c.target = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
   double radius = 0;  // bounding sphere about the box centre
   for (const auto& m : meshes)
-    for (const auto& v : m.vertices) radius = std::max(radius, std::sqrt(dot(sub(v, c.target), sub(v, c.target))));
+    for (const auto& v : m.vertices)
+      radius = std::max(radius, std::sqrt(dot(sub(v, c.target), sub(v, c.target))));
   const double dist = radius / std::tan(0.5 * c.fov_deg * M_PI / 180.0) * 1.05;
   const Vec3d d = normalized(view_dir);
   c.eye = {c.target[0] - dist * d[0], c.target[1] - dist * d[1], c.target[2] - dist * d[2]};
@@ -46,14 +50,17 @@ RgbImage render_meshes(const std::vector<RenderMesh>& meshes, const Camera& cam,
   std::vector<float> color(3 * static_cast<size_t>(W) * H);
   for (size_t i = 0; i < static_cast<size_t>(W) * H; ++i) {  // vertical background gradient
     const float t = static_cast<float>(i / W) / H;
-    color[3 * i] = 245 - 25 * t; color[3 * i + 1] = 245 - 20 * t; color[3 * i + 2] = 250 - 10 * t;
+    color[3 * i] = 245 - 25 * t;
+    color[3 * i + 1] = 245 - 20 * t;
+    color[3 * i + 2] = 250 - 10 * t;
   }
   const Vec3d fwd = normalized(sub(cam.target, cam.eye));
   const Vec3d right = normalized(cross(fwd, cam.up));
   const Vec3d up = cross(right, fwd);
   const double f = 0.5 * H / std::tan(0.5 * cam.fov_deg * M_PI / 180.0);
-  const Vec3d light = normalized({-0.4 * right[0] + 0.6 * up[0] - fwd[0], -0.4 * right[1] + 0.6 * up[1] - fwd[1],
-                                  -0.4 * right[2] + 0.6 * up[2] - fwd[2]});
+  const Vec3d light =
+      normalized({-0.4 * right[0] + 0.6 * up[0] - fwd[0], -0.4 * right[1] + 0.6 * up[1] - fwd[1],
+                  -0.4 * right[2] + 0.6 * up[2] - fwd[2]});
   for (const auto& m : meshes) {
     std::vector<std::array<double, 3>> p(m.vertices.size());  // screen x, y, depth
     for (size_t i = 0; i < m.vertices.size(); ++i) {
@@ -88,7 +95,8 @@ RgbImage render_meshes(const std::vector<RenderMesh>& meshes, const Camera& cam,
           const size_t idx = static_cast<size_t>(y) * W + x;
           if (z >= depth[idx]) continue;
           depth[idx] = z;
-          for (int c = 0; c < 3; ++c) color[3 * idx + c] = static_cast<float>(std::min(255.0, m.color[c] * shade));
+          for (int c = 0; c < 3; ++c)
+            color[3 * idx + c] = static_cast<float>(std::min(255.0, m.color[c] * shade));
         }
     }
   }
@@ -98,7 +106,8 @@ RgbImage render_meshes(const std::vector<RenderMesh>& meshes, const Camera& cam,
       for (int c = 0; c < 3; ++c) {
         float s = 0;
         for (int dy = 0; dy < ss; ++dy)
-          for (int dx = 0; dx < ss; ++dx) s += color[3 * ((static_cast<size_t>(y) * ss + dy) * W + x * ss + dx) + c];
+          for (int dx = 0; dx < ss; ++dx)
+            s += color[3 * ((static_cast<size_t>(y) * ss + dy) * W + x * ss + dx) + c];
         img.rgb[3 * (static_cast<size_t>(y) * width + x) + c] = static_cast<uint8_t>(s / (ss * ss) + 0.5f);
       }
   return img;

@@ -37,7 +37,8 @@ struct PlotOptions {
 RgbImage plot_lines(const std::vector<PlotSeries>& series, const PlotOptions& options);
 
 /// \brief Render and write a PNG (atomically).
-void write_line_plot(const std::string& path, const std::vector<PlotSeries>& series, const PlotOptions& options);
+void write_line_plot(const std::string& path, const std::vector<PlotSeries>& series,
+                     const PlotOptions& options);
 
 /// \brief A distinct colour for series i (tab10 palette).
 std::array<uint8_t, 3> plot_color(int i);

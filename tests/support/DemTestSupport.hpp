@@ -36,7 +36,10 @@ inline Vec3d surface_point_along(const LevelSetGrain& g, const Vec3d& dir) {
   double lo = 0.0, hi = 2.0 * g.bounding_radius + 2.0 * g.grid.spacing;
   for (int it = 0; it < 200 && hi - lo > 1e-12 * g.grid.spacing; ++it) {
     const double mid = 0.5 * (lo + hi);
-    if (grain_phi(g, {mid * dir[0], mid * dir[1], mid * dir[2]}) < 0.0) lo = mid; else hi = mid;
+    if (grain_phi(g, {mid * dir[0], mid * dir[1], mid * dir[2]}) < 0.0)
+      lo = mid;
+    else
+      hi = mid;
   }
   const double t = 0.5 * (lo + hi);
   return {t * dir[0], t * dir[1], t * dir[2]};
