@@ -102,6 +102,7 @@ struct PairResults {
   ScalarView friction_increment;  ///< slip dissipation during the last step [J]
   ScalarView damping_increment;   ///< viscous dissipation during the last step [J]
   ScalarView boundary_power;  ///< wall pairs: power of the wall on the grain, force . wall velocity [W]
+  ScalarView max_penetration;  ///< largest penetration depth of any contacting node [m] (0: no contact)
 
   PairResults() = default;
   /// \brief Allocate for n pairs (wall pairs also get boundary_power).
@@ -115,10 +116,11 @@ struct PairResults {
         elastic_energy("grainlab::PairResults::elastic_energy", n),
         friction_increment("grainlab::PairResults::friction_increment", n),
         damping_increment("grainlab::PairResults::damping_increment", n),
-        boundary_power("grainlab::PairResults::boundary_power", wall_pairs ? n : 0) {}
+        boundary_power("grainlab::PairResults::boundary_power", wall_pairs ? n : 0),
+        max_penetration("grainlab::PairResults::max_penetration", n) {}
   /// \brief Device bytes per pair.
   static constexpr size_t bytes_per_pair(bool wall_pairs) {
-    return sizeof(double) * (5 * 3 + 3 + (wall_pairs ? 1 : 0)) + sizeof(int32_t) - (wall_pairs ? 3 * sizeof(double) : 0);
+    return sizeof(double) * (5 * 3 + 4 + (wall_pairs ? 1 : 0)) + sizeof(int32_t) - (wall_pairs ? 3 * sizeof(double) : 0);
   }
 };
 

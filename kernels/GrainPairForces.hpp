@@ -217,7 +217,8 @@ struct GrainPairForces {
                 const NodeContactResult res = Law::node(prm, -s.value, grad, n, v_rel, step, shear);
                 if (prm.mu > 0.0) store_shear(hout, p, id, shear);
                 lacc.add_node(weight * res.force, r_a, r_b, n, dot(v_rel, n), weight * res.normal_stiffness,
-                              weight * res.elastic_energy, weight * res.friction_dissipation, a_is_first);
+                              weight * res.elastic_energy, weight * res.friction_dissipation, a_is_first,
+                              -s.value);
               },
               local);
           acc += local;

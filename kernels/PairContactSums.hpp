@@ -27,6 +27,7 @@ struct PairContactSums {
   double normal[3];         ///< sum of unit normals acting on first
   double elastic_energy;    ///< [J]
   double friction;          ///< slip dissipation [J]
+  double max_depth;         ///< largest node penetration depth [m] (joined by max, not summed)
   int count;                ///< contacting nodes
 
   KOKKOS_INLINE_FUNCTION PairContactSums() { clear(); }
@@ -36,7 +37,7 @@ struct PairContactSums {
       damp_force[d] = damp_torque_first[d] = damp_torque_second[d] = 0.0;
       point[d] = normal[d] = 0.0;
     }
-    stiffness = damp_power = elastic_energy = friction = 0.0;
+    stiffness = damp_power = elastic_energy = friction = max_depth = 0.0;
     count = 0;
   }
   KOKKOS_INLINE_FUNCTION PairContactSums& operator+=(const PairContactSums& o) {
@@ -50,8 +51,9 @@ struct PairContactSums {
   /// \param r_a, r_b contact point relative to a's and b's centroids (world) [m]
   /// \param n unit normal on a; vn = v_rel . n; k weighted normal stiffness
   /// \param a_is_first whether the node grain is the pair's first grain
+  /// \param depth penetration depth of the node [m] (enters max_depth)
   KOKKOS_INLINE_FUNCTION void add_node(const Vec3& f, const Vec3& r_a, const Vec3& r_b, const Vec3& n, double vn,
-                                       double k, double energy, double slip, bool a_is_first) {
+                                       double k, double energy, double slip, bool a_is_first, double depth) {
     const Vec3 ta = cross(r_a, f), tb = cross(r_b, -f);
     const double dv = k * vn;
     const Vec3 dta = dv * cross(r_a, n), dtb = (-dv) * cross(r_b, n);
@@ -78,6 +80,7 @@ struct PairContactSums {
     damp_power += k * vn * vn;
     elastic_energy += energy;
     friction += slip;
+    if (depth > max_depth) max_depth = depth;
     count += 1;
   }
 
@@ -98,13 +101,14 @@ struct PairContactSums {
     a.damp_power += o.damp_power;
     a.elastic_energy += o.elastic_energy;
     a.friction += o.friction;
+    if (o.max_depth > a.max_depth) a.max_depth = o.max_depth;
     a.count += o.count;
   }
 
   /// \brief Write the pair summary shared by grain-grain and grain-wall results: mean
   ///        contact point (world, from the first grain's centroid x), unit mean normal,
-  ///        node count, elastic energy, slip dissipation and the damping dissipation
-  ///        F * damp_power * dt of this step.
+  ///        node count, elastic energy, slip dissipation, the damping dissipation
+  ///        F * damp_power * dt of this step and the largest node penetration.
   template <class Results>
   KOKKOS_INLINE_FUNCTION void write_summary(const Results& results, int p, const Vec3& x, double F,
                                             double dt) const {
@@ -119,6 +123,7 @@ struct PairContactSums {
     results.elastic_energy(p) = elastic_energy;
     results.friction_increment(p) = friction;
     results.damping_increment(p) = F * damp_power * dt;
+    results.max_penetration(p) = max_depth;
   }
 };
 

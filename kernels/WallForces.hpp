@@ -87,7 +87,7 @@ struct WallForces {
                   const NodeContactResult res = Law::node(prm, -d, wn, wn, v_rel, step, shear);
                   if (prm.mu > 0.0) store_shear(hout, p, id, shear);
                   lacc.add_node(res.force, r, r, wn, dot(v_rel, wn), res.normal_stiffness, res.elastic_energy,
-                                res.friction_dissipation, true);
+                                res.friction_dissipation, true, -d);
                 },
                 local);
             acc += local;

@@ -93,6 +93,12 @@ add_test(NAME cli_grains_missing_file COMMAND ${_fail} "no-such.h5"
          $<TARGET_FILE:grainlab> grains info ${CMAKE_CURRENT_BINARY_DIR}/no-such.h5)
 set_tests_properties(cli_grains_bad_count cli_grains_bad_ids cli_grains_missing_file PROPERTIES LABELS cli)
 
+# `grainlab bench dem`: a small packing, one thread, every key of the issue in the JSON.
+add_test(NAME cli_bench_dem_json COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_json_keys.sh
+         "grains nodes_per_grain node_checks_per_s grain_steps_per_s device_bytes_per_grain threads backend"
+         $<TARGET_FILE:grainlab> bench dem --grains 200 --nodes-per-grain 100 --threads 1 --steps 5 --json)
+set_tests_properties(cli_bench_dem_json PROPERTIES LABELS cli PROCESSORS 1)
+
 # Install + find_package(grainlab) from a separate project.
 add_test(NAME install_find_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(install_find_package PROPERTIES LABELS install

@@ -51,8 +51,8 @@ LevelSetGrain make_grain(std::mt19937_64& rng, std::array<int, 3> dims, const st
     for (int j = 0; j < dims[1]; ++j)
       for (int i = 0; i < dims[0]; ++i) {
         const Vec3d p = g.grid.point(i, j, k);
-        g.phi[size_t(g.grid.index(i, j, k))] =
-            static_cast<float>(std::sqrt(p[0] * p[0] + 2 * p[1] * p[1] + 3 * p[2] * p[2]) - 3e-5 + 1e-8 * u(rng));
+        g.phi[size_t(g.grid.index(i, j, k))] = static_cast<float>(
+            std::sqrt(p[0] * p[0] + 2 * p[1] * p[1] + 3 * p[2] * p[2]) - 3e-5 + 1e-8 * u(rng));
       }
   for (int n = 0; n < nodes; ++n) g.nodes.push_back({3e-5 * u(rng), 2e-5 * u(rng), 1e-5 * u(rng)});
   g.volume = 4.0 / 3.0 * M_PI * 3e-5 * 2e-5 * 1e-5 * (1 + 1e-3 * u(rng));
@@ -73,7 +73,8 @@ MorphologyLibrary make_library() {
   MorphologyLibrary lib;
   // The first grid exceeds 4096 values, so the chunked + deflate write path is covered.
   lib.grains.push_back(make_grain(rng, {20, 18, 16}, "ellipsoid", R"({"a":3e-05,"b":2e-05,"c":1e-05})", 500));
-  lib.grains.push_back(make_grain(rng, {5, 4, 3}, "voxel", R"({"label":17,"note":"caf\u00e9 \"quoted\""})", 7));
+  lib.grains.push_back(
+      make_grain(rng, {5, 4, 3}, "voxel", R"({"label":17,"note":"caf\u00e9 \"quoted\""})", 7));
   lib.grains.push_back(make_grain(rng, {2, 2, 2}, "sand", "", 0));  // no nodes, empty parameters
   SpecimenGrains s;
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -108,7 +109,8 @@ void expect_read_error(const std::string& path, const std::vector<std::string>& 
     ADD_FAILURE() << "expected grainlab::Error reading " << path;
   } catch (const Error& e) {
     for (const std::string& n : needles)
-      EXPECT_NE(std::string(e.what()).find(n), std::string::npos) << "message lacks '" << n << "': " << e.what();
+      EXPECT_NE(std::string(e.what()).find(n), std::string::npos)
+          << "message lacks '" << n << "': " << e.what();
   }
 }
 

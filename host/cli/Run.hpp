@@ -1,6 +1,7 @@
 /// \file Run.hpp
 /// \brief Run a sub-command handler inside Kokkos::initialize/finalize and map
-///        grainlab::Error to a message on stderr and exit code 1.
+///        grainlab::Error and grainlab::search::SearchError (bad input) to a message on
+///        stderr and exit code 1; any other exception is an internal error (exit code 2).
 #pragma once
 
 #include <stdlib.h>
@@ -11,6 +12,7 @@
 #include <iostream>
 
 #include "host/common/Error.hpp"
+#include "search/SearchError.hpp"
 
 namespace grainlab {
 namespace cli {
@@ -27,6 +29,9 @@ template <class F>
   try {
     rc = f();
   } catch (const grainlab::Error& e) {
+    std::cerr << "grainlab: error: " << e.what() << "\n";
+    rc = 1;
+  } catch (const grainlab::search::SearchError& e) {  // bad index spec, NaN data, bad index file
     std::cerr << "grainlab: error: " << e.what() << "\n";
     rc = 1;
   } catch (const std::exception& e) {

@@ -8,8 +8,10 @@
 #include <string>
 
 #include "host/cli/BenchDdCommand.hpp"
+#include "host/cli/BenchDemCommand.hpp"
 #include "host/cli/Commands.hpp"
 #include "host/cli/DdCommand.hpp"
+#include "host/cli/DemCommand.hpp"
 #include "host/common/Error.hpp"
 #include "host/common/Version.hpp"
 
@@ -21,6 +23,8 @@ int main(int argc, char** argv) {
   grainlab::cli::add_grains_commands(app);
   grainlab::cli::add_dd_commands(app);
   grainlab::cli::add_bench_dd_command(app);
+  grainlab::cli::add_bench_dem_command(app);
+  grainlab::cli::add_dem_commands(app);
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;
     std::string names;

@@ -6,18 +6,24 @@
 
 #include <algorithm>
 #include <chrono>
+#include <climits>
 #include <cmath>
 #include <cstdint>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "host/common/Error.hpp"
+#include "host/dem/DemEngineState.hpp"
+#include "host/dem/DemFailure.hpp"
 #include "host/dem/DemSetup.hpp"
 #include "host/dem/DemTypes.hpp"
 #include "host/dem/MorphologyUpload.hpp"
+#include "host/dem/ViewTransfer.hpp"
 #include "kernels/BroadPhase.hpp"
 #include "kernels/ContactLaw.hpp"
 #include "kernels/EnergyTally.hpp"
+#include "kernels/FailureScan.hpp"
 #include "kernels/ForceScatter.hpp"
 #include "kernels/GrainPairForces.hpp"
 #include "kernels/HistoryRemap.hpp"
@@ -74,6 +80,7 @@ class DemEngine {
   DemEngine(const std::vector<LevelSetGrain>& morphologies, const DemSetup& setup)
       : setup_(setup) {
     validate_dem_setup(setup, morphologies);
+    validate_failure_config(setup.config);
     morph_ = upload_morphologies<memory_space>(morphologies);
     n_ = static_cast<int>(setup.grains.size());
     n_mat_ = static_cast<int>(setup.materials.size());
@@ -107,7 +114,93 @@ class DemEngine {
     }
   }
 
-  /// \brief Advance one time step.
+  /// \brief Continue a run from a saved state (DemEngine::save_state, a checkpoint):
+  ///        re-uploads every array as saved, without rebuilding the lists or
+  ///        re-evaluating forces, so that stepping continues bit for bit (fixed backend
+  ///        and thread count). `morphologies` must be the library the state was made with.
+  DemEngine(const std::vector<LevelSetGrain>& morphologies, const DemEngineState& st) : setup_(st.setup) {
+    validate_dem_setup(setup_, morphologies);
+    validate_dem_state(st, "DemEngine restore");
+    validate_failure_config(setup_.config);
+    morph_ = upload_morphologies<memory_space>(morphologies);
+    n_ = static_cast<int>(setup_.grains.size());
+    n_mat_ = static_cast<int>(setup_.materials.size());
+    dt_ = st.dt;
+    skin_ = st.skin;
+    symmetric_ = setup_.config.symmetric_contacts;
+    interp_ = setup_.config.interpolation;
+    profile_ = setup_.config.profile;
+    upload_state(morphologies);  // static per-grain data (mass, inertia, radius, laws) from setup
+    upload_walls_and_specimens();
+    const auto up = [](const char* name, auto& view, const auto& data) {
+      view = vector_to_view<std::decay_t<decltype(view)>>(std::string("grainlab::DemEngine::") + name, data);
+    };
+    visit_grain_arrays(grains_, st.grains, up);
+    visit_pair_list(pairs_, st.pairs, up);
+    pairs_.count = static_cast<int>(st.pairs.first.size());
+    visit_wall_pair_list(wpairs_, st.wall_pairs, up);
+    wpairs_.count = static_cast<int>(st.wall_pairs.wall.size());
+    hist_ = history_from(st.pair_history, up);
+    whist_ = history_from(st.wall_history, up);
+    hist_next_ = ContactHistory<memory_space>(hist_.offset);
+    whist_next_ = ContactHistory<memory_space>(whist_.offset);
+    visit_results(pres_, st.pair_results, up);
+    visit_results(wres_, st.wall_results, up);
+    copy_vector_into("state/walls/point", st.wall_point, walls_.point);
+    copy_vector_into("state/walls/velocity", st.wall_velocity, walls_.velocity);
+    Kokkos::deep_copy(wall_point_h_, walls_.point);
+    Kokkos::deep_copy(wall_vel_h_, walls_.velocity);
+    wall_point_at_build_ = st.wall_point_at_build;
+    initial_balance_ = st.initial_balance;
+    initial_scale_ = st.initial_scale;
+    initial_power_ = st.initial_power;
+    rebuilds_ = st.rebuilds;
+    time_ = st.time;
+    steps_ = st.steps;
+  }
+
+  /// \brief Complete host copy of the engine's state: restoring it with
+  ///        DemEngine(morphologies, state) continues the run bit for bit.
+  DemEngineState save_state() const {
+    DemEngineState st;
+    st.setup = setup_;
+    const auto down = [](const char*, const auto& view, auto& data) { data = view_to_vector(view); };
+    visit_grain_arrays(grains_, st.grains, down);
+    visit_pair_list(pairs_, st.pairs, down);
+    visit_wall_pair_list(wpairs_, st.wall_pairs, down);
+    history_to(hist_, st.pair_history);
+    history_to(whist_, st.wall_history);
+    visit_results(pres_, st.pair_results, down);
+    visit_results(wres_, st.wall_results, down);
+    st.wall_point = view_to_vector(walls_.point);
+    st.wall_velocity = view_to_vector(walls_.velocity);
+    st.wall_point_at_build = wall_point_at_build_;
+    st.initial_balance = initial_balance_;
+    st.initial_scale = initial_scale_;
+    st.initial_power = initial_power_;
+    st.rebuilds = rebuilds_;
+    st.steps = steps_;
+    st.time = time_;
+    st.dt = dt_;
+    st.skin = skin_;
+    return st;
+  }
+
+  /// \brief Scan the state (one fused reduction) and throw DemFailure naming the step,
+  ///        time, grains and probable cause when a grain is non-finite, moves more than
+  ///        config.max_step_fraction x its bounding radius per step, or a node penetrates
+  ///        deeper than config.max_penetration_fraction x the pair's smaller radius.
+  void check_failure() const {
+    ProfilingRegion region("grainlab::DemEngine::check_failure");
+    FailureScan<ExecSpace> scan{grains_, radius_, pairs_, pres_, wpairs_, wres_, dt_, n_, pairs_.count, wpairs_.count};
+    const FailureScanValue v = scan.run();
+    const double step_bound = setup_.config.max_step_fraction;
+    const double overlap_bound = setup_.config.max_penetration_fraction;
+    if (v.nonfinite_grain == INT_MAX && !(v.step_ratio > step_bound) && !(v.overlap_ratio > overlap_bound)) return;
+    throw_failure(v);
+  }
+
+  /// \brief Advance one time step (then, every config.check_interval steps, check_failure()).
   void step() {
     ProfilingRegion region("grainlab::DemEngine::step");
     Stopwatch sw(profile_);
@@ -122,6 +215,8 @@ class DemEngine {
     times_.integrate_second += sw.lap();
     time_ += dt_;
     ++steps_;
+    const int every = setup_.config.check_interval;
+    if (every > 0 && steps_ % every == 0) check_failure();
   }
 
   /// \brief Accumulated phase times (all zero unless config.profile).
@@ -316,6 +411,193 @@ class DemEngine {
   static size_t list_bytes(const PairList<memory_space>& l) {
     return bytes(l.first) + bytes(l.second) + bytes(l.nodes_from_second) + bytes(l.row_offset) + bytes(l.col_offset) +
            bytes(l.col_pair) + bytes(l.order);
+  }
+
+  /// \brief Throw grainlab::Error naming the key when the failure-check settings are invalid.
+  static void validate_failure_config(const DemConfig& c) {
+    require(c.check_interval >= 0, "DEM setup: config.check_interval must be >= 0 (0: no checks), got ",
+            c.check_interval);
+    require(c.max_step_fraction > 0.0, "DEM setup: config.max_step_fraction must be > 0, got ", c.max_step_fraction);
+    require(c.max_penetration_fraction > 0.0, "DEM setup: config.max_penetration_fraction must be > 0, got ",
+            c.max_penetration_fraction);
+  }
+
+  /// \brief Pair each GrainState view with its DemGrainArrays vector: f(name, view, vector).
+  template <class Views, class Arrays, class F>
+  static void visit_grain_arrays(Views& v, Arrays& a, const F& f) {
+    f("position", v.position, a.position);
+    f("orientation", v.orientation, a.orientation);
+    f("velocity", v.velocity, a.velocity);
+    f("angular_velocity", v.angular_velocity, a.angular_velocity);
+    f("force", v.force, a.force);
+    f("torque", v.torque, a.torque);
+    f("position_at_build", v.position_at_build, a.position_at_build);
+    f("morphology", v.morphology, a.morphology);
+    f("material", v.material, a.material);
+    f("specimen", v.specimen, a.specimen);
+    f("flags", v.flags, a.flags);
+    f("work_body", v.work_body, a.work_body);
+    f("work_boundary", v.work_boundary, a.work_boundary);
+    f("dissipated_friction", v.dissipated_friction, a.dissipated_friction);
+    f("dissipated_contact_damping", v.dissipated_contact_damping, a.dissipated_contact_damping);
+    f("dissipated_global_damping", v.dissipated_global_damping, a.dissipated_global_damping);
+  }
+  template <class Views, class Arrays, class F>
+  static void visit_pair_list(Views& v, Arrays& a, const F& f) {
+    f("pair_first", v.first, a.first);
+    f("pair_second", v.second, a.second);
+    f("pair_nodes_from_second", v.nodes_from_second, a.nodes_from_second);
+    f("pair_row_offset", v.row_offset, a.row_offset);
+    f("pair_col_offset", v.col_offset, a.col_offset);
+    f("pair_col_pair", v.col_pair, a.col_pair);
+    f("pair_order", v.order, a.order);
+  }
+  template <class Views, class Arrays, class F>
+  static void visit_wall_pair_list(Views& v, Arrays& a, const F& f) {
+    f("wall_pair_wall", v.wall, a.wall);
+    f("wall_pair_grain", v.grain, a.grain);
+    f("wall_pair_wall_offset", v.wall_offset, a.wall_offset);
+    f("wall_pair_grain_offset", v.grain_offset, a.grain_offset);
+    f("wall_pair_grain_pair", v.grain_pair, a.grain_pair);
+  }
+  template <class Views, class Arrays, class F>
+  static void visit_results(Views& v, Arrays& a, const F& f) {
+    f("result_force", v.force, a.force);
+    f("result_torque_first", v.torque_first, a.torque_first);
+    f("result_torque_second", v.torque_second, a.torque_second);
+    f("result_point", v.point, a.point);
+    f("result_normal", v.normal, a.normal);
+    f("result_node_count", v.node_count, a.node_count);
+    f("result_elastic_energy", v.elastic_energy, a.elastic_energy);
+    f("result_friction_increment", v.friction_increment, a.friction_increment);
+    f("result_damping_increment", v.damping_increment, a.damping_increment);
+    f("result_max_penetration", v.max_penetration, a.max_penetration);
+    f("result_boundary_power", v.boundary_power, a.boundary_power);
+  }
+  template <class F>
+  static ContactHistory<memory_space> history_from(const DemHistoryArrays& a, const F& up) {
+    ContactHistory<memory_space> h;
+    up("history_offset", h.offset, a.offset);
+    up("history_count", h.count, a.count);
+    up("history_node", h.node, a.node);
+    up("history_shear", h.shear, a.shear);
+    h.pairs = static_cast<int>(a.count.size());
+    h.slots = a.offset.back();
+    return h;
+  }
+  /// \brief Host copy of a history; unused slots (past min(count, capacity)) get node -1
+  ///        and zero shear so that saved states do not carry uninitialised memory.
+  static void history_to(const ContactHistory<memory_space>& h, DemHistoryArrays& a) {
+    a.offset = view_to_vector(h.offset);
+    a.count = view_to_vector(h.count);
+    a.node = view_to_vector(h.node);
+    a.shear = view_to_vector(h.shear);
+    for (size_t p = 0; p < a.count.size(); ++p) {
+      const int64_t used = std::min<int64_t>(a.count[p], a.offset[p + 1] - a.offset[p]);
+      for (int64_t k = a.offset[p] + used; k < a.offset[p + 1]; ++k) {
+        a.node[size_t(k)] = -1;
+        for (int d = 0; d < 3; ++d) a.shear[size_t(k) * 3 + d] = 0.0;
+      }
+    }
+  }
+
+  /// \brief Describe a detected failure (second, host-side pass: which grains, how far
+  ///        past the bound, the time step against the stability limit) and throw it.
+  [[noreturn]] void throw_failure(const FailureScanValue& v) const {
+    const DemConfig& cfg = setup_.config;
+    auto pos = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), grains_.position);
+    auto ori = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), grains_.orientation);
+    auto vel = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), grains_.velocity);
+    auto om = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), grains_.angular_velocity);
+    auto spec = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), grains_.specimen);
+    auto mass = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), grains_.mass);
+    auto mat = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), grains_.material);
+    auto rad = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), radius_);
+    constexpr size_t kListed = 5;
+    std::vector<DemFailureGrain> grains;
+    auto add = [&](int g) {
+      for (const DemFailureGrain& x : grains)
+        if (x.grain == g) return;
+      grains.push_back({g, spec(g)});
+    };
+    DemFailureCause cause;
+    std::ostringstream what;
+    what.precision(3);
+    int n_bad = 0;
+    if (v.nonfinite_grain != INT_MAX) {
+      cause = DemFailureCause::NonFinite;
+      for (int g = 0; g < n_; ++g) {
+        bool ok = true;
+        for (int d = 0; d < 3; ++d)
+          ok = ok && finite_value(pos(g, d)) && finite_value(vel(g, d)) && finite_value(om(g, d)) &&
+               finite_value(ori(g, d));
+        if (ok && finite_value(ori(g, 3))) continue;
+        ++n_bad;
+        if (grains.size() < kListed) add(g);
+      }
+      what << "non-finite position, orientation or velocity";
+    } else if (v.step_ratio > cfg.max_step_fraction) {
+      cause = DemFailureCause::Runaway;
+      add(v.step_grain);
+      for (int g = 0; g < n_; ++g) {
+        const double vv = std::sqrt(vel(g, 0) * vel(g, 0) + vel(g, 1) * vel(g, 1) + vel(g, 2) * vel(g, 2));
+        const double ww = std::sqrt(om(g, 0) * om(g, 0) + om(g, 1) * om(g, 1) + om(g, 2) * om(g, 2));
+        if (std::max(vv * dt_ / rad(g), ww * dt_) <= cfg.max_step_fraction) continue;
+        ++n_bad;
+        if (grains.size() < kListed) add(g);
+      }
+      what << "runaway velocity: grain " << v.step_grain << " moves " << v.step_ratio
+           << " x its bounding radius per step (bound " << cfg.max_step_fraction << ")";
+    } else {
+      cause = DemFailureCause::Overlap;
+      int a, b = -1;
+      if (v.overlap_item < pairs_.count) {
+        auto first = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), Kokkos::subview(pairs_.first, v.overlap_item));
+        auto second =
+            Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), Kokkos::subview(pairs_.second, v.overlap_item));
+        a = first();
+        b = second();
+      } else {
+        auto g = Kokkos::create_mirror_view_and_copy(
+            Kokkos::HostSpace(), Kokkos::subview(wpairs_.grain, v.overlap_item - pairs_.count));
+        a = g();
+      }
+      add(a);
+      if (b >= 0) add(b);
+      n_bad = static_cast<int>(grains.size());
+      what << "overlap beyond bound: a node of " << (b >= 0 ? "grain pair (" : "grain ") << a;
+      if (b >= 0) what << ", " << b << ")";
+      else what << " against a wall";
+      what << " penetrates " << v.overlap_ratio << " x the bounding radius (bound " << cfg.max_penetration_fraction
+           << ")";
+    }
+    // Stability limit of the listed grains: sqrt(m / k_n) with their lightest mass and
+    // the stiffest law of their materials.
+    auto lt = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), law_table_);
+    double m_min = 1e300, k_max = 0.0;
+    for (const DemFailureGrain& x : grains) {
+      m_min = std::min(m_min, mass(x.grain));
+      for (int o = 0; o < n_mat_; ++o) k_max = std::max(k_max, lt(mat(x.grain) * n_mat_ + o).kn);
+    }
+    const double limit = std::sqrt(m_min / k_max);
+    std::ostringstream msg;
+    msg.precision(3);
+    msg << "DEM run failed at step " << steps_ << " (t = " << time_ << " s): " << what.str() << "; grains";
+    for (size_t k = 0; k < grains.size(); ++k)
+      msg << (k ? ", " : " ") << grains[k].grain << " (specimen " << grains[k].specimen << ")";
+    if (n_bad > static_cast<int>(grains.size())) msg << " and " << (n_bad - static_cast<int>(grains.size())) << " more";
+    msg << ". Probable cause: ";
+    const double ratio = dt_ / limit;
+    if (cause == DemFailureCause::Overlap)
+      msg << "stiffness too low for the loads (k_n = " << k_max << " N/m per node) or time step too large: ";
+    else
+      msg << "time step too large (or stiffness too high for dt): ";
+    msg << "time step " << dt_ << " s is " << ratio << "x the stability limit sqrt(m_min/k_n) = " << limit
+        << " s of these grains; pairs with many contacting nodes are stiffer still. Lower config.dt_safety (now "
+        << cfg.dt_safety << ") or config.dt";
+    if (cause == DemFailureCause::Overlap) msg << ", or raise the materials' kn";
+    msg << ".";
+    throw DemFailure(cause, steps_, time_, std::move(grains), msg.str());
   }
 
   void upload_state(const std::vector<LevelSetGrain>& morph) {

@@ -72,6 +72,14 @@ struct DemConfig {
   ContactInterpolation interpolation = ContactInterpolation::Cubic;
   int history_slots = 8;       ///< minimum tangential-history slots of a frictional pair (grows on demand)
   bool profile = false;        ///< fence and time each phase of step() (DemEngine::phase_times)
+  /// \brief Failure check (DemEngine::check_failure) every this many steps; 0: never.
+  int check_interval = 1;
+  /// \brief Runaway bound: a grain whose |v| dt or |omega| dt r exceeds this fraction of
+  ///        its bounding radius r in one step stops the run.
+  double max_step_fraction = 0.25;
+  /// \brief Overlap bound: a node penetration deeper than this fraction of the smaller
+  ///        bounding radius of the pair stops the run.
+  double max_penetration_fraction = 0.5;
 };
 
 /// \brief Wall-clock seconds spent in each phase of DemEngine::step() (config.profile).

@@ -211,6 +211,16 @@ void validate_morphology_library(const MorphologyLibrary& library, const std::st
 
 void write_morphology_library(const std::string& path, const MorphologyLibrary& library) {
   validate_morphology_library(library, "morphology library for '" + path + "'");
+  AtomicFile file(path);
+  {
+    const h5::Location root = h5::create_file(file.temp_path());
+    write_morphology_library(root, library);
+  }
+  file.commit();
+}
+
+void write_morphology_library(const h5::Location& root, const MorphologyLibrary& library) {
+  validate_morphology_library(library, "morphology library for '" + root.where() + "'");
   const size_t n = library.grains.size();
   std::vector<std::string> kinds, params;
   std::vector<double> origin, spacing, volume, inertia, radius, d_eq, area, sph, elong, flat, convex, extents;
@@ -241,9 +251,7 @@ void write_morphology_library(const std::string& path, const MorphologyLibrary& 
     extents.insert(extents.end(), d.extents.begin(), d.extents.end());
   }
   const hsize_t hn = hsize_t(n);
-  AtomicFile file(path);
   {
-    const h5::Location root = h5::create_file(file.temp_path());
     h5::write_schema(root, kMorphologyFormat, kMorphologySchemaVersion);
     root.write_attr("provenance", library.provenance);
     root.write_attr("morphology_count", int64_t(n));
@@ -279,17 +287,20 @@ void write_morphology_library(const std::string& path, const MorphologyLibrary& 
       if (!s.labels.empty()) sg.write("labels", s.labels);
     }
   }
-  file.commit();
 }
 
 MorphologyLibrary read_morphology_library(const std::string& path) {
   const h5::Location root = h5::open_file(path);
+  return read_morphology_library(root);
+}
+
+MorphologyLibrary read_morphology_library(const h5::Location& root) {
   h5::check_schema(root, kMorphologyFormat, kMorphologySchemaVersion);
   MorphologyLibrary lib;
   lib.provenance = root.read_attr_string("provenance");
   read_morphologies(root, lib);
   if (root.has("specimen")) lib.specimen = read_specimen(root);
-  validate_morphology_library(lib, "morphology library '" + path + "'");
+  validate_morphology_library(lib, "morphology library '" + root.where() + "'");
   return lib;
 }
 

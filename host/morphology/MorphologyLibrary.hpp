@@ -15,6 +15,10 @@
 
 namespace grainlab {
 
+namespace h5 {
+class Location;
+}
+
 /// \brief "format" attribute of a morphology library file.
 constexpr const char* kMorphologyFormat = "grainlab.morphology";
 /// \brief The schema version this grainlab writes and reads.
@@ -48,6 +52,14 @@ void validate_morphology_library(const MorphologyLibrary& library, const std::st
 /// \brief Validate, then write the library to \p path through AtomicFile (temporary
 ///        file, then rename): a crash never leaves a half-written library behind.
 void write_morphology_library(const std::string& path, const MorphologyLibrary& library);
+
+/// \brief Validate, then write the library into an open HDF5 group (or file root) of
+///        another file, with its own format/schema attributes on that group (used to
+///        embed a library, e.g. in DEM checkpoints).
+void write_morphology_library(const h5::Location& group, const MorphologyLibrary& library);
+
+/// \brief Read and validate a library embedded in a group by the overload above.
+MorphologyLibrary read_morphology_library(const h5::Location& group);
 
 /// \brief Read and validate a library. Values come back bit for bit as written. A
 ///        missing dataset, a wrong shape, inconsistent offsets, NaN in phi, a wrong

@@ -1,0 +1,375 @@
+/// \file DemBench.hpp
+/// \brief LS-DEM engine benchmark shared by bench/bench_dem and `grainlab bench dem`
+///        (header-only, like SearchBench.hpp): dense lattice packings of sand-like grains
+///        in a box, Hookean-Coulomb contacts with the thesis' Table 3.1 parameters. One
+///        JSON object per (grains, threads) case: grains, nodes_per_grain,
+///        node_checks_per_s, grain_steps_per_s, device_bytes_per_grain, threads, backend,
+///        plus contacts, CPU time (grain_steps_per_cpu_s: robust to other jobs on a shared
+///        machine) and a per-phase time breakdown. The thread counts of one invocation
+///        (default 1 and 2: the 1-thread run is the baseline) run as child processes of
+///        the same executable (/proc/self/exe), so they are measured in the same run.
+///
+/// node_checks_per_s counts, per step, the surface nodes of the node-supplying grain of
+/// every candidate pair whose bounding spheres overlap (what a per-node loop without
+/// cluster culling would test), times steps per second; nodes_tested_per_step is what
+/// survives the cluster bounding-sphere test and is actually transformed.
+#pragma once
+
+#include <Kokkos_Core.hpp>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <iomanip>
+#include <ostream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "host/common/Error.hpp"
+#include "host/dem/DemEngine.hpp"
+#include "host/morphology/SandGrain.hpp"
+
+namespace grainlab {
+namespace bench {
+
+/// \brief Options of the DEM benchmark (defaults: 1k and 10k grains, 1 and 2 threads).
+struct DemBenchOptions {
+  std::vector<int> grains{1000, 10000};  ///< one case per entry
+  std::vector<int> threads{1, 2};        ///< OpenMP threads, one child process per entry
+  int nodes = 500;                       ///< surface nodes per grain
+  double cells = 30;                     ///< level-set cells per equivalent diameter
+  int morphologies = 32;                 ///< distinct sand-like shapes
+  int steps = 20;                        ///< timed steps
+  double fraction = 0.6;                 ///< solid fraction of the initial lattice (before relaxation)
+  int relax_steps = 300;                 ///< overdamped relaxation steps before timing
+  uint64_t seed = 1;
+};
+
+/// \brief Throw grainlab::Error naming the first option out of range.
+inline void validate_dem_bench_options(const DemBenchOptions& o) {
+  require(!o.grains.empty() && !o.threads.empty(), "bench dem: --grains and --threads need at least one value");
+  for (int n : o.grains) require(n > 0, "bench dem: --grains must be positive (got ", n, ")");
+  for (int t : o.threads) require(t > 0, "bench dem: --threads must be positive (got ", t, ")");
+  require(o.nodes > 0, "bench dem: --nodes-per-grain must be positive (got ", o.nodes, ")");
+  require(o.steps > 0, "bench dem: --steps must be positive (got ", o.steps, ")");
+  require(o.morphologies > 0, "bench dem: --morphologies must be positive (got ", o.morphologies, ")");
+  require(o.cells >= 4, "bench dem: --cells must be at least 4 (got ", o.cells, ")");
+  require(o.fraction > 0 && o.fraction < 1, "bench dem: --fraction must lie in (0, 1) (got ", o.fraction, ")");
+  require(o.relax_steps >= 0, "bench dem: --relax-steps must not be negative (got ", o.relax_steps, ")");
+}
+
+namespace detail {
+
+// CPU time of the whole process (all threads) [s].
+inline double process_cpu_seconds() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+inline double seconds_since(const std::chrono::steady_clock::time_point& t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Work of the narrow phase at the current configuration, stage by stage, with the
+// kernel's own tests: [0] nodes of the node grain over candidate pairs whose bounding
+// spheres overlap (a per-node loop without culling), [1] nodes in clusters passing the
+// cluster tests (transformed), [2] nodes inside the other grain's bounding sphere,
+// [3] nodes passing its box and coarse grid (fine-grid probes), [4] probes past the
+// nearest-corner exit (8-corner interpolations), [5] contacting nodes (tricubic).
+template <class Exec>
+std::array<double, 6> node_work(const DemEngine<Exec>& e) {
+  static_assert(Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename Exec::memory_space>::accessible,
+                "grainlab::bench::node_work reads the engine's views on the host");
+  const auto& pl = e.pairs();
+  const auto& g = e.grains();
+  const auto& m = e.morphology();
+  std::array<double, 6> w{0, 0, 0, 0, 0, 0};
+  for (int p = 0; p < pl.count; ++p) {
+    const int i = pl.first(p), j = pl.second(p);
+    const int a = pl.nodes_from_second(p) ? j : i, b = pl.nodes_from_second(p) ? i : j;
+    const Vec3 xa{g.position(a, 0), g.position(a, 1), g.position(a, 2)};
+    const Vec3 xb{g.position(b, 0), g.position(b, 1), g.position(b, 2)};
+    const int ma = g.morphology(a), mb = g.morphology(b);
+    const double ra = m.bounding_radius(ma), rb = m.bounding_radius(mb);
+    if (norm2(xa - xb) >= (ra + rb) * (ra + rb)) continue;
+    w[0] += m.node_offset(ma + 1) - m.node_offset(ma);
+    const Quat qa{g.orientation(a, 0), g.orientation(a, 1), g.orientation(a, 2), g.orientation(a, 3)};
+    const Quat qb{g.orientation(b, 0), g.orientation(b, 1), g.orientation(b, 2), g.orientation(b, 3)};
+    const Mat3 Ra = rotation_matrix(qa), Rb = rotation_matrix(qb);
+    const Mat3 Rrel = transpose_times(Rb, Ra);
+    const Vec3 trel = transpose_times(Rb, xa - xb);
+    const LevelSetHeader hb = m.grid(mb);
+    const MorphologyCull cb = m.cull(mb);
+    const double reach = rb + hb.h;
+    for (int c = m.cluster_offset(ma); c < m.cluster_offset(ma + 1); ++c) {
+      const Vec3 yc = Rrel * Vec3{m.cluster_center(c, 0), m.cluster_center(c, 1), m.cluster_center(c, 2)} + trel;
+      const double rc = reach + m.cluster_radius(c), rcl = m.cluster_radius(c);
+      if (norm2(yc) > rc * rc) continue;
+      const double ex = std::max(std::max(cb.box_lo[0] - yc.x, yc.x - cb.box_hi[0]), 0.0);
+      const double ey = std::max(std::max(cb.box_lo[1] - yc.y, yc.y - cb.box_hi[1]), 0.0);
+      const double ez = std::max(std::max(cb.box_lo[2] - yc.z, yc.z - cb.box_hi[2]), 0.0);
+      if (ex * ex + ey * ey + ez * ez > rcl * rcl) continue;
+      for (int k = m.cluster_node_offset(c); k < m.cluster_node_offset(c + 1); ++k) {
+        w[1] += 1;
+        const Vec3 y = Rrel * Vec3{m.node(k, 0), m.node(k, 1), m.node(k, 2)} + trel;
+        if (norm2(y) > reach * reach) continue;
+        w[2] += 1;
+        if (m.certainly_outside(cb, hb, y.x, y.y, y.z)) continue;
+        w[3] += 1;
+        LevelSetSample smp;
+        if (!LevelSetInterp::probe(m.phi, hb, y.x, y.y, y.z, 1.3 * hb.h, smp)) continue;
+        w[4] += 1;
+        if (contact_sample<ContactInterpolation::Cubic>(m.phi, hb, y, smp)) w[5] += 1;
+      }
+    }
+  }
+  return w;
+}
+
+inline std::array<double, 4> random_quaternion(std::mt19937_64& rng) {
+  std::normal_distribution<double> nd(0.0, 1.0);
+  std::array<double, 4> q{nd(rng), nd(rng), nd(rng), nd(rng)};
+  const double qn = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  for (double& x : q) x /= qn;
+  return q;
+}
+
+// Dense packing: grains with random orientations on a cubic lattice at solid fraction
+// `fraction` (overlapping, like a compressed assembly), inside six walls; the overlaps
+// are relaxed by an overdamped frictionless run (velocity damped by exp(-1/2) per step)
+// so that the timed run starts from a confined packing in near-equilibrium.
+template <class Exec>
+void relax(const std::vector<LevelSetGrain>& morph, DemSetup& s, int steps) {
+  DemSetup r = s;
+  for (auto& m : r.materials) {
+    m.friction = false;
+    m.restitution = 0.2;
+  }
+  r.specimens[0].gravity = {0, 0, 0};
+  r.config.dt_safety = 0.05;
+  const double dt = dem_time_step(r, morph);
+  r.config.dt = dt;
+  r.specimens[0].global_damping = 0.5 / dt;
+  // The lattice starts deliberately overlapping (deeper than the engine's failure bound
+  // on penetration): relaxing those overlaps is this run's purpose, so no failure checks.
+  r.config.check_interval = 0;
+  DemEngine<Exec> e(morph, r);
+  e.run(steps);
+  const auto h = e.grains_to_host();
+  for (size_t g = 0; g < s.grains.size(); ++g) {
+    s.grains[g].position = h.position[g];
+    s.grains[g].orientation = h.orientation[g];
+  }
+}
+
+}  // namespace detail
+
+/// \brief Build the packing of `n_grains` grains and time `o.steps` steps on Exec with the
+///        threads Kokkos was initialized with (one (grains, threads) case, in-process).
+template <class Exec = Kokkos::DefaultHostExecutionSpace>
+nlohmann::json run_dem_bench_case(const DemBenchOptions& o, int n_grains) {
+  using namespace detail;
+  validate_dem_bench_options(o);
+  require(n_grains > 0, "bench dem: --grains must be positive (got ", n_grains, ")");
+  const auto t_build = std::chrono::steady_clock::now();
+  BuildOptions bo;
+  bo.cells_per_diameter = o.cells;
+  bo.nodes = o.nodes;
+  bo.seed = o.seed;
+  SandPopulation pop;  // d_eq 1 mm, elongation/flatness 0.8 +- 0.05, irregular, rough
+  const auto morph = make_sand_population(pop, o.morphologies, o.seed, bo);
+  const double build_s = seconds_since(t_build);
+
+  DemSetup s;
+  DemMaterial mat;  // thesis Table 3.1
+  mat.name = "sand";
+  mat.density = 2500.0;
+  mat.kn = 3.0e4;
+  mat.kt = 2.7e4;
+  mat.mu = 0.4;
+  mat.restitution = 0.6;
+  s.materials = {mat};
+  const int side = static_cast<int>(std::ceil(std::cbrt(double(n_grains))));
+  double v_mean = 0.0;
+  for (const auto& g : morph) v_mean += g.volume / morph.size();
+  const double a = std::cbrt(v_mean / o.fraction);
+  double rmax = 0.0;
+  for (const auto& g : morph) rmax = std::max(rmax, g.bounding_radius);
+  std::mt19937_64 rng(o.seed);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  for (int k = 0; k < n_grains; ++k) {
+    DemGrain g;
+    g.morphology = k % o.morphologies;
+    g.position = {a * (k % side), a * ((k / side) % side), a * (k / (side * side))};
+    g.orientation = random_quaternion(rng);
+    s.grains.push_back(g);
+  }
+  const int layers = (n_grains + side * side - 1) / (side * side);
+  const double m = 0.5 * a;  // walls half a spacing outside the outer lattice planes
+  const Vec3d lo{-m, -m, -m}, hi{a * (side - 1) + m, a * (side - 1) + m, a * (layers - 1) + m};
+  for (int d = 0; d < 3; ++d)
+    for (int sgn = 0; sgn < 2; ++sgn) {
+      DemWall w;
+      w.point = sgn ? hi : lo;
+      w.normal = {0, 0, 0};
+      w.normal[d] = sgn ? -1.0 : 1.0;
+      s.walls.push_back(w);
+    }
+  s.specimens[0].gravity = {0, 0, -9.81};
+  const auto t_pack = std::chrono::steady_clock::now();
+  relax<Exec>(morph, s, o.relax_steps);
+  const double pack_s = seconds_since(t_pack);
+  for (auto& g : s.grains) g.velocity = {0.01 * nd(rng), 0.01 * nd(rng), 0.01 * nd(rng)};
+  s.config.profile = true;
+
+  const auto t_setup = std::chrono::steady_clock::now();
+  DemEngine<Exec> e(morph, s);
+  const double setup_s = seconds_since(t_setup);
+  e.run(2);  // warm-up (first-touch, history growth)
+  const DemPhaseTimes before = e.phase_times();
+  const int rebuilds_before = e.rebuilds();
+  const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = process_cpu_seconds();
+  e.run(o.steps);
+  const double wall = seconds_since(t0);
+  const double cpu = process_cpu_seconds() - cpu0;
+  const DemPhaseTimes after = e.phase_times();
+  const auto work = node_work(e);
+  const double steps_per_s = o.steps / wall;
+  const auto contacts = e.contacts_to_host();
+
+  nlohmann::json j;
+  j["grains"] = n_grains;
+  j["nodes_per_grain"] = o.nodes;
+  j["threads"] = Exec().concurrency();
+  j["backend"] = backend_name<Exec>();
+  j["steps"] = o.steps;
+  j["seconds"] = wall;
+  j["grain_steps_per_s"] = n_grains * steps_per_s;
+  // CPU seconds of all threads: on a shared machine wall time also counts other jobs.
+  j["cpu_seconds"] = cpu;
+  j["grain_steps_per_cpu_s"] = n_grains * o.steps / cpu;
+  j["node_checks_per_step"] = work[0];
+  j["node_checks_per_s"] = work[0] * steps_per_s;
+  j["nodes_tested_per_step"] = work[1];
+  j["nodes_in_bounding_sphere_per_step"] = work[2];
+  j["grid_probes_per_step"] = work[3];
+  j["interpolations_per_step"] = work[4];
+  j["contacting_nodes_per_step"] = work[5];
+  j["device_bytes_per_grain"] = double(e.device_bytes()) / n_grains;
+  j["candidate_pairs_per_grain"] = double(e.n_pairs()) / n_grains;
+  j["contacts_per_grain"] = 2.0 * contacts.first.size() / n_grains;
+  j["contact_nodes_per_contact"] =
+      contacts.first.empty() ? 0.0 : double(e.contact_node_count()) / double(contacts.first.size());
+  j["history_slots_per_pair"] = e.n_pairs() > 0 ? double(e.history_slots()) / e.n_pairs() : 0.0;
+  j["rebuilds_during_timing"] = e.rebuilds() - rebuilds_before;
+  j["morphologies"] = o.morphologies;
+  j["cells_per_diameter"] = o.cells;
+  j["dt"] = e.dt();
+  j["morphology_build_s"] = build_s;
+  j["packing_relax_s"] = pack_s;
+  j["solid_fraction_of_lattice"] = o.fraction;
+  j["engine_setup_s"] = setup_s;
+  nlohmann::json ph;
+  ph["integrate_first"] = (after.integrate_first - before.integrate_first) / wall;
+  ph["rebuild"] = (after.rebuild - before.rebuild) / wall;
+  ph["grain_pairs"] = (after.grain_pairs - before.grain_pairs) / wall;
+  ph["walls"] = (after.walls - before.walls) / wall;
+  ph["integrate_second"] = (after.integrate_second - before.integrate_second) / wall;
+  j["time_fraction"] = ph;
+  return j;
+}
+
+/// \brief Path of the running executable (readlink of /proc/self/exe), so that a child
+///        started through the shell runs the same binary.
+inline std::string self_executable() {
+  std::vector<char> buf(4096);
+  const ssize_t len = ::readlink("/proc/self/exe", buf.data(), buf.size() - 1);
+  require(len > 0, "bench dem: cannot resolve /proc/self/exe to start the child runs");
+  return std::string(buf.data(), static_cast<size_t>(len));
+}
+
+/// \brief `s` quoted for /bin/sh.
+inline std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+/// \brief The child's options for one case (understood by bench_dem and by `grainlab
+///        bench dem`): --child --grains N --threads T --nodes-per-grain M ...
+inline std::string dem_bench_child_arguments(const DemBenchOptions& o, int n_grains, int threads) {
+  std::ostringstream a;
+  a << std::setprecision(17) << "--child --grains " << n_grains << " --threads " << threads << " --nodes-per-grain "
+    << o.nodes << " --cells " << o.cells << " --morphologies " << o.morphologies << " --steps " << o.steps
+    << " --fraction " << o.fraction << " --relax-steps " << o.relax_steps << " --seed " << o.seed;
+  return a.str();
+}
+
+/// \brief The child side of one case: run it and check that Kokkos got the requested
+///        thread count (threads come from OMP_NUM_THREADS set by the parent).
+template <class Exec = Kokkos::DefaultHostExecutionSpace>
+nlohmann::json run_dem_bench_child(const DemBenchOptions& o) {
+  require(o.grains.size() == 1 && o.threads.size() == 1, "bench dem: a child run takes one --grains and one --threads");
+  const int have = Exec().concurrency();
+  require(have == o.threads[0], "bench dem: asked for ", o.threads[0], " threads but the ", backend_name<Exec>(),
+          " backend runs ", have, " (set OMP_NUM_THREADS, or use --threads ", have, ")");
+  return run_dem_bench_case<Exec>(o, o.grains[0]);
+}
+
+/// \brief The parent side: one child process per (grains, threads) pair, all in this run,
+///        started as `<command_prefix> <dem_bench_child_arguments>` with OMP_NUM_THREADS
+///        set (command_prefix: the quoted executable, plus sub-command words). Returns the
+///        JSON array of the children's results; throws grainlab::Error when a child fails.
+inline nlohmann::json run_dem_bench_children(const DemBenchOptions& o, const std::string& command_prefix) {
+  validate_dem_bench_options(o);
+  nlohmann::json all = nlohmann::json::array();
+  for (int n : o.grains)
+    for (int t : o.threads) {
+      const std::string cmd = "OMP_PROC_BIND=false OMP_NUM_THREADS=" + std::to_string(t) + " " + command_prefix +
+                              " " + dem_bench_child_arguments(o, n, t);
+      FILE* pipe = popen(cmd.c_str(), "r");
+      require(pipe != nullptr, "bench dem: cannot start ", cmd);
+      std::string out;
+      char buf[4096];
+      while (fgets(buf, sizeof buf, pipe)) out += buf;
+      const int status = pclose(pipe);
+      const int rc = status == -1 ? -1 : WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      const auto pos = out.rfind("\n{\"");  // the child's JSON is its last line
+      const auto start = pos == std::string::npos ? (out.rfind("{\"", 0) == 0 ? 0 : std::string::npos) : pos + 1;
+      require(rc == 0 && start != std::string::npos, "bench dem: child run (grains ", n, ", threads ", t,
+              ") failed (exit status ", rc, "): ", cmd, "\n", out);
+      all.push_back(nlohmann::json::parse(out.substr(start)));
+    }
+  return all;
+}
+
+/// \brief One line per case, for people (the JSON has everything).
+inline void print_dem_bench_table(std::ostream& os, const nlohmann::json& cases) {
+  os << "bench dem: dense packings of sand-like grains, Hookean-Coulomb, timed steps after relaxation\n";
+  os << "  grains  nodes threads backend   grain-steps/s  (per CPU s)  node-checks/s  contacts/grain  device B/grain\n";
+  for (const auto& j : cases) {
+    os << std::setw(8) << j["grains"].get<int>() << std::setw(7) << j["nodes_per_grain"].get<int>() << std::setw(8)
+       << j["threads"].get<int>() << " " << std::left << std::setw(9) << j["backend"].get<std::string>() << std::right
+       << std::setw(14) << std::fixed << std::setprecision(0) << j["grain_steps_per_s"].get<double>()
+       << std::setw(13) << j["grain_steps_per_cpu_s"].get<double>() << std::setw(15) << std::scientific
+       << std::setprecision(3) << j["node_checks_per_s"].get<double>() << std::setw(16) << std::fixed
+       << std::setprecision(2) << j["contacts_per_grain"].get<double>() << std::setw(16) << std::setprecision(0)
+       << j["device_bytes_per_grain"].get<double>() << "\n";
+    os.unsetf(std::ios::floatfield);
+  }
+}
+
+}  // namespace bench
+}  // namespace grainlab

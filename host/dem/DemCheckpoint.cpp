@@ -1,0 +1,352 @@
+/// \file DemCheckpoint.cpp
+/// \brief DEM checkpoint writer and reader (layout: docs/formats/dem-checkpoint.md).
+#include "host/dem/DemCheckpoint.hpp"
+
+#include <map>
+
+#include "host/common/Error.hpp"
+#include "host/dem/DemSetup.hpp"
+#include "host/io/AtomicFile.hpp"
+#include "host/io/Hdf5.hpp"
+#include "host/morphology/MorphologyLibrary.hpp"
+
+namespace grainlab {
+namespace {
+
+// ------------------------------------------------------------------ shapes
+
+/// Write `data` as rows x cols (a 1-D dataset when cols == 1).
+template <class T>
+void write_rows(const h5::Location& loc, const std::string& name, const std::vector<T>& data, size_t cols) {
+  if (cols == 1)
+    loc.write(name, data);
+  else
+    loc.write(name, data, {hsize_t(data.size() / cols), hsize_t(cols)});
+}
+
+/// Read a dataset written by write_rows and require its shape: rows (-1: any) x cols.
+template <class T>
+std::vector<T> read_rows(const h5::Location& loc, const std::string& name, int64_t rows, size_t cols) {
+  if (!loc.has(name)) throw Error("missing dataset " + loc.where(name));
+  std::vector<hsize_t> dims;
+  std::vector<T> data = loc.read<T>(name, &dims);
+  const bool rank_ok = cols == 1 ? dims.size() == 1 : (dims.size() == 2 && dims[1] == cols);
+  if (!rank_ok || (rows >= 0 && int64_t(dims[0]) != rows)) {
+    std::string got;
+    for (size_t a = 0; a < dims.size(); ++a) got += cat(a ? ", " : "", dims[a]);
+    const std::string want = (rows >= 0 ? cat(rows) : std::string("any")) + (cols == 1 ? "" : cat(", ", cols));
+    throw Error(cat("dataset ", loc.where(name), " has shape [", got, "], expected [", want, "]"));
+  }
+  return data;
+}
+
+/// A group path "a/b" opened (read) or created (write) below root, cached.
+class Groups {
+ public:
+  Groups(const h5::Location& root, bool create) : root_(root), create_(create) {}
+  const h5::Location& get(const std::string& path) {
+    auto it = cache_.find(path);
+    if (it != cache_.end()) return it->second;
+    const size_t slash = path.rfind('/');
+    const h5::Location& parent = slash == std::string::npos ? root_ : get(path.substr(0, slash));
+    const std::string leaf = slash == std::string::npos ? path : path.substr(slash + 1);
+    h5::Location g = create_ && !parent.has(leaf) ? parent.create_group(leaf) : parent.open_group(leaf);
+    return cache_.emplace(path, std::move(g)).first->second;
+  }
+
+ private:
+  const h5::Location& root_;
+  bool create_;
+  std::map<std::string, h5::Location> cache_;
+};
+
+void write_strings(const h5::Location& loc, const std::string& name, const std::vector<std::string>& strings) {
+  std::vector<uint8_t> chars;
+  std::vector<int64_t> offsets = {0};
+  for (const std::string& s : strings) {
+    chars.insert(chars.end(), s.begin(), s.end());
+    offsets.push_back(int64_t(chars.size()));
+  }
+  loc.write(name + "_chars", chars);
+  loc.write(name + "_offsets", offsets);
+}
+
+std::vector<std::string> read_strings(const h5::Location& loc, const std::string& name, int64_t n) {
+  const auto chars = read_rows<uint8_t>(loc, name + "_chars", -1, 1);
+  const auto off = read_rows<int64_t>(loc, name + "_offsets", n + 1, 1);
+  std::vector<std::string> out(static_cast<size_t>(n));
+  for (int64_t k = 0; k < n; ++k) {
+    require(off[k] >= 0 && off[k] <= off[k + 1] && off[k + 1] <= int64_t(chars.size()), "dataset ",
+            loc.where(name + "_offsets"), " is inconsistent at ", k);
+    out[k].assign(chars.begin() + off[k], chars.begin() + off[k + 1]);
+  }
+  return out;
+}
+
+std::vector<double> flat3(const std::vector<Vec3d>& v) {
+  std::vector<double> o;
+  for (const Vec3d& x : v) o.insert(o.end(), x.begin(), x.end());
+  return o;
+}
+
+// ------------------------------------------------------------------ setup
+
+void write_setup(const h5::Location& root, const DemSetup& s) {
+  const h5::Location g = root.create_group("setup");
+  {
+    const h5::Location m = g.create_group("materials");
+    std::vector<std::string> names;
+    std::vector<double> rho, kn, kt, mu, e;
+    std::vector<uint8_t> fr;
+    for (const DemMaterial& x : s.materials) {
+      names.push_back(x.name);
+      rho.push_back(x.density);
+      kn.push_back(x.kn);
+      kt.push_back(x.kt);
+      mu.push_back(x.mu);
+      e.push_back(x.restitution);
+      fr.push_back(x.friction ? 1 : 0);
+    }
+    write_strings(m, "name", names);
+    m.write("density", rho);
+    m.write("kn", kn);
+    m.write("kt", kt);
+    m.write("mu", mu);
+    m.write("restitution", e);
+    m.write("friction", fr);
+  }
+  {
+    const h5::Location p = g.create_group("pair_laws");
+    std::vector<int32_t> a, b;
+    std::vector<double> kn, kt, mu, e;
+    for (const DemPairLaw& x : s.pair_laws) {
+      a.push_back(x.material_a);
+      b.push_back(x.material_b);
+      kn.push_back(x.kn);
+      kt.push_back(x.kt);
+      mu.push_back(x.mu);
+      e.push_back(x.restitution);
+    }
+    p.write("material_a", a);
+    p.write("material_b", b);
+    p.write("kn", kn);
+    p.write("kt", kt);
+    p.write("mu", mu);
+    p.write("restitution", e);
+  }
+  {
+    const h5::Location gr = g.create_group("grains");
+    std::vector<Vec3d> x, v, w;
+    std::vector<double> q;
+    std::vector<int32_t> mo, ma, sp;
+    std::vector<uint32_t> fl;
+    for (const DemGrain& d : s.grains) {
+      x.push_back(d.position);
+      v.push_back(d.velocity);
+      w.push_back(d.angular_velocity);
+      q.insert(q.end(), d.orientation.begin(), d.orientation.end());
+      mo.push_back(d.morphology);
+      ma.push_back(d.material);
+      sp.push_back(d.specimen);
+      fl.push_back(d.flags);
+    }
+    write_rows(gr, "position", flat3(x), 3);
+    write_rows(gr, "orientation", q, 4);
+    write_rows(gr, "velocity", flat3(v), 3);
+    write_rows(gr, "angular_velocity", flat3(w), 3);
+    gr.write("morphology", mo);
+    gr.write("material", ma);
+    gr.write("specimen", sp);
+    gr.write("flags", fl);
+  }
+  {
+    const h5::Location wl = g.create_group("walls");
+    std::vector<Vec3d> p, n, v;
+    std::vector<int32_t> sp, ma;
+    for (const DemWall& d : s.walls) {
+      p.push_back(d.point);
+      n.push_back(d.normal);
+      v.push_back(d.velocity);
+      sp.push_back(d.specimen);
+      ma.push_back(d.material);
+    }
+    write_rows(wl, "point", flat3(p), 3);
+    write_rows(wl, "normal", flat3(n), 3);
+    write_rows(wl, "velocity", flat3(v), 3);
+    wl.write("specimen", sp);
+    wl.write("material", ma);
+  }
+  {
+    const h5::Location sp = g.create_group("specimens");
+    std::vector<Vec3d> gr;
+    std::vector<double> damp;
+    for (const DemSpecimen& d : s.specimens) {
+      gr.push_back(d.gravity);
+      damp.push_back(d.global_damping);
+    }
+    write_rows(sp, "gravity", flat3(gr), 3);
+    sp.write("global_damping", damp);
+  }
+  const h5::Location c = g.create_group("config");
+  const DemConfig& k = s.config;
+  c.write_attr("dt", k.dt);
+  c.write_attr("dt_safety", k.dt_safety);
+  c.write_attr("skin", k.skin);
+  c.write_attr("symmetric_contacts", int64_t(k.symmetric_contacts ? 1 : 0));
+  c.write_attr("interpolation", int64_t(k.interpolation));
+  c.write_attr("history_slots", int64_t(k.history_slots));
+  c.write_attr("profile", int64_t(k.profile ? 1 : 0));
+  c.write_attr("check_interval", int64_t(k.check_interval));
+  c.write_attr("max_step_fraction", k.max_step_fraction);
+  c.write_attr("max_penetration_fraction", k.max_penetration_fraction);
+}
+
+Vec3d row3(const std::vector<double>& v, size_t k) { return {v[3 * k], v[3 * k + 1], v[3 * k + 2]}; }
+
+int64_t attr_int(const h5::Location& loc, const char* name) {
+  if (!loc.has_attr(name)) throw Error("missing attribute " + loc.where() + "@" + name);
+  return loc.read_attr_int(name);
+}
+double attr_double(const h5::Location& loc, const char* name) {
+  if (!loc.has_attr(name)) throw Error("missing attribute " + loc.where() + "@" + name);
+  return loc.read_attr_double(name);
+}
+
+DemSetup read_setup(const h5::Location& root) {
+  DemSetup s;
+  const h5::Location g = root.open_group("setup");
+  {
+    const h5::Location m = g.open_group("materials");
+    const auto rho = read_rows<double>(m, "density", -1, 1);
+    const int64_t n = int64_t(rho.size());
+    const auto names = read_strings(m, "name", n);
+    const auto kn = read_rows<double>(m, "kn", n, 1), kt = read_rows<double>(m, "kt", n, 1);
+    const auto mu = read_rows<double>(m, "mu", n, 1), e = read_rows<double>(m, "restitution", n, 1);
+    const auto fr = read_rows<uint8_t>(m, "friction", n, 1);
+    s.materials.resize(size_t(n));
+    for (size_t k = 0; k < size_t(n); ++k)
+      s.materials[k] = DemMaterial{names[k], rho[k], kn[k], kt[k], mu[k], e[k], fr[k] != 0};
+  }
+  {
+    const h5::Location p = g.open_group("pair_laws");
+    const auto a = read_rows<int32_t>(p, "material_a", -1, 1);
+    const int64_t n = int64_t(a.size());
+    const auto b = read_rows<int32_t>(p, "material_b", n, 1);
+    const auto kn = read_rows<double>(p, "kn", n, 1), kt = read_rows<double>(p, "kt", n, 1);
+    const auto mu = read_rows<double>(p, "mu", n, 1), e = read_rows<double>(p, "restitution", n, 1);
+    for (size_t k = 0; k < size_t(n); ++k) s.pair_laws.push_back(DemPairLaw{a[k], b[k], kn[k], kt[k], mu[k], e[k]});
+  }
+  {
+    const h5::Location gr = g.open_group("grains");
+    const auto mo = read_rows<int32_t>(gr, "morphology", -1, 1);
+    const int64_t n = int64_t(mo.size());
+    const auto x = read_rows<double>(gr, "position", n, 3), q = read_rows<double>(gr, "orientation", n, 4);
+    const auto v = read_rows<double>(gr, "velocity", n, 3), w = read_rows<double>(gr, "angular_velocity", n, 3);
+    const auto ma = read_rows<int32_t>(gr, "material", n, 1), sp = read_rows<int32_t>(gr, "specimen", n, 1);
+    const auto fl = read_rows<uint32_t>(gr, "flags", n, 1);
+    s.grains.resize(size_t(n));
+    for (size_t k = 0; k < size_t(n); ++k) {
+      DemGrain& d = s.grains[k];
+      d.position = row3(x, k);
+      d.orientation = {q[4 * k], q[4 * k + 1], q[4 * k + 2], q[4 * k + 3]};
+      d.velocity = row3(v, k);
+      d.angular_velocity = row3(w, k);
+      d.morphology = mo[k];
+      d.material = ma[k];
+      d.specimen = sp[k];
+      d.flags = fl[k];
+    }
+  }
+  {
+    const h5::Location wl = g.open_group("walls");
+    const auto sp = read_rows<int32_t>(wl, "specimen", -1, 1);
+    const int64_t n = int64_t(sp.size());
+    const auto p = read_rows<double>(wl, "point", n, 3), nr = read_rows<double>(wl, "normal", n, 3);
+    const auto v = read_rows<double>(wl, "velocity", n, 3);
+    const auto ma = read_rows<int32_t>(wl, "material", n, 1);
+    s.walls.resize(size_t(n));
+    for (size_t k = 0; k < size_t(n); ++k) s.walls[k] = DemWall{sp[k], row3(p, k), row3(nr, k), row3(v, k), ma[k]};
+  }
+  {
+    const h5::Location sp = g.open_group("specimens");
+    const auto damp = read_rows<double>(sp, "global_damping", -1, 1);
+    const auto gr = read_rows<double>(sp, "gravity", int64_t(damp.size()), 3);
+    s.specimens.resize(damp.size());
+    for (size_t k = 0; k < damp.size(); ++k) s.specimens[k] = DemSpecimen{row3(gr, k), damp[k]};
+  }
+  const h5::Location c = g.open_group("config");
+  DemConfig& k = s.config;
+  k.dt = attr_double(c, "dt");
+  k.dt_safety = attr_double(c, "dt_safety");
+  k.skin = attr_double(c, "skin");
+  k.symmetric_contacts = attr_int(c, "symmetric_contacts") != 0;
+  const int64_t interp = attr_int(c, "interpolation");
+  require(interp >= 0 && interp <= int64_t(ContactInterpolation::TrilinearSmoothGradient), "attribute ",
+          c.where(), "@interpolation: unknown value ", interp);
+  k.interpolation = static_cast<ContactInterpolation>(interp);
+  k.history_slots = static_cast<int>(attr_int(c, "history_slots"));
+  k.profile = attr_int(c, "profile") != 0;
+  k.check_interval = static_cast<int>(attr_int(c, "check_interval"));
+  k.max_step_fraction = attr_double(c, "max_step_fraction");
+  k.max_penetration_fraction = attr_double(c, "max_penetration_fraction");
+  return s;
+}
+
+}  // namespace
+
+void write_dem_checkpoint(const std::string& path, const DemEngineState& state,
+                          const std::vector<LevelSetGrain>& morphologies) {
+  validate_dem_state(state, "DEM checkpoint for '" + path + "'");
+  AtomicFile file(path);
+  {
+    const h5::Location root = h5::create_file(file.temp_path());
+    h5::write_schema(root, kDemCheckpointFormat, kDemCheckpointSchemaVersion);
+    write_setup(root, state.setup);
+    {
+      const h5::Location st = root.create_group("state");
+      st.write_attr("time", state.time);
+      st.write_attr("steps", state.steps);
+      st.write_attr("dt", state.dt);
+      st.write_attr("skin", state.skin);
+      st.write_attr("rebuilds", int64_t(state.rebuilds));
+    }
+    root.create_group("lists");
+    root.create_group("history");
+    Groups groups(root, true);
+    for_each_dem_state_array(state, [&](const char* group, const char* name, const auto& v, size_t cols) {
+      write_rows(groups.get(group), name, v, cols);
+    });
+    MorphologyLibrary lib;
+    lib.grains = morphologies;
+    lib.provenance = "embedded in a DEM checkpoint";
+    write_morphology_library(root.create_group("morphology"), lib);
+  }
+  file.commit();
+}
+
+DemCheckpoint read_dem_checkpoint(const std::string& path) {
+  const h5::Location root = h5::open_file(path);
+  h5::check_schema(root, kDemCheckpointFormat, kDemCheckpointSchemaVersion);
+  DemCheckpoint out;
+  DemEngineState& s = out.state;
+  s.setup = read_setup(root);
+  {
+    const h5::Location st = root.open_group("state");
+    s.time = attr_double(st, "time");
+    s.steps = attr_int(st, "steps");
+    s.dt = attr_double(st, "dt");
+    s.skin = attr_double(st, "skin");
+    s.rebuilds = static_cast<int>(attr_int(st, "rebuilds"));
+  }
+  Groups groups(root, false);
+  for_each_dem_state_array(s, [&](const char* group, const char* name, auto& v, size_t cols) {
+    using T = typename std::decay_t<decltype(v)>::value_type;
+    v = read_rows<T>(groups.get(group), name, -1, cols);
+  });
+  validate_dem_state(s, "DEM checkpoint '" + path + "'");
+  out.morphologies = read_morphology_library(root.open_group("morphology")).grains;
+  validate_dem_setup(s.setup, out.morphologies);
+  return out;
+}
+
+}  // namespace grainlab

@@ -1,0 +1,37 @@
+/// \file DemCheckpoint.hpp
+/// \brief DEM checkpoint file (HDF5, format "grainlab.dem_checkpoint", schema version 1;
+///        docs/formats/dem-checkpoint.md): the complete DemEngineState (setup, grain
+///        state, candidate lists, tangential histories, last pair results, clock) and the
+///        morphology library, so that a restarted run continues bit for bit.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "host/dem/DemEngineState.hpp"
+#include "host/morphology/LevelSetGrain.hpp"
+
+namespace grainlab {
+
+/// \brief "format" attribute of a DEM checkpoint.
+constexpr const char* kDemCheckpointFormat = "grainlab.dem_checkpoint";
+/// \brief The schema version this grainlab writes and reads.
+constexpr int kDemCheckpointSchemaVersion = 1;
+
+/// \brief Contents of a checkpoint.
+struct DemCheckpoint {
+  DemEngineState state;
+  std::vector<LevelSetGrain> morphologies;
+};
+
+/// \brief Write a checkpoint through AtomicFile (temporary name, then rename): a kill
+///        during the write leaves the previous file at `path` intact.
+void write_dem_checkpoint(const std::string& path, const DemEngineState& state,
+                          const std::vector<LevelSetGrain>& morphologies);
+
+/// \brief Read a checkpoint. A different format or schema version, a missing group or
+///        dataset, a wrong shape or inconsistent arrays: grainlab::Error naming the file
+///        and the key.
+DemCheckpoint read_dem_checkpoint(const std::string& path);
+
+}  // namespace grainlab

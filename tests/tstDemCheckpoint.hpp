@@ -1,0 +1,214 @@
+/// \file tstDemCheckpoint.hpp
+/// \brief DEM checkpoint / restart / clone: a run restarted from a mid-run checkpoint
+///        (written to HDF5 and read back) continues bit for bit like the uninterrupted
+///        run; checkpoints of another schema version, with a missing group or a wrong
+///        shape are refused naming the file and the key; a cloned specimen batch steps
+///        every copy bit for bit like the single specimen.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "host/dem/DemCheckpoint.hpp"
+#include "host/dem/DemEngine.hpp"
+#include "host/io/Hdf5.hpp"
+#include "support/DemPackingSupport.hpp"
+
+namespace {
+
+using namespace grainlab;
+
+/// Per-process scratch file (the OpenMP binaries run concurrently with 1 and 2 threads).
+std::string scratch(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("grainlab_ckpt_" + std::string(TEST_EXECSPACE::name()) + "_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+/// Whether runs on this backend are bitwise reproducible: host backends gather forces
+/// in a fixed order; GPU backends scatter them with atomics (summation order varies).
+constexpr bool kBitwise = !ForceAccumulationTraits<TEST_EXECSPACE>::use_atomics;
+
+/// Atomic-scatter backends: two runs of the same state differ by rounding only (each
+/// force sum ~1e-16 relative, amplified by the packing's contact dynamics over the ~60
+/// steps compared). Bounds: 1e-12 m on positions (1e-9 of the 1 mm grain size) and
+/// 1e-8 m/s on velocities (1e-7 of the 0.1 m/s initial speeds).
+void expect_close_to_rounding(const DemEngineState& a, const DemEngineState& b) {
+  EXPECT_LT(test::max_abs_difference(a.grains.position, b.grains.position), 1e-12);
+  EXPECT_LT(test::max_abs_difference(a.grains.velocity, b.grains.velocity), 1e-8);
+  EXPECT_LT(test::max_abs_difference(a.grains.orientation, b.grains.orientation), 1e-9);
+}
+
+/// The packing with a small skin (lists rebuilt every few steps) and the top wall
+/// moving down (wall-driven rebuilds and boundary work).
+DemSetup restart_setup() {
+  DemSetup s = test::dense_frictional_packing(21);
+  s.config.skin = 1e-6;
+  return s;
+}
+
+TEST(TEST_CATEGORY, dem_restart_from_checkpoint_continues_bitwise) {
+  const std::vector<LevelSetGrain> morph = {test::packing_ellipsoid()};
+  const int N = 60;
+  DemEngine<TEST_EXECSPACE> a(morph, restart_setup());
+  a.set_wall_velocity(5, {0.0, 0.0, -0.2});
+  a.run(N);
+  const DemEngineState mid = a.save_state();
+  const std::string path = scratch("restart.h5");
+  write_dem_checkpoint(path, mid, morph);
+  const DemCheckpoint ck = read_dem_checkpoint(path);
+  ASSERT_EQ(ck.morphologies.size(), 1u);
+  // The file round trip is lossless, array by array.
+  EXPECT_EQ(test::first_state_difference(mid, ck.state), "");
+  DemEngine<TEST_EXECSPACE> b(ck.morphologies, ck.state);
+  EXPECT_EQ(test::first_state_difference(mid, b.save_state()), "") << "restore must not alter any array";
+  a.run(N);
+  b.run(N);
+  ASSERT_GT(a.rebuilds(), mid.rebuilds + 5) << "the test needs list rebuilds after the checkpoint";
+  ASSERT_GT(a.energies()[0].friction, 0.0) << "the test needs sliding frictional contacts";
+  const DemEngineState ea = a.save_state(), eb = b.save_state();
+  EXPECT_GT(ea.pair_history.node.size(), 0u);
+  if (kBitwise) {
+    // Bitwise: positions, orientations, velocities, forces, tallies, lists, histories,
+    // results, walls, clock (fixed backend and thread count).
+    EXPECT_EQ(test::first_state_difference(ea, eb), "");
+    const auto ra = a.energies()[0], rb = b.energies()[0];
+    EXPECT_EQ(ra.balance(), rb.balance());
+    EXPECT_EQ(ra.residual, rb.residual);
+    const auto wa = a.wall_forces(), wb = b.wall_forces();
+    for (size_t w = 0; w < wa.size(); ++w)
+      for (int d = 0; d < 3; ++d) EXPECT_EQ(wa[w][d], wb[w][d]);
+  } else {
+    expect_close_to_rounding(ea, eb);
+  }
+  std::remove(path.c_str());
+}
+
+/// Open a checkpoint for writing with the raw HDF5 API (tests tamper with it).
+h5::Location open_rw(const std::string& path) {
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  EXPECT_GE(f, 0);
+  return h5::Location(h5::Handle(f), path, "/");
+}
+
+std::string read_error(const std::string& path) {
+  try {
+    read_dem_checkpoint(path);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TEST_CATEGORY, dem_checkpoint_of_other_schema_version_or_damaged_is_refused) {
+  const std::vector<LevelSetGrain> morph = {test::packing_ellipsoid()};
+  DemEngine<TEST_EXECSPACE> e(morph, restart_setup());
+  e.run(5);
+  const DemEngineState st = e.save_state();
+  const std::string path = scratch("version.h5");
+  // Another schema version.
+  write_dem_checkpoint(path, st, morph);
+  {
+    const h5::Location root = open_rw(path);
+    ASSERT_GE(H5Adelete(root.id(), "schema_version"), 0);
+    root.write_attr("schema_version", int64_t(kDemCheckpointSchemaVersion + 1));
+  }
+  std::string msg = read_error(path);
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("version"), std::string::npos) << msg;
+  // A missing group.
+  write_dem_checkpoint(path, st, morph);
+  {
+    const h5::Location root = open_rw(path);
+    ASSERT_GE(H5Ldelete(root.id(), "history", H5P_DEFAULT), 0);
+  }
+  msg = read_error(path);
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("history"), std::string::npos) << msg;
+  // A dataset of the wrong shape.
+  write_dem_checkpoint(path, st, morph);
+  {
+    const h5::Location root = open_rw(path);
+    const h5::Location g = root.open_group("state").open_group("grains");
+    ASSERT_GE(H5Ldelete(g.id(), "velocity", H5P_DEFAULT), 0);
+    g.write("velocity", std::vector<double>(2 * size_t(st.n_grains()), 0.0), {hsize_t(st.n_grains()), 2});
+  }
+  msg = read_error(path);
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("state/grains/velocity"), std::string::npos) << msg;
+  // A list whose CRS offsets do not match the pairs (consistency, not just shape).
+  write_dem_checkpoint(path, st, morph);
+  {
+    const h5::Location root = open_rw(path);
+    const h5::Location g = root.open_group("lists").open_group("pairs");
+    std::vector<int32_t> row = g.read<int32_t>("row_offset");
+    row.back() += 1;
+    ASSERT_GE(H5Ldelete(g.id(), "row_offset", H5P_DEFAULT), 0);
+    g.write("row_offset", row);
+  }
+  msg = read_error(path);
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("lists/pairs/row_offset"), std::string::npos) << msg;
+  std::remove(path.c_str());
+}
+
+/// Rows [r0, r0 + n) of a flat array with `cols` columns.
+template <class T>
+std::vector<T> rows(const std::vector<T>& v, size_t r0, size_t n, size_t cols) {
+  return std::vector<T>(v.begin() + r0 * cols, v.begin() + (r0 + n) * cols);
+}
+
+/// Copy c (grains [g0, g0 + n)) of a cloned batch equals the single run bit for bit.
+void expect_copy_bitwise(const DemEngineState& sb, const DemEngineState& s1, size_t g0, size_t n, int c) {
+  EXPECT_TRUE(test::same_bits(rows(sb.grains.position, g0, n, 3), s1.grains.position)) << "copy " << c;
+  EXPECT_TRUE(test::same_bits(rows(sb.grains.orientation, g0, n, 4), s1.grains.orientation)) << "copy " << c;
+  EXPECT_TRUE(test::same_bits(rows(sb.grains.velocity, g0, n, 3), s1.grains.velocity)) << "copy " << c;
+  EXPECT_TRUE(test::same_bits(rows(sb.grains.angular_velocity, g0, n, 3), s1.grains.angular_velocity)) << "copy " << c;
+  EXPECT_TRUE(test::same_bits(rows(sb.grains.force, g0, n, 3), s1.grains.force)) << "copy " << c;
+  EXPECT_TRUE(test::same_bits(rows(sb.grains.torque, g0, n, 3), s1.grains.torque)) << "copy " << c;
+  EXPECT_TRUE(test::same_bits(rows(sb.grains.dissipated_friction, g0, n, 1), s1.grains.dissipated_friction))
+      << "copy " << c;
+  EXPECT_TRUE(test::same_bits(rows(sb.grains.work_boundary, g0, n, 1), s1.grains.work_boundary)) << "copy " << c;
+}
+
+TEST(TEST_CATEGORY, dem_cloned_specimens_step_bitwise_like_the_original) {
+  const std::vector<LevelSetGrain> morph = {test::packing_ellipsoid()};
+  DemEngine<TEST_EXECSPACE> one(morph, restart_setup());
+  one.set_wall_velocity(5, {0.0, 0.0, -0.2});
+  one.run(30);  // a state with contacts, histories and moved walls
+  const int copies = 3, K = 30;
+  const DemEngineState batch_state = clone_specimen(one.save_state(), 0, copies);
+  DemEngine<TEST_EXECSPACE> batch(morph, batch_state);
+  ASSERT_EQ(batch.n_specimens(), copies);
+  ASSERT_EQ(batch.n_grains(), copies * one.n_grains());
+  ASSERT_EQ(batch.n_pairs(), copies * one.n_pairs());
+  const int rebuilds0 = one.rebuilds();
+  one.run(K);
+  batch.run(K);
+  ASSERT_GT(one.rebuilds(), rebuilds0) << "the test needs list rebuilds after cloning";
+  const DemEngineState s1 = one.save_state(), sb = batch.save_state();
+  const size_t n = size_t(one.n_grains());
+  for (int c = 0; c < copies; ++c) {
+    const size_t g0 = size_t(c) * n;
+    if (!kBitwise) {  // atomic force scatter: copies agree to rounding (see expect_close_to_rounding)
+      EXPECT_LT(test::max_abs_difference(rows(sb.grains.position, g0, n, 3), s1.grains.position), 1e-12);
+      EXPECT_LT(test::max_abs_difference(rows(sb.grains.velocity, g0, n, 3), s1.grains.velocity), 1e-8);
+    } else {
+      expect_copy_bitwise(sb, s1, g0, n, c);
+    }
+  }
+  const auto e1 = one.energies()[0];
+  const auto eb = batch.energies();
+  ASSERT_EQ(eb.size(), size_t(copies));
+  for (int c = 0; c < copies && kBitwise; ++c) {
+    EXPECT_EQ(eb[c].kinetic(), e1.kinetic()) << "copy " << c;
+    EXPECT_EQ(eb[c].elastic, e1.elastic) << "copy " << c;
+    EXPECT_EQ(eb[c].residual, e1.residual) << "copy " << c;
+  }
+  EXPECT_THROW(clone_specimen(s1, 1, 2), Error);  // no specimen 1
+}
+
+}  // namespace
