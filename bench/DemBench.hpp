@@ -15,11 +15,10 @@
 /// survives the cluster bounding-sphere test and is actually transformed.
 #pragma once
 
-#include <Kokkos_Core.hpp>
-#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <Kokkos_Core.hpp>
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -29,6 +28,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <iomanip>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <random>
 #include <sstream>
@@ -37,6 +37,7 @@
 
 #include "host/common/Error.hpp"
 #include "host/dem/DemEngine.hpp"
+#include "host/dem/LatticePacking.hpp"
 #include "host/morphology/SandGrain.hpp"
 
 namespace grainlab {
@@ -57,14 +58,16 @@ struct DemBenchOptions {
 
 /// \brief Throw grainlab::Error naming the first option out of range.
 inline void validate_dem_bench_options(const DemBenchOptions& o) {
-  require(!o.grains.empty() && !o.threads.empty(), "bench dem: --grains and --threads need at least one value");
+  require(!o.grains.empty() && !o.threads.empty(),
+          "bench dem: --grains and --threads need at least one value");
   for (int n : o.grains) require(n > 0, "bench dem: --grains must be positive (got ", n, ")");
   for (int t : o.threads) require(t > 0, "bench dem: --threads must be positive (got ", t, ")");
   require(o.nodes > 0, "bench dem: --nodes-per-grain must be positive (got ", o.nodes, ")");
   require(o.steps > 0, "bench dem: --steps must be positive (got ", o.steps, ")");
   require(o.morphologies > 0, "bench dem: --morphologies must be positive (got ", o.morphologies, ")");
   require(o.cells >= 4, "bench dem: --cells must be at least 4 (got ", o.cells, ")");
-  require(o.fraction > 0 && o.fraction < 1, "bench dem: --fraction must lie in (0, 1) (got ", o.fraction, ")");
+  require(o.fraction > 0 && o.fraction < 1, "bench dem: --fraction must lie in (0, 1) (got ", o.fraction,
+          ")");
   require(o.relax_steps >= 0, "bench dem: --relax-steps must not be negative (got ", o.relax_steps, ")");
 }
 
@@ -113,7 +116,8 @@ std::array<double, 6> node_work(const DemEngine<Exec>& e) {
     const MorphologyCull cb = m.cull(mb);
     const double reach = rb + hb.h;
     for (int c = m.cluster_offset(ma); c < m.cluster_offset(ma + 1); ++c) {
-      const Vec3 yc = Rrel * Vec3{m.cluster_center(c, 0), m.cluster_center(c, 1), m.cluster_center(c, 2)} + trel;
+      const Vec3 yc =
+          Rrel * Vec3{m.cluster_center(c, 0), m.cluster_center(c, 1), m.cluster_center(c, 2)} + trel;
       const double rc = reach + m.cluster_radius(c), rcl = m.cluster_radius(c);
       if (norm2(yc) > rc * rc) continue;
       const double ex = std::max(std::max(cb.box_lo[0] - yc.x, yc.x - cb.box_hi[0]), 0.0);
@@ -135,14 +139,6 @@ std::array<double, 6> node_work(const DemEngine<Exec>& e) {
     }
   }
   return w;
-}
-
-inline std::array<double, 4> random_quaternion(std::mt19937_64& rng) {
-  std::normal_distribution<double> nd(0.0, 1.0);
-  std::array<double, 4> q{nd(rng), nd(rng), nd(rng), nd(rng)};
-  const double qn = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  for (double& x : q) x /= qn;
-  return q;
 }
 
 // Dense packing: grains with random orientations on a cubic lattice at solid fraction
@@ -191,42 +187,20 @@ nlohmann::json run_dem_bench_case(const DemBenchOptions& o, int n_grains) {
   const auto morph = make_sand_population(pop, o.morphologies, o.seed, bo);
   const double build_s = seconds_since(t_build);
 
-  DemSetup s;
-  DemMaterial mat;  // thesis Table 3.1
-  mat.name = "sand";
-  mat.density = 2500.0;
-  mat.kn = 3.0e4;
-  mat.kt = 2.7e4;
-  mat.mu = 0.4;
-  mat.restitution = 0.6;
-  s.materials = {mat};
-  const int side = static_cast<int>(std::ceil(std::cbrt(double(n_grains))));
-  double v_mean = 0.0;
-  for (const auto& g : morph) v_mean += g.volume / morph.size();
-  const double a = std::cbrt(v_mean / o.fraction);
-  double rmax = 0.0;
-  for (const auto& g : morph) rmax = std::max(rmax, g.bounding_radius);
+  LatticePackingOptions lp;  // thesis Table 3.1 materials, gravity, six walls
+  lp.grains = n_grains;
+  lp.side = static_cast<int>(std::ceil(std::cbrt(double(n_grains))));  // the bench's own rows (as before)
+  lp.fraction = o.fraction;
+  lp.allow_overlap = true;  // a compressed start, relaxed below
+  lp.seed = o.seed;
+  lp.morphology_choice = LatticeMorphologyChoice::Cyclic;
+  DemSetup s = lattice_packing_setup(morph, lp);
+  // The initial velocities continue the orientation stream of the lattice (seed o.seed,
+  // one quaternion per grain), as before the lattice construction moved to
+  // host/dem/LatticePacking: same options, same packing, same results.
   std::mt19937_64 rng(o.seed);
+  for (int k = 0; k < n_grains; ++k) random_unit_quaternion(rng);
   std::normal_distribution<double> nd(0.0, 1.0);
-  for (int k = 0; k < n_grains; ++k) {
-    DemGrain g;
-    g.morphology = k % o.morphologies;
-    g.position = {a * (k % side), a * ((k / side) % side), a * (k / (side * side))};
-    g.orientation = random_quaternion(rng);
-    s.grains.push_back(g);
-  }
-  const int layers = (n_grains + side * side - 1) / (side * side);
-  const double m = 0.5 * a;  // walls half a spacing outside the outer lattice planes
-  const Vec3d lo{-m, -m, -m}, hi{a * (side - 1) + m, a * (side - 1) + m, a * (layers - 1) + m};
-  for (int d = 0; d < 3; ++d)
-    for (int sgn = 0; sgn < 2; ++sgn) {
-      DemWall w;
-      w.point = sgn ? hi : lo;
-      w.normal = {0, 0, 0};
-      w.normal[d] = sgn ? -1.0 : 1.0;
-      s.walls.push_back(w);
-    }
-  s.specimens[0].gravity = {0, 0, -9.81};
   const auto t_pack = std::chrono::steady_clock::now();
   relax<Exec>(morph, s, o.relax_steps);
   const double pack_s = seconds_since(t_pack);
@@ -311,9 +285,10 @@ inline std::string shell_quote(const std::string& s) {
 ///        bench dem`): --child --grains N --threads T --nodes-per-grain M ...
 inline std::string dem_bench_child_arguments(const DemBenchOptions& o, int n_grains, int threads) {
   std::ostringstream a;
-  a << std::setprecision(17) << "--child --grains " << n_grains << " --threads " << threads << " --nodes-per-grain "
-    << o.nodes << " --cells " << o.cells << " --morphologies " << o.morphologies << " --steps " << o.steps
-    << " --fraction " << o.fraction << " --relax-steps " << o.relax_steps << " --seed " << o.seed;
+  a << std::setprecision(17) << "--child --grains " << n_grains << " --threads " << threads
+    << " --nodes-per-grain " << o.nodes << " --cells " << o.cells << " --morphologies " << o.morphologies
+    << " --steps " << o.steps << " --fraction " << o.fraction << " --relax-steps " << o.relax_steps
+    << " --seed " << o.seed;
   return a.str();
 }
 
@@ -321,10 +296,12 @@ inline std::string dem_bench_child_arguments(const DemBenchOptions& o, int n_gra
 ///        thread count (threads come from OMP_NUM_THREADS set by the parent).
 template <class Exec = Kokkos::DefaultHostExecutionSpace>
 nlohmann::json run_dem_bench_child(const DemBenchOptions& o) {
-  require(o.grains.size() == 1 && o.threads.size() == 1, "bench dem: a child run takes one --grains and one --threads");
+  require(o.grains.size() == 1 && o.threads.size() == 1,
+          "bench dem: a child run takes one --grains and one --threads");
   const int have = Exec().concurrency();
-  require(have == o.threads[0], "bench dem: asked for ", o.threads[0], " threads but the ", backend_name<Exec>(),
-          " backend runs ", have, " (set OMP_NUM_THREADS, or use --threads ", have, ")");
+  require(have == o.threads[0], "bench dem: asked for ", o.threads[0], " threads but the ",
+          backend_name<Exec>(), " backend runs ", have, " (set OMP_NUM_THREADS, or use --threads ", have,
+          ")");
   return run_dem_bench_case<Exec>(o, o.grains[0]);
 }
 
@@ -337,8 +314,8 @@ inline nlohmann::json run_dem_bench_children(const DemBenchOptions& o, const std
   nlohmann::json all = nlohmann::json::array();
   for (int n : o.grains)
     for (int t : o.threads) {
-      const std::string cmd = "OMP_PROC_BIND=false OMP_NUM_THREADS=" + std::to_string(t) + " " + command_prefix +
-                              " " + dem_bench_child_arguments(o, n, t);
+      const std::string cmd = "OMP_PROC_BIND=false OMP_NUM_THREADS=" + std::to_string(t) + " " +
+                              command_prefix + " " + dem_bench_child_arguments(o, n, t);
       FILE* pipe = popen(cmd.c_str(), "r");
       require(pipe != nullptr, "bench dem: cannot start ", cmd);
       std::string out;
@@ -347,7 +324,8 @@ inline nlohmann::json run_dem_bench_children(const DemBenchOptions& o, const std
       const int status = pclose(pipe);
       const int rc = status == -1 ? -1 : WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
       const auto pos = out.rfind("\n{\"");  // the child's JSON is its last line
-      const auto start = pos == std::string::npos ? (out.rfind("{\"", 0) == 0 ? 0 : std::string::npos) : pos + 1;
+      const auto start =
+          pos == std::string::npos ? (out.rfind("{\"", 0) == 0 ? 0 : std::string::npos) : pos + 1;
       require(rc == 0 && start != std::string::npos, "bench dem: child run (grains ", n, ", threads ", t,
               ") failed (exit status ", rc, "): ", cmd, "\n", out);
       all.push_back(nlohmann::json::parse(out.substr(start)));
@@ -358,15 +336,16 @@ inline nlohmann::json run_dem_bench_children(const DemBenchOptions& o, const std
 /// \brief One line per case, for people (the JSON has everything).
 inline void print_dem_bench_table(std::ostream& os, const nlohmann::json& cases) {
   os << "bench dem: dense packings of sand-like grains, Hookean-Coulomb, timed steps after relaxation\n";
-  os << "  grains  nodes threads backend   grain-steps/s  (per CPU s)  node-checks/s  contacts/grain  device B/grain\n";
+  os << "  grains  nodes threads backend   grain-steps/s  (per CPU s)  node-checks/s  contacts/grain  device "
+        "B/grain\n";
   for (const auto& j : cases) {
-    os << std::setw(8) << j["grains"].get<int>() << std::setw(7) << j["nodes_per_grain"].get<int>() << std::setw(8)
-       << j["threads"].get<int>() << " " << std::left << std::setw(9) << j["backend"].get<std::string>() << std::right
-       << std::setw(14) << std::fixed << std::setprecision(0) << j["grain_steps_per_s"].get<double>()
-       << std::setw(13) << j["grain_steps_per_cpu_s"].get<double>() << std::setw(15) << std::scientific
-       << std::setprecision(3) << j["node_checks_per_s"].get<double>() << std::setw(16) << std::fixed
-       << std::setprecision(2) << j["contacts_per_grain"].get<double>() << std::setw(16) << std::setprecision(0)
-       << j["device_bytes_per_grain"].get<double>() << "\n";
+    os << std::setw(8) << j["grains"].get<int>() << std::setw(7) << j["nodes_per_grain"].get<int>()
+       << std::setw(8) << j["threads"].get<int>() << " " << std::left << std::setw(9)
+       << j["backend"].get<std::string>() << std::right << std::setw(14) << std::fixed << std::setprecision(0)
+       << j["grain_steps_per_s"].get<double>() << std::setw(13) << j["grain_steps_per_cpu_s"].get<double>()
+       << std::setw(15) << std::scientific << std::setprecision(3) << j["node_checks_per_s"].get<double>()
+       << std::setw(16) << std::fixed << std::setprecision(2) << j["contacts_per_grain"].get<double>()
+       << std::setw(16) << std::setprecision(0) << j["device_bytes_per_grain"].get<double>() << "\n";
     os.unsetf(std::ios::floatfield);
   }
 }

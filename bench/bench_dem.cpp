@@ -8,7 +8,6 @@
 ///        (--nodes is accepted for --nodes-per-grain; --json is accepted and ignored: the
 ///        output is always JSON)
 #include <Kokkos_Core.hpp>
-
 #include <cstdlib>
 #include <iostream>
 #include <sstream>
@@ -41,20 +40,32 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (arg == "--grains") o.grains = parse_list(value());
-    else if (arg == "--threads") o.threads = parse_list(value());
-    else if (arg == "--nodes-per-grain" || arg == "--nodes") o.nodes = std::atoi(value().c_str());
-    else if (arg == "--cells") o.cells = std::atof(value().c_str());
-    else if (arg == "--morphologies") o.morphologies = std::atoi(value().c_str());
-    else if (arg == "--steps") o.steps = std::atoi(value().c_str());
-    else if (arg == "--fraction") o.fraction = std::atof(value().c_str());
-    else if (arg == "--relax-steps") o.relax_steps = std::atoi(value().c_str());
-    else if (arg == "--seed") o.seed = std::strtoull(value().c_str(), nullptr, 10);
-    else if (arg == "--child") child = true;
+    if (arg == "--grains")
+      o.grains = parse_list(value());
+    else if (arg == "--threads")
+      o.threads = parse_list(value());
+    else if (arg == "--nodes-per-grain" || arg == "--nodes")
+      o.nodes = std::atoi(value().c_str());
+    else if (arg == "--cells")
+      o.cells = std::atof(value().c_str());
+    else if (arg == "--morphologies")
+      o.morphologies = std::atoi(value().c_str());
+    else if (arg == "--steps")
+      o.steps = std::atoi(value().c_str());
+    else if (arg == "--fraction")
+      o.fraction = std::atof(value().c_str());
+    else if (arg == "--relax-steps")
+      o.relax_steps = std::atoi(value().c_str());
+    else if (arg == "--seed")
+      o.seed = std::strtoull(value().c_str(), nullptr, 10);
+    else if (arg == "--child")
+      child = true;
     else if (arg == "--json") {
     } else {
-      std::cerr << "usage: bench_dem [--grains 1000,10000] [--threads 1,2] [--nodes-per-grain 500] [--cells 30]\n"
-                   "                 [--morphologies 32] [--steps 20] [--fraction 0.6] [--relax-steps 300] [--seed 1]\n";
+      std::cerr
+          << "usage: bench_dem [--grains 1000,10000] [--threads 1,2] [--nodes-per-grain 500] [--cells 30]\n"
+             "                 [--morphologies 32] [--steps 20] [--fraction 0.6] [--relax-steps 300] [--seed "
+             "1]\n";
       return 2;
     }
   }

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace grainlab {
 namespace dd {
@@ -20,6 +21,15 @@ struct DdBenchOptions {
   std::string index = "flat";
   int max_iterations = 500;
   uint64_t seed = 1;
+  /// Modes run one after the other on the same data (comma separated; empty: `index`
+  /// alone): an index spec (queries warm-started from the previous ids), or
+  /// "tracker[-SPEC]" (ClosestPointTracker over index SPEC, default hnsw; exact
+  /// refresh on exact kinds, warm refresh otherwise). Indices are built once per spec.
+  std::string compare;
+  int64_t tracker_list = 16;      ///< K of the tracker modes
+  int64_t exact_sample = 0;       ///< material points compared with exact search per iteration (0: all)
+  int64_t validate_sample = 100;  ///< final queries of exact kinds checked against FAISS flat (0: off;
+                                  ///< skipped above 2e7 data points, where flat is too slow)
 };
 
 /// \brief Measured figures (times in milliseconds).
@@ -28,20 +38,34 @@ struct DdBenchResult {
   int64_t material_points = 0;
   int dims = 0;
   std::string index;
+  std::string mode;  ///< the --compare entry (index spec or tracker-SPEC)
   int iterations = 0;
   bool converged = false;
-  double ms_per_iteration = 0;    ///< solve + search
-  double search_ms = 0;           ///< per iteration
-  double solve_ms = 0;            ///< per iteration
-  double exact_search_ms = 0;     ///< per iteration, exact search of the same queries (baseline)
+  double ms_per_iteration = 0;      ///< solve + search
+  double search_ms = 0;             ///< per iteration
+  double solve_ms = 0;              ///< per iteration
+  double exact_search_ms = 0;       ///< per iteration, exact search of the same queries (baseline)
   double agreement_with_exact = 0;  ///< fraction of assignments as close as the exact nearest point
   double index_build_ms = 0;
-  double setup_ms = 0;            ///< assembly + factorization
-  double rms_stress_error = 0;    ///< RMS_W* against the FEM reference
+  double setup_ms = 0;          ///< assembly + factorization
+  double rms_stress_error = 0;  ///< RMS_W* against the FEM reference
+  double data_ms = 0;           ///< generating the data points
+  double peak_rss_mb = 0;       ///< process peak resident set size after this mode (getrusage)
+  std::string loadavg;          ///< /proc/loadavg when the mode finished (the machine is shared)
+  int64_t exact_compared = 0;   ///< assignments compared with exact search (all iterations)
+  std::vector<double> iteration_search_ms;
+  std::vector<int64_t> iteration_changed;
+  std::vector<double> iteration_certified;  ///< tracker modes: fraction certified per iteration
+  int64_t flat_validated = 0;               ///< final queries checked against FAISS flat (exact kinds)
+  double flat_agreement = -1;               ///< fraction of them with the flat nearest distance (-1: not run)
 };
 
-/// \brief Run the benchmark.
+/// \brief Run the benchmark with options.index only (options.compare ignored).
 DdBenchResult run_dd_benchmark(const DdBenchOptions& options);
+
+/// \brief Run every mode of options.compare (or options.index when empty) on the same
+///        mesh and data; one result per mode, in order.
+std::vector<DdBenchResult> run_dd_benchmark_compare(const DdBenchOptions& options);
 
 /// \brief JSON object with the result fields (pretty-printed when indent >= 0).
 std::string dd_bench_json(const DdBenchResult& r, int indent = 2);

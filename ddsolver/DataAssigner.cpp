@@ -36,17 +36,23 @@ DataAssigner::DataAssigner(const DataPoints& data, const Metric& metric, const H
 }
 
 DataAssigner::DataAssigner(const DataPoints& data, const Metric& metric, const HistorySpec& history,
-                           StateCoordinates state, std::unique_ptr<search::ClosestPointIndex> index, bool warm_start)
-    : data_(data), history_(history), space_(metric, history, data, state), index_(std::move(index)), warm_(warm_start) {
+                           StateCoordinates state, std::unique_ptr<search::ClosestPointIndex> index,
+                           bool warm_start)
+    : data_(data),
+      history_(history),
+      space_(metric, history, data, state),
+      index_(std::move(index)),
+      warm_(warm_start) {
   require(index_ != nullptr, "internal: null index");
-  require(index_->dims() == space_.dims(), "closest-point index '", index_->name(), "' has dimension ", index_->dims(),
-          ", the phase space (", space_.describe(), ") needs ", space_.dims());
+  require(index_->dims() == space_.dims(), "closest-point index '", index_->name(), "' has dimension ",
+          index_->dims(), ", the phase space (", space_.describe(), ") needs ", space_.dims());
   require(index_->size() == data.n, "closest-point index '", index_->name(), "' holds ", index_->size(),
           " points, the material data set has ", data.n, " (index built from another data set?)");
 }
 
 std::vector<float> DataAssigner::make_queries(const std::vector<Vec6>& eps, const std::vector<Vec6>& sig,
-                                              const std::vector<HistoryState>& hist, std::vector<double>& qd) const {
+                                              const std::vector<HistoryState>& hist,
+                                              std::vector<double>& qd) const {
   const int64_t nq = static_cast<int64_t>(eps.size());
   const int d = space_.dims();
   require(sig.size() == eps.size() && hist.size() == eps.size(), "internal: query arrays of different sizes");
@@ -56,11 +62,12 @@ std::vector<float> DataAssigner::make_queries(const std::vector<Vec6>& eps, cons
   for (int64_t e = 0; e < nq; ++e) {
     space_.query(eps[static_cast<size_t>(e)], sig[static_cast<size_t>(e)], hist[static_cast<size_t>(e)],
                  &qd[static_cast<size_t>(e * d)]);
-    for (int c = 0; c < d; ++c) qf[static_cast<size_t>(e * d + c)] = static_cast<float>(qd[static_cast<size_t>(e * d + c)]);
+    for (int c = 0; c < d; ++c)
+      qf[static_cast<size_t>(e * d + c)] = static_cast<float>(qd[static_cast<size_t>(e * d + c)]);
   }
   for (int64_t i = 0; i < nq * d; ++i)
-    require(std::isfinite(qd[static_cast<size_t>(i)]), "data-driven solver: local state of material point ", i / d,
-            " is not finite (diverged?)");
+    require(std::isfinite(qd[static_cast<size_t>(i)]), "data-driven solver: local state of material point ",
+            i / d, " is not finite (diverged?)");
   return qf;
 }
 
@@ -80,8 +87,8 @@ int64_t DataAssigner::assign(const std::vector<Vec6>& eps, const std::vector<Vec
                              std::vector<double>& sq_distance, AssignmentStats* stats) {
   const auto t0 = std::chrono::steady_clock::now();
   const int64_t nq = static_cast<int64_t>(eps.size());
-  require(static_cast<int64_t>(assignment.size()) == nq, "internal: assignment array of size ", assignment.size(),
-          " for ", nq, " material points");
+  require(static_cast<int64_t>(assignment.size()) == nq, "internal: assignment array of size ",
+          assignment.size(), " for ", nq, " material points");
   std::vector<double> qd;
   const std::vector<float> qf = make_queries(eps, sig, hist, qd);
   search::KnnResult r;
@@ -91,6 +98,10 @@ int64_t DataAssigner::assign(const std::vector<Vec6>& eps, const std::vector<Vec
     if (restricted()) {
       r = index_->query_admissible(qf.data(), nq, 1, admissible_fn(hist), warm_ ? assignment.data() : nullptr,
                                    &st.restricted);
+    } else if (use_tracker_) {
+      if (!tracker_ || tracker_->queries() != nq)
+        tracker_ = std::make_unique<search::ClosestPointTracker>(*index_, nq, tracker_options_);
+      r = tracker_->assign(qf.data(), &tracker_stats_);
     } else if (warm_) {
       r = index_->query_warm(qf.data(), nq, 1, assignment.data());
     } else {
@@ -124,12 +135,23 @@ int64_t DataAssigner::assign(const std::vector<Vec6>& eps, const std::vector<Vec
     }
   }
   for (int64_t e = 0; e < nq; ++e)
-    require(assignment[static_cast<size_t>(e)] >= 0, "data-driven solver: no admissible data point for material point ",
-            e, " (empty or fully inadmissible data set)");
+    require(assignment[static_cast<size_t>(e)] >= 0,
+            "data-driven solver: no admissible data point for material point ", e,
+            " (empty or fully inadmissible data set)");
   st.changed = changed;
   st.search_ms = ms_since(t0);
   if (stats) *stats = st;
   return changed;
+}
+
+void DataAssigner::set_tracker(bool enabled, const search::TrackerOptions& options) {
+  require(options.k == 1,
+          "data-driven solver: the tracker assigns one data point per material point (k = 1), got k = ",
+          options.k);
+  use_tracker_ = enabled;
+  tracker_options_ = options;
+  tracker_.reset();
+  tracker_stats_ = search::TrackerStats();
 }
 
 std::vector<int64_t> DataAssigner::assign_exact(const std::vector<Vec6>& eps, const std::vector<Vec6>& sig,

@@ -11,6 +11,7 @@
 #include "ddsolver/DataPoints.hpp"
 #include "ddsolver/PhaseSpace.hpp"
 #include "search/ClosestPointIndex.hpp"
+#include "search/ClosestPointTracker.hpp"
 
 namespace grainlab {
 namespace dd {
@@ -18,8 +19,8 @@ namespace dd {
 /// \brief Counters and timing of one batched assignment.
 struct AssignmentStats {
   int64_t queries = 0;
-  int64_t changed = 0;        ///< material points whose data point changed
-  double search_ms = 0;       ///< building the queries, the index query and the update
+  int64_t changed = 0;                 ///< material points whose data point changed
+  double search_ms = 0;                ///< building the queries, the index query and the update
   search::RestrictedStats restricted;  ///< energy mode: how the restricted queries were completed
 };
 
@@ -27,12 +28,13 @@ struct AssignmentStats {
 class DataAssigner {
  public:
   /// \brief Build an index of kind `index_spec` (search::make_index) over the data.
-  DataAssigner(const DataPoints& data, const Metric& metric, const HistorySpec& history, StateCoordinates state,
-               const std::string& index_spec, bool warm_start = true);
+  DataAssigner(const DataPoints& data, const Metric& metric, const HistorySpec& history,
+               StateCoordinates state, const std::string& index_spec, bool warm_start = true);
   /// \brief Use an index loaded from a file; throws if its size or dimension does not
   ///        match the data and phase space.
-  DataAssigner(const DataPoints& data, const Metric& metric, const HistorySpec& history, StateCoordinates state,
-               std::unique_ptr<search::ClosestPointIndex> index, bool warm_start = true);
+  DataAssigner(const DataPoints& data, const Metric& metric, const HistorySpec& history,
+               StateCoordinates state, std::unique_ptr<search::ClosestPointIndex> index,
+               bool warm_start = true);
 
   /// \brief Assign to each material point e the data point closest to the query
   ///        (eps[e], sig[e]) with history state hist[e]; in energy mode only data points
@@ -40,14 +42,23 @@ class DataAssigner {
   ///        current id (-1: none) and is kept when the new candidate is not strictly
   ///        closer (ties never flip). sq_distance[e] receives the squared search distance
   ///        (double) to the assigned point. Returns the number of changed assignments.
-  int64_t assign(const std::vector<Vec6>& eps, const std::vector<Vec6>& sig, const std::vector<HistoryState>& hist,
-                 std::vector<int64_t>& assignment, std::vector<double>& sq_distance, AssignmentStats* stats = nullptr);
+  int64_t assign(const std::vector<Vec6>& eps, const std::vector<Vec6>& sig,
+                 const std::vector<HistoryState>& hist, std::vector<int64_t>& assignment,
+                 std::vector<double>& sq_distance, AssignmentStats* stats = nullptr);
 
   /// \brief Exact nearest data point of the same queries (query_exact), for measuring
   ///        the agreement of approximate indices. In energy mode the restricted query is
   ///        used, which is exact only on exact indices.
   std::vector<int64_t> assign_exact(const std::vector<Vec6>& eps, const std::vector<Vec6>& sig,
                                     const std::vector<HistoryState>& hist, std::vector<double>& sq_distance);
+
+  /// \brief Answer unrestricted assignments through a search::ClosestPointTracker
+  ///        (certified warm start across iterations) with these options, or return to
+  ///        plain (warm) index queries when `enabled` is false. Each call starts with empty
+  ///        lists. Energy mode (restricted) always uses the index directly.
+  void set_tracker(bool enabled, const search::TrackerOptions& options = {});
+  /// \brief Counters of the last tracked assignment (zero when the tracker is off).
+  const search::TrackerStats& last_tracker_stats() const { return tracker_stats_; }
 
   const PhaseSpace& phase_space() const { return space_; }
   const search::ClosestPointIndex& index() const { return *index_; }
@@ -67,6 +78,10 @@ class DataAssigner {
   std::unique_ptr<search::ClosestPointIndex> index_;
   bool warm_;
   double build_ms_ = 0;
+  bool use_tracker_ = false;
+  search::TrackerOptions tracker_options_;
+  std::unique_ptr<search::ClosestPointTracker> tracker_;
+  search::TrackerStats tracker_stats_;
 };
 
 }  // namespace dd

@@ -65,8 +65,8 @@ struct ContactHistory {
     if (pairs > 0) Kokkos::deep_copy(total, Kokkos::subview(off, pairs));
     slots = total;
     count = Kokkos::View<int32_t*, MemorySpace>("grainlab::ContactHistory::count", pairs > 0 ? pairs : 0);
-    node = Kokkos::View<int32_t*, MemorySpace>(Kokkos::ViewAllocateWithoutInitializing("grainlab::ContactHistory::node"),
-                                               total);
+    node = Kokkos::View<int32_t*, MemorySpace>(
+        Kokkos::ViewAllocateWithoutInitializing("grainlab::ContactHistory::node"), total);
     shear = Kokkos::View<double* [3], Kokkos::LayoutRight, MemorySpace>(
         Kokkos::ViewAllocateWithoutInitializing("grainlab::ContactHistory::shear"), total);
   }
@@ -81,7 +81,8 @@ struct ContactHistory {
   int size() const { return pairs; }
   /// \brief Device bytes held.
   size_t bytes() const {
-    return sizeof(int64_t) * (pairs + 1) + sizeof(int32_t) * pairs + size_t(slots) * (sizeof(int32_t) + 3 * sizeof(double));
+    return sizeof(int64_t) * (pairs + 1) + sizeof(int32_t) * pairs +
+           size_t(slots) * (sizeof(int32_t) + 3 * sizeof(double));
   }
 };
 
@@ -98,10 +99,10 @@ struct PairResults {
   Vec3View point;          ///< mean contact point (world) [m]; undefined when node_count == 0
   Vec3View normal;         ///< unit mean normal acting on first (from second / wall towards first)
   Kokkos::View<int32_t*, MemorySpace> node_count;  ///< contacting nodes
-  ScalarView elastic_energy;      ///< stored in the pair's springs [J]
-  ScalarView friction_increment;  ///< slip dissipation during the last step [J]
-  ScalarView damping_increment;   ///< viscous dissipation during the last step [J]
-  ScalarView boundary_power;  ///< wall pairs: power of the wall on the grain, force . wall velocity [W]
+  ScalarView elastic_energy;                       ///< stored in the pair's springs [J]
+  ScalarView friction_increment;                   ///< slip dissipation during the last step [J]
+  ScalarView damping_increment;                    ///< viscous dissipation during the last step [J]
+  ScalarView boundary_power;   ///< wall pairs: power of the wall on the grain, force . wall velocity [W]
   ScalarView max_penetration;  ///< largest penetration depth of any contacting node [m] (0: no contact)
 
   PairResults() = default;
@@ -120,7 +121,8 @@ struct PairResults {
         max_penetration("grainlab::PairResults::max_penetration", n) {}
   /// \brief Device bytes per pair.
   static constexpr size_t bytes_per_pair(bool wall_pairs) {
-    return sizeof(double) * (5 * 3 + 4 + (wall_pairs ? 1 : 0)) + sizeof(int32_t) - (wall_pairs ? 3 * sizeof(double) : 0);
+    return sizeof(double) * (5 * 3 + 4 + (wall_pairs ? 1 : 0)) + sizeof(int32_t) -
+           (wall_pairs ? 3 * sizeof(double) : 0);
   }
 };
 

@@ -38,7 +38,9 @@ struct SpecimenEnergySums {
     return *this;
   }
   /// Kokkos 3.4 reductions join through volatile references.
-  KOKKOS_INLINE_FUNCTION void operator+=(const volatile SpecimenEnergySums& o) volatile { add_into(*this, o); }
+  KOKKOS_INLINE_FUNCTION void operator+=(const volatile SpecimenEnergySums& o) volatile {
+    add_into(*this, o);
+  }
   /// \brief a += o term by term (shared by the plain and the volatile join).
   template <class A, class B>
   KOKKOS_INLINE_FUNCTION static void add_into(A& a, const B& o) {

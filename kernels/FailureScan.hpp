@@ -17,9 +17,9 @@ namespace grainlab {
 ///        motion per step relative to the bounding radius, the largest penetration
 ///        relative to the pair's smaller bounding radius, with where they occur.
 struct FailureScanValue {
-  int nonfinite_grain;  ///< smallest index of a grain with a non-finite value; INT_MAX: none
-  double step_ratio;    ///< max over grains of max(|v| dt, |omega| r dt) / r
-  int step_grain;       ///< where step_ratio occurs (-1: none)
+  int nonfinite_grain;   ///< smallest index of a grain with a non-finite value; INT_MAX: none
+  double step_ratio;     ///< max over grains of max(|v| dt, |omega| r dt) / r
+  int step_grain;        ///< where step_ratio occurs (-1: none)
   double overlap_ratio;  ///< max over pairs of max penetration / smaller bounding radius
   int overlap_item;      ///< where: grain pair p, or n_pairs + wall pair q (-1: none)
 
@@ -107,7 +107,8 @@ struct FailureScan {
     FailureScanValue out;
     const int total = n_grains + n_pairs + n_wall_pairs;
     if (total == 0) return out;
-    Kokkos::parallel_reduce("grainlab::FailureScan::scan", Kokkos::RangePolicy<ExecSpace>(0, total), *this, out);
+    Kokkos::parallel_reduce("grainlab::FailureScan::scan", Kokkos::RangePolicy<ExecSpace>(0, total), *this,
+                            out);
     return out;
   }
 

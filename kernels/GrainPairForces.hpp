@@ -95,7 +95,8 @@ KOKKOS_INLINE_FUNCTION void store_shear(const History& h, int p, int id, const V
 
 /// \brief Force evaluation of all candidate grain pairs (functor of a TeamPolicy
 ///        parallel_reduce whose Max value is the largest history-slot shortfall).
-template <class ExecSpace, class Law, bool Symmetric, ContactInterpolation Interp = ContactInterpolation::Cubic>
+template <class ExecSpace, class Law, bool Symmetric,
+          ContactInterpolation Interp = ContactInterpolation::Cubic>
 struct GrainPairForces {
   using memory_space = typename ExecSpace::memory_space;
   static_assert(Kokkos::SpaceAccessibility<ExecSpace, memory_space>::accessible,
@@ -131,7 +132,8 @@ struct GrainPairForces {
     team.team_barrier();
     const Vec3 xi{grains.position(i, 0), grains.position(i, 1), grains.position(i, 2)};
     const Vec3 xj{grains.position(j, 0), grains.position(j, 1), grains.position(j, 2)};
-    const double ri = morph.bounding_radius(grains.morphology(i)), rj = morph.bounding_radius(grains.morphology(j));
+    const double ri = morph.bounding_radius(grains.morphology(i)),
+                 rj = morph.bounding_radius(grains.morphology(j));
     const typename Law::Params prm = law_table(grains.material(i) * n_materials + grains.material(j));
     PairContactSums sums;
     if (norm2(xi - xj) < (ri + rj) * (ri + rj)) {
@@ -153,12 +155,14 @@ struct GrainPairForces {
   }
 
   /// \brief Nodes of a against the level set of b, accumulated into sums (on `first`).
-  KOKKOS_INLINE_FUNCTION void direction(const member_type& team, int p, int a, int b, int id_base, double weight,
-                                        bool a_is_first, const typename Law::Params& prm,
+  KOKKOS_INLINE_FUNCTION void direction(const member_type& team, int p, int a, int b, int id_base,
+                                        double weight, bool a_is_first, const typename Law::Params& prm,
                                         PairContactSums& sums) const {
     const int ma = grains.morphology(a), mb = grains.morphology(b);
-    const Quat qa{grains.orientation(a, 0), grains.orientation(a, 1), grains.orientation(a, 2), grains.orientation(a, 3)};
-    const Quat qb{grains.orientation(b, 0), grains.orientation(b, 1), grains.orientation(b, 2), grains.orientation(b, 3)};
+    const Quat qa{grains.orientation(a, 0), grains.orientation(a, 1), grains.orientation(a, 2),
+                  grains.orientation(a, 3)};
+    const Quat qb{grains.orientation(b, 0), grains.orientation(b, 1), grains.orientation(b, 2),
+                  grains.orientation(b, 3)};
     const Mat3 Ra = rotation_matrix(qa), Rb = rotation_matrix(qb);
     const Mat3 Rrel = transpose_times(Rb, Ra);
     const Vec3 xa{grains.position(a, 0), grains.position(a, 1), grains.position(a, 2)};
@@ -167,8 +171,10 @@ struct GrainPairForces {
     const Vec3 trel = transpose_times(Rb, dab);
     const Vec3 va{grains.velocity(a, 0), grains.velocity(a, 1), grains.velocity(a, 2)};
     const Vec3 vb{grains.velocity(b, 0), grains.velocity(b, 1), grains.velocity(b, 2)};
-    const Vec3 wa{grains.angular_velocity(a, 0), grains.angular_velocity(a, 1), grains.angular_velocity(a, 2)};
-    const Vec3 wb{grains.angular_velocity(b, 0), grains.angular_velocity(b, 1), grains.angular_velocity(b, 2)};
+    const Vec3 wa{grains.angular_velocity(a, 0), grains.angular_velocity(a, 1),
+                  grains.angular_velocity(a, 2)};
+    const Vec3 wb{grains.angular_velocity(b, 0), grains.angular_velocity(b, 1),
+                  grains.angular_velocity(b, 2)};
     const LevelSetHeader hb = morph.grid(mb);
     const MorphologyCull cb = morph.cull(mb);
     const double reach = morph.bounding_radius(mb) + hb.h;

@@ -57,8 +57,9 @@ struct HistoryRemap {
                                                   const ContactHistory<memory_space>& old_hist,
                                                   const PairList<memory_space>& new_list,
                                                   const Capacity& capacity) {
-    const IntView old_index = match_rows("grainlab::HistoryRemap::grain_pairs", new_list.count, new_list.first,
-                                         new_list.second, old_list.count, old_list.row_offset, old_list.second);
+    const IntView old_index =
+        match_rows("grainlab::HistoryRemap::grain_pairs", new_list.count, new_list.first, new_list.second,
+                   old_list.count, old_list.row_offset, old_list.second);
     return carry(new_list.count, old_hist, old_index, capacity);
   }
 
@@ -68,8 +69,9 @@ struct HistoryRemap {
                                                  const ContactHistory<memory_space>& old_hist,
                                                  const WallPairList<memory_space>& new_list,
                                                  const Capacity& capacity) {
-    const IntView old_index = match_rows("grainlab::HistoryRemap::wall_pairs", new_list.count, new_list.wall,
-                                         new_list.grain, old_list.count, old_list.wall_offset, old_list.grain);
+    const IntView old_index =
+        match_rows("grainlab::HistoryRemap::wall_pairs", new_list.count, new_list.wall, new_list.grain,
+                   old_list.count, old_list.wall_offset, old_list.grain);
     return carry(new_list.count, old_hist, old_index, capacity);
   }
 

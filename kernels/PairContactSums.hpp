@@ -21,14 +21,14 @@ struct PairContactSums {
   double damp_force[3];     ///< sum k (v.n) n, on first
   double damp_torque_first[3];
   double damp_torque_second[3];
-  double stiffness;         ///< sum of nodes' normal stiffness [N/m]
-  double damp_power;        ///< sum k (v.n)^2
-  double point[3];          ///< sum of contact points relative to first's centroid [m]
-  double normal[3];         ///< sum of unit normals acting on first
-  double elastic_energy;    ///< [J]
-  double friction;          ///< slip dissipation [J]
-  double max_depth;         ///< largest node penetration depth [m] (joined by max, not summed)
-  int count;                ///< contacting nodes
+  double stiffness;       ///< sum of nodes' normal stiffness [N/m]
+  double damp_power;      ///< sum k (v.n)^2
+  double point[3];        ///< sum of contact points relative to first's centroid [m]
+  double normal[3];       ///< sum of unit normals acting on first
+  double elastic_energy;  ///< [J]
+  double friction;        ///< slip dissipation [J]
+  double max_depth;       ///< largest node penetration depth [m] (joined by max, not summed)
+  int count;              ///< contacting nodes
 
   KOKKOS_INLINE_FUNCTION PairContactSums() { clear(); }
   KOKKOS_INLINE_FUNCTION void clear() {
@@ -52,8 +52,9 @@ struct PairContactSums {
   /// \param n unit normal on a; vn = v_rel . n; k weighted normal stiffness
   /// \param a_is_first whether the node grain is the pair's first grain
   /// \param depth penetration depth of the node [m] (enters max_depth)
-  KOKKOS_INLINE_FUNCTION void add_node(const Vec3& f, const Vec3& r_a, const Vec3& r_b, const Vec3& n, double vn,
-                                       double k, double energy, double slip, bool a_is_first, double depth) {
+  KOKKOS_INLINE_FUNCTION void add_node(const Vec3& f, const Vec3& r_a, const Vec3& r_b, const Vec3& n,
+                                       double vn, double k, double energy, double slip, bool a_is_first,
+                                       double depth) {
     const Vec3 ta = cross(r_a, f), tb = cross(r_b, -f);
     const double dv = k * vn;
     const Vec3 dta = dv * cross(r_a, n), dtb = (-dv) * cross(r_b, n);
@@ -65,7 +66,8 @@ struct PairContactSums {
     const Vec3& rf = a_is_first ? r_a : r_b;
     const double fv[3] = {f.x, f.y, f.z}, nv[3] = {n.x, n.y, n.z};
     const double tfv[3] = {tf.x, tf.y, tf.z}, tsv[3] = {ts.x, ts.y, ts.z};
-    const double dtfv[3] = {dtf.x, dtf.y, dtf.z}, dtsv[3] = {dts.x, dts.y, dts.z}, rfv[3] = {rf.x, rf.y, rf.z};
+    const double dtfv[3] = {dtf.x, dtf.y, dtf.z}, dtsv[3] = {dts.x, dts.y, dts.z},
+                 rfv[3] = {rf.x, rf.y, rf.z};
     for (int d = 0; d < 3; ++d) {
       force[d] += s * fv[d];
       torque_first[d] += tfv[d];

@@ -27,7 +27,8 @@ struct WallForces {
   ContactHistory<memory_space> history_in;
   ContactHistory<memory_space> history_out;
   PairResults<memory_space> results;
-  Kokkos::View<typename Law::Params*, memory_space> law_table;  ///< n_mat x n_mat (grain material, wall material)
+  Kokkos::View<typename Law::Params*, memory_space>
+      law_table;  ///< n_mat x n_mat (grain material, wall material)
   int n_materials;
   double dt;
 
@@ -54,11 +55,13 @@ struct WallForces {
     const typename Law::Params prm = law_table(grains.material(g) * n_materials + walls.material(w));
     PairContactSums sums;
     if (dist < morph.bounding_radius(mg)) {
-      const Quat q{grains.orientation(g, 0), grains.orientation(g, 1), grains.orientation(g, 2), grains.orientation(g, 3)};
+      const Quat q{grains.orientation(g, 0), grains.orientation(g, 1), grains.orientation(g, 2),
+                   grains.orientation(g, 3)};
       const Mat3 R = rotation_matrix(q);
       const Vec3 nb = transpose_times(R, wn);  // wall normal in the body frame
       const Vec3 v{grains.velocity(g, 0), grains.velocity(g, 1), grains.velocity(g, 2)};
-      const Vec3 om{grains.angular_velocity(g, 0), grains.angular_velocity(g, 1), grains.angular_velocity(g, 2)};
+      const Vec3 om{grains.angular_velocity(g, 0), grains.angular_velocity(g, 1),
+                    grains.angular_velocity(g, 2)};
       const int node0 = morph.node_offset(mg);
       const int c0 = morph.cluster_offset(mg), c1 = morph.cluster_offset(mg + 1);
       const int64_t hbase = history_in.offset(p);
@@ -101,8 +104,8 @@ struct WallForces {
     if (over > max_slots) max_slots = over;
   }
 
-  KOKKOS_INLINE_FUNCTION void finish(int p, int g, const Vec3& x, const Vec3& wv, const typename Law::Params& prm,
-                                     const PairContactSums& s) const {
+  KOKKOS_INLINE_FUNCTION void finish(int p, int g, const Vec3& x, const Vec3& wv,
+                                     const typename Law::Params& prm, const PairContactSums& s) const {
     const double F = Law::pair_damping_factor(prm, grains.mass(g), s.stiffness);
     double f[3], t[3];
     for (int d = 0; d < 3; ++d) {

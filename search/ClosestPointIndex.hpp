@@ -156,7 +156,9 @@ class ClosestPointIndex {
 ///        "hnsw[:M=32,efConstruction=40,efSearch=64,efWarm=16,reorder=1]" (FAISS
 ///        IndexHNSWFlat, warm start by a level-0 graph search from the previous id),
 ///        "ivf[:nlist=0,nprobe=16]" (FAISS IndexIVFFlat, nlist=0: 4 sqrt(n) at build),
-///        "bruteforce" (Kokkos, default execution space; exact reference).
+///        "bruteforce" (Kokkos, default execution space; exact reference),
+///        "kdtree[:leaf=32]" (exact k-d tree with per-node bounding boxes; warm start
+///        bounds the search by the previous id's distance).
 ///        Throws SearchError naming an unknown kind or parameter.
 std::unique_ptr<ClosestPointIndex> make_index(const std::string& spec, int dims);
 

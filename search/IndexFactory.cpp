@@ -14,8 +14,9 @@ std::unique_ptr<ClosestPointIndex> make_index(const std::string& spec_text, int 
   if (spec.kind == "hnsw") return detail::make_hnsw_index(spec, dims);
   if (spec.kind == "ivf") return detail::make_ivf_index(spec, dims);
   if (spec.kind == "bruteforce") return detail::make_bruteforce_index(spec, dims);
+  if (spec.kind == "kdtree") return detail::make_kdtree_index(spec, dims);
   fail("search index spec '", spec_text, "': unknown index kind '", spec.kind,
-       "' (known: flat, hnsw, ivf, bruteforce)");
+       "' (known: flat, hnsw, ivf, bruteforce, kdtree)");
 }
 
 SavedIndexInfo read_index_info(const std::string& path) {
@@ -23,7 +24,8 @@ SavedIndexInfo read_index_info(const std::string& path) {
   return detail::read_index_header(in.get(), path);
 }
 
-std::unique_ptr<ClosestPointIndex> load_index(const std::string& path, int expected_dims, SavedIndexInfo* info) {
+std::unique_ptr<ClosestPointIndex> load_index(const std::string& path, int expected_dims,
+                                              SavedIndexInfo* info) {
   detail::InputFile in(path);
   const SavedIndexInfo header = detail::read_index_header(in.get(), path);
   check(expected_dims <= 0 || header.dims == expected_dims, "search index file '", path, "': index has ",

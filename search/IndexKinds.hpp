@@ -20,6 +20,9 @@ std::unique_ptr<ClosestPointIndex> make_hnsw_index(const IndexSpec& spec, int di
 std::unique_ptr<ClosestPointIndex> make_ivf_index(const IndexSpec& spec, int dims);
 /// \brief "bruteforce": Kokkos exhaustive search on the default execution space.
 std::unique_ptr<ClosestPointIndex> make_bruteforce_index(const IndexSpec& spec, int dims);
+/// \brief "kdtree": exact k-d tree (median splits, float32 points in leaf order), warm
+///        start by the previous id's distance as the initial bound. Parameter: leaf.
+std::unique_ptr<ClosestPointIndex> make_kdtree_index(const IndexSpec& spec, int dims);
 
 }  // namespace detail
 }  // namespace search

@@ -99,6 +99,61 @@ add_test(NAME cli_bench_dem_json COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect
          $<TARGET_FILE:grainlab> bench dem --grains 200 --nodes-per-grain 100 --threads 1 --steps 5 --json)
 set_tests_properties(cli_bench_dem_json PROPERTIES LABELS cli PROCESSORS 1)
 
+# `grainlab dem`: grains generate -> dem pack -> info (text, JSON) -> continue -> clone
+# -> info of the batch, and bad input refused with a message naming the option or file.
+# Small: 8 grains of 100 nodes, 16 cells per diameter, 300 + 50 steps (a few s each).
+set(_dem ${CMAKE_CURRENT_BINARY_DIR}/cli_dem)
+add_test(NAME cli_dem_library COMMAND grainlab grains generate --kind sand --count 4 --seed 3
+         --cells-per-diameter 16 --nodes 100 -o ${_dem}_lib.h5)
+set_tests_properties(cli_dem_library PROPERTIES FIXTURES_SETUP cli_dem_lib LABELS cli ENVIRONMENT "OMP_NUM_THREADS=2")
+add_test(NAME cli_dem_pack COMMAND grainlab dem pack ${_dem}_lib.h5 --grains 8 --out ${_dem}_pack
+         --settle-steps 300 --checkpoint-every 150 --snapshot-every 150)
+set_tests_properties(cli_dem_pack PROPERTIES FIXTURES_REQUIRED cli_dem_lib FIXTURES_SETUP cli_dem_packed LABELS cli
+                     ENVIRONMENT "OMP_NUM_THREADS=2" PROCESSORS 2
+                     PASS_REGULAR_EXPRESSION
+                     "dem pack: 8 grains.*settled 300 steps.*kinetic / work of gravity.*weight.*checkpoint [^ ]*cli_dem_pack/checkpoint.h5.*series")
+add_test(NAME cli_dem_info COMMAND grainlab dem info ${_dem}_pack/checkpoint.h5)
+set_tests_properties(cli_dem_info PROPERTIES FIXTURES_REQUIRED cli_dem_packed LABELS cli
+                     PASS_REGULAR_EXPRESSION "grains: 8\n.*steps: 300\n.*walls: 6")
+add_test(NAME cli_dem_info_json COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_json_keys.sh
+         "file format schema_version grains walls specimens materials morphologies steps time dt skin"
+         $<TARGET_FILE:grainlab> dem info ${_dem}_pack/checkpoint.h5 --json)
+set_tests_properties(cli_dem_info_json PROPERTIES FIXTURES_REQUIRED cli_dem_packed LABELS cli)
+add_test(NAME cli_dem_continue COMMAND grainlab dem continue ${_dem}_pack/checkpoint.h5 --steps 50
+         --out ${_dem}_continued)
+set_tests_properties(cli_dem_continue PROPERTIES FIXTURES_REQUIRED cli_dem_packed LABELS cli
+                     ENVIRONMENT "OMP_NUM_THREADS=2" PROCESSORS 2
+                     PASS_REGULAR_EXPRESSION "50 steps to step 350 .*last: [^ ]*cli_dem_continued/checkpoint.h5")
+add_test(NAME cli_dem_clone COMMAND grainlab dem clone ${_dem}_pack/checkpoint.h5 --copies 3 -o ${_dem}_batch.h5)
+set_tests_properties(cli_dem_clone PROPERTIES FIXTURES_REQUIRED cli_dem_packed FIXTURES_SETUP cli_dem_cloned
+                     LABELS cli PASS_REGULAR_EXPRESSION "x 3 -> .*\\(24 grains\\)")
+add_test(NAME cli_dem_clone_info COMMAND grainlab dem info ${_dem}_batch.h5)
+set_tests_properties(cli_dem_clone_info PROPERTIES FIXTURES_REQUIRED cli_dem_cloned LABELS cli
+                     PASS_REGULAR_EXPRESSION "grains: 24\n.*specimens: 3\n")
+add_test(NAME cli_dem_pack_bad_grains COMMAND ${_fail} "--grains must be >= 1 \\(got 0\\)"
+         $<TARGET_FILE:grainlab> dem pack ${_dem}_lib.h5 --grains 0 --out ${_dem}_bad)
+add_test(NAME cli_dem_pack_missing_library COMMAND ${_fail} "library '.*no-such-library.h5' does not exist"
+         $<TARGET_FILE:grainlab> dem pack ${_dem}_no-such-library.h5 --grains 8 --out ${_dem}_bad)
+add_test(NAME cli_dem_pack_too_dense COMMAND ${_fail} "--fraction 0.9 is too dense"
+         $<TARGET_FILE:grainlab> dem pack ${_dem}_lib.h5 --grains 8 --fraction 0.9 --out ${_dem}_bad)
+add_test(NAME cli_dem_continue_not_checkpoint COMMAND ${_fail} "cli_dem_lib.h5' is not a DEM checkpoint"
+         $<TARGET_FILE:grainlab> dem continue ${_dem}_lib.h5 --steps 5 --out ${_dem}_bad)
+set_tests_properties(cli_dem_pack_bad_grains cli_dem_pack_too_dense cli_dem_continue_not_checkpoint PROPERTIES
+                     FIXTURES_REQUIRED cli_dem_lib)
+set_tests_properties(cli_dem_pack_bad_grains cli_dem_pack_missing_library cli_dem_pack_too_dense
+                     cli_dem_continue_not_checkpoint PROPERTIES LABELS cli)
+
+# A checkpoint survives SIGKILL at any moment of a run that checkpoints every step.
+add_test(NAME cli_dem_kill_during_checkpoint COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_during_checkpoint.sh
+         $<TARGET_FILE:grainlab> ${_dem}_pack/checkpoint.h5 ${_dem}_killed)
+set_tests_properties(cli_dem_kill_during_checkpoint PROPERTIES FIXTURES_REQUIRED cli_dem_packed LABELS cli
+                     ENVIRONMENT "OMP_NUM_THREADS=1" PASS_REGULAR_EXPRESSION "survived 6 kills")
+
+# Search-module errors are bad input (exit 1, "error:"), not internal errors.
+add_test(NAME cli_dd_index_info_not_an_index COMMAND ${_fail} "grainlab: error: .*not a grainlab search index"
+         $<TARGET_FILE:grainlab> dd index info ${_dem}_lib.h5)
+set_tests_properties(cli_dd_index_info_not_an_index PROPERTIES FIXTURES_REQUIRED cli_dem_lib LABELS cli)
+
 # Install + find_package(grainlab) from a separate project.
 add_test(NAME install_find_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(install_find_package PROPERTIES LABELS install

@@ -56,8 +56,8 @@ TEST(SearchSpec, parses_kind_and_parameters) {
 }
 
 TEST(SearchSpec, errors_name_the_kind_or_parameter) {
-  expect_error([] { search::make_index("kdtree", 3); },
-               "unknown index kind 'kdtree' (known: flat, hnsw, ivf, bruteforce)");
+  expect_error([] { search::make_index("annoy", 3); },
+               "unknown index kind 'annoy' (known: flat, hnsw, ivf, bruteforce, kdtree)");
   expect_error([] { search::make_index("hnsw:ef=3", 3); },
                "unknown parameter 'ef' for index 'hnsw' (known: M, efConstruction");
   expect_error([] { search::make_index("flat:nprobe=3", 3); },

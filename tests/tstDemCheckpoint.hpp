@@ -166,12 +166,14 @@ void expect_copy_bitwise(const DemEngineState& sb, const DemEngineState& s1, siz
   EXPECT_TRUE(test::same_bits(rows(sb.grains.position, g0, n, 3), s1.grains.position)) << "copy " << c;
   EXPECT_TRUE(test::same_bits(rows(sb.grains.orientation, g0, n, 4), s1.grains.orientation)) << "copy " << c;
   EXPECT_TRUE(test::same_bits(rows(sb.grains.velocity, g0, n, 3), s1.grains.velocity)) << "copy " << c;
-  EXPECT_TRUE(test::same_bits(rows(sb.grains.angular_velocity, g0, n, 3), s1.grains.angular_velocity)) << "copy " << c;
+  EXPECT_TRUE(test::same_bits(rows(sb.grains.angular_velocity, g0, n, 3), s1.grains.angular_velocity))
+      << "copy " << c;
   EXPECT_TRUE(test::same_bits(rows(sb.grains.force, g0, n, 3), s1.grains.force)) << "copy " << c;
   EXPECT_TRUE(test::same_bits(rows(sb.grains.torque, g0, n, 3), s1.grains.torque)) << "copy " << c;
   EXPECT_TRUE(test::same_bits(rows(sb.grains.dissipated_friction, g0, n, 1), s1.grains.dissipated_friction))
       << "copy " << c;
-  EXPECT_TRUE(test::same_bits(rows(sb.grains.work_boundary, g0, n, 1), s1.grains.work_boundary)) << "copy " << c;
+  EXPECT_TRUE(test::same_bits(rows(sb.grains.work_boundary, g0, n, 1), s1.grains.work_boundary))
+      << "copy " << c;
 }
 
 TEST(TEST_CATEGORY, dem_cloned_specimens_step_bitwise_like_the_original) {

@@ -14,6 +14,7 @@
 #include "host/morphology/GrainBuilder.hpp"
 #include "host/morphology/GridInterp.hpp"
 #include "kernels/LevelSetCubic.hpp"
+#include "support/DemPackingSupport.hpp"
 #include "support/DemTestSupport.hpp"
 
 namespace {
@@ -172,48 +173,6 @@ TEST(TEST_CATEGORY, dem_broad_phase_matches_brute_force) {
   EXPECT_EQ(col(n), pl.count);
 }
 
-// A frictional, damped packing of 3 x 3 x 2 ellipsoids in a box (used by several tests).
-DemSetup frictional_packing(uint64_t seed) {
-  DemSetup s;
-  s.materials = {test::material(2650.0, 1.0e4, 0.8e4, 0.5, 0.5)};
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const double semi[3] = {1.2e-3, 1.0e-3, 0.8e-3};
-  for (int k = 0; k < 2; ++k)
-    for (int j = 0; j < 3; ++j)
-      for (int i = 0; i < 3; ++i) {
-        DemGrain g;
-        const int idx[3] = {i, j, k};
-        for (int d = 0; d < 3; ++d) g.position[d] = idx[d] * (2.0 * semi[d] - 5e-6);
-        g.orientation = test::axis_angle({0.6, 0.0, 0.8}, 0.05 * u(rng));
-        g.velocity = {0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng)};
-        g.angular_velocity = {100 * u(rng), 100 * u(rng), 100 * u(rng)};
-        s.grains.push_back(g);
-      }
-  const int n[3] = {3, 3, 2};
-  for (int d = 0; d < 3; ++d) {
-    DemWall lo, hi;
-    lo.normal = {0, 0, 0};
-    hi.normal = {0, 0, 0};
-    lo.normal[d] = 1.0;
-    hi.normal[d] = -1.0;
-    lo.point[d] = -semi[d] + 2e-6;
-    hi.point[d] = (n[d] - 1) * (2.0 * semi[d] - 5e-6) + semi[d] - 2e-6;
-    s.walls.push_back(lo);
-    s.walls.push_back(hi);
-  }
-  s.specimens[0].gravity = {0, 0, -9.81};
-  s.config.dt_safety = 0.02;
-  return s;
-}
-
-LevelSetGrain small_ellipsoid() {
-  BuildOptions opt;
-  opt.cells_per_diameter = 20;
-  opt.nodes = 200;
-  return make_ellipsoid(1.2e-3, 1.0e-3, 0.8e-3, opt);
-}
-
 bool same_state(const DemHostGrains& a, const DemHostGrains& b, int first, int count, int b_first) {
   for (int g = 0; g < count; ++g)
     for (int d = 0; d < 3; ++d) {
@@ -225,8 +184,8 @@ bool same_state(const DemHostGrains& a, const DemHostGrains& b, int first, int c
 }
 
 TEST(TEST_CATEGORY, dem_rebuilds_carry_history_exactly_and_runs_are_reproducible) {
-  const LevelSetGrain ell = small_ellipsoid();
-  const DemSetup s = frictional_packing(11);
+  const LevelSetGrain ell = test::packing_ellipsoid();
+  const DemSetup s = test::dense_frictional_packing(11);
   DemSetup tight = s;
   tight.config.skin = 1e-12;  // rebuild after every step in which anything moved
   DemEngine<TEST_EXECSPACE> a({ell}, s), b({ell}, s), c({ell}, tight);
@@ -249,14 +208,14 @@ TEST(TEST_CATEGORY, dem_rebuilds_carry_history_exactly_and_runs_are_reproducible
 }
 
 TEST(TEST_CATEGORY, dem_specimens_of_a_batch_do_not_interact) {
-  const LevelSetGrain ell = small_ellipsoid();
-  const DemSetup one = frictional_packing(11);
+  const LevelSetGrain ell = test::packing_ellipsoid();
+  const DemSetup one = test::dense_frictional_packing(11);
   // Batch: the same packing twice at the same place (specimen 1 with other velocities
   // and gravity), plus an empty specimen in between.
   DemSetup batch = one;
   batch.specimens = {one.specimens[0], DemSpecimen{}, DemSpecimen{}};
   batch.specimens[2].gravity = {0, 0, 9.81};
-  const DemSetup other = frictional_packing(12);
+  const DemSetup other = test::dense_frictional_packing(12);
   for (DemGrain g : other.grains) {
     g.specimen = 2;
     batch.grains.push_back(g);

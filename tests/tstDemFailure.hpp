@@ -22,7 +22,8 @@ using namespace grainlab;
 
 std::string scratch_dir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() /
-                   ("grainlab_fail_" + std::string(TEST_EXECSPACE::name()) + "_" + std::to_string(getpid())) / name;
+                   ("grainlab_fail_" + std::string(TEST_EXECSPACE::name()) + "_" + std::to_string(getpid())) /
+                   name;
   std::filesystem::remove_all(dir);
   return dir.string();
 }

@@ -6,8 +6,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <cctype>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -33,8 +33,8 @@ using namespace grainlab;
 #define GRAINLAB_SNAPSHOT_STR(x) GRAINLAB_SNAPSHOT_STR2(x)
 
 std::string snapshot_dir() {
-  const std::string d = ::testing::TempDir() + "grainlab_snapshot_" + GRAINLAB_SNAPSHOT_STR(TEST_CATEGORY) + "_" +
-                        std::to_string(::getpid());
+  const std::string d = ::testing::TempDir() + "grainlab_snapshot_" + GRAINLAB_SNAPSHOT_STR(TEST_CATEGORY) +
+                        "_" + std::to_string(::getpid());
   std::filesystem::create_directories(d);
   return d;
 }
@@ -68,7 +68,8 @@ std::vector<XmlElement> parse_xml(const std::string& s) {
       const size_t j = s.find('<', i);
       const std::string txt = s.substr(i, j == std::string::npos ? std::string::npos : j - i);
       if (stack.empty()) {
-        if (txt.find_first_not_of(" \t\r\n") != std::string::npos) throw Error("text outside the root element");
+        if (txt.find_first_not_of(" \t\r\n") != std::string::npos)
+          throw Error("text outside the root element");
       } else {
         all[stack.back()].text += txt;
       }
@@ -283,7 +284,8 @@ TEST(TEST_CATEGORY, dem_snapshot_hdf5_matches_engine_and_independent_geometry) {
   const h5::Location cg = root.open_group("contacts");
   EXPECT_EQ(cg.read<int32_t>("first"), std::vector<int32_t>(c.first.begin(), c.first.end()));
   EXPECT_EQ(cg.read<int32_t>("second"), std::vector<int32_t>(c.second.begin(), c.second.end()));
-  const auto cf = read_vec3(cg, "force", nc), cn = read_vec3(cg, "normal", nc), cp = read_vec3(cg, "point", nc);
+  const auto cf = read_vec3(cg, "force", nc), cn = read_vec3(cg, "normal", nc),
+             cp = read_vec3(cg, "point", nc);
   const auto ft = read_vec3(cg, "tangential_force", nc), br = read_vec3(cg, "branch", nc);
   const auto b1 = read_vec3(cg, "branch_first", nc), b2 = read_vec3(cg, "branch_second", nc);
   const auto fn = cg.read<double>("normal_force");
@@ -368,7 +370,7 @@ TEST(TEST_CATEGORY, dem_snapshot_options_and_series_index) {
   // Each snapshot's Time is the engine time it was taken at.
   for (size_t s = 0; s < series.size(); ++s) {
     const auto el = parse_xml(slurp(series[s].second));
-    ASSERT_EQ(el[3].name, "Time");  // Xdmf, Domain, Grid, Time
+    ASSERT_EQ(el[3].name, "Time");                                  // Xdmf, Domain, Grid, Time
     EXPECT_EQ(std::stod(el[3].attr.at("Value")), series[s].first);  // printed with 17 digits: exact
   }
   // Refused: decreasing times, missing snapshots, snapshots in another directory.
@@ -380,11 +382,20 @@ TEST(TEST_CATEGORY, dem_snapshot_options_and_series_index) {
       EXPECT_NE(std::string(ex.what()).find(needle), std::string::npos) << ex.what();
     }
   };
-  expect_error([&] { write_dem_series_index(index, {series[1], series[0]}); }, "must be finite and not decrease");
+  expect_error(
+      [&] {
+        write_dem_series_index(index, {series[1], series[0]});
+      },
+      "must be finite and not decrease");
   expect_error([&] { write_dem_series_index(index, {{0.0, dir + "/nope.xdmf"}}); }, "does not exist");
   std::filesystem::create_directories(dir + "/sub");
-  std::filesystem::copy_file(series[0].second, dir + "/sub/a.xdmf", std::filesystem::copy_options::overwrite_existing);
-  expect_error([&] { write_dem_series_index(index, {{0.0, dir + "/sub/a.xdmf"}}); }, "not in the index's directory");
+  std::filesystem::copy_file(series[0].second, dir + "/sub/a.xdmf",
+                             std::filesystem::copy_options::overwrite_existing);
+  expect_error(
+      [&] {
+        write_dem_series_index(index, {{0.0, dir + "/sub/a.xdmf"}});
+      },
+      "not in the index's directory");
   // No walls and no contacts: empty datasets in the HDF5 file, no grids for them in the XDMF.
   DemSnapshotData bare = dem_snapshot_data(e);
   bare.wall_point.clear();

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "bench/DemBench.hpp"
+#include "host/cli/BenchGroup.hpp"
 #include "host/cli/Run.hpp"
 #include "host/common/Error.hpp"
 
@@ -16,13 +17,7 @@ namespace grainlab {
 namespace cli {
 
 void add_bench_dem_command(CLI::App& app) {
-  CLI::App* bench = nullptr;
-  for (CLI::App* s : app.get_subcommands({}))
-    if (s->get_name() == "bench") bench = s;
-  if (bench == nullptr) {
-    bench = app.add_subcommand("bench", "Benchmarks (machine-readable figures with --json)");
-    bench->require_subcommand(1);
-  }
+  CLI::App* bench = bench_group(app);
   auto o = std::make_shared<bench::DemBenchOptions>();
   auto json = std::make_shared<bool>(false);
   auto child = std::make_shared<bool>(false);

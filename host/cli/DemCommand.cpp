@@ -1,22 +1,162 @@
 /// \file DemCommand.cpp
-/// \brief `grainlab dem continue | clone | info` on DEM checkpoints.
+/// \brief `grainlab dem pack` (first state from a morphology library) and `grainlab dem
+///        continue | clone | info` on DEM checkpoints.
 #include "host/cli/DemCommand.hpp"
 
-#include <nlohmann/json.hpp>
-
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "host/cli/Run.hpp"
 #include "host/common/Error.hpp"
 #include "host/dem/DemCheckpoint.hpp"
 #include "host/dem/DemEngine.hpp"
 #include "host/dem/DemRun.hpp"
+#include "host/dem/LatticePacking.hpp"
+#include "host/io/Hdf5.hpp"
+#include "host/morphology/MorphologyLibrary.hpp"
 
 namespace grainlab {
 namespace cli {
 namespace {
+
+// Refuse a file that is not a DEM checkpoint with a message that says so (before the
+// reader's schema check, whose message names the format keys only).
+void require_dem_checkpoint_file(const std::string& command, const std::string& path) {
+  const h5::Location root = h5::open_file(path);
+  const std::string format = root.has_attr("format") ? root.read_attr_string("format") : std::string();
+  require(format == kDemCheckpointFormat, "dem ", command, ": '", path, "' is not a DEM checkpoint (format '",
+          format.empty() ? std::string("none") : format, "', expected '", kDemCheckpointFormat, "')");
+}
+
+DemCheckpoint read_checkpoint_for(const std::string& command, const std::string& path) {
+  require_dem_checkpoint_file(command, path);
+  return read_dem_checkpoint(path);
+}
+
+// Run `engine` through run_dem and, when snapshots were written, index them as
+// <dir>/series.xdmf (snapshot times: the engine clock at step s, t0 + (s - s0) dt);
+// `series_path` is set to it ("" when none was written).
+template <class Engine>
+DemRunReport run_with_series(Engine& engine, const std::vector<LevelSetGrain>& morph, const DemRunOptions& o,
+                             bool initial_snapshot, std::string& series_path) {
+  series_path.clear();
+  ensure_directory(o.directory);
+  const int64_t s0 = engine.steps();
+  const double t0 = engine.time(), dt = engine.dt();
+  std::vector<std::pair<double, std::string>> series;
+  auto snapshot_xdmf = [&](int64_t s) {
+    return o.directory + "/snapshot_step" + std::to_string(s) + ".xdmf";
+  };
+  if (initial_snapshot && o.snapshot_every > 0) {
+    write_dem_snapshot(o.directory + "/snapshot_step" + std::to_string(s0), dem_snapshot_data(engine), morph);
+    series.emplace_back(t0, snapshot_xdmf(s0));
+  }
+  DemRunReport r = run_dem(engine, morph, o);
+  r.snapshots += static_cast<int>(series.size());
+  if (o.snapshot_every > 0) {
+    for (int64_t s = s0 + 1; s <= engine.steps(); ++s)
+      if (s % o.snapshot_every == 0) series.emplace_back(t0 + double(s - s0) * dt, snapshot_xdmf(s));
+    if (!series.empty()) {
+      series_path = o.directory + "/series.xdmf";
+      write_dem_series_index(series_path, series);
+    }
+  }
+  return r;
+}
+
+struct PackArgs {
+  std::string library, out;
+  int grains = 0;
+  double fraction = 0, gravity = 9.81, damping = 50.0, mu = 0.4;
+  uint64_t seed = 1;
+  int64_t settle_steps = 100000, checkpoint_every = 0, snapshot_every = 0;
+};
+
+void validate_pack_args(const PackArgs& a) {
+  require(a.grains >= 1, "dem pack: --grains must be >= 1 (got ", a.grains, ")");
+  require(std::isfinite(a.fraction) && a.fraction >= 0 && a.fraction < 1,
+          "dem pack: --fraction must lie in [0, 1) (0: densest lattice without overlaps; got ", a.fraction,
+          ")");
+  require(std::isfinite(a.gravity) && a.gravity >= 0, "dem pack: --gravity must be >= 0 m/s^2 (got ",
+          a.gravity, ")");
+  require(std::isfinite(a.damping) && a.damping >= 0, "dem pack: --damping must be >= 0 1/s (got ", a.damping,
+          ")");
+  require(std::isfinite(a.mu) && a.mu >= 0, "dem pack: --mu must be >= 0 (got ", a.mu, ")");
+  require(a.settle_steps >= 0, "dem pack: --settle-steps must be >= 0 (got ", a.settle_steps, ")");
+  require(a.checkpoint_every >= 0 && a.snapshot_every >= 0,
+          "dem pack: --checkpoint-every and --snapshot-every must be >= 0");
+  require(std::filesystem::is_regular_file(a.library), "dem pack: morphology library '", a.library,
+          "' does not exist (make one with `grainlab grains generate`)");
+}
+
+int run_pack(const PackArgs& a) {
+  validate_pack_args(a);
+  const MorphologyLibrary lib = read_morphology_library(a.library);
+  require(!lib.grains.empty(), "dem pack: morphology library '", a.library, "' holds no morphologies");
+  LatticePackingOptions lp;
+  lp.grains = a.grains;
+  lp.fraction = a.fraction;
+  lp.seed = a.seed;
+  lp.gravity = {0, 0, -a.gravity};
+  lp.global_damping = a.damping;
+  lp.mu = a.mu;
+  const LatticeGeometry geo = lattice_geometry(lib.grains, lp);
+  const DemSetup setup = lattice_packing_setup(lib.grains, lp);
+  DemEngine<> engine(lib.grains, setup);
+  DemRunOptions o;
+  o.steps = a.settle_steps;
+  o.directory = a.out;
+  o.checkpoint_every = a.checkpoint_every;
+  o.snapshot_every = a.snapshot_every;
+  DemRunReport r;
+  std::string series;
+  try {
+    r = run_with_series(engine, lib.grains, o, true, series);
+  } catch (const DemFailure& f) {
+    std::cerr << "grainlab: dem pack: " << f.what() << "\n"
+              << "grainlab: diagnostic snapshot " << a.out << "/failure_step" << f.step()
+              << ".h5; last good checkpoint " << dem_checkpoint_path(a.out) << " (if one was written)\n";
+    return 3;
+  }
+  if (a.settle_steps == 0) {  // no step taken: the checkpoint holds the lattice itself
+    ensure_directory(a.out);
+    r.last_checkpoint = write_rotating_dem_checkpoint(a.out, engine.save_state(), lib.grains);
+    ++r.checkpoints;
+  }
+  // Settling measures: kinetic energy over the work of gravity so far, and the force of
+  // the grains on the walls along gravity over their weight (1 at rest on the floor).
+  const DemEnergyReport e = engine.energies()[0];
+  double weight = 0;
+  for (const auto& g : setup.grains)
+    weight += setup.materials[g.material].density * lib.grains[g.morphology].volume;
+  weight *= a.gravity;
+  Vec3d wall_sum{0, 0, 0};
+  for (const auto& f : engine.wall_forces())
+    for (int c = 0; c < 3; ++c) wall_sum[c] += f[c];
+  std::cout << std::setprecision(6) << "dem pack: " << a.grains << " grains of " << lib.grains.size()
+            << " morphologies from " << a.library << " on a " << geo.side << "x" << geo.side << "x"
+            << geo.layers << " lattice (spacing " << geo.spacing << " m, solid fraction " << geo.fraction
+            << ")\n"
+            << "  settled " << r.steps_taken << " steps, simulated time " << engine.time() << " s (dt "
+            << engine.dt() << " s), gravity " << a.gravity << " m/s^2, damping " << a.damping << " 1/s, mu "
+            << a.mu << "\n"
+            << "  kinetic energy " << e.kinetic() << " J, kinetic / work of gravity "
+            << (e.work_body > 0 ? e.kinetic() / e.work_body : 0.0) << "\n"
+            << "  wall force (" << wall_sum[0] << ", " << wall_sum[1] << ", " << wall_sum[2] << ") N, weight "
+            << weight << " N, wall force along gravity / weight "
+            << (weight > 0 ? 0.0 - wall_sum[2] / weight : 0.0) << "\n"
+            << "  checkpoint " << r.last_checkpoint << ", " << r.checkpoints << " checkpoints, "
+            << r.snapshots << " snapshots" << (series.empty() ? std::string() : " (series " + series + ")")
+            << "\n";
+  return 0;
+}
 
 struct ContinueArgs {
   std::string checkpoint, out;
@@ -24,7 +164,7 @@ struct ContinueArgs {
 };
 
 int run_continue(const ContinueArgs& a) {
-  const DemCheckpoint c = read_dem_checkpoint(a.checkpoint);
+  const DemCheckpoint c = read_checkpoint_for("continue", a.checkpoint);
   DemEngine<> engine(c.morphologies, c.state);
   DemRunOptions o;
   o.steps = a.steps;
@@ -32,10 +172,12 @@ int run_continue(const ContinueArgs& a) {
   o.checkpoint_every = a.checkpoint_every;
   o.snapshot_every = a.snapshot_every;
   try {
-    const DemRunReport r = run_dem(engine, c.morphologies, o);
-    std::cout << "dem continue: " << r.steps_taken << " steps to step " << engine.steps() << " (t = " << engine.time()
-              << " s), " << r.checkpoints << " checkpoints (last: " << r.last_checkpoint << "), " << r.snapshots
-              << " snapshots\n";
+    std::string series;
+    const DemRunReport r = run_with_series(engine, c.morphologies, o, false, series);
+    std::cout << "dem continue: " << r.steps_taken << " steps to step " << engine.steps()
+              << " (t = " << engine.time() << " s), " << r.checkpoints
+              << " checkpoints (last: " << r.last_checkpoint << "), " << r.snapshots << " snapshots"
+              << (series.empty() ? std::string() : " (series " + series + ")") << "\n";
   } catch (const DemFailure& f) {
     std::cerr << "grainlab: dem continue: " << f.what() << "\n"
               << "grainlab: diagnostic snapshot " << a.out << "/failure_step" << f.step()
@@ -46,7 +188,7 @@ int run_continue(const ContinueArgs& a) {
 }
 
 int run_clone(const std::string& in, int copies, int specimen, const std::string& out) {
-  const DemCheckpoint c = read_dem_checkpoint(in);
+  const DemCheckpoint c = read_checkpoint_for("clone", in);
   const DemEngineState batch = clone_specimen(c.state, specimen, copies);
   write_dem_checkpoint(out, batch, c.morphologies);
   std::cout << "dem clone: specimen " << specimen << " of " << in << " x " << copies << " -> " << out << " ("
@@ -55,7 +197,7 @@ int run_clone(const std::string& in, int copies, int specimen, const std::string
 }
 
 int run_info(const std::string& path, bool json) {
-  const DemCheckpoint c = read_dem_checkpoint(path);
+  const DemCheckpoint c = read_checkpoint_for("info", path);
   const DemEngineState& s = c.state;
   nlohmann::json j;
   j["file"] = path;
@@ -85,15 +227,40 @@ int run_info(const std::string& path, bool json) {
 }  // namespace
 
 void add_dem_commands(CLI::App& app) {
-  auto* group = app.add_subcommand("dem", "LS-DEM runs from checkpoints: continue, clone, info");
+  auto* group = app.add_subcommand("dem", "LS-DEM runs: pack a first state, continue, clone, info");
   group->require_subcommand(1);
+
+  auto pa = std::make_shared<PackArgs>();
+  auto* pack =
+      group->add_subcommand("pack", "Lattice of grains from a morphology library, settled under gravity");
+  pack->add_option("library", pa->library, "Morphology library (.h5, from `grainlab grains generate`)")
+      ->required();
+  pack->add_option("--grains", pa->grains, "Number of grains (>= 1)")->required();
+  pack->add_option("--out", pa->out, "Output folder (checkpoint.h5, snapshots, series.xdmf)")->required();
+  pack->add_option("--fraction", pa->fraction,
+                   "Solid fraction of the initial lattice (0: densest without overlaps)")
+      ->capture_default_str();
+  pack->add_option("--seed", pa->seed, "Seed of the morphology choice and orientations")
+      ->capture_default_str();
+  pack->add_option("--gravity", pa->gravity, "Gravity along -z [m/s^2]")->capture_default_str();
+  pack->add_option("--settle-steps", pa->settle_steps, "Settling steps")->capture_default_str();
+  pack->add_option("--damping", pa->damping, "Global damping rate during settling [1/s]")
+      ->capture_default_str();
+  pack->add_option("--mu", pa->mu, "Coulomb friction coefficient")->capture_default_str();
+  pack->add_option("--checkpoint-every", pa->checkpoint_every,
+                   "Checkpoint every K steps (0: only at the end)");
+  pack->add_option("--snapshot-every", pa->snapshot_every, "Snapshot every M steps (0: none)");
+  pack->callback([pa] { run_in_kokkos([&] { return run_pack(*pa); }); });
 
   auto ca = std::make_shared<ContinueArgs>();
   auto* cont = group->add_subcommand("continue", "Continue a run from a checkpoint (bitwise restart)");
-  cont->add_option("checkpoint", ca->checkpoint, "DEM checkpoint (.h5)")->required()->check(CLI::ExistingFile);
+  cont->add_option("checkpoint", ca->checkpoint, "DEM checkpoint (.h5)")
+      ->required()
+      ->check(CLI::ExistingFile);
   cont->add_option("--steps", ca->steps, "Steps to take")->required()->check(CLI::NonNegativeNumber);
   cont->add_option("--out", ca->out, "Output folder (checkpoint.h5, snapshots)")->required();
-  cont->add_option("--checkpoint-every", ca->checkpoint_every, "Checkpoint every K steps (0: only at the end)")
+  cont->add_option("--checkpoint-every", ca->checkpoint_every,
+                   "Checkpoint every K steps (0: only at the end)")
       ->check(CLI::NonNegativeNumber);
   cont->add_option("--snapshot-every", ca->snapshot_every, "Snapshot every M steps (0: none)")
       ->check(CLI::NonNegativeNumber);

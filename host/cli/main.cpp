@@ -2,7 +2,6 @@
 /// \brief Entry point of the `grainlab` program: parses sub-commands, runs the
 ///        handler inside a Kokkos scope, turns grainlab::Error into exit code 1.
 #include <Kokkos_Core.hpp>
-
 #include <cstdio>
 #include <iostream>
 #include <string>

@@ -34,7 +34,8 @@ std::vector<T> read_rows(const h5::Location& loc, const std::string& name, int64
   if (!rank_ok || (rows >= 0 && int64_t(dims[0]) != rows)) {
     std::string got;
     for (size_t a = 0; a < dims.size(); ++a) got += cat(a ? ", " : "", dims[a]);
-    const std::string want = (rows >= 0 ? cat(rows) : std::string("any")) + (cols == 1 ? "" : cat(", ", cols));
+    const std::string want =
+        (rows >= 0 ? cat(rows) : std::string("any")) + (cols == 1 ? "" : cat(", ", cols));
     throw Error(cat("dataset ", loc.where(name), " has shape [", got, "], expected [", want, "]"));
   }
   return data;
@@ -60,29 +61,6 @@ class Groups {
   std::map<std::string, h5::Location> cache_;
 };
 
-void write_strings(const h5::Location& loc, const std::string& name, const std::vector<std::string>& strings) {
-  std::vector<uint8_t> chars;
-  std::vector<int64_t> offsets = {0};
-  for (const std::string& s : strings) {
-    chars.insert(chars.end(), s.begin(), s.end());
-    offsets.push_back(int64_t(chars.size()));
-  }
-  loc.write(name + "_chars", chars);
-  loc.write(name + "_offsets", offsets);
-}
-
-std::vector<std::string> read_strings(const h5::Location& loc, const std::string& name, int64_t n) {
-  const auto chars = read_rows<uint8_t>(loc, name + "_chars", -1, 1);
-  const auto off = read_rows<int64_t>(loc, name + "_offsets", n + 1, 1);
-  std::vector<std::string> out(static_cast<size_t>(n));
-  for (int64_t k = 0; k < n; ++k) {
-    require(off[k] >= 0 && off[k] <= off[k + 1] && off[k + 1] <= int64_t(chars.size()), "dataset ",
-            loc.where(name + "_offsets"), " is inconsistent at ", k);
-    out[k].assign(chars.begin() + off[k], chars.begin() + off[k + 1]);
-  }
-  return out;
-}
-
 std::vector<double> flat3(const std::vector<Vec3d>& v) {
   std::vector<double> o;
   for (const Vec3d& x : v) o.insert(o.end(), x.begin(), x.end());
@@ -107,7 +85,7 @@ void write_setup(const h5::Location& root, const DemSetup& s) {
       e.push_back(x.restitution);
       fr.push_back(x.friction ? 1 : 0);
     }
-    write_strings(m, "name", names);
+    h5::write_strings(m, "name", names);
     m.write("density", rho);
     m.write("kn", kn);
     m.write("kt", kt);
@@ -219,7 +197,7 @@ DemSetup read_setup(const h5::Location& root) {
     const h5::Location m = g.open_group("materials");
     const auto rho = read_rows<double>(m, "density", -1, 1);
     const int64_t n = int64_t(rho.size());
-    const auto names = read_strings(m, "name", n);
+    const auto names = h5::read_strings(m, "name", n);
     const auto kn = read_rows<double>(m, "kn", n, 1), kt = read_rows<double>(m, "kt", n, 1);
     const auto mu = read_rows<double>(m, "mu", n, 1), e = read_rows<double>(m, "restitution", n, 1);
     const auto fr = read_rows<uint8_t>(m, "friction", n, 1);
@@ -234,14 +212,16 @@ DemSetup read_setup(const h5::Location& root) {
     const auto b = read_rows<int32_t>(p, "material_b", n, 1);
     const auto kn = read_rows<double>(p, "kn", n, 1), kt = read_rows<double>(p, "kt", n, 1);
     const auto mu = read_rows<double>(p, "mu", n, 1), e = read_rows<double>(p, "restitution", n, 1);
-    for (size_t k = 0; k < size_t(n); ++k) s.pair_laws.push_back(DemPairLaw{a[k], b[k], kn[k], kt[k], mu[k], e[k]});
+    for (size_t k = 0; k < size_t(n); ++k)
+      s.pair_laws.push_back(DemPairLaw{a[k], b[k], kn[k], kt[k], mu[k], e[k]});
   }
   {
     const h5::Location gr = g.open_group("grains");
     const auto mo = read_rows<int32_t>(gr, "morphology", -1, 1);
     const int64_t n = int64_t(mo.size());
     const auto x = read_rows<double>(gr, "position", n, 3), q = read_rows<double>(gr, "orientation", n, 4);
-    const auto v = read_rows<double>(gr, "velocity", n, 3), w = read_rows<double>(gr, "angular_velocity", n, 3);
+    const auto v = read_rows<double>(gr, "velocity", n, 3),
+               w = read_rows<double>(gr, "angular_velocity", n, 3);
     const auto ma = read_rows<int32_t>(gr, "material", n, 1), sp = read_rows<int32_t>(gr, "specimen", n, 1);
     const auto fl = read_rows<uint32_t>(gr, "flags", n, 1);
     s.grains.resize(size_t(n));
@@ -265,7 +245,8 @@ DemSetup read_setup(const h5::Location& root) {
     const auto v = read_rows<double>(wl, "velocity", n, 3);
     const auto ma = read_rows<int32_t>(wl, "material", n, 1);
     s.walls.resize(size_t(n));
-    for (size_t k = 0; k < size_t(n); ++k) s.walls[k] = DemWall{sp[k], row3(p, k), row3(nr, k), row3(v, k), ma[k]};
+    for (size_t k = 0; k < size_t(n); ++k)
+      s.walls[k] = DemWall{sp[k], row3(p, k), row3(nr, k), row3(v, k), ma[k]};
   }
   {
     const h5::Location sp = g.open_group("specimens");

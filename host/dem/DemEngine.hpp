@@ -77,8 +77,7 @@ class DemEngine {
 
   /// \brief Validate `setup`, upload morphologies and state, build the candidate lists
   ///        and evaluate the initial forces.
-  DemEngine(const std::vector<LevelSetGrain>& morphologies, const DemSetup& setup)
-      : setup_(setup) {
+  DemEngine(const std::vector<LevelSetGrain>& morphologies, const DemSetup& setup) : setup_(setup) {
     validate_dem_setup(setup, morphologies);
     validate_failure_config(setup.config);
     morph_ = upload_morphologies<memory_space>(morphologies);
@@ -93,7 +92,8 @@ class DemEngine {
     skin_ = setup.config.skin;
     if (!(skin_ > 0.0)) {
       double rmin = 1e300;
-      for (const DemGrain& g : setup.grains) rmin = std::min(rmin, morphologies[g.morphology].bounding_radius);
+      for (const DemGrain& g : setup.grains)
+        rmin = std::min(rmin, morphologies[g.morphology].bounding_radius);
       skin_ = n_ > 0 ? 0.1 * rmin : 0.0;
     }
     hist_ = ContactHistory<memory_space>::empty();
@@ -101,8 +101,8 @@ class DemEngine {
     rebuild_lists();
     evaluate_forces(0.0);
     VerletNoSquish<ExecSpace>::second_half(grains_, loads_, pairs_, pres_, wpairs_, wres_, 0.0, false);
-    const auto e0 = EnergyTally<ExecSpace>::specimens(grains_, spec_off_d_, wall_spec_off_d_, pairs_, pres_, wpairs_,
-                                                      wres_);
+    const auto e0 = EnergyTally<ExecSpace>::specimens(grains_, spec_off_d_, wall_spec_off_d_, pairs_, pres_,
+                                                      wpairs_, wres_);
     initial_balance_.resize(e0.size());
     initial_scale_.resize(e0.size());
     initial_power_.resize(e0.size());
@@ -192,11 +192,13 @@ class DemEngine {
   ///        deeper than config.max_penetration_fraction x the pair's smaller radius.
   void check_failure() const {
     ProfilingRegion region("grainlab::DemEngine::check_failure");
-    FailureScan<ExecSpace> scan{grains_, radius_, pairs_, pres_, wpairs_, wres_, dt_, n_, pairs_.count, wpairs_.count};
+    FailureScan<ExecSpace> scan{grains_, radius_, pairs_, pres_,        wpairs_,
+                                wres_,   dt_,     n_,     pairs_.count, wpairs_.count};
     const FailureScanValue v = scan.run();
     const double step_bound = setup_.config.max_step_fraction;
     const double overlap_bound = setup_.config.max_penetration_fraction;
-    if (v.nonfinite_grain == INT_MAX && !(v.step_ratio > step_bound) && !(v.overlap_ratio > overlap_bound)) return;
+    if (v.nonfinite_grain == INT_MAX && !(v.step_ratio > step_bound) && !(v.overlap_ratio > overlap_bound))
+      return;
     throw_failure(v);
   }
 
@@ -241,9 +243,11 @@ class DemEngine {
   std::vector<DemEnergyReport> energies() const {
     auto e = EnergyTally<ExecSpace>::specimens(grains_, spec_off_d_, wall_spec_off_d_, pairs_, pres_, wpairs_,
                                                wres_);
-    for (size_t s = 0; s < e.size(); ++s) e[s].work_boundary -= 0.5 * dt_ * (e[s].boundary_power - initial_power_[s]);
+    for (size_t s = 0; s < e.size(); ++s)
+      e[s].work_boundary -= 0.5 * dt_ * (e[s].boundary_power - initial_power_[s]);
     std::vector<DemEnergyReport> out(e.size());
-    for (size_t s = 0; s < e.size(); ++s) out[s] = make_energy_report(e[s], initial_balance_[s], initial_scale_[s]);
+    for (size_t s = 0; s < e.size(); ++s)
+      out[s] = make_energy_report(e[s], initial_balance_[s], initial_scale_[s]);
     return out;
   }
 
@@ -257,13 +261,15 @@ class DemEngine {
 
   /// \brief Prescribe the velocity of wall w from now on [m/s].
   void set_wall_velocity(int w, const Vec3d& v) {
-    require(w >= 0 && w < n_walls(), "DemEngine::set_wall_velocity: wall ", w, " out of range (", n_walls(), ")");
+    require(w >= 0 && w < n_walls(), "DemEngine::set_wall_velocity: wall ", w, " out of range (", n_walls(),
+            ")");
     for (int d = 0; d < 3; ++d) wall_vel_h_(w, d) = v[d];
     Kokkos::deep_copy(walls_.velocity, wall_vel_h_);
   }
   /// \brief Move wall w to a point of its plane (takes effect at the next step) [m].
   void set_wall_position(int w, const Vec3d& p) {
-    require(w >= 0 && w < n_walls(), "DemEngine::set_wall_position: wall ", w, " out of range (", n_walls(), ")");
+    require(w >= 0 && w < n_walls(), "DemEngine::set_wall_position: wall ", w, " out of range (", n_walls(),
+            ")");
     for (int d = 0; d < 3; ++d) wall_point_h_(w, d) = p[d];
     Kokkos::deep_copy(walls_.point, wall_point_h_);
   }
@@ -329,11 +335,13 @@ class DemEngine {
     auto wc = wres_.node_count;
     int64_t a = 0, b = 0;
     if (pairs_.count > 0)
-      Kokkos::parallel_reduce("grainlab::DemEngine::count_pair_nodes", Kokkos::RangePolicy<ExecSpace>(0, pairs_.count),
-                              KOKKOS_LAMBDA(const int p, int64_t& s) { s += pc(p); }, a);
+      Kokkos::parallel_reduce(
+          "grainlab::DemEngine::count_pair_nodes", Kokkos::RangePolicy<ExecSpace>(0, pairs_.count),
+          KOKKOS_LAMBDA(const int p, int64_t& s) { s += pc(p); }, a);
     if (wpairs_.count > 0)
-      Kokkos::parallel_reduce("grainlab::DemEngine::count_wall_nodes", Kokkos::RangePolicy<ExecSpace>(0, wpairs_.count),
-                              KOKKOS_LAMBDA(const int p, int64_t& s) { s += wc(p); }, b);
+      Kokkos::parallel_reduce(
+          "grainlab::DemEngine::count_wall_nodes", Kokkos::RangePolicy<ExecSpace>(0, wpairs_.count),
+          KOKKOS_LAMBDA(const int p, int64_t& s) { s += wc(p); }, b);
     total = a + b;
     return total;
   }
@@ -372,13 +380,16 @@ class DemEngine {
 
   /// \brief Device bytes held by the engine (state, morphology, lists, history, results).
   size_t device_bytes() const {
-    size_t b = size_t(n_) * GrainState<memory_space>::bytes_per_grain() + 2 * sizeof(double) * n_;  // + radius, volume
+    size_t b = size_t(n_) * GrainState<memory_space>::bytes_per_grain() +
+               2 * sizeof(double) * n_;  // + radius, volume
     b += bytes(morph_.phi) + bytes(morph_.grid) + bytes(morph_.node) + bytes(morph_.node_offset) +
          bytes(morph_.cluster_center) + bytes(morph_.cluster_radius) + bytes(morph_.cluster_node_offset) +
-         bytes(morph_.cluster_offset) + bytes(morph_.volume) + bytes(morph_.inertia) + bytes(morph_.bounding_radius);
-    b += list_bytes(pairs_) + 2 * hist_.bytes() + size_t(pairs_.count) * PairResults<memory_space>::bytes_per_pair(false);
-    b += 4 * sizeof(int32_t) * wpairs_.count + 2 * sizeof(int32_t) * (n_walls() + n_ + 2) + 2 * whist_.bytes() +
-         size_t(wpairs_.count) * PairResults<memory_space>::bytes_per_pair(true);
+         bytes(morph_.cluster_offset) + bytes(morph_.volume) + bytes(morph_.inertia) +
+         bytes(morph_.bounding_radius);
+    b += list_bytes(pairs_) + 2 * hist_.bytes() +
+         size_t(pairs_.count) * PairResults<memory_space>::bytes_per_pair(false);
+    b += 4 * sizeof(int32_t) * wpairs_.count + 2 * sizeof(int32_t) * (n_walls() + n_ + 2) +
+         2 * whist_.bytes() + size_t(wpairs_.count) * PairResults<memory_space>::bytes_per_pair(true);
     b += bytes(morph_.cull) + bytes(morph_.coarse_min);
     return b;
   }
@@ -409,15 +420,16 @@ class DemEngine {
     return v.span() * sizeof(typename V::value_type);
   }
   static size_t list_bytes(const PairList<memory_space>& l) {
-    return bytes(l.first) + bytes(l.second) + bytes(l.nodes_from_second) + bytes(l.row_offset) + bytes(l.col_offset) +
-           bytes(l.col_pair) + bytes(l.order);
+    return bytes(l.first) + bytes(l.second) + bytes(l.nodes_from_second) + bytes(l.row_offset) +
+           bytes(l.col_offset) + bytes(l.col_pair) + bytes(l.order);
   }
 
   /// \brief Throw grainlab::Error naming the key when the failure-check settings are invalid.
   static void validate_failure_config(const DemConfig& c) {
     require(c.check_interval >= 0, "DEM setup: config.check_interval must be >= 0 (0: no checks), got ",
             c.check_interval);
-    require(c.max_step_fraction > 0.0, "DEM setup: config.max_step_fraction must be > 0, got ", c.max_step_fraction);
+    require(c.max_step_fraction > 0.0, "DEM setup: config.max_step_fraction must be > 0, got ",
+            c.max_step_fraction);
     require(c.max_penetration_fraction > 0.0, "DEM setup: config.max_penetration_fraction must be > 0, got ",
             c.max_penetration_fraction);
   }
@@ -552,9 +564,10 @@ class DemEngine {
       cause = DemFailureCause::Overlap;
       int a, b = -1;
       if (v.overlap_item < pairs_.count) {
-        auto first = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), Kokkos::subview(pairs_.first, v.overlap_item));
-        auto second =
-            Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), Kokkos::subview(pairs_.second, v.overlap_item));
+        auto first = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(),
+                                                         Kokkos::subview(pairs_.first, v.overlap_item));
+        auto second = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(),
+                                                          Kokkos::subview(pairs_.second, v.overlap_item));
         a = first();
         b = second();
       } else {
@@ -566,10 +579,12 @@ class DemEngine {
       if (b >= 0) add(b);
       n_bad = static_cast<int>(grains.size());
       what << "overlap beyond bound: a node of " << (b >= 0 ? "grain pair (" : "grain ") << a;
-      if (b >= 0) what << ", " << b << ")";
-      else what << " against a wall";
-      what << " penetrates " << v.overlap_ratio << " x the bounding radius (bound " << cfg.max_penetration_fraction
-           << ")";
+      if (b >= 0)
+        what << ", " << b << ")";
+      else
+        what << " against a wall";
+      what << " penetrates " << v.overlap_ratio << " x the bounding radius (bound "
+           << cfg.max_penetration_fraction << ")";
     }
     // Stability limit of the listed grains: sqrt(m / k_n) with their lightest mass and
     // the stiffest law of their materials.
@@ -585,7 +600,8 @@ class DemEngine {
     msg << "DEM run failed at step " << steps_ << " (t = " << time_ << " s): " << what.str() << "; grains";
     for (size_t k = 0; k < grains.size(); ++k)
       msg << (k ? ", " : " ") << grains[k].grain << " (specimen " << grains[k].specimen << ")";
-    if (n_bad > static_cast<int>(grains.size())) msg << " and " << (n_bad - static_cast<int>(grains.size())) << " more";
+    if (n_bad > static_cast<int>(grains.size()))
+      msg << " and " << (n_bad - static_cast<int>(grains.size())) << " more";
     msg << ". Probable cause: ";
     const double ratio = dt_ / limit;
     if (cause == DemFailureCause::Overlap)
@@ -593,7 +609,8 @@ class DemEngine {
     else
       msg << "time step too large (or stiffness too high for dt): ";
     msg << "time step " << dt_ << " s is " << ratio << "x the stability limit sqrt(m_min/k_n) = " << limit
-        << " s of these grains; pairs with many contacting nodes are stiffer still. Lower config.dt_safety (now "
+        << " s of these grains; pairs with many contacting nodes are stiffer still. Lower config.dt_safety "
+           "(now "
         << cfg.dt_safety << ") or config.dt";
     if (cause == DemFailureCause::Overlap) msg << ", or raise the materials' kn";
     msg << ".";
@@ -669,7 +686,8 @@ class DemEngine {
     }
     for (int s = 0; s < ns; ++s) wso[s + 1] += wso[s];
     spec_off_d_ = Kokkos::View<int32_t*, memory_space>("grainlab::DemEngine::specimen_offset", ns + 1);
-    wall_spec_off_d_ = Kokkos::View<int32_t*, memory_space>("grainlab::DemEngine::wall_specimen_offset", ns + 1);
+    wall_spec_off_d_ =
+        Kokkos::View<int32_t*, memory_space>("grainlab::DemEngine::wall_specimen_offset", ns + 1);
     auto so = Kokkos::create_mirror_view(spec_off_d_);
     auto wo = Kokkos::create_mirror_view(wall_spec_off_d_);
     for (int s = 0; s <= ns; ++s) {
@@ -745,8 +763,9 @@ class DemEngine {
   void rebuild_lists() {
     ProfilingRegion region("grainlab::DemEngine::rebuild_lists");
     auto np = BroadPhase<ExecSpace>::build_pairs(grains_.position, radius_, volume_, grains_.morphology,
-                                                  morph_.size(), spec_off_, skin_);
-    auto nwp = BroadPhase<ExecSpace>::build_wall_pairs(grains_.position, radius_, walls_, wall_spec_, spec_off_, skin_);
+                                                 morph_.size(), spec_off_, skin_);
+    auto nwp = BroadPhase<ExecSpace>::build_wall_pairs(grains_.position, radius_, walls_, wall_spec_,
+                                                       spec_off_, skin_);
     // History slots: none for frictionless material pairs, else max(minimum, 2 x carried).
     const int min_slots = setup_.config.history_slots;
     const int nm = n_mat_;
@@ -757,10 +776,10 @@ class DemEngine {
     auto ps = np.second;
     auto wg = nwp.grain;
     auto ww = nwp.wall;
-    hist_ = HistoryRemap<ExecSpace>::grain_pairs(pairs_, hist_, np,
-                                                 HistorySlots<memory_space>{lt, gmat, gmat, pf, ps, nm, min_slots});
-    whist_ = HistoryRemap<ExecSpace>::wall_pairs(wpairs_, whist_, nwp,
-                                                 HistorySlots<memory_space>{lt, gmat, wmat, wg, ww, nm, min_slots});
+    hist_ = HistoryRemap<ExecSpace>::grain_pairs(
+        pairs_, hist_, np, HistorySlots<memory_space>{lt, gmat, gmat, pf, ps, nm, min_slots});
+    whist_ = HistoryRemap<ExecSpace>::wall_pairs(
+        wpairs_, whist_, nwp, HistorySlots<memory_space>{lt, gmat, wmat, wg, ww, nm, min_slots});
     pairs_ = np;
     wpairs_ = nwp;
     hist_next_ = ContactHistory<memory_space>(hist_.offset);
@@ -775,18 +794,20 @@ class DemEngine {
 
   template <bool Symmetric, ContactInterpolation Interp>
   int launch_pairs(double dt_inc) {
-    GrainPairForces<ExecSpace, Law, Symmetric, Interp> k{grains_, morph_, pairs_, hist_, hist_next_, pres_,
-                                                 law_table_, n_mat_, dt_inc};
+    GrainPairForces<ExecSpace, Law, Symmetric, Interp> k{grains_, morph_,     pairs_, hist_, hist_next_,
+                                                         pres_,   law_table_, n_mat_, dt_inc};
     return k.launch();
   }
 
   template <bool Symmetric>
   int launch_pairs_for(double dt_inc) {
     switch (interp_) {
-      case ContactInterpolation::Trilinear: return launch_pairs<Symmetric, ContactInterpolation::Trilinear>(dt_inc);
+      case ContactInterpolation::Trilinear:
+        return launch_pairs<Symmetric, ContactInterpolation::Trilinear>(dt_inc);
       case ContactInterpolation::TrilinearSmoothGradient:
         return launch_pairs<Symmetric, ContactInterpolation::TrilinearSmoothGradient>(dt_inc);
-      default: return launch_pairs<Symmetric, ContactInterpolation::Cubic>(dt_inc);
+      default:
+        return launch_pairs<Symmetric, ContactInterpolation::Cubic>(dt_inc);
     }
   }
 
@@ -802,8 +823,8 @@ class DemEngine {
     }
     if (sw) times_.grain_pairs += sw->lap();
     for (;;) {
-      WallForces<ExecSpace, Law> k{grains_, morph_, walls_, wpairs_, whist_, whist_next_, wres_,
-                                   law_table_, n_mat_, dt_inc};
+      WallForces<ExecSpace, Law> k{grains_,     morph_, walls_,     wpairs_, whist_,
+                                   whist_next_, wres_,  law_table_, n_mat_,  dt_inc};
       const int need = k.launch();
       if (need <= 0) break;
       whist_ = HistoryRemap<ExecSpace>::widen(whist_, whist_next_.count);

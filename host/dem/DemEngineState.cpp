@@ -22,8 +22,8 @@ void check_offsets(const std::string& what, const char* key, const std::vector<i
 
 void check_ids(const std::string& what, const char* key, const std::vector<int32_t>& ids, int bound) {
   for (size_t k = 0; k < ids.size(); ++k)
-    require(ids[k] >= 0 && ids[k] < bound, what, ": '", key, "'[", k, "] = ", ids[k], " is out of range [0, ", bound,
-            ")");
+    require(ids[k] >= 0 && ids[k] < bound, what, ": '", key, "'[", k, "] = ", ids[k], " is out of range [0, ",
+            bound, ")");
 }
 
 void check_history(const std::string& what, const char* group, const DemHistoryArrays& h, size_t pairs) {
@@ -31,7 +31,8 @@ void check_history(const std::string& what, const char* group, const DemHistoryA
   check_size(what, (g + "/offset").c_str(), h.offset.size(), pairs + 1);
   check_size(what, (g + "/count").c_str(), h.count.size(), pairs);
   require(h.offset.front() == 0, what, ": '", g, "/offset' must start at 0");
-  for (size_t p = 0; p < pairs; ++p) require(h.offset[p] <= h.offset[p + 1], what, ": '", g, "/offset' decreases at ", p);
+  for (size_t p = 0; p < pairs; ++p)
+    require(h.offset[p] <= h.offset[p + 1], what, ": '", g, "/offset' decreases at ", p);
   check_size(what, (g + "/node").c_str(), h.node.size(), size_t(h.offset.back()));
   check_size(what, (g + "/shear").c_str(), h.shear.size(), 3 * size_t(h.offset.back()));
 }
@@ -39,7 +40,9 @@ void check_history(const std::string& what, const char* group, const DemHistoryA
 void check_results(const std::string& what, const char* group, const DemPairResultArrays& r, size_t pairs,
                    bool wall_pairs) {
   const std::string g(group);
-  auto s = [&](const char* key, size_t have, size_t want) { check_size(what, (g + "/" + key).c_str(), have, want); };
+  auto s = [&](const char* key, size_t have, size_t want) {
+    check_size(what, (g + "/" + key).c_str(), have, want);
+  };
   s("force", r.force.size(), 3 * pairs);
   s("torque_first", r.torque_first.size(), 3 * pairs);
   s("torque_second", r.torque_second.size(), wall_pairs ? 0 : 3 * pairs);
@@ -60,7 +63,8 @@ void append_rows(std::vector<T>& dst, const std::vector<T>& src, size_t r0, size
 }
 
 /// Rows [r0, r1) of every per-row array of a results block.
-void append_results(DemPairResultArrays& d, const DemPairResultArrays& s, size_t r0, size_t r1, bool wall_pairs) {
+void append_results(DemPairResultArrays& d, const DemPairResultArrays& s, size_t r0, size_t r1,
+                    bool wall_pairs) {
   append_rows(d.force, s.force, r0, r1, 3);
   append_rows(d.torque_first, s.torque_first, r0, r1, 3);
   if (!wall_pairs) append_rows(d.torque_second, s.torque_second, r0, r1, 3);
@@ -142,8 +146,8 @@ void validate_dem_state(const DemEngineState& s, const std::string& what) {
   check_results(what, "state/pair_results", s.pair_results, np, false);
   check_results(what, "state/wall_results", s.wall_results, nwp, true);
   require(s.dt > 0.0 && s.skin >= 0.0 && s.steps >= 0 && s.rebuilds >= 1, what,
-          ": clock/list bookkeeping invalid (dt=", s.dt, ", skin=", s.skin, ", steps=", s.steps, ", rebuilds=",
-          s.rebuilds, ")");
+          ": clock/list bookkeeping invalid (dt=", s.dt, ", skin=", s.skin, ", steps=", s.steps,
+          ", rebuilds=", s.rebuilds, ")");
 }
 
 DemEngineState clone_specimen(const DemEngineState& s, int specimen, int copies) {

@@ -15,8 +15,8 @@ namespace grainlab {
 /// \brief Per-grain arrays (n rows; 3 or 4 columns where noted), GrainState order.
 struct DemGrainArrays {
   std::vector<double> position, orientation, velocity, angular_velocity;  ///< n x 3 (orientation n x 4)
-  std::vector<double> force, torque;                                       ///< last evaluation, n x 3
-  std::vector<double> position_at_build;                                   ///< n x 3
+  std::vector<double> force, torque;                                      ///< last evaluation, n x 3
+  std::vector<double> position_at_build;                                  ///< n x 3
   std::vector<int32_t> morphology, material, specimen;
   std::vector<uint32_t> flags;
   std::vector<double> work_body, work_boundary, dissipated_friction, dissipated_contact_damping,
@@ -44,7 +44,8 @@ struct DemHistoryArrays {
 
 /// \brief PairResults of the last force evaluation of one list.
 struct DemPairResultArrays {
-  std::vector<double> force, torque_first, torque_second, point, normal;  ///< pairs x 3 (torque_second: grain pairs)
+  std::vector<double> force, torque_first, torque_second, point,
+      normal;  ///< pairs x 3 (torque_second: grain pairs)
   std::vector<int32_t> node_count;
   std::vector<double> elastic_energy, friction_increment, damping_increment, max_penetration;
   std::vector<double> boundary_power;  ///< wall pairs only
@@ -63,7 +64,7 @@ struct DemEngineState {
   DemHistoryArrays wall_history;
   DemPairResultArrays wall_results;
   std::vector<double> wall_point, wall_velocity, wall_point_at_build;  ///< n_walls x 3
-  std::vector<double> initial_balance, initial_scale, initial_power;  ///< per specimen
+  std::vector<double> initial_balance, initial_scale, initial_power;   ///< per specimen
   int rebuilds = 0;
   int64_t steps = 0;
   double time = 0, dt = 0, skin = 0;

@@ -22,9 +22,12 @@ enum class DemFailureCause {
 /// \brief Short name of a cause ("non-finite state", "runaway velocity", "overlap").
 inline const char* dem_failure_cause_name(DemFailureCause c) {
   switch (c) {
-    case DemFailureCause::NonFinite: return "non-finite state";
-    case DemFailureCause::Runaway: return "runaway velocity";
-    default: return "overlap beyond bound";
+    case DemFailureCause::NonFinite:
+      return "non-finite state";
+    case DemFailureCause::Runaway:
+      return "runaway velocity";
+    default:
+      return "overlap beyond bound";
   }
 }
 

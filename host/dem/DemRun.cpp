@@ -12,7 +12,9 @@ namespace grainlab {
 namespace fs = std::filesystem;
 
 std::string dem_checkpoint_path(const std::string& directory) { return directory + "/checkpoint.h5"; }
-std::string dem_previous_checkpoint_path(const std::string& directory) { return directory + "/checkpoint.prev.h5"; }
+std::string dem_previous_checkpoint_path(const std::string& directory) {
+  return directory + "/checkpoint.prev.h5";
+}
 
 void ensure_directory(const std::string& directory) {
   std::error_code ec;

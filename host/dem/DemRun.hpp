@@ -57,13 +57,15 @@ void ensure_directory(const std::string& directory);
 ///        only after a passed DemEngine::check_failure(), so a checkpoint never holds a
 ///        failed state. Rethrows the DemFailure after writing the diagnostic snapshot.
 template <class Engine>
-DemRunReport run_dem(Engine& engine, const std::vector<LevelSetGrain>& morphologies, const DemRunOptions& options) {
+DemRunReport run_dem(Engine& engine, const std::vector<LevelSetGrain>& morphologies,
+                     const DemRunOptions& options) {
   ensure_directory(options.directory);
   DemRunReport report;
   Progress progress("dem run", options.steps);
   auto checkpoint = [&]() {
     engine.check_failure();
-    report.last_checkpoint = write_rotating_dem_checkpoint(options.directory, engine.save_state(), morphologies);
+    report.last_checkpoint =
+        write_rotating_dem_checkpoint(options.directory, engine.save_state(), morphologies);
     ++report.checkpoints;
   };
   try {
@@ -72,12 +74,13 @@ DemRunReport run_dem(Engine& engine, const std::vector<LevelSetGrain>& morpholog
       ++report.steps_taken;
       const int64_t s = engine.steps();
       if (options.snapshot_every > 0 && s % options.snapshot_every == 0) {
-        write_dem_snapshot(options.directory + "/snapshot_step" + std::to_string(s), dem_snapshot_data(engine),
-                           morphologies);
+        write_dem_snapshot(options.directory + "/snapshot_step" + std::to_string(s),
+                           dem_snapshot_data(engine), morphologies);
         ++report.snapshots;
       }
       const bool last = k + 1 == options.steps;
-      if ((options.checkpoint_every > 0 && s % options.checkpoint_every == 0) || (last && options.final_checkpoint))
+      if ((options.checkpoint_every > 0 && s % options.checkpoint_every == 0) ||
+          (last && options.final_checkpoint))
         checkpoint();
       if (options.progress) progress.update(report.steps_taken, engine.time());
     }
@@ -88,7 +91,8 @@ DemRunReport run_dem(Engine& engine, const std::vector<LevelSetGrain>& morpholog
       try {
         write_dem_snapshot(base, dem_snapshot_data(engine), morphologies);
       } catch (const Error& e) {  // the failure is what the caller must see; say why the snapshot is missing
-        std::cerr << "grainlab: could not write the diagnostic snapshot '" << base << "': " << e.what() << "\n";
+        std::cerr << "grainlab: could not write the diagnostic snapshot '" << base << "': " << e.what()
+                  << "\n";
       }
     }
     throw;

@@ -36,8 +36,9 @@ std::vector<HookeanCoulomb::Params> dem_law_table(const DemSetup& setup) {
     for (int b = 0; b < n; ++b) t[size_t(a) * n + b] = dem_pair_law(setup.materials[a], setup.materials[b]);
   for (size_t k = 0; k < setup.pair_laws.size(); ++k) {
     const DemPairLaw& l = setup.pair_laws[k];
-    require(l.material_a >= 0 && l.material_a < n && l.material_b >= 0 && l.material_b < n, "DEM setup: pair_laws[",
-            k, "] names material ", l.material_a, "/", l.material_b, " but there are ", n, " materials");
+    require(l.material_a >= 0 && l.material_a < n && l.material_b >= 0 && l.material_b < n,
+            "DEM setup: pair_laws[", k, "] names material ", l.material_a, "/", l.material_b,
+            " but there are ", n, " materials");
     require(l.kn > 0.0 && l.kt >= 0.0 && l.mu >= 0.0, "DEM setup: pair_laws[", k,
             "] needs kn > 0, kt >= 0, mu >= 0 (kn=", l.kn, ", kt=", l.kt, ", mu=", l.mu, ")");
     HookeanCoulomb::Params p{l.kn, l.kt, l.mu, damping_ratio_from_restitution(l.restitution)};
@@ -73,8 +74,8 @@ void validate_dem_setup(const DemSetup& setup, const std::vector<LevelSetGrain>&
   }
   for (size_t g = 0; g < setup.grains.size(); ++g) {
     const DemGrain& gr = setup.grains[g];
-    require(gr.morphology >= 0 && gr.morphology < nmorph, "DEM setup: grain ", g, ": morphology ", gr.morphology,
-            " out of range (library has ", nmorph, ")");
+    require(gr.morphology >= 0 && gr.morphology < nmorph, "DEM setup: grain ", g, ": morphology ",
+            gr.morphology, " out of range (library has ", nmorph, ")");
     require(gr.material >= 0 && gr.material < nm, "DEM setup: grain ", g, ": material ", gr.material,
             " out of range (", nm, " materials)");
     require(gr.specimen >= 0 && gr.specimen < ns, "DEM setup: grain ", g, ": specimen ", gr.specimen,
@@ -82,8 +83,8 @@ void validate_dem_setup(const DemSetup& setup, const std::vector<LevelSetGrain>&
     require(g == 0 || setup.grains[g - 1].specimen <= gr.specimen, "DEM setup: grain ", g, ": specimen ",
             gr.specimen, " after specimen ", setup.grains[g - 1].specimen,
             " (grains must be listed specimen by specimen)");
-    require(finite3(gr.position) && finite3(gr.velocity) && finite3(gr.angular_velocity), "DEM setup: grain ", g,
-            ": position, velocity or angular_velocity is not finite");
+    require(finite3(gr.position) && finite3(gr.velocity) && finite3(gr.angular_velocity), "DEM setup: grain ",
+            g, ": position, velocity or angular_velocity is not finite");
     const auto& q = gr.orientation;
     const double qn = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     require(std::fabs(qn - 1.0) < 1e-6, "DEM setup: grain ", g, ": orientation quaternion has norm ", qn,
@@ -97,9 +98,11 @@ void validate_dem_setup(const DemSetup& setup, const std::vector<LevelSetGrain>&
             ": walls must be listed specimen by specimen");
     require(wl.material >= 0 && wl.material < nm, "DEM setup: wall ", w, ": material ", wl.material,
             " out of range (", nm, " materials)");
-    const double nn = std::sqrt(wl.normal[0] * wl.normal[0] + wl.normal[1] * wl.normal[1] + wl.normal[2] * wl.normal[2]);
+    const double nn =
+        std::sqrt(wl.normal[0] * wl.normal[0] + wl.normal[1] * wl.normal[1] + wl.normal[2] * wl.normal[2]);
     require(std::fabs(nn - 1.0) < 1e-9, "DEM setup: wall ", w, ": normal has length ", nn, " (must be unit)");
-    require(finite3(wl.point) && finite3(wl.velocity), "DEM setup: wall ", w, ": point or velocity is not finite");
+    require(finite3(wl.point) && finite3(wl.velocity), "DEM setup: wall ", w,
+            ": point or velocity is not finite");
   }
   require(setup.config.dt >= 0.0 && setup.config.dt_safety > 0.0, "DEM setup: config.dt must be >= 0 and ",
           "config.dt_safety > 0 (dt=", setup.config.dt, ", dt_safety=", setup.config.dt_safety, ")");
@@ -123,13 +126,15 @@ double dem_time_step(const DemSetup& setup, const std::vector<LevelSetGrain>& mo
   double k_max = 0.0;
   for (int a = 0; a < nm; ++a)
     for (int b = 0; b < nm; ++b)
-      if (used[a] && used[b]) k_max = std::max(k_max, HookeanCoulomb::max_stiffness(table[size_t(a) * nm + b]));
+      if (used[a] && used[b])
+        k_max = std::max(k_max, HookeanCoulomb::max_stiffness(table[size_t(a) * nm + b]));
   require(std::isfinite(m_min) && k_max > 0.0,
           "DEM setup: cannot derive a time step (no free grains or no stiffness); set config.dt");
   return setup.config.dt_safety * std::sqrt(m_min / k_max);
 }
 
-DemEnergyReport make_energy_report(const SpecimenEnergySums& s, double initial_balance, double initial_scale) {
+DemEnergyReport make_energy_report(const SpecimenEnergySums& s, double initial_balance,
+                                   double initial_scale) {
   DemEnergyReport r;
   r.kinetic_translational = s.kinetic_translational;
   r.kinetic_rotational = s.kinetic_rotational;

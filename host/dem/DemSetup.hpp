@@ -34,6 +34,7 @@ void validate_dem_setup(const DemSetup& setup, const std::vector<LevelSetGrain>&
 double dem_time_step(const DemSetup& setup, const std::vector<LevelSetGrain>& morphologies);
 
 /// \brief Energy report from the reduced sums and the balance and scale at t = 0.
-DemEnergyReport make_energy_report(const SpecimenEnergySums& sums, double initial_balance, double initial_scale);
+DemEnergyReport make_energy_report(const SpecimenEnergySums& sums, double initial_balance,
+                                   double initial_scale);
 
 }  // namespace grainlab

@@ -57,17 +57,23 @@ void check_contacts(const DemHostContacts& c, const std::string& file) {
   const size_t n = c.first.size();
   const bool sizes = c.second.size() == n && c.node_count.size() == n && c.force.size() == n &&
                      c.point.size() == n && c.normal.size() == n && c.elastic_energy.size() == n;
-  require(sizes, "DEM snapshot '", file, "': the contact arrays have different lengths (", n, " first grains)");
+  require(sizes, "DEM snapshot '", file, "': the contact arrays have different lengths (", n,
+          " first grains)");
 }
 
 std::string xml_escape(const std::string& s) {
   std::string o;
   for (char ch : s) {
-    if (ch == '&') o += "&amp;";
-    else if (ch == '<') o += "&lt;";
-    else if (ch == '>') o += "&gt;";
-    else if (ch == '"') o += "&quot;";
-    else o += ch;
+    if (ch == '&')
+      o += "&amp;";
+    else if (ch == '<')
+      o += "&lt;";
+    else if (ch == '>')
+      o += "&gt;";
+    else if (ch == '"')
+      o += "&quot;";
+    else
+      o += ch;
   }
   return o;
 }
@@ -85,7 +91,8 @@ class XdmfWriter {
   void end_grid() { os_ << "      </Grid>\n"; }
   /// Explicit connectivity (the Xdmf3 reader makes no cells from an implicit Polyvertex).
   void polyvertex(size_t n, const std::string& group, const std::string& position) {
-    os_ << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\">\n";
+    os_ << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
+        << "\" NodesPerElement=\"1\">\n";
     item("          ", group + "/vertex", "Int", 4, {n});
     os_ << "        </Topology>\n        <Geometry GeometryType=\"XYZ\">\n";
     item("          ", group + "/" + position, "Float", 8, {n, 3});
@@ -244,7 +251,8 @@ std::string snapshot_xdmf(const std::string& h5_name, const DemSnapshotData& d, 
   if (nc > 0) {
     // Segments between the centroids: the nodes are the grain positions.
     x.begin_grid("contacts", d.time);
-    os << "        <Topology TopologyType=\"Polyline\" NumberOfElements=\"" << nc << "\" NodesPerElement=\"2\">\n";
+    os << "        <Topology TopologyType=\"Polyline\" NumberOfElements=\"" << nc
+       << "\" NodesPerElement=\"2\">\n";
     x.item("          ", "/contacts/pair", "Int", 4, {nc, 2});
     os << "        </Topology>\n        <Geometry GeometryType=\"XYZ\">\n";
     x.item("          ", "/grains/position", "Float", 8, {n, 3});
@@ -289,8 +297,8 @@ DemContactNetwork dem_contact_network(const DemHostGrains& grains, const DemHost
   net.branch_second.resize(nc);
   for (size_t k = 0; k < nc; ++k) {
     const int a = c.first[k], b = c.second[k];
-    require(a >= 0 && a < n && b >= 0 && b < n, "contact network: contact ", k, " joins grains ", a, " and ", b,
-            " but there are ", n, " grains");
+    require(a >= 0 && a < n && b >= 0 && b < n, "contact network: contact ", k, " joins grains ", a, " and ",
+            b, " but there are ", n, " grains");
     const double fn = vec::dot(c.force[k], c.normal[k]);
     net.normal_force[k] = fn;
     net.tangential_force[k] = vec::axpy(c.force[k], -fn, c.normal[k]);
@@ -301,8 +309,10 @@ DemContactNetwork dem_contact_network(const DemHostGrains& grains, const DemHost
   return net;
 }
 
-std::vector<Vec3d> dem_surface_nodes_world(const DemHostGrains& grains, const std::vector<LevelSetGrain>& morph,
-                                           std::vector<int>* grain_of_node, std::vector<int>* specimen_of_node) {
+std::vector<Vec3d> dem_surface_nodes_world(const DemHostGrains& grains,
+                                           const std::vector<LevelSetGrain>& morph,
+                                           std::vector<int>* grain_of_node,
+                                           std::vector<int>* specimen_of_node) {
   const size_t n = grains.position.size();
   size_t total = 0;
   for (size_t i = 0; i < n; ++i) {

@@ -42,11 +42,11 @@ struct DemSnapshotOptions {
 
 /// \brief Contact-network quantities derived from the contacts and grain positions.
 struct DemContactNetwork {
-  std::vector<double> normal_force;           ///< f . n [N] (positive: the contact pushes first away from second)
-  std::vector<Vec3d> tangential_force;        ///< f - (f . n) n [N]
-  std::vector<Vec3d> branch;                  ///< x_second - x_first [m]
-  std::vector<Vec3d> branch_first;            ///< contact point - x_first [m]
-  std::vector<Vec3d> branch_second;           ///< contact point - x_second [m]
+  std::vector<double> normal_force;     ///< f . n [N] (positive: the contact pushes first away from second)
+  std::vector<Vec3d> tangential_force;  ///< f - (f . n) n [N]
+  std::vector<Vec3d> branch;            ///< x_second - x_first [m]
+  std::vector<Vec3d> branch_first;      ///< contact point - x_first [m]
+  std::vector<Vec3d> branch_second;     ///< contact point - x_second [m]
 };
 
 /// \brief Split each contact force into normal and tangential parts and form the branch
@@ -56,7 +56,8 @@ DemContactNetwork dem_contact_network(const DemHostGrains& grains, const DemHost
 /// \brief World positions x_g + R(q_g) p of every surface node p of every grain g (grain
 ///        by grain, nodes in morphology order); grain id and specimen per node go to
 ///        *grain_of_node and *specimen_of_node when given.
-std::vector<Vec3d> dem_surface_nodes_world(const DemHostGrains& grains, const std::vector<LevelSetGrain>& morphologies,
+std::vector<Vec3d> dem_surface_nodes_world(const DemHostGrains& grains,
+                                           const std::vector<LevelSetGrain>& morphologies,
                                            std::vector<int>* grain_of_node = nullptr,
                                            std::vector<int>* specimen_of_node = nullptr);
 
@@ -89,7 +90,8 @@ DemSnapshotData dem_snapshot_data(const Engine& engine) {
 ///        Throws grainlab::Error naming the file, or the grain whose morphology id is not
 ///        in `morphologies`.
 void write_dem_snapshot(const std::string& base, const DemSnapshotData& data,
-                        const std::vector<LevelSetGrain>& morphologies, const DemSnapshotOptions& options = {});
+                        const std::vector<LevelSetGrain>& morphologies,
+                        const DemSnapshotOptions& options = {});
 
 /// \brief Write a temporal-collection XDMF at `xdmf_path` that xi:includes the snapshot
 ///        XDMF files (time, path) in the given order, so ParaView opens the series as one

@@ -17,12 +17,12 @@ namespace grainlab {
 ///        the mixing rules of dem_pair_law() unless set explicitly in DemSetup::pair_laws.
 struct DemMaterial {
   std::string name;
-  double density = 2650.0;     ///< [kg/m^3] (unused for wall materials)
-  double kn = 3.0e4;           ///< normal stiffness per surface node [N/m]
-  double kt = 2.7e4;           ///< tangential stiffness per surface node [N/m]
-  double mu = 0.4;             ///< Coulomb friction coefficient
-  double restitution = 1.0;    ///< coefficient of restitution in (0, 1] of the normal dashpot
-  bool friction = true;        ///< false: frictionless contacts for this material
+  double density = 2650.0;   ///< [kg/m^3] (unused for wall materials)
+  double kn = 3.0e4;         ///< normal stiffness per surface node [N/m]
+  double kt = 2.7e4;         ///< tangential stiffness per surface node [N/m]
+  double mu = 0.4;           ///< Coulomb friction coefficient
+  double restitution = 1.0;  ///< coefficient of restitution in (0, 1] of the normal dashpot
+  bool friction = true;      ///< false: frictionless contacts for this material
 };
 
 /// \brief Explicit contact parameters of one material pair (overrides the mixing rules).
@@ -33,10 +33,10 @@ struct DemPairLaw {
 
 /// \brief Initial state of one grain.
 struct DemGrain {
-  Vec3d position{0, 0, 0};                       ///< centroid [m]
+  Vec3d position{0, 0, 0};                        ///< centroid [m]
   std::array<double, 4> orientation{1, 0, 0, 0};  ///< unit quaternion (w, x, y, z), body -> world
-  Vec3d velocity{0, 0, 0};                       ///< [m/s]
-  Vec3d angular_velocity{0, 0, 0};               ///< world frame [rad/s]
+  Vec3d velocity{0, 0, 0};                        ///< [m/s]
+  Vec3d angular_velocity{0, 0, 0};                ///< world frame [rad/s]
   int morphology = 0;
   int material = 0;
   int specimen = 0;
@@ -55,23 +55,23 @@ struct DemWall {
 
 /// \brief Per-specimen loads.
 struct DemSpecimen {
-  Vec3d gravity{0, 0, 0};      ///< [m/s^2]
+  Vec3d gravity{0, 0, 0};     ///< [m/s^2]
   double global_damping = 0;  ///< background damping rate gamma [1/s] on velocity and angular momentum
 };
 
 /// \brief Engine settings.
 struct DemConfig {
-  double dt = 0;               ///< time step [s]; 0: dt_safety * sqrt(m_min / k_max)
-  double dt_safety = 0.1;      ///< safety factor of the automatic time step
-  double skin = 0;             ///< Verlet skin [m]; 0: 0.1 x the smallest bounding radius
+  double dt = 0;                    ///< time step [s]; 0: dt_safety * sqrt(m_min / k_max)
+  double dt_safety = 0.1;           ///< safety factor of the automatic time step
+  double skin = 0;                  ///< Verlet skin [m]; 0: 0.1 x the smallest bounding radius
   bool symmetric_contacts = false;  ///< both grains supply nodes, forces halved (validation mode)
   /// \brief Level-set interpolation at the nodes: Cubic (C1 tricubic near the surface:
   ///        conservative and accurate normals; default), Trilinear (conservative, cheaper,
   ///        first-order normals) or TrilinearSmoothGradient (accurate normals, not
   ///        conservative). See kernels/GrainPairForces.hpp.
   ContactInterpolation interpolation = ContactInterpolation::Cubic;
-  int history_slots = 8;       ///< minimum tangential-history slots of a frictional pair (grows on demand)
-  bool profile = false;        ///< fence and time each phase of step() (DemEngine::phase_times)
+  int history_slots = 8;  ///< minimum tangential-history slots of a frictional pair (grows on demand)
+  bool profile = false;   ///< fence and time each phase of step() (DemEngine::phase_times)
   /// \brief Failure check (DemEngine::check_failure) every this many steps; 0: never.
   int check_interval = 1;
   /// \brief Runaway bound: a grain whose |v| dt or |omega| dt r exceeds this fraction of
@@ -108,13 +108,13 @@ struct DemSetup {
 ///           - work_body - work_boundary; residual = balance - initial balance.
 struct DemEnergyReport {
   double kinetic_translational = 0, kinetic_rotational = 0;
-  double elastic = 0;          ///< stored in contacts, Eq. 4.25 (1/2 k_n delta^2 + |f_t|^2 / (2 k_t) per node)
-  double friction = 0;         ///< cumulative, Eq. 4.24
-  double contact_damping = 0;  ///< cumulative
-  double global_damping = 0;   ///< cumulative
-  double work_body = 0;        ///< cumulative work of gravity
-  double work_boundary = 0;    ///< cumulative work of walls and fixed grains
-  double residual = 0;         ///< balance - balance at t = 0
+  double elastic = 0;   ///< stored in contacts, Eq. 4.25 (1/2 k_n delta^2 + |f_t|^2 / (2 k_t) per node)
+  double friction = 0;  ///< cumulative, Eq. 4.24
+  double contact_damping = 0;    ///< cumulative
+  double global_damping = 0;     ///< cumulative
+  double work_body = 0;          ///< cumulative work of gravity
+  double work_boundary = 0;      ///< cumulative work of walls and fixed grains
+  double residual = 0;           ///< balance - balance at t = 0
   double relative_residual = 0;  ///< |residual| / (sum of the magnitudes of all terms)
   /// \brief kinetic_translational + kinetic_rotational.
   double kinetic() const { return kinetic_translational + kinetic_rotational; }

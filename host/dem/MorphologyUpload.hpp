@@ -21,9 +21,9 @@ constexpr int kNodesPerCluster = 16;
 /// \brief Throw grainlab::Error naming morphology m when it cannot be used by the DEM.
 inline void validate_dem_morphology(const LevelSetGrain& g, size_t m) {
   const auto& gr = g.grid;
-  require(gr.dims[0] >= 2 && gr.dims[1] >= 2 && gr.dims[2] >= 2 && gr.spacing > 0.0, "DEM morphology ", m, " (",
-          g.kind, "): grid needs >= 2 points per axis and positive spacing (dims ", gr.dims[0], "x", gr.dims[1], "x",
-          gr.dims[2], ", spacing ", gr.spacing, ")");
+  require(gr.dims[0] >= 2 && gr.dims[1] >= 2 && gr.dims[2] >= 2 && gr.spacing > 0.0, "DEM morphology ", m,
+          " (", g.kind, "): grid needs >= 2 points per axis and positive spacing (dims ", gr.dims[0], "x",
+          gr.dims[1], "x", gr.dims[2], ", spacing ", gr.spacing, ")");
   require(static_cast<int64_t>(g.phi.size()) == gr.size(), "DEM morphology ", m, " (", g.kind, "): phi has ",
           g.phi.size(), " values, grid has ", gr.size());
   require(!g.nodes.empty(), "DEM morphology ", m, " (", g.kind, "): no surface nodes");
@@ -92,11 +92,14 @@ DeviceMorphology<MemorySpace> upload_morphologies(const std::vector<LevelSetGrai
   dm.grid = Kokkos::View<LevelSetHeader*, MemorySpace>("grainlab::DeviceMorphology::grid", n);
   dm.node = Kokkos::View<float* [3], MemorySpace>("grainlab::DeviceMorphology::node", n_nodes);
   dm.node_offset = Kokkos::View<int32_t*, MemorySpace>("grainlab::DeviceMorphology::node_offset", n + 1);
-  dm.cluster_center = Kokkos::View<float* [3], MemorySpace>("grainlab::DeviceMorphology::cluster_center", n_clusters);
-  dm.cluster_radius = Kokkos::View<float*, MemorySpace>("grainlab::DeviceMorphology::cluster_radius", n_clusters);
+  dm.cluster_center =
+      Kokkos::View<float* [3], MemorySpace>("grainlab::DeviceMorphology::cluster_center", n_clusters);
+  dm.cluster_radius =
+      Kokkos::View<float*, MemorySpace>("grainlab::DeviceMorphology::cluster_radius", n_clusters);
   dm.cluster_node_offset =
       Kokkos::View<int32_t*, MemorySpace>("grainlab::DeviceMorphology::cluster_node_offset", n_clusters + 1);
-  dm.cluster_offset = Kokkos::View<int32_t*, MemorySpace>("grainlab::DeviceMorphology::cluster_offset", n + 1);
+  dm.cluster_offset =
+      Kokkos::View<int32_t*, MemorySpace>("grainlab::DeviceMorphology::cluster_offset", n + 1);
   dm.volume = Kokkos::View<double*, MemorySpace>("grainlab::DeviceMorphology::volume", n);
   dm.inertia = Kokkos::View<double* [3], MemorySpace>("grainlab::DeviceMorphology::inertia", n);
   dm.bounding_radius = Kokkos::View<double*, MemorySpace>("grainlab::DeviceMorphology::bounding_radius", n);

@@ -10,7 +10,8 @@
 namespace grainlab {
 
 namespace {
-void split(const std::vector<Vec3d>& nodes, std::vector<int>& idx, int b, int e, int max_per, NodeClusters& out) {
+void split(const std::vector<Vec3d>& nodes, std::vector<int>& idx, int b, int e, int max_per,
+           NodeClusters& out) {
   if (e - b <= max_per) {
     Vec3d c{0, 0, 0};
     for (int k = b; k < e; ++k)

@@ -51,7 +51,8 @@ View vector_to_view(const std::string& label, const std::vector<typename View::n
 template <class View>
 void copy_vector_into(const std::string& what, const std::vector<typename View::non_const_value_type>& data,
                       const View& v) {
-  require(data.size() == v.size(), what, ": state holds ", data.size(), " values, the engine needs ", v.size());
+  require(data.size() == v.size(), what, ": state holds ", data.size(), " values, the engine needs ",
+          v.size());
   auto m = Kokkos::create_mirror_view(v);
   std::copy(data.begin(), data.end(), m.data());
   Kokkos::deep_copy(v, m);

@@ -292,5 +292,30 @@ void check_schema(const Location& root, const std::string& format, int64_t suppo
                     "; this grainlab reads version ", supported_version, " only"));
 }
 
+void write_strings(const Location& loc, const std::string& name, const std::vector<std::string>& strings) {
+  std::vector<uint8_t> chars;
+  std::vector<int64_t> offsets = {0};
+  for (const std::string& str : strings) {
+    chars.insert(chars.end(), str.begin(), str.end());
+    offsets.push_back(int64_t(chars.size()));
+  }
+  loc.write(name + "_chars", chars);
+  loc.write(name + "_offsets", offsets);
+}
+
+std::vector<std::string> read_strings(const Location& loc, const std::string& name, int64_t n) {
+  const std::vector<uint8_t> chars = loc.read<uint8_t>(name + "_chars");
+  const std::vector<int64_t> off = loc.read<int64_t>(name + "_offsets");
+  require(int64_t(off.size()) == n + 1, "dataset ", loc.where(name + "_offsets"), " has ", off.size(),
+          " entries, expected ", n + 1);
+  std::vector<std::string> out(static_cast<size_t>(n));
+  for (int64_t k = 0; k < n; ++k) {
+    require(off[k] >= 0 && off[k] <= off[k + 1] && off[k + 1] <= int64_t(chars.size()), "dataset ",
+            loc.where(name + "_offsets"), " is inconsistent at entry ", k);
+    out[static_cast<size_t>(k)].assign(chars.begin() + off[k], chars.begin() + off[k + 1]);
+  }
+  return out;
+}
+
 }  // namespace h5
 }  // namespace grainlab

@@ -83,6 +83,14 @@ Location create_file(const std::string& path);
 /// \brief Open an existing file read-only; throws a clear error if it is not HDF5.
 Location open_file(const std::string& path);
 
+/// \brief Write a list of strings as two datasets: `<name>_chars` (uint8, all strings
+///        concatenated) and `<name>_offsets` (int64, n + 1 entries; string m is
+///        chars[offsets[m], offsets[m+1])).
+void write_strings(const Location& loc, const std::string& name, const std::vector<std::string>& strings);
+/// \brief Read n strings written by write_strings; throws naming the dataset when the
+///        offsets are missing, of the wrong length, decreasing or beyond the characters.
+std::vector<std::string> read_strings(const Location& loc, const std::string& name, int64_t n);
+
 /// \brief Stamp the root with attributes "format" and "schema_version".
 void write_schema(const Location& root, const std::string& format, int64_t version);
 /// \brief Refuse a file whose "format" differs or whose "schema_version" is not supported.

@@ -25,7 +25,8 @@ void validate_grain(const std::string& what, size_t m, const LevelSetGrain& g) {
     require(nlohmann::json::accept(g.parameters), name, ": parameters are not valid JSON: ", g.parameters);
   }
   for (int a = 0; a < 3; ++a)
-    require(g.grid.dims[a] >= 2, name, ": grid dims[", a, "] is ", g.grid.dims[a], "; at least 2 points needed");
+    require(g.grid.dims[a] >= 2, name, ": grid dims[", a, "] is ", g.grid.dims[a],
+            "; at least 2 points needed");
   require(std::isfinite(g.grid.spacing) && g.grid.spacing > 0, name, ": grid spacing is ", g.grid.spacing,
           "; must be positive");
   require(finite3(g.grid.origin), name, ": grid origin is not finite");
@@ -33,11 +34,12 @@ void validate_grain(const std::string& what, size_t m, const LevelSetGrain& g) {
           g.grid.dims[0], "x", g.grid.dims[1], "x", g.grid.dims[2], " need ", g.grid.size());
   for (size_t i = 0; i < g.phi.size(); ++i)
     require(std::isfinite(g.phi[i]), name, ": phi[", i, "] is ", g.phi[i], " (NaN or infinite)");
-  for (size_t i = 0; i < g.nodes.size(); ++i) require(finite3(g.nodes[i]), name, ": node ", i, " is not finite");
+  for (size_t i = 0; i < g.nodes.size(); ++i)
+    require(finite3(g.nodes[i]), name, ": node ", i, " is not finite");
   require(std::isfinite(g.volume) && g.volume > 0, name, ": volume is ", g.volume, "; must be positive");
   for (int a = 0; a < 3; ++a)
-    require(std::isfinite(g.principal_inertia[a]) && g.principal_inertia[a] >= 0, name, ": principal_inertia[", a,
-            "] is ", g.principal_inertia[a], "; must be non-negative");
+    require(std::isfinite(g.principal_inertia[a]) && g.principal_inertia[a] >= 0, name,
+            ": principal_inertia[", a, "] is ", g.principal_inertia[a], "; must be non-negative");
   require(std::isfinite(g.bounding_radius) && g.bounding_radius > 0, name, ": bounding_radius is ",
           g.bounding_radius, "; must be positive");
   const ShapeDescriptors& d = g.descriptors;
@@ -51,8 +53,8 @@ void validate_specimen(const std::string& what, const SpecimenGrains& s, size_t 
   const size_t n = s.positions.size();
   require(s.quaternions.size() == n, what, ": specimen has ", n, " positions but ", s.quaternions.size(),
           " quaternions");
-  require(s.morphology_ids.size() == n, what, ": specimen has ", n, " positions but ", s.morphology_ids.size(),
-          " morphology_ids");
+  require(s.morphology_ids.size() == n, what, ": specimen has ", n, " positions but ",
+          s.morphology_ids.size(), " morphology_ids");
   require(s.labels.empty() || s.labels.size() == n, what, ": specimen has ", n, " positions but ",
           s.labels.size(), " labels (must be 0 or equal)");
   for (size_t g = 0; g < n; ++g) {
@@ -62,8 +64,8 @@ void validate_specimen(const std::string& what, const SpecimenGrains& s, size_t 
             " is outside [0, ", morphologies, ")");
     const auto& q = s.quaternions[g];
     const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    require(std::isfinite(norm) && std::abs(norm - 1.0) <= kQuaternionNormTolerance, what, ": specimen grain ",
-            g, ": quaternion (w,x,y,z) has norm ", norm, "; must be 1");
+    require(std::isfinite(norm) && std::abs(norm - 1.0) <= kQuaternionNormTolerance, what,
+            ": specimen grain ", g, ": quaternion (w,x,y,z) has norm ", norm, "; must be 1");
   }
 }
 
@@ -76,23 +78,12 @@ std::vector<double> flatten3(const std::vector<Vec3d>& v) {
   return out;
 }
 
-/// Concatenated text with offsets: string m is chars[offsets[m], offsets[m+1]).
-void write_strings(const h5::Location& loc, const std::string& name, const std::vector<std::string>& strings) {
-  std::vector<uint8_t> chars;
-  std::vector<int64_t> offsets = {0};
-  for (const std::string& s : strings) {
-    chars.insert(chars.end(), s.begin(), s.end());
-    offsets.push_back(int64_t(chars.size()));
-  }
-  loc.write(name + "_chars", chars);
-  loc.write(name + "_offsets", offsets);
-}
-
 // ------------------------------------------------------------------ reading helpers
 
 /// Read a dataset and require its shape; -1 in \p expected matches any extent.
 template <class T>
-std::vector<T> read_shaped(const h5::Location& loc, const std::string& name, const std::vector<int64_t>& expected) {
+std::vector<T> read_shaped(const h5::Location& loc, const std::string& name,
+                           const std::vector<int64_t>& expected) {
   std::vector<hsize_t> dims;
   std::vector<T> data = loc.read<T>(name, &dims);
   bool ok = dims.size() == expected.size();
@@ -114,23 +105,16 @@ std::vector<Vec3d> unflatten3(const std::vector<double>& v) {
 }
 
 /// Offsets of n items into an array of \p total values: 0, non-decreasing, ending at total.
-std::vector<int64_t> read_offsets(const h5::Location& loc, const std::string& name, int64_t n, int64_t total) {
+std::vector<int64_t> read_offsets(const h5::Location& loc, const std::string& name, int64_t n,
+                                  int64_t total) {
   const std::vector<int64_t> off = read_shaped<int64_t>(loc, name, {n + 1});
   require(off[0] == 0, "dataset ", loc.where(name), " must start at 0, starts at ", off[0]);
   for (int64_t m = 0; m < n; ++m)
-    require(off[m + 1] >= off[m], "dataset ", loc.where(name), " decreases at morphology ", m, " (", off[m], " -> ",
-            off[m + 1], ")");
-  require(off[n] == total, "dataset ", loc.where(name), " ends at ", off[n], " but the concatenated array holds ",
-          total, " entries");
+    require(off[m + 1] >= off[m], "dataset ", loc.where(name), " decreases at morphology ", m, " (", off[m],
+            " -> ", off[m + 1], ")");
+  require(off[n] == total, "dataset ", loc.where(name), " ends at ", off[n],
+          " but the concatenated array holds ", total, " entries");
   return off;
-}
-
-std::vector<std::string> read_strings(const h5::Location& loc, const std::string& name, int64_t n) {
-  const std::vector<uint8_t> chars = read_shaped<uint8_t>(loc, name + "_chars", {-1});
-  const std::vector<int64_t> off = read_offsets(loc, name + "_offsets", n, int64_t(chars.size()));
-  std::vector<std::string> out(static_cast<size_t>(n));
-  for (int64_t m = 0; m < n; ++m) out[m].assign(chars.begin() + off[m], chars.begin() + off[m + 1]);
-  return out;
 }
 
 void read_morphologies(const h5::Location& root, MorphologyLibrary& lib) {
@@ -138,10 +122,10 @@ void read_morphologies(const h5::Location& root, MorphologyLibrary& lib) {
   const std::vector<double> spacing = read_shaped<double>(g, "grid_spacing", {-1});
   const int64_t n = int64_t(spacing.size());
   const int64_t count = root.read_attr_int("morphology_count");
-  require(count == n, root.where(), "@morphology_count is ", count, " but ", g.where("grid_spacing"), " holds ", n,
-          " morphologies");
-  const std::vector<std::string> kinds = read_strings(g, "kind", n);
-  const std::vector<std::string> params = read_strings(g, "parameters", n);
+  require(count == n, root.where(), "@morphology_count is ", count, " but ", g.where("grid_spacing"),
+          " holds ", n, " morphologies");
+  const std::vector<std::string> kinds = h5::read_strings(g, "kind", n);
+  const std::vector<std::string> params = h5::read_strings(g, "parameters", n);
   const std::vector<double> origin = read_shaped<double>(g, "grid_origin", {n, 3});
   const std::vector<int32_t> dims = read_shaped<int32_t>(g, "grid_dims", {n, 3});
   const std::vector<float> phi = read_shaped<float>(g, "phi", {-1});
@@ -171,8 +155,9 @@ void read_morphologies(const h5::Location& root, MorphologyLibrary& lib) {
     for (int a = 0; a < 3; ++a)
       require(s.grid.dims[a] >= 2, morphology_name(g.where("grid_dims"), size_t(m), s), ": dims[", a, "] is ",
               s.grid.dims[a], "; at least 2 points needed");
-    require(grid_off[m + 1] - grid_off[m] == s.grid.size(), morphology_name(g.where("grid_offsets"), size_t(m), s),
-            ": holds ", grid_off[m + 1] - grid_off[m], " phi values but grid_dims give ", s.grid.size());
+    require(grid_off[m + 1] - grid_off[m] == s.grid.size(),
+            morphology_name(g.where("grid_offsets"), size_t(m), s), ": holds ", grid_off[m + 1] - grid_off[m],
+            " phi values but grid_dims give ", s.grid.size());
     s.phi.assign(phi.begin() + grid_off[m], phi.begin() + grid_off[m + 1]);
     for (int64_t v = node_off[m]; v < node_off[m + 1]; ++v)
       s.nodes.push_back({nodes[3 * v], nodes[3 * v + 1], nodes[3 * v + 2]});
@@ -256,8 +241,8 @@ void write_morphology_library(const h5::Location& root, const MorphologyLibrary&
     root.write_attr("provenance", library.provenance);
     root.write_attr("morphology_count", int64_t(n));
     const h5::Location g = root.create_group("morphologies");
-    write_strings(g, "kind", kinds);
-    write_strings(g, "parameters", params);
+    h5::write_strings(g, "kind", kinds);
+    h5::write_strings(g, "parameters", params);
     g.write("grid_origin", origin, {hn, 3});
     g.write("grid_spacing", spacing);
     g.write("grid_dims", dims, {hn, 3});

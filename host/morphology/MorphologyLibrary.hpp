@@ -31,7 +31,7 @@ struct SpecimenGrains {
   std::vector<Vec3d> positions;                    ///< [m]
   std::vector<std::array<double, 4>> quaternions;  ///< (w, x, y, z), unit norm
   std::vector<int32_t> morphology_ids;             ///< index into MorphologyLibrary::grains
-  std::vector<int64_t> labels;  ///< image label of each grain (voxel import), or empty
+  std::vector<int64_t> labels;                     ///< image label of each grain (voxel import), or empty
   /// \brief Number of grains.
   size_t size() const { return positions.size(); }
 };

@@ -4,8 +4,8 @@
 ///        the checkpoint, clone and failure tests.
 #pragma once
 
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <random>
