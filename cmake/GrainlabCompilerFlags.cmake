@@ -14,7 +14,13 @@ if(GRAINLAB_SANITIZE)
   set(CMAKE_SHARED_LINKER_FLAGS "${CMAKE_SHARED_LINKER_FLAGS} -fsanitize=address,undefined")
 endif()
 
-# \brief grainlab_target_defaults(TGT): warnings for a grainlab target.
+# \brief grainlab_target_defaults(TGT): warnings for a grainlab target; in a sanitizer
+#        build, libraries also export the sanitizer link flag, so that a project linking
+#        the installed (instrumented) static libraries links the sanitizer runtimes.
 function(grainlab_target_defaults tgt)
   target_link_libraries(${tgt} PRIVATE $<BUILD_INTERFACE:grainlab_warnings>)
+  get_target_property(_type ${tgt} TYPE)
+  if(GRAINLAB_SANITIZE AND _type MATCHES "LIBRARY")
+    target_link_options(${tgt} INTERFACE -fsanitize=address,undefined)
+  endif()
 endfunction()

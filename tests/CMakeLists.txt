@@ -158,3 +158,14 @@ set_tests_properties(cli_dd_index_info_not_an_index PROPERTIES FIXTURES_REQUIRED
 add_test(NAME install_find_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(install_find_package PROPERTIES LABELS install
                      RUN_SERIAL ON)
+
+# Sanitizer builds: every test gets the LeakSanitizer suppressions of third-party leaks
+# (tests/sanitizer/lsan.supp, each entry with its reason) and UBSan stack traces.
+if(GRAINLAB_SANITIZE)
+  get_property(_all_tests DIRECTORY PROPERTY TESTS)
+  foreach(t IN LISTS _all_tests)
+    set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT
+                 "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/sanitizer/lsan.supp:print_suppressions=0"
+                 "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+  endforeach()
+endif()
