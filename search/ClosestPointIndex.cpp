@@ -7,15 +7,15 @@
 #include <cmath>
 #include <limits>
 
+#include "search/FiniteCheck.hpp"
 #include "search/IndexFile.hpp"
 #include "search/SearchError.hpp"
 #include "search/TopK.hpp"
 
 namespace grainlab {
 namespace search {
-namespace {
+namespace detail {
 
-/// Throws naming the first row (of `what`) holding a NaN or infinity.
 void check_finite_rows(const float* rows, int64_t n, int d, const std::string& index, const char* what) {
   int64_t bad = n;
 #pragma omp parallel for reduction(min : bad) schedule(static)
@@ -33,6 +33,10 @@ void check_finite_rows(const float* rows, int64_t n, int d, const std::string& i
   fail("search index '", index, "': ", what, " row ", bad, " holds a non-finite value (", rows[bad * d + col],
        " in column ", col, ")");
 }
+
+}  // namespace detail
+
+namespace {
 
 /// Unfilled slots: id -1 and distance +infinity, whatever the backend wrote.
 void normalize(KnnResult& r) {
@@ -61,13 +65,13 @@ void ClosestPointIndex::build(const float* points, int64_t n) {
   check(points != nullptr, "search index '", name(), "': build got a null data pointer");
   check(n <= std::numeric_limits<int32_t>::max(), "search index '", name(), "': ", n,
         " data points exceed the 2^31-1 supported");
-  check_finite_rows(points, n, dims(), name(), "data");
+  detail::check_finite_rows(points, n, dims(), name(), "data");
   do_build(points, n);
 }
 
 KnnResult ClosestPointIndex::query(const float* queries, int64_t nq, int64_t k) const {
   check(k >= 1, "search index '", name(), "': k must be at least 1, got ", k);
-  check_finite_rows(queries, nq, dims(), name(), "query");
+  detail::check_finite_rows(queries, nq, dims(), name(), "query");
   KnnResult r = empty_result(nq, k);
   if (nq == 0 || size() == 0) return r;
   do_query(queries, nq, k, r.ids.data(), r.sq_distances.data());
@@ -77,7 +81,7 @@ KnnResult ClosestPointIndex::query(const float* queries, int64_t nq, int64_t k) 
 
 KnnResult ClosestPointIndex::query_exact(const float* queries, int64_t nq, int64_t k) const {
   check(k >= 1, "search index '", name(), "': k must be at least 1, got ", k);
-  check_finite_rows(queries, nq, dims(), name(), "query");
+  detail::check_finite_rows(queries, nq, dims(), name(), "query");
   KnnResult r = empty_result(nq, k);
   if (nq == 0 || size() == 0) return r;
   do_query_exact(queries, nq, k, r.ids.data(), r.sq_distances.data());
@@ -89,7 +93,7 @@ KnnResult ClosestPointIndex::query_warm(const float* queries, int64_t nq, int64_
                                         WarmStats* stats) const {
   check(k >= 1, "search index '", name(), "': k must be at least 1, got ", k);
   check(previous != nullptr || nq == 0, "search index '", name(), "': query_warm needs the previous ids");
-  check_finite_rows(queries, nq, dims(), name(), "query");
+  detail::check_finite_rows(queries, nq, dims(), name(), "query");
   const int64_t n = size();
   for (int64_t q = 0; q < nq; ++q)
     check(previous[q] >= -1 && previous[q] < n, "search index '", name(), "': previous id ", previous[q],
@@ -149,7 +153,7 @@ KnnResult ClosestPointIndex::restricted_search(const float* queries, int64_t nq,
                                                RestrictedStats* stats, bool exact_candidates) const {
   check(k >= 1, "search index '", name(), "': k must be at least 1, got ", k);
   check(static_cast<bool>(admissible), "search index '", name(), "': query_admissible needs a predicate");
-  check_finite_rows(queries, nq, dims(), name(), "query");
+  detail::check_finite_rows(queries, nq, dims(), name(), "query");
   const int64_t n = size();
   const int d = dims();
   if (previous != nullptr)

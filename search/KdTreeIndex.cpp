@@ -21,6 +21,7 @@
 #include <numeric>
 #include <string>
 
+#include "search/FiniteCheck.hpp"
 #include "search/IndexFile.hpp"
 #include "search/IndexKinds.hpp"
 #include "search/SearchError.hpp"
@@ -158,23 +159,6 @@ void select_rows(const RowSet& rs, int64_t lo, int64_t hi, int64_t nth, int dim)
     else
       return;
   }
-}
-
-/// Throws naming the first row holding a NaN or infinity.
-void check_finite(const float* rows, int64_t n, int d, const std::string& index) {
-  int64_t bad = n;
-#pragma omp parallel for reduction(min : bad) schedule(static)
-  for (int64_t i = 0; i < n; ++i)
-    for (int j = 0; j < d; ++j)
-      if (!std::isfinite(rows[i * d + j])) {
-        bad = std::min(bad, i);
-        break;
-      }
-  if (bad == n) return;
-  int col = 0;
-  while (std::isfinite(rows[bad * d + col])) ++col;
-  fail("search index '", index, "': data row ", bad, " holds a non-finite value (", rows[bad * d + col],
-       " in column ", col, ")");
 }
 
 /// Subtree whose construction is deferred to the parallel phase; the child reference
@@ -515,7 +499,7 @@ std::unique_ptr<ClosestPointIndex> build_kdtree_index(std::vector<float>&& point
   const int64_t n = static_cast<int64_t>(points.size()) / dims;
   check(n <= std::numeric_limits<int32_t>::max(), "search index '", index->name(), "': ", n,
         " data points exceed the 2^31-1 supported");
-  check_finite(points.data(), n, dims, index->name());
+  detail::check_finite_rows(points.data(), n, dims, index->name(), "data");
   index->adopt(std::move(points));
   return index;
 }
