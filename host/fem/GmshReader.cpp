@@ -92,7 +92,6 @@ class Parser {
     std::getline(is_, line);
     return line;
   }
-  const std::string& path() const { return path_; }
 
  private:
   std::string path_;
