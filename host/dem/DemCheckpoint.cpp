@@ -28,17 +28,8 @@ void write_rows(const h5::Location& loc, const std::string& name, const std::vec
 template <class T>
 std::vector<T> read_rows(const h5::Location& loc, const std::string& name, int64_t rows, size_t cols) {
   if (!loc.has(name)) throw Error("missing dataset " + loc.where(name));
-  std::vector<hsize_t> dims;
-  std::vector<T> data = loc.read<T>(name, &dims);
-  const bool rank_ok = cols == 1 ? dims.size() == 1 : (dims.size() == 2 && dims[1] == cols);
-  if (!rank_ok || (rows >= 0 && int64_t(dims[0]) != rows)) {
-    std::string got;
-    for (size_t a = 0; a < dims.size(); ++a) got += cat(a ? ", " : "", dims[a]);
-    const std::string want =
-        (rows >= 0 ? cat(rows) : std::string("any")) + (cols == 1 ? "" : cat(", ", cols));
-    throw Error(cat("dataset ", loc.where(name), " has shape [", got, "], expected [", want, "]"));
-  }
-  return data;
+  return h5::read_shaped<T>(
+      loc, name, cols == 1 ? std::vector<int64_t>{rows} : std::vector<int64_t>{rows, int64_t(cols)});
 }
 
 /// A group path "a/b" opened (read) or created (write) below root, cached.

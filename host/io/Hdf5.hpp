@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "host/common/Error.hpp"
+
 namespace grainlab {
 namespace h5 {
 
@@ -77,6 +79,26 @@ class Location {
   std::string file_;
   std::string path_;
 };
+
+/// \brief Read a dataset and require its shape; -1 in `expected` matches any extent.
+///        Throws "dataset <file:/path> has shape [..], expected [..]" otherwise.
+template <class T>
+std::vector<T> read_shaped(const Location& loc, const std::string& name,
+                           const std::vector<int64_t>& expected) {
+  std::vector<hsize_t> dims;
+  std::vector<T> data = loc.read<T>(name, &dims);
+  bool ok = dims.size() == expected.size();
+  for (size_t a = 0; ok && a < dims.size(); ++a) ok = expected[a] < 0 || int64_t(dims[a]) == expected[a];
+  if (!ok) {
+    std::string got = "[", want = "[";
+    for (size_t a = 0; a < dims.size(); ++a) got += (a ? ", " : "") + std::to_string(dims[a]);
+    for (size_t a = 0; a < expected.size(); ++a)
+      want +=
+          std::string(a ? ", " : "") + (expected[a] < 0 ? std::string("any") : std::to_string(expected[a]));
+    throw Error("dataset " + loc.where(name) + " has shape " + got + "], expected " + want + "]");
+  }
+  return data;
+}
 
 /// \brief Create (truncate) a file for writing.
 Location create_file(const std::string& path);

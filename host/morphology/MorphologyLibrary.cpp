@@ -80,24 +80,6 @@ std::vector<double> flatten3(const std::vector<Vec3d>& v) {
 
 // ------------------------------------------------------------------ reading helpers
 
-/// Read a dataset and require its shape; -1 in \p expected matches any extent.
-template <class T>
-std::vector<T> read_shaped(const h5::Location& loc, const std::string& name,
-                           const std::vector<int64_t>& expected) {
-  std::vector<hsize_t> dims;
-  std::vector<T> data = loc.read<T>(name, &dims);
-  bool ok = dims.size() == expected.size();
-  for (size_t a = 0; ok && a < dims.size(); ++a) ok = expected[a] < 0 || int64_t(dims[a]) == expected[a];
-  if (!ok) {
-    std::string got = "[", want = "[";
-    for (size_t a = 0; a < dims.size(); ++a) got += cat(a ? ", " : "", dims[a]);
-    for (size_t a = 0; a < expected.size(); ++a)
-      want += expected[a] < 0 ? std::string(a ? ", any" : "any") : cat(a ? ", " : "", expected[a]);
-    throw Error(cat("dataset ", loc.where(name), " has shape ", got, "], expected ", want, "]"));
-  }
-  return data;
-}
-
 std::vector<Vec3d> unflatten3(const std::vector<double>& v) {
   std::vector<Vec3d> out(v.size() / 3);
   for (size_t i = 0; i < out.size(); ++i) out[i] = {v[3 * i], v[3 * i + 1], v[3 * i + 2]};
@@ -107,7 +89,7 @@ std::vector<Vec3d> unflatten3(const std::vector<double>& v) {
 /// Offsets of n items into an array of \p total values: 0, non-decreasing, ending at total.
 std::vector<int64_t> read_offsets(const h5::Location& loc, const std::string& name, int64_t n,
                                   int64_t total) {
-  const std::vector<int64_t> off = read_shaped<int64_t>(loc, name, {n + 1});
+  const std::vector<int64_t> off = h5::read_shaped<int64_t>(loc, name, {n + 1});
   require(off[0] == 0, "dataset ", loc.where(name), " must start at 0, starts at ", off[0]);
   for (int64_t m = 0; m < n; ++m)
     require(off[m + 1] >= off[m], "dataset ", loc.where(name), " decreases at morphology ", m, " (", off[m],
@@ -119,30 +101,30 @@ std::vector<int64_t> read_offsets(const h5::Location& loc, const std::string& na
 
 void read_morphologies(const h5::Location& root, MorphologyLibrary& lib) {
   const h5::Location g = root.open_group("morphologies");
-  const std::vector<double> spacing = read_shaped<double>(g, "grid_spacing", {-1});
+  const std::vector<double> spacing = h5::read_shaped<double>(g, "grid_spacing", {-1});
   const int64_t n = int64_t(spacing.size());
   const int64_t count = root.read_attr_int("morphology_count");
   require(count == n, root.where(), "@morphology_count is ", count, " but ", g.where("grid_spacing"),
           " holds ", n, " morphologies");
   const std::vector<std::string> kinds = h5::read_strings(g, "kind", n);
   const std::vector<std::string> params = h5::read_strings(g, "parameters", n);
-  const std::vector<double> origin = read_shaped<double>(g, "grid_origin", {n, 3});
-  const std::vector<int32_t> dims = read_shaped<int32_t>(g, "grid_dims", {n, 3});
-  const std::vector<float> phi = read_shaped<float>(g, "phi", {-1});
+  const std::vector<double> origin = h5::read_shaped<double>(g, "grid_origin", {n, 3});
+  const std::vector<int32_t> dims = h5::read_shaped<int32_t>(g, "grid_dims", {n, 3});
+  const std::vector<float> phi = h5::read_shaped<float>(g, "phi", {-1});
   const std::vector<int64_t> grid_off = read_offsets(g, "grid_offsets", n, int64_t(phi.size()));
-  const std::vector<double> nodes = read_shaped<double>(g, "nodes", {-1, 3});
+  const std::vector<double> nodes = h5::read_shaped<double>(g, "nodes", {-1, 3});
   const std::vector<int64_t> node_off = read_offsets(g, "node_offsets", n, int64_t(nodes.size() / 3));
-  const std::vector<double> volume = read_shaped<double>(g, "volume", {n});
-  const std::vector<double> inertia = read_shaped<double>(g, "principal_inertia", {n, 3});
-  const std::vector<double> radius = read_shaped<double>(g, "bounding_radius", {n});
+  const std::vector<double> volume = h5::read_shaped<double>(g, "volume", {n});
+  const std::vector<double> inertia = h5::read_shaped<double>(g, "principal_inertia", {n, 3});
+  const std::vector<double> radius = h5::read_shaped<double>(g, "bounding_radius", {n});
   const h5::Location d = g.open_group("descriptors");
-  const std::vector<double> d_eq = read_shaped<double>(d, "equivalent_diameter", {n});
-  const std::vector<double> area = read_shaped<double>(d, "surface_area", {n});
-  const std::vector<double> sph = read_shaped<double>(d, "sphericity", {n});
-  const std::vector<double> elong = read_shaped<double>(d, "elongation", {n});
-  const std::vector<double> flat = read_shaped<double>(d, "flatness", {n});
-  const std::vector<double> convex = read_shaped<double>(d, "convexity", {n});
-  const std::vector<double> extents = read_shaped<double>(d, "extents", {n, 3});
+  const std::vector<double> d_eq = h5::read_shaped<double>(d, "equivalent_diameter", {n});
+  const std::vector<double> area = h5::read_shaped<double>(d, "surface_area", {n});
+  const std::vector<double> sph = h5::read_shaped<double>(d, "sphericity", {n});
+  const std::vector<double> elong = h5::read_shaped<double>(d, "elongation", {n});
+  const std::vector<double> flat = h5::read_shaped<double>(d, "flatness", {n});
+  const std::vector<double> convex = h5::read_shaped<double>(d, "convexity", {n});
+  const std::vector<double> extents = h5::read_shaped<double>(d, "extents", {n, 3});
 
   lib.grains.resize(static_cast<size_t>(n));
   for (int64_t m = 0; m < n; ++m) {
@@ -177,13 +159,13 @@ void read_morphologies(const h5::Location& root, MorphologyLibrary& lib) {
 SpecimenGrains read_specimen(const h5::Location& root) {
   const h5::Location s = root.open_group("specimen");
   SpecimenGrains out;
-  out.positions = unflatten3(read_shaped<double>(s, "positions", {-1, 3}));
+  out.positions = unflatten3(h5::read_shaped<double>(s, "positions", {-1, 3}));
   const int64_t n = int64_t(out.positions.size());
-  const std::vector<double> q = read_shaped<double>(s, "quaternions", {n, 4});
+  const std::vector<double> q = h5::read_shaped<double>(s, "quaternions", {n, 4});
   out.quaternions.resize(static_cast<size_t>(n));
   for (int64_t g = 0; g < n; ++g) out.quaternions[g] = {q[4 * g], q[4 * g + 1], q[4 * g + 2], q[4 * g + 3]};
-  out.morphology_ids = read_shaped<int32_t>(s, "morphology_ids", {n});
-  if (s.has("labels")) out.labels = read_shaped<int64_t>(s, "labels", {n});
+  out.morphology_ids = h5::read_shaped<int32_t>(s, "morphology_ids", {n});
+  if (s.has("labels")) out.labels = h5::read_shaped<int64_t>(s, "labels", {n});
   return out;
 }
 
