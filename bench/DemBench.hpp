@@ -28,6 +28,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <iomanip>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <random>
@@ -171,21 +172,23 @@ void relax(const std::vector<LevelSetGrain>& morph, DemSetup& s, int steps) {
 
 }  // namespace detail
 
-/// \brief Build the packing of `n_grains` grains and time `o.steps` steps on Exec with the
-///        threads Kokkos was initialized with (one (grains, threads) case, in-process).
+/// \brief The bench packing: o.morphologies sand-like shapes (d_eq 1 mm, elongation and
+///        flatness 0.8 +- 0.05, irregular, rough), n_grains of them on a compressed lattice
+///        in six walls (thesis Table 3.1 materials, gravity), relaxed for o.relax_steps
+///        steps, then small random velocities. Build and relaxation seconds go to *build_s
+///        and *pack_s when given.
 template <class Exec = Kokkos::DefaultHostExecutionSpace>
-nlohmann::json run_dem_bench_case(const DemBenchOptions& o, int n_grains) {
+DemSetup dem_bench_packing(const DemBenchOptions& o, int n_grains, std::vector<LevelSetGrain>& morph,
+                           double* build_s = nullptr, double* pack_s = nullptr) {
   using namespace detail;
-  validate_dem_bench_options(o);
-  require(n_grains > 0, "bench dem: --grains must be positive (got ", n_grains, ")");
   const auto t_build = std::chrono::steady_clock::now();
   BuildOptions bo;
   bo.cells_per_diameter = o.cells;
   bo.nodes = o.nodes;
   bo.seed = o.seed;
   SandPopulation pop;  // d_eq 1 mm, elongation/flatness 0.8 +- 0.05, irregular, rough
-  const auto morph = make_sand_population(pop, o.morphologies, o.seed, bo);
-  const double build_s = seconds_since(t_build);
+  morph = make_sand_population(pop, o.morphologies, o.seed, bo);
+  if (build_s) *build_s = seconds_since(t_build);
 
   LatticePackingOptions lp;  // thesis Table 3.1 materials, gravity, six walls
   lp.grains = n_grains;
@@ -203,8 +206,74 @@ nlohmann::json run_dem_bench_case(const DemBenchOptions& o, int n_grains) {
   std::normal_distribution<double> nd(0.0, 1.0);
   const auto t_pack = std::chrono::steady_clock::now();
   relax<Exec>(morph, s, o.relax_steps);
-  const double pack_s = seconds_since(t_pack);
+  if (pack_s) *pack_s = seconds_since(t_pack);
   for (auto& g : s.grains) g.velocity = {0.01 * nd(rng), 0.01 * nd(rng), 0.01 * nd(rng)};
+  return s;
+}
+
+/// \brief Parse the shared bench options (--grains, --threads, --nodes-per-grain/--nodes,
+///        --cells, --morphologies, --steps, --fraction, --relax-steps, --seed, --child;
+///        --json accepted and ignored). Returns false (after printing `usage` to stderr) on
+///        an unknown option or a missing value.
+inline bool parse_dem_bench_args(int argc, char** argv, const std::string& program, const std::string& usage,
+                                 DemBenchOptions& o, bool& child) {
+  const auto list = [](const std::string& text) {
+    std::vector<int> v;
+    std::stringstream ss(text);
+    std::string item;
+    while (std::getline(ss, item, ',')) v.push_back(std::atoi(item.c_str()));
+    return v;
+  };
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const bool has_value = i + 1 < argc;
+    const auto value = [&]() -> std::string { return argv[++i]; };
+    const bool takes_value = arg == "--grains" || arg == "--threads" || arg == "--nodes-per-grain" ||
+                             arg == "--nodes" || arg == "--cells" || arg == "--morphologies" ||
+                             arg == "--steps" || arg == "--fraction" || arg == "--relax-steps" ||
+                             arg == "--seed";
+    if (takes_value && !has_value) {
+      std::cerr << program << ": " << arg << " needs a value\n";
+      return false;
+    }
+    if (arg == "--grains")
+      o.grains = list(value());
+    else if (arg == "--threads")
+      o.threads = list(value());
+    else if (arg == "--nodes-per-grain" || arg == "--nodes")
+      o.nodes = std::atoi(value().c_str());
+    else if (arg == "--cells")
+      o.cells = std::atof(value().c_str());
+    else if (arg == "--morphologies")
+      o.morphologies = std::atoi(value().c_str());
+    else if (arg == "--steps")
+      o.steps = std::atoi(value().c_str());
+    else if (arg == "--fraction")
+      o.fraction = std::atof(value().c_str());
+    else if (arg == "--relax-steps")
+      o.relax_steps = std::atoi(value().c_str());
+    else if (arg == "--seed")
+      o.seed = std::strtoull(value().c_str(), nullptr, 10);
+    else if (arg == "--child")
+      child = true;
+    else if (arg != "--json") {
+      std::cerr << usage;
+      return false;
+    }
+  }
+  return true;
+}
+
+/// \brief Build the packing of `n_grains` grains and time `o.steps` steps on Exec with the
+///        threads Kokkos was initialized with (one (grains, threads) case, in-process).
+template <class Exec = Kokkos::DefaultHostExecutionSpace>
+nlohmann::json run_dem_bench_case(const DemBenchOptions& o, int n_grains) {
+  using namespace detail;
+  validate_dem_bench_options(o);
+  require(n_grains > 0, "bench dem: --grains must be positive (got ", n_grains, ")");
+  double build_s = 0, pack_s = 0;
+  std::vector<LevelSetGrain> morph;
+  DemSetup s = dem_bench_packing<Exec>(o, n_grains, morph, &build_s, &pack_s);
   s.config.profile = true;
 
   const auto t_setup = std::chrono::steady_clock::now();

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "ddsolver/History.hpp"
-#include "ddsolver/MaterialDataSet.hpp"
 #include "ddsolver/Metric.hpp"
+#include "host/io/MaterialDataSet.hpp"
 
 namespace grainlab {
 namespace dd {

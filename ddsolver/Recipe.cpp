@@ -7,94 +7,13 @@
 #include "host/common/Error.hpp"
 #include "host/fem/GmshReader.hpp"
 #include "host/fem/StructuredMesh.hpp"
+#include "host/io/TomlTable.hpp"
 
 namespace grainlab {
 namespace dd {
 namespace {
 
-/// Read access to one TOML table with messages naming the file and the key.
-class Node {
- public:
-  Node(const toml::value& v, std::string where) : v_(v), where_(std::move(where)) {
-    require(v.is_table(), where_, " must be a table");
-  }
-  const std::string& where() const { return where_; }
-  bool has(const std::string& k) const { return v_.contains(k); }
-  std::string key(const std::string& k) const { return where_ + " key '" + k + "'"; }
-
-  void allow(std::initializer_list<const char*> keys) const {
-    std::set<std::string> ok(keys.begin(), keys.end());
-    for (const auto& kv : v_.as_table()) {
-      if (ok.count(kv.first)) continue;
-      std::string known;
-      for (const auto& s : ok) known += (known.empty() ? "" : ", ") + s;
-      throw Error(cat(where_, ": unknown key '", kv.first, "' (known: ", known, ")"));
-    }
-  }
-  const toml::value& at(const std::string& k) const {
-    require(has(k), where_, ": missing key '", k, "'");
-    return v_.at(k);
-  }
-  static double as_number(const toml::value& x, const std::string& what) {
-    if (x.is_integer()) return static_cast<double>(x.as_integer());
-    require(x.is_floating(), what, " must be a number");
-    return x.as_floating();
-  }
-  double number(const std::string& k) const {
-    const double d = as_number(at(k), key(k));
-    require(std::isfinite(d), key(k), " is not finite");
-    return d;
-  }
-  double number_or(const std::string& k, double d) const { return has(k) ? number(k) : d; }
-  int64_t integer(const std::string& k) const {
-    require(at(k).is_integer(), key(k), " must be an integer");
-    return at(k).as_integer();
-  }
-  int64_t integer_or(const std::string& k, int64_t d) const { return has(k) ? integer(k) : d; }
-  std::string string(const std::string& k) const {
-    require(at(k).is_string(), key(k), " must be a string");
-    return at(k).as_string().str;
-  }
-  std::string string_or(const std::string& k, const std::string& d) const { return has(k) ? string(k) : d; }
-  bool boolean_or(const std::string& k, bool d) const {
-    if (!has(k)) return d;
-    require(at(k).is_boolean(), key(k), " must be true or false");
-    return at(k).as_boolean();
-  }
-  std::vector<double> numbers(const std::string& k) const {
-    require(at(k).is_array(), key(k), " must be an array of numbers");
-    std::vector<double> out;
-    for (const auto& x : at(k).as_array()) {
-      out.push_back(as_number(x, key(k) + " entry"));
-      require(std::isfinite(out.back()), key(k), " has a non-finite entry");
-    }
-    return out;
-  }
-  std::vector<std::string> strings(const std::string& k) const {
-    require(at(k).is_array(), key(k), " must be an array of strings");
-    std::vector<std::string> out;
-    for (const auto& x : at(k).as_array()) {
-      require(x.is_string(), key(k), " entries must be strings");
-      out.push_back(x.as_string().str);
-    }
-    return out;
-  }
-  Node table(const std::string& k) const {
-    return Node(at(k), where_ == "recipe" ? cat("[", k, "]") : where_ + "." + k);
-  }
-  std::vector<Node> tables(const std::string& k, const std::string& label) const {
-    std::vector<Node> out;
-    if (!has(k)) return out;
-    require(at(k).is_array(), where_, ": '", k, "' must be an array of tables ([[", label, "]])");
-    int i = 0;
-    for (const auto& x : at(k).as_array()) out.emplace_back(x, cat("[[", label, "]] #", ++i));
-    return out;
-  }
-
- private:
-  const toml::value& v_;
-  std::string where_;
-};
+using Node = TomlTable;
 
 std::string resolve(const std::string& dir, const std::string& p) {
   if (p.empty() || p[0] == '/') return p;

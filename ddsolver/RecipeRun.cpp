@@ -6,11 +6,11 @@
 #include <sstream>
 
 #include "ddsolver/LoadStepping.hpp"
-#include "ddsolver/MaterialDataSet.hpp"
 #include "ddsolver/SolutionOutput.hpp"
 #include "host/common/Error.hpp"
 #include "host/fem/VtkWriter.hpp"
 #include "host/io/AtomicFile.hpp"
+#include "host/io/MaterialDataSet.hpp"
 #include "host/viz/Plot2D.hpp"
 #include "search/SearchError.hpp"
 

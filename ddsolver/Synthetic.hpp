@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "ddsolver/Mandel.hpp"
-#include "ddsolver/MaterialDataSet.hpp"
+#include "host/io/MaterialDataSet.hpp"
 
 namespace grainlab {
 namespace dd {

@@ -2,7 +2,8 @@
 file(GLOB_RECURSE GRAINLAB_HOST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/morphology/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/viz/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/fem/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/dem/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/fem/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/dem/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/lab/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/homog/*.cpp)
 add_library(grainlab_host ${GRAINLAB_HOST_SOURCES})
 add_library(grainlab::host ALIAS grainlab_host)
 set_target_properties(grainlab_host PROPERTIES EXPORT_NAME host POSITION_INDEPENDENT_CODE ON)

@@ -13,11 +13,16 @@
 
 #include "kernels/ContactLists.hpp"
 #include "kernels/CrsUtils.hpp"
+#include "kernels/PeriodicCell.hpp"
 
 namespace grainlab {
 
 /// \brief Calls emit(j) for every candidate partner j > i of grain i in the 27 cells
-///        around i's cell (same specimen, |x_i - x_j| < r_i + r_j + skin).
+///        around i's cell (same specimen, |x_i - x_j| < r_i + r_j + skin). In a periodic
+///        specimen (`any_periodic` and cells(s).periodic) the cells are bins of the
+///        fractional coordinates, the neighbourhood wraps around (each neighbouring bin
+///        visited once, also when a direction has fewer than 3 bins) and the distance is
+///        that of the minimum image x_j + h n.
 template <class MemorySpace>
 struct CandidateVisitor {
   Kokkos::View<double* [3], Kokkos::LayoutRight, MemorySpace> pos;
@@ -29,10 +34,16 @@ struct CandidateVisitor {
   Kokkos::View<int32_t*, MemorySpace> cell_offset;
   Kokkos::View<int32_t*, MemorySpace> cell_grain;
   double skin;
+  Kokkos::View<PeriodicCell*, MemorySpace> cells;  ///< per specimen (read only when any_periodic)
+  bool any_periodic;
 
   template <class Emit>
   KOKKOS_INLINE_FUNCTION void operator()(const int i, const Emit& emit) const {
     const int s = grain_spec(i);
+    if (any_periodic && cells(s).periodic) {
+      periodic(i, s, emit);
+      return;
+    }
     const int c = cell_of(i) - dims(s, 3);
     const int cx = c % dims(s, 0), cy = (c / dims(s, 0)) % dims(s, 1), cz = c / (dims(s, 0) * dims(s, 1));
     for (int dz = -1; dz <= 1; ++dz)
@@ -47,6 +58,36 @@ struct CandidateVisitor {
             const double ex = pos(i, 0) - pos(j, 0), ey = pos(i, 1) - pos(j, 1), ez = pos(i, 2) - pos(j, 2);
             const double reach = rad(i) + rad(j) + skin;
             if (ex * ex + ey * ey + ez * ez < reach * reach) emit(j);
+          }
+        }
+  }
+
+  /// \brief Neighbour offsets of a direction with `nd` bins: {0} (1 bin), {0, 1} (2 bins:
+  ///        -1 and +1 are the same bin), else {-1, 0, 1}.
+  KOKKOS_INLINE_FUNCTION static int offset_begin(int nd) { return nd >= 3 ? -1 : 0; }
+  KOKKOS_INLINE_FUNCTION static int offset_end(int nd) { return nd >= 2 ? 1 : 0; }
+
+  template <class Emit>
+  KOKKOS_INLINE_FUNCTION void periodic(const int i, const int s, const Emit& emit) const {
+    const PeriodicCell& cl = cells(s);
+    const int nx = dims(s, 0), ny = dims(s, 1), nz = dims(s, 2);
+    const int c = cell_of(i) - dims(s, 3);
+    const int cx = c % nx, cy = (c / nx) % ny, cz = c / (nx * ny);
+    const Vec3 xi{pos(i, 0), pos(i, 1), pos(i, 2)};
+    for (int dz = offset_begin(nz); dz <= offset_end(nz); ++dz)
+      for (int dy = offset_begin(ny); dy <= offset_end(ny); ++dy)
+        for (int dx = offset_begin(nx); dx <= offset_end(nx); ++dx) {
+          const int x = (cx + dx + nx) % nx, y = (cy + dy + ny) % ny, z = (cz + dz + nz) % nz;
+          const int cc = dims(s, 3) + x + nx * (y + ny * z);
+          for (int m = cell_offset(cc); m < cell_offset(cc + 1); ++m) {
+            const int j = cell_grain(m);
+            if (j <= i) continue;
+            const Vec3 xj{pos(j, 0), pos(j, 1), pos(j, 2)};
+            int n[3];
+            cl.minimum_image(xi, xj, n);
+            const Vec3 e = xj + cl.shift(n[0], n[1], n[2]) - xi;
+            const double reach = rad(i) + rad(j) + skin;
+            if (norm2(e) < reach * reach) emit(j);
           }
         }
   }
@@ -69,9 +110,17 @@ class BroadPhase {
   /// \param volume per-grain volume; the grain with the smaller volume supplies the
   ///        nodes (ties: the first grain)
   /// \param morphology per-grain morphology id (groups the processing order), n_morph ids
-  static PairList<memory_space> build_pairs(const Vec3View& position, const ScalarView& radius,
-                                            const ScalarView& volume, const IntView& morphology, int n_morph,
-                                            const std::vector<int>& specimen_offset, double skin) {
+  /// \param cells, cells_host per-specimen cells (device and host copies; empty host
+  ///        vector: no periodic specimen). In a periodic specimen the grains must lie in
+  ///        the cell (fractional coordinates in [0, 1), see PeriodicKernels::wrap) and every
+  ///        cell width must be >= 2 (2 r_max + skin) (checked by the caller); pairs are
+  ///        minimum images and PairList::image holds their shifts.
+  static PairList<memory_space> build_pairs(
+      const Vec3View& position, const ScalarView& radius, const ScalarView& volume, const IntView& morphology,
+      int n_morph, const std::vector<int>& specimen_offset, double skin,
+      const Kokkos::View<PeriodicCell*, memory_space>& cells = Kokkos::View<PeriodicCell*, memory_space>(),
+      const std::vector<PeriodicCell>& cells_host = {}) {
+    const bool any_periodic = PeriodicCellOps::any(cells_host);
     const int n = static_cast<int>(position.extent(0));
     const int ns = static_cast<int>(specimen_offset.size()) - 1;
     PairList<memory_space> out;
@@ -84,6 +133,7 @@ class BroadPhase {
       out.col_offset = IntView("grainlab::BroadPhase::col_offset", n + 1);
       out.col_pair = IntView("grainlab::BroadPhase::col_pair", 0);
       out.order = IntView("grainlab::BroadPhase::order", 0);
+      out.image = decltype(out.image)("grainlab::BroadPhase::image", 0);
       return out;
     }
     // --- per-specimen cell grids -----------------------------------------------------
@@ -135,12 +185,15 @@ class BroadPhase {
     int64_t n_cells = 0;
     for (int s = 0; s < ns; ++s) {
       const int ng = specimen_offset[s + 1] - specimen_offset[s];
+      const bool per = any_periodic && cells_host[s].periodic;
+      double width[3] = {0.0, 0.0, 0.0};
+      if (per) PeriodicCellOps::widths(cells_host[s], width);
       double cell = cell_min;
       int d[3] = {1, 1, 1};
       for (int iter = 0; iter < 64; ++iter) {
         int64_t prod = 1;
         for (int k = 0; k < 3; ++k) {
-          const double len = ng > 0 ? hbox(s, 3 + k) - hbox(s, k) : 0.0;
+          const double len = per ? width[k] : (ng > 0 ? hbox(s, 3 + k) - hbox(s, k) : 0.0);
           d[k] = std::max(1, static_cast<int>(std::min(1.0e6, std::floor(len / cell))));
           prod *= d[k];
         }
@@ -167,10 +220,21 @@ class BroadPhase {
           Kokkos::parallel_for(Kokkos::TeamThreadRange(team, spec_off(s), spec_off(s + 1)),
                                [&](const int i) { grain_spec(i) = s; });
         });
+    const auto cl = cells;
     Kokkos::parallel_for(
         "grainlab::BroadPhase::cell_of", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(const int i) {
           const int s = grain_spec(i);
           int c[3];
+          if (any_periodic && cl(s).periodic) {
+            const Vec3 f = cl(s).fractional(Vec3{pos(i, 0), pos(i, 1), pos(i, 2)});
+            const double fv[3] = {f.x, f.y, f.z};
+            for (int k = 0; k < 3; ++k) {
+              const int ck = static_cast<int>(kmath::floor(fv[k] * dims(s, k)));
+              c[k] = ck < 0 ? 0 : (ck >= dims(s, k) ? dims(s, k) - 1 : ck);
+            }
+            cell_of(i) = dims(s, 3) + c[0] + dims(s, 0) * (c[1] + dims(s, 1) * c[2]);
+            return;
+          }
           for (int k = 0; k < 3; ++k) {
             int ck = static_cast<int>(kmath::floor((pos(i, k) - grid(s, k)) / grid(s, 3)));
             c[k] = ck < 0 ? 0 : (ck >= dims(s, k) ? dims(s, k) - 1 : ck);
@@ -183,8 +247,8 @@ class BroadPhase {
     // --- candidate pairs: count, scan, fill, sort rows ----------------------------------
     auto rad = radius;
     auto row = out.row_offset;
-    const CandidateVisitor<memory_space> visit{pos,  rad,         grain_spec, cell_of,
-                                               dims, cell_offset, cell_grain, skin};
+    const CandidateVisitor<memory_space> visit{pos,         rad,        grain_spec, cell_of, dims,
+                                               cell_offset, cell_grain, skin,       cells,   any_periodic};
     Kokkos::parallel_for(
         "grainlab::BroadPhase::count_pairs", Kokkos::RangePolicy<ExecSpace>(0, n),
         KOKKOS_LAMBDA(const int i) {
@@ -215,6 +279,19 @@ class BroadPhase {
     Kokkos::parallel_for(
         "grainlab::BroadPhase::node_side", Kokkos::RangePolicy<ExecSpace>(0, np),
         KOKKOS_LAMBDA(const int p) { flip(p) = vol(second(p)) < vol(first(p)) ? 1 : 0; });
+    out.image = decltype(out.image)("grainlab::BroadPhase::image", np);
+    if (any_periodic) {
+      auto img = out.image;
+      Kokkos::parallel_for(
+          "grainlab::BroadPhase::image", Kokkos::RangePolicy<ExecSpace>(0, np), KOKKOS_LAMBDA(const int p) {
+            const int i = first(p), j = second(p);
+            const PeriodicCell& c = cl(grain_spec(i));
+            if (!c.periodic) return;
+            int m[3];
+            c.minimum_image(Vec3{pos(i, 0), pos(i, 1), pos(i, 2)}, Vec3{pos(j, 0), pos(j, 1), pos(j, 2)}, m);
+            for (int d = 0; d < 3; ++d) img(p, d) = m[d];
+          });
+    }
     transpose_keys<ExecSpace>(second, np, n, out.col_offset, out.col_pair);
     IntView ls_morph("grainlab::BroadPhase::level_set_morphology", np), order_offset;
     auto mor = morphology;

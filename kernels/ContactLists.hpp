@@ -26,6 +26,11 @@ struct PairList {
   ///        that supplies the level set, so consecutive pairs probe the same grid (cache
   ///        reuse). Results do not depend on it (every pair is computed independently).
   Kokkos::View<int32_t*, MemorySpace> order;
+  /// \brief Periodic image of the second grain (count x 3 integers n): the pair is
+  ///        (first, second + h n) with h the specimen's cell matrix (kernels/PeriodicCell.hpp).
+  ///        All zero in wall-bounded specimens. Fixed between rebuilds (grains are wrapped
+  ///        into the cell only when the lists are rebuilt).
+  Kokkos::View<int32_t* [3], Kokkos::LayoutRight, MemorySpace> image;
   int count = 0;
 };
 

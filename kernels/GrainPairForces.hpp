@@ -33,6 +33,7 @@
 #include "kernels/GrainState.hpp"
 #include "kernels/LevelSetCubic.hpp"
 #include "kernels/PairContactSums.hpp"
+#include "kernels/PeriodicCell.hpp"
 #include "kernels/Quaternion.hpp"
 
 namespace grainlab {
@@ -95,8 +96,13 @@ KOKKOS_INLINE_FUNCTION void store_shear(const History& h, int p, int id, const V
 
 /// \brief Force evaluation of all candidate grain pairs (functor of a TeamPolicy
 ///        parallel_reduce whose Max value is the largest history-slot shortfall).
+///
+/// Periodic (template): the second grain of pair p is taken at its image x + h n with
+/// velocity v + L h n (n = pairs.image(p), h and L the cell of the pair's specimen,
+/// `cells`), so a pair across the boundary sees exactly what it would see inside the
+/// cell. Periodic = false is the wall-bounded kernel without any periodic code.
 template <class ExecSpace, class Law, bool Symmetric,
-          ContactInterpolation Interp = ContactInterpolation::Cubic>
+          ContactInterpolation Interp = ContactInterpolation::Cubic, bool Periodic = false>
 struct GrainPairForces {
   using memory_space = typename ExecSpace::memory_space;
   static_assert(Kokkos::SpaceAccessibility<ExecSpace, memory_space>::accessible,
@@ -114,6 +120,21 @@ struct GrainPairForces {
   Kokkos::View<typename Law::Params*, memory_space> law_table;  ///< n_mat x n_mat
   int n_materials;
   double dt;  ///< time over which relative velocities act (0: no history/dissipation increments)
+  Kokkos::View<PeriodicCell*, memory_space> cells;  ///< per specimen (read when Periodic)
+
+  /// \brief World-frame position and velocity offsets of the second grain's image.
+  struct ImageOffset {
+    Vec3 x, v;
+  };
+  KOKKOS_INLINE_FUNCTION ImageOffset image_offset(int p, int i) const {
+    ImageOffset o{Vec3{0.0, 0.0, 0.0}, Vec3{0.0, 0.0, 0.0}};
+    if constexpr (Periodic) {
+      const PeriodicCell& c = cells(grains.specimen(i));
+      o.x = c.shift(pairs.image(p, 0), pairs.image(p, 1), pairs.image(p, 2));
+      o.v = c.gradient_times(o.x);
+    }
+    return o;
+  }
 
   /// \brief Launch over all pairs; returns the largest shortfall of history slots of any
   ///        pair (0: no overflow).
@@ -131,20 +152,25 @@ struct GrainPairForces {
     Kokkos::single(Kokkos::PerTeam(team), [&]() { history_out.count(p) = 0; });
     team.team_barrier();
     const Vec3 xi{grains.position(i, 0), grains.position(i, 1), grains.position(i, 2)};
-    const Vec3 xj{grains.position(j, 0), grains.position(j, 1), grains.position(j, 2)};
+    Vec3 xj{grains.position(j, 0), grains.position(j, 1), grains.position(j, 2)};
+    ImageOffset img{};
+    if constexpr (Periodic) {
+      img = image_offset(p, i);
+      xj += img.x;
+    }
     const double ri = morph.bounding_radius(grains.morphology(i)),
                  rj = morph.bounding_radius(grains.morphology(j));
     const typename Law::Params prm = law_table(grains.material(i) * n_materials + grains.material(j));
     PairContactSums sums;
     if (norm2(xi - xj) < (ri + rj) * (ri + rj)) {
       if (Symmetric) {
-        direction(team, p, i, j, 0, 0.5, true, prm, sums);
+        direction(team, p, i, j, 0, 0.5, true, prm, img, sums);
         const int ni = morph.node_offset(grains.morphology(i) + 1) - morph.node_offset(grains.morphology(i));
-        direction(team, p, j, i, ni, 0.5, false, prm, sums);
+        direction(team, p, j, i, ni, 0.5, false, prm, img, sums);
       } else if (pairs.nodes_from_second(p)) {
-        direction(team, p, j, i, 0, 1.0, false, prm, sums);
+        direction(team, p, j, i, 0, 1.0, false, prm, img, sums);
       } else {
-        direction(team, p, i, j, 0, 1.0, true, prm, sums);
+        direction(team, p, i, j, 0, 1.0, true, prm, img, sums);
       }
     }
     team.team_barrier();
@@ -155,9 +181,10 @@ struct GrainPairForces {
   }
 
   /// \brief Nodes of a against the level set of b, accumulated into sums (on `first`).
+  ///        `img` offsets the second grain (b when a_is_first, else a); zero unless Periodic.
   KOKKOS_INLINE_FUNCTION void direction(const member_type& team, int p, int a, int b, int id_base,
                                         double weight, bool a_is_first, const typename Law::Params& prm,
-                                        PairContactSums& sums) const {
+                                        const ImageOffset& img, PairContactSums& sums) const {
     const int ma = grains.morphology(a), mb = grains.morphology(b);
     const Quat qa{grains.orientation(a, 0), grains.orientation(a, 1), grains.orientation(a, 2),
                   grains.orientation(a, 3)};
@@ -165,12 +192,23 @@ struct GrainPairForces {
                   grains.orientation(b, 3)};
     const Mat3 Ra = rotation_matrix(qa), Rb = rotation_matrix(qb);
     const Mat3 Rrel = transpose_times(Rb, Ra);
-    const Vec3 xa{grains.position(a, 0), grains.position(a, 1), grains.position(a, 2)};
-    const Vec3 xb{grains.position(b, 0), grains.position(b, 1), grains.position(b, 2)};
+    Vec3 xa{grains.position(a, 0), grains.position(a, 1), grains.position(a, 2)};
+    Vec3 xb{grains.position(b, 0), grains.position(b, 1), grains.position(b, 2)};
+    Vec3 va{grains.velocity(a, 0), grains.velocity(a, 1), grains.velocity(a, 2)};
+    Vec3 vb{grains.velocity(b, 0), grains.velocity(b, 1), grains.velocity(b, 2)};
+    if constexpr (Periodic) {
+      if (a_is_first) {
+        xb += img.x;
+        vb += img.v;
+      } else {
+        xa += img.x;
+        va += img.v;
+      }
+    } else {
+      (void)img;
+    }
     const Vec3 dab = xa - xb;
     const Vec3 trel = transpose_times(Rb, dab);
-    const Vec3 va{grains.velocity(a, 0), grains.velocity(a, 1), grains.velocity(a, 2)};
-    const Vec3 vb{grains.velocity(b, 0), grains.velocity(b, 1), grains.velocity(b, 2)};
     const Vec3 wa{grains.angular_velocity(a, 0), grains.angular_velocity(a, 1),
                   grains.angular_velocity(a, 2)};
     const Vec3 wb{grains.angular_velocity(b, 0), grains.angular_velocity(b, 1),

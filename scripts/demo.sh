@@ -3,12 +3,14 @@
 #
 #   scripts/demo.sh [output folder]     (default: out/demo)
 #
-# Current main job: the grain-morphology demo (examples/morphology_demo.sh):
-# a library of sand-like grains, their descriptors, surface meshes for ParaView
-# and a rendered PNG.
+# Main job: the in-silico triaxial test of examples/triaxial_demo.toml (a few hundred
+# sand-like grains pluviated, consolidated to 100 kPa, drained triaxial compression to
+# 10% axial strain) with `grainlab run`; the run folder gets the time series, the
+# plots (plots/*.png), ParaView snapshots (snapshots/series.xdmf), checkpoints and a
+# summary (summary.txt). The grain-morphology demo is examples/morphology_demo.sh.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 out="${1:-$root/out/demo}"
 "$root/scripts/setup.sh"
-export GRAINLAB="${GRAINLAB_BUILD_DIR:-$root/build}/host/cli/grainlab"
-exec "$root/examples/morphology_demo.sh" "$out"
+grainlab="${GRAINLAB_BUILD_DIR:-$root/build}/host/cli/grainlab"
+exec "$grainlab" run "$root/examples/triaxial_demo.toml" --out "$out"

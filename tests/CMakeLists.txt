@@ -169,3 +169,21 @@ if(GRAINLAB_SANITIZE)
                  "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
   endforeach()
 endif()
+
+# `grainlab run` (lab recipes) and `grainlab sample`: a small recipe end to end, sampling of its
+# run folder, a second recipe from its checkpoint; bad recipes refused with the key named.
+add_test(NAME cli_lab_chain COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lab_chain.sh $<TARGET_FILE:grainlab>
+         ${CMAKE_CURRENT_SOURCE_DIR}/data/lab_small.toml ${CMAKE_CURRENT_BINARY_DIR}/cli_lab)
+set_tests_properties(cli_lab_chain PROPERTIES LABELS cli ENVIRONMENT "OMP_NUM_THREADS=2" PROCESSORS 2)
+add_test(NAME cli_run_check_demo COMMAND grainlab run ${PROJECT_SOURCE_DIR}/examples/triaxial_demo.toml --check)
+set_tests_properties(cli_run_check_demo PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "valid \\(3 stages\\)")
+set(_bad_recipe ${CMAKE_CURRENT_BINARY_DIR}/cli_lab_bad.toml)
+file(WRITE ${_bad_recipe} "version = 1\n[morphology]\nkind = \"sphere\"\ncount = 1\n[[stage]]\ntype = \"insert\"\ngrains = 8\n[[stage]]\ntype = \"consolidate\"\npresure = 5e4\n")
+add_test(NAME cli_run_typo_key COMMAND ${_fail} "cli_lab_bad.toml.*stage\\]\\] #2: unknown key 'presure'"
+         $<TARGET_FILE:grainlab> run ${_bad_recipe})
+set_tests_properties(cli_run_typo_key PROPERTIES LABELS cli)
+set(_neg_recipe ${CMAKE_CURRENT_BINARY_DIR}/cli_lab_negative.toml)
+file(WRITE ${_neg_recipe} "version = 1\n[morphology]\nkind = \"sphere\"\ncount = 1\n[[stage]]\ntype = \"insert\"\ngrains = 8\n[[stage]]\ntype = \"consolidate\"\nname = \"iso\"\npressure = -5e4\n")
+add_test(NAME cli_run_negative_pressure COMMAND ${_fail} "cli_lab_negative.toml.*'iso'.*pressure"
+         $<TARGET_FILE:grainlab> run ${_neg_recipe})
+set_tests_properties(cli_run_negative_pressure PROPERTIES LABELS cli)

@@ -9,11 +9,11 @@
 #include <cstdio>
 #include <limits>
 
-#include "ddsolver/MaterialDataSet.hpp"
 #include "ddsolver/Synthetic.hpp"
 #include "host/common/Error.hpp"
 #include "host/io/Hdf5.hpp"
 #include "host/io/Hdf5Append.hpp"
+#include "host/io/MaterialDataSet.hpp"
 
 using namespace grainlab;
 using namespace grainlab::dd;

@@ -13,11 +13,11 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
-#include "ddsolver/MaterialDataSet.hpp"
 #include "ddsolver/Recipe.hpp"
 #include "ddsolver/RecipeRun.hpp"
 #include "ddsolver/Synthetic.hpp"
 #include "host/common/Error.hpp"
+#include "host/io/MaterialDataSet.hpp"
 #include "host/viz/Plot2D.hpp"
 
 using namespace grainlab;

@@ -9,6 +9,8 @@ namespace grainlab {
 namespace cli {
 /// \brief `grainlab grains ...`: generate, import, info, export morphology libraries.
 void add_grains_commands(CLI::App& app);
+/// \brief `grainlab sample`: homogenized material data from stored DEM states.
+void add_sample_command(CLI::App& app);
 /// \brief `grainlab info`: build and backend information.
 void add_info_command(CLI::App& app);
 }  // namespace cli

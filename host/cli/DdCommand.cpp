@@ -9,7 +9,6 @@
 #include <sstream>
 
 #include "ddsolver/DataAssigner.hpp"
-#include "ddsolver/MaterialDataSet.hpp"
 #include "ddsolver/MaterialPointDriver.hpp"
 #include "ddsolver/Recipe.hpp"
 #include "ddsolver/RecipeRun.hpp"
@@ -17,6 +16,7 @@
 #include "host/cli/Run.hpp"
 #include "host/common/Error.hpp"
 #include "host/io/AtomicFile.hpp"
+#include "host/io/MaterialDataSet.hpp"
 #include "host/viz/Plot2D.hpp"
 #include "search/SearchError.hpp"
 

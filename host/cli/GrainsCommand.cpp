@@ -14,6 +14,7 @@
 #include "host/io/SurfaceExport.hpp"
 #include "host/morphology/Descriptors.hpp"
 #include "host/morphology/GrainBuilder.hpp"
+#include "host/morphology/MorphologyGenerate.hpp"
 #include "host/morphology/MorphologyLibrary.hpp"
 #include "host/morphology/SandGrain.hpp"
 #include "host/morphology/SurfaceMesh.hpp"
@@ -24,106 +25,16 @@ namespace grainlab {
 namespace cli {
 namespace {
 
-struct GenerateArgs {
-  std::string kind = "sand";
-  int count = 100;
-  uint64_t seed = 1;
-  double cells_per_diameter = 40;
-  int nodes = 500;
-  double diameter = 1e-3;
-  double diameter_std = 0;
-  std::vector<double> radii;      // ellipsoid / superellipsoid semi-axes
-  std::vector<double> exponents;  // superellipsoid e1, e2
-  int vertices = 20;              // random convex polyhedron
-  double elongation = 0.8, elongation_std = 0.05;
-  double flatness = 0.8, flatness_std = 0.05;
-  double irregularity = 0.1, roughness = 0.02;
+struct GenerateArgs : MorphologySpec {
   std::string output;
 };
 
-BuildOptions build_options(const GenerateArgs& a) {
-  BuildOptions o;
-  o.cells_per_diameter = a.cells_per_diameter;
-  o.nodes = a.nodes;
-  o.seed = a.seed;
-  return o;
-}
-
-void check_generate_args(const GenerateArgs& a) {
-  require(a.count >= 1, "--count must be at least 1, got ", a.count);
-  require(a.cells_per_diameter >= 4 && a.cells_per_diameter <= 400,
-          "--cells-per-diameter must be in [4, 400], got ", a.cells_per_diameter);
-  require(a.nodes >= 4 && a.nodes <= 100000, "--nodes must be in [4, 100000], got ", a.nodes);
-  require(a.diameter > 0 && std::isfinite(a.diameter), "--diameter must be positive [m], got ", a.diameter);
-  require(a.diameter_std >= 0, "--diameter-std must be >= 0, got ", a.diameter_std);
-  require(a.elongation > 0 && a.elongation <= 1, "--elongation must be in (0, 1], got ", a.elongation);
-  require(a.flatness > 0 && a.flatness <= 1, "--flatness must be in (0, 1], got ", a.flatness);
-  require(a.elongation_std >= 0 && a.flatness_std >= 0, "--elongation-std/--flatness-std must be >= 0");
-  require(a.irregularity >= 0 && a.irregularity < 0.5, "--irregularity must be in [0, 0.5), got ",
-          a.irregularity);
-  require(a.roughness >= 0 && a.roughness < 0.2, "--roughness must be in [0, 0.2), got ", a.roughness);
-  require(a.radii.empty() || a.radii.size() == 3, "--radii takes three semi-axes a,b,c [m]");
-  for (double r : a.radii) require(r > 0 && std::isfinite(r), "--radii must be positive, got ", r);
-  require(a.exponents.empty() || a.exponents.size() == 2, "--exponents takes two values e1,e2");
-  for (double e : a.exponents) require(e > 0.1 && e <= 4, "--exponents must be in (0.1, 4], got ", e);
-  require(a.vertices >= 4, "--vertices must be at least 4, got ", a.vertices);
-}
-
-/// Grain i's diameter: deterministic in (seed, i), log-normal spread around --diameter.
-double diameter_of(const GenerateArgs& a, int i) {
-  if (a.diameter_std <= 0) return a.diameter;
-  std::mt19937_64 rng(a.seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(i) + 17);
-  const double s2 = std::log(1.0 + a.diameter_std * a.diameter_std / (a.diameter * a.diameter));
-  std::lognormal_distribution<double> ln(std::log(a.diameter) - 0.5 * s2, std::sqrt(s2));
-  return ln(rng);
-}
-
-std::vector<LevelSetGrain> generate(const GenerateArgs& a) {
-  check_generate_args(a);
-  BuildOptions opt = build_options(a);
-  std::vector<LevelSetGrain> grains;
-  if (a.kind == "sand") {
-    SandPopulation pop;
-    pop.d_eq_mean = a.diameter;
-    pop.d_eq_std = a.diameter_std;
-    pop.elongation_mean = a.elongation;
-    pop.elongation_std = a.elongation_std;
-    pop.flatness_mean = a.flatness;
-    pop.flatness_std = a.flatness_std;
-    pop.irregularity = a.irregularity;
-    pop.roughness = a.roughness;
-    return make_sand_population(pop, a.count, a.seed, opt);
-  }
-  for (int i = 0; i < a.count; ++i) {
-    opt.seed = a.seed + static_cast<uint64_t>(i);
-    const double d = diameter_of(a, i);
-    const double scale = a.radii.empty() ? 1.0 : d / (2.0 * std::cbrt(a.radii[0] * a.radii[1] * a.radii[2]));
-    const std::vector<double> r =
-        a.radii.empty() ? std::vector<double>{0.5 * d, 0.4 * d, 0.3 * d}
-                        : std::vector<double>{scale * a.radii[0], scale * a.radii[1], scale * a.radii[2]};
-    if (a.kind == "sphere") {
-      grains.push_back(make_sphere(0.5 * d, opt));
-    } else if (a.kind == "ellipsoid") {
-      grains.push_back(make_ellipsoid(r[0], r[1], r[2], opt));
-    } else if (a.kind == "superellipsoid") {
-      const double e1 = a.exponents.empty() ? 0.5 : a.exponents[0];
-      const double e2 = a.exponents.empty() ? 0.5 : a.exponents[1];
-      grains.push_back(make_superellipsoid(r[0], r[1], r[2], e1, e2, opt));
-    } else if (a.kind == "polyhedron") {
-      std::mt19937_64 rng(a.seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(i));
-      std::normal_distribution<double> g(0.0, 1.0);
-      std::vector<Vec3d> pts(static_cast<size_t>(a.vertices));
-      for (auto& p : pts) {
-        Vec3d v{g(rng), g(rng), g(rng)};
-        const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-        p = {r[0] * v[0] / n, r[1] * v[1] / n, r[2] * v[2] / n};
-      }
-      grains.push_back(make_convex_polyhedron(pts, opt));
-    } else {
-      throw Error("--kind '" + a.kind + "' is unknown (sphere, ellipsoid, superellipsoid, polyhedron, sand)");
-    }
-  }
-  return grains;
+/// "--cells-per-diameter" for the key "cells_per_diameter".
+std::string cli_key(const std::string& snake) {
+  std::string s = "--" + snake;
+  for (char& c : s)
+    if (c == '_') c = '-';
+  return s;
 }
 
 std::vector<int> parse_ids(const std::string& spec, int count) {
@@ -319,7 +230,7 @@ void add_grains_commands(CLI::App& app) {
   gen->callback([a] {
     run_in_kokkos([a] {
       MorphologyLibrary lib;
-      lib.grains = generate(*a);
+      lib.grains = generate_morphologies(*a, cli_key);
       lib.provenance = "grainlab grains generate --kind " + a->kind + " --count " + std::to_string(a->count) +
                        " --seed " + std::to_string(a->seed);
       write_morphology_library(a->output, lib);

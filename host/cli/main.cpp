@@ -11,6 +11,7 @@
 #include "host/cli/Commands.hpp"
 #include "host/cli/DdCommand.hpp"
 #include "host/cli/DemCommand.hpp"
+#include "host/cli/RunCommand.hpp"
 #include "host/common/Error.hpp"
 #include "host/common/Version.hpp"
 
@@ -24,6 +25,8 @@ int main(int argc, char** argv) {
   grainlab::cli::add_bench_dd_command(app);
   grainlab::cli::add_bench_dem_command(app);
   grainlab::cli::add_dem_commands(app);
+  grainlab::cli::add_run_command(app);
+  grainlab::cli::add_sample_command(app);
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;
     std::string names;

@@ -147,14 +147,23 @@ void write_setup(const h5::Location& root, const DemSetup& s) {
   }
   {
     const h5::Location sp = g.create_group("specimens");
-    std::vector<Vec3d> gr;
-    std::vector<double> damp;
+    std::vector<Vec3d> gr, org;
+    std::vector<double> damp, cell, grad;
+    std::vector<uint8_t> per;
     for (const DemSpecimen& d : s.specimens) {
       gr.push_back(d.gravity);
       damp.push_back(d.global_damping);
+      per.push_back(d.periodic ? 1 : 0);
+      cell.insert(cell.end(), d.cell.begin(), d.cell.end());
+      org.push_back(d.cell_origin);
+      grad.insert(grad.end(), d.velocity_gradient.begin(), d.velocity_gradient.end());
     }
     write_rows(sp, "gravity", flat3(gr), 3);
     sp.write("global_damping", damp);
+    sp.write("periodic", per);
+    write_rows(sp, "cell", cell, 9);
+    write_rows(sp, "cell_origin", flat3(org), 3);
+    write_rows(sp, "velocity_gradient", grad, 9);
   }
   const h5::Location c = g.create_group("config");
   const DemConfig& k = s.config;
@@ -170,6 +179,12 @@ void write_setup(const h5::Location& root, const DemSetup& s) {
   c.write_attr("max_penetration_fraction", k.max_penetration_fraction);
 }
 
+/// Arrays added in schema version 2 (periodic cells): absent from version-1 files.
+bool is_schema2_array(const std::string& group, const std::string& name) {
+  return (group == "lists/pairs" && name == "image") ||
+         (group == "state/specimens" && name.compare(0, 4, "cell") == 0);
+}
+
 Vec3d row3(const std::vector<double>& v, size_t k) { return {v[3 * k], v[3 * k + 1], v[3 * k + 2]}; }
 
 int64_t attr_int(const h5::Location& loc, const char* name) {
@@ -181,7 +196,7 @@ double attr_double(const h5::Location& loc, const char* name) {
   return loc.read_attr_double(name);
 }
 
-DemSetup read_setup(const h5::Location& root) {
+DemSetup read_setup(const h5::Location& root, int64_t version) {
   DemSetup s;
   const h5::Location g = root.open_group("setup");
   {
@@ -245,6 +260,22 @@ DemSetup read_setup(const h5::Location& root) {
     const auto gr = read_rows<double>(sp, "gravity", int64_t(damp.size()), 3);
     s.specimens.resize(damp.size());
     for (size_t k = 0; k < damp.size(); ++k) s.specimens[k] = DemSpecimen{row3(gr, k), damp[k]};
+    if (version >= 2) {  // periodic cells (schema 2); a version-1 file has none
+      const int64_t n = int64_t(damp.size());
+      const auto per = read_rows<uint8_t>(sp, "periodic", n, 1);
+      const auto cell = read_rows<double>(sp, "cell", n, 9),
+                 grad = read_rows<double>(sp, "velocity_gradient", n, 9);
+      const auto org = read_rows<double>(sp, "cell_origin", n, 3);
+      for (size_t k = 0; k < damp.size(); ++k) {
+        DemSpecimen& d = s.specimens[k];
+        d.periodic = per[k] != 0;
+        for (int m = 0; m < 9; ++m) {
+          d.cell[m] = cell[9 * k + m];
+          d.velocity_gradient[m] = grad[9 * k + m];
+        }
+        d.cell_origin = row3(org, k);
+      }
+    }
   }
   const h5::Location c = g.open_group("config");
   DemConfig& k = s.config;
@@ -298,10 +329,12 @@ void write_dem_checkpoint(const std::string& path, const DemEngineState& state,
 
 DemCheckpoint read_dem_checkpoint(const std::string& path) {
   const h5::Location root = h5::open_file(path);
-  h5::check_schema(root, kDemCheckpointFormat, kDemCheckpointSchemaVersion);
+  // Version 1 (no periodic cells) is still read: its specimens are wall-bounded.
+  const int64_t version = root.has_attr("schema_version") ? root.read_attr_int("schema_version") : -1;
+  h5::check_schema(root, kDemCheckpointFormat, version == 1 ? 1 : kDemCheckpointSchemaVersion);
   DemCheckpoint out;
   DemEngineState& s = out.state;
-  s.setup = read_setup(root);
+  s.setup = read_setup(root, version);
   {
     const h5::Location st = root.open_group("state");
     s.time = attr_double(st, "time");
@@ -313,8 +346,19 @@ DemCheckpoint read_dem_checkpoint(const std::string& path) {
   Groups groups(root, false);
   for_each_dem_state_array(s, [&](const char* group, const char* name, auto& v, size_t cols) {
     using T = typename std::decay_t<decltype(v)>::value_type;
+    if (version == 1 && is_schema2_array(group, name)) return;
     v = read_rows<T>(groups.get(group), name, -1, cols);
   });
+  if (version == 1) {  // no periodic cell: zero images, the setup's (unused) cells, no cell work
+    s.pairs.image.assign(3 * s.pairs.first.size(), 0);
+    for (const DemSpecimen& d : s.setup.specimens) {
+      s.cell_h.insert(s.cell_h.end(), d.cell.begin(), d.cell.end());
+      s.cell_h_at_build.insert(s.cell_h_at_build.end(), d.cell.begin(), d.cell.end());
+      s.cell_velocity_gradient.insert(s.cell_velocity_gradient.end(), d.velocity_gradient.begin(),
+                                      d.velocity_gradient.end());
+      s.cell_work.push_back(0.0);
+    }
+  }
   validate_dem_state(s, "DEM checkpoint '" + path + "'");
   out.morphologies = read_morphology_library(root.open_group("morphology")).grains;
   validate_dem_setup(s.setup, out.morphologies);

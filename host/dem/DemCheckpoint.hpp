@@ -1,5 +1,5 @@
 /// \file DemCheckpoint.hpp
-/// \brief DEM checkpoint file (HDF5, format "grainlab.dem_checkpoint", schema version 1;
+/// \brief DEM checkpoint file (HDF5, format "grainlab.dem_checkpoint", schema version 2;
 ///        docs/formats/dem-checkpoint.md): the complete DemEngineState (setup, grain
 ///        state, candidate lists, tangential histories, last pair results, clock) and the
 ///        morphology library, so that a restarted run continues bit for bit.
@@ -15,8 +15,9 @@ namespace grainlab {
 
 /// \brief "format" attribute of a DEM checkpoint.
 constexpr const char* kDemCheckpointFormat = "grainlab.dem_checkpoint";
-/// \brief The schema version this grainlab writes and reads.
-constexpr int kDemCheckpointSchemaVersion = 1;
+/// \brief The schema version this grainlab writes and reads (2: periodic cells and pair
+///        images; version-1 files are still read, as wall-bounded specimens).
+constexpr int kDemCheckpointSchemaVersion = 2;
 
 /// \brief Contents of a checkpoint.
 struct DemCheckpoint {

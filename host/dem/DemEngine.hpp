@@ -28,6 +28,7 @@
 #include "kernels/GrainPairForces.hpp"
 #include "kernels/HistoryRemap.hpp"
 #include "kernels/Integrator.hpp"
+#include "kernels/PeriodicCell.hpp"
 #include "kernels/WallForces.hpp"
 
 namespace grainlab {
@@ -47,6 +48,9 @@ struct DemHostContacts {
   std::vector<Vec3d> point;   ///< mean contact point [m]
   std::vector<Vec3d> normal;  ///< unit, acting on first
   std::vector<double> elastic_energy;
+  /// \brief World-frame periodic shift h n of the second grain [m] (zero in wall-bounded
+  ///        specimens): the branch vector is x_second + shift - x_first.
+  std::vector<Vec3d> shift;
 };
 
 /// \brief Tangential-history slots of candidate pair p (first/second index the material
@@ -96,6 +100,7 @@ class DemEngine {
         rmin = std::min(rmin, morphologies[g.morphology].bounding_radius);
       skin_ = n_ > 0 ? 0.1 * rmin : 0.0;
     }
+    upload_cells_from_setup();
     hist_ = ContactHistory<memory_space>::empty();
     whist_ = ContactHistory<memory_space>::empty();
     rebuild_lists();
@@ -107,7 +112,7 @@ class DemEngine {
     initial_scale_.resize(e0.size());
     initial_power_.resize(e0.size());
     for (size_t s = 0; s < e0.size(); ++s) {
-      initial_power_[s] = e0[s].boundary_power;
+      initial_power_[s] = e0[s].boundary_power + cell_power_[s];
       const DemEnergyReport r = make_energy_report(e0[s], 0.0, 0.0);
       initial_balance_[s] = r.balance();
       initial_scale_[s] = r.kinetic() + r.elastic;
@@ -132,12 +137,16 @@ class DemEngine {
     profile_ = setup_.config.profile;
     upload_state(morphologies);  // static per-grain data (mass, inertia, radius, laws) from setup
     upload_walls_and_specimens();
+    upload_cells_from_setup();
+    restore_cells(st);
     const auto up = [](const char* name, auto& view, const auto& data) {
       view = vector_to_view<std::decay_t<decltype(view)>>(std::string("grainlab::DemEngine::") + name, data);
     };
     visit_grain_arrays(grains_, st.grains, up);
     visit_pair_list(pairs_, st.pairs, up);
     pairs_.count = static_cast<int>(st.pairs.first.size());
+    pair_shift_ =
+        typename GrainState<memory_space>::Vec3View("grainlab::DemEngine::pair_shift", pairs_.count);
     visit_wall_pair_list(wpairs_, st.wall_pairs, up);
     wpairs_.count = static_cast<int>(st.wall_pairs.wall.size());
     hist_ = history_from(st.pair_history, up);
@@ -157,6 +166,7 @@ class DemEngine {
     rebuilds_ = st.rebuilds;
     time_ = st.time;
     steps_ = st.steps;
+    update_pair_shifts();  // shifts and cell power of the saved forces (deterministic, as saved)
   }
 
   /// \brief Complete host copy of the engine's state: restoring it with
@@ -178,6 +188,7 @@ class DemEngine {
     st.initial_balance = initial_balance_;
     st.initial_scale = initial_scale_;
     st.initial_power = initial_power_;
+    save_cells(st);
     st.rebuilds = rebuilds_;
     st.steps = steps_;
     st.time = time_;
@@ -208,12 +219,17 @@ class DemEngine {
     Stopwatch sw(profile_);
     const double max_d2 = VerletNoSquish<ExecSpace>::first_half(grains_, loads_, dt_);
     move_walls();
+    if (any_periodic_) advance_cells();
     times_.integrate_first += sw.lap();
     const double half = 0.5 * skin_;
-    if (max_d2 > half * half || max_wall_shift() > half) rebuild_lists();
+    if (max_d2 > half * half || max_wall_shift() > half ||
+        (any_periodic_ && std::sqrt(max_d2) + max_cell_shift() > half))
+      rebuild_lists();
     times_.rebuild += sw.lap();
     evaluate_forces(dt_, &sw);
     VerletNoSquish<ExecSpace>::second_half(grains_, loads_, pairs_, pres_, wpairs_, wres_, dt_, true);
+    if (any_periodic_)
+      for (size_t s = 0; s < cell_power_.size(); ++s) cell_work_[s] += dt_ * cell_power_[s];
     times_.integrate_second += sw.lap();
     time_ += dt_;
     ++steps_;
@@ -243,8 +259,11 @@ class DemEngine {
   std::vector<DemEnergyReport> energies() const {
     auto e = EnergyTally<ExecSpace>::specimens(grains_, spec_off_d_, wall_spec_off_d_, pairs_, pres_, wpairs_,
                                                wres_);
-    for (size_t s = 0; s < e.size(); ++s)
+    for (size_t s = 0; s < e.size(); ++s) {
+      e[s].boundary_power += cell_power_[s];
+      e[s].work_boundary += cell_work_[s];
       e[s].work_boundary -= 0.5 * dt_ * (e[s].boundary_power - initial_power_[s]);
+    }
     std::vector<DemEnergyReport> out(e.size());
     for (size_t s = 0; s < e.size(); ++s)
       out[s] = make_energy_report(e[s], initial_balance_[s], initial_scale_[s]);
@@ -273,6 +292,86 @@ class DemEngine {
     for (int d = 0; d < 3; ++d) wall_point_h_(w, d) = p[d];
     Kokkos::deep_copy(walls_.point, wall_point_h_);
   }
+  /// \brief Change the Coulomb friction coefficient of `material` to `mu` (>= 0; 0 makes
+  ///        it frictionless) from the next step on: updates the setup (so save_state and
+  ///        checkpoints keep it), the explicit pair laws involving the material, and the
+  ///        contact-law table. Pairs that become frictional get history slots on demand
+  ///        (the overflow widening of the next step, then the next list rebuild); pairs
+  ///        that become frictionless stop using theirs. Not for the hot path (host work
+  ///        and one small upload).
+  void set_material_friction(int material, double mu) {
+    require(material >= 0 && material < n_mat_, "DemEngine::set_material_friction: material ", material,
+            " out of range (", n_mat_, " materials)");
+    require(std::isfinite(mu) && mu >= 0.0, "DemEngine::set_material_friction: mu of material ", material,
+            " ('", setup_.materials[material].name, "') must be finite and >= 0, got ", mu);
+    setup_.materials[material].mu = mu;
+    setup_.materials[material].friction = mu > 0.0;
+    for (DemPairLaw& pl : setup_.pair_laws)
+      if (pl.material_a == material || pl.material_b == material) pl.mu = mu;
+    const auto table = dem_law_table(setup_);
+    auto lt = Kokkos::create_mirror_view(law_table_);
+    for (size_t k = 0; k < table.size(); ++k) lt(k) = table[k];
+    Kokkos::deep_copy(law_table_, lt);
+  }
+  /// \brief Gravity of specimen s from the next step on [m/s^2] (kept in the setup).
+  void set_gravity(int s, const Vec3d& g) {
+    require(s >= 0 && s < n_specimens(), "DemEngine::set_gravity: specimen ", s, " out of range (",
+            n_specimens(), ")");
+    setup_.specimens[s].gravity = g;
+    upload_loads();
+  }
+  /// \brief Background damping rate gamma [1/s] (>= 0) of specimen s from the next step
+  ///        on (kept in the setup).
+  void set_global_damping(int s, double gamma) {
+    require(s >= 0 && s < n_specimens(), "DemEngine::set_global_damping: specimen ", s, " out of range (",
+            n_specimens(), ")");
+    require(std::isfinite(gamma) && gamma >= 0.0, "DemEngine::set_global_damping: specimen ", s,
+            ": damping must be finite and >= 0, got ", gamma);
+    setup_.specimens[s].global_damping = gamma;
+    upload_loads();
+  }
+  /// \brief Prescribe the velocity gradient L [1/s] (row-major) of the periodic cell of
+  ///        specimen s from the next step on. The change of the affine velocity field is
+  ///        added to the free grains, v += (L_new - L_old) (x - origin), so the imposed
+  ///        deformation is homogeneous from the start; the kinetic energy this adds is
+  ///        work of the cell (in energies().work_boundary), as is the change of the
+  ///        cell's power at the current forces (trapezoidal rule across the change).
+  void set_cell_velocity_gradient(int s, const Mat3d& L) {
+    require(s >= 0 && s < n_specimens(), "DemEngine::set_cell_velocity_gradient: specimen ", s,
+            " out of range (", n_specimens(), ")");
+    require(cells_h_[s].periodic, "DemEngine::set_cell_velocity_gradient: specimen ", s, " is not periodic");
+    for (double x : L)
+      require(std::isfinite(x), "DemEngine::set_cell_velocity_gradient: specimen ", s,
+              ": velocity gradient is not finite");
+    double dL[3][3];
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) dL[r][k] = L[3 * r + k] - cells_h_[s].L[r][k];
+    cell_work_[s] += PeriodicKernels<ExecSpace>::add_affine_velocity(
+        cells_h_[s], dL, spec_off_[s], spec_off_[s + 1], grains_.position, grains_.velocity, grains_.mass,
+        grains_.flags, kGrainFixed);
+    const double p_old = cell_power_[s];
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) cells_h_[s].L[r][k] = L[3 * r + k];
+    upload_cells();
+    update_pair_shifts();
+    cell_work_[s] += 0.5 * dt_ * (cell_power_[s] - p_old);
+  }
+  /// \brief Current cell of specimen s (h, h^-1, L, origin, periodic flag).
+  const PeriodicCell& cell(int s) const {
+    require(s >= 0 && s < n_specimens(), "DemEngine::cell: specimen ", s, " out of range (", n_specimens(),
+            ")");
+    return cells_h_[s];
+  }
+  /// \brief Volume det h of the periodic cell of specimen s [m^3] (0 if not periodic).
+  double cell_volume(int s) const { return cell(s).periodic ? PeriodicCellOps::det(cell(s)) : 0.0; }
+  /// \brief Per-specimen cells on the device.
+  const Kokkos::View<PeriodicCell*, memory_space>& cells() const { return cells_d_; }
+  /// \brief World-frame shift h n of the second grain of every candidate pair at the last
+  ///        force evaluation [m] (pairs x 3; zero in wall-bounded specimens): the branch
+  ///        vector of pair p is x_second + shift - x_first (Love-Weber stress of a periodic
+  ///        assembly, thesis Eq. 2.38).
+  const typename GrainState<memory_space>::Vec3View& pair_shift() const { return pair_shift_; }
+
   /// \brief Current point of wall w [m].
   Vec3d wall_position(int w) const { return {wall_point_h_(w, 0), wall_point_h_(w, 1), wall_point_h_(w, 2)}; }
 
@@ -315,6 +414,7 @@ class DemEngine {
     auto pt = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pres_.point);
     auto nr = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pres_.normal);
     auto el = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pres_.elastic_energy);
+    auto sh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pair_shift_);
     for (int p = 0; p < pairs_.count; ++p) {
       if (cnt(p) == 0) continue;
       c.first.push_back(first(p));
@@ -324,6 +424,7 @@ class DemEngine {
       c.point.push_back({pt(p, 0), pt(p, 1), pt(p, 2)});
       c.normal.push_back({nr(p, 0), nr(p, 1), nr(p, 2)});
       c.elastic_energy.push_back(el(p));
+      c.shift.push_back({sh(p, 0), sh(p, 1), sh(p, 2)});
     }
     return c;
   }
@@ -421,7 +522,7 @@ class DemEngine {
   }
   static size_t list_bytes(const PairList<memory_space>& l) {
     return bytes(l.first) + bytes(l.second) + bytes(l.nodes_from_second) + bytes(l.row_offset) +
-           bytes(l.col_offset) + bytes(l.col_pair) + bytes(l.order);
+           bytes(l.col_offset) + bytes(l.col_pair) + bytes(l.order) + bytes(l.image);
   }
 
   /// \brief Throw grainlab::Error naming the key when the failure-check settings are invalid.
@@ -463,6 +564,7 @@ class DemEngine {
     f("pair_col_offset", v.col_offset, a.col_offset);
     f("pair_col_pair", v.col_pair, a.col_pair);
     f("pair_order", v.order, a.order);
+    f("pair_image", v.image, a.image);
   }
   template <class Views, class Arrays, class F>
   static void visit_wall_pair_list(Views& v, Arrays& a, const F& f) {
@@ -699,14 +801,7 @@ class DemEngine {
 
     loads_.gravity = decltype(loads_.gravity)("grainlab::DemEngine::gravity", ns);
     loads_.global_damping = decltype(loads_.global_damping)("grainlab::DemEngine::global_damping", ns);
-    auto gh = Kokkos::create_mirror_view(loads_.gravity);
-    auto dh = Kokkos::create_mirror_view(loads_.global_damping);
-    for (int s = 0; s < ns; ++s) {
-      for (int d = 0; d < 3; ++d) gh(s, d) = setup_.specimens[s].gravity[d];
-      dh(s) = setup_.specimens[s].global_damping;
-    }
-    Kokkos::deep_copy(loads_.gravity, gh);
-    Kokkos::deep_copy(loads_.global_damping, dh);
+    upload_loads();
 
     walls_.point = typename WallSet<memory_space>::Vec3View("grainlab::DemEngine::wall_point", nw);
     walls_.normal = typename WallSet<memory_space>::Vec3View("grainlab::DemEngine::wall_normal", nw);
@@ -736,6 +831,149 @@ class DemEngine {
     Kokkos::deep_copy(walls_.material, mh);
   }
 
+  /// \brief Copy the per-specimen gravity and background damping of setup_ to the device.
+  void upload_loads() {
+    const int ns = static_cast<int>(setup_.specimens.size());
+    auto gh = Kokkos::create_mirror_view(loads_.gravity);
+    auto dh = Kokkos::create_mirror_view(loads_.global_damping);
+    for (int s = 0; s < ns; ++s) {
+      for (int d = 0; d < 3; ++d) gh(s, d) = setup_.specimens[s].gravity[d];
+      dh(s) = setup_.specimens[s].global_damping;
+    }
+    Kokkos::deep_copy(loads_.gravity, gh);
+    Kokkos::deep_copy(loads_.global_damping, dh);
+  }
+
+  /// \brief Cells of the setup's specimens (periodic ones validated: no walls, finite,
+  ///        det h > 0), zero cell work, per-specimen largest bounding radius.
+  void upload_cells_from_setup() {
+    const int ns = static_cast<int>(setup_.specimens.size());
+    cells_h_.resize(ns);
+    cell_work_.assign(ns, 0.0);
+    cell_power_.assign(ns, 0.0);
+    any_periodic_ = false;
+    for (int s = 0; s < ns; ++s) {
+      const DemSpecimen& sp = setup_.specimens[s];
+      if (sp.periodic) {
+        for (const DemWall& w : setup_.walls)
+          require(w.specimen != s, "DEM setup: specimen ", s,
+                  " is periodic in all three directions and cannot have walls (wall of specimen ", s, ")");
+        for (int k = 0; k < 9; ++k)
+          require(std::isfinite(sp.cell[k]) && std::isfinite(sp.velocity_gradient[k]), "DEM setup: specimen ",
+                  s, ": cell matrix or velocity gradient is not finite");
+      }
+      cells_h_[s] = PeriodicCellOps::make(sp.periodic, sp.cell.data(), sp.velocity_gradient.data(),
+                                          sp.cell_origin.data());
+      if (sp.periodic) {
+        any_periodic_ = true;
+        require(
+            PeriodicCellOps::det(cells_h_[s]) > 0.0, "DEM setup: specimen ", s,
+            ": the cell matrix must have a positive determinant (right-handed cell vectors), got det h = ",
+            PeriodicCellOps::det(cells_h_[s]));
+      }
+    }
+    cells_at_build_ = cells_h_;
+    spec_rmax_.assign(ns, 0.0);
+    auto rad = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), radius_);
+    for (int g = 0; g < n_; ++g) {
+      const int s = setup_.grains[g].specimen;
+      spec_rmax_[s] = std::max(spec_rmax_[s], rad(g));
+    }
+    cells_d_ = Kokkos::View<PeriodicCell*, memory_space>("grainlab::DemEngine::cells", ns);
+    upload_cells();
+  }
+  void upload_cells() {
+    auto h = Kokkos::create_mirror_view(cells_d_);
+    for (size_t s = 0; s < cells_h_.size(); ++s) h(s) = cells_h_[s];
+    Kokkos::deep_copy(cells_d_, h);
+  }
+  /// \brief h += dt L h for every periodic specimen with L != 0.
+  void advance_cells() {
+    bool moved = false;
+    for (PeriodicCell& c : cells_h_) {
+      if (!c.periodic) continue;
+      bool zero = true;
+      for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) zero = zero && c.L[r][k] == 0.0;
+      if (zero) continue;
+      PeriodicCellOps::advance(c, dt_);
+      moved = true;
+    }
+    if (moved) upload_cells();
+  }
+  /// \brief Half the largest change since the last build of sum_k |a_k| (cell vectors):
+  ///        the image shift h n (|n_k| <= 1) of a pair moved at most twice this.
+  double max_cell_shift() const {
+    double m = 0.0;
+    for (size_t s = 0; s < cells_h_.size(); ++s) {
+      if (!cells_h_[s].periodic) continue;
+      double sum = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        double e2 = 0.0;
+        for (int r = 0; r < 3; ++r) {
+          const double e = cells_h_[s].h[r][k] - cells_at_build_[s].h[r][k];
+          e2 += e * e;
+        }
+        sum += std::sqrt(e2);
+      }
+      m = std::max(m, 0.5 * sum);
+    }
+    return m;
+  }
+  /// \brief Every width of a periodic cell must be >= 2 (2 r_max + skin): then the
+  ///        minimum image of a pair is unique and no grain meets its own image.
+  void check_cell_widths() const {
+    for (size_t s = 0; s < cells_h_.size(); ++s) {
+      if (!cells_h_[s].periodic) continue;
+      double w[3];
+      PeriodicCellOps::widths(cells_h_[s], w);
+      const double need = 2.0 * (2.0 * spec_rmax_[s] + skin_);
+      for (int k = 0; k < 3; ++k)
+        require(w[k] >= need, "DemEngine: periodic cell of specimen ", s, " is too thin: width ", w[k],
+                " m along cell direction ", k, " is below 2 (2 r_max + skin) = ", need,
+                " m (r_max = ", spec_rmax_[s], " m, skin = ", skin_, " m); use a larger cell");
+    }
+  }
+  /// \brief World shifts of the pairs and the cells' power at the current forces.
+  void update_pair_shifts() {
+    if (!any_periodic_) return;
+    if (static_cast<int>(pair_shift_.extent(0)) != pairs_.count)
+      pair_shift_ =
+          typename GrainState<memory_space>::Vec3View("grainlab::DemEngine::pair_shift", pairs_.count);
+    cell_power_ =
+        PeriodicKernels<ExecSpace>::shifts_and_power(cells_d_, spec_off_d_, pairs_, pres_, pair_shift_);
+  }
+  /// \brief Per specimen, row-major 3x3 blocks of the cells into the state and back.
+  void save_cells(DemEngineState& st) const {
+    const size_t ns = cells_h_.size();
+    st.cell_h.assign(9 * ns, 0.0);
+    st.cell_velocity_gradient.assign(9 * ns, 0.0);
+    st.cell_h_at_build.assign(9 * ns, 0.0);
+    st.cell_work = cell_work_;
+    for (size_t s = 0; s < ns; ++s)
+      for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) {
+          st.cell_h[9 * s + 3 * r + k] = cells_h_[s].h[r][k];
+          st.cell_velocity_gradient[9 * s + 3 * r + k] = cells_h_[s].L[r][k];
+          st.cell_h_at_build[9 * s + 3 * r + k] = cells_at_build_[s].h[r][k];
+        }
+  }
+  void restore_cells(const DemEngineState& st) {
+    const size_t ns = cells_h_.size();
+    for (size_t s = 0; s < ns; ++s) {
+      for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) {
+          cells_h_[s].h[r][k] = st.cell_h[9 * s + 3 * r + k];
+          cells_h_[s].L[r][k] = st.cell_velocity_gradient[9 * s + 3 * r + k];
+          cells_at_build_[s].h[r][k] = st.cell_h_at_build[9 * s + 3 * r + k];
+        }
+      PeriodicCellOps::invert(cells_h_[s]);
+      PeriodicCellOps::invert(cells_at_build_[s]);
+      cell_work_[s] = st.cell_work[s];
+    }
+    upload_cells();
+  }
+
   void move_walls() {
     bool moved = false;
     for (int w = 0; w < n_walls(); ++w)
@@ -762,8 +1000,16 @@ class DemEngine {
 
   void rebuild_lists() {
     ProfilingRegion region("grainlab::DemEngine::rebuild_lists");
-    auto np = BroadPhase<ExecSpace>::build_pairs(grains_.position, radius_, volume_, grains_.morphology,
-                                                 morph_.size(), spec_off_, skin_);
+    if (any_periodic_) {
+      check_cell_widths();
+      PeriodicKernels<ExecSpace>::wrap(cells_d_, grains_.position, grains_.velocity, grains_.specimen);
+      cells_at_build_ = cells_h_;
+    }
+    auto np = any_periodic_
+                  ? BroadPhase<ExecSpace>::build_pairs(grains_.position, radius_, volume_, grains_.morphology,
+                                                       morph_.size(), spec_off_, skin_, cells_d_, cells_h_)
+                  : BroadPhase<ExecSpace>::build_pairs(grains_.position, radius_, volume_, grains_.morphology,
+                                                       morph_.size(), spec_off_, skin_);
     auto nwp = BroadPhase<ExecSpace>::build_wall_pairs(grains_.position, radius_, walls_, wall_spec_,
                                                        spec_off_, skin_);
     // History slots: none for frictionless material pairs, else max(minimum, 2 x carried).
@@ -786,6 +1032,8 @@ class DemEngine {
     whist_next_ = ContactHistory<memory_space>(whist_.offset);
     pres_ = PairResults<memory_space>(pairs_.count, false);
     wres_ = PairResults<memory_space>(wpairs_.count, true);
+    pair_shift_ =
+        typename GrainState<memory_space>::Vec3View("grainlab::DemEngine::pair_shift", pairs_.count);
     Kokkos::deep_copy(grains_.position_at_build, grains_.position);
     for (int w = 0; w < n_walls(); ++w)
       for (int d = 0; d < 3; ++d) wall_point_at_build_[size_t(w) * 3 + d] = wall_point_h_(w, d);
@@ -794,8 +1042,13 @@ class DemEngine {
 
   template <bool Symmetric, ContactInterpolation Interp>
   int launch_pairs(double dt_inc) {
-    GrainPairForces<ExecSpace, Law, Symmetric, Interp> k{grains_, morph_,     pairs_, hist_, hist_next_,
-                                                         pres_,   law_table_, n_mat_, dt_inc};
+    if (any_periodic_) {
+      GrainPairForces<ExecSpace, Law, Symmetric, Interp, true> k{
+          grains_, morph_, pairs_, hist_, hist_next_, pres_, law_table_, n_mat_, dt_inc, cells_d_};
+      return k.launch();
+    }
+    GrainPairForces<ExecSpace, Law, Symmetric, Interp> k{grains_, morph_,     pairs_, hist_,  hist_next_,
+                                                         pres_,   law_table_, n_mat_, dt_inc, cells_d_};
     return k.launch();
   }
 
@@ -821,6 +1074,7 @@ class DemEngine {
       hist_ = HistoryRemap<ExecSpace>::widen(hist_, hist_next_.count);
       hist_next_ = ContactHistory<memory_space>(hist_.offset);
     }
+    if (any_periodic_) update_pair_shifts();
     if (sw) times_.grain_pairs += sw->lap();
     for (;;) {
       WallForces<ExecSpace, Law> k{grains_,     morph_, walls_,     wpairs_, whist_,
@@ -856,6 +1110,12 @@ class DemEngine {
   ContactHistory<memory_space> hist_, hist_next_, whist_, whist_next_;
   PairResults<memory_space> pres_, wres_;
   std::vector<double> initial_balance_, initial_scale_, initial_power_;
+  // Periodic cells (one per specimen; periodic == 0 for wall-bounded ones).
+  std::vector<PeriodicCell> cells_h_, cells_at_build_;
+  Kokkos::View<PeriodicCell*, memory_space> cells_d_;
+  std::vector<double> cell_work_, cell_power_, spec_rmax_;
+  typename GrainState<memory_space>::Vec3View pair_shift_;
+  bool any_periodic_ = false;
   int n_ = 0, n_mat_ = 0, rebuilds_ = 0;
   double dt_ = 0, skin_ = 0, time_ = 0;
   int64_t steps_ = 0;

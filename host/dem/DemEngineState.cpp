@@ -111,7 +111,7 @@ void validate_dem_state(const DemEngineState& s, const std::string& what) {
     const std::string key = g + "/" + name;
     if (g == "state/grains") check_size(what, key.c_str(), v.size(), n * cols);
     if (g == "state/walls") check_size(what, key.c_str(), v.size(), nw * cols);
-    if (g == "state/specimens") check_size(what, key.c_str(), v.size(), ns);
+    if (g == "state/specimens") check_size(what, key.c_str(), v.size(), ns * cols);
   });
   check_ids(what, "state/grains/specimen", s.grains.specimen, int(ns));
   for (size_t g = 0; g < n; ++g) {
@@ -126,6 +126,7 @@ void validate_dem_state(const DemEngineState& s, const std::string& what) {
   check_size(what, "lists/pairs/nodes_from_second", pl.nodes_from_second.size(), np);
   check_size(what, "lists/pairs/col_pair", pl.col_pair.size(), np);
   check_size(what, "lists/pairs/order", pl.order.size(), np);
+  check_size(what, "lists/pairs/image", pl.image.size(), 3 * np);
   check_offsets(what, "lists/pairs/row_offset", pl.row_offset, n, np);
   check_offsets(what, "lists/pairs/col_offset", pl.col_offset, n, np);
   check_ids(what, "lists/pairs/first", pl.first, int(n));
@@ -218,11 +219,16 @@ DemEngineState clone_specimen(const DemEngineState& s, int specimen, int copies)
     c.initial_balance.push_back(s.initial_balance[specimen]);
     c.initial_scale.push_back(s.initial_scale[specimen]);
     c.initial_power.push_back(s.initial_power[specimen]);
+    append_rows(c.cell_h, s.cell_h, specimen, specimen + 1, 9);
+    append_rows(c.cell_velocity_gradient, s.cell_velocity_gradient, specimen, specimen + 1, 9);
+    append_rows(c.cell_h_at_build, s.cell_h_at_build, specimen, specimen + 1, 9);
+    append_rows(c.cell_work, s.cell_work, specimen, specimen + 1, 1);
     // Grain pairs [p0, p1): first/second shifted; processing order kept within the copy.
     for (int p = p0; p < p1; ++p) {
       c.pairs.first.push_back(s.pairs.first[p] + gshift);
       c.pairs.second.push_back(s.pairs.second[p] + gshift);
       c.pairs.nodes_from_second.push_back(s.pairs.nodes_from_second[p]);
+      for (int d = 0; d < 3; ++d) c.pairs.image.push_back(s.pairs.image[3 * size_t(p) + d]);
     }
     for (int p : s.pairs.order)
       if (p >= p0 && p < p1) c.pairs.order.push_back(p + pshift);

@@ -26,6 +26,7 @@ struct DemGrainArrays {
 /// \brief A grain-pair candidate list (PairList) in CRS form.
 struct DemPairListArrays {
   std::vector<int32_t> first, second, row_offset, col_offset, col_pair, order;
+  std::vector<int32_t> image;  ///< periodic image n of the second grain, pairs x 3 (zero: none)
   std::vector<uint8_t> nodes_from_second;
 };
 
@@ -65,6 +66,9 @@ struct DemEngineState {
   DemPairResultArrays wall_results;
   std::vector<double> wall_point, wall_velocity, wall_point_at_build;  ///< n_walls x 3
   std::vector<double> initial_balance, initial_scale, initial_power;   ///< per specimen
+  /// \brief Periodic cells, per specimen: current h, L and h at the last list build
+  ///        (row-major 3x3 blocks, specimens x 9), cumulative work of the cell [J].
+  std::vector<double> cell_h, cell_velocity_gradient, cell_h_at_build, cell_work;
   int rebuilds = 0;
   int64_t steps = 0;
   double time = 0, dt = 0, skin = 0;
@@ -123,6 +127,10 @@ void for_each_dem_state_array(State& s, F&& f) {
   f("state/specimens", "initial_balance", s.initial_balance, 1);
   f("state/specimens", "initial_scale", s.initial_scale, 1);
   f("state/specimens", "initial_power", s.initial_power, 1);
+  f("state/specimens", "cell", s.cell_h, 9);
+  f("state/specimens", "cell_velocity_gradient", s.cell_velocity_gradient, 9);
+  f("state/specimens", "cell_at_build", s.cell_h_at_build, 9);
+  f("state/specimens", "cell_work", s.cell_work, 1);
   f("lists/pairs", "first", s.pairs.first, 1);
   f("lists/pairs", "second", s.pairs.second, 1);
   f("lists/pairs", "nodes_from_second", s.pairs.nodes_from_second, 1);
@@ -130,6 +138,7 @@ void for_each_dem_state_array(State& s, F&& f) {
   f("lists/pairs", "col_offset", s.pairs.col_offset, 1);
   f("lists/pairs", "col_pair", s.pairs.col_pair, 1);
   f("lists/pairs", "order", s.pairs.order, 1);
+  f("lists/pairs", "image", s.pairs.image, 3);
   f("lists/wall_pairs", "wall", s.wall_pairs.wall, 1);
   f("lists/wall_pairs", "grain", s.wall_pairs.grain, 1);
   f("lists/wall_pairs", "wall_offset", s.wall_pairs.wall_offset, 1);

@@ -53,10 +53,25 @@ struct DemWall {
   int material = 0;  ///< frictionless wall: a material with friction = false
 };
 
-/// \brief Per-specimen loads.
+/// \brief A 3x3 matrix, row-major (m[3 * row + column]).
+using Mat3d = std::array<double, 9>;
+
+/// \brief Per-specimen loads and boundary type.
+///
+/// A periodic specimen (docs/dem.md, "Periodic cell") fills the cell
+/// {cell_origin + h s : s in [0,1)^3}, h = `cell` (columns = the three cell vectors),
+/// periodic in all three directions: it has no walls, and every cell width must stay
+/// >= 2 (2 r_max + skin). The cell deforms with h_dot = L h, L = `velocity_gradient`
+/// (changed between steps by DemEngine::set_cell_velocity_gradient). Grain velocities
+/// are absolute (fluctuation + L (x - cell_origin)); the setup's velocities are taken
+/// as given.
 struct DemSpecimen {
   Vec3d gravity{0, 0, 0};     ///< [m/s^2]
   double global_damping = 0;  ///< background damping rate gamma [1/s] on velocity and angular momentum
+  bool periodic = false;      ///< periodic cell instead of walls
+  Mat3d cell{1, 0, 0, 0, 1, 0, 0, 0, 1};               ///< cell matrix h [m], columns = cell vectors
+  Vec3d cell_origin{0, 0, 0};                          ///< [m]
+  Mat3d velocity_gradient{0, 0, 0, 0, 0, 0, 0, 0, 0};  ///< L [1/s]
 };
 
 /// \brief Engine settings.
@@ -113,7 +128,7 @@ struct DemEnergyReport {
   double contact_damping = 0;    ///< cumulative
   double global_damping = 0;     ///< cumulative
   double work_body = 0;          ///< cumulative work of gravity
-  double work_boundary = 0;      ///< cumulative work of walls and fixed grains
+  double work_boundary = 0;      ///< cumulative work of walls, fixed grains and the periodic cell
   double residual = 0;           ///< balance - balance at t = 0
   double relative_residual = 0;  ///< |residual| / (sum of the magnitudes of all terms)
   /// \brief kinetic_translational + kinetic_rotational.

@@ -1,4 +1,4 @@
-#include "ddsolver/MaterialDataSet.hpp"
+#include "host/io/MaterialDataSet.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,0 +1,44 @@
+/// \file SampleCommand.cpp
+/// \brief `grainlab sample RUN|CHECKPOINT... --regions SPEC -o DATA.h5`: homogenized
+///        material data from stored DEM states (host/homog/CheckpointSampling.hpp).
+#include <iostream>
+#include <memory>
+
+#include "host/cli/Commands.hpp"
+#include "host/cli/Run.hpp"
+#include "host/homog/CheckpointSampling.hpp"
+
+namespace grainlab {
+namespace cli {
+
+void add_sample_command(CLI::App& app) {
+  struct Args {
+    std::vector<std::string> inputs;
+    std::string regions = "whole", out, reference;
+  };
+  auto a = std::make_shared<Args>();
+  auto* s = app.add_subcommand("sample",
+                               "Homogenize stored DEM states (a lab run folder or checkpoints) region by "
+                               "region into a material data set");
+  s->add_option("inputs", a->inputs,
+                "lab run folder(s) (their checkpoints/) or checkpoint files, in path order")
+      ->required();
+  s->add_option("--regions", a->regions,
+                "whole | boxes:NXxNYxNZ | gauss:NXxNYxNZ (2x2x2 Gauss points per hexahedron)")
+      ->capture_default_str();
+  s->add_option("-o,--output", a->out, "material data set (HDF5)")->required();
+  s->add_option("--reference", a->reference,
+                "checkpoint whose box is the zero-strain state (default: the first input)");
+  s->callback([a] {
+    run_in_kokkos([a] {
+      const SampleRegionSpec spec = parse_sample_regions(a->regions);
+      const std::vector<std::string> files = sample_inputs(a->inputs);
+      const SampleReport r = sample_checkpoints(files, spec, a->out, a->reference);
+      std::cout << "wrote " << r.output << ": " << r.regions << " regions x " << r.states << " states\n";
+      return 0;
+    });
+  });
+}
+
+}  // namespace cli
+}  // namespace grainlab

@@ -1,0 +1,247 @@
+/// \file Homogenizer.hpp
+/// \brief Per-region homogenization of a running DemEngine: keeps the device buffers
+///        (region map, friction table, rattler flags, per-grain stress moments) so that
+///        it is cheap to call every step; region builders that read the engine; the wall
+///        box of a specimen. Formulas: docs/homogenization.md.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include "host/common/Error.hpp"
+#include "host/dem/DemEngine.hpp"
+#include "host/dem/DemSetup.hpp"
+#include "host/homog/MicroState.hpp"
+#include "host/homog/Regions.hpp"
+#include "host/lab/WallBox.hpp"
+#include "kernels/Homogenization.hpp"
+
+namespace grainlab {
+
+/// \brief Settings of a Homogenizer.
+struct HomogenizerOptions {
+  /// \brief A grain with fewer contacts than this with non-rattlers or walls is a rattler
+  ///        (removed iteratively) for the mechanical coordination number.
+  int rattler_min_contacts = 2;
+  /// \brief Also compute the per-grain stress moments (Homogenizer::grain_stress()).
+  bool grain_stress = false;
+};
+
+/// \brief Homogenization of the regions of a DemEngine<ExecSpace> (see compute()).
+template <class ExecSpace>
+class Homogenizer {
+ public:
+  using memory_space = typename ExecSpace::memory_space;
+  using Engine = DemEngine<ExecSpace>;
+  using GrainStressView = Kokkos::View<double* [9], Kokkos::LayoutRight, memory_space>;
+  static_assert(Kokkos::SpaceAccessibility<ExecSpace, memory_space>::accessible,
+                "grainlab::Homogenizer: execution space cannot access its memory space");
+
+  /// \brief Upload the region map and the friction table of `engine`'s setup.
+  Homogenizer(const Engine& engine, const RegionSet& regions, const HomogenizerOptions& options = {})
+      : regions_(regions), options_(options) {
+    regions.validate(engine.n_grains(), "Homogenizer");
+    require(options.rattler_min_contacts >= 0, "Homogenizer: rattler_min_contacts must not be negative (got ",
+            options.rattler_min_contacts, ")");
+    const int n = engine.n_grains(), nr = regions.size();
+    region_ = Kokkos::View<int32_t*, memory_space>("grainlab::Homogenizer::region", n);
+    auto rh = Kokkos::create_mirror_view(region_);
+    for (int g = 0; g < n; ++g) rh(g) = regions.grain_region[g];
+    Kokkos::deep_copy(region_, rh);
+    centroid_ = typename HomogInputs<memory_space>::Vec3View("grainlab::Homogenizer::centroid", nr);
+    auto ch = Kokkos::create_mirror_view(centroid_);
+    for (int r = 0; r < nr; ++r)
+      for (int d = 0; d < 3; ++d) ch(r, d) = regions.centroid[r][d];
+    Kokkos::deep_copy(centroid_, ch);
+    const auto table = dem_law_table(engine.setup());
+    mu_ = Kokkos::View<double*, memory_space>("grainlab::Homogenizer::mu", table.size());
+    auto mh = Kokkos::create_mirror_view(mu_);
+    for (size_t k = 0; k < table.size(); ++k) mh(k) = table[k].mu;
+    Kokkos::deep_copy(mu_, mh);
+    n_materials_ = static_cast<int>(engine.setup().materials.size());
+    active_ = Kokkos::View<uint8_t*, memory_space>("grainlab::Homogenizer::active", n);
+    scratch_ = Kokkos::View<uint8_t*, memory_space>("grainlab::Homogenizer::active_next", n);
+    active_contacts_ = Kokkos::View<int32_t*, memory_space>("grainlab::Homogenizer::active_contacts", n);
+    reference_ =
+        Kokkos::View<double**, Kokkos::LayoutRight, memory_space>("grainlab::Homogenizer::reference", nr, 7);
+    reference_h_ = Kokkos::create_mirror_view(reference_);
+    if (options.grain_stress) grain_stress_ = GrainStressView("grainlab::Homogenizer::grain_stress", n);
+  }
+
+  /// \brief Homogenized state of every region at the engine's last force evaluation.
+  std::vector<MicroState> compute(const Engine& engine) {
+    require(engine.n_grains() == static_cast<int>(regions_.grain_region.size()),
+            "Homogenizer::compute: the engine has ", engine.n_grains(), " grains, the region set ",
+            regions_.grain_region.size());
+    const HomogInputs<memory_space> in = inputs(engine);
+    const int nr = regions_.size();
+    sweeps_ = Homogenization<ExecSpace>::rattlers(in, scratch_, options_.rattler_min_contacts);
+    Homogenization<ExecSpace>::pre_pass(in, nr, pre_);
+    for (int r = 0; r < nr; ++r) {
+      const auto ref = homog_reference(pre_.data() + size_t(r) * homog::kPreFields);
+      for (int k = 0; k < 7; ++k) reference_h_(r, k) = ref[k];
+    }
+    Kokkos::deep_copy(reference_, reference_h_);
+    Homogenization<ExecSpace>::main_pass(in, reference_, nr, main_);
+    if (options_.grain_stress) Homogenization<ExecSpace>::grain_stress(in, grain_stress_);
+    std::vector<MicroState> out(nr);
+    for (int r = 0; r < nr; ++r)
+      out[r] = finish_micro_state(r, regions_.volume[r], regions_.centroid[r],
+                                  pre_.data() + size_t(r) * homog::kPreFields,
+                                  main_.data() + size_t(r) * homog::kMainFields);
+    return out;
+  }
+
+  /// \brief Change the volume and centroid of region r (e.g. the current wall box of a
+  ///        deforming specimen) without rebuilding the region map.
+  void set_region_geometry(int r, double volume, const Vec3d& centroid) {
+    require(r >= 0 && r < regions_.size(), "Homogenizer::set_region_geometry: region ", r, " out of range (",
+            regions_.size(), " regions)");
+    require(volume > 0 && std::isfinite(volume), "Homogenizer::set_region_geometry: region ", r,
+            " volume must be positive and finite, got ", volume);
+    regions_.volume[r] = volume;
+    regions_.centroid[r] = centroid;
+    auto ch = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), centroid_);
+    for (int d = 0; d < 3; ++d) ch(r, d) = centroid[d];
+    Kokkos::deep_copy(centroid_, ch);
+  }
+
+  /// \brief Per-grain stress moments W_g = sum_c f_c (x) (x_c - x_g), row-major [N m]
+  ///        (grain stress = W_g / V_g), of the last compute() (options.grain_stress).
+  const GrainStressView& grain_stress() const { return grain_stress_; }
+  /// \brief 1 for grains that are not rattlers (last compute()).
+  const Kokkos::View<uint8_t*, memory_space>& non_rattlers() const { return active_; }
+  /// \brief Jacobi sweeps of the rattler removal in the last compute().
+  int rattler_sweeps() const { return sweeps_; }
+  /// \brief The region set.
+  const RegionSet& regions() const { return regions_; }
+  /// \brief Raw per-region sums of the last compute() (pre-pass: kPreFields per region,
+  ///        main pass: kMainFields per region; kernels/HomogContact.hpp).
+  const std::vector<double>& pre_sums() const { return pre_; }
+  const std::vector<double>& main_sums() const { return main_; }
+
+ private:
+  HomogInputs<memory_space> inputs(const Engine& e) const {
+    HomogInputs<memory_space> in;
+    in.position = e.grains().position;
+    in.morphology = e.grains().morphology;
+    in.material = e.grains().material;
+    in.morphology_volume = e.morphology().volume;
+    in.dissipated_friction = e.grains().dissipated_friction;
+    in.pairs = e.pairs();
+    in.pair_results = e.pair_results();
+    in.wall_pairs = e.wall_pairs();
+    in.wall_results = e.wall_pair_results();
+    in.wall_material = e.walls().material;
+    in.mu = mu_;
+    in.n_materials = n_materials_;
+    in.region = region_;
+    in.region_centroid = centroid_;
+    in.active = active_;
+    in.active_contacts = active_contacts_;
+    in.pair_shift = e.pair_shift();
+    in.periodic = (any_periodic(e) && static_cast<int>(in.pair_shift.extent(0)) >= in.pairs.count) ? 1 : 0;
+    in.n_grains = e.n_grains();
+    return in;
+  }
+
+  static bool any_periodic(const Engine& e) {
+    for (int s = 0; s < e.n_specimens(); ++s)
+      if (e.cell(s).periodic) return true;
+    return false;
+  }
+
+  RegionSet regions_;
+  HomogenizerOptions options_;
+  Kokkos::View<int32_t*, memory_space> region_, active_contacts_;
+  typename HomogInputs<memory_space>::Vec3View centroid_;
+  Kokkos::View<double*, memory_space> mu_;
+  int n_materials_ = 0;
+  Kokkos::View<uint8_t*, memory_space> active_, scratch_;
+  Kokkos::View<double**, Kokkos::LayoutRight, memory_space> reference_;
+  typename Kokkos::View<double**, Kokkos::LayoutRight, memory_space>::HostMirror reference_h_;
+  GrainStressView grain_stress_;
+  std::vector<double> pre_, main_;
+  int sweeps_ = 0;
+};
+
+/// \brief One-shot homogenization (builds a Homogenizer; for repeated calls keep one).
+template <class ExecSpace>
+std::vector<MicroState> homogenize(const DemEngine<ExecSpace>& engine, const RegionSet& regions,
+                                   const HomogenizerOptions& options = {}) {
+  Homogenizer<ExecSpace> h(engine, regions, options);
+  return h.compute(engine);
+}
+
+/// \brief Volume of every grain of `engine` [m^3] (its morphology's volume).
+template <class ExecSpace>
+std::vector<double> grain_volumes(const DemEngine<ExecSpace>& engine) {
+  auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), engine.morphology().volume);
+  auto m = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), engine.grains().morphology);
+  std::vector<double> out(engine.n_grains());
+  for (int g = 0; g < engine.n_grains(); ++g) out[g] = v(m(g));
+  return out;
+}
+
+/// \brief One region per specimen of `engine` (volumes[s] for specimen s).
+template <class ExecSpace>
+RegionSet regions_whole_specimens(const DemEngine<ExecSpace>& engine, const std::vector<double>& volumes) {
+  require(static_cast<int>(volumes.size()) == engine.n_specimens(),
+          "regions_whole_specimens: ", volumes.size(), " volumes for ", engine.n_specimens(), " specimens");
+  const auto h = engine.grains_to_host();
+  return regions_whole_specimens(h.specimen, h.position, grain_volumes(engine), volumes);
+}
+
+/// \brief One region per box, grains by their current centroid.
+template <class ExecSpace>
+RegionSet regions_from_boxes(const DemEngine<ExecSpace>& engine, const std::vector<RegionBox>& boxes) {
+  return regions_from_boxes(engine.grains_to_host().position, boxes);
+}
+
+/// \brief One region per Gauss point, grains to their nearest point (current centroids).
+template <class ExecSpace>
+RegionSet regions_from_gauss_points(const DemEngine<ExecSpace>& engine, const std::vector<Vec3d>& points,
+                                    const std::vector<double>& weights) {
+  return regions_from_gauss_points(engine.grains_to_host().position, points, weights);
+}
+
+/// \brief Volume det h [m^3] and centre origin + h (1/2, 1/2, 1/2) [m] of the current
+///        periodic cell of `specimen` (for Homogenizer::set_region_geometry as the cell
+///        deforms). Throws naming the specimen when it is not periodic.
+template <class ExecSpace>
+std::pair<double, Vec3d> periodic_cell_geometry(const DemEngine<ExecSpace>& engine, int specimen) {
+  const PeriodicCell& c = engine.cell(specimen);
+  require(c.periodic, "periodic_cell_geometry: specimen ", specimen, " is not periodic");
+  const Vec3 m = c.cell_times(0.5, 0.5, 0.5);
+  return {engine.cell_volume(specimen), Vec3d{c.origin[0] + m.x, c.origin[1] + m.y, c.origin[2] + m.z}};
+}
+
+/// \brief One region per specimen for a batch of periodic specimens: region s = specimen
+///        s, volume det h and centroid the cell centre (periodic_cell_geometry). Throws
+///        naming the specimen when one is not periodic.
+template <class ExecSpace>
+RegionSet regions_periodic_cells(const DemEngine<ExecSpace>& engine) {
+  std::vector<double> volumes(engine.n_specimens());
+  for (int s = 0; s < engine.n_specimens(); ++s) volumes[s] = periodic_cell_geometry(engine, s).first;
+  RegionSet rs = regions_whole_specimens(engine, volumes);
+  for (int s = 0; s < engine.n_specimens(); ++s) rs.centroid[s] = periodic_cell_geometry(engine, s).second;
+  return rs;
+}
+
+/// \brief Current box of the six axis-aligned walls of `specimen`: lo[d] the plane of its
+///        wall with normal +e_d, hi[d] that with normal -e_d (the walls found by
+///        lab::find_wall_box, which throws naming the specimen when they are not a box).
+template <class ExecSpace>
+RegionBox specimen_wall_box(const DemEngine<ExecSpace>& engine, int specimen) {
+  const lab::WallBox walls = lab::find_wall_box(engine.setup(), specimen);
+  RegionBox b;
+  for (int d = 0; d < 3; ++d) {
+    b.lo[d] = engine.wall_position(walls.lo[d])[d];
+    b.hi[d] = engine.wall_position(walls.hi[d])[d];
+  }
+  return b;
+}
+
+}  // namespace grainlab

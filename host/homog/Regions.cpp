@@ -1,0 +1,90 @@
+/// \file Regions.cpp
+/// \brief Region builders for homogenization.
+#include "host/homog/Regions.hpp"
+
+#include <cmath>
+
+#include "host/common/Error.hpp"
+
+namespace grainlab {
+
+void RegionSet::validate(int n_grains, const std::string& where) const {
+  require(static_cast<int>(grain_region.size()) == n_grains, where, ": the region set maps ",
+          grain_region.size(), " grains, the engine has ", n_grains);
+  require(centroid.size() == volume.size(), where, ": ", volume.size(), " region volumes but ",
+          centroid.size(), " centroids");
+  for (int r = 0; r < size(); ++r)
+    require(std::isfinite(volume[r]) && volume[r] > 0.0, where, ": region ", r,
+            " has volume ", volume[r], " (must be positive and finite)");
+  for (int g = 0; g < n_grains; ++g)
+    require(grain_region[g] >= -1 && grain_region[g] < size(), where, ": grain ", g, " is assigned to region ",
+            grain_region[g], ", but there are ", size(), " regions (-1: none)");
+}
+
+RegionSet regions_whole_specimens(const std::vector<int>& grain_specimen, const std::vector<Vec3d>& positions,
+                                  const std::vector<double>& grain_volume, const std::vector<double>& volumes) {
+  RegionSet rs;
+  rs.grain_region = grain_specimen;
+  rs.volume = volumes;
+  const int nr = static_cast<int>(volumes.size());
+  std::vector<double> vs(nr, 0.0);
+  rs.centroid.assign(nr, Vec3d{0, 0, 0});
+  for (size_t g = 0; g < positions.size(); ++g) {
+    const int s = grain_specimen[g];
+    require(s >= 0 && s < nr, "regions_whole_specimens: grain ", g, " belongs to specimen ", s, ", but ", nr,
+            " specimen volumes were given");
+    vs[s] += grain_volume[g];
+    for (int d = 0; d < 3; ++d) rs.centroid[s][d] += grain_volume[g] * positions[g][d];
+  }
+  for (int s = 0; s < nr; ++s)
+    if (vs[s] > 0)
+      for (int d = 0; d < 3; ++d) rs.centroid[s][d] /= vs[s];
+  rs.validate(static_cast<int>(positions.size()), "regions_whole_specimens");
+  return rs;
+}
+
+RegionSet regions_from_boxes(const std::vector<Vec3d>& positions, const std::vector<RegionBox>& boxes) {
+  RegionSet rs;
+  for (size_t b = 0; b < boxes.size(); ++b) {
+    const RegionBox& x = boxes[b];
+    require(x.hi[0] > x.lo[0] && x.hi[1] > x.lo[1] && x.hi[2] > x.lo[2], "regions_from_boxes: box ", b,
+            " is empty (hi must exceed lo on every axis)");
+    rs.volume.push_back(x.volume());
+    rs.centroid.push_back({0.5 * (x.lo[0] + x.hi[0]), 0.5 * (x.lo[1] + x.hi[1]), 0.5 * (x.lo[2] + x.hi[2])});
+  }
+  rs.grain_region.assign(positions.size(), -1);
+  for (size_t g = 0; g < positions.size(); ++g)
+    for (size_t b = 0; b < boxes.size(); ++b)
+      if (boxes[b].contains(positions[g])) {
+        rs.grain_region[g] = static_cast<int>(b);
+        break;
+      }
+  rs.validate(static_cast<int>(positions.size()), "regions_from_boxes");
+  return rs;
+}
+
+RegionSet regions_from_gauss_points(const std::vector<Vec3d>& positions, const std::vector<Vec3d>& points,
+                                    const std::vector<double>& weights) {
+  require(points.size() == weights.size(), "regions_from_gauss_points: ", points.size(), " points but ",
+          weights.size(), " weights");
+  require(!points.empty() || positions.empty(), "regions_from_gauss_points: no Gauss points");
+  RegionSet rs;
+  rs.volume = weights;
+  rs.centroid = points;
+  rs.grain_region.assign(positions.size(), -1);
+  for (size_t g = 0; g < positions.size(); ++g) {
+    double best = INFINITY;
+    for (size_t q = 0; q < points.size(); ++q) {
+      double d2 = 0;
+      for (int d = 0; d < 3; ++d) d2 += (positions[g][d] - points[q][d]) * (positions[g][d] - points[q][d]);
+      if (d2 < best) {
+        best = d2;
+        rs.grain_region[g] = static_cast<int>(q);
+      }
+    }
+  }
+  rs.validate(static_cast<int>(positions.size()), "regions_from_gauss_points");
+  return rs;
+}
+
+}  // namespace grainlab

@@ -1,0 +1,55 @@
+/// \file Regions.hpp
+/// \brief Regions (RVEs) of a DEM specimen for homogenization: each grain belongs to at
+///        most one region (by its centroid); every region has a volume and a centroid.
+///        Builders for whole specimens, boxes and the Gauss points of a finite-element
+///        mesh (nearest Gauss point, thesis 4.5.3).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "host/morphology/LevelSetGrain.hpp"
+
+namespace grainlab {
+
+/// \brief Grain -> region map with per-region volume and centroid.
+struct RegionSet {
+  std::vector<int> grain_region;  ///< per grain: region id, or -1 (belongs to none)
+  std::vector<double> volume;     ///< per region [m^3] (> 0)
+  std::vector<Vec3d> centroid;    ///< per region [m] (origin of the couple-stress moment arm)
+  /// \brief Number of regions.
+  int size() const { return static_cast<int>(volume.size()); }
+  /// \brief Throw grainlab::Error (prefixed by `where`) naming the first inconsistency:
+  ///        sizes, region ids out of range, non-positive or non-finite volumes.
+  void validate(int n_grains, const std::string& where) const;
+};
+
+/// \brief Axis-aligned box [lo, hi) [m].
+struct RegionBox {
+  Vec3d lo{0, 0, 0}, hi{0, 0, 0};
+  /// \brief Volume [m^3].
+  double volume() const { return (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]); }
+  /// \brief Whether x lies in [lo, hi) componentwise.
+  bool contains(const Vec3d& x) const {
+    for (int d = 0; d < 3; ++d)
+      if (!(x[d] >= lo[d] && x[d] < hi[d])) return false;
+    return true;
+  }
+};
+
+/// \brief One region per specimen (region id = specimen id), volumes given by the caller
+///        (e.g. the wall box); centroids: volume-weighted mean of the grain centroids.
+RegionSet regions_whole_specimens(const std::vector<int>& grain_specimen, const std::vector<Vec3d>& positions,
+                                  const std::vector<double>& grain_volume, const std::vector<double>& volumes);
+
+/// \brief One region per box (volume and centroid of the box); a grain goes to the first
+///        box that contains its centroid, -1 when none does.
+RegionSet regions_from_boxes(const std::vector<Vec3d>& positions, const std::vector<RegionBox>& boxes);
+
+/// \brief One region per Gauss point (volume = its weight, centroid = the point); every
+///        grain goes to its nearest Gauss point (ties: the lower index). Brute force,
+///        O(grains x points): built once per mesh.
+RegionSet regions_from_gauss_points(const std::vector<Vec3d>& positions, const std::vector<Vec3d>& points,
+                                    const std::vector<double>& weights);
+
+}  // namespace grainlab

@@ -1,0 +1,316 @@
+#include "host/lab/LabRecipe.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <toml.hpp>
+
+#include "host/common/Error.hpp"
+#include "host/dem/DemCheckpoint.hpp"
+#include "host/io/TomlTable.hpp"
+#include "host/lab/LabValidate.hpp"
+#include "host/morphology/MorphologyLibrary.hpp"
+
+namespace grainlab {
+namespace lab {
+namespace {
+
+std::string resolve(const std::string& dir, const std::string& p) {
+  if (p.empty() || p[0] == '/') return p;
+  return dir.empty() ? p : dir + "/" + p;
+}
+
+std::array<double, 3> three(const TomlTable& t, const std::string& k, const std::array<double, 3>& d) {
+  if (!t.has(k)) return d;
+  const std::vector<double> v = t.numbers(k);
+  require(v.size() == 3, t.key(k), " must have 3 entries (x, y, z), got ", v.size());
+  return {v[0], v[1], v[2]};
+}
+
+EquilibriumCriteria equilibrium(const TomlTable& st) {
+  EquilibriumCriteria e;
+  if (!st.has("equilibrium")) return e;
+  const TomlTable t = st.table("equilibrium");
+  t.allow({"unbalanced_force_ratio", "kinetic_energy_ratio", "stress_tolerance", "check_every", "max_time"});
+  e.unbalanced_force_ratio = t.number_or("unbalanced_force_ratio", e.unbalanced_force_ratio);
+  e.kinetic_energy_ratio = t.number_or("kinetic_energy_ratio", e.kinetic_energy_ratio);
+  e.stress_tolerance = t.number_or("stress_tolerance", e.stress_tolerance);
+  e.check_every = static_cast<int>(t.integer_or("check_every", e.check_every));
+  e.max_time = t.number_or("max_time", e.max_time);
+  return e;
+}
+
+Stage parse_stage(const TomlTable& t, const std::string& type) {
+  if (type == "insert") {
+    t.allow({"type", "name", "grains", "box", "solid_fraction", "max_attempts"});
+    InsertStage s;
+    s.grains = static_cast<int>(t.integer("grains"));
+    s.box = three(t, "box", s.box);
+    s.solid_fraction = t.number_or("solid_fraction", s.solid_fraction);
+    s.max_attempts = static_cast<int>(t.integer_or("max_attempts", s.max_attempts));
+    return s;
+  }
+  if (type == "pluviate") {
+    t.allow({"type", "name", "grains", "width", "drop_height", "rate", "gravity", "friction", "settle_damping",
+             "equilibrium"});
+    PluviateStage s;
+    s.grains = static_cast<int>(t.integer("grains"));
+    s.width = t.number_or("width", s.width);
+    s.drop_height = t.number_or("drop_height", s.drop_height);
+    s.rate = t.number_or("rate", s.rate);
+    s.gravity = t.number_or("gravity", s.gravity);
+    s.friction = t.number_or("friction", s.friction);
+    s.settle_damping = t.number_or("settle_damping", s.settle_damping);
+    s.equilibrium = equilibrium(t);
+    return s;
+  }
+  if (type == "consolidate") {
+    t.allow({"type", "name", "pressure", "friction", "inertial_number", "equilibrium"});
+    ConsolidateStage s;
+    s.pressure = t.number("pressure");
+    s.friction = t.number_or("friction", s.friction);
+    s.inertial_number = t.number_or("inertial_number", s.inertial_number);
+    s.equilibrium = equilibrium(t);
+    return s;
+  }
+  if (type == "triaxial") {
+    t.allow({"type", "name", "axial_strain", "lateral_pressure", "constant_volume", "inertial_number",
+             "sample_every", "unload_to"});
+    TriaxialStage s;
+    s.axial_strain = t.number_or("axial_strain", s.axial_strain);
+    s.lateral_pressure = t.number_or("lateral_pressure", s.lateral_pressure);
+    s.constant_volume = t.boolean_or("constant_volume", s.constant_volume);
+    s.inertial_number = t.number_or("inertial_number", s.inertial_number);
+    s.sample_every = t.integer_or("sample_every", s.sample_every);
+    s.unload_to = t.number_or("unload_to", s.unload_to);
+    return s;
+  }
+  if (type == "probe") {
+    t.allow({"type", "name", "direction", "magnitude", "unload", "inertial_number", "equilibrium"});
+    ProbeStage s;
+    s.direction = three(t, "direction", s.direction);
+    s.magnitude = t.number("magnitude");
+    s.unload = t.boolean_or("unload", s.unload);
+    s.inertial_number = t.number_or("inertial_number", s.inertial_number);
+    s.equilibrium = equilibrium(t);
+    return s;
+  }
+  if (type == "hold") {
+    t.allow({"type", "name", "time", "stress_control", "pressure"});
+    HoldStage s;
+    s.time = t.number("time");
+    s.stress_control = t.boolean_or("stress_control", s.stress_control);
+    s.pressure = t.number_or("pressure", s.pressure);
+    return s;
+  }
+  throw Error(cat(t.key("type"), ": unknown stage type '", type,
+                  "' (known: insert, pluviate, consolidate, triaxial, probe, hold)"));
+}
+
+/// Morphology keys shared with `grainlab grains generate` (snake_case here).
+void parse_morphology(const TomlTable& t, const std::string& dir, MorphologyRecipe& m) {
+  t.allow({"library", "kind", "count", "seed", "cells_per_diameter", "nodes", "diameter", "diameter_std",
+           "radii", "exponents", "vertices", "elongation", "elongation_std", "flatness", "flatness_std",
+           "irregularity", "roughness"});
+  if (t.has("library")) {
+    for (const char* k : {"kind", "count", "seed", "cells_per_diameter", "nodes", "diameter"})
+      require(!t.has(k), t.where(), ": give either 'library' or generation keys ('", k, "'), not both");
+    m.library = resolve(dir, t.string("library"));
+    return;
+  }
+  MorphologySpec& s = m.generate;
+  s.kind = t.string_or("kind", s.kind);
+  s.count = static_cast<int>(t.integer_or("count", s.count));
+  s.seed = static_cast<uint64_t>(t.integer_or("seed", static_cast<int64_t>(s.seed)));
+  s.cells_per_diameter = t.number_or("cells_per_diameter", s.cells_per_diameter);
+  s.nodes = static_cast<int>(t.integer_or("nodes", s.nodes));
+  s.diameter = t.number_or("diameter", s.diameter);
+  s.diameter_std = t.number_or("diameter_std", s.diameter_std);
+  if (t.has("radii")) s.radii = t.numbers("radii");
+  if (t.has("exponents")) s.exponents = t.numbers("exponents");
+  s.vertices = static_cast<int>(t.integer_or("vertices", s.vertices));
+  s.elongation = t.number_or("elongation", s.elongation);
+  s.elongation_std = t.number_or("elongation_std", s.elongation_std);
+  s.flatness = t.number_or("flatness", s.flatness);
+  s.flatness_std = t.number_or("flatness_std", s.flatness_std);
+  s.irregularity = t.number_or("irregularity", s.irregularity);
+  s.roughness = t.number_or("roughness", s.roughness);
+  const std::string where = t.where();
+  validate_morphology_spec(s, [&](const std::string& k) { return where + " key '" + k + "'"; });
+}
+
+void parse_material(const TomlTable& t, DemMaterial& m) {
+  t.allow({"density", "kn", "kt", "mu", "restitution"});
+  m.density = t.number_or("density", m.density);
+  m.kn = t.number_or("kn", m.kn);
+  m.kt = t.number_or("kt", m.kt);
+  m.mu = t.number_or("mu", m.mu);
+  m.restitution = t.number_or("restitution", m.restitution);
+  require(m.density > 0, t.key("density"), " must be > 0 [kg/m^3], got ", m.density);
+  require(m.kn > 0, t.key("kn"), " must be > 0 [N/m], got ", m.kn);
+  require(m.kt >= 0, t.key("kt"), " must be >= 0 [N/m], got ", m.kt);
+  require(m.mu >= 0 && m.mu <= 10, t.key("mu"), " must be in [0, 10], got ", m.mu);
+  require(m.restitution > 0 && m.restitution <= 1, t.key("restitution"), " must be in (0, 1], got ",
+          m.restitution);
+  m.friction = m.mu > 0;
+}
+
+void parse_engine(const TomlTable& t, DemConfig& c) {
+  t.allow({"dt", "dt_safety", "skin", "interpolation", "history_slots", "check_interval"});
+  c.dt = t.number_or("dt", c.dt);
+  c.dt_safety = t.number_or("dt_safety", c.dt_safety);
+  c.skin = t.number_or("skin", c.skin);
+  c.history_slots = static_cast<int>(t.integer_or("history_slots", c.history_slots));
+  c.check_interval = static_cast<int>(t.integer_or("check_interval", c.check_interval));
+  const std::string interp = t.string_or("interpolation", "cubic");
+  if (interp == "cubic")
+    c.interpolation = ContactInterpolation::Cubic;
+  else if (interp == "trilinear")
+    c.interpolation = ContactInterpolation::Trilinear;
+  else
+    throw Error(cat(t.key("interpolation"), " must be \"cubic\" or \"trilinear\", got '", interp, "'"));
+  require(c.dt >= 0, t.key("dt"), " must be >= 0 [s] (0: automatic), got ", c.dt);
+  require(c.dt_safety > 0 && c.dt_safety <= 0.5, t.key("dt_safety"), " must be in (0, 0.5], got ",
+          c.dt_safety);
+  require(c.skin >= 0, t.key("skin"), " must be >= 0 [m], got ", c.skin);
+  require(c.history_slots >= 1 && c.history_slots <= 1024, t.key("history_slots"),
+          " must be in [1, 1024], got ", c.history_slots);
+  require(c.check_interval >= 0, t.key("check_interval"), " must be >= 0, got ", c.check_interval);
+}
+
+void parse_output(const TomlTable& t, OutputRecipe& o) {
+  t.allow({"sample_every", "snapshot_every", "stage_snapshots", "plots", "material_data"});
+  o.sample_every = t.integer_or("sample_every", o.sample_every);
+  o.snapshot_every = t.integer_or("snapshot_every", o.snapshot_every);
+  o.stage_snapshots = t.boolean_or("stage_snapshots", o.stage_snapshots);
+  o.plots = t.boolean_or("plots", o.plots);
+  o.material_data = t.boolean_or("material_data", o.material_data);
+  require(o.sample_every >= 0, t.key("sample_every"), " must be >= 0 [steps], got ", o.sample_every);
+  require(o.snapshot_every >= 0, t.key("snapshot_every"), " must be >= 0 [steps], got ", o.snapshot_every);
+}
+
+bool valid_name(const std::string& s) {
+  if (s.empty() || s.size() > 64) return false;
+  for (char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) return false;
+  return true;
+}
+
+}  // namespace
+
+std::vector<LevelSetGrain> recipe_morphologies(const LabRecipe& r, DemCheckpoint* start) {
+  if (start) {
+    *start = read_dem_checkpoint(r.start);
+    if (!r.morphology_given) return start->morphologies;
+  }
+  if (!r.morphology.library.empty()) return read_morphology_library(r.morphology.library).grains;
+  return generate_morphologies(r.morphology.generate,
+                               [](const std::string& k) { return "[morphology] key '" + k + "'"; });
+}
+
+bool is_preparation(const Stage& stage) {
+  return std::holds_alternative<InsertStage>(stage) || std::holds_alternative<PluviateStage>(stage);
+}
+
+LabRecipe parse_lab_recipe(const std::string& path) {
+  LabRecipe r;
+  r.path = path;
+  {
+    std::ifstream in(path, std::ios::binary);
+    require(in.good(), "cannot read recipe '", path, "'");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    r.text = ss.str();
+  }
+  const auto slash = path.find_last_of('/');
+  r.directory = slash == std::string::npos ? std::string(".") : path.substr(0, slash);
+  // Thesis Table 3.1 defaults.
+  r.material.name = "grain";
+  r.material.density = 2500.0;
+  r.material.kn = 3.0e4;
+  r.material.kt = 2.7e4;
+  r.material.mu = 0.4;
+  r.material.restitution = 0.6;
+  toml::value root;
+  try {
+    std::istringstream in(r.text);
+    root = toml::parse(in, path);
+  } catch (const std::exception& e) {
+    throw Error(cat("recipe '", path, "': ", e.what()));
+  }
+  try {
+    const TomlTable top(root, "recipe");
+    top.allow({"version", "run", "morphology", "material", "engine", "output", "stage"});
+    require(top.has("version"), "missing key 'version' (this grainlab reads version ", kLabRecipeVersion,
+            ")");
+    require(top.integer("version") == kLabRecipeVersion, "version ", top.integer("version"),
+            " is not supported; this grainlab reads version ", kLabRecipeVersion, " only");
+    if (top.has("run")) {
+      const TomlTable run = top.table("run");
+      run.allow({"name", "seed", "start"});
+      r.name = run.string_or("name", r.name);
+      require(valid_name(r.name), run.key("name"), " must be 1-64 letters, digits, '_', '-', '.', got '",
+              r.name, "'");
+      const int64_t seed = run.integer_or("seed", 1);
+      require(seed >= 0, run.key("seed"), " must be >= 0, got ", seed);
+      r.seed = static_cast<uint64_t>(seed);
+      if (run.has("start")) r.start = resolve(r.directory, run.string("start"));
+    }
+    r.morphology_given = top.has("morphology");
+    if (r.morphology_given) parse_morphology(top.table("morphology"), r.directory, r.morphology);
+    if (top.has("material")) parse_material(top.table("material"), r.material);
+    if (top.has("engine")) parse_engine(top.table("engine"), r.engine);
+    if (top.has("output")) parse_output(top.table("output"), r.output);
+    std::set<std::string> names;
+    int index = 0;
+    for (const TomlTable& t : top.tables("stage", "stage")) {
+      ++index;
+      StageRecipe s;
+      s.type = t.string("type");
+      s.stage = parse_stage(t, s.type);
+      s.name = t.string_or("name", cat(index, "_", s.type));
+      require(valid_name(s.name), t.key("name"), " must be 1-64 letters, digits, '_', '-', '.', got '",
+              s.name, "'");
+      require(names.insert(s.name).second, t.key("name"), ": stage name '", s.name, "' is used twice");
+      validate_stage(s.stage, s.name);
+      const bool prep = is_preparation(s.stage);
+      if (index == 1)
+        require(
+            prep != !r.start.empty(), t.where(), ": ",
+            prep ? "a preparation stage cannot follow [run] start (the checkpoint is the specimen)"
+                 : "the first stage must prepare a specimen (insert or pluviate) unless [run] start names a "
+                   "checkpoint");
+      else
+        require(!prep, t.where(), ": preparation stage '", s.type,
+                "' only as the first stage (start a new recipe for a new specimen)");
+      r.stages.push_back(std::move(s));
+    }
+    require(!r.stages.empty(), "no [[stage]] (nothing to run)");
+    // [output] sample_every is the default sample interval of the strain-driven stages;
+    // stages that run to equilibrium sample at every equilibrium check (check_every).
+    for (StageRecipe& st : r.stages)
+      if (auto* t = std::get_if<TriaxialStage>(&st.stage))
+        if (t->sample_every == 0) t->sample_every = r.output.sample_every;
+    require(r.morphology_given || !r.start.empty(),
+            "[morphology] missing (only a recipe that starts from a checkpoint may omit it: it then uses the "
+            "checkpoint's morphologies)");
+    // Stability of a given time step, estimated from the lightest generated grain.
+    if (r.engine.dt > 0 && r.morphology_given && r.morphology.library.empty()) {
+      const MorphologySpec& g = r.morphology.generate;
+      const double d_min = std::max(0.25 * g.diameter, g.diameter - 3.0 * g.diameter_std);
+      const double m_min = r.material.density * M_PI * d_min * d_min * d_min / 6.0;
+      const double limit = std::sqrt(m_min / r.material.kn);
+      require(r.engine.dt <= 0.5 * limit, "[engine] key 'dt' = ", r.engine.dt,
+              " s is above the stability limit: it must be <= 0.5 sqrt(m_min / kn) = ", 0.5 * limit,
+              " s for these grains (m_min ~ ", m_min, " kg, kn = ", r.material.kn,
+              " N/m); contacts with several nodes need less. Use dt = 0 (automatic) or dt_safety.");
+    }
+  } catch (const Error& e) {
+    throw Error(cat("recipe '", path, "': ", e.what()));
+  }
+  return r;
+}
+
+}  // namespace lab
+}  // namespace grainlab

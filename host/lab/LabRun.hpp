@@ -1,0 +1,159 @@
+/// \file LabRun.hpp
+/// \brief `grainlab run RECIPE`: executes a lab recipe stage by stage and fills a run
+///        folder (docs/formats/lab-run.md): manifest.json, recipe.toml, timeseries.csv/.h5,
+///        a checkpoint at every stage end, ParaView snapshots with a series index,
+///        material_data.h5 (homogenized states), PNG plots and summary.txt.
+#pragma once
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "host/common/Error.hpp"
+#include "host/dem/DemCheckpoint.hpp"
+#include "host/dem/DemRun.hpp"
+#include "host/dem/DemSnapshot.hpp"
+#include "host/homog/Homogenizer.hpp"
+#include "host/homog/MaterialRows.hpp"
+#include "host/io/MaterialDataSet.hpp"
+#include "host/lab/LabPlots.hpp"
+#include "host/lab/LabRecipe.hpp"
+#include "host/lab/LabRunRecord.hpp"
+#include "host/lab/LabSession.hpp"
+#include "host/lab/TimeSeries.hpp"
+#include "host/lab/TriaxialSummary.hpp"
+
+namespace grainlab {
+namespace lab {
+
+/// \brief Settings of run_lab_recipe() that are not part of the recipe.
+struct LabRunOptions {
+  std::string directory;  ///< run folder (created; existing outputs are replaced)
+  bool progress = true;   ///< progress lines on stderr
+};
+
+/// \brief Run `recipe` (see the file comment). Outputs are written as the run goes (the
+///        time series and manifest at every stage end), so a failure leaves every completed
+///        stage's results, its checkpoint, and a diagnostic snapshot behind. Returns the record.
+/// \brief Centre of a session's wall box [m].
+template <class Session>
+Vec3d box_centre(const Session& s) {
+  Vec3d c{0, 0, 0};
+  for (int a = 0; a < 3; ++a)
+    c[a] = 0.5 * (s.engine().wall_position(s.box().lo[a])[a] + s.engine().wall_position(s.box().hi[a])[a]);
+  return c;
+}
+
+template <class ExecSpace = Kokkos::DefaultExecutionSpace>
+LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& options) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  const std::string dir = options.directory;
+  ensure_directory(dir);
+  ensure_directory(dir + "/checkpoints");
+  ensure_directory(dir + "/snapshots");
+  LabRunRecord rec = start_run_record(recipe, dir);
+  write_run_start(recipe, dir);
+
+  DemCheckpoint start;
+  const std::vector<LevelSetGrain> morph =
+      recipe_morphologies(recipe, recipe.start.empty() ? nullptr : &start);
+  std::unique_ptr<LabSession<ExecSpace>> session;
+  size_t first = 0;
+  if (!recipe.start.empty()) {
+    session = std::make_unique<LabSession<ExecSpace>>(morph, start.state);
+  } else {
+    LabInputs in;
+    in.morphologies = morph;
+    in.material = recipe.material;
+    in.seed = recipe.seed;
+    in.config = recipe.engine;
+    session = std::make_unique<LabSession<ExecSpace>>(in, recipe.stages[0].stage, recipe.stages[0].name);
+  }
+  auto& engine = session->engine();
+  rec.grains = engine.n_grains();
+  rec.dt = engine.dt();
+
+  TimeSeries series(lab_timeseries_columns());
+  dd::MaterialDataSet data;
+  data.columns = dem_material_columns();
+  data.provenance = {{"producer", "grainlab run"},
+                     {"recipe", recipe.path},
+                     {"run", recipe.name},
+                     {"seed", std::to_string(recipe.seed)}};
+  Vec3d reference{0, 0, 0};  // box at the start of the first loading stage (material-data strain)
+  bool have_reference = false;
+  std::vector<std::pair<double, std::string>> snapshots;
+  int64_t next_snapshot =
+      recipe.output.snapshot_every > 0 ? engine.steps() + recipe.output.snapshot_every : -1;
+  const auto snapshot = [&](const std::string& base) {
+    write_dem_snapshot(dir + "/snapshots/" + base, dem_snapshot_data(engine), morph);
+    snapshots.emplace_back(engine.time(), dir + "/snapshots/" + base + ".xdmf");
+    write_dem_series_index(dir + "/snapshots/series.xdmf", snapshots);
+  };
+
+  for (size_t k = first; k < recipe.stages.size(); ++k) {
+    const StageRecipe& st = recipe.stages[k];
+    const bool prep = is_preparation(st.stage);
+    if (!prep && !have_reference) {
+      reference = session->measure().length;
+      have_reference = true;
+    }
+    const BoxState b0 = session->measure();
+    Homogenizer<ExecSpace> homog(engine, regions_whole_specimens(engine, {b0.volume}));
+    dd::Trajectory* traj = nullptr;
+    if (!prep && recipe.output.material_data) traj = &data.add_trajectory(st.name, {}, {{"stage", st.type}});
+    int64_t last_step = -1;
+    StageEnergyBalance balance;
+    balance.start(engine.energies()[0]);
+    const auto observer = [&](const LabSample& s) {
+      if (s.step == last_step) return;  // the final sample repeats the last periodic one
+      last_step = s.step;
+      const BoxState b = session->measure();
+      homog.set_region_geometry(0, b.volume, box_centre(*session));
+      const MicroState m = homog.compute(engine)[0];
+      const DemEnergyReport e = engine.energies()[0];
+      balance.add(s.box, m.stress_sym);
+      series.append(st.name, lab_timeseries_row(s, m, e, balance));
+      if (traj) {
+        const Vec3d eps = boundary_strain(s.box, reference);
+        const std::vector<double> row = dem_material_row(m, {eps[0], eps[1], eps[2], 0.0, 0.0, 0.0});
+        traj->values.insert(traj->values.end(), row.begin(), row.end());
+      }
+      if (next_snapshot > 0 && s.step >= next_snapshot) {
+        snapshot(st.name + "_step" + std::to_string(s.step));
+        while (next_snapshot <= s.step) next_snapshot += recipe.output.snapshot_every;
+      }
+    };
+    StageReport report;
+    try {
+      report = session->run(st.stage, st.name, observer, options.progress);
+    } catch (const DemFailure& f) {
+      write_dem_snapshot(dir + "/snapshots/failure_" + st.name, dem_snapshot_data(engine), morph);
+      series.write_csv(dir + "/timeseries.csv");
+      series.write_hdf5(dir + "/timeseries.h5");
+      finish_run_record(rec, dir, "failed in stage '" + st.name + "': " + f.what(),
+                        std::chrono::duration<double>(Clock::now() - t0).count());
+      throw;
+    }
+    const std::string ckpt = dir + "/checkpoints/" + std::to_string(k + 1) + "_" + st.name + ".h5";
+    engine.check_failure();
+    write_dem_checkpoint(ckpt, session->save_state(), morph);
+    if (recipe.output.stage_snapshots) snapshot(st.name + "_end");
+    series.write_csv(dir + "/timeseries.csv");
+    series.write_hdf5(dir + "/timeseries.h5");
+    if (recipe.output.material_data && data.total_rows() > 0)
+      dd::write_material_dataset(dir + "/material_data.h5", data);
+    add_stage_record(rec, st, report, ckpt, balance.work_lw, balance.residual(engine.energies()[0]));
+    write_run_record(rec, dir);
+  }
+  finish_lab_outputs(rec, recipe, series, dir);
+  finish_run_record(rec, dir, "completed", std::chrono::duration<double>(Clock::now() - t0).count());
+  return rec;
+}
+
+}  // namespace lab
+}  // namespace grainlab

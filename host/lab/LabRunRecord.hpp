@@ -1,0 +1,95 @@
+/// \file LabRunRecord.hpp
+/// \brief The record of a lab run and the non-template parts of `grainlab run`: the
+///        run manifest (manifest.json, docs/formats/lab-run.md), the time-series and
+///        material-data columns and rows, and the end-of-run outputs (plots, summary).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "host/dem/DemTypes.hpp"
+#include "host/homog/MicroState.hpp"
+#include "host/lab/LabRecipe.hpp"
+#include "host/lab/LabStages.hpp"
+#include "host/lab/TimeSeries.hpp"
+#include "host/lab/TriaxialSummary.hpp"
+
+namespace grainlab {
+namespace lab {
+
+/// \brief Format name and version of manifest.json.
+constexpr const char* kRunManifestFormat = "grainlab.lab_run";
+constexpr int64_t kRunManifestVersion = 1;
+
+/// \brief One completed stage.
+struct StageRecord {
+  std::string name, type, checkpoint;
+  StageReport report;
+  double work_lw = 0;          ///< work of the Love-Weber stress over the stage [J]
+  double thermo_residual = 0;  ///< StageEnergyBalance::residual at the stage end
+};
+
+/// \brief Triaxial figures of one compression stage.
+struct TriaxialRecord {
+  std::string stage;
+  double confining_pressure = 0;  ///< [Pa]
+  TriaxialFigures figures;
+  std::string paragraph;
+};
+
+/// \brief What a run did (written as manifest.json).
+struct LabRunRecord {
+  std::string recipe, name, directory, started_utc, finished_utc, status = "running";
+  uint64_t seed = 0;
+  int grains = 0;
+  double dt = 0, wall_seconds = 0;
+  std::string build;    ///< build_info()
+  std::string backend;  ///< Kokkos execution space and concurrency
+  std::vector<StageRecord> stages;
+  std::vector<TriaxialRecord> triaxial;
+  std::vector<std::string> outputs;
+};
+
+/// \brief Record with the recipe, versions, backend and start time filled in.
+LabRunRecord start_run_record(const LabRecipe& recipe, const std::string& directory);
+/// \brief Copy the recipe text to <dir>/recipe.toml.
+void write_run_start(const LabRecipe& recipe, const std::string& directory);
+/// \brief Append a completed stage.
+void add_stage_record(LabRunRecord& rec, const StageRecipe& stage, const StageReport& report,
+                      const std::string& checkpoint, double work_lw, double thermo_residual);
+/// \brief Write <dir>/manifest.json atomically.
+void write_run_record(const LabRunRecord& rec, const std::string& directory);
+/// \brief Set status, wall time and finish time; write the manifest.
+void finish_run_record(LabRunRecord& rec, const std::string& directory, const std::string& status,
+                       double wall_seconds);
+/// \brief Plots, triaxial summaries (summary.txt) and the output list of a finished run.
+void finish_lab_outputs(LabRunRecord& rec, const LabRecipe& recipe, const TimeSeries& series,
+                        const std::string& directory);
+
+/// \brief Micro-macro energy balance of one stage (thesis Eq. 4.23): the work of the
+///        Love-Weber stress on the boundary strain, integrated over the samples with the
+///        trapezoidal rule (strain increments 2 dL / (L0 + L1), volume the mean of the two),
+///        against the change of stored energy plus dissipation plus kinetic energy minus
+///        the work of gravity.
+struct StageEnergyBalance {
+  double work_lw = 0;  ///< [J]
+  double elastic0 = 0, friction0 = 0, damping0 = 0, kinetic0 = 0, body0 = 0;
+  Vec3d box0{0, 0, 0};
+  Sym6 stress0{};
+  bool have_previous = false;
+  /// \brief Reset at the start of a stage with the engine's energies then.
+  void start(const DemEnergyReport& e);
+  /// \brief Add one sample: box lengths [m] and the symmetric Love-Weber stress [Pa].
+  void add(const Vec3d& box, const Sym6& stress);
+  /// \brief (work_lw - (dE_elastic + dD_friction + dD_damping + dE_kinetic - W_gravity)) / max(|work_lw|, |dD|).
+  double residual(const DemEnergyReport& e) const;
+};
+
+/// \brief Columns of timeseries.csv/.h5 (docs/formats/lab-run.md).
+std::vector<std::string> lab_timeseries_columns();
+/// \brief One time-series row: boundary measures, homogenized state and energies.
+std::vector<double> lab_timeseries_row(const LabSample& s, const MicroState& m, const DemEnergyReport& e,
+                                       const StageEnergyBalance& balance);
+
+}  // namespace lab
+}  // namespace grainlab

@@ -1,0 +1,110 @@
+/// \file PeriodicLab.cpp
+/// \brief Random periodic specimens and cell strain measures.
+#include "host/lab/PeriodicLab.hpp"
+
+#include <cmath>
+#include <random>
+
+namespace grainlab {
+namespace lab {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// Uniformly random unit quaternion (Shoemake, Graphics Gems III, 1992).
+std::array<double, 4> random_orientation(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double u1 = u(rng), u2 = 2.0 * kPi * u(rng), u3 = 2.0 * kPi * u(rng);
+  const double a = std::sqrt(1.0 - u1), b = std::sqrt(u1);
+  return {b * std::cos(u3), a * std::sin(u2), a * std::cos(u2), b * std::sin(u3)};
+}
+
+Mat3d inverse3(const Mat3d& m) {
+  const double det = m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) +
+                     m[2] * (m[3] * m[7] - m[4] * m[6]);
+  require(det != 0.0 && std::isfinite(det), "cell_strain: the reference cell is singular (det h0 = ", det, ")");
+  const double i = 1.0 / det;
+  return {(m[4] * m[8] - m[5] * m[7]) * i, (m[2] * m[7] - m[1] * m[8]) * i, (m[1] * m[5] - m[2] * m[4]) * i,
+          (m[5] * m[6] - m[3] * m[8]) * i, (m[0] * m[8] - m[2] * m[6]) * i, (m[2] * m[3] - m[0] * m[5]) * i,
+          (m[3] * m[7] - m[4] * m[6]) * i, (m[1] * m[6] - m[0] * m[7]) * i, (m[0] * m[4] - m[1] * m[3]) * i};
+}
+
+}  // namespace
+
+DemSetup periodic_random_setup(const std::vector<LevelSetGrain>& morphologies, const PeriodicSpecimenOptions& opt) {
+  require(!morphologies.empty(), "periodic_random_setup: empty morphology library");
+  require(opt.grains > 0, "periodic_random_setup: grains must be > 0, got ", opt.grains);
+  require(opt.solid_fraction > 0.0 && opt.solid_fraction < 0.5,
+          "periodic_random_setup: solid_fraction must be in (0, 0.5) for random insertion, got ",
+          opt.solid_fraction);
+  require(opt.attempts_per_grain > 0, "periodic_random_setup: attempts_per_grain must be > 0");
+  std::mt19937_64 rng(opt.seed);
+  std::uniform_int_distribution<int> pick(0, static_cast<int>(morphologies.size()) - 1);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<int> morph(opt.grains);
+  double solid = 0.0;
+  for (int g = 0; g < opt.grains; ++g) {
+    morph[g] = pick(rng);
+    solid += morphologies[morph[g]].volume;
+  }
+  const double side = std::cbrt(solid / opt.solid_fraction);
+  DemSetup s;
+  s.materials = {opt.material};
+  s.config.dt_safety = opt.dt_safety;
+  s.specimens[0].periodic = true;
+  s.specimens[0].cell = {side, 0, 0, 0, side, 0, 0, 0, side};
+  s.specimens[0].cell_origin = {0, 0, 0};
+  std::vector<Vec3d> placed;
+  std::vector<double> radius;
+  for (int g = 0; g < opt.grains; ++g) {
+    const double r = morphologies[morph[g]].bounding_radius;
+    bool ok = false;
+    Vec3d x{0, 0, 0};
+    for (int t = 0; t < opt.attempts_per_grain && !ok; ++t) {
+      x = {side * u(rng), side * u(rng), side * u(rng)};
+      ok = true;
+      for (size_t q = 0; q < placed.size() && ok; ++q) {
+        double d2 = 0;
+        for (int d = 0; d < 3; ++d) {
+          double dx = x[d] - placed[q][d];
+          dx -= side * std::round(dx / side);  // minimum image in the cubic cell
+          d2 += dx * dx;
+        }
+        const double reach = r + radius[q];
+        ok = d2 > reach * reach;
+      }
+    }
+    require(ok, "periodic_random_setup: no free place for grain ", g, " of ", opt.grains, " after ",
+            opt.attempts_per_grain, " random trials (solid fraction ", opt.solid_fraction,
+            " is too dense for random insertion of the bounding spheres; lower it)");
+    placed.push_back(x);
+    radius.push_back(r);
+    DemGrain dg;
+    dg.morphology = morph[g];
+    dg.position = x;
+    dg.orientation = random_orientation(rng);
+    s.grains.push_back(dg);
+  }
+  return s;
+}
+
+Mat3d cell_deformation_gradient(const PeriodicCell& cell, const Mat3d& h0) {
+  const Mat3d inv = inverse3(h0);
+  Mat3d F{};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) F[3 * i + j] += cell.h[i][k] * inv[3 * k + j];
+  return F;
+}
+
+Mat3d cell_strain(const PeriodicCell& cell, const Mat3d& h0) {
+  const Mat3d F = cell_deformation_gradient(cell, h0);
+  Mat3d e{};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) e[3 * i + j] = 0.5 * (F[3 * i + j] + F[3 * j + i]) - (i == j ? 1.0 : 0.0);
+  return e;
+}
+
+}  // namespace lab
+}  // namespace grainlab

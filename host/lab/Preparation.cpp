@@ -1,0 +1,164 @@
+/// \file Preparation.cpp
+/// \brief Insertion and pluviation setups (see Preparation.hpp).
+#include "host/lab/Preparation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "host/common/Error.hpp"
+#include "host/dem/LatticePacking.hpp"
+
+namespace grainlab {
+namespace lab {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+DemSetup box_base(const LabInputs& in, const std::string& name) {
+  require(!in.morphologies.empty(), "lab stage '", name, "': the morphology library is empty");
+  DemSetup s;
+  s.materials.push_back(in.material);
+  DemMaterial wall = in.material;
+  wall.name = in.material.name + "_wall";
+  wall.friction = false;
+  wall.mu = 0.0;
+  s.materials.push_back(wall);
+  s.config = in.config;
+  s.specimens = {DemSpecimen{}};
+  return s;
+}
+
+void add_box_walls(DemSetup& s, const Vec3d& lo, const Vec3d& hi) {
+  for (int a = 0; a < 3; ++a)
+    for (int side = 0; side < 2; ++side) {
+      DemWall w;
+      w.material = kLabWallMaterial;
+      w.normal = {0, 0, 0};
+      w.normal[a] = side == 0 ? 1.0 : -1.0;
+      w.point = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
+      w.point[a] = side == 0 ? lo[a] : hi[a];
+      s.walls.push_back(w);
+    }
+}
+
+double mean_volume(const std::vector<LevelSetGrain>& m) {
+  double v = 0.0;
+  for (const auto& g : m) v += g.volume / m.size();
+  return v;
+}
+
+double max_radius(const std::vector<LevelSetGrain>& m) {
+  double r = 0.0;
+  for (const auto& g : m) r = std::max(r, g.bounding_radius);
+  return r;
+}
+
+}  // namespace
+
+double mean_grain_diameter(const DemSetup& s, const std::vector<LevelSetGrain>& m) {
+  double d = 0.0;
+  for (const DemGrain& g : s.grains) d += std::cbrt(6.0 * m[g.morphology].volume / kPi);
+  return s.grains.empty() ? 0.0 : d / s.grains.size();
+}
+
+double total_grain_volume(const DemSetup& s, const std::vector<LevelSetGrain>& m) {
+  double v = 0.0;
+  for (const DemGrain& g : s.grains) v += m[g.morphology].volume;
+  return v;
+}
+
+DemSetup insertion_setup(const LabInputs& in, const InsertStage& st, const std::string& name) {
+  DemSetup s = box_base(in, name);
+  const int n = st.grains;
+  Vec3d box = {st.box[0], st.box[1], st.box[2]};
+  if (!(box[0] > 0 && box[1] > 0 && box[2] > 0)) {
+    const double side = std::cbrt(n * mean_volume(in.morphologies) / st.solid_fraction);
+    box = {side, side, side};
+  }
+  std::mt19937_64 rng(in.seed);
+  std::uniform_int_distribution<int> pick(0, static_cast<int>(in.morphologies.size()) - 1);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Vec3d> centre;
+  std::vector<double> radius;
+  int attempts = 0;
+  while (static_cast<int>(centre.size()) < n) {
+    const int morph = pick(rng);
+    const double r = in.morphologies[morph].bounding_radius;
+    for (int a = 0; a < 3; ++a)
+      require(box[a] > 2.0 * r, "lab stage '", name, "': box side ", "xyz"[a], " = ", box[a],
+              " m is smaller than a grain's bounding diameter ", 2.0 * r, " m");
+    bool placed = false;
+    while (!placed) {
+      require(attempts < st.max_attempts, "lab stage '", name, "': random insertion placed only ",
+              centre.size(), " of ", n, " grains in max_attempts = ", st.max_attempts,
+              " attempts; lower solid_fraction or enlarge box");
+      ++attempts;
+      Vec3d x;
+      for (int a = 0; a < 3; ++a) x[a] = r + u(rng) * (box[a] - 2.0 * r);
+      bool free = true;
+      for (size_t k = 0; k < centre.size() && free; ++k) {
+        double d2 = 0.0;
+        for (int a = 0; a < 3; ++a) d2 += (x[a] - centre[k][a]) * (x[a] - centre[k][a]);
+        free = d2 >= (r + radius[k]) * (r + radius[k]);
+      }
+      if (!free) continue;
+      DemGrain g;
+      g.position = x;
+      g.orientation = random_unit_quaternion(rng);
+      g.morphology = morph;
+      g.material = kLabGrainMaterial;
+      s.grains.push_back(g);
+      centre.push_back(x);
+      radius.push_back(r);
+      placed = true;
+    }
+  }
+  add_box_walls(s, {0, 0, 0}, box);
+  return s;
+}
+
+DemSetup pluviation_setup(const LabInputs& in, const PluviateStage& st, const std::string& name) {
+  DemSetup s = box_base(in, name);
+  const int n = st.grains;
+  const double r = max_radius(in.morphologies);
+  const double width = st.width > 0 ? st.width : std::cbrt(n * mean_volume(in.morphologies) / 0.6);
+  // Staggered (body-centred) layers: sites 2.1 r apart in a layer, every other layer
+  // shifted by half a site in x and y, layers 1.6 r apart; jitter up to 0.05 r per
+  // coordinate. Closest bounding spheres: in a layer 2.1 r - 2 x 0.05 r = 2 r; across
+  // layers sqrt(2 (1.05 r - 0.1 r)^2 + (1.6 r - 0.1 r)^2) = 2.03 r. No overlaps.
+  const double site = 2.1 * r, jitter = 0.05 * r, dz_min = 1.6 * r;
+  require(width >= 2.0 * (r + jitter) + 0.5 * site, "lab stage '", name, "': width = ", width,
+          " m is too small for the pluviation column (at least ", 2.0 * (r + jitter) + 0.5 * site, " m)");
+  const int m = static_cast<int>(std::floor((width - 2.0 * r - 2.0 * jitter - 0.5 * site) / site)) + 1;
+  const double v0 = std::sqrt(2.0 * st.gravity * st.drop_height);
+  const double v_feed = std::max(v0, std::sqrt(2.0 * st.gravity * r));
+  const double dz = st.rate > 0 ? std::max(dz_min, v_feed * m * m / st.rate) : dz_min;
+  // Sites of a layer centred in the container (shifted layers: + site / 2).
+  const double span = (m - 1) * site + 0.5 * site;
+  const double x0 = 0.5 * (width - span);
+  std::mt19937_64 rng(in.seed);
+  std::uniform_int_distribution<int> pick(0, static_cast<int>(in.morphologies.size()) - 1);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double z_top = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const int layer = k / (m * m), i = k % m, j = (k / m) % m;
+    const double shift = (layer % 2) * 0.5 * site;
+    DemGrain g;
+    g.position = {x0 + shift + i * site + jitter * u(rng), x0 + shift + j * site + jitter * u(rng),
+                  r + jitter + layer * dz + jitter * u(rng)};
+    g.velocity = {0, 0, -v0};
+    g.orientation = random_unit_quaternion(rng);
+    g.morphology = pick(rng);
+    g.material = kLabGrainMaterial;
+    z_top = std::max(z_top, g.position[2]);
+    s.grains.push_back(g);
+  }
+  add_box_walls(s, {0, 0, 0}, {width, width, z_top + 2.0 * r});
+  s.specimens[0].gravity = {0, 0, -st.gravity};
+  return s;
+}
+
+}  // namespace lab
+}  // namespace grainlab

@@ -1,0 +1,74 @@
+/// \file Servo.cpp
+/// \brief Servo law (see Servo.hpp).
+#include "host/lab/Servo.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace grainlab {
+namespace lab {
+
+double inertial_rate_cap(const ServoSettings& s, double p) {
+  const double pf = std::max(p, s.pressure_floor);
+  return s.inertial_number / (s.diameter * std::sqrt(s.density / pf));
+}
+
+double inertial_number(double rate, double d, double rho, double p) {
+  return std::fabs(rate) * d * std::sqrt(rho / std::max(p, 1e-12));
+}
+
+double servo_response_time(const ServoSettings& s, double length, double dt) {
+  const double tc = 3.14159265358979323846 * std::sqrt(s.grain_mass / s.kn);
+  return std::max(dt, length / s.diameter * tc);
+}
+
+ServoCommand servo_command(const std::array<AxisControl, 3>& c, const ServoSettings& s,
+                           const ServoInput& in) {
+  ServoCommand out;
+  const double p = mean_pressure(in.box.wall_stress);
+  out.rate_cap = inertial_rate_cap(s, p);
+  int n_cv = 0;
+  for (int a = 0; a < 3; ++a) {
+    switch (c[a].mode) {
+      case AxisMode::StrainRate:
+        out.strain_rate[a] = c[a].target;
+        break;
+      case AxisMode::ConstantVolume:
+        ++n_cv;
+        break;
+      case AxisMode::Stress: {
+        const double P = -in.box.wall_stress[a];
+        const double K = s.kn * std::max(in.wall_nodes[a], 1.0);
+        const double C =
+            2.0 * s.damping_ratio * std::sqrt(s.grain_mass * K * std::max(in.wall_grains[a], 1.0));
+        const double v_p = s.gain_factor * (c[a].target - P) * in.box.area[a] / (K * in.dt + C);
+        const double tau = servo_response_time(s, in.box.length[a], in.dt);
+        const double v_cap = 0.5 * out.rate_cap * in.box.length[a];
+        const double v_i = std::max(-v_cap, std::min(v_cap, in.integral[a] + v_p * in.dt / tau));
+        out.integral[a] = v_i;
+        double rate = -2.0 * (v_p + v_i) / in.box.length[a];
+        if (std::fabs(rate) > out.rate_cap) {
+          rate = std::copysign(out.rate_cap, rate);
+          out.capped = true;
+        }
+        out.strain_rate[a] = rate;
+        break;
+      }
+    }
+  }
+  if (n_cv > 0) {
+    // Volume after the step: prod L_a (1 + eps_a dt); solve for the common factor of the
+    // constant-volume axes.
+    double v_next = 1.0;
+    for (int a = 0; a < 3; ++a)
+      v_next *=
+          in.box.length[a] * (c[a].mode == AxisMode::ConstantVolume ? 1.0 : 1.0 + out.strain_rate[a] * in.dt);
+    const double f = std::pow(in.reference_volume / v_next, 1.0 / n_cv);
+    for (int a = 0; a < 3; ++a)
+      if (c[a].mode == AxisMode::ConstantVolume) out.strain_rate[a] = (f - 1.0) / in.dt;
+  }
+  return out;
+}
+
+}  // namespace lab
+}  // namespace grainlab

@@ -1,0 +1,93 @@
+/// \file HomogContact.hpp
+/// \brief Per-contact micromechanical measures for homogenization (POD helpers): tensor
+///        accumulation into flat per-region field arrays, the normal/tangential split of a
+///        contact force and the fabric weight of the second-order force fits
+///        (docs/homogenization.md).
+#pragma once
+
+#include "kernels/KokkosCompat.hpp"
+#include "kernels/Vec3.hpp"
+
+namespace grainlab {
+namespace homog {
+
+/// \brief Offsets of the per-region fields of the pre-pass (grain pairs in contact):
+///        contact count, sum of normal forces, sum of n (x) n (6, symmetric order
+///        xx, yy, zz, yz, xz, xy). Every contact adds half to each grain's region.
+enum PreField : int { kPreContacts = 0, kPreNormalForce = 1, kPreFabric = 2, kPreFields = 8 };
+
+/// \brief Offsets of the per-region fields of the main pass (grains, grain pairs, wall
+///        pairs fused in one range). Tensors: 9 = row-major full tensor, 6 = symmetric
+///        (xx, yy, zz, yz, xz, xy), unscaled sums (divided by the volume on the host).
+enum MainField : int {
+  kGrains = 0,              ///< grains of the region
+  kSolidVolume = 1,         ///< sum of grain volumes [m^3]
+  kFrictionCumulative = 2,  ///< sum of the grains' cumulative frictional dissipation [J]
+  kNonRattlers = 3,         ///< grains that are not rattlers
+  kNonRattlerContacts = 4,  ///< sum over non-rattlers of their contacts with non-rattlers
+  kStress = 5,              ///< 9: sum f_i (x_c - x_g)_j over grain-side contacts [N m]
+  kCouple = 14,             ///< 9: sum ((x_c - c) x f)_i (x_c - x_g)_j [N m^2]
+  kStrongStress = 23,       ///< 9: the kStress terms of contacts with f_n > <f_n>
+  kContacts = 32,           ///< grain-grain contacts (half per side)
+  kWallContacts = 33,       ///< grain-wall contacts
+  kElastic = 34,            ///< stored contact energy [J] (half per side)
+  kFrictionIncrement = 35,  ///< frictional dissipation of the last step [J]
+  kSliding = 36,            ///< grain-grain contacts that slipped in the last step
+  kMobilized = 37,          ///< sum |f_t| / (mu f_n) over frictional grain-grain contacts
+  kMobilizedCount = 38,     ///< number of contacts in kMobilized
+  kStrong = 39,             ///< grain-grain contacts with f_n > <f_n>
+  kChiNormal = 40,          ///< 6: sum w f_n n (x) n (Guo & Zhao 2013 estimator)
+  kChiTangential = 46,      ///< 6: sum w sym(f_t (x) n)
+  /// \brief 9: boundary-form couple stress sums (Eq. 6.34): over grain sides whose other
+  ///        side is outside the region (another region, none, or a wall),
+  ///        ((x_c - x_g) x f)_i (x_g - c)_j [N m^2]
+  kBoundaryCouple = 52,
+  kMainFields = 61
+};
+
+/// \brief Smallest value of 1 + n . a^n n used in the fabric weight w = 1 / (1 + n . a^n n):
+///        the second-order density goes negative for extreme fabrics, where the weight
+///        would blow up; the floor keeps the estimator finite there.
+constexpr double kFabricWeightFloor = 0.1;
+
+/// \brief Flat per-region accumulation helpers (device and host).
+struct HomogAccumulate {
+  /// \brief dst[0..9) += w a (x) b, row-major (dst[3 i + j] += w a_i b_j).
+  KOKKOS_INLINE_FUNCTION static void outer9(double* dst, const Vec3& a, const Vec3& b, const double w) {
+    const double av[3] = {a.x, a.y, a.z}, bv[3] = {b.x, b.y, b.z};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) dst[3 * i + j] += w * av[i] * bv[j];
+  }
+  /// \brief dst[0..6) += w sym(a (x) b) in the order xx, yy, zz, yz, xz, xy.
+  KOKKOS_INLINE_FUNCTION static void sym6(double* dst, const Vec3& a, const Vec3& b, const double w) {
+    dst[0] += w * a.x * b.x;
+    dst[1] += w * a.y * b.y;
+    dst[2] += w * a.z * b.z;
+    dst[3] += w * 0.5 * (a.y * b.z + a.z * b.y);
+    dst[4] += w * 0.5 * (a.x * b.z + a.z * b.x);
+    dst[5] += w * 0.5 * (a.x * b.y + a.y * b.x);
+  }
+  /// \brief n . A n for a symmetric A in the order xx, yy, zz, yz, xz, xy.
+  KOKKOS_INLINE_FUNCTION static double quadratic(const double* A, const Vec3& n) {
+    return A[0] * n.x * n.x + A[1] * n.y * n.y + A[2] * n.z * n.z +
+           2.0 * (A[3] * n.y * n.z + A[4] * n.x * n.z + A[5] * n.x * n.y);
+  }
+  /// \brief Fabric weight 1 / max(1 + n . a n, kFabricWeightFloor).
+  KOKKOS_INLINE_FUNCTION static double fabric_weight(const double* a, const Vec3& n) {
+    const double d = 1.0 + quadratic(a, n), floor = kFabricWeightFloor;  // copy: no ODR-use on devices
+    return 1.0 / (d > floor ? d : floor);
+  }
+};
+
+/// \brief Normal/tangential split of a contact force f with unit normal n (acting on the
+///        same body): f_n = f . n (compression positive: n points into that body), f_t =
+///        f - f_n n.
+struct ContactForceSplit {
+  double fn;
+  Vec3 ft;
+  KOKKOS_INLINE_FUNCTION ContactForceSplit(const Vec3& f, const Vec3& n)
+      : fn(dot(f, n)), ft(f - dot(f, n) * n) {}
+};
+
+}  // namespace homog
+}  // namespace grainlab

@@ -1,0 +1,171 @@
+// Recipe parsing (host/lab/LabRecipe.hpp), the time-series table and the triaxial summary.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "host/common/Error.hpp"
+#include "host/io/Hdf5.hpp"
+#include "host/lab/LabRecipe.hpp"
+#include "host/lab/TimeSeries.hpp"
+#include "host/lab/TriaxialSummary.hpp"
+
+namespace {
+
+using namespace grainlab;
+using namespace grainlab::lab;
+
+std::string write_recipe(const std::string& name, const std::string& text) {
+  const std::string path = std::string("lab_recipe_") + name + ".toml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+const char* kGood = R"(
+version = 1
+[run]
+name = "t"
+seed = 3
+[morphology]
+kind = "sphere"
+count = 2
+diameter = 1e-3
+cells_per_diameter = 16
+nodes = 100
+[material]
+mu = 0.5
+[[stage]]
+type = "pluviate"
+grains = 20
+drop_height = 1e-3
+[[stage]]
+type = "consolidate"
+name = "iso"
+pressure = 5e4
+[[stage]]
+type = "triaxial"
+axial_strain = 0.05
+lateral_pressure = 5e4
+)";
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_lab_recipe(write_recipe("bad", text));
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string replace(std::string s, const std::string& a, const std::string& b) {
+  const auto k = s.find(a);
+  if (k != std::string::npos) s.replace(k, a.size(), b);
+  return s;
+}
+
+TEST(LabRecipe, parses_stages_with_defaults_from_table_3_1) {
+  const LabRecipe r = parse_lab_recipe(write_recipe("good", kGood));
+  ASSERT_EQ(r.stages.size(), 3u);
+  EXPECT_EQ(r.stages[0].name, "1_pluviate");
+  EXPECT_EQ(r.stages[1].name, "iso");
+  EXPECT_EQ(std::get<ConsolidateStage>(r.stages[1].stage).pressure, 5e4);
+  EXPECT_EQ(std::get<TriaxialStage>(r.stages[2].stage).axial_strain, 0.05);
+  EXPECT_EQ(r.material.density, 2500.0);  // Table 3.1 defaults where the recipe is silent
+  EXPECT_EQ(r.material.kn, 3e4);
+  EXPECT_EQ(r.material.kt, 2.7e4);
+  EXPECT_EQ(r.material.mu, 0.5);
+  EXPECT_EQ(r.material.restitution, 0.6);
+  EXPECT_EQ(r.seed, 3u);
+  EXPECT_EQ(r.morphology.generate.count, 2);
+}
+
+TEST(LabRecipe, refuses_bad_input_naming_the_key) {
+  // A typo in a key: named, with the known keys.
+  EXPECT_NE(error_of(replace(kGood, "pressure = 5e4", "presure = 5e4")).find("unknown key 'presure'"),
+            std::string::npos);
+  // Out of range: named, with the allowed range.
+  const std::string neg = error_of(replace(kGood, "pressure = 5e4", "pressure = -5e4"));
+  EXPECT_NE(neg.find("pressure"), std::string::npos) << neg;
+  EXPECT_NE(neg.find("iso"), std::string::npos) << neg;
+  const std::string mu = error_of(replace(kGood, "mu = 0.5", "mu = -0.1"));
+  EXPECT_NE(mu.find("[material] key 'mu' must be in [0, 10]"), std::string::npos) << mu;
+  const std::string type = error_of(replace(kGood, "pressure = 5e4", "pressure = \"high\""));
+  EXPECT_NE(type.find("'pressure' must be a number"), std::string::npos) << type;
+  const std::string dt = error_of(replace(kGood, "[material]", "[engine]\ndt = 1e-3\n[material]"));
+  EXPECT_NE(dt.find("above the stability limit"), std::string::npos) << dt;
+  const std::string strain = error_of(replace(kGood, "axial_strain = 0.05", "axial_strain = 1.5"));
+  EXPECT_NE(strain.find("axial_strain"), std::string::npos) << strain;
+  const std::string order = error_of(replace(kGood, "type = \"consolidate\"\nname = \"iso\"\npressure = 5e4",
+                                             "type = \"insert\"\ngrains = 3"));
+  EXPECT_NE(order.find("only as the first stage"), std::string::npos) << order;
+  const std::string ver = error_of(replace(kGood, "version = 1", "version = 2"));
+  EXPECT_NE(ver.find("version 2 is not supported"), std::string::npos) << ver;
+  const std::string stage = error_of(replace(kGood, "type = \"triaxial\"", "type = \"triax\""));
+  EXPECT_NE(stage.find("unknown stage type 'triax'"), std::string::npos) << stage;
+  // Every message names the file.
+  EXPECT_NE(neg.find("lab_recipe_bad.toml"), std::string::npos) << neg;
+}
+
+TEST(LabTimeSeries, csv_and_hdf5_hold_the_rows) {
+  TimeSeries ts({"step", "p"});
+  ts.append("a", {0, 1.5});
+  ts.append("a", {1, 2.5});
+  ts.append("b", {2, 3.5});
+  EXPECT_EQ(ts.values("p", "b"), std::vector<double>{3.5});
+  EXPECT_THROW(ts.column("q"), Error);
+  ts.write_csv("lab_ts.csv");
+  ts.write_hdf5("lab_ts.h5");
+  std::ifstream in("lab_ts.csv");
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  EXPECT_EQ(header, "stage,step,p");
+  EXPECT_EQ(row, "a,0,1.5");
+  const h5::Location f = h5::open_file("lab_ts.h5");
+  h5::check_schema(f, kTimeSeriesFormat, kTimeSeriesVersion);
+  std::vector<hsize_t> dims;
+  const auto v = f.read<double>("values", &dims);
+  ASSERT_EQ(dims.size(), 2u);
+  EXPECT_EQ(dims[0], 3u);
+  EXPECT_EQ(v[5], 3.5);
+  EXPECT_EQ(h5::read_strings(f, "stage_names", 2), (std::vector<std::string>{"a", "b"}));
+}
+
+// Synthetic curve with known figures: sigma_r = 100 kPa; the principal stress ratio rises
+// linearly to that of phi = 40 deg at 2% strain and falls to phi = 30 deg at 6%, then stays;
+// eps_v rises with slope 0.5 to 1% strain, then falls with slope -0.6 (sin psi = 0.6 / 2.6).
+TEST(LabTriaxialSummary, recovers_friction_and_dilatancy_angles_of_a_synthetic_curve) {
+  TriaxialCurve c;
+  const double sr = 1e5, deg = M_PI / 180;
+  const double k40 = (1 + std::sin(40 * deg)) / (1 - std::sin(40 * deg));
+  const double k30 = (1 + std::sin(30 * deg)) / (1 - std::sin(30 * deg));
+  for (int i = 0; i <= 1000; ++i) {
+    const double e = 1e-4 * i;
+    const double k =
+        e < 0.02 ? 1 + (k40 - 1) * e / 0.02 : (e < 0.06 ? k40 + (k30 - k40) * (e - 0.02) / 0.04 : k30);
+    c.eps_a.push_back(e);
+    c.sigma_a.push_back(k * sr);
+    c.sigma_r.push_back(sr);
+    c.eps_v.push_back(e < 0.01 ? 0.5 * e : 0.005 - 0.6 * (e - 0.01));
+  }
+  const TriaxialFigures f = summarize_triaxial(c, 0.005);
+  // The peak is a sample point, so the angle is exact to round-off.
+  EXPECT_NEAR(f.peak_friction_angle, 40.0, 1e-9);
+  EXPECT_NEAR(f.peak_axial_strain, 0.02, 1e-12);
+  EXPECT_NEAR(f.end_friction_angle, 30.0, 1e-9);  // constant over the last 10%
+  EXPECT_TRUE(f.has_peak);
+  EXPECT_TRUE(f.dilates);
+  EXPECT_NEAR(f.max_contraction, 0.005, 1e-12);
+  EXPECT_NEAR(f.max_contraction_strain, 0.01, 1e-12);
+  // Windows entirely in the linear dilating branch fit the slope exactly.
+  EXPECT_NEAR(f.max_dilatancy_angle, std::asin(0.6 / 2.6) / deg, 1e-6);
+  EXPECT_FALSE(describe_triaxial(f, sr).empty());
+  // A monotonic curve has no peak even though its maximum exceeds the mean of the last 10%.
+  TriaxialCurve m = c;
+  for (size_t i = 0; i < m.eps_a.size(); ++i) m.sigma_a[i] = sr * (1 + 3 * m.eps_a[i]);
+  EXPECT_FALSE(summarize_triaxial(m).has_peak);
+}
+
+}  // namespace

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# \brief lab_chain.sh GRAINLAB RECIPE WORKDIR: `grainlab run` end to end on a small recipe,
+#        then `grainlab sample` of its run folder, then a second recipe that starts from
+#        the first run's consolidation checkpoint. Checks the run folder's files, the
+#        manifest, and that the continued run starts exactly where the first left off.
+set -euo pipefail
+grainlab="$1"; recipe="$2"; work="$3"
+rm -rf "$work"; mkdir -p "$work"
+run="$work/run"
+"$grainlab" run "$recipe" --out "$run" --quiet | tee "$work/run.log"
+for f in manifest.json recipe.toml timeseries.csv timeseries.h5 material_data.h5 summary.txt \
+         snapshots/series.xdmf plots/q_over_p.png plots/volumetric_strain.png plots/stress_path.png \
+         plots/void_ratio.png checkpoints/1_insertion.h5 checkpoints/2_consolidation.h5 checkpoints/3_compression.h5; do
+  [ -s "$run/$f" ] || { echo "lab_chain: missing or empty $run/$f"; exit 1; }
+done
+grep -q '"status": "completed"' "$run/manifest.json" || { echo "lab_chain: manifest status is not completed"; exit 1; }
+grep -q '"peak_friction_angle_deg"' "$run/manifest.json" || { echo "lab_chain: no triaxial figures"; exit 1; }
+# Homogenized data per region from the stored states.
+"$grainlab" sample "$run" --regions boxes:2x2x2 -o "$work/boxes.h5" | tee "$work/sample.log"
+grep -q "8 regions x 3 states" "$work/sample.log" || { echo "lab_chain: unexpected sample output"; exit 1; }
+"$grainlab" sample "$run/checkpoints/2_consolidation.h5" "$run/checkpoints/3_compression.h5" \
+  --regions gauss:1x1x1 -o "$work/gauss.h5" | grep -q "8 regions x 2 states"
+# A second recipe from the consolidation checkpoint: the same compression again.
+cat > "$work/continue.toml" <<TOML
+version = 1
+[run]
+name = "continued"
+start = "run/checkpoints/2_consolidation.h5"
+[[stage]]
+type = "triaxial"
+name = "compression"
+axial_strain = 0.01
+lateral_pressure = 50e3
+inertial_number = 1e-2
+TOML
+"$grainlab" run "$work/continue.toml" --out "$work/continued" --quiet | tee "$work/continue.log"
+# Same state, same stage: the compression's last time-series row is identical.
+a="$(grep '^compression,' "$run/timeseries.csv" | tail -1)"
+b="$(grep '^compression,' "$work/continued/timeseries.csv" | tail -1)"
+[ "$a" = "$b" ] || { echo "lab_chain: continued run differs:"; echo "$a"; echo "$b"; exit 1; }
+echo "lab_chain: ok"

@@ -1,0 +1,110 @@
+/// \file tstLabTriaxial.hpp
+/// \brief Drained triaxial compression of sphere packings (125 grains, three sizes,
+///        mu = 0.5): a dense one (consolidated frictionless) peaks and dilates after an
+///        initial contraction; a loose one (consolidated with mu = 2) contracts and shows
+///        no peak. Property tests, not curve matching.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "host/lab/LabSession.hpp"
+#include "support/LabTestSupport.hpp"
+
+namespace {
+
+using namespace grainlab;
+using namespace grainlab::lab;
+
+struct TriaxialCurve {
+  std::vector<double> eps_a, eps_v, ratio;  ///< compressive axial strain, volumetric strain (dilation +), q/p
+  double lateral_error = 0;                 ///< largest |sigma_lat / p_lat - 1| over the samples
+  double lateral_error_at = 0;              ///< axial strain where it occurred
+  double lateral_error_mean = 0;            ///< mean |sigma_lat / p_lat - 1| over the samples and both axes
+  StageReport report;
+  /// \brief Mean q/p over the samples with eps_a in [lo, hi).
+  double mean_ratio(double lo, double hi) const {
+    double s = 0;
+    int n = 0;
+    for (size_t k = 0; k < eps_a.size(); ++k)
+      if (eps_a[k] >= lo && eps_a[k] < hi) {
+        s += ratio[k];
+        ++n;
+      }
+    return n ? s / n : 0.0;
+  }
+  /// \brief Largest mean q/p over windows of 1% axial strain ending at or before `hi`
+  ///        (smooths stick-slip events).
+  double peak_ratio(double hi) const {
+    double m = 0;
+    for (double a = 0; a + 0.01 <= hi + 1e-12; a += 0.0025) m = std::max(m, mean_ratio(a, a + 0.01));
+    return m;
+  }
+};
+
+TriaxialCurve drained_test(double consolidation_mu) {
+  const auto& p = test::lab_prepared_spheres<TEST_EXECSPACE>(125, 50e3, consolidation_mu);
+  LabSession<TEST_EXECSPACE> s(p.first, p.second);
+  TriaxialStage t;
+  t.axial_strain = 0.1;
+  t.inertial_number = 5e-3;  // 5x the default bound, to keep the test short; the dense/loose
+                             // contrast below is far larger than the rate effect at this I
+  t.sample_every = 100;
+  TriaxialCurve c;
+  c.report = s.run(
+      t, "triaxial",
+      [&](const LabSample& x) {
+        c.eps_a.push_back(-x.strain[2]);
+        c.eps_v.push_back(x.strain[0] + x.strain[1] + x.strain[2]);
+        c.ratio.push_back(x.p > 0 ? x.q / x.p : 0.0);
+        for (int a = 0; a < 2; ++a) c.lateral_error_mean += std::fabs(-x.wall_stress[a] / 50e3 - 1);
+        for (int a = 0; a < 2; ++a)
+          if (std::fabs(-x.wall_stress[a] / 50e3 - 1) > c.lateral_error) {
+            c.lateral_error = std::fabs(-x.wall_stress[a] / 50e3 - 1);
+            c.lateral_error_at = -x.strain[2];
+          }
+      },
+      false);
+  c.lateral_error_mean /= std::max<size_t>(1, 2 * c.eps_a.size());
+  return c;
+}
+
+TEST(TEST_CATEGORY, lab_dense_drained_triaxial_peaks_and_dilates) {
+  const TriaxialCurve c = drained_test(0.0);
+  ASSERT_GT(c.eps_a.size(), 50u);
+  // Peak: the largest 1%-window mean before the residual range [7%, 10%].
+  const double peak = c.peak_ratio(0.07);
+  const double residual = c.mean_ratio(0.07, 0.1);
+  // Peak well above the residual stress ratio (measured 1.46 against 0.93 on this packing;
+  // the 1% windows leave stick-slip drops of a few % of q/p).
+  EXPECT_GT(peak, 1.2 * residual) << c.report.summary;
+  // Initial contraction, then dilation past the start volume.
+  const auto first_min = std::min_element(c.eps_v.begin(), c.eps_v.begin() + c.eps_v.size() / 10);
+  EXPECT_LT(*first_min, 0.0) << c.report.summary;
+  EXPECT_GT(c.eps_v.back(), 0.02) << c.report.summary;
+  // Drained: lateral stress held on average within 3%. Single samples deviate more: in a
+  // 125-grain specimen a collapsing force chain drops the wall stress by up to ~25% within
+  // a few hundred steps, faster than the inertial-number cap lets the walls follow.
+  EXPECT_LT(c.lateral_error_mean, 0.03)
+      << "largest " << c.lateral_error << " at eps_a = " << c.lateral_error_at;
+  EXPECT_LE(c.report.max_inertial_number, 5e-3 * (1 + 1e-12));
+}
+
+TEST(TEST_CATEGORY, lab_loose_drained_triaxial_contracts_without_peak) {
+  const TriaxialCurve c = drained_test(2.0);
+  ASSERT_GT(c.eps_a.size(), 50u);
+  const double peak = c.peak_ratio(0.07);
+  const double residual = c.mean_ratio(0.07, 0.1);
+  // No peak: no 1% window before the residual range above the residual by more than the
+  // stick-slip noise (10%; measured ratios 0.97-1.0 on Serial and OpenMP).
+  EXPECT_LT(peak, 1.1 * residual) << c.report.summary;
+  // Contraction: the volume ends below the start (measured -1.8% at 10%).
+  EXPECT_LT(c.eps_v.back(), 0.0) << c.report.summary;
+  // Lateral stress held on average (the friction drop from 2 to 0.5 at the start makes the
+  // loose specimen collapse: the largest deviation is there).
+  EXPECT_LT(c.lateral_error_mean, 0.03)
+      << "largest " << c.lateral_error << " at eps_a = " << c.lateral_error_at;
+}
+
+}  // namespace
