@@ -156,26 +156,38 @@ struct EnergyTally {
     return v;
   }
 
-  /// \brief Force exerted by the grains on each wall [N] (minus the sum of the wall
-  ///        pairs' forces on the grains), summed in pair order.
-  static std::vector<Vec3> wall_forces(int n_walls, const WallPairList<memory_space>& wpairs,
-                                       const PairResults<memory_space>& wr) {
-    std::vector<Vec3> v(n_walls, Vec3{0.0, 0.0, 0.0});
+  /// \brief What the grains exert on one wall at the last evaluation.
+  struct WallLoad {
+    Vec3 force{0.0, 0.0, 0.0};  ///< force of the grains on the wall [N]
+    int nodes = 0;              ///< contacting surface nodes
+    int grains = 0;             ///< grains with at least one contacting node
+  };
+
+  /// \brief Per wall, summed over its pairs in CRS (wall) order: force on the wall,
+  ///        contacting nodes and contacting grains (one kernel, one copy to the host).
+  static std::vector<WallLoad> wall_loads(int n_walls, const WallPairList<memory_space>& wpairs,
+                                          const PairResults<memory_space>& wr) {
+    std::vector<WallLoad> v(n_walls);
     if (n_walls == 0 || wpairs.count == 0) return v;
-    Kokkos::View<double* [3], Kokkos::LayoutRight, memory_space> out("grainlab::EnergyTally::wall_force",
+    Kokkos::View<double* [5], Kokkos::LayoutRight, memory_space> out("grainlab::EnergyTally::wall_load",
                                                                      n_walls);
     auto woff = wpairs.wall_offset;
     auto wf = wr.force;
+    auto wn = wr.node_count;
     Kokkos::parallel_for(
-        "grainlab::EnergyTally::wall_forces", Kokkos::RangePolicy<ExecSpace>(0, n_walls),
+        "grainlab::EnergyTally::wall_loads", Kokkos::RangePolicy<ExecSpace>(0, n_walls),
         KOKKOS_LAMBDA(const int w) {
-          double f[3] = {0.0, 0.0, 0.0};
-          for (int p = woff(w); p < woff(w + 1); ++p)
+          double f[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
+          for (int p = woff(w); p < woff(w + 1); ++p) {
             for (int d = 0; d < 3; ++d) f[d] -= wf(p, d);
-          for (int d = 0; d < 3; ++d) out(w, d) = f[d];
+            f[3] += wn(p);
+            f[4] += wn(p) > 0 ? 1.0 : 0.0;
+          }
+          for (int d = 0; d < 5; ++d) out(w, d) = f[d];
         });
     auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), out);
-    for (int w = 0; w < n_walls; ++w) v[w] = Vec3{h(w, 0), h(w, 1), h(w, 2)};
+    for (int w = 0; w < n_walls; ++w)
+      v[w] = WallLoad{Vec3{h(w, 0), h(w, 1), h(w, 2)}, static_cast<int>(h(w, 3)), static_cast<int>(h(w, 4))};
     return v;
   }
 };

@@ -272,10 +272,15 @@ class DemEngine {
 
   /// \brief Force exerted by the grains on each wall at the last evaluation [N].
   std::vector<Vec3d> wall_forces() const {
-    const auto f = EnergyTally<ExecSpace>::wall_forces(n_walls(), wpairs_, wres_);
+    const auto f = wall_loads();
     std::vector<Vec3d> out(f.size());
-    for (size_t w = 0; w < f.size(); ++w) out[w] = {f[w].x, f[w].y, f[w].z};
+    for (size_t w = 0; w < f.size(); ++w) out[w] = {f[w].force.x, f[w].force.y, f[w].force.z};
     return out;
+  }
+  /// \brief Per wall at the last evaluation: force of the grains on it, contacting nodes
+  ///        and contacting grains (EnergyTally::wall_loads).
+  std::vector<typename EnergyTally<ExecSpace>::WallLoad> wall_loads() const {
+    return EnergyTally<ExecSpace>::wall_loads(n_walls(), wpairs_, wres_);
   }
 
   /// \brief Prescribe the velocity of wall w from now on [m/s].

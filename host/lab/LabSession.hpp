@@ -181,11 +181,7 @@ class LabSession {
   const std::vector<LevelSetGrain>& morphologies() const { return morph_; }
   const WallBox& box() const { return box_; }
   /// \brief Current box measures (lengths, areas, wall stresses, volume).
-  BoxState measure() const {
-    std::vector<Vec3d> pts(engine_->n_walls());
-    for (int w = 0; w < engine_->n_walls(); ++w) pts[w] = engine_->wall_position(w);
-    return measure_box(box_, engine_->setup().walls, pts, engine_->wall_forces());
-  }
+  BoxState measure() const { return measure(engine_->wall_loads()); }
   /// \brief Current wall-to-wall lengths [m] (wall positions only: no device access).
   Vec3d lengths() const {
     Vec3d l;
@@ -240,22 +236,22 @@ class LabSession {
     return st;
   }
 
+  using WallLoads = std::vector<typename EnergyTally<ExecSpace>::WallLoad>;
+
+  /// \brief Box measures from the wall loads of the last evaluation.
+  BoxState measure(const WallLoads& loads) const {
+    std::vector<Vec3d> pts(engine_->n_walls()), forces(loads.size());
+    for (int w = 0; w < engine_->n_walls(); ++w) pts[w] = engine_->wall_position(w);
+    for (size_t w = 0; w < loads.size(); ++w)
+      forces[w] = {loads[w].force.x, loads[w].force.y, loads[w].force.z};
+    return measure_box(box_, engine_->setup().walls, pts, forces);
+  }
+
   /// \brief Contacting nodes and touching grains per wall, means of the two walls of each axis.
-  void wall_contacts(Vec3d& nodes, Vec3d& grains) const {
-    std::vector<double> pn(engine_->n_walls(), 0.0), pg(engine_->n_walls(), 0.0);
-    const auto& wp = engine_->wall_pairs();
-    if (wp.count > 0) {
-      auto w = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), wp.wall);
-      auto c =
-          Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), engine_->wall_pair_results().node_count);
-      for (int p = 0; p < wp.count; ++p) {
-        pn[w(p)] += c(p);
-        pg[w(p)] += c(p) > 0 ? 1.0 : 0.0;
-      }
-    }
+  void wall_contacts(const WallLoads& loads, Vec3d& nodes, Vec3d& grains) const {
     for (int a = 0; a < 3; ++a) {
-      nodes[a] = 0.5 * (pn[box_.lo[a]] + pn[box_.hi[a]]);
-      grains[a] = 0.5 * (pg[box_.lo[a]] + pg[box_.hi[a]]);
+      nodes[a] = 0.5 * (double(loads[box_.lo[a]].nodes) + double(loads[box_.hi[a]].nodes));
+      grains[a] = 0.5 * (double(loads[box_.lo[a]].grains) + double(loads[box_.hi[a]].grains));
     }
   }
 
@@ -277,9 +273,10 @@ class LabSession {
   /// \brief One servo-controlled step; returns the command applied.
   ServoCommand servo_step(const std::array<AxisControl, 3>& c, const ServoSettings& st, double ref_volume) {
     ServoInput in;
-    in.box = measure();
+    const WallLoads loads = engine_->wall_loads();  // one reduction for stresses and contacts
+    in.box = measure(loads);
     last_box_ = in.box;
-    wall_contacts(in.wall_nodes, in.wall_grains);
+    wall_contacts(loads, in.wall_nodes, in.wall_grains);
     in.dt = engine_->dt();
     in.reference_volume = ref_volume;
     in.integral = integral_;
@@ -524,9 +521,10 @@ class LabSession {
     std::array<AxisControl, 3> c;
     double f = 0.0;
     while (f < 1.0) {
-      const BoxState b = measure();
+      const WallLoads loads = engine_->wall_loads();
+      const BoxState b = measure(loads);
       Vec3d n, ng;
-      wall_contacts(n, ng);
+      wall_contacts(loads, n, ng);
       double modulus = std::numeric_limits<double>::infinity();
       for (int a = 0; a < 3; ++a)
         modulus = std::min(modulus, kn_ * std::max(n[a], 1.0) * b.length[a] / b.area[a]);
