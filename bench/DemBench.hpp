@@ -8,6 +8,9 @@
 ///        machine) and a per-phase time breakdown. The thread counts of one invocation
 ///        (default 1 and 2: the 1-thread run is the baseline) run as child processes of
 ///        the same executable (/proc/self/exe), so they are measured in the same run.
+///        `--backends host,device` adds one case per grain count on Kokkos' default
+///        execution space (the GPU in a CUDA build), after the host cases of the same run;
+///        every object names its backend and `device` (GPU model or CPU model).
 ///
 /// node_checks_per_s counts, per step, the surface nodes of the node-supplying grain of
 /// every candidate pair whose bounding spheres overlap (what a per-node loop without
@@ -48,12 +51,16 @@ namespace bench {
 struct DemBenchOptions {
   std::vector<int> grains{1000, 10000};  ///< one case per entry
   std::vector<int> threads{1, 2};        ///< OpenMP threads, one child process per entry
-  int nodes = 500;                       ///< surface nodes per grain
-  double cells = 30;                     ///< level-set cells per equivalent diameter
-  int morphologies = 32;                 ///< distinct sand-like shapes
-  int steps = 20;                        ///< timed steps
-  double fraction = 0.6;                 ///< solid fraction of the initial lattice (before relaxation)
-  int relax_steps = 300;                 ///< overdamped relaxation steps before timing
+  /// "host" (Kokkos::DefaultHostExecutionSpace, one case per thread count) and/or "device"
+  /// (Kokkos::DefaultExecutionSpace, one case per grain count, host threads: the largest
+  /// --threads value).
+  std::vector<std::string> backends{"host"};
+  int nodes = 500;        ///< surface nodes per grain
+  double cells = 30;      ///< level-set cells per equivalent diameter
+  int morphologies = 32;  ///< distinct sand-like shapes
+  int steps = 20;         ///< timed steps
+  double fraction = 0.6;  ///< solid fraction of the initial lattice (before relaxation)
+  int relax_steps = 300;  ///< overdamped relaxation steps before timing
   uint64_t seed = 1;
 };
 
@@ -63,6 +70,10 @@ inline void validate_dem_bench_options(const DemBenchOptions& o) {
           "bench dem: --grains and --threads need at least one value");
   for (int n : o.grains) require(n > 0, "bench dem: --grains must be positive (got ", n, ")");
   for (int t : o.threads) require(t > 0, "bench dem: --threads must be positive (got ", t, ")");
+  require(!o.backends.empty(), "bench dem: --backends needs at least one of host, device");
+  for (const auto& b : o.backends)
+    require(b == "host" || b == "device", "bench dem: unknown backend '", b,
+            "' in --backends (host, device)");
   require(o.nodes > 0, "bench dem: --nodes-per-grain must be positive (got ", o.nodes, ")");
   require(o.steps > 0, "bench dem: --steps must be positive (got ", o.steps, ")");
   require(o.morphologies > 0, "bench dem: --morphologies must be positive (got ", o.morphologies, ")");
@@ -92,9 +103,9 @@ inline double seconds_since(const std::chrono::steady_clock::time_point& t0) {
 // [3] nodes passing its box and coarse grid (fine-grid probes), [4] probes past the
 // nearest-corner exit (8-corner interpolations), [5] contacting nodes (tricubic).
 template <class Exec>
-std::array<double, 6> node_work(const DemEngine<Exec>& e) {
+std::array<double, 6> node_work_on_host(const DemEngine<Exec>& e) {
   static_assert(Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename Exec::memory_space>::accessible,
-                "grainlab::bench::node_work reads the engine's views on the host");
+                "grainlab::bench::node_work_on_host reads the engine's views on the host");
   const auto& pl = e.pairs();
   const auto& g = e.grains();
   const auto& m = e.morphology();
@@ -140,6 +151,16 @@ std::array<double, 6> node_work(const DemEngine<Exec>& e) {
     }
   }
   return w;
+}
+
+// The same counts for an engine on any backend: a device engine is counted on a host
+// engine restored from its state (the same candidate lists and configuration).
+template <class Exec>
+std::array<double, 6> node_work(const DemEngine<Exec>& e, const std::vector<LevelSetGrain>& morph) {
+  if constexpr (Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename Exec::memory_space>::accessible)
+    return node_work_on_host(e);
+  else
+    return node_work_on_host(DemEngine<Kokkos::DefaultHostExecutionSpace>(morph, e.save_state()));
 }
 
 // Dense packing: grains with random orientations on a cubic lattice at solid fraction
@@ -231,7 +252,7 @@ inline bool parse_dem_bench_args(int argc, char** argv, const std::string& progr
     const bool takes_value = arg == "--grains" || arg == "--threads" || arg == "--nodes-per-grain" ||
                              arg == "--nodes" || arg == "--cells" || arg == "--morphologies" ||
                              arg == "--steps" || arg == "--fraction" || arg == "--relax-steps" ||
-                             arg == "--seed";
+                             arg == "--seed" || arg == "--backends";
     if (takes_value && !has_value) {
       std::cerr << program << ": " << arg << " needs a value\n";
       return false;
@@ -254,7 +275,12 @@ inline bool parse_dem_bench_args(int argc, char** argv, const std::string& progr
       o.relax_steps = std::atoi(value().c_str());
     else if (arg == "--seed")
       o.seed = std::strtoull(value().c_str(), nullptr, 10);
-    else if (arg == "--child")
+    else if (arg == "--backends") {
+      o.backends.clear();
+      std::stringstream ss(value());
+      std::string item;
+      while (std::getline(ss, item, ',')) o.backends.push_back(item);
+    } else if (arg == "--child")
       child = true;
     else if (arg != "--json") {
       std::cerr << usage;
@@ -280,23 +306,28 @@ nlohmann::json run_dem_bench_case(const DemBenchOptions& o, int n_grains) {
   DemEngine<Exec> e(morph, s);
   const double setup_s = seconds_since(t_setup);
   e.run(2);  // warm-up (first-touch, history growth)
+  Kokkos::fence();
   const DemPhaseTimes before = e.phase_times();
   const int rebuilds_before = e.rebuilds();
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = process_cpu_seconds();
   e.run(o.steps);
+  Kokkos::fence();
   const double wall = seconds_since(t0);
   const double cpu = process_cpu_seconds() - cpu0;
   const DemPhaseTimes after = e.phase_times();
-  const auto work = node_work(e);
+  const auto work = node_work(e, morph);
   const double steps_per_s = o.steps / wall;
   const auto contacts = e.contacts_to_host();
 
   nlohmann::json j;
   j["grains"] = n_grains;
   j["nodes_per_grain"] = o.nodes;
-  j["threads"] = Exec().concurrency();
+  // Host threads (on a GPU backend: those of the host-side work, not the GPU's).
+  j["threads"] =
+      IsDeviceBackend<Exec>::value ? Kokkos::DefaultHostExecutionSpace().concurrency() : Exec().concurrency();
   j["backend"] = backend_name<Exec>();
+  j["device"] = device_description<Exec>();
   j["steps"] = o.steps;
   j["seconds"] = wall;
   j["grain_steps_per_s"] = n_grains * steps_per_s;
@@ -352,21 +383,23 @@ inline std::string shell_quote(const std::string& s) {
 
 /// \brief The child's options for one case (understood by bench_dem and by `grainlab
 ///        bench dem`): --child --grains N --threads T --nodes-per-grain M ...
-inline std::string dem_bench_child_arguments(const DemBenchOptions& o, int n_grains, int threads) {
+inline std::string dem_bench_child_arguments(const DemBenchOptions& o, int n_grains, int threads,
+                                             const std::string& backend = "host") {
   std::ostringstream a;
-  a << std::setprecision(17) << "--child --grains " << n_grains << " --threads " << threads
-    << " --nodes-per-grain " << o.nodes << " --cells " << o.cells << " --morphologies " << o.morphologies
-    << " --steps " << o.steps << " --fraction " << o.fraction << " --relax-steps " << o.relax_steps
-    << " --seed " << o.seed;
+  a << std::setprecision(17) << "--child --backends " << backend << " --grains " << n_grains << " --threads "
+    << threads << " --nodes-per-grain " << o.nodes << " --cells " << o.cells << " --morphologies "
+    << o.morphologies << " --steps " << o.steps << " --fraction " << o.fraction << " --relax-steps "
+    << o.relax_steps << " --seed " << o.seed;
   return a.str();
 }
 
 /// \brief The child side of one case: run it and check that Kokkos got the requested
 ///        thread count (threads come from OMP_NUM_THREADS set by the parent).
-template <class Exec = Kokkos::DefaultHostExecutionSpace>
-nlohmann::json run_dem_bench_child(const DemBenchOptions& o) {
-  require(o.grains.size() == 1 && o.threads.size() == 1,
-          "bench dem: a child run takes one --grains and one --threads");
+inline nlohmann::json run_dem_bench_child(const DemBenchOptions& o) {
+  using Exec = Kokkos::DefaultHostExecutionSpace;
+  require(o.grains.size() == 1 && o.threads.size() == 1 && o.backends.size() == 1,
+          "bench dem: a child run takes one --grains, one --threads and one --backends");
+  if (o.backends[0] == "device") return run_dem_bench_case<Kokkos::DefaultExecutionSpace>(o, o.grains[0]);
   const int have = Exec().concurrency();
   require(have == o.threads[0], "bench dem: asked for ", o.threads[0], " threads but the ",
           backend_name<Exec>(), " backend runs ", have, " (set OMP_NUM_THREADS, or use --threads ", have,
@@ -381,10 +414,16 @@ nlohmann::json run_dem_bench_child(const DemBenchOptions& o) {
 inline nlohmann::json run_dem_bench_children(const DemBenchOptions& o, const std::string& command_prefix) {
   validate_dem_bench_options(o);
   nlohmann::json all = nlohmann::json::array();
+  std::vector<std::pair<std::string, int>> runs;  // (backend, threads), host cases first
+  for (const auto& b : o.backends)
+    if (b == "host")
+      for (int t : o.threads) runs.emplace_back(b, t);
+  for (const auto& b : o.backends)
+    if (b == "device") runs.emplace_back(b, *std::max_element(o.threads.begin(), o.threads.end()));
   for (int n : o.grains)
-    for (int t : o.threads) {
+    for (const auto& [backend, t] : runs) {
       const std::string cmd = "OMP_PROC_BIND=false OMP_NUM_THREADS=" + std::to_string(t) + " " +
-                              command_prefix + " " + dem_bench_child_arguments(o, n, t);
+                              command_prefix + " " + dem_bench_child_arguments(o, n, t, backend);
       FILE* pipe = popen(cmd.c_str(), "r");
       require(pipe != nullptr, "bench dem: cannot start ", cmd);
       std::string out;
@@ -396,7 +435,7 @@ inline nlohmann::json run_dem_bench_children(const DemBenchOptions& o, const std
       const auto start =
           pos == std::string::npos ? (out.rfind("{\"", 0) == 0 ? 0 : std::string::npos) : pos + 1;
       require(rc == 0 && start != std::string::npos, "bench dem: child run (grains ", n, ", threads ", t,
-              ") failed (exit status ", rc, "): ", cmd, "\n", out);
+              ", backend ", backend, ") failed (exit status ", rc, "): ", cmd, "\n", out);
       all.push_back(nlohmann::json::parse(out.substr(start)));
     }
   return all;

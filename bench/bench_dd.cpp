@@ -43,11 +43,13 @@ int main(int argc, char** argv) {
       o.tracker_list = std::atoll(value().c_str());
     else if (a == "--max-iterations")
       o.max_iterations = std::atoi(value().c_str());
+    else if (a == "--initial")
+      o.initial = value();
     else if (a == "--json") {
     } else {
-      std::cerr
-          << "usage: bench_dd [--data-points N] [--material-points M] [--index NAME] [--compare MODES] "
-             "[--exact-sample S] [--validate-sample S] [--tracker-list K] [--max-iterations K] [--json]\n";
+      std::cerr << "usage: bench_dd [--data-points N] [--material-points M] [--index NAME] [--compare MODES] "
+                   "[--exact-sample S] [--validate-sample S] [--tracker-list K] [--max-iterations K]\n"
+                   "                [--initial random|elastic_predictor] [--json]\n";
       return 2;
     }
   }

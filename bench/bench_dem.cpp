@@ -3,7 +3,8 @@
 ///        bench/DemBench.hpp). Prints a JSON array with one object per (grains, threads)
 ///        case; the thread counts run as child processes of this binary in the same run.
 ///
-/// Usage: bench_dem [--grains 1000,10000] [--threads 1,2] [--nodes-per-grain 500] [--cells 30]
+/// Usage: bench_dem [--grains 1000,10000] [--threads 1,2] [--backends host,device] [--nodes-per-grain 500]
+/// [--cells 30]
 ///                  [--morphologies 32] [--steps 20] [--fraction 0.6] [--relax-steps 300] [--seed 1]
 ///        (--nodes is accepted for --nodes-per-grain; --json is accepted and ignored: the
 ///        output is always JSON)
@@ -20,9 +21,10 @@ int main(int argc, char** argv) {
   grainlab::bench::DemBenchOptions o;
   bool child = false;
   const std::string usage =
-      "usage: bench_dem [--grains 1000,10000] [--threads 1,2] [--nodes-per-grain 500] [--cells 30]\n"
-      "                 [--morphologies 32] [--steps 20] [--fraction 0.6] [--relax-steps 300] [--seed "
-      "1]\n";
+      "usage: bench_dem [--grains 1000,10000] [--threads 1,2] [--backends host,device] [--nodes-per-grain "
+      "500]\n"
+      "                 [--cells 30] [--morphologies 32] [--steps 20] [--fraction 0.6] [--relax-steps 300]\n"
+      "                 [--seed 1]\n";
   if (!grainlab::bench::parse_dem_bench_args(argc, argv, "bench_dem", usage, o, child)) return 2;
   try {
     if (child) {

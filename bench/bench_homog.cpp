@@ -7,7 +7,8 @@
 ///        array, one object per (grains, threads) case; thread counts run as child
 ///        processes of this binary (the 1-thread run is the baseline).
 ///
-/// Usage: bench_homog [--grains 1000] [--threads 1,2] [--nodes-per-grain 500] [--cells 30]
+/// Usage: bench_homog [--grains 1000] [--threads 1,2] [--backends host,device] [--nodes-per-grain 500]
+/// [--cells 30]
 ///                    [--morphologies 32] [--steps 20] [--fraction 0.6] [--relax-steps 300] [--seed 1]
 #include <Kokkos_Core.hpp>
 #include <chrono>
@@ -25,7 +26,6 @@
 namespace {
 
 using namespace grainlab;
-using Exec = Kokkos::DefaultHostExecutionSpace;
 
 std::vector<RegionBox> box_grid(const RegionBox& b, int n) {
   std::vector<RegionBox> out;
@@ -49,7 +49,8 @@ double seconds(const std::chrono::steady_clock::time_point& a,
   return std::chrono::duration<double>(b - a).count();
 }
 
-// One (grains, threads) case in this process: the bench_dem packing, then timed steps.
+// One (grains, threads) case in this process on Exec: the bench_dem packing, then timed steps.
+template <class Exec>
 nlohmann::json run_case(const bench::DemBenchOptions& o) {
   bench::validate_dem_bench_options(o);
   const int n_grains = o.grains[0];
@@ -71,6 +72,7 @@ nlohmann::json run_case(const bench::DemBenchOptions& o) {
   double step_s = 0;
   std::vector<MicroState> last;
   for (int k = 0; k < o.steps; ++k) {
+    Kokkos::fence();
     const auto t0 = std::chrono::steady_clock::now();
     e.step();
     Kokkos::fence();
@@ -79,14 +81,17 @@ nlohmann::json run_case(const bench::DemBenchOptions& o) {
     for (auto& c : cases) {
       const auto a = std::chrono::steady_clock::now();
       last = c.h.compute(e);
+      Kokkos::fence();
       const auto b = std::chrono::steady_clock::now();
       c.seconds += seconds(a, b);
     }
   }
   nlohmann::json j;
   j["grains"] = n_grains;
-  j["threads"] = Exec().concurrency();
+  j["threads"] =
+      IsDeviceBackend<Exec>::value ? Kokkos::DefaultHostExecutionSpace().concurrency() : Exec().concurrency();
   j["backend"] = backend_name<Exec>();
+  j["device"] = device_description<Exec>();
   j["steps"] = o.steps;
   j["candidate_pairs"] = e.n_pairs();
   j["dem_step_s"] = step_s / o.steps;
@@ -111,7 +116,8 @@ int main(int argc, char** argv) {
   o.grains = {1000};
   bool child = false;
   const std::string usage =
-      "usage: bench_homog [--grains 1000] [--threads 1,2] [--nodes-per-grain 500] [--cells 30]\n"
+      "usage: bench_homog [--grains 1000] [--threads 1,2] [--backends host,device] [--nodes-per-grain 500]\n"
+      "                   [--cells 30]\n"
       "                   [--morphologies 32] [--steps 20] [--fraction 0.6] [--relax-steps 300] "
       "[--seed 1]\n";
   if (!bench::parse_dem_bench_args(argc, argv, "bench_homog", usage, o, child)) return 2;
@@ -119,10 +125,16 @@ int main(int argc, char** argv) {
     if (child) {
       int kargc = 1;  // threads come from OMP_NUM_THREADS, set by the parent
       Kokkos::ScopeGuard kokkos(kargc, argv);
-      require(o.grains.size() == 1 && o.threads.size() == 1, "bench homog: a child run takes one case");
-      require(Exec().concurrency() == o.threads[0], "bench homog: asked for ", o.threads[0],
-              " threads but the backend runs ", Exec().concurrency(), " (set OMP_NUM_THREADS)");
-      std::cout << run_case(o).dump() << std::endl;
+      using Host = Kokkos::DefaultHostExecutionSpace;
+      require(o.grains.size() == 1 && o.threads.size() == 1 && o.backends.size() == 1,
+              "bench homog: a child run takes one case");
+      if (o.backends[0] == "device") {
+        std::cout << run_case<Kokkos::DefaultExecutionSpace>(o).dump() << std::endl;
+        return 0;
+      }
+      require(Host().concurrency() == o.threads[0], "bench homog: asked for ", o.threads[0],
+              " threads but the backend runs ", Host().concurrency(), " (set OMP_NUM_THREADS)");
+      std::cout << run_case<Host>(o).dump() << std::endl;
       return 0;
     }
     const std::string self = bench::shell_quote(bench::self_executable());

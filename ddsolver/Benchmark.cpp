@@ -18,6 +18,7 @@
 #include "ddsolver/FixedPointSolver.hpp"
 #include "ddsolver/LoadStepping.hpp"
 #include "host/common/Error.hpp"
+#include "host/common/Timing.hpp"
 #include "host/fem/StructuredMesh.hpp"
 #include "search/IndexSpec.hpp"
 #include "search/KdTreeIndex.hpp"
@@ -26,10 +27,6 @@
 namespace grainlab {
 namespace dd {
 namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 double peak_rss_mb() {
   rusage u{};
@@ -231,6 +228,7 @@ std::vector<DdBenchResult> run_dd_benchmark_compare(const DdBenchOptions& o) {
     SolverOptions so;
     so.max_iterations = o.max_iterations;
     so.seed = o.seed;
+    so.initial = parse_initial_assignment(o.initial);
     FixedPointSolver solver(mp, mesh.node_count() * 2, fem::constrained_dofs(mesh, bcs), metric, assigner,
                             so);
     double agree = 0, exact_ms = 0;
@@ -269,6 +267,7 @@ std::vector<DdBenchResult> run_dd_benchmark_compare(const DdBenchOptions& o) {
     r.dims = assigner.phase_space().dims();
     r.index = assigner.index().name();
     r.mode = mode.tracker ? "tracker-" + r.index : r.index;
+    r.initial = o.initial;
     r.iterations = s.iterations;
     r.converged = s.converged;
     r.search_ms = s.search_ms / s.iterations;
@@ -337,6 +336,7 @@ std::string dd_bench_json(const DdBenchResult& r, int indent) {
                    {"dims", r.dims},
                    {"index", r.index},
                    {"mode", r.mode},
+                   {"initial", r.initial},
                    {"iterations", r.iterations},
                    {"converged", r.converged},
                    {"ms_per_iteration", r.ms_per_iteration},

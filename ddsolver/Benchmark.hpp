@@ -21,6 +21,9 @@ struct DdBenchOptions {
   std::string index = "flat";
   int max_iterations = 500;
   uint64_t seed = 1;
+  /// Initial assignment: "random" (Algorithm 1) or "elastic_predictor" (closest to the
+  /// linear solution with the metric as stiffness: the first queries start near the data).
+  std::string initial = "random";
   /// Modes run one after the other on the same data (comma separated; empty: `index`
   /// alone): an index spec (queries warm-started from the previous ids), or
   /// "tracker[-SPEC]" (ClosestPointTracker over index SPEC, default hnsw; exact
@@ -38,7 +41,8 @@ struct DdBenchResult {
   int64_t material_points = 0;
   int dims = 0;
   std::string index;
-  std::string mode;  ///< the --compare entry (index spec or tracker-SPEC)
+  std::string mode;     ///< the --compare entry (index spec or tracker-SPEC)
+  std::string initial;  ///< initial assignment (DdBenchOptions::initial)
   int iterations = 0;
   bool converged = false;
   double ms_per_iteration = 0;      ///< solve + search

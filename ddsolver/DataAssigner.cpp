@@ -4,22 +4,11 @@
 #include <cmath>
 
 #include "host/common/Error.hpp"
+#include "host/common/Timing.hpp"
 #include "search/SearchError.hpp"
 
 namespace grainlab {
 namespace dd {
-namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-/// Relative margin by which a new candidate must be closer than the current assignment
-/// to replace it: float search distances are re-evaluated in double, and equidistant
-/// points (regular grids) must not flip from iteration to iteration.
-constexpr double kTieMargin = 1e-9;
-
-}  // namespace
 
 DataAssigner::DataAssigner(const DataPoints& data, const Metric& metric, const HistorySpec& history,
                            StateCoordinates state, const std::string& index_spec, bool warm_start)
@@ -122,7 +111,7 @@ int64_t DataAssigner::assign(const std::vector<Vec6>& eps, const std::vector<Vec
     const double dc = cand >= 0 ? space_.squared_distance(q, data_, cand) : INFINITY;
     double dcur = INFINITY;
     if (cur >= 0 && (!admissible || admissible(e, cur))) dcur = space_.squared_distance(q, data_, cur);
-    if (cand >= 0 && cand != cur && dc < dcur * (1.0 - kTieMargin)) {
+    if (cand >= 0 && cand != cur && dc < dcur * (1.0 - kAssignmentTieMargin)) {
       assignment[static_cast<size_t>(e)] = cand;
       sq_distance[static_cast<size_t>(e)] = dc;
       ++changed;

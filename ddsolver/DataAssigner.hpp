@@ -16,6 +16,12 @@
 namespace grainlab {
 namespace dd {
 
+/// \brief Relative margin by which a new data point must be closer than the current
+///        assignment to replace it (Cauchy and micropolar assigners): float search
+///        distances are re-evaluated in double, and equidistant points (regular grids)
+///        must not flip from one fixed-point iteration to the next.
+inline constexpr double kAssignmentTieMargin = 1e-9;
+
 /// \brief Counters and timing of one batched assignment.
 struct AssignmentStats {
   int64_t queries = 0;

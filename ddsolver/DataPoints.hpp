@@ -40,6 +40,14 @@ struct DataPoints {
 DataPoints gather_data_points(const MaterialDataSet& ds, const HistorySpec& history, const Metric& metric,
                               const std::string& where);
 
+/// \brief The same data points read straight from a data set file, streaming it in blocks
+///        of `block_rows` rows: only the needed columns are kept, so a file of any number of
+///        columns costs 8 bytes per needed value (12 for the Cauchy state, plus A, D or the
+///        internal variables) and one block. Same validation and messages as reading the
+///        file and calling gather_data_points.
+DataPoints read_data_points(const std::string& path, const HistorySpec& history, const Metric& metric,
+                            int64_t block_rows = 1 << 16);
+
 /// \brief Initial history state of every material point: zero strain, stress, free energy
 ///        and dissipation; internal variables = the mean of the first rows of all
 ///        trajectories (the unloaded initial state of each unit-cell run).

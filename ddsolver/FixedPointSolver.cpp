@@ -6,17 +6,10 @@
 #include <random>
 
 #include "host/common/Error.hpp"
+#include "host/common/Timing.hpp"
 
 namespace grainlab {
 namespace dd {
-namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
-
 const char* initial_assignment_name(InitialAssignment a) {
   switch (a) {
     case InitialAssignment::Random:
@@ -34,6 +27,31 @@ InitialAssignment parse_initial_assignment(const std::string& name) {
   if (name == "elastic_predictor") return InitialAssignment::ElasticPredictor;
   if (name == "given") return InitialAssignment::Given;
   throw Error("unknown initial assignment '" + name + "' (known: random, elastic_predictor, given)");
+}
+
+bool accumulate_iteration(const IterationRecord& rec, double distance_tolerance, StepResult& res) {
+  res.iterations = rec.iteration;
+  res.global_distance = rec.global_distance;
+  res.relative_distance = rec.relative_distance;
+  res.solve_ms += rec.solve_ms;
+  res.search_ms += rec.search_ms;
+  if (rec.changed == 0) {
+    res.converged = true;
+    res.reason = "assignment unchanged";
+    return true;
+  }
+  if (distance_tolerance > 0 && rec.relative_distance <= distance_tolerance) {
+    res.converged = true;
+    res.reason = "distance below tolerance";
+    return true;
+  }
+  return false;
+}
+
+void mark_iteration_cap(int max_iterations, int64_t changed, StepResult& res) {
+  res.converged = false;
+  res.reason = cat("not converged: iteration cap ", max_iterations, " reached with ", changed,
+                   " assignments still changing");
 }
 
 FixedPointSolver::FixedPointSolver(const fem::MaterialPoints& mp, int64_t n_dofs,
@@ -144,25 +162,9 @@ StepResult FixedPointSolver::solve_step(int step, const Eigen::VectorXd& f,
     rec.global_distance = std::sqrt(d2);
     rec.relative_distance = z2 > 0 ? std::sqrt(d2 / z2) : 0.0;
     records_.push_back(rec);
-    res.iterations = it;
-    res.global_distance = rec.global_distance;
-    res.relative_distance = rec.relative_distance;
-    res.solve_ms += rec.solve_ms;
-    res.search_ms += rec.search_ms;
-    if (rec.changed == 0) {
-      res.converged = true;
-      res.reason = "assignment unchanged";
-      return res;
-    }
-    if (opt_.distance_tolerance > 0 && rec.relative_distance <= opt_.distance_tolerance) {
-      res.converged = true;
-      res.reason = "distance below tolerance";
-      return res;
-    }
+    if (accumulate_iteration(rec, opt_.distance_tolerance, res)) return res;
   }
-  res.converged = false;
-  res.reason = cat("not converged: iteration cap ", opt_.max_iterations, " reached with ",
-                   records_.back().changed, " assignments still changing");
+  mark_iteration_cap(opt_.max_iterations, records_.back().changed, res);
   return res;
 }
 

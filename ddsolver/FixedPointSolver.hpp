@@ -67,6 +67,16 @@ struct StepResult {
   double search_ms = 0;
 };
 
+/// \brief Add iteration `rec` to the step result (iterations, distances, summed timings)
+///        and apply the convergence test: true, with res.converged and res.reason set, when
+///        no assignment changed ("assignment unchanged") or, with distance_tolerance > 0, the
+///        relative distance is at most the tolerance ("distance below tolerance").
+bool accumulate_iteration(const IterationRecord& rec, double distance_tolerance, StepResult& res);
+
+/// \brief Mark `res` as not converged after `max_iterations` iterations with `changed`
+///        assignments still changing in the last one.
+void mark_iteration_cap(int max_iterations, int64_t changed, StepResult& res);
+
 /// \brief Called after every batched assignment with the local states that were
 ///        queried, the history states, the new assignment and its squared search
 ///        distances (for diagnostics such as comparing against an exact search; not timed).

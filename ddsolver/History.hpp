@@ -79,17 +79,27 @@ inline double dissipation_increment(const Vec6& eps0, const Vec6& sig0, double A
   return 0.5 * (sig0 + sig1).dot(eps1 - eps0) - (A1 - A0);
 }
 
-/// \brief Whether the transition from (eps0, sig0, A0, D0) to data point (eps1, sig1, A1, D1)
-///        is admissible within the tolerances of `h`: Eq. 4.15, and, with
-///        h.monotone_dissipation_column, D1 >= D0 - (abs_tol + rel_tol |D0|).
-inline bool dissipation_admissible(const HistorySpec& h, const Vec6& eps0, const Vec6& sig0, double A0,
-                                   double D0, const Vec6& eps1, const Vec6& sig1, double A1, double D1) {
-  const double work = 0.5 * (sig0 + sig1).dot(eps1 - eps0);
+/// \brief The admissibility rule of dissipation_admissible() given the work term
+///        `work` of the transition (Eq. 4.15: (sig0 + sig1)/2 : (eps1 - eps0); micropolar
+///        Eq. 6.31 adds (mu0 + mu1)/2 : (kappa1 - kappa0)) and the free energies and
+///        dissipation columns of both states: work - (A1 - A0) >= -(abs_tol + rel_tol
+///        (|work| + |A1 - A0|)) and, with h.monotone_dissipation_column, D1 >= D0 - (abs_tol +
+///        rel_tol |D0|).
+inline bool dissipation_admissible_work(const HistorySpec& h, double work, double A0, double D0, double A1,
+                                        double D1) {
   const double dA = A1 - A0;
   const double tol = h.dissipation_abs_tol + h.dissipation_rel_tol * (std::abs(work) + std::abs(dA));
   if (work - dA < -tol) return false;
   return !h.monotone_dissipation_column ||
          D1 >= D0 - (h.dissipation_abs_tol + h.dissipation_rel_tol * std::abs(D0));
+}
+
+/// \brief Whether the transition from (eps0, sig0, A0, D0) to data point (eps1, sig1, A1, D1)
+///        is admissible within the tolerances of `h`: Eq. 4.15, and, with
+///        h.monotone_dissipation_column, D1 >= D0 - (abs_tol + rel_tol |D0|).
+inline bool dissipation_admissible(const HistorySpec& h, const Vec6& eps0, const Vec6& sig0, double A0,
+                                   double D0, const Vec6& eps1, const Vec6& sig1, double A1, double D1) {
+  return dissipation_admissible_work(h, 0.5 * (sig0 + sig1).dot(eps1 - eps0), A0, D0, A1, D1);
 }
 
 }  // namespace dd

@@ -68,9 +68,8 @@ RecipeRunSummary run_dd_recipe(const DdRecipe& r, const std::string& output_dir,
   const fem::Mesh mesh = build_recipe_mesh(r);
   const fem::MaterialPoints mp = fem::build_material_points(mesh);
   const Metric metric = build_recipe_metric(r);
-  const MaterialDataSet ds = read_material_dataset(r.data_file);
-  const DataPoints data =
-      gather_data_points(ds, r.history, metric, "material data set '" + r.data_file + "'");
+  // Streamed: only the columns the history needs are kept (a 10^8-row file fits in memory).
+  const DataPoints data = read_data_points(r.data_file, r.history, metric);
   std::unique_ptr<DataAssigner> assigner = make_recipe_assigner(r, data, metric);
   FixedPointSolver solver(mp, mesh.node_count() * mesh.dim, dirichlet_dofs(mesh, r.dirichlet), metric,
                           *assigner, r.solver);

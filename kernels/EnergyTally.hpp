@@ -163,14 +163,21 @@ struct EnergyTally {
     int grains = 0;             ///< grains with at least one contacting node
   };
 
+  /// \brief Device scratch of wall_loads() (n_walls x 5), kept by the caller so that a
+  ///        call every step allocates nothing.
+  using WallLoadScratch = Kokkos::View<double* [5], Kokkos::LayoutRight, memory_space>;
+
   /// \brief Per wall, summed over its pairs in CRS (wall) order: force on the wall,
   ///        contacting nodes and contacting grains (one kernel, one copy to the host).
+  ///        `scratch` is (re)allocated only when its extent differs from n_walls.
   static std::vector<WallLoad> wall_loads(int n_walls, const WallPairList<memory_space>& wpairs,
-                                          const PairResults<memory_space>& wr) {
+                                          const PairResults<memory_space>& wr, WallLoadScratch& scratch) {
     std::vector<WallLoad> v(n_walls);
     if (n_walls == 0 || wpairs.count == 0) return v;
-    Kokkos::View<double* [5], Kokkos::LayoutRight, memory_space> out("grainlab::EnergyTally::wall_load",
-                                                                     n_walls);
+    if (scratch.extent(0) != size_t(n_walls))
+      scratch = WallLoadScratch(
+          Kokkos::view_alloc(Kokkos::WithoutInitializing, "grainlab::EnergyTally::wall_load"), n_walls);
+    auto out = scratch;
     auto woff = wpairs.wall_offset;
     auto wf = wr.force;
     auto wn = wr.node_count;

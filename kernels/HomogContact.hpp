@@ -79,6 +79,27 @@ struct HomogAccumulate {
   }
 };
 
+/// \brief Base of the per-region runtime-size array reductions (value_type = double[],
+///        value_count = regions of this launch x fields): the chunk of regions
+///        [region_begin, region_begin + region_count) and Kokkos' init/join.
+struct RegionArrayReduction {
+  using value_type = double[];
+  int region_begin, region_count;
+  int value_count;
+
+  KOKKOS_INLINE_FUNCTION void init(double* v) const {
+    for (int k = 0; k < value_count; ++k) v[k] = 0.0;
+  }
+  KOKKOS_INLINE_FUNCTION void join(volatile double* dst, const volatile double* src) const {
+    for (int k = 0; k < value_count; ++k) dst[k] += src[k];
+  }
+  /// \brief Chunk-local index of a global region id, -1 when none or outside the chunk.
+  KOKKOS_INLINE_FUNCTION int local(const int region) const {
+    const int r = region - region_begin;
+    return (region < 0 || r < 0 || r >= region_count) ? -1 : r;
+  }
+};
+
 /// \brief Normal/tangential split of a contact force f with unit normal n (acting on the
 ///        same body): f_n = f . n (compression positive: n points into that body), f_t =
 ///        f - f_n n.

@@ -64,18 +64,8 @@ struct HomogInputs {
 ///        (half of each contact to each grain's region), for the mean normal force and
 ///        the contact anisotropy needed by the main pass.
 template <class MemorySpace>
-struct HomogPrePass {
-  using value_type = double[];
+struct HomogPrePass : homog::RegionArrayReduction {
   HomogInputs<MemorySpace> in;
-  int region_begin, region_count;
-  int value_count;
-
-  KOKKOS_INLINE_FUNCTION void init(double* v) const {
-    for (int k = 0; k < value_count; ++k) v[k] = 0.0;
-  }
-  KOKKOS_INLINE_FUNCTION void join(volatile double* dst, const volatile double* src) const {
-    for (int k = 0; k < value_count; ++k) dst[k] += src[k];
-  }
   KOKKOS_INLINE_FUNCTION void operator()(const int p, double* acc) const {
     if (in.pair_results.node_count(p) <= 0) return;
     const Vec3 f{in.pair_results.force(p, 0), in.pair_results.force(p, 1), in.pair_results.force(p, 2)};
@@ -97,23 +87,10 @@ struct HomogPrePass {
 ///        the wall pairs. `reference` holds per region (chunk-local index) the mean normal
 ///        force and the contact anisotropy a^n (7 values: <f_n>, a^n in xx..xy order).
 template <class MemorySpace>
-struct HomogMainPass {
-  using value_type = double[];
+struct HomogMainPass : homog::RegionArrayReduction {
   HomogInputs<MemorySpace> in;
   Kokkos::View<double**, Kokkos::LayoutRight, MemorySpace> reference;
-  int region_begin, region_count;
-  int value_count;
 
-  KOKKOS_INLINE_FUNCTION void init(double* v) const {
-    for (int k = 0; k < value_count; ++k) v[k] = 0.0;
-  }
-  KOKKOS_INLINE_FUNCTION void join(volatile double* dst, const volatile double* src) const {
-    for (int k = 0; k < value_count; ++k) dst[k] += src[k];
-  }
-  KOKKOS_INLINE_FUNCTION int local(const int region) const {
-    const int r = region - region_begin;
-    return (region < 0 || r < 0 || r >= region_count) ? -1 : r;
-  }
   KOKKOS_INLINE_FUNCTION Vec3 centroid(const int g) const {
     return Vec3{in.position(g, 0), in.position(g, 1), in.position(g, 2)};
   }
@@ -288,7 +265,7 @@ struct Homogenization {
     const int chunk = regions_per_launch(homog::kPreFields);
     for (int r0 = 0; r0 < n_regions; r0 += chunk) {
       const int rn = n_regions - r0 < chunk ? n_regions - r0 : chunk;
-      HomogPrePass<memory_space> k{in, r0, rn, rn * homog::kPreFields};
+      HomogPrePass<memory_space> k{{r0, rn, rn * homog::kPreFields}, in};
       Kokkos::parallel_reduce("grainlab::Homogenization::pre_pass",
                               Kokkos::RangePolicy<ExecSpace>(0, in.pairs.count), k,
                               out.data() + size_t(r0) * homog::kPreFields);
@@ -307,7 +284,7 @@ struct Homogenization {
     for (int r0 = 0; r0 < n_regions; r0 += chunk) {
       const int rn = n_regions - r0 < chunk ? n_regions - r0 : chunk;
       auto ref = Kokkos::subview(reference, Kokkos::make_pair(r0, r0 + rn), Kokkos::ALL());
-      HomogMainPass<memory_space> k{in, ref, r0, rn, rn * homog::kMainFields};
+      HomogMainPass<memory_space> k{{r0, rn, rn * homog::kMainFields}, in, ref};
       Kokkos::parallel_reduce("grainlab::Homogenization::main_pass", Kokkos::RangePolicy<ExecSpace>(0, items),
                               k, out.data() + size_t(r0) * homog::kMainFields);
     }

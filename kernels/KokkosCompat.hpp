@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Kokkos_Core.hpp>
+#include <fstream>
 #include <string>
 #include <type_traits>
 
@@ -60,6 +61,33 @@ struct IsDeviceBackend : std::false_type {};
 #if defined(KOKKOS_ENABLE_CUDA)
 template <>
 struct IsDeviceBackend<Kokkos::Cuda> : std::true_type {};
+#endif
+
+/// \brief What an execution space runs on, for benchmark records: the GPU's name,
+///        compute capability, multiprocessors and memory for CUDA; the processor model
+///        and thread count for host backends.
+template <class ExecSpace>
+inline std::string device_description() {
+  std::string model = "unknown processor";
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  for (std::string line; std::getline(cpuinfo, line);)
+    if (line.rfind("model name", 0) == 0 && line.find(':') != std::string::npos) {
+      model = line.substr(line.find(':') + 2);
+      break;
+    }
+  return model + ", " + std::to_string(ExecSpace().concurrency()) + " threads";
+}
+#if defined(KOKKOS_ENABLE_CUDA)
+template <>
+inline std::string device_description<Kokkos::Cuda>() {
+  int dev = 0;
+  cudaDeviceProp p{};
+  if (cudaGetDevice(&dev) != cudaSuccess || cudaGetDeviceProperties(&p, dev) != cudaSuccess)
+    return "CUDA device (properties unavailable)";
+  return std::string(p.name) + ", compute capability " + std::to_string(p.major) + "." +
+         std::to_string(p.minor) + ", " + std::to_string(p.multiProcessorCount) + " SMs, " +
+         std::to_string(static_cast<long long>(p.totalGlobalMem >> 20)) + " MiB";
+}
 #endif
 
 /// \brief Kokkos version as "major.minor.patch".

@@ -143,15 +143,20 @@ struct PeriodicKernels {
   ///        grains, sum over its pairs of force_on_first . (L h n) [W] (the image of the
   ///        second grain moves with the extra velocity L h n). Deterministic: one team per
   ///        specimen, its pairs [row(first grain of s), row(first grain of s+1)).
+  ///        `power_scratch` (one value per specimen) is kept by the caller and reallocated
+  ///        only when the specimen count changes, so a call every step allocates nothing.
   static std::vector<double> shifts_and_power(const CellView& cells,
                                               const Kokkos::View<int32_t*, memory_space>& specimen_offset,
                                               const PairList<memory_space>& pairs,
-                                              const PairResults<memory_space>& results,
-                                              const Vec3View& shift) {
+                                              const PairResults<memory_space>& results, const Vec3View& shift,
+                                              Kokkos::View<double*, memory_space>& power_scratch) {
     const int ns = static_cast<int>(specimen_offset.extent(0)) - 1;
-    Kokkos::View<double*, memory_space> power("grainlab::PeriodicCell::power", ns > 0 ? ns : 0);
     std::vector<double> out(ns > 0 ? ns : 0, 0.0);
     if (ns <= 0 || pairs.count == 0) return out;
+    if (power_scratch.extent(0) != size_t(ns))
+      power_scratch = Kokkos::View<double*, memory_space>(
+          Kokkos::view_alloc(Kokkos::WithoutInitializing, "grainlab::PeriodicCell::power"), ns);
+    auto power = power_scratch;
     auto so = specimen_offset;
     auto row = pairs.row_offset;
     auto img = pairs.image;

@@ -13,6 +13,7 @@
 #   --jobs       parallel compile jobs (default: nproc)
 #   --keep-going build every target that can be built after a compile error
 #                (the script still fails at the end)
+#   --target T   build only target T (repeatable; default: everything)
 # Env: NVCC_WRAPPER_DEFAULT_COMPILER  host compiler for nvcc (default g++)
 #      CUDA_ROOT                      CUDA toolkit (default: from nvcc on PATH, else /usr/local/cuda)
 #
@@ -28,6 +29,7 @@ arch="HOPPER90"
 ksrc="${GRAINLAB_KOKKOS_SOURCE:-}"
 jobs="$(nproc)"
 keep_going=()
+targets=()
 extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -37,8 +39,9 @@ while [ $# -gt 0 ]; do
     --kokkos) ksrc="${2:?--kokkos needs a folder}"; shift 2 ;;
     --jobs) jobs="${2:?--jobs needs a number}"; shift 2 ;;
     --keep-going) keep_going=(-- -k); shift ;;
+    --target) targets+=(--target "${2:?--target needs a target name}"); shift 2 ;;
     --) shift; extra=("$@"); break ;;
-    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,23p' "$0"; exit 0 ;;
     *) echo "build_cuda: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -95,7 +98,7 @@ cmake "${cache_args[@]}" -S "$root" -B "$build" \
   "${extra[@]}"
 t1=$(date +%s)
 rc=0
-cmake --build "$build" -j "$jobs" "${keep_going[@]}" || rc=$?
+cmake --build "$build" -j "$jobs" "${targets[@]}" "${keep_going[@]}" || rc=$?
 t2=$(date +%s)
 log "configure $(( t1 - t0 )) s, build $(( t2 - t1 )) s with $jobs jobs: $build$([ $rc = 0 ] || echo " (FAILED, rc $rc)")"
 if [ -n "$prefix" ]; then

@@ -7,8 +7,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 
+#include "ddsolver/DataPoints.hpp"
 #include "ddsolver/Synthetic.hpp"
 #include "host/common/Error.hpp"
 #include "host/io/Hdf5.hpp"
@@ -87,6 +89,44 @@ TEST(DdDataSet, append_extends_trajectories_in_place) {
   expect_error([&] { append_material_rows(p, "new_run", nan_row); },
                "trajectory 'new_run' row 4 column 'sig_2'");
   EXPECT_EQ(read_material_dataset(p).rows(2), 4);
+  std::remove(p.c_str());
+}
+
+TEST(DdDataSet, streamed_data_points_equal_the_in_memory_gather_for_any_block_size) {
+  // The streaming read (only the needed columns, block by block) must give exactly the
+  // arrays of read + gather: same values (bitwise), trajectories, rows, for blocks smaller
+  // than, equal to and larger than a trajectory, with energy history columns.
+  const std::string p = tmp_path("stream.h5");
+  const MaterialDataSet ds = small();
+  write_material_dataset(p, ds);
+  HistorySpec h;
+  h.mode = HistoryMode::Energy;
+  const Metric m = Metric::isotropic(2e9, 0.3);
+  const DataPoints ref = gather_data_points(read_material_dataset(p), h, m, "ref");
+  for (const int64_t block : {int64_t(1), int64_t(7), ds.rows(0), int64_t(1) << 16}) {
+    const DataPoints d = read_data_points(p, h, m, block);
+    EXPECT_EQ(d.n, ref.n) << block;
+    EXPECT_EQ(d.eps, ref.eps) << block;
+    EXPECT_EQ(d.sig, ref.sig) << block;
+    EXPECT_EQ(d.A, ref.A) << block;
+    EXPECT_EQ(d.D, ref.D) << block;
+    EXPECT_EQ(d.trajectory, ref.trajectory) << block;
+    EXPECT_EQ(d.row, ref.row) << block;
+    EXPECT_EQ(d.trajectory_names, ref.trajectory_names) << block;
+  }
+  // A non-finite value deep in a trajectory is named by trajectory, row and column; a
+  // missing history column by name.
+  {
+    h5::Location root = h5::open_file_rw(p);
+    h5::Location g = root.open_group("trajectories").open_group(ds.trajectories[1].name);
+    std::vector<double> row(ds.columns.size(), 1.0);
+    row[7] = std::numeric_limits<double>::quiet_NaN();
+    h5::append_rows(g, "states", row);
+  }
+  expect_error([&] { read_data_points(p, h, m, 5); }, "trajectory '" + ds.trajectories[1].name + "' row " +
+                                                          std::to_string(ds.rows(1)) + " column 'sig_2'");
+  h.free_energy_column = "no_such_column";
+  expect_error([&] { read_data_points(p, h, m, 5); }, "no_such_column");
   std::remove(p.c_str());
 }
 

@@ -7,6 +7,7 @@
 #include <set>
 #include <string>
 
+#include "ddsolver/MicropolarData.hpp"
 #include "host/common/Error.hpp"
 #include "host/homog/MaterialRows.hpp"
 #include "host/homog/MicroState.hpp"
@@ -85,6 +86,86 @@ TEST(homog_rows, mandel_and_columns) {
   st.grains = 1;
   st.solid_volume = 0.5;
   EXPECT_EQ(dem_material_row(st, {}).size(), cols.size());
+  // With kinematics: 27 more columns, last, in row-major order: the kinematic strain,
+  // the curvature and the full Love-Weber stress (the micropolar solver's gam_, kap_, tau_).
+  const auto& kc = dem_material_columns(true);
+  ASSERT_EQ(kc.size(), cols.size() + 27);
+  EXPECT_EQ(std::set<std::string>(kc.begin(), kc.end()).size(), kc.size()) << "duplicate column";
+  EXPECT_EQ(kc[cols.size()], "gam_11");
+  EXPECT_EQ(kc[cols.size() + 1], "gam_12");
+  EXPECT_EQ(kc[cols.size() + 9], "kap_11");
+  EXPECT_EQ(kc[cols.size() + 17], "kap_33");
+  EXPECT_EQ(kc[cols.size() + 18], "tau_11");
+  EXPECT_EQ(kc.back(), "tau_33");
+  st.kinematics = true;
+  st.kinematic_strain[1] = 0.25;
+  st.curvature[8] = 3.0;
+  st.stress[3] = -7.0;  // sigma_21
+  const auto row = dem_material_row(st, {});
+  ASSERT_EQ(row.size(), kc.size());
+  EXPECT_EQ(row[cols.size() + 1], 0.25);
+  EXPECT_EQ(row[cols.size() + 17], 3.0);
+  EXPECT_EQ(row[cols.size() + 21], -7.0);
+}
+
+// A DEM data set with kinematic columns is a micropolar data set under the solver's
+// default column names: the 3D gather returns [gam, kap, tau, mu] of each row, exactly.
+TEST(homog_rows, kinematic_rows_feed_the_micropolar_solver) {
+  MicroState st;
+  st.grains = 1;
+  st.solid_volume = 0.5;
+  st.kinematics = true;
+  for (int k = 0; k < 9; ++k) {
+    st.kinematic_strain[k] = 1e-3 * (k + 1);
+    st.curvature[k] = 2.0 * (k + 1);
+    st.stress[k] = -1e5 * (k + 1);
+    st.couple_stress_boundary[k] = 0.5 * (k + 1);
+  }
+  dd::MaterialDataSet ds;
+  ds.columns = dem_material_columns(true);
+  ds.add_trajectory("region_0", dem_material_row(st, {}));
+  const dd::MicropolarDataPoints pts =
+      dd::gather_micropolar_points(ds, dd::MicropolarDimension::Spatial, "DEM rows");
+  ASSERT_EQ(pts.n, 1);
+  for (int k = 0; k < 9; ++k) {
+    EXPECT_EQ(pts.point(0)[k], st.kinematic_strain[k]);
+    EXPECT_EQ(pts.point(0)[9 + k], st.curvature[k]);
+    EXPECT_EQ(pts.point(0)[18 + k], st.stress[k]);
+    EXPECT_EQ(pts.point(0)[27 + k], st.couple_stress_boundary[k]);
+  }
+}
+
+// Voronoi cells of a tensor grid: the 2x2x2 Gauss points of two hexahedra along x (a mesh
+// of [0, 2] x [0, 1] x [0, 1]) give the element octants, volume = Gauss weight = 1/8.
+TEST(homog_regions, tensor_grid_cells_of_gauss_points_are_element_octants) {
+  const double a = 0.5 - 0.5 / std::sqrt(3.0);
+  std::vector<Vec3d> pts;
+  for (int e = 0; e < 2; ++e)
+    for (int k = 0; k < 2; ++k)
+      for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 2; ++i) pts.push_back({e + (i ? 1 - a : a), j ? 1 - a : a, k ? 1 - a : a});
+  const RegionBox domain{{0, 0, 0}, {2, 1, 1}};
+  const auto cells = tensor_grid_cells(pts, domain);
+  ASSERT_EQ(cells.size(), pts.size());
+  for (size_t q = 0; q < pts.size(); ++q) {
+    EXPECT_NEAR(cells[q].volume(), 0.125, 1e-15) << "point " << q;
+    EXPECT_TRUE(cells[q].contains(pts[q])) << "point " << q;
+    for (int d = 0; d < 3; ++d) {
+      // Faces at the element boundaries or centres: multiples of 1/2.
+      EXPECT_NEAR(std::fmod(cells[q].lo[d] * 2, 1.0), 0.0, 1e-15);
+      EXPECT_NEAR(std::fmod(cells[q].hi[d] * 2, 1.0), 0.0, 1e-15);
+    }
+  }
+  pts.pop_back();
+  const std::string msg = error_of([&] { tensor_grid_cells(pts, domain); });
+  EXPECT_NE(msg.find("15 points are not a tensor grid"), std::string::npos) << msg;
+  RegionSet rs;
+  rs.grain_region = {};
+  rs.volume = {1.0};
+  rs.centroid = {{0, 0, 0}};
+  rs.cells = {domain, domain};
+  const std::string m2 = error_of([&] { rs.validate(0, "test"); });
+  EXPECT_NE(m2.find("2 region cells for 1 regions"), std::string::npos) << m2;
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "host/lab/LabRecipe.hpp"
 #include "host/lab/TimeSeries.hpp"
 #include "host/lab/TriaxialSummary.hpp"
+#include "host/lab/VoidRatioSearch.hpp"
 
 namespace {
 
@@ -166,6 +167,102 @@ TEST(LabTriaxialSummary, recovers_friction_and_dilatancy_angles_of_a_synthetic_c
   TriaxialCurve m = c;
   for (size_t i = 0; i < m.eps_a.size(); ++i) m.sigma_a[i] = sr * (1 + 3 * m.eps_a[i]);
   EXPECT_FALSE(summarize_triaxial(m).has_peak);
+}
+
+std::string data_file(const std::string& name) {
+  const std::string here = __FILE__;
+  return here.substr(0, here.find_last_of('/')) + "/data/" + name;
+}
+
+TEST(LabRecipe, parses_a_periodic_recipe) {
+  const LabRecipe r = parse_lab_recipe(data_file("lab_periodic.toml"));
+  EXPECT_TRUE(r.periodic);
+  ASSERT_EQ(r.stages.size(), 5u);
+  EXPECT_EQ(std::get<InsertStage>(r.stages[0].stage).solid_fraction, 0.3);
+  EXPECT_EQ(std::get<ConsolidateStage>(r.stages[1].stage).equilibrium.kinetic_energy_ratio, 5e-2);
+  EXPECT_EQ(std::get<TriaxialStage>(r.stages[2].stage).lateral_pressure, 50e3);
+  const auto& sh = std::get<SimpleShearStage>(r.stages[4].stage);
+  EXPECT_EQ(r.stages[4].type, "simple_shear");
+  EXPECT_EQ(sh.shear_strain, 0.01);
+  EXPECT_EQ(sh.normal_pressure, 50e3);
+  EXPECT_FALSE(sh.reverse);
+  EXPECT_FALSE(parse_lab_recipe(write_recipe("walls", kGood)).periodic);  // default boundary: walls
+}
+
+TEST(LabRecipe, refuses_stages_of_the_other_boundary_naming_the_key) {
+  // A periodic stage in a wall-bounded run.
+  const std::string shear =
+      error_of(replace(kGood, "type = \"triaxial\"\naxial_strain = 0.05\nlateral_pressure = 5e4",
+                       "type = \"simple_shear\"\nshear_strain = 0.05"));
+  EXPECT_NE(shear.find("[[stage]] #3 key 'type': stage type 'simple_shear' needs a periodic cell"),
+            std::string::npos)
+      << shear;
+  EXPECT_NE(shear.find("boundary = \"walls\""), std::string::npos) << shear;
+  // Wall-only stages and keys in a periodic run.
+  const std::string periodic = replace(kGood, "seed = 3", "seed = 3\nboundary = \"periodic\"");
+  const std::string plu = error_of(periodic);
+  EXPECT_NE(plu.find("[[stage]] #1 key 'type': stage type 'pluviate' needs the wall box"), std::string::npos)
+      << plu;
+  const std::string ins = replace(periodic, "type = \"pluviate\"\ngrains = 20\ndrop_height = 1e-3",
+                                  "type = \"insert\"\ngrains = 20");
+  EXPECT_EQ(error_of(ins), "");
+  const std::string cv =
+      error_of(replace(ins, "axial_strain = 0.05", "axial_strain = 0.05\nconstant_volume = true"));
+  EXPECT_NE(cv.find("key 'constant_volume': constant-volume compression is for wall-bounded runs"),
+            std::string::npos)
+      << cv;
+  const std::string box = error_of(replace(ins, "grains = 20", "grains = 20\nbox = [1e-2, 1e-2, 1e-2]"));
+  EXPECT_NE(box.find("key 'box'"), std::string::npos) << box;
+  const std::string bnd = error_of(replace(kGood, "seed = 3", "seed = 3\nboundary = \"torus\""));
+  EXPECT_NE(bnd.find("[run] key 'boundary' must be \"walls\" or \"periodic\""), std::string::npos) << bnd;
+}
+
+TEST(LabRecipe, parses_and_checks_target_void_ratio_keys) {
+  const std::string target =
+      "pressure = 5e4\ntarget_void_ratio = 0.62\nvoid_ratio_tolerance = 0.005\n"
+      "friction_range = [0.0, 0.8]\nmax_trials = 6";
+  const LabRecipe r = parse_lab_recipe(write_recipe("target", replace(kGood, "pressure = 5e4", target)));
+  const auto& c = std::get<ConsolidateStage>(r.stages[1].stage);
+  EXPECT_EQ(c.target_void_ratio, 0.62);
+  EXPECT_EQ(c.void_ratio_tolerance, 0.005);
+  EXPECT_EQ(c.friction_range[1], 0.8);
+  EXPECT_EQ(c.max_trials, 6);
+  const std::string fr = error_of(replace(kGood, "pressure = 5e4", target + "\nfriction = 0.3"));
+  EXPECT_NE(fr.find("lab stage 'iso' (consolidate): friction = 0.3 is out of range"), std::string::npos)
+      << fr;
+  const std::string tol = error_of(replace(kGood, "pressure = 5e4",
+                                           "pressure = 5e4\ntarget_void_ratio = 0.6\n"
+                                           "void_ratio_tolerance = 0.9"));
+  EXPECT_NE(tol.find("void_ratio_tolerance = 0.9"), std::string::npos) << tol;
+  const std::string rng = error_of(replace(kGood, "pressure = 5e4",
+                                           "pressure = 5e4\ntarget_void_ratio = 0.6\n"
+                                           "friction_range = [0.5, 0.2]"));
+  EXPECT_NE(rng.find("friction_range[1]"), std::string::npos) << rng;
+}
+
+// Friction search on a synthetic monotonic void-ratio curve e(mu) = 0.55 + 0.25 tanh(2 mu)
+// (the shape measured: fast rise at low friction, plateau beyond mu ~ 1): the target
+// 0.70 (mu* = atanh(0.6) / 2 = 0.3466) is reached within 1e-3 in a few secant steps.
+TEST(LabVoidRatioSearch, finds_the_friction_of_a_target_on_a_monotonic_curve) {
+  const auto e = [](double mu) { return 0.55 + 0.25 * std::tanh(2 * mu); };
+  VoidRatioSearch s(0.70, 1e-3, 0.0, 1.0, 12);
+  while (!s.done()) {
+    const double mu = s.next();
+    s.add({mu, e(mu), true});
+  }
+  EXPECT_TRUE(s.reached()) << s.describe();
+  EXPECT_NEAR(s.best().friction, 0.5 * std::atanh(0.6), 0.01) << s.describe();
+  EXPECT_LE(s.trials().size(), 8u) << s.describe();  // bisection alone would need ~9
+  // A target outside the curve's range stops after the two ends, with the nearer end best.
+  VoidRatioSearch out(0.90, 1e-3, 0.0, 1.0, 12);
+  while (!out.done()) {
+    const double mu = out.next();
+    out.add({mu, e(mu), true});
+  }
+  EXPECT_EQ(out.trials().size(), 2u);
+  EXPECT_FALSE(out.reached());
+  EXPECT_EQ(out.best().friction, 1.0);
+  EXPECT_NE(out.describe().find("outside the void ratios"), std::string::npos) << out.describe();
 }
 
 }  // namespace

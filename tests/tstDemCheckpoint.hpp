@@ -28,19 +28,9 @@ std::string scratch(const std::string& name) {
   return (dir / name).string();
 }
 
-/// Whether runs on this backend are bitwise reproducible: host backends gather forces
-/// in a fixed order; GPU backends scatter them with atomics (summation order varies).
-constexpr bool kBitwise = !ForceAccumulationTraits<TEST_EXECSPACE>::use_atomics;
-
-/// Atomic-scatter backends: two runs of the same state differ by rounding only (each
-/// force sum ~1e-16 relative, amplified by the packing's contact dynamics over the ~60
-/// steps compared). Bounds: 1e-12 m on positions (1e-9 of the 1 mm grain size) and
-/// 1e-8 m/s on velocities (1e-7 of the 0.1 m/s initial speeds).
-void expect_close_to_rounding(const DemEngineState& a, const DemEngineState& b) {
-  EXPECT_LT(test::max_abs_difference(a.grains.position, b.grains.position), 1e-12);
-  EXPECT_LT(test::max_abs_difference(a.grains.velocity, b.grains.velocity), 1e-8);
-  EXPECT_LT(test::max_abs_difference(a.grains.orientation, b.grains.orientation), 1e-9);
-}
+/// Whether runs on this backend are bitwise reproducible (see test::bitwise_backend).
+constexpr bool kBitwise = test::bitwise_backend<TEST_EXECSPACE>();
+using test::expect_close_to_rounding;
 
 /// The packing with a small skin (lists rebuilt every few steps) and the top wall
 /// moving down (wall-driven rebuilds and boundary work).

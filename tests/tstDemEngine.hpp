@@ -197,14 +197,21 @@ TEST(TEST_CATEGORY, dem_rebuilds_carry_history_exactly_and_runs_are_reproducible
   ASSERT_GT(c.rebuilds(), 100);
   const auto ha = a.grains_to_host(), hb = b.grains_to_host(), hc = c.grains_to_host();
   EXPECT_GT(a.energies()[0].friction, 0.0) << "the test needs sliding contacts";
-  // Bitwise: a repeated run (fixed thread count) and a run whose lists are rebuilt every
-  // step (history carried over by merge, candidate sets differ only by pairs without
-  // contact, whose zero contributions do not change any sum).
-  EXPECT_TRUE(same_state(ha, hb, 0, a.n_grains(), 0));
-  EXPECT_TRUE(same_state(ha, hc, 0, a.n_grains(), 0));
-  const auto wa = a.wall_forces(), wc = c.wall_forces();
-  for (size_t w = 0; w < wa.size(); ++w)
-    for (int d = 0; d < 3; ++d) EXPECT_EQ(wa[w][d], wc[w][d]);
+  if (test::bitwise_backend<TEST_EXECSPACE>()) {
+    // Bitwise: a repeated run (fixed thread count) and a run whose lists are rebuilt every
+    // step (history carried over by merge, candidate sets differ only by pairs without
+    // contact, whose zero contributions do not change any sum).
+    EXPECT_TRUE(same_state(ha, hb, 0, a.n_grains(), 0));
+    EXPECT_TRUE(same_state(ha, hc, 0, a.n_grains(), 0));
+    const auto wa = a.wall_forces(), wc = c.wall_forces();
+    for (size_t w = 0; w < wa.size(); ++w)
+      for (int d = 0; d < 3; ++d) EXPECT_EQ(wa[w][d], wc[w][d]);
+  } else {
+    // Atomic force scatter: the three runs agree to rounding (test::expect_close_to_rounding).
+    const DemEngineState sa = a.save_state();
+    test::expect_close_to_rounding(sa, b.save_state());
+    test::expect_close_to_rounding(sa, c.save_state());
+  }
 }
 
 TEST(TEST_CATEGORY, dem_specimens_of_a_batch_do_not_interact) {

@@ -307,15 +307,22 @@ TEST(TEST_CATEGORY, dem_periodic_restart_continues_bitwise) {
   const DemEngineState a = e.save_state(), b = r1.save_state(), c = r2.save_state();
   EXPECT_GT(a.rebuilds, st.rebuilds);  // list rebuilds (and wraps) happened after the restart
   for (const DemEngineState* x : {&b, &c}) {
+    // The cell follows the prescribed L alone: bitwise on every backend.
+    EXPECT_TRUE(test::same_bits(a.cell_h, x->cell_h));
+    EXPECT_EQ(a.pairs.image, x->pairs.image);
+    if (!test::bitwise_backend<TEST_EXECSPACE>()) {  // atomic force scatter: rounding only
+      test::expect_close_to_rounding(a, *x);
+      continue;
+    }
     EXPECT_TRUE(test::same_bits(a.grains.position, x->grains.position));
     EXPECT_TRUE(test::same_bits(a.grains.velocity, x->grains.velocity));
     EXPECT_TRUE(test::same_bits(a.grains.angular_velocity, x->grains.angular_velocity));
     EXPECT_TRUE(test::same_bits(a.grains.force, x->grains.force));
-    EXPECT_TRUE(test::same_bits(a.cell_h, x->cell_h));
     EXPECT_TRUE(test::same_bits(a.cell_work, x->cell_work));
-    EXPECT_EQ(a.pairs.image, x->pairs.image);
   }
-  EXPECT_EQ(e.energies()[0].residual, r2.energies()[0].residual);
+  if (test::bitwise_backend<TEST_EXECSPACE>()) {
+    EXPECT_EQ(e.energies()[0].residual, r2.energies()[0].residual);
+  }
 }
 
 TEST(TEST_CATEGORY, dem_periodic_setup_refusals) {

@@ -18,6 +18,7 @@
 #include "host/dem/PeriodicStress.hpp"
 #include "host/homog/Homogenizer.hpp"
 #include "host/homog/MaterialRows.hpp"
+#include "host/homog/NodeContacts.hpp"
 #include "host/io/MaterialDataSet.hpp"
 #include "host/morphology/GrainBuilder.hpp"
 #include "support/DemTestSupport.hpp"
@@ -809,3 +810,63 @@ TEST(TEST_CATEGORY, homog_periodic_cell_stress_uses_image_branch_vectors) {
 }
 
 }  // namespace
+
+namespace {
+
+// Per-node records (kernels/HomogenizationNodes.hpp) re-evaluate the contacting nodes with
+// the engine's narrow phase and law at dt = 0 with the stored tangential history. With
+// restitution 1 (no viscous term) they must add up to each pair's aggregated force: the
+// same node forces in another summation order (the engine reduces over team threads and
+// vector lanes), so to round-off, 1e-12 of the largest pair force; the node count equals the
+// engine's. With damping (restitution 0.5) the difference is the pair's viscous force, which
+// the file keeps per pair: nonzero for the pairs that are closing or opening.
+void check_node_contacts(const double restitution, const bool expect_damping) {
+  const auto morph = sphere_library(0.5e-3, 400);
+  DemSetup s = hand_built_setup();
+  s.materials[0].restitution = restitution;
+  DemEngine<Exec> e(morph, s);
+  e.run(3);
+  const HostNodeContacts c = node_contacts(e);
+  ASSERT_EQ(c.first.size(), 4u) << "pairs (0,1), (0,2), (1,2), (0,3) touch";
+  double fmax = 0, dmax = 0;
+  int sliding = 0;
+  for (size_t p = 0; p < c.first.size(); ++p) {
+    EXPECT_EQ(c.node_offset[p + 1] - c.node_offset[p], c.engine_node_count[p]) << "pair " << p;
+    for (int d = 0; d < 3; ++d) fmax = std::max(fmax, std::fabs(c.pair_force[3 * p + d]));
+  }
+  for (size_t p = 0; p < c.first.size(); ++p) {
+    double sum[3] = {0, 0, 0};
+    for (int64_t n = c.node_offset[p]; n < c.node_offset[p + 1]; ++n) {
+      EXPECT_EQ(c.pair[n], static_cast<int>(p));
+      for (int d = 0; d < 3; ++d) sum[d] += c.force[3 * n + d];
+      // f = f_n n + f_t with f_t normal to n; |n| = 1.
+      const double* f = &c.force[3 * n];
+      const double* nn = &c.normal[3 * n];
+      const double* ft = &c.tangential_force[3 * n];
+      for (int d = 0; d < 3; ++d) EXPECT_NEAR(f[d], c.normal_force[n] * nn[d] + ft[d], 1e-12 * fmax);
+      EXPECT_NEAR(ft[0] * nn[0] + ft[1] * nn[1] + ft[2] * nn[2], 0.0, 1e-12 * fmax);
+      EXPECT_GT(c.normal_force[n], 0.0);
+      EXPECT_LE(c.mobilized[n], 1.0 + 1e-9);
+      if (c.sliding[n]) {
+        ++sliding;
+        EXPECT_NEAR(c.mobilized[n], 1.0, 1e-9);
+      }
+    }
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_NEAR(sum[d] + c.damping_force[3 * p + d], c.pair_force[3 * p + d], 1e-12 * fmax);
+      dmax = std::max(dmax, std::fabs(c.damping_force[3 * p + d]));
+    }
+  }
+  EXPECT_GT(sliding, 0) << "set-up: some nodes at the Coulomb cap";
+  if (expect_damping)
+    EXPECT_GT(dmax, 1e-6 * fmax);
+  else
+    EXPECT_LT(dmax, 1e-12 * fmax) << "nodes must add up to the pair force without damping";
+}
+
+}  // namespace
+
+TEST(TEST_CATEGORY, homog_node_contacts_add_up_to_the_pair_forces) {
+  check_node_contacts(1.0, false);
+  check_node_contacts(0.5, true);
+}

@@ -35,6 +35,10 @@ void add_bench_dd_command(CLI::App& app) {
   sub->add_option("--tracker-list", o->tracker_list, "candidates kept per material point by tracker modes");
   sub->add_option("--max-iterations", o->max_iterations, "iteration cap");
   sub->add_option("--seed", o->seed, "random initial assignment seed");
+  sub->add_option("--initial", o->initial,
+                  "initial assignment: random (Algorithm 1) or elastic_predictor (closest to the linear "
+                  "solution with the metric as stiffness)")
+      ->capture_default_str();
   sub->add_flag("--json", *json, "print the figures as JSON");
   sub->callback([o, json] {
     run_in_kokkos([&] {

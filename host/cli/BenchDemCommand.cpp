@@ -30,6 +30,11 @@ void add_bench_dem_command(CLI::App& app) {
   sub->add_option("--threads", o->threads, "OpenMP thread counts, comma separated (1 = baseline)")
       ->delimiter(',')
       ->capture_default_str();
+  sub->add_option("--backends", o->backends,
+                  "host (one case per thread count) and/or device (Kokkos' default execution space: the GPU "
+                  "in a CUDA build), comma separated")
+      ->delimiter(',')
+      ->capture_default_str();
   sub->add_option("--steps", o->steps, "timed steps")->capture_default_str();
   sub->add_option("--cells", o->cells, "level-set cells per equivalent diameter")->capture_default_str();
   sub->add_option("--morphologies", o->morphologies, "distinct sand-like shapes")->capture_default_str();

@@ -140,8 +140,7 @@ int drive(const DriveArgs& a) {
   require(a.mode == "strain" || a.mode == "stress", "dd drive: --mode must be strain or stress, got '",
           a.mode, "'");
   const dd::DrivingMode mode = a.mode == "strain" ? dd::DrivingMode::Strain : dd::DrivingMode::Stress;
-  const dd::MaterialDataSet ds = dd::read_material_dataset(a.data);
-  const dd::DataPoints data = dd::gather_data_points(ds, h, metric, "material data set '" + a.data + "'");
+  const dd::DataPoints data = dd::read_data_points(a.data, h, metric);
   dd::DataAssigner assigner(
       data, metric, h,
       mode == dd::DrivingMode::Strain ? dd::StateCoordinates::Strain : dd::StateCoordinates::Stress, a.index);
@@ -198,9 +197,7 @@ int drive(const DriveArgs& a) {
 int index_build(const std::string& recipe, const std::string& output) {
   const dd::DdRecipe r = dd::parse_dd_recipe(recipe);
   const dd::Metric metric = dd::build_recipe_metric(r);
-  const dd::MaterialDataSet ds = dd::read_material_dataset(r.data_file);
-  const dd::DataPoints data =
-      dd::gather_data_points(ds, r.history, metric, "material data set '" + r.data_file + "'");
+  const dd::DataPoints data = dd::read_data_points(r.data_file, r.history, metric);
   dd::DataAssigner a(data, metric, r.history, dd::StateCoordinates::StrainStress, r.index, r.warm_start);
   a.index().save(output, dd::index_provenance(a.phase_space(), data, r.data_file));
   std::cout << "wrote " << output << ": index " << a.index().name() << ", " << a.index().size() << " points, "

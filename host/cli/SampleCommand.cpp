@@ -14,7 +14,8 @@ namespace cli {
 void add_sample_command(CLI::App& app) {
   struct Args {
     std::vector<std::string> inputs;
-    std::string regions = "whole", out, reference;
+    std::string regions = "whole", out, reference, contacts;
+    int contacts_region = -1;
   };
   auto a = std::make_shared<Args>();
   auto* s = app.add_subcommand("sample",
@@ -28,12 +29,18 @@ void add_sample_command(CLI::App& app) {
       ->capture_default_str();
   s->add_option("-o,--output", a->out, "material data set (HDF5)")->required();
   s->add_option("--reference", a->reference,
-                "checkpoint whose box is the zero-strain state (default: the first input)");
+                "checkpoint that is the reference state: zero strain, the grain -> region map and the "
+                "kinematic strain/curvature reference (default: the first input)");
+  s->add_option("--contacts", a->contacts,
+                "also write the per-node contact records of checkpoint k to PREFIX_<k>.h5");
+  s->add_option("--contacts-region", a->contacts_region,
+                "restrict --contacts to the pairs touching this region (default: all)");
   s->callback([a] {
     run_in_kokkos([a] {
       const SampleRegionSpec spec = parse_sample_regions(a->regions);
       const std::vector<std::string> files = sample_inputs(a->inputs);
-      const SampleReport r = sample_checkpoints(files, spec, a->out, a->reference);
+      const SampleReport r =
+          sample_checkpoints(files, spec, a->out, a->reference, a->contacts, a->contacts_region);
       std::cout << "wrote " << r.output << ": " << r.regions << " regions x " << r.states << " states\n";
       return 0;
     });

@@ -280,7 +280,7 @@ class DemEngine {
   /// \brief Per wall at the last evaluation: force of the grains on it, contacting nodes
   ///        and contacting grains (EnergyTally::wall_loads).
   std::vector<typename EnergyTally<ExecSpace>::WallLoad> wall_loads() const {
-    return EnergyTally<ExecSpace>::wall_loads(n_walls(), wpairs_, wres_);
+    return EnergyTally<ExecSpace>::wall_loads(n_walls(), wpairs_, wres_, wall_load_scratch_);
   }
 
   /// \brief Prescribe the velocity of wall w from now on [m/s].
@@ -945,8 +945,8 @@ class DemEngine {
     if (static_cast<int>(pair_shift_.extent(0)) != pairs_.count)
       pair_shift_ =
           typename GrainState<memory_space>::Vec3View("grainlab::DemEngine::pair_shift", pairs_.count);
-    cell_power_ =
-        PeriodicKernels<ExecSpace>::shifts_and_power(cells_d_, spec_off_d_, pairs_, pres_, pair_shift_);
+    cell_power_ = PeriodicKernels<ExecSpace>::shifts_and_power(cells_d_, spec_off_d_, pairs_, pres_,
+                                                               pair_shift_, cell_power_scratch_);
   }
   /// \brief Per specimen, row-major 3x3 blocks of the cells into the state and back.
   void save_cells(DemEngineState& st) const {
@@ -1115,6 +1115,9 @@ class DemEngine {
   ContactHistory<memory_space> hist_, hist_next_, whist_, whist_next_;
   PairResults<memory_space> pres_, wres_;
   std::vector<double> initial_balance_, initial_scale_, initial_power_;
+  // Device scratch of per-step reductions (allocated once, not every step).
+  mutable typename EnergyTally<ExecSpace>::WallLoadScratch wall_load_scratch_;
+  Kokkos::View<double*, memory_space> cell_power_scratch_;
   // Periodic cells (one per specimen; periodic == 0 for wall-bounded ones).
   std::vector<PeriodicCell> cells_h_, cells_at_build_;
   Kokkos::View<PeriodicCell*, memory_space> cells_d_;

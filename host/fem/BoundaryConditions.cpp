@@ -68,12 +68,18 @@ Eigen::VectorXd neumann_forces(const Mesh& mesh, const std::vector<NeumannCondit
   return f;
 }
 
-std::vector<int64_t> constrained_dofs(const Mesh& mesh, const std::vector<DirichletCondition>& bcs) {
+std::vector<int64_t> constrained_dofs(const Mesh& mesh, const std::vector<DirichletCondition>& bcs,
+                                      int dofs_per_node) {
+  const int nd = dofs_per_node > 0 ? dofs_per_node : mesh.dim;
   std::vector<int64_t> dofs;
   for (const DirichletCondition& c : bcs) {
-    require(c.component >= 0 && c.component < mesh.dim, "Dirichlet condition on '", c.boundary,
-            "': component ", c.component, " outside the ", mesh.dim, "D mesh (0 = x, 1 = y, 2 = z)");
-    for (int64_t n : mesh.boundary_nodes(c.boundary)) dofs.push_back(n * mesh.dim + c.component);
+    if (nd == mesh.dim)
+      require(c.component >= 0 && c.component < mesh.dim, "Dirichlet condition on '", c.boundary,
+              "': component ", c.component, " outside the ", mesh.dim, "D mesh (0 = x, 1 = y, 2 = z)");
+    else
+      require(c.component >= 0 && c.component < nd, "Dirichlet condition on '", c.boundary, "': component ",
+              c.component, " outside [0, ", nd, ") (", nd, " dofs per node: displacements, then rotations)");
+    for (int64_t n : mesh.boundary_nodes(c.boundary)) dofs.push_back(n * nd + c.component);
   }
   std::sort(dofs.begin(), dofs.end());
   dofs.erase(std::unique(dofs.begin(), dofs.end()), dofs.end());
@@ -81,12 +87,15 @@ std::vector<int64_t> constrained_dofs(const Mesh& mesh, const std::vector<Dirich
 }
 
 Eigen::VectorXd prescribed_displacements(const Mesh& mesh, const std::vector<DirichletCondition>& bcs,
-                                         int step) {
-  Eigen::VectorXd u = Eigen::VectorXd::Zero(mesh.node_count() * mesh.dim);
+                                         int step, int dofs_per_node) {
+  const int nd = dofs_per_node > 0 ? dofs_per_node : mesh.dim;
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(mesh.node_count() * nd);
   for (const DirichletCondition& c : bcs) {
     const double v = c.value(step);
     require(std::isfinite(v), "Dirichlet condition on '", c.boundary, "': non-finite value at step ", step);
-    for (int64_t n : mesh.boundary_nodes(c.boundary)) u[n * mesh.dim + c.component] = v;
+    require(c.component >= 0 && c.component < nd, "Dirichlet condition on '", c.boundary, "': component ",
+            c.component, " outside [0, ", nd, ")");
+    for (int64_t n : mesh.boundary_nodes(c.boundary)) u[n * nd + c.component] = v;
   }
   return u;
 }

@@ -39,14 +39,17 @@ struct NeumannCondition {
 /// \brief Consistent nodal force vector (dim per node) of the Neumann conditions at a step.
 Eigen::VectorXd neumann_forces(const Mesh& mesh, const std::vector<NeumannCondition>& loads, int step);
 
-/// \brief Sorted unique constrained dofs (node * dim + component); throws for an unknown
-///        boundary group or a component outside the mesh dimension.
-std::vector<int64_t> constrained_dofs(const Mesh& mesh, const std::vector<DirichletCondition>& bcs);
+/// \brief Sorted unique constrained dofs (node * dofs_per_node + component); throws for an
+///        unknown boundary group or a component outside [0, dofs_per_node). dofs_per_node
+///        <= 0 means mesh.dim (displacements only); a micropolar mesh passes
+///        micropolar_dofs_per_node(dim) (components after the displacements are rotations).
+std::vector<int64_t> constrained_dofs(const Mesh& mesh, const std::vector<DirichletCondition>& bcs,
+                                      int dofs_per_node = 0);
 
 /// \brief Full dof vector holding the prescribed values of step k (zero at free dofs).
-///        A dof named by several conditions takes the last one.
+///        A dof named by several conditions takes the last one. dofs_per_node as above.
 Eigen::VectorXd prescribed_displacements(const Mesh& mesh, const std::vector<DirichletCondition>& bcs,
-                                         int step);
+                                         int step, int dofs_per_node = 0);
 
 }  // namespace fem
 }  // namespace grainlab

@@ -14,62 +14,104 @@ struct ConstrainedSystem::Factor {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
 };
 
-Eigen::SparseMatrix<double> assemble_stiffness(const MaterialPoints& mp, const Mandel66& C, int64_t n_dofs) {
+Eigen::SparseMatrix<double> assemble_normal_matrix(
+    int rows, const std::vector<double>& weight, const std::vector<int64_t>& element,
+    const std::vector<int64_t>& dof_offset, const std::vector<int64_t>& dofs, const std::vector<double>& B,
+    const std::function<const double*(int64_t)>& metric, int64_t n_dofs) {
   // Element matrices summed over the element's consecutive material points (same dofs),
-  // then one triplet per element entry.
-  std::vector<Eigen::Triplet<double>> trip;
-  size_t total = 0;
-  for (int64_t e = 0; e < mp.count(); ++e) {
-    if (e + 1 < mp.count() && mp.element[static_cast<size_t>(e) + 1] == mp.element[static_cast<size_t>(e)])
-      continue;
-    const size_t n = static_cast<size_t>(mp.dof_offset[static_cast<size_t>(e) + 1] -
-                                         mp.dof_offset[static_cast<size_t>(e)]);
-    total += n * n;
+  // one triplet per element entry, elements in parallel into disjoint triplet ranges.
+  const int64_t count = static_cast<int64_t>(weight.size());
+  std::vector<int64_t> first{0};  // group g: points [first[g], first[g + 1])
+  std::vector<size_t> offset{0};  // its triplets start at offset[g]
+  for (int64_t e = 0; e < count; ++e) {
+    if (e + 1 < count && element[static_cast<size_t>(e) + 1] == element[static_cast<size_t>(e)]) continue;
+    const size_t n =
+        static_cast<size_t>(dof_offset[static_cast<size_t>(e) + 1] - dof_offset[static_cast<size_t>(e)]);
+    first.push_back(e + 1);
+    offset.push_back(offset.back() + n * n);
   }
-  trip.reserve(total);
-  double CB[6 * 24], k[24 * 24];
-  bool fresh = true;
-  for (int64_t e = 0; e < mp.count(); ++e) {
-    const int64_t o = mp.dof_offset[static_cast<size_t>(e)];
-    const int64_t n = mp.dof_offset[static_cast<size_t>(e) + 1] - o;
-    require(n <= 24, "internal: material point with ", n, " dofs (linear elements have at most 24)");
-    const double* B = &mp.B[static_cast<size_t>(6 * o)];
-    const double w = mp.weight[static_cast<size_t>(e)];
-    if (fresh) std::fill(k, k + n * n, 0.0);
-    for (int r = 0; r < 6; ++r)
-      for (int64_t j = 0; j < n; ++j) {
-        double v = 0;
-        for (int c = 0; c < 6; ++c) v += C(r, c) * B[c * n + j];
-        CB[r * n + j] = w * v;
+  const int64_t groups = static_cast<int64_t>(first.size()) - 1;
+  std::vector<Eigen::Triplet<double>> trip(offset.back());
+#pragma omp parallel if (groups > 256)
+  {
+    std::vector<double> MB, k;
+#pragma omp for schedule(static)
+    for (int64_t g = 0; g < groups; ++g) {
+      const int64_t o = dof_offset[static_cast<size_t>(first[static_cast<size_t>(g)])];
+      const int64_t n = dof_offset[static_cast<size_t>(first[static_cast<size_t>(g)]) + 1] - o;
+      MB.resize(static_cast<size_t>(rows * n));
+      k.assign(static_cast<size_t>(n * n), 0.0);
+      for (int64_t e = first[static_cast<size_t>(g)]; e < first[static_cast<size_t>(g) + 1]; ++e) {
+        const double* b = &B[static_cast<size_t>(rows * dof_offset[static_cast<size_t>(e)])];
+        const double* M = metric(e);
+        const double w = weight[static_cast<size_t>(e)];
+        for (int r = 0; r < rows; ++r)
+          for (int64_t j = 0; j < n; ++j) {
+            double v = 0;
+            for (int c = 0; c < rows; ++c) v += M[r * rows + c] * b[c * n + j];
+            MB[static_cast<size_t>(r * n + j)] = w * v;
+          }
+        for (int64_t i = 0; i < n; ++i)
+          for (int64_t j = 0; j < n; ++j) {
+            double v = 0;
+            for (int r = 0; r < rows; ++r) v += b[r * n + i] * MB[static_cast<size_t>(r * n + j)];
+            k[static_cast<size_t>(i * n + j)] += v;
+          }
       }
-    for (int64_t i = 0; i < n; ++i)
-      for (int64_t j = 0; j < n; ++j) {
-        double v = 0;
-        for (int r = 0; r < 6; ++r) v += B[r * n + i] * CB[r * n + j];
-        k[i * n + j] += v;
-      }
-    fresh =
-        !(e + 1 < mp.count() && mp.element[static_cast<size_t>(e) + 1] == mp.element[static_cast<size_t>(e)]);
-    if (!fresh) continue;
-    const int64_t* dof = &mp.dofs[static_cast<size_t>(o)];
-    for (int64_t i = 0; i < n; ++i)
-      for (int64_t j = 0; j < n; ++j) trip.emplace_back(dof[i], dof[j], k[i * n + j]);
+      const int64_t* dof = &dofs[static_cast<size_t>(o)];
+      Eigen::Triplet<double>* t = &trip[offset[static_cast<size_t>(g)]];
+      for (int64_t i = 0; i < n; ++i)
+        for (int64_t j = 0; j < n; ++j)
+          *t++ = Eigen::Triplet<double>(dof[i], dof[j], k[static_cast<size_t>(i * n + j)]);
+    }
   }
   Eigen::SparseMatrix<double> K(n_dofs, n_dofs);
   K.setFromTriplets(trip.begin(), trip.end());
   return K;
 }
 
+Eigen::SparseMatrix<double> assemble_stiffness(const MaterialPoints& mp, const Mandel66& C, int64_t n_dofs) {
+  const Eigen::Matrix<double, 6, 6, Eigen::RowMajor> Crow = C;
+  return assemble_normal_matrix(
+      6, mp.weight, mp.element, mp.dof_offset, mp.dofs, mp.B, [&](int64_t) { return Crow.data(); }, n_dofs);
+}
+
 ConstrainedSystem::ConstrainedSystem(const MaterialPoints& mp, const Mandel66& C, int64_t n_dofs,
                                      std::vector<int64_t> fixed_dofs)
     : n_dofs_(n_dofs), fixed_(std::move(fixed_dofs)), factor_(new Factor) {
   const auto t0 = std::chrono::steady_clock::now();
-  std::sort(fixed_.begin(), fixed_.end());
-  fixed_.erase(std::unique(fixed_.begin(), fixed_.end()), fixed_.end());
-  free_index_.assign(static_cast<size_t>(n_dofs), -1);
-  {
+  K_ = assemble_stiffness(mp, C, n_dofs);
+  eliminate_and_factorize(true);
+  setup_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+ConstrainedSystem::ConstrainedSystem(Eigen::SparseMatrix<double> K, std::vector<int64_t> fixed_dofs)
+    : n_dofs_(K.rows()), fixed_(std::move(fixed_dofs)), K_(std::move(K)), factor_(new Factor) {
+  const auto t0 = std::chrono::steady_clock::now();
+  require(K_.rows() == K_.cols(), "finite-element system: matrix is ", K_.rows(), " x ", K_.cols());
+  eliminate_and_factorize(true);
+  setup_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void ConstrainedSystem::refactorize(Eigen::SparseMatrix<double> K) {
+  const auto t0 = std::chrono::steady_clock::now();
+  require(K.rows() == n_dofs_ && K.cols() == n_dofs_, "finite-element system: refactorize with a ", K.rows(),
+          " x ", K.cols(), " matrix for ", n_dofs_, " dofs");
+  const bool same_pattern = K.nonZeros() == K_.nonZeros();
+  K_ = std::move(K);
+  eliminate_and_factorize(!same_pattern);
+  setup_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void ConstrainedSystem::eliminate_and_factorize(bool analyze) {
+  if (free_index_.empty()) {
+    std::sort(fixed_.begin(), fixed_.end());
+    fixed_.erase(std::unique(fixed_.begin(), fixed_.end()), fixed_.end());
+    require(fixed_.empty() || (fixed_.front() >= 0 && fixed_.back() < n_dofs_),
+            "finite-element system: constrained dof outside [0, ", n_dofs_, ")");
+    free_index_.assign(static_cast<size_t>(n_dofs_), -1);
     size_t k = 0;
-    for (int64_t d = 0; d < n_dofs; ++d) {
+    for (int64_t d = 0; d < n_dofs_; ++d) {
       if (k < fixed_.size() && fixed_[k] == d) {
         ++k;
         continue;
@@ -77,10 +119,9 @@ ConstrainedSystem::ConstrainedSystem(const MaterialPoints& mp, const Mandel66& C
       free_index_[static_cast<size_t>(d)] = static_cast<int64_t>(free_.size());
       free_.push_back(d);
     }
+    require(!free_.empty(), "finite-element system: every dof is constrained");
   }
-  require(!free_.empty(), "finite-element system: every dof is constrained");
-  K_ = assemble_stiffness(mp, C, n_dofs);
-  std::vector<int64_t> fixed_index(static_cast<size_t>(n_dofs), -1);
+  std::vector<int64_t> fixed_index(static_cast<size_t>(n_dofs_), -1);
   for (size_t i = 0; i < fixed_.size(); ++i)
     fixed_index[static_cast<size_t>(fixed_[i])] = static_cast<int64_t>(i);
   std::vector<Eigen::Triplet<double>> tff, tfc;
@@ -99,7 +140,8 @@ ConstrainedSystem::ConstrainedSystem(const MaterialPoints& mp, const Mandel66& C
   Kff.setFromTriplets(tff.begin(), tff.end());
   Kfc_.resize(nf, static_cast<int64_t>(fixed_.size()));
   Kfc_.setFromTriplets(tfc.begin(), tfc.end());
-  factor_->ldlt.compute(Kff);
+  if (analyze) factor_->ldlt.analyzePattern(Kff);
+  factor_->ldlt.factorize(Kff);
   require(factor_->ldlt.info() == Eigen::Success,
           "finite-element system: factorization failed (matrix not positive definite)");
   const Eigen::VectorXd D = factor_->ldlt.vectorD();
@@ -108,7 +150,6 @@ ConstrainedSystem::ConstrainedSystem(const MaterialPoints& mp, const Mandel66& C
           D.minCoeff(), ", largest ", dmax,
           "): the Dirichlet conditions do not remove all rigid-body motions, or the metric is not "
           "positive definite");
-  setup_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 ConstrainedSystem::~ConstrainedSystem() = default;

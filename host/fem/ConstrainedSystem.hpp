@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -18,6 +19,15 @@ namespace fem {
 /// \brief 6 x 6 matrix in Mandel notation (stiffness or metric).
 using Mandel66 = Eigen::Matrix<double, 6, 6>;
 
+/// \brief K = sum_e w_e B_e^T M_e B_e for material points given by their B operators
+///        (`rows` x n_e row-major at rows * dof_offset[e], dofs[dof_offset[e] ..]); metric(e)
+///        returns the rows x rows row-major matrix M_e. Consecutive points of one element
+///        are summed into one element matrix.
+Eigen::SparseMatrix<double> assemble_normal_matrix(
+    int rows, const std::vector<double>& weight, const std::vector<int64_t>& element,
+    const std::vector<int64_t>& dof_offset, const std::vector<int64_t>& dofs, const std::vector<double>& B,
+    const std::function<const double*(int64_t)>& metric, int64_t n_dofs);
+
 /// \brief Sparse K of the material points with a uniform 6x6 matrix C (Mandel).
 Eigen::SparseMatrix<double> assemble_stiffness(const MaterialPoints& mp, const Mandel66& C, int64_t n_dofs);
 
@@ -28,6 +38,12 @@ class ConstrainedSystem {
   ///        remove the rigid-body motions) or C is not positive definite.
   ConstrainedSystem(const MaterialPoints& mp, const Mandel66& C, int64_t n_dofs,
                     std::vector<int64_t> fixed_dofs);
+  /// \brief Eliminate and factorize an already assembled symmetric K (n_dofs = K.rows()),
+  ///        e.g. a micropolar matrix with per-point metrics. Throws as above.
+  ConstrainedSystem(Eigen::SparseMatrix<double> K, std::vector<int64_t> fixed_dofs);
+  /// \brief Replace K by a matrix of the same size and sparsity pattern (same mesh, other
+  ///        coefficients) and factorize it again, reusing the symbolic analysis.
+  void refactorize(Eigen::SparseMatrix<double> K);
   ~ConstrainedSystem();
   ConstrainedSystem(const ConstrainedSystem&) = delete;
   ConstrainedSystem& operator=(const ConstrainedSystem&) = delete;
@@ -42,11 +58,12 @@ class ConstrainedSystem {
   const std::vector<int64_t>& fixed_dofs() const { return fixed_; }
   /// \brief The full assembled K (before elimination).
   const Eigen::SparseMatrix<double>& matrix() const { return K_; }
-  /// \brief Wall time of assembly plus factorization [ms].
+  /// \brief Wall time of assembly plus factorization [ms] (the last one after refactorize()).
   double setup_ms() const { return setup_ms_; }
 
  private:
   struct Factor;
+  void eliminate_and_factorize(bool analyze);
   int64_t n_dofs_;
   std::vector<int64_t> fixed_;
   std::vector<int64_t> free_;        ///< free dof ids in order

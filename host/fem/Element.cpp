@@ -1,5 +1,6 @@
 #include "host/fem/Element.hpp"
 
+#include <Eigen/Dense>
 #include <cmath>
 
 #include "host/common/Error.hpp"
@@ -137,6 +138,41 @@ void facet_shape_functions(int nodes, const double* xi, double* N, double* dN) {
     default:
       throw Error(cat("boundary facet with ", nodes, " nodes is not a linear facet (1 to 4 nodes)"));
   }
+}
+
+std::vector<PhysicalGaussPoint> physical_gauss_points(const Mesh& mesh, int64_t el) {
+  const int d = mesh.dim;
+  const ElementType t = mesh.types[static_cast<size_t>(el)];
+  const int npe = nodes_per_element(t);
+  const int64_t* nodes = &mesh.conn[static_cast<size_t>(mesh.offsets[static_cast<size_t>(el)])];
+  std::vector<PhysicalGaussPoint> out;
+  double dNref[24];
+  for (const GaussPoint& g : gauss_rule(t)) {
+    PhysicalGaussPoint p;
+    shape_functions(t, g.xi, p.N, dNref);
+    Eigen::Matrix3d J = Eigen::Matrix3d::Identity();
+    for (int i = 0; i < d; ++i)
+      for (int j = 0; j < d; ++j) {
+        double s = 0;
+        for (int a = 0; a < npe; ++a) s += mesh.x(nodes[a], i) * dNref[a * d + j];
+        J(i, j) = s;
+      }
+    const double detJ = J.determinant();
+    require(detJ > 0, "mesh element ", el, " (", element_name(t), ") has a non-positive Jacobian ", detJ);
+    const Eigen::Matrix3d Jinv = J.inverse();
+    // Physical gradients dN_a/dx_j = sum_k dN_a/dxi_k (J^-1)_kj.
+    for (int a = 0; a < npe; ++a)
+      for (int j = 0; j < d; ++j) {
+        double s = 0;
+        for (int k = 0; k < d; ++k) s += dNref[a * d + k] * Jinv(k, j);
+        p.dN[a][j] = s;
+      }
+    for (int a = 0; a < npe; ++a)
+      for (int c = 0; c < d; ++c) p.x[c] += p.N[a] * mesh.x(nodes[a], c);
+    p.weight = g.weight * detJ;
+    out.push_back(p);
+  }
+  return out;
 }
 
 }  // namespace fem

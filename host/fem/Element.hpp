@@ -25,6 +25,20 @@ const std::vector<GaussPoint>& gauss_rule(ElementType t);
 ///        row-major) at local point xi.
 void shape_functions(ElementType t, const double* xi, double* N, double* dN);
 
+/// \brief A Gauss point of a mesh element in physical coordinates: weight w = w_g det J,
+///        shape function values N[a], physical gradients dN[a][j] = dN_a/dx_j (zero for
+///        j >= dim) and position x (3 coordinates, zero beyond dim).
+struct PhysicalGaussPoint {
+  double weight = 0;
+  double N[8] = {};
+  double dN[8][3] = {};
+  double x[3] = {0, 0, 0};
+};
+
+/// \brief The Gauss points (gauss_rule) of element `el` of `mesh`; throws naming the
+///        element if a Jacobian is not positive.
+std::vector<PhysicalGaussPoint> physical_gauss_points(const Mesh& mesh, int64_t el);
+
 /// \brief Facet Gauss rule for a boundary facet of `nodes` nodes (2: line on [-1,1],
 ///        3: triangle, 4: quadrilateral [-1,1]^2); exact for bilinear integrands.
 const std::vector<GaussPoint>& facet_gauss_rule(int nodes);

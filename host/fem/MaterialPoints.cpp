@@ -43,33 +43,10 @@ MaterialPoints build_material_points(const Mesh& mesh) {
   MaterialPoints mp;
   mp.dim = d;
   for (int64_t el = 0; el < mesh.element_count(); ++el) {
-    const ElementType t = mesh.types[static_cast<size_t>(el)];
-    const int npe = nodes_per_element(t);
+    const int npe = nodes_per_element(mesh.types[static_cast<size_t>(el)]);
     const int64_t* nodes = &mesh.conn[static_cast<size_t>(mesh.offsets[static_cast<size_t>(el)])];
-    double N[8], dN[24];
-    for (const GaussPoint& g : gauss_rule(t)) {
-      shape_functions(t, g.xi, N, dN);
-      Eigen::Matrix3d J = Eigen::Matrix3d::Identity();
-      for (int i = 0; i < d; ++i)
-        for (int j = 0; j < d; ++j) {
-          double s = 0;
-          for (int a = 0; a < npe; ++a) s += mesh.x(nodes[a], i) * dN[a * d + j];
-          J(i, j) = s;
-        }
-      const double detJ = J.determinant();
-      require(detJ > 0, "mesh element ", el, " (", element_name(t), ") has a non-positive Jacobian ", detJ);
-      const Eigen::Matrix3d Jinv = J.inverse();
-      // Physical gradients dN_a/dx_j = sum_k dN_a/dxi_k (J^-1)_kj.
-      double G[8][3] = {};
-      for (int a = 0; a < npe; ++a)
-        for (int j = 0; j < d; ++j) {
-          double s = 0;
-          for (int k = 0; k < d; ++k) s += dN[a * d + k] * Jinv(k, j);
-          G[a][j] = s;
-        }
-      double pos[3] = {0, 0, 0};
-      for (int a = 0; a < npe; ++a)
-        for (int c = 0; c < d; ++c) pos[c] += N[a] * mesh.x(nodes[a], c);
+    for (const PhysicalGaussPoint& p : physical_gauss_points(mesh, el)) {
+      const auto& G = p.dN;
       const int64_t n = static_cast<int64_t>(npe) * d;
       std::vector<double> b(static_cast<size_t>(6 * n), 0.0);
       auto at = [&](int row, int64_t col) -> double& { return b[static_cast<size_t>(row * n + col)]; };
@@ -87,8 +64,8 @@ MaterialPoints build_material_points(const Mesh& mesh) {
           at(4, cz) = r2 * G[a][0];
         }
       }
-      mp.weight.push_back(g.weight * detJ);
-      mp.position.insert(mp.position.end(), pos, pos + 3);
+      mp.weight.push_back(p.weight);
+      mp.position.insert(mp.position.end(), p.x, p.x + 3);
       mp.element.push_back(el);
       for (int a = 0; a < npe; ++a)
         for (int c = 0; c < d; ++c) mp.dofs.push_back(nodes[a] * d + c);

@@ -68,7 +68,9 @@ RegionSet sample_regions(const SampleRegionSpec& spec, const RegionBox& box,
     std::vector<Vec3d> pts(static_cast<size_t>(mp.count()));
     for (size_t e = 0; e < pts.size(); ++e)
       for (int d = 0; d < 3; ++d) pts[e][d] = box.lo[d] + mp.position[3 * e + d];
-    return regions_from_gauss_points(positions, pts, mp.weight);
+    RegionSet r = regions_from_gauss_points(positions, pts, mp.weight);
+    r.cells = tensor_grid_cells(pts, box);  // element octants: the kinematic boundary of each point
+    return r;
   }
   std::vector<RegionBox> boxes;
   const std::array<int, 3> n = spec.kind == "boxes" ? spec.cells : std::array<int, 3>{1, 1, 1};
@@ -86,9 +88,11 @@ RegionSet sample_regions(const SampleRegionSpec& spec, const RegionBox& box,
         boxes.push_back(b);
       }
   RegionSet r = regions_from_boxes(positions, boxes);
-  // Region volumes are the boxes' (without the closing margin).
-  for (size_t b = 0; b < boxes.size(); ++b)
+  // Region volumes and cells are the boxes' (without the closing margin).
+  for (size_t b = 0; b < boxes.size(); ++b) {
     r.volume[b] = (size[0] / n[0]) * (size[1] / n[1]) * (size[2] / n[2]);
+    for (int d = 0; d < 3; ++d) r.cells[b].hi[d] = std::min(r.cells[b].hi[d], box.hi[d]);
+  }
   return r;
 }
 

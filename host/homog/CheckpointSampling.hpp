@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "host/fem/StructuredMesh.hpp"
 #include "host/homog/Homogenizer.hpp"
 #include "host/homog/MaterialRows.hpp"
+#include "host/homog/NodeContacts.hpp"
 #include "host/io/MaterialDataSet.hpp"
 
 namespace grainlab {
@@ -49,39 +51,60 @@ struct SampleReport {
 
 /// \brief Homogenize every checkpoint (specimen 0, a wall box) over the regions of `spec`
 ///        and write a material data set to `output`: one trajectory "region_<r>" per region,
-///        one row per checkpoint in order. The strain of every row is the specimen's boundary
-///        strain (L - L_ref) / L_ref against the box of the first checkpoint (or of
-///        `reference` when given), on the box axes (Mandel, off-diagonals 0).
+///        one row per checkpoint in order. The reference state is the first checkpoint (or
+///        `reference` when given): its grain -> region map is kept for every checkpoint (a
+///        region is a material point that follows its grains; volumes and centroids follow
+///        the current box), and its grain positions and orientations are the reference of
+///        the kinematic strain and curvature columns (gam_*, kap_*, Eqs. 6.35-6.36). The
+///        strain columns eps_* are the specimen's boundary strain (L - L_ref) / L_ref
+///        against the reference box, on the box axes (Mandel, off-diagonals 0).
+///        With `contacts_prefix`, the per-node contact records of checkpoint k (in input
+///        order) go to `<contacts_prefix>_<k>.h5` (write_node_contacts), restricted to the
+///        pairs touching region `contacts_region` (of the reference map) when it is >= 0.
 template <class ExecSpace = Kokkos::DefaultExecutionSpace>
 SampleReport sample_checkpoints(const std::vector<std::string>& checkpoints, const SampleRegionSpec& spec,
-                                const std::string& output, const std::string& reference = "") {
+                                const std::string& output, const std::string& reference = "",
+                                const std::string& contacts_prefix = "", int contacts_region = -1) {
   require(!checkpoints.empty(), "grainlab sample: no checkpoint to sample");
-  const auto box_of = [](const std::string& path) {
-    const DemCheckpoint c = read_dem_checkpoint(path);
-    const DemEngine<ExecSpace> e(c.morphologies, c.state);
-    return specimen_wall_box(e, 0);
-  };
-  const RegionBox ref = box_of(reference.empty() ? checkpoints.front() : reference);
+  const std::string ref_path = reference.empty() ? checkpoints.front() : reference;
+  const DemCheckpoint rc = read_dem_checkpoint(ref_path);
+  const DemEngine<ExecSpace> ref_engine(rc.morphologies, rc.state);
+  const RegionBox ref = specimen_wall_box(ref_engine, 0);
+  RegionSet regions = sample_regions(spec, ref, ref_engine.grains_to_host().position);
+  Homogenizer<ExecSpace> homog(ref_engine, regions);
+  // Kinematic columns only when every region has a boundary (at least 4 non-coplanar
+  // grains at the reference); otherwise the rows keep the columns without them.
+  bool kinematics = true;
+  try {
+    homog.set_reference(ref_engine);
+  } catch (const Error& e) {
+    kinematics = false;
+    std::fprintf(stderr, "grainlab sample: no kinematic strain columns: reference checkpoint '%s': %s\n",
+                 ref_path.c_str(), e.what());
+  }
   dd::MaterialDataSet data;
-  data.columns = dem_material_columns();
-  data.provenance = {{"producer", "grainlab sample"},
-                     {"regions", spec.kind},
-                     {"reference", reference.empty() ? checkpoints.front() : reference}};
+  data.columns = dem_material_columns(kinematics);
+  data.provenance = {{"producer", "grainlab sample"}, {"regions", spec.kind}, {"reference", ref_path}};
   SampleReport rep;
   rep.output = output;
+  rep.regions = regions.size();
+  require(contacts_region < regions.size(), "grainlab sample: --contacts-region ", contacts_region,
+          " out of range (", regions.size(), " regions)");
+  for (int r = 0; r < regions.size(); ++r)
+    data.add_trajectory("region_" + std::to_string(r), {}, {{"region", std::to_string(r)}});
   for (const std::string& path : checkpoints) {
     const DemCheckpoint c = read_dem_checkpoint(path);
     const DemEngine<ExecSpace> engine(c.morphologies, c.state);
+    require(engine.n_grains() == ref_engine.n_grains(), "grainlab sample: '", path, "' has ",
+            engine.n_grains(), " grains, the reference '", ref_path, "' ", ref_engine.n_grains());
     const RegionBox box = specimen_wall_box(engine, 0);
-    const RegionSet regions = sample_regions(spec, box, engine.grains_to_host().position);
-    if (rep.states == 0) {
-      rep.regions = regions.size();
-      for (int r = 0; r < regions.size(); ++r)
-        data.add_trajectory("region_" + std::to_string(r), {}, {{"region", std::to_string(r)}});
-    }
-    require(regions.size() == rep.regions, "grainlab sample: '", path, "' gives ", regions.size(),
-            " regions, the first checkpoint ", rep.regions);
-    const std::vector<MicroState> states = homogenize(engine, regions);
+    const RegionSet now = sample_regions(spec, box, engine.grains_to_host().position);
+    for (int r = 0; r < rep.regions; ++r) homog.set_region_geometry(r, now.volume[r], now.centroid[r]);
+    const std::vector<MicroState> states = homog.compute(engine);
+    if (!contacts_prefix.empty())
+      write_node_contacts(contacts_prefix + "_" + std::to_string(rep.states) + ".h5",
+                          node_contacts(engine, &regions.grain_region, contacts_region), engine.steps(),
+                          engine.time());
     std::array<double, 6> eps{0, 0, 0, 0, 0, 0};
     for (int d = 0; d < 3; ++d)
       eps[d] = ((box.hi[d] - box.lo[d]) - (ref.hi[d] - ref.lo[d])) / (ref.hi[d] - ref.lo[d]);

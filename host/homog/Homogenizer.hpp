@@ -13,10 +13,12 @@
 #include "host/common/Error.hpp"
 #include "host/dem/DemEngine.hpp"
 #include "host/dem/DemSetup.hpp"
+#include "host/homog/BoundaryParticles.hpp"
 #include "host/homog/MicroState.hpp"
 #include "host/homog/Regions.hpp"
 #include "host/lab/WallBox.hpp"
 #include "kernels/Homogenization.hpp"
+#include "kernels/HomogenizationKinematics.hpp"
 
 namespace grainlab {
 
@@ -86,13 +88,82 @@ class Homogenizer {
     Kokkos::deep_copy(reference_, reference_h_);
     Homogenization<ExecSpace>::main_pass(in, reference_, nr, main_);
     if (options_.grain_stress) Homogenization<ExecSpace>::grain_stress(in, grain_stress_);
+    if (has_reference()) {
+      kin_in_.position = engine.grains().position;
+      kin_in_.orientation = engine.grains().orientation;
+      kin_in_.specimen = engine.grains().specimen;
+      kin_in_.cells = engine.cells();
+      HomogKinematics<ExecSpace>::sums(
+          kin_in_, nr, Homogenization<ExecSpace>::regions_per_launch(homog::kKinFields), kin_);
+    }
     std::vector<MicroState> out(nr);
-    for (int r = 0; r < nr; ++r)
+    for (int r = 0; r < nr; ++r) {
       out[r] = finish_micro_state(r, regions_.volume[r], regions_.centroid[r],
                                   pre_.data() + size_t(r) * homog::kPreFields,
                                   main_.data() + size_t(r) * homog::kMainFields);
+      if (has_reference())
+        finish_kinematics(out[r], reference_volume_[r], kin_.data() + size_t(r) * homog::kKinFields);
+    }
     return out;
   }
+
+  /// \brief Take the grain positions and orientations of `reference` (an engine with the
+  ///        same grains, e.g. this one now or one built from a checkpoint) as the reference
+  ///        state of the kinematic strain and curvature (Eqs. 6.35-6.36), which compute()
+  ///        then adds to every MicroState. Assigns the boundary particles and their area
+  ///        vectors on the host (boundary_area_vectors: needs the regions' cells) and
+  ///        keeps the current region volumes as the reference volumes V0.
+  void set_reference(const Engine& reference) {
+    const int n = reference.n_grains();
+    require(n == static_cast<int>(regions_.grain_region.size()),
+            "Homogenizer::set_reference: the engine has ", n, " grains, the region set ",
+            regions_.grain_region.size());
+    const DemHostGrains h = reference.grains_to_host();
+    const std::vector<Vec3d> area = boundary_area_vectors(regions_, h.position);
+    const std::vector<double> vol = grain_volumes(reference);
+    using In = HomogKinematicInputs<memory_space>;
+    kin_in_.ref_position = typename In::Vec3View("grainlab::Homogenizer::ref_position", n);
+    kin_in_.ref_fraction = typename In::Vec3View("grainlab::Homogenizer::ref_fraction", n);
+    kin_in_.ref_orientation = typename In::Vec4View("grainlab::Homogenizer::ref_orientation", n);
+    kin_in_.boundary_area = typename In::Vec3View("grainlab::Homogenizer::boundary_area", n);
+    kin_in_.grain_volume = Kokkos::View<double*, memory_space>("grainlab::Homogenizer::grain_volume", n);
+    auto xp = Kokkos::create_mirror_view(kin_in_.ref_position);
+    auto sp = Kokkos::create_mirror_view(kin_in_.ref_fraction);
+    auto qp = Kokkos::create_mirror_view(kin_in_.ref_orientation);
+    auto bp = Kokkos::create_mirror_view(kin_in_.boundary_area);
+    auto vp = Kokkos::create_mirror_view(kin_in_.grain_volume);
+    for (int g = 0; g < n; ++g) {
+      const PeriodicCell& c = reference.cell(h.specimen[g]);
+      const Vec3 x{h.position[g][0], h.position[g][1], h.position[g][2]};
+      const Vec3 f = c.periodic ? c.fractional(x) : Vec3{0.0, 0.0, 0.0};
+      const double fv[3] = {f.x, f.y, f.z};
+      for (int d = 0; d < 3; ++d) {
+        xp(g, d) = h.position[g][d];
+        sp(g, d) = fv[d];
+        bp(g, d) = area[g][d];
+      }
+      for (int d = 0; d < 4; ++d) qp(g, d) = h.orientation[g][d];
+      vp(g) = vol[g];
+    }
+    Kokkos::deep_copy(kin_in_.ref_position, xp);
+    Kokkos::deep_copy(kin_in_.ref_fraction, sp);
+    Kokkos::deep_copy(kin_in_.ref_orientation, qp);
+    Kokkos::deep_copy(kin_in_.boundary_area, bp);
+    Kokkos::deep_copy(kin_in_.grain_volume, vp);
+    kin_in_.region = region_;
+    kin_in_.n_grains = n;
+    boundary_area_ = area;
+    reference_volume_ = regions_.volume;
+    reference_set_ = true;
+  }
+
+  /// \brief Whether set_reference() was called (compute() then fills the kinematics).
+  bool has_reference() const { return reference_set_; }
+  /// \brief Per grain its boundary area vector b = n A [m^2] of the reference (zero for
+  ///        interior grains); empty before set_reference().
+  const std::vector<Vec3d>& boundary_areas() const { return boundary_area_; }
+  /// \brief Raw per-region kinematic sums of the last compute() (kKinFields per region).
+  const std::vector<double>& kinematic_sums() const { return kin_; }
 
   /// \brief Change the volume and centroid of region r (e.g. the current wall box of a
   ///        deforming specimen) without rebuilding the region map.
@@ -163,8 +234,12 @@ class Homogenizer {
   Kokkos::View<double**, Kokkos::LayoutRight, memory_space> reference_;
   typename Kokkos::View<double**, Kokkos::LayoutRight, memory_space>::HostMirror reference_h_;
   GrainStressView grain_stress_;
-  std::vector<double> pre_, main_;
+  std::vector<double> pre_, main_, kin_;
   int sweeps_ = 0;
+  HomogKinematicInputs<memory_space> kin_in_;
+  std::vector<Vec3d> boundary_area_;
+  std::vector<double> reference_volume_;
+  bool reference_set_ = false;
 };
 
 /// \brief One-shot homogenization (builds a Homogenizer; for repeated calls keep one).

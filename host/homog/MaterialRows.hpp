@@ -20,17 +20,21 @@ namespace grainlab {
 ///        fabric_fn_1..6, fabric_ft_1..6 (Mandel), Z, Z_m, p, q, mean_fn, force_scale,
 ///        sliding_fraction, mobilized_friction, strong_fraction, mu_11..mu_33 (couple
 ///        stress, boundary form Eq. 6.34) and mucg_11..mucg_33 (coarse-grained body form
-///        Eq. 2.37), row-major, unscaled.
-const std::vector<std::string>& dem_material_columns();
+///        Eq. 2.37), row-major, unscaled; with `kinematics` also gam_11..gam_33 (kinematic
+///        strain, Eq. 6.35), kap_11..kap_33 (curvature, Eq. 6.36) and tau_11..tau_33 (the
+///        full, non-symmetric Love-Weber stress), row-major: with mu_* the four tensors the
+///        micropolar solver reads (ddsolver/MicropolarData.hpp).
+const std::vector<std::string>& dem_material_columns(bool kinematics = false);
 
-/// \brief One row (dem_material_columns() order) from a homogenized state and the
+/// \brief One row (dem_material_columns(state.kinematics) order) from a homogenized state and the
 ///        caller's strain (Mandel, extension positive). Throws grainlab::Error naming the
 ///        region and the column when a value is not finite (e.g. a region without grains).
 std::vector<double> dem_material_row(const MicroState& state, const std::array<double, 6>& strain_mandel);
 
 /// \brief Append one row per state (strains[k] for states[k]) to trajectory `trajectory`
-///        of the data set at `path`, creating the file (columns dem_material_columns(),
-///        `provenance`) when it does not exist. Returns the trajectory's row count.
+///        of the data set at `path`, creating the file (columns
+///        dem_material_columns(states[0].kinematics), `provenance`) when it does not exist;
+///        all states must agree on `kinematics`. Returns the trajectory's row count.
 int64_t append_dem_material_rows(const std::string& path, const std::string& trajectory,
                                  const std::vector<MicroState>& states,
                                  const std::vector<std::array<double, 6>>& strains,

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "kernels/HomogContact.hpp"
+#include "kernels/HomogenizationKinematics.hpp"
 
 namespace grainlab {
 
@@ -102,6 +103,23 @@ MicroState finish_micro_state(int region, double volume, const Vec3d& centroid, 
   s.alpha_fn = scaled(deviator(chi_n), 7.5 * inv_f);
   s.alpha_ft = scaled(deviator(chi_t), 5.0 * inv_f);
   return s;
+}
+
+void finish_kinematics(MicroState& s, double reference_volume, const double* kin) {
+  s.kinematics = true;
+  const double iv = 1.0 / reference_volume;
+  s.kinematic_strain = tensor9_from(kin + homog::kKinDisplacement, iv);
+  s.curvature = tensor9_from(kin + homog::kKinRotationArea, iv);
+  const double vs = kin[homog::kKinVolume];
+  for (int k = 0; k < 3; ++k) s.mean_rotation[k] = ratio(kin[homog::kKinRotation + k], vs);
+  // + e_ijk theta_k: (1,2) += theta_3, (2,1) -= theta_3, (2,3) += theta_1, ...
+  const double* t = s.mean_rotation.data();
+  s.kinematic_strain[1] += t[2];
+  s.kinematic_strain[3] -= t[2];
+  s.kinematic_strain[5] += t[0];
+  s.kinematic_strain[7] -= t[0];
+  s.kinematic_strain[6] += t[1];
+  s.kinematic_strain[2] -= t[1];
 }
 
 }  // namespace grainlab

@@ -2,6 +2,8 @@
 /// \brief Region builders for homogenization.
 #include "host/homog/Regions.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "host/common/Error.hpp"
@@ -14,15 +16,21 @@ void RegionSet::validate(int n_grains, const std::string& where) const {
   require(centroid.size() == volume.size(), where, ": ", volume.size(), " region volumes but ",
           centroid.size(), " centroids");
   for (int r = 0; r < size(); ++r)
-    require(std::isfinite(volume[r]) && volume[r] > 0.0, where, ": region ", r,
-            " has volume ", volume[r], " (must be positive and finite)");
+    require(std::isfinite(volume[r]) && volume[r] > 0.0, where, ": region ", r, " has volume ", volume[r],
+            " (must be positive and finite)");
+  require(cells.empty() || cells.size() == volume.size(), where, ": ", cells.size(), " region cells for ",
+          volume.size(), " regions");
+  for (size_t r = 0; r < cells.size(); ++r)
+    require(cells[r].volume() > 0.0, where, ": region ", r,
+            " has an empty cell (hi must exceed lo on every axis)");
   for (int g = 0; g < n_grains; ++g)
-    require(grain_region[g] >= -1 && grain_region[g] < size(), where, ": grain ", g, " is assigned to region ",
-            grain_region[g], ", but there are ", size(), " regions (-1: none)");
+    require(grain_region[g] >= -1 && grain_region[g] < size(), where, ": grain ", g,
+            " is assigned to region ", grain_region[g], ", but there are ", size(), " regions (-1: none)");
 }
 
 RegionSet regions_whole_specimens(const std::vector<int>& grain_specimen, const std::vector<Vec3d>& positions,
-                                  const std::vector<double>& grain_volume, const std::vector<double>& volumes) {
+                                  const std::vector<double>& grain_volume,
+                                  const std::vector<double>& volumes) {
   RegionSet rs;
   rs.grain_region = grain_specimen;
   rs.volume = volumes;
@@ -52,6 +60,7 @@ RegionSet regions_from_boxes(const std::vector<Vec3d>& positions, const std::vec
     rs.volume.push_back(x.volume());
     rs.centroid.push_back({0.5 * (x.lo[0] + x.hi[0]), 0.5 * (x.lo[1] + x.hi[1]), 0.5 * (x.lo[2] + x.hi[2])});
   }
+  rs.cells = boxes;
   rs.grain_region.assign(positions.size(), -1);
   for (size_t g = 0; g < positions.size(); ++g)
     for (size_t b = 0; b < boxes.size(); ++b)
@@ -85,6 +94,34 @@ RegionSet regions_from_gauss_points(const std::vector<Vec3d>& positions, const s
   }
   rs.validate(static_cast<int>(positions.size()), "regions_from_gauss_points");
   return rs;
+}
+
+std::vector<RegionBox> tensor_grid_cells(const std::vector<Vec3d>& points, const RegionBox& domain) {
+  require(domain.volume() > 0.0, "tensor_grid_cells: the domain box is empty");
+  std::array<std::vector<double>, 3> axis;
+  for (int d = 0; d < 3; ++d) {
+    const double tol = 1e-9 * (domain.hi[d] - domain.lo[d]);
+    for (const Vec3d& p : points) axis[d].push_back(p[d]);
+    std::sort(axis[d].begin(), axis[d].end());
+    axis[d].erase(std::unique(axis[d].begin(), axis[d].end(),
+                              [tol](double a, double b) { return std::fabs(a - b) <= tol; }),
+                  axis[d].end());
+  }
+  require(points.size() == axis[0].size() * axis[1].size() * axis[2].size(),
+          "tensor_grid_cells: ", points.size(), " points are not a tensor grid (", axis[0].size(), " x ",
+          axis[1].size(), " x ", axis[2].size(), " distinct coordinates)");
+  std::vector<RegionBox> cells(points.size());
+  for (size_t q = 0; q < points.size(); ++q)
+    for (int d = 0; d < 3; ++d) {
+      const std::vector<double>& a = axis[d];
+      require(points[q][d] > domain.lo[d] && points[q][d] < domain.hi[d], "tensor_grid_cells: point ", q,
+              " lies outside the domain box on axis ", d);
+      size_t k = 0;
+      while (k + 1 < a.size() && std::fabs(a[k] - points[q][d]) > std::fabs(a[k + 1] - points[q][d])) ++k;
+      cells[q].lo[d] = k == 0 ? domain.lo[d] : 0.5 * (a[k - 1] + a[k]);
+      cells[q].hi[d] = k + 1 == a.size() ? domain.hi[d] : 0.5 * (a[k] + a[k + 1]);
+    }
+  return cells;
 }
 
 }  // namespace grainlab

@@ -160,6 +160,27 @@ std::vector<T> Location::read(const std::string& name, std::vector<hsize_t>* dim
   return out;
 }
 
+void Location::read_rows(const std::string& name, hsize_t first, hsize_t count,
+                         std::vector<double>& out) const {
+  const std::vector<hsize_t> dims = shape(name);
+  require(dims.size() == 2, "dataset ", where(name), " has rank ", dims.size(),
+          ", expected 2 (rows x columns)");
+  require(first + count <= dims[0], "internal: rows ", first, "..", first + count, " of dataset ",
+          where(name), " with ", dims[0], " rows");
+  out.resize(static_cast<size_t>(count * dims[1]));
+  if (count == 0 || dims[1] == 0) return;
+  Handle ds = checked(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), "cannot open dataset " + where(name));
+  Handle file_space = checked(H5Dget_space(ds.id()), "cannot get the dataspace of " + where(name));
+  const hsize_t start[2] = {first, 0}, block[2] = {count, dims[1]};
+  if (H5Sselect_hyperslab(file_space.id(), H5S_SELECT_SET, start, nullptr, block, nullptr) < 0)
+    throw Error("cannot select rows of " + where(name));
+  Handle mem_space =
+      checked(H5Screate_simple(2, block, nullptr), "cannot create dataspace for " + where(name));
+  if (H5Dread(ds.id(), H5T_NATIVE_DOUBLE, mem_space.id(), file_space.id(), H5P_DEFAULT, out.data()) < 0)
+    throw Error("cannot read rows " + std::to_string(first) + ".." + std::to_string(first + count) +
+                " of dataset " + where(name) + " (file truncated or corrupt?)");
+}
+
 #define GRAINLAB_H5_INSTANTIATE(T)                                                                         \
   template void Location::write<T>(const std::string&, const std::vector<T>&, std::vector<hsize_t>) const; \
   template std::vector<T> Location::read<T>(const std::string&, std::vector<hsize_t>*) const;

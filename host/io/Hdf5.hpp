@@ -60,6 +60,9 @@ class Location {
   /// \brief Read a whole dataset; its shape goes to *dims when given.
   template <class T>
   std::vector<T> read(const std::string& name, std::vector<hsize_t>* dims = nullptr) const;
+  /// \brief Read rows [first, first + count) of a 2-D dataset of doubles (all columns,
+  ///        row-major) into `out` (resized); for streaming large datasets block by block.
+  void read_rows(const std::string& name, hsize_t first, hsize_t count, std::vector<double>& out) const;
   /// \brief Shape of a dataset.
   std::vector<hsize_t> shape(const std::string& name) const;
 

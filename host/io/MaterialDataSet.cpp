@@ -161,35 +161,81 @@ void write_material_dataset(const std::string& path, const MaterialDataSet& ds) 
   out.commit();
 }
 
-MaterialDataSet read_material_dataset(const std::string& path) {
+namespace {
+
+// The trajectory groups of an open file in data-set order (their `index` attribute).
+std::vector<std::string> ordered_trajectory_groups(const h5::Location& trajs) {
+  std::vector<std::pair<int64_t, std::string>> ordered;
+  for (const std::string& name : trajs.children()) {
+    h5::Location g = trajs.open_group(name);
+    const int64_t order =
+        g.has_attr(kOrderAttr) ? g.read_attr_int(kOrderAttr) : static_cast<int64_t>(ordered.size());
+    ordered.emplace_back(order, name);
+  }
+  std::stable_sort(ordered.begin(), ordered.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::string> names;
+  for (auto& o : ordered) names.push_back(o.second);
+  return names;
+}
+
+}  // namespace
+
+int64_t MaterialDataSetHeader::total_rows() const {
+  int64_t n = 0;
+  for (int64_t r : rows) n += r;
+  return n;
+}
+
+MaterialDataSetHeader read_material_dataset_header(const std::string& path) {
   const std::string where = "material data set '" + path + "'";
   h5::Location root = h5::open_file(path);
   h5::check_schema(root, kMaterialDatasetFormat, kMaterialDatasetSchemaVersion);
-  MaterialDataSet ds;
+  MaterialDataSetHeader h;
+  MaterialDataSet& ds = h.layout;
   require(root.has_attr("columns"), where, ": missing root attribute 'columns'");
   ds.columns = split(root.read_attr_string("columns"));
   if (root.has("provenance")) ds.provenance = read_attributes(root.open_group("provenance"), {});
   require(root.has("trajectories"), where, ": missing group /trajectories");
   h5::Location trajs = root.open_group("trajectories");
-  std::vector<std::pair<int64_t, Trajectory>> ordered;
-  for (const std::string& name : trajs.children()) {
+  for (const std::string& name : ordered_trajectory_groups(trajs)) {
     h5::Location g = trajs.open_group(name);
     const std::vector<hsize_t> shape = g.shape("states");
     require(shape.size() == 2 && shape[1] == ds.columns.size(), where, ": trajectory '", name,
             "' has states of shape ",
             shape.size() == 2 ? cat(shape[0], " x ", shape[1]) : cat("rank ", shape.size()),
             ", expected rows x ", ds.columns.size(), " (columns: ", join(ds.columns), ")");
-    Trajectory t;
-    t.name = name;
-    t.attributes = read_attributes(g, {kOrderAttr});
-    t.values = g.read<double>("states");
-    const int64_t order =
-        g.has_attr(kOrderAttr) ? g.read_attr_int(kOrderAttr) : static_cast<int64_t>(ordered.size());
-    ordered.emplace_back(order, std::move(t));
+    ds.add_trajectory(name, {}, read_attributes(g, {kOrderAttr}));
+    h.rows.push_back(static_cast<int64_t>(shape[0]));
   }
-  std::stable_sort(ordered.begin(), ordered.end(),
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
-  for (auto& o : ordered) ds.trajectories.push_back(std::move(o.second));
+  ds.validate(where);  // column names (no values yet)
+  return h;
+}
+
+void stream_material_rows(const std::string& path, const MaterialDataSetHeader& header, int64_t block_rows,
+                          const MaterialRowBlock& sink) {
+  const std::string where = "material data set '" + path + "'";
+  require(block_rows > 0, "stream_material_rows: block_rows must be positive (got ", block_rows, ")");
+  h5::Location trajs = h5::open_file(path).open_group("trajectories");
+  std::vector<double> block;
+  for (size_t t = 0; t < header.layout.trajectories.size(); ++t) {
+    const std::string& name = header.layout.trajectories[t].name;
+    h5::Location g = trajs.open_group(name);
+    for (int64_t first = 0; first < header.rows[t]; first += block_rows) {
+      const int64_t count = std::min(block_rows, header.rows[t] - first);
+      g.read_rows("states", static_cast<hsize_t>(first), static_cast<hsize_t>(count), block);
+      check_rows(header.layout.columns, where, name, block, first);
+      sink(t, first, count, block);
+    }
+  }
+}
+
+MaterialDataSet read_material_dataset(const std::string& path) {
+  const std::string where = "material data set '" + path + "'";
+  MaterialDataSetHeader h = read_material_dataset_header(path);
+  MaterialDataSet ds = std::move(h.layout);
+  h5::Location trajs = h5::open_file(path).open_group("trajectories");
+  for (Trajectory& t : ds.trajectories) t.values = trajs.open_group(t.name).read<double>("states");
   ds.validate(where);
   return ds;
 }

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -63,6 +64,31 @@ void write_material_dataset(const std::string& path, const MaterialDataSet& ds);
 
 /// \brief Read and validate a data set file (schema, shapes, names, NaN/inf).
 MaterialDataSet read_material_dataset(const std::string& path);
+
+/// \brief What a data set file holds without its values: `layout` has the columns, the
+///        provenance and every trajectory's name and attributes (values left empty);
+///        `rows[t]` is the row count of trajectory t. Schema and shapes are validated.
+struct MaterialDataSetHeader {
+  MaterialDataSet layout;
+  std::vector<int64_t> rows;
+  /// \brief Total rows over all trajectories.
+  int64_t total_rows() const;
+};
+
+/// \brief Read the header of a data set file (schema, columns, trajectories, shapes).
+MaterialDataSetHeader read_material_dataset_header(const std::string& path);
+
+/// \brief Receives one block of rows of trajectory `trajectory`: rows [first_row,
+///        first_row + count), all columns, row-major.
+using MaterialRowBlock = std::function<void(size_t trajectory, int64_t first_row, int64_t count,
+                                            const std::vector<double>& values)>;
+
+/// \brief Stream every trajectory's rows from the file in blocks of at most `block_rows`
+///        rows (trajectory order), each validated (finite values; messages name the file,
+///        trajectory, row and column) before `sink` sees it. Memory: one block, so a data
+///        set larger than the machine's memory can be reduced to the columns a solver needs.
+void stream_material_rows(const std::string& path, const MaterialDataSetHeader& header, int64_t block_rows,
+                          const MaterialRowBlock& sink);
 
 /// \brief Append rows to trajectory `name` of an existing file, creating the trajectory
 ///        (with `attributes`) when absent. The file is modified in place (see the format

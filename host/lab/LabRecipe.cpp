@@ -52,8 +52,8 @@ Stage parse_stage(const TomlTable& t, const std::string& type) {
     return s;
   }
   if (type == "pluviate") {
-    t.allow({"type", "name", "grains", "width", "drop_height", "rate", "gravity", "friction", "settle_damping",
-             "equilibrium"});
+    t.allow({"type", "name", "grains", "width", "drop_height", "rate", "gravity", "friction",
+             "settle_damping", "equilibrium"});
     PluviateStage s;
     s.grains = static_cast<int>(t.integer("grains"));
     s.width = t.number_or("width", s.width);
@@ -66,12 +66,22 @@ Stage parse_stage(const TomlTable& t, const std::string& type) {
     return s;
   }
   if (type == "consolidate") {
-    t.allow({"type", "name", "pressure", "friction", "inertial_number", "equilibrium"});
+    t.allow({"type", "name", "pressure", "friction", "inertial_number", "equilibrium", "target_void_ratio",
+             "void_ratio_tolerance", "friction_range", "max_trials"});
     ConsolidateStage s;
     s.pressure = t.number("pressure");
     s.friction = t.number_or("friction", s.friction);
     s.inertial_number = t.number_or("inertial_number", s.inertial_number);
     s.equilibrium = equilibrium(t);
+    s.target_void_ratio = t.number_or("target_void_ratio", s.target_void_ratio);
+    s.void_ratio_tolerance = t.number_or("void_ratio_tolerance", s.void_ratio_tolerance);
+    if (t.has("friction_range")) {
+      const std::vector<double> v = t.numbers("friction_range");
+      require(v.size() == 2, t.key("friction_range"), " must have 2 entries (lowest, highest friction), got ",
+              v.size());
+      s.friction_range = {v[0], v[1]};
+    }
+    s.max_trials = static_cast<int>(t.integer_or("max_trials", s.max_trials));
     return s;
   }
   if (type == "triaxial") {
@@ -96,6 +106,17 @@ Stage parse_stage(const TomlTable& t, const std::string& type) {
     s.equilibrium = equilibrium(t);
     return s;
   }
+  if (type == "simple_shear") {
+    t.allow(
+        {"type", "name", "shear_strain", "normal_pressure", "reverse", "inertial_number", "sample_every"});
+    SimpleShearStage s;
+    s.shear_strain = t.number_or("shear_strain", s.shear_strain);
+    s.normal_pressure = t.number_or("normal_pressure", s.normal_pressure);
+    s.reverse = t.boolean_or("reverse", s.reverse);
+    s.inertial_number = t.number_or("inertial_number", s.inertial_number);
+    s.sample_every = t.integer_or("sample_every", s.sample_every);
+    return s;
+  }
   if (type == "hold") {
     t.allow({"type", "name", "time", "stress_control", "pressure"});
     HoldStage s;
@@ -105,7 +126,7 @@ Stage parse_stage(const TomlTable& t, const std::string& type) {
     return s;
   }
   throw Error(cat(t.key("type"), ": unknown stage type '", type,
-                  "' (known: insert, pluviate, consolidate, triaxial, probe, hold)"));
+                  "' (known: insert, pluviate, consolidate, triaxial, probe, hold, simple_shear)"));
 }
 
 /// Morphology keys shared with `grainlab grains generate` (snake_case here).
@@ -190,6 +211,35 @@ void parse_output(const TomlTable& t, OutputRecipe& o) {
   require(o.snapshot_every >= 0, t.key("snapshot_every"), " must be >= 0 [steps], got ", o.snapshot_every);
 }
 
+/// Stages and keys that only one boundary supports: refused naming the key.
+void check_boundary(const TomlTable& t, const Stage& stage, bool periodic) {
+  const char* run = periodic ? "\"periodic\"" : "\"walls\"";
+  const auto refuse = [&](const std::string& key, const std::string& why) {
+    throw Error(cat(t.key(key), ": ", why, " ([run] boundary = ", run, ")"));
+  };
+  if (!periodic) {
+    if (std::holds_alternative<SimpleShearStage>(stage))
+      refuse("type", "stage type 'simple_shear' needs a periodic cell: set [run] boundary = \"periodic\"");
+    return;
+  }
+  if (std::holds_alternative<PluviateStage>(stage) || std::holds_alternative<ProbeStage>(stage) ||
+      std::holds_alternative<HoldStage>(stage))
+    refuse("type",
+           cat("stage type '", t.string("type"),
+               "' needs the wall box: periodic runs have insert, consolidate, triaxial, simple_shear"));
+  if (const auto* ins = std::get_if<InsertStage>(&stage))
+    if (t.has("box") && (ins->box[0] > 0 || ins->box[1] > 0 || ins->box[2] > 0))
+      refuse("box", "a periodic cell is a cube sized by solid_fraction; 'box' is for wall-bounded runs");
+  if (const auto* con = std::get_if<ConsolidateStage>(&stage))
+    if (con->target_void_ratio > 0)
+      refuse("target_void_ratio", "the void ratio search is implemented for wall-bounded runs only");
+  if (const auto* tri = std::get_if<TriaxialStage>(&stage)) {
+    if (tri->constant_volume)
+      refuse("constant_volume", "constant-volume compression is for wall-bounded runs");
+    if (tri->unload_to >= 0) refuse("unload_to", "unloading after compression is for wall-bounded runs");
+  }
+}
+
 bool valid_name(const std::string& s) {
   if (s.empty() || s.size() > 64) return false;
   for (char c : s)
@@ -248,7 +298,7 @@ LabRecipe parse_lab_recipe(const std::string& path) {
             " is not supported; this grainlab reads version ", kLabRecipeVersion, " only");
     if (top.has("run")) {
       const TomlTable run = top.table("run");
-      run.allow({"name", "seed", "start"});
+      run.allow({"name", "seed", "start", "boundary"});
       r.name = run.string_or("name", r.name);
       require(valid_name(r.name), run.key("name"), " must be 1-64 letters, digits, '_', '-', '.', got '",
               r.name, "'");
@@ -256,6 +306,10 @@ LabRecipe parse_lab_recipe(const std::string& path) {
       require(seed >= 0, run.key("seed"), " must be >= 0, got ", seed);
       r.seed = static_cast<uint64_t>(seed);
       if (run.has("start")) r.start = resolve(r.directory, run.string("start"));
+      const std::string boundary = run.string_or("boundary", "walls");
+      require(boundary == "walls" || boundary == "periodic", run.key("boundary"),
+              " must be \"walls\" or \"periodic\", got '", boundary, "'");
+      r.periodic = boundary == "periodic";
     }
     r.morphology_given = top.has("morphology");
     if (r.morphology_given) parse_morphology(top.table("morphology"), r.directory, r.morphology);
@@ -274,6 +328,7 @@ LabRecipe parse_lab_recipe(const std::string& path) {
               s.name, "'");
       require(names.insert(s.name).second, t.key("name"), ": stage name '", s.name, "' is used twice");
       validate_stage(s.stage, s.name);
+      check_boundary(t, s.stage, r.periodic);
       const bool prep = is_preparation(s.stage);
       if (index == 1)
         require(
@@ -290,8 +345,11 @@ LabRecipe parse_lab_recipe(const std::string& path) {
     // [output] sample_every is the default sample interval of the strain-driven stages;
     // stages that run to equilibrium sample at every equilibrium check (check_every).
     for (StageRecipe& st : r.stages)
-      if (auto* t = std::get_if<TriaxialStage>(&st.stage))
+      if (auto* t = std::get_if<TriaxialStage>(&st.stage)) {
         if (t->sample_every == 0) t->sample_every = r.output.sample_every;
+      } else if (auto* h = std::get_if<SimpleShearStage>(&st.stage)) {
+        if (h->sample_every == 0) h->sample_every = r.output.sample_every;
+      }
     require(r.morphology_given || !r.start.empty(),
             "[morphology] missing (only a recipe that starts from a checkpoint may omit it: it then uses the "
             "checkpoint's morphologies)");

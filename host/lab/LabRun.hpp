@@ -21,8 +21,10 @@
 #include "host/io/MaterialDataSet.hpp"
 #include "host/lab/LabPlots.hpp"
 #include "host/lab/LabRecipe.hpp"
+#include "host/lab/LabRunOutputs.hpp"
 #include "host/lab/LabRunRecord.hpp"
 #include "host/lab/LabSession.hpp"
+#include "host/lab/PeriodicRun.hpp"
 #include "host/lab/TimeSeries.hpp"
 #include "host/lab/TriaxialSummary.hpp"
 
@@ -49,14 +51,11 @@ Vec3d box_centre(const Session& s) {
 
 template <class ExecSpace = Kokkos::DefaultExecutionSpace>
 LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& options) {
+  if (recipe.periodic) return run_periodic_recipe<ExecSpace>(recipe, options.directory, options.progress);
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   const std::string dir = options.directory;
-  ensure_directory(dir);
-  ensure_directory(dir + "/checkpoints");
-  ensure_directory(dir + "/snapshots");
-  LabRunRecord rec = start_run_record(recipe, dir);
-  write_run_start(recipe, dir);
+  LabRunRecord rec = begin_lab_run(recipe, dir);
 
   DemCheckpoint start;
   const std::vector<LevelSetGrain> morph =
@@ -79,21 +78,14 @@ LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& option
 
   TimeSeries series(lab_timeseries_columns());
   dd::MaterialDataSet data;
-  data.columns = dem_material_columns();
+  data.columns = dem_material_columns(true);
   data.provenance = {{"producer", "grainlab run"},
                      {"recipe", recipe.path},
                      {"run", recipe.name},
                      {"seed", std::to_string(recipe.seed)}};
   Vec3d reference{0, 0, 0};  // box at the start of the first loading stage (material-data strain)
   bool have_reference = false;
-  std::vector<std::pair<double, std::string>> snapshots;
-  int64_t next_snapshot =
-      recipe.output.snapshot_every > 0 ? engine.steps() + recipe.output.snapshot_every : -1;
-  const auto snapshot = [&](const std::string& base) {
-    write_dem_snapshot(dir + "/snapshots/" + base, dem_snapshot_data(engine), morph);
-    snapshots.emplace_back(engine.time(), dir + "/snapshots/" + base + ".xdmf");
-    write_dem_series_index(dir + "/snapshots/series.xdmf", snapshots);
-  };
+  LabRunOutputs<DemEngine<ExecSpace>> out(recipe, dir, engine, morph, rec, series, data);
 
   for (size_t k = first; k < recipe.stages.size(); ++k) {
     const StageRecipe& st = recipe.stages[k];
@@ -103,9 +95,14 @@ LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& option
       have_reference = true;
     }
     const BoxState b0 = session->measure();
-    Homogenizer<ExecSpace> homog(engine, regions_whole_specimens(engine, {b0.volume}));
+    RegionSet whole = regions_whole_specimens(engine, {b0.volume});
+    whole.cells = {specimen_wall_box(engine, 0)};
+    Homogenizer<ExecSpace> homog(engine, whole);
     dd::Trajectory* traj = nullptr;
-    if (!prep && recipe.output.material_data) traj = &data.add_trajectory(st.name, {}, {{"stage", st.type}});
+    if (!prep && recipe.output.material_data) {
+      traj = &data.add_trajectory(st.name, {}, {{"stage", st.type}});
+      homog.set_reference(engine);  // kinematic strain and curvature (gam_*, kap_*) since the stage start
+    }
     int64_t last_step = -1;
     StageEnergyBalance balance;
     balance.start(engine.energies()[0]);
@@ -123,32 +120,17 @@ LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& option
         const std::vector<double> row = dem_material_row(m, {eps[0], eps[1], eps[2], 0.0, 0.0, 0.0});
         traj->values.insert(traj->values.end(), row.begin(), row.end());
       }
-      if (next_snapshot > 0 && s.step >= next_snapshot) {
-        snapshot(st.name + "_step" + std::to_string(s.step));
-        while (next_snapshot <= s.step) next_snapshot += recipe.output.snapshot_every;
-      }
+      out.interval_snapshot(st.name, s.step);
     };
     StageReport report;
     try {
       report = session->run(st.stage, st.name, observer, options.progress);
     } catch (const DemFailure& f) {
-      write_dem_snapshot(dir + "/snapshots/failure_" + st.name, dem_snapshot_data(engine), morph);
-      series.write_csv(dir + "/timeseries.csv");
-      series.write_hdf5(dir + "/timeseries.h5");
-      finish_run_record(rec, dir, "failed in stage '" + st.name + "': " + f.what(),
-                        std::chrono::duration<double>(Clock::now() - t0).count());
+      out.failure(st.name, f.what(), std::chrono::duration<double>(Clock::now() - t0).count());
       throw;
     }
-    const std::string ckpt = dir + "/checkpoints/" + std::to_string(k + 1) + "_" + st.name + ".h5";
     engine.check_failure();
-    write_dem_checkpoint(ckpt, session->save_state(), morph);
-    if (recipe.output.stage_snapshots) snapshot(st.name + "_end");
-    series.write_csv(dir + "/timeseries.csv");
-    series.write_hdf5(dir + "/timeseries.h5");
-    if (recipe.output.material_data && data.total_rows() > 0)
-      dd::write_material_dataset(dir + "/material_data.h5", data);
-    add_stage_record(rec, st, report, ckpt, balance.work_lw, balance.residual(engine.energies()[0]));
-    write_run_record(rec, dir);
+    out.stage_end(k, st, report, session->save_state(), balance);
   }
   finish_lab_outputs(rec, recipe, series, dir);
   finish_run_record(rec, dir, "completed", std::chrono::duration<double>(Clock::now() - t0).count());

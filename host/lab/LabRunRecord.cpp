@@ -59,6 +59,15 @@ void write_run_start(const LabRecipe& recipe, const std::string& directory) {
   write_text_file_atomic(directory + "/recipe.toml", recipe.text);
 }
 
+LabRunRecord begin_lab_run(const LabRecipe& recipe, const std::string& directory) {
+  ensure_directory(directory);
+  ensure_directory(directory + "/checkpoints");
+  ensure_directory(directory + "/snapshots");
+  LabRunRecord r = start_run_record(recipe, directory);
+  write_run_start(recipe, directory);
+  return r;
+}
+
 void add_stage_record(LabRunRecord& rec, const StageRecipe& stage, const StageReport& report,
                       const std::string& checkpoint, double work_lw, double thermo_residual) {
   rec.stages.push_back({stage.name, stage.type, checkpoint, report, work_lw, thermo_residual});

@@ -54,6 +54,9 @@ struct LabRunRecord {
 LabRunRecord start_run_record(const LabRecipe& recipe, const std::string& directory);
 /// \brief Copy the recipe text to <dir>/recipe.toml.
 void write_run_start(const LabRecipe& recipe, const std::string& directory);
+/// \brief Start a run folder: <dir>, <dir>/checkpoints and <dir>/snapshots created, the
+///        recipe copied (write_run_start); returns start_run_record().
+LabRunRecord begin_lab_run(const LabRecipe& recipe, const std::string& directory);
 /// \brief Append a completed stage.
 void add_stage_record(LabRunRecord& rec, const StageRecipe& stage, const StageReport& report,
                       const std::string& checkpoint, double work_lw, double thermo_residual);
@@ -81,7 +84,8 @@ struct StageEnergyBalance {
   void start(const DemEnergyReport& e);
   /// \brief Add one sample: box lengths [m] and the symmetric Love-Weber stress [Pa].
   void add(const Vec3d& box, const Sym6& stress);
-  /// \brief (work_lw - (dE_elastic + dD_friction + dD_damping + dE_kinetic - W_gravity)) / max(|work_lw|, |dD|).
+  /// \brief (work_lw - (dE_elastic + dD_friction + dD_damping + dE_kinetic - W_gravity)) / max(|work_lw|,
+  /// |dD|).
   double residual(const DemEnergyReport& e) const;
 };
 

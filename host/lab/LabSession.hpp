@@ -18,22 +18,16 @@
 #include "host/common/Error.hpp"
 #include "host/common/Progress.hpp"
 #include "host/dem/DemEngine.hpp"
+#include "host/lab/Equilibrium.hpp"
 #include "host/lab/LabStages.hpp"
 #include "host/lab/LabValidate.hpp"
 #include "host/lab/Preparation.hpp"
 #include "host/lab/Servo.hpp"
+#include "host/lab/VoidRatioSearch.hpp"
 #include "host/lab/WallBox.hpp"
 
 namespace grainlab {
 namespace lab {
-
-/// \brief Equilibrium measures at one check.
-struct EquilibriumState {
-  double unbalanced_force_ratio = 0;  ///< mean |net force on a free grain| / mean |grain-pair contact force|
-  double kinetic_energy_ratio = 0;    ///< kinetic / elastic energy
-  double stress_error = 0;            ///< max relative error of the stress-controlled axes (0: none)
-  bool met = false;
-};
 
 /// \brief Stage runner on ExecSpace (see file comment).
 template <class ExecSpace = Kokkos::DefaultExecutionSpace>
@@ -78,6 +72,10 @@ class LabSession {
   StageReport run(const Stage& stage, const std::string& name, const Observer& observer = Observer(),
                   bool progress = true) {
     validate_stage(stage, name);
+    require(
+        !std::holds_alternative<SimpleShearStage>(stage), "lab stage '", name,
+        "' (simple_shear): a periodic-cell stage; this specimen is in a wall box (recipes: [run] boundary = "
+        "\"periodic\")");
     const bool prep =
         std::holds_alternative<InsertStage>(stage) || std::holds_alternative<PluviateStage>(stage);
     if (prep)
@@ -138,29 +136,7 @@ class LabSession {
   /// \brief Equilibrium measures now; `control`: stress targets to compare against (or null).
   EquilibriumState equilibrium(const std::array<AxisControl, 3>* control,
                                const EquilibriumCriteria& c) const {
-    EquilibriumState e;
-    const DemHostGrains g = engine_->grains_to_host();
-    const Vec3d grav = engine_->setup().specimens[0].gravity;
-    double net = 0.0;
-    int free = 0;
-    for (size_t k = 0; k < g.position.size(); ++k) {
-      if (g.flags[k] & kGrainFixed) continue;
-      double f2 = 0.0;
-      for (int d = 0; d < 3; ++d) {
-        const double f = g.force[k][d] + mass_[k] * grav[d];
-        f2 += f * f;
-      }
-      net += std::sqrt(f2);
-      ++free;
-    }
-    const DemHostContacts ct = engine_->contacts_to_host();
-    double fc = 0.0;
-    for (const Vec3d& f : ct.force) fc += std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
-    const double inf = std::numeric_limits<double>::infinity();
-    e.unbalanced_force_ratio =
-        (ct.force.empty() || fc == 0.0) ? inf : (net / std::max(free, 1)) / (fc / ct.force.size());
-    const DemEnergyReport en = engine_->energies()[0];
-    e.kinetic_energy_ratio = en.elastic > 0 ? en.kinetic() / en.elastic : inf;
+    EquilibriumState e = equilibrium_ratios(*engine_, mass_);
     if (control) {
       const BoxState b = measure();
       for (int a = 0; a < 3; ++a)
@@ -168,8 +144,7 @@ class LabSession {
           e.stress_error = std::max(
               e.stress_error, std::fabs(-b.wall_stress[a] - (*control)[a].target) / (*control)[a].target);
     }
-    e.met = e.unbalanced_force_ratio < c.unbalanced_force_ratio &&
-            e.kinetic_energy_ratio < c.kinetic_energy_ratio && e.stress_error < c.stress_tolerance;
+    e.met = equilibrium_met(e, c);
     return e;
   }
 
@@ -340,17 +315,6 @@ class LabSession {
     return last.met;
   }
 
-  static std::string eq_summary(const EquilibriumState& e, const EquilibriumCriteria& c) {
-    char b[300];
-    std::snprintf(
-        b, sizeof b,
-        "equilibrium %s: unbalanced force ratio %.3g (bound %.3g), kinetic energy ratio %.3g (bound %.3g), "
-        "stress error %.3g (tolerance %.3g)",
-        e.met ? "met" : "NOT met", e.unbalanced_force_ratio, c.unbalanced_force_ratio, e.kinetic_energy_ratio,
-        c.kinetic_energy_ratio, e.stress_error, c.stress_tolerance);
-    return b;
-  }
-
   StageReport run_insert(const InsertStage& s) {
     StageReport r;
     const BoxState b = measure();
@@ -414,11 +378,12 @@ class LabSession {
     const BoxState b = measure();
     r.summary = cat("pluviated ", setup.grains.size(), " grains (entry speed ", v0, " m/s, damping ", gamma,
                     " 1/s after ", t_land, " s), deposit height ", top, " m, void ratio ",
-                    void_ratio(b.volume, grain_volume_), "; ", eq_summary(e, s.equilibrium));
+                    void_ratio(b.volume, grain_volume_), "; ", equilibrium_summary(e, s.equilibrium));
     return r;
   }
 
   StageReport run_consolidate(const ConsolidateStage& s) {
+    if (s.target_void_ratio > 0) return run_consolidate_to_void_ratio(s);
     StageReport r;
     gravity_off();
     stage_friction(s.friction);
@@ -430,7 +395,73 @@ class LabSession {
     restore_friction();
     const LabSample smp = sample();
     r.summary = cat("consolidated to p = ", smp.p, " Pa (target ", s.pressure, " Pa), void ratio ",
-                    smp.void_ratio, "; ", eq_summary(e, s.equilibrium));
+                    smp.void_ratio, "; ", equilibrium_summary(e, s.equilibrium));
+    return r;
+  }
+
+  /// \brief Back to a saved state of this specimen; the engine object stays the same (its
+  ///        users keep their references).
+  void reset_to(const DemEngineState& state) {
+    *engine_ = Engine(morph_, state);
+    integral_ = {0, 0, 0};
+  }
+
+  /// \brief Consolidation at inter-particle friction `friction`, then the material's
+  ///        friction restored and held to equilibrium again (a lower friction can let the
+  ///        structure collapse). Returns whether both holds met the criteria.
+  bool consolidate_with_friction(const ConsolidateStage& s, double friction, EquilibriumState& e) {
+    gravity_off();
+    stage_friction(friction);
+    const std::array<AxisControl, 3> c{AxisControl{AxisMode::Stress, s.pressure},
+                                       AxisControl{AxisMode::Stress, s.pressure},
+                                       AxisControl{AxisMode::Stress, s.pressure}};
+    const ServoSettings st = settings(s.inertial_number, s.pressure);
+    const bool met = hold_to_equilibrium(c, st, s.equilibrium, e);
+    restore_friction();
+    return hold_to_equilibrium(c, st, s.equilibrium, e) && met;
+  }
+
+  /// \brief ConsolidateStage::target_void_ratio: friction search over trial
+  ///        consolidations from the stage's start state (VoidRatioSearch), then the closest
+  ///        trial again as the stage's result (observed; the trials are not).
+  StageReport run_consolidate_to_void_ratio(const ConsolidateStage& s) {
+    StageReport r;
+    const DemEngineState start = engine_->save_state();
+    const Observer observer = observer_;
+    const std::string name = stage_name_;
+    observer_ = Observer();
+    const double hi = s.friction_range[1] < 0 ? mu_material_ : s.friction_range[1];
+    require(hi > s.friction_range[0], "lab stage '", name, "' (consolidate): friction_range = [",
+            s.friction_range[0], ", ", s.friction_range[1], "] gives the empty bracket [",
+            s.friction_range[0], ", ", hi, "] (the material's mu is ", mu_material_,
+            "); give friction_range[1] > friction_range[0]");
+    VoidRatioSearch search(s.target_void_ratio, s.void_ratio_tolerance, s.friction_range[0], hi,
+                           s.max_trials);
+    int64_t trial_steps = 0;
+    while (!search.done()) {
+      const double mu = search.next();
+      if (!search.trials().empty()) reset_to(start);
+      stage_name_ = cat(name, " trial ", search.trials().size() + 1, " mu=", mu);
+      EquilibriumState e;
+      const bool met = consolidate_with_friction(s, mu, e);
+      trial_steps += engine_->steps() - start.steps;
+      search.add({mu, sample().void_ratio, met});
+    }
+    const VoidRatioTrial best = search.best();
+    reset_to(start);
+    stage_name_ = name;
+    observer_ = observer;
+    EquilibriumState e;
+    const bool met = consolidate_with_friction(s, best.friction, e);
+    const LabSample smp = sample();
+    const bool reached = std::fabs(smp.void_ratio - s.target_void_ratio) <= s.void_ratio_tolerance;
+    r.equilibrium_met = met && reached;
+    r.summary =
+        cat("consolidated to p = ", smp.p, " Pa (target ", s.pressure, " Pa), void ratio ", smp.void_ratio,
+            " (requested ", s.target_void_ratio, " +- ", s.void_ratio_tolerance, ": ",
+            reached ? "reached" : "NOT reached", ") with consolidation friction ", best.friction,
+            ", then friction ", mu_material_, " restored; search (", search.trials().size(), " trials, ",
+            trial_steps, " steps): ", search.describe(), "; ", equilibrium_summary(e, s.equilibrium));
     return r;
   }
 
@@ -553,14 +584,19 @@ class LabSession {
     bool met = probe_leg(s0, s1, s, e);
     LabSample loaded = sample();
     r.milestones.push_back(loaded);
-    std::string text = cat("probe of ", s.magnitude, " Pa: strain (", loaded.strain[0], ", ",
-                           loaded.strain[1], ", ", loaded.strain[2], ") ", eq_summary(e, s.equilibrium));
+    std::string text =
+        cat("probe of ", s.magnitude, " Pa: stress increment (", loaded.wall_stress[0] - s0[0], ", ",
+            loaded.wall_stress[1] - s0[1], ", ", loaded.wall_stress[2] - s0[2], ") Pa (target (",
+            s1[0] - s0[0], ", ", s1[1] - s0[1], ", ", s1[2] - s0[2], ")), strain (", loaded.strain[0], ", ",
+            loaded.strain[1], ", ", loaded.strain[2], ") ", equilibrium_summary(e, s.equilibrium));
     if (s.unload) {
       met = probe_leg(s1, s0, s, e) && met;
       const LabSample back = sample();
       r.milestones.push_back(back);
-      text += cat("; after unloading: strain (", back.strain[0], ", ", back.strain[1], ", ", back.strain[2],
-                  ") ", eq_summary(e, s.equilibrium));
+      text += cat("; after unloading: stress offset (", back.wall_stress[0] - s0[0], ", ",
+                  back.wall_stress[1] - s0[1], ", ", back.wall_stress[2] - s0[2], ") Pa, plastic strain (",
+                  back.strain[0], ", ", back.strain[1], ", ", back.strain[2], ") ",
+                  equilibrium_summary(e, s.equilibrium));
     }
     r.equilibrium_met = met;
     r.summary = text;

@@ -52,7 +52,8 @@ void validate_lab_inputs(const LabInputs& in) {
 }
 
 std::string stage_type_name(const Stage& s) {
-  static const char* names[] = {"insert", "pluviate", "consolidate", "triaxial", "probe", "hold"};
+  static const char* names[] = {"insert", "pluviate", "consolidate", "triaxial",
+                                "probe",  "hold",     "simple_shear"};
   return names[s.index()];
 }
 
@@ -82,6 +83,19 @@ void validate_stage(const Stage& stage, const std::string& name) {
     check_friction(c, con->friction);
     check_inertial(c, con->inertial_number);
     check_equilibrium(c, con->equilibrium);
+    c(con->target_void_ratio >= 0, "target_void_ratio", con->target_void_ratio,
+      "> 0 (a void ratio), or 0 for no target");
+    if (con->target_void_ratio > 0) {
+      c(con->friction < 0, "friction", con->friction,
+        "unset (< 0) with target_void_ratio: the consolidation friction is what the search sets");
+      c(con->void_ratio_tolerance > 0 && con->void_ratio_tolerance < con->target_void_ratio,
+        "void_ratio_tolerance", con->void_ratio_tolerance, "(0, target_void_ratio)");
+      c(con->friction_range[0] >= 0, "friction_range[0]", con->friction_range[0], ">= 0");
+      c(con->friction_range[1] < 0 ||
+            (con->friction_range[1] > con->friction_range[0] && con->friction_range[1] <= 10),
+        "friction_range[1]", con->friction_range[1], "(friction_range[0], 10], or < 0 for the material's mu");
+      c(con->max_trials >= 2 && con->max_trials <= 50, "max_trials", con->max_trials, "[2, 50]");
+    }
   } else if (const auto* tri = std::get_if<TriaxialStage>(&stage)) {
     c(tri->axial_strain > 0 && tri->axial_strain < 1, "axial_strain", tri->axial_strain,
       "(0, 1) (compressive magnitude)");
@@ -99,6 +113,12 @@ void validate_stage(const Stage& stage, const std::string& name) {
     c(pro->magnitude > 0, "magnitude", pro->magnitude, "> 0 Pa");
     check_inertial(c, pro->inertial_number);
     check_equilibrium(c, pro->equilibrium);
+  } else if (const auto* sh = std::get_if<SimpleShearStage>(&stage)) {
+    c(sh->shear_strain > 0 && sh->shear_strain < 1, "shear_strain", sh->shear_strain, "(0, 1)");
+    c(sh->normal_pressure >= 0, "normal_pressure", sh->normal_pressure,
+      ">= 0 Pa (0: the current normal stress)");
+    check_inertial(c, sh->inertial_number);
+    c(sh->sample_every >= 0, "sample_every", sh->sample_every, ">= 0 steps (0: every 1e-4 of shear strain)");
   } else if (const auto* hol = std::get_if<HoldStage>(&stage)) {
     c(hol->time > 0, "time", hol->time, "> 0 s");
     c(hol->pressure >= 0, "pressure", hol->pressure, ">= 0 Pa (0: hold the current wall stresses)");

@@ -19,7 +19,7 @@ void validate_stage(const Stage& stage, const std::string& name);
 ///        (density, kn <= 0, kt < 0, friction mu < 0, restitution outside (0, 1]).
 void validate_lab_inputs(const LabInputs& inputs);
 
-/// \brief "insert", "pluviate", "consolidate", "triaxial", "probe", "hold".
+/// \brief "insert", "pluviate", "consolidate", "triaxial", "probe", "hold", "simple_shear".
 std::string stage_type_name(const Stage& stage);
 
 }  // namespace lab

@@ -4,6 +4,8 @@
 ///        the checkpoint, clone and failure tests.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -15,6 +17,7 @@
 #include "host/dem/DemEngineState.hpp"
 #include "host/dem/DemTypes.hpp"
 #include "host/morphology/GrainBuilder.hpp"
+#include "kernels/ForceAccumulationTraits.hpp"
 #include "support/DemTestSupport.hpp"
 
 namespace grainlab {
@@ -77,6 +80,25 @@ inline double max_abs_difference(const std::vector<double>& a, const std::vector
   double m = 0.0;
   for (size_t k = 0; k < a.size(); ++k) m = std::max(m, std::fabs(a[k] - b[k]));
   return m;
+}
+
+/// \brief Whether runs on backend Exec are bitwise reproducible: host backends gather
+///        forces in a fixed order; GPU backends scatter them with atomics (the summation
+///        order varies from run to run).
+template <class Exec>
+constexpr bool bitwise_backend() {
+  return !ForceAccumulationTraits<Exec>::use_atomics;
+}
+
+/// \brief Atomic-scatter backends: two runs of the same state differ by rounding only
+///        (each force sum ~1e-16 relative, amplified by the packing's contact dynamics
+///        over the ~100 steps compared). Bounds: 1e-12 m on positions (1e-9 of the 1 mm
+///        grain size), 1e-8 m/s on velocities (1e-7 of the 0.1 m/s initial speeds),
+///        1e-9 on quaternion components. Measured on an H100 for the checkpoint tests.
+inline void expect_close_to_rounding(const DemEngineState& a, const DemEngineState& b) {
+  EXPECT_LT(max_abs_difference(a.grains.position, b.grains.position), 1e-12);
+  EXPECT_LT(max_abs_difference(a.grains.velocity, b.grains.velocity), 1e-8);
+  EXPECT_LT(max_abs_difference(a.grains.orientation, b.grains.orientation), 1e-9);
 }
 
 /// \brief Name of the first array (group/name) whose bytes differ between two saved

@@ -1,0 +1,208 @@
+/// \file bench_cells.cpp
+/// \brief Throughput of a batch of small periodic unit cells stepped together (one
+///        DemEngine over N specimens, clone_specimen) against the same cell stepped alone,
+///        i.e. against running the N cells one after another, on every requested backend
+///        in the same run. The thesis' phase-space sampling runs many such cells.
+///
+/// One periodic cell of --grains sand-like grains is inserted at random (solid fraction
+/// 0.1) and compressed isotropically at a constant cell strain rate to solid fraction
+/// --fraction on Kokkos' default execution space (frictional contacts, background
+/// damping); its state is then the start of every timed run. Per backend: the single
+/// cell and the batch of --batch copies each run --steps timed steps under a slow
+/// isotropic compression (cell velocity gradient -rate I, so every cell deforms).
+/// Prints a JSON array, one object per backend: backend, device, threads, batch,
+/// grains_per_cell, nodes_per_grain, steps, single_cell_steps_per_s,
+/// batch_cell_steps_per_s, batch_grain_steps_per_s, batch_speedup (batch over the cells
+/// one after another), copy0_max_position_difference_m (the batch's first copy against
+/// the single cell after the same steps: 0 on host backends, atomics' round-off on GPUs).
+///
+/// Usage: bench_cells [--batch 256] [--grains 500] [--nodes-per-grain 500] [--cells 30]
+///                    [--morphologies 16] [--fraction 0.5] [--compress-steps 4000]
+///                    [--steps 20] [--backends host,device] [--seed 1]
+///        host threads: OMP_NUM_THREADS.
+#include <Kokkos_Core.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "host/common/Error.hpp"
+#include "host/dem/DemEngine.hpp"
+#include "host/dem/DemEngineState.hpp"
+#include "host/lab/PeriodicLab.hpp"
+#include "host/morphology/SandGrain.hpp"
+
+namespace {
+
+using namespace grainlab;
+
+struct CellsBenchOptions {
+  int batch = 256;        ///< cells in the batch
+  int grains = 500;       ///< grains per cell
+  int nodes = 500;        ///< surface nodes per grain
+  double cells = 30;      ///< level-set cells per equivalent diameter
+  int morphologies = 16;  ///< distinct sand-like shapes
+  double fraction = 0.5;  ///< solid fraction after the preparatory compression
+  int compress_steps = 4000;
+  int steps = 20;  ///< timed steps
+  std::vector<std::string> backends{"host", "device"};
+  uint64_t seed = 1;
+};
+
+double seconds_since(const std::chrono::steady_clock::time_point& t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Mat3d isotropic_rate(double rate) { return Mat3d{-rate, 0, 0, 0, -rate, 0, 0, 0, -rate}; }
+
+// Random periodic cell compressed to o.fraction on the default execution space.
+DemEngineState prepared_cell(const CellsBenchOptions& o, const std::vector<LevelSetGrain>& morph) {
+  lab::PeriodicSpecimenOptions po;
+  po.grains = o.grains;
+  po.solid_fraction = 0.1;  // bounding spheres of elongated sand grains jam early
+  po.seed = o.seed;
+  DemSetup s = lab::periodic_random_setup(morph, po);
+  s.config.check_interval = 100;
+  DemEngine<Kokkos::DefaultExecutionSpace> e(morph, s);
+  // Volume ratio 0.1 / fraction over compress_steps steps: rate = -ln(ratio) / (3 T).
+  const double T = o.compress_steps * e.dt();
+  const double rate = -std::log(po.solid_fraction / o.fraction) / (3.0 * T);
+  e.set_global_damping(0, 0.05 / e.dt());
+  e.set_cell_velocity_gradient(0, isotropic_rate(rate));
+  e.run(o.compress_steps);
+  e.set_cell_velocity_gradient(0, isotropic_rate(0.0));
+  e.run(o.compress_steps / 4);  // let the compression waves settle
+  return e.save_state();
+}
+
+template <class Exec>
+double timed_steps(DemEngine<Exec>& e, int steps, double rate) {
+  for (int s = 0; s < e.n_specimens(); ++s) e.set_cell_velocity_gradient(s, isotropic_rate(rate));
+  e.run(2);  // warm-up (first touch, history growth)
+  Kokkos::fence();
+  const auto t0 = std::chrono::steady_clock::now();
+  e.run(steps);
+  Kokkos::fence();
+  return seconds_since(t0);
+}
+
+template <class Exec>
+nlohmann::json run_backend(const CellsBenchOptions& o, const std::vector<LevelSetGrain>& morph,
+                           const DemEngineState& cell) {
+  DemEngine<Exec> single(morph, cell);
+  // A slow compression (1% volumetric strain per 10^4 steps) keeps every cell deforming.
+  const double rate = 0.01 / (3.0 * 1e4 * single.dt());
+  const double t1 = timed_steps(single, o.steps, rate);
+  DemEngine<Exec> batch(morph, clone_specimen(cell, 0, o.batch));
+  const double tn = timed_steps(batch, o.steps, rate);
+
+  const auto a = single.grains_to_host();
+  const auto b = batch.grains_to_host();
+  double diff = 0;
+  for (int g = 0; g < o.grains; ++g)
+    for (int d = 0; d < 3; ++d) diff = std::max(diff, std::abs(a.position[g][d] - b.position[g][d]));
+
+  nlohmann::json j;
+  j["backend"] = backend_name<Exec>();
+  j["device"] = device_description<Exec>();
+  j["threads"] = Kokkos::DefaultHostExecutionSpace().concurrency();
+  j["batch"] = o.batch;
+  j["grains_per_cell"] = o.grains;
+  j["nodes_per_grain"] = o.nodes;
+  j["cells_per_diameter"] = o.cells;
+  j["steps"] = o.steps;
+  j["dt"] = single.dt();
+  j["single_seconds"] = t1;
+  j["batch_seconds"] = tn;
+  j["single_cell_steps_per_s"] = o.steps / t1;
+  j["batch_cell_steps_per_s"] = double(o.batch) * o.steps / tn;
+  j["batch_grain_steps_per_s"] = double(o.batch) * o.grains * o.steps / tn;
+  j["batch_speedup"] = (double(o.batch) * o.steps / tn) / (o.steps / t1);
+  j["candidate_pairs_per_grain"] = double(single.n_pairs()) / o.grains;
+  j["copy0_max_position_difference_m"] = diff;
+  j["device_bytes_per_grain"] = double(batch.device_bytes()) / (double(o.batch) * o.grains);
+  return j;
+}
+
+bool parse(int argc, char** argv, CellsBenchOptions& o) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--json") continue;
+    if (i + 1 >= argc) return false;
+    const std::string v = argv[++i];
+    if (a == "--batch")
+      o.batch = std::atoi(v.c_str());
+    else if (a == "--grains")
+      o.grains = std::atoi(v.c_str());
+    else if (a == "--nodes-per-grain" || a == "--nodes")
+      o.nodes = std::atoi(v.c_str());
+    else if (a == "--cells")
+      o.cells = std::atof(v.c_str());
+    else if (a == "--morphologies")
+      o.morphologies = std::atoi(v.c_str());
+    else if (a == "--fraction")
+      o.fraction = std::atof(v.c_str());
+    else if (a == "--compress-steps")
+      o.compress_steps = std::atoi(v.c_str());
+    else if (a == "--steps")
+      o.steps = std::atoi(v.c_str());
+    else if (a == "--seed")
+      o.seed = std::strtoull(v.c_str(), nullptr, 10);
+    else if (a == "--backends") {
+      o.backends.clear();
+      std::stringstream ss(v);
+      for (std::string item; std::getline(ss, item, ',');) o.backends.push_back(item);
+    } else
+      return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CellsBenchOptions o;
+  if (!parse(argc, argv, o)) {
+    std::cerr
+        << "usage: bench_cells [--batch 256] [--grains 500] [--nodes-per-grain 500] [--cells 30]\n"
+           "                   [--morphologies 16] [--fraction 0.5] [--compress-steps 4000] [--steps 20]\n"
+           "                   [--backends host,device] [--seed 1]\n";
+    return 2;
+  }
+  try {
+    require(o.batch > 0 && o.grains > 0 && o.nodes > 0 && o.steps > 0 && o.compress_steps > 0 &&
+                o.morphologies > 0,
+            "bench_cells: --batch, --grains, --nodes-per-grain, --steps, --compress-steps and --morphologies "
+            "must be positive");
+    require(o.fraction > 0.3 && o.fraction < 0.7, "bench_cells: --fraction must lie in (0.3, 0.7) (got ",
+            o.fraction, ")");
+    for (const auto& b : o.backends)
+      require(b == "host" || b == "device", "bench_cells: unknown backend '", b, "' (host, device)");
+    Kokkos::ScopeGuard kokkos(argc, argv);
+    BuildOptions bo;
+    bo.cells_per_diameter = o.cells;
+    bo.nodes = o.nodes;
+    bo.seed = o.seed;
+    const auto morph = make_sand_population(SandPopulation{}, o.morphologies, o.seed, bo);
+    const auto t_prep = std::chrono::steady_clock::now();
+    const DemEngineState cell = prepared_cell(o, morph);
+    const double prep_s = seconds_since(t_prep);
+    nlohmann::json all = nlohmann::json::array();
+    for (const auto& b : o.backends) {
+      nlohmann::json j = b == "host" ? run_backend<Kokkos::DefaultHostExecutionSpace>(o, morph, cell)
+                                     : run_backend<Kokkos::DefaultExecutionSpace>(o, morph, cell);
+      j["preparation_s"] = prep_s;
+      all.push_back(j);
+    }
+    std::cout << all.dump(2) << std::endl;
+  } catch (const std::exception& ex) {
+    std::cerr << "bench_cells: " << ex.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
