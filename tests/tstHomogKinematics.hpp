@@ -150,7 +150,9 @@ TEST(TEST_CATEGORY, homog_boundary_area_vectors_satisfy_the_discrete_divergence_
       // The boundary is the outer layer: in the whole 6 x 5 x 4 box the 4 x 3 x 2 interior
       // grains are never nearest to a face sample (outer layer within 0.85 s of any face
       // point, interior at least 1.4 s away; s the lattice spacing).
-      if (rs.size() == 1) EXPECT_EQ(boundary, members - 24);
+      if (rs.size() == 1) {
+        EXPECT_EQ(boundary, members - 24);
+      }
       // The total |b| is of the order of the cell's surface (within a factor 2).
       const RegionBox& c = rs.cells[r];
       const double L[3] = {c.hi[0] - c.lo[0], c.hi[1] - c.lo[1], c.hi[2] - c.lo[2]};
