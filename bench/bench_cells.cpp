@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "host/common/Error.hpp"
+#include "host/common/Timing.hpp"
 #include "host/dem/DemEngine.hpp"
 #include "host/dem/DemEngineState.hpp"
 #include "host/lab/PeriodicLab.hpp"
@@ -53,10 +54,6 @@ struct CellsBenchOptions {
   std::vector<std::string> backends{"host", "device"};
   uint64_t seed = 1;
 };
-
-double seconds_since(const std::chrono::steady_clock::time_point& t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 Mat3d isotropic_rate(double rate) { return Mat3d{-rate, 0, 0, 0, -rate, 0, 0, 0, -rate}; }
 
@@ -88,7 +85,7 @@ double timed_steps(DemEngine<Exec>& e, int steps, double rate) {
   const auto t0 = std::chrono::steady_clock::now();
   e.run(steps);
   Kokkos::fence();
-  return seconds_since(t0);
+  return 1e-3 * ms_since(t0);
 }
 
 template <class Exec>
@@ -191,7 +188,7 @@ int main(int argc, char** argv) {
     const auto morph = make_sand_population(SandPopulation{}, o.morphologies, o.seed, bo);
     const auto t_prep = std::chrono::steady_clock::now();
     const DemEngineState cell = prepared_cell(o, morph);
-    const double prep_s = seconds_since(t_prep);
+    const double prep_s = 1e-3 * ms_since(t_prep);
     nlohmann::json all = nlohmann::json::array();
     for (const auto& b : o.backends) {
       nlohmann::json j = b == "host" ? run_backend<Kokkos::DefaultHostExecutionSpace>(o, morph, cell)
