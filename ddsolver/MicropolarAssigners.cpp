@@ -7,6 +7,7 @@
 #include <map>
 
 #include "ddsolver/DataAssigner.hpp"
+#include "ddsolver/MicropolarAssignDetail.hpp"
 #include "host/common/Error.hpp"
 #include "host/common/Timing.hpp"
 #include "search/SearchError.hpp"
@@ -15,33 +16,24 @@ namespace grainlab {
 namespace dd {
 namespace {
 
-/// Bound on the float32 error of a squared distance of the index, relative to
-/// |q'|^2 + |p'|^2 (coordinate rounding ~6e-8 and the |q|^2 + |p|^2 - 2 q.p expansion of
-/// up to 36 float terms stay below 3e-6): candidate lists are certified with this margin.
-constexpr double kFloatDistanceMargin = 1e-5;
-
-/// A query whose candidate list would exceed 1/kScanFraction of the data scans all points.
-constexpr int64_t kScanFraction = 32;
-
-/// Largest number of (query, candidate) pairs of one index call.
-constexpr int64_t kMaxBatchPairs = int64_t(1) << 24;
-
 std::string moduli_string(const MicropolarModuli& m) {
   return cat("lambda=", m.lambda, " mu=", m.mu, " kappa=", m.kappa, " alpha=", m.alpha, " beta=", m.beta,
              " gamma=", m.gamma);
 }
 
-/// Whether a new candidate replaces the previous assignment.
-bool replaces(int64_t cand, double d_cand, int64_t cur, double d_cur) {
-  return cand >= 0 && cand != cur && (cur < 0 || d_cand < d_cur * (1.0 - kAssignmentTieMargin));
-}
+using micropolar_detail::kFloatDistanceMargin;
+using micropolar_detail::kMaxBatchPairs;
+using micropolar_detail::kScanFraction;
+using micropolar_detail::replaces;
 
 }  // namespace
 
 MicropolarIndexedAssigner::MicropolarIndexedAssigner(const MicropolarDataPoints& data,
                                                      const MicropolarMetricOptions& metric,
-                                                     const std::string& index_spec, bool warm_start)
-    : data_(data), metric_(metric), warm_(warm_start) {
+                                                     const std::string& index_spec, bool warm_start,
+                                                     const MicropolarEnergyHistory* history,
+                                                     bool parameter_free)
+    : data_(data), metric_(metric), warm_(warm_start), history_(history), parameter_free_(parameter_free) {
   require(data.dimension == metric.dimension, "micropolar assigner: the data are ",
           data.dimension == MicropolarDimension::Plane ? "2D" : "3D", " states, the metric is ",
           metric.dimension == MicropolarDimension::Plane ? "2D" : "3D");
@@ -49,26 +41,50 @@ MicropolarIndexedAssigner::MicropolarIndexedAssigner(const MicropolarDataPoints&
           "micropolar assigner: the solver's metric family in 2D is Eq. 6.10 restricted to the plane ",
           "(plane-strain form, micropolar_block); a plane-stress metric would measure other distances");
   data.validate("micropolar assigner");
-  const auto t0 = std::chrono::steady_clock::now();
   const int w = layout().state();
-  std::vector<float> x(static_cast<size_t>(data.n * w));
-#pragma omp parallel if (data.n > 4096)
+  if (history) {
+    require(history->data_points() == data.n, "micropolar assigner: the energy history holds ",
+            history->data_points(), " free energies / dissipations, the data set ", data.n, " points");
+    require(history->layout().state() == w, "micropolar assigner: the energy history's states have ",
+            history->layout().state(), " values, the data's ", w);
+    const double wgt = history->spec().energy_weight;
+    require(std::isfinite(wgt) && wgt >= 0, "energy-based history: energy_weight must be >= 0, got ", wgt);
+    energy_scale_ = wgt / std::sqrt(metric_.strain_scale());
+  }
+  const int di = w + (energy_scale_ > 0 ? 1 : 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<float> x(static_cast<size_t>(data.n * di));
+  double radius = 0;
+#pragma omp parallel if (data.n > 4096) reduction(max : radius)
   {
-    std::vector<double> c(static_cast<size_t>(w));
+    std::vector<double> c(static_cast<size_t>(di));
 #pragma omp for schedule(static)
     for (int64_t i = 0; i < data.n; ++i) {
       metric_.reference_coordinates(data.point(i), c.data());
-      for (int j = 0; j < w; ++j)
-        x[static_cast<size_t>(i * w + j)] = static_cast<float>(c[static_cast<size_t>(j)]);
+      if (di > w) c[static_cast<size_t>(w)] = energy_scale_ * history->data_dissipation(i);
+      double r2 = 0;
+      for (int j = 0; j < di; ++j) {
+        x[static_cast<size_t>(i * di + j)] = static_cast<float>(c[static_cast<size_t>(j)]);
+        r2 += c[static_cast<size_t>(j)] * c[static_cast<size_t>(j)];
+      }
+      radius = std::max(radius, r2);
     }
   }
+  data_sq_radius_ = radius;
   try {
-    index_ = search::make_index(index_spec, w);
+    index_ = search::make_index(index_spec, di);
     index_->build(x.data(), data.n);
   } catch (const search::SearchError& e) {
     throw Error(cat("micropolar closest-point index '", index_spec, "': ", e.what()));
   }
   build_ms_ = ms_since(t0);
+}
+
+std::string MicropolarIndexedAssigner::history_description() const {
+  if (!history_) return "";
+  return cat("; energy history (admissible data points only, Eq. 6.31",
+             energy_scale_ > 0 ? cat(", dissipation coordinate weight ", history_->spec().energy_weight) : "",
+             ")");
 }
 
 std::vector<double> MicropolarIndexedAssigner::data_point(int64_t id) const {
@@ -87,18 +103,23 @@ std::vector<float> MicropolarIndexedAssigner::make_queries(const std::vector<dou
     require(std::isfinite(states[static_cast<size_t>(i)]),
             "micropolar data-driven solver: local state of material point ", i / w,
             " is not finite (component ", i % w, "; diverged?)");
+  if (history_)
+    require(nq == history_->points(), "micropolar assigner: ", nq, " local states for an energy history of ",
+            history_->points(), " material points");
+  const int di = index_->dims();
   blocks.resize(states.size());
-  std::vector<float> q(states.size());
+  std::vector<float> q(static_cast<size_t>(nq * di));
 #pragma omp parallel if (nq > 512)
   {
-    std::vector<double> c(static_cast<size_t>(w));
+    std::vector<double> c(static_cast<size_t>(di));
 #pragma omp for schedule(static)
     for (int64_t e = 0; e < nq; ++e) {
       const double* s = &states[static_cast<size_t>(e * w)];
       metric_.basis().coordinates(s, &blocks[static_cast<size_t>(e * w)]);
       metric_.reference_coordinates(s, c.data());
-      for (int j = 0; j < w; ++j)
-        q[static_cast<size_t>(e * w + j)] = static_cast<float>(c[static_cast<size_t>(j)]);
+      if (di > w) c[static_cast<size_t>(w)] = energy_scale_ * history_->state(e).D;
+      for (int j = 0; j < di; ++j)
+        q[static_cast<size_t>(e * di + j)] = static_cast<float>(c[static_cast<size_t>(j)]);
     }
   }
   return q;
@@ -120,11 +141,12 @@ void MicropolarIndexedAssigner::prepare_outputs(int64_t nq, std::vector<int64_t>
 
 FixedMetricAssigner::FixedMetricAssigner(const MicropolarDataPoints& data,
                                          const MicropolarMetricOptions& metric, const std::string& index_spec,
-                                         bool warm_start)
-    : MicropolarIndexedAssigner(data, metric, index_spec, warm_start) {}
+                                         bool warm_start, const MicropolarEnergyHistory* history)
+    : MicropolarIndexedAssigner(data, metric, index_spec, warm_start, history, false) {}
 
 void FixedMetricAssigner::assign(const std::vector<double>& states, std::vector<int64_t>& ids,
                                  std::vector<MicropolarModuli>& metric, std::vector<double>& distance) {
+  if (history_) return assign_admissible(states, ids, metric, distance, 4);
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<double> qb;
   const std::vector<float> qf = make_queries(states, qb);
@@ -174,28 +196,23 @@ void FixedMetricAssigner::assign(const std::vector<double>& states, std::vector<
 
 std::string FixedMetricAssigner::description() const {
   return cat("fixed isotropic micropolar metric (", moduli_string(metric_.options().reference), "), index ",
-             index_->name());
+             index_->name(), history_description());
 }
 
 ParameterFreeAssigner::ParameterFreeAssigner(const MicropolarDataPoints& data,
                                              const MicropolarMetricOptions& metric,
                                              const std::string& index_spec, bool warm_start,
-                                             int64_t initial_candidates)
-    : MicropolarIndexedAssigner(data, metric, index_spec, warm_start), initial_k_(initial_candidates) {
+                                             int64_t initial_candidates,
+                                             const MicropolarEnergyHistory* history)
+    : MicropolarIndexedAssigner(data, metric, index_spec, warm_start, history, true),
+      initial_k_(initial_candidates) {
   require(initial_candidates >= 1, "parameter-free assigner: initial candidate count must be >= 1, got ",
           initial_candidates);
-  const int w = layout().state();
-  std::vector<double> c(static_cast<size_t>(w));
-  for (int64_t i = 0; i < data.n; ++i) {
-    metric_.reference_coordinates(data.point(i), c.data());
-    double s = 0;
-    for (double v : c) s += v * v;
-    data_sq_radius_ = std::max(data_sq_radius_, s);
-  }
 }
 
 void ParameterFreeAssigner::assign(const std::vector<double>& states, std::vector<int64_t>& ids,
                                    std::vector<MicropolarModuli>& metric, std::vector<double>& distance) {
+  if (history_) return assign_admissible(states, ids, metric, distance, initial_k_);
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<double> qb;
   const std::vector<float> qf = make_queries(states, qb);
@@ -242,9 +259,7 @@ void ParameterFreeAssigner::assign(const std::vector<double>& states, std::vecto
     const int64_t chunk = std::max<int64_t>(1, kMaxBatchPairs / k);
     for (size_t c0 = 0; c0 < group.size(); c0 += static_cast<size_t>(chunk)) {
       const int64_t np = std::min<int64_t>(chunk, static_cast<int64_t>(group.size() - c0));
-      std::vector<float> batch(static_cast<size_t>(np * w));
-      for (int64_t p = 0; p < np; ++p)
-        std::copy_n(&qf[static_cast<size_t>(group[c0 + p] * w)], w, &batch[static_cast<size_t>(p * w)]);
+      const std::vector<float> batch = micropolar_detail::gather_rows(qf, group, c0, np, w);
       search::KnnResult res;
       try {
         res = index_->query(batch.data(), np, k);
@@ -374,7 +389,7 @@ std::string ParameterFreeAssigner::description() const {
   return cat("parameter-free isotropic micropolar metric (Eq. 6.9), block moduli within a factor ",
              metric_.options().bound_ratio, " of the reference (", moduli_string(metric_.options().reference),
              "), candidates of index ", index_->name(),
-             index_->is_exact() ? ", certified exact" : ", not certified");
+             index_->is_exact() ? ", certified exact" : ", not certified", history_description());
 }
 
 }  // namespace dd

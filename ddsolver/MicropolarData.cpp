@@ -64,6 +64,27 @@ MicropolarDataPoints gather_micropolar_points(const MaterialDataSet& ds, Micropo
   return p;
 }
 
+void gather_energy_columns(const MaterialDataSet& ds, const HistorySpec& history, const std::string& where,
+                           std::vector<double>& A, std::vector<double>& D) {
+  std::string missing, all;
+  for (const std::string* c : {&history.free_energy_column, &history.dissipation_column})
+    if (ds.column_index(*c) < 0) missing += (missing.empty() ? "'" : ", '") + *c + "'";
+  for (const std::string& c : ds.columns) all += (all.empty() ? "" : ",") + c;
+  require(missing.empty(), where, ": material data set has no column ", missing,
+          " (the energy-based history needs the free energy and dissipation columns [history] ",
+          "free_energy_column, dissipation_column; columns: ", all, ")");
+  const size_t ia = static_cast<size_t>(ds.column_index(history.free_energy_column));
+  const size_t id = static_cast<size_t>(ds.column_index(history.dissipation_column));
+  const size_t nc = static_cast<size_t>(ds.column_count());
+  A.clear();
+  D.clear();
+  for (const Trajectory& t : ds.trajectories)
+    for (size_t r = 0; r < t.values.size() / nc; ++r) {
+      A.push_back(t.values[r * nc + ia]);
+      D.push_back(t.values[r * nc + id]);
+    }
+}
+
 MaterialDataSet micropolar_dataset(const MicropolarDataPoints& points, const MicropolarColumnNames& names) {
   points.validate("micropolar data set");
   MaterialDataSet ds;

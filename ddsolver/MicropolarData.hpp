@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "ddsolver/History.hpp"
 #include "ddsolver/MicropolarState.hpp"
 #include "host/io/MaterialDataSet.hpp"
 
@@ -51,6 +52,12 @@ std::vector<std::string> micropolar_columns(MicropolarDimension dimension,
 MicropolarDataPoints gather_micropolar_points(const MaterialDataSet& ds, MicropolarDimension dimension,
                                               const std::string& where,
                                               const MicropolarColumnNames& names = {});
+
+/// \brief Free energy and dissipation of every data point for the energy history: the
+///        columns history.free_energy_column, history.dissipation_column in the row order of
+///        gather_micropolar_points. Throws naming `where` and every missing column.
+void gather_energy_columns(const MaterialDataSet& ds, const HistorySpec& history, const std::string& where,
+                           std::vector<double>& A, std::vector<double>& D);
 
 /// \brief A material data set (one trajectory "grid") holding the points.
 MaterialDataSet micropolar_dataset(const MicropolarDataPoints& points,

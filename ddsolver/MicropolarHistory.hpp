@@ -49,6 +49,14 @@ class MicropolarEnergyHistory {
   /// \brief Eq. 6.31 increment of each material point at the last commit [Pa].
   const std::vector<double>& last_increment() const { return last_; }
   int64_t points() const { return static_cast<int64_t>(states_.size()); }
+  /// \brief Number of data points (length of the A and D columns).
+  int64_t data_points() const { return static_cast<int64_t>(A_.size()); }
+  /// \brief Free energy column of data point `id` [Pa].
+  double data_free_energy(int64_t id) const { return A_[static_cast<size_t>(id)]; }
+  /// \brief Dissipation column of data point `id` [Pa].
+  double data_dissipation(int64_t id) const { return D_[static_cast<size_t>(id)]; }
+  /// \brief Layout of the states.
+  MicropolarLayout layout() const { return layout_; }
   const HistorySpec& spec() const { return spec_; }
 
  private:

@@ -151,6 +151,12 @@ MicropolarMetric::MicropolarMetric(const MicropolarMetricOptions& options)
   }
 }
 
+double MicropolarMetric::strain_scale() const {
+  double s = 0;
+  for (int b = 0; b < 3; ++b) s += ref_[static_cast<size_t>(b)] * basis_.block_size(b);
+  return s / basis_.layout().strain;
+}
+
 double MicropolarMetric::fixed_from_norms(const double* x, const double* y) const {
   double d = 0;
   for (int b = 0; b < basis_.blocks(); ++b)

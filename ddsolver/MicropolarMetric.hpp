@@ -86,6 +86,10 @@ class MicropolarMetric {
 
   const MicropolarMetricOptions& options() const { return options_; }
   const MicropolarBlockBasis& basis() const { return basis_; }
+  /// \brief Mean eigenvalue of the reference C over the strain components [Pa]: the scale
+  ///        that weighs the dissipation coordinate of the energy history, as the Cauchy
+  ///        Metric::scale() does.
+  double strain_scale() const;
   /// \brief Block moduli of the reference metric.
   const std::array<double, 6>& reference_blocks() const { return ref_; }
 

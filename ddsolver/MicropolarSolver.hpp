@@ -93,7 +93,9 @@ class MicropolarSolver {
   ///        installed, commit the assigned data points to it (Eq. 6.31 increments).
   void commit_step();
   /// \brief Install an energy history (section 6.4) committed by commit_step(); the
-  ///        assigner must restrict its candidates with history->admissible() (nullptr: none).
+  ///        assigner must restrict its candidates with history->admissible(), as
+  ///        FixedMetricAssigner and ParameterFreeAssigner constructed with the same history
+  ///        do (nullptr: none).
   ///        The history must outlive the solver and have material_point_count() points.
   void set_history(MicropolarEnergyHistory* history);
   const MicropolarEnergyHistory* history() const { return history_; }

@@ -1,9 +1,11 @@
 #include "ddsolver/Recipe.hpp"
 
+#include <array>
 #include <cmath>
 #include <set>
 #include <toml.hpp>
 
+#include "ddsolver/MicropolarElasticity.hpp"
 #include "host/common/Error.hpp"
 #include "host/fem/GmshReader.hpp"
 #include "host/fem/StructuredMesh.hpp"
@@ -20,18 +22,39 @@ std::string resolve(const std::string& dir, const std::string& p) {
   return dir.empty() ? p : dir + "/" + p;
 }
 
-int parse_component(const Node& n) {
+/// 0, 1, 2 or "x", "y", "z"; micropolar recipes also "theta_x", "theta_y", "theta_z"
+/// (encoded kRotationComponent + axis).
+int parse_component(const Node& n, bool micropolar) {
   const toml::value& c = n.at("component");
+  const char* known = micropolar ? "\"x\", \"y\", \"z\", \"theta_x\", \"theta_y\", \"theta_z\" or 0, 1, 2"
+                                 : "\"x\", \"y\", \"z\" or 0, 1, 2";
   if (c.is_integer()) {
-    require(c.as_integer() >= 0 && c.as_integer() <= 2, n.key("component"), " must be 0, 1, 2 or x, y, z");
+    require(c.as_integer() >= 0 && c.as_integer() <= 2, n.key("component"), " must be ", known);
     return static_cast<int>(c.as_integer());
   }
-  require(c.is_string(), n.key("component"), " must be \"x\", \"y\", \"z\" or 0, 1, 2");
+  require(c.is_string(), n.key("component"), " must be ", known);
   const std::string s = c.as_string().str;
-  if (s == "x") return 0;
-  if (s == "y") return 1;
-  if (s == "z") return 2;
-  throw Error(n.key("component") + " must be \"x\", \"y\" or \"z\", got '" + s + "'");
+  for (int k = 0; k < 2 * kRotationComponent; ++k)
+    if (s == dirichlet_component_name(k)) {
+      require(micropolar || k < kRotationComponent, n.key("component"), " '", s,
+              "' (a microrotation) needs [solver] continuum = \"micropolar\"");
+      return k;
+    }
+  throw Error(n.key("component") + " must be " + known + ", got '" + s + "'");
+}
+
+/// The three components of a [[neumann]] traction or a [[couple]] (2 or 3 numbers; a
+/// couple may be one number, the plane m3).
+std::array<double, 3> vector3(const Node& n, const char* key, bool scalar_is_z, const char* unit) {
+  std::array<double, 3> v{0, 0, 0};
+  if (scalar_is_z && !n.at(key).is_array()) {
+    v[2] = n.number(key);
+    return v;
+  }
+  const std::vector<double> t = n.numbers(key);
+  require(t.size() == 2 || t.size() == 3, n.key(key), " needs 2 or 3 components [", unit, "]");
+  for (size_t i = 0; i < t.size(); ++i) v[i] = t[i];
+  return v;
 }
 
 /// `value` (constant) or `values` (one per load step).
@@ -45,6 +68,40 @@ std::vector<double> history_values(const Node& n, const char* one, const char* m
     return v;
   }
   return {n.number_or(one, fallback)};
+}
+
+/// A [[neumann]] traction or a [[couple]]: boundary, the vector `key`, factor(s).
+fem::NeumannCondition parse_load(const Node& n, const char* key, bool scalar_is_z, const char* unit,
+                                 int steps) {
+  n.allow({"boundary", key, "factor", "factors"});
+  fem::NeumannCondition c;
+  c.boundary = n.string("boundary");
+  c.traction = vector3(n, key, scalar_is_z, unit);
+  c.factors = history_values(n, "factor", "factors", 1.0, steps);
+  return c;
+}
+
+/// [metric] of a Cauchy recipe: "isotropic" (young, poisson) or "matrix" (6x6 Mandel).
+void parse_cauchy_metric(const Node& metric, MetricRecipe& m) {
+  metric.allow({"type", "young", "poisson", "matrix"});
+  m.type = metric.string_or("type", "isotropic");
+  if (m.type == "isotropic") {
+    m.young = metric.number("young");
+    m.poisson = metric.number("poisson");
+  } else if (m.type == "matrix") {
+    const toml::value& rows = metric.at("matrix");
+    require(rows.is_array() && rows.as_array().size() == 6, metric.key("matrix"),
+            " must be 6 rows of 6 numbers (Mandel)");
+    for (int i = 0; i < 6; ++i) {
+      const toml::value& row = rows.as_array()[static_cast<size_t>(i)];
+      require(row.is_array() && row.as_array().size() == 6, metric.key("matrix"), " row ", i + 1,
+              " must have 6 numbers");
+      for (int j = 0; j < 6; ++j)
+        m.matrix(i, j) = Node::as_number(row.as_array()[static_cast<size_t>(j)], metric.key("matrix"));
+    }
+  } else {
+    throw Error("[metric] key 'type': unknown metric '" + m.type + "' (known: isotropic, matrix)");
+  }
 }
 
 }  // namespace
@@ -62,11 +119,22 @@ DdRecipe parse_dd_recipe(const std::string& path) {
   r.directory = slash == std::string::npos ? std::string(".") : path.substr(0, slash);
   try {
     const Node top(root, "recipe");
-    top.allow({"version", "mesh", "load", "dirichlet", "neumann", "data", "metric", "search", "history",
-               "solver", "output", "reference"});
-    require(top.has("version"), "missing key 'version' (this grainlab reads version ", kDdRecipeVersion, ")");
-    require(top.integer("version") == kDdRecipeVersion, "version ", top.integer("version"),
-            " is not supported; this grainlab reads version ", kDdRecipeVersion, " only");
+    top.allow({"version", "mesh", "load", "dirichlet", "neumann", "couple", "data", "metric", "search",
+               "history", "solver", "output", "reference"});
+    require(top.has("version"), "missing key 'version' (this grainlab reads versions 1 to ", kDdRecipeVersion,
+            ")");
+    const int64_t version = top.integer("version");
+    require(version >= 1 && version <= kDdRecipeVersion, "version ", version,
+            " is not supported; this grainlab reads versions 1 to ", kDdRecipeVersion);
+    if (top.has("solver") && top.table("solver").has("continuum")) {
+      const Node s = top.table("solver");
+      r.continuum = s.string("continuum");
+      require(r.continuum == "cauchy" || r.continuum == "micropolar", s.key("continuum"),
+              ": unknown continuum '", r.continuum, "' (known: cauchy, micropolar)");
+      require(version >= 2, s.key("continuum"), " needs version = 2 (this recipe says version ", version,
+              ")");
+    }
+    const bool micropolar = r.is_micropolar();
 
     const Node mesh = top.table("mesh");
     mesh.allow({"type", "elements", "size", "cells", "half_width", "radius", "n_arc", "n_radial", "grading",
@@ -110,46 +178,26 @@ DdRecipe parse_dd_recipe(const std::string& path) {
 
     for (const Node& d : top.tables("dirichlet", "dirichlet")) {
       d.allow({"boundary", "component", "value", "values"});
-      r.dirichlet.push_back(
-          {d.string("boundary"), parse_component(d), history_values(d, "value", "values", 0.0, r.steps)});
+      r.dirichlet.push_back({d.string("boundary"), parse_component(d, micropolar),
+                             history_values(d, "value", "values", 0.0, r.steps)});
     }
     require(!r.dirichlet.empty(), "no [[dirichlet]] condition (rigid-body motion unconstrained)");
-    for (const Node& n : top.tables("neumann", "neumann")) {
-      n.allow({"boundary", "traction", "factor", "factors"});
-      fem::NeumannCondition c;
-      c.boundary = n.string("boundary");
-      const std::vector<double> t = n.numbers("traction");
-      require(t.size() == 2 || t.size() == 3, n.key("traction"), " needs 2 or 3 components [Pa]");
-      for (size_t i = 0; i < t.size(); ++i) c.traction[i] = t[i];
-      c.factors = history_values(n, "factor", "factors", 1.0, r.steps);
-      r.neumann.push_back(c);
-    }
+    for (const Node& n : top.tables("neumann", "neumann"))
+      r.neumann.push_back(parse_load(n, "traction", false, "Pa", r.steps));
+    require(micropolar || !top.has("couple"),
+            "[[couple]] (applied moments) needs [solver] continuum = \"micropolar\"");
+    for (const Node& n : top.tables("couple", "couple"))
+      r.micropolar.couples.push_back(parse_load(n, "couple", true, "N/m", r.steps));
 
     const Node data = top.table("data");
     data.allow({"file"});
     r.data_file = resolve(r.directory, data.string("file"));
 
     const Node metric = top.table("metric");
-    metric.allow({"type", "young", "poisson", "matrix"});
-    r.metric.type = metric.string_or("type", "isotropic");
-    if (r.metric.type == "isotropic") {
-      r.metric.young = metric.number("young");
-      r.metric.poisson = metric.number("poisson");
-    } else if (r.metric.type == "matrix") {
-      const toml::value& rows = metric.at("matrix");
-      require(rows.is_array() && rows.as_array().size() == 6, metric.key("matrix"),
-              " must be 6 rows of 6 numbers (Mandel)");
-      for (int i = 0; i < 6; ++i) {
-        const toml::value& row = rows.as_array()[static_cast<size_t>(i)];
-        require(row.is_array() && row.as_array().size() == 6, metric.key("matrix"), " row ", i + 1,
-                " must have 6 numbers");
-        for (int j = 0; j < 6; ++j)
-          r.metric.matrix(i, j) =
-              Node::as_number(row.as_array()[static_cast<size_t>(j)], metric.key("matrix"));
-      }
-    } else {
-      throw Error("[metric] key 'type': unknown metric '" + r.metric.type + "' (known: isotropic, matrix)");
-    }
+    if (micropolar)
+      parse_micropolar_metric(metric, r.micropolar);
+    else
+      parse_cauchy_metric(metric, r.metric);
 
     if (top.has("search")) {
       const Node s = top.table("search");
@@ -157,6 +205,8 @@ DdRecipe parse_dd_recipe(const std::string& path) {
       r.index = s.string_or("index", "flat");
       r.warm_start = s.boolean_or("warm_start", true);
       if (s.has("index_file")) r.index_file = resolve(r.directory, s.string("index_file"));
+      require(!micropolar || r.index_file.empty(), s.key("index_file"),
+              ": saved indices hold Cauchy coordinates; a micropolar solve builds its index");
     }
 
     if (top.has("history")) {
@@ -179,11 +229,14 @@ DdRecipe parse_dd_recipe(const std::string& path) {
       }
       require(r.history.mode != HistoryMode::InternalVariables || !r.history.groups.empty(),
               "[history] mode 'internal_variables' needs at least one [[history.group]] with columns");
+      require(!micropolar || r.history.mode != HistoryMode::InternalVariables, h.key("mode"),
+              ": a micropolar recipe takes mode \"none\" or \"energy\" (thesis section 6.4); ",
+              "\"internal_variables\" is a Cauchy parametrization");
     }
 
     if (top.has("solver")) {
       const Node s = top.table("solver");
-      s.allow({"max_iterations", "distance_tolerance", "initial", "seed"});
+      s.allow({"continuum", "max_iterations", "distance_tolerance", "initial", "seed"});
       r.solver.max_iterations = static_cast<int>(s.integer_or("max_iterations", 1000));
       r.solver.distance_tolerance = s.number_or("distance_tolerance", 0.0);
       r.solver.initial = parse_initial_assignment(s.string_or("initial", "random"));
@@ -203,10 +256,23 @@ DdRecipe parse_dd_recipe(const std::string& path) {
     }
     if (top.has("reference")) {
       const Node ref = top.table("reference");
-      ref.allow({"young", "poisson"});
       r.has_reference = true;
-      r.reference_young = ref.number("young");
-      r.reference_poisson = ref.number("poisson");
+      if (micropolar) {
+        ref.allow({"plane", "lambda", "mu", "kappa", "alpha", "beta", "gamma"});
+        r.micropolar.reference = parse_micropolar_moduli(ref);
+        r.micropolar.reference_plane = parse_plane_condition(ref);
+      } else {
+        ref.allow({"young", "poisson"});
+        r.reference_young = ref.number("young");
+        r.reference_poisson = ref.number("poisson");
+      }
+    }
+    // The mesh dimension is known without reading a file: refuse bad moduli now.
+    if (micropolar && r.mesh.type != "gmsh") {
+      const MicropolarDimension d =
+          r.mesh.type == "box" ? MicropolarDimension::Spatial : MicropolarDimension::Plane;
+      micropolar_metric_options(r.micropolar, d, "[metric]");
+      if (r.has_reference) validate_micropolar_moduli(r.micropolar.reference, d, "[reference]");
     }
   } catch (const Error& e) {
     throw Error(cat("recipe '", path, "': ", e.what()));
@@ -232,17 +298,31 @@ fem::Mesh build_recipe_mesh(const DdRecipe& r) {
     s.triangles = m.elements == "triangle";
     mesh = fem::plate_with_hole_mesh(s);
   } else {
-    mesh = fem::read_gmsh(m.file);
+    try {
+      mesh = fem::read_gmsh(m.file);
+    } catch (const Error& e) {
+      throw Error(cat("recipe '", r.path, "' [mesh]: ", e.what()));
+    }
   }
   mesh.validate("recipe '" + r.path + "' [mesh]");
   for (const auto& n : r.neumann)
     for (int c = mesh.dim; c < 3; ++c)
       require(n.traction[static_cast<size_t>(c)] == 0, "recipe '", r.path, "': traction on '", n.boundary,
               "' has a z component in a 2D mesh");
+  for (const auto& n : r.micropolar.couples)
+    require(mesh.dim == 3 || (n.traction[0] == 0 && n.traction[1] == 0), "recipe '", r.path, "': couple on '",
+            n.boundary, "' has x or y components in a 2D mesh (give the plane moment m3 as one number)");
   return mesh;
 }
 
+MicropolarMetricOptions build_recipe_micropolar_metric(const DdRecipe& r, int mesh_dim) {
+  return micropolar_metric_options(r.micropolar, micropolar_dimension(mesh_dim),
+                                   "recipe '" + r.path + "' [metric]");
+}
+
 Metric build_recipe_metric(const DdRecipe& r) {
+  require(!r.is_micropolar(), "recipe '", r.path, "': [metric] is a micropolar metric (continuum = ",
+          "\"micropolar\"); this command needs a Cauchy recipe");
   const std::string where = "recipe '" + r.path + "' [metric]";
   if (r.metric.type == "isotropic") {
     try {

@@ -11,14 +11,16 @@
 #include "ddsolver/History.hpp"
 #include "ddsolver/Mandel.hpp"
 #include "ddsolver/Metric.hpp"
+#include "ddsolver/MicropolarRecipe.hpp"
 #include "host/fem/BoundaryConditions.hpp"
 #include "host/fem/Mesh.hpp"
 
 namespace grainlab {
 namespace dd {
 
-/// \brief Recipe schema version read by this build.
-constexpr int64_t kDdRecipeVersion = 1;
+/// \brief Recipe schema version written by this build; versions 1 (Cauchy only) and 2
+///        (adds [solver] continuum, micropolar metric, [[couple]], theta components) are read.
+constexpr int64_t kDdRecipeVersion = 2;
 
 /// \brief [mesh]: one of "rectangle", "box", "plate_with_hole", "gmsh".
 struct MeshRecipe {
@@ -42,8 +44,10 @@ struct MetricRecipe {
 
 /// \brief A parsed and validated recipe.
 struct DdRecipe {
-  std::string path;       ///< the recipe file
-  std::string directory;  ///< its folder (relative paths are resolved against it)
+  std::string path;                  ///< the recipe file
+  std::string continuum = "cauchy";  ///< [solver] continuum: "cauchy" | "micropolar"
+  MicropolarRecipe micropolar;       ///< micropolar metric, couples, reference (continuum micropolar)
+  std::string directory;             ///< its folder (relative paths are resolved against it)
   MeshRecipe mesh;
   int steps = 1;
   std::vector<fem::DirichletCondition> dirichlet;
@@ -59,6 +63,8 @@ struct DdRecipe {
   bool write_vtk = true;
   bool write_plots = true;
   bool has_reference = false;  ///< [reference]: linear elastic FEM solution for comparison
+  /// \brief Whether the recipe solves a micropolar continuum (Algorithm 5).
+  bool is_micropolar() const { return continuum == "micropolar"; }
   double reference_young = 0, reference_poisson = 0;
 };
 
@@ -68,7 +74,11 @@ DdRecipe parse_dd_recipe(const std::string& path);
 /// \brief The mesh described by the recipe (built or imported, validated).
 fem::Mesh build_recipe_mesh(const DdRecipe& r);
 
-/// \brief The metric described by the recipe (validated SPD).
+/// \brief The micropolar metric of a micropolar recipe for a mesh of dimension mesh_dim
+///        (validated; errors name the recipe, [metric] and the coefficient key).
+MicropolarMetricOptions build_recipe_micropolar_metric(const DdRecipe& r, int mesh_dim);
+
+/// \brief The metric described by a Cauchy recipe (validated SPD).
 Metric build_recipe_metric(const DdRecipe& r);
 
 }  // namespace dd

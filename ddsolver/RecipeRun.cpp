@@ -1,17 +1,13 @@
 #include "ddsolver/RecipeRun.hpp"
 
 #include <cmath>
-#include <filesystem>
-#include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "ddsolver/LoadStepping.hpp"
+#include "ddsolver/RecipeOutput.hpp"
 #include "ddsolver/SolutionOutput.hpp"
 #include "host/common/Error.hpp"
-#include "host/fem/VtkWriter.hpp"
 #include "host/io/AtomicFile.hpp"
 #include "host/io/MaterialDataSet.hpp"
-#include "host/viz/Plot2D.hpp"
 #include "search/SearchError.hpp"
 
 namespace grainlab {
@@ -21,13 +17,6 @@ namespace {
 std::string base_name(const std::string& p) {
   const auto s = p.find_last_of('/');
   return s == std::string::npos ? p : p.substr(s + 1);
-}
-
-/// Sum of internal forces over the nodes of a Dirichlet condition (the reaction).
-double reaction(const fem::Mesh& mesh, const fem::DirichletCondition& c, const Eigen::VectorXd& fint) {
-  double s = 0;
-  for (int64_t n : mesh.boundary_nodes(c.boundary)) s += fint[n * mesh.dim + c.component];
-  return s;
 }
 
 }  // namespace
@@ -59,11 +48,7 @@ std::unique_ptr<DataAssigner> make_recipe_assigner(const DdRecipe& r, const Data
 
 RecipeRunSummary run_dd_recipe(const DdRecipe& r, const std::string& output_dir, std::ostream* log) {
   RecipeRunSummary sum;
-  sum.output_dir = output_dir.empty() ? r.output_dir : output_dir;
-  std::error_code ec;
-  std::filesystem::create_directories(sum.output_dir, ec);
-  require(!ec && std::filesystem::is_directory(sum.output_dir), "cannot create output folder '",
-          sum.output_dir, "': ", ec.message());
+  sum.output_dir = prepare_output_dir(output_dir.empty() ? r.output_dir : output_dir);
 
   const fem::Mesh mesh = build_recipe_mesh(r);
   const fem::MaterialPoints mp = fem::build_material_points(mesh);
@@ -92,27 +77,14 @@ RecipeRunSummary run_dd_recipe(const DdRecipe& r, const std::string& output_dir,
                                                        dirichlet_dofs(mesh, r.dirichlet));
   }
 
-  std::vector<std::pair<double, std::string>> pvd;
-  std::vector<int> parts;
-  std::vector<std::vector<double>> reactions(r.dirichlet.size());
-  std::ostringstream steps_csv;
-  steps_csv.precision(10);
-  steps_csv << "step,converged,iterations,global_distance,relative_distance,solve_ms,search_ms";
-  for (const auto& c : r.dirichlet)
-    steps_csv << ",reaction_" << c.boundary << "_"
-              << "xyz"[c.component];
-  if (r.has_reference) steps_csv << ",rms_strain,rms_stress";
-  steps_csv << ",reason\n";
+  StepFileSeries pvd(sum.output_dir + "/solution.pvd");
+  RecipeStepTable table(r);
 
   auto on_step = [&](const StepResult& s, const FixedPointSolver& fp) {
     sum.steps.push_back(s);
     const Eigen::VectorXd fint = fp.internal_forces();
-    steps_csv << s.step << "," << (s.converged ? 1 : 0) << "," << s.iterations << "," << s.global_distance
-              << "," << s.relative_distance << "," << s.solve_ms << "," << s.search_ms;
-    for (size_t i = 0; i < r.dirichlet.size(); ++i) {
-      reactions[i].push_back(reaction(mesh, r.dirichlet[i], fint));
-      steps_csv << "," << reactions[i].back();
-    }
+    std::vector<double> reactions;
+    for (const auto& c : r.dirichlet) reactions.push_back(dirichlet_reaction(mesh, c, fint, mesh.dim));
     if (ref_sys) {
       const Eigen::VectorXd u = ref_sys->solve(fem::neumann_forces(mesh, r.neumann, s.step),
                                                fem::prescribed_displacements(mesh, r.dirichlet, s.step));
@@ -128,80 +100,21 @@ RecipeRunSummary run_dd_recipe(const DdRecipe& r, const std::string& output_dir,
         // zero reference energy (unloaded step): errors undefined, written as nan
       }
       sum.errors.push_back(err);
-      steps_csv << "," << err.strain << "," << err.stress;
     }
-    steps_csv << "," << s.reason << "\n";
-    if (r.write_vtk) {
-      const std::vector<std::string> files = write_step_fields(sum.output_dir, s.step, mesh, mp, fp);
-      pvd.emplace_back(s.step, files[0]);
-      parts.push_back(0);
-      pvd.emplace_back(s.step, files[1]);
-      parts.push_back(1);
-      fem::write_pvd(sum.output_dir + "/solution.pvd", pvd, parts);
-    }
-    if (log)
-      *log << "  step " << s.step << ": " << s.reason << " after " << s.iterations
-           << " iterations, d/|z| = " << s.relative_distance << " (solve " << s.solve_ms << " ms, search "
-           << s.search_ms << " ms)\n";
+    table.add(s, reactions, ref_sys ? &sum.errors.back() : nullptr);
+    if (r.write_vtk) pvd.add(s.step, write_step_fields(sum.output_dir, s.step, mesh, mp, fp));
+    log_step(log, s);
   };
   const RunResult run = run_load_steps(solver, mesh, r.dirichlet, r.neumann, r.steps, on_step, true);
   sum.converged = run.converged;
 
   write_text_file_atomic(sum.output_dir + "/convergence.csv", convergence_csv(solver.iterations()));
-  write_text_file_atomic(sum.output_dir + "/steps.csv", steps_csv.str());
+  write_text_file_atomic(sum.output_dir + "/steps.csv", table.csv());
   if (r.write_plots) {
     write_convergence_plot(sum.output_dir + "/convergence.png", solver.iterations());
-    if (sum.steps.size() > 1 && !r.dirichlet.empty()) {
-      std::vector<PlotSeries> series;
-      for (size_t i = 0; i < r.dirichlet.size(); ++i) {
-        bool nonzero = false;
-        for (double v : reactions[i]) nonzero = nonzero || std::abs(v) > 0;
-        if (!nonzero) continue;
-        PlotSeries s;
-        s.label = cat(r.dirichlet[i].boundary, " ", "xyz"[r.dirichlet[i].component]);
-        s.color = plot_color(static_cast<int>(series.size()));
-        s.markers = true;
-        for (size_t k = 0; k < reactions[i].size(); ++k) {
-          s.x.push_back(static_cast<double>(k));
-          s.y.push_back(reactions[i][k]);
-        }
-        series.push_back(s);
-      }
-      PlotOptions o;
-      o.title = "reactions";
-      o.x_label = "load step";
-      o.y_label = "reaction force [N (per m in 2D)]";
-      if (!series.empty()) write_line_plot(sum.output_dir + "/reactions.png", series, o);
-    }
+    write_reactions_plot(sum.output_dir + "/reactions.png", r, table.reactions());
   }
-  nlohmann::json j;
-  j["recipe"] = r.path;
-  j["converged"] = sum.converged;
-  j["material_points"] = sum.material_points;
-  j["data_points"] = sum.data_points;
-  j["dims"] = sum.search_dims;
-  j["index"] = sum.index;
-  j["history"] = history_mode_name(r.history.mode);
-  j["setup_ms"] = sum.setup_ms;
-  j["index_build_ms"] = sum.index_ms;
-  j["steps"] = nlohmann::json::array();
-  for (size_t k = 0; k < sum.steps.size(); ++k) {
-    const StepResult& s = sum.steps[k];
-    nlohmann::json js{{"step", s.step},
-                      {"converged", s.converged},
-                      {"reason", s.reason},
-                      {"iterations", s.iterations},
-                      {"global_distance", s.global_distance},
-                      {"relative_distance", s.relative_distance},
-                      {"solve_ms", s.solve_ms},
-                      {"search_ms", s.search_ms}};
-    if (k < sum.errors.size() && std::isfinite(sum.errors[k].strain)) {
-      js["rms_strain"] = sum.errors[k].strain;
-      js["rms_stress"] = sum.errors[k].stress;
-    }
-    j["steps"].push_back(js);
-  }
-  write_text_file_atomic(sum.output_dir + "/summary.json", j.dump(2) + "\n");
+  write_text_file_atomic(sum.output_dir + "/summary.json", summary_json(r, sum));
   return sum;
 }
 

@@ -13,62 +13,72 @@
 namespace grainlab {
 namespace dd {
 
+fem::VtkField element_average_field(const std::string& name, int components,
+                                    const std::vector<double>& values, const std::vector<int64_t>& element,
+                                    const std::vector<double>& weight, int64_t elements) {
+  const size_t nc = static_cast<size_t>(components);
+  require(values.size() == nc * weight.size() && element.size() == weight.size(), "internal: field '", name,
+          "' has ", values.size(), " values for ", weight.size(), " points of ", components, " components");
+  fem::VtkField f{name, components, std::vector<double>(nc * static_cast<size_t>(elements), 0.0)};
+  std::vector<double> wsum(static_cast<size_t>(elements), 0.0);
+  for (size_t e = 0; e < weight.size(); ++e) {
+    const size_t el = static_cast<size_t>(element[e]);
+    for (size_t c = 0; c < nc; ++c) f.values[nc * el + c] += weight[e] * values[nc * e + c];
+    wsum[el] += weight[e];
+  }
+  for (size_t el = 0; el < wsum.size(); ++el) {
+    const double inv = wsum[el] > 0 ? 1.0 / wsum[el] : 0.0;
+    for (size_t c = 0; c < nc; ++c) f.values[nc * el + c] *= inv;
+  }
+  return f;
+}
+
+fem::VtkField nodal_vector_field(const std::string& name, const Eigen::VectorXd& dofs, int64_t nodes,
+                                 int stride, int offset, int count, int first) {
+  fem::VtkField f{name, 3, std::vector<double>(static_cast<size_t>(3 * nodes), 0.0)};
+  for (int64_t n = 0; n < nodes; ++n)
+    for (int c = 0; c < count; ++c)
+      f.values[static_cast<size_t>(3 * n + first + c)] = dofs[n * stride + offset + c];
+  return f;
+}
+
+std::vector<std::string> step_file_names(int step) {
+  char mesh_file[64], points_file[64];
+  std::snprintf(mesh_file, sizeof mesh_file, "mesh_%05d.vtu", step);
+  std::snprintf(points_file, sizeof points_file, "points_%05d.vtu", step);
+  return {mesh_file, points_file};
+}
+
 std::vector<std::string> write_step_fields(const std::string& dir, int step, const fem::Mesh& mesh,
                                            const fem::MaterialPoints& mp, const FixedPointSolver& solver) {
   const DataPoints& data = solver.assigner().data();
-  const int64_t m = mp.count(), ne = mesh.element_count(), nn = mesh.node_count();
-  const int d = mesh.dim;
+  const int64_t m = mp.count();
   const std::vector<double> dist = solver.local_distance();
-  // Nodal displacement (3 components for ParaView).
-  fem::VtkField u{"displacement", 3, std::vector<double>(static_cast<size_t>(3 * nn), 0.0)};
-  for (int64_t n = 0; n < nn; ++n)
-    for (int c = 0; c < d; ++c) u.values[static_cast<size_t>(3 * n + c)] = solver.displacement()[n * d + c];
-  // Element averages (weighted) of the material-point fields.
-  fem::VtkField es{"strain", 6, std::vector<double>(static_cast<size_t>(6 * ne), 0.0)};
-  fem::VtkField ss{"stress", 6, std::vector<double>(static_cast<size_t>(6 * ne), 0.0)};
-  fem::VtkField ed{"local_distance", 1, std::vector<double>(static_cast<size_t>(ne), 0.0)};
-  std::vector<double> wsum(static_cast<size_t>(ne), 0.0);
   // Material-point fields.
   fem::VtkField ps{"strain", 6, {}}, pt{"stress", 6, {}}, pa{"data_id", 1, {}}, ptr{"data_trajectory", 1, {}},
-      pd{"local_distance", 1, {}}, pD{"dissipation", 1, {}}, pw{"weight", 1, {}};
-  std::vector<double> xyz;
+      pd{"local_distance", 1, dist}, pD{"dissipation", 1, {}}, pw{"weight", 1, mp.weight};
   for (int64_t e = 0; e < m; ++e) {
-    const size_t el = static_cast<size_t>(mp.element[static_cast<size_t>(e)]);
-    const double w = mp.weight[static_cast<size_t>(e)];
     const Vec6& eps = solver.strain()[static_cast<size_t>(e)];
     const Vec6& sig = solver.stress()[static_cast<size_t>(e)];
     for (int c = 0; c < 6; ++c) {
-      es.values[6 * el + c] += w * eps[c];
-      ss.values[6 * el + c] += w * sig[c];
       ps.values.push_back(eps[c]);
       pt.values.push_back(sig[c]);
     }
-    ed.values[el] += w * dist[static_cast<size_t>(e)];
-    wsum[el] += w;
     const int64_t id = solver.assignment()[static_cast<size_t>(e)];
     pa.values.push_back(static_cast<double>(id));
     ptr.values.push_back(static_cast<double>(data.trajectory[static_cast<size_t>(id)]));
-    pd.values.push_back(dist[static_cast<size_t>(e)]);
     pD.values.push_back(solver.history()[static_cast<size_t>(e)].D_accumulated);
-    pw.values.push_back(w);
-    for (int c = 0; c < 3; ++c) xyz.push_back(mp.position[static_cast<size_t>(3 * e + c)]);
   }
-  for (size_t el = 0; el < static_cast<size_t>(ne); ++el) {
-    const double inv = wsum[el] > 0 ? 1.0 / wsum[el] : 0.0;
-    for (int c = 0; c < 6; ++c) {
-      es.values[6 * el + c] *= inv;
-      ss.values[6 * el + c] *= inv;
-    }
-    ed.values[el] *= inv;
-  }
-  char name[64];
-  std::snprintf(name, sizeof name, "mesh_%05d.vtu", step);
-  const std::string mesh_file = name;
-  std::snprintf(name, sizeof name, "points_%05d.vtu", step);
-  const std::string points_file = name;
-  fem::write_vtu_mesh(dir + "/" + mesh_file, mesh, {u}, {es, ss, ed});
-  fem::write_vtu_points(dir + "/" + points_file, xyz, {ps, pt, pa, ptr, pd, pD, pw});
-  return {mesh_file, points_file};
+  const int64_t ne = mesh.element_count();
+  const std::vector<std::string> files = step_file_names(step);
+  fem::write_vtu_mesh(
+      dir + "/" + files[0], mesh,
+      {nodal_vector_field("displacement", solver.displacement(), mesh.node_count(), mesh.dim, 0, mesh.dim)},
+      {element_average_field("strain", 6, ps.values, mp.element, mp.weight, ne),
+       element_average_field("stress", 6, pt.values, mp.element, mp.weight, ne),
+       element_average_field("local_distance", 1, dist, mp.element, mp.weight, ne)});
+  fem::write_vtu_points(dir + "/" + files[1], mp.position, {ps, pt, pa, ptr, pd, pD, pw});
+  return files;
 }
 
 std::string convergence_csv(const std::vector<IterationRecord>& records) {

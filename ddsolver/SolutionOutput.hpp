@@ -10,9 +10,24 @@
 
 #include "ddsolver/FixedPointSolver.hpp"
 #include "host/fem/Mesh.hpp"
+#include "host/fem/VtkWriter.hpp"
 
 namespace grainlab {
 namespace dd {
+
+/// \brief Weighted element averages of per-material-point values (`components` per point,
+///        points of element element[e] with weights weight[e]) over `elements` elements.
+fem::VtkField element_average_field(const std::string& name, int components,
+                                    const std::vector<double>& values, const std::vector<int64_t>& element,
+                                    const std::vector<double>& weight, int64_t elements);
+
+/// \brief A 3-component nodal field for ParaView: values count per node taken from
+///        dofs[node * stride + offset ...] and placed from component `first` on (zeros elsewhere).
+fem::VtkField nodal_vector_field(const std::string& name, const Eigen::VectorXd& dofs, int64_t nodes,
+                                 int stride, int offset, int count, int first = 0);
+
+/// \brief Mesh and material-point file names of a load step: mesh_<step>.vtu, points_<step>.vtu.
+std::vector<std::string> step_file_names(int step);
 
 /// \brief Write "<dir>/mesh_<step>.vtu" and "<dir>/points_<step>.vtu"; returns the two
 ///        file names (relative to dir).

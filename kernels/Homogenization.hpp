@@ -249,12 +249,22 @@ struct Homogenization {
   static_assert(Kokkos::SpaceAccessibility<ExecSpace, memory_space>::accessible,
                 "grainlab::Homogenization: execution space cannot access its memory space");
 
+  /// \brief Most values (regions x fields) per thread of one device reduction launch.
+  ///        Kokkos 3.4's CUDA reduction keeps the array of every thread of a block in
+  ///        shared memory: it halves the block from 256 threads until (threads + 2) x value
+  ///        bytes fit the 48 KB per block, and below one warp (32 threads) its
+  ///        __syncwarp(0xffffffff) names absent lanes. The 8-region static-packing test
+  ///        (8 x 61 values, chunks of 4 regions = 244 doubles: 16-thread blocks) aborted
+  ///        with cudaErrorIllegalInstruction on an H100. (32 + 2) x 160 x 8 B = 43.5 KB
+  ///        keeps a full warp.
+  static constexpr int kDeviceReductionValues = 160;
+
   /// \brief Most regions per reduction launch: unlimited on host backends (one copy of
-  ///        the R x K array per thread), bounded on devices (the reduction array lives in
-  ///        shared memory per thread); more regions are processed in chunks.
+  ///        the R x K array per thread), kDeviceReductionValues / fields on devices; more
+  ///        regions are processed in chunks.
   static int regions_per_launch(const int fields) {
     if (Kokkos::SpaceAccessibility<Kokkos::HostSpace, memory_space>::accessible) return 1 << 30;
-    const int limit = 256 / fields;
+    const int limit = kDeviceReductionValues / fields;
     return limit > 0 ? limit : 1;
   }
 

@@ -154,6 +154,34 @@ add_test(NAME cli_dd_index_info_not_an_index COMMAND ${_fail} "grainlab: error: 
          $<TARGET_FILE:grainlab> dd index info ${_dem}_lib.h5)
 set_tests_properties(cli_dd_index_info_not_an_index PROPERTIES FIXTURES_REQUIRED cli_dem_lib LABELS cli)
 
+# `grainlab dd solve` of micropolar recipes (tests/dd_micropolar.sh, tests/data/dd_micropolar_*.toml):
+# data from `dd generate micropolar`, the exact homogeneous solution, convergence in the data
+# on the plate with a hole, and bad input (Cauchy data, a metric coefficient at the constraint
+# boundary, a singular mesh) refused with the file / key named.
+set(_mp ${CMAKE_CURRENT_BINARY_DIR}/cli_dd_micropolar)
+set(_mp_script bash ${CMAKE_CURRENT_SOURCE_DIR}/dd_micropolar.sh)
+add_test(NAME cli_dd_micropolar_setup COMMAND ${_mp_script} setup $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_SOURCE_DIR}/data ${_mp})
+set_tests_properties(cli_dd_micropolar_setup PROPERTIES FIXTURES_SETUP cli_dd_micropolar LABELS cli)
+foreach(case uniaxial plate plastic)
+  add_test(NAME cli_dd_micropolar_${case} COMMAND ${_mp_script} ${case} $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_SOURCE_DIR}/data ${_mp})
+  set_tests_properties(cli_dd_micropolar_${case} PROPERTIES FIXTURES_REQUIRED cli_dd_micropolar LABELS cli
+                       ENVIRONMENT "OMP_NUM_THREADS=2" PROCESSORS 2)
+endforeach()
+add_test(NAME cli_dd_micropolar_cauchy_data COMMAND ${_fail}
+         "grainlab: error: .*bad_data.toml' \\[data\\] file '.*cauchy.h5': material data set has no column 'gam_11'.*couple-stress columns"
+         $<TARGET_FILE:grainlab> dd solve ${_mp}/bad_data.toml -o ${_mp}/bad_out)
+add_test(NAME cli_dd_micropolar_metric_boundary COMMAND ${_fail}
+         "grainlab: error: .*bad_metric.toml': \\[metric\\].*Eq. 6.11.*kappa = 0 must be > 0"
+         $<TARGET_FILE:grainlab> dd solve ${_mp}/bad_metric.toml -o ${_mp}/bad_out)
+add_test(NAME cli_dd_micropolar_singular_mesh COMMAND ${_fail}
+         "grainlab: error: .*singular.toml' \\[mesh\\]: .*dd_singular.msh': element 0 .* is inverted or degenerate"
+         $<TARGET_FILE:grainlab> dd solve ${_mp}/singular.toml -o ${_mp}/bad_out)
+add_test(NAME cli_dd_micropolar_history_columns COMMAND ${_fail}
+         "grainlab: error: .*bad_history.toml' \\[data\\] file '.*uniaxial.h5': material data set has no column 'A', 'D'"
+         $<TARGET_FILE:grainlab> dd solve ${_mp}/bad_history.toml -o ${_mp}/bad_out)
+set_tests_properties(cli_dd_micropolar_cauchy_data cli_dd_micropolar_metric_boundary cli_dd_micropolar_singular_mesh
+                     cli_dd_micropolar_history_columns PROPERTIES FIXTURES_REQUIRED cli_dd_micropolar LABELS cli)
+
 # Install + find_package(grainlab) from a separate project.
 add_test(NAME install_find_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(install_find_package PROPERTIES LABELS install

@@ -19,30 +19,16 @@
 #include "host/common/Error.hpp"
 #include "host/io/MaterialDataSet.hpp"
 #include "host/viz/Plot2D.hpp"
+#include "support/DdRecipeTestSupport.hpp"
+#include "support/MicropolarTestSupport.hpp"
 
 using namespace grainlab;
 using namespace grainlab::dd;
 
 namespace {
 
-std::string tmp_dir() {
-  const std::string d = ::testing::TempDir() + "grainlab_ddrecipe_" + std::to_string(::getpid());
-  std::filesystem::create_directories(d);
-  return d;
-}
-std::string slurp(const std::string& p) {
-  std::ifstream is(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(is), {});
-}
-void write(const std::string& p, const std::string& s) { std::ofstream(p) << s; }
-void expect_error(const std::function<void()>& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "no error, expected: " << needle;
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
+std::string tmp_dir() { return test::recipe_tmp_dir("ddrecipe"); }
+using test::slurp;
 
 const char* kRecipe = R"(version = 1
 [mesh]
@@ -90,7 +76,7 @@ TEST(DdRecipe, plate_recipe_runs_and_writes_all_outputs) {
   write_material_dataset(dir + "/data.h5",
                          elastic_grid_dataset(isotropic_stiffness_young(100e6, 0.3), {0, 1, 5},
                                               {0.0, -0.015, -0.016}, {0.034, 0.003, 0.004}, 13));
-  write(dir + "/plate.toml", kRecipe);
+  test::write_text(dir + "/plate.toml", kRecipe);
   const DdRecipe r = parse_dd_recipe(dir + "/plate.toml");
   EXPECT_EQ(r.steps, 2);
   EXPECT_EQ(r.data_file, dir + "/data.h5");
@@ -123,28 +109,24 @@ TEST(DdRecipe, bad_recipes_are_refused_naming_the_key) {
   const std::string dir = tmp_dir();
   const std::string p = dir + "/bad.toml";
   auto with = [&](const std::string& from, const std::string& to) {
-    std::string s = kRecipe;
-    const auto at = s.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    s.replace(at, from.size(), to);
-    write(p, s);
+    test::write_replaced(p, kRecipe, from, to);
   };
   with("[search]\nindex", "[search]\nindexx");
-  expect_error([&] { parse_dd_recipe(p); }, "unknown key 'indexx'");
+  test::expect_error_containing([&] { parse_dd_recipe(p); }, "unknown key 'indexx'");
   with("version = 1", "version = 7");
-  expect_error([&] { parse_dd_recipe(p); }, "version 7");
+  test::expect_error_containing([&] { parse_dd_recipe(p); }, "version 7");
   with("values = [0.0, 0.0]", "values = [0.0]");
-  expect_error([&] { parse_dd_recipe(p); }, "[load] steps = 2");
+  test::expect_error_containing([&] { parse_dd_recipe(p); }, "[load] steps = 2");
   with("component = 1", "component = \"w\"");
-  expect_error([&] { parse_dd_recipe(p); }, "component");
+  test::expect_error_containing([&] { parse_dd_recipe(p); }, "component");
   with("type = \"plate_with_hole\"", "type = \"sphere\"");
-  expect_error([&] { parse_dd_recipe(p); }, "unknown mesh type 'sphere'");
+  test::expect_error_containing([&] { parse_dd_recipe(p); }, "unknown mesh type 'sphere'");
   with("poisson = 0.3\n[search]", "poisson = 0.5\n[search]");
-  expect_error([&] { build_recipe_metric(parse_dd_recipe(p)); }, "[metric]");
+  test::expect_error_containing([&] { build_recipe_metric(parse_dd_recipe(p)); }, "[metric]");
   with("[solver]", "[history]\nmode = \"internal_variables\"\n[solver]");
-  expect_error([&] { parse_dd_recipe(p); }, "history.group");
-  write(p, "version = 1\n[mesh\n");
-  expect_error([&] { parse_dd_recipe(p); }, "cannot read recipe");
+  test::expect_error_containing([&] { parse_dd_recipe(p); }, "history.group");
+  test::write_text(p, "version = 1\n[mesh\n");
+  test::expect_error_containing([&] { parse_dd_recipe(p); }, "cannot read recipe");
   // Energy history on elastic data without a dissipation column.
   write_material_dataset(dir + "/data.h5", [] {
     MaterialDataSet ds = elastic_grid_dataset(isotropic_stiffness_young(100e6, 0.3), {0}, {0.0}, {1e-3}, 3);
@@ -152,7 +134,7 @@ TEST(DdRecipe, bad_recipes_are_refused_naming_the_key) {
     return ds;
   }());
   with("[solver]", "[history]\nmode = \"energy\"\n[solver]");
-  expect_error([&] { run_dd_recipe(parse_dd_recipe(p)); }, "no column 'D'");
+  test::expect_error_containing([&] { run_dd_recipe(parse_dd_recipe(p)); }, "no column 'D'");
   std::filesystem::remove_all(dir);
 }
 

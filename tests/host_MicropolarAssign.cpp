@@ -20,6 +20,7 @@
 using namespace grainlab;
 using namespace grainlab::dd;
 using grainlab::test::expect_error_containing;
+using grainlab::test::random_micropolar_points;
 
 namespace {
 
@@ -31,24 +32,6 @@ MicropolarMetricOptions metric_options(MicropolarDimension d, double r) {
   o.reference = kModuli;
   o.bound_ratio = r;
   return o;
-}
-
-/// Random states whose strain/curvature and stress/couple parts are independent (the
-/// metric matters: no point lies on one elastic law), of realistic magnitudes.
-MicropolarDataPoints random_points(MicropolarDimension d, int64_t n, uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> g(0.0, 1.0);
-  MicropolarDataPoints p;
-  p.dimension = d;
-  p.n = n;
-  const MicropolarLayout L = p.layout();
-  for (int64_t i = 0; i < n * L.state(); ++i) {
-    const int c = static_cast<int>(i % L.state());
-    const bool kin = c < L.half(), curv = (c % L.half()) >= L.strain;
-    const double scale = kin ? (curv ? 1e-1 : 1e-3) : (curv ? 1e5 : 1e6);
-    p.values.push_back(scale * g(rng));
-  }
-  return p;
 }
 
 /// Exhaustive scan: smallest distance, ties to the lower id.
@@ -92,8 +75,9 @@ std::vector<MicropolarModuli> expect_scan_result(MicropolarAssigner& a, const Mi
 // 2D and 3D; distances to 1e-12 relative (both evaluate the same double expression).
 TEST(MicropolarAssign, FixedMetricEqualsExhaustiveScan) {
   for (MicropolarDimension d : {MicropolarDimension::Plane, MicropolarDimension::Spatial}) {
-    const MicropolarDataPoints data = random_points(d, d == MicropolarDimension::Plane ? 3000 : 1000, 5);
-    const MicropolarDataPoints queries = random_points(d, 150, 6);
+    const MicropolarDataPoints data =
+        random_micropolar_points(d, d == MicropolarDimension::Plane ? 3000 : 1000, 5);
+    const MicropolarDataPoints queries = random_micropolar_points(d, 150, 6);
     const MicropolarMetric metric(metric_options(d, 1.0));
     std::vector<double> ref_d;
     const std::vector<int64_t> ref = exhaustive(
@@ -118,8 +102,9 @@ TEST(MicropolarAssign, FixedMetricEqualsExhaustiveScan) {
 // returned is the minimiser of that pair (distance identical to the scan's).
 TEST(MicropolarAssign, ParameterFreeEqualsExhaustiveScan) {
   for (MicropolarDimension d : {MicropolarDimension::Plane, MicropolarDimension::Spatial}) {
-    const MicropolarDataPoints data = random_points(d, d == MicropolarDimension::Plane ? 3000 : 800, 7);
-    const MicropolarDataPoints queries = random_points(d, 100, 8);
+    const MicropolarDataPoints data =
+        random_micropolar_points(d, d == MicropolarDimension::Plane ? 3000 : 800, 7);
+    const MicropolarDataPoints queries = random_micropolar_points(d, 100, 8);
     const MicropolarMetric metric(metric_options(d, 4.0));
     std::vector<double> ref_d;
     const std::vector<int64_t> ref = exhaustive(
@@ -149,8 +134,8 @@ TEST(MicropolarAssign, ParameterFreeEqualsExhaustiveScan) {
 // r = 1: the parameter-free assigner is the fixed one. Duplicate data rows tie exactly:
 // the lower id wins from a cold start, a warm start keeps the previous (higher) id.
 TEST(MicropolarAssign, UnitRatioAndTies) {
-  MicropolarDataPoints data = random_points(MicropolarDimension::Plane, 500, 9);
-  const MicropolarDataPoints queries = random_points(MicropolarDimension::Plane, 50, 10);
+  MicropolarDataPoints data = random_micropolar_points(MicropolarDimension::Plane, 500, 9);
+  const MicropolarDataPoints queries = random_micropolar_points(MicropolarDimension::Plane, 50, 10);
   FixedMetricAssigner fixed(data, metric_options(MicropolarDimension::Plane, 1.0), "flat");
   ParameterFreeAssigner pf(data, metric_options(MicropolarDimension::Plane, 1.0), "flat");
   std::vector<int64_t> a, b;
@@ -221,21 +206,21 @@ TEST(MicropolarAssign, BadInputRefused) {
       elastic_grid_dataset(isotropic_stiffness_young(1e9, 0.3), {0, 1}, {0, 0}, {1e-3, 1e-3}, 3);
   expect_error_containing([&] { gather_micropolar_points(cauchy, MicropolarDimension::Plane, "plate.h5"); },
                           "plate.h5: material data set has no column 'gam_11': it holds Cauchy states");
-  MaterialDataSet partial = micropolar_dataset(random_points(MicropolarDimension::Plane, 5, 1));
+  MaterialDataSet partial = micropolar_dataset(random_micropolar_points(MicropolarDimension::Plane, 5, 1));
   partial.columns[10] = "other";  // mu_31 missing
   expect_error_containing([&] { gather_micropolar_points(partial, MicropolarDimension::Plane, "p.h5"); },
                           "p.h5: material data set has no column 'mu_31'");
-  MicropolarDataPoints bad = random_points(MicropolarDimension::Plane, 20, 2);
+  MicropolarDataPoints bad = random_micropolar_points(MicropolarDimension::Plane, 20, 2);
   bad.values.pop_back();
   expect_error_containing(
       [&] { FixedMetricAssigner a(bad, metric_options(MicropolarDimension::Plane, 1), "flat"); },
       "values for 20 points of 12 components");
-  bad = random_points(MicropolarDimension::Plane, 20, 2);
+  bad = random_micropolar_points(MicropolarDimension::Plane, 20, 2);
   bad.values[7 * 12 + 3] = std::nan("");
   expect_error_containing(
       [&] { ParameterFreeAssigner a(bad, metric_options(MicropolarDimension::Plane, 2), "flat"); },
       "micropolar data point (row) 7 has a non-finite value in state component 3");
-  const MicropolarDataPoints good = random_points(MicropolarDimension::Plane, 20, 2);
+  const MicropolarDataPoints good = random_micropolar_points(MicropolarDimension::Plane, 20, 2);
   MicropolarMetricOptions ps = metric_options(MicropolarDimension::Plane, 2);
   ps.plane = PlaneCondition::Stress;
   expect_error_containing([&] { FixedMetricAssigner a(good, ps, "flat"); }, "plane-strain form");

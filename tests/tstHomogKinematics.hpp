@@ -19,6 +19,7 @@
 #include "host/morphology/GrainBuilder.hpp"
 #include "kernels/HomogenizationKinematics.hpp"
 #include "support/DemTestSupport.hpp"
+#include "support/KinematicsTestSupport.hpp"
 #include "support/LabTestSupport.hpp"
 
 namespace {
@@ -103,16 +104,9 @@ std::array<double, 4> rotation_quat(const Vec3d& theta) {
   return {q.w, q.x, q.y, q.z};
 }
 
-// e_ijk t_k, row-major.
-Tensor9 permutation_dot(const Vec3d& t) { return {0, t[2], -t[1], -t[2], 0, t[0], t[1], -t[0], 0}; }
-
-double max_abs_diff(const Tensor9& a, const Tensor9& b) {
-  double m = 0;
-  for (int k = 0; k < 9; ++k) m = std::max(m, std::fabs(a[k] - b[k]));
-  return m;
-}
-
-double max_abs(const Tensor9& a) { return max_abs_diff(a, Tensor9{}); }
+using test::max_abs;
+using test::max_abs_diff;
+using test::permutation_dot;
 
 // Homogenize `moved` against the reference `setup` with the region set `rs`.
 std::vector<MicroState> kinematics_of(const DemSetup& setup, const DemSetup& moved, const RegionSet& rs) {

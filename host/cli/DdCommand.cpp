@@ -7,9 +7,13 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <utility>
 
 #include "ddsolver/DataAssigner.hpp"
 #include "ddsolver/MaterialPointDriver.hpp"
+#include "ddsolver/MicropolarData.hpp"
+#include "ddsolver/MicropolarPlasticData.hpp"
+#include "ddsolver/MicropolarRecipeRun.hpp"
 #include "ddsolver/Recipe.hpp"
 #include "ddsolver/RecipeRun.hpp"
 #include "ddsolver/Synthetic.hpp"
@@ -45,7 +49,8 @@ dd::Vec6 vec6(const std::vector<double>& v, const char* opt) {
 // ---------------------------------------------------------------- solve
 int solve(const std::string& recipe, const std::string& output) {
   const dd::DdRecipe r = dd::parse_dd_recipe(recipe);
-  const dd::RecipeRunSummary s = dd::run_dd_recipe(r, output, &std::cout);
+  const dd::RecipeRunSummary s = r.is_micropolar() ? dd::run_micropolar_recipe(r, output, &std::cout)
+                                                   : dd::run_dd_recipe(r, output, &std::cout);
   std::cout << "outputs in " << s.output_dir
             << " (solution.pvd, convergence.csv, steps.csv, summary.json, *.png)\n";
   if (!s.converged) {
@@ -69,7 +74,58 @@ struct GenerateArgs {
   std::vector<double> peaks{2e-3, 4e-3, 6e-3};
   double noise = 0;
   uint64_t seed = 1;
+  dd::MicropolarModuli moduli;  ///< micropolar: the material law of the grid
+  std::string plane = "strain";
 };
+
+/// `dd generate micropolar`: the plane grid of MicropolarData.hpp over the 6 stress and
+/// couple-stress components, strains and curvatures from the isotropic law.
+dd::MaterialDataSet micropolar_grid(const GenerateArgs& a) {
+  require(
+      a.lo.size() == 6 && a.hi.size() == 6,
+      "dd generate micropolar: --lo and --hi need 6 values each (sigma11, sigma12, sigma21, sigma22 [Pa], "
+      "mu31, mu32 [Pa m]), got ",
+      a.lo.size(), " and ", a.hi.size());
+  require(a.plane == "strain" || a.plane == "stress",
+          "dd generate micropolar: --plane must be strain or stress, got '", a.plane, "'");
+  dd::MicropolarPlaneGrid g;
+  for (size_t i = 0; i < 6; ++i) g.lo[i] = a.lo[i], g.hi[i] = a.hi[i];
+  g.n = a.points;
+  const dd::PlaneCondition plane =
+      a.plane == "strain" ? dd::PlaneCondition::Strain : dd::PlaneCondition::Stress;
+  dd::MaterialDataSet ds = dd::micropolar_dataset(dd::micropolar_plane_grid_points(a.moduli, plane, g));
+  const dd::MicropolarModuli& m = a.moduli;
+  for (const auto& kv :
+       {std::make_pair("lambda", m.lambda), std::make_pair("mu", m.mu), std::make_pair("kappa", m.kappa),
+        std::make_pair("beta", m.beta), std::make_pair("gamma", m.gamma)})
+    ds.provenance.emplace_back(kv.first, cat(kv.second));
+  ds.provenance.emplace_back("plane", a.plane);
+  return ds;
+}
+
+/// `dd generate micropolar_plastic`: the hardening elastoplastic law of
+/// MicropolarPlasticData.hpp (uniaxial sigma11 in the plane micropolar phase space, A, D).
+dd::MaterialDataSet micropolar_plastic(const GenerateArgs& a) {
+  require(
+      a.lo.size() == 1 && a.hi.size() == 1,
+      "dd generate micropolar_plastic: --lo and --hi take one strain e11 each (multiples of --step), got ",
+      a.lo.size(), " and ", a.hi.size());
+  auto steps = [&](double e, const char* opt) {
+    const double k = std::round(e / a.step);
+    require(std::abs(e - k * a.step) <= 1e-9 * a.step, "dd generate micropolar_plastic: ", opt, " = ", e,
+            " is not a multiple of --step ", a.step);
+    return static_cast<int>(k);
+  };
+  dd::MicropolarPlasticLaw law;
+  law.young = a.young;
+  law.yield_stress = a.yield_stress;
+  law.hardening = a.hardening;
+  law.strain_step = a.step;
+  law.strain_lo = steps(a.lo[0], "--lo");
+  law.strain_hi = steps(a.hi[0], "--hi");
+  law.plastic_levels = a.points;
+  return dd::micropolar_plastic_dataset(law);
+}
 
 int generate(const GenerateArgs& a) {
   dd::MaterialDataSet ds;
@@ -85,8 +141,16 @@ int generate(const GenerateArgs& a) {
     p.yield_stress = a.yield_stress;
     p.hardening = a.hardening;
     ds = dd::j2_cycle_dataset(p, vec6(a.direction, "--direction"), a.peaks, a.step);
+  } else if (a.kind == "micropolar") {
+    require(a.noise == 0, "dd generate micropolar: --noise is not supported (exact grid of the law)");
+    ds = micropolar_grid(a);
+  } else if (a.kind == "micropolar_plastic") {
+    require(a.noise == 0,
+            "dd generate micropolar_plastic: --noise is not supported (exact states of the law)");
+    ds = micropolar_plastic(a);
   } else {
-    throw Error("dd generate: unknown kind '" + a.kind + "' (known: elastic, j2)");
+    throw Error("dd generate: unknown kind '" + a.kind +
+                "' (known: elastic, j2, micropolar, micropolar_plastic)");
   }
   if (a.noise > 0) {
     dd::add_noise(ds, dd::cauchy_state_columns(), a.noise, a.seed);
@@ -230,22 +294,39 @@ void add_dd_commands(CLI::App& app) {
       [recipe, out] { run_in_kokkos([&] { return guarded([&] { return solve(*recipe, *out); }); }); });
 
   auto g = std::make_shared<GenerateArgs>();
-  auto* gen =
-      group->add_subcommand("generate", "Write a synthetic material data set (elastic grid or J2 cycles)");
-  gen->add_option("kind", g->kind, "elastic | j2")->required();
+  auto* gen = group->add_subcommand(
+      "generate",
+      "Write a synthetic material data set (elastic grid, J2 cycles, micropolar grid or micropolar "
+      "elastoplastic law)");
+  gen->add_option("kind", g->kind, "elastic | j2 | micropolar | micropolar_plastic")->required();
   gen->add_option("-o,--output", g->output, "Output .h5 file")->required();
   gen->add_option("--young", g->young, "Young's modulus [Pa]");
   gen->add_option("--poisson", g->poisson, "Poisson's ratio");
   gen->add_option("--components", g->components, "elastic: Mandel strain components varied (0..5)")
       ->delimiter(',');
-  gen->add_option("--lo", g->lo, "elastic: lower strain bound per component")->delimiter(',');
-  gen->add_option("--hi", g->hi, "elastic: upper strain bound per component")->delimiter(',');
-  gen->add_option("--points", g->points, "elastic: grid points per component");
-  gen->add_option("--yield-stress", g->yield_stress, "j2: initial yield stress [Pa]");
-  gen->add_option("--hardening", g->hardening, "j2: isotropic hardening modulus [Pa]");
+  gen->add_option("--lo", g->lo,
+                  "elastic: lower strain bound per component; micropolar: lower bounds of sigma11, sigma12, "
+                  "sigma21, sigma22 [Pa], mu31, mu32 [Pa m]; micropolar_plastic: lowest strain e11")
+      ->delimiter(',');
+  gen->add_option("--hi", g->hi,
+                  "elastic: upper strain bound per component; micropolar: upper bounds; micropolar_plastic: "
+                  "highest strain e11")
+      ->delimiter(',');
+  gen->add_option(
+      "--points", g->points,
+      "elastic, micropolar: grid points per component; micropolar_plastic: plastic strain levels");
+  gen->add_option("--lambda", g->moduli.lambda, "micropolar: Lame lambda [Pa]");
+  gen->add_option("--mu", g->moduli.mu, "micropolar: shear modulus mu [Pa]");
+  gen->add_option("--kappa", g->moduli.kappa, "micropolar: Cosserat coupling modulus kappa [Pa]");
+  gen->add_option("--beta", g->moduli.beta, "micropolar: curvature modulus beta [N]");
+  gen->add_option("--gamma", g->moduli.gamma, "micropolar: curvature modulus gamma [N]");
+  gen->add_option("--plane", g->plane, "micropolar: strain | stress (out-of-plane condition of the law)");
+  gen->add_option("--yield-stress", g->yield_stress, "j2, micropolar_plastic: initial yield stress [Pa]");
+  gen->add_option("--hardening", g->hardening, "j2, micropolar_plastic: isotropic hardening modulus [Pa]");
   gen->add_option("--direction", g->direction, "j2: Mandel strain direction (6 values)")->delimiter(',');
   gen->add_option("--peaks", g->peaks, "j2: peak strain amplitude of each trajectory")->delimiter(',');
-  gen->add_option("--step", g->step, "j2: strain amplitude increment");
+  gen->add_option("--step", g->step,
+                  "j2: strain amplitude increment; micropolar_plastic: strain step of the data");
   gen->add_option("--noise", g->noise, "relative standard deviation of Gaussian noise on strain and stress");
   gen->add_option("--seed", g->seed, "noise seed");
   gen->callback([g] { run_in_kokkos([&] { return generate(*g); }); });

@@ -17,11 +17,14 @@ namespace grainlab {
 
 /// \brief Per grain the outward boundary area vector b = n A [m^2] of its region (zero for
 ///        interior grains and grains of no region), from `positions` (the reference
-///        centroids), `regions.cells` (required) and `regions.volume` (the V of the
-///        identity). Each face of a cell is split into a grid of samples of spacing about
-///        half the mean grain spacing (V / N)^(1/3) of the region (at most 64 x 64 per
-///        face). Throws naming the region when its cells are missing or its boundary grains
-///        do not span three dimensions (fewer than 4 non-coplanar ones).
+///        centroids), `regions.cells` or `regions.frames` (one of them required; the
+///        frames when both are set) and `regions.volume` (the V of the identity). A region
+///        with a frame (a parallelepiped, e.g. a sheared periodic cell) is built in its
+///        fractional coordinates s = h^-1 (X - origin) as the unit cube, whose area vectors
+///        b' map back by b = V h^-T b' (the identities carry over exactly). Each face of a cell is split into
+///        a grid of samples of spacing about half the mean grain spacing (V / N)^(1/3) of the region (at most
+///        64 x 64 per face). Throws naming the region when its cells and frames are missing or its boundary
+///        grains do not span three dimensions (fewer than 4 non-coplanar ones).
 std::vector<Vec3d> boundary_area_vectors(const RegionSet& regions, const std::vector<Vec3d>& positions);
 
 }  // namespace grainlab

@@ -19,6 +19,7 @@
 #include "host/homog/MaterialRows.hpp"
 #include "host/homog/NodeContacts.hpp"
 #include "host/io/MaterialDataSet.hpp"
+#include "host/lab/PeriodicRun.hpp"
 
 namespace grainlab {
 
@@ -58,6 +59,9 @@ struct SampleReport {
 ///        the kinematic strain and curvature columns (gam_*, kap_*, Eqs. 6.35-6.36). The
 ///        strain columns eps_* are the specimen's boundary strain (L - L_ref) / L_ref
 ///        against the reference box, on the box axes (Mandel, off-diagonals 0).
+///        A periodic specimen (single, --regions whole only): the region is the cell (its
+///        faces at the reference are the kinematic boundary, regions_periodic_cells) and
+///        eps_* the cell strain against the reference cell (lab::periodic_mandel_strain).
 ///        With `contacts_prefix`, the per-node contact records of checkpoint k (in input
 ///        order) go to `<contacts_prefix>_<k>.h5` (write_node_contacts), restricted to the
 ///        pairs touching region `contacts_region` (of the reference map) when it is >= 0.
@@ -69,8 +73,15 @@ SampleReport sample_checkpoints(const std::vector<std::string>& checkpoints, con
   const std::string ref_path = reference.empty() ? checkpoints.front() : reference;
   const DemCheckpoint rc = read_dem_checkpoint(ref_path);
   const DemEngine<ExecSpace> ref_engine(rc.morphologies, rc.state);
-  const RegionBox ref = specimen_wall_box(ref_engine, 0);
-  RegionSet regions = sample_regions(spec, ref, ref_engine.grains_to_host().position);
+  const bool periodic = ref_engine.cell(0).periodic != 0;
+  require(
+      !periodic || (spec.kind == "whole" && ref_engine.n_specimens() == 1), "grainlab sample: '", ref_path,
+      "' holds a periodic specimen: only --regions whole (the cell) of a single specimen is available, got '",
+      spec.kind, "' with ", ref_engine.n_specimens(), " specimen(s)");
+  const RegionBox ref = periodic ? RegionBox{} : specimen_wall_box(ref_engine, 0);
+  const Mat3d ref_cell = lab::cell_matrix(ref_engine.cell(0));
+  RegionSet regions = periodic ? regions_periodic_cells(ref_engine)
+                               : sample_regions(spec, ref, ref_engine.grains_to_host().position);
   Homogenizer<ExecSpace> homog(ref_engine, regions);
   // Kinematic columns only when every region has a boundary (at least 4 non-coplanar
   // grains at the reference); otherwise the rows keep the columns without them.
@@ -97,17 +108,25 @@ SampleReport sample_checkpoints(const std::vector<std::string>& checkpoints, con
     const DemEngine<ExecSpace> engine(c.morphologies, c.state);
     require(engine.n_grains() == ref_engine.n_grains(), "grainlab sample: '", path, "' has ",
             engine.n_grains(), " grains, the reference '", ref_path, "' ", ref_engine.n_grains());
-    const RegionBox box = specimen_wall_box(engine, 0);
-    const RegionSet now = sample_regions(spec, box, engine.grains_to_host().position);
-    for (int r = 0; r < rep.regions; ++r) homog.set_region_geometry(r, now.volume[r], now.centroid[r]);
+    require(engine.cell(0).periodic == ref_engine.cell(0).periodic, "grainlab sample: '", path, "' is ",
+            periodic ? "wall-bounded" : "periodic", ", the reference '", ref_path, "' is not");
+    std::array<double, 6> eps{0, 0, 0, 0, 0, 0};
+    if (periodic) {
+      const auto geo = periodic_cell_geometry(engine, 0);
+      homog.set_region_geometry(0, geo.first, geo.second);
+      eps = lab::periodic_mandel_strain(engine.cell(0), ref_cell);
+    } else {
+      const RegionBox box = specimen_wall_box(engine, 0);
+      const RegionSet now = sample_regions(spec, box, engine.grains_to_host().position);
+      for (int r = 0; r < rep.regions; ++r) homog.set_region_geometry(r, now.volume[r], now.centroid[r]);
+      for (int d = 0; d < 3; ++d)
+        eps[d] = ((box.hi[d] - box.lo[d]) - (ref.hi[d] - ref.lo[d])) / (ref.hi[d] - ref.lo[d]);
+    }
     const std::vector<MicroState> states = homog.compute(engine);
     if (!contacts_prefix.empty())
       write_node_contacts(contacts_prefix + "_" + std::to_string(rep.states) + ".h5",
                           node_contacts(engine, &regions.grain_region, contacts_region), engine.steps(),
                           engine.time());
-    std::array<double, 6> eps{0, 0, 0, 0, 0, 0};
-    for (int d = 0; d < 3; ++d)
-      eps[d] = ((box.hi[d] - box.lo[d]) - (ref.hi[d] - ref.lo[d])) / (ref.hi[d] - ref.lo[d]);
     for (int r = 0; r < rep.regions; ++r) {
       std::vector<double> row;
       try {

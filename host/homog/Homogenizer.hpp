@@ -111,8 +111,12 @@ class Homogenizer {
   ///        same grains, e.g. this one now or one built from a checkpoint) as the reference
   ///        state of the kinematic strain and curvature (Eqs. 6.35-6.36), which compute()
   ///        then adds to every MicroState. Assigns the boundary particles and their area
-  ///        vectors on the host (boundary_area_vectors: needs the regions' cells) and
-  ///        keeps the current region volumes as the reference volumes V0.
+  ///        vectors on the host (boundary_area_vectors: needs the regions' cells or
+  ///        frames, which must be those of `reference`) and keeps the current region
+  ///        volumes as the reference volumes V0. Periodic specimens: displacements are
+  ///        unwrapped by the cell image that keeps each grain's fractional coordinates
+  ///        nearest the reference ones (exact while a grain's non-affine displacement
+  ///        stays below half a cell).
   void set_reference(const Engine& reference) {
     const int n = reference.n_grains();
     require(n == static_cast<int>(regions_.grain_region.size()),
@@ -293,15 +297,34 @@ std::pair<double, Vec3d> periodic_cell_geometry(const DemEngine<ExecSpace>& engi
   return {engine.cell_volume(specimen), Vec3d{c.origin[0] + m.x, c.origin[1] + m.y, c.origin[2] + m.z}};
 }
 
+/// \brief The current periodic cell of `specimen` as a RegionFrame (origin, h). Throws
+///        naming the specimen when it is not periodic.
+template <class ExecSpace>
+RegionFrame periodic_cell_frame(const DemEngine<ExecSpace>& engine, int specimen) {
+  const PeriodicCell& c = engine.cell(specimen);
+  require(c.periodic, "periodic_cell_frame: specimen ", specimen, " is not periodic");
+  RegionFrame f;
+  for (int r = 0; r < 3; ++r) {
+    f.origin[r] = c.origin[r];
+    for (int k = 0; k < 3; ++k) f.h[3 * r + k] = c.h[r][k];
+  }
+  return f;
+}
+
 /// \brief One region per specimen for a batch of periodic specimens: region s = specimen
-///        s, volume det h and centroid the cell centre (periodic_cell_geometry). Throws
-///        naming the specimen when one is not periodic.
+///        s, volume det h and centroid the cell centre (periodic_cell_geometry), frame the
+///        current cell (periodic_cell_frame: the closed surface of the boundary-particle
+///        kinematics, so build the set at the reference state). Throws naming the
+///        specimen when one is not periodic.
 template <class ExecSpace>
 RegionSet regions_periodic_cells(const DemEngine<ExecSpace>& engine) {
   std::vector<double> volumes(engine.n_specimens());
   for (int s = 0; s < engine.n_specimens(); ++s) volumes[s] = periodic_cell_geometry(engine, s).first;
   RegionSet rs = regions_whole_specimens(engine, volumes);
-  for (int s = 0; s < engine.n_specimens(); ++s) rs.centroid[s] = periodic_cell_geometry(engine, s).second;
+  for (int s = 0; s < engine.n_specimens(); ++s) {
+    rs.centroid[s] = periodic_cell_geometry(engine, s).second;
+    rs.frames.push_back(periodic_cell_frame(engine, s));
+  }
   return rs;
 }
 

@@ -10,6 +10,28 @@
 
 namespace grainlab {
 
+double RegionFrame::volume() const {
+  return h[0] * (h[4] * h[8] - h[5] * h[7]) - h[1] * (h[3] * h[8] - h[5] * h[6]) +
+         h[2] * (h[3] * h[7] - h[4] * h[6]);
+}
+
+std::array<double, 9> RegionFrame::inverse() const {
+  const double iv = 1.0 / volume();
+  // h^-1 = adj(h) / det h.
+  return {
+      iv * (h[4] * h[8] - h[5] * h[7]), iv * (h[2] * h[7] - h[1] * h[8]), iv * (h[1] * h[5] - h[2] * h[4]),
+      iv * (h[5] * h[6] - h[3] * h[8]), iv * (h[0] * h[8] - h[2] * h[6]), iv * (h[2] * h[3] - h[0] * h[5]),
+      iv * (h[3] * h[7] - h[4] * h[6]), iv * (h[1] * h[6] - h[0] * h[7]), iv * (h[0] * h[4] - h[1] * h[3])};
+}
+
+Vec3d RegionFrame::fractional(const Vec3d& x) const {
+  const double d[3] = {x[0] - origin[0], x[1] - origin[1], x[2] - origin[2]};
+  const std::array<double, 9> a = inverse();
+  Vec3d s;
+  for (int i = 0; i < 3; ++i) s[i] = a[3 * i] * d[0] + a[3 * i + 1] * d[1] + a[3 * i + 2] * d[2];
+  return s;
+}
+
 void RegionSet::validate(int n_grains, const std::string& where) const {
   require(static_cast<int>(grain_region.size()) == n_grains, where, ": the region set maps ",
           grain_region.size(), " grains, the engine has ", n_grains);
@@ -23,6 +45,11 @@ void RegionSet::validate(int n_grains, const std::string& where) const {
   for (size_t r = 0; r < cells.size(); ++r)
     require(cells[r].volume() > 0.0, where, ": region ", r,
             " has an empty cell (hi must exceed lo on every axis)");
+  require(frames.empty() || frames.size() == volume.size(), where, ": ", frames.size(), " region frames for ",
+          volume.size(), " regions");
+  for (size_t r = 0; r < frames.size(); ++r)
+    require(frames[r].volume() > 0.0, where, ": region ", r,
+            " has a degenerate or inverted frame (det h = ", frames[r].volume(), ")");
   for (int g = 0; g < n_grains; ++g)
     require(grain_region[g] >= -1 && grain_region[g] < size(), where, ": grain ", g,
             " is assigned to region ", grain_region[g], ", but there are ", size(), " regions (-1: none)");

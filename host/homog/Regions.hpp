@@ -5,6 +5,7 @@
 ///        mesh (nearest Gauss point, thesis 4.5.3).
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,19 @@ struct RegionBox {
   }
 };
 
+/// \brief Parallelepiped {origin + h s : s in [0,1)^3} [m] (h row-major, column k the k-th
+///        edge vector), e.g. a periodic cell.
+struct RegionFrame {
+  Vec3d origin{0, 0, 0};
+  std::array<double, 9> h{};
+  /// \brief Volume det h [m^3].
+  double volume() const;
+  /// \brief h^-1, row-major.
+  std::array<double, 9> inverse() const;
+  /// \brief Fractional coordinates h^-1 (x - origin).
+  Vec3d fractional(const Vec3d& x) const;
+};
+
 /// \brief Grain -> region map with per-region volume and centroid.
 struct RegionSet {
   std::vector<int> grain_region;  ///< per grain: region id, or -1 (belongs to none)
@@ -35,6 +49,9 @@ struct RegionSet {
   ///        kinematics (Eqs. 6.35-6.36, host/homog/BoundaryParticles.hpp); empty: not set
   ///        (regions_from_boxes sets the boxes, tensor_grid_cells the Gauss-point cells).
   std::vector<RegionBox> cells;
+  /// \brief Per region the parallelepiped whose faces are its closed surface, in place of
+  ///        `cells` (regions_periodic_cells sets the periodic cell); empty: not set.
+  std::vector<RegionFrame> frames;
   /// \brief Number of regions.
   int size() const { return static_cast<int>(volume.size()); }
   /// \brief Throw grainlab::Error (prefixed by `where`) naming the first inconsistency:

@@ -213,6 +213,10 @@ std::vector<std::string> lab_timeseries_columns() {
           "alpha_n_xx",
           "alpha_n_yy",
           "alpha_n_zz",
+          "alpha_n_yz",
+          "alpha_n_xz",
+          "alpha_n_xy",
+          "alpha_n_norm",
           "A",
           "D",
           "sliding_fraction",
@@ -227,6 +231,16 @@ std::vector<std::string> lab_timeseries_columns() {
           "work_lw",
           "thermo_residual"};
 }
+
+namespace {
+/// \brief |t| = sqrt(t:t) of a symmetric tensor in plain xx..xy components.
+double frobenius_norm(const Sym6& t) {
+  const auto v = mandel(t);
+  double s = 0;
+  for (const double x : v) s += x * x;
+  return std::sqrt(s);
+}
+}  // namespace
 
 std::vector<double> lab_timeseries_row(const LabSample& s, const MicroState& m, const DemEnergyReport& e,
                                        const StageEnergyBalance& b) {
@@ -263,6 +277,10 @@ std::vector<double> lab_timeseries_row(const LabSample& s, const MicroState& m, 
           m.alpha_n[0],
           m.alpha_n[1],
           m.alpha_n[2],
+          m.alpha_n[3],
+          m.alpha_n[4],
+          m.alpha_n[5],
+          frobenius_norm(m.alpha_n),
           m.free_energy,
           m.dissipation,
           m.sliding_fraction,

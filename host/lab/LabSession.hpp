@@ -445,7 +445,13 @@ class LabSession {
       EquilibriumState e;
       const bool met = consolidate_with_friction(s, mu, e);
       trial_steps += engine_->steps() - start.steps;
-      search.add({mu, sample().void_ratio, met});
+      // Named fields, not a braced list: nvcc 13's front end mangles {mu, sample().x, met}
+      // in a call inside this template member into a comma expression.
+      VoidRatioTrial trial;
+      trial.friction = mu;
+      trial.void_ratio = sample().void_ratio;
+      trial.equilibrium = met;
+      search.add(trial);
     }
     const VoidRatioTrial best = search.best();
     reset_to(start);

@@ -88,7 +88,7 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
 
   TimeSeries series(lab_timeseries_columns());
   dd::MaterialDataSet data;
-  data.columns = dem_material_columns();
+  data.columns = dem_material_columns(true);
   data.provenance = {{"producer", "grainlab run"},
                      {"recipe", recipe.path},
                      {"run", recipe.name},
@@ -107,7 +107,13 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
     }
     Homogenizer<ExecSpace> homog(engine, regions_periodic_cells(engine));
     dd::Trajectory* traj = nullptr;
-    if (!prep && recipe.output.material_data) traj = &data.add_trajectory(st.name, {}, {{"stage", st.type}});
+    if (!prep && recipe.output.material_data) {
+      traj = &data.add_trajectory(st.name, {}, {{"stage", st.type}});
+      // Kinematic strain and curvature (gam_*, kap_*) since the stage start, as in the
+      // wall-bounded runs: the region is the cell, its boundary particles those of the
+      // cell faces at the stage start (regions_periodic_cells, built just above).
+      homog.set_reference(engine);
+    }
     StageEnergyBalance balance;
     balance.start(engine.energies()[0]);
     int64_t last_step = -1;

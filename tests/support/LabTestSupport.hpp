@@ -4,7 +4,9 @@
 ///        inserted at solid fraction 0.22 and consolidated isotropically.
 #pragma once
 
+#include <cstdint>
 #include <map>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -37,7 +39,8 @@ inline lab::LabInputs lab_sphere_inputs(double mu, uint64_t seed) {
 
 /// \brief State of `grains` spheres (material mu 0.5) inserted and consolidated to
 ///        `pressure` with inter-particle friction `consolidation_mu` (0: dense, 1: loose),
-///        cached per argument set so that one preparation serves all tests of a binary.
+///        cached per argument set so that one preparation serves all tests of a binary;
+///        `seed` is the insertion seed (positions, orientations, sizes).
 ///        Consolidation runs at I = 2e-2 (twenty times the default bound: only the
 ///        preparation is sped up; the gas-like start carries no load, and the tests
 ///        measure stages that run at their own bounds) to equilibrium with an
@@ -46,13 +49,15 @@ inline lab::LabInputs lab_sphere_inputs(double mu, uint64_t seed) {
 ///        their kinetic energy), at most 0.012 s.
 template <class ExecSpace>
 const std::pair<std::vector<LevelSetGrain>, DemEngineState>& lab_prepared_spheres(int grains, double pressure,
-                                                                                  double consolidation_mu) {
-  static std::map<std::tuple<int, double, double>, std::pair<std::vector<LevelSetGrain>, DemEngineState>>
+                                                                                  double consolidation_mu,
+                                                                                  uint64_t seed = 3) {
+  static std::map<std::tuple<int, double, double, uint64_t>,
+                  std::pair<std::vector<LevelSetGrain>, DemEngineState>>
       cache;
-  const auto key = std::make_tuple(grains, pressure, consolidation_mu);
+  const auto key = std::make_tuple(grains, pressure, consolidation_mu, seed);
   auto it = cache.find(key);
   if (it != cache.end()) return it->second;
-  const lab::LabInputs in = lab_sphere_inputs(0.5, 3);
+  const lab::LabInputs in = lab_sphere_inputs(0.5, seed);
   lab::InsertStage ins;
   ins.grains = grains;
   ins.solid_fraction = 0.22;

@@ -13,6 +13,7 @@
 #include <random>
 #include <string>
 
+#include "ddsolver/MicropolarData.hpp"
 #include "ddsolver/MicropolarState.hpp"
 #include "host/common/Error.hpp"
 
@@ -95,6 +96,26 @@ inline dd::MicropolarModuli random_moduli(std::mt19937_64& rng, double scale) {
 inline bool inside_constraints(const dd::MicropolarModuli& m) {
   return m.kappa > 0 && m.mu > 0 && m.beta > 0 && m.gamma > 0 && 3 * m.lambda + 2 * m.mu > 0 &&
          3 * m.alpha + 2 * m.gamma > 0;
+}
+
+/// \brief Random states whose strain/curvature and stress/couple parts are independent
+///        (the metric matters: no point lies on one elastic law), of realistic magnitudes
+///        (Gaussian, sd 1e-3 strain, 1e-1 1/m curvature, 1e6 Pa stress, 1e5 Pa m couple stress).
+inline dd::MicropolarDataPoints random_micropolar_points(dd::MicropolarDimension d, int64_t n,
+                                                         uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  dd::MicropolarDataPoints p;
+  p.dimension = d;
+  p.n = n;
+  const dd::MicropolarLayout L = p.layout();
+  for (int64_t i = 0; i < n * L.state(); ++i) {
+    const int c = static_cast<int>(i % L.state());
+    const bool kin = c < L.half(), curv = (c % L.half()) >= L.strain;
+    const double scale = kin ? (curv ? 1e-1 : 1e-3) : (curv ? 1e5 : 1e6);
+    p.values.push_back(scale * g(rng));
+  }
+  return p;
 }
 
 }  // namespace test

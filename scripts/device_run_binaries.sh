@@ -1,0 +1,120 @@
+#!/usr/bin/env bash
+# \brief On the accelerator machine: unpack the executables packed by
+#        scripts/cuda_pack_binaries.sh and run the CUDA tests, the compute-sanitizer
+#        re-runs, the GPU benchmarks (with the 16-core OpenMP baseline) and the
+#        narrow-phase profile, keeping every log.
+#
+# Usage: scripts/device_run_binaries.sh [LOG_DIR]   (default: $OUT when set, else ./device-logs)
+# Needs .device-run/grainlab-cuda.tar.xz (carry .device-run). Steps (GRAINLAB_RUN_STEPS,
+# comma list, default tests,sanitize,bench,ncu,example), each with its own time limit so that
+# one call brings back everything there is to see:
+#   tests     ctest -L 'cuda|cli' (GRAINLAB_RUN_TEST_S, default 240 s; per test
+#             GRAINLAB_RUN_TEST_TIMEOUT, default 150 s; GRAINLAB_RUN_TESTS: ctest -R regex)
+#   sanitize  compute-sanitizer memcheck on each GRAINLAB_RUN_SANITIZE entry
+#             "Test:gtest-filter" (space separated; default: none)
+#   bench     each line of GRAINLAB_RUN_BENCH ("name args...", '|' separated; default
+#             the issue's figures, docs/performance.md), limit GRAINLAB_RUN_BENCH_S each
+#   ncu       Nsight Compute on the pair-force kernel of bench_dem (GRAINLAB_RUN_NCU_ARGS)
+#   example   `grainlab run` of each recipe in GRAINLAB_RUN_EXAMPLES (space separated, relative
+#             to the repository; limit GRAINLAB_RUN_EXAMPLE_S each): its summary and the
+#             last rows of its time series
+# Writes at most 8 files: summary.txt, env.txt, ctest.log, sanitizer.txt, bench.txt
+# (each benchmark's command line, then its JSON), bench-stderr.txt, ncu.txt, example.txt.
+set -uo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+logs="${1:-${OUT:-$root/device-logs}}"
+pack="$root/.device-run/grainlab-cuda.tar.xz"
+run=/tmp/grainlab-cuda-run
+mkdir -p "$logs"
+rc=0
+step() {  # step NAME SECONDS RC
+  echo "$1 rc=$3 ${2}s" | tee -a "$logs/summary.txt"
+  [ "$rc" != 0 ] || rc=$3
+}
+[ -f "$pack" ] || { echo "no $pack: run scripts/cuda_pack_binaries.sh and carry .device-run" | tee -a "$logs/summary.txt"; exit 1; }
+
+nvidia-smi -L | tee -a "$logs/summary.txt"
+{ nvidia-smi; uname -a; cat /etc/os-release; nproc; free -g; } > "$logs/env.txt" 2>&1
+
+t=$(date +%s)
+if [ ! -f "$run/manifest.txt" ] || ! cmp -s "$run/manifest.txt" "$root/.device-run/manifest.txt"; then
+  rm -rf "$run"; mkdir -p "$run"
+  xz -dc "$pack" | tar -C "$run" -xf -
+  # The CTest files name the build and source folders of the CPU machine.
+  old_build="$(sed -n 's/^build_dir //p' "$run/manifest.txt")"
+  old_src="$(sed -n 's/^source_dir //p' "$run/manifest.txt")"
+  find "$run/build" -name CTestTestfile.cmake -print0 |
+    xargs -0 sed -i -e "s|$old_build|$run/build|g" -e "s|$old_src|$root|g"
+fi
+head -1 "$run/manifest.txt" | tee -a "$logs/summary.txt"
+step unpack $(( $(date +%s) - t )) $?
+cuda_lib="$(dirname "$(command -v nvcc 2>/dev/null || echo /usr/local/cuda/bin/nvcc)")/../lib64"
+export LD_LIBRARY_PATH="$run/lib:$cuda_lib:/usr/local/cuda/lib64${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+export OMP_PROC_BIND=false
+b="$run/build"
+steps=",${GRAINLAB_RUN_STEPS:-tests,sanitize,bench,ncu,example},"
+
+if [[ "$steps" == *,tests,* ]]; then
+  t=$(date +%s)
+  sel=(-L 'cuda|cli')
+  [ -n "${GRAINLAB_RUN_TESTS:-}" ] && sel=(-R "$GRAINLAB_RUN_TESTS")
+  timeout "${GRAINLAB_RUN_TEST_S:-240}" ctest --test-dir "$b" --output-on-failure \
+    --timeout "${GRAINLAB_RUN_TEST_TIMEOUT:-150}" -j "${GRAINLAB_RUN_TEST_JOBS:-4}" "${sel[@]}" \
+    > "$logs/ctest.log" 2>&1
+  step ctest $(( $(date +%s) - t )) $?
+  grep -E 'tests passed|\*\*\*|Failed|Timeout|Not Run' "$logs/ctest.log" | tee -a "$logs/summary.txt"
+fi
+
+if [[ "$steps" == *,sanitize,* ]]; then
+  for entry in ${GRAINLAB_RUN_SANITIZE:-}; do
+    t=$(date +%s)
+    exe="$b/tests/test_${entry%%:*}_cuda"
+    filter="${entry#*:}"
+    echo "== compute-sanitizer $exe --gtest_filter=$filter" >> "$logs/sanitizer.txt"
+    timeout "${GRAINLAB_RUN_SANITIZE_S:-200}" compute-sanitizer --tool memcheck --print-limit 20 \
+      "$exe" "--gtest_filter=$filter" >> "$logs/sanitizer.txt" 2>&1
+    step "sanitize $entry" $(( $(date +%s) - t )) $?
+  done
+fi
+
+default_bench="bench_dem --grains 10000,50000,200000 --threads 16 --backends host,device|\
+bench_homog --grains 50000 --threads 16 --backends host,device|\
+bench_cells --batch 256 --grains 500 --backends host,device|\
+bench_search --data 10000000 --dims 12 --queries 100000 --indexes flat;bruteforce"
+if [[ "$steps" == *,bench,* ]]; then
+  IFS='|' read -r -a benches <<< "${GRAINLAB_RUN_BENCH:-$default_bench}"
+  for line in "${benches[@]}"; do
+    read -r -a args <<< "$line"
+    [ "${#args[@]}" -gt 0 ] || continue
+    t=$(date +%s)
+    echo "== OMP_NUM_THREADS=16 ${args[*]}" >> "$logs/bench.txt"
+    echo "== ${args[*]}" >> "$logs/bench-stderr.txt"
+    OMP_NUM_THREADS=16 timeout "${GRAINLAB_RUN_BENCH_S:-300}" "$b/bench/${args[0]}" "${args[@]:1}" \
+      >> "$logs/bench.txt" 2>> "$logs/bench-stderr.txt"
+    step "${args[0]}" $(( $(date +%s) - t )) $?
+  done
+fi
+
+if [[ "$steps" == *,ncu,* ]]; then
+  t=$(date +%s)
+  # shellcheck disable=SC2086
+  OMP_NUM_THREADS=16 timeout "${GRAINLAB_RUN_NCU_S:-240}" ncu --kernel-name-base demangled --kernel-name regex:GrainPairForces \
+    --launch-skip 2 --launch-count 2 --section SpeedOfLight --section Occupancy --section LaunchStats \
+    --section MemoryWorkloadAnalysis \
+    "$b/bench/bench_dem" ${GRAINLAB_RUN_NCU_ARGS:---grains 50000 --threads 16 --backends device --steps 5} \
+    > "$logs/ncu.txt" 2>&1
+  step ncu $(( $(date +%s) - t )) $?
+fi
+if [[ "$steps" == *,example,* ]]; then
+  for recipe in ${GRAINLAB_RUN_EXAMPLES:-}; do
+    t=$(date +%s)
+    dir="/tmp/grainlab-example-$(basename "$(dirname "$recipe")")"
+    rm -rf "$dir"
+    echo "== grainlab run $recipe -o $dir" >> "$logs/example.txt"
+    OMP_NUM_THREADS=16 timeout "${GRAINLAB_RUN_EXAMPLE_S:-300}" "$b/host/cli/grainlab" run "$root/$recipe" \
+      -o "$dir" --quiet >> "$logs/example.txt" 2>&1
+    step "example $recipe" $(( $(date +%s) - t )) $?
+    { cat "$dir/summary.txt"; head -1 "$dir/timeseries.csv"; tail -3 "$dir/timeseries.csv"; } >> "$logs/example.txt" 2>&1
+  done
+fi
+exit "$rc"

@@ -1,0 +1,30 @@
+/// \file KinematicsTestSupport.hpp
+/// \brief Tensor helpers of the homogenization kinematics tests (tstHomogKinematics.hpp,
+///        tstHomogPeriodicKinematics.hpp): e . theta and max-norm differences of row-major
+///        3 x 3 tensors.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "host/homog/MicroState.hpp"
+#include "host/morphology/LevelSetGrain.hpp"
+
+namespace grainlab {
+namespace test {
+
+/// \brief e_ijk t_k, row-major (the microrotation term of the micropolar strain, Eq. 6.1).
+inline Tensor9 permutation_dot(const Vec3d& t) { return {0, t[2], -t[1], -t[2], 0, t[0], t[1], -t[0], 0}; }
+
+/// \brief max_k |a_k - b_k|.
+inline double max_abs_diff(const Tensor9& a, const Tensor9& b) {
+  double m = 0;
+  for (int k = 0; k < 9; ++k) m = std::max(m, std::fabs(a[k] - b[k]));
+  return m;
+}
+
+/// \brief max_k |a_k|.
+inline double max_abs(const Tensor9& a) { return max_abs_diff(a, Tensor9{}); }
+
+}  // namespace test
+}  // namespace grainlab
