@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "host/common/Error.hpp"
+#include "host/common/ThreadBinding.hpp"
 #include "host/common/Timing.hpp"
 #include "host/dem/DemEngine.hpp"
 #include "host/dem/DemEngineState.hpp"
@@ -180,6 +181,7 @@ int main(int argc, char** argv) {
             o.fraction, ")");
     for (const auto& b : o.backends)
       require(b == "host" || b == "device", "bench_cells: unknown backend '", b, "' (host, device)");
+    grainlab::default_thread_binding();
     Kokkos::ScopeGuard kokkos(argc, argv);
     BuildOptions bo;
     bo.cells_per_diameter = o.cells;

@@ -14,8 +14,10 @@
 #include <string>
 
 #include "ddsolver/Benchmark.hpp"
+#include "host/common/ThreadBinding.hpp"
 
 int main(int argc, char** argv) {
+  grainlab::default_thread_binding();
   Kokkos::ScopeGuard kokkos(argc, argv);
   grainlab::dd::DdBenchOptions o;
   for (int i = 1; i < argc; ++i) {

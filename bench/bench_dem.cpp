@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "bench/DemBench.hpp"
+#include "host/common/ThreadBinding.hpp"
 
 int main(int argc, char** argv) {
   grainlab::bench::DemBenchOptions o;
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
   try {
     if (child) {
       int kargc = 1;  // threads come from OMP_NUM_THREADS, set by the parent
+      grainlab::default_thread_binding();
       Kokkos::ScopeGuard kokkos(kargc, argv);
       std::cout << grainlab::bench::run_dem_bench_child(o).dump() << std::endl;
       return 0;

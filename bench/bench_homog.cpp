@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "bench/DemBench.hpp"
+#include "host/common/ThreadBinding.hpp"
 #include "host/homog/Homogenizer.hpp"
 
 namespace {
@@ -124,6 +125,7 @@ int main(int argc, char** argv) {
   try {
     if (child) {
       int kargc = 1;  // threads come from OMP_NUM_THREADS, set by the parent
+      grainlab::default_thread_binding();
       Kokkos::ScopeGuard kokkos(kargc, argv);
       using Host = Kokkos::DefaultHostExecutionSpace;
       require(o.grains.size() == 1 && o.threads.size() == 1 && o.backends.size() == 1,

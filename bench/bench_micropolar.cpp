@@ -27,6 +27,7 @@
 #include "ddsolver/MicropolarElasticity.hpp"
 #include "ddsolver/MicropolarSolver.hpp"
 #include "host/common/Error.hpp"
+#include "host/common/ThreadBinding.hpp"
 #include "host/common/Timing.hpp"
 #include "host/fem/BoundaryConditions.hpp"
 #include "host/fem/MicropolarLoads.hpp"
@@ -280,6 +281,7 @@ void plots(const nlohmann::json& runs, const std::string& dir) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  grainlab::default_thread_binding();
   Kokkos::ScopeGuard kokkos(argc, argv);
   StudyOptions o;
   for (int i = 1; i < argc; ++i) {

@@ -8,9 +8,11 @@
 #include <exception>
 
 #include "bench/SearchBench.hpp"
+#include "host/common/ThreadBinding.hpp"
 #include "host/io/AtomicFile.hpp"
 
 int main(int argc, char** argv) {
+  grainlab::default_thread_binding();
   Kokkos::ScopeGuard guard(argc, argv);
   try {
     const auto options = grainlab::bench::parse_search_bench_args(argc, argv);

@@ -4,14 +4,13 @@
 ///        stderr and exit code 1; any other exception is an internal error (exit code 2).
 #pragma once
 
-#include <stdlib.h>
-
 #include <Kokkos_Core.hpp>
 #include <cstdlib>
 #include <exception>
 #include <iostream>
 
 #include "host/common/Error.hpp"
+#include "host/common/ThreadBinding.hpp"
 #include "search/SearchError.hpp"
 
 namespace grainlab {
@@ -21,10 +20,7 @@ namespace cli {
 template <class F>
 [[noreturn]] void run_in_kokkos(F&& f) {
   int rc = 0;
-  // Thread binding: unbound by default (several grainlab processes often share a
-  // machine in batch sampling); set OMP_PROC_BIND=spread OMP_PLACES=threads for a
-  // dedicated machine.
-  ::setenv("OMP_PROC_BIND", "false", 0);
+  default_thread_binding();
   Kokkos::initialize();
   try {
     rc = f();
