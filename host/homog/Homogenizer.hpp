@@ -318,11 +318,15 @@ RegionFrame periodic_cell_frame(const DemEngine<ExecSpace>& engine, int specimen
 ///        specimen when one is not periodic.
 template <class ExecSpace>
 RegionSet regions_periodic_cells(const DemEngine<ExecSpace>& engine) {
+  std::vector<std::pair<double, Vec3d>> geometry(engine.n_specimens());
   std::vector<double> volumes(engine.n_specimens());
-  for (int s = 0; s < engine.n_specimens(); ++s) volumes[s] = periodic_cell_geometry(engine, s).first;
+  for (int s = 0; s < engine.n_specimens(); ++s) {
+    geometry[s] = periodic_cell_geometry(engine, s);
+    volumes[s] = geometry[s].first;
+  }
   RegionSet rs = regions_whole_specimens(engine, volumes);
   for (int s = 0; s < engine.n_specimens(); ++s) {
-    rs.centroid[s] = periodic_cell_geometry(engine, s).second;
+    rs.centroid[s] = geometry[s].second;
     rs.frames.push_back(periodic_cell_frame(engine, s));
   }
   return rs;
