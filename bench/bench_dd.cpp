@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
     } else {
       std::cerr << "usage: bench_dd [--data-points N] [--material-points M] [--index NAME] [--compare MODES] "
                    "[--exact-sample S] [--validate-sample S] [--tracker-list K] [--max-iterations K]\n"
-                   "                [--initial random|elastic_predictor] [--json]\n";
+                   "                [--initial random|metric] [--json]\n";
       return 2;
     }
   }

@@ -14,14 +14,13 @@
 #include <nlohmann/json.hpp>
 
 #include "ddsolver/DataAssigner.hpp"
+#include "ddsolver/ElasticGrid.hpp"
 #include "ddsolver/ErrorNorms.hpp"
 #include "ddsolver/FixedPointSolver.hpp"
 #include "ddsolver/LoadStepping.hpp"
 #include "host/common/Error.hpp"
 #include "host/common/Timing.hpp"
 #include "host/fem/StructuredMesh.hpp"
-#include "search/IndexSpec.hpp"
-#include "search/KdTreeIndex.hpp"
 #include "search/SearchError.hpp"
 
 namespace grainlab {
@@ -44,11 +43,8 @@ std::string load_average() {
 /// Elastic grid data (sigma = C eps on a regular grid of the given strain components,
 /// first component fastest, the row order of elastic_grid_dataset) written directly into
 /// DataPoints: 108 bytes per point instead of the data set's columns plus the copy.
-DataPoints elastic_grid_points(const Mat6& C, const std::vector<int>& comps, const std::vector<double>& lo,
-                               const std::vector<double>& hi, int n) {
-  const int k = static_cast<int>(comps.size());
-  int64_t total = 1;
-  for (int i = 0; i < k; ++i) total *= n;
+DataPoints elastic_grid_points(const ElasticGrid& g) {
+  const int64_t total = g.rows();
   DataPoints d;
   d.n = total;
   d.eps.resize(static_cast<size_t>(6 * total));
@@ -58,17 +54,8 @@ DataPoints elastic_grid_points(const Mat6& C, const std::vector<int>& comps, con
   d.trajectory_names = {"grid"};
 #pragma omp parallel for schedule(static)
   for (int64_t p = 0; p < total; ++p) {
-    Vec6 e = Vec6::Zero();
-    int64_t rest = p;
-    for (int i = 0; i < k; ++i) {
-      const int64_t idx = rest % n;
-      rest /= n;
-      e[comps[static_cast<size_t>(i)]] =
-          n == 1 ? 0.5 * (lo[static_cast<size_t>(i)] + hi[static_cast<size_t>(i)])
-                 : lo[static_cast<size_t>(i)] + (hi[static_cast<size_t>(i)] - lo[static_cast<size_t>(i)]) *
-                                                    static_cast<double>(idx) / (n - 1);
-    }
-    const Vec6 s = C * e;
+    const Vec6 e = g.strain(p);
+    const Vec6 s = g.C * e;
     for (int c = 0; c < 6; ++c) {
       d.eps[static_cast<size_t>(6 * p + c)] = e[c];
       d.sig[static_cast<size_t>(6 * p + c)] = s[c];
@@ -139,16 +126,7 @@ class AssignerCache {
     const PhaseSpace space(metric_, none, data_, StateCoordinates::StrainStress);
     std::unique_ptr<search::ClosestPointIndex> index;
     try {
-      const search::IndexSpec parsed = search::IndexSpec::parse(spec);
-      std::vector<float> x = space.data_coordinates(data_);
-      if (parsed.kind == "kdtree") {
-        parsed.require_known({"leaf"});
-        index =
-            search::build_kdtree_index(std::move(x), space.dims(), parsed.get_int("leaf", 32, 1, 1 << 20));
-      } else {
-        index = search::make_index(spec, space.dims());
-        index->build(x.data(), data_.n);
-      }
+      index = search::build_index(spec, space.dims(), space.data_coordinates(data_));
     } catch (const search::SearchError& e) {
       throw Error(cat("bench dd: closest-point index '", spec, "': ", e.what()));
     }
@@ -208,7 +186,7 @@ std::vector<DdBenchResult> run_dd_benchmark_compare(const DdBenchOptions& o) {
   }
   const int n = std::max(2, static_cast<int>(std::lround(std::cbrt(static_cast<double>(o.data_points)))));
   const auto t_data = std::chrono::steady_clock::now();
-  const DataPoints data = elastic_grid_points(metric.C(), comps, lo, hi, n);
+  const DataPoints data = elastic_grid_points(ElasticGrid(metric.C(), comps, lo, hi, n));
   const double data_ms = ms_since(t_data);
   AssignerCache cache(data, metric);
   const HistorySpec none;
@@ -277,6 +255,7 @@ std::vector<DdBenchResult> run_dd_benchmark_compare(const DdBenchOptions& o) {
     r.exact_compared = compared;
     r.agreement_with_exact = compared > 0 ? agree / static_cast<double>(compared) : 0.0;
     r.setup_ms = solver.system().setup_ms();
+    r.initial_ms = solver.initial_assignment_ms();
     r.data_ms = data_ms;
     r.rms_stress_error =
         energy_errors(mp.weight, metric.C(), solver.strain(), solver.stress(), eref, sref).stress;
@@ -348,6 +327,7 @@ std::string dd_bench_json(const DdBenchResult& r, int indent) {
                    {"index_build_ms", r.index_build_ms},
                    {"data_ms", r.data_ms},
                    {"setup_ms", r.setup_ms},
+                   {"initial_ms", r.initial_ms},
                    {"rms_stress_error", r.rms_stress_error},
                    {"peak_rss_mb", r.peak_rss_mb},
                    {"loadavg", r.loadavg},

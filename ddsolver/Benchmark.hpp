@@ -21,7 +21,7 @@ struct DdBenchOptions {
   std::string index = "flat";
   int max_iterations = 500;
   uint64_t seed = 1;
-  /// Initial assignment: "random" (Algorithm 1) or "elastic_predictor" (closest to the
+  /// Initial assignment: "random" (Algorithm 1) or "metric" (= "elastic_predictor": closest to the
   /// linear solution with the metric as stiffness: the first queries start near the data).
   std::string initial = "random";
   /// Modes run one after the other on the same data (comma separated; empty: `index`
@@ -52,6 +52,7 @@ struct DdBenchResult {
   double agreement_with_exact = 0;  ///< fraction of assignments as close as the exact nearest point
   double index_build_ms = 0;
   double setup_ms = 0;          ///< assembly + factorization
+  double initial_ms = 0;        ///< initial assignment (metric start: linear solve + one search)
   double rms_stress_error = 0;  ///< RMS_W* against the FEM reference
   double data_ms = 0;           ///< generating the data points
   double peak_rss_mb = 0;       ///< process peak resident set size after this mode (getrusage)

@@ -15,9 +15,8 @@ DataAssigner::DataAssigner(const DataPoints& data, const Metric& metric, const H
     : data_(data), history_(history), space_(metric, history, data, state), warm_(warm_start) {
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    index_ = search::make_index(index_spec, space_.dims());
-    const std::vector<float> x = space_.data_coordinates(data);
-    index_->build(x.data(), data.n);
+    // One float copy of the coordinates: the k-d tree adopts it, other kinds copy and free it.
+    index_ = search::build_index(index_spec, space_.dims(), space_.data_coordinates(data));
   } catch (const search::SearchError& e) {
     throw Error(cat("closest-point index '", index_spec, "': ", e.what()));
   }

@@ -15,7 +15,7 @@ const char* initial_assignment_name(InitialAssignment a) {
     case InitialAssignment::Random:
       return "random";
     case InitialAssignment::ElasticPredictor:
-      return "elastic_predictor";
+      return "metric";
     case InitialAssignment::Given:
       return "given";
   }
@@ -24,9 +24,10 @@ const char* initial_assignment_name(InitialAssignment a) {
 
 InitialAssignment parse_initial_assignment(const std::string& name) {
   if (name == "random") return InitialAssignment::Random;
-  if (name == "elastic_predictor") return InitialAssignment::ElasticPredictor;
+  if (name == "metric" || name == "elastic_predictor") return InitialAssignment::ElasticPredictor;
   if (name == "given") return InitialAssignment::Given;
-  throw Error("unknown initial assignment '" + name + "' (known: random, elastic_predictor, given)");
+  throw Error("unknown initial assignment '" + name +
+              "' (known: random, metric (= elastic_predictor), given)");
 }
 
 bool accumulate_iteration(const IterationRecord& rec, double distance_tolerance, StepResult& res) {
@@ -113,10 +114,12 @@ StepResult FixedPointSolver::solve_step(int step, const Eigen::VectorXd& f,
   if (assignment_[0] < 0) {
     require(opt_.initial != InitialAssignment::Given,
             "data-driven solver: initial assignment 'given' but none was set before the first step");
+    const auto t0 = std::chrono::steady_clock::now();
     if (opt_.initial == InitialAssignment::Random)
       set_random_assignment(opt_.seed);
     else
       set_elastic_predictor_assignment(f, u_prescribed);
+    initial_ms_ = ms_since(t0);
   }
   const Mat6& C = metric_.C();
   StepResult res;

@@ -24,13 +24,14 @@ namespace dd {
 /// \brief How the data points of the first load step are chosen.
 enum class InitialAssignment {
   Random,            ///< uniformly at random (Algorithm 1)
-  ElasticPredictor,  ///< closest to the linear solution with the metric C as stiffness
+  ElasticPredictor,  ///< "metric": closest to the linear solution with the metric C as stiffness
   Given              ///< set_initial_assignment() before the first step
 };
 
-/// \brief "random", "elastic_predictor", "given".
+/// \brief "random", "metric" (the elastic predictor), "given".
 const char* initial_assignment_name(InitialAssignment a);
-/// \brief Parse an initial-assignment name; throws naming the known ones.
+/// \brief Parse an initial-assignment name ("metric" is the elastic predictor's other
+///        name: the linear solution with the metric C as stiffness); throws naming the known ones.
 InitialAssignment parse_initial_assignment(const std::string& name);
 
 /// \brief Iteration control.
@@ -127,6 +128,9 @@ class FixedPointSolver {
   /// \brief Internal nodal forces sum_e w_e B_e^T sigma_e (reactions at constrained dofs).
   Eigen::VectorXd internal_forces() const;
   const std::vector<IterationRecord>& iterations() const { return records_; }
+  /// \brief Time of the first step's initial assignment [ms] (the metric start: one linear
+  ///        solve and one batched search, not part of the iteration records; 0 when given).
+  double initial_assignment_ms() const { return initial_ms_; }
   const fem::ConstrainedSystem& system() const { return *system_; }
   const DataAssigner& assigner() const { return assigner_; }
 
@@ -144,6 +148,7 @@ class FixedPointSolver {
   std::vector<double> last_dD_;
   std::vector<IterationRecord> records_;
   AssignmentObserver observer_;
+  double initial_ms_ = 0;
 };
 
 }  // namespace dd

@@ -239,11 +239,15 @@ DdRecipe parse_dd_recipe(const std::string& path) {
       s.allow({"continuum", "max_iterations", "distance_tolerance", "initial", "seed"});
       r.solver.max_iterations = static_cast<int>(s.integer_or("max_iterations", 1000));
       r.solver.distance_tolerance = s.number_or("distance_tolerance", 0.0);
-      r.solver.initial = parse_initial_assignment(s.string_or("initial", "random"));
+      try {
+        r.solver.initial = parse_initial_assignment(s.string_or("initial", "random"));
+      } catch (const Error& e) {
+        throw Error(cat(s.key("initial"), ": ", e.what()));
+      }
       r.solver.seed = static_cast<uint64_t>(s.integer_or("seed", 1));
       require(r.solver.initial != InitialAssignment::Given,
               "[solver] key 'initial': 'given' is an API option only "
-              "(use random or elastic_predictor)");
+              "(use random or metric / elastic_predictor)");
     }
 
     r.output_dir = resolve(r.directory, "output");

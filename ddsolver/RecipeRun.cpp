@@ -1,11 +1,13 @@
 #include "ddsolver/RecipeRun.hpp"
 
+#include <chrono>
 #include <cmath>
 
 #include "ddsolver/LoadStepping.hpp"
 #include "ddsolver/RecipeOutput.hpp"
 #include "ddsolver/SolutionOutput.hpp"
 #include "host/common/Error.hpp"
+#include "host/common/Timing.hpp"
 #include "host/io/AtomicFile.hpp"
 #include "host/io/MaterialDataSet.hpp"
 #include "search/SearchError.hpp"
@@ -54,7 +56,9 @@ RecipeRunSummary run_dd_recipe(const DdRecipe& r, const std::string& output_dir,
   const fem::MaterialPoints mp = fem::build_material_points(mesh);
   const Metric metric = build_recipe_metric(r);
   // Streamed: only the columns the history needs are kept (a 10^8-row file fits in memory).
+  const auto t_read = std::chrono::steady_clock::now();
   const DataPoints data = read_data_points(r.data_file, r.history, metric);
+  const double read_ms = ms_since(t_read);
   std::unique_ptr<DataAssigner> assigner = make_recipe_assigner(r, data, metric);
   FixedPointSolver solver(mp, mesh.node_count() * mesh.dim, dirichlet_dofs(mesh, r.dirichlet), metric,
                           *assigner, r.solver);
@@ -67,7 +71,8 @@ RecipeRunSummary run_dd_recipe(const DdRecipe& r, const std::string& output_dir,
   if (log)
     *log << "dd solve: " << mesh.element_count() << " elements, " << mp.count() << " material points, "
          << data.n << " data points, index " << sum.index << " (" << sum.search_dims << " dims), history "
-         << history_mode_name(r.history.mode) << "\n";
+         << history_mode_name(r.history.mode) << "\n  data read in " << read_ms << " ms, index built in "
+         << sum.index_ms << " ms, FEM setup " << sum.setup_ms << " ms\n";
 
   std::unique_ptr<fem::ConstrainedSystem> ref_sys;
   Mat6 Cref = Mat6::Zero();
@@ -81,6 +86,9 @@ RecipeRunSummary run_dd_recipe(const DdRecipe& r, const std::string& output_dir,
   RecipeStepTable table(r);
 
   auto on_step = [&](const StepResult& s, const FixedPointSolver& fp) {
+    if (log && sum.steps.empty())
+      *log << "  initial assignment (" << initial_assignment_name(r.solver.initial) << ") "
+           << fp.initial_assignment_ms() << " ms\n";
     sum.steps.push_back(s);
     const Eigen::VectorXd fint = fp.internal_forces();
     std::vector<double> reactions;

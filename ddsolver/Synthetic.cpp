@@ -3,26 +3,12 @@
 #include <cmath>
 #include <random>
 
+#include "ddsolver/ElasticGrid.hpp"
 #include "host/common/Error.hpp"
 
 namespace grainlab {
 namespace dd {
 namespace {
-
-std::vector<std::string> elastic_columns() {
-  std::vector<std::string> c = cauchy_state_columns();
-  c.push_back("A");
-  c.push_back("D");
-  return c;
-}
-
-void push_elastic_row(const Mat6& C, const Vec6& e, std::vector<double>& v) {
-  const Vec6 s = C * e;
-  for (int c = 0; c < 6; ++c) v.push_back(e[c]);
-  for (int c = 0; c < 6; ++c) v.push_back(s[c]);
-  v.push_back(0.5 * e.dot(s));
-  v.push_back(0.0);
-}
 
 std::string vec_string(const Vec6& d) {
   return cat(d[0], ",", d[1], ",", d[2], ",", d[3], ",", d[4], ",", d[5]);
@@ -32,33 +18,15 @@ std::string vec_string(const Vec6& d) {
 
 MaterialDataSet elastic_grid_dataset(const Mat6& C, const std::vector<int>& components,
                                      const std::vector<double>& lo, const std::vector<double>& hi, int n) {
-  const size_t k = components.size();
-  require(k >= 1 && k <= 6, "elastic grid: 1 to 6 strain components, got ", k);
-  require(lo.size() == k && hi.size() == k, "elastic grid: need one lower and upper bound per component");
-  require(n >= 1, "elastic grid: points per dimension must be >= 1, got ", n);
-  for (size_t i = 0; i < k; ++i) {
-    require(components[i] >= 0 && components[i] < 6, "elastic grid: Mandel component ", components[i],
-            " outside 0..5");
-    require(std::isfinite(lo[i]) && std::isfinite(hi[i]) && hi[i] >= lo[i], "elastic grid: bad range [",
-            lo[i], ", ", hi[i], "] for component ", components[i]);
-  }
-  const double total = std::pow(static_cast<double>(n), static_cast<double>(k));
-  require(total <= 5e7, "elastic grid: ", n, "^", k, " points exceed the 5e7 limit");
+  const ElasticGrid g(C, components, lo, hi, n);
+  require(
+      g.rows() <= 50000000, "elastic grid: ", n, "^", components.size(),
+      " points exceed the 5e7 limit of an in-memory data set (write_elastic_grid_dataset streams any size)");
   MaterialDataSet ds;
   ds.columns = elastic_columns();
-  ds.provenance = {{"generator", "elastic_grid"}, {"points_per_dimension", std::to_string(n)}};
+  ds.provenance = elastic_grid_provenance(g);
   std::vector<double> v;
-  v.reserve(static_cast<size_t>(total) * ds.columns.size());
-  std::vector<int> idx(k, 0);
-  for (;;) {
-    Vec6 e = Vec6::Zero();
-    for (size_t i = 0; i < k; ++i)
-      e[components[i]] = n == 1 ? 0.5 * (lo[i] + hi[i]) : lo[i] + (hi[i] - lo[i]) * idx[i] / (n - 1);
-    push_elastic_row(C, e, v);
-    size_t i = 0;
-    while (i < k && ++idx[i] == n) idx[i++] = 0;
-    if (i == k) break;
-  }
+  elastic_grid_rows(g, 0, g.rows(), v);
   ds.add_trajectory("grid", std::move(v));
   return ds;
 }

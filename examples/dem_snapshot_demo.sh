@@ -6,10 +6,11 @@
 # Usage: examples/dem_snapshot_demo.sh [BUILD_DIR]   (default: build)
 set -euo pipefail
 build="${1:-build}"
-test_bin="$build/tests/test_DemSnapshot_serial"
-[ -x "$test_bin" ] || { echo "build the snapshot test first: cmake --build $build --target test_DemSnapshot_serial"; exit 1; }
+test_bin="$build/tests/test_Dem_serial"  # the DEM test files' executable (tests/CMakeLists.txt)
+[ -x "$test_bin" ] || { echo "build the DEM tests first: cmake --build $build --target test_Dem_serial"; exit 1; }
+filter="*.dem_snapshot_*"  # the tests of tests/tstDemSnapshot.hpp
 tmp="$(mktemp -d)"
-TEST_TMPDIR="$tmp/" GRAINLAB_KEEP_TEST_FILES=1 OMP_NUM_THREADS=1 "$test_bin" --gtest_brief=1 >/dev/null
+TEST_TMPDIR="$tmp/" GRAINLAB_KEEP_TEST_FILES=1 OMP_NUM_THREADS=1 "$test_bin" --gtest_filter="$filter" --gtest_brief=1 >/dev/null
 dir="$(ls -d "$tmp"/grainlab_snapshot_* | head -1)"
 echo "snapshots in $dir:"
 ls "$dir"

@@ -40,15 +40,13 @@ if [ -f "$prefix/env.sh" ] && [ -f "$prefix/grainlab-deps.cmake" ]; then
 else
   "$root/scripts/device_setup.sh" --prefix "$prefix" > "$logs/setup.log" 2>&1
 fi
-step setup $(( $(date +%s) - t )) $?
+r=$?; step setup $(( $(date +%s) - t )) $r
 
 scope="${GRAINLAB_CHECK_SCOPE:-all}"
 targets=()
 labels=()
 if [ "$scope" = cuda ]; then
-  for t in "$root"/tests/tst*.hpp; do
-    n="$(basename "$t" .hpp)"; targets+=(--target "test_${n#tst}_cuda")
-  done
+  targets+=(--target tests_cuda)  # every CUDA backend test executable (tests/CMakeLists.txt)
   for t in "$root"/bench/bench_*.cpp; do targets+=(--target "$(basename "$t" .cpp)"); done
   targets+=(--target grainlab)
   labels=(-L 'cuda|cli')
@@ -56,7 +54,7 @@ fi
 t=$(date +%s)
 timeout "${GRAINLAB_CHECK_BUILD_S:-300}" "$root/scripts/build_cuda.sh" --prefix "$prefix" \
   --build-dir "$build" --jobs "$(nproc)" --keep-going "${targets[@]}" > "$logs/build.log" 2>&1
-step build $(( $(date +%s) - t )) $?
+r=$?; step build $(( $(date +%s) - t )) $r
 grep -E ' error' "$logs/build.log" | sort | uniq -c | sort -rn | head -20 | tee -a "$logs/summary.txt"
 
 # shellcheck disable=SC1091
@@ -64,20 +62,22 @@ grep -E ' error' "$logs/build.log" | sort | uniq -c | sort -rn | head -20 | tee 
 t=$(date +%s)
 timeout "${GRAINLAB_CHECK_TEST_S:-120}" ctest --test-dir "$build" --output-on-failure \
   --timeout "${GRAINLAB_CHECK_TEST_TIMEOUT:-300}" -j 4 "${labels[@]}" > "$logs/ctest.log" 2>&1
-step ctest $(( $(date +%s) - t )) $?
+r=$?; step ctest $(( $(date +%s) - t )) $r
 grep -E 'tests passed|Not Run|Failed|Timeout' "$logs/ctest.log" | tee -a "$logs/summary.txt"
 
 # A CUDA test that aborted (illegal instruction, illegal address) is re-run once under
 # compute-sanitizer, which names the kernel and the access (GRAINLAB_CHECK_SANITIZE_S, default 0 = off).
 if [ "${GRAINLAB_CHECK_SANITIZE_S:-0}" -gt 0 ] && command -v compute-sanitizer > /dev/null 2>&1; then
-  for exe in $(grep -B1 -E 'Subprocess aborted|Exception' "$logs/ctest.log" | sed -n 's/.*Test *#[0-9]*: \([A-Za-z]*\)_cuda .*/\1/p' | sort -u); do
+  for name in $(grep -B1 -E 'Subprocess aborted|Exception' "$logs/ctest.log" | sed -n 's/.*Test *#[0-9]*: \([A-Za-z]*\)_cuda .*/\1/p' | sort -u); do
+    # The test file's executable and gtest filter (several test files share an executable).
+    read -r _ exe filter < <(awk -v n="$name" '$1 == n' "$build/tests/backend_test_groups.txt")
     timeout "$GRAINLAB_CHECK_SANITIZE_S" compute-sanitizer --tool memcheck --print-limit 20 \
-      "$build/tests/test_${exe}_cuda" >> "$logs/sanitizer.txt" 2>&1
+      "$build/tests/${exe}_cuda" "--gtest_filter=$filter" >> "$logs/sanitizer.txt" 2>&1
   done
 fi
 
 t=$(date +%s); timeout 30 "$build/host/cli/grainlab" info > "$logs/info.log" 2>&1
-step info $(( $(date +%s) - t )) $?
+r=$?; step info $(( $(date +%s) - t )) $r
 cat "$logs/info.log"
 
 # Which machine code the CUDA test binaries carry (sm_90 SASS for HOPPER90).

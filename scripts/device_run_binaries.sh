@@ -11,7 +11,9 @@
 #   tests     ctest -L 'cuda|cli' (GRAINLAB_RUN_TEST_S, default 240 s; per test
 #             GRAINLAB_RUN_TEST_TIMEOUT, default 150 s; GRAINLAB_RUN_TESTS: ctest -R regex)
 #   sanitize  compute-sanitizer memcheck on each GRAINLAB_RUN_SANITIZE entry
-#             "Test:gtest-filter" (space separated; default: none)
+#             "Exe:gtest-filter" (space separated; default: none), Exe the executable's
+#             group (tests/CMakeLists.txt: Dem, Homog, Lab, or the file's own name), e.g.
+#             'Homog:*static_packing*' runs test_Homog_cuda
 #   bench     each line of GRAINLAB_RUN_BENCH ("name args...", '|' separated; default
 #             the issue's figures, docs/performance.md), limit GRAINLAB_RUN_BENCH_S each
 #   ncu       Nsight Compute on the pair-force kernel of bench_dem (GRAINLAB_RUN_NCU_ARGS)
@@ -27,7 +29,7 @@ pack="$root/.device-run/grainlab-cuda.tar.xz"
 run=/tmp/grainlab-cuda-run
 mkdir -p "$logs"
 rc=0
-step() {  # step NAME SECONDS RC
+step() {  # step NAME SECONDS RC (RC captured right after the command: r=$?)
   echo "$1 rc=$3 ${2}s" | tee -a "$logs/summary.txt"
   [ "$rc" != 0 ] || rc=$3
 }
@@ -47,7 +49,7 @@ if [ ! -f "$run/manifest.txt" ] || ! cmp -s "$run/manifest.txt" "$root/.device-r
     xargs -0 sed -i -e "s|$old_build|$run/build|g" -e "s|$old_src|$root|g"
 fi
 head -1 "$run/manifest.txt" | tee -a "$logs/summary.txt"
-step unpack $(( $(date +%s) - t )) $?
+r=$?; step unpack $(( $(date +%s) - t )) $r
 cuda_lib="$(dirname "$(command -v nvcc 2>/dev/null || echo /usr/local/cuda/bin/nvcc)")/../lib64"
 export LD_LIBRARY_PATH="$run/lib:$cuda_lib:/usr/local/cuda/lib64${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 export OMP_PROC_BIND=false
@@ -61,7 +63,7 @@ if [[ "$steps" == *,tests,* ]]; then
   timeout "${GRAINLAB_RUN_TEST_S:-240}" ctest --test-dir "$b" --output-on-failure \
     --timeout "${GRAINLAB_RUN_TEST_TIMEOUT:-150}" -j "${GRAINLAB_RUN_TEST_JOBS:-4}" "${sel[@]}" \
     > "$logs/ctest.log" 2>&1
-  step ctest $(( $(date +%s) - t )) $?
+  r=$?; step ctest $(( $(date +%s) - t )) $r
   grep -E 'tests passed|\*\*\*|Failed|Timeout|Not Run' "$logs/ctest.log" | tee -a "$logs/summary.txt"
 fi
 
@@ -73,7 +75,7 @@ if [[ "$steps" == *,sanitize,* ]]; then
     echo "== compute-sanitizer $exe --gtest_filter=$filter" >> "$logs/sanitizer.txt"
     timeout "${GRAINLAB_RUN_SANITIZE_S:-200}" compute-sanitizer --tool memcheck --print-limit 20 \
       "$exe" "--gtest_filter=$filter" >> "$logs/sanitizer.txt" 2>&1
-    step "sanitize $entry" $(( $(date +%s) - t )) $?
+    r=$?; step "sanitize $entry" $(( $(date +%s) - t )) $r
   done
 fi
 
@@ -91,19 +93,19 @@ if [[ "$steps" == *,bench,* ]]; then
     echo "== ${args[*]}" >> "$logs/bench-stderr.txt"
     OMP_NUM_THREADS=16 timeout "${GRAINLAB_RUN_BENCH_S:-300}" "$b/bench/${args[0]}" "${args[@]:1}" \
       >> "$logs/bench.txt" 2>> "$logs/bench-stderr.txt"
-    step "${args[0]}" $(( $(date +%s) - t )) $?
+    r=$?; step "${args[0]}" $(( $(date +%s) - t )) $r
   done
 fi
 
 if [[ "$steps" == *,ncu,* ]]; then
   t=$(date +%s)
   # shellcheck disable=SC2086
-  OMP_NUM_THREADS=16 timeout "${GRAINLAB_RUN_NCU_S:-240}" ncu --kernel-name-base demangled --kernel-name regex:GrainPairForces \
+  OMP_NUM_THREADS=16 timeout "${GRAINLAB_RUN_NCU_S:-240}" ncu --target-processes all --kernel-name-base demangled --kernel-name regex:GrainPairForces \
     --launch-skip 2 --launch-count 2 --section SpeedOfLight --section Occupancy --section LaunchStats \
     --section MemoryWorkloadAnalysis \
     "$b/bench/bench_dem" ${GRAINLAB_RUN_NCU_ARGS:---grains 50000 --threads 16 --backends device --steps 5} \
     > "$logs/ncu.txt" 2>&1
-  step ncu $(( $(date +%s) - t )) $?
+  r=$?; step ncu $(( $(date +%s) - t )) $r
 fi
 if [[ "$steps" == *,example,* ]]; then
   for recipe in ${GRAINLAB_RUN_EXAMPLES:-}; do
@@ -113,7 +115,7 @@ if [[ "$steps" == *,example,* ]]; then
     echo "== grainlab run $recipe -o $dir" >> "$logs/example.txt"
     OMP_NUM_THREADS=16 timeout "${GRAINLAB_RUN_EXAMPLE_S:-300}" "$b/host/cli/grainlab" run "$root/$recipe" \
       -o "$dir" --quiet >> "$logs/example.txt" 2>&1
-    step "example $recipe" $(( $(date +%s) - t )) $?
+    r=$?; step "example $recipe" $(( $(date +%s) - t )) $r
     { cat "$dir/summary.txt"; head -1 "$dir/timeseries.csv"; tail -3 "$dir/timeseries.csv"; } >> "$logs/example.txt" 2>&1
   done
 fi

@@ -162,6 +162,13 @@ class ClosestPointIndex {
 ///        Throws SearchError naming an unknown kind or parameter.
 std::unique_ptr<ClosestPointIndex> make_index(const std::string& spec, int dims);
 
+/// \brief make_index(spec, dims) built over `points` (row-major n x dims floats), which it
+///        consumes: the k-d tree adopts and permutes the vector in place (no second copy,
+///        build_kdtree_index), the other kinds copy it in build() and the vector is freed
+///        on return. For data sets of 10^8 points, where two copies would not fit.
+std::unique_ptr<ClosestPointIndex> build_index(const std::string& spec, int dims,
+                                               std::vector<float>&& points);
+
 /// \brief Read only the header of a saved index file.
 SavedIndexInfo read_index_info(const std::string& path);
 

@@ -1,7 +1,8 @@
 /// \file IndexFactory.cpp
-/// \brief make_index (spec string -> index kind) and loading of saved indices.
+/// \brief make_index / build_index (spec string -> index kind) and loading of saved indices.
 #include "search/IndexFile.hpp"
 #include "search/IndexKinds.hpp"
+#include "search/KdTreeIndex.hpp"
 #include "search/SearchError.hpp"
 
 namespace grainlab {
@@ -17,6 +18,21 @@ std::unique_ptr<ClosestPointIndex> make_index(const std::string& spec_text, int 
   if (spec.kind == "kdtree") return detail::make_kdtree_index(spec, dims);
   fail("search index spec '", spec_text, "': unknown index kind '", spec.kind,
        "' (known: flat, hnsw, ivf, bruteforce, kdtree)");
+}
+
+std::unique_ptr<ClosestPointIndex> build_index(const std::string& spec_text, int dims,
+                                               std::vector<float>&& points) {
+  const IndexSpec spec = IndexSpec::parse(spec_text);
+  if (spec.kind == "kdtree") {
+    spec.require_known({"leaf"});
+    return build_kdtree_index(std::move(points), dims, spec.get_int("leaf", kKdTreeDefaultLeaf, 1, 1 << 20));
+  }
+  std::unique_ptr<ClosestPointIndex> index = make_index(spec_text, dims);
+  const std::vector<float> owned = std::move(points);
+  check(dims > 0 && owned.size() % static_cast<size_t>(dims) == 0, "search index '", spec_text,
+        "': ", owned.size(), " coordinates are not a multiple of the dimension ", dims);
+  index->build(owned.data(), static_cast<int64_t>(owned.size()) / dims);
+  return index;
 }
 
 SavedIndexInfo read_index_info(const std::string& path) {

@@ -484,8 +484,6 @@ class KdTreeIndex final : public ClosestPointIndex {
   std::vector<float> boxes_;   // per node: d lower then d upper bounds of its rows
 };
 
-constexpr int64_t kDefaultLeaf = 32;
-
 }  // namespace
 
 std::unique_ptr<ClosestPointIndex> build_kdtree_index(std::vector<float>&& points, int dims,
@@ -507,7 +505,7 @@ std::unique_ptr<ClosestPointIndex> build_kdtree_index(std::vector<float>&& point
 namespace detail {
 std::unique_ptr<ClosestPointIndex> make_kdtree_index(const IndexSpec& spec, int dims) {
   spec.require_known({"leaf"});
-  return std::make_unique<KdTreeIndex>(dims, spec.get_int("leaf", kDefaultLeaf, 1, 1 << 20));
+  return std::make_unique<KdTreeIndex>(dims, spec.get_int("leaf", kKdTreeDefaultLeaf, 1, 1 << 20));
 }
 }  // namespace detail
 

@@ -14,12 +14,15 @@
 namespace grainlab {
 namespace search {
 
+/// \brief Default leaf size of "kdtree" (points per leaf).
+constexpr int64_t kKdTreeDefaultLeaf = 32;
+
 /// \brief Exact k-d tree over `points` (row-major n x dims floats, n = points.size() / dims),
 ///        taking ownership of the vector (no copy; ids are the original row numbers).
 ///        leaf_size as the spec's "leaf". Throws SearchError naming the first non-finite
 ///        row, an empty data set or a size that is not a multiple of dims.
 std::unique_ptr<ClosestPointIndex> build_kdtree_index(std::vector<float>&& points, int dims,
-                                                      int64_t leaf_size = 32);
+                                                      int64_t leaf_size = kKdTreeDefaultLeaf);
 
 }  // namespace search
 }  // namespace grainlab

@@ -1,17 +1,18 @@
 # grainlab's test suite.
 #
 #  grainlab_add_test(NAME SOURCES...)   host-only test (no execution space): one binary.
-#  grainlab_add_backend_test(NAME)      tests/tst${NAME}.hpp compiled once per enabled Kokkos
-#                                       backend (Cabana-style translation units with
-#                                       TEST_EXECSPACE / TEST_MEMSPACE), registered as
-#                                       ${NAME}_serial, ${NAME}_openmp_1t, ${NAME}_openmp_2t, ${NAME}_cuda.
+#  tests/tst${NAME}.hpp                 backend test: compiled once per enabled Kokkos backend
+#                                       (Cabana-style translation units with TEST_EXECSPACE /
+#                                       TEST_MEMSPACE), together with the other files of its
+#                                       group (below), registered as ${NAME}_serial,
+#                                       ${NAME}_openmp_1t, ${NAME}_openmp_2t, ${NAME}_cuda.
 include(GoogleTest)
 
 add_library(grainlab_test_main STATIC KokkosTestMain.cpp)
 target_link_libraries(grainlab_test_main PUBLIC GTest::gtest grainlab::kernels)
 target_include_directories(grainlab_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
-set(GRAINLAB_TEST_ENV "OMP_PROC_BIND=false")
+set(GRAINLAB_TEST_ENV "OMP_PROC_BIND=false;GRAINLAB_TEST_DATA_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 function(grainlab_add_test name)
   add_executable(test_${name} ${ARGN})
@@ -21,35 +22,98 @@ function(grainlab_add_test name)
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "${GRAINLAB_TEST_ENV};OMP_NUM_THREADS=2" LABELS host)
 endfunction()
 
-function(grainlab_add_backend_test name)
+# Backend tests that instantiate the same engine templates (DemEngine, LabSession,
+# Homogenizer) share one translation unit per backend: the engine is compiled once per group
+# instead of once per test file, which is most of the build time (docs/performance.md,
+# "Build time"). Each test file keeps its own CTest entries (its TEST names as a gtest filter).
+function(grainlab_backend_test_group name out)
+  if(name MATCHES "^(Dem|PeriodicControl)")
+    set(${out} Dem PARENT_SCOPE)
+  elseif(name MATCHES "^Homog")
+    set(${out} Homog PARENT_SCOPE)
+  elseif(name MATCHES "^Lab")
+    set(${out} Lab PARENT_SCOPE)
+  else()
+    set(${out} ${name} PARENT_SCOPE)
+  endif()
+endfunction()
+
+# \brief Register tests/tst${name}.hpp, compiled into the executable test_${group}_${backend},
+#        as CTest entries ${name}_serial, ${name}_openmp_1t, ${name}_openmp_2t, ${name}_cuda.
+function(grainlab_add_backend_test_entries name group)
+  # Re-configure when the file changes, so that a new TEST gets its CTest filter entry.
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tst${name}.hpp)
+  file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/tst${name}.hpp lines REGEX "^TEST\\(TEST_CATEGORY, *[A-Za-z0-9_]+\\)")
+  set(filter "")
+  foreach(line ${lines})
+    string(REGEX REPLACE "^TEST\\(TEST_CATEGORY, *([A-Za-z0-9_]+)\\).*" "*.\\1" t "${line}")
+    list(APPEND filter ${t})
+  endforeach()
+  if(NOT filter)
+    message(FATAL_ERROR "tests/tst${name}.hpp has no TEST(TEST_CATEGORY, name)")
+  endif()
+  string(REPLACE ";" ":" filter "${filter}")
   foreach(backend ${GRAINLAB_BACKENDS})
     string(TOLOWER ${backend} lower)
-    set(src ${CMAKE_CURRENT_BINARY_DIR}/generated/tst${name}_${lower}.cpp)
-    file(WRITE ${src}.in "#include <backend/Test${backend}_Category.hpp>\n#include <tst${name}.hpp>\n")
-    configure_file(${src}.in ${src} COPYONLY)
-    add_executable(test_${name}_${lower} ${src})
-    target_link_libraries(test_${name}_${lower} PRIVATE grainlab_test_main grainlab::host grainlab::search
-                          grainlab::ddsolver)
-    grainlab_target_defaults(test_${name}_${lower})
+    set(exe test_${group}_${lower})
     if(backend STREQUAL "OPENMP")
       foreach(nt 1 2)
-        add_test(NAME ${name}_openmp_${nt}t COMMAND test_${name}_${lower})
+        add_test(NAME ${name}_openmp_${nt}t COMMAND ${exe} --gtest_filter=${filter})
         set_tests_properties(${name}_openmp_${nt}t PROPERTIES
           ENVIRONMENT "${GRAINLAB_TEST_ENV};OMP_NUM_THREADS=${nt}" LABELS "openmp" PROCESSORS ${nt})
       endforeach()
     else()
-      add_test(NAME ${name}_${lower} COMMAND test_${name}_${lower})
+      add_test(NAME ${name}_${lower} COMMAND ${exe} --gtest_filter=${filter})
       set_tests_properties(${name}_${lower} PROPERTIES ENVIRONMENT "${GRAINLAB_TEST_ENV};OMP_NUM_THREADS=1"
                            LABELS "${lower}")
     endif()
+  endforeach()
+  # name, executable stem (test_GROUP; append _serial, _openmp, _cuda) and gtest filter, for
+  # the scripts that re-run one test file by hand (scripts/device_cuda_check.sh).
+  file(APPEND ${CMAKE_CURRENT_BINARY_DIR}/backend_test_groups.txt "${name} test_${group} ${filter}\n")
+endfunction()
+
+# \brief One executable per backend for the test files of a group.
+function(grainlab_add_backend_test_executables group)
+  foreach(backend ${GRAINLAB_BACKENDS})
+    string(TOLOWER ${backend} lower)
+    set(src ${CMAKE_CURRENT_BINARY_DIR}/generated/test_${group}_${lower}.cpp)
+    set(text "#include <backend/Test${backend}_Category.hpp>\n")
+    foreach(name ${ARGN})
+      string(APPEND text "#include <tst${name}.hpp>\n")
+    endforeach()
+    file(WRITE ${src}.in "${text}")
+    configure_file(${src}.in ${src} COPYONLY)
+    add_executable(test_${group}_${lower} ${src})
+    target_link_libraries(test_${group}_${lower} PRIVATE grainlab_test_main grainlab::host grainlab::search
+                          grainlab::ddsolver)
+    grainlab_target_defaults(test_${group}_${lower})
   endforeach()
 endfunction()
 
 file(GLOB GRAINLAB_BACKEND_TESTS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/tst*.hpp)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/backend_test_groups.txt "")
+set(GRAINLAB_BACKEND_TEST_GROUPS "")
 foreach(t ${GRAINLAB_BACKEND_TESTS})
   string(REGEX REPLACE "^tst(.*)\\.hpp$" "\\1" name ${t})
-  grainlab_add_backend_test(${name})
+  grainlab_backend_test_group(${name} group)
+  list(APPEND GRAINLAB_BACKEND_TEST_GROUPS ${group})
+  list(APPEND GRAINLAB_BACKEND_TESTS_OF_${group} ${name})
+  grainlab_add_backend_test_entries(${name} ${group})
+endforeach()
+list(REMOVE_DUPLICATES GRAINLAB_BACKEND_TEST_GROUPS)
+foreach(group ${GRAINLAB_BACKEND_TEST_GROUPS})
+  grainlab_add_backend_test_executables(${group} ${GRAINLAB_BACKEND_TESTS_OF_${group}})
+endforeach()
+# tests_serial, tests_openmp, tests_cuda: every backend test executable of one backend.
+foreach(backend ${GRAINLAB_BACKENDS})
+  string(TOLOWER ${backend} lower)
+  set(exes "")
+  foreach(group ${GRAINLAB_BACKEND_TEST_GROUPS})
+    list(APPEND exes test_${group}_${lower})
+  endforeach()
+  add_custom_target(tests_${lower} DEPENDS ${exes})
 endforeach()
 
 file(GLOB GRAINLAB_HOST_TESTS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS

@@ -1,16 +1,19 @@
 /// \file host_DdDataSet.cpp
 /// \brief Material data set files: round trip with provenance and trajectory order,
-///        appending to extendible trajectories, and the refusal of bad files (schema
-///        version, NaN naming trajectory/row/column, shapes, columns).
+///        appending to extendible trajectories, streamed writing and chunked reading
+///        (bitwise the in-memory results), and the refusal of bad files (schema version,
+///        NaN naming trajectory/row/column, shapes, columns).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
 #include <limits>
 
 #include "ddsolver/DataPoints.hpp"
+#include "ddsolver/ElasticGrid.hpp"
 #include "ddsolver/Synthetic.hpp"
 #include "host/common/Error.hpp"
 #include "host/io/Hdf5.hpp"
@@ -31,6 +34,17 @@ void expect_error(const std::function<void()>& f, const std::string& needle) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
   }
+}
+// Bitwise equal data points (values, history columns, trajectories, rows).
+void expect_same_points(const DataPoints& d, const DataPoints& ref, int64_t block) {
+  EXPECT_EQ(d.n, ref.n) << block;
+  EXPECT_EQ(d.eps, ref.eps) << block;
+  EXPECT_EQ(d.sig, ref.sig) << block;
+  EXPECT_EQ(d.A, ref.A) << block;
+  EXPECT_EQ(d.D, ref.D) << block;
+  EXPECT_EQ(d.trajectory, ref.trajectory) << block;
+  EXPECT_EQ(d.row, ref.row) << block;
+  EXPECT_EQ(d.trajectory_names, ref.trajectory_names) << block;
 }
 MaterialDataSet small() {
   J2Parameters p;
@@ -103,17 +117,8 @@ TEST(DdDataSet, streamed_data_points_equal_the_in_memory_gather_for_any_block_si
   h.mode = HistoryMode::Energy;
   const Metric m = Metric::isotropic(2e9, 0.3);
   const DataPoints ref = gather_data_points(read_material_dataset(p), h, m, "ref");
-  for (const int64_t block : {int64_t(1), int64_t(7), ds.rows(0), int64_t(1) << 16}) {
-    const DataPoints d = read_data_points(p, h, m, block);
-    EXPECT_EQ(d.n, ref.n) << block;
-    EXPECT_EQ(d.eps, ref.eps) << block;
-    EXPECT_EQ(d.sig, ref.sig) << block;
-    EXPECT_EQ(d.A, ref.A) << block;
-    EXPECT_EQ(d.D, ref.D) << block;
-    EXPECT_EQ(d.trajectory, ref.trajectory) << block;
-    EXPECT_EQ(d.row, ref.row) << block;
-    EXPECT_EQ(d.trajectory_names, ref.trajectory_names) << block;
-  }
+  for (const int64_t block : {int64_t(1), int64_t(7), ds.rows(0), int64_t(1) << 16})
+    expect_same_points(read_data_points(p, h, m, block), ref, block);
   // A non-finite value deep in a trajectory is named by trajectory, row and column; a
   // missing history column by name.
   {
@@ -128,6 +133,73 @@ TEST(DdDataSet, streamed_data_points_equal_the_in_memory_gather_for_any_block_si
   h.free_energy_column = "no_such_column";
   expect_error([&] { read_data_points(p, h, m, 5); }, "no_such_column");
   std::remove(p.c_str());
+}
+
+TEST(DdDataSet, streamed_grid_file_reads_back_over_several_hdf5_chunks) {
+  // 17^3 = 4913 rows: five HDF5 chunks of 1024 rows. The streamed generator (blocks of 1000
+  // rows, not aligned with the chunks) must write the same rows and provenance as the
+  // in-memory generator, bitwise; the chunked reader must give the same data points as the
+  // in-memory gather for blocks below, at and across the chunk size.
+  const std::string p = tmp_path("grid.h5");
+  const Mat6 C = isotropic_stiffness_young(100e6, 0.3);
+  const std::vector<int> comps{0, 1, 5};
+  const std::vector<double> lo{-1e-3, -2e-3, -5e-4}, hi{2e-3, 1e-3, 5e-4};
+  const ElasticGrid grid(C, comps, lo, hi, 17);
+  EXPECT_EQ(write_elastic_grid_dataset(p, grid, {{"young", "1e+08"}}, 1000), 4913);
+  MaterialDataSet mem = elastic_grid_dataset(C, comps, lo, hi, 17);
+  mem.provenance.emplace_back("young", "1e+08");
+  const MaterialDataSet file = read_material_dataset(p);
+  EXPECT_EQ(file.columns, mem.columns);
+  ASSERT_EQ(file.trajectories.size(), 1u);
+  EXPECT_EQ(file.trajectories[0].name, "grid");
+  EXPECT_EQ(file.trajectories[0].values, mem.trajectories[0].values);  // bitwise (float64)
+  auto sorted = [](Attributes a) {
+    std::sort(a.begin(), a.end());
+    return a;
+  };
+  EXPECT_EQ(sorted(file.provenance), sorted(mem.provenance));
+  const HistorySpec none;
+  const Metric m = Metric::isotropic(100e6, 0.3);
+  const DataPoints ref = gather_data_points(mem, none, m, "ref");
+  for (const int64_t block : {int64_t(1000), int64_t(1024), int64_t(3000), int64_t(1) << 16})
+    expect_same_points(read_data_points(p, none, m, block), ref, block);
+  // A NaN in the fourth chunk (row 3500, inside the reader's fourth block of 1000) is
+  // refused naming the file, the trajectory, the row and the column.
+  {
+    h5::Location root = h5::open_file_rw(p);
+    h5::Location g = root.open_group("trajectories").open_group("grid");
+    h5::Handle ds(H5Dopen2(g.id(), "states", H5P_DEFAULT));
+    h5::Handle fspace(H5Dget_space(ds.id()));
+    const hsize_t start[2] = {3500, 7}, count[2] = {1, 1};
+    H5Sselect_hyperslab(fspace.id(), H5S_SELECT_SET, start, nullptr, count, nullptr);
+    h5::Handle mspace(H5Screate_simple(2, count, nullptr));
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    ASSERT_GE(H5Dwrite(ds.id(), H5T_NATIVE_DOUBLE, mspace.id(), fspace.id(), H5P_DEFAULT, &nan), 0);
+  }
+  expect_error([&] { read_data_points(p, none, m, 1000); },
+               "material data set '" + p + "': trajectory 'grid' row 3500 column 'sig_2'");
+  std::remove(p.c_str());
+}
+
+TEST(DdDataSet, streamed_writer_refuses_bad_rows_and_leaves_no_file) {
+  // Validation as write_material_dataset: whole finite rows, named by trajectory and row
+  // (counted across blocks); without commit nothing appears at the target path.
+  const std::string p = tmp_path("refused.h5");
+  std::remove(p.c_str());
+  const MaterialDataSet ds = small();
+  const size_t nc = ds.columns.size();
+  {
+    MaterialDataSetWriter w(p, ds.columns, ds.provenance);
+    w.begin_trajectory("run-1");
+    w.append_rows(std::vector<double>(3 * nc, 0.0));
+    std::vector<double> block(2 * nc, 0.0);
+    block[nc + 2] = std::numeric_limits<double>::infinity();
+    expect_error([&] { w.append_rows(block); }, "trajectory 'run-1' row 4 column 'eps_3'");
+    expect_error([&] { w.append_rows(std::vector<double>(nc + 1, 0.0)); }, "not whole rows");
+    expect_error([&] { w.begin_trajectory("run-1"); }, "appears twice");
+  }
+  EXPECT_EQ(std::fopen(p.c_str(), "rb"), nullptr);
+  expect_error([&] { MaterialDataSetWriter(p, {"eps_1", "eps_1"}, {}); }, "appears twice");
 }
 
 TEST(DdDataSet, bad_files_are_refused_with_clear_messages) {

@@ -125,6 +125,9 @@ TEST(DdRecipe, bad_recipes_are_refused_naming_the_key) {
   test::expect_error_containing([&] { build_recipe_metric(parse_dd_recipe(p)); }, "[metric]");
   with("[solver]", "[history]\nmode = \"internal_variables\"\n[solver]");
   test::expect_error_containing([&] { parse_dd_recipe(p); }, "history.group");
+  with("[solver]", "[solver]\ninitial = \"predictor\"");
+  test::expect_error_containing([&] { parse_dd_recipe(p); },
+                                "[solver] key 'initial': unknown initial assignment");
   test::write_text(p, "version = 1\n[mesh\n");
   test::expect_error_containing([&] { parse_dd_recipe(p); }, "cannot read recipe");
   // Energy history on elastic data without a dissipation column.

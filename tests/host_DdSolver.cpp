@@ -1,7 +1,8 @@
 /// \file host_DdSolver.cpp
 /// \brief The data-driven fixed-point solver on the plate with a hole (plane strain,
 ///        linear elastic synthetic data): convergence to the FEM reference as the data
-///        grid is refined, round-off agreement with an exact-fit data set, the
+///        grid is refined, round-off agreement with an exact-fit data set (metric start;
+///        the random start's local minimum), the
 ///        not-converged result at the iteration cap, and the refusal of bad data.
 #include <gtest/gtest.h>
 
@@ -187,6 +188,86 @@ TEST(DdSolver, three_d_tetrahedra_exact_fit_under_prescribed_displacement) {
   const EnergyErrors err = energy_errors(mp.weight, C, solver.strain(), solver.stress(), eref, sref);
   EXPECT_LT(err.strain, 1e-10);  // round-off of the sparse solves
   EXPECT_LT(err.stress, 1e-10);
+}
+
+TEST(DdSolver, metric_start_lands_on_the_exact_fit_where_random_start_stops_a_cell_away) {
+  // Rectangle in uniaxial plane-strain tension (rollers on xmin/ymin, traction on xmax):
+  // the reference state is homogeneous. The data are n^3 elastic grids (eps11, eps22,
+  // sqrt2 eps12) centred on it, so the centre node is the exact state (exact fit, up to
+  // the round-off of the grid coordinates). The metric start (the linear solution with
+  // the metric = the material stiffness) queries exactly that state: its first iteration
+  // changes nothing (1 iteration; from there on Algorithm 1 unchanged) and the error is
+  // round-off. The random start (Algorithm 1) descends to a local minimum of the distance
+  // near the solution, not onto it: its error is a discretization error of the grid,
+  // about the relative grid spacing 2 / (n - 1) (measured 1.1x for n = 5..33, seeds 1..3)
+  // and halving with it. A given assignment is honoured whatever the `initial` option.
+  const fem::Mesh mesh = fem::rectangle_mesh(2.0, 1.0, 4, 2);
+  const fem::MaterialPoints mp = fem::build_material_points(mesh);
+  const std::vector<fem::DirichletCondition> bcs{{"xmin", 0, {0.0}}, {"ymin", 1, {0.0}}};
+  const std::vector<fem::NeumannCondition> loads{{"xmax", {kTraction, 0, 0}, {1.0}}};
+  const Mat6 C = isotropic_stiffness_young(kE, kNu);
+  const fem::ConstrainedSystem ref(mp, C, mesh.node_count() * 2, fem::constrained_dofs(mesh, bcs));
+  const Eigen::VectorXd uref =
+      ref.solve(fem::neumann_forces(mesh, loads, 0), fem::prescribed_displacements(mesh, bcs, 0));
+  std::vector<Vec6> eref, sref;
+  for (int64_t e = 0; e < mp.count(); ++e) {
+    eref.push_back(mp.strain(e, uref));
+    sref.push_back(C * eref.back());
+  }
+  const std::vector<int> comps{0, 1, 5};
+  const double d = std::abs(eref[0][0]);
+  std::vector<double> lo, hi;
+  for (int c : comps) lo.push_back(eref[0][c] - d), hi.push_back(eref[0][c] + d);
+  const Metric metric = Metric::isotropic(kE, kNu);
+  const HistorySpec none;
+  struct Run {
+    StepResult step;
+    std::vector<int64_t> assignment;
+    EnergyErrors err;
+  };
+  auto run = [&](const DataPoints& data, InitialAssignment initial, const std::vector<int64_t>* given) {
+    DataAssigner assigner(data, metric, none, StateCoordinates::StrainStress, "flat");
+    SolverOptions opt;
+    opt.initial = initial;
+    FixedPointSolver solver(mp, mesh.node_count() * 2, fem::constrained_dofs(mesh, bcs), metric, assigner,
+                            opt);
+    if (given) solver.set_initial_assignment(*given);
+    const RunResult r = run_load_steps(solver, mesh, bcs, loads, 1);
+    return Run{r.steps.back(), solver.assignment(),
+               energy_errors(mp.weight, C, solver.strain(), solver.stress(), eref, sref)};
+  };
+  double previous_random_error = 0;
+  for (int n : {9, 17}) {
+    const DataPoints data =
+        gather_data_points(elastic_grid_dataset(C, comps, lo, hi, n), none, metric, "grid");
+    const Run metric_start = run(data, parse_initial_assignment("metric"), nullptr);
+    const Run random_start = run(data, InitialAssignment::Random, nullptr);
+    std::printf(
+        "[homogeneous exact fit, n=%d] metric start: %d iteration(s), RMS_W* %.2e; random start: %d "
+        "iterations, RMS_W* %.2e\n",
+        n, metric_start.step.iterations, metric_start.err.stress, random_start.step.iterations,
+        random_start.err.stress);
+    ASSERT_TRUE(metric_start.step.converged) << metric_start.step.reason;
+    ASSERT_TRUE(random_start.step.converged) << random_start.step.reason;
+    EXPECT_EQ(metric_start.step.iterations, 1);
+    const int64_t centre = (n * n * n - 1) / 2;  // the exact node (middle of every axis)
+    for (int64_t id : metric_start.assignment) EXPECT_EQ(id, centre);
+    // Round-off: the grid node differs from the reference by ~1e-16 relative; the solves
+    // of ~30 dofs lose a few digits more.
+    EXPECT_LT(metric_start.err.strain, 1e-10);
+    EXPECT_LT(metric_start.err.stress, 1e-10);
+    // A local minimum within about one grid cell: error below twice the relative spacing.
+    const double spacing = 2.0 / (n - 1);
+    EXPECT_LT(random_start.err.stress, 2 * spacing) << n;
+    if (previous_random_error > 0) {
+      EXPECT_LT(random_start.err.stress, 0.75 * previous_random_error);  // halves with h
+    }
+    previous_random_error = random_start.err.stress;
+    // The random start's fixed point, given as the initial assignment, is kept (1 iteration).
+    const Run given = run(data, InitialAssignment::Random, &random_start.assignment);
+    EXPECT_EQ(given.step.iterations, 1);
+    EXPECT_EQ(given.assignment, random_start.assignment);
+  }
 }
 
 TEST(DdSolver, iteration_cap_gives_clear_not_converged_result) {

@@ -12,6 +12,7 @@
 #include "host/lab/TimeSeries.hpp"
 #include "host/lab/TriaxialSummary.hpp"
 #include "host/lab/VoidRatioSearch.hpp"
+#include "support/TestData.hpp"
 
 namespace {
 
@@ -169,13 +170,10 @@ TEST(LabTriaxialSummary, recovers_friction_and_dilatancy_angles_of_a_synthetic_c
   EXPECT_FALSE(summarize_triaxial(m).has_peak);
 }
 
-std::string data_file(const std::string& name) {
-  const std::string here = __FILE__;
-  return here.substr(0, here.find_last_of('/')) + "/data/" + name;
-}
+using test::test_data_file;
 
 TEST(LabRecipe, parses_a_periodic_recipe) {
-  const LabRecipe r = parse_lab_recipe(data_file("lab_periodic.toml"));
+  const LabRecipe r = parse_lab_recipe(test_data_file("lab_periodic.toml"));
   EXPECT_TRUE(r.periodic);
   ASSERT_EQ(r.stages.size(), 5u);
   EXPECT_EQ(std::get<InsertStage>(r.stages[0].stage).solid_fraction, 0.3);
@@ -238,6 +236,23 @@ TEST(LabRecipe, parses_and_checks_target_void_ratio_keys) {
                                            "pressure = 5e4\ntarget_void_ratio = 0.6\n"
                                            "friction_range = [0.5, 0.2]"));
   EXPECT_NE(rng.find("friction_range[1]"), std::string::npos) << rng;
+  // Periodic runs: the same keys, accepted, and the same checks naming the key.
+  const std::string periodic =
+      replace(replace(kGood, "seed = 3", "seed = 3\nboundary = \"periodic\""),
+              "type = \"pluviate\"\ngrains = 20\ndrop_height = 1e-3", "type = \"insert\"\ngrains = 20");
+  const LabRecipe p =
+      parse_lab_recipe(write_recipe("periodic_target", replace(periodic, "pressure = 5e4", target)));
+  EXPECT_TRUE(p.periodic);
+  EXPECT_EQ(std::get<ConsolidateStage>(p.stages[1].stage).target_void_ratio, 0.62);
+  const std::string ptol = error_of(replace(periodic, "pressure = 5e4",
+                                            "pressure = 5e4\ntarget_void_ratio = 0.6\n"
+                                            "void_ratio_tolerance = 0.9"));
+  EXPECT_NE(ptol.find("lab stage 'iso' (consolidate): void_ratio_tolerance = 0.9 is out of range"),
+            std::string::npos)
+      << ptol;
+  const std::string ptrials = error_of(
+      replace(periodic, "pressure = 5e4", "pressure = 5e4\ntarget_void_ratio = 0.6\nmax_trials = 1"));
+  EXPECT_NE(ptrials.find("max_trials = 1 is out of range"), std::string::npos) << ptrials;
 }
 
 // Friction search on a synthetic monotonic void-ratio curve e(mu) = 0.55 + 0.25 tanh(2 mu)

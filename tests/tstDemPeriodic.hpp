@@ -62,7 +62,7 @@ Vec3d affine(const Mat3d& L, const Vec3d& x) {
           L[6] * x[0] + L[7] * x[1] + L[8] * x[2]};
 }
 Vec3d add(const Vec3d& a, const Vec3d& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-double norm3(const Vec3d& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
+using test::norm3;
 double dist3(const Vec3d& a, const Vec3d& b) { return norm3({a[0] - b[0], a[1] - b[1], a[2] - b[2]}); }
 
 TEST(TEST_CATEGORY, dem_periodic_pair_across_boundary_equals_pair_inside) {

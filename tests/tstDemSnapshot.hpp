@@ -213,7 +213,7 @@ std::vector<Vec3d> read_vec3(const h5::Location& g, const std::string& name, siz
   return out;
 }
 
-double norm3(const Vec3d& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
+using test::norm3;
 
 TEST(TEST_CATEGORY, dem_snapshot_hdf5_matches_engine_and_independent_geometry) {
   SnapshotScene sc;

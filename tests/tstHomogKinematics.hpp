@@ -28,8 +28,8 @@ using namespace grainlab;
 
 using Exec = TEST_EXECSPACE;
 
-constexpr double kRadius = 0.5e-3;
-constexpr double kSpacing = 1.25e-3;  // lattice spacing: no two spheres touch
+using test::kRadius;
+using test::kSpacing;
 
 std::vector<LevelSetGrain> kinematics_library() {
   BuildOptions opt;

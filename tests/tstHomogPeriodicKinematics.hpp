@@ -26,8 +26,8 @@ using namespace grainlab;
 
 using Exec = TEST_EXECSPACE;
 
-constexpr double kRadius = 0.5e-3;
-constexpr double kSpacing = 1.25e-3;  // lattice spacing: no two spheres touch
+using test::kRadius;
+using test::kSpacing;
 
 using test::max_abs;
 using test::max_abs_diff;

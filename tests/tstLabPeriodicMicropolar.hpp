@@ -33,15 +33,13 @@
 #include "host/homog/CheckpointSampling.hpp"
 #include "host/io/MaterialDataSet.hpp"
 #include "host/lab/LabRun.hpp"
+#include "support/TestData.hpp"
 
 namespace {
 
 using namespace grainlab;
 
-std::string data_file(const std::string& name) {
-  const std::string here = __FILE__;
-  return here.substr(0, here.find_last_of('/')) + "/data/" + name;
-}
+using test::test_data_file;
 
 // Column index of `name` in `ds` (-1: none).
 int column(const dd::MaterialDataSet& ds, const std::string& name) {
@@ -58,7 +56,7 @@ double norm_diff(const double* a, const double* b, int k0, int k1) {
 
 TEST(TEST_CATEGORY, lab_periodic_shear_data_solve_a_micropolar_boundary_value_problem) {
   // 1. DEM: the periodic shear run.
-  const lab::LabRecipe recipe = lab::parse_lab_recipe(data_file("lab_periodic_micropolar.toml"));
+  const lab::LabRecipe recipe = lab::parse_lab_recipe(test_data_file("lab_periodic_micropolar.toml"));
   lab::LabRunOptions o;
   o.directory =
       cat("lab_periodic_micropolar_",

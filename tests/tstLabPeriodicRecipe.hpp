@@ -3,7 +3,10 @@
 ///        "periodic"`): periodic insertion of 64 spheres, isotropic consolidation to 50 kPa,
 ///        drained triaxial compression at constant lateral stress, back to isotropic, simple
 ///        shear at constant normal stress; the run folder of a wall-bounded run (manifest,
-///        time series, material data, periodic checkpoints, snapshots, plots).
+///        time series, material data, periodic checkpoints, snapshots, plots). And a
+///        periodic consolidation to a target void ratio (tests/data/lab_periodic_void_ratio.toml):
+///        reached by the friction search, the trials monotone in friction, an unreachable
+///        target reported as not reached with the frictionless end.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -11,21 +14,21 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "host/lab/LabRun.hpp"
+#include "support/TestData.hpp"
 
 namespace {
 
 using namespace grainlab;
 using namespace grainlab::lab;
 
-std::string data_file(const std::string& name) {
-  const std::string here = __FILE__;
-  return here.substr(0, here.find_last_of('/')) + "/data/" + name;
-}
+using test::test_data_file;
 
 /// Column `name` of the rows of stage `stage` of a run's timeseries.csv.
 std::vector<double> series_column(const std::string& csv, const std::string& stage, const std::string& name) {
@@ -53,7 +56,7 @@ bool nonempty(const std::string& path) {
 }
 
 TEST(TEST_CATEGORY, lab_periodic_recipe_runs_consolidation_triaxial_and_simple_shear) {
-  const LabRecipe recipe = parse_lab_recipe(data_file("lab_periodic.toml"));
+  const LabRecipe recipe = parse_lab_recipe(test_data_file("lab_periodic.toml"));
   ASSERT_TRUE(recipe.periodic);
   LabRunOptions o;
   o.directory =
@@ -120,6 +123,84 @@ TEST(TEST_CATEGORY, lab_periodic_recipe_runs_consolidation_triaxial_and_simple_s
   EXPECT_TRUE(c.state.setup.specimens[0].periodic);
   ASSERT_EQ(rec.triaxial.size(), 1u);
   EXPECT_GT(rec.triaxial[0].figures.peak_friction_angle, 0.0);  // sigma_a > sigma_r
+}
+
+/// (friction, void ratio) of every trial in a stage summary, from the search's
+/// VoidRatioSearch::describe() ("mu=0 -> e=0.61, mu=0.4 -> e=0.74, ...").
+std::vector<std::pair<double, double>> search_trials(const std::string& summary) {
+  std::vector<std::pair<double, double>> t;
+  const std::regex trial("mu=([-+0-9.eE]+) -> e=([-+0-9.eE]+)");
+  for (auto it = std::sregex_iterator(summary.begin(), summary.end(), trial); it != std::sregex_iterator();
+       ++it)
+    t.emplace_back(std::stod((*it)[1]), std::stod((*it)[2]));
+  return t;
+}
+
+TEST(TEST_CATEGORY, lab_periodic_consolidation_reaches_target_void_ratio) {
+  const LabRecipe recipe = parse_lab_recipe(test_data_file("lab_periodic_void_ratio.toml"));
+  ASSERT_TRUE(recipe.periodic);
+  LabRunOptions o;
+  o.directory =
+      cat("lab_periodic_e_", ::testing::UnitTest::GetInstance()->current_test_info()->test_suite_name(), "_",
+          getpid());
+  o.progress = false;
+  const LabRunRecord rec = run_lab_recipe<TEST_EXECSPACE>(recipe, o);
+  ASSERT_EQ(rec.status, "completed");
+  ASSERT_EQ(rec.stages.size(), 3u);
+  for (const StageRecord& s : rec.stages)
+    std::printf("%s: %lld steps, %.3g s wall; %s\n", s.name.c_str(), (long long)s.report.steps,
+                s.report.wall_seconds, s.report.summary.c_str());
+  const ConsolidateStage& want = std::get<ConsolidateStage>(recipe.stages[1].stage);
+  const StageReport& r = rec.stages[1].report;
+  // The void ratio of the stage's final state computed independently of the homogenizer:
+  // cell volume det h of the stage's checkpoint over the sum of the grains' morphology
+  // volumes, minus one.
+  const DemCheckpoint c = read_dem_checkpoint(o.directory + "/checkpoints/2_to_target.h5");
+  const std::vector<double>& h = c.state.cell_h;
+  ASSERT_EQ(h.size(), 9u);
+  const double volume = h[0] * (h[4] * h[8] - h[5] * h[7]) - h[1] * (h[3] * h[8] - h[5] * h[6]) +
+                        h[2] * (h[3] * h[7] - h[4] * h[6]);
+  double solid = 0;
+  for (int m : c.state.grains.morphology) solid += c.morphologies[m].volume;
+  const double e = volume / solid - 1.0;
+  EXPECT_NEAR(e, r.final_sample.void_ratio, 1e-9 * e);  // the same quantity (round-off)
+  // Reached: within the requested absolute tolerance of the target, with the equilibrium
+  // criteria of the stage met (equilibrium_met needs both).
+  EXPECT_NEAR(e, want.target_void_ratio, want.void_ratio_tolerance) << r.summary;
+  EXPECT_TRUE(r.equilibrium_met) << r.summary;
+  EXPECT_NE(r.summary.find(": reached)"), std::string::npos) << r.summary;
+  EXPECT_LT(r.final_sample.unbalanced_force_ratio, want.equilibrium.unbalanced_force_ratio) << r.summary;
+  for (int a = 0; a < 3; ++a)
+    EXPECT_NEAR(-r.final_sample.wall_stress[a], want.pressure,
+                want.equilibrium.stress_tolerance * want.pressure)
+        << r.summary;
+  // The trials: the two ends of the bracket [0, material mu] first, then at least one
+  // secant trial between them (the target is inside the bracket). Physics: a higher
+  // consolidation friction holds a looser structure, so the void ratio grows
+  // monotonically with the friction over all trials.
+  std::vector<std::pair<double, double>> t = search_trials(r.summary);
+  ASSERT_GE(t.size(), 3u) << r.summary;
+  EXPECT_EQ(t[0].first, 0.0);
+  EXPECT_EQ(t[1].first, recipe.material.mu);
+  EXPECT_LT(t[0].second, want.target_void_ratio) << r.summary;
+  EXPECT_GT(t[1].second, want.target_void_ratio) << r.summary;
+  std::sort(t.begin(), t.end());
+  for (size_t k = 1; k < t.size(); ++k) EXPECT_GE(t[k].second, t[k - 1].second) << r.summary;
+  EXPECT_EQ(c.state.setup.materials[0].mu, recipe.material.mu);  // material friction restored
+  // The next stage continues from the reached state: a target below the frictionless void
+  // ratio of that state is out of reach; the search stops after the two ends of the
+  // bracket and reports it, with the denser (frictionless) end as the stage's result.
+  const ConsolidateStage& dense = std::get<ConsolidateStage>(recipe.stages[2].stage);
+  const StageReport& u = rec.stages[2].report;
+  const std::vector<std::pair<double, double>> tu = search_trials(u.summary);
+  EXPECT_FALSE(u.equilibrium_met) << u.summary;
+  EXPECT_NE(u.summary.find("NOT reached"), std::string::npos) << u.summary;
+  EXPECT_NE(u.summary.find("outside the void ratios"), std::string::npos) << u.summary;
+  EXPECT_NE(u.summary.find("consolidation friction 0,"), std::string::npos) << u.summary;
+  ASSERT_EQ(tu.size(), 2u) << u.summary;
+  EXPECT_GT(tu[0].second, dense.target_void_ratio + dense.void_ratio_tolerance) << u.summary;
+  EXPECT_LE(tu[0].second, tu[1].second) << u.summary;
+  EXPECT_GT(u.final_sample.void_ratio, dense.target_void_ratio + dense.void_ratio_tolerance) << u.summary;
 }
 
 }  // namespace

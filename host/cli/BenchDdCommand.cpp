@@ -36,8 +36,8 @@ void add_bench_dd_command(CLI::App& app) {
   sub->add_option("--max-iterations", o->max_iterations, "iteration cap");
   sub->add_option("--seed", o->seed, "random initial assignment seed");
   sub->add_option("--initial", o->initial,
-                  "initial assignment: random (Algorithm 1) or elastic_predictor (closest to the linear "
-                  "solution with the metric as stiffness)")
+                  "initial assignment: random (Algorithm 1) or metric (= elastic_predictor: closest to "
+                  "the linear solution with the metric as stiffness)")
       ->capture_default_str();
   sub->add_flag("--json", *json, "print the figures as JSON");
   sub->callback([o, json] {

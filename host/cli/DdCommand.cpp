@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "ddsolver/DataAssigner.hpp"
+#include "ddsolver/ElasticGrid.hpp"
 #include "ddsolver/MaterialPointDriver.hpp"
 #include "ddsolver/MicropolarData.hpp"
 #include "ddsolver/MicropolarPlasticData.hpp"
@@ -128,6 +129,16 @@ dd::MaterialDataSet micropolar_plastic(const GenerateArgs& a) {
 }
 
 int generate(const GenerateArgs& a) {
+  if (a.kind == "elastic" && a.noise == 0) {
+    // Streamed block by block (memory: one block of 65 536 rows), so any grid size fits.
+    const dd::ElasticGrid grid(dd::isotropic_stiffness_young(a.young, a.poisson), a.components, a.lo, a.hi,
+                               a.points);
+    const int64_t rows = dd::write_elastic_grid_dataset(
+        a.output, grid, {{"young", cat(a.young)}, {"poisson", cat(a.poisson)}});
+    std::cout << "wrote " << a.output << ": 1 trajectories, " << rows << " rows, columns "
+              << dd::elastic_columns().size() << "\n";
+    return 0;
+  }
   dd::MaterialDataSet ds;
   if (a.kind == "elastic") {
     ds = dd::elastic_grid_dataset(dd::isotropic_stiffness_young(a.young, a.poisson), a.components, a.lo, a.hi,
@@ -164,14 +175,16 @@ int generate(const GenerateArgs& a) {
 
 // ---------------------------------------------------------------- info
 int info(const std::string& path) {
-  const dd::MaterialDataSet ds = dd::read_material_dataset(path);
+  // The header only (schema, columns, shapes): instant for files larger than the memory.
+  const dd::MaterialDataSetHeader h = dd::read_material_dataset_header(path);
+  const dd::MaterialDataSet& ds = h.layout;
   std::cout << path << ": material data set, schema version " << dd::kMaterialDatasetSchemaVersion
             << "\n  columns (" << ds.columns.size() << "):";
   for (const auto& c : ds.columns) std::cout << " " << c;
-  std::cout << "\n  trajectories: " << ds.trajectories.size() << ", rows: " << ds.total_rows() << "\n";
+  std::cout << "\n  trajectories: " << ds.trajectories.size() << ", rows: " << h.total_rows() << "\n";
   for (const auto& a : ds.provenance) std::cout << "  provenance " << a.first << " = " << a.second << "\n";
   for (size_t t = 0; t < ds.trajectories.size() && t < 20; ++t)
-    std::cout << "  " << ds.trajectories[t].name << ": " << ds.rows(t) << " rows\n";
+    std::cout << "  " << ds.trajectories[t].name << ": " << h.rows[t] << " rows\n";
   if (ds.trajectories.size() > 20) std::cout << "  ... (" << ds.trajectories.size() - 20 << " more)\n";
   return 0;
 }

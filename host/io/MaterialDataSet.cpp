@@ -139,26 +139,82 @@ void MaterialDataSet::validate(const std::string& where) const {
   }
 }
 
+struct MaterialDataSetWriter::Impl {
+  std::vector<std::string> columns;
+  std::string where;
+  AtomicFile out;
+  std::unique_ptr<h5::Location> root, trajs, current;
+  std::string current_name;
+  std::set<std::string> names;
+  int64_t current_rows = 0, total_rows = 0;
+
+  explicit Impl(const std::string& path) : where("material data set '" + path + "'"), out(path) {}
+};
+
+MaterialDataSetWriter::MaterialDataSetWriter(const std::string& path, const std::vector<std::string>& columns,
+                                             const Attributes& provenance)
+    : impl_(std::make_unique<Impl>(path)) {
+  MaterialDataSet layout;
+  layout.columns = columns;
+  layout.validate(impl_->where);  // column names
+  impl_->columns = columns;
+  impl_->root = std::make_unique<h5::Location>(h5::create_file(impl_->out.temp_path()));
+  const h5::Location& root = *impl_->root;
+  h5::write_schema(root, kMaterialDatasetFormat, kMaterialDatasetSchemaVersion);
+  root.write_attr("columns", join(columns));
+  root.write_attr("created_by", std::string("grainlab ") + GRAINLAB_VERSION);
+  h5::Location prov = root.create_group("provenance");
+  for (const auto& a : provenance) prov.write_attr(a.first, a.second);
+  impl_->trajs = std::make_unique<h5::Location>(root.create_group("trajectories"));
+}
+
+MaterialDataSetWriter::~MaterialDataSetWriter() = default;
+
+void MaterialDataSetWriter::begin_trajectory(const std::string& name, const Attributes& attributes) {
+  Impl& w = *impl_;
+  require(w.trajs != nullptr, w.where, ": writer already committed");
+  require(valid_name(name, true), w.where, ": invalid trajectory name '", name,
+          "' (letters, digits, '_', '.', '-' only)");
+  require(w.names.insert(name).second, w.where, ": trajectory '", name, "' appears twice");
+  for (const auto& a : attributes)
+    require(a.first != kOrderAttr && !a.first.empty(), w.where, ": trajectory '", name, "' attribute name '",
+            a.first, "' is reserved or empty");
+  w.current.reset();
+  w.current = std::make_unique<h5::Location>(w.trajs->create_group(name));
+  w.current->write_attr(kOrderAttr, static_cast<int64_t>(w.names.size() - 1));
+  for (const auto& a : attributes) w.current->write_attr(a.first, a.second);
+  h5::create_extendible_rows(*w.current, "states", static_cast<int64_t>(w.columns.size()), {});
+  w.current_name = name;
+  w.current_rows = 0;
+}
+
+void MaterialDataSetWriter::append_rows(const std::vector<double>& values) {
+  Impl& w = *impl_;
+  require(w.current != nullptr, w.where, ": append_rows before begin_trajectory");
+  check_rows(w.columns, w.where, w.current_name, values, w.current_rows);
+  w.current_rows = h5::append_rows(*w.current, "states", values);
+  w.total_rows += static_cast<int64_t>(values.size() / w.columns.size());
+}
+
+int64_t MaterialDataSetWriter::total_rows() const { return impl_->total_rows; }
+
+void MaterialDataSetWriter::commit() {
+  Impl& w = *impl_;
+  require(w.root != nullptr, w.where, ": writer already committed");
+  w.current.reset();
+  w.trajs.reset();
+  w.root.reset();  // closes the file
+  w.out.commit();
+}
+
 void write_material_dataset(const std::string& path, const MaterialDataSet& ds) {
   ds.validate("material data set '" + path + "'");
-  AtomicFile out(path);
-  {
-    h5::Location root = h5::create_file(out.temp_path());
-    h5::write_schema(root, kMaterialDatasetFormat, kMaterialDatasetSchemaVersion);
-    root.write_attr("columns", join(ds.columns));
-    root.write_attr("created_by", std::string("grainlab ") + GRAINLAB_VERSION);
-    h5::Location prov = root.create_group("provenance");
-    for (const auto& a : ds.provenance) prov.write_attr(a.first, a.second);
-    h5::Location trajs = root.create_group("trajectories");
-    int64_t index = 0;
-    for (const auto& t : ds.trajectories) {
-      h5::Location g = trajs.create_group(t.name);
-      g.write_attr(kOrderAttr, index++);
-      for (const auto& a : t.attributes) g.write_attr(a.first, a.second);
-      h5::create_extendible_rows(g, "states", ds.column_count(), t.values);
-    }
+  MaterialDataSetWriter w(path, ds.columns, ds.provenance);
+  for (const auto& t : ds.trajectories) {
+    w.begin_trajectory(t.name, t.attributes);
+    w.append_rows(t.values);
   }
-  out.commit();
+  w.commit();
 }
 
 namespace {

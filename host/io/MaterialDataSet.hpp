@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -61,6 +62,36 @@ struct MaterialDataSet {
 /// \brief Write a data set (temporary file, then rename); trajectories are written as
 ///        extendible datasets. Validates first.
 void write_material_dataset(const std::string& path, const MaterialDataSet& ds);
+
+/// \brief Writes a data set file trajectory by trajectory and block by block, for data
+///        sets larger than the memory: the same file as write_material_dataset (schema
+///        version 1, extendible `states`), written to a temporary next to `path` that
+///        commit() renames over it; without commit() (an exception) the temporary is
+///        removed and `path` is untouched. Memory: the caller's block.
+class MaterialDataSetWriter {
+ public:
+  /// \brief Create the temporary file with the columns (validated) and the provenance.
+  MaterialDataSetWriter(const std::string& path, const std::vector<std::string>& columns,
+                        const Attributes& provenance);
+  ~MaterialDataSetWriter();
+  MaterialDataSetWriter(const MaterialDataSetWriter&) = delete;
+  MaterialDataSetWriter& operator=(const MaterialDataSetWriter&) = delete;
+
+  /// \brief Start the next trajectory (empty; name and attributes validated as by
+  ///        MaterialDataSet::validate).
+  void begin_trajectory(const std::string& name, const Attributes& attributes = {});
+  /// \brief Append whole rows (row-major, finite; messages name the file, trajectory, row
+  ///        and column) to the current trajectory.
+  void append_rows(const std::vector<double>& values);
+  /// \brief Rows written so far over all trajectories.
+  int64_t total_rows() const;
+  /// \brief Close the file and rename it over the target.
+  void commit();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 /// \brief Read and validate a data set file (schema, shapes, names, NaN/inf).
 MaterialDataSet read_material_dataset(const std::string& path);

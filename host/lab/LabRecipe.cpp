@@ -230,9 +230,6 @@ void check_boundary(const TomlTable& t, const Stage& stage, bool periodic) {
   if (const auto* ins = std::get_if<InsertStage>(&stage))
     if (t.has("box") && (ins->box[0] > 0 || ins->box[1] > 0 || ins->box[2] > 0))
       refuse("box", "a periodic cell is a cube sized by solid_fraction; 'box' is for wall-bounded runs");
-  if (const auto* con = std::get_if<ConsolidateStage>(&stage))
-    if (con->target_void_ratio > 0)
-      refuse("target_void_ratio", "the void ratio search is implemented for wall-bounded runs only");
   if (const auto* tri = std::get_if<TriaxialStage>(&stage)) {
     if (tri->constant_volume)
       refuse("constant_volume", "constant-volume compression is for wall-bounded runs");

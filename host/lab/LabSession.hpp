@@ -430,44 +430,30 @@ class LabSession {
     const Observer observer = observer_;
     const std::string name = stage_name_;
     observer_ = Observer();
-    const double hi = s.friction_range[1] < 0 ? mu_material_ : s.friction_range[1];
-    require(hi > s.friction_range[0], "lab stage '", name, "' (consolidate): friction_range = [",
-            s.friction_range[0], ", ", s.friction_range[1], "] gives the empty bracket [",
-            s.friction_range[0], ", ", hi, "] (the material's mu is ", mu_material_,
-            "); give friction_range[1] > friction_range[0]");
-    VoidRatioSearch search(s.target_void_ratio, s.void_ratio_tolerance, s.friction_range[0], hi,
-                           s.max_trials);
-    int64_t trial_steps = 0;
-    while (!search.done()) {
-      const double mu = search.next();
-      if (!search.trials().empty()) reset_to(start);
-      stage_name_ = cat(name, " trial ", search.trials().size() + 1, " mu=", mu);
-      EquilibriumState e;
-      const bool met = consolidate_with_friction(s, mu, e);
-      trial_steps += engine_->steps() - start.steps;
-      // Named fields, not a braced list: nvcc 13's front end mangles {mu, sample().x, met}
-      // in a call inside this template member into a comma expression.
-      VoidRatioTrial trial;
-      trial.friction = mu;
-      trial.void_ratio = sample().void_ratio;
-      trial.equilibrium = met;
-      search.add(trial);
-    }
-    const VoidRatioTrial best = search.best();
+    const VoidRatioSearch search =
+        search_consolidation_friction(s, mu_material_, name, [&](double mu, int index) {
+          if (index > 0) reset_to(start);
+          stage_name_ = cat(name, " trial ", index + 1, " mu=", mu);
+          EquilibriumState e;
+          // Named fields, not a braced list: nvcc 13's front end mangles {mu, sample().x, met}
+          // in a call inside this template member into a comma expression.
+          VoidRatioTrial trial;
+          trial.friction = mu;
+          trial.equilibrium = consolidate_with_friction(s, mu, e);
+          trial.void_ratio = sample().void_ratio;
+          trial.steps = engine_->steps() - start.steps;
+          return trial;
+        });
     reset_to(start);
     stage_name_ = name;
     observer_ = observer;
     EquilibriumState e;
-    const bool met = consolidate_with_friction(s, best.friction, e);
+    const bool met = consolidate_with_friction(s, search.best().friction, e);
     const LabSample smp = sample();
-    const bool reached = std::fabs(smp.void_ratio - s.target_void_ratio) <= s.void_ratio_tolerance;
-    r.equilibrium_met = met && reached;
-    r.summary =
-        cat("consolidated to p = ", smp.p, " Pa (target ", s.pressure, " Pa), void ratio ", smp.void_ratio,
-            " (requested ", s.target_void_ratio, " +- ", s.void_ratio_tolerance, ": ",
-            reached ? "reached" : "NOT reached", ") with consolidation friction ", best.friction,
-            ", then friction ", mu_material_, " restored; search (", search.trials().size(), " trials, ",
-            trial_steps, " steps): ", search.describe(), "; ", equilibrium_summary(e, s.equilibrium));
+    r.equilibrium_met = met && void_ratio_reached(s, smp.void_ratio);
+    r.summary = cat("consolidated to p = ", smp.p, " Pa (target ", s.pressure, " Pa), ",
+                    void_ratio_search_summary(s, search, smp.void_ratio, mu_material_), "; ",
+                    equilibrium_summary(e, s.equilibrium));
     return r;
   }
 

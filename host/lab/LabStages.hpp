@@ -66,7 +66,7 @@ struct PluviateStage {
 
 /// \brief Isotropic consolidation (or unloading) to `pressure` [Pa, > 0] on all six walls
 ///        by the servo, then hold until `equilibrium`. Gravity is switched off.
-///        Target void ratio (`target_void_ratio` > 0, wall-bounded runs): the
+///        Target void ratio (`target_void_ratio` > 0, wall-bounded and periodic runs): the
 ///        inter-particle friction of the consolidation is searched (bracketing secant,
 ///        Illinois variant, on `friction_range`, by default [0, material mu]: a higher
 ///        consolidation friction lets the structure collapse when the material's is

@@ -134,6 +134,16 @@ class PeriodicLab {
     for (int r = 0; r < 3; ++r)
       for (int k = 0; k < 3; ++k) h0_[3 * r + k] = c.h[r][k];
   }
+  /// \brief Re-read the contact laws of the engine's setup after a change of the
+  ///        engine's material friction (DemEngine::set_material_friction): the affine
+  ///        stiffness (K_t is 0 without friction) and the homogenizer's friction table.
+  ///        Reference cell and stress work are kept.
+  void reload_contact_laws() {
+    law_ = dem_law_table(engine_.setup());
+    homog_ = Homogenizer<ExecSpace>(engine_, regions_periodic_cells(engine_));
+    measure();
+    update_stiffness();
+  }
   /// \brief Settings (mutable: e.g. a faster inertial-number bound for preparation).
   PeriodicLabSettings& settings() { return settings_; }
   /// \brief Homogenized state of the specimen at the engine's last evaluation.

@@ -2,7 +2,8 @@
 /// \brief `grainlab run` of a recipe with `[run] boundary = "periodic"`
 ///        (docs/formats/lab-recipe.md, docs/lab-periodic.md "Recipes"): the stages drive a
 ///        PeriodicLab (host/lab/PeriodicLab.hpp) on one periodic specimen: random periodic
-///        insertion, isotropic consolidation, drained triaxial compression at constant
+///        insertion, isotropic consolidation (also to a target void ratio,
+///        PeriodicRunConsolidate.hpp), drained triaxial compression at constant
 ///        lateral stress, simple shear at constant normal stress. Writes the run folder of
 ///        the wall-bounded runs (docs/formats/lab-run.md): manifest, time series (the
 ///        Love-Weber stress in place of the wall stress, the cell in place of the box),
@@ -29,6 +30,7 @@
 #include "host/lab/LabRunOutputs.hpp"
 #include "host/lab/LabRunRecord.hpp"
 #include "host/lab/PeriodicLab.hpp"
+#include "host/lab/PeriodicRunConsolidate.hpp"
 #include "host/lab/Preparation.hpp"
 #include "host/lab/TimeSeries.hpp"
 
@@ -157,43 +159,17 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
         report.summary = cat("inserted ", engine.n_grains(), " grains into a periodic cube of side ",
                              engine.cell(0).h[0][0], " m, void ratio ", last.void_ratio);
       } else if (const auto* con = std::get_if<ConsolidateStage>(&st.stage)) {
-        if (con->friction >= 0) engine.set_material_friction(0, con->friction);
-        ls.servo.inertial_number = con->inertial_number;
-        ls.stress_tolerance = con->equilibrium.stress_tolerance;
-        ls.settle_steps = con->equilibrium.check_every;
-        ls.observe_every = con->equilibrium.check_every;
-        const int64_t max_steps = std::max<int64_t>(1, static_cast<int64_t>(con->equilibrium.max_time / dt));
-        PeriodicLab<ExecSpace> lab(engine, ls);
-        // A loose start carries (almost) no pressure to scale the rate cap with: first
-        // with the cap's pressure floor at the target (consolidate_periodic_specimen).
-        int64_t used = 0;
-        if (lab.sample().pressure < 0.5 * con->pressure) {
-          lab.settings().servo.pressure_floor = std::max(ls.servo.pressure_floor, con->pressure);
-          used += lab.isotropic(con->pressure, max_steps, observer).steps;
-          lab.settings().servo.pressure_floor = ls.servo.pressure_floor;
-        }
-        PeriodicPathResult res =
-            lab.isotropic(con->pressure, std::max<int64_t>(1, max_steps - used), observer);
-        used += res.steps;
-        // Hold until the force and energy ratios are met too (or max_time).
-        EquilibriumState eq;
-        const CellControl iso = cell_control_isotropic(con->pressure);
-        for (;;) {
-          eq = equilibrium_ratios(engine, mass);
-          const Sym6 s = symmetric_part(lab.micro_state().stress);
-          for (int d = 0; d < 6; ++d)
-            eq.stress_error =
-                std::max(eq.stress_error, std::fabs(s[d] + (d < 3 ? con->pressure : 0.0)) / con->pressure);
-          eq.met = equilibrium_met(eq, con->equilibrium);
-          if (eq.met || used >= max_steps) break;
-          used += lab.run(iso, con->equilibrium.check_every, {}, "hold " + st.name, observer).steps;
-        }
-        if (con->friction >= 0) engine.set_material_friction(0, mu_material);
-        report.equilibrium_met = eq.met;
-        report.max_inertial_number = res.max_inertial_number;
+        const PeriodicConsolidation c =
+            con->target_void_ratio > 0 ? consolidate_periodic_to_void_ratio(engine, morph, ls, *con, mass,
+                                                                            mu_material, st.name, observer)
+                                       : consolidate_periodic(engine, ls, *con, mass, con->friction,
+                                                              mu_material, false, st.name, observer);
+        report.equilibrium_met = c.met;
+        report.max_inertial_number = c.max_inertial_number;
         report.summary =
-            cat("periodic isotropic consolidation to p = ", last.p, " Pa (target ", con->pressure,
-                " Pa), void ratio ", last.void_ratio, "; ", equilibrium_summary(eq, con->equilibrium));
+            cat("periodic isotropic consolidation to p = ", last.p, " Pa (target ", con->pressure, " Pa), ",
+                c.search.empty() ? cat("void ratio ", last.void_ratio) : c.search, "; ",
+                equilibrium_summary(c.equilibrium, con->equilibrium));
       } else if (const auto* tri = std::get_if<TriaxialStage>(&st.stage)) {
         ls.servo.inertial_number = tri->inertial_number;
         PeriodicLab<ExecSpace> lab(engine, ls);

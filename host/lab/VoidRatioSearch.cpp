@@ -87,5 +87,33 @@ std::string VoidRatioSearch::describe() const {
   return s;
 }
 
+VoidRatioSearch search_consolidation_friction(const ConsolidateStage& s, double material_mu,
+                                              const std::string& name, const VoidRatioTrialRunner& run) {
+  const double hi = s.friction_range[1] < 0 ? material_mu : s.friction_range[1];
+  require(hi > s.friction_range[0], "lab stage '", name, "' (consolidate): friction_range = [",
+          s.friction_range[0], ", ", s.friction_range[1], "] gives the empty bracket [", s.friction_range[0],
+          ", ", hi, "] (the material's mu is ", material_mu, "); give friction_range[1] > friction_range[0]");
+  VoidRatioSearch search(s.target_void_ratio, s.void_ratio_tolerance, s.friction_range[0], hi, s.max_trials);
+  while (!search.done()) {
+    const double mu = search.next();
+    search.add(run(mu, static_cast<int>(search.trials().size())));
+  }
+  return search;
+}
+
+bool void_ratio_reached(const ConsolidateStage& s, double e) {
+  return std::fabs(e - s.target_void_ratio) <= s.void_ratio_tolerance;
+}
+
+std::string void_ratio_search_summary(const ConsolidateStage& s, const VoidRatioSearch& search, double e,
+                                      double material_mu) {
+  int64_t steps = 0;
+  for (const VoidRatioTrial& t : search.trials()) steps += t.steps;
+  return cat("void ratio ", e, " (requested ", s.target_void_ratio, " +- ", s.void_ratio_tolerance, ": ",
+             void_ratio_reached(s, e) ? "reached" : "NOT reached", ") with consolidation friction ",
+             search.best().friction, ", then friction ", material_mu, " restored; search (",
+             search.trials().size(), " trials, ", steps, " steps): ", search.describe());
+}
+
 }  // namespace lab
 }  // namespace grainlab

@@ -5,18 +5,23 @@
 ///        of the consolidation, fed with the void ratio each trial consolidation reached.
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
+
+#include "host/lab/LabStages.hpp"
 
 namespace grainlab {
 namespace lab {
 
-/// \brief One trial consolidation: its friction, the void ratio after it, and whether it
-///        met its equilibrium criteria.
+/// \brief One trial consolidation: its friction, the void ratio after it, whether it
+///        met its equilibrium criteria, and the engine steps it took.
 struct VoidRatioTrial {
   double friction = 0;
   double void_ratio = 0;
   bool equilibrium = false;
+  int64_t steps = 0;
 };
 
 /// \brief Proposes the frictions to try. The first two trials are the ends of the
@@ -55,6 +60,32 @@ class VoidRatioSearch {
   int side_ = 0;
   std::string note_;
 };
+
+/// \brief One trial consolidation of a search, run by the boundary's code (wall box:
+///        LabSession, periodic cell: PeriodicRunConsolidate.hpp): consolidate at
+///        consolidation friction `friction`, restore the material's friction, hold to
+///        equilibrium again, and return the outcome. `index` counts the trials from 0; trial
+///        0 runs on the stage's start state as it is, every later one must first go back
+///        to that start state exactly.
+using VoidRatioTrialRunner = std::function<VoidRatioTrial(double friction, int index)>;
+
+/// \brief The friction search of a consolidation stage with `stage.target_void_ratio` > 0
+///        (the loop shared by wall-bounded and periodic runs): the bracket
+///        `stage.friction_range` (an upper end < 0: `material_mu`; an empty bracket is
+///        refused naming the stage `name`), trials by `run` until the search is done.
+///        Returns the finished search (best(), reached(), describe()).
+VoidRatioSearch search_consolidation_friction(const ConsolidateStage& stage, double material_mu,
+                                              const std::string& name, const VoidRatioTrialRunner& run);
+
+/// \brief Whether void ratio `e` is within the stage's void_ratio_tolerance of its target.
+bool void_ratio_reached(const ConsolidateStage& stage, double e);
+
+/// \brief The void ratio part of a stage summary, the same for both boundaries:
+///        "void ratio E (requested T +- tol: reached | NOT reached) with consolidation
+///        friction MU, then friction M restored; search (N trials, S steps): <describe()>".
+///        `e`: the void ratio of the stage's final state.
+std::string void_ratio_search_summary(const ConsolidateStage& stage, const VoidRatioSearch& search, double e,
+                                      double material_mu);
 
 }  // namespace lab
 }  // namespace grainlab

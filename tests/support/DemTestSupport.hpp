@@ -19,6 +19,9 @@
 namespace grainlab {
 namespace test {
 
+/// \brief Euclidean norm of a host vector.
+inline double norm3(const Vec3d& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
+
 /// \brief Level set of `g` at body-frame point x as the contact kernels interpolate it by
 ///        default (tricubic where its stencil fits, else trilinear; +inf outside the grid).
 inline double grain_phi(const LevelSetGrain& g, const Vec3d& x) {

@@ -13,6 +13,11 @@
 namespace grainlab {
 namespace test {
 
+/// \brief Sphere radius [m] of the kinematics tests' lattices.
+inline constexpr double kRadius = 0.5e-3;
+/// \brief Lattice spacing [m] of those lattices: no two spheres touch.
+inline constexpr double kSpacing = 1.25e-3;
+
 /// \brief e_ijk t_k, row-major (the microrotation term of the micropolar strain, Eq. 6.1).
 inline Tensor9 permutation_dot(const Vec3d& t) { return {0, t[2], -t[1], -t[2], 0, t[0], t[1], -t[0], 0}; }
 
