@@ -747,6 +747,23 @@ TEST(TEST_CATEGORY, homog_cumulative_dissipation_is_the_sum_of_increments) {
   EXPECT_NEAR(whole[0].dissipation * 1e-8, e.energies()[0].friction, 1e-12 * e.energies()[0].friction);
 }
 
+TEST(TEST_CATEGORY, homog_mobilized_friction_follows_a_change_of_the_engine_friction) {
+  // A consolidation at another friction (lab target void ratio, [stage] friction) changes the
+  // engine's mu after the Homogenizer was built: the mobilized friction |f_t| / (mu f_n) must
+  // use the current mu. Halving mu (0.05 -> 0.025, exact in binary) with the forces unchanged
+  // (no step between the two computes) doubles every term, so the mean doubles exactly;
+  // EXPECT_DOUBLE_EQ (4 ulp) only guards the division of the mean.
+  const auto morph = sphere_library(0.5e-3, 400);
+  DemEngine<Exec> e(morph, hand_built_setup());
+  e.run(3);
+  Homogenizer<Exec> h(e, regions_whole_specimens(e, {1e-8}));
+  const double before = h.compute(e)[0].mobilized_friction;
+  ASSERT_GT(before, 0.0) << "set-up: frictional contacts should carry tangential force";
+  e.set_material_friction(0, 0.5 * e.setup().materials[0].mu);
+  const double after = h.compute(e)[0].mobilized_friction;
+  EXPECT_DOUBLE_EQ(after, 2.0 * before);
+}
+
 TEST(TEST_CATEGORY, homog_periodic_cell_stress_uses_image_branch_vectors) {
   // 27 frictional spheres on a perturbed simple cubic lattice (spacing 1.96 R: every
   // lattice neighbour overlaps, a third of the contacts cross the cell faces), sheared and
