@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <utility>
 
 #include "ddsolver/DataAssigner.hpp"
 #include "ddsolver/MicropolarAssignDetail.hpp"
@@ -72,8 +73,7 @@ MicropolarIndexedAssigner::MicropolarIndexedAssigner(const MicropolarDataPoints&
   }
   data_sq_radius_ = radius;
   try {
-    index_ = search::make_index(index_spec, di);
-    index_->build(x.data(), data.n);
+    index_ = search::build_index(index_spec, di, std::move(x));
   } catch (const search::SearchError& e) {
     throw Error(cat("micropolar closest-point index '", index_spec, "': ", e.what()));
   }

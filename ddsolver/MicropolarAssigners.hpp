@@ -51,8 +51,6 @@ class MicropolarIndexedAssigner : public MicropolarAssigner {
   const MicropolarAssignStats& last_stats() const { return stats_; }
   /// \brief Wall time of the index build [ms].
   double build_ms() const { return build_ms_; }
-  /// \brief The energy history restricting the assignment (nullptr: none).
-  const MicropolarEnergyHistory* history() const { return history_; }
 
  protected:
   /// \brief Validates the data (width, finite values, naming the row) and the metric

@@ -72,21 +72,40 @@ MicropolarDimension micropolar_dimension(int mesh_dim) {
   return mesh_dim == 2 ? MicropolarDimension::Plane : MicropolarDimension::Spatial;
 }
 
+namespace {
+Eigen::MatrixXd validated_block(const fem::MicropolarPoints& mp, const MicropolarModuli& moduli,
+                                PlaneCondition plane) {
+  const MicropolarDimension d = micropolar_dimension(mp.dim);
+  validate_micropolar_moduli(moduli, d, "micropolar elastic solve");
+  return micropolar_block(moduli, d, plane);
+}
+}  // namespace
+
+MicropolarElasticReference::MicropolarElasticReference(const fem::MicropolarPoints& mp,
+                                                       const MicropolarModuli& moduli, PlaneCondition plane,
+                                                       std::vector<int64_t> fixed_dofs)
+    : mp_(mp),
+      M_(validated_block(mp, moduli, plane)),
+      sys_(fem::assemble_micropolar_matrix(mp, {M_}), std::move(fixed_dofs)) {}
+
 MicropolarElasticSolution solve_micropolar_elastic(const fem::MicropolarPoints& mp,
                                                    const MicropolarModuli& moduli, PlaneCondition plane,
                                                    std::vector<int64_t> fixed_dofs,
                                                    const Eigen::VectorXd& loads,
                                                    const Eigen::VectorXd& prescribed) {
-  const MicropolarDimension d = micropolar_dimension(mp.dim);
-  validate_micropolar_moduli(moduli, d, "micropolar elastic solve");
+  return MicropolarElasticReference(mp, moduli, plane, std::move(fixed_dofs)).solve(loads, prescribed);
+}
+
+MicropolarElasticSolution MicropolarElasticReference::solve(const Eigen::VectorXd& loads,
+                                                            const Eigen::VectorXd& prescribed) const {
+  const fem::MicropolarPoints& mp = mp_;
+  const Eigen::MatrixXd& M = M_;
   require(loads.size() == mp.n_dofs && prescribed.size() == mp.n_dofs,
           "micropolar elastic solve: load vectors of size ", loads.size(), "/", prescribed.size(), " for ",
           mp.n_dofs, " dofs");
-  const Eigen::MatrixXd M = micropolar_block(moduli, d, plane);
-  fem::ConstrainedSystem sys(fem::assemble_micropolar_matrix(mp, {M}), std::move(fixed_dofs));
   MicropolarElasticSolution sol;
-  sol.setup_ms = sys.setup_ms();
-  sol.dofs = sys.solve(loads, prescribed);
+  sol.setup_ms = sys_.setup_ms();
+  sol.dofs = sys_.solve(loads, prescribed);
   const int H = mp.rows();
   sol.states.assign(static_cast<size_t>(mp.count() * 2 * H), 0.0);
   for (int64_t e = 0; e < mp.count(); ++e) {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "ddsolver/MicropolarState.hpp"
+#include "host/fem/ConstrainedSystem.hpp"
 #include "host/fem/MicropolarPoints.hpp"
 
 namespace grainlab {
@@ -51,6 +52,23 @@ struct MicropolarElasticSolution {
   Eigen::VectorXd dofs;        ///< nodal (u, theta), MicropolarPoints dof ordering
   std::vector<double> states;  ///< per material point (eps, kappa, sigma, mu), layout().state() values
   double setup_ms = 0;         ///< assembly + factorization
+};
+
+/// \brief The classical micropolar problem of a mesh, assembled and factorized once, solved
+///        for any number of load vectors (the reference solution of every load step).
+class MicropolarElasticReference {
+ public:
+  /// \brief Validate the moduli, assemble sum_e w_e B_e^T diag(C, D) B_e and factorize it
+  ///        with `fixed_dofs` eliminated. Throws as solve_micropolar_elastic.
+  MicropolarElasticReference(const fem::MicropolarPoints& mp, const MicropolarModuli& moduli,
+                             PlaneCondition plane, std::vector<int64_t> fixed_dofs);
+  /// \brief Solution for `loads` with q = `prescribed` on the fixed dofs (full dof vectors).
+  MicropolarElasticSolution solve(const Eigen::VectorXd& loads, const Eigen::VectorXd& prescribed) const;
+
+ private:
+  const fem::MicropolarPoints& mp_;
+  Eigen::MatrixXd M_;
+  fem::ConstrainedSystem sys_;
 };
 
 /// \brief Solve sum_e w_e B_e^T diag(C, D) B_e q = loads on the free dofs with q = prescribed

@@ -51,8 +51,6 @@ class MicropolarEnergyHistory {
   int64_t points() const { return static_cast<int64_t>(states_.size()); }
   /// \brief Number of data points (length of the A and D columns).
   int64_t data_points() const { return static_cast<int64_t>(A_.size()); }
-  /// \brief Free energy column of data point `id` [Pa].
-  double data_free_energy(int64_t id) const { return A_[static_cast<size_t>(id)]; }
   /// \brief Dissipation column of data point `id` [Pa].
   double data_dissipation(int64_t id) const { return D_[static_cast<size_t>(id)]; }
   /// \brief Layout of the states.

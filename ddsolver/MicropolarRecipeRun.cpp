@@ -70,6 +70,11 @@ RecipeRunSummary run_micropolar_recipe(const DdRecipe& r, const std::string& out
   }
   MicropolarSolver& solver = *solver_ptr;
   solver.set_history(history.get());
+  // The classical reference of the error norms: assembled and factorized once, solved per step.
+  std::unique_ptr<MicropolarElasticReference> reference;
+  if (r.has_reference)
+    reference = std::make_unique<MicropolarElasticReference>(mp, r.micropolar.reference,
+                                                             r.micropolar.reference_plane, fixed);
   sum.material_points = mp.count();
   sum.data_points = data.n;
   sum.search_dims = assigner->index().dims();
@@ -104,9 +109,8 @@ RecipeRunSummary run_micropolar_recipe(const DdRecipe& r, const std::string& out
     for (const auto& c : bcs) reactions.push_back(dirichlet_reaction(mesh, c, fint, nd));
     if (r.has_reference) {
       const MicropolarElasticSolution ref =
-          solve_micropolar_elastic(mp, r.micropolar.reference, r.micropolar.reference_plane, fixed,
-                                   fem::micropolar_loads(mesh, r.neumann, r.micropolar.couples, s.step),
-                                   fem::prescribed_displacements(mesh, bcs, s.step, nd));
+          reference->solve(fem::micropolar_loads(mesh, r.neumann, r.micropolar.couples, s.step),
+                           fem::prescribed_displacements(mesh, bcs, s.step, nd));
       MicropolarErrors e{NAN, NAN, NAN, NAN, NAN, NAN};
       try {
         e = micropolar_errors(mp.weight, r.micropolar.reference, d, r.micropolar.reference_plane,

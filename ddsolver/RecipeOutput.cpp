@@ -1,21 +1,18 @@
 #include "ddsolver/RecipeOutput.hpp"
 
 #include <cmath>
-#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "host/common/Error.hpp"
 #include "host/fem/VtkWriter.hpp"
+#include "host/io/AtomicFile.hpp"
 #include "host/viz/Plot2D.hpp"
 
 namespace grainlab {
 namespace dd {
 
 std::string prepare_output_dir(const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  require(!ec && std::filesystem::is_directory(dir), "cannot create output folder '", dir,
-          "': ", ec.message());
+  ensure_directory(dir);
   return dir;
 }
 

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "kernels/ContactLaw.hpp"
 #include "kernels/ContactLists.hpp"
 #include "kernels/GrainState.hpp"
 #include "kernels/HomogContact.hpp"
@@ -40,7 +41,9 @@ struct HomogInputs {
   WallPairList<MemorySpace> wall_pairs;
   PairResults<MemorySpace> wall_results;
   IntView wall_material;  ///< per wall
-  ScalarView mu;          ///< friction coefficient table, index material_a * n_materials + material_b
+  /// \brief The engine's contact-law table (DemEngine::law_table(), always current: a
+  ///        friction change is seen at once), index material_a * n_materials + material_b.
+  Kokkos::View<const HookeanCoulomb::Params*, MemorySpace> laws;
   int n_materials = 0;
   IntView region;                              ///< per grain region id, -1: none
   Vec3View region_centroid;                    ///< per region [m]
@@ -134,7 +137,7 @@ struct HomogMainPass : homog::RegionArrayReduction {
       const Vec3 xc{pr.point(p, 0), pr.point(p, 1), pr.point(p, 2)};
       const homog::ContactForceSplit split(f, n);
       const int ga = in.pairs.first(p), gb = in.pairs.second(p);
-      const double mu = in.mu(in.material(ga) * in.n_materials + in.material(gb));
+      const double mu = in.laws(in.material(ga) * in.n_materials + in.material(gb)).mu;
       const double ft = norm(split.ft);
       const int grain[2] = {ga, gb};
       for (int s = 0; s < 2; ++s) {

@@ -38,10 +38,11 @@ step() {  # step NAME SECONDS RC (RC captured right after the command: r=$?)
 nvidia-smi -L | tee -a "$logs/summary.txt"
 { nvidia-smi; uname -a; cat /etc/os-release; nproc; free -g; } > "$logs/env.txt" 2>&1
 
-t=$(date +%s)
+t=$(date +%s); r=0
 if [ ! -f "$run/manifest.txt" ] || ! cmp -s "$run/manifest.txt" "$root/.device-run/manifest.txt"; then
   rm -rf "$run"; mkdir -p "$run"
   xz -dc "$pack" | tar -C "$run" -xf -
+  r=$?
   # The CTest files name the build and source folders of the CPU machine.
   old_build="$(sed -n 's/^build_dir //p' "$run/manifest.txt")"
   old_src="$(sed -n 's/^source_dir //p' "$run/manifest.txt")"
@@ -49,7 +50,7 @@ if [ ! -f "$run/manifest.txt" ] || ! cmp -s "$run/manifest.txt" "$root/.device-r
     xargs -0 sed -i -e "s|$old_build|$run/build|g" -e "s|$old_src|$root|g"
 fi
 head -1 "$run/manifest.txt" | tee -a "$logs/summary.txt"
-r=$?; step unpack $(( $(date +%s) - t )) $r
+step unpack $(( $(date +%s) - t )) $r
 cuda_lib="$(dirname "$(command -v nvcc 2>/dev/null || echo /usr/local/cuda/bin/nvcc)")/../lib64"
 export LD_LIBRARY_PATH="$run/lib:$cuda_lib:/usr/local/cuda/lib64${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 export OMP_PROC_BIND=false

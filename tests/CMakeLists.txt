@@ -25,7 +25,7 @@ endfunction()
 # Backend tests that instantiate the same engine templates (DemEngine, LabSession,
 # Homogenizer) share one translation unit per backend: the engine is compiled once per group
 # instead of once per test file, which is most of the build time (docs/performance.md,
-# "Build time"). Each test file keeps its own CTest entries (its TEST names as a gtest filter).
+# "Build time"). Each test file keeps its own CTest entries (its own test suite as filter).
 function(grainlab_backend_test_group name out)
   if(name MATCHES "^(Dem|PeriodicControl)")
     set(${out} Dem PARENT_SCOPE)
@@ -38,49 +38,40 @@ function(grainlab_backend_test_group name out)
   endif()
 endfunction()
 
-# \brief Register tests/tst${name}.hpp, compiled into the executable test_${group}_${backend},
-#        as CTest entries ${name}_serial, ${name}_openmp_1t, ${name}_openmp_2t, ${name}_cuda.
+# \brief Register tests/tst${name}.hpp, compiled into the executable test_${group}_${backend}
+#        with its own test suite ${backend}_${name} (TEST_CATEGORY, set per file below), as
+#        CTest entries ${name}_serial, ${name}_openmp_1t, ${name}_openmp_2t, ${name}_cuda.
 function(grainlab_add_backend_test_entries name group)
-  # Re-configure when the file changes, so that a new TEST gets its CTest filter entry.
-  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tst${name}.hpp)
-  file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/tst${name}.hpp lines REGEX "^TEST\\(TEST_CATEGORY, *[A-Za-z0-9_]+\\)")
-  set(filter "")
-  foreach(line ${lines})
-    string(REGEX REPLACE "^TEST\\(TEST_CATEGORY, *([A-Za-z0-9_]+)\\).*" "*.\\1" t "${line}")
-    list(APPEND filter ${t})
-  endforeach()
-  if(NOT filter)
-    message(FATAL_ERROR "tests/tst${name}.hpp has no TEST(TEST_CATEGORY, name)")
-  endif()
-  string(REPLACE ";" ":" filter "${filter}")
   foreach(backend ${GRAINLAB_BACKENDS})
     string(TOLOWER ${backend} lower)
     set(exe test_${group}_${lower})
+    set(filter --gtest_filter=${lower}_${name}.*)
     if(backend STREQUAL "OPENMP")
       foreach(nt 1 2)
-        add_test(NAME ${name}_openmp_${nt}t COMMAND ${exe} --gtest_filter=${filter})
+        add_test(NAME ${name}_openmp_${nt}t COMMAND ${exe} ${filter})
         set_tests_properties(${name}_openmp_${nt}t PROPERTIES
           ENVIRONMENT "${GRAINLAB_TEST_ENV};OMP_NUM_THREADS=${nt}" LABELS "openmp" PROCESSORS ${nt})
       endforeach()
     else()
-      add_test(NAME ${name}_${lower} COMMAND ${exe} --gtest_filter=${filter})
+      add_test(NAME ${name}_${lower} COMMAND ${exe} ${filter})
       set_tests_properties(${name}_${lower} PROPERTIES ENVIRONMENT "${GRAINLAB_TEST_ENV};OMP_NUM_THREADS=1"
                            LABELS "${lower}")
     endif()
   endforeach()
   # name, executable stem (test_GROUP; append _serial, _openmp, _cuda) and gtest filter, for
   # the scripts that re-run one test file by hand (scripts/device_cuda_check.sh).
-  file(APPEND ${CMAKE_CURRENT_BINARY_DIR}/backend_test_groups.txt "${name} test_${group} ${filter}\n")
+  file(APPEND ${CMAKE_CURRENT_BINARY_DIR}/backend_test_groups.txt "${name} test_${group} *_${name}.*\n")
 endfunction()
 
-# \brief One executable per backend for the test files of a group.
+# \brief One executable per backend for the test files of a group; each file's tests form
+#        the suite ${backend}_${name}.
 function(grainlab_add_backend_test_executables group)
   foreach(backend ${GRAINLAB_BACKENDS})
     string(TOLOWER ${backend} lower)
     set(src ${CMAKE_CURRENT_BINARY_DIR}/generated/test_${group}_${lower}.cpp)
     set(text "#include <backend/Test${backend}_Category.hpp>\n")
     foreach(name ${ARGN})
-      string(APPEND text "#include <tst${name}.hpp>\n")
+      string(APPEND text "#undef TEST_CATEGORY\n#define TEST_CATEGORY ${lower}_${name}\n#include <tst${name}.hpp>\n")
     endforeach()
     file(WRITE ${src}.in "${text}")
     configure_file(${src}.in ${src} COPYONLY)
@@ -231,20 +222,20 @@ foreach(case uniaxial plate plastic)
   set_tests_properties(cli_dd_micropolar_${case} PROPERTIES FIXTURES_REQUIRED cli_dd_micropolar LABELS cli
                        ENVIRONMENT "OMP_NUM_THREADS=2" PROCESSORS 2)
 endforeach()
-add_test(NAME cli_dd_micropolar_cauchy_data COMMAND ${_fail}
-         "grainlab: error: .*bad_data.toml' \\[data\\] file '.*cauchy.h5': material data set has no column 'gam_11'.*couple-stress columns"
-         $<TARGET_FILE:grainlab> dd solve ${_mp}/bad_data.toml -o ${_mp}/bad_out)
-add_test(NAME cli_dd_micropolar_metric_boundary COMMAND ${_fail}
-         "grainlab: error: .*bad_metric.toml': \\[metric\\].*Eq. 6.11.*kappa = 0 must be > 0"
-         $<TARGET_FILE:grainlab> dd solve ${_mp}/bad_metric.toml -o ${_mp}/bad_out)
-add_test(NAME cli_dd_micropolar_singular_mesh COMMAND ${_fail}
-         "grainlab: error: .*singular.toml' \\[mesh\\]: .*dd_singular.msh': element 0 .* is inverted or degenerate"
-         $<TARGET_FILE:grainlab> dd solve ${_mp}/singular.toml -o ${_mp}/bad_out)
-add_test(NAME cli_dd_micropolar_history_columns COMMAND ${_fail}
-         "grainlab: error: .*bad_history.toml' \\[data\\] file '.*uniaxial.h5': material data set has no column 'A', 'D'"
-         $<TARGET_FILE:grainlab> dd solve ${_mp}/bad_history.toml -o ${_mp}/bad_out)
-set_tests_properties(cli_dd_micropolar_cauchy_data cli_dd_micropolar_metric_boundary cli_dd_micropolar_singular_mesh
-                     cli_dd_micropolar_history_columns PROPERTIES FIXTURES_REQUIRED cli_dd_micropolar LABELS cli)
+# A micropolar recipe of the fixture that `dd solve` must refuse with a message matching `regex`.
+function(grainlab_dd_micropolar_refusal case recipe regex)
+  add_test(NAME cli_dd_micropolar_${case} COMMAND ${_fail} "${regex}" $<TARGET_FILE:grainlab> dd solve
+           ${_mp}/${recipe} -o ${_mp}/bad_out)
+  set_tests_properties(cli_dd_micropolar_${case} PROPERTIES FIXTURES_REQUIRED cli_dd_micropolar LABELS cli)
+endfunction()
+grainlab_dd_micropolar_refusal(cauchy_data bad_data.toml
+  "grainlab: error: .*bad_data.toml' \\[data\\] file '.*cauchy.h5': material data set has no column 'gam_11'.*couple-stress columns")
+grainlab_dd_micropolar_refusal(metric_boundary bad_metric.toml
+  "grainlab: error: .*bad_metric.toml': \\[metric\\].*Eq. 6.11.*kappa = 0 must be > 0")
+grainlab_dd_micropolar_refusal(singular_mesh singular.toml
+  "grainlab: error: .*singular.toml' \\[mesh\\]: .*dd_singular.msh': element 0 .* is inverted or degenerate")
+grainlab_dd_micropolar_refusal(history_columns bad_history.toml
+  "grainlab: error: .*bad_history.toml' \\[data\\] file '.*uniaxial.h5': material data set has no column 'A', 'D'")
 
 # Install + find_package(grainlab) from a separate project.
 add_test(NAME install_find_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.sh ${PROJECT_BINARY_DIR})

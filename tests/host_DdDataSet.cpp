@@ -19,6 +19,7 @@
 #include "host/io/Hdf5.hpp"
 #include "host/io/Hdf5Append.hpp"
 #include "host/io/MaterialDataSet.hpp"
+#include "support/ErrorTestSupport.hpp"
 
 using namespace grainlab;
 using namespace grainlab::dd;
@@ -27,14 +28,7 @@ namespace {
 std::string tmp_path(const std::string& name) {
   return ::testing::TempDir() + "grainlab_dd_" + std::to_string(::getpid()) + "_" + name;
 }
-void expect_error(const std::function<void()>& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "no error, expected: " << needle;
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
+using test::expect_error_containing;
 // Bitwise equal data points (values, history columns, trajectories, rows).
 void expect_same_points(const DataPoints& d, const DataPoints& ref, int64_t block) {
   EXPECT_EQ(d.n, ref.n) << block;
@@ -96,12 +90,12 @@ TEST(DdDataSet, append_extends_trajectories_in_place) {
   EXPECT_EQ(r.rows(2), 4);
   EXPECT_EQ(r.trajectories[0].values[static_cast<size_t>(before) * nc + 3], extra[3]);
   // Not whole rows / NaN rows are refused before anything is written.
-  expect_error([&] { append_material_rows(p, "new_run", std::vector<double>(nc + 1, 0.0)); },
-               "not whole rows");
+  expect_error_containing([&] { append_material_rows(p, "new_run", std::vector<double>(nc + 1, 0.0)); },
+                          "not whole rows");
   std::vector<double> nan_row(nc, 0.0);
   nan_row[7] = std::numeric_limits<double>::quiet_NaN();
-  expect_error([&] { append_material_rows(p, "new_run", nan_row); },
-               "trajectory 'new_run' row 4 column 'sig_2'");
+  expect_error_containing([&] { append_material_rows(p, "new_run", nan_row); },
+                          "trajectory 'new_run' row 4 column 'sig_2'");
   EXPECT_EQ(read_material_dataset(p).rows(2), 4);
   std::remove(p.c_str());
 }
@@ -128,10 +122,11 @@ TEST(DdDataSet, streamed_data_points_equal_the_in_memory_gather_for_any_block_si
     row[7] = std::numeric_limits<double>::quiet_NaN();
     h5::append_rows(g, "states", row);
   }
-  expect_error([&] { read_data_points(p, h, m, 5); }, "trajectory '" + ds.trajectories[1].name + "' row " +
-                                                          std::to_string(ds.rows(1)) + " column 'sig_2'");
+  expect_error_containing(
+      [&] { read_data_points(p, h, m, 5); },
+      "trajectory '" + ds.trajectories[1].name + "' row " + std::to_string(ds.rows(1)) + " column 'sig_2'");
   h.free_energy_column = "no_such_column";
-  expect_error([&] { read_data_points(p, h, m, 5); }, "no_such_column");
+  expect_error_containing([&] { read_data_points(p, h, m, 5); }, "no_such_column");
   std::remove(p.c_str());
 }
 
@@ -176,8 +171,8 @@ TEST(DdDataSet, streamed_grid_file_reads_back_over_several_hdf5_chunks) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     ASSERT_GE(H5Dwrite(ds.id(), H5T_NATIVE_DOUBLE, mspace.id(), fspace.id(), H5P_DEFAULT, &nan), 0);
   }
-  expect_error([&] { read_data_points(p, none, m, 1000); },
-               "material data set '" + p + "': trajectory 'grid' row 3500 column 'sig_2'");
+  expect_error_containing([&] { read_data_points(p, none, m, 1000); },
+                          "material data set '" + p + "': trajectory 'grid' row 3500 column 'sig_2'");
   std::remove(p.c_str());
 }
 
@@ -194,12 +189,12 @@ TEST(DdDataSet, streamed_writer_refuses_bad_rows_and_leaves_no_file) {
     w.append_rows(std::vector<double>(3 * nc, 0.0));
     std::vector<double> block(2 * nc, 0.0);
     block[nc + 2] = std::numeric_limits<double>::infinity();
-    expect_error([&] { w.append_rows(block); }, "trajectory 'run-1' row 4 column 'eps_3'");
-    expect_error([&] { w.append_rows(std::vector<double>(nc + 1, 0.0)); }, "not whole rows");
-    expect_error([&] { w.begin_trajectory("run-1"); }, "appears twice");
+    expect_error_containing([&] { w.append_rows(block); }, "trajectory 'run-1' row 4 column 'eps_3'");
+    expect_error_containing([&] { w.append_rows(std::vector<double>(nc + 1, 0.0)); }, "not whole rows");
+    expect_error_containing([&] { w.begin_trajectory("run-1"); }, "appears twice");
   }
   EXPECT_EQ(std::fopen(p.c_str(), "rb"), nullptr);
-  expect_error([&] { MaterialDataSetWriter(p, {"eps_1", "eps_1"}, {}); }, "appears twice");
+  expect_error_containing([&] { MaterialDataSetWriter(p, {"eps_1", "eps_1"}, {}); }, "appears twice");
 }
 
 TEST(DdDataSet, bad_files_are_refused_with_clear_messages) {
@@ -214,36 +209,37 @@ TEST(DdDataSet, bad_files_are_refused_with_clear_messages) {
     row[2] = std::numeric_limits<double>::infinity();
     h5::append_rows(g, "states", row);
   }
-  expect_error([&] { read_material_dataset(p); }, "trajectory '" + ds.trajectories[1].name + "' row " +
-                                                      std::to_string(ds.rows(1)) + " column 'eps_3'");
+  expect_error_containing(
+      [&] { read_material_dataset(p); },
+      "trajectory '" + ds.trajectories[1].name + "' row " + std::to_string(ds.rows(1)) + " column 'eps_3'");
   // Unknown schema version.
   write_material_dataset(p, ds);
   {
     h5::Location root = h5::open_file_rw(p);
     root.write_attr("schema_version", int64_t(99));
   }
-  expect_error([&] { read_material_dataset(p); }, "schema version 99");
+  expect_error_containing([&] { read_material_dataset(p); }, "schema version 99");
   // Another grainlab format.
   {
     h5::Location root = h5::create_file(p);
     h5::write_schema(root, "grainlab-morphology-library", 1);
   }
-  expect_error([&] { read_material_dataset(p); }, "expected 'grainlab-material-dataset'");
+  expect_error_containing([&] { read_material_dataset(p); }, "expected 'grainlab-material-dataset'");
   // Shape that does not match the column list.
   write_material_dataset(p, ds);
   {
     h5::Location root = h5::open_file_rw(p);
     root.write_attr("columns", std::string("eps_1,eps_2"));
   }
-  expect_error([&] { read_material_dataset(p); }, "expected rows x 2");
+  expect_error_containing([&] { read_material_dataset(p); }, "expected rows x 2");
   // Writer-side validation: duplicate and invalid column names.
   MaterialDataSet dup = ds;
   dup.columns[1] = "eps_1";
-  expect_error([&] { write_material_dataset(p, dup); }, "appears twice");
+  expect_error_containing([&] { write_material_dataset(p, dup); }, "appears twice");
   MaterialDataSet badname = ds;
   badname.columns[0] = "eps 1";
-  expect_error([&] { write_material_dataset(p, badname); }, "invalid column name");
-  expect_error([&] { read_material_dataset(tmp_path("missing.h5")); }, "no such file");
+  expect_error_containing([&] { write_material_dataset(p, badname); }, "invalid column name");
+  expect_error_containing([&] { read_material_dataset(tmp_path("missing.h5")); }, "no such file");
   std::remove(p.c_str());
 }
 

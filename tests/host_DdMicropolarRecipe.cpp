@@ -4,13 +4,9 @@
 ///        components; bad micropolar recipes refused naming the key; a 3D recipe whose data
 ///        hold the classical solution's states reproduces it and writes the micropolar fields.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
-#include <functional>
-#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 

@@ -4,13 +4,9 @@
 ///        reused; bad recipes (unknown key, version, metric, history columns) and bad data
 ///        are refused with messages naming the key.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <functional>
-#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "ddsolver/Recipe.hpp"
@@ -20,7 +16,7 @@
 #include "host/io/MaterialDataSet.hpp"
 #include "host/viz/Plot2D.hpp"
 #include "support/DdRecipeTestSupport.hpp"
-#include "support/MicropolarTestSupport.hpp"
+#include "support/ErrorTestSupport.hpp"
 
 using namespace grainlab;
 using namespace grainlab::dd;

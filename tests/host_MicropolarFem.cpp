@@ -19,6 +19,7 @@
 #include "host/fem/MicropolarLoads.hpp"
 #include "host/fem/MicropolarPoints.hpp"
 #include "host/fem/StructuredMesh.hpp"
+#include "support/ErrorTestSupport.hpp"
 
 using namespace grainlab;
 using namespace grainlab::fem;
@@ -370,15 +371,7 @@ PlateResult micropolar_plate(int n) {
 }
 
 /// Expect an Error whose message contains `needle`.
-template <class F>
-void expect_error_containing(F&& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "no error thrown; expected one mentioning '" << needle << "'";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
+using test::expect_error_containing;
 
 }  // namespace
 

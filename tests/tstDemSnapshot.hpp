@@ -24,6 +24,7 @@
 #include "host/io/Hdf5.hpp"
 #include "host/morphology/GrainBuilder.hpp"
 #include "support/DemTestSupport.hpp"
+#include "support/ErrorTestSupport.hpp"
 
 namespace {
 
@@ -374,24 +375,20 @@ TEST(TEST_CATEGORY, dem_snapshot_options_and_series_index) {
     EXPECT_EQ(std::stod(el[3].attr.at("Value")), series[s].first);  // printed with 17 digits: exact
   }
   // Refused: decreasing times, missing snapshots, snapshots in another directory.
-  auto expect_error = [](const std::function<void()>& f, const std::string& needle) {
-    try {
-      f();
-      ADD_FAILURE() << "no error, expected one containing '" << needle << "'";
-    } catch (const Error& ex) {
-      EXPECT_NE(std::string(ex.what()).find(needle), std::string::npos) << ex.what();
-    }
-  };
-  expect_error(
+  test::expect_error_containing(
       [&] {
         write_dem_series_index(index, {series[1], series[0]});
       },
       "must be finite and not decrease");
-  expect_error([&] { write_dem_series_index(index, {{0.0, dir + "/nope.xdmf"}}); }, "does not exist");
+  test::expect_error_containing(
+      [&] {
+        write_dem_series_index(index, {{0.0, dir + "/nope.xdmf"}});
+      },
+      "does not exist");
   std::filesystem::create_directories(dir + "/sub");
   std::filesystem::copy_file(series[0].second, dir + "/sub/a.xdmf",
                              std::filesystem::copy_options::overwrite_existing);
-  expect_error(
+  test::expect_error_containing(
       [&] {
         write_dem_series_index(index, {{0.0, dir + "/sub/a.xdmf"}});
       },
@@ -414,7 +411,8 @@ TEST(TEST_CATEGORY, dem_snapshot_options_and_series_index) {
   // A grain whose morphology is not in the library is named.
   DemSnapshotData bad = dem_snapshot_data(e);
   bad.grains.morphology[2] = 7;
-  expect_error([&] { write_dem_snapshot(dir + "/bad", bad, sc.morph); }, "grain 2 has morphology 7");
+  test::expect_error_containing([&] { write_dem_snapshot(dir + "/bad", bad, sc.morph); },
+                                "grain 2 has morphology 7");
   remove_unless_kept(dir);
 }
 

@@ -31,13 +31,6 @@ using Exec = TEST_EXECSPACE;
 using test::kRadius;
 using test::kSpacing;
 
-std::vector<LevelSetGrain> kinematics_library() {
-  BuildOptions opt;
-  opt.cells_per_diameter = 10;
-  opt.nodes = 20;
-  return {make_sphere(kRadius, opt)};
-}
-
 // 6 x 5 x 4 spheres on a jittered lattice in the box [0, 6s) x [0, 5s) x [0, 4s), random
 // orientations, no walls, no gravity: the kinematic measures only read positions and
 // orientations, so no contacts are needed.
@@ -110,7 +103,7 @@ using test::permutation_dot;
 
 // Homogenize `moved` against the reference `setup` with the region set `rs`.
 std::vector<MicroState> kinematics_of(const DemSetup& setup, const DemSetup& moved, const RegionSet& rs) {
-  const auto lib = kinematics_library();
+  const auto lib = test::kinematics_library();
   const DemEngine<Exec> e0(lib, setup), e1(lib, moved);
   Homogenizer<Exec> h(e0, rs);
   h.set_reference(e0);

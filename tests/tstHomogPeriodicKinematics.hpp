@@ -95,10 +95,7 @@ struct CellResult {
 // [0, 1)^3 of the deformed cell, orientations rotated by theta), homogenized with the
 // reference's cell as the region.
 CellResult deform_cell(const CellMotion& m) {
-  BuildOptions opt;
-  opt.cells_per_diameter = 10;
-  opt.nodes = 20;
-  const std::vector<LevelSetGrain> lib = {make_sphere(kRadius, opt)};
+  const std::vector<LevelSetGrain> lib = test::kinematics_library();
   const DemSetup s0 = periodic_lattice(m.h0);
   Tensor9 F = m.H;
   for (int d = 0; d < 3; ++d) F[4 * d] += 1.0;
@@ -206,7 +203,7 @@ TEST(TEST_CATEGORY, homog_periodic_sheared_reference_cell_keeps_the_identities) 
   // Only grains near a face carry area: sum |b| is of the order of the cell surface (within
   // a factor 2; the surface is sampled on a grid and corrected).
   double area = 0;
-  for (const Vec3d& b : r.area) area += std::sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+  for (const Vec3d& b : r.area) area += test::norm3(b);
   const Tensor9& h = m.h0;
   const auto face = [&](int a, int b) {  // |a_a x a_b|, a_k = column k of h
     const double x = h[3 + a] * h[6 + b] - h[6 + a] * h[3 + b], y = h[6 + a] * h[b] - h[a] * h[6 + b],

@@ -432,7 +432,12 @@ TEST(TEST_CATEGORY, homog_fabric_and_force_fits_on_constructed_normal_sets) {
   in.material = typename HomogInputs<Mem>::IntView("mat", ng);
   in.morphology_volume = typename HomogInputs<Mem>::ScalarView("mvol", 1);
   in.dissipated_friction = typename HomogInputs<Mem>::ScalarView("df", ng);
-  in.mu = typename HomogInputs<Mem>::ScalarView("mu", 1);
+  // One material, mu = 0.5 (the other law parameters are not read by the homogenization).
+  Kokkos::View<HookeanCoulomb::Params*, Mem> laws("laws", 1);
+  auto laws_h = Kokkos::create_mirror_view(laws);
+  laws_h(0) = HookeanCoulomb::Params{0.0, 0.0, 0.5, 0.0};
+  Kokkos::deep_copy(laws, laws_h);
+  in.laws = laws;
   in.n_materials = 1;
   in.region = typename HomogInputs<Mem>::IntView("region", ng);
   in.region_centroid = typename HomogInputs<Mem>::Vec3View("c", 1);
@@ -446,7 +451,6 @@ TEST(TEST_CATEGORY, homog_fabric_and_force_fits_on_constructed_normal_sets) {
   in.wall_pairs.grain = Kokkos::View<int32_t*, Mem>("wg", 0);
   in.wall_pairs.count = 0;
   Kokkos::deep_copy(in.morphology_volume, 1e-9);
-  Kokkos::deep_copy(in.mu, 0.5);
   Kokkos::deep_copy(in.active, uint8_t(1));
   auto first = Kokkos::create_mirror_view(in.pairs.first);
   auto second = Kokkos::create_mirror_view(in.pairs.second);

@@ -41,12 +41,6 @@ using namespace grainlab;
 
 using test::test_data_file;
 
-// Column index of `name` in `ds` (-1: none).
-int column(const dd::MaterialDataSet& ds, const std::string& name) {
-  const auto it = std::find(ds.columns.begin(), ds.columns.end(), name);
-  return it == ds.columns.end() ? -1 : static_cast<int>(it - ds.columns.begin());
-}
-
 // Euclidean norm of a - b over components [k0, k1).
 double norm_diff(const double* a, const double* b, int k0, int k1) {
   double s = 0;
@@ -78,7 +72,7 @@ TEST(TEST_CATEGORY, lab_periodic_shear_data_solve_a_micropolar_boundary_value_pr
   const std::vector<double>& rows = ds.trajectories[0].values;
   const int64_t n = static_cast<int64_t>(rows.size()) / nc;
   ASSERT_GE(n, 20) << "too few shear samples for a data set";
-  const int g11 = column(ds, "gam_11"), k31 = column(ds, "kap_31");
+  const int g11 = ds.column_index("gam_11"), k31 = ds.column_index("kap_31");
   ASSERT_GE(g11, 0);
   ASSERT_GE(k31, 0);
   // The reference of the kinematic columns is the shear's start: its first row (the sample at the
@@ -245,7 +239,7 @@ TEST(TEST_CATEGORY, lab_periodic_shear_data_solve_a_micropolar_boundary_value_pr
   ASSERT_EQ(sampled.trajectories.size(), 1u);
   ASSERT_EQ(static_cast<int>(sampled.trajectories[0].values.size()), nc);
   for (const char* prefix : {"gam_", "kap_", "tau_"}) {
-    const int c0 = column(ds, std::string(prefix) + "11");
+    const int c0 = ds.column_index(std::string(prefix) + "11");
     double scale = 0;
     for (int k = 0; k < 9; ++k) scale = std::max(scale, std::fabs(last[c0 + k]));
     for (int k = 0; k < 9; ++k)

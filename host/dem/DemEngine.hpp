@@ -317,11 +317,10 @@ class DemEngine {
     auto lt = Kokkos::create_mirror_view(law_table_);
     for (size_t k = 0; k < table.size(); ++k) lt(k) = table[k];
     Kokkos::deep_copy(law_table_, lt);
-    ++law_revision_;
   }
-  /// \brief Number of contact-law changes so far (set_material_friction): holders of a
-  ///        copy of the laws (the Homogenizer's friction table) compare it to notice one.
-  int64_t law_revision() const { return law_revision_; }
+  /// \brief The contact-law table on the device (index material_a * n_materials +
+  ///        material_b), as the force kernels read it: current after set_material_friction.
+  Kokkos::View<const Law::Params*, memory_space> law_table() const { return law_table_; }
   /// \brief Gravity of specimen s from the next step on [m/s^2] (kept in the setup).
   void set_gravity(int s, const Vec3d& g) {
     require(s >= 0 && s < n_specimens(), "DemEngine::set_gravity: specimen ", s, " out of range (",
@@ -1129,7 +1128,6 @@ class DemEngine {
   typename GrainState<memory_space>::Vec3View pair_shift_;
   bool any_periodic_ = false;
   int n_ = 0, n_mat_ = 0, rebuilds_ = 0;
-  int64_t law_revision_ = 0;  // set_material_friction calls (law_revision())
   double dt_ = 0, skin_ = 0, time_ = 0;
   int64_t steps_ = 0;
   bool symmetric_ = false, profile_ = false;

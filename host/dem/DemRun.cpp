@@ -16,12 +16,6 @@ std::string dem_previous_checkpoint_path(const std::string& directory) {
   return directory + "/checkpoint.prev.h5";
 }
 
-void ensure_directory(const std::string& directory) {
-  std::error_code ec;
-  fs::create_directories(directory, ec);
-  require(!ec && fs::is_directory(directory), "cannot create directory '", directory, "': ", ec.message());
-}
-
 std::string write_rotating_dem_checkpoint(const std::string& directory, const DemEngineState& state,
                                           const std::vector<LevelSetGrain>& morphologies) {
   const std::string target = dem_checkpoint_path(directory), prev = dem_previous_checkpoint_path(directory);

@@ -15,6 +15,7 @@
 #include "host/dem/DemCheckpoint.hpp"
 #include "host/dem/DemFailure.hpp"
 #include "host/dem/DemSnapshot.hpp"
+#include "host/io/AtomicFile.hpp"
 
 namespace grainlab {
 
@@ -49,9 +50,6 @@ std::string dem_previous_checkpoint_path(const std::string& directory);
 ///        Returns the checkpoint path.
 std::string write_rotating_dem_checkpoint(const std::string& directory, const DemEngineState& state,
                                           const std::vector<LevelSetGrain>& morphologies);
-
-/// \brief Create `directory` (and parents) if missing; throws grainlab::Error naming it.
-void ensure_directory(const std::string& directory);
 
 /// \brief Step `engine` options.steps times (see the file comment). Checkpoints are taken
 ///        only after a passed DemEngine::check_failure(), so a checkpoint never holds a

@@ -1,6 +1,6 @@
 /// \file Homogenizer.hpp
 /// \brief Per-region homogenization of a running DemEngine: keeps the device buffers
-///        (region map, friction table, rattler flags, per-grain stress moments) so that
+///        (region map, rattler flags, per-grain stress moments) so that
 ///        it is cheap to call every step; region builders that read the engine; the wall
 ///        box of a specimen. Formulas: docs/homogenization.md.
 #pragma once
@@ -41,7 +41,8 @@ class Homogenizer {
   static_assert(Kokkos::SpaceAccessibility<ExecSpace, memory_space>::accessible,
                 "grainlab::Homogenizer: execution space cannot access its memory space");
 
-  /// \brief Upload the region map and the friction table of `engine`'s setup.
+  /// \brief Upload the region map of `engine`'s setup (the friction is read from the
+  ///        engine's contact-law table at every compute()).
   Homogenizer(const Engine& engine, const RegionSet& regions, const HomogenizerOptions& options = {})
       : regions_(regions), options_(options) {
     regions.validate(engine.n_grains(), "Homogenizer");
@@ -57,7 +58,6 @@ class Homogenizer {
     for (int r = 0; r < nr; ++r)
       for (int d = 0; d < 3; ++d) ch(r, d) = regions.centroid[r][d];
     Kokkos::deep_copy(centroid_, ch);
-    upload_friction_table(engine);
     n_materials_ = static_cast<int>(engine.setup().materials.size());
     active_ = Kokkos::View<uint8_t*, memory_space>("grainlab::Homogenizer::active", n);
     scratch_ = Kokkos::View<uint8_t*, memory_space>("grainlab::Homogenizer::active_next", n);
@@ -73,9 +73,6 @@ class Homogenizer {
     require(engine.n_grains() == static_cast<int>(regions_.grain_region.size()),
             "Homogenizer::compute: the engine has ", engine.n_grains(), " grains, the region set ",
             regions_.grain_region.size());
-    // The engine's friction changed since the upload (a consolidation at another friction,
-    // DemEngine::set_material_friction): the mobilized friction must use the current mu.
-    if (engine.law_revision() != law_revision_) upload_friction_table(engine);
     const HomogInputs<memory_space> in = inputs(engine);
     const int nr = regions_.size();
     sweeps_ = Homogenization<ExecSpace>::rattlers(in, scratch_, options_.rattler_min_contacts);
@@ -197,16 +194,6 @@ class Homogenizer {
   const std::vector<double>& main_sums() const { return main_; }
 
  private:
-  // Friction table (material pairs) of the engine's current contact laws.
-  void upload_friction_table(const Engine& engine) {
-    const auto table = dem_law_table(engine.setup());
-    if (mu_.extent(0) != table.size())
-      mu_ = Kokkos::View<double*, memory_space>("grainlab::Homogenizer::mu", table.size());
-    auto mh = Kokkos::create_mirror_view(mu_);
-    for (size_t k = 0; k < table.size(); ++k) mh(k) = table[k].mu;
-    Kokkos::deep_copy(mu_, mh);
-    law_revision_ = engine.law_revision();
-  }
   HomogInputs<memory_space> inputs(const Engine& e) const {
     HomogInputs<memory_space> in;
     in.position = e.grains().position;
@@ -219,7 +206,7 @@ class Homogenizer {
     in.wall_pairs = e.wall_pairs();
     in.wall_results = e.wall_pair_results();
     in.wall_material = e.walls().material;
-    in.mu = mu_;
+    in.laws = e.law_table();
     in.n_materials = n_materials_;
     in.region = region_;
     in.region_centroid = centroid_;
@@ -241,8 +228,6 @@ class Homogenizer {
   HomogenizerOptions options_;
   Kokkos::View<int32_t*, memory_space> region_, active_contacts_;
   typename HomogInputs<memory_space>::Vec3View centroid_;
-  Kokkos::View<double*, memory_space> mu_;
-  int64_t law_revision_ = -1;  // engine.law_revision() of the uploaded friction table
   int n_materials_ = 0;
   Kokkos::View<uint8_t*, memory_space> active_, scratch_;
   Kokkos::View<double**, Kokkos::LayoutRight, memory_space> reference_;

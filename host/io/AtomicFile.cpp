@@ -6,7 +6,9 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <system_error>
 
 #include "host/common/Error.hpp"
 
@@ -41,6 +43,13 @@ void write_text_file_atomic(const std::string& path, const std::string& contents
     if (!os) throw Error(cat("write to '", f.temp_path(), "' failed (disk full?)"));
   }
   f.commit();
+}
+
+void ensure_directory(const std::string& directory) {
+  std::error_code ec;
+  std::filesystem::create_directories(directory, ec);
+  require(!ec && std::filesystem::is_directory(directory), "cannot create directory '", directory,
+          "': ", ec.message());
 }
 
 }  // namespace grainlab

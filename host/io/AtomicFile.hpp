@@ -34,4 +34,7 @@ class AtomicFile {
 /// \brief Write a whole text file atomically.
 void write_text_file_atomic(const std::string& path, const std::string& contents);
 
+/// \brief Create `directory` (and parents) if missing; throws grainlab::Error naming it.
+void ensure_directory(const std::string& directory);
+
 }  // namespace grainlab

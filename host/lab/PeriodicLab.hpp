@@ -136,11 +136,10 @@ class PeriodicLab {
   }
   /// \brief Re-read the contact laws of the engine's setup after a change of the
   ///        engine's material friction (DemEngine::set_material_friction): the affine
-  ///        stiffness (K_t is 0 without friction) and the homogenizer's friction table.
-  ///        Reference cell and stress work are kept.
+  ///        stiffness (K_t is 0 without friction). The homogenizer reads the engine's laws
+  ///        itself. Reference cell and stress work are kept.
   void reload_contact_laws() {
     law_ = dem_law_table(engine_.setup());
-    homog_ = Homogenizer<ExecSpace>(engine_, regions_periodic_cells(engine_));
     measure();
     update_stiffness();
   }

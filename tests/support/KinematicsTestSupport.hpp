@@ -6,8 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "host/homog/MicroState.hpp"
+#include "host/morphology/GrainBuilder.hpp"
 #include "host/morphology/LevelSetGrain.hpp"
 
 namespace grainlab {
@@ -17,6 +19,15 @@ namespace test {
 inline constexpr double kRadius = 0.5e-3;
 /// \brief Lattice spacing [m] of those lattices: no two spheres touch.
 inline constexpr double kSpacing = 1.25e-3;
+
+/// \brief The one sphere morphology of those lattices (radius kRadius, a coarse grid: the
+///        kinematic measures read positions and orientations only).
+inline std::vector<LevelSetGrain> kinematics_library() {
+  BuildOptions opt;
+  opt.cells_per_diameter = 10;
+  opt.nodes = 20;
+  return {make_sphere(kRadius, opt)};
+}
 
 /// \brief e_ijk t_k, row-major (the microrotation term of the micropolar strain, Eq. 6.1).
 inline Tensor9 permutation_dot(const Vec3d& t) { return {0, t[2], -t[1], -t[2], 0, t[0], t[1], -t[0], 0}; }

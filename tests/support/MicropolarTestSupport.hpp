@@ -16,19 +16,10 @@
 #include "ddsolver/MicropolarData.hpp"
 #include "ddsolver/MicropolarState.hpp"
 #include "host/common/Error.hpp"
+#include "support/ErrorTestSupport.hpp"
 
 namespace grainlab {
 namespace test {
-
-/// \brief Expect f to throw grainlab::Error whose message contains `needle`.
-inline void expect_error_containing(const std::function<void()>& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "no error, expected: " << needle;
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
 
 /// \brief a d_ij d_kl + b d_ik d_jl + c d_il d_jk on 3x3 tensors, row-major index 3 i + j.
 inline Eigen::Matrix<double, 9, 9> isotropic_tensor3(double a, double b, double c) {
