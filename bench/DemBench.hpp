@@ -43,6 +43,7 @@
 #include "host/dem/DemEngine.hpp"
 #include "host/dem/LatticePacking.hpp"
 #include "host/morphology/SandGrain.hpp"
+#include "kernels/ForceAccumulationTraits.hpp"
 
 namespace grainlab {
 namespace bench {
@@ -328,6 +329,10 @@ nlohmann::json run_dem_bench_case(const DemBenchOptions& o, int n_grains) {
       IsDeviceBackend<Exec>::value ? Kokkos::DefaultHostExecutionSpace().concurrency() : Exec().concurrency();
   j["backend"] = backend_name<Exec>();
   j["device"] = device_description<Exec>();
+  const ContactLaunchShape shape = ForceAccumulationTraits<Exec>::launch_shape();
+  j["contact_launch"] = {
+      {"team_size", shape.team_size == 0 ? std::string("auto") : std::to_string(shape.team_size)},
+      {"vector_length", shape.vector_length}};
   j["steps"] = o.steps;
   j["seconds"] = wall;
   j["grain_steps_per_s"] = n_grains * steps_per_s;

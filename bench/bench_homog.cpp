@@ -3,7 +3,9 @@
 ///        DEM step on the same packing, in the same run: the bench_dem packing (sand-like
 ///        grains relaxed on a lattice in six walls, bench/DemBench.hpp), then per timed step
 ///        one DemEngine::step() and one Homogenizer::compute() for each region set (whole
-///        specimen; 2 x 2 x 2 boxes; 4 x 4 x 4 boxes), each timed apart. Prints a JSON
+///        specimen; 2 x 2 x 2 boxes; 4 x 4 x 4 boxes; on devices also the 4 x 4 x 4 boxes
+///        through the chunked range reduction, the baseline of the team-scratch one, and
+///        the largest stress difference between the two), each timed apart. Prints a JSON
 ///        array, one object per (grains, threads) case; thread counts run as child
 ///        processes of this binary (the 1-thread run is the baseline).
 ///
@@ -11,7 +13,9 @@
 /// [--cells 30]
 ///                    [--morphologies 32] [--steps 20] [--fraction 0.6] [--relax-steps 300] [--seed 1]
 #include <Kokkos_Core.hpp>
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -69,6 +73,13 @@ nlohmann::json run_case(const bench::DemBenchOptions& o) {
   cases.push_back({"whole_specimen", Homogenizer<Exec>(e, regions_whole_specimens(e, {box.volume()})), 0});
   cases.push_back({"boxes_2x2x2", Homogenizer<Exec>(e, regions_from_boxes(e, box_grid(box, 2))), 0});
   cases.push_back({"boxes_4x4x4", Homogenizer<Exec>(e, regions_from_boxes(e, box_grid(box, 4))), 0});
+  if (RegionReductionTraits<Exec>::has_team_scratch) {
+    // Baseline on devices: the same 64 boxes through the chunked range reduction.
+    HomogenizerOptions range;
+    range.reduction = RegionReductionMethod::range;
+    cases.push_back({"boxes_4x4x4_range_reduction",
+                     Homogenizer<Exec>(e, regions_from_boxes(e, box_grid(box, 4)), range), 0});
+  }
   for (auto& c : cases) c.h.compute(e);  // warm-up
   double step_s = 0;
   std::vector<MicroState> last;
@@ -100,6 +111,17 @@ nlohmann::json run_case(const bench::DemBenchOptions& o) {
   j["contacts"] = whole[0].contacts;
   j["coordination"] = whole[0].coordination;
   j["pressure_pa"] = whole[0].pressure;
+  if (cases.size() > 3) {
+    // The two reductions of the 64 boxes must agree to round-off (atomic order).
+    const auto a = cases[2].h.compute(e), b = cases[3].h.compute(e);
+    double diff = 0, scale = 0;
+    for (size_t r = 0; r < a.size(); ++r)
+      for (int k = 0; k < 9; ++k) {
+        diff = std::max(diff, std::fabs(a[r].stress[k] - b[r].stress[k]));
+        scale = std::max(scale, std::fabs(b[r].stress[k]));
+      }
+    j["boxes_4x4x4_reductions_max_stress_difference_relative"] = scale > 0 ? diff / scale : diff;
+  }
   for (const auto& c : cases) {
     nlohmann::json r;
     r["regions"] = c.h.regions().size();

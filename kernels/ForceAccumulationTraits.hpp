@@ -1,6 +1,7 @@
 /// \file ForceAccumulationTraits.hpp
 /// \brief The one switch between atomic force accumulation and deterministic gathers,
-///        plus the team shape of the contact kernels, per execution space.
+///        plus the team shape of the contact kernels, per execution space; and the same
+///        choice for the per-region homogenization reductions.
 ///
 /// Host backends (Serial, OpenMP) never use atomics for forces: each contact pair
 /// writes its own force/torque, then each grain sums its pairs in a fixed order
@@ -8,29 +9,102 @@
 /// GPU backends add pair forces to the grains with atomics (faster, order varies).
 #pragma once
 
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
 #include "kernels/KokkosCompat.hpp"
 
 namespace grainlab {
+
+/// \brief Launch shape of the team-per-pair contact kernels.
+struct ContactLaunchShape {
+  int team_size = 0;      ///< threads per team; 0: Kokkos::AUTO
+  int vector_length = 1;  ///< vector lanes per thread (power of two, at most 32)
+};
+
+/// \brief The device launch-shape override GRAINLAB_CONTACT_LAUNCH="T,V" (team size, 0 for
+///        Kokkos::AUTO; vector length), read once per process; vector_length 0 when unset.
+///        A tuning knob for benchmarks (docs/performance.md); host backends ignore it.
+inline ContactLaunchShape contact_launch_override() {
+  static const ContactLaunchShape shape = [] {
+    ContactLaunchShape s;
+    s.vector_length = 0;
+    const char* v = std::getenv("GRAINLAB_CONTACT_LAUNCH");
+    if (!v || !*v) return s;
+    char tail = 0;
+    if (std::sscanf(v, "%d,%d%c", &s.team_size, &s.vector_length, &tail) != 2 || s.team_size < 0 ||
+        s.vector_length < 1 || s.vector_length > 32 || (s.vector_length & (s.vector_length - 1)) != 0 ||
+        s.team_size * s.vector_length > 1024)
+      throw std::invalid_argument(std::string("GRAINLAB_CONTACT_LAUNCH='") + v +
+                                  "': expected 'T,V' with team size T >= 0 (0: automatic), vector length V "
+                                  "a power of two in [1, 32] and T x V <= 1024");
+    return s;
+  }();
+  return shape;
+}
 
 /// \brief Force accumulation and launch shape for ExecSpace.
 template <class ExecSpace>
 struct ForceAccumulationTraits {
   /// \brief true: pair forces are atomically added to grains; false: gathered per grain.
   static constexpr bool use_atomics = IsDeviceBackend<ExecSpace>::value;
-  /// \brief Threads per team of the team-per-pair kernels (0: Kokkos::AUTO).
+  /// \brief Default threads per team of the team-per-pair kernels (0: Kokkos::AUTO).
   static constexpr int team_size = IsDeviceBackend<ExecSpace>::value ? 0 : 1;
-  /// \brief Vector lanes per thread (threads over a cluster's nodes).
+  /// \brief Default vector lanes per thread (threads over a cluster's nodes).
   static constexpr int vector_length = IsDeviceBackend<ExecSpace>::value ? 8 : 1;
 
   /// \brief Policy type of the team-per-item contact kernels: dynamic scheduling (the
   ///        work per pair varies by orders of magnitude; results do not depend on it).
   using team_policy_type = Kokkos::TeamPolicy<ExecSpace, Kokkos::Schedule<Kokkos::Dynamic>>;
 
+  /// \brief The launch shape in use: the defaults above, or on device backends the
+  ///        GRAINLAB_CONTACT_LAUNCH override.
+  static ContactLaunchShape launch_shape() {
+    ContactLaunchShape s{team_size, vector_length};
+    if (IsDeviceBackend<ExecSpace>::value && contact_launch_override().vector_length > 0)
+      s = contact_launch_override();
+    return s;
+  }
+
   /// \brief The team policy of a team-per-item kernel with n items.
   static team_policy_type team_policy(int n) {
-    if (team_size == 0) return team_policy_type(n, Kokkos::AUTO, vector_length);
-    return team_policy_type(n, team_size, vector_length);
+    const ContactLaunchShape s = launch_shape();
+    if (s.team_size == 0) return team_policy_type(n, Kokkos::AUTO, s.vector_length);
+    return team_policy_type(n, s.team_size, s.vector_length);
   }
+};
+
+/// \brief How the per-region homogenization sums are reduced on ExecSpace
+///        (kernels/RegionReduction.hpp).
+///
+/// Host backends: Kokkos array reductions over a RangePolicy, bitwise reproducible, any
+/// number of regions in one launch. CUDA: the same array reduction while regions x fields
+/// <= range_values; beyond, a shared-memory block per team with atomics (order varies).
+template <class ExecSpace>
+struct RegionReductionTraits {
+  /// \brief Whether the team-scratch way is used at all.
+  static constexpr bool has_team_scratch = IsDeviceBackend<ExecSpace>::value;
+  /// \brief Most doubles per thread of one device array reduction (0: unbounded, host).
+  ///        Kokkos 3.4's CUDA reduction keeps the array of every thread of a block in
+  ///        shared memory: it halves the block from 256 threads until (threads + 2) x value
+  ///        bytes fit the 48 KB per block, and below one warp (32 threads) its
+  ///        __syncwarp(0xffffffff) names absent lanes: the 8-region static-packing test
+  ///        (chunks of 4 x 61 = 244 doubles: 16-thread blocks) aborted with
+  ///        cudaErrorIllegalInstruction on an H100. (32 + 2) x 160 x 8 B = 43.5 KB keeps a
+  ///        full warp.
+  static constexpr int range_values = IsDeviceBackend<ExecSpace>::value ? 160 : 0;
+  /// \brief Most doubles of one team's shared-memory block: 44 KB of the 48 KB per block
+  ///        (Kokkos 3.4 keeps (team_size + 2) doubles = 2 KB of a 256-thread team's shared
+  ///        memory for its own team reductions).
+  static constexpr int team_values = IsDeviceBackend<ExecSpace>::value ? 5632 : 0;
+  /// \brief Threads per team of the team-scratch way.
+  static constexpr int team_size = 256;
+  /// \brief Items per team (the league is items / items_per_team, at most max_league).
+  static constexpr int items_per_team = 2048;
+  /// \brief Most teams (each writes its block once; a second kernel sums the blocks).
+  static constexpr int max_league = 1024;
 };
 
 }  // namespace grainlab

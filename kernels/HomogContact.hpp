@@ -98,6 +98,22 @@ struct RegionArrayReduction {
     const int r = region - region_begin;
     return (region < 0 || r < 0 || r >= region_count) ? -1 : r;
   }
+  /// \brief Where the K fields of global region `region` lie in `acc`, nullptr when the
+  ///        region is not summed: only < 0: acc holds the chunk's regions (R x K);
+  ///        only >= 0: acc holds region `only` alone (K values, RegionReduction's
+  ///        team-scratch way).
+  KOKKOS_INLINE_FUNCTION double* slot(double* acc, const int region, const int only, const int fields) const {
+    if (only >= 0) return region == only ? acc : nullptr;
+    const int r = local(region);
+    return r < 0 ? nullptr : acc + r * fields;
+  }
+  /// \brief Stores the distinct regions a, b (skipping -1) in rg; returns their count.
+  KOKKOS_INLINE_FUNCTION static int distinct_regions(const int a, const int b, int* rg) {
+    int n = 0;
+    if (a >= 0) rg[n++] = a;
+    if (b >= 0 && b != a) rg[n++] = b;
+    return n;
+  }
 };
 
 /// \brief Normal/tangential split of a contact force f with unit normal n (acting on the

@@ -20,6 +20,7 @@
 #include "kernels/GrainState.hpp"
 #include "kernels/HomogContact.hpp"
 #include "kernels/KokkosCompat.hpp"
+#include "kernels/RegionReduction.hpp"
 #include "kernels/Vec3.hpp"
 
 namespace grainlab {
@@ -68,17 +69,22 @@ struct HomogInputs {
 ///        the contact anisotropy needed by the main pass.
 template <class MemorySpace>
 struct HomogPrePass : homog::RegionArrayReduction {
+  static constexpr int kFields = homog::kPreFields;
   HomogInputs<MemorySpace> in;
-  KOKKOS_INLINE_FUNCTION void operator()(const int p, double* acc) const {
+  KOKKOS_INLINE_FUNCTION int regions_of(const int p, int* rg) const {
+    if (in.pair_results.node_count(p) <= 0) return 0;
+    return distinct_regions(in.region(in.pairs.first(p)), in.region(in.pairs.second(p)), rg);
+  }
+  KOKKOS_INLINE_FUNCTION void operator()(const int p, double* acc) const { contribute(p, acc, -1); }
+  KOKKOS_INLINE_FUNCTION void contribute(const int p, double* acc, const int only) const {
     if (in.pair_results.node_count(p) <= 0) return;
     const Vec3 f{in.pair_results.force(p, 0), in.pair_results.force(p, 1), in.pair_results.force(p, 2)};
     const Vec3 n{in.pair_results.normal(p, 0), in.pair_results.normal(p, 1), in.pair_results.normal(p, 2)};
     const double fn = dot(f, n);
     const int side[2] = {in.region(in.pairs.first(p)), in.region(in.pairs.second(p))};
     for (int s = 0; s < 2; ++s) {
-      const int r = side[s] - region_begin;
-      if (side[s] < 0 || r < 0 || r >= region_count) continue;
-      double* a = acc + r * homog::kPreFields;
+      double* a = slot(acc, side[s], only, kFields);
+      if (!a) continue;
       a[homog::kPreContacts] += 0.5;
       a[homog::kPreNormalForce] += 0.5 * fn;
       homog::HomogAccumulate::sym6(a + homog::kPreFabric, n, n, 0.5);
@@ -91,6 +97,7 @@ struct HomogPrePass : homog::RegionArrayReduction {
 ///        force and the contact anisotropy a^n (7 values: <f_n>, a^n in xx..xy order).
 template <class MemorySpace>
 struct HomogMainPass : homog::RegionArrayReduction {
+  static constexpr int kFields = homog::kMainFields;
   HomogInputs<MemorySpace> in;
   Kokkos::View<double**, Kokkos::LayoutRight, MemorySpace> reference;
 
@@ -113,12 +120,28 @@ struct HomogMainPass : homog::RegionArrayReduction {
     if (boundary) homog::HomogAccumulate::outer9(a + homog::kBoundaryCouple, cross(branch, f), xg - c, 1.0);
   }
 
-  KOKKOS_INLINE_FUNCTION void operator()(const int item, double* acc) const {
+  /// \brief The distinct regions item adds to (rg: global ids); returns their count.
+  KOKKOS_INLINE_FUNCTION int regions_of(const int item, int* rg) const {
+    const int np = in.pairs.count;
+    if (item < in.n_grains) return distinct_regions(in.region(item), -1, rg);
+    if (item < in.n_grains + np) {
+      const int p = item - in.n_grains;
+      if (in.pair_results.node_count(p) <= 0) return 0;
+      return distinct_regions(in.region(in.pairs.first(p)), in.region(in.pairs.second(p)), rg);
+    }
+    const int p = item - in.n_grains - np;
+    if (in.wall_results.node_count(p) <= 0) return 0;
+    return distinct_regions(in.region(in.wall_pairs.grain(p)), -1, rg);
+  }
+
+  KOKKOS_INLINE_FUNCTION void operator()(const int item, double* acc) const { contribute(item, acc, -1); }
+
+  KOKKOS_INLINE_FUNCTION void contribute(const int item, double* acc, const int only) const {
     const int np = in.pairs.count;
     if (item < in.n_grains) {
-      const int g = item, r = local(in.region(g));
-      if (r < 0) return;
-      double* a = acc + r * homog::kMainFields;
+      const int g = item;
+      double* a = slot(acc, in.region(g), only, kFields);
+      if (!a) return;
       a[homog::kGrains] += 1.0;
       a[homog::kSolidVolume] += in.morphology_volume(in.morphology(g));
       a[homog::kFrictionCumulative] += in.dissipated_friction(g);
@@ -141,10 +164,10 @@ struct HomogMainPass : homog::RegionArrayReduction {
       const double ft = norm(split.ft);
       const int grain[2] = {ga, gb};
       for (int s = 0; s < 2; ++s) {
-        const int rg = in.region(grain[s]), r = local(rg);
-        if (r < 0) continue;
-        double* a = acc + r * homog::kMainFields;
-        const double* ref = &reference(r, 0);
+        const int rg = in.region(grain[s]);
+        double* a = slot(acc, rg, only, kFields);
+        if (!a) continue;
+        const double* ref = &reference(local(rg), 0);
         const bool strong = split.fn > ref[0];
         // The second grain's side sees the contact point relative to its image x_b + h n:
         // x_c - h n - x_b (Eq. 2.38), so the two sides sum to f (x) (x_b + h n - x_a).
@@ -169,13 +192,13 @@ struct HomogMainPass : homog::RegionArrayReduction {
     const int p = item - in.n_grains - np;
     const auto& wr = in.wall_results;
     if (wr.node_count(p) <= 0) return;
-    const int g = in.wall_pairs.grain(p), rg = in.region(g), r = local(rg);
-    if (r < 0) return;
-    double* a = acc + r * homog::kMainFields;
+    const int g = in.wall_pairs.grain(p), rg = in.region(g);
+    double* a = slot(acc, rg, only, kFields);
+    if (!a) return;
     const Vec3 f{wr.force(p, 0), wr.force(p, 1), wr.force(p, 2)};
     const Vec3 n{wr.normal(p, 0), wr.normal(p, 1), wr.normal(p, 2)};
     const Vec3 xc{wr.point(p, 0), wr.point(p, 1), wr.point(p, 2)};
-    grain_side(a, g, rg, f, xc, dot(f, n) > reference(r, 0), true);
+    grain_side(a, g, rg, f, xc, dot(f, n) > reference(local(rg), 0), true);
     a[homog::kWallContacts] += 1.0;
     a[homog::kElastic] += wr.elastic_energy(p);
     a[homog::kFrictionIncrement] += wr.friction_increment(p);
@@ -252,55 +275,31 @@ struct Homogenization {
   static_assert(Kokkos::SpaceAccessibility<ExecSpace, memory_space>::accessible,
                 "grainlab::Homogenization: execution space cannot access its memory space");
 
-  /// \brief Most values (regions x fields) per thread of one device reduction launch.
-  ///        Kokkos 3.4's CUDA reduction keeps the array of every thread of a block in
-  ///        shared memory: it halves the block from 256 threads until (threads + 2) x value
-  ///        bytes fit the 48 KB per block, and below one warp (32 threads) its
-  ///        __syncwarp(0xffffffff) names absent lanes. The 8-region static-packing test
-  ///        (8 x 61 values, chunks of 4 regions = 244 doubles: 16-thread blocks) aborted
-  ///        with cudaErrorIllegalInstruction on an H100. (32 + 2) x 160 x 8 B = 43.5 KB
-  ///        keeps a full warp.
-  static constexpr int kDeviceReductionValues = 160;
-
-  /// \brief Most regions per reduction launch: unlimited on host backends (one copy of
-  ///        the R x K array per thread), kDeviceReductionValues / fields on devices; more
-  ///        regions are processed in chunks.
-  static int regions_per_launch(const int fields) {
-    if (Kokkos::SpaceAccessibility<Kokkos::HostSpace, memory_space>::accessible) return 1 << 30;
-    const int limit = kDeviceReductionValues / fields;
-    return limit > 0 ? limit : 1;
-  }
-
   /// \brief Pre-pass sums (R x kPreFields, region-major) into `out` (host, resized).
-  static void pre_pass(const HomogInputs<memory_space>& in, const int n_regions, std::vector<double>& out) {
-    out.assign(size_t(n_regions) * homog::kPreFields, 0.0);
-    if (in.pairs.count == 0 || n_regions == 0) return;
-    const int chunk = regions_per_launch(homog::kPreFields);
-    for (int r0 = 0; r0 < n_regions; r0 += chunk) {
-      const int rn = n_regions - r0 < chunk ? n_regions - r0 : chunk;
-      HomogPrePass<memory_space> k{{r0, rn, rn * homog::kPreFields}, in};
-      Kokkos::parallel_reduce("grainlab::Homogenization::pre_pass",
-                              Kokkos::RangePolicy<ExecSpace>(0, in.pairs.count), k,
-                              out.data() + size_t(r0) * homog::kPreFields);
-    }
+  static void pre_pass(const HomogInputs<memory_space>& in, const int n_regions, std::vector<double>& out,
+                       const RegionReductionMethod method = RegionReductionMethod::automatic) {
+    RegionReduction<ExecSpace>::run(
+        "grainlab::Homogenization::pre_pass", method, in.pairs.count, n_regions,
+        [&](const int r0, const int rn) {
+          return HomogPrePass<memory_space>{{r0, rn, rn * homog::kPreFields}, in};
+        },
+        out);
   }
 
   /// \brief Main-pass sums (R x kMainFields, region-major) into `out` (host, resized);
   ///        `reference` (device, R x 7): per region <f_n> and a^n.
   static void main_pass(const HomogInputs<memory_space>& in,
                         const Kokkos::View<double**, Kokkos::LayoutRight, memory_space>& reference,
-                        const int n_regions, std::vector<double>& out) {
-    out.assign(size_t(n_regions) * homog::kMainFields, 0.0);
-    const int items = in.n_grains + in.pairs.count + in.wall_pairs.count;
-    if (items == 0 || n_regions == 0) return;
-    const int chunk = regions_per_launch(homog::kMainFields);
-    for (int r0 = 0; r0 < n_regions; r0 += chunk) {
-      const int rn = n_regions - r0 < chunk ? n_regions - r0 : chunk;
-      auto ref = Kokkos::subview(reference, Kokkos::make_pair(r0, r0 + rn), Kokkos::ALL());
-      HomogMainPass<memory_space> k{{r0, rn, rn * homog::kMainFields}, in, ref};
-      Kokkos::parallel_reduce("grainlab::Homogenization::main_pass", Kokkos::RangePolicy<ExecSpace>(0, items),
-                              k, out.data() + size_t(r0) * homog::kMainFields);
-    }
+                        const int n_regions, std::vector<double>& out,
+                        const RegionReductionMethod method = RegionReductionMethod::automatic) {
+    RegionReduction<ExecSpace>::run(
+        "grainlab::Homogenization::main_pass", method, in.n_grains + in.pairs.count + in.wall_pairs.count,
+        n_regions,
+        [&](const int r0, const int rn) {
+          auto ref = Kokkos::subview(reference, Kokkos::make_pair(r0, r0 + rn), Kokkos::ALL());
+          return HomogMainPass<memory_space>{{r0, rn, rn * homog::kMainFields}, in, ref};
+        },
+        out);
   }
 
   /// \brief Iterated rattler removal (Jacobi sweeps until no grain changes): on return

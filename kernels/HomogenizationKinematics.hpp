@@ -17,6 +17,7 @@
 #include "kernels/KokkosCompat.hpp"
 #include "kernels/PeriodicCell.hpp"
 #include "kernels/Quaternion.hpp"
+#include "kernels/RegionReduction.hpp"
 #include "kernels/Vec3.hpp"
 
 namespace grainlab {
@@ -66,6 +67,7 @@ struct HomogKinematicInputs {
 /// \brief The kinematic reduction: per grain its region's sums (homog::KinematicField).
 template <class MemorySpace>
 struct HomogKinematicPass : homog::RegionArrayReduction {
+  static constexpr int kFields = homog::kKinFields;
   HomogKinematicInputs<MemorySpace> in;
 
   /// \brief Displacement x - X of grain g, unwrapped in a periodic cell: the image h n
@@ -81,10 +83,13 @@ struct HomogKinematicPass : homog::RegionArrayReduction {
     }
     return x - Vec3{in.ref_position(g, 0), in.ref_position(g, 1), in.ref_position(g, 2)};
   }
-  KOKKOS_INLINE_FUNCTION void operator()(const int g, double* acc) const {
-    const int r = local(in.region(g));
-    if (r < 0) return;
-    double* a = acc + r * homog::kKinFields;
+  KOKKOS_INLINE_FUNCTION int regions_of(const int g, int* rg) const {
+    return distinct_regions(in.region(g), -1, rg);
+  }
+  KOKKOS_INLINE_FUNCTION void operator()(const int g, double* acc) const { contribute(g, acc, -1); }
+  KOKKOS_INLINE_FUNCTION void contribute(const int g, double* acc, const int only) const {
+    double* a = slot(acc, in.region(g), only, kFields);
+    if (!a) return;
     const Quat q{in.orientation(g, 0), in.orientation(g, 1), in.orientation(g, 2), in.orientation(g, 3)};
     const Quat q0_inv{in.ref_orientation(g, 0), -in.ref_orientation(g, 1), -in.ref_orientation(g, 2),
                       -in.ref_orientation(g, 3)};
@@ -110,19 +115,16 @@ struct HomogKinematicPass : homog::RegionArrayReduction {
 template <class ExecSpace>
 struct HomogKinematics {
   using memory_space = typename ExecSpace::memory_space;
-  /// \brief Sums (R x kKinFields, region-major) into `out` (host, resized). Regions are
-  ///        processed in chunks of `regions_per_launch` (device shared-memory bound).
+  /// \brief Sums (R x kKinFields, region-major) into `out` (host, resized).
   static void sums(const HomogKinematicInputs<memory_space>& in, const int n_regions,
-                   const int regions_per_launch, std::vector<double>& out) {
-    out.assign(size_t(n_regions) * homog::kKinFields, 0.0);
-    if (in.n_grains == 0 || n_regions == 0) return;
-    for (int r0 = 0; r0 < n_regions; r0 += regions_per_launch) {
-      const int rn = n_regions - r0 < regions_per_launch ? n_regions - r0 : regions_per_launch;
-      HomogKinematicPass<memory_space> k{{r0, rn, rn * homog::kKinFields}, in};
-      Kokkos::parallel_reduce("grainlab::Homogenization::kinematics",
-                              Kokkos::RangePolicy<ExecSpace>(0, in.n_grains), k,
-                              out.data() + size_t(r0) * homog::kKinFields);
-    }
+                   std::vector<double>& out,
+                   const RegionReductionMethod method = RegionReductionMethod::automatic) {
+    RegionReduction<ExecSpace>::run(
+        "grainlab::Homogenization::kinematics", method, in.n_grains, n_regions,
+        [&](const int r0, const int rn) {
+          return HomogKinematicPass<memory_space>{{r0, rn, rn * homog::kKinFields}, in};
+        },
+        out);
   }
 };
 

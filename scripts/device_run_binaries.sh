@@ -14,8 +14,10 @@
 #             "Exe:gtest-filter" (space separated; default: none), Exe the executable's
 #             group (tests/CMakeLists.txt: Dem, Homog, Lab, or the file's own name), e.g.
 #             'Homog:*static_packing*' runs test_Homog_cuda
-#   bench     each line of GRAINLAB_RUN_BENCH ("name args...", '|' separated; default
-#             the issue's figures, docs/performance.md), limit GRAINLAB_RUN_BENCH_S each
+#   bench     each line of GRAINLAB_RUN_BENCH ("[NAME=value ...] name args...", '|'
+#             separated; leading NAME=value words set that run's environment, e.g.
+#             GRAINLAB_CONTACT_LAUNCH=0,16; default the issue's figures, docs/performance.md),
+#             limit GRAINLAB_RUN_BENCH_S each
 #   ncu       Nsight Compute on the pair-force kernel of bench_dem (GRAINLAB_RUN_NCU_ARGS)
 #   example   `grainlab run` of each recipe in GRAINLAB_RUN_EXAMPLES (space separated, relative
 #             to the repository; limit GRAINLAB_RUN_EXAMPLE_S each): its summary and the
@@ -83,18 +85,23 @@ fi
 default_bench="bench_dem --grains 10000,50000,200000 --threads 16 --backends host,device|\
 bench_homog --grains 50000 --threads 16 --backends host,device|\
 bench_cells --batch 256 --grains 500 --backends host,device|\
-bench_search --data 10000000 --dims 12 --queries 100000 --indexes flat;bruteforce"
+bench_search --data 10000000 --dims 12 --queries 100000 --indexes flat;bruteforce --exact-sample 1000 --no-fixed-point --no-warm-test"
 if [[ "$steps" == *,bench,* ]]; then
   IFS='|' read -r -a benches <<< "${GRAINLAB_RUN_BENCH:-$default_bench}"
   for line in "${benches[@]}"; do
     read -r -a args <<< "$line"
+    # Leading NAME=value words are environment settings of that run only.
+    envs=()
+    while [ "${#args[@]}" -gt 0 ] && [[ "${args[0]}" =~ ^[A-Z_][A-Z0-9_]*= ]]; do
+      envs+=("${args[0]}"); args=("${args[@]:1}")
+    done
     [ "${#args[@]}" -gt 0 ] || continue
     t=$(date +%s)
-    echo "== OMP_NUM_THREADS=16 ${args[*]}" >> "$logs/bench.txt"
-    echo "== ${args[*]}" >> "$logs/bench-stderr.txt"
-    OMP_NUM_THREADS=16 timeout "${GRAINLAB_RUN_BENCH_S:-300}" "$b/bench/${args[0]}" "${args[@]:1}" \
+    echo "== OMP_NUM_THREADS=16 ${envs[*]} ${args[*]}" >> "$logs/bench.txt"
+    echo "== ${envs[*]} ${args[*]}" >> "$logs/bench-stderr.txt"
+    env OMP_NUM_THREADS=16 "${envs[@]}" timeout "${GRAINLAB_RUN_BENCH_S:-300}" "$b/bench/${args[0]}" "${args[@]:1}" \
       >> "$logs/bench.txt" 2>> "$logs/bench-stderr.txt"
-    r=$?; step "${args[0]}" $(( $(date +%s) - t )) $r
+    r=$?; step "${envs[*]} ${args[0]}" $(( $(date +%s) - t )) $r
   done
 fi
 

@@ -26,13 +26,15 @@ struct BruteForceKnnKernel {
 
   KOKKOS_INLINE_FUNCTION void operator()(const int64_t q) const {
     int count = 0;
+    // The k-th best distance so far, kept in a register (the scan reads it once per point).
+    double worst = 0.0;
     for (int64_t i = 0; i < n; ++i) {
       double s = 0.0;
       for (int j = 0; j < d; ++j) {
         const double t = static_cast<double>(queries(q, j)) - static_cast<double>(points(i, j));
         s += t * t;
       }
-      if (count < k || s < best(q, k - 1)) {
+      if (count < k || s < worst) {
         int pos = count < k ? count++ : k - 1;
         while (pos > 0 && best(q, pos - 1) > s) {
           best(q, pos) = best(q, pos - 1);
@@ -41,6 +43,7 @@ struct BruteForceKnnKernel {
         }
         best(q, pos) = s;
         ids(q, pos) = i;
+        if (count == k) worst = best(q, k - 1);
       }
     }
     for (int j = 0; j < k; ++j) {

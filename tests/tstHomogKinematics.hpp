@@ -287,12 +287,18 @@ TEST(TEST_CATEGORY, homog_kinematic_strain_of_a_compressed_specimen_follows_the_
   for (double& v : avg) v /= vsum;
   std::printf("wall strain %.5e, kinematic whole %.5e (xx %.3e yy %.3e), octant average %.5e\n", eps_wall,
               w.kinematic_strain[8], w.kinematic_strain[0], w.kinematic_strain[4], avg[8]);
-  // Axial component: the boundary grains next to the top and bottom walls follow them up
-  // to the nonaffine motion of a specimen 4 grains across (measured 2.4% off on OpenMP):
-  // 5%. The octants' volume average is a different boundary set (internal faces) of the
-  // same field: same bound.
-  EXPECT_NEAR(w.kinematic_strain[8], eps_wall, 0.05 * std::fabs(eps_wall));
-  EXPECT_NEAR(avg[8], eps_wall, 0.05 * std::fabs(eps_wall));
+  // Axial component: the boundary grains follow the walls up to the nonaffine motion of a
+  // specimen 4 grains across (rearrangements, rattlers in boundary cells, the lag of the
+  // grains next to a moving wall). That is a property of the realisation, not of Eq. 6.35
+  // (whose implementation the affine, rotation and curvature tests above check to 1e-9):
+  // measured over 16 CPU realisations (seeds 3-10, 64 and 125 grains, 1% compression) the
+  // whole-specimen deviation from the wall strain is -11.0% ... +7.8% (mean -3.8%, standard
+  // deviation 4.6%), the octant average's -18.0% ... +15.4% (mean -3.7%, s.d. 9.0%); the
+  // CUDA backend's summation order gives another realisation (7.0% measured on an H100).
+  // Bounds: |mean| + 2.5 s.d. of that spread, on every backend: 15% and 26%. An earlier
+  // bound of 5% came from seed 3 alone and fails for 8 of the 16 realisations.
+  EXPECT_NEAR(w.kinematic_strain[8], eps_wall, 0.15 * std::fabs(eps_wall));
+  EXPECT_NEAR(avg[8], eps_wall, 0.26 * std::fabs(eps_wall));
   // Lateral walls at rest: the lateral components are not zero in so small a specimen -
   // two rattlers in boundary corners moved by 0.05-0.1 grain diameters and contribute
   // ~3e-3 of the measured eps_yy = 3.9e-3 - so only a sanity bound: below |eps_wall|.

@@ -597,6 +597,30 @@ TEST(TEST_CATEGORY, homog_static_packing_love_weber_equals_wall_stress_and_regio
     boxes.push_back(b);
   }
   const auto byb = homogenize(e, regions_from_boxes(e, boxes));
+  // The two ways of reducing the region sums (kernels/RegionReduction.hpp) agree: on CUDA
+  // the team-scratch way (shared-memory atomics, any summation order) against the chunked
+  // range reduction, to 1e-12 of each field's largest value (round-off of sums of a few
+  // hundred terms); host backends use the range reduction for both.
+  {
+    HomogenizerOptions range, team;
+    range.reduction = RegionReductionMethod::range;
+    team.reduction = RegionReductionMethod::team_scratch;
+    Homogenizer<Exec> hr(e, regions_from_boxes(e, boxes), range), ht(e, regions_from_boxes(e, boxes), team);
+    hr.compute(e);
+    ht.compute(e);
+    const auto agree = [](const std::vector<double>& a, const std::vector<double>& b, const int fields) {
+      ASSERT_EQ(a.size(), b.size());
+      for (int f = 0; f < fields; ++f) {
+        double scale = 0;
+        for (size_t r = 0; r * fields < a.size(); ++r) scale = std::max(scale, std::fabs(a[r * fields + f]));
+        for (size_t r = 0; r * fields < a.size(); ++r)
+          EXPECT_NEAR(a[r * fields + f], b[r * fields + f], 1e-12 * scale)
+              << "region " << r << " field " << f;
+      }
+    };
+    agree(hr.main_sums(), ht.main_sums(), homog::kMainFields);
+    agree(hr.pre_sums(), ht.pre_sums(), homog::kPreFields);
+  }
   // 8 Gauss points of a trilinear hex covering the box: x = mid +- L / (2 sqrt 3), weight V/8.
   std::vector<Vec3d> gp;
   for (int k = 0; k < 8; ++k) {

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "host/homog/Homogenizer.hpp"
+#include "host/lab/Equilibrium.hpp"
 #include "host/lab/LabSession.hpp"
 #include "support/LabTestSupport.hpp"
 
@@ -18,6 +20,37 @@ using Session = LabSession<TEST_EXECSPACE>;
 
 const std::pair<std::vector<LevelSetGrain>, DemEngineState>& packing() {
   return test::lab_prepared_spheres<TEST_EXECSPACE>(64, 50e3, 0.0);
+}
+
+TEST(TEST_CATEGORY, lab_kinetic_energy_ratio_leaves_out_the_rattlers) {
+  const auto& p = packing();
+  DemEngine<TEST_EXECSPACE> e(p.first, p.second);
+  e.step();
+  auto mv = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), e.grains().mass);
+  const std::vector<double> mass(mv.data(), mv.data() + e.n_grains());
+  const EquilibriumState eq = equilibrium_ratios(e, mass);
+  // The host rattler removal agrees with the Homogenizer's device sweep (same convention,
+  // independent code): the same rattler fraction, exactly (ratios of the same integers).
+  const RegionBox box = specimen_wall_box(e, 0);
+  Homogenizer<TEST_EXECSPACE> h(e, regions_whole_specimens(e, {box.volume()}));
+  const MicroState m = h.compute(e)[0];
+  EXPECT_EQ(eq.rattler_fraction, m.rattler_fraction);
+  EXPECT_GT(m.rattler_fraction, 0.0);  // the specimen has rattlers, else this tests nothing
+  // The host kinetic energy over all grains equals the engine's energy tally (translational
+  // + rotational about the principal axes) to round-off: the formula and inertia convention.
+  const DemHostGrains g = e.grains_to_host();
+  const double all = kinetic_energy_of(e, g, mass, std::vector<uint8_t>(e.n_grains(), 1));
+  const DemEnergyReport en = e.energies()[0];
+  ASSERT_GT(en.kinetic(), 0.0);
+  EXPECT_NEAR(all, en.kinetic(), 1e-12 * en.kinetic());
+  EXPECT_NEAR(eq.kinetic_energy_ratio_all, all / en.elastic, 1e-12 * eq.kinetic_energy_ratio_all);
+  // The skeleton's share: the all-grain energy less that of the rattlers.
+  const DemHostContacts ct = e.contacts_to_host();
+  std::vector<uint8_t> rattler = skeleton_grains(e, g, ct);
+  for (auto& r : rattler) r = r ? 0 : 1;
+  const double rattlers = kinetic_energy_of(e, g, mass, rattler);
+  EXPECT_NEAR(eq.kinetic_energy_ratio * en.elastic, all - rattlers, 1e-12 * all);
+  EXPECT_LT(eq.kinetic_energy_ratio, eq.kinetic_energy_ratio_all);
 }
 
 TEST(TEST_CATEGORY, lab_servo_holds_50kpa_within_one_percent) {

@@ -29,6 +29,9 @@ struct HomogenizerOptions {
   int rattler_min_contacts = 2;
   /// \brief Also compute the per-grain stress moments (Homogenizer::grain_stress()).
   bool grain_stress = false;
+  /// \brief How the per-region sums are reduced (kernels/RegionReduction.hpp); host
+  ///        backends always use the reproducible range reduction.
+  RegionReductionMethod reduction = RegionReductionMethod::automatic;
 };
 
 /// \brief Homogenization of the regions of a DemEngine<ExecSpace> (see compute()).
@@ -76,21 +79,20 @@ class Homogenizer {
     const HomogInputs<memory_space> in = inputs(engine);
     const int nr = regions_.size();
     sweeps_ = Homogenization<ExecSpace>::rattlers(in, scratch_, options_.rattler_min_contacts);
-    Homogenization<ExecSpace>::pre_pass(in, nr, pre_);
+    Homogenization<ExecSpace>::pre_pass(in, nr, pre_, options_.reduction);
     for (int r = 0; r < nr; ++r) {
       const auto ref = homog_reference(pre_.data() + size_t(r) * homog::kPreFields);
       for (int k = 0; k < 7; ++k) reference_h_(r, k) = ref[k];
     }
     Kokkos::deep_copy(reference_, reference_h_);
-    Homogenization<ExecSpace>::main_pass(in, reference_, nr, main_);
+    Homogenization<ExecSpace>::main_pass(in, reference_, nr, main_, options_.reduction);
     if (options_.grain_stress) Homogenization<ExecSpace>::grain_stress(in, grain_stress_);
     if (has_reference()) {
       kin_in_.position = engine.grains().position;
       kin_in_.orientation = engine.grains().orientation;
       kin_in_.specimen = engine.grains().specimen;
       kin_in_.cells = engine.cells();
-      HomogKinematics<ExecSpace>::sums(
-          kin_in_, nr, Homogenization<ExecSpace>::regions_per_launch(homog::kKinFields), kin_);
+      HomogKinematics<ExecSpace>::sums(kin_in_, nr, kin_, options_.reduction);
     }
     std::vector<MicroState> out(nr);
     for (int r = 0; r < nr; ++r) {
