@@ -52,8 +52,9 @@ struct ForceAccumulationTraits {
   static constexpr bool use_atomics = IsDeviceBackend<ExecSpace>::value;
   /// \brief Default threads per team of the team-per-pair kernels (0: Kokkos::AUTO).
   static constexpr int team_size = IsDeviceBackend<ExecSpace>::value ? 0 : 1;
-  /// \brief Default vector lanes per thread (threads over a cluster's nodes).
-  static constexpr int vector_length = IsDeviceBackend<ExecSpace>::value ? 8 : 1;
+  /// \brief Default vector lanes per thread (threads over a cluster's nodes). CUDA: 4, the
+  ///        fastest of 4/8/16/32 for 5·10^4 sand-like grains on an H100 (docs/performance.md).
+  static constexpr int vector_length = IsDeviceBackend<ExecSpace>::value ? 4 : 1;
 
   /// \brief Policy type of the team-per-item contact kernels: dynamic scheduling (the
   ///        work per pair varies by orders of magnitude; results do not depend on it).

@@ -238,17 +238,42 @@ TEST(TEST_CATEGORY, dem_specimens_of_a_batch_do_not_interact) {
   }
   const int n = e1.n_grains();
   const auto h1 = e1.grains_to_host(), hb = eb.grains_to_host();
-  // Specimen 0 of the batch evolves bit for bit like the packing alone.
-  EXPECT_TRUE(same_state(h1, hb, 0, n, 0));
   const auto r1 = e1.energies()[0];
   const auto rb = eb.energies();
   ASSERT_EQ(rb.size(), 3u);
-  EXPECT_EQ(r1.kinetic(), rb[0].kinetic());
-  EXPECT_EQ(r1.elastic, rb[0].elastic);
   EXPECT_EQ(rb[1].kinetic(), 0.0);
   const auto w1 = e1.wall_forces(), wb = eb.wall_forces();
-  for (size_t w = 0; w < w1.size(); ++w)
-    for (int d = 0; d < 3; ++d) EXPECT_EQ(w1[w][d], wb[w][d]);
+  if (test::bitwise_backend<TEST_EXECSPACE>()) {
+    // Specimen 0 of the batch evolves bit for bit like the packing alone.
+    EXPECT_TRUE(same_state(h1, hb, 0, n, 0));
+    EXPECT_EQ(r1.kinetic(), rb[0].kinetic());
+    EXPECT_EQ(r1.elastic, rb[0].elastic);
+    for (size_t w = 0; w < w1.size(); ++w)
+      for (int d = 0; d < 3; ++d) EXPECT_EQ(w1[w][d], wb[w][d]);
+  } else {
+    // Atomic force scatter (the order of the additions varies from run to run, so even two
+    // runs of the packing alone differ by rounding; seen on an H100): specimen 0 agrees to
+    // rounding with the bounds of test::expect_close_to_rounding (1e-12 m, 1e-8 m/s, and
+    // 1e-8 m/s over the 0.5 mm grain radius for the spin); energies and wall forces to
+    // 1e-6 relative (the 1e-12 m position bound over contact overlaps of ~1e-6 m).
+    double dx = 0, dv = 0, dw = 0;
+    for (int g = 0; g < n; ++g)
+      for (int d = 0; d < 3; ++d) {
+        dx = std::max(dx, std::fabs(h1.position[g][d] - hb.position[g][d]));
+        dv = std::max(dv, std::fabs(h1.velocity[g][d] - hb.velocity[g][d]));
+        dw = std::max(dw, std::fabs(h1.angular_velocity[g][d] - hb.angular_velocity[g][d]));
+      }
+    EXPECT_LT(dx, 1e-12);
+    EXPECT_LT(dv, 1e-8);
+    EXPECT_LT(dw, 1e-8 / 0.5e-3);
+    EXPECT_NEAR(r1.kinetic(), rb[0].kinetic(), 1e-6 * r1.kinetic());
+    EXPECT_NEAR(r1.elastic, rb[0].elastic, 1e-6 * r1.elastic);
+    double wmax = 0;
+    for (const auto& f : w1)
+      for (int d = 0; d < 3; ++d) wmax = std::max(wmax, std::fabs(f[d]));
+    for (size_t w = 0; w < w1.size(); ++w)
+      for (int d = 0; d < 3; ++d) EXPECT_NEAR(w1[w][d], wb[w][d], 1e-6 * wmax);
+  }
   // Specimen 2 (upward gravity, other velocities) differs.
   EXPECT_FALSE(same_state(hb, hb, n, n, 0));
 }

@@ -86,15 +86,16 @@ DemSetup periodic_lattice(const Tensor9& h) {
 }
 
 struct CellResult {
-  MicroState state;
-  int crossed = 0;          ///< grains wrapped back across a face of the deformed cell
-  std::vector<Vec3d> area;  ///< boundary area vectors of the reference
+  MicroState state;                ///< region 0 (the cell when split is 1 x 1 x 1)
+  std::vector<MicroState> states;  ///< every region
+  int crossed = 0;                 ///< grains wrapped back across a face of the deformed cell
+  std::vector<Vec3d> area;         ///< boundary area vectors of the reference
 };
 
 // The reference lattice and its image under `m` (cell F h0, grains moved and wrapped into
 // [0, 1)^3 of the deformed cell, orientations rotated by theta), homogenized with the
 // reference's cell as the region.
-CellResult deform_cell(const CellMotion& m) {
+CellResult deform_cell(const CellMotion& m, const std::array<int, 3>& split = {1, 1, 1}) {
   const std::vector<LevelSetGrain> lib = test::kinematics_library();
   const DemSetup s0 = periodic_lattice(m.h0);
   Tensor9 F = m.H;
@@ -127,11 +128,21 @@ CellResult deform_cell(const CellMotion& m) {
     g.orientation = {q.w, q.x, q.y, q.z};
   }
   const DemEngine<Exec> e0(lib, s0), e1(lib, s1);
-  Homogenizer<Exec> h(e0, regions_periodic_cells(e0));
+  const bool whole = split[0] * split[1] * split[2] == 1;
+  Homogenizer<Exec> h(e0, whole ? regions_periodic_cells(e0) : regions_periodic_sub_cells(e0, split));
   h.set_reference(e0);
-  const auto geo = periodic_cell_geometry(e1, 0);
-  h.set_region_geometry(0, geo.first, geo.second);
-  r.state = h.compute(e1)[0];
+  if (whole) {
+    const auto geo = periodic_cell_geometry(e1, 0);
+    h.set_region_geometry(0, geo.first, geo.second);
+  } else {
+    const std::vector<RegionFrame> frames = periodic_sub_cell_frames(e1, split);
+    for (size_t k = 0; k < frames.size(); ++k) {
+      const auto geo = frame_geometry(frames[k]);
+      h.set_region_geometry(static_cast<int>(k), geo.first, geo.second);
+    }
+  }
+  r.states = h.compute(e1);
+  r.state = r.states[0];
   r.area = h.boundary_areas();
   return r;
 }
@@ -213,6 +224,35 @@ TEST(TEST_CATEGORY, homog_periodic_sheared_reference_cell_keeps_the_identities) 
   const double surface = 2 * (face(0, 1) + face(1, 2) + face(0, 2));
   EXPECT_GT(area, 0.5 * surface);
   EXPECT_LT(area, 2.0 * surface);
+}
+
+TEST(TEST_CATEGORY, homog_periodic_sub_cells_each_give_the_imposed_gradient) {
+  // The 2 x 1 x 2 sub-cells of the sheared reference cell (Lagrangian regions: grains keep
+  // the sub-cell of the reference; the translation carries grains of every sub-cell across
+  // the cell faces): each sub-cell's own boundary-particle strain and curvature are exact
+  // like the cell's (the identities hold per frame), the sub-cell volumes add up to the
+  // cell's and every grain is in exactly one sub-cell.
+  CellMotion m = shear_and_translation();
+  m.h0 = {6 * kSpacing, 1.5 * kSpacing, -0.5 * kSpacing, 0.0, 5 * kSpacing, 0.8 * kSpacing, 0.3 * kSpacing,
+          0.0,          4 * kSpacing};
+  m.K = {0.20, -0.05, 0.10, 0.08, -0.15, 0.03, -0.02, 0.12, 0.05};
+  const CellResult whole = deform_cell(m);
+  const CellResult r = deform_cell(m, {2, 1, 2});
+  ASSERT_EQ(r.states.size(), 4u);
+  EXPECT_GT(r.crossed, 30);
+  double volume = 0;
+  int grains = 0;
+  for (const MicroState& s : r.states) {
+    ASSERT_TRUE(s.kinematics) << "region " << s.region;
+    EXPECT_GT(s.grains, 20) << "region " << s.region;
+    volume += s.volume;
+    grains += s.grains;
+    EXPECT_LT(max_abs_diff(s.kinematic_strain, strain_of(m.H, s)), 1e-9 * max_abs(m.H))
+        << "region " << s.region;
+    EXPECT_LT(max_abs_diff(s.curvature, m.K), 1e-9 * max_abs(m.K)) << "region " << s.region;
+  }
+  EXPECT_EQ(grains, 120);
+  EXPECT_NEAR(volume, whole.state.volume, 1e-12 * whole.state.volume);
 }
 
 }  // namespace

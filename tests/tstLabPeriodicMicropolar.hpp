@@ -246,6 +246,24 @@ TEST(TEST_CATEGORY, lab_periodic_shear_data_solve_a_micropolar_boundary_value_pr
       EXPECT_NEAR(sampled.trajectories[0].values[static_cast<size_t>(c0 + k)], last[c0 + k], 1e-9 * scale)
           << prefix << k;
   }
+
+  // 7. The same checkpoint in 2 x 2 x 1 sub-cells (`--regions boxes:2x2x1`): one trajectory
+  // per sub-cell, and their mean Love-Weber stress (the sub-cells have equal volumes, det h / 4)
+  // equals the cell's row (every grain in one sub-cell, the per-grain form is additive:
+  // round-off, 1e-9 of the largest entry).
+  const SampleReport sb = sample_checkpoints<TEST_EXECSPACE>(
+      {o.directory + "/checkpoints/3_shear.h5"}, parse_sample_regions("boxes:2x2x1"),
+      o.directory + "/sampled_boxes.h5", o.directory + "/checkpoints/2_consolidation.h5");
+  ASSERT_EQ(sb.regions, 4);
+  const dd::MaterialDataSet boxes = dd::read_material_dataset(o.directory + "/sampled_boxes.h5");
+  ASSERT_EQ(boxes.trajectories.size(), 4u);
+  const int tau = boxes.column_index("tau_11");
+  ASSERT_EQ(tau, ds.column_index("tau_11"));  // the sub-cells have kinematic columns too
+  double avg[9] = {}, scale = 0;
+  for (const auto& t : boxes.trajectories)
+    for (int k = 0; k < 9; ++k) avg[k] += 0.25 * t.values[static_cast<size_t>(tau + k)];
+  for (int k = 0; k < 9; ++k) scale = std::max(scale, std::fabs(last[tau + k]));
+  for (int k = 0; k < 9; ++k) EXPECT_NEAR(avg[k], last[tau + k], 1e-9 * scale) << "tau " << k;
 }
 
 }  // namespace

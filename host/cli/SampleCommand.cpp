@@ -25,7 +25,8 @@ void add_sample_command(CLI::App& app) {
                 "lab run folder(s) (their checkpoints/) or checkpoint files, in path order")
       ->required();
   s->add_option("--regions", a->regions,
-                "whole | boxes:NXxNYxNZ | gauss:NXxNYxNZ (2x2x2 Gauss points per hexahedron)")
+                "whole | boxes:NXxNYxNZ | gauss:NXxNYxNZ (2x2x2 Gauss points per hexahedron); periodic "
+                "runs: whole (the cell) or boxes (its sub-cells)")
       ->capture_default_str();
   s->add_option("-o,--output", a->out, "material data set (HDF5)")->required();
   s->add_option("--reference", a->reference,

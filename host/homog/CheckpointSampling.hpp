@@ -59,9 +59,10 @@ struct SampleReport {
 ///        the kinematic strain and curvature columns (gam_*, kap_*, Eqs. 6.35-6.36). The
 ///        strain columns eps_* are the specimen's boundary strain (L - L_ref) / L_ref
 ///        against the reference box, on the box axes (Mandel, off-diagonals 0).
-///        A periodic specimen (single, --regions whole only): the region is the cell (its
-///        faces at the reference are the kinematic boundary, regions_periodic_cells) and
-///        eps_* the cell strain against the reference cell (lab::periodic_mandel_strain).
+///        A periodic specimen (single; --regions whole or boxes:NXxNYxNZ): the regions are
+///        the cell or its sub-cells (regions_periodic_sub_cells; their faces at the
+///        reference are the kinematic boundary, grains keep the sub-cell of the reference)
+///        and eps_* the cell strain against the reference cell (lab::periodic_mandel_strain).
 ///        With `contacts_prefix`, the per-node contact records of checkpoint k (in input
 ///        order) go to `<contacts_prefix>_<k>.h5` (write_node_contacts), restricted to the
 ///        pairs touching region `contacts_region` (of the reference map) when it is >= 0.
@@ -74,13 +75,15 @@ SampleReport sample_checkpoints(const std::vector<std::string>& checkpoints, con
   const DemCheckpoint rc = read_dem_checkpoint(ref_path);
   const DemEngine<ExecSpace> ref_engine(rc.morphologies, rc.state);
   const bool periodic = ref_engine.cell(0).periodic != 0;
-  require(
-      !periodic || (spec.kind == "whole" && ref_engine.n_specimens() == 1), "grainlab sample: '", ref_path,
-      "' holds a periodic specimen: only --regions whole (the cell) of a single specimen is available, got '",
-      spec.kind, "' with ", ref_engine.n_specimens(), " specimen(s)");
+  require(!periodic || (spec.kind != "gauss" && ref_engine.n_specimens() == 1), "grainlab sample: '",
+          ref_path,
+          "' holds a periodic specimen: --regions whole (the cell) or boxes:NXxNYxNZ (sub-cells) of a single "
+          "specimen are available, got '",
+          spec.kind, "' with ", ref_engine.n_specimens(), " specimen(s)");
   const RegionBox ref = periodic ? RegionBox{} : specimen_wall_box(ref_engine, 0);
   const Mat3d ref_cell = lab::cell_matrix(ref_engine.cell(0));
-  RegionSet regions = periodic ? regions_periodic_cells(ref_engine)
+  const std::array<int, 3> sub = spec.kind == "boxes" ? spec.cells : std::array<int, 3>{1, 1, 1};
+  RegionSet regions = periodic ? regions_periodic_sub_cells(ref_engine, sub)
                                : sample_regions(spec, ref, ref_engine.grains_to_host().position);
   Homogenizer<ExecSpace> homog(ref_engine, regions);
   // Kinematic columns only when every region has a boundary (at least 4 non-coplanar
@@ -112,8 +115,11 @@ SampleReport sample_checkpoints(const std::vector<std::string>& checkpoints, con
             periodic ? "wall-bounded" : "periodic", ", the reference '", ref_path, "' is not");
     std::array<double, 6> eps{0, 0, 0, 0, 0, 0};
     if (periodic) {
-      const auto geo = periodic_cell_geometry(engine, 0);
-      homog.set_region_geometry(0, geo.first, geo.second);
+      const std::vector<RegionFrame> frames = periodic_sub_cell_frames(engine, sub);
+      for (int r = 0; r < rep.regions; ++r) {
+        const auto geo = frame_geometry(frames[size_t(r)]);
+        homog.set_region_geometry(r, geo.first, geo.second);
+      }
       eps = lab::periodic_mandel_strain(engine.cell(0), ref_cell);
     } else {
       const RegionBox box = specimen_wall_box(engine, 0);

@@ -5,6 +5,7 @@
 ///        box of a specimen. Formulas: docs/homogenization.md.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <utility>
@@ -326,6 +327,75 @@ RegionSet regions_periodic_cells(const DemEngine<ExecSpace>& engine) {
     rs.centroid[s] = geometry[s].second;
     rs.frames.push_back(periodic_cell_frame(engine, s));
   }
+  return rs;
+}
+
+/// \brief The n[0] x n[1] x n[2] sub-cells of the current periodic cell of specimen 0 as
+///        RegionFrames, region r = i + n[0] (j + n[1] k): origin o + h (i/n0, j/n1, k/n2),
+///        edges the cell's edges over n (parallelepipeds for a sheared cell). Throws when
+///        specimen 0 is not periodic or a count is below 1.
+template <class ExecSpace>
+std::vector<RegionFrame> periodic_sub_cell_frames(const DemEngine<ExecSpace>& engine,
+                                                  const std::array<int, 3>& n) {
+  require(n[0] >= 1 && n[1] >= 1 && n[2] >= 1, "periodic_sub_cell_frames: counts must be >= 1 (got ", n[0],
+          "x", n[1], "x", n[2], ")");
+  const RegionFrame cell = periodic_cell_frame(engine, 0);
+  std::vector<RegionFrame> out;
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i) {
+        const double s[3] = {double(i) / n[0], double(j) / n[1], double(k) / n[2]};
+        RegionFrame f;
+        for (int r = 0; r < 3; ++r) {
+          f.origin[r] = cell.origin[r];
+          for (int c = 0; c < 3; ++c) {
+            f.origin[r] += cell.h[3 * r + c] * s[c];
+            f.h[3 * r + c] = cell.h[3 * r + c] / n[c];
+          }
+        }
+        out.push_back(f);
+      }
+  return out;
+}
+
+/// \brief Volume det h_r and centre origin_r + h_r (1/2, 1/2, 1/2) of a region frame.
+inline std::pair<double, Vec3d> frame_geometry(const RegionFrame& f) {
+  Vec3d c = f.origin;
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) c[r] += 0.5 * f.h[3 * r + k];
+  return {f.volume(), c};
+}
+
+/// \brief Sub-cell regions of the single periodic specimen 0 (periodic_sub_cell_frames):
+///        each grain goes to the sub-cell of its fractional coordinates h^-1 (x - o), clamped
+///        to the cell (the engine wraps grains into the cell at list rebuilds, so a grain
+///        may stand a skin's width outside; it stays with the nearest sub-cell, not with an
+///        image). Volumes, centroids and frames from the current cell: build the set at the
+///        reference state, and update the geometry as the cell deforms
+///        (Homogenizer::set_region_geometry with frame_geometry of the current frames).
+///        The regions are Lagrangian: a grain keeps its region. 1 x 1 x 1 is the cell.
+template <class ExecSpace>
+RegionSet regions_periodic_sub_cells(const DemEngine<ExecSpace>& engine, const std::array<int, 3>& n) {
+  require(engine.n_specimens() == 1, "regions_periodic_sub_cells: needs a single periodic specimen, got ",
+          engine.n_specimens(), " specimens");
+  const std::vector<RegionFrame> frames = periodic_sub_cell_frames(engine, n);
+  const RegionFrame cell = periodic_cell_frame(engine, 0);
+  const DemHostGrains g = engine.grains_to_host();
+  RegionSet rs;
+  rs.grain_region.resize(g.position.size());
+  for (size_t p = 0; p < g.position.size(); ++p) {
+    const Vec3d s = cell.fractional(g.position[p]);
+    int idx[3];
+    for (int d = 0; d < 3; ++d)
+      idx[d] = std::min(std::max(static_cast<int>(std::floor(s[d] * n[d])), 0), n[d] - 1);
+    rs.grain_region[p] = idx[0] + n[0] * (idx[1] + n[1] * idx[2]);
+  }
+  for (const RegionFrame& f : frames) {
+    const auto geo = frame_geometry(f);
+    rs.volume.push_back(geo.first);
+    rs.centroid.push_back(geo.second);
+  }
+  rs.frames = frames;
   return rs;
 }
 
