@@ -25,7 +25,7 @@ struct EquilibriumState {
   double kinetic_energy_ratio = 0;    ///< kinetic energy of the non-rattlers / elastic energy
   double kinetic_energy_ratio_all = 0;  ///< kinetic energy of all grains / elastic energy (reported only)
   double rattler_fraction = 0;          ///< rattlers / grains (see skeleton_grains)
-  double stress_error = 0;              ///< max relative error of the stressed-controlled axes (0: none)
+  double stress_error = 0;              ///< max relative error of the stress-controlled axes (0: none)
   bool met = false;
 };
 
