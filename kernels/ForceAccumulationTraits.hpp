@@ -52,9 +52,16 @@ struct ForceAccumulationTraits {
   static constexpr bool use_atomics = IsDeviceBackend<ExecSpace>::value;
   /// \brief Default threads per team of the team-per-pair kernels (0: Kokkos::AUTO).
   static constexpr int team_size = IsDeviceBackend<ExecSpace>::value ? 0 : 1;
-  /// \brief Default vector lanes per thread (threads over a cluster's nodes). CUDA: 4, the
-  ///        fastest of 4/8/16/32 for 5·10^4 sand-like grains on an H100 (docs/performance.md).
-  static constexpr int vector_length = IsDeviceBackend<ExecSpace>::value ? 4 : 1;
+  /// \brief Default vector lanes per thread (threads over a cluster's nodes). CUDA: 16, the
+  ///        fastest of 2/4/8/16 for 5·10^4 sand-like grains on an H100 with the team-scratch
+  ///        pair sums (2.71 against 2.12·10^6 grain-steps/s with 4 lanes; docs/performance.md).
+  static constexpr int vector_length = IsDeviceBackend<ExecSpace>::value ? 16 : 1;
+
+  /// \brief true: the contact kernels add each contacting node's terms atomically to the
+  ///        pair's sums in team scratch (order varies); false: nested team and vector
+  ///        reductions (fixed order). The reduction values (32 doubles per lane and level)
+  ///        cost the CUDA pair kernel 255 registers and 2 kB of spills per thread.
+  static constexpr bool pair_sums_in_scratch = IsDeviceBackend<ExecSpace>::value;
 
   /// \brief Policy type of the team-per-item contact kernels: dynamic scheduling (the
   ///        work per pair varies by orders of magnitude; results do not depend on it).

@@ -11,6 +11,14 @@
 /// probe's nearest-corner early exit. A node with interpolated phi_b(y) < 0 is a contact point
 /// with penetration -phi_b, normal R_b grad(phi_b) / |grad(phi_b)| and the law's force.
 ///
+/// Accumulation (ForceAccumulationTraits::pair_sums_in_scratch): host backends join the
+/// nodes' terms by nested team and vector reductions in a fixed order (bitwise
+/// reproducible). On devices the pair's PairContactSums and the direction's constants
+/// (DirectionFrame) live in team scratch and each contacting node adds its terms with
+/// shared-memory atomics: the reduction values and the constants otherwise held 255
+/// registers and 2 kB of spills per CUDA thread (ptxas, sm_90), 168 registers and no spill
+/// now (docs/cuda.md).
+///
 /// Which grain supplies the nodes: the one with the smaller volume (ties: the pair's
 /// first grain); in Symmetric mode both do, each direction weighted 1/2 (validation).
 ///
@@ -141,7 +149,9 @@ struct GrainPairForces {
   int launch() const {
     int max_slots = 0;
     if (pairs.count == 0) return 0;
-    Kokkos::parallel_reduce("grainlab::GrainPairForces::evaluate", Traits::team_policy(pairs.count), *this,
+    auto policy = Traits::team_policy(pairs.count);
+    if constexpr (Traits::pair_sums_in_scratch) policy.set_scratch_size(0, Kokkos::PerTeam(scratch_bytes()));
+    Kokkos::parallel_reduce("grainlab::GrainPairForces::evaluate", policy, *this,
                             Kokkos::Max<int>(max_slots));
     return max_slots;
   }
@@ -149,7 +159,13 @@ struct GrainPairForces {
   KOKKOS_INLINE_FUNCTION void operator()(const member_type& team, int& max_slots) const {
     const int p = pairs.order(team.league_rank());
     const int i = pairs.first(p), j = pairs.second(p);
-    Kokkos::single(Kokkos::PerTeam(team), [&]() { history_out.count(p) = 0; });
+    PairContactSums* shared = nullptr;
+    if constexpr (Traits::pair_sums_in_scratch)
+      shared = static_cast<PairContactSums*>(team.team_scratch(0).get_shmem(scratch_bytes()));
+    Kokkos::single(Kokkos::PerTeam(team), [&]() {
+      history_out.count(p) = 0;
+      if constexpr (Traits::pair_sums_in_scratch) shared->clear();
+    });
     team.team_barrier();
     const Vec3 xi{grains.position(i, 0), grains.position(i, 1), grains.position(i, 2)};
     Vec3 xj{grains.position(j, 0), grains.position(j, 1), grains.position(j, 2)};
@@ -164,111 +180,195 @@ struct GrainPairForces {
     PairContactSums sums;
     if (norm2(xi - xj) < (ri + rj) * (ri + rj)) {
       if (Symmetric) {
-        direction(team, p, i, j, 0, 0.5, true, prm, img, sums);
+        direction(team, p, i, j, 0, 0.5, true, prm, img, sums, shared);
         const int ni = morph.node_offset(grains.morphology(i) + 1) - morph.node_offset(grains.morphology(i));
-        direction(team, p, j, i, ni, 0.5, false, prm, img, sums);
+        direction(team, p, j, i, ni, 0.5, false, prm, img, sums, shared);
       } else if (pairs.nodes_from_second(p)) {
-        direction(team, p, j, i, 0, 1.0, false, prm, img, sums);
+        direction(team, p, j, i, 0, 1.0, false, prm, img, sums, shared);
       } else {
-        direction(team, p, i, j, 0, 1.0, true, prm, img, sums);
+        direction(team, p, i, j, 0, 1.0, true, prm, img, sums, shared);
       }
     }
     team.team_barrier();
-    Kokkos::single(Kokkos::PerTeam(team), [&]() { finish(p, i, j, xi, prm, sums); });
+    Kokkos::single(Kokkos::PerTeam(team), [&]() {
+      if constexpr (Traits::pair_sums_in_scratch) sums = *shared;
+      finish(p, i, j, xi, prm, sums);
+    });
     team.team_barrier();
     const int over = history_out.count(p) - history_out.capacity(p);
     if (over > max_slots) max_slots = over;
   }
 
-  /// \brief Nodes of a against the level set of b, accumulated into sums (on `first`).
-  ///        `img` offsets the second grain (b when a_is_first, else a); zero unless Periodic.
-  KOKKOS_INLINE_FUNCTION void direction(const member_type& team, int p, int a, int b, int id_base,
-                                        double weight, bool a_is_first, const typename Law::Params& prm,
-                                        const ImageOffset& img, PairContactSums& sums) const {
+  /// \brief Constants of one direction of a pair (the nodes of grain a against grain b's
+  ///        level set) that every node test reads: in team scratch on devices, where they
+  ///        would otherwise take ~150 registers of every thread.
+  struct DirectionFrame {
+    Mat3 Ra;    ///< rotation of a (body to world)
+    Mat3 Rb;    ///< rotation of b (body to world)
+    Mat3 Rrel;  ///< R_b^T R_a: a's body frame to b's
+    Vec3 trel;  ///< R_b^T (x_a - x_b)
+    Vec3 dab;   ///< x_a - x_b (world; image offset included)
+    Vec3 va, vb, wa, wb;
+    LevelSetHeader hb;
+    MorphologyCull cb;
+    typename Law::Params prm;
+    double reach2;  ///< (bounding radius of b + h)^2
+    double reach;   ///< bounding radius of b + h
+    double weight;
+    int64_t hbase;  ///< first history slot of the pair
+    int hcount;     ///< valid old history slots
+    int node0;      ///< first node of a's morphology
+    int id_base;    ///< history key of a's first node
+    int c0, c1;     ///< a's clusters
+    bool a_is_first;
+  };
+
+  /// \brief Team-scratch bytes per team: the pair's sums, then the direction frame.
+  KOKKOS_INLINE_FUNCTION static constexpr size_t scratch_frame_offset() {
+    return (sizeof(PairContactSums) + 15) / 16 * 16;
+  }
+  KOKKOS_INLINE_FUNCTION static constexpr size_t scratch_bytes() {
+    return scratch_frame_offset() + sizeof(DirectionFrame);
+  }
+
+  KOKKOS_INLINE_FUNCTION DirectionFrame make_frame(int p, int a, int b, int id_base, double weight,
+                                                   bool a_is_first, const typename Law::Params& prm,
+                                                   const ImageOffset& img) const {
+    DirectionFrame f;
     const int ma = grains.morphology(a), mb = grains.morphology(b);
     const Quat qa{grains.orientation(a, 0), grains.orientation(a, 1), grains.orientation(a, 2),
                   grains.orientation(a, 3)};
     const Quat qb{grains.orientation(b, 0), grains.orientation(b, 1), grains.orientation(b, 2),
                   grains.orientation(b, 3)};
-    const Mat3 Ra = rotation_matrix(qa), Rb = rotation_matrix(qb);
-    const Mat3 Rrel = transpose_times(Rb, Ra);
+    f.Ra = rotation_matrix(qa);
+    f.Rb = rotation_matrix(qb);
+    f.Rrel = transpose_times(f.Rb, f.Ra);
     Vec3 xa{grains.position(a, 0), grains.position(a, 1), grains.position(a, 2)};
     Vec3 xb{grains.position(b, 0), grains.position(b, 1), grains.position(b, 2)};
-    Vec3 va{grains.velocity(a, 0), grains.velocity(a, 1), grains.velocity(a, 2)};
-    Vec3 vb{grains.velocity(b, 0), grains.velocity(b, 1), grains.velocity(b, 2)};
+    f.va = Vec3{grains.velocity(a, 0), grains.velocity(a, 1), grains.velocity(a, 2)};
+    f.vb = Vec3{grains.velocity(b, 0), grains.velocity(b, 1), grains.velocity(b, 2)};
     if constexpr (Periodic) {
       if (a_is_first) {
         xb += img.x;
-        vb += img.v;
+        f.vb += img.v;
       } else {
         xa += img.x;
-        va += img.v;
+        f.va += img.v;
       }
     } else {
       (void)img;
     }
-    const Vec3 dab = xa - xb;
-    const Vec3 trel = transpose_times(Rb, dab);
-    const Vec3 wa{grains.angular_velocity(a, 0), grains.angular_velocity(a, 1),
-                  grains.angular_velocity(a, 2)};
-    const Vec3 wb{grains.angular_velocity(b, 0), grains.angular_velocity(b, 1),
-                  grains.angular_velocity(b, 2)};
-    const LevelSetHeader hb = morph.grid(mb);
-    const MorphologyCull cb = morph.cull(mb);
-    const double reach = morph.bounding_radius(mb) + hb.h;
-    const double reach2 = reach * reach;
-    const int node0 = morph.node_offset(ma);
-    const int c0 = morph.cluster_offset(ma), c1 = morph.cluster_offset(ma + 1);
-    const int64_t hbase = history_in.offset(p);
+    f.dab = xa - xb;
+    f.trel = transpose_times(f.Rb, f.dab);
+    f.wa = Vec3{grains.angular_velocity(a, 0), grains.angular_velocity(a, 1), grains.angular_velocity(a, 2)};
+    f.wb = Vec3{grains.angular_velocity(b, 0), grains.angular_velocity(b, 1), grains.angular_velocity(b, 2)};
+    f.hb = morph.grid(mb);
+    f.cb = morph.cull(mb);
+    f.prm = prm;
+    f.reach = morph.bounding_radius(mb) + f.hb.h;
+    f.reach2 = f.reach * f.reach;
+    f.weight = weight;
+    f.hbase = history_in.offset(p);
     const int hcap = history_in.capacity(p);
-    const int hcount = history_in.count(p) < hcap ? history_in.count(p) : hcap;
+    f.hcount = history_in.count(p) < hcap ? history_in.count(p) : hcap;
+    f.node0 = morph.node_offset(ma);
+    f.id_base = id_base;
+    f.c0 = morph.cluster_offset(ma);
+    f.c1 = morph.cluster_offset(ma + 1);
+    f.a_is_first = a_is_first;
+    return f;
+  }
+
+  /// \brief Nodes of a against the level set of b, accumulated into sums (on `first`), or
+  ///        atomically into the team's `shared` sums when Traits::pair_sums_in_scratch.
+  ///        `img` offsets the second grain (b when a_is_first, else a); zero unless Periodic.
+  KOKKOS_INLINE_FUNCTION void direction(const member_type& team, int p, int a, int b, int id_base,
+                                        double weight, bool a_is_first, const typename Law::Params& prm,
+                                        const ImageOffset& img, PairContactSums& sums,
+                                        PairContactSums* shared) const {
+    DirectionFrame local_frame;
+    DirectionFrame* frame = &local_frame;
+    if constexpr (Traits::pair_sums_in_scratch)
+      frame = reinterpret_cast<DirectionFrame*>(reinterpret_cast<char*>(shared) + scratch_frame_offset());
+    Kokkos::single(Kokkos::PerTeam(team),
+                   [&]() { *frame = make_frame(p, a, b, id_base, weight, a_is_first, prm, img); });
+    team.team_barrier();
+    const DirectionFrame& F = *frame;
     const double step = dt;
     const auto& m = morph;
     const auto& hin = history_in;
     const auto& hout = history_out;
-    PairContactSums part;
-    Kokkos::parallel_reduce(
-        Kokkos::TeamThreadRange(team, c0, c1),
-        [&](const int c, PairContactSums& acc) {
-          const Vec3 cc{m.cluster_center(c, 0), m.cluster_center(c, 1), m.cluster_center(c, 2)};
-          const Vec3 yc = Rrel * cc + trel;
-          const double rc = reach + m.cluster_radius(c);
-          if (norm2(yc) > rc * rc) return;
-          // Cluster sphere against b's box.
-          const double rcl = m.cluster_radius(c);
-          const double ex = kmath::fmax(kmath::fmax(cb.box_lo[0] - yc.x, yc.x - cb.box_hi[0]), 0.0);
-          const double ey = kmath::fmax(kmath::fmax(cb.box_lo[1] - yc.y, yc.y - cb.box_hi[1]), 0.0);
-          const double ez = kmath::fmax(kmath::fmax(cb.box_lo[2] - yc.z, yc.z - cb.box_hi[2]), 0.0);
-          if (ex * ex + ey * ey + ez * ez > rcl * rcl) return;
-          PairContactSums local;
-          Kokkos::parallel_reduce(
-              Kokkos::ThreadVectorRange(team, m.cluster_node_offset(c), m.cluster_node_offset(c + 1)),
-              [&](const int k, PairContactSums& lacc) {
-                const Vec3 pk{m.node(k, 0), m.node(k, 1), m.node(k, 2)};
-                const Vec3 y = Rrel * pk + trel;
-                if (norm2(y) > reach2 || m.certainly_outside(cb, hb, y.x, y.y, y.z)) return;
-                LevelSetSample s;
-                if (!contact_sample<Interp>(m.phi, hb, y, s)) return;
-                const Vec3 grad = Rb * Vec3{s.grad[0], s.grad[1], s.grad[2]};
-                const double gl = norm(grad);
-                if (!(gl > 0.0)) return;
-                const Vec3 n = (1.0 / gl) * grad;
-                const Vec3 r_a = Ra * pk;
-                const Vec3 r_b = dab + r_a;
-                const Vec3 v_rel = (va + cross(wa, r_a)) - (vb + cross(wb, r_b));
-                const int id = id_base + (k - node0);
-                Vec3 shear = find_shear(hin, hbase, hcount, id);
-                const NodeContactResult res = Law::node(prm, -s.value, grad, n, v_rel, step, shear);
-                if (prm.mu > 0.0) store_shear(hout, p, id, shear);
-                lacc.add_node(weight * res.force, r_a, r_b, n, dot(v_rel, n), weight * res.normal_stiffness,
-                              weight * res.elastic_energy, weight * res.friction_dissipation, a_is_first,
-                              -s.value);
-              },
-              local);
-          acc += local;
-        },
-        part);
-    sums += part;
+    // Cluster culling: its bounding sphere against b's bounding sphere, then b's box.
+    auto cluster_may_touch = [&](const int c) {
+      const Vec3 cc{m.cluster_center(c, 0), m.cluster_center(c, 1), m.cluster_center(c, 2)};
+      const Vec3 yc = F.Rrel * cc + F.trel;
+      const double rcl = m.cluster_radius(c);
+      const double rc = F.reach + rcl;
+      if (norm2(yc) > rc * rc) return false;
+      const double ex = kmath::fmax(kmath::fmax(F.cb.box_lo[0] - yc.x, yc.x - F.cb.box_hi[0]), 0.0);
+      const double ey = kmath::fmax(kmath::fmax(F.cb.box_lo[1] - yc.y, yc.y - F.cb.box_hi[1]), 0.0);
+      const double ez = kmath::fmax(kmath::fmax(F.cb.box_lo[2] - yc.z, yc.z - F.cb.box_hi[2]), 0.0);
+      return ex * ex + ey * ey + ez * ez <= rcl * rcl;
+    };
+    // Node k of a against b's level set; a contacting node's terms go to add(...).
+    auto node_contact = [&](const int k, auto&& add) {
+      const Vec3 pk{m.node(k, 0), m.node(k, 1), m.node(k, 2)};
+      const Vec3 y = F.Rrel * pk + F.trel;
+      if (norm2(y) > F.reach2 || m.certainly_outside(F.cb, F.hb, y.x, y.y, y.z)) return;
+      LevelSetSample s;
+      if (!contact_sample<Interp>(m.phi, F.hb, y, s)) return;
+      const Vec3 grad = F.Rb * Vec3{s.grad[0], s.grad[1], s.grad[2]};
+      const double gl = norm(grad);
+      if (!(gl > 0.0)) return;
+      const Vec3 n = (1.0 / gl) * grad;
+      const Vec3 r_a = F.Ra * pk;
+      const Vec3 r_b = F.dab + r_a;
+      const Vec3 v_rel = (F.va + cross(F.wa, r_a)) - (F.vb + cross(F.wb, r_b));
+      const int id = F.id_base + (k - F.node0);
+      Vec3 shear = find_shear(hin, F.hbase, F.hcount, id);
+      const NodeContactResult res = Law::node(F.prm, -s.value, grad, n, v_rel, step, shear);
+      if (F.prm.mu > 0.0) store_shear(hout, p, id, shear);
+      const double w = F.weight;
+      add(w * res.force, r_a, r_b, n, dot(v_rel, n), w * res.normal_stiffness, w * res.elastic_energy,
+          w * res.friction_dissipation, F.a_is_first, -s.value);
+    };
+    if constexpr (Traits::pair_sums_in_scratch) {
+      // Few nodes of a pair touch: atomics into the team's sums keep the reduction values
+      // (and their registers) out of the node loop.
+      (void)sums;
+      Kokkos::parallel_for(Kokkos::TeamThreadRange(team, F.c0, F.c1), [&](const int c) {
+        if (!cluster_may_touch(c)) return;
+        Kokkos::parallel_for(
+            Kokkos::ThreadVectorRange(team, m.cluster_node_offset(c), m.cluster_node_offset(c + 1)),
+            [&](const int k) {
+              node_contact(k, [&](const Vec3& f, const Vec3& ra, const Vec3& rb, const Vec3& nn, double vn,
+                                  double kk, double e, double slip, bool first, double depth) {
+                shared->atomic_add_node(f, ra, rb, nn, vn, kk, e, slip, first, depth);
+              });
+            });
+      });
+    } else {
+      PairContactSums part;
+      Kokkos::parallel_reduce(
+          Kokkos::TeamThreadRange(team, F.c0, F.c1),
+          [&](const int c, PairContactSums& acc) {
+            if (!cluster_may_touch(c)) return;
+            PairContactSums local;
+            Kokkos::parallel_reduce(
+                Kokkos::ThreadVectorRange(team, m.cluster_node_offset(c), m.cluster_node_offset(c + 1)),
+                [&](const int k, PairContactSums& lacc) {
+                  node_contact(k, [&](const Vec3& f, const Vec3& ra, const Vec3& rb, const Vec3& nn,
+                                      double vn, double kk, double e, double slip, bool first, double depth) {
+                    lacc.add_node(f, ra, rb, nn, vn, kk, e, slip, first, depth);
+                  });
+                },
+                local);
+            acc += local;
+          },
+          part);
+      sums += part;
+    }
+    team.team_barrier();  // the frame is rewritten by the next direction (Symmetric)
   }
 
   /// \brief Apply the pair damping and write the pair's results.

@@ -55,6 +55,28 @@ struct PairContactSums {
   KOKKOS_INLINE_FUNCTION void add_node(const Vec3& f, const Vec3& r_a, const Vec3& r_b, const Vec3& n,
                                        double vn, double k, double energy, double slip, bool a_is_first,
                                        double depth) {
+    add_node_terms<false>(f, r_a, r_b, n, vn, k, energy, slip, a_is_first, depth);
+  }
+  /// \brief add_node with atomic updates of every field: the sums of one pair shared by
+  ///        all threads of a team (device team scratch; ForceAccumulationTraits::pair_sums).
+  KOKKOS_INLINE_FUNCTION void atomic_add_node(const Vec3& f, const Vec3& r_a, const Vec3& r_b, const Vec3& n,
+                                              double vn, double k, double energy, double slip,
+                                              bool a_is_first, double depth) {
+    add_node_terms<true>(f, r_a, r_b, n, vn, k, energy, slip, a_is_first, depth);
+  }
+
+ private:
+  template <bool Atomic>
+  KOKKOS_INLINE_FUNCTION static void accumulate(double& target, double v) {
+    if constexpr (Atomic)
+      Kokkos::atomic_add(&target, v);
+    else
+      target += v;
+  }
+  template <bool Atomic>
+  KOKKOS_INLINE_FUNCTION void add_node_terms(const Vec3& f, const Vec3& r_a, const Vec3& r_b, const Vec3& n,
+                                             double vn, double k, double energy, double slip, bool a_is_first,
+                                             double depth) {
     const Vec3 ta = cross(r_a, f), tb = cross(r_b, -f);
     const double dv = k * vn;
     const Vec3 dta = dv * cross(r_a, n), dtb = (-dv) * cross(r_b, n);
@@ -69,23 +91,29 @@ struct PairContactSums {
     const double dtfv[3] = {dtf.x, dtf.y, dtf.z}, dtsv[3] = {dts.x, dts.y, dts.z},
                  rfv[3] = {rf.x, rf.y, rf.z};
     for (int d = 0; d < 3; ++d) {
-      force[d] += s * fv[d];
-      torque_first[d] += tfv[d];
-      torque_second[d] += tsv[d];
-      damp_force[d] += s * dv * nv[d];
-      damp_torque_first[d] += dtfv[d];
-      damp_torque_second[d] += dtsv[d];
-      point[d] += rfv[d];
-      normal[d] += s * nv[d];
+      accumulate<Atomic>(force[d], s * fv[d]);
+      accumulate<Atomic>(torque_first[d], tfv[d]);
+      accumulate<Atomic>(torque_second[d], tsv[d]);
+      accumulate<Atomic>(damp_force[d], s * dv * nv[d]);
+      accumulate<Atomic>(damp_torque_first[d], dtfv[d]);
+      accumulate<Atomic>(damp_torque_second[d], dtsv[d]);
+      accumulate<Atomic>(point[d], rfv[d]);
+      accumulate<Atomic>(normal[d], s * nv[d]);
     }
-    stiffness += k;
-    damp_power += k * vn * vn;
-    elastic_energy += energy;
-    friction += slip;
-    if (depth > max_depth) max_depth = depth;
-    count += 1;
+    accumulate<Atomic>(stiffness, k);
+    accumulate<Atomic>(damp_power, k * vn * vn);
+    accumulate<Atomic>(elastic_energy, energy);
+    accumulate<Atomic>(friction, slip);
+    if constexpr (Atomic) {
+      Kokkos::atomic_fetch_max(&max_depth, depth);
+      Kokkos::atomic_add(&count, 1);
+    } else {
+      if (depth > max_depth) max_depth = depth;
+      count += 1;
+    }
   }
 
+ public:
   /// \brief a += o field by field (shared by the plain and the volatile join).
   template <class A, class B>
   KOKKOS_INLINE_FUNCTION static void add_into(A& a, const B& o) {

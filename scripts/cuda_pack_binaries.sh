@@ -3,9 +3,14 @@
 #        with their CTest files and shared libraries, for scripts/device_run_binaries.sh.
 #
 # Usage: scripts/cuda_pack_binaries.sh [BUILD_DIR] [PACK_DIR]
+#        scripts/cuda_pack_binaries.sh --baseline [BUILD_DIR] [PACK_DIR]
 #   BUILD_DIR  default <repo>/build-k-cuda; PACK_DIR default <repo>/.device-run
 # Writes PACK_DIR/grainlab-cuda.tar.xz and PACK_DIR/manifest.txt (commit, build folder,
-# files, sizes). The executables are stripped (the sm_90 fat binaries are kept); the
+# files, sizes). --baseline packs only the benchmark executables, as
+# PACK_DIR/baseline.tar.xz (manifest PACK_DIR/baseline-manifest.txt): run it before the
+# build changes, so that scripts/device_run_binaries.sh can run the old benchmarks
+# (bench lines "baseline/bench_dem ...") in the same call as the new ones; they use the
+# shared libraries of the main pack. The executables are stripped (the sm_90 fat binaries are kept); the
 # shared libraries are every one `ldd` resolves except the C library family, libstdc++,
 # libgcc_s and the CUDA runtime, which the device machine has in newer versions.
 #
@@ -15,6 +20,11 @@
 # and the device has 2.39.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+name=grainlab-cuda
+manifest=manifest.txt
+if [ "${1:-}" = --baseline ]; then
+  name=baseline; manifest=baseline-manifest.txt; shift
+fi
 build="$(cd "${1:-$root/build-k-cuda}" && pwd)"
 pack="${2:-$root/.device-run}"
 log() { echo "[grainlab:cuda-pack] $*" >&2; }
@@ -30,7 +40,9 @@ stage="$(mktemp -d)"
 trap 'rm -rf "$stage"' EXIT
 mkdir -p "$stage/build" "$stage/lib"
 exes=()
-for f in "$build"/host/cli/grainlab "$build"/tests/test_*_cuda "$build"/bench/bench_*; do
+candidates=("$build"/host/cli/grainlab "$build"/tests/test_*_cuda "$build"/bench/bench_*)
+[ "$name" = baseline ] && candidates=("$build"/bench/bench_*)
+for f in "${candidates[@]}"; do
   [ -x "$f" ] && [ -f "$f" ] && exes+=("$f")
 done
 [ "${#exes[@]}" -gt 0 ] || { log "no executables in $build"; exit 1; }
@@ -60,8 +72,9 @@ for f in "${exes[@]}"; do ldd "$f"; done | awk '$2 == "=>" && $3 ~ /^\// {print 
   (cd "$stage" && find build lib -type f -printf '%s %p\n' | sort -k2)
 } > "$stage/manifest.txt"
 mkdir -p "$pack"
-tmp="$pack/grainlab-cuda.tar.xz.tmp"
+[ "$name" = baseline ] && rm -rf "$stage/lib" && mkdir "$stage/lib"
+tmp="$pack/$name.tar.xz.tmp"
 tar -C "$stage" -cf - manifest.txt build lib | xz -T0 -6 > "$tmp"
-mv "$tmp" "$pack/grainlab-cuda.tar.xz"
-cp "$stage/manifest.txt" "$pack/manifest.txt"
-log "$(ls -l "$pack/grainlab-cuda.tar.xz" | awk '{print $5}') bytes: ${#exes[@]} executables, $(ls "$stage/lib" | wc -l) libraries -> $pack"
+mv "$tmp" "$pack/$name.tar.xz"
+cp "$stage/manifest.txt" "$pack/$manifest"
+log "$(ls -l "$pack/$name.tar.xz" | awk '{print $5}') bytes: ${#exes[@]} executables, $(ls "$stage/lib" | wc -l) libraries -> $pack/$name.tar.xz"

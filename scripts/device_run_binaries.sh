@@ -17,8 +17,12 @@
 #   bench     each line of GRAINLAB_RUN_BENCH ("[NAME=value ...] name args...", '|'
 #             separated; leading NAME=value words set that run's environment, e.g.
 #             GRAINLAB_CONTACT_LAUNCH=0,16; default the issue's figures, docs/performance.md),
-#             limit GRAINLAB_RUN_BENCH_S each
-#   ncu       Nsight Compute on the pair-force kernel of bench_dem (GRAINLAB_RUN_NCU_ARGS)
+#             limit GRAINLAB_RUN_BENCH_S each; a name "baseline/bench_x" runs bench_x of
+#             .device-run/baseline.tar.xz (scripts/cuda_pack_binaries.sh --baseline: the
+#             executables of an older build, for a before/after comparison in one call)
+#   ncu       Nsight Compute on one pair-force launch of each GRAINLAB_RUN_NCU_EXES entry
+#             (default bench_dem; "baseline/bench_dem" too), run as the bench's child
+#             process (GRAINLAB_RUN_NCU_ARGS), limit GRAINLAB_RUN_NCU_S each
 #   example   `grainlab run` of each recipe in GRAINLAB_RUN_EXAMPLES (space separated, relative
 #             to the repository; limit GRAINLAB_RUN_EXAMPLE_S each): its summary and the
 #             last rows of its time series
@@ -51,7 +55,13 @@ if [ ! -f "$run/manifest.txt" ] || ! cmp -s "$run/manifest.txt" "$root/.device-r
   find "$run/build" -name CTestTestfile.cmake -print0 |
     xargs -0 sed -i -e "s|$old_build|$run/build|g" -e "s|$old_src|$root|g"
 fi
+if [ -f "$root/.device-run/baseline.tar.xz" ] &&
+   { [ ! -f "$run-baseline/manifest.txt" ] || ! cmp -s "$run-baseline/manifest.txt" "$root/.device-run/baseline-manifest.txt"; }; then
+  rm -rf "$run-baseline"; mkdir -p "$run-baseline"
+  xz -dc "$root/.device-run/baseline.tar.xz" | tar -C "$run-baseline" -xf - || r=$?
+fi
 head -1 "$run/manifest.txt" | tee -a "$logs/summary.txt"
+[ -f "$run-baseline/manifest.txt" ] && sed 's/^/baseline: /;q' "$run-baseline/manifest.txt" | tee -a "$logs/summary.txt"
 step unpack $(( $(date +%s) - t )) $r
 cuda_lib="$(dirname "$(command -v nvcc 2>/dev/null || echo /usr/local/cuda/bin/nvcc)")/../lib64"
 export LD_LIBRARY_PATH="$run/lib:$cuda_lib:/usr/local/cuda/lib64${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
@@ -99,21 +109,32 @@ if [[ "$steps" == *,bench,* ]]; then
     t=$(date +%s)
     echo "== OMP_NUM_THREADS=16 ${envs[*]} ${args[*]}" >> "$logs/bench.txt"
     echo "== ${envs[*]} ${args[*]}" >> "$logs/bench-stderr.txt"
-    env OMP_NUM_THREADS=16 "${envs[@]}" timeout "${GRAINLAB_RUN_BENCH_S:-300}" "$b/bench/${args[0]}" "${args[@]:1}" \
+    exe="$b/bench/${args[0]}"
+    [[ "${args[0]}" == baseline/* ]] && exe="$run-baseline/build/bench/${args[0]#baseline/}"
+    env OMP_NUM_THREADS=16 "${envs[@]}" timeout "${GRAINLAB_RUN_BENCH_S:-300}" "$exe" "${args[@]:1}" \
       >> "$logs/bench.txt" 2>> "$logs/bench-stderr.txt"
     r=$?; step "${envs[*]} ${args[0]}" $(( $(date +%s) - t )) $r
   done
 fi
 
 if [[ "$steps" == *,ncu,* ]]; then
-  t=$(date +%s)
-  # shellcheck disable=SC2086
-  OMP_NUM_THREADS=16 timeout "${GRAINLAB_RUN_NCU_S:-240}" ncu --target-processes all --kernel-name-base demangled --kernel-name regex:GrainPairForces \
-    --launch-skip 2 --launch-count 2 --section SpeedOfLight --section Occupancy --section LaunchStats \
-    --section MemoryWorkloadAnalysis \
-    "$b/bench/bench_dem" ${GRAINLAB_RUN_NCU_ARGS:---grains 50000 --threads 16 --backends device --steps 5} \
-    > "$logs/ncu.txt" 2>&1
-  r=$?; step ncu $(( $(date +%s) - t )) $r
+  # The child process of bench_dem directly (ncu saw no kernel through the parent, which
+  # starts the child through popen), one pair-force launch after 250 relaxation steps.
+  ncu --version > "$logs/ncu.txt" 2>&1
+  for name in ${GRAINLAB_RUN_NCU_EXES:-bench_dem}; do
+    t=$(date +%s)
+    exe="$b/bench/$name"
+    [[ "$name" == baseline/* ]] && exe="$run-baseline/build/bench/${name#baseline/}"
+    echo "== ncu $name" >> "$logs/ncu.txt"
+    # shellcheck disable=SC2086
+    OMP_NUM_THREADS=16 timeout "${GRAINLAB_RUN_NCU_S:-240}" ncu --target-processes all \
+      --kernel-name-base demangled --kernel-name regex:GrainPairForces --launch-skip 250 --launch-count 1 \
+      --section SpeedOfLight --section Occupancy --section LaunchStats --section MemoryWorkloadAnalysis \
+      --section ComputeWorkloadAnalysis --section WarpStateStats \
+      "$exe" ${GRAINLAB_RUN_NCU_ARGS:---child --backends device --grains 50000 --threads 16 --nodes-per-grain 500 --cells 30 --morphologies 32 --steps 5 --fraction 0.6 --relax-steps 300 --seed 1} \
+      >> "$logs/ncu.txt" 2>&1
+    r=$?; step "ncu $name" $(( $(date +%s) - t )) $r
+  done
 fi
 if [[ "$steps" == *,example,* ]]; then
   for recipe in ${GRAINLAB_RUN_EXAMPLES:-}; do

@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # \brief Set up, build and run grainlab's whole test suite (every enabled backend).
 #
-#   scripts/test.sh                 build/ (Release, Serial + OpenMP)
-#   scripts/test.sh --sanitize      build-sanitize/ (address + undefined sanitizers)
+#   scripts/test.sh                 build/ (Release, Serial + OpenMP), then the CUDA
+#                                   compile check (scripts/cuda_compile_check.sh) where
+#                                   nvcc is installed
+#   scripts/test.sh --sanitize      build-sanitize/ (address + undefined sanitizers), no
+#                                   CUDA check
 #
-# Exits non-zero when any test fails.
+# Exits non-zero when any test fails or the CUDA configuration does not compile.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 extra=()
@@ -18,6 +21,12 @@ t0=$(date +%s)
 "$root/scripts/setup.sh" "${extra[@]}"
 t1=$(date +%s)
 export OMP_NUM_THREADS=2 OMP_PROC_BIND=false
-ctest --test-dir "$build" --output-on-failure -j "$(nproc)" --timeout 600
+rc=0
+ctest --test-dir "$build" --output-on-failure -j "$(nproc)" --timeout 600 || rc=$?
 t2=$(date +%s)
 echo "[grainlab:test] set-up + build $((t1 - t0)) s, tests $((t2 - t1)) s"
+if [ ${#extra[@]} -eq 0 ]; then
+  "$root/scripts/cuda_compile_check.sh" || rc=$?
+  echo "[grainlab:test] CUDA compile check $(( $(date +%s) - t2 )) s"
+fi
+exit "$rc"

@@ -211,29 +211,40 @@ void parse_output(const TomlTable& t, OutputRecipe& o) {
   require(o.snapshot_every >= 0, t.key("snapshot_every"), " must be >= 0 [steps], got ", o.snapshot_every);
 }
 
+/// Refuses key `key` of stage table t under the run's boundary (a named function, not a
+/// lambda: nvcc's front end leaves unused typedefs of a capturing lambda, -Wunused-local-typedefs).
+[[noreturn]] void refuse_boundary_key(const TomlTable& t, bool periodic, const std::string& key,
+                                      const std::string& why) {
+  throw Error(
+      cat(t.key(key), ": ", why, " ([run] boundary = ", periodic ? "\"periodic\"" : "\"walls\"", ")"));
+}
+
 /// Stages and keys that only one boundary supports: refused naming the key.
 void check_boundary(const TomlTable& t, const Stage& stage, bool periodic) {
-  const char* run = periodic ? "\"periodic\"" : "\"walls\"";
-  const auto refuse = [&](const std::string& key, const std::string& why) {
-    throw Error(cat(t.key(key), ": ", why, " ([run] boundary = ", run, ")"));
-  };
   if (!periodic) {
     if (std::holds_alternative<SimpleShearStage>(stage))
-      refuse("type", "stage type 'simple_shear' needs a periodic cell: set [run] boundary = \"periodic\"");
+      refuse_boundary_key(
+          t, periodic, "type",
+          "stage type 'simple_shear' needs a periodic cell: set [run] boundary = \"periodic\"");
     return;
   }
   if (std::holds_alternative<PluviateStage>(stage) || std::holds_alternative<ProbeStage>(stage) ||
       std::holds_alternative<HoldStage>(stage))
-    refuse("type",
-           cat("stage type '", t.string("type"),
-               "' needs the wall box: periodic runs have insert, consolidate, triaxial, simple_shear"));
+    refuse_boundary_key(
+        t, periodic, "type",
+        cat("stage type '", t.string("type"),
+            "' needs the wall box: periodic runs have insert, consolidate, triaxial, simple_shear"));
   if (const auto* ins = std::get_if<InsertStage>(&stage))
     if (t.has("box") && (ins->box[0] > 0 || ins->box[1] > 0 || ins->box[2] > 0))
-      refuse("box", "a periodic cell is a cube sized by solid_fraction; 'box' is for wall-bounded runs");
+      refuse_boundary_key(
+          t, periodic, "box",
+          "a periodic cell is a cube sized by solid_fraction; 'box' is for wall-bounded runs");
   if (const auto* tri = std::get_if<TriaxialStage>(&stage)) {
     if (tri->constant_volume)
-      refuse("constant_volume", "constant-volume compression is for wall-bounded runs");
-    if (tri->unload_to >= 0) refuse("unload_to", "unloading after compression is for wall-bounded runs");
+      refuse_boundary_key(t, periodic, "constant_volume",
+                          "constant-volume compression is for wall-bounded runs");
+    if (tri->unload_to >= 0)
+      refuse_boundary_key(t, periodic, "unload_to", "unloading after compression is for wall-bounded runs");
   }
 }
 
