@@ -206,7 +206,7 @@ std::vector<DdBenchResult> run_dd_benchmark_compare(const DdBenchOptions& o) {
     SolverOptions so;
     so.max_iterations = o.max_iterations;
     so.seed = o.seed;
-    so.initial = parse_initial_assignment(o.initial);
+    so.initial = parse_initial_assignment(o.initial, false);
     FixedPointSolver solver(mp, mesh.node_count() * 2, fem::constrained_dofs(mesh, bcs), metric, assigner,
                             so);
     double agree = 0, exact_ms = 0;

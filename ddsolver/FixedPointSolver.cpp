@@ -22,12 +22,16 @@ const char* initial_assignment_name(InitialAssignment a) {
   return "?";
 }
 
-InitialAssignment parse_initial_assignment(const std::string& name) {
+InitialAssignment parse_initial_assignment(const std::string& name, bool allow_given) {
   if (name == "random") return InitialAssignment::Random;
   if (name == "metric" || name == "elastic_predictor") return InitialAssignment::ElasticPredictor;
-  if (name == "given") return InitialAssignment::Given;
-  throw Error("unknown initial assignment '" + name +
-              "' (known: random, metric (= elastic_predictor), given)");
+  if (name == "given") {
+    if (allow_given) return InitialAssignment::Given;
+    throw Error(
+        "initial assignment 'given' is an API option only (use random or metric / elastic_predictor)");
+  }
+  throw Error("unknown initial assignment '" + name + "' (known: random, metric (= elastic_predictor)" +
+              (allow_given ? ", given)" : ")"));
 }
 
 bool accumulate_iteration(const IterationRecord& rec, double distance_tolerance, StepResult& res) {

@@ -32,7 +32,9 @@ enum class InitialAssignment {
 const char* initial_assignment_name(InitialAssignment a);
 /// \brief Parse an initial-assignment name ("metric" is the elastic predictor's other
 ///        name: the linear solution with the metric C as stiffness); throws naming the known ones.
-InitialAssignment parse_initial_assignment(const std::string& name);
+///        allow_given = false (recipes, command lines): "given" is refused, as an API-only
+///        option, and left out of the known names.
+InitialAssignment parse_initial_assignment(const std::string& name, bool allow_given = true);
 
 /// \brief Iteration control.
 struct SolverOptions {

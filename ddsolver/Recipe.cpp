@@ -240,14 +240,11 @@ DdRecipe parse_dd_recipe(const std::string& path) {
       r.solver.max_iterations = static_cast<int>(s.integer_or("max_iterations", 1000));
       r.solver.distance_tolerance = s.number_or("distance_tolerance", 0.0);
       try {
-        r.solver.initial = parse_initial_assignment(s.string_or("initial", "random"));
+        r.solver.initial = parse_initial_assignment(s.string_or("initial", "random"), false);
       } catch (const Error& e) {
         throw Error(cat(s.key("initial"), ": ", e.what()));
       }
       r.solver.seed = static_cast<uint64_t>(s.integer_or("seed", 1));
-      require(r.solver.initial != InitialAssignment::Given,
-              "[solver] key 'initial': 'given' is an API option only "
-              "(use random or metric / elastic_predictor)");
     }
 
     r.output_dir = resolve(r.directory, "output");

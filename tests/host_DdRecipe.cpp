@@ -124,6 +124,11 @@ TEST(DdRecipe, bad_recipes_are_refused_naming_the_key) {
   with("[solver]", "[solver]\ninitial = \"predictor\"");
   test::expect_error_containing([&] { parse_dd_recipe(p); },
                                 "[solver] key 'initial': unknown initial assignment");
+  // A recipe's known names leave out 'given' (an API-only option), which it refuses.
+  test::expect_error_containing([&] { parse_dd_recipe(p); }, "(known: random, metric (= elastic_predictor))");
+  with("[solver]", "[solver]\ninitial = \"given\"");
+  test::expect_error_containing([&] { parse_dd_recipe(p); },
+                                "[solver] key 'initial': initial assignment 'given' is an API option only");
   test::write_text(p, "version = 1\n[mesh\n");
   test::expect_error_containing([&] { parse_dd_recipe(p); }, "cannot read recipe");
   // Energy history on elastic data without a dissipation column.
