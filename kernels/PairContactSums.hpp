@@ -58,7 +58,7 @@ struct PairContactSums {
     add_node_terms<false>(f, r_a, r_b, n, vn, k, energy, slip, a_is_first, depth);
   }
   /// \brief add_node with atomic updates of every field: the sums of one pair shared by
-  ///        all threads of a team (device team scratch; ForceAccumulationTraits::pair_sums).
+  ///        all threads of a team (device team scratch; ForceAccumulationTraits::pair_sums_in_scratch).
   KOKKOS_INLINE_FUNCTION void atomic_add_node(const Vec3& f, const Vec3& r_a, const Vec3& r_b, const Vec3& n,
                                               double vn, double k, double energy, double slip,
                                               bool a_is_first, double depth) {
