@@ -28,6 +28,10 @@ struct MorphologyCull {
 /// \brief Fine cells per coarse block along each axis.
 constexpr int kCoarseBlock = 4;
 
+/// \brief Most nodes of one cluster (the contact kernels' compaction relies on it;
+///        host/dem/MorphologyUpload.hpp clusters with it and checks it).
+constexpr int kMaxClusterNodes = 16;
+
 /// \brief Device arrays of a morphology library (filled by host/dem/MorphologyUpload.hpp).
 ///
 /// Morphology m owns nodes [node_offset(m), node_offset(m+1)) and clusters

@@ -1,7 +1,8 @@
 /// \file GrainPairForces.hpp
 /// \brief LS-DEM narrow phase and contact forces for candidate grain pairs (Kawamoto et
-///        al. 2016): one team per pair, the node grain's surface-node clusters over team
-///        threads and each cluster's nodes over vector lanes.
+///        al. 2016): one team per pair; the node grain's surface-node clusters and nodes
+///        that survive the cheap culls are compacted in team scratch and each thread of the
+///        team evaluates one survivor (for_candidate_nodes, kernels/TeamNodeCandidates.hpp).
 ///
 /// For a pair (a, b) with a supplying the nodes, one relative transform
 /// y = R_b^T R_a p + R_b^T (x_a - x_b) maps a's body-frame node p into b's body frame.
@@ -11,12 +12,12 @@
 /// probe's nearest-corner early exit. A node with interpolated phi_b(y) < 0 is a contact point
 /// with penetration -phi_b, normal R_b grad(phi_b) / |grad(phi_b)| and the law's force.
 ///
-/// Accumulation (ForceAccumulationTraits::pair_sums_in_scratch): host backends join the
-/// nodes' terms by nested team and vector reductions in a fixed order (bitwise
-/// reproducible). On devices the pair's PairContactSums and the direction's constants
-/// (DirectionFrame) live in team scratch and each contacting node adds its terms with
-/// shared-memory atomics: the reduction values and the constants otherwise held 255
-/// registers and 2 kB of spills per CUDA thread (ptxas, sm_90), 168 registers and no spill
+/// Accumulation (ForceAccumulationTraits::pair_sums_in_scratch): host backends sum the
+/// nodes' terms over the candidate list in a fixed order (bitwise reproducible). On
+/// devices the pair's PairContactSums and the direction's constants (DirectionFrame) live
+/// in team scratch and each contacting node adds its terms with shared-memory atomics:
+/// the reduction values and the constants otherwise held 255 registers and 2 kB of spills
+/// per CUDA thread (ptxas, sm_90), 168 registers and no spill
 /// now (docs/cuda.md).
 ///
 /// Which grain supplies the nodes: the one with the smaller volume (ties: the pair's
@@ -43,6 +44,7 @@
 #include "kernels/PairContactSums.hpp"
 #include "kernels/PeriodicCell.hpp"
 #include "kernels/Quaternion.hpp"
+#include "kernels/TeamNodeCandidates.hpp"
 
 namespace grainlab {
 
@@ -150,7 +152,7 @@ struct GrainPairForces {
     int max_slots = 0;
     if (pairs.count == 0) return 0;
     auto policy = Traits::team_policy(pairs.count);
-    if constexpr (Traits::pair_sums_in_scratch) policy.set_scratch_size(0, Kokkos::PerTeam(scratch_bytes()));
+    policy.set_scratch_size(0, Kokkos::PerTeam(scratch_bytes()));
     Kokkos::parallel_reduce("grainlab::GrainPairForces::evaluate", policy, *this,
                             Kokkos::Max<int>(max_slots));
     return max_slots;
@@ -159,9 +161,10 @@ struct GrainPairForces {
   KOKKOS_INLINE_FUNCTION void operator()(const member_type& team, int& max_slots) const {
     const int p = pairs.order(team.league_rank());
     const int i = pairs.first(p), j = pairs.second(p);
+    char* scratch = static_cast<char*>(team.team_scratch(0).get_shmem(scratch_bytes()));
     PairContactSums* shared = nullptr;
-    if constexpr (Traits::pair_sums_in_scratch)
-      shared = static_cast<PairContactSums*>(team.team_scratch(0).get_shmem(scratch_bytes()));
+    if constexpr (Traits::pair_sums_in_scratch) shared = reinterpret_cast<PairContactSums*>(scratch);
+    TeamNodeCandidates* list = reinterpret_cast<TeamNodeCandidates*>(scratch + scratch_candidates_offset());
     Kokkos::single(Kokkos::PerTeam(team), [&]() {
       history_out.count(p) = 0;
       if constexpr (Traits::pair_sums_in_scratch) shared->clear();
@@ -180,13 +183,13 @@ struct GrainPairForces {
     PairContactSums sums;
     if (norm2(xi - xj) < (ri + rj) * (ri + rj)) {
       if (Symmetric) {
-        direction(team, p, i, j, 0, 0.5, true, prm, img, sums, shared);
+        direction(team, p, i, j, 0, 0.5, true, prm, img, sums, shared, list);
         const int ni = morph.node_offset(grains.morphology(i) + 1) - morph.node_offset(grains.morphology(i));
-        direction(team, p, j, i, ni, 0.5, false, prm, img, sums, shared);
+        direction(team, p, j, i, ni, 0.5, false, prm, img, sums, shared, list);
       } else if (pairs.nodes_from_second(p)) {
-        direction(team, p, j, i, 0, 1.0, false, prm, img, sums, shared);
+        direction(team, p, j, i, 0, 1.0, false, prm, img, sums, shared, list);
       } else {
-        direction(team, p, i, j, 0, 1.0, true, prm, img, sums, shared);
+        direction(team, p, i, j, 0, 1.0, true, prm, img, sums, shared, list);
       }
     }
     team.team_barrier();
@@ -223,12 +226,17 @@ struct GrainPairForces {
     bool a_is_first;
   };
 
-  /// \brief Team-scratch bytes per team: the pair's sums, then the direction frame.
+  /// \brief Team-scratch layout per team: on devices the pair's sums, then the direction
+  ///        frame; on every backend the node candidates (TeamNodeCandidates).
+  KOKKOS_INLINE_FUNCTION static constexpr size_t align16(size_t bytes) { return (bytes + 15) / 16 * 16; }
   KOKKOS_INLINE_FUNCTION static constexpr size_t scratch_frame_offset() {
-    return (sizeof(PairContactSums) + 15) / 16 * 16;
+    return align16(sizeof(PairContactSums));
+  }
+  KOKKOS_INLINE_FUNCTION static constexpr size_t scratch_candidates_offset() {
+    return Traits::pair_sums_in_scratch ? scratch_frame_offset() + align16(sizeof(DirectionFrame)) : 0;
   }
   KOKKOS_INLINE_FUNCTION static constexpr size_t scratch_bytes() {
-    return scratch_frame_offset() + sizeof(DirectionFrame);
+    return scratch_candidates_offset() + sizeof(TeamNodeCandidates);
   }
 
   KOKKOS_INLINE_FUNCTION DirectionFrame make_frame(int p, int a, int b, int id_base, double weight,
@@ -279,13 +287,14 @@ struct GrainPairForces {
     return f;
   }
 
-  /// \brief Nodes of a against the level set of b, accumulated into sums (on `first`), or
-  ///        atomically into the team's `shared` sums when Traits::pair_sums_in_scratch.
-  ///        `img` offsets the second grain (b when a_is_first, else a); zero unless Periodic.
+  /// \brief Nodes of a against the level set of b, accumulated into sums (host), or
+  ///        atomically into the team's `shared` sums when Traits::pair_sums_in_scratch;
+  ///        `list` is the team's candidate scratch (for_candidate_nodes). `img` offsets the
+  ///        second grain (b when a_is_first, else a); zero unless Periodic.
   KOKKOS_INLINE_FUNCTION void direction(const member_type& team, int p, int a, int b, int id_base,
                                         double weight, bool a_is_first, const typename Law::Params& prm,
                                         const ImageOffset& img, PairContactSums& sums,
-                                        PairContactSums* shared) const {
+                                        PairContactSums* shared, TeamNodeCandidates* list) const {
     DirectionFrame local_frame;
     DirectionFrame* frame = &local_frame;
     if constexpr (Traits::pair_sums_in_scratch)
@@ -310,18 +319,24 @@ struct GrainPairForces {
       const double ez = kmath::fmax(kmath::fmax(F.cb.box_lo[2] - yc.z, yc.z - F.cb.box_hi[2]), 0.0);
       return ex * ex + ey * ey + ez * ez <= rcl * rcl;
     };
-    // Node k of a against b's level set; a contacting node's terms go to add(...).
-    auto node_contact = [&](const int k, auto&& add) {
-      const Vec3 pk{m.node(k, 0), m.node(k, 1), m.node(k, 2)};
-      const Vec3 y = F.Rrel * pk + F.trel;
-      if (norm2(y) > F.reach2 || m.certainly_outside(F.cb, F.hb, y.x, y.y, y.z)) return;
+    auto node_in_b_frame = [&](const int k) {
+      return F.Rrel * Vec3{m.node(k, 0), m.node(k, 1), m.node(k, 2)} + F.trel;
+    };
+    // Node culling: b's bounding sphere, box and coarse grid.
+    auto node_may_touch = [&](const int k) {
+      const Vec3 y = node_in_b_frame(k);
+      return !(norm2(y) > F.reach2 || m.certainly_outside(F.cb, F.hb, y.x, y.y, y.z));
+    };
+    // Node k of a against b's level set; a contacting node's terms go to sink.
+    auto node_contact = [&](const int k, const auto& sink) {
+      const Vec3 y = node_in_b_frame(k);
       LevelSetSample s;
       if (!contact_sample<Interp>(m.phi, F.hb, y, s)) return;
       const Vec3 grad = F.Rb * Vec3{s.grad[0], s.grad[1], s.grad[2]};
       const double gl = norm(grad);
       if (!(gl > 0.0)) return;
       const Vec3 n = (1.0 / gl) * grad;
-      const Vec3 r_a = F.Ra * pk;
+      const Vec3 r_a = F.Ra * Vec3{m.node(k, 0), m.node(k, 1), m.node(k, 2)};
       const Vec3 r_b = F.dab + r_a;
       const Vec3 v_rel = (F.va + cross(F.wa, r_a)) - (F.vb + cross(F.wb, r_b));
       const int id = F.id_base + (k - F.node0);
@@ -329,46 +344,12 @@ struct GrainPairForces {
       const NodeContactResult res = Law::node(F.prm, -s.value, grad, n, v_rel, step, shear);
       if (F.prm.mu > 0.0) store_shear(hout, p, id, shear);
       const double w = F.weight;
-      add(w * res.force, r_a, r_b, n, dot(v_rel, n), w * res.normal_stiffness, w * res.elastic_energy,
-          w * res.friction_dissipation, F.a_is_first, -s.value);
+      sink(NodeTerms{w * res.force, r_a, r_b, n, dot(v_rel, n), w * res.normal_stiffness,
+                     w * res.elastic_energy, w * res.friction_dissipation, -s.value, F.a_is_first});
     };
-    if constexpr (Traits::pair_sums_in_scratch) {
-      // Few nodes of a pair touch: atomics into the team's sums keep the reduction values
-      // (and their registers) out of the node loop.
-      (void)sums;
-      Kokkos::parallel_for(Kokkos::TeamThreadRange(team, F.c0, F.c1), [&](const int c) {
-        if (!cluster_may_touch(c)) return;
-        Kokkos::parallel_for(
-            Kokkos::ThreadVectorRange(team, m.cluster_node_offset(c), m.cluster_node_offset(c + 1)),
-            [&](const int k) {
-              node_contact(k, [&](const Vec3& f, const Vec3& ra, const Vec3& rb, const Vec3& nn, double vn,
-                                  double kk, double e, double slip, bool first, double depth) {
-                shared->atomic_add_node(f, ra, rb, nn, vn, kk, e, slip, first, depth);
-              });
-            });
-      });
-    } else {
-      PairContactSums part;
-      Kokkos::parallel_reduce(
-          Kokkos::TeamThreadRange(team, F.c0, F.c1),
-          [&](const int c, PairContactSums& acc) {
-            if (!cluster_may_touch(c)) return;
-            PairContactSums local;
-            Kokkos::parallel_reduce(
-                Kokkos::ThreadVectorRange(team, m.cluster_node_offset(c), m.cluster_node_offset(c + 1)),
-                [&](const int k, PairContactSums& lacc) {
-                  node_contact(k, [&](const Vec3& f, const Vec3& ra, const Vec3& rb, const Vec3& nn,
-                                      double vn, double kk, double e, double slip, bool first, double depth) {
-                    lacc.add_node(f, ra, rb, nn, vn, kk, e, slip, first, depth);
-                  });
-                },
-                local);
-            acc += local;
-          },
-          part);
-      sums += part;
-    }
-    team.team_barrier();  // the frame is rewritten by the next direction (Symmetric)
+    // Ends with a team barrier: the frame is rewritten by the next direction (Symmetric).
+    for_candidate_nodes<ExecSpace>(team, list, m, F.c0, F.c1, cluster_may_touch, node_may_touch, node_contact,
+                                   sums, shared);
   }
 
   /// \brief Apply the pair damping and write the pair's results.

@@ -8,6 +8,20 @@
 
 namespace grainlab {
 
+/// \brief Terms of one contacting node of grain a (the node grain) against grain b or
+///        a wall, as PairContactSums adds them.
+struct NodeTerms {
+  Vec3 force;        ///< force on a (weighted) [N]
+  Vec3 r_a, r_b;     ///< contact point relative to a's and b's centroids (world) [m]
+  Vec3 normal;       ///< unit normal acting on a
+  double vn;         ///< v_rel . normal [m/s]
+  double stiffness;  ///< weighted normal stiffness [N/m]
+  double energy;     ///< weighted elastic energy [J]
+  double slip;       ///< weighted slip dissipation [J]
+  double depth;      ///< penetration depth (enters max_depth) [m]
+  bool a_is_first;   ///< whether the node grain is the pair's first grain
+};
+
 /// \brief Sums over the contacting nodes of one pair, expressed on the pair's first
 ///        grain (or the grain of a grain-wall pair).
 ///
@@ -47,23 +61,11 @@ struct PairContactSums {
   /// Kokkos 3.4 team reductions join through volatile references.
   KOKKOS_INLINE_FUNCTION void operator+=(const volatile PairContactSums& o) volatile { add_into(*this, o); }
 
-  /// \brief Add one contacting node whose force `f` acts on the node grain a.
-  /// \param r_a, r_b contact point relative to a's and b's centroids (world) [m]
-  /// \param n unit normal on a; vn = v_rel . n; k weighted normal stiffness
-  /// \param a_is_first whether the node grain is the pair's first grain
-  /// \param depth penetration depth of the node [m] (enters max_depth)
-  KOKKOS_INLINE_FUNCTION void add_node(const Vec3& f, const Vec3& r_a, const Vec3& r_b, const Vec3& n,
-                                       double vn, double k, double energy, double slip, bool a_is_first,
-                                       double depth) {
-    add_node_terms<false>(f, r_a, r_b, n, vn, k, energy, slip, a_is_first, depth);
-  }
+  /// \brief Add one contacting node (plain updates: a thread's own sums).
+  KOKKOS_INLINE_FUNCTION void add_node(const NodeTerms& t) { add_node_terms<false>(t); }
   /// \brief add_node with atomic updates of every field: the sums of one pair shared by
   ///        all threads of a team (device team scratch; ForceAccumulationTraits::pair_sums_in_scratch).
-  KOKKOS_INLINE_FUNCTION void atomic_add_node(const Vec3& f, const Vec3& r_a, const Vec3& r_b, const Vec3& n,
-                                              double vn, double k, double energy, double slip,
-                                              bool a_is_first, double depth) {
-    add_node_terms<true>(f, r_a, r_b, n, vn, k, energy, slip, a_is_first, depth);
-  }
+  KOKKOS_INLINE_FUNCTION void atomic_add_node(const NodeTerms& t) { add_node_terms<true>(t); }
 
  private:
   template <bool Atomic>
@@ -74,12 +76,12 @@ struct PairContactSums {
       target += v;
   }
   template <bool Atomic>
-  KOKKOS_INLINE_FUNCTION void add_node_terms(const Vec3& f, const Vec3& r_a, const Vec3& r_b, const Vec3& n,
-                                             double vn, double k, double energy, double slip, bool a_is_first,
-                                             double depth) {
+  KOKKOS_INLINE_FUNCTION void add_node_terms(const NodeTerms& t) {
+    const Vec3 &f = t.force, &r_a = t.r_a, &r_b = t.r_b, &n = t.normal;
     const Vec3 ta = cross(r_a, f), tb = cross(r_b, -f);
-    const double dv = k * vn;
+    const double dv = t.stiffness * t.vn;
     const Vec3 dta = dv * cross(r_a, n), dtb = (-dv) * cross(r_b, n);
+    const bool a_is_first = t.a_is_first;
     const double s = a_is_first ? 1.0 : -1.0;
     const Vec3& tf = a_is_first ? ta : tb;
     const Vec3& ts = a_is_first ? tb : ta;
@@ -100,15 +102,15 @@ struct PairContactSums {
       accumulate<Atomic>(point[d], rfv[d]);
       accumulate<Atomic>(normal[d], s * nv[d]);
     }
-    accumulate<Atomic>(stiffness, k);
-    accumulate<Atomic>(damp_power, k * vn * vn);
-    accumulate<Atomic>(elastic_energy, energy);
-    accumulate<Atomic>(friction, slip);
+    accumulate<Atomic>(stiffness, t.stiffness);
+    accumulate<Atomic>(damp_power, t.stiffness * t.vn * t.vn);
+    accumulate<Atomic>(elastic_energy, t.energy);
+    accumulate<Atomic>(friction, t.slip);
     if constexpr (Atomic) {
-      Kokkos::atomic_fetch_max(&max_depth, depth);
+      Kokkos::atomic_fetch_max(&max_depth, t.depth);
       Kokkos::atomic_add(&count, 1);
     } else {
-      if (depth > max_depth) max_depth = depth;
+      if (t.depth > max_depth) max_depth = t.depth;
       count += 1;
     }
   }
@@ -154,6 +156,19 @@ struct PairContactSums {
     results.friction_increment(p) = friction;
     results.damping_increment(p) = F * damp_power * dt;
     results.max_penetration(p) = max_depth;
+  }
+};
+
+/// \brief Where a contacting node's terms go: a thread's own sums (Atomic = false) or the
+///        team's shared sums in scratch (Atomic = true).
+template <bool Atomic>
+struct NodeSumSink {
+  PairContactSums* sums;
+  KOKKOS_INLINE_FUNCTION void operator()(const NodeTerms& t) const {
+    if constexpr (Atomic)
+      sums->atomic_add_node(t);
+    else
+      sums->add_node(t);
   }
 };
 

@@ -1,6 +1,9 @@
 /// \file WallForces.hpp
 /// \brief Contact of grains' surface nodes with infinite planar walls: one team per
-///        grain-wall candidate pair, clusters over team threads, nodes over vector lanes.
+///        grain-wall candidate pair; the clusters that reach below the plane, then their
+///        nodes below it, are compacted in team scratch (for_candidate_nodes) and each
+///        thread of the team evaluates one contacting node. On devices the pair's sums
+///        are in team scratch too (atomics, ForceAccumulationTraits::pair_sums_in_scratch).
 ///        A node at signed distance d = (x - point) . normal < 0 penetrates by -d along
 ///        the wall normal; the wall moves with its prescribed velocity.
 #pragma once
@@ -36,15 +39,32 @@ struct WallForces {
   int launch() const {
     int max_slots = 0;
     if (pairs.count == 0) return 0;
-    Kokkos::parallel_reduce("grainlab::WallForces::evaluate", Traits::team_policy(pairs.count), *this,
-                            Kokkos::Max<int>(max_slots));
+    auto policy = Traits::team_policy(pairs.count);
+    policy.set_scratch_size(0, Kokkos::PerTeam(scratch_bytes()));
+    Kokkos::parallel_reduce("grainlab::WallForces::evaluate", policy, *this, Kokkos::Max<int>(max_slots));
     return max_slots;
+  }
+
+  /// \brief Team-scratch layout per team: on devices the pair's sums; on every backend
+  ///        the node candidates (TeamNodeCandidates).
+  KOKKOS_INLINE_FUNCTION static constexpr size_t scratch_candidates_offset() {
+    return Traits::pair_sums_in_scratch ? (sizeof(PairContactSums) + 15) / 16 * 16 : 0;
+  }
+  KOKKOS_INLINE_FUNCTION static constexpr size_t scratch_bytes() {
+    return scratch_candidates_offset() + sizeof(TeamNodeCandidates);
   }
 
   KOKKOS_INLINE_FUNCTION void operator()(const member_type& team, int& max_slots) const {
     const int p = team.league_rank();
     const int w = pairs.wall(p), g = pairs.grain(p);
-    Kokkos::single(Kokkos::PerTeam(team), [&]() { history_out.count(p) = 0; });
+    char* scratch = static_cast<char*>(team.team_scratch(0).get_shmem(scratch_bytes()));
+    PairContactSums* shared = nullptr;
+    if constexpr (Traits::pair_sums_in_scratch) shared = reinterpret_cast<PairContactSums*>(scratch);
+    TeamNodeCandidates* list = reinterpret_cast<TeamNodeCandidates*>(scratch + scratch_candidates_offset());
+    Kokkos::single(Kokkos::PerTeam(team), [&]() {
+      history_out.count(p) = 0;
+      if constexpr (Traits::pair_sums_in_scratch) shared->clear();
+    });
     team.team_barrier();
     const Vec3 x{grains.position(g, 0), grains.position(g, 1), grains.position(g, 2)};
     const Vec3 wp{walls.point(w, 0), walls.point(w, 1), walls.point(w, 2)};
@@ -71,34 +91,34 @@ struct WallForces {
       const auto& m = morph;
       const auto& hin = history_in;
       const auto& hout = history_out;
-      Kokkos::parallel_reduce(
-          Kokkos::TeamThreadRange(team, c0, c1),
-          [&](const int c, PairContactSums& acc) {
-            const Vec3 cc{m.cluster_center(c, 0), m.cluster_center(c, 1), m.cluster_center(c, 2)};
-            if (dist + dot(nb, cc) > m.cluster_radius(c)) return;
-            PairContactSums local;
-            Kokkos::parallel_reduce(
-                Kokkos::ThreadVectorRange(team, m.cluster_node_offset(c), m.cluster_node_offset(c + 1)),
-                [&](const int k, PairContactSums& lacc) {
-                  const Vec3 pk{m.node(k, 0), m.node(k, 1), m.node(k, 2)};
-                  const double d = dist + dot(nb, pk);
-                  if (!(d < 0.0)) return;
-                  const Vec3 r = R * pk;
-                  const Vec3 v_rel = (v + cross(om, r)) - wv;
-                  const int id = k - node0;
-                  Vec3 shear = find_shear(hin, hbase, hcount, id);
-                  const NodeContactResult res = Law::node(prm, -d, wn, wn, v_rel, step, shear);
-                  if (prm.mu > 0.0) store_shear(hout, p, id, shear);
-                  lacc.add_node(res.force, r, r, wn, dot(v_rel, wn), res.normal_stiffness, res.elastic_energy,
-                                res.friction_dissipation, true, -d);
-                },
-                local);
-            acc += local;
-          },
-          sums);
+      // A node is a contact when it lies below the wall's plane.
+      auto cluster_may_touch = [&](const int c) {
+        const Vec3 cc{m.cluster_center(c, 0), m.cluster_center(c, 1), m.cluster_center(c, 2)};
+        return !(dist + dot(nb, cc) > m.cluster_radius(c));
+      };
+      auto node_depth = [&](const int k) {
+        return dist + dot(nb, Vec3{m.node(k, 0), m.node(k, 1), m.node(k, 2)});
+      };
+      auto node_touches = [&](const int k) { return node_depth(k) < 0.0; };
+      auto node_contact = [&](const int k, const auto& sink) {
+        const double d = node_depth(k);
+        const Vec3 r = R * Vec3{m.node(k, 0), m.node(k, 1), m.node(k, 2)};
+        const Vec3 v_rel = (v + cross(om, r)) - wv;
+        const int id = k - node0;
+        Vec3 shear = find_shear(hin, hbase, hcount, id);
+        const NodeContactResult res = Law::node(prm, -d, wn, wn, v_rel, step, shear);
+        if (prm.mu > 0.0) store_shear(hout, p, id, shear);
+        sink(NodeTerms{res.force, r, r, wn, dot(v_rel, wn), res.normal_stiffness, res.elastic_energy,
+                       res.friction_dissipation, -d, true});
+      };
+      for_candidate_nodes<ExecSpace>(team, list, m, c0, c1, cluster_may_touch, node_touches, node_contact,
+                                     sums, shared);
     }
     team.team_barrier();
-    Kokkos::single(Kokkos::PerTeam(team), [&]() { finish(p, g, x, wv, prm, sums); });
+    Kokkos::single(Kokkos::PerTeam(team), [&]() {
+      if constexpr (Traits::pair_sums_in_scratch) sums = *shared;
+      finish(p, g, x, wv, prm, sums);
+    });
     team.team_barrier();
     const int over = history_out.count(p) - history_out.capacity(p);
     if (over > max_slots) max_slots = over;

@@ -23,11 +23,15 @@
 #   ncu       Nsight Compute on one pair-force launch of each GRAINLAB_RUN_NCU_EXES entry
 #             (default bench_dem; "baseline/bench_dem" too), run as the bench's child
 #             process (GRAINLAB_RUN_NCU_ARGS), limit GRAINLAB_RUN_NCU_S each
+#   nsys      Nsight Systems timeline statistics (CUDA API calls, kernels, memory copies) of
+#             the bench line GRAINLAB_RUN_NSYS (e.g. "bench_cells --batch 1 --backends device";
+#             none by default), limit GRAINLAB_RUN_NSYS_S: where the time of a step goes
 #   example   `grainlab run` of each recipe in GRAINLAB_RUN_EXAMPLES (space separated, relative
 #             to the repository; limit GRAINLAB_RUN_EXAMPLE_S each): its summary and the
 #             last rows of its time series
 # Writes at most 8 files: summary.txt, env.txt, ctest.log, sanitizer.txt, bench.txt
-# (each benchmark's command line, then its JSON), bench-stderr.txt, ncu.txt, example.txt.
+# (each benchmark's command line, then its JSON), bench-stderr.txt, profile.txt (ncu and
+# nsys), example.txt.
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 logs="${1:-${OUT:-$root/device-logs}}"
@@ -120,21 +124,29 @@ fi
 if [[ "$steps" == *,ncu,* ]]; then
   # The child process of bench_dem directly (ncu saw no kernel through the parent, which
   # starts the child through popen), one pair-force launch after 250 relaxation steps.
-  ncu --version > "$logs/ncu.txt" 2>&1
+  ncu --version >> "$logs/profile.txt" 2>&1
   for name in ${GRAINLAB_RUN_NCU_EXES:-bench_dem}; do
     t=$(date +%s)
     exe="$b/bench/$name"
     [[ "$name" == baseline/* ]] && exe="$run-baseline/build/bench/${name#baseline/}"
-    echo "== ncu $name" >> "$logs/ncu.txt"
+    echo "== ncu $name" >> "$logs/profile.txt"
     # shellcheck disable=SC2086
     OMP_NUM_THREADS=16 timeout "${GRAINLAB_RUN_NCU_S:-240}" ncu --target-processes all \
       --kernel-name-base demangled --kernel-name regex:GrainPairForces --launch-skip 250 --launch-count 1 \
       --section SpeedOfLight --section Occupancy --section LaunchStats --section MemoryWorkloadAnalysis \
       --section ComputeWorkloadAnalysis --section WarpStateStats \
       "$exe" ${GRAINLAB_RUN_NCU_ARGS:---child --backends device --grains 50000 --threads 16 --nodes-per-grain 500 --cells 30 --morphologies 32 --steps 5 --fraction 0.6 --relax-steps 300 --seed 1} \
-      >> "$logs/ncu.txt" 2>&1
+      >> "$logs/profile.txt" 2>&1
     r=$?; step "ncu $name" $(( $(date +%s) - t )) $r
   done
+fi
+if [[ "$steps" == *,nsys,* ]] && [ -n "${GRAINLAB_RUN_NSYS:-}" ]; then
+  t=$(date +%s)
+  read -r -a args <<< "$GRAINLAB_RUN_NSYS"
+  echo "== nsys ${args[*]}" >> "$logs/profile.txt"
+  OMP_NUM_THREADS=16 timeout "${GRAINLAB_RUN_NSYS_S:-240}" nsys profile --trace cuda --stats true \
+    --force-overwrite true -o /tmp/grainlab-nsys "$b/bench/${args[0]}" "${args[@]:1}" >> "$logs/profile.txt" 2>&1
+  r=$?; step "nsys ${args[0]}" $(( $(date +%s) - t )) $r
 fi
 if [[ "$steps" == *,example,* ]]; then
   for recipe in ${GRAINLAB_RUN_EXAMPLES:-}; do

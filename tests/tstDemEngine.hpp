@@ -11,9 +11,11 @@
 #include <tuple>
 
 #include "host/dem/DemEngine.hpp"
+#include "host/dem/NodeClusters.hpp"
 #include "host/morphology/GrainBuilder.hpp"
 #include "host/morphology/GridInterp.hpp"
 #include "kernels/LevelSetCubic.hpp"
+#include "kernels/TeamNodeCandidates.hpp"
 #include "support/DemPackingSupport.hpp"
 #include "support/DemTestSupport.hpp"
 
@@ -276,6 +278,60 @@ TEST(TEST_CATEGORY, dem_specimens_of_a_batch_do_not_interact) {
   }
   // Specimen 2 (upward gravity, other velocities) differs.
   EXPECT_FALSE(same_state(hb, hb, n, n, 0));
+}
+
+TEST(TEST_CATEGORY, dem_every_node_of_a_grain_with_many_clusters_is_tested) {
+  // The contact kernels compact a grain's nodes in rounds of kCandidateClusters clusters
+  // (kernels/TeamNodeCandidates.hpp). A 2000-node sphere has 128 clusters: four rounds per
+  // grain-grain direction and per grain-wall pair. Its contacting nodes, counted by the
+  // kernels, must equal a direct count over all its nodes with the same level-set test
+  // (contact_sample) and the same wall test, computed here in the same arithmetic: exact.
+  BuildOptions many, few;
+  many.cells_per_diameter = few.cells_per_diameter = 20;
+  many.nodes = 2000;
+  few.nodes = 300;
+  const LevelSetGrain a = make_sphere(0.8e-3, many), b = make_sphere(1.0e-3, few);
+  ASSERT_GT(cluster_nodes(a.nodes, kMaxClusterNodes).center.size(), size_t(3 * kCandidateClusters));
+  DemSetup s;
+  s.materials = {test::material(2650.0, 1.0e4, 0.8e4, 0.0, 0.5)};
+  DemGrain ga, gb;
+  ga.morphology = 0;
+  gb.morphology = 1;
+  const Vec3 xa{1.7e-3, 0.1e-3, -0.05e-3}, xb{0.0, 0.0, 0.0};
+  ga.position = {xa.x, xa.y, xa.z};
+  gb.position = {xb.x, xb.y, xb.z};
+  s.grains = {gb, ga};
+  DemWall w;
+  w.normal = {-1, 0, 0};
+  w.point = {xa.x + 0.8e-3 - 0.06e-3, 0, 0};
+  s.walls = {w};
+  DemEngine<TEST_EXECSPACE> e({a, b}, s);
+  e.rebuild();
+
+  // Direct count: a's nodes (the smaller grain supplies them) in b's level set, and
+  // below the wall's plane; identity orientations, so y = p + (x_a - x_b) exactly.
+  LevelSetHeader hb;
+  for (int k = 0; k < 3; ++k) {
+    hb.origin[k] = b.grid.origin[k];
+    hb.dims[k] = b.grid.dims[k];
+  }
+  hb.h = b.grid.spacing;
+  hb.inv_h = 1.0 / b.grid.spacing;
+  hb.offset = 0;
+  const Kokkos::View<const float*, Kokkos::HostSpace, Kokkos::MemoryUnmanaged> phi_b(b.phi.data(),
+                                                                                     b.phi.size());
+  const Vec3 wn{w.normal[0], w.normal[1], w.normal[2]}, wp{w.point[0], w.point[1], w.point[2]};
+  const double dist = dot(xa - wp, wn);
+  int64_t in_b = 0, below_wall = 0;
+  for (const Vec3d& q : a.nodes) {
+    const Vec3 pk{static_cast<float>(q[0]), static_cast<float>(q[1]), static_cast<float>(q[2])};
+    LevelSetSample smp;
+    if (contact_sample<ContactInterpolation::Cubic>(phi_b, hb, pk + (xa - xb), smp)) ++in_b;
+    if (dist + dot(wn, pk) < 0.0) ++below_wall;
+  }
+  ASSERT_GT(in_b, 20) << "set-up error: the spheres should overlap over many nodes";
+  ASSERT_GT(below_wall, 20) << "set-up error: the wall should cut the sphere over many nodes";
+  EXPECT_EQ(e.contact_node_count(), in_b + below_wall);
 }
 
 TEST(TEST_CATEGORY, dem_moving_wall_does_work_and_reflects_a_sphere) {

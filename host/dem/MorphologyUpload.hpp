@@ -15,9 +15,6 @@
 
 namespace grainlab {
 
-/// \brief Nodes per cluster used by the contact kernels' culling.
-constexpr int kNodesPerCluster = 16;
-
 /// \brief Throw grainlab::Error naming morphology m when it cannot be used by the DEM.
 inline void validate_dem_morphology(const LevelSetGrain& g, size_t m) {
   const auto& gr = g.grid;
@@ -46,7 +43,7 @@ DeviceMorphology<MemorySpace> upload_morphologies(const std::vector<LevelSetGrai
     validate_dem_morphology(grains[m], m);
     n_phi += grains[m].grid.size();
     n_nodes += static_cast<int>(grains[m].nodes.size());
-    clusters[m] = cluster_nodes(grains[m].nodes, kNodesPerCluster);
+    clusters[m] = cluster_nodes(grains[m].nodes, kMaxClusterNodes);
     n_clusters += static_cast<int>(clusters[m].center.size());
   }
   // Coarse grids (block minima) and boxes.
@@ -140,6 +137,9 @@ DeviceMorphology<MemorySpace> upload_morphologies(const std::vector<LevelSetGrai
       rmax = std::max(rmax, std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]));
     }
     for (size_t k = 0; k < c.center.size(); ++k) {
+      require(c.offset[k + 1] - c.offset[k] <= kMaxClusterNodes, "DEM morphology ", m, ": node cluster ", k,
+              " has ", c.offset[k + 1] - c.offset[k], " nodes, more than the contact kernels' ",
+              kMaxClusterNodes);
       double r = 0.0;
       for (int d = 0; d < 3; ++d) cc(co + k, d) = static_cast<float>(c.center[k][d]);
       // Radius about the float centre from the float nodes, rounded up.
