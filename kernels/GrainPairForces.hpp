@@ -161,15 +161,10 @@ struct GrainPairForces {
   KOKKOS_INLINE_FUNCTION void operator()(const member_type& team, int& max_slots) const {
     const int p = pairs.order(team.league_rank());
     const int i = pairs.first(p), j = pairs.second(p);
-    char* scratch = static_cast<char*>(team.team_scratch(0).get_shmem(scratch_bytes()));
-    PairContactSums* shared = nullptr;
-    if constexpr (Traits::pair_sums_in_scratch) shared = reinterpret_cast<PairContactSums*>(scratch);
-    TeamNodeCandidates* list = reinterpret_cast<TeamNodeCandidates*>(scratch + scratch_candidates_offset());
-    Kokkos::single(Kokkos::PerTeam(team), [&]() {
-      history_out.count(p) = 0;
-      if constexpr (Traits::pair_sums_in_scratch) shared->clear();
-    });
-    team.team_barrier();
+    const ContactTeamScratch scratch = open_contact_scratch<ExecSpace>(
+        team, scratch_bytes(), scratch_candidates_offset(), &history_out.count(p));
+    PairContactSums* shared = scratch.sums;
+    TeamNodeCandidates* list = scratch.candidates;
     const Vec3 xi{grains.position(i, 0), grains.position(i, 1), grains.position(i, 2)};
     Vec3 xj{grains.position(j, 0), grains.position(j, 1), grains.position(j, 2)};
     ImageOffset img{};
@@ -228,12 +223,11 @@ struct GrainPairForces {
 
   /// \brief Team-scratch layout per team: on devices the pair's sums, then the direction
   ///        frame; on every backend the node candidates (TeamNodeCandidates).
-  KOKKOS_INLINE_FUNCTION static constexpr size_t align16(size_t bytes) { return (bytes + 15) / 16 * 16; }
   KOKKOS_INLINE_FUNCTION static constexpr size_t scratch_frame_offset() {
-    return align16(sizeof(PairContactSums));
+    return align_scratch(sizeof(PairContactSums));
   }
   KOKKOS_INLINE_FUNCTION static constexpr size_t scratch_candidates_offset() {
-    return Traits::pair_sums_in_scratch ? scratch_frame_offset() + align16(sizeof(DirectionFrame)) : 0;
+    return Traits::pair_sums_in_scratch ? scratch_frame_offset() + align_scratch(sizeof(DirectionFrame)) : 0;
   }
   KOKKOS_INLINE_FUNCTION static constexpr size_t scratch_bytes() {
     return scratch_candidates_offset() + sizeof(TeamNodeCandidates);

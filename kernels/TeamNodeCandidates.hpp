@@ -36,6 +36,34 @@ struct TeamNodeCandidates {
   int node[kCandidateClusters * kMaxClusterNodes];  ///< their global node indices
 };
 
+/// \brief Team-scratch pointers of a contact kernel (one pair per team).
+struct ContactTeamScratch {
+  PairContactSums* sums;           ///< the pair's shared sums (devices; nullptr on host backends)
+  TeamNodeCandidates* candidates;  ///< the compaction lists
+};
+
+/// \brief `bytes` rounded up to a multiple of 16 (scratch layout of the contact kernels).
+KOKKOS_INLINE_FUNCTION constexpr size_t align_scratch(size_t bytes) { return (bytes + 15) / 16 * 16; }
+
+/// \brief The team's scratch of a contact kernel (`bytes` in all, the pair's sums first on
+///        devices, the candidate lists at `candidates_offset`); one thread zeroes the shared
+///        sums and the pair's count of new history slots, then the team meets at a barrier.
+template <class ExecSpace, class Member>
+KOKKOS_INLINE_FUNCTION ContactTeamScratch open_contact_scratch(const Member& team, size_t bytes,
+                                                               size_t candidates_offset,
+                                                               int* new_history_count) {
+  char* base = static_cast<char*>(team.team_scratch(0).get_shmem(bytes));
+  ContactTeamScratch s{nullptr, reinterpret_cast<TeamNodeCandidates*>(base + candidates_offset)};
+  if constexpr (ForceAccumulationTraits<ExecSpace>::pair_sums_in_scratch)
+    s.sums = reinterpret_cast<PairContactSums*>(base);
+  Kokkos::single(Kokkos::PerTeam(team), [&]() {
+    *new_history_count = 0;
+    if (s.sums) s.sums->clear();
+  });
+  team.team_barrier();
+  return s;
+}
+
 /// \brief For the clusters [c0, c1) of DeviceMorphology m: every node k of a cluster c
 ///        with cluster_ok(c) and node_ok(k) is evaluated by eval(k, sink), which hands a
 ///        contacting node's NodeTerms to sink. Host backends reduce into `sums`; devices

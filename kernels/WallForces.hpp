@@ -48,7 +48,7 @@ struct WallForces {
   /// \brief Team-scratch layout per team: on devices the pair's sums; on every backend
   ///        the node candidates (TeamNodeCandidates).
   KOKKOS_INLINE_FUNCTION static constexpr size_t scratch_candidates_offset() {
-    return Traits::pair_sums_in_scratch ? (sizeof(PairContactSums) + 15) / 16 * 16 : 0;
+    return Traits::pair_sums_in_scratch ? align_scratch(sizeof(PairContactSums)) : 0;
   }
   KOKKOS_INLINE_FUNCTION static constexpr size_t scratch_bytes() {
     return scratch_candidates_offset() + sizeof(TeamNodeCandidates);
@@ -57,15 +57,10 @@ struct WallForces {
   KOKKOS_INLINE_FUNCTION void operator()(const member_type& team, int& max_slots) const {
     const int p = team.league_rank();
     const int w = pairs.wall(p), g = pairs.grain(p);
-    char* scratch = static_cast<char*>(team.team_scratch(0).get_shmem(scratch_bytes()));
-    PairContactSums* shared = nullptr;
-    if constexpr (Traits::pair_sums_in_scratch) shared = reinterpret_cast<PairContactSums*>(scratch);
-    TeamNodeCandidates* list = reinterpret_cast<TeamNodeCandidates*>(scratch + scratch_candidates_offset());
-    Kokkos::single(Kokkos::PerTeam(team), [&]() {
-      history_out.count(p) = 0;
-      if constexpr (Traits::pair_sums_in_scratch) shared->clear();
-    });
-    team.team_barrier();
+    const ContactTeamScratch scratch = open_contact_scratch<ExecSpace>(
+        team, scratch_bytes(), scratch_candidates_offset(), &history_out.count(p));
+    PairContactSums* shared = scratch.sums;
+    TeamNodeCandidates* list = scratch.candidates;
     const Vec3 x{grains.position(g, 0), grains.position(g, 1), grains.position(g, 2)};
     const Vec3 wp{walls.point(w, 0), walls.point(w, 1), walls.point(w, 2)};
     const Vec3 wn{walls.normal(w, 0), walls.normal(w, 1), walls.normal(w, 2)};

@@ -24,8 +24,10 @@
 #             (default bench_dem; "baseline/bench_dem" too), run as the bench's child
 #             process (GRAINLAB_RUN_NCU_ARGS), limit GRAINLAB_RUN_NCU_S each
 #   nsys      Nsight Systems timeline statistics (CUDA API calls, kernels, memory copies) of
-#             the bench line GRAINLAB_RUN_NSYS (e.g. "bench_cells --batch 1 --backends device";
-#             none by default), limit GRAINLAB_RUN_NSYS_S: where the time of a step goes
+#             the bench line GRAINLAB_RUN_NSYS (e.g. "bench_cells --batch 1 --backends device",
+#             or a path in the build such as "tests/test_Lab_cuda --gtest_filter=*servo*";
+#             none by default), collecting GRAINLAB_RUN_NSYS_DURATION seconds (default 45;
+#             the program is stopped then), limit GRAINLAB_RUN_NSYS_S: where a step's time goes
 #   example   `grainlab run` of each recipe in GRAINLAB_RUN_EXAMPLES (space separated, relative
 #             to the repository; limit GRAINLAB_RUN_EXAMPLE_S each): its summary and the
 #             last rows of its time series
@@ -144,8 +146,10 @@ if [[ "$steps" == *,nsys,* ]] && [ -n "${GRAINLAB_RUN_NSYS:-}" ]; then
   t=$(date +%s)
   read -r -a args <<< "$GRAINLAB_RUN_NSYS"
   echo "== nsys ${args[*]}" >> "$logs/profile.txt"
-  OMP_NUM_THREADS=16 timeout "${GRAINLAB_RUN_NSYS_S:-240}" nsys profile --trace cuda --stats true \
-    --force-overwrite true -o /tmp/grainlab-nsys "$b/bench/${args[0]}" "${args[@]:1}" >> "$logs/profile.txt" 2>&1
+  exe="$b/bench/${args[0]}"
+  [[ "${args[0]}" == */* ]] && exe="$b/${args[0]}"  # e.g. tests/test_Lab_cuda --gtest_filter=...
+  OMP_NUM_THREADS=16 timeout "${GRAINLAB_RUN_NSYS_S:-240}" nsys profile --trace cuda --stats true --duration "${GRAINLAB_RUN_NSYS_DURATION:-45}" \
+    --force-overwrite true -o /tmp/grainlab-nsys "$exe" "${args[@]:1}" >> "$logs/profile.txt" 2>&1
   r=$?; step "nsys ${args[0]}" $(( $(date +%s) - t )) $r
 fi
 if [[ "$steps" == *,example,* ]]; then

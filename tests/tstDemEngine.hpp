@@ -310,14 +310,7 @@ TEST(TEST_CATEGORY, dem_every_node_of_a_grain_with_many_clusters_is_tested) {
 
   // Direct count: a's nodes (the smaller grain supplies them) in b's level set, and
   // below the wall's plane; identity orientations, so y = p + (x_a - x_b) exactly.
-  LevelSetHeader hb;
-  for (int k = 0; k < 3; ++k) {
-    hb.origin[k] = b.grid.origin[k];
-    hb.dims[k] = b.grid.dims[k];
-  }
-  hb.h = b.grid.spacing;
-  hb.inv_h = 1.0 / b.grid.spacing;
-  hb.offset = 0;
+  const LevelSetHeader hb = make_level_set_header(b.grid);
   const Kokkos::View<const float*, Kokkos::HostSpace, Kokkos::MemoryUnmanaged> phi_b(b.phi.data(),
                                                                                      b.phi.size());
   const Vec3 wn{w.normal[0], w.normal[1], w.normal[2]}, wp{w.point[0], w.point[1], w.point[2]};

@@ -182,6 +182,7 @@ class DemEngine {
     history_to(whist_, st.wall_history);
     visit_results(pres_, st.pair_results, down);
     visit_results(wres_, st.wall_results, down);
+    upload_walls();
     st.wall_point = view_to_vector(walls_.point);
     st.wall_velocity = view_to_vector(walls_.velocity);
     st.wall_point_at_build = wall_point_at_build_;
@@ -219,6 +220,7 @@ class DemEngine {
     Stopwatch sw(profile_);
     const double max_d2 = VerletNoSquish<ExecSpace>::first_half(grains_, loads_, dt_);
     move_walls();
+    upload_walls();
     if (any_periodic_) advance_cells();
     times_.integrate_first += sw.lap();
     const double half = 0.5 * skin_;
@@ -244,6 +246,7 @@ class DemEngine {
   ///        re-evaluate the forces at the current configuration without advancing the
   ///        history. Needed after positions were changed outside step().
   void rebuild() {
+    upload_walls();
     rebuild_lists();
     evaluate_forces(0.0);
     VerletNoSquish<ExecSpace>::second_half(grains_, loads_, pairs_, pres_, wpairs_, wres_, 0.0, false);
@@ -288,14 +291,14 @@ class DemEngine {
     require(w >= 0 && w < n_walls(), "DemEngine::set_wall_velocity: wall ", w, " out of range (", n_walls(),
             ")");
     for (int d = 0; d < 3; ++d) wall_vel_h_(w, d) = v[d];
-    Kokkos::deep_copy(walls_.velocity, wall_vel_h_);
+    walls_stale_ = true;  // uploaded once before the next device use (a servo sets six per step)
   }
   /// \brief Move wall w to a point of its plane (takes effect at the next step) [m].
   void set_wall_position(int w, const Vec3d& p) {
     require(w >= 0 && w < n_walls(), "DemEngine::set_wall_position: wall ", w, " out of range (", n_walls(),
             ")");
     for (int d = 0; d < 3; ++d) wall_point_h_(w, d) = p[d];
-    Kokkos::deep_copy(walls_.point, wall_point_h_);
+    walls_stale_ = true;
   }
   /// \brief Change the Coulomb friction coefficient of `material` to `mu` (>= 0; 0 makes
   ///        it frictionless) from the next step on: updates the setup (so save_state and
@@ -485,7 +488,10 @@ class DemEngine {
   const ContactHistory<memory_space>& pair_history() const { return hist_; }
   const WallPairList<memory_space>& wall_pairs() const { return wpairs_; }
   const PairResults<memory_space>& wall_pair_results() const { return wres_; }
-  const WallSet<memory_space>& walls() const { return walls_; }
+  const WallSet<memory_space>& walls() const {
+    upload_walls();
+    return walls_;
+  }
 
   /// \brief Device bytes held by the engine (state, morphology, lists, history, results).
   size_t device_bytes() const {
@@ -990,7 +996,17 @@ class DemEngine {
           wall_point_h_(w, d) += dt_ * wall_vel_h_(w, d);
           moved = true;
         }
-    if (moved) Kokkos::deep_copy(walls_.point, wall_point_h_);
+    if (moved) walls_stale_ = true;
+  }
+
+  /// \brief Upload the walls' points and velocities if the host copies changed since the
+  ///        last upload (set_wall_velocity, set_wall_position, move_walls): one copy each
+  ///        per step instead of one per setter call (each a synchronising copy on a GPU).
+  void upload_walls() const {
+    if (!walls_stale_) return;
+    Kokkos::deep_copy(walls_.point, wall_point_h_);
+    Kokkos::deep_copy(walls_.velocity, wall_vel_h_);
+    walls_stale_ = false;
   }
 
   double max_wall_shift() const {
@@ -1109,6 +1125,7 @@ class DemEngine {
   Kokkos::View<Law::Params*, memory_space> law_table_;
   SpecimenLoads<memory_space> loads_;
   WallSet<memory_space> walls_;
+  mutable bool walls_stale_ = false;  ///< wall_point_h_ / wall_vel_h_ changed since the upload
   typename WallSet<memory_space>::Vec3View::HostMirror wall_point_h_, wall_vel_h_;
   std::vector<double> wall_point_at_build_;
   std::vector<int> spec_off_, wall_spec_;

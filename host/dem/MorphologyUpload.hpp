@@ -10,6 +10,7 @@
 
 #include "host/common/Error.hpp"
 #include "host/dem/NodeClusters.hpp"
+#include "host/morphology/GridInterp.hpp"
 #include "host/morphology/LevelSetGrain.hpp"
 #include "kernels/DeviceMorphology.hpp"
 
@@ -116,14 +117,7 @@ DeviceMorphology<MemorySpace> upload_morphologies(const std::vector<LevelSetGrai
   int no = 0, co = 0;
   for (int m = 0; m < n; ++m) {
     const LevelSetGrain& g = grains[m];
-    LevelSetHeader h;
-    for (int k = 0; k < 3; ++k) {
-      h.origin[k] = g.grid.origin[k];
-      h.dims[k] = g.grid.dims[k];
-    }
-    h.h = g.grid.spacing;
-    h.inv_h = 1.0 / g.grid.spacing;
-    h.offset = po;
+    const LevelSetHeader h = make_level_set_header(g.grid, po);
     grid(m) = h;
     for (int64_t k = 0; k < g.grid.size(); ++k) phi(po + k) = g.phi[k];
     po += g.grid.size();
