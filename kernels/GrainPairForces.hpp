@@ -313,24 +313,23 @@ struct GrainPairForces {
       const double ez = kmath::fmax(kmath::fmax(F.cb.box_lo[2] - yc.z, yc.z - F.cb.box_hi[2]), 0.0);
       return ex * ex + ey * ey + ez * ez <= rcl * rcl;
     };
-    auto node_in_b_frame = [&](const int k) {
-      return F.Rrel * Vec3{m.node(k, 0), m.node(k, 1), m.node(k, 2)} + F.trel;
-    };
+    auto node_body = [&](const int k) { return Vec3{m.node(k, 0), m.node(k, 1), m.node(k, 2)}; };
     // Node culling: b's bounding sphere, box and coarse grid.
     auto node_may_touch = [&](const int k) {
-      const Vec3 y = node_in_b_frame(k);
+      const Vec3 y = F.Rrel * node_body(k) + F.trel;
       return !(norm2(y) > F.reach2 || m.certainly_outside(F.cb, F.hb, y.x, y.y, y.z));
     };
     // Node k of a against b's level set; a contacting node's terms go to sink.
     auto node_contact = [&](const int k, const auto& sink) {
-      const Vec3 y = node_in_b_frame(k);
+      const Vec3 pk = node_body(k);
+      const Vec3 y = F.Rrel * pk + F.trel;
       LevelSetSample s;
       if (!contact_sample<Interp>(m.phi, F.hb, y, s)) return;
       const Vec3 grad = F.Rb * Vec3{s.grad[0], s.grad[1], s.grad[2]};
       const double gl = norm(grad);
       if (!(gl > 0.0)) return;
       const Vec3 n = (1.0 / gl) * grad;
-      const Vec3 r_a = F.Ra * Vec3{m.node(k, 0), m.node(k, 1), m.node(k, 2)};
+      const Vec3 r_a = F.Ra * pk;
       const Vec3 r_b = F.dab + r_a;
       const Vec3 v_rel = (F.va + cross(F.wa, r_a)) - (F.vb + cross(F.wb, r_b));
       const int id = F.id_base + (k - F.node0);

@@ -61,22 +61,11 @@ struct PairContactSums {
   /// Kokkos 3.4 team reductions join through volatile references.
   KOKKOS_INLINE_FUNCTION void operator+=(const volatile PairContactSums& o) volatile { add_into(*this, o); }
 
-  /// \brief Add one contacting node (plain updates: a thread's own sums).
-  KOKKOS_INLINE_FUNCTION void add_node(const NodeTerms& t) { add_node_terms<false>(t); }
-  /// \brief add_node with atomic updates of every field: the sums of one pair shared by
-  ///        all threads of a team (device team scratch; ForceAccumulationTraits::pair_sums_in_scratch).
-  KOKKOS_INLINE_FUNCTION void atomic_add_node(const NodeTerms& t) { add_node_terms<true>(t); }
-
- private:
-  template <bool Atomic>
-  KOKKOS_INLINE_FUNCTION static void accumulate(double& target, double v) {
-    if constexpr (Atomic)
-      Kokkos::atomic_add(&target, v);
-    else
-      target += v;
-  }
-  template <bool Atomic>
-  KOKKOS_INLINE_FUNCTION void add_node_terms(const NodeTerms& t) {
+  /// \brief Add one contacting node: plain updates of a thread's own sums, or (Atomic)
+  ///        atomic updates of every field, for the sums of one pair shared by all threads
+  ///        of a team (device team scratch; ForceAccumulationTraits::pair_sums_in_scratch).
+  template <bool Atomic = false>
+  KOKKOS_INLINE_FUNCTION void add_node(const NodeTerms& t) {
     const Vec3 &f = t.force, &r_a = t.r_a, &r_b = t.r_b, &n = t.normal;
     const Vec3 ta = cross(r_a, f), tb = cross(r_b, -f);
     const double dv = t.stiffness * t.vn;
@@ -113,6 +102,15 @@ struct PairContactSums {
       if (t.depth > max_depth) max_depth = t.depth;
       count += 1;
     }
+  }
+
+ private:
+  template <bool Atomic>
+  KOKKOS_INLINE_FUNCTION static void accumulate(double& target, double v) {
+    if constexpr (Atomic)
+      Kokkos::atomic_add(&target, v);
+    else
+      target += v;
   }
 
  public:
@@ -164,12 +162,7 @@ struct PairContactSums {
 template <bool Atomic>
 struct NodeSumSink {
   PairContactSums* sums;
-  KOKKOS_INLINE_FUNCTION void operator()(const NodeTerms& t) const {
-    if constexpr (Atomic)
-      sums->atomic_add_node(t);
-    else
-      sums->add_node(t);
-  }
+  KOKKOS_INLINE_FUNCTION void operator()(const NodeTerms& t) const { sums->template add_node<Atomic>(t); }
 };
 
 }  // namespace grainlab
