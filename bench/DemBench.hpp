@@ -332,7 +332,8 @@ nlohmann::json run_dem_bench_case(const DemBenchOptions& o, int n_grains) {
   const ContactLaunchShape shape = ForceAccumulationTraits<Exec>::launch_shape();
   j["contact_launch"] = {
       {"team_size", shape.team_size == 0 ? std::string("auto") : std::to_string(shape.team_size)},
-      {"vector_length", shape.vector_length}};
+      {"vector_length", shape.vector_length},
+      {"pairs_per_team", shape.pairs_per_team}};
   j["steps"] = o.steps;
   j["seconds"] = wall;
   j["grain_steps_per_s"] = n_grains * steps_per_s;

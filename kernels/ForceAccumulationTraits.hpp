@@ -18,28 +18,38 @@
 
 namespace grainlab {
 
+/// \brief Most pairs one team of a contact kernel evaluates together.
+constexpr int kMaxTeamPairs = 4;
+
 /// \brief Launch shape of the team-per-pair contact kernels.
 struct ContactLaunchShape {
-  int team_size = 0;      ///< threads per team; 0: Kokkos::AUTO
-  int vector_length = 1;  ///< vector lanes per thread (power of two, at most 32)
+  int team_size = 0;       ///< threads per team; 0: Kokkos::AUTO
+  int vector_length = 1;   ///< vector lanes per thread (power of two, at most 32)
+  int pairs_per_team = 1;  ///< grain pairs one team evaluates together (1 .. kMaxTeamPairs)
 };
 
-/// \brief The device launch-shape override GRAINLAB_CONTACT_LAUNCH="T,V" (team size, 0 for
-///        Kokkos::AUTO; vector length), read once per process; vector_length 0 when unset.
-///        A tuning knob for benchmarks (docs/performance.md); host backends ignore it.
+/// \brief The device launch-shape override GRAINLAB_CONTACT_LAUNCH="T,V" or "T,V,P" (team
+///        size, 0 for Kokkos::AUTO; vector length; pairs per team of the pair kernel,
+///        default as without the override), read once per process; vector_length 0 when
+///        unset. A tuning knob for benchmarks (docs/performance.md); host backends ignore it.
 inline ContactLaunchShape contact_launch_override() {
   static const ContactLaunchShape shape = [] {
     ContactLaunchShape s;
     s.vector_length = 0;
+    s.pairs_per_team = 0;
     const char* v = std::getenv("GRAINLAB_CONTACT_LAUNCH");
     if (!v || !*v) return s;
     char tail = 0;
-    if (std::sscanf(v, "%d,%d%c", &s.team_size, &s.vector_length, &tail) != 2 || s.team_size < 0 ||
-        s.vector_length < 1 || s.vector_length > 32 || (s.vector_length & (s.vector_length - 1)) != 0 ||
-        s.team_size * s.vector_length > 1024)
+    const int fields = std::sscanf(v, "%d,%d,%d%c", &s.team_size, &s.vector_length, &s.pairs_per_team, &tail);
+    if (fields == 2) s.pairs_per_team = 0;
+    if ((fields != 2 && fields != 3) || s.team_size < 0 || s.vector_length < 1 || s.vector_length > 32 ||
+        (s.vector_length & (s.vector_length - 1)) != 0 || s.team_size * s.vector_length > 128 ||
+        (fields == 3 && (s.pairs_per_team < 1 || s.pairs_per_team > kMaxTeamPairs)))
       throw std::invalid_argument(std::string("GRAINLAB_CONTACT_LAUNCH='") + v +
-                                  "': expected 'T,V' with team size T >= 0 (0: automatic), vector length V "
-                                  "a power of two in [1, 32] and T x V <= 1024");
+                                  "': expected 'T,V' or 'T,V,P' with team size T >= 0 (0: automatic), vector "
+                                  "length V a power of two in [1, 32], T x V <= 128 (the contact kernels' "
+                                  "launch bound) and pairs per team P in [1, " +
+                                  std::to_string(kMaxTeamPairs) + "]");
     return s;
   }();
   return shape;
@@ -50,12 +60,14 @@ template <class ExecSpace>
 struct ForceAccumulationTraits {
   /// \brief true: pair forces are atomically added to grains; false: gathered per grain.
   static constexpr bool use_atomics = IsDeviceBackend<ExecSpace>::value;
-  /// \brief Default threads per team of the team-per-pair kernels (0: Kokkos::AUTO).
-  static constexpr int team_size = IsDeviceBackend<ExecSpace>::value ? 0 : 1;
-  /// \brief Default vector lanes per thread (threads over a cluster's nodes). CUDA: 16, the
-  ///        fastest of 2/4/8/16 for 5·10^4 sand-like grains on an H100 with the team-scratch
-  ///        pair sums (2.71 against 2.12·10^6 grain-steps/s with 4 lanes; docs/performance.md).
-  static constexpr int vector_length = IsDeviceBackend<ExecSpace>::value ? 16 : 1;
+  /// \brief Default threads per team of the team-per-pair kernels (0: Kokkos::AUTO). CUDA:
+  ///        1 x 32 lanes, one warp per team. Every stage of the kernels runs over the team's
+  ///        threads and lanes together (TeamVectorRange), so only T x V matters; 1 x 32 was
+  ///        2% faster than AUTO's 2 x 16 in the pair kernel on an H200 (docs/performance.md),
+  ///        and AUTO's choice would follow the launch bounds below.
+  static constexpr int team_size = 1;
+  /// \brief Default vector lanes per thread (CUDA 32, above; host 1).
+  static constexpr int vector_length = IsDeviceBackend<ExecSpace>::value ? 32 : 1;
 
   /// \brief true: the contact kernels add each contacting node's terms atomically to the
   ///        pair's sums in team scratch (order varies); false: nested team and vector
@@ -63,16 +75,37 @@ struct ForceAccumulationTraits {
   ///        cost the CUDA pair kernel 255 registers and 2 kB of spills per thread.
   static constexpr bool pair_sums_in_scratch = IsDeviceBackend<ExecSpace>::value;
 
+  /// \brief Most threads per team of the contact kernels on devices (0: no bound, host).
+  static constexpr unsigned max_team_threads = IsDeviceBackend<ExecSpace>::value ? 128 : 0;
+  /// \brief Teams of max_team_threads that must fit one multiprocessor at once (0: no
+  ///        bound): 4 x 128 threads cap the CUDA contact kernels at 128 registers per
+  ///        thread (65,536 per SM), at least 16 resident warps. ptxas sm_90: the pair
+  ///        kernel needs 126 without the bound (none spilled), the wall kernel 154 (112 B
+  ///        of spills with it; docs/cuda.md).
+  static constexpr unsigned min_teams_per_sm = IsDeviceBackend<ExecSpace>::value ? 4 : 0;
+
   /// \brief Policy type of the team-per-item contact kernels: dynamic scheduling (the
-  ///        work per pair varies by orders of magnitude; results do not depend on it).
-  using team_policy_type = Kokkos::TeamPolicy<ExecSpace, Kokkos::Schedule<Kokkos::Dynamic>>;
+  ///        work per pair varies by orders of magnitude; results do not depend on it) and
+  ///        the launch bounds above.
+  using team_policy_type = Kokkos::TeamPolicy<ExecSpace, Kokkos::Schedule<Kokkos::Dynamic>,
+                                              Kokkos::LaunchBounds<max_team_threads, min_teams_per_sm>>;
+
+  /// \brief Default grain pairs per team of the pair kernel. Host: 1 (one thread per team;
+  ///        the fixed summation order). CUDA: 2, since a touching pair of 500-node sand
+  ///        grains leaves about 14 nodes for the grid probe, under half of a warp
+  ///        (docs/performance.md); the pairs' survivors share the team's threads.
+  static constexpr int pairs_per_team = IsDeviceBackend<ExecSpace>::value ? 2 : 1;
 
   /// \brief The launch shape in use: the defaults above, or on device backends the
   ///        GRAINLAB_CONTACT_LAUNCH override.
   static ContactLaunchShape launch_shape() {
-    ContactLaunchShape s{team_size, vector_length};
-    if (IsDeviceBackend<ExecSpace>::value && contact_launch_override().vector_length > 0)
-      s = contact_launch_override();
+    ContactLaunchShape s{team_size, vector_length, pairs_per_team};
+    if (IsDeviceBackend<ExecSpace>::value && contact_launch_override().vector_length > 0) {
+      const ContactLaunchShape o = contact_launch_override();
+      s.team_size = o.team_size;
+      s.vector_length = o.vector_length;
+      if (o.pairs_per_team > 0) s.pairs_per_team = o.pairs_per_team;
+    }
     return s;
   }
 

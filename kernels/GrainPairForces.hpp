@@ -146,55 +146,55 @@ struct GrainPairForces {
     return o;
   }
 
+  int team_pairs = 1;  ///< pairs per team (set by launch: ForceAccumulationTraits::launch_shape)
+
   /// \brief Launch over all pairs; returns the largest shortfall of history slots of any
   ///        pair (0: no overflow).
   int launch() const {
     int max_slots = 0;
     if (pairs.count == 0) return 0;
-    auto policy = Traits::team_policy(pairs.count);
-    policy.set_scratch_size(0, Kokkos::PerTeam(scratch_bytes()));
-    Kokkos::parallel_reduce("grainlab::GrainPairForces::evaluate", policy, *this,
-                            Kokkos::Max<int>(max_slots));
+    GrainPairForces k = *this;
+    k.team_pairs = Traits::launch_shape().pairs_per_team;
+    auto policy = Traits::team_policy((pairs.count + k.team_pairs - 1) / k.team_pairs);
+    policy.set_scratch_size(0, Kokkos::PerTeam(k.scratch_bytes()));
+    Kokkos::parallel_reduce("grainlab::GrainPairForces::evaluate", policy, k, Kokkos::Max<int>(max_slots));
     return max_slots;
   }
 
+  /// \brief The team's pairs order(first .. first + n - 1) (one on host backends).
   KOKKOS_INLINE_FUNCTION void operator()(const member_type& team, int& max_slots) const {
-    const int p = pairs.order(team.league_rank());
-    const int i = pairs.first(p), j = pairs.second(p);
-    const ContactTeamScratch scratch = open_contact_scratch<ExecSpace>(
-        team, scratch_bytes(), scratch_candidates_offset(), &history_out.count(p));
-    PairContactSums* shared = scratch.sums;
-    TeamNodeCandidates* list = scratch.candidates;
-    const Vec3 xi{grains.position(i, 0), grains.position(i, 1), grains.position(i, 2)};
-    Vec3 xj{grains.position(j, 0), grains.position(j, 1), grains.position(j, 2)};
-    ImageOffset img{};
-    if constexpr (Periodic) {
-      img = image_offset(p, i);
-      xj += img.x;
-    }
-    const double ri = morph.bounding_radius(grains.morphology(i)),
-                 rj = morph.bounding_radius(grains.morphology(j));
-    const typename Law::Params prm = law_table(grains.material(i) * n_materials + grains.material(j));
-    PairContactSums sums;
-    if (norm2(xi - xj) < (ri + rj) * (ri + rj)) {
-      if (Symmetric) {
-        direction(team, p, i, j, 0, 0.5, true, prm, img, sums, shared, list);
-        const int ni = morph.node_offset(grains.morphology(i) + 1) - morph.node_offset(grains.morphology(i));
-        direction(team, p, j, i, ni, 0.5, false, prm, img, sums, shared, list);
-      } else if (pairs.nodes_from_second(p)) {
-        direction(team, p, j, i, 0, 1.0, false, prm, img, sums, shared, list);
-      } else {
-        direction(team, p, i, j, 0, 1.0, true, prm, img, sums, shared, list);
-      }
-    }
-    team.team_barrier();
-    Kokkos::single(Kokkos::PerTeam(team), [&]() {
-      if constexpr (Traits::pair_sums_in_scratch) sums = *shared;
-      finish(p, i, j, xi, prm, sums);
+    const int first = team.league_rank() * team_pairs;
+    // Host backends: one pair per team (team_pairs is 1), known at compile time.
+    const int n = !Traits::pair_sums_in_scratch      ? 1
+                  : pairs.count - first < team_pairs ? pairs.count - first
+                                                     : team_pairs;
+    const ContactTeamScratch scratch =
+        open_contact_scratch<ExecSpace>(team, scratch_bytes(), scratch_candidates_offset(), team_pairs, n,
+                                        [&](const int q) { history_out.count(pairs.order(first + q)) = 0; });
+    DirectionFrame local_frame;  // host backends: the one pair's frame
+    DirectionFrame* frames = &local_frame;
+    if constexpr (Traits::pair_sums_in_scratch)
+      frames = reinterpret_cast<DirectionFrame*>(scratch.base + scratch_frames_offset());
+    PairContactSums sums;  // host backends: the one pair's sums
+    // One call site, so the node loop is inlined once: the kernel's instruction
+    // footprint stalls it on instruction fetch (docs/performance.md).
+    const int directions = Symmetric ? 2 : 1;
+#pragma unroll 1
+    for (int d = 0; d < directions; ++d)
+      direction(team, first, n, d, frames, sums, scratch.sums, scratch.candidates);
+    Kokkos::parallel_for(Kokkos::TeamVectorRange(team, 0, n), [&](const int q) {
+      const int p = pairs.order(first + q);
+      if constexpr (Traits::pair_sums_in_scratch)
+        finish(p, scratch.sums[q]);
+      else
+        finish(p, sums);
     });
     team.team_barrier();
-    const int over = history_out.count(p) - history_out.capacity(p);
-    if (over > max_slots) max_slots = over;
+    for (int q = 0; q < n; ++q) {
+      const int p = pairs.order(first + q);
+      const int over = history_out.count(p) - history_out.capacity(p);
+      if (over > max_slots) max_slots = over;
+    }
   }
 
   /// \brief Constants of one direction of a pair (the nodes of grain a against grain b's
@@ -214,42 +214,44 @@ struct GrainPairForces {
     double reach;   ///< bounding radius of b + h
     double weight;
     int64_t hbase;  ///< first history slot of the pair
+    int p;          ///< the pair
     int hcount;     ///< valid old history slots
     int node0;      ///< first node of a's morphology
     int id_base;    ///< history key of a's first node
-    int c0, c1;     ///< a's clusters
+    int c0, c1;     ///< a's clusters (c1 = c0 when the bounding spheres do not overlap)
     bool a_is_first;
   };
 
-  /// \brief Team-scratch layout per team: on devices the pair's sums, then the direction
-  ///        frame; on every backend the node candidates (TeamNodeCandidates).
-  KOKKOS_INLINE_FUNCTION static constexpr size_t scratch_frame_offset() {
-    return align_scratch(sizeof(PairContactSums));
+  /// \brief Team-scratch layout per team: on devices the pairs' sums, then their
+  ///        direction frames; on every backend the node candidates (TeamNodeCandidates).
+  KOKKOS_INLINE_FUNCTION size_t scratch_frames_offset() const {
+    return team_pairs * align_scratch(sizeof(PairContactSums));
   }
-  KOKKOS_INLINE_FUNCTION static constexpr size_t scratch_candidates_offset() {
-    return Traits::pair_sums_in_scratch ? scratch_frame_offset() + align_scratch(sizeof(DirectionFrame)) : 0;
+  KOKKOS_INLINE_FUNCTION size_t scratch_candidates_offset() const {
+    return Traits::pair_sums_in_scratch
+               ? scratch_frames_offset() + team_pairs * align_scratch(sizeof(DirectionFrame))
+               : 0;
   }
-  KOKKOS_INLINE_FUNCTION static constexpr size_t scratch_bytes() {
-    return scratch_candidates_offset() + sizeof(TeamNodeCandidates);
+  KOKKOS_INLINE_FUNCTION size_t scratch_bytes() const {
+    return scratch_candidates_offset() + TeamNodeCandidates::bytes(team_pairs);
   }
 
-  KOKKOS_INLINE_FUNCTION DirectionFrame make_frame(int p, int a, int b, int id_base, double weight,
-                                                   bool a_is_first, const typename Law::Params& prm,
-                                                   const ImageOffset& img) const {
+  /// \brief Frame of direction d of pair p: the nodes of the pair's first grain against
+  ///        the second's level set, or the reverse (nodes_from_second, or d = 1 in
+  ///        Symmetric mode, each direction weighted 1/2). The second grain is taken at its
+  ///        image (Periodic).
+  KOKKOS_INLINE_FUNCTION DirectionFrame make_frame(int p, int d) const {
     DirectionFrame f;
+    const int i = pairs.first(p), j = pairs.second(p);
+    const bool a_is_first = Symmetric ? d == 0 : !pairs.nodes_from_second(p);
+    const int a = a_is_first ? i : j, b = a_is_first ? j : i;
     const int ma = grains.morphology(a), mb = grains.morphology(b);
-    const Quat qa{grains.orientation(a, 0), grains.orientation(a, 1), grains.orientation(a, 2),
-                  grains.orientation(a, 3)};
-    const Quat qb{grains.orientation(b, 0), grains.orientation(b, 1), grains.orientation(b, 2),
-                  grains.orientation(b, 3)};
-    f.Ra = rotation_matrix(qa);
-    f.Rb = rotation_matrix(qb);
-    f.Rrel = transpose_times(f.Rb, f.Ra);
     Vec3 xa{grains.position(a, 0), grains.position(a, 1), grains.position(a, 2)};
     Vec3 xb{grains.position(b, 0), grains.position(b, 1), grains.position(b, 2)};
     f.va = Vec3{grains.velocity(a, 0), grains.velocity(a, 1), grains.velocity(a, 2)};
     f.vb = Vec3{grains.velocity(b, 0), grains.velocity(b, 1), grains.velocity(b, 2)};
     if constexpr (Periodic) {
+      const ImageOffset img = image_offset(p, i);
       if (a_is_first) {
         xb += img.x;
         f.vb += img.v;
@@ -257,52 +259,61 @@ struct GrainPairForces {
         xa += img.x;
         f.va += img.v;
       }
-    } else {
-      (void)img;
     }
     f.dab = xa - xb;
+    f.p = p;
+    const double ra = morph.bounding_radius(ma), rb = morph.bounding_radius(mb);
+    // Every field is set either way: an early return with a partly set frame cost the CUDA
+    // kernel 255 registers instead of 128 (ptxas sm_90).
+    const bool spheres_overlap = norm2(f.dab) < (ra + rb) * (ra + rb);
+    const Quat qa{grains.orientation(a, 0), grains.orientation(a, 1), grains.orientation(a, 2),
+                  grains.orientation(a, 3)};
+    const Quat qb{grains.orientation(b, 0), grains.orientation(b, 1), grains.orientation(b, 2),
+                  grains.orientation(b, 3)};
+    f.Ra = rotation_matrix(qa);
+    f.Rb = rotation_matrix(qb);
+    f.Rrel = transpose_times(f.Rb, f.Ra);
     f.trel = transpose_times(f.Rb, f.dab);
     f.wa = Vec3{grains.angular_velocity(a, 0), grains.angular_velocity(a, 1), grains.angular_velocity(a, 2)};
     f.wb = Vec3{grains.angular_velocity(b, 0), grains.angular_velocity(b, 1), grains.angular_velocity(b, 2)};
     f.hb = morph.grid(mb);
     f.cb = morph.cull(mb);
-    f.prm = prm;
-    f.reach = morph.bounding_radius(mb) + f.hb.h;
+    f.prm = law_table(grains.material(i) * n_materials + grains.material(j));
+    f.reach = rb + f.hb.h;
     f.reach2 = f.reach * f.reach;
-    f.weight = weight;
+    f.weight = Symmetric ? 0.5 : 1.0;
     f.hbase = history_in.offset(p);
     const int hcap = history_in.capacity(p);
     f.hcount = history_in.count(p) < hcap ? history_in.count(p) : hcap;
     f.node0 = morph.node_offset(ma);
-    f.id_base = id_base;
+    // History keys: a's nodes from 0, or in Symmetric mode j's nodes after i's.
+    f.id_base =
+        d == 0 ? 0 : morph.node_offset(grains.morphology(i) + 1) - morph.node_offset(grains.morphology(i));
     f.c0 = morph.cluster_offset(ma);
-    f.c1 = morph.cluster_offset(ma + 1);
+    f.c1 = spheres_overlap ? morph.cluster_offset(ma + 1) : f.c0;
     f.a_is_first = a_is_first;
     return f;
   }
 
-  /// \brief Nodes of a against the level set of b, accumulated into sums (host), or
-  ///        atomically into the team's `shared` sums when Traits::pair_sums_in_scratch;
-  ///        `list` is the team's candidate scratch (for_candidate_nodes). `img` offsets the
-  ///        second grain (b when a_is_first, else a); zero unless Periodic.
-  KOKKOS_INLINE_FUNCTION void direction(const member_type& team, int p, int a, int b, int id_base,
-                                        double weight, bool a_is_first, const typename Law::Params& prm,
-                                        const ImageOffset& img, PairContactSums& sums,
-                                        PairContactSums* shared, TeamNodeCandidates* list) const {
-    DirectionFrame local_frame;
-    DirectionFrame* frame = &local_frame;
-    if constexpr (Traits::pair_sums_in_scratch)
-      frame = reinterpret_cast<DirectionFrame*>(reinterpret_cast<char*>(shared) + scratch_frame_offset());
-    Kokkos::single(Kokkos::PerTeam(team),
-                   [&]() { *frame = make_frame(p, a, b, id_base, weight, a_is_first, prm, img); });
+  /// \brief Direction d of the team's n pairs order(first ..): the nodes of each pair's
+  ///        node grain a against the level set of b, accumulated into sums (host, one
+  ///        pair), or atomically into the pairs' `shared` sums when
+  ///        Traits::pair_sums_in_scratch. `frames` holds the pairs' DirectionFrame (team
+  ///        scratch on devices), `list` the team's candidate scratch (for_candidate_nodes).
+  KOKKOS_INLINE_FUNCTION void direction(const member_type& team, int first, int n, int d,
+                                        DirectionFrame* frames, PairContactSums& sums,
+                                        PairContactSums* shared, const TeamNodeCandidates& list) const {
+    Kokkos::parallel_for(Kokkos::TeamVectorRange(team, 0, n),
+                         [&](const int q) { frames[q] = make_frame(pairs.order(first + q), d); });
     team.team_barrier();
-    const DirectionFrame& F = *frame;
     const double step = dt;
     const auto& m = morph;
     const auto& hin = history_in;
     const auto& hout = history_out;
+    auto clusters = [&](const int q) { return ClusterSpan{frames[q].c0, frames[q].c1}; };
     // Cluster culling: its bounding sphere against b's bounding sphere, then b's box.
-    auto cluster_may_touch = [&](const int c) {
+    auto cluster_may_touch = [&](const int q, const int c) {
+      const DirectionFrame& F = frames[q];
       const Vec3 cc{m.cluster_center(c, 0), m.cluster_center(c, 1), m.cluster_center(c, 2)};
       const Vec3 yc = F.Rrel * cc + F.trel;
       const double rcl = m.cluster_radius(c);
@@ -315,12 +326,14 @@ struct GrainPairForces {
     };
     auto node_body = [&](const int k) { return Vec3{m.node(k, 0), m.node(k, 1), m.node(k, 2)}; };
     // Node culling: b's bounding sphere, box and coarse grid.
-    auto node_may_touch = [&](const int k) {
+    auto node_may_touch = [&](const int q, const int k) {
+      const DirectionFrame& F = frames[q];
       const Vec3 y = F.Rrel * node_body(k) + F.trel;
       return !(norm2(y) > F.reach2 || m.certainly_outside(F.cb, F.hb, y.x, y.y, y.z));
     };
     // Node k of a against b's level set; a contacting node's terms go to sink.
-    auto node_contact = [&](const int k, const auto& sink) {
+    auto node_contact = [&](const int q, const int k, const auto& sink) {
+      const DirectionFrame& F = frames[q];
       const Vec3 pk = node_body(k);
       const Vec3 y = F.Rrel * pk + F.trel;
       LevelSetSample s;
@@ -328,26 +341,28 @@ struct GrainPairForces {
       const Vec3 grad = F.Rb * Vec3{s.grad[0], s.grad[1], s.grad[2]};
       const double gl = norm(grad);
       if (!(gl > 0.0)) return;
-      const Vec3 n = (1.0 / gl) * grad;
+      const Vec3 nrm = (1.0 / gl) * grad;
       const Vec3 r_a = F.Ra * pk;
       const Vec3 r_b = F.dab + r_a;
       const Vec3 v_rel = (F.va + cross(F.wa, r_a)) - (F.vb + cross(F.wb, r_b));
       const int id = F.id_base + (k - F.node0);
       Vec3 shear = find_shear(hin, F.hbase, F.hcount, id);
-      const NodeContactResult res = Law::node(F.prm, -s.value, grad, n, v_rel, step, shear);
-      if (F.prm.mu > 0.0) store_shear(hout, p, id, shear);
+      const NodeContactResult res = Law::node(F.prm, -s.value, grad, nrm, v_rel, step, shear);
+      if (F.prm.mu > 0.0) store_shear(hout, F.p, id, shear);
       const double w = F.weight;
-      sink(NodeTerms{w * res.force, r_a, r_b, n, dot(v_rel, n), w * res.normal_stiffness,
+      sink(NodeTerms{w * res.force, r_a, r_b, nrm, dot(v_rel, nrm), w * res.normal_stiffness,
                      w * res.elastic_energy, w * res.friction_dissipation, -s.value, F.a_is_first});
     };
-    // Ends with a team barrier: the frame is rewritten by the next direction (Symmetric).
-    for_candidate_nodes<ExecSpace>(team, list, m, F.c0, F.c1, cluster_may_touch, node_may_touch, node_contact,
-                                   sums, shared);
+    // Ends with a team barrier: the frames are rewritten by the next direction (Symmetric).
+    for_candidate_nodes<ExecSpace>(team, list, m, n, clusters, cluster_may_touch, node_may_touch,
+                                   node_contact, sums, shared);
   }
 
   /// \brief Apply the pair damping and write the pair's results.
-  KOKKOS_INLINE_FUNCTION void finish(int p, int i, int j, const Vec3& xi, const typename Law::Params& prm,
-                                     const PairContactSums& s) const {
+  KOKKOS_INLINE_FUNCTION void finish(int p, const PairContactSums& s) const {
+    const int i = pairs.first(p), j = pairs.second(p);
+    const Vec3 xi{grains.position(i, 0), grains.position(i, 1), grains.position(i, 2)};
+    const typename Law::Params prm = law_table(grains.material(i) * n_materials + grains.material(j));
     const double meff = effective_mass(grains.mass(i), grains.flags(i) & kGrainFixed, grains.mass(j),
                                        grains.flags(j) & kGrainFixed);
     const double F = Law::pair_damping_factor(prm, meff, s.stiffness);

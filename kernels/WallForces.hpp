@@ -45,22 +45,21 @@ struct WallForces {
     return max_slots;
   }
 
-  /// \brief Team-scratch layout per team: on devices the pair's sums; on every backend
-  ///        the node candidates (TeamNodeCandidates).
+  /// \brief Team-scratch layout per team (one grain-wall pair): on devices the pair's
+  ///        sums; on every backend the node candidates (TeamNodeCandidates).
   KOKKOS_INLINE_FUNCTION static constexpr size_t scratch_candidates_offset() {
     return Traits::pair_sums_in_scratch ? align_scratch(sizeof(PairContactSums)) : 0;
   }
   KOKKOS_INLINE_FUNCTION static constexpr size_t scratch_bytes() {
-    return scratch_candidates_offset() + sizeof(TeamNodeCandidates);
+    return scratch_candidates_offset() + TeamNodeCandidates::bytes(1);
   }
 
   KOKKOS_INLINE_FUNCTION void operator()(const member_type& team, int& max_slots) const {
     const int p = team.league_rank();
     const int w = pairs.wall(p), g = pairs.grain(p);
     const ContactTeamScratch scratch = open_contact_scratch<ExecSpace>(
-        team, scratch_bytes(), scratch_candidates_offset(), &history_out.count(p));
+        team, scratch_bytes(), scratch_candidates_offset(), 1, 1, [&](int) { history_out.count(p) = 0; });
     PairContactSums* shared = scratch.sums;
-    TeamNodeCandidates* list = scratch.candidates;
     const Vec3 x{grains.position(g, 0), grains.position(g, 1), grains.position(g, 2)};
     const Vec3 wp{walls.point(w, 0), walls.point(w, 1), walls.point(w, 2)};
     const Vec3 wn{walls.normal(w, 0), walls.normal(w, 1), walls.normal(w, 2)};
@@ -87,15 +86,16 @@ struct WallForces {
       const auto& hin = history_in;
       const auto& hout = history_out;
       // A node is a contact when it lies below the wall's plane.
-      auto cluster_may_touch = [&](const int c) {
+      auto clusters = [&](int) { return ClusterSpan{c0, c1}; };
+      auto cluster_may_touch = [&](int, const int c) {
         const Vec3 cc{m.cluster_center(c, 0), m.cluster_center(c, 1), m.cluster_center(c, 2)};
         return !(dist + dot(nb, cc) > m.cluster_radius(c));
       };
       auto node_depth = [&](const int k) {
         return dist + dot(nb, Vec3{m.node(k, 0), m.node(k, 1), m.node(k, 2)});
       };
-      auto node_touches = [&](const int k) { return node_depth(k) < 0.0; };
-      auto node_contact = [&](const int k, const auto& sink) {
+      auto node_touches = [&](int, const int k) { return node_depth(k) < 0.0; };
+      auto node_contact = [&](int, const int k, const auto& sink) {
         const double d = node_depth(k);
         const Vec3 r = R * Vec3{m.node(k, 0), m.node(k, 1), m.node(k, 2)};
         const Vec3 v_rel = (v + cross(om, r)) - wv;
@@ -106,8 +106,8 @@ struct WallForces {
         sink(NodeTerms{res.force, r, r, wn, dot(v_rel, wn), res.normal_stiffness, res.elastic_energy,
                        res.friction_dissipation, -d, true});
       };
-      for_candidate_nodes<ExecSpace>(team, list, m, c0, c1, cluster_may_touch, node_touches, node_contact,
-                                     sums, shared);
+      for_candidate_nodes<ExecSpace>(team, scratch.candidates, m, 1, clusters, cluster_may_touch,
+                                     node_touches, node_contact, sums, shared);
     }
     team.team_barrier();
     Kokkos::single(Kokkos::PerTeam(team), [&]() {

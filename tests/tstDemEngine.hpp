@@ -283,48 +283,65 @@ TEST(TEST_CATEGORY, dem_specimens_of_a_batch_do_not_interact) {
 TEST(TEST_CATEGORY, dem_every_node_of_a_grain_with_many_clusters_is_tested) {
   // The contact kernels compact a grain's nodes in rounds of kCandidateClusters clusters
   // (kernels/TeamNodeCandidates.hpp). A 2000-node sphere has 128 clusters: four rounds per
-  // grain-grain direction and per grain-wall pair. Its contacting nodes, counted by the
-  // kernels, must equal a direct count over all its nodes with the same level-set test
+  // grain-grain direction and per grain-wall pair. A second pair of 300-node spheres far
+  // away needs one round; on devices a team takes several pairs at once
+  // (ForceAccumulationTraits::pairs_per_team), so the two pairs, with their different
+  // numbers of rounds, may share a team. The contacting nodes counted by the kernels
+  // must equal a direct count over all nodes with the same level-set test
   // (contact_sample) and the same wall test, computed here in the same arithmetic: exact.
   BuildOptions many, few;
   many.cells_per_diameter = few.cells_per_diameter = 20;
   many.nodes = 2000;
   few.nodes = 300;
-  const LevelSetGrain a = make_sphere(0.8e-3, many), b = make_sphere(1.0e-3, few);
+  const LevelSetGrain a = make_sphere(0.8e-3, many), b = make_sphere(1.0e-3, few),
+                      c = make_sphere(0.9e-3, few);
   ASSERT_GT(cluster_nodes(a.nodes, kMaxClusterNodes).center.size(), size_t(3 * kCandidateClusters));
+  ASSERT_LE(cluster_nodes(c.nodes, kMaxClusterNodes).center.size(), size_t(kCandidateClusters));
   DemSetup s;
   s.materials = {test::material(2650.0, 1.0e4, 0.8e4, 0.0, 0.5)};
-  DemGrain ga, gb;
-  ga.morphology = 0;
-  gb.morphology = 1;
-  const Vec3 xa{1.7e-3, 0.1e-3, -0.05e-3}, xb{0.0, 0.0, 0.0};
-  ga.position = {xa.x, xa.y, xa.z};
-  gb.position = {xb.x, xb.y, xb.z};
-  s.grains = {gb, ga};
+  // Pair A-B: A (a) supplies the nodes, the smaller grain. Pair C-D: C (c) in D (b).
+  const Vec3 xa{1.7e-3, 0.1e-3, -0.05e-3}, xb{0.0, 0.0, 0.0}, xd{-5.0e-3, 0.0, 0.0},
+      xc{-5.0e-3 + 1.82e-3, 0.05e-3, 0.02e-3};
+  auto grain = [](int morphology, const Vec3& x) {
+    DemGrain g;
+    g.morphology = morphology;
+    g.position = {x.x, x.y, x.z};
+    return g;
+  };
+  s.grains = {grain(1, xb), grain(0, xa), grain(1, xd), grain(2, xc)};
   DemWall w;
   w.normal = {-1, 0, 0};
   w.point = {xa.x + 0.8e-3 - 0.06e-3, 0, 0};
   s.walls = {w};
-  DemEngine<TEST_EXECSPACE> e({a, b}, s);
+  DemEngine<TEST_EXECSPACE> e({a, b, c}, s);
   e.rebuild();
 
-  // Direct count: a's nodes (the smaller grain supplies them) in b's level set, and
-  // below the wall's plane; identity orientations, so y = p + (x_a - x_b) exactly.
+  // Direct count: the node grain's nodes in the other's level set, and A's nodes below the
+  // wall's plane; identity orientations, so y = p + (x_node_grain - x_other) exactly.
   const LevelSetHeader hb = make_level_set_header(b.grid);
   const Kokkos::View<const float*, Kokkos::HostSpace, Kokkos::MemoryUnmanaged> phi_b(b.phi.data(),
                                                                                      b.phi.size());
+  auto nodes_inside_b = [&](const LevelSetGrain& g, const Vec3& offset) {
+    int64_t n = 0;
+    for (const Vec3d& q : g.nodes) {
+      const Vec3 pk{static_cast<float>(q[0]), static_cast<float>(q[1]), static_cast<float>(q[2])};
+      LevelSetSample smp;
+      if (contact_sample<ContactInterpolation::Cubic>(phi_b, hb, pk + offset, smp)) ++n;
+    }
+    return n;
+  };
+  const int64_t a_in_b = nodes_inside_b(a, xa - xb), c_in_d = nodes_inside_b(c, xc - xd);
   const Vec3 wn{w.normal[0], w.normal[1], w.normal[2]}, wp{w.point[0], w.point[1], w.point[2]};
   const double dist = dot(xa - wp, wn);
-  int64_t in_b = 0, below_wall = 0;
+  int64_t below_wall = 0;
   for (const Vec3d& q : a.nodes) {
     const Vec3 pk{static_cast<float>(q[0]), static_cast<float>(q[1]), static_cast<float>(q[2])};
-    LevelSetSample smp;
-    if (contact_sample<ContactInterpolation::Cubic>(phi_b, hb, pk + (xa - xb), smp)) ++in_b;
     if (dist + dot(wn, pk) < 0.0) ++below_wall;
   }
-  ASSERT_GT(in_b, 20) << "set-up error: the spheres should overlap over many nodes";
-  ASSERT_GT(below_wall, 20) << "set-up error: the wall should cut the sphere over many nodes";
-  EXPECT_EQ(e.contact_node_count(), in_b + below_wall);
+  ASSERT_GT(a_in_b, 20) << "set-up error: spheres A and B should overlap over many nodes";
+  ASSERT_GT(c_in_d, 5) << "set-up error: spheres C and D should overlap over several nodes";
+  ASSERT_GT(below_wall, 20) << "set-up error: the wall should cut sphere A over many nodes";
+  EXPECT_EQ(e.contact_node_count(), a_in_b + c_in_d + below_wall);
 }
 
 TEST(TEST_CATEGORY, dem_moving_wall_does_work_and_reflects_a_sphere) {
