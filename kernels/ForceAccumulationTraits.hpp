@@ -80,8 +80,8 @@ struct ForceAccumulationTraits {
   /// \brief Teams of max_team_threads that must fit one multiprocessor at once (0: no
   ///        bound): 4 x 128 threads cap the CUDA contact kernels at 128 registers per
   ///        thread (65,536 per SM), at least 16 resident warps. ptxas sm_90: the pair
-  ///        kernel needs 126 without the bound (none spilled), the wall kernel 154 (112 B
-  ///        of spills with it; docs/cuda.md).
+  ///        kernel needs 126 without the bound (no spill; 128 and 12 B of spills under it),
+  ///        the wall kernel 154 (112 B of spills under it; docs/cuda.md).
   static constexpr unsigned min_teams_per_sm = IsDeviceBackend<ExecSpace>::value ? 4 : 0;
 
   /// \brief Policy type of the team-per-item contact kernels: dynamic scheduling (the

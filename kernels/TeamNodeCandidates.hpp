@@ -174,6 +174,9 @@ KOKKOS_INLINE_FUNCTION void for_candidate_nodes(const Member& team, const TeamNo
     }
     team.team_barrier();  // the lists are reset by the next round
   }
+  // Without rounds (no pair's bounding spheres overlap) the team still meets here, so that
+  // the caller may rewrite what clusters() reads (the next direction's frames).
+  if (rounds == 0) team.team_barrier();
   if constexpr (atomic_sums) {
     (void)sums;
     (void)part;
