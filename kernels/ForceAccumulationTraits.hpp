@@ -39,12 +39,14 @@ inline ContactLaunchShape contact_launch_override() {
     s.pairs_per_team = 0;
     const char* v = std::getenv("GRAINLAB_CONTACT_LAUNCH");
     if (!v || !*v) return s;
-    char tail = 0;
-    const int fields = std::sscanf(v, "%d,%d,%d%c", &s.team_size, &s.vector_length, &s.pairs_per_team, &tail);
-    if (fields == 2) s.pairs_per_team = 0;
-    if ((fields != 2 && fields != 3) || s.team_size < 0 || s.vector_length < 1 || s.vector_length > 32 ||
-        (s.vector_length & (s.vector_length - 1)) != 0 || s.team_size * s.vector_length > 128 ||
-        (fields == 3 && (s.pairs_per_team < 1 || s.pairs_per_team > kMaxTeamPairs)))
+    // "T,V" or "T,V,P" and nothing after it (%n: characters read).
+    int two = -1, three = -1;
+    std::sscanf(v, "%d,%d%n,%d%n", &s.team_size, &s.vector_length, &two, &s.pairs_per_team, &three);
+    const bool has_p = three >= 0 && v[three] == '\0';
+    if (!((two >= 0 && v[two] == '\0') || has_p) || s.team_size < 0 || s.vector_length < 1 ||
+        s.vector_length > 32 || (s.vector_length & (s.vector_length - 1)) != 0 ||
+        s.team_size * s.vector_length > 128 ||
+        (has_p && (s.pairs_per_team < 1 || s.pairs_per_team > kMaxTeamPairs)))
       throw std::invalid_argument(std::string("GRAINLAB_CONTACT_LAUNCH='") + v +
                                   "': expected 'T,V' or 'T,V,P' with team size T >= 0 (0: automatic), vector "
                                   "length V a power of two in [1, 32], T x V <= 128 (the contact kernels' "

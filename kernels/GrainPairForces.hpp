@@ -17,8 +17,8 @@
 /// devices the pair's PairContactSums and the direction's constants (DirectionFrame) live
 /// in team scratch and each contacting node adds its terms with shared-memory atomics:
 /// the reduction values and the constants otherwise held 255 registers and 2 kB of spills
-/// per CUDA thread (ptxas, sm_90), 168 registers and no spill
-/// now (docs/cuda.md).
+/// per CUDA thread (ptxas, sm_90), 126 registers and no spill
+/// now (docs/cuda.md "Ninth session").
 ///
 /// Which grain supplies the nodes: the one with the smaller volume (ties: the pair's
 /// first grain); in Symmetric mode both do, each direction weighted 1/2 (validation).
