@@ -93,10 +93,11 @@ struct ForceAccumulationTraits {
                                               Kokkos::LaunchBounds<max_team_threads, min_teams_per_sm>>;
 
   /// \brief Default grain pairs per team of the pair kernel. Host: 1 (one thread per team;
-  ///        the fixed summation order). CUDA: 2, since a touching pair of 500-node sand
-  ///        grains leaves about 14 nodes for the grid probe, under half of a warp
-  ///        (docs/performance.md); the pairs' survivors share the team's threads.
-  static constexpr int pairs_per_team = IsDeviceBackend<ExecSpace>::value ? 2 : 1;
+  ///        the fixed summation order). CUDA: kMaxTeamPairs = 4, since a touching pair of
+  ///        500-node sand grains leaves about 14 nodes for the grid probe, under half of a
+  ///        warp; the pairs' survivors share the team's threads. H100, 5·10^4 sand grains:
+  ///        5.88, 6.58 and 7.17·10^6 grain-steps/s with 1, 2 and 4 pairs (docs/performance.md).
+  static constexpr int pairs_per_team = IsDeviceBackend<ExecSpace>::value ? kMaxTeamPairs : 1;
 
   /// \brief The launch shape in use: the defaults above, or on device backends the
   ///        GRAINLAB_CONTACT_LAUNCH override.

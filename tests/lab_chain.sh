@@ -34,8 +34,28 @@ lateral_pressure = 50e3
 inertial_number = 1e-2
 TOML
 "$grainlab" run "$work/continue.toml" --out "$work/continued" --quiet | tee "$work/continue.log"
-# Same state, same stage: the compression's last time-series row is identical.
+# Same state, same stage: the compression's last time-series row is identical on host
+# backends (bitwise reproducible). A device build (CUDA) adds pair forces to the grains with
+# atomics, whose order varies from run to run (kernels/ForceAccumulationTraits.hpp), so two
+# runs of the same stage differ by round-off grown over the stage's 551 steps: there every
+# number must agree to a relative 1e-8 (measured on an H100: 1.6e-10 at most, in the
+# smallest column, a kinetic energy ratio of 8e-9; most columns to 1e-13) and the
+# non-numeric fields exactly.
 a="$(grep '^compression,' "$run/timeseries.csv" | tail -1)"
 b="$(grep '^compression,' "$work/continued/timeseries.csv" | tail -1)"
-[ "$a" = "$b" ] || { echo "lab_chain: continued run differs:"; echo "$a"; echo "$b"; exit 1; }
+if "$grainlab" --version | grep -q '^Kokkos .*backends:.*Cuda'; then
+  awk -v a="$a" -v b="$b" 'BEGIN {
+    n = split(a, x, ","); m = split(b, y, ",");
+    if (n != m) exit 1;
+    for (i = 1; i <= n; ++i) {
+      if (x[i] == y[i]) continue;
+      if (x[i] !~ /^[-+0-9.eE]+$/ || y[i] !~ /^[-+0-9.eE]+$/) exit 1;
+      d = x[i] - y[i]; if (d < 0) d = -d;
+      s = (x[i] < 0 ? -x[i] : x[i]); t = (y[i] < 0 ? -y[i] : y[i]); if (t > s) s = t;
+      if (d > 1e-8 * s) { printf "column %d: %s against %s\n", i, x[i], y[i]; exit 1 }
+    }
+  }' || { echo "lab_chain: continued run differs by more than a relative 1e-8 (device build):"; echo "$a"; echo "$b"; exit 1; }
+else
+  [ "$a" = "$b" ] || { echo "lab_chain: continued run differs:"; echo "$a"; echo "$b"; exit 1; }
+fi
 echo "lab_chain: ok"

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "host/homog/Homogenizer.hpp"
 #include "host/lab/Equilibrium.hpp"
@@ -92,6 +93,7 @@ TEST(TEST_CATEGORY, lab_servo_reaches_new_target_without_overshoot) {
       false);
   // Overshoot bound of the acceptance: 5% over the target on any axis at any sample
   // (every 20 steps, ~0.2 response times); reached within the 1% stress tolerance.
+  std::printf("largest wall stress %.1f Pa (target 80000 Pa)\n", peak);
   EXPECT_LT(peak, 1.05 * 80e3) << r.summary;
   EXPECT_GT(peak, 0.99 * 80e3) << r.summary;
   for (int a = 0; a < 3; ++a) EXPECT_NEAR(-r.final_sample.wall_stress[a], 80e3, 0.01 * 80e3) << r.summary;

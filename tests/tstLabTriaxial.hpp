@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,7 @@ struct TriaxialCurve {
   double lateral_error = 0;                 ///< largest |sigma_lat / p_lat - 1| over the samples
   double lateral_error_at = 0;              ///< axial strain where it occurred
   double lateral_error_mean = 0;            ///< mean |sigma_lat / p_lat - 1| over the samples and both axes
+  double void_ratio_start = -1;             ///< void ratio at the first sample
   StageReport report;
   /// \brief Mean q/p over the samples with eps_a in [lo, hi).
   double mean_ratio(double lo, double hi) const {
@@ -61,6 +63,7 @@ TriaxialCurve drained_test(double consolidation_mu, uint64_t seed = 3) {
   c.report = s.run(
       t, "triaxial",
       [&](const LabSample& x) {
+        if (c.void_ratio_start < 0) c.void_ratio_start = x.void_ratio;
         c.eps_a.push_back(-x.strain[2]);
         c.eps_v.push_back(x.strain[0] + x.strain[1] + x.strain[2]);
         c.ratio.push_back(x.p > 0 ? x.q / x.p : 0.0);
@@ -82,6 +85,9 @@ TEST(TEST_CATEGORY, lab_dense_drained_triaxial_peaks_and_dilates) {
   // Peak: the largest 1%-window mean before the residual range [7%, 10%].
   const double peak = c.peak_ratio(0.07);
   const double residual = c.mean_ratio(0.07, 0.1);
+  std::printf(
+      "dense: void ratio %.4f at the first sample, peak / residual q/p %.4f / %.4f, eps_v at the end %.5f\n",
+      c.void_ratio_start, peak, residual, c.eps_v.back());
   // Peak well above the residual stress ratio (measured 1.46 against 0.93 on this packing;
   // the 1% windows leave stick-slip drops of a few % of q/p).
   EXPECT_GT(peak, 1.2 * residual) << c.report.summary;
@@ -120,10 +126,20 @@ TEST(TEST_CATEGORY, lab_loose_drained_triaxial_contracts_without_peak) {
             std::to_string(cs[k].mean_ratio(0.07, 0.1)) + ";";
   EXPECT_LT(peak, 1.1 * residual) << "ensemble peak " << peak << ", residual " << residual
                                   << "; per specimen peak / residual:" << each;
+  // The figures of every specimen, also when the test passes (realisations differ between
+  // backends, and from run to run on devices).
+  for (size_t k = 0; k < cs.size(); ++k)
+    std::printf(
+        "seed %d: void ratio %.4f at the first sample, peak / residual q/p %.4f / %.4f, eps_v at the end "
+        "%.5f (smallest %.5f)\n",
+        static_cast<int>(seeds[k]), cs[k].void_ratio_start, cs[k].peak_ratio(0.07),
+        cs[k].mean_ratio(0.07, 0.1), cs[k].eps_v.back(),
+        *std::min_element(cs[k].eps_v.begin(), cs[k].eps_v.end()));
   for (size_t k = 0; k < cs.size(); ++k) {
     const TriaxialCurve& c = cs[k];
     ASSERT_GT(c.eps_a.size(), 50u) << "seed " << seeds[k];
-    // Contraction: the volume ends below the start (seed 3 measured -1.8% at 10%).
+    // Contraction: the volume ends below the start (Serial and OpenMP measure -3.84%,
+    // -2.35% and -3.48% for seeds 3, 4 and 5 at 10%).
     EXPECT_LT(c.eps_v.back(), 0.0) << "seed " << seeds[k] << ": " << c.report.summary;
     // Lateral stress held on average (the friction drop from 2 to 0.5 at the start makes
     // the loose specimen collapse: the largest deviation is there).
