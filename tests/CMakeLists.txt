@@ -56,6 +56,12 @@ function(grainlab_add_backend_test_entries name group)
       add_test(NAME ${name}_${lower} COMMAND ${exe} ${filter})
       set_tests_properties(${name}_${lower} PROPERTIES ENVIRONMENT "${GRAINLAB_TEST_ENV};OMP_NUM_THREADS=1"
                            LABELS "${lower}")
+      if(backend STREQUAL "CUDA")
+        # One CUDA test at a time (ctest -j runs the others beside it): processes sharing
+        # the GPU are time-sliced, and the lab tests' many small launches then crawl (H200,
+        # four at once: LabServo, LabTriaxial, LabVoidRatio past 150 s; alone 7-34 s).
+        set_tests_properties(${name}_${lower} PROPERTIES RESOURCE_LOCK grainlab_gpu)
+      endif()
     endif()
   endforeach()
   # name, executable stem (test_GROUP; append _serial, _openmp, _cuda) and gtest filter, for
