@@ -146,8 +146,8 @@ TEST(TEST_CATEGORY, lab_loose_drained_triaxial_contracts_without_peak) {
   // -2% expected, with about 0.6% of scatter).
   double mean_eps_v = 0;
   for (const TriaxialCurve& c : cs) mean_eps_v += c.eps_v.back() / static_cast<double>(cs.size());
-  EXPECT_LT(mean_eps_v, 0.0) << "ensemble mean volumetric strain at the end; per specimen peak / residual:"
-                             << each;
+  EXPECT_LT(mean_eps_v, 0.0) << "ensemble mean volumetric strain at the end " << mean_eps_v
+                             << " (per specimen: the lines printed above)";
   for (size_t k = 0; k < cs.size(); ++k) {
     const TriaxialCurve& c = cs[k];
     ASSERT_GT(c.eps_a.size(), 50u) << "seed " << seeds[k];
