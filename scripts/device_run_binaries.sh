@@ -22,7 +22,9 @@
 #             executables of an older build, for a before/after comparison in one call)
 #   ncu       Nsight Compute on one pair-force launch of each GRAINLAB_RUN_NCU_EXES entry
 #             (default bench_dem; "baseline/bench_dem" too), run as the bench's child
-#             process (GRAINLAB_RUN_NCU_ARGS), limit GRAINLAB_RUN_NCU_S each
+#             process (GRAINLAB_RUN_NCU_ARGS), limit GRAINLAB_RUN_NCU_S each; besides the
+#             sections, the metrics GRAINLAB_RUN_NCU_METRICS (comma list; default the bytes
+#             moved at DRAM, L2 and L1, shared-memory wavefronts and instructions; empty: none)
 #   nsys      Nsight Systems timeline statistics (CUDA API calls, kernels, memory copies) of
 #             the bench line GRAINLAB_RUN_NSYS (e.g. "bench_cells --batch 1 --backends device",
 #             or a path in the build such as "tests/test_Lab_cuda --gtest_filter=*servo*";
@@ -127,6 +129,8 @@ if [[ "$steps" == *,ncu,* ]]; then
   # The child process of bench_dem directly (ncu saw no kernel through the parent, which
   # starts the child through popen), one pair-force launch after 250 relaxation steps.
   ncu --version >> "$logs/profile.txt" 2>&1
+  # Byte counts of each memory level (bytes per node check: docs/performance.md).
+  metrics="${GRAINLAB_RUN_NCU_METRICS-dram__bytes_read.sum,dram__bytes_write.sum,lts__t_bytes.sum,l1tex__t_bytes.sum,l1tex__data_pipe_lsu_wavefronts_mem_shared.sum,smsp__inst_executed.sum}"
   for name in ${GRAINLAB_RUN_NCU_EXES:-bench_dem}; do
     t=$(date +%s)
     exe="$b/bench/$name"
@@ -136,7 +140,7 @@ if [[ "$steps" == *,ncu,* ]]; then
     OMP_NUM_THREADS=16 timeout "${GRAINLAB_RUN_NCU_S:-240}" ncu --target-processes all \
       --kernel-name-base demangled --kernel-name regex:GrainPairForces --launch-skip 250 --launch-count 1 \
       --section SpeedOfLight --section Occupancy --section LaunchStats --section MemoryWorkloadAnalysis \
-      --section ComputeWorkloadAnalysis --section WarpStateStats \
+      --section ComputeWorkloadAnalysis --section WarpStateStats ${metrics:+--metrics "$metrics"} \
       "$exe" ${GRAINLAB_RUN_NCU_ARGS:---child --backends device --grains 50000 --threads 16 --nodes-per-grain 500 --cells 30 --morphologies 32 --steps 5 --fraction 0.6 --relax-steps 300 --seed 1} \
       >> "$logs/profile.txt" 2>&1
     r=$?; step "ncu $name" $(( $(date +%s) - t )) $r

@@ -5,7 +5,6 @@
 ///        shape are refused naming the file and the key; a cloned specimen batch steps
 ///        every copy bit for bit like the single specimen.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -15,17 +14,15 @@
 #include "host/dem/DemEngine.hpp"
 #include "host/io/Hdf5.hpp"
 #include "support/DemPackingSupport.hpp"
+#include "support/ScratchDir.hpp"
 
 namespace {
 
 using namespace grainlab;
 
-/// Per-process scratch file (the OpenMP binaries run concurrently with 1 and 2 threads).
+/// Per-process scratch file (removed at exit: test::process_scratch_dir).
 std::string scratch(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("grainlab_ckpt_" + std::string(TEST_EXECSPACE::name()) + "_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
+  return (test::process_scratch_dir("grainlab_ckpt_" + std::string(TEST_EXECSPACE::name())) / name).string();
 }
 
 /// Whether runs on this backend are bitwise reproducible (see test::bitwise_backend).

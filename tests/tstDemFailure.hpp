@@ -5,7 +5,6 @@
 ///        run driver keeps the last good checkpoint intact (it restarts) and writes a
 ///        diagnostic snapshot.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <limits>
@@ -15,15 +14,14 @@
 #include "host/dem/DemEngine.hpp"
 #include "host/dem/DemRun.hpp"
 #include "support/DemPackingSupport.hpp"
+#include "support/ScratchDir.hpp"
 
 namespace {
 
 using namespace grainlab;
 
 std::string scratch_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("grainlab_fail_" + std::string(TEST_EXECSPACE::name()) + "_" + std::to_string(getpid())) /
-                   name;
+  const auto dir = test::process_scratch_dir("grainlab_fail_" + std::string(TEST_EXECSPACE::name())) / name;
   std::filesystem::remove_all(dir);
   return dir.string();
 }
