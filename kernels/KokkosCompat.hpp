@@ -90,6 +90,26 @@ inline std::string device_description<Kokkos::Cuda>() {
 }
 #endif
 
+/// \brief Apply M(Space) to every execution space this build enables (Serial, OpenMP,
+///        Cuda). Kernel-owning classes use it for their explicit instantiations: one per
+///        enabled backend in a .cpp, matched by `extern template` in the header.
+#if defined(KOKKOS_ENABLE_SERIAL)
+#define GRAINLAB_IF_SERIAL(M) M(Kokkos::Serial)
+#else
+#define GRAINLAB_IF_SERIAL(M)
+#endif
+#if defined(KOKKOS_ENABLE_OPENMP)
+#define GRAINLAB_IF_OPENMP(M) M(Kokkos::OpenMP)
+#else
+#define GRAINLAB_IF_OPENMP(M)
+#endif
+#if defined(KOKKOS_ENABLE_CUDA)
+#define GRAINLAB_IF_CUDA(M) M(Kokkos::Cuda)
+#else
+#define GRAINLAB_IF_CUDA(M)
+#endif
+#define GRAINLAB_FOR_EACH_EXECUTION_SPACE(M) GRAINLAB_IF_SERIAL(M) GRAINLAB_IF_OPENMP(M) GRAINLAB_IF_CUDA(M)
+
 /// \brief Kokkos version as "major.minor.patch".
 inline std::string kokkos_version_string() {
   const int v = KOKKOS_VERSION;
