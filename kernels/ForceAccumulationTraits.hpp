@@ -64,26 +64,24 @@ struct ForceAccumulationTraits {
   static constexpr bool use_atomics = IsDeviceBackend<ExecSpace>::value;
   /// \brief Default threads per team of the team-per-pair kernels (0: Kokkos::AUTO). CUDA:
   ///        1 x 32 lanes, one warp per team. Every stage of the kernels runs over the team's
-  ///        threads and lanes together (TeamVectorRange), so only T x V matters; 1 x 32 was
-  ///        2% faster than AUTO's 2 x 16 in the pair kernel on an H200 (docs/performance.md),
-  ///        and AUTO's choice would follow the launch bounds below.
+  ///        threads and lanes together (TeamVectorRange), so only T x V matters; a fixed
+  ///        shape, since AUTO's choice would follow the launch bounds below.
   static constexpr int team_size = 1;
   /// \brief Default vector lanes per thread (CUDA 32, above; host 1).
   static constexpr int vector_length = IsDeviceBackend<ExecSpace>::value ? 32 : 1;
 
   /// \brief true: the contact kernels add each contacting node's terms atomically to the
   ///        pair's sums in team scratch (order varies); false: nested team and vector
-  ///        reductions (fixed order). The reduction values (32 doubles per lane and level)
-  ///        cost the CUDA pair kernel 255 registers and 2 kB of spills per thread.
+  ///        reductions (fixed order). Nested reductions would hold the reduction values
+  ///        (32 doubles per lane and level) in every thread's registers.
   static constexpr bool pair_sums_in_scratch = IsDeviceBackend<ExecSpace>::value;
 
   /// \brief Most threads per team of the contact kernels on devices (0: no bound, host).
   static constexpr unsigned max_team_threads = IsDeviceBackend<ExecSpace>::value ? 128 : 0;
   /// \brief Teams of max_team_threads that must fit one multiprocessor at once (0: no
   ///        bound): 4 x 128 threads cap the CUDA contact kernels at 128 registers per
-  ///        thread (65,536 per SM), at least 16 resident warps. ptxas sm_90: the pair
-  ///        kernel needs 126 without the bound (no spill; 128 and 12 B of spills under it),
-  ///        the wall kernel 154 (112 B of spills under it; docs/cuda.md).
+  ///        thread (65,536 per SM), at least 16 resident warps; the wall kernel needs the
+  ///        cap (register counts per kernel: docs/cuda.md, "Kernel design").
   static constexpr unsigned min_teams_per_sm = IsDeviceBackend<ExecSpace>::value ? 4 : 0;
 
   /// \brief Policy type of the team-per-item contact kernels: dynamic scheduling (the
@@ -95,8 +93,8 @@ struct ForceAccumulationTraits {
   /// \brief Default grain pairs per team of the pair kernel. Host: 1 (one thread per team;
   ///        the fixed summation order). CUDA: kMaxTeamPairs = 4, since a touching pair of
   ///        500-node sand grains leaves about 14 nodes for the grid probe, under half of a
-  ///        warp; the pairs' survivors share the team's threads. H100, 5·10^4 sand grains:
-  ///        5.88, 6.58 and 7.17·10^6 grain-steps/s with 1, 2 and 4 pairs (docs/performance.md).
+  ///        warp; the pairs' survivors share the team's threads (figures for 1, 2 and 4
+  ///        pairs: docs/performance.md, "Pairs per team").
   static constexpr int pairs_per_team = IsDeviceBackend<ExecSpace>::value ? kMaxTeamPairs : 1;
 
   /// \brief The launch shape in use: the defaults above, or on device backends the
@@ -134,10 +132,9 @@ struct RegionReductionTraits {
   ///        Kokkos 3.4's CUDA reduction keeps the array of every thread of a block in
   ///        shared memory: it halves the block from 256 threads until (threads + 2) x value
   ///        bytes fit the 48 KB per block, and below one warp (32 threads) its
-  ///        __syncwarp(0xffffffff) names absent lanes: the 8-region static-packing test
-  ///        (chunks of 4 x 61 = 244 doubles: 16-thread blocks) aborted with
-  ///        cudaErrorIllegalInstruction on an H100. (32 + 2) x 160 x 8 B = 43.5 KB keeps a
-  ///        full warp.
+  ///        __syncwarp(0xffffffff) names absent lanes, which is undefined (the device traps
+  ///        with cudaErrorIllegalInstruction; e.g. 4 regions x 61 fields = 244 doubles give
+  ///        16-thread blocks). (32 + 2) x 160 x 8 B = 43.5 KB keeps a full warp.
   static constexpr int range_values = IsDeviceBackend<ExecSpace>::value ? 160 : 0;
   /// \brief Most doubles of one team's shared-memory block: 44 KB of the 48 KB per block
   ///        (Kokkos 3.4 keeps (team_size + 2) doubles = 2 KB of a 256-thread team's shared

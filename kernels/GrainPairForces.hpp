@@ -15,10 +15,9 @@
 /// Accumulation (ForceAccumulationTraits::pair_sums_in_scratch): host backends sum the
 /// nodes' terms over the candidate list in a fixed order (bitwise reproducible). On
 /// devices the pair's PairContactSums and the direction's constants (DirectionFrame) live
-/// in team scratch and each contacting node adds its terms with shared-memory atomics:
-/// the reduction values and the constants otherwise held 255 registers and 2 kB of spills
-/// per CUDA thread (ptxas, sm_90), 126 registers and no spill
-/// now (docs/cuda.md "Ninth session").
+/// in team scratch and each contacting node adds its terms with shared-memory atomics,
+/// so that no thread holds the reduction values and the constants in registers
+/// (docs/cuda.md, "Kernel design").
 ///
 /// Which grain supplies the nodes: the one with the smaller volume (ties: the pair's
 /// first grain); in Symmetric mode both do, each direction weighted 1/2 (validation).
@@ -176,8 +175,8 @@ struct GrainPairForces {
     if constexpr (Traits::pair_sums_in_scratch)
       frames = reinterpret_cast<DirectionFrame*>(scratch.base + scratch_frames_offset());
     PairContactSums sums;  // host backends: the one pair's sums
-    // One call site, so the node loop is inlined once: the kernel's instruction
-    // footprint stalls it on instruction fetch (docs/performance.md).
+    // One call site, so the node loop is inlined once: a larger instruction footprint
+    // stalls the kernel on instruction fetch.
     const int directions = Symmetric ? 2 : 1;
 #pragma unroll 1
     for (int d = 0; d < directions; ++d)
@@ -199,7 +198,7 @@ struct GrainPairForces {
 
   /// \brief Constants of one direction of a pair (the nodes of grain a against grain b's
   ///        level set) that every node test reads: in team scratch on devices, where they
-  ///        would otherwise take ~150 registers of every thread.
+  ///        would otherwise take a large share of every thread's registers.
   struct DirectionFrame {
     Mat3 Ra;    ///< rotation of a (body to world)
     Mat3 Rb;    ///< rotation of b (body to world)
@@ -263,8 +262,8 @@ struct GrainPairForces {
     f.dab = xa - xb;
     f.p = p;
     const double ra = morph.bounding_radius(ma), rb = morph.bounding_radius(mb);
-    // Every field is set either way: an early return with a partly set frame cost the CUDA
-    // kernel 255 registers instead of 128 (ptxas sm_90).
+    // Every field is set either way: an early return with a partly set frame raises the
+    // CUDA kernel's register count to the maximum (docs/cuda.md, "Kernel design").
     const bool spheres_overlap = norm2(f.dab) < (ra + rb) * (ra + rb);
     const Quat qa{grains.orientation(a, 0), grains.orientation(a, 1), grains.orientation(a, 2),
                   grains.orientation(a, 3)};

@@ -6,18 +6,16 @@
 ///        On devices one team takes several pairs at once (ForceAccumulationTraits::
 ///        pairs_per_team), so that their survivors together fill the team's threads.
 ///
-/// Without it the lanes of a team follow the clusters: on an H100 the pair kernel kept
-/// 6.35 of 32 threads of a warp active, most of them idle beside the few nodes of a
-/// cluster that reach the grid probe (docs/performance.md). With it the expensive
-/// stage runs on a dense list (about 14 probed nodes per touching pair of 500-node
-/// sand grains, against 83 nodes in clusters that survive): 14 of a warp's 32 threads
-/// for one pair per team, hence the several pairs per team on devices.
+/// Without it the lanes of a team would follow the clusters, most of them idle beside the
+/// few nodes of a cluster that reach the grid probe. With it the expensive stage runs on
+/// a dense list (about 14 probed nodes per touching pair of 500-node sand grains, against
+/// 83 nodes in clusters that survive): 14 of a warp's 32 threads for one pair per team,
+/// hence the several pairs per team on devices (docs/cuda.md, "Kernel design").
 ///
 /// Order: host backends run one thread per team (ForceAccumulationTraits::team_size), so
 /// the lists hold the nodes in cluster order and node order, and the nodes' terms are
-/// summed per cluster and then over the clusters in that order: the same association as
-/// the nested team and vector reductions the kernels used before, so host results are
-/// bitwise those of that version (and reproducible). On devices the list order varies
+/// summed per cluster and then over the clusters in that order: a fixed association, so
+/// host results are bitwise reproducible. On devices the list order varies
 /// with the atomics that fill it; the pair sums are atomic there anyway.
 #pragma once
 

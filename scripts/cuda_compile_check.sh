@@ -22,8 +22,8 @@ if ! command -v nvcc >/dev/null 2>&1 && [ ! -x "${CUDA_ROOT:-/usr/local/cuda}/bi
   exit 0
 fi
 t0=$(date +%s)
-# -O0 for host and device (ptxas too): nvcc accepts or refuses the same code; measured 613-636 s
-# against 681 s at -O3 (docs/cuda.md).
+# -O0 for host and device (ptxas too): nvcc accepts or refuses the same code at any level, and
+# -O0 compiles a little faster (docs/performance.md, "Build time").
 "$root/scripts/build_cuda.sh" --build-dir "$build" --target grainlab -- \
   "-DCMAKE_CXX_FLAGS_RELEASE=-O0 -Xptxas=-O0"
 log "CUDA configuration compiles ($(( $(date +%s) - t0 )) s, $build)"

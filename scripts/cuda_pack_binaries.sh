@@ -15,7 +15,7 @@
 # libgcc_s and the CUDA runtime, which the device machine has in newer versions.
 #
 # Why: nvcc compiles every translation unit of a Kokkos 3.4 CUDA build, so the build does
-# not fit a 30-minute device session (docs/cuda.md); compiled here it only runs there.
+# not fit a device call (docs/cuda.md, "Build here, run there"); compiled here it only runs there.
 # Both machines are x86-64; the binaries need glibc >= this machine's (Debian 12: 2.36)
 # and the device has 2.39.
 set -euo pipefail

@@ -9,7 +9,7 @@
 # one failed, so that one call brings back everything there is to see; the exit status is the first failure.
 # Env: GRAINLAB_CHECK_BUILD_S / GRAINLAB_CHECK_TEST_S  time limits (default 300 / 120 s)
 #      GRAINLAB_CHECK_TEST_TIMEOUT  per-test limit (default 300 s: small systems step
-#                            slowly on a GPU, see docs/cuda.md)
+#                            slowly on a GPU, see docs/cuda.md "Known limitations")
 #      GRAINLAB_CHECK_SANITIZE_S  re-run aborted CUDA tests under compute-sanitizer (s each)
 #      GRAINLAB_CHECK_SCOPE  all (default: every target, every test) or cuda (only what
 #                            runs on the GPU: the *_cuda backend tests, the grainlab

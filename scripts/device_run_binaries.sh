@@ -16,7 +16,7 @@
 #             'Homog:*static_packing*' runs test_Homog_cuda
 #   bench     each line of GRAINLAB_RUN_BENCH ("[NAME=value ...] name args...", '|'
 #             separated; leading NAME=value words set that run's environment, e.g.
-#             GRAINLAB_CONTACT_LAUNCH=0,16; default the figures, docs/performance.md),
+#             GRAINLAB_CONTACT_LAUNCH=1,32,2; default: the programs of docs/performance.md),
 #             limit GRAINLAB_RUN_BENCH_S each; a name "baseline/bench_x" runs bench_x of
 #             .device-run/baseline.tar.xz (scripts/cuda_pack_binaries.sh --baseline: the
 #             executables of an older build, for a before/after comparison in one call)
@@ -126,8 +126,8 @@ if [[ "$steps" == *,bench,* ]]; then
 fi
 
 if [[ "$steps" == *,ncu,* ]]; then
-  # The child process of bench_dem directly (ncu saw no kernel through the parent, which
-  # starts the child through popen), one pair-force launch after 250 relaxation steps.
+  # The child process of bench_dem directly (through the parent, which starts the child with
+  # popen, ncu finds no kernel); one pair-force launch, after the first 250.
   ncu --version >> "$logs/profile.txt" 2>&1
   # Byte counts of each memory level (bytes per node check: docs/performance.md).
   metrics="${GRAINLAB_RUN_NCU_METRICS-dram__bytes_read.sum,dram__bytes_write.sum,lts__t_bytes.sum,l1tex__t_bytes.sum,l1tex__data_pipe_lsu_wavefronts_mem_shared.sum,smsp__inst_executed.sum}"
