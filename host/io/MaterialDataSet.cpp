@@ -162,7 +162,7 @@ MaterialDataSetWriter::MaterialDataSetWriter(const std::string& path, const std:
   const h5::Location& root = *impl_->root;
   h5::write_schema(root, kMaterialDatasetFormat, kMaterialDatasetSchemaVersion);
   root.write_attr("columns", join(columns));
-  root.write_attr("created_by", std::string("grainlab ") + GRAINLAB_VERSION);
+  root.write_attr("created_by", std::string("grainlab ") + version());
   h5::Location prov = root.create_group("provenance");
   for (const auto& a : provenance) prov.write_attr(a.first, a.second);
   impl_->trajs = std::make_unique<h5::Location>(root.create_group("trajectories"));

@@ -7,7 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "host/morphology/LevelSetGrain.hpp"
+#include "host/common/Vec3d.hpp"
+
 
 namespace grainlab {
 

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-namespace grainlab {
+#include "host/common/Vec3d.hpp"
 
-using Vec3d = std::array<double, 3>;
+namespace grainlab {
 
 /// \brief Regular grid: point (i,j,k) sits at origin + h*(i,j,k); values stored
 ///        x-fastest, index = i + nx*(j + ny*k).

@@ -6,8 +6,8 @@
 #include <array>
 #include <vector>
 
+#include "host/common/Vec3d.hpp"
 #include "host/io/Png.hpp"
-#include "host/morphology/LevelSetGrain.hpp"
 
 namespace grainlab {
 
