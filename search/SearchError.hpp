@@ -1,11 +1,12 @@
 /// \file SearchError.hpp
-/// \brief Exception type of grainlab::search (the module must not depend on host/,
-///        so it carries its own small error helpers).
+/// \brief Exception type of grainlab::search, a grainlab::Error, and the module's
+///        throwing helpers.
 #pragma once
 
 #include <sstream>
-#include <stdexcept>
 #include <string>
+
+#include "host/common/Error.hpp"
 
 namespace grainlab {
 namespace search {
@@ -13,9 +14,9 @@ namespace search {
 /// \brief Error raised by the search module: bad index spec or parameter, NaN in the
 ///        data, unreadable or mismatching index file. The message names the spec, the
 ///        parameter, the row or the file involved.
-class SearchError : public std::runtime_error {
+class SearchError : public grainlab::Error {
  public:
-  explicit SearchError(const std::string& what) : std::runtime_error(what) {}
+  explicit SearchError(const std::string& what) : grainlab::Error(what) {}
 };
 
 namespace detail {

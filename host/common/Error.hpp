@@ -8,11 +8,26 @@
 
 namespace grainlab {
 
-/// \brief Error raised for bad input or a failed run. The message always names the
-///        file, key, grain or step involved; the CLI prints it and exits non-zero.
+/// \brief Base of every exception grainlab throws: bad input unless a derived type says
+///        otherwise. The message always names the file, key, grain or step involved; the
+///        CLI prints it and exits with the code of host/common/ExitCodes.hpp.
 class Error : public std::runtime_error {
  public:
   explicit Error(const std::string& what) : std::runtime_error(what) {}
+};
+
+/// \brief A file could not be opened, read, written, flushed, closed or renamed (a full
+///        disk, a missing folder, no permission). The message names the file.
+class IoError : public Error {
+ public:
+  explicit IoError(const std::string& what) : Error(what) {}
+};
+
+/// \brief The computation itself failed on valid input (an unstable DEM run, a solver
+///        that does not converge). The message names the step and the cause.
+class NumericalFailure : public Error {
+ public:
+  explicit NumericalFailure(const std::string& what) : Error(what) {}
 };
 
 namespace detail {

@@ -40,11 +40,11 @@ struct DemFailureGrain {
 /// \brief Thrown by DemEngine::step() (every config.check_interval steps) when the state
 ///        is no longer physical. what() names the step, the time, the grains (with their
 ///        specimens), the cause and a hint (time step against the stability limit).
-class DemFailure : public Error {
+class DemFailure : public NumericalFailure {
  public:
   DemFailure(DemFailureCause cause, int64_t step, double time, std::vector<DemFailureGrain> grains,
              const std::string& message)
-      : Error(message), cause_(cause), step_(step), time_(time), grains_(std::move(grains)) {}
+      : NumericalFailure(message), cause_(cause), step_(step), time_(time), grains_(std::move(grains)) {}
   /// \brief What was detected.
   DemFailureCause cause() const { return cause_; }
   /// \brief Steps taken when the failure was detected.

@@ -25,11 +25,11 @@ AtomicFile::~AtomicFile() {
 
 void AtomicFile::commit() {
   const int fd = ::open(temp_.c_str(), O_RDONLY);
-  if (fd < 0) throw Error(cat("cannot open '", temp_, "' to commit '", target_, "': ", std::strerror(errno)));
+  if (fd < 0) throw IoError(cat("cannot open '", temp_, "' to commit '", target_, "': ", std::strerror(errno)));
   ::fsync(fd);
   ::close(fd);
   if (std::rename(temp_.c_str(), target_.c_str()) != 0)
-    throw Error(cat("cannot rename '", temp_, "' to '", target_, "': ", std::strerror(errno)));
+    throw IoError(cat("cannot rename '", temp_, "' to '", target_, "': ", std::strerror(errno)));
   committed_ = true;
 }
 
@@ -37,10 +37,10 @@ void write_text_file_atomic(const std::string& path, const std::string& contents
   AtomicFile f(path);
   {
     std::ofstream os(f.temp_path(), std::ios::binary);
-    if (!os) throw Error(cat("cannot write '", f.temp_path(), "'"));
+    if (!os) throw IoError(cat("cannot write '", f.temp_path(), "'"));
     os << contents;
     os.close();
-    if (!os) throw Error(cat("write to '", f.temp_path(), "' failed (disk full?)"));
+    if (!os) throw IoError(cat("write to '", f.temp_path(), "' failed (disk full?)"));
   }
   f.commit();
 }
@@ -48,8 +48,8 @@ void write_text_file_atomic(const std::string& path, const std::string& contents
 void ensure_directory(const std::string& directory) {
   std::error_code ec;
   std::filesystem::create_directories(directory, ec);
-  require(!ec && std::filesystem::is_directory(directory), "cannot create directory '", directory,
-          "': ", ec.message());
+  if (ec || !std::filesystem::is_directory(directory))
+    throw IoError(cat("cannot create directory '", directory, "': ", ec ? ec.message() : "a file of that name exists"));
 }
 
 }  // namespace grainlab

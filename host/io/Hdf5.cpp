@@ -134,7 +134,7 @@ void Location::write(const std::string& name, const std::vector<T>& data, std::v
       H5Dcreate2(id(), name.c_str(), native_type<T>(), space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
       "cannot create dataset " + where(name));
   if (n > 0 && H5Dwrite(ds.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
-    throw Error("cannot write dataset " + where(name));
+    throw IoError("cannot write dataset " + where(name));
 }
 
 std::vector<hsize_t> Location::shape(const std::string& name) const {
@@ -201,7 +201,7 @@ void replace_attr(hid_t loc, const std::string& name, hid_t type, const std::str
   Handle space(H5Screate(H5S_SCALAR));
   Handle a = checked(H5Acreate2(loc, name.c_str(), type, space.id(), H5P_DEFAULT, H5P_DEFAULT),
                      "cannot create attribute " + where);
-  if (w(a.id()) < 0) throw Error("cannot write attribute " + where);
+  if (w(a.id()) < 0) throw IoError("cannot write attribute " + where);
 }
 }  // namespace
 

@@ -47,7 +47,7 @@ void create_extendible_rows(const Location& loc, const std::string& name, int64_
       H5Dcreate2(loc.id(), name.c_str(), H5T_NATIVE_DOUBLE, space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
       "cannot create dataset " + loc.where(name));
   if (rows > 0 && H5Dwrite(ds.id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
-    throw Error("cannot write dataset " + loc.where(name));
+    throw IoError("cannot write dataset " + loc.where(name));
 }
 
 bool is_extendible(const Location& loc, const std::string& name) {
@@ -80,7 +80,7 @@ int64_t append_rows(const Location& loc, const std::string& name, const std::vec
   const hsize_t add = values.size() / cols;
   if (add == 0) return static_cast<int64_t>(dims[0]);
   const hsize_t newdims[2] = {dims[0] + add, cols};
-  if (H5Dset_extent(ds.id(), newdims) < 0) throw Error("cannot extend dataset " + loc.where(name));
+  if (H5Dset_extent(ds.id(), newdims) < 0) throw IoError("cannot extend dataset " + loc.where(name));
   Handle fspace = checked(H5Dget_space(ds.id()), "cannot read shape of " + loc.where(name));
   const hsize_t start[2] = {dims[0], 0}, count[2] = {add, cols};
   if (H5Sselect_hyperslab(fspace.id(), H5S_SELECT_SET, start, nullptr, count, nullptr) < 0)
@@ -88,7 +88,7 @@ int64_t append_rows(const Location& loc, const std::string& name, const std::vec
   Handle mspace =
       checked(H5Screate_simple(2, count, nullptr), "cannot create dataspace for " + loc.where(name));
   if (H5Dwrite(ds.id(), H5T_NATIVE_DOUBLE, mspace.id(), fspace.id(), H5P_DEFAULT, values.data()) < 0)
-    throw Error("cannot append rows to " + loc.where(name));
+    throw IoError("cannot append rows to " + loc.where(name));
   H5Fflush(ds.id(), H5F_SCOPE_LOCAL);
   return static_cast<int64_t>(newdims[0]);
 }
