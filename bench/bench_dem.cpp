@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "bench/DemBench.hpp"
+#include "bench/support/DemBench.hpp"
 #include "host/common/ThreadBinding.hpp"
 
 int main(int argc, char** argv) {

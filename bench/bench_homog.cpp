@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "bench/DemBench.hpp"
+#include "bench/support/DemBench.hpp"
 #include "host/common/ThreadBinding.hpp"
 #include "host/homog/Homogenizer.hpp"
 

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <exception>
 
-#include "bench/SearchBench.hpp"
+#include "bench/support/SearchBench.hpp"
 #include "host/common/ThreadBinding.hpp"
 #include "host/io/AtomicFile.hpp"
 

@@ -40,7 +40,7 @@ stage="$(mktemp -d)"
 trap 'rm -rf "$stage"' EXIT
 mkdir -p "$stage/build" "$stage/lib"
 exes=()
-candidates=("$build"/host/cli/grainlab "$build"/tests/test_*_cuda "$build"/bench/bench_*)
+candidates=("$build"/bin/grainlab "$build"/tests/test_*_cuda "$build"/bench/bench_*)
 [ "$name" = baseline ] && candidates=("$build"/bench/bench_*)
 for f in "${candidates[@]}"; do
   [ -x "$f" ] && [ -f "$f" ] && exes+=("$f")

@@ -12,5 +12,5 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 out="${1:-$root/out/demo}"
 "$root/scripts/setup.sh"
-grainlab="${GRAINLAB_BUILD_DIR:-$root/build}/host/cli/grainlab"
+grainlab="${GRAINLAB_BUILD_DIR:-$root/build}/bin/grainlab"
 exec "$grainlab" run "$root/examples/triaxial_demo.toml" --out "$out"

@@ -76,7 +76,7 @@ if [ "${GRAINLAB_CHECK_SANITIZE_S:-0}" -gt 0 ] && command -v compute-sanitizer >
   done
 fi
 
-t=$(date +%s); timeout 30 "$build/host/cli/grainlab" info > "$logs/info.log" 2>&1
+t=$(date +%s); timeout 30 "$build/bin/grainlab" info > "$logs/info.log" 2>&1
 r=$?; step info $(( $(date +%s) - t )) $r
 cat "$logs/info.log"
 

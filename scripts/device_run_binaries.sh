@@ -162,7 +162,7 @@ if [[ "$steps" == *,example,* ]]; then
     dir="/tmp/grainlab-example-$(basename "$(dirname "$recipe")")"
     rm -rf "$dir"
     echo "== grainlab run $recipe -o $dir" >> "$logs/example.txt"
-    OMP_NUM_THREADS=16 timeout "${GRAINLAB_RUN_EXAMPLE_S:-300}" "$b/host/cli/grainlab" run "$root/$recipe" \
+    OMP_NUM_THREADS=16 timeout "${GRAINLAB_RUN_EXAMPLE_S:-300}" "$b/bin/grainlab" run "$root/$recipe" \
       -o "$dir" --quiet >> "$logs/example.txt" 2>&1
     r=$?; step "example $recipe" $(( $(date +%s) - t )) $r
     { cat "$dir/summary.txt"; head -1 "$dir/timeseries.csv"; tail -3 "$dir/timeseries.csv"; } >> "$logs/example.txt" 2>&1

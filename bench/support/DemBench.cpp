@@ -1,22 +1,4 @@
-/// \file DemBench.hpp
-/// \brief LS-DEM engine benchmark shared by bench/bench_dem and `grainlab bench dem`
-///        (header-only, like SearchBench.hpp): dense lattice packings of sand-like grains
-///        in a box, Hookean-Coulomb contacts with the thesis' Table 3.1 parameters. One
-///        JSON object per (grains, threads) case: grains, nodes_per_grain,
-///        node_checks_per_s, grain_steps_per_s, device_bytes_per_grain, threads, backend,
-///        plus contacts, CPU time (grain_steps_per_cpu_s: robust to other jobs on a shared
-///        machine) and a per-phase time breakdown. The thread counts of one invocation
-///        (default 1 and 2: the 1-thread run is the baseline) run as child processes of
-///        the same executable (/proc/self/exe), so they are measured in the same run.
-///        `--backends host,device` adds one case per grain count on Kokkos' default
-///        execution space (the GPU in a CUDA build), after the host cases of the same run;
-///        every object names its backend and `device` (GPU model or CPU model).
-///
-/// node_checks_per_s counts, per step, the surface nodes of the node-supplying grain of
-/// every candidate pair whose bounding spheres overlap (what a per-node loop without
-/// cluster culling would test), times steps per second; nodes_tested_per_step is what
-/// survives the cluster bounding-sphere test and is actually transformed.
-#pragma once
+#include "bench/support/DemBench.hpp"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -48,25 +30,8 @@
 namespace grainlab {
 namespace bench {
 
-/// \brief Options of the DEM benchmark (defaults: 1k and 10k grains, 1 and 2 threads).
-struct DemBenchOptions {
-  std::vector<int> grains{1000, 10000};  ///< one case per entry
-  std::vector<int> threads{1, 2};        ///< OpenMP threads, one child process per entry
-  /// "host" (Kokkos::DefaultHostExecutionSpace, one case per thread count) and/or "device"
-  /// (Kokkos::DefaultExecutionSpace, one case per grain count, host threads: the largest
-  /// --threads value).
-  std::vector<std::string> backends{"host"};
-  int nodes = 500;        ///< surface nodes per grain
-  double cells = 30;      ///< level-set cells per equivalent diameter
-  int morphologies = 32;  ///< distinct sand-like shapes
-  int steps = 20;         ///< timed steps
-  double fraction = 0.6;  ///< solid fraction of the initial lattice (before relaxation)
-  int relax_steps = 300;  ///< overdamped relaxation steps before timing
-  uint64_t seed = 1;
-};
 
-/// \brief Throw grainlab::Error naming the first option out of range.
-inline void validate_dem_bench_options(const DemBenchOptions& o) {
+void validate_dem_bench_options(const DemBenchOptions& o) {
   require(!o.grains.empty() && !o.threads.empty(),
           "bench dem: --grains and --threads need at least one value");
   for (int n : o.grains) require(n > 0, "bench dem: --grains must be positive (got ", n, ")");
@@ -194,14 +159,9 @@ void relax(const std::vector<LevelSetGrain>& morph, DemSetup& s, int steps) {
 
 }  // namespace detail
 
-/// \brief The bench packing: o.morphologies sand-like shapes (d_eq 1 mm, elongation and
-///        flatness 0.8 +- 0.05, irregular, rough), n_grains of them on a compressed lattice
-///        in six walls (thesis Table 3.1 materials, gravity), relaxed for o.relax_steps
-///        steps, then small random velocities. Build and relaxation seconds go to *build_s
-///        and *pack_s when given.
-template <class Exec = Kokkos::DefaultHostExecutionSpace>
+template <class Exec>
 DemSetup dem_bench_packing(const DemBenchOptions& o, int n_grains, std::vector<LevelSetGrain>& morph,
-                           double* build_s = nullptr, double* pack_s = nullptr) {
+                           double* build_s, double* pack_s) {
   using namespace detail;
   const auto t_build = std::chrono::steady_clock::now();
   BuildOptions bo;
@@ -233,12 +193,8 @@ DemSetup dem_bench_packing(const DemBenchOptions& o, int n_grains, std::vector<L
   return s;
 }
 
-/// \brief Parse the shared bench options (--grains, --threads, --nodes-per-grain/--nodes,
-///        --cells, --morphologies, --steps, --fraction, --relax-steps, --seed, --child;
-///        --json accepted and ignored). Returns false (after printing `usage` to stderr) on
-///        an unknown option or a missing value.
-inline bool parse_dem_bench_args(int argc, char** argv, const std::string& program, const std::string& usage,
-                                 DemBenchOptions& o, bool& child) {
+bool parse_dem_bench_args(int argc, char** argv, const std::string& program, const std::string& usage,
+                          DemBenchOptions& o, bool& child) {
   const auto list = [](const std::string& text) {
     std::vector<int> v;
     std::stringstream ss(text);
@@ -293,7 +249,7 @@ inline bool parse_dem_bench_args(int argc, char** argv, const std::string& progr
 
 /// \brief Build the packing of `n_grains` grains and time `o.steps` steps on Exec with the
 ///        threads Kokkos was initialized with (one (grains, threads) case, in-process).
-template <class Exec = Kokkos::DefaultHostExecutionSpace>
+template <class Exec>
 nlohmann::json run_dem_bench_case(const DemBenchOptions& o, int n_grains) {
   using namespace detail;
   validate_dem_bench_options(o);
@@ -371,26 +327,21 @@ nlohmann::json run_dem_bench_case(const DemBenchOptions& o, int n_grains) {
   return j;
 }
 
-/// \brief Path of the running executable (readlink of /proc/self/exe), so that a child
-///        started through the shell runs the same binary.
-inline std::string self_executable() {
+std::string self_executable() {
   std::vector<char> buf(4096);
   const ssize_t len = ::readlink("/proc/self/exe", buf.data(), buf.size() - 1);
   require(len > 0, "bench dem: cannot resolve /proc/self/exe to start the child runs");
   return std::string(buf.data(), static_cast<size_t>(len));
 }
 
-/// \brief `s` quoted for /bin/sh.
-inline std::string shell_quote(const std::string& s) {
+std::string shell_quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return q + "'";
 }
 
-/// \brief The child's options for one case (understood by bench_dem and by `grainlab
-///        bench dem`): --child --grains N --threads T --nodes-per-grain M ...
-inline std::string dem_bench_child_arguments(const DemBenchOptions& o, int n_grains, int threads,
-                                             const std::string& backend = "host") {
+std::string dem_bench_child_arguments(const DemBenchOptions& o, int n_grains, int threads,
+                                      const std::string& backend) {
   std::ostringstream a;
   a << std::setprecision(17) << "--child --backends " << backend << " --grains " << n_grains << " --threads "
     << threads << " --nodes-per-grain " << o.nodes << " --cells " << o.cells << " --morphologies "
@@ -399,9 +350,7 @@ inline std::string dem_bench_child_arguments(const DemBenchOptions& o, int n_gra
   return a.str();
 }
 
-/// \brief The child side of one case: run it and check that Kokkos got the requested
-///        thread count (threads come from OMP_NUM_THREADS set by the parent).
-inline nlohmann::json run_dem_bench_child(const DemBenchOptions& o) {
+nlohmann::json run_dem_bench_child(const DemBenchOptions& o) {
   using Exec = Kokkos::DefaultHostExecutionSpace;
   require(o.grains.size() == 1 && o.threads.size() == 1 && o.backends.size() == 1,
           "bench dem: a child run takes one --grains, one --threads and one --backends");
@@ -413,11 +362,7 @@ inline nlohmann::json run_dem_bench_child(const DemBenchOptions& o) {
   return run_dem_bench_case<Exec>(o, o.grains[0]);
 }
 
-/// \brief The parent side: one child process per (grains, threads) pair, all in this run,
-///        started as `<command_prefix> <dem_bench_child_arguments>` with OMP_NUM_THREADS
-///        set (command_prefix: the quoted executable, plus sub-command words). Returns the
-///        JSON array of the children's results; throws grainlab::Error when a child fails.
-inline nlohmann::json run_dem_bench_children(const DemBenchOptions& o, const std::string& command_prefix) {
+nlohmann::json run_dem_bench_children(const DemBenchOptions& o, const std::string& command_prefix) {
   validate_dem_bench_options(o);
   nlohmann::json all = nlohmann::json::array();
   std::vector<std::pair<std::string, int>> runs;  // (backend, threads), host cases first
@@ -447,8 +392,7 @@ inline nlohmann::json run_dem_bench_children(const DemBenchOptions& o, const std
   return all;
 }
 
-/// \brief One line per case, for people (the JSON has everything).
-inline void print_dem_bench_table(std::ostream& os, const nlohmann::json& cases) {
+void print_dem_bench_table(std::ostream& os, const nlohmann::json& cases) {
   os << "bench dem: dense packings of sand-like grains, Hookean-Coulomb, timed steps after relaxation\n";
   os << "  grains  nodes threads backend   grain-steps/s  (per CPU s)  node-checks/s  contacts/grain  device "
         "B/grain\n";
@@ -463,6 +407,12 @@ inline void print_dem_bench_table(std::ostream& os, const nlohmann::json& cases)
     os.unsetf(std::ios::floatfield);
   }
 }
+
+#define GRAINLAB_BENCH_PACKING_INSTANTIATE(Space)                                           \
+  template DemSetup dem_bench_packing<Space>(const DemBenchOptions&, int, std::vector<LevelSetGrain>&, \
+                                             double*, double*);
+GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_BENCH_PACKING_INSTANTIATE)
+#undef GRAINLAB_BENCH_PACKING_INSTANTIATE
 
 }  // namespace bench
 }  // namespace grainlab

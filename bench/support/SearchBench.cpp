@@ -1,13 +1,7 @@
-/// \file SearchBench.hpp
-/// \brief Closest-point search benchmark (header-only so that bench_search and the
-///        `grainlab bench dd` command share it): exact vs HNSW vs IVF vs warm-started
-///        searches in the same run, plus a data-driven-like fixed-point loop whose
-///        converged assignments are compared across search modes. Prints JSON.
-#pragma once
+#include "bench/support/SearchBench.hpp"
 
 #include <sys/resource.h>
 
-#include <nlohmann/json.hpp>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -20,39 +14,15 @@
 #include <cstdlib>
 #include <functional>
 #include <memory>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "host/common/Error.hpp"
 #include "search/ClosestPointIndex.hpp"
 #include "search/ClosestPointTracker.hpp"
 
 namespace grainlab {
 namespace bench {
-
-/// \brief Options of the search benchmark (defaults finish in about a minute on 2 cores).
-struct SearchBenchOptions {
-  int64_t data_points = 100000;
-  int64_t queries = 10000;
-  int dims = 12;
-  std::vector<std::string> indexes = {"flat", "hnsw:M=16,efConstruction=40,efSearch=128,efWarm=16",
-                                      "ivf:nlist=0,nprobe=16"};
-  std::string distribution = "uniform";  ///< "uniform" in [0,1]^d or "paths" (random-walk loading paths)
-  int64_t exact_sample = 0;              ///< queries checked against exact search (0: all)
-  double move = 0.25;              ///< warm test: query displacement, in units of the median NN distance
-  bool fixed_point = true;         ///< run the fixed-point loop
-  bool warm_test = true;           ///< run the displaced-query warm-start test
-  int64_t material_points = 2000;  ///< fixed-point loop: material points
-  int max_iterations = 60;         ///< fixed-point loop: iteration cap
-  std::vector<std::string> fixed_point_modes = {"exact", "cold", "warm", "tracked", "tracked-exact"};
-  int64_t tracker_list = 16;  ///< ClosestPointTracker list size K
-  std::string warm_index;     ///< index used by the warm/cold modes (default: first non-exact)
-  std::string load_index;     ///< load this index file instead of building warm_index
-  std::string save_index;     ///< save the built warm_index here
-  int build_threads = 0;      ///< OpenMP threads for index builds (0: as for queries)
-  std::string output;         ///< write the JSON here instead of stdout
-  uint64_t seed = 42;
-};
 
 namespace detail {
 
@@ -115,7 +85,7 @@ inline std::vector<float> make_points(const std::string& distribution, int64_t n
       }
     }
   } else {
-    throw std::runtime_error("bench_search: unknown --distribution '" + distribution + "' (uniform, paths)");
+    throw Error("bench_search: unknown --distribution '" + distribution + "' (uniform, paths)");
   }
   return x;
 }
@@ -304,8 +274,7 @@ inline void project(const ConstraintSets& s, const std::vector<float>& data,
 
 }  // namespace detail
 
-/// \brief Parse command-line flags (see the usage text); throws std::runtime_error.
-inline SearchBenchOptions parse_search_bench_args(int argc, char** argv) {
+SearchBenchOptions parse_search_bench_args(int argc, char** argv) {
   SearchBenchOptions o;
   auto split = [](const std::string& s) {
     std::vector<std::string> out;
@@ -322,7 +291,7 @@ inline SearchBenchOptions parse_search_bench_args(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::runtime_error("bench_search: flag " + a + " needs a value");
+      if (i + 1 >= argc) throw Error("bench_search: flag " + a + " needs a value");
       return argv[++i];
     };
     auto number = [&]() -> double {
@@ -330,7 +299,7 @@ inline SearchBenchOptions parse_search_bench_args(int argc, char** argv) {
       char* end = nullptr;
       const double x = std::strtod(v.c_str(), &end);
       if (end == v.c_str() || *end != '\0')
-        throw std::runtime_error("bench_search: " + a + " expects a number, got '" + v + "'");
+        throw Error("bench_search: " + a + " expects a number, got '" + v + "'");
       return x;
     };
     if (a == "--data")
@@ -395,18 +364,15 @@ inline SearchBenchOptions parse_search_bench_args(int argc, char** argv) {
           "  --seed N\n");
       std::exit(0);
     } else {
-      throw std::runtime_error("bench_search: unknown flag '" + a + "' (see --help)");
+      throw Error("bench_search: unknown flag '" + a + "' (see --help)");
     }
   }
   if (o.data_points < 1 || o.queries < 1 || o.dims < 1 || o.dims > 64)
-    throw std::runtime_error("bench_search: --data, --queries must be >= 1 and --dims in [1, 64]");
+    throw Error("bench_search: --data, --queries must be >= 1 and --dims in [1, 64]");
   return o;
 }
 
-/// \brief Run the benchmark and return its figures; `progress` (optional) receives the
-///        figures gathered so far after each section (so long runs leave partial results).
-inline nlohmann::json run_search_bench(const SearchBenchOptions& o,
-                                       const std::function<void(const nlohmann::json&)>& progress = {}) {
+nlohmann::json run_search_bench(const SearchBenchOptions& o, const std::function<void(const nlohmann::json&)>& progress) {
   using nlohmann::json;
   using namespace detail;
   const int d = o.dims;
@@ -555,7 +521,7 @@ inline nlohmann::json run_search_bench(const SearchBenchOptions& o,
     for (const std::string& mode : o.fixed_point_modes) {
       const bool tracked = mode == "tracked" || mode == "tracked-exact";
       if (mode != "exact" && mode != "cold" && mode != "warm" && !tracked)
-        throw std::runtime_error("bench_search: unknown fixed-point mode '" + mode +
+        throw Error("bench_search: unknown fixed-point mode '" + mode +
                                  "' (exact, cold, warm, tracked, tracked-exact)");
       search::TrackerOptions topt;
       topt.list_size = o.tracker_list;

@@ -1,17 +1,16 @@
 /// \file BenchDdCommand.cpp
 /// \brief `grainlab bench dd [--data-points N] [--material-points M] [--index NAME]
 ///        [--compare MODES] [--exact-sample S] [--validate-sample S] [--tracker-list K] [--json]`.
-#include "host/cli/BenchDdCommand.hpp"
+#include "host/app/cli/BenchDdCommand.hpp"
 
 #include <iostream>
 #include <memory>
 #include <vector>
 
 #include "ddsolver/Benchmark.hpp"
-#include "host/cli/BenchGroup.hpp"
-#include "host/cli/Run.hpp"
+#include "host/app/cli/BenchGroup.hpp"
+#include "host/app/cli/Run.hpp"
 #include "host/common/Error.hpp"
-#include "search/SearchError.hpp"
 
 namespace grainlab {
 namespace cli {
@@ -43,14 +42,10 @@ void add_bench_dd_command(CLI::App& app) {
   sub->callback([o, json] {
     run_in_kokkos([&] {
       std::vector<dd::DdBenchResult> results;
-      try {
-        if (o->compare.empty())
-          results.push_back(dd::run_dd_benchmark(*o));
-        else
-          results = dd::run_dd_benchmark_compare(*o);
-      } catch (const search::SearchError& e) {
-        throw Error(e.what());
-      }
+      if (o->compare.empty())
+        results.push_back(dd::run_dd_benchmark(*o));
+      else
+        results = dd::run_dd_benchmark_compare(*o);
       for (const dd::DdBenchResult& r : results) {
         if (*json) {
           std::cout << dd::dd_bench_json(r, o->compare.empty() ? 2 : -1) << std::endl;

@@ -3,14 +3,15 @@
 ///        [--steps S] [--json]`: every (grains, threads) case runs in a child process of
 ///        this executable (/proc/self/exe with OMP_NUM_THREADS=T), all in the same run, so
 ///        the 1-thread baseline is measured next to the multi-thread figures.
-#include "host/cli/BenchDemCommand.hpp"
+#include "host/app/cli/BenchDemCommand.hpp"
 
 #include <iostream>
 #include <memory>
 
-#include "bench/DemBench.hpp"
-#include "host/cli/BenchGroup.hpp"
-#include "host/cli/Run.hpp"
+#include "bench/support/DemBench.hpp"
+#include "host/app/cli/BenchGroup.hpp"
+#include "host/app/cli/Run.hpp"
+#include "host/common/ExitCodes.hpp"
 #include "host/common/Error.hpp"
 
 namespace grainlab {
@@ -60,7 +61,7 @@ void add_bench_dem_command(CLI::App& app) {
         bench::print_dem_bench_table(std::cout, cases);
     } catch (const Error& e) {
       std::cerr << "grainlab: error: " << e.what() << "\n";
-      std::exit(1);
+      std::exit(exit_status(exit_code_of(e)));
     }
   });
 }

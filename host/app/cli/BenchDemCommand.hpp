@@ -1,6 +1,6 @@
 /// \file BenchDemCommand.hpp
 /// \brief Registration of `grainlab bench dem` (the LS-DEM engine benchmark, the same as
-///        bench/bench_dem; logic in bench/DemBench.hpp).
+///        bench/bench_dem; logic in bench/support/DemBench.hpp).
 #pragma once
 
 #include <CLI/CLI.hpp>

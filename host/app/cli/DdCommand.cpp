@@ -1,6 +1,6 @@
 /// \file DdCommand.cpp
 /// \brief `grainlab dd solve | generate | drive | info | index build | index info`.
-#include "host/cli/DdCommand.hpp"
+#include "host/app/cli/DdCommand.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -18,26 +18,16 @@
 #include "ddsolver/Recipe.hpp"
 #include "ddsolver/RecipeRun.hpp"
 #include "ddsolver/Synthetic.hpp"
-#include "host/cli/Run.hpp"
+#include "host/app/cli/Run.hpp"
+#include "host/common/ExitCodes.hpp"
 #include "host/common/Error.hpp"
 #include "host/io/AtomicFile.hpp"
 #include "host/io/MaterialDataSet.hpp"
 #include "host/viz/Plot2D.hpp"
-#include "search/SearchError.hpp"
 
 namespace grainlab {
 namespace cli {
 namespace {
-
-/// Map search-module errors to grainlab errors (exit code 1 with the message).
-template <class F>
-int guarded(F&& f) {
-  try {
-    return f();
-  } catch (const search::SearchError& e) {
-    throw Error(e.what());
-  }
-}
 
 dd::Vec6 vec6(const std::vector<double>& v, const char* opt) {
   require(v.size() == 6, opt, " takes 6 Mandel components (11,22,33,sqrt2*23,sqrt2*13,sqrt2*12), got ",
@@ -57,7 +47,7 @@ int solve(const std::string& recipe, const std::string& output) {
   if (!s.converged) {
     std::cerr << "grainlab: dd solve: NOT CONVERGED at load step " << s.steps.back().step << ": "
               << s.steps.back().reason << "\n";
-    return 3;
+    return exit_status(ExitCode::numerical_failure);
   }
   return 0;
 }
@@ -304,7 +294,7 @@ void add_dd_commands(CLI::App& app) {
   solve_cmd->add_option("recipe", *recipe, "Recipe file")->required()->check(CLI::ExistingFile);
   solve_cmd->add_option("-o,--output", *out, "Output folder (default: the recipe's [output] directory)");
   solve_cmd->callback(
-      [recipe, out] { run_in_kokkos([&] { return guarded([&] { return solve(*recipe, *out); }); }); });
+      [recipe, out] { run_in_kokkos([&] { return solve(*recipe, *out); }); });
 
   auto g = std::make_shared<GenerateArgs>();
   auto* gen = group->add_subcommand(
@@ -367,7 +357,7 @@ void add_dd_commands(CLI::App& app) {
   drv->add_option("--end", d->end, "final amplitude after unloading");
   drv->add_option("--step", d->step, "amplitude increment");
   drv->add_option("--index", d->index, "index spec (flat, hnsw:..., ivf:..., bruteforce)");
-  drv->callback([d] { run_in_kokkos([&] { return guarded([&] { return drive(*d); }); }); });
+  drv->callback([d] { run_in_kokkos([&] { return drive(*d); }); });
 
   auto* idx = group->add_subcommand("index", "Build or inspect closest-point index files");
   idx->require_subcommand(1);
@@ -378,12 +368,12 @@ void add_dd_commands(CLI::App& app) {
   ib->add_option("recipe", *ib_recipe, "Recipe file")->required()->check(CLI::ExistingFile);
   ib->add_option("-o,--output", *ib_out, "Index file")->required();
   ib->callback([ib_recipe, ib_out] {
-    run_in_kokkos([&] { return guarded([&] { return index_build(*ib_recipe, *ib_out); }); });
+    run_in_kokkos([&] { return index_build(*ib_recipe, *ib_out); });
   });
   auto ii_path = std::make_shared<std::string>();
   auto* ii = idx->add_subcommand("info", "Print the header of a saved index file");
   ii->add_option("file", *ii_path, "Index file")->required()->check(CLI::ExistingFile);
-  ii->callback([ii_path] { run_in_kokkos([&] { return guarded([&] { return index_info(*ii_path); }); }); });
+  ii->callback([ii_path] { run_in_kokkos([&] { return index_info(*ii_path); }); });
 }
 
 }  // namespace cli

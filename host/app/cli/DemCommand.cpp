@@ -1,7 +1,7 @@
 /// \file DemCommand.cpp
 /// \brief `grainlab dem pack` (first state from a morphology library) and `grainlab dem
 ///        continue | clone | info` on DEM checkpoints.
-#include "host/cli/DemCommand.hpp"
+#include "host/app/cli/DemCommand.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -13,7 +13,9 @@
 #include <utility>
 #include <vector>
 
-#include "host/cli/Run.hpp"
+#include "host/app/cli/Backend.hpp"
+#include "host/app/cli/Run.hpp"
+#include "host/common/ExitCodes.hpp"
 #include "host/common/Error.hpp"
 #include "host/dem/DemCheckpoint.hpp"
 #include "host/dem/DemEngine.hpp"
@@ -72,7 +74,7 @@ DemRunReport run_with_series(Engine& engine, const std::vector<LevelSetGrain>& m
 }
 
 struct PackArgs {
-  std::string library, out;
+  std::string library, out, backend;
   int grains = 0;
   double fraction = 0, gravity = 9.81, damping = 50.0, mu = 0.4;
   uint64_t seed = 1;
@@ -96,6 +98,7 @@ void validate_pack_args(const PackArgs& a) {
           "' does not exist (make one with `grainlab grains generate`)");
 }
 
+template <class ExecSpace>
 int run_pack(const PackArgs& a) {
   validate_pack_args(a);
   const MorphologyLibrary lib = read_morphology_library(a.library);
@@ -109,7 +112,7 @@ int run_pack(const PackArgs& a) {
   lp.mu = a.mu;
   const LatticeGeometry geo = lattice_geometry(lib.grains, lp);
   const DemSetup setup = lattice_packing_setup(lib.grains, lp);
-  DemEngine<> engine(lib.grains, setup);
+  DemEngine<ExecSpace> engine(lib.grains, setup);
   DemRunOptions o;
   o.steps = a.settle_steps;
   o.directory = a.out;
@@ -123,7 +126,7 @@ int run_pack(const PackArgs& a) {
     std::cerr << "grainlab: dem pack: " << f.what() << "\n"
               << "grainlab: diagnostic snapshot " << a.out << "/failure_step" << f.step()
               << ".h5; last good checkpoint " << dem_checkpoint_path(a.out) << " (if one was written)\n";
-    return 3;
+    return exit_status(ExitCode::numerical_failure);
   }
   if (a.settle_steps == 0) {  // no step taken: the checkpoint holds the lattice itself
     ensure_directory(a.out);
@@ -159,13 +162,14 @@ int run_pack(const PackArgs& a) {
 }
 
 struct ContinueArgs {
-  std::string checkpoint, out;
+  std::string checkpoint, out, backend;
   int64_t steps = 0, checkpoint_every = 0, snapshot_every = 0;
 };
 
+template <class ExecSpace>
 int run_continue(const ContinueArgs& a) {
   const DemCheckpoint c = read_checkpoint_for("continue", a.checkpoint);
-  DemEngine<> engine(c.morphologies, c.state);
+  DemEngine<ExecSpace> engine(c.morphologies, c.state);
   DemRunOptions o;
   o.steps = a.steps;
   o.directory = a.out;
@@ -182,7 +186,7 @@ int run_continue(const ContinueArgs& a) {
     std::cerr << "grainlab: dem continue: " << f.what() << "\n"
               << "grainlab: diagnostic snapshot " << a.out << "/failure_step" << f.step()
               << ".h5; last good checkpoint " << dem_checkpoint_path(a.out) << " (if one was written)\n";
-    return 3;
+    return exit_status(ExitCode::numerical_failure);
   }
   return 0;
 }
@@ -250,7 +254,10 @@ void add_dem_commands(CLI::App& app) {
   pack->add_option("--checkpoint-every", pa->checkpoint_every,
                    "Checkpoint every K steps (0: only at the end)");
   pack->add_option("--snapshot-every", pa->snapshot_every, "Snapshot every M steps (0: none)");
-  pack->callback([pa] { run_in_kokkos([&] { return run_pack(*pa); }); });
+  add_backend_option(pack, pa->backend);
+  pack->callback([pa] {
+    run_in_kokkos([&] { return with_backend(pa->backend, [&](auto space) { return run_pack<decltype(space)>(*pa); }); });
+  });
 
   auto ca = std::make_shared<ContinueArgs>();
   auto* cont = group->add_subcommand("continue", "Continue a run from a checkpoint (bitwise restart)");
@@ -264,7 +271,11 @@ void add_dem_commands(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   cont->add_option("--snapshot-every", ca->snapshot_every, "Snapshot every M steps (0: none)")
       ->check(CLI::NonNegativeNumber);
-  cont->callback([ca] { run_in_kokkos([&] { return run_continue(*ca); }); });
+  add_backend_option(cont, ca->backend);
+  cont->callback([ca] {
+    run_in_kokkos(
+        [&] { return with_backend(ca->backend, [&](auto space) { return run_continue<decltype(space)>(*ca); }); });
+  });
 
   auto in = std::make_shared<std::string>(), out = std::make_shared<std::string>();
   auto copies = std::make_shared<int>(1), specimen = std::make_shared<int>(0);

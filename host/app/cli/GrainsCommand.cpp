@@ -7,8 +7,8 @@
 #include <random>
 #include <sstream>
 
-#include "host/cli/Commands.hpp"
-#include "host/cli/Run.hpp"
+#include "host/app/cli/Commands.hpp"
+#include "host/app/cli/Run.hpp"
 #include "host/common/Error.hpp"
 #include "host/io/AtomicFile.hpp"
 #include "host/io/SurfaceExport.hpp"

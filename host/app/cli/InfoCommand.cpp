@@ -1,7 +1,7 @@
 #include <iostream>
 
-#include "host/cli/Commands.hpp"
-#include "host/cli/Run.hpp"
+#include "host/app/cli/Commands.hpp"
+#include "host/app/cli/Run.hpp"
 #include "host/common/Version.hpp"
 
 namespace grainlab {

@@ -1,11 +1,11 @@
 /// \file RunCommand.cpp
 /// \brief `grainlab run RECIPE [--out DIR] [--check] [--quiet]`.
-#include "host/cli/RunCommand.hpp"
+#include "host/app/cli/RunCommand.hpp"
 
 #include <iostream>
 #include <memory>
 
-#include "host/cli/Run.hpp"
+#include "host/app/cli/Run.hpp"
 #include "host/common/Progress.hpp"
 #include "host/lab/LabRecipe.hpp"
 #include "host/lab/LabRun.hpp"

@@ -4,8 +4,8 @@
 #include <iostream>
 #include <memory>
 
-#include "host/cli/Commands.hpp"
-#include "host/cli/Run.hpp"
+#include "host/app/cli/Commands.hpp"
+#include "host/app/cli/Run.hpp"
 #include "host/homog/CheckpointSampling.hpp"
 
 namespace grainlab {

@@ -1,17 +1,18 @@
 /// \file main.cpp
 /// \brief Entry point of the `grainlab` program: parses sub-commands, runs the
-///        handler inside a Kokkos scope, turns grainlab::Error into exit code 1.
+///        handler inside a Kokkos scope (host/app/cli/Run.hpp maps what ends it to an exit
+///        code of host/common/ExitCodes.hpp).
 #include <Kokkos_Core.hpp>
 #include <cstdio>
 #include <iostream>
 #include <string>
 
-#include "host/cli/BenchDdCommand.hpp"
-#include "host/cli/BenchDemCommand.hpp"
-#include "host/cli/Commands.hpp"
-#include "host/cli/DdCommand.hpp"
-#include "host/cli/DemCommand.hpp"
-#include "host/cli/RunCommand.hpp"
+#include "host/app/cli/BenchDdCommand.hpp"
+#include "host/app/cli/BenchDemCommand.hpp"
+#include "host/app/cli/Commands.hpp"
+#include "host/app/cli/DdCommand.hpp"
+#include "host/app/cli/DemCommand.hpp"
+#include "host/app/cli/RunCommand.hpp"
 #include "host/common/Error.hpp"
 #include "host/common/Version.hpp"
 
@@ -37,7 +38,7 @@ int main(int argc, char** argv) {
     if (!known) {
       std::cerr << "grainlab: unknown sub-command '" << argv[1] << "' (known: " << names
                 << "; see grainlab --help)\n";
-      return 106;
+      return 106;  // CLI11's code for a missing required sub-command (ExitCodes.hpp)
     }
   }
   try {
