@@ -147,13 +147,4 @@ double mesh_volume(const TriangleMesh& mesh) {
   return v / 6.0;
 }
 
-double mesh_area(const TriangleMesh& mesh) {
-  double s = 0;
-  for (const auto& t : mesh.triangles) {
-    const Vec3d& a = mesh.vertices[t[0]];
-    s += 0.5 * vec::norm(vec::cross(vec::sub(mesh.vertices[t[1]], a), vec::sub(mesh.vertices[t[2]], a)));
-  }
-  return s;
-}
-
 }  // namespace grainlab

@@ -27,7 +27,4 @@ TriangleMesh extract_surface(const LevelSetGrain& grain);
 /// \brief Enclosed volume of a closed oriented mesh (divergence theorem).
 double mesh_volume(const TriangleMesh& mesh);
 
-/// \brief Total triangle area.
-double mesh_area(const TriangleMesh& mesh);
-
 }  // namespace grainlab
