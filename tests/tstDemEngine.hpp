@@ -14,6 +14,7 @@
 #include "host/dem/NodeClusters.hpp"
 #include "host/morphology/GrainBuilder.hpp"
 #include "host/morphology/GridInterp.hpp"
+#include "kernels/BroadPhase.hpp"
 #include "kernels/LevelSetCubic.hpp"
 #include "kernels/TeamNodeCandidates.hpp"
 #include "support/DemPackingSupport.hpp"
