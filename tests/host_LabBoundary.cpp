@@ -7,9 +7,9 @@
 #include <string>
 
 #include "host/common/Error.hpp"
+#include "host/dem/WallBox.hpp"
 #include "host/lab/LabValidate.hpp"
 #include "host/lab/Servo.hpp"
-#include "host/lab/WallBox.hpp"
 
 namespace {
 

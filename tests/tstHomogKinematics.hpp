@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "host/dem/DemEngine.hpp"
+#include "host/dem/WallBox.hpp"
 #include "host/homog/BoundaryParticles.hpp"
 #include "host/homog/Homogenizer.hpp"
-#include "host/lab/WallBox.hpp"
 #include "host/morphology/GrainBuilder.hpp"
 #include "kernels/HomogenizationKinematics.hpp"
 #include "support/DemTestSupport.hpp"
@@ -246,7 +246,7 @@ TEST(TEST_CATEGORY, homog_linear_rotation_field_gives_its_gradient_as_curvature)
 TEST(TEST_CATEGORY, homog_kinematic_strain_of_a_compressed_specimen_follows_the_walls) {
   const auto& prep = test::lab_prepared_spheres<Exec>(64, 50e3, 0.0);
   DemEngine<Exec> e(prep.first, prep.second);
-  const lab::WallBox walls = lab::find_wall_box(e.setup(), 0);
+  const WallBox walls = find_wall_box(e.setup(), 0);
   const RegionBox box0 = specimen_wall_box(e, 0);
   RegionSet whole = regions_whole_specimens(e, {box0.volume()});
   whole.cells = {box0};

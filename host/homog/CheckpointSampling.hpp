@@ -13,13 +13,13 @@
 #include "host/common/Error.hpp"
 #include "host/dem/DemCheckpoint.hpp"
 #include "host/dem/DemEngine.hpp"
+#include "host/dem/PeriodicStrain.hpp"
 #include "host/fem/MaterialPoints.hpp"
 #include "host/fem/StructuredMesh.hpp"
 #include "host/homog/Homogenizer.hpp"
 #include "host/homog/MaterialRows.hpp"
 #include "host/homog/NodeContacts.hpp"
 #include "host/io/MaterialDataSet.hpp"
-#include "host/lab/PeriodicRun.hpp"
 
 namespace grainlab {
 
@@ -62,7 +62,7 @@ struct SampleReport {
 ///        A periodic specimen (single; --regions whole or boxes:NXxNYxNZ): the regions are
 ///        the cell or its sub-cells (regions_periodic_sub_cells; their faces at the
 ///        reference are the kinematic boundary, grains keep the sub-cell of the reference)
-///        and eps_* the cell strain against the reference cell (lab::periodic_mandel_strain).
+///        and eps_* the cell strain against the reference cell (periodic_mandel_strain).
 ///        With `contacts_prefix`, the per-node contact records of checkpoint k (in input
 ///        order) go to `<contacts_prefix>_<k>.h5` (write_node_contacts), restricted to the
 ///        pairs touching region `contacts_region` (of the reference map) when it is >= 0.
@@ -81,7 +81,7 @@ SampleReport sample_checkpoints(const std::vector<std::string>& checkpoints, con
           "specimen are available, got '",
           spec.kind, "' with ", ref_engine.n_specimens(), " specimen(s)");
   const RegionBox ref = periodic ? RegionBox{} : specimen_wall_box(ref_engine, 0);
-  const Mat3d ref_cell = lab::cell_matrix(ref_engine.cell(0));
+  const Mat3d ref_cell = cell_matrix(ref_engine.cell(0));
   const std::array<int, 3> sub = spec.kind == "boxes" ? spec.cells : std::array<int, 3>{1, 1, 1};
   RegionSet regions = periodic ? regions_periodic_sub_cells(ref_engine, sub)
                                : sample_regions(spec, ref, ref_engine.grains_to_host().position);
@@ -120,7 +120,7 @@ SampleReport sample_checkpoints(const std::vector<std::string>& checkpoints, con
         const auto geo = frame_geometry(frames[size_t(r)]);
         homog.set_region_geometry(r, geo.first, geo.second);
       }
-      eps = lab::periodic_mandel_strain(engine.cell(0), ref_cell);
+      eps = periodic_mandel_strain(engine.cell(0), ref_cell);
     } else {
       const RegionBox box = specimen_wall_box(engine, 0);
       const RegionSet now = sample_regions(spec, box, engine.grains_to_host().position);

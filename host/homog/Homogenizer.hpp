@@ -14,10 +14,10 @@
 #include "host/common/Error.hpp"
 #include "host/dem/DemEngine.hpp"
 #include "host/dem/DemSetup.hpp"
+#include "host/dem/WallBox.hpp"
 #include "host/homog/BoundaryParticles.hpp"
 #include "host/homog/MicroState.hpp"
 #include "host/homog/Regions.hpp"
-#include "host/lab/WallBox.hpp"
 #include "kernels/Homogenization.hpp"
 #include "kernels/HomogenizationKinematics.hpp"
 
@@ -401,10 +401,10 @@ RegionSet regions_periodic_sub_cells(const DemEngine<ExecSpace>& engine, const s
 
 /// \brief Current box of the six axis-aligned walls of `specimen`: lo[d] the plane of its
 ///        wall with normal +e_d, hi[d] that with normal -e_d (the walls found by
-///        lab::find_wall_box, which throws naming the specimen when they are not a box).
+///        find_wall_box, which throws naming the specimen when they are not a box).
 template <class ExecSpace>
 RegionBox specimen_wall_box(const DemEngine<ExecSpace>& engine, int specimen) {
-  const lab::WallBox walls = lab::find_wall_box(engine.setup(), specimen);
+  const WallBox walls = find_wall_box(engine.setup(), specimen);
   RegionBox b;
   for (int d = 0; d < 3; ++d) {
     b.lo[d] = engine.wall_position(walls.lo[d])[d];

@@ -19,13 +19,13 @@
 #include "host/common/Error.hpp"
 #include "host/common/Progress.hpp"
 #include "host/dem/DemEngine.hpp"
+#include "host/dem/WallBox.hpp"
 #include "host/lab/Equilibrium.hpp"
 #include "host/lab/LabStages.hpp"
 #include "host/lab/LabValidate.hpp"
 #include "host/lab/Preparation.hpp"
 #include "host/lab/Servo.hpp"
 #include "host/lab/VoidRatioSearch.hpp"
-#include "host/lab/WallBox.hpp"
 
 namespace grainlab {
 namespace lab {

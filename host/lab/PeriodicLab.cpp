@@ -1,5 +1,5 @@
 /// \file PeriodicLab.cpp
-/// \brief Random periodic specimens and cell strain measures.
+/// \brief Random periodic specimens.
 #include "host/lab/PeriodicLab.hpp"
 
 #include <cmath>
@@ -18,16 +18,6 @@ std::array<double, 4> random_orientation(std::mt19937_64& rng) {
   const double u1 = u(rng), u2 = 2.0 * kPi * u(rng), u3 = 2.0 * kPi * u(rng);
   const double a = std::sqrt(1.0 - u1), b = std::sqrt(u1);
   return {b * std::cos(u3), a * std::sin(u2), a * std::cos(u2), b * std::sin(u3)};
-}
-
-Mat3d inverse3(const Mat3d& m) {
-  const double det = m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) +
-                     m[2] * (m[3] * m[7] - m[4] * m[6]);
-  require(det != 0.0 && std::isfinite(det), "cell_strain: the reference cell is singular (det h0 = ", det, ")");
-  const double i = 1.0 / det;
-  return {(m[4] * m[8] - m[5] * m[7]) * i, (m[2] * m[7] - m[1] * m[8]) * i, (m[1] * m[5] - m[2] * m[4]) * i,
-          (m[5] * m[6] - m[3] * m[8]) * i, (m[0] * m[8] - m[2] * m[6]) * i, (m[2] * m[3] - m[0] * m[5]) * i,
-          (m[3] * m[7] - m[4] * m[6]) * i, (m[1] * m[6] - m[0] * m[7]) * i, (m[0] * m[4] - m[1] * m[3]) * i};
 }
 
 }  // namespace
@@ -87,23 +77,6 @@ DemSetup periodic_random_setup(const std::vector<LevelSetGrain>& morphologies, c
     s.grains.push_back(dg);
   }
   return s;
-}
-
-Mat3d cell_deformation_gradient(const PeriodicCell& cell, const Mat3d& h0) {
-  const Mat3d inv = inverse3(h0);
-  Mat3d F{};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      for (int k = 0; k < 3; ++k) F[3 * i + j] += cell.h[i][k] * inv[3 * k + j];
-  return F;
-}
-
-Mat3d cell_strain(const PeriodicCell& cell, const Mat3d& h0) {
-  const Mat3d F = cell_deformation_gradient(cell, h0);
-  Mat3d e{};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) e[3 * i + j] = 0.5 * (F[3 * i + j] + F[3 * j + i]) - (i == j ? 1.0 : 0.0);
-  return e;
 }
 
 }  // namespace lab

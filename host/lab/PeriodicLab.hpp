@@ -21,6 +21,7 @@
 #include "host/dem/DemEngine.hpp"
 #include "host/dem/DemSetup.hpp"
 #include "host/dem/PeriodicServo.hpp"
+#include "host/dem/PeriodicStrain.hpp"
 #include "host/homog/Homogenizer.hpp"
 
 namespace grainlab {
@@ -44,11 +45,6 @@ struct PeriodicSpecimenOptions {
 ///        thinner than the engine allows.
 DemSetup periodic_random_setup(const std::vector<LevelSetGrain>& morphologies,
                                const PeriodicSpecimenOptions& opt);
-
-/// \brief Small-strain tensor of the cell, eps = sym(F) - I with F = h h0^-1 (row-major).
-Mat3d cell_strain(const PeriodicCell& cell, const Mat3d& h0);
-/// \brief Deformation gradient F = h h0^-1 of the cell (row-major).
-Mat3d cell_deformation_gradient(const PeriodicCell& cell, const Mat3d& h0);
 
 /// \brief One sample of a periodic loading path.
 struct PeriodicSample {

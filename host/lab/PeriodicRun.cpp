@@ -49,18 +49,5 @@ LabSample periodic_lab_sample(const PeriodicSample& p, const PeriodicCell& cell,
   return s;
 }
 
-Mat3d cell_matrix(const PeriodicCell& cell) {
-  Mat3d h{};
-  for (int r = 0; r < 3; ++r)
-    for (int k = 0; k < 3; ++k) h[3 * r + k] = cell.h[r][k];
-  return h;
-}
-
-std::array<double, 6> periodic_mandel_strain(const PeriodicCell& cell, const Mat3d& h0) {
-  const Mat3d e = cell_strain(cell, h0);
-  const double r2 = std::sqrt(2.0);
-  return {e[0], e[4], e[8], r2 * e[5], r2 * e[2], r2 * e[1]};
-}
-
 }  // namespace lab
 }  // namespace grainlab

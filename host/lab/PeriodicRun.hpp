@@ -22,6 +22,7 @@
 #include "host/dem/DemCheckpoint.hpp"
 #include "host/dem/DemRun.hpp"
 #include "host/dem/DemSnapshot.hpp"
+#include "host/dem/PeriodicStrain.hpp"
 #include "host/homog/Homogenizer.hpp"
 #include "host/homog/MaterialRows.hpp"
 #include "host/io/MaterialDataSet.hpp"
@@ -47,12 +48,6 @@ DemSetup periodic_recipe_setup(const LabRecipe& recipe, const StageRecipe& stage
 ///        "wall" stresses, p and q of the Love-Weber stress, and the equilibrium ratios.
 LabSample periodic_lab_sample(const PeriodicSample& p, const PeriodicCell& cell, const std::string& stage,
                               const EquilibriumState& equilibrium);
-
-/// \brief Mandel strain (xx, yy, zz, sqrt2 yz, sqrt2 xz, sqrt2 xy) of the cell since `h0`.
-std::array<double, 6> periodic_mandel_strain(const PeriodicCell& cell, const Mat3d& h0);
-
-/// \brief Rows of the cell matrix h as a Mat3d (row-major).
-Mat3d cell_matrix(const PeriodicCell& cell);
 
 /// \brief Run a periodic recipe into `dir` (see the file comment); progress lines on
 ///        stderr when `progress`. Returns the record.

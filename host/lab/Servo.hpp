@@ -8,7 +8,7 @@
 
 #include <array>
 
-#include "host/lab/WallBox.hpp"
+#include "host/dem/WallBox.hpp"
 
 namespace grainlab {
 namespace lab {

@@ -11,7 +11,6 @@
 #include "host/morphology/VecMath.hpp"
 
 namespace grainlab {
-namespace lab {
 
 /// \brief Wall indices of one specimen's box: lo[a] has inward normal +e_a (the wall at
 ///        the low end of axis a), hi[a] has -e_a.
@@ -53,5 +52,4 @@ double deviator_stress(const Vec3d& principal_stress);
 /// \brief Void ratio: box volume / total grain volume - 1.
 double void_ratio(double box_volume, double grain_volume);
 
-}  // namespace lab
 }  // namespace grainlab

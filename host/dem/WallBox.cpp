@@ -1,13 +1,12 @@
 /// \file WallBox.cpp
 /// \brief Box walls and boundary measures (see WallBox.hpp).
-#include "host/lab/WallBox.hpp"
+#include "host/dem/WallBox.hpp"
 
 #include <cmath>
 
 #include "host/common/Error.hpp"
 
 namespace grainlab {
-namespace lab {
 
 WallBox find_wall_box(const DemSetup& setup, int specimen) {
   require(specimen >= 0 && specimen < static_cast<int>(setup.specimens.size()), "lab wall box: specimen ",
@@ -76,5 +75,4 @@ double deviator_stress(const Vec3d& s) {
 
 double void_ratio(double box_volume, double grain_volume) { return box_volume / grain_volume - 1.0; }
 
-}  // namespace lab
 }  // namespace grainlab
