@@ -19,18 +19,6 @@ enum class DemFailureCause {
   Overlap,    ///< a node penetrates deeper than config.max_penetration_fraction x the smaller radius
 };
 
-/// \brief Short name of a cause ("non-finite state", "runaway velocity", "overlap").
-inline const char* dem_failure_cause_name(DemFailureCause c) {
-  switch (c) {
-    case DemFailureCause::NonFinite:
-      return "non-finite state";
-    case DemFailureCause::Runaway:
-      return "runaway velocity";
-    default:
-      return "overlap beyond bound";
-  }
-}
-
 /// \brief A grain involved in a failure: its index in the batch and its specimen.
 struct DemFailureGrain {
   int grain = -1;

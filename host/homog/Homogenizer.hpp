@@ -68,8 +68,6 @@ class Homogenizer {
   /// \brief Per grain its boundary area vector b = n A [m^2] of the reference (zero for
   ///        interior grains); empty before set_reference().
   const std::vector<Vec3d>& boundary_areas() const { return boundary_area_; }
-  /// \brief Raw per-region kinematic sums of the last compute() (kKinFields per region).
-  const std::vector<double>& kinematic_sums() const { return kin_; }
 
   /// \brief Change the volume and centroid of region r (e.g. the current wall box of a
   ///        deforming specimen) without rebuilding the region map.
