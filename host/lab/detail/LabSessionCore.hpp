@@ -1,0 +1,204 @@
+/// \file LabSessionCore.hpp
+/// \brief LabSession members (host/lab/LabSession.hpp): construction, the stage dispatch of
+///        run(), samples and equilibrium measures, progress text, reset to a saved state.
+///        Included only by host/lab/LabSession.cpp, which instantiates LabSession once per
+///        enabled backend.
+#pragma once
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "host/common/Error.hpp"
+#include "host/lab/LabSession.hpp"
+#include "host/lab/LabValidate.hpp"
+#include "host/lab/Preparation.hpp"
+
+namespace grainlab {
+namespace lab {
+
+template <class ExecSpace>
+LabSession<ExecSpace>::LabSession(const LabInputs& inputs, const Stage& preparation, const std::string& name)
+    : morph_(inputs.morphologies) {
+  validate_lab_inputs(inputs);
+  validate_stage(preparation, name);
+  DemSetup setup;
+  if (const auto* ins = std::get_if<InsertStage>(&preparation))
+    setup = insertion_setup(inputs, *ins, name);
+  else if (const auto* plu = std::get_if<PluviateStage>(&preparation))
+    setup = pluviation_setup(inputs, *plu, name);
+  else
+    throw Error(cat("lab stage '", name, "' (", stage_type_name(preparation),
+                    "): a new specimen needs a preparation stage (insert or pluviate) first"));
+  pending_ = static_cast<int>(preparation.index());
+  engine_ = std::make_unique<Engine>(morph_, setup);
+  init();
+}
+
+template <class ExecSpace>
+LabSession<ExecSpace>::LabSession(const std::vector<LevelSetGrain>& morphologies, const DemEngineState& state)
+    : morph_(morphologies) {
+  engine_ = std::make_unique<Engine>(morph_, state);
+  init();
+}
+
+template <class ExecSpace>
+StageReport LabSession<ExecSpace>::run(const Stage& stage, const std::string& name, const Observer& observer,
+                                       bool progress) {
+  validate_stage(stage, name);
+  require(
+      !std::holds_alternative<SimpleShearStage>(stage), "lab stage '", name,
+      "' (simple_shear): a periodic-cell stage; this specimen is in a wall box (recipes: [run] boundary = "
+      "\"periodic\")");
+  const bool prep =
+      std::holds_alternative<InsertStage>(stage) || std::holds_alternative<PluviateStage>(stage);
+  if (prep)
+    require(pending_ == static_cast<int>(stage.index()), "lab stage '", name, "' (", stage_type_name(stage),
+            "): a preparation stage must be the first stage of a new specimen, of the kind it was made with");
+  else
+    require(pending_ < 0, "lab stage '", name, "': run the preparation stage first");
+  const auto t0 = std::chrono::steady_clock::now();
+  const int64_t s0 = engine_->steps();
+  const double time0 = engine_->time();
+  max_inertial_ = 0.0;
+  ref_length_ = measure().length;
+  observer_ = observer;
+  stage_name_ = name;
+  progress_on_ = progress;
+  StageReport r;
+  if (const auto* s = std::get_if<InsertStage>(&stage)) r = run_insert(*s);
+  if (const auto* s = std::get_if<PluviateStage>(&stage)) r = run_pluviate(*s);
+  if (const auto* s = std::get_if<ConsolidateStage>(&stage)) r = run_consolidate(*s);
+  if (const auto* s = std::get_if<TriaxialStage>(&stage)) r = run_triaxial(*s);
+  if (const auto* s = std::get_if<ProbeStage>(&stage)) r = run_probe(*s);
+  if (const auto* s = std::get_if<HoldStage>(&stage)) r = run_hold(*s);
+  stop_walls();
+  integral_ = {0, 0, 0};
+  if (prep) pending_ = -1;
+  r.stage = name;
+  r.steps = engine_->steps() - s0;
+  r.sim_time = engine_->time() - time0;
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.final_sample = sample();
+  r.max_inertial_number = max_inertial_;
+  emit(r.final_sample);
+  observer_ = Observer();
+  return r;
+}
+
+template <class ExecSpace>
+LabSample LabSession<ExecSpace>::sample() const {
+  const BoxState b = measure();
+  LabSample s;
+  s.stage = stage_name_;
+  s.step = engine_->steps();
+  s.time = engine_->time();
+  s.box = b.length;
+  s.strain = boundary_strain(b.length, ref_length_);
+  s.wall_stress = b.wall_stress;
+  s.p = mean_pressure(b.wall_stress);
+  s.q = deviator_stress(b.wall_stress);
+  s.void_ratio = void_ratio(b.volume, grain_volume_);
+  s.inertial_number = last_inertial_;
+  const EquilibriumState e = equilibrium(nullptr, EquilibriumCriteria{});
+  s.unbalanced_force_ratio = e.unbalanced_force_ratio;
+  s.kinetic_energy_ratio = e.kinetic_energy_ratio;
+  return s;
+}
+
+template <class ExecSpace>
+DemEngineState LabSession<ExecSpace>::save_state() const {
+  return engine_->save_state();
+}
+
+template <class ExecSpace>
+BoxState LabSession<ExecSpace>::measure() const {
+  return measure(engine_->wall_loads());
+}
+
+template <class ExecSpace>
+EquilibriumState LabSession<ExecSpace>::equilibrium(const std::array<AxisControl, 3>* control,
+                                                    const EquilibriumCriteria& c) const {
+  EquilibriumState e = equilibrium_ratios(*engine_, mass_);
+  if (control) {
+    const BoxState b = measure();
+    for (int a = 0; a < 3; ++a)
+      if ((*control)[a].mode == AxisMode::Stress)
+        e.stress_error = std::max(e.stress_error,
+                                  std::fabs(-b.wall_stress[a] - (*control)[a].target) / (*control)[a].target);
+  }
+  e.met = equilibrium_met(e, c);
+  return e;
+}
+
+template <class ExecSpace>
+Vec3d LabSession<ExecSpace>::lengths() const {
+  Vec3d l;
+  for (int a = 0; a < 3; ++a)
+    l[a] = engine_->wall_position(box_.hi[a])[a] - engine_->wall_position(box_.lo[a])[a];
+  return l;
+}
+
+template <class ExecSpace>
+void LabSession<ExecSpace>::set_gain_factor(double alpha) {
+  require(alpha > 0 && alpha < 1, "lab servo: gain factor must lie in (0, 1), got ", alpha);
+  alpha_ = alpha;
+}
+
+template <class ExecSpace>
+void LabSession<ExecSpace>::init() {
+  const DemSetup& s = engine_->setup();
+  box_ = find_wall_box(s, 0);
+  require(s.materials.size() >= 1, "lab session: the setup has no material");
+  mu_material_ = s.materials[kLabGrainMaterial].mu;
+  if (!s.materials[kLabGrainMaterial].friction) mu_material_ = 0.0;
+  rho_ = s.materials[kLabGrainMaterial].density;
+  kn_ = s.materials[kLabGrainMaterial].kn;
+  {
+    const double lne = std::log(std::min(s.materials[kLabGrainMaterial].restitution,
+                                         s.materials[s.walls[box_.lo[0]].material].restitution));
+    zeta_ = -lne / std::sqrt(M_PI * M_PI + lne * lne);
+  }
+  d_ = mean_grain_diameter(s, morph_);
+  grain_volume_ = total_grain_volume(s, morph_);
+  mass_.resize(s.grains.size());
+  for (size_t k = 0; k < s.grains.size(); ++k)
+    mass_[k] = s.materials[s.grains[k].material].density * morph_[s.grains[k].morphology].volume;
+  m_mean_ = 0.0;
+  for (double m : mass_) m_mean_ += m / mass_.size();
+  ref_length_ = measure().length;
+}
+
+template <class ExecSpace>
+void LabSession<ExecSpace>::emit(const LabSample& s) const {
+  if (observer_) observer_(s);
+}
+
+template <class ExecSpace>
+std::string LabSession<ExecSpace>::kpa(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", x / 1e3);
+  return b;
+}
+
+template <class ExecSpace>
+std::string LabSession<ExecSpace>::extra(const LabSample& s) const {
+  char b[200];
+  std::snprintf(b, sizeof b, "eps_z=%.4f eps_v=%.4f p=%skPa q=%skPa I=%.2g", s.strain[2],
+                s.strain[0] + s.strain[1] + s.strain[2], kpa(s.p).c_str(), kpa(s.q).c_str(),
+                s.inertial_number);
+  return b;
+}
+
+template <class ExecSpace>
+void LabSession<ExecSpace>::reset_to(const DemEngineState& state) {
+  *engine_ = Engine(morph_, state);
+  integral_ = {0, 0, 0};
+}
+
+}  // namespace lab
+}  // namespace grainlab

@@ -1,0 +1,96 @@
+/// \file LabSessionTriaxial.hpp
+/// \brief LabSession members (host/lab/LabSession.hpp): drained and constant-volume triaxial
+///        compression with optional unloading.
+///        Included only by host/lab/LabSession.cpp, which instantiates LabSession once per
+///        enabled backend.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "host/common/Error.hpp"
+#include "host/common/Progress.hpp"
+#include "host/lab/LabSession.hpp"
+
+namespace grainlab {
+namespace lab {
+
+template <class ExecSpace>
+StageReport LabSession<ExecSpace>::run_triaxial(const TriaxialStage& s) {
+  StageReport r;
+  gravity_off();
+  const BoxState b0 = measure();
+  const double p_lat =
+      s.lateral_pressure > 0 ? s.lateral_pressure : -0.5 * (b0.wall_stress[0] + b0.wall_stress[1]);
+  require(p_lat > 0, "lab stage '", stage_name_,
+          "' (triaxial): the specimen carries no lateral stress to hold; set lateral_pressure > 0 or "
+          "consolidate first");
+  const double p_start = std::max(mean_pressure(b0.wall_stress), p_lat);
+  const ServoSettings st = settings(s.inertial_number, p_lat);
+  // Axial rate at kAxialShare of the bound with the current p (floored at half the start
+  // value): the lateral walls need up to about the axial rate to follow a dense
+  // specimen's dilatancy, and their servo is capped at the bound itself.
+  const auto axial_rate = [&](double p) {
+    return kAxialShare * s.inertial_number / (d_ * std::sqrt(rho_ / std::max(p, 0.5 * p_start)));
+  };
+  std::array<AxisControl, 3> c;
+  const AxisMode lateral = s.constant_volume ? AxisMode::ConstantVolume : AxisMode::Stress;
+  c[0] = {lateral, p_lat};
+  c[1] = {lateral, p_lat};
+  c[2] = {AxisMode::StrainRate, -axial_rate(p_start)};
+  const double v_ref = b0.volume;
+  int64_t every = s.sample_every;
+  if (every <= 0) every = std::max<int64_t>(1, static_cast<int64_t>(1e-4 / (-c[2].target * engine_->dt())));
+  const int64_t total = static_cast<int64_t>(s.axial_strain / (-c[2].target * engine_->dt()));
+  Progress prog("lab " + stage_name_, total);
+  const int64_t s0 = engine_->steps();
+  LabSample peak;
+  double peak_ratio = -1.0;
+  last_box_ = b0;
+  const auto track = [&](int64_t k) {
+    if (k % 10 == 0)
+      c[2].target = std::copysign(axial_rate(mean_pressure(last_box_.wall_stress)), c[2].target);
+    servo_step(c, st, v_ref);
+    if ((k + 1) % every == 0) {
+      const LabSample smp = sample();
+      emit(smp);
+      if (smp.p > 0 && smp.q / smp.p > peak_ratio && c[2].target < 0) {
+        peak_ratio = smp.q / smp.p;
+        peak = smp;
+      }
+      if (progress_on_) prog.update(engine_->steps() - s0, engine_->time(), extra(smp));
+    }
+  };
+  int64_t k = 0;
+  while (boundary_strain(lengths(), ref_length_)[2] > -s.axial_strain) track(k++);
+  const LabSample loaded = sample();
+  std::string unload;
+  if (s.unload_to >= 0) {
+    c[2].target = -c[2].target;
+    for (;;) {
+      const LabSample smp = sample();
+      if (smp.p > 0 && smp.q / smp.p <= s.unload_to) break;
+      if (smp.strain[2] >= 0.0) break;
+      track(k++);
+    }
+    const LabSample u = sample();
+    unload = cat("; unloaded to q/p = ", u.p > 0 ? u.q / u.p : 0.0, " (target ", s.unload_to,
+                 ") at eps_z = ", u.strain[2]);
+  }
+  if (progress_on_) prog.finish(extra(sample()));
+  if (peak_ratio >= 0) r.milestones.push_back(peak);
+  r.equilibrium_met = true;
+  const double eps_v = loaded.strain[0] + loaded.strain[1] + loaded.strain[2];
+  r.summary = cat(s.constant_volume ? "constant-volume" : "drained",
+                  " triaxial compression to eps_z = ", loaded.strain[2],
+                  ": q/p = ", loaded.p > 0 ? loaded.q / loaded.p : 0.0, " (peak ", peak_ratio,
+                  " at eps_z = ", peak.strain[2], "), eps_v = ", eps_v, ", max inertial number ",
+                  max_inertial_, " (bound ", s.inertial_number, ")", unload);
+  return r;
+}
+
+}  // namespace lab
+}  // namespace grainlab
