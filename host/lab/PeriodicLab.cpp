@@ -1,9 +1,13 @@
 /// \file PeriodicLab.cpp
-/// \brief Random periodic specimens and cell strain measures.
+/// \brief Random periodic specimens, cell strain measures, and PeriodicLab with
+///        consolidate_periodic_specimen compiled once per enabled backend.
 #include "host/lab/PeriodicLab.hpp"
 
 #include <cmath>
 #include <random>
+
+#include "host/lab/detail/PeriodicLabCore.hpp"
+#include "host/lab/detail/PeriodicLabPaths.hpp"
 
 namespace grainlab {
 namespace lab {
@@ -105,6 +109,13 @@ Mat3d cell_strain(const PeriodicCell& cell, const Mat3d& h0) {
     for (int j = 0; j < 3; ++j) e[3 * i + j] = 0.5 * (F[3 * i + j] + F[3 * j + i]) - (i == j ? 1.0 : 0.0);
   return e;
 }
+
+#define GRAINLAB_PERIODIC_LAB_INSTANTIATE(Space)                    \
+  template class PeriodicLab<Space>;                                \
+  template PeriodicPathResult consolidate_periodic_specimen<Space>( \
+      DemEngine<Space>&, const PeriodicLabSettings&, double, double, int64_t, const PeriodicObserver&);
+GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_PERIODIC_LAB_INSTANTIATE)
+#undef GRAINLAB_PERIODIC_LAB_INSTANTIATE
 
 }  // namespace lab
 }  // namespace grainlab
