@@ -16,7 +16,8 @@ set(GRAINLAB_TEST_ENV "OMP_PROC_BIND=false;GRAINLAB_TEST_DATA_DIR=${CMAKE_CURREN
 
 function(grainlab_add_test name)
   add_executable(test_${name} ${ARGN})
-  target_link_libraries(test_${name} PRIVATE grainlab_test_main grainlab::host grainlab::search grainlab::ddsolver)
+  target_link_libraries(test_${name} PRIVATE grainlab_test_main grainlab::app_lab grainlab::host grainlab::search
+                        grainlab::ddsolver)
   grainlab_target_defaults(test_${name})
   add_test(NAME ${name} COMMAND test_${name})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "${GRAINLAB_TEST_ENV};OMP_NUM_THREADS=2" LABELS host)
@@ -82,8 +83,8 @@ function(grainlab_add_backend_test_executables group)
     file(WRITE ${src}.in "${text}")
     configure_file(${src}.in ${src} COPYONLY)
     add_executable(test_${group}_${lower} ${src})
-    target_link_libraries(test_${group}_${lower} PRIVATE grainlab_test_main grainlab::host grainlab::search
-                          grainlab::ddsolver)
+    target_link_libraries(test_${group}_${lower} PRIVATE grainlab_test_main grainlab::app_lab grainlab::host
+                          grainlab::search grainlab::ddsolver)
     grainlab_target_defaults(test_${group}_${lower})
   endforeach()
 endfunction()

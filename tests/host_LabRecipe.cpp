@@ -6,10 +6,10 @@
 #include <fstream>
 #include <string>
 
+#include "host/app/lab/LabRecipe.hpp"
+#include "host/app/lab/TimeSeries.hpp"
 #include "host/common/Error.hpp"
 #include "host/io/Hdf5.hpp"
-#include "host/lab/LabRecipe.hpp"
-#include "host/lab/TimeSeries.hpp"
 #include "host/lab/TriaxialSummary.hpp"
 #include "host/lab/VoidRatioSearch.hpp"
 #include "support/TestData.hpp"

@@ -28,11 +28,11 @@
 #include "ddsolver/MicropolarData.hpp"
 #include "ddsolver/MicropolarMetric.hpp"
 #include "ddsolver/MicropolarSolver.hpp"
+#include "host/app/lab/LabRun.hpp"
 #include "host/fem/MicropolarPoints.hpp"
 #include "host/fem/StructuredMesh.hpp"
 #include "host/homog/CheckpointSampling.hpp"
 #include "host/io/MaterialDataSet.hpp"
-#include "host/lab/LabRun.hpp"
 #include "support/TestData.hpp"
 
 namespace {

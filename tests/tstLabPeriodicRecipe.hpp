@@ -20,7 +20,9 @@
 #include <utility>
 #include <vector>
 
-#include "host/lab/LabRun.hpp"
+#include "host/app/lab/LabRun.hpp"
+#include "host/common/Error.hpp"
+#include "host/dem/DemCheckpoint.hpp"
 #include "support/TestData.hpp"
 
 namespace {

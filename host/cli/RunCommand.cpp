@@ -5,10 +5,10 @@
 #include <iostream>
 #include <memory>
 
+#include "host/app/lab/LabRecipe.hpp"
+#include "host/app/lab/LabRun.hpp"
 #include "host/cli/Run.hpp"
 #include "host/common/Progress.hpp"
-#include "host/lab/LabRecipe.hpp"
-#include "host/lab/LabRun.hpp"
 
 namespace grainlab {
 namespace cli {

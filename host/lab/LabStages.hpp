@@ -2,7 +2,7 @@
 /// \brief The in-silico laboratory's stage descriptions (specimen preparation and loading
 ///        paths on a cubical specimen in six frictionless servo-controlled walls) and the
 ///        per-sample record a stage hands to its observer. Parsed from recipes
-///        (host/lab/LabRecipe.hpp, docs/formats/lab-recipe.md); executed by
+///        (host/app/lab/LabRecipe.hpp, docs/formats/lab-recipe.md); executed by
 ///        host/lab/LabSession.hpp (LabSession::run).
 ///
 /// Conventions: SI units; stress tension positive inside the code, but every key named

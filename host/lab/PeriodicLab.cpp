@@ -110,6 +110,19 @@ Mat3d cell_strain(const PeriodicCell& cell, const Mat3d& h0) {
   return e;
 }
 
+Mat3d cell_matrix(const PeriodicCell& cell) {
+  Mat3d h{};
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) h[3 * r + k] = cell.h[r][k];
+  return h;
+}
+
+std::array<double, 6> periodic_mandel_strain(const PeriodicCell& cell, const Mat3d& h0) {
+  const Mat3d e = cell_strain(cell, h0);
+  const double r2 = std::sqrt(2.0);
+  return {e[0], e[4], e[8], r2 * e[5], r2 * e[2], r2 * e[1]};
+}
+
 #define GRAINLAB_PERIODIC_LAB_INSTANTIATE(Space)                    \
   template class PeriodicLab<Space>;                                \
   template PeriodicPathResult consolidate_periodic_specimen<Space>( \

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -53,6 +54,10 @@ DemSetup periodic_random_setup(const std::vector<LevelSetGrain>& morphologies,
 Mat3d cell_strain(const PeriodicCell& cell, const Mat3d& h0);
 /// \brief Deformation gradient F = h h0^-1 of the cell (row-major).
 Mat3d cell_deformation_gradient(const PeriodicCell& cell, const Mat3d& h0);
+/// \brief Rows of the cell matrix h as a Mat3d (row-major).
+Mat3d cell_matrix(const PeriodicCell& cell);
+/// \brief Mandel strain (xx, yy, zz, sqrt2 yz, sqrt2 xz, sqrt2 xy) of the cell since `h0`.
+std::array<double, 6> periodic_mandel_strain(const PeriodicCell& cell, const Mat3d& h0);
 
 /// \brief One sample of a periodic loading path.
 struct PeriodicSample {

@@ -1,6 +1,6 @@
 /// \file LabRunOutputs.hpp
-/// \brief The run-folder writes shared by the wall-bounded (LabRun.hpp) and periodic
-///        (PeriodicRun.hpp) recipe runs (docs/formats/lab-run.md): ParaView snapshots and
+/// \brief The run-folder writes shared by the wall-bounded (LabRun.cpp) and periodic
+///        (PeriodicRun.cpp) recipe runs (docs/formats/lab-run.md): ParaView snapshots and
 ///        their series index, the files of a completed stage (checkpoint, end snapshot,
 ///        time series, material data, manifest) and those of a failed one.
 #pragma once
@@ -10,12 +10,12 @@
 #include <utility>
 #include <vector>
 
+#include "host/app/lab/LabRecipe.hpp"
+#include "host/app/lab/LabRunRecord.hpp"
+#include "host/app/lab/TimeSeries.hpp"
 #include "host/dem/DemCheckpoint.hpp"
 #include "host/dem/DemSnapshot.hpp"
 #include "host/io/MaterialDataSet.hpp"
-#include "host/lab/LabRecipe.hpp"
-#include "host/lab/LabRunRecord.hpp"
-#include "host/lab/TimeSeries.hpp"
 
 namespace grainlab {
 namespace lab {

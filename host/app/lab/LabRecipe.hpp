@@ -48,7 +48,7 @@ struct LabRecipe {
   std::string name = "lab";     ///< [run] name
   uint64_t seed = 1;            ///< [run] seed (insertion, orientations)
   std::string start;            ///< [run] start: checkpoint to start from ("" = a preparation stage first)
-  bool periodic = false;        ///< [run] boundary = "periodic": a periodic cell (host/lab/PeriodicRun.hpp)
+  bool periodic = false;        ///< [run] boundary = "periodic": a periodic cell (PeriodicRun.hpp)
   MorphologyRecipe morphology;
   bool morphology_given = false;  ///< [morphology] present (else a start checkpoint's morphologies)
   DemMaterial material;           ///< [material] (Table 3.1 defaults, density 2500)

@@ -1,4 +1,4 @@
-#include "host/lab/TimeSeries.hpp"
+#include "host/app/lab/TimeSeries.hpp"
 
 #include <cstdio>
 #include <sstream>

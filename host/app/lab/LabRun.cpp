@@ -1,9 +1,7 @@
-/// \file LabRun.hpp
-/// \brief `grainlab run RECIPE`: executes a lab recipe stage by stage and fills a run
-///        folder (docs/formats/lab-run.md): manifest.json, recipe.toml, timeseries.csv/.h5,
-///        a checkpoint at every stage end, ParaView snapshots with a series index,
-///        material_data.h5 (homogenized states), PNG plots and summary.txt.
-#pragma once
+/// \file LabRun.cpp
+/// \brief The wall-bounded recipe runs (host/app/lab/LabRun.hpp), compiled once per enabled
+///        backend.
+#include "host/app/lab/LabRun.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -12,6 +10,10 @@
 #include <utility>
 #include <vector>
 
+#include "host/app/lab/LabPlots.hpp"
+#include "host/app/lab/LabRunOutputs.hpp"
+#include "host/app/lab/PeriodicRun.hpp"
+#include "host/app/lab/TimeSeries.hpp"
 #include "host/common/Error.hpp"
 #include "host/dem/DemCheckpoint.hpp"
 #include "host/dem/DemRun.hpp"
@@ -19,27 +21,14 @@
 #include "host/homog/Homogenizer.hpp"
 #include "host/homog/MaterialRows.hpp"
 #include "host/io/MaterialDataSet.hpp"
-#include "host/lab/LabPlots.hpp"
-#include "host/lab/LabRecipe.hpp"
-#include "host/lab/LabRunOutputs.hpp"
-#include "host/lab/LabRunRecord.hpp"
 #include "host/lab/LabSession.hpp"
-#include "host/lab/PeriodicRun.hpp"
-#include "host/lab/TimeSeries.hpp"
 #include "host/lab/TriaxialSummary.hpp"
 
 namespace grainlab {
 namespace lab {
 
-/// \brief Settings of run_lab_recipe() that are not part of the recipe.
-struct LabRunOptions {
-  std::string directory;  ///< run folder (created; existing outputs are replaced)
-  bool progress = true;   ///< progress lines on stderr
-};
+namespace {
 
-/// \brief Run `recipe` (see the file comment). Outputs are written as the run goes (the
-///        time series and manifest at every stage end), so a failure leaves every completed
-///        stage's results, its checkpoint, and a diagnostic snapshot behind. Returns the record.
 /// \brief Centre of a session's wall box [m].
 template <class Session>
 Vec3d box_centre(const Session& s) {
@@ -49,7 +38,9 @@ Vec3d box_centre(const Session& s) {
   return c;
 }
 
-template <class ExecSpace = Kokkos::DefaultExecutionSpace>
+}  // namespace
+
+template <class ExecSpace>
 LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& options) {
   if (recipe.periodic) return run_periodic_recipe<ExecSpace>(recipe, options.directory, options.progress);
   using Clock = std::chrono::steady_clock;
@@ -136,6 +127,11 @@ LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& option
   finish_run_record(rec, dir, "completed", std::chrono::duration<double>(Clock::now() - t0).count());
   return rec;
 }
+
+#define GRAINLAB_LAB_RUN_INSTANTIATE(Space) \
+  template LabRunRecord run_lab_recipe<Space>(const LabRecipe&, const LabRunOptions&);
+GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_LAB_RUN_INSTANTIATE)
+#undef GRAINLAB_LAB_RUN_INSTANTIATE
 
 }  // namespace lab
 }  // namespace grainlab

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "host/lab/TimeSeries.hpp"
+#include "host/app/lab/TimeSeries.hpp"
 
 namespace grainlab {
 namespace lab {

@@ -1,4 +1,4 @@
-#include "host/lab/LabRunRecord.hpp"
+#include "host/app/lab/LabRunRecord.hpp"
 
 #include <Kokkos_Core.hpp>
 #include <algorithm>
@@ -7,11 +7,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "host/app/lab/LabPlots.hpp"
 #include "host/common/Error.hpp"
 #include "host/common/Version.hpp"
 #include "host/dem/DemRun.hpp"
 #include "host/io/AtomicFile.hpp"
-#include "host/lab/LabPlots.hpp"
 #include "host/lab/LabValidate.hpp"
 
 namespace grainlab {

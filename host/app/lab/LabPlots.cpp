@@ -1,4 +1,4 @@
-#include "host/lab/LabPlots.hpp"
+#include "host/app/lab/LabPlots.hpp"
 
 #include <algorithm>
 

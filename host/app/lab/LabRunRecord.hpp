@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "host/app/lab/LabRecipe.hpp"
+#include "host/app/lab/TimeSeries.hpp"
 #include "host/dem/DemTypes.hpp"
 #include "host/homog/MicroState.hpp"
-#include "host/lab/LabRecipe.hpp"
 #include "host/lab/LabStages.hpp"
-#include "host/lab/TimeSeries.hpp"
 #include "host/lab/TriaxialSummary.hpp"
 
 namespace grainlab {

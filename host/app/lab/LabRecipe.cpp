@@ -1,4 +1,4 @@
-#include "host/lab/LabRecipe.hpp"
+#include "host/app/lab/LabRecipe.hpp"
 
 #include <cmath>
 #include <fstream>
