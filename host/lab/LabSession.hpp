@@ -67,16 +67,12 @@ class LabSession {
   const Engine& engine() const { return *engine_; }
   /// \brief Complete state (a checkpoint of it restarts the session bit for bit).
   DemEngineState save_state() const;
-  const std::vector<LevelSetGrain>& morphologies() const { return morph_; }
+  /// \brief Engine wall indices of the specimen's six box walls.
   const WallBox& box() const { return box_; }
   /// \brief Current box measures (lengths, areas, wall stresses, volume).
   BoxState measure() const;
   /// \brief Current wall-to-wall lengths [m] (wall positions only: no device access).
   Vec3d lengths() const;
-  /// \brief Mean volume-equivalent diameter [m], total grain volume [m^3], density [kg/m^3].
-  double mean_diameter() const { return d_; }
-  double grain_volume() const { return grain_volume_; }
-  double density() const { return rho_; }
   /// \brief Servo gain factor alpha (< 1) used by all stress-controlled stages (default 0.5).
   void set_gain_factor(double alpha);
 
