@@ -1,9 +1,13 @@
 /// \file PeriodicLab.cpp
-/// \brief Random periodic specimens.
+/// \brief Random periodic specimens, and PeriodicLab with consolidate_periodic_specimen
+///        compiled once per enabled backend.
 #include "host/lab/PeriodicLab.hpp"
 
 #include <cmath>
 #include <random>
+
+#include "host/lab/detail/PeriodicLabCore.hpp"
+#include "host/lab/detail/PeriodicLabPaths.hpp"
 
 namespace grainlab {
 namespace lab {
@@ -78,6 +82,13 @@ DemSetup periodic_random_setup(const std::vector<LevelSetGrain>& morphologies, c
   }
   return s;
 }
+
+#define GRAINLAB_PERIODIC_LAB_INSTANTIATE(Space)                    \
+  template class PeriodicLab<Space>;                                \
+  template PeriodicPathResult consolidate_periodic_specimen<Space>( \
+      DemEngine<Space>&, const PeriodicLabSettings&, double, double, int64_t, const PeriodicObserver&);
+GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_PERIODIC_LAB_INSTANTIATE)
+#undef GRAINLAB_PERIODIC_LAB_INSTANTIATE
 
 }  // namespace lab
 }  // namespace grainlab

@@ -6,9 +6,9 @@
 #include <memory>
 
 #include "host/app/cli/Run.hpp"
+#include "host/app/lab/LabRecipe.hpp"
+#include "host/app/lab/LabRun.hpp"
 #include "host/common/Progress.hpp"
-#include "host/lab/LabRecipe.hpp"
-#include "host/lab/LabRun.hpp"
 
 namespace grainlab {
 namespace cli {

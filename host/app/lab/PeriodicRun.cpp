@@ -1,14 +1,7 @@
-/// \file PeriodicRun.hpp
-/// \brief `grainlab run` of a recipe with `[run] boundary = "periodic"`
-///        (docs/formats/lab-recipe.md, docs/lab-periodic.md "Recipes"): the stages drive a
-///        PeriodicLab (host/lab/PeriodicLab.hpp) on one periodic specimen: random periodic
-///        insertion, isotropic consolidation (also to a target void ratio,
-///        PeriodicRunConsolidate.hpp), drained triaxial compression at constant
-///        lateral stress, simple shear at constant normal stress. Writes the run folder of
-///        the wall-bounded runs (docs/formats/lab-run.md): manifest, time series (the
-///        Love-Weber stress in place of the wall stress, the cell in place of the box),
-///        material data, a checkpoint per stage, snapshots and plots.
-#pragma once
+/// \file PeriodicRun.cpp
+/// \brief The periodic recipe runs (host/app/lab/PeriodicRun.hpp), compiled once per
+///        enabled backend.
+#include "host/app/lab/PeriodicRun.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -18,40 +11,65 @@
 #include <utility>
 #include <vector>
 
+#include "host/app/lab/LabRunOutputs.hpp"
+#include "host/app/lab/TimeSeries.hpp"
 #include "host/common/Error.hpp"
 #include "host/dem/DemCheckpoint.hpp"
 #include "host/dem/DemRun.hpp"
 #include "host/dem/DemSnapshot.hpp"
-#include "host/dem/PeriodicStrain.hpp"
 #include "host/homog/Homogenizer.hpp"
 #include "host/homog/MaterialRows.hpp"
 #include "host/io/MaterialDataSet.hpp"
 #include "host/lab/Equilibrium.hpp"
-#include "host/lab/LabRecipe.hpp"
-#include "host/lab/LabRunOutputs.hpp"
-#include "host/lab/LabRunRecord.hpp"
-#include "host/lab/PeriodicLab.hpp"
 #include "host/lab/PeriodicRunConsolidate.hpp"
 #include "host/lab/Preparation.hpp"
-#include "host/lab/TimeSeries.hpp"
 
 namespace grainlab {
 namespace lab {
 
-/// \brief DemSetup of a periodic insert stage: periodic_random_setup with the recipe's
-///        material, seed and engine settings; `max_attempts` spread over the grains.
 DemSetup periodic_recipe_setup(const LabRecipe& recipe, const StageRecipe& stage,
-                               const std::vector<LevelSetGrain>& morphologies);
+                               const std::vector<LevelSetGrain>& morphologies) {
+  const auto* ins = std::get_if<InsertStage>(&stage.stage);
+  require(ins, "lab stage '", stage.name, "' (", stage.type,
+          "): a periodic specimen is made by an insert stage");
+  PeriodicSpecimenOptions o;
+  o.grains = ins->grains;
+  o.solid_fraction = ins->solid_fraction;
+  o.material = recipe.material;
+  o.seed = recipe.seed;
+  o.attempts_per_grain = std::max(1, ins->max_attempts / std::max(1, ins->grains));
+  o.dt_safety = recipe.engine.dt_safety;
+  DemSetup s;
+  try {
+    s = periodic_random_setup(morphologies, o);
+  } catch (const Error& e) {
+    throw Error(cat("lab stage '", stage.name, "' (insert, periodic): ", e.what()));
+  }
+  s.config = recipe.engine;
+  return s;
+}
 
-/// \brief The time-series sample of a periodic state: cell diagonal h_ii as the box,
-///        strain diagonal (since the stage start), Love-Weber normal stresses as the
-///        "wall" stresses, p and q of the Love-Weber stress, and the equilibrium ratios.
 LabSample periodic_lab_sample(const PeriodicSample& p, const PeriodicCell& cell, const std::string& stage,
-                              const EquilibriumState& equilibrium);
+                              const EquilibriumState& equilibrium) {
+  LabSample s;
+  s.stage = stage;
+  s.step = p.step;
+  s.time = p.time;
+  for (int a = 0; a < 3; ++a) {
+    s.box[a] = cell.h[a][a];
+    s.strain[a] = p.strain[4 * a];
+    s.wall_stress[a] = p.stress[4 * a];
+  }
+  s.p = p.pressure;
+  s.q = p.deviatoric;
+  s.void_ratio = p.void_ratio;
+  s.inertial_number = p.inertial_number;
+  s.unbalanced_force_ratio = equilibrium.unbalanced_force_ratio;
+  s.kinetic_energy_ratio = equilibrium.kinetic_energy_ratio;
+  return s;
+}
 
-/// \brief Run a periodic recipe into `dir` (see the file comment); progress lines on
-///        stderr when `progress`. Returns the record.
-template <class ExecSpace = Kokkos::DefaultExecutionSpace>
+template <class ExecSpace>
 LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir, bool progress) {
   using Clock = std::chrono::steady_clock;
   using Engine = DemEngine<ExecSpace>;
@@ -249,6 +267,11 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
   finish_run_record(rec, dir, "completed", std::chrono::duration<double>(Clock::now() - t0).count());
   return rec;
 }
+
+#define GRAINLAB_PERIODIC_RUN_INSTANTIATE(Space) \
+  template LabRunRecord run_periodic_recipe<Space>(const LabRecipe&, const std::string&, bool);
+GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_PERIODIC_RUN_INSTANTIATE)
+#undef GRAINLAB_PERIODIC_RUN_INSTANTIATE
 
 }  // namespace lab
 }  // namespace grainlab
