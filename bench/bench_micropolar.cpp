@@ -22,10 +22,10 @@
 #include <string>
 #include <vector>
 
-#include "ddsolver/MicropolarAssigners.hpp"
-#include "ddsolver/MicropolarData.hpp"
-#include "ddsolver/MicropolarElasticity.hpp"
-#include "ddsolver/MicropolarSolver.hpp"
+#include "ddsolver/micropolar/MicropolarAssigners.hpp"
+#include "ddsolver/micropolar/MicropolarData.hpp"
+#include "ddsolver/micropolar/MicropolarElasticity.hpp"
+#include "ddsolver/micropolar/MicropolarSolver.hpp"
 #include "host/common/Error.hpp"
 #include "host/common/ThreadBinding.hpp"
 #include "host/common/Timing.hpp"

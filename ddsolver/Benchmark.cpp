@@ -13,11 +13,11 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "ddsolver/DataAssigner.hpp"
-#include "ddsolver/ElasticGrid.hpp"
-#include "ddsolver/ErrorNorms.hpp"
-#include "ddsolver/FixedPointSolver.hpp"
-#include "ddsolver/LoadStepping.hpp"
+#include "ddsolver/cauchy/DataAssigner.hpp"
+#include "ddsolver/cauchy/FixedPointSolver.hpp"
+#include "ddsolver/core/ErrorNorms.hpp"
+#include "ddsolver/core/LoadStepping.hpp"
+#include "ddsolver/synthetic/ElasticGrid.hpp"
 #include "host/common/Error.hpp"
 #include "host/common/Timing.hpp"
 #include "host/fem/StructuredMesh.hpp"

@@ -119,6 +119,9 @@ foreach(t ${GRAINLAB_HOST_TESTS})
   string(REGEX REPLACE "^host_(.*)\\.cpp$" "\\1" name ${t})
   grainlab_add_test(${name} ${t})
 endforeach()
+# The `dd solve` recipe tests run the application layer (recipe parsing and runners).
+target_link_libraries(test_DdRecipe PRIVATE grainlab::app_dd)
+target_link_libraries(test_DdMicropolarRecipe PRIVATE grainlab::app_dd)
 
 # CLI behaviour: exit codes and messages of the installed program.
 add_test(NAME cli_help COMMAND grainlab --help)

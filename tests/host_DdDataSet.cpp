@@ -12,9 +12,9 @@
 #include <functional>
 #include <limits>
 
-#include "ddsolver/DataPoints.hpp"
-#include "ddsolver/ElasticGrid.hpp"
-#include "ddsolver/Synthetic.hpp"
+#include "ddsolver/core/DataPoints.hpp"
+#include "ddsolver/synthetic/ElasticGrid.hpp"
+#include "ddsolver/synthetic/Synthetic.hpp"
 #include "host/common/Error.hpp"
 #include "host/io/Hdf5.hpp"
 #include "host/io/Hdf5Append.hpp"

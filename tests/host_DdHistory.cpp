@@ -8,11 +8,11 @@
 
 #include <cmath>
 
-#include "ddsolver/DataAssigner.hpp"
-#include "ddsolver/FixedPointSolver.hpp"
-#include "ddsolver/LoadStepping.hpp"
-#include "ddsolver/MaterialPointDriver.hpp"
-#include "ddsolver/Synthetic.hpp"
+#include "ddsolver/cauchy/DataAssigner.hpp"
+#include "ddsolver/cauchy/FixedPointSolver.hpp"
+#include "ddsolver/cauchy/MaterialPointDriver.hpp"
+#include "ddsolver/core/LoadStepping.hpp"
+#include "ddsolver/synthetic/Synthetic.hpp"
 #include "host/common/Error.hpp"
 #include "host/fem/StructuredMesh.hpp"
 

@@ -10,10 +10,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "ddsolver/MicropolarData.hpp"
-#include "ddsolver/MicropolarElasticity.hpp"
-#include "ddsolver/MicropolarRecipeRun.hpp"
-#include "ddsolver/Recipe.hpp"
+#include "ddsolver/micropolar/MicropolarData.hpp"
+#include "ddsolver/micropolar/MicropolarElasticity.hpp"
+#include "host/app/dd/MicropolarRecipeRun.hpp"
+#include "host/app/dd/Recipe.hpp"
 #include "host/common/Error.hpp"
 #include "host/fem/MicropolarLoads.hpp"
 #include "host/fem/MicropolarPoints.hpp"

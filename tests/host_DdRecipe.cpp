@@ -9,9 +9,9 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "ddsolver/Recipe.hpp"
-#include "ddsolver/RecipeRun.hpp"
-#include "ddsolver/Synthetic.hpp"
+#include "ddsolver/synthetic/Synthetic.hpp"
+#include "host/app/dd/Recipe.hpp"
+#include "host/app/dd/RecipeRun.hpp"
 #include "host/common/Error.hpp"
 #include "host/io/MaterialDataSet.hpp"
 #include "host/viz/Plot2D.hpp"

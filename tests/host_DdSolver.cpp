@@ -10,11 +10,11 @@
 #include <cstdio>
 #include <limits>
 
-#include "ddsolver/DataAssigner.hpp"
-#include "ddsolver/ErrorNorms.hpp"
-#include "ddsolver/FixedPointSolver.hpp"
-#include "ddsolver/LoadStepping.hpp"
-#include "ddsolver/Synthetic.hpp"
+#include "ddsolver/cauchy/DataAssigner.hpp"
+#include "ddsolver/cauchy/FixedPointSolver.hpp"
+#include "ddsolver/core/ErrorNorms.hpp"
+#include "ddsolver/core/LoadStepping.hpp"
+#include "ddsolver/synthetic/Synthetic.hpp"
 #include "host/common/Error.hpp"
 #include "host/fem/StructuredMesh.hpp"
 

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <random>
 
-#include "ddsolver/Mandel.hpp"
+#include "ddsolver/core/Mandel.hpp"
 #include "host/common/Error.hpp"
 #include "host/fem/BoundaryConditions.hpp"
 #include "host/fem/ConstrainedSystem.hpp"

@@ -7,7 +7,7 @@
 #include <set>
 #include <string>
 
-#include "ddsolver/MicropolarData.hpp"
+#include "ddsolver/micropolar/MicropolarData.hpp"
 #include "host/common/Error.hpp"
 #include "host/homog/MaterialRows.hpp"
 #include "host/homog/MicroState.hpp"

@@ -11,10 +11,10 @@
 #include <random>
 #include <vector>
 
-#include "ddsolver/MicropolarAssigners.hpp"
-#include "ddsolver/MicropolarData.hpp"
-#include "ddsolver/MicropolarElasticity.hpp"
-#include "ddsolver/Synthetic.hpp"
+#include "ddsolver/micropolar/MicropolarAssigners.hpp"
+#include "ddsolver/micropolar/MicropolarData.hpp"
+#include "ddsolver/micropolar/MicropolarElasticity.hpp"
+#include "ddsolver/synthetic/Synthetic.hpp"
 #include "support/MicropolarTestSupport.hpp"
 
 using namespace grainlab;

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <random>
 
-#include "ddsolver/Mandel.hpp"
-#include "ddsolver/MicropolarElasticity.hpp"
+#include "ddsolver/core/Mandel.hpp"
+#include "ddsolver/micropolar/MicropolarElasticity.hpp"
 #include "host/common/Error.hpp"
 #include "host/fem/BoundaryConditions.hpp"
 #include "host/fem/ConstrainedSystem.hpp"

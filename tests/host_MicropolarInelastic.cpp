@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "ddsolver/MicropolarAssigners.hpp"
-#include "ddsolver/MicropolarData.hpp"
-#include "ddsolver/MicropolarPlasticData.hpp"
-#include "ddsolver/MicropolarSolver.hpp"
+#include "ddsolver/micropolar/MicropolarAssigners.hpp"
+#include "ddsolver/micropolar/MicropolarData.hpp"
+#include "ddsolver/micropolar/MicropolarSolver.hpp"
+#include "ddsolver/synthetic/MicropolarPlasticData.hpp"
 #include "host/fem/MicropolarPoints.hpp"
 #include "host/fem/StructuredMesh.hpp"
 #include "support/MicropolarTestSupport.hpp"

@@ -11,8 +11,8 @@
 #include <random>
 #include <vector>
 
-#include "ddsolver/MicropolarElasticity.hpp"
-#include "ddsolver/MicropolarMetric.hpp"
+#include "ddsolver/micropolar/MicropolarElasticity.hpp"
+#include "ddsolver/micropolar/MicropolarMetric.hpp"
 #include "support/MicropolarTestSupport.hpp"
 
 using namespace grainlab;

@@ -12,9 +12,9 @@
 #include <functional>
 #include <random>
 
-#include "ddsolver/MicropolarElasticity.hpp"
-#include "ddsolver/MicropolarHistory.hpp"
-#include "ddsolver/MicropolarSolver.hpp"
+#include "ddsolver/micropolar/MicropolarElasticity.hpp"
+#include "ddsolver/micropolar/MicropolarHistory.hpp"
+#include "ddsolver/micropolar/MicropolarSolver.hpp"
 #include "host/common/Error.hpp"
 #include "host/fem/BoundaryConditions.hpp"
 #include "host/fem/MicropolarLoads.hpp"

@@ -24,10 +24,10 @@
 #include <string>
 #include <vector>
 
-#include "ddsolver/MicropolarAssigners.hpp"
-#include "ddsolver/MicropolarData.hpp"
-#include "ddsolver/MicropolarMetric.hpp"
-#include "ddsolver/MicropolarSolver.hpp"
+#include "ddsolver/micropolar/MicropolarAssigners.hpp"
+#include "ddsolver/micropolar/MicropolarData.hpp"
+#include "ddsolver/micropolar/MicropolarMetric.hpp"
+#include "ddsolver/micropolar/MicropolarSolver.hpp"
 #include "host/fem/MicropolarPoints.hpp"
 #include "host/fem/StructuredMesh.hpp"
 #include "host/homog/CheckpointSampling.hpp"

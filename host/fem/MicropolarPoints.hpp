@@ -6,7 +6,7 @@
 ///
 /// Dofs: node * dofs_per_node + c with, in 2D, c = 0: u1, 1: u2, 2: theta3 and, in 3D,
 /// c = 0..2: u1..u3, 3..5: theta1..theta3. Rows of B_e (row-major non-symmetric tensors,
-/// the layout of ddsolver/MicropolarState.hpp): 2D eps = [e11, e12, e21, e22],
+/// the layout of ddsolver/micropolar/MicropolarState.hpp): 2D eps = [e11, e12, e21, e22],
 /// kappa = [k31, k32]; 3D eps and kappa with 9 components each.
 #pragma once
 

@@ -13,8 +13,8 @@
 #include <random>
 #include <string>
 
-#include "ddsolver/MicropolarData.hpp"
-#include "ddsolver/MicropolarState.hpp"
+#include "ddsolver/micropolar/MicropolarData.hpp"
+#include "ddsolver/micropolar/MicropolarState.hpp"
 #include "host/common/Error.hpp"
 #include "support/ErrorTestSupport.hpp"
 

@@ -1,0 +1,94 @@
+/// \file DataAssigner.hpp
+/// \brief Closest-point assignment of local states to data points (the projection P_D
+///        of Algorithm 1, step iv) for all material points in one batched query, with
+///        the history restriction of the chosen parametrization.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ddsolver/cauchy/PhaseSpace.hpp"
+#include "ddsolver/core/DataPoints.hpp"
+#include "search/ClosestPointIndex.hpp"
+#include "search/ClosestPointTracker.hpp"
+
+namespace grainlab {
+namespace dd {
+
+/// \brief Relative margin by which a new data point must be closer than the current
+///        assignment to replace it (Cauchy and micropolar assigners): float search
+///        distances are re-evaluated in double, and equidistant points (regular grids)
+///        must not flip from one fixed-point iteration to the next.
+inline constexpr double kAssignmentTieMargin = 1e-9;
+
+/// \brief Counters and timing of one batched assignment.
+struct AssignmentStats {
+  int64_t queries = 0;
+  int64_t changed = 0;                 ///< material points whose data point changed
+  double search_ms = 0;                ///< building the queries, the index query and the update
+  search::RestrictedStats restricted;  ///< energy mode: how the restricted queries were completed
+};
+
+/// \brief Owns the index over the data coordinates of one phase space.
+class DataAssigner {
+ public:
+  /// \brief Build an index of kind `index_spec` (search::make_index) over the data.
+  DataAssigner(const DataPoints& data, const Metric& metric, const HistorySpec& history,
+               StateCoordinates state, const std::string& index_spec, bool warm_start = true);
+  /// \brief Use an index loaded from a file; throws if its size or dimension does not
+  ///        match the data and phase space.
+  DataAssigner(const DataPoints& data, const Metric& metric, const HistorySpec& history,
+               StateCoordinates state, std::unique_ptr<search::ClosestPointIndex> index,
+               bool warm_start = true);
+
+  /// \brief Assign to each material point e the data point closest to the query
+  ///        (eps[e], sig[e]) with history state hist[e]; in energy mode only data points
+  ///        admissible from hist[e] (Eq. 4.15) are considered. assignment[e] holds the
+  ///        current id (-1: none) and is kept when the new candidate is not strictly
+  ///        closer (ties never flip). sq_distance[e] receives the squared search distance
+  ///        (double) to the assigned point. Returns the number of changed assignments.
+  int64_t assign(const std::vector<Vec6>& eps, const std::vector<Vec6>& sig,
+                 const std::vector<HistoryState>& hist, std::vector<int64_t>& assignment,
+                 std::vector<double>& sq_distance, AssignmentStats* stats = nullptr);
+
+  /// \brief Exact nearest data point of the same queries (query_exact), for measuring
+  ///        the agreement of approximate indices. In energy mode the restricted query is
+  ///        used, which is exact only on exact indices.
+  std::vector<int64_t> assign_exact(const std::vector<Vec6>& eps, const std::vector<Vec6>& sig,
+                                    const std::vector<HistoryState>& hist, std::vector<double>& sq_distance);
+
+  /// \brief Answer unrestricted assignments through a search::ClosestPointTracker
+  ///        (certified warm start across iterations) with these options, or return to
+  ///        plain (warm) index queries when `enabled` is false. Each call starts with empty
+  ///        lists. Energy mode (restricted) always uses the index directly.
+  void set_tracker(bool enabled, const search::TrackerOptions& options = {});
+  /// \brief Counters of the last tracked assignment (zero when the tracker is off).
+  const search::TrackerStats& last_tracker_stats() const { return tracker_stats_; }
+
+  const PhaseSpace& phase_space() const { return space_; }
+  const search::ClosestPointIndex& index() const { return *index_; }
+  const DataPoints& data() const { return data_; }
+  /// \brief Wall time of the index build [ms] (0 when loaded).
+  double build_ms() const { return build_ms_; }
+  /// \brief Whether history restricts the data (energy mode).
+  bool restricted() const { return history_.mode == HistoryMode::Energy; }
+
+ private:
+  std::vector<float> make_queries(const std::vector<Vec6>& eps, const std::vector<Vec6>& sig,
+                                  const std::vector<HistoryState>& hist, std::vector<double>& qd) const;
+  search::AdmissibleFn admissible_fn(const std::vector<HistoryState>& hist) const;
+  const DataPoints& data_;
+  HistorySpec history_;
+  PhaseSpace space_;
+  std::unique_ptr<search::ClosestPointIndex> index_;
+  bool warm_;
+  double build_ms_ = 0;
+  bool use_tracker_ = false;
+  search::TrackerOptions tracker_options_;
+  std::unique_ptr<search::ClosestPointTracker> tracker_;
+  search::TrackerStats tracker_stats_;
+};
+
+}  // namespace dd
+}  // namespace grainlab

@@ -1,0 +1,85 @@
+/// \file Recipe.hpp
+/// \brief The `grainlab dd solve` recipe (TOML, docs/formats/dd-recipe.md): mesh,
+///        boundary conditions with load histories, material data set, metric, index,
+///        history parametrization, solver controls and outputs.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ddsolver/cauchy/FixedPointSolver.hpp"
+#include "ddsolver/core/History.hpp"
+#include "ddsolver/core/Mandel.hpp"
+#include "ddsolver/core/Metric.hpp"
+#include "host/app/dd/MicropolarRecipe.hpp"
+#include "host/fem/BoundaryConditions.hpp"
+#include "host/fem/Mesh.hpp"
+
+namespace grainlab {
+namespace dd {
+
+/// \brief Recipe schema version written by this build; versions 1 (Cauchy only) and 2
+///        (adds [solver] continuum, micropolar metric, [[couple]], theta components) are read.
+constexpr int64_t kDdRecipeVersion = 2;
+
+/// \brief [mesh]: one of "rectangle", "box", "plate_with_hole", "gmsh".
+struct MeshRecipe {
+  std::string type;
+  std::string elements;         ///< "quad"/"triangle" (2D), "hex"/"tet" (box)
+  std::vector<double> size;     ///< rectangle [lx, ly], box [lx, ly, lz] [m]
+  std::vector<int> cells;       ///< rectangle [nx, ny], box [nx, ny, nz]
+  double half_width = 1.0;      ///< plate_with_hole [m]
+  double radius = 0.2;          ///< plate_with_hole [m]
+  int n_arc = 8, n_radial = 8;  ///< plate_with_hole
+  double grading = 1.0;         ///< plate_with_hole
+  std::string file;             ///< gmsh (absolute, resolved against the recipe folder)
+};
+
+/// \brief [metric]: "isotropic" (young, poisson) or "matrix" (6x6 Mandel rows).
+struct MetricRecipe {
+  std::string type = "isotropic";
+  double young = 0, poisson = 0;
+  Mat6 matrix = Mat6::Zero();
+};
+
+/// \brief A parsed and validated recipe.
+struct DdRecipe {
+  std::string path;                  ///< the recipe file
+  std::string continuum = "cauchy";  ///< [solver] continuum: "cauchy" | "micropolar"
+  MicropolarRecipe micropolar;       ///< micropolar metric, couples, reference (continuum micropolar)
+  std::string directory;             ///< its folder (relative paths are resolved against it)
+  MeshRecipe mesh;
+  int steps = 1;
+  std::vector<fem::DirichletCondition> dirichlet;
+  std::vector<fem::NeumannCondition> neumann;
+  std::string data_file;  ///< material data set (resolved)
+  MetricRecipe metric;
+  std::string index = "flat";
+  bool warm_start = true;
+  std::string index_file;  ///< optional saved index (resolved), from `dd index build`
+  HistorySpec history;
+  SolverOptions solver;
+  std::string output_dir;  ///< resolved
+  bool write_vtk = true;
+  bool write_plots = true;
+  bool has_reference = false;  ///< [reference]: linear elastic FEM solution for comparison
+  /// \brief Whether the recipe solves a micropolar continuum (Algorithm 5).
+  bool is_micropolar() const { return continuum == "micropolar"; }
+  double reference_young = 0, reference_poisson = 0;
+};
+
+/// \brief Parse a recipe; errors name the file and the key (unknown keys are refused).
+DdRecipe parse_dd_recipe(const std::string& path);
+
+/// \brief The mesh described by the recipe (built or imported, validated).
+fem::Mesh build_recipe_mesh(const DdRecipe& r);
+
+/// \brief The micropolar metric of a micropolar recipe for a mesh of dimension mesh_dim
+///        (validated; errors name the recipe, [metric] and the coefficient key).
+MicropolarMetricOptions build_recipe_micropolar_metric(const DdRecipe& r, int mesh_dim);
+
+/// \brief The metric described by a Cauchy recipe (validated SPD).
+Metric build_recipe_metric(const DdRecipe& r);
+
+}  // namespace dd
+}  // namespace grainlab
