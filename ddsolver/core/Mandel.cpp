@@ -18,13 +18,6 @@ Vec6 to_mandel(const Eigen::Matrix3d& t) {
   return v;
 }
 
-Eigen::Matrix3d from_mandel(const Vec6& v) {
-  Eigen::Matrix3d t;
-  const double s = 1.0 / kSqrt2;
-  t << v(0), s * v(5), s * v(4), s * v(5), v(1), s * v(3), s * v(4), s * v(3), v(2);
-  return t;
-}
-
 Mat6 isotropic_stiffness_mandel(double lambda, double mu) {
   Mat6 c = Mat6::Zero();
   c.topLeftCorner<3, 3>().setConstant(lambda);
@@ -50,7 +43,6 @@ Vec6 deviator(const Vec6& v) {
   return s;
 }
 
-double deviatoric_stress(const Vec6& sigma) { return std::sqrt(1.5) * deviator(sigma).norm(); }
 
 const char* mandel_component_name(int i) {
   static const char* names[6] = {"11", "22", "33", "sqrt2*23", "sqrt2*13", "sqrt2*12"};

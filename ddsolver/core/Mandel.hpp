@@ -14,8 +14,6 @@ using Mat6 = Eigen::Matrix<double, 6, 6>;
 
 /// \brief Symmetric part of t in Mandel notation.
 Vec6 to_mandel(const Eigen::Matrix3d& t);
-/// \brief Symmetric tensor from its Mandel vector.
-Eigen::Matrix3d from_mandel(const Vec6& v);
 /// \brief Isotropic stiffness lambda I(x)I + 2 mu I_sym as a 6x6 Mandel matrix.
 Mat6 isotropic_stiffness_mandel(double lambda, double mu);
 /// \brief Isotropic stiffness from Young's modulus E [Pa] and Poisson's ratio nu;
@@ -25,10 +23,6 @@ Mat6 isotropic_stiffness_young(double E, double nu);
 Vec6 deviator(const Vec6& v);
 /// \brief Trace of a Mandel vector.
 inline double trace(const Vec6& v) { return v(0) + v(1) + v(2); }
-/// \brief Pressure p = -tr(sigma)/3 (positive in compression).
-inline double pressure(const Vec6& sigma) { return -trace(sigma) / 3.0; }
-/// \brief Deviatoric stress q = sqrt(3/2 s:s).
-double deviatoric_stress(const Vec6& sigma);
 /// \brief Name of Mandel component i (0..5) with the scaling: "11", "22", "33",
 ///        "sqrt2*23", "sqrt2*13", "sqrt2*12".
 const char* mandel_component_name(int i);

@@ -16,14 +16,6 @@ Metric Metric::isotropic(double E, double nu) {
   return m;
 }
 
-Metric Metric::from_lame(double lambda, double mu) {
-  Metric m;
-  m.C_ = isotropic_stiffness_mandel(lambda, mu);
-  m.finish(cat("isotropic metric (lambda=", lambda, ", mu=", mu, ")"));
-  m.description_ = cat("isotropic lambda=", lambda, " mu=", mu);
-  return m;
-}
-
 Metric Metric::from_matrix(const Mat6& C, const std::string& where) {
   Metric m;
   m.C_ = C;

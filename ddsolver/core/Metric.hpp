@@ -18,15 +18,12 @@ class Metric {
  public:
   /// \brief Isotropic metric from Young's modulus E [Pa] and Poisson's ratio nu.
   static Metric isotropic(double E, double nu);
-  /// \brief Isotropic metric from the Lame constants lambda, mu [Pa].
-  static Metric from_lame(double lambda, double mu);
   /// \brief Metric from a given Mandel matrix; throws naming `where` if C is not finite,
   ///        not symmetric (relative 1e-10) or not positive definite (smallest eigenvalue
   ///        <= 1e-12 of the largest).
   static Metric from_matrix(const Mat6& C, const std::string& where = "metric");
 
   const Mat6& C() const { return C_; }
-  const Mat6& C_inverse() const { return Cinv_; }
   /// \brief C^{1/2} (symmetric, from the eigen-decomposition).
   const Mat6& C_sqrt() const { return Csqrt_; }
   /// \brief C^{-1/2}.
