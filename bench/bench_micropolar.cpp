@@ -86,7 +86,7 @@ class CountingAssigner final : public MicropolarAssigner {
 
 struct Plate {
   fem::Mesh mesh;
-  fem::MicropolarPoints mp;
+  fem::MaterialPoints mp;
   std::vector<int64_t> fixed;
   Eigen::VectorXd loads, prescribed;
   MicropolarElasticSolution reference;

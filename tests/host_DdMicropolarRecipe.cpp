@@ -200,7 +200,7 @@ TEST(DdMicropolarRecipe, spatial_recipe_reproduces_the_classical_solution_in_its
   // theta = 0), computed independently of the recipe run: its states and copies scaled by
   // 0.7 and 1.3 (distractors) are the data set.
   const fem::Mesh mesh = build_recipe_mesh(r);
-  const fem::MicropolarPoints mp = fem::build_micropolar_points(mesh);
+  const fem::MaterialPoints mp = fem::build_micropolar_points(mesh);
   const std::vector<fem::DirichletCondition> bcs = micropolar_dirichlet(r.dirichlet, 3, "r");
   const MicropolarElasticSolution ref = solve_micropolar_elastic(
       mp, r.micropolar.reference, PlaneCondition::Strain, fem::constrained_dofs(mesh, bcs, 6),

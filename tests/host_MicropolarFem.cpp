@@ -134,7 +134,7 @@ struct ExactField {
 /// solve, and compare every material point's state and every interior node's dofs.
 void micropolar_patch_test(Mesh m, double jitter, PlaneCondition plane, const ExactField& ex_in, double tol) {
   const std::vector<char> on_boundary = jitter_interior(m, jitter);
-  const MicropolarPoints mp = build_micropolar_points(m);
+  const MaterialPoints mp = build_micropolar_points(m);
   ExactField ex = ex_in;
   ex.dim = m.dim;
   const MicropolarDimension d = dd::micropolar_dimension(m.dim);
@@ -309,7 +309,7 @@ double coupling_difference(const Mesh& m, double ratio) {
   const ConstrainedSystem cauchy(mpc, dd::isotropic_stiffness_mandel(lambda, mu), m.node_count() * 2,
                                  constrained_dofs(m, bc));
   const Eigen::VectorXd uc = cauchy.solve(neumann_forces(m, loads, 0), prescribed_displacements(m, bc, 0));
-  const MicropolarPoints mp = build_micropolar_points(m);
+  const MaterialPoints mp = build_micropolar_points(m);
   const MicropolarModuli mod{lambda, mu, ratio * mu, 1e6, 2e6, 3e6};
   const dd::MicropolarElasticSolution s =
       dd::solve_micropolar_elastic(mp, mod, PlaneCondition::Strain, constrained_dofs(m, bc, 3),
@@ -353,7 +353,7 @@ PlateResult micropolar_plate(int n) {
   s.n_radial = n;
   s.grading = 3.0;
   const Mesh m = plate_with_hole_mesh(s);
-  const MicropolarPoints mp = build_micropolar_points(m);
+  const MaterialPoints mp = build_micropolar_points(m);
   const std::vector<DirichletCondition> bc = symmetry_bcs(true);
   const std::vector<NeumannCondition> loads{{"xmax", {kSigma0, 0, 0}, {1.0}},
                                             {"ymax", {0, kSigma0, 0}, {1.0}}};
@@ -437,7 +437,7 @@ TEST(MicropolarFem, bad_input_is_refused_with_a_clear_message) {
   expect_error_containing([&] { build_micropolar_points(degenerate); }, "non-positive Jacobian");
   // No Dirichlet condition: rigid-body motions (translations and the coupled rotation) remain.
   const Mesh r = rectangle_mesh(1, 1, 2, 2);
-  const MicropolarPoints mp = build_micropolar_points(r);
+  const MaterialPoints mp = build_micropolar_points(r);
   const Eigen::VectorXd z = Eigen::VectorXd::Zero(mp.n_dofs);
   expect_error_containing(
       [&] { dd::solve_micropolar_elastic(mp, kModuli, PlaneCondition::Strain, {}, z, z); }, "singular");

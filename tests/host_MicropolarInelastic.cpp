@@ -197,7 +197,7 @@ struct PatchRun {
 PatchRun run_patch(const MaterialDataSet& ds, const std::vector<double>& path, bool parameter_free,
                    bool history) {
   const fem::Mesh mesh = fem::rectangle_mesh(1.0, 0.5, 1, 1);
-  const fem::MicropolarPoints mp = fem::build_micropolar_points(mesh);
+  const fem::MaterialPoints mp = fem::build_micropolar_points(mesh);
   const std::vector<fem::DirichletCondition> bcs = {
       {"xmin", 0, {0.0}}, {"ymin", 1, {0.0}}, {"xmin", 2, {0.0}}, {"xmax", 0, path}};
   const MicropolarDataPoints data = gather_micropolar_points(ds, kPlane, "patch data");

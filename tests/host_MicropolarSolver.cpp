@@ -112,7 +112,7 @@ MicropolarModuli material_metric() {
 /// Quarter plate with a hole under isotropic tension (section 6.3.2), coarse.
 struct Plate {
   fem::Mesh mesh;
-  fem::MicropolarPoints mp;
+  fem::MaterialPoints mp;
   std::vector<fem::DirichletCondition> bcs;
   std::vector<fem::NeumannCondition> loads;
   Eigen::VectorXd f, q0;
@@ -209,7 +209,7 @@ TEST(MicropolarSolver, exact_fit_data_3d_reproduces_the_classical_solution) {
   // Spatial problem (36-value states): a hexahedral bar fixed at x = 0 (u and theta), with
   // a traction and a couple traction on x = 1; exact-fit data from the classical solution.
   const fem::Mesh m = fem::box_mesh(1.0, 0.5, 0.5, 3, 2, 2);
-  const fem::MicropolarPoints mp = fem::build_micropolar_points(m);
+  const fem::MaterialPoints mp = fem::build_micropolar_points(m);
   std::vector<fem::DirichletCondition> bcs;
   for (int c = 0; c < 6; ++c) bcs.push_back({"xmin", c, {0.0}});
   const Eigen::VectorXd f =

@@ -162,7 +162,7 @@ TEST(TEST_CATEGORY, lab_periodic_shear_data_solve_a_micropolar_boundary_value_pr
   }
   std::printf("data: mean |tau_12 - tau_21| %.4g Pa, mean |sym tau_12| %.4g Pa\n", skew, shear);
   const fem::Mesh mesh = fem::rectangle_mesh(4e-3, 4e-3, 4, 4);
-  const fem::MicropolarPoints mp = fem::build_micropolar_points(mesh);
+  const fem::MaterialPoints mp = fem::build_micropolar_points(mesh);
   const int64_t k0 = n / 2;
   double A[4];
   for (int c = 0; c < 4; ++c) A[c] = 0.5 * (data.point(k0)[c] + data.point(k0 + 1)[c]);

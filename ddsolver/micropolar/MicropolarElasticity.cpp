@@ -73,7 +73,7 @@ MicropolarDimension micropolar_dimension(int mesh_dim) {
 }
 
 namespace {
-Eigen::MatrixXd validated_block(const fem::MicropolarPoints& mp, const MicropolarModuli& moduli,
+Eigen::MatrixXd validated_block(const fem::MaterialPoints& mp, const MicropolarModuli& moduli,
                                 PlaneCondition plane) {
   const MicropolarDimension d = micropolar_dimension(mp.dim);
   validate_micropolar_moduli(moduli, d, "micropolar elastic solve");
@@ -81,14 +81,14 @@ Eigen::MatrixXd validated_block(const fem::MicropolarPoints& mp, const Micropola
 }
 }  // namespace
 
-MicropolarElasticReference::MicropolarElasticReference(const fem::MicropolarPoints& mp,
+MicropolarElasticReference::MicropolarElasticReference(const fem::MaterialPoints& mp,
                                                        const MicropolarModuli& moduli, PlaneCondition plane,
                                                        std::vector<int64_t> fixed_dofs)
     : mp_(mp),
       M_(validated_block(mp, moduli, plane)),
       sys_(fem::assemble_micropolar_matrix(mp, {M_}), std::move(fixed_dofs)) {}
 
-MicropolarElasticSolution solve_micropolar_elastic(const fem::MicropolarPoints& mp,
+MicropolarElasticSolution solve_micropolar_elastic(const fem::MaterialPoints& mp,
                                                    const MicropolarModuli& moduli, PlaneCondition plane,
                                                    std::vector<int64_t> fixed_dofs,
                                                    const Eigen::VectorXd& loads,
@@ -98,7 +98,7 @@ MicropolarElasticSolution solve_micropolar_elastic(const fem::MicropolarPoints& 
 
 MicropolarElasticSolution MicropolarElasticReference::solve(const Eigen::VectorXd& loads,
                                                             const Eigen::VectorXd& prescribed) const {
-  const fem::MicropolarPoints& mp = mp_;
+  const fem::MaterialPoints& mp = mp_;
   const Eigen::MatrixXd& M = M_;
   require(loads.size() == mp.n_dofs && prescribed.size() == mp.n_dofs,
           "micropolar elastic solve: load vectors of size ", loads.size(), "/", prescribed.size(), " for ",

@@ -49,7 +49,7 @@ MicropolarDimension micropolar_dimension(int mesh_dim);
 
 /// \brief A classical (linear-elastic) micropolar solution.
 struct MicropolarElasticSolution {
-  Eigen::VectorXd dofs;        ///< nodal (u, theta), MicropolarPoints dof ordering
+  Eigen::VectorXd dofs;        ///< nodal (u, theta), build_micropolar_points dof ordering
   std::vector<double> states;  ///< per material point (eps, kappa, sigma, mu), layout().state() values
   double setup_ms = 0;         ///< assembly + factorization
 };
@@ -60,13 +60,13 @@ class MicropolarElasticReference {
  public:
   /// \brief Validate the moduli, assemble sum_e w_e B_e^T diag(C, D) B_e and factorize it
   ///        with `fixed_dofs` eliminated. Throws as solve_micropolar_elastic.
-  MicropolarElasticReference(const fem::MicropolarPoints& mp, const MicropolarModuli& moduli,
+  MicropolarElasticReference(const fem::MaterialPoints& mp, const MicropolarModuli& moduli,
                              PlaneCondition plane, std::vector<int64_t> fixed_dofs);
   /// \brief Solution for `loads` with q = `prescribed` on the fixed dofs (full dof vectors).
   MicropolarElasticSolution solve(const Eigen::VectorXd& loads, const Eigen::VectorXd& prescribed) const;
 
  private:
-  const fem::MicropolarPoints& mp_;
+  const fem::MaterialPoints& mp_;
   Eigen::MatrixXd M_;
   fem::ConstrainedSystem sys_;
 };
@@ -74,7 +74,7 @@ class MicropolarElasticReference {
 /// \brief Solve sum_e w_e B_e^T diag(C, D) B_e q = loads on the free dofs with q = prescribed
 ///        on `fixed_dofs` (loads, prescribed: full dof vectors; forces and moments). Throws
 ///        for moduli outside the constraints or a singular system (no Dirichlet condition).
-MicropolarElasticSolution solve_micropolar_elastic(const fem::MicropolarPoints& mp,
+MicropolarElasticSolution solve_micropolar_elastic(const fem::MaterialPoints& mp,
                                                    const MicropolarModuli& moduli, PlaneCondition plane,
                                                    std::vector<int64_t> fixed_dofs,
                                                    const Eigen::VectorXd& loads,

@@ -21,7 +21,7 @@ bool same_moduli(const MicropolarModuli& a, const MicropolarModuli& b) {
 
 }  // namespace
 
-MicropolarSolver::MicropolarSolver(const fem::MicropolarPoints& mp, std::vector<int64_t> fixed_dofs,
+MicropolarSolver::MicropolarSolver(const fem::MaterialPoints& mp, std::vector<int64_t> fixed_dofs,
                                    MicropolarAssigner& assigner, const MicropolarSolverOptions& options)
     : mp_(mp), assigner_(assigner), opt_(options), fixed_(std::move(fixed_dofs)) {
   require(options.max_iterations >= 1, "micropolar data-driven solver: max_iterations must be >= 1, got ",

@@ -72,7 +72,7 @@ class MicropolarSolver {
   /// \brief Validate the options and the assigner's layout against the mesh (a data set
   ///        whose states lack the couple-stress columns is refused) and factorize the
   ///        matrix of options.initial_metric. mp and assigner must outlive the solver.
-  MicropolarSolver(const fem::MicropolarPoints& mp, std::vector<int64_t> fixed_dofs,
+  MicropolarSolver(const fem::MaterialPoints& mp, std::vector<int64_t> fixed_dofs,
                    MicropolarAssigner& assigner, const MicropolarSolverOptions& options);
   ~MicropolarSolver();
   MicropolarSolver(const MicropolarSolver&) = delete;
@@ -133,7 +133,7 @@ class MicropolarSolver {
   void set_elastic_predictor_assignment(const Eigen::VectorXd& loads, const Eigen::VectorXd& prescribed);
   int64_t refactorize_if_metric_changed(MicropolarIterationRecord& rec);
   void load_data_points(const std::vector<int64_t>& previous);
-  const fem::MicropolarPoints& mp_;
+  const fem::MaterialPoints& mp_;
   MicropolarAssigner& assigner_;
   MicropolarSolverOptions opt_;
   MicropolarLayout layout_;

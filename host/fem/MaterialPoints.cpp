@@ -37,11 +37,38 @@ void MaterialPoints::add_transpose(int64_t e, const Mandel6& s, double scale, Ei
   }
 }
 
+void MaterialPoints::kinematics(int64_t e, const Eigen::VectorXd& q, double* out) const {
+  const int64_t o = dof_offset[static_cast<size_t>(e)];
+  const int64_t n = dof_offset[static_cast<size_t>(e) + 1] - o;
+  const int R = rows();
+  const double* b = &B[static_cast<size_t>(R * o)];
+  for (int r = 0; r < R; ++r) out[r] = 0;
+  for (int64_t k = 0; k < n; ++k) {
+    const double qk = q[dofs[static_cast<size_t>(o + k)]];
+    if (qk == 0.0) continue;
+    for (int r = 0; r < R; ++r) out[r] += b[r * n + k] * qk;
+  }
+}
+
+void MaterialPoints::add_transpose(int64_t e, const double* s, double scale, Eigen::VectorXd& f) const {
+  const int64_t o = dof_offset[static_cast<size_t>(e)];
+  const int64_t n = dof_offset[static_cast<size_t>(e) + 1] - o;
+  const int R = rows();
+  const double* b = &B[static_cast<size_t>(R * o)];
+  for (int64_t k = 0; k < n; ++k) {
+    double v = 0;
+    for (int r = 0; r < R; ++r) v += b[r * n + k] * s[r];
+    f[dofs[static_cast<size_t>(o + k)]] += scale * v;
+  }
+}
+
 MaterialPoints build_material_points(const Mesh& mesh) {
   const int d = mesh.dim;
   const double r2 = 1.0 / std::sqrt(2.0);
   MaterialPoints mp;
   mp.dim = d;
+  mp.dofs_per_node = d;
+  mp.n_dofs = mesh.node_count() * d;
   for (int64_t el = 0; el < mesh.element_count(); ++el) {
     const int npe = nodes_per_element(mesh.types[static_cast<size_t>(el)]);
     const int64_t* nodes = &mesh.conn[static_cast<size_t>(mesh.offsets[static_cast<size_t>(el)])];

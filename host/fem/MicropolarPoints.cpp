@@ -21,40 +21,9 @@ int micropolar_dofs_per_node(int dim) {
   return dim == 2 ? 3 : 6;
 }
 
-double MicropolarPoints::volume() const {
-  double v = 0;
-  for (double w : weight) v += w;
-  return v;
-}
-
-void MicropolarPoints::kinematics(int64_t e, const Eigen::VectorXd& q, double* out) const {
-  const int64_t o = dof_offset[static_cast<size_t>(e)];
-  const int64_t n = dof_offset[static_cast<size_t>(e) + 1] - o;
-  const int R = rows();
-  const double* b = &B[static_cast<size_t>(R * o)];
-  for (int r = 0; r < R; ++r) out[r] = 0;
-  for (int64_t k = 0; k < n; ++k) {
-    const double qk = q[dofs[static_cast<size_t>(o + k)]];
-    if (qk == 0.0) continue;
-    for (int r = 0; r < R; ++r) out[r] += b[r * n + k] * qk;
-  }
-}
-
-void MicropolarPoints::add_transpose(int64_t e, const double* s, double scale, Eigen::VectorXd& f) const {
-  const int64_t o = dof_offset[static_cast<size_t>(e)];
-  const int64_t n = dof_offset[static_cast<size_t>(e) + 1] - o;
-  const int R = rows();
-  const double* b = &B[static_cast<size_t>(R * o)];
-  for (int64_t k = 0; k < n; ++k) {
-    double v = 0;
-    for (int r = 0; r < R; ++r) v += b[r * n + k] * s[r];
-    f[dofs[static_cast<size_t>(o + k)]] += scale * v;
-  }
-}
-
-MicropolarPoints build_micropolar_points(const Mesh& mesh) {
+MaterialPoints build_micropolar_points(const Mesh& mesh) {
   const int d = mesh.dim;
-  MicropolarPoints mp;
+  MaterialPoints mp;
   mp.dim = d;
   mp.dofs_per_node = micropolar_dofs_per_node(d);
   mp.strain_rows = d == 2 ? 4 : 9;
@@ -105,7 +74,7 @@ MicropolarPoints build_micropolar_points(const Mesh& mesh) {
   return mp;
 }
 
-Eigen::SparseMatrix<double> assemble_micropolar_matrix(const MicropolarPoints& mp,
+Eigen::SparseMatrix<double> assemble_micropolar_matrix(const MaterialPoints& mp,
                                                        const std::vector<Eigen::MatrixXd>& metric) {
   const int R = mp.rows();
   require(metric.size() == 1 || static_cast<int64_t>(metric.size()) == mp.count(),

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "host/fem/MaterialPoints.hpp"
 #include "host/fem/Mesh.hpp"
 
 namespace grainlab {
@@ -23,39 +24,15 @@ namespace fem {
 /// \brief Dofs per node of a micropolar mesh of dimension dim: 3 (2D) or 6 (3D).
 int micropolar_dofs_per_node(int dim);
 
-/// \brief Material points of a micropolar problem at the Gauss points of every element.
-struct MicropolarPoints {
-  int dim = 2;                         ///< mesh dimension
-  int dofs_per_node = 3;               ///< 3 (u1, u2, theta3) or 6 (u, theta)
-  int strain_rows = 4;                 ///< components of eps: 4 (2D) or 9 (3D)
-  int curvature_rows = 2;              ///< components of kappa: 2 (2D) or 9 (3D)
-  int64_t n_dofs = 0;                  ///< node_count * dofs_per_node
-  std::vector<double> weight;          ///< w_e [m^3] (2D: m^2 x unit thickness)
-  std::vector<double> position;        ///< 3 coordinates per point [m]
-  std::vector<int64_t> element;        ///< owning element
-  std::vector<int64_t> dof_offset{0};  ///< point e's dofs: dofs[dof_offset[e] .. dof_offset[e+1])
-  std::vector<int64_t> dofs;           ///< global dof ids
-  std::vector<double> B;               ///< per point rows() x n_e, row-major, at rows() * dof_offset[e]
-
-  /// \brief Rows of B_e: strain_rows + curvature_rows (6 in 2D, 18 in 3D).
-  int rows() const { return strain_rows + curvature_rows; }
-  /// \brief Number of material points.
-  int64_t count() const { return static_cast<int64_t>(weight.size()); }
-  /// \brief Total volume (sum of weights).
-  double volume() const;
-  /// \brief out[0 .. rows()) = (eps, kappa)_e = B_e q (q: global dof vector).
-  void kinematics(int64_t e, const Eigen::VectorXd& q, double* out) const;
-  /// \brief f += scale * B_e^T s, s: rows() values (sigma, mu) (f: global dof vector).
-  void add_transpose(int64_t e, const double* s, double scale, Eigen::VectorXd& f) const;
-};
-
-/// \brief Material points at the Gauss points of every element (the rules of
-///        host/fem/Element.hpp). Throws for an element with a non-positive Jacobian.
-MicropolarPoints build_micropolar_points(const Mesh& mesh);
+/// \brief Micropolar material points at the Gauss points of every element (the rules of
+///        host/fem/Element.hpp): dofs_per_node = micropolar_dofs_per_node(dim), strain_rows
+///        4 (2D) or 9 (3D), curvature_rows 2 or 9. Throws for an element with a
+///        non-positive Jacobian.
+MaterialPoints build_micropolar_points(const Mesh& mesh);
 
 /// \brief K = sum_e w_e B_e^T M_e B_e with one rows() x rows() symmetric matrix per
 ///        material point (metric.size() == count()) or one for all (metric.size() == 1).
-Eigen::SparseMatrix<double> assemble_micropolar_matrix(const MicropolarPoints& mp,
+Eigen::SparseMatrix<double> assemble_micropolar_matrix(const MaterialPoints& mp,
                                                        const std::vector<Eigen::MatrixXd>& metric);
 
 }  // namespace fem

@@ -20,7 +20,7 @@ std::vector<int> tensor_slots(MicropolarDimension d, bool curvature) {
 }  // namespace
 
 std::vector<std::string> write_micropolar_step_fields(const std::string& dir, int step, const fem::Mesh& mesh,
-                                                      const fem::MicropolarPoints& mp,
+                                                      const fem::MaterialPoints& mp,
                                                       const MicropolarSolver& solver) {
   const MicropolarDimension d = mp.dim == 2 ? MicropolarDimension::Plane : MicropolarDimension::Spatial;
   const MicropolarLayout L = solver.layout();

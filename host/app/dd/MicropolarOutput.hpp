@@ -19,7 +19,7 @@ namespace dd {
 /// \brief Write "<dir>/mesh_<step>.vtu" and "<dir>/points_<step>.vtu"; returns the two
 ///        file names (relative to dir).
 std::vector<std::string> write_micropolar_step_fields(const std::string& dir, int step, const fem::Mesh& mesh,
-                                                      const fem::MicropolarPoints& mp,
+                                                      const fem::MaterialPoints& mp,
                                                       const MicropolarSolver& solver);
 
 }  // namespace dd

@@ -36,7 +36,7 @@ RecipeRunSummary run_micropolar_recipe(const DdRecipe& r, const std::string& out
   const std::string where = "recipe '" + r.path + "'";
 
   const fem::Mesh mesh = build_recipe_mesh(r);
-  const fem::MicropolarPoints mp = fem::build_micropolar_points(mesh);
+  const fem::MaterialPoints mp = fem::build_micropolar_points(mesh);
   const MicropolarDimension d = micropolar_dimension(mesh.dim);
   const int nd = fem::micropolar_dofs_per_node(mesh.dim);
   const MicropolarMetricOptions metric = build_recipe_micropolar_metric(r, mesh.dim);
