@@ -151,7 +151,7 @@ nlohmann::json run_one(const Plate& plate, const MicropolarDataPoints& data, boo
   so.max_iterations = o.max_iterations;
   so.initial_metric = metric_of_material(1.0).reference;
   MicropolarSolver solver(plate.mp, plate.fixed, assigner, so);
-  const MicropolarStepResult r = solver.solve_step(0, plate.loads, plate.prescribed);
+  const StepResult r = solver.solve_step(0, plate.loads, plate.prescribed);
   const MicropolarErrors err =
       micropolar_errors(plate.mp.weight, kMaterial, MicropolarDimension::Plane, PlaneCondition::Stress,
                         solver.states(), plate.reference.states);
@@ -187,7 +187,7 @@ nlohmann::json run_one(const Plate& plate, const MicropolarDataPoints& data, boo
   // Per iteration: changed, metric changed, global distance, candidates per query, search ms.
   nlohmann::json history = nlohmann::json::array();
   for (size_t i = 0; i < solver.iterations().size(); ++i) {
-    const MicropolarIterationRecord& it = solver.iterations()[i];
+    const IterationRecord& it = solver.iterations()[i];
     const std::array<double, 2> c =
         i < assigner.per_call.size() ? assigner.per_call[i] : std::array<double, 2>{};
     history.push_back({it.changed, it.metric_changed, it.global_distance, c[0], c[1]});

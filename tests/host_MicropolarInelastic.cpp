@@ -233,9 +233,9 @@ PatchRun run_patch(const MaterialDataSet& ds, const std::vector<double>& path, b
   MicropolarSolver solver(mp, fem::constrained_dofs(mesh, bcs, 3), *a, so);
   solver.set_history(&h);  // committed in both runs; restricts the assigner only with `history`
   PatchRun out;
-  const MicropolarRunResult run = run_micropolar_load_steps(
+  const RunResult run = run_load_steps(
       solver, mesh, bcs, {}, {}, static_cast<int>(path.size()),
-      [&](const MicropolarStepResult&, const MicropolarSolver& s) {
+      [&](const StepResult&, const MicropolarSolver& s) {
         out.stress.push_back(s.states()[6]);
         out.plastic.push_back(ep_col[static_cast<size_t>(s.assignment()[0])]);
         out.dissipation.push_back(h.state(0).D_accumulated);

@@ -186,7 +186,7 @@ TEST(MicropolarSolver, exact_fit_data_reproduces_the_classical_solution) {
     o.initial_metric = k == 0 ? mm : off;
     MicropolarSolver solver(p.mp, p.fixed, data, o);
     if (k == 1) solver.set_initial_assignment(exact_ids);
-    const MicropolarStepResult r = solver.solve_step(0, p.f, p.q0);
+    const StepResult r = solver.solve_step(0, p.f, p.q0);
     std::printf(
         "start %d: converged %d in %d iterations, distance %.3e, state error %.3e, factorizations %d\n", k,
         r.converged, r.iterations, r.global_distance, state_error(solver, p), solver.factorization_count());
@@ -230,7 +230,7 @@ TEST(MicropolarSolver, exact_fit_data_3d_reproduces_the_classical_solution) {
   o.initial = InitialAssignment::ElasticPredictor;
   o.initial_metric = mod;
   MicropolarSolver solver(mp, fixed, data, o);
-  const MicropolarStepResult r = solver.solve_step(0, f, q0);
+  const StepResult r = solver.solve_step(0, f, q0);
   ASSERT_TRUE(r.converged) << r.reason;
   EXPECT_EQ(r.iterations, 1);
   // Round-off of the solves, relative to the largest value of each half.
@@ -271,7 +271,7 @@ TEST(MicropolarSolver, point_dependent_metric_refactorizes_only_when_it_changes)
     std::vector<MicropolarModuli> metric(ids.size());
     for (size_t e = 0; e < ids.size(); ++e) ids[e] = static_cast<int64_t>(e), metric[e] = metric_of(ids[e]);
     solver.set_initial_assignment(ids, metric);
-    const MicropolarStepResult r = solver.solve_step(0, p.f, p.q0);
+    const StepResult r = solver.solve_step(0, p.f, p.q0);
     ASSERT_TRUE(r.converged) << r.reason;
     EXPECT_EQ(r.iterations, 1);
     EXPECT_EQ(solver.iterations()[0].metric_changed, p.mp.count() / 2);
@@ -285,10 +285,10 @@ TEST(MicropolarSolver, point_dependent_metric_refactorizes_only_when_it_changes)
   o.initial = InitialAssignment::ElasticPredictor;
   o.initial_metric = metric_of(1);
   MicropolarSolver solver(p.mp, p.fixed, data, o);
-  const MicropolarStepResult r = solver.solve_step(0, p.f, p.q0);
+  const StepResult r = solver.solve_step(0, p.f, p.q0);
   ASSERT_TRUE(r.converged) << r.reason;
   int expected = 1;
-  for (const MicropolarIterationRecord& it : solver.iterations()) {
+  for (const IterationRecord& it : solver.iterations()) {
     EXPECT_EQ(it.factorizations, it.metric_changed > 0 ? 1 : 0) << "iteration " << it.iteration;
     expected += it.factorizations;
   }
@@ -337,7 +337,7 @@ TEST(MicropolarSolver, uniform_grid_data_distance_never_increases_and_converges)
   o.initial_metric = mm;
   o.seed = 3;
   MicropolarSolver solver(p.mp, p.fixed, data, o);
-  const MicropolarStepResult r = solver.solve_step(0, p.f, p.q0);
+  const StepResult r = solver.solve_step(0, p.f, p.q0);
   ASSERT_TRUE(r.converged) << r.reason;
   const auto& its = solver.iterations();
   // Alternating projections with a fixed metric: d(z_{j+1}, y_{j+2}) <= d(z_{j+1}, y_{j+1})
@@ -360,7 +360,7 @@ TEST(MicropolarSolver, uniform_grid_data_distance_never_increases_and_converges)
   // Iteration cap 1: the same start reports "not converged".
   o.max_iterations = 1;
   MicropolarSolver capped(p.mp, p.fixed, data, o);
-  const MicropolarStepResult rc = capped.solve_step(0, p.f, p.q0);
+  const StepResult rc = capped.solve_step(0, p.f, p.q0);
   EXPECT_FALSE(rc.converged);
   EXPECT_NE(rc.reason.find("not converged: iteration cap 1"), std::string::npos) << rc.reason;
   EXPECT_EQ(rc.iterations, 1);
@@ -375,7 +375,7 @@ TEST(MicropolarSolver, load_stepping_and_field_accessors) {
   o.initial = InitialAssignment::ElasticPredictor;
   o.initial_metric = mm;
   MicropolarSolver solver(p.mp, p.fixed, data, o);
-  const MicropolarRunResult run = run_micropolar_load_steps(solver, p.mesh, p.bcs, p.loads, {}, 2);
+  const RunResult run = run_load_steps(solver, p.mesh, p.bcs, p.loads, {}, 2);
   ASSERT_TRUE(run.converged);
   ASSERT_EQ(run.steps.size(), 2u);
   const std::vector<double> u = solver.displacement_field(), t = solver.rotation_field();
@@ -468,8 +468,8 @@ TEST(MicropolarSolver, energy_history_elastic_load_ramp_dissipates_nothing) {
   std::vector<fem::NeumannCondition> ramp = p.loads;
   for (auto& c : ramp) c.factors = {0.5, 1.0};
   double worst = 0;
-  const MicropolarRunResult run = run_micropolar_load_steps(
-      solver, p.mesh, p.bcs, ramp, {}, 2, [&](const MicropolarStepResult& r, const MicropolarSolver& s) {
+  const RunResult run =
+      run_load_steps(solver, p.mesh, p.bcs, ramp, {}, 2, [&](const StepResult& r, const MicropolarSolver& s) {
         // (No check of the states: from step 0's half-load points, the first local states
         // (eps_half, sigma_full) are equidistant from the half- and full-load points, and the
         // warm start keeps the former; either way the data are elastic.)

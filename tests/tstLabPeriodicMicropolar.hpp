@@ -188,7 +188,7 @@ TEST(TEST_CATEGORY, lab_periodic_shear_data_solve_a_micropolar_boundary_value_pr
   so.initial_metric = mo.reference;
   so.max_iterations = 100;
   dd::MicropolarSolver solver(mp, fixed, assigner, so);
-  const dd::MicropolarStepResult res = solver.solve_step(0, loads, prescribed);
+  const dd::StepResult res = solver.solve_step(0, loads, prescribed);
   std::printf("micropolar solve: %s after %d iterations, global distance %.4g (bound %.4g), %.3g ms\n",
               res.reason.c_str(), res.iterations, res.global_distance,
               1.5 * std::sqrt(mp.volume() * Gm) * d_strain * std::sqrt(1.25), res.solve_ms + res.search_ms);

@@ -9,22 +9,21 @@ std::vector<int64_t> dirichlet_dofs(const fem::Mesh& mesh, const std::vector<fem
   return fem::constrained_dofs(mesh, bcs);
 }
 
-RunResult run_load_steps(FixedPointSolver& solver, const fem::Mesh& mesh,
-                         const std::vector<fem::DirichletCondition>& dirichlet,
-                         const std::vector<fem::NeumannCondition>& neumann, int steps,
-                         const StepCallback& callback, bool stop_on_failure) {
+RunResult run_load_steps(FixedPointIteration& solver, int steps, const StepVector& loads,
+                         const StepVector& prescribed, const std::function<void(const StepResult&)>& after,
+                         bool stop_on_failure) {
+  require(steps >= 1, "load stepping: need at least one load step, got ", steps);
   RunResult run;
-  run.converged = run_steps(
-      steps, stop_on_failure, run.steps,
-      [&](int k) {
-        StepResult r = solver.solve_step(k, fem::neumann_forces(mesh, neumann, k),
-                                         fem::prescribed_displacements(mesh, dirichlet, k));
-        solver.commit_step();
-        return r;
-      },
-      [&](const StepResult& r) {
-        if (callback) callback(r, solver);
-      });
+  for (int k = 0; k < steps; ++k) {
+    StepResult r = solver.solve_step(k, loads(k), prescribed(k));
+    solver.commit_step();
+    run.steps.push_back(r);
+    if (after) after(r);
+    if (!r.converged) {
+      run.converged = false;
+      if (stop_on_failure) break;
+    }
+  }
   return run;
 }
 

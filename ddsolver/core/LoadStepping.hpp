@@ -1,14 +1,14 @@
 /// \file LoadStepping.hpp
-/// \brief Load stepping of the fixed-point solver: per step the Neumann forces and
-///        prescribed displacements of the histories, the solve, then the history
-///        commit (the converged states restrict the next step's data sets, Eqs. 4.16-4.17).
+/// \brief Load stepping of the fixed-point iteration, for both continua: per step the
+///        loads and prescribed nodal unknowns of the step, the solve, then the commit (the
+///        converged states restrict the next step's data sets, Eqs. 4.16-4.17).
 #pragma once
 
+#include <Eigen/Dense>
 #include <functional>
 #include <vector>
 
-#include "ddsolver/cauchy/FixedPointSolver.hpp"
-#include "host/common/Error.hpp"
+#include "ddsolver/core/FixedPointIteration.hpp"
 #include "host/fem/BoundaryConditions.hpp"
 #include "host/fem/Mesh.hpp"
 
@@ -21,39 +21,19 @@ struct RunResult {
   bool converged = true;  ///< every step converged
 };
 
-/// \brief Called after every step (solved and committed).
-using StepCallback = std::function<void(const StepResult&, const FixedPointSolver&)>;
+/// \brief A full dof vector of load step k (nodal loads or prescribed nodal unknowns).
+using StepVector = std::function<Eigen::VectorXd(int k)>;
 
-/// \brief The load-stepping loop shared by the Cauchy and micropolar solvers: for
-///        k = 0 .. steps-1, r = solve_and_commit(k) (a StepResult or a derived type) is
-///        appended to `results` and passed to after(r); with stop_on_failure the loop ends
-///        after the first step that did not converge. Returns whether every step converged.
-template <class Result, class SolveAndCommit, class After>
-bool run_steps(int steps, bool stop_on_failure, std::vector<Result>& results,
-               const SolveAndCommit& solve_and_commit, const After& after) {
-  require(steps >= 1, "load stepping: need at least one load step, got ", steps);
-  bool all = true;
-  for (int k = 0; k < steps; ++k) {
-    Result r = solve_and_commit(k);
-    results.push_back(r);
-    after(r);
-    if (!r.converged) {
-      all = false;
-      if (stop_on_failure) break;
-    }
-  }
-  return all;
-}
+/// \brief For k = 0 .. steps-1: solve step k with loads(k) and prescribed(k), commit it,
+///        append the result and pass it to after (when given). With stop_on_failure the run
+///        ends after the first step that did not converge (its result is the last one).
+///        Throws for steps < 1.
+RunResult run_load_steps(FixedPointIteration& solver, int steps, const StepVector& loads,
+                         const StepVector& prescribed, const std::function<void(const StepResult&)>& after,
+                         bool stop_on_failure = true);
 
 /// \brief Dofs constrained by the Dirichlet conditions (for the solver's constructor).
 std::vector<int64_t> dirichlet_dofs(const fem::Mesh& mesh, const std::vector<fem::DirichletCondition>& bcs);
-
-/// \brief Run `steps` load steps. With stop_on_failure, the run ends after the first step
-///        that does not converge (its result is the last one, marked not converged).
-RunResult run_load_steps(FixedPointSolver& solver, const fem::Mesh& mesh,
-                         const std::vector<fem::DirichletCondition>& dirichlet,
-                         const std::vector<fem::NeumannCondition>& neumann, int steps,
-                         const StepCallback& callback = {}, bool stop_on_failure = true);
 
 }  // namespace dd
 }  // namespace grainlab

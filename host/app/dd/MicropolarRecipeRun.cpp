@@ -91,7 +91,7 @@ RecipeRunSummary run_micropolar_recipe(const DdRecipe& r, const std::string& out
   std::vector<MicropolarErrors> split;
   std::vector<int> factorizations;
   std::vector<std::pair<double, double>> dissipation;  // energy history: weighted means of D_acc, D column
-  auto on_step = [&](const MicropolarStepResult& s, const MicropolarSolver& sol) {
+  auto on_step = [&](const StepResult& s, const MicropolarSolver& sol) {
     sum.steps.push_back(s);
     factorizations.push_back(s.factorizations);
     if (history) {
@@ -125,8 +125,8 @@ RecipeRunSummary run_micropolar_recipe(const DdRecipe& r, const std::string& out
     if (r.write_vtk) pvd.add(s.step, write_micropolar_step_fields(sum.output_dir, s.step, mesh, mp, sol));
     log_step(log, s);
   };
-  const MicropolarRunResult run =
-      run_micropolar_load_steps(solver, mesh, bcs, r.neumann, r.micropolar.couples, r.steps, on_step, true);
+  const RunResult run =
+      run_load_steps(solver, mesh, bcs, r.neumann, r.micropolar.couples, r.steps, on_step, true);
   sum.converged = run.converged;
 
   const std::vector<IterationRecord> records(solver.iterations().begin(), solver.iterations().end());
