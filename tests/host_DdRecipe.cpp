@@ -161,3 +161,35 @@ TEST(DdRecipe, line_plot_renders_axes_and_series) {
   empty.y = {-1};  // not plottable on a log axis
   EXPECT_THROW(plot_lines({empty}, o), Error);
 }
+
+// [search] tracker: the certified tracker answers the same assignments as the exact flat
+// index, so the run gives the same steps; the combinations it does not serve are refused.
+TEST(DdRecipe, tracker_gives_the_same_run_and_bad_combinations_are_refused) {
+  const std::string dir = tmp_dir();
+  write_material_dataset(dir + "/data.h5",
+                         elastic_grid_dataset(isotropic_stiffness_young(100e6, 0.3), {0, 1, 5},
+                                              {0.0, -0.015, -0.016}, {0.034, 0.003, 0.004}, 13));
+  test::write_text(dir + "/plain.toml", kRecipe);
+  test::write_replaced(dir + "/tracked.toml", kRecipe, "index = \"flat\"",
+                       "index = \"flat\"\ntracker = true\ntracker_list = 8");
+  const DdRecipe tracked = parse_dd_recipe(dir + "/tracked.toml");
+  EXPECT_TRUE(tracked.tracker);
+  EXPECT_EQ(tracked.tracker_list, 8);
+  const RecipeRunSummary a = run_dd_recipe(parse_dd_recipe(dir + "/plain.toml"), dir + "/out_plain");
+  const RecipeRunSummary b = run_dd_recipe(tracked, dir + "/out_tracked");
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  for (size_t k = 0; k < a.steps.size(); ++k) {
+    EXPECT_EQ(a.steps[k].iterations, b.steps[k].iterations) << k;
+    EXPECT_EQ(a.steps[k].global_distance, b.steps[k].global_distance) << k;
+  }
+  const std::string p = dir + "/bad.toml";
+  test::write_replaced(p, kRecipe, "index = \"flat\"", "index = \"flat\"\ntracker_list = 0");
+  test::expect_error_containing([&] { parse_dd_recipe(p); }, "[search] key 'tracker_list' must be >= 1");
+  test::write_replaced(p, kRecipe, "index = \"flat\"",
+                       "index = \"flat\"\ntracker = true\n[history]\nmode = \"energy\"");
+  test::expect_error_containing([&] { parse_dd_recipe(p); },
+                                "the energy-based history restricts every search");
+  test::write_replaced(p, kRecipe, "type = \"isotropic\"", "type = \"parameter_free\"");
+  test::expect_error_containing([&] { parse_dd_recipe(p); }, "'parameter_free' is the micropolar metric");
+  std::filesystem::remove_all(dir);
+}

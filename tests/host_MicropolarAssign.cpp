@@ -244,3 +244,33 @@ TEST(MicropolarAssign, BadInputRefused) {
       [&] { FixedMetricAssigner f(good, metric_options(MicropolarDimension::Plane, 1), "nosuch"); },
       "micropolar closest-point index 'nosuch'");
 }
+
+// The certified tracker of the Cauchy assigner (core/Assigner.hpp) answers the fixed
+// metric's assignments as the exhaustive scan does while the states move; the
+// parameter-free assigner, which certifies its own candidate lists, refuses it.
+TEST(MicropolarAssign, FixedMetricTrackerEqualsExhaustiveScan) {
+  const MicropolarDimension d = MicropolarDimension::Plane;
+  const MicropolarDataPoints data = random_micropolar_points(d, 2000, 5);
+  MicropolarDataPoints queries = random_micropolar_points(d, 100, 6);
+  const MicropolarMetric metric(metric_options(d, 1.0));
+  FixedMetricAssigner a(data, metric_options(d, 1.0), "flat");
+  search::TrackerOptions to;
+  to.list_size = 8;
+  a.set_tracker(true, to);
+  std::vector<int64_t> ids;
+  std::vector<double> dist;
+  std::vector<MicropolarModuli> m;
+  for (int round = 0; round < 3; ++round) {
+    std::vector<double> ref_d;
+    const std::vector<int64_t> ref = exhaustive(
+        data, queries.values, [&](const double* z, const double* y) { return metric.fixed_distance(z, y); },
+        ref_d);
+    a.assign(queries.values, ids, m, dist);
+    EXPECT_EQ(ids, ref) << "round " << round;
+    EXPECT_EQ(a.last_tracker_stats().queries, 100) << "round " << round;
+    for (double& v : queries.values) v *= 1.01;
+  }
+  ParameterFreeAssigner p(data, metric_options(d, 2.0), "flat");
+  expect_error_containing([&] { p.set_tracker(true); }, "the certified tracker serves the fixed metric only");
+  p.set_tracker(false);
+}

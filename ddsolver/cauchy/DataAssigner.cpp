@@ -12,11 +12,11 @@ namespace dd {
 
 DataAssigner::DataAssigner(const DataPoints& data, const Metric& metric, const HistorySpec& history,
                            StateCoordinates state, const std::string& index_spec, bool warm_start)
-    : data_(data), history_(history), space_(metric, history, data, state), warm_(warm_start) {
+    : data_(data), history_(history), space_(metric, history, data, state) {
   const auto t0 = std::chrono::steady_clock::now();
   try {
     // One float copy of the coordinates: the k-d tree adopts it, other kinds copy and free it.
-    index_ = search::build_index(index_spec, space_.dims(), space_.data_coordinates(data));
+    search_.reset(search::build_index(index_spec, space_.dims(), space_.data_coordinates(data)), warm_start);
   } catch (const search::SearchError& e) {
     throw Error(cat("closest-point index '", index_spec, "': ", e.what()));
   }
@@ -26,16 +26,17 @@ DataAssigner::DataAssigner(const DataPoints& data, const Metric& metric, const H
 DataAssigner::DataAssigner(const DataPoints& data, const Metric& metric, const HistorySpec& history,
                            StateCoordinates state, std::unique_ptr<search::ClosestPointIndex> index,
                            bool warm_start)
-    : data_(data),
-      history_(history),
-      space_(metric, history, data, state),
-      index_(std::move(index)),
-      warm_(warm_start) {
-  require(index_ != nullptr, "internal: null index");
-  require(index_->dims() == space_.dims(), "closest-point index '", index_->name(), "' has dimension ",
-          index_->dims(), ", the phase space (", space_.describe(), ") needs ", space_.dims());
-  require(index_->size() == data.n, "closest-point index '", index_->name(), "' holds ", index_->size(),
+    : data_(data), history_(history), space_(metric, history, data, state) {
+  require(index != nullptr, "internal: null index");
+  require(index->dims() == space_.dims(), "closest-point index '", index->name(), "' has dimension ",
+          index->dims(), ", the phase space (", space_.describe(), ") needs ", space_.dims());
+  require(index->size() == data.n, "closest-point index '", index->name(), "' holds ", index->size(),
           " points, the material data set has ", data.n, " (index built from another data set?)");
+  search_.reset(std::move(index), warm_start);
+}
+
+std::string DataAssigner::description() const {
+  return cat("Cauchy phase space (", space_.describe(), "), index ", search_.index().name());
 }
 
 std::vector<float> DataAssigner::make_queries(const std::vector<Vec6>& eps, const std::vector<Vec6>& sig,
@@ -79,25 +80,11 @@ int64_t DataAssigner::assign(const std::vector<Vec6>& eps, const std::vector<Vec
           assignment.size(), " for ", nq, " material points");
   std::vector<double> qd;
   const std::vector<float> qf = make_queries(eps, sig, hist, qd);
-  search::KnnResult r;
   AssignmentStats st;
   st.queries = nq;
-  try {
-    if (restricted()) {
-      r = index_->query_admissible(qf.data(), nq, 1, admissible_fn(hist), warm_ ? assignment.data() : nullptr,
-                                   &st.restricted);
-    } else if (use_tracker_) {
-      if (!tracker_ || tracker_->queries() != nq)
-        tracker_ = std::make_unique<search::ClosestPointTracker>(*index_, nq, tracker_options_);
-      r = tracker_->assign(qf.data(), &tracker_stats_);
-    } else if (warm_) {
-      r = index_->query_warm(qf.data(), nq, 1, assignment.data());
-    } else {
-      r = index_->query(qf.data(), nq, 1);
-    }
-  } catch (const search::SearchError& e) {
-    throw Error(cat("closest-point search (", index_->name(), "): ", e.what()));
-  }
+  const search::KnnResult r = restricted() ? search_.nearest_admissible(qf.data(), nq, 1, admissible_fn(hist),
+                                                                        assignment.data(), &st.restricted)
+                                           : search_.nearest(qf.data(), nq, assignment.data());
   sq_distance.resize(static_cast<size_t>(nq));
   const int d = space_.dims();
   int64_t changed = 0;
@@ -110,7 +97,7 @@ int64_t DataAssigner::assign(const std::vector<Vec6>& eps, const std::vector<Vec
     const double dc = cand >= 0 ? space_.squared_distance(q, data_, cand) : INFINITY;
     double dcur = INFINITY;
     if (cur >= 0 && (!admissible || admissible(e, cur))) dcur = space_.squared_distance(q, data_, cur);
-    if (cand >= 0 && cand != cur && dc < dcur * (1.0 - kAssignmentTieMargin)) {
+    if (replaces_assignment(cand, dc, cur, dcur)) {
       assignment[static_cast<size_t>(e)] = cand;
       sq_distance[static_cast<size_t>(e)] = dc;
       ++changed;
@@ -132,34 +119,17 @@ int64_t DataAssigner::assign(const std::vector<Vec6>& eps, const std::vector<Vec
   return changed;
 }
 
-void DataAssigner::set_tracker(bool enabled, const search::TrackerOptions& options) {
-  require(options.k == 1,
-          "data-driven solver: the tracker assigns one data point per material point (k = 1), got k = ",
-          options.k);
-  use_tracker_ = enabled;
-  tracker_options_ = options;
-  tracker_.reset();
-  tracker_stats_ = search::TrackerStats();
-}
-
 std::vector<int64_t> DataAssigner::assign_exact(const std::vector<Vec6>& eps, const std::vector<Vec6>& sig,
                                                 const std::vector<HistoryState>& hist,
                                                 std::vector<double>& sq_distance) {
   const int64_t nq = static_cast<int64_t>(eps.size());
   std::vector<double> qd;
   const std::vector<float> qf = make_queries(eps, sig, hist, qd);
-  search::KnnResult r;
-  try {
-    if (restricted()) {
-      // query_admissible is exact on exact indices; on approximate ones only the
-      // fallback (queries whose candidates are all inadmissible) is exact.
-      r = index_->query_admissible(qf.data(), nq, 1, admissible_fn(hist));
-    } else {
-      r = index_->query_exact(qf.data(), nq, 1);
-    }
-  } catch (const search::SearchError& e) {
-    throw Error(cat("closest-point search (", index_->name(), "): ", e.what()));
-  }
+  // query_admissible is exact on exact indices; on approximate ones only the fallback
+  // (queries whose candidates are all inadmissible) is exact.
+  const search::KnnResult r =
+      restricted() ? search_.nearest_admissible(qf.data(), nq, 1, admissible_fn(hist), nullptr, nullptr)
+                   : search_.nearest_exact(qf.data(), nq, 1);
   std::vector<int64_t> ids(static_cast<size_t>(nq));
   sq_distance.resize(static_cast<size_t>(nq));
   const int d = space_.dims();

@@ -1,6 +1,6 @@
 /// \file DataAssigner.hpp
-/// \brief Closest-point assignment of local states to data points (the projection P_D
-///        of Algorithm 1, step iv) for all material points in one batched query, with
+/// \brief Closest-point assignment of Cauchy local states to data points (the projection
+///        P_D of Algorithm 1, step iv) for all material points in one batched query, with
 ///        the history restriction of the chosen parametrization.
 #pragma once
 
@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ddsolver/cauchy/PhaseSpace.hpp"
+#include "ddsolver/core/Assigner.hpp"
 #include "ddsolver/core/DataPoints.hpp"
 #include "search/ClosestPointIndex.hpp"
 #include "search/ClosestPointTracker.hpp"
@@ -16,22 +17,8 @@
 namespace grainlab {
 namespace dd {
 
-/// \brief Relative margin by which a new data point must be closer than the current
-///        assignment to replace it (Cauchy and micropolar assigners): float search
-///        distances are re-evaluated in double, and equidistant points (regular grids)
-///        must not flip from one fixed-point iteration to the next.
-inline constexpr double kAssignmentTieMargin = 1e-9;
-
-/// \brief Counters and timing of one batched assignment.
-struct AssignmentStats {
-  int64_t queries = 0;
-  int64_t changed = 0;                 ///< material points whose data point changed
-  double search_ms = 0;                ///< building the queries, the index query and the update
-  search::RestrictedStats restricted;  ///< energy mode: how the restricted queries were completed
-};
-
 /// \brief Owns the index over the data coordinates of one phase space.
-class DataAssigner {
+class DataAssigner final : public Assigner {
  public:
   /// \brief Build an index of kind `index_spec` (search::make_index) over the data.
   DataAssigner(const DataPoints& data, const Metric& metric, const HistorySpec& history,
@@ -62,17 +49,26 @@ class DataAssigner {
   ///        (certified warm start across iterations) with these options, or return to
   ///        plain (warm) index queries when `enabled` is false. Each call starts with empty
   ///        lists. Energy mode (restricted) always uses the index directly.
-  void set_tracker(bool enabled, const search::TrackerOptions& options = {});
+  void set_tracker(bool enabled, const search::TrackerOptions& options = {}) override {
+    search_.set_tracker(enabled, options);
+  }
   /// \brief Counters of the last tracked assignment (zero when the tracker is off).
-  const search::TrackerStats& last_tracker_stats() const { return tracker_stats_; }
+  const search::TrackerStats& last_tracker_stats() const override { return search_.last_tracker_stats(); }
 
+  /// \brief The search coordinates.
   const PhaseSpace& phase_space() const { return space_; }
-  const search::ClosestPointIndex& index() const { return *index_; }
+  /// \brief The index over the data coordinates.
+  const search::ClosestPointIndex& index() const { return search_.index(); }
+  /// \brief The data points (outlive the assigner).
   const DataPoints& data() const { return data_; }
+  /// \brief Number of data points.
+  int64_t size() const override { return data_.n; }
+  /// \brief The phase space's coordinates and the index.
+  std::string description() const override;
   /// \brief Wall time of the index build [ms] (0 when loaded).
   double build_ms() const { return build_ms_; }
   /// \brief Whether history restricts the data (energy mode).
-  bool restricted() const { return history_.mode == HistoryMode::Energy; }
+  bool restricted() const override { return history_.mode == HistoryMode::Energy; }
 
  private:
   std::vector<float> make_queries(const std::vector<Vec6>& eps, const std::vector<Vec6>& sig,
@@ -81,13 +77,8 @@ class DataAssigner {
   const DataPoints& data_;
   HistorySpec history_;
   PhaseSpace space_;
-  std::unique_ptr<search::ClosestPointIndex> index_;
-  bool warm_;
+  IndexSearch search_{"closest-point search"};
   double build_ms_ = 0;
-  bool use_tracker_ = false;
-  search::TrackerOptions tracker_options_;
-  std::unique_ptr<search::ClosestPointTracker> tracker_;
-  search::TrackerStats tracker_stats_;
 };
 
 }  // namespace dd

@@ -53,12 +53,12 @@ void MicropolarIndexedAssigner::assign_admissible(const std::vector<double>& sta
   std::vector<double> qb;
   const std::vector<float> qf = make_queries(states, qb);
   const int w = layout().state();
-  const int di = index_->dims();
+  const int di = index().dims();
   const int nb = metric_.basis().blocks();
   const int64_t nq = static_cast<int64_t>(qb.size()) / w;
   const int64_t n = data_.n;
   const double r = parameter_free_ ? metric_.options().bound_ratio : 1.0;
-  const bool exact = index_->is_exact();
+  const bool exact = index().is_exact();
   prepare_outputs(nq, ids, metric, distance);
   stats_ = MicropolarAssignStats();
   stats_.queries = nq;
@@ -129,11 +129,11 @@ void MicropolarIndexedAssigner::assign_admissible(const std::vector<double>& sta
       search::KnnResult res;
       search::RestrictedStats rs;
       try {
-        res = index_->query_admissible(
+        res = index().query_admissible(
             batch.data(), np, k, [&](int64_t p, int64_t id) { return admissible(pending[c0 + p], id); },
             nullptr, &rs);
       } catch (const search::SearchError& err) {
-        throw Error(cat("micropolar closest-point search (", index_->name(), "): ", err.what()));
+        throw Error(cat("micropolar closest-point search (", index().name(), "): ", err.what()));
       }
       stats_.restricted.queries += rs.queries;
       stats_.restricted.first_pass += rs.first_pass;

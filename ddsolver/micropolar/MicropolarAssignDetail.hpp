@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "ddsolver/cauchy/DataAssigner.hpp"
+#include "ddsolver/core/Assigner.hpp"
 
 namespace grainlab {
 namespace dd {
@@ -25,10 +25,9 @@ constexpr int64_t kScanFraction = 32;
 /// \brief Largest number of (query, candidate) pairs of one index call.
 constexpr int64_t kMaxBatchPairs = int64_t(1) << 24;
 
-/// \brief Whether a new candidate replaces the previous assignment (closer by the
-///        relative kAssignmentTieMargin, or no previous assignment).
+/// \brief The replacement rule of both continua (core/Assigner.hpp).
 inline bool replaces(int64_t cand, double d_cand, int64_t cur, double d_cur) {
-  return cand >= 0 && cand != cur && (cur < 0 || d_cand < d_cur * (1.0 - kAssignmentTieMargin));
+  return replaces_assignment(cand, d_cand, cur, d_cur);
 }
 
 /// \brief Rows rows[c0 .. c0 + np) of the row-major queries `q` (width d) as one batch.

@@ -73,7 +73,7 @@ MicropolarIndexedAssigner::MicropolarIndexedAssigner(const MicropolarDataPoints&
   }
   data_sq_radius_ = radius;
   try {
-    index_ = search::build_index(index_spec, di, std::move(x));
+    search_.reset(search::build_index(index_spec, di, std::move(x)), warm_start);
   } catch (const search::SearchError& e) {
     throw Error(cat("micropolar closest-point index '", index_spec, "': ", e.what()));
   }
@@ -106,7 +106,7 @@ std::vector<float> MicropolarIndexedAssigner::make_queries(const std::vector<dou
   if (history_)
     require(nq == history_->points(), "micropolar assigner: ", nq, " local states for an energy history of ",
             history_->points(), " material points");
-  const int di = index_->dims();
+  const int di = index().dims();
   blocks.resize(states.size());
   std::vector<float> q(static_cast<size_t>(nq * di));
 #pragma omp parallel if (nq > 512)
@@ -153,12 +153,7 @@ void FixedMetricAssigner::assign(const std::vector<double>& states, std::vector<
   const int w = layout().state();
   const int64_t nq = static_cast<int64_t>(qf.size()) / w;
   prepare_outputs(nq, ids, metric, distance);
-  search::KnnResult r;
-  try {
-    r = warm_ ? index_->query_warm(qf.data(), nq, 1, ids.data()) : index_->query(qf.data(), nq, 1);
-  } catch (const search::SearchError& e) {
-    throw Error(cat("micropolar closest-point search (", index_->name(), "): ", e.what()));
-  }
+  const search::KnnResult r = search_.nearest(qf.data(), nq, ids.data());
   int64_t changed = 0;
 #pragma omp parallel if (nq > 512)
   {
@@ -190,13 +185,13 @@ void FixedMetricAssigner::assign(const std::vector<double>& states, std::vector<
   stats_.candidates = nq;
   stats_.max_candidates = nq > 0 ? 1 : 0;
   stats_.rounds = 1;
-  stats_.certified = index_->is_exact();
+  stats_.certified = index().is_exact();
   stats_.search_ms = ms_since(t0);
 }
 
 std::string FixedMetricAssigner::description() const {
   return cat("fixed isotropic micropolar metric (", moduli_string(metric_.options().reference), "), index ",
-             index_->name(), history_description());
+             index().name(), history_description());
 }
 
 ParameterFreeAssigner::ParameterFreeAssigner(const MicropolarDataPoints& data,
@@ -223,7 +218,7 @@ void ParameterFreeAssigner::assign(const std::vector<double>& states, std::vecto
   prepare_outputs(nq, ids, metric, distance);
   stats_ = MicropolarAssignStats();
   stats_.queries = nq;
-  stats_.certified = index_->is_exact();
+  stats_.certified = index().is_exact();
 
   // Best candidate (ties: lower id) and the previous assignment, with their block moduli.
   std::vector<int64_t> best(static_cast<size_t>(nq), -1);
@@ -262,9 +257,9 @@ void ParameterFreeAssigner::assign(const std::vector<double>& states, std::vecto
       const std::vector<float> batch = micropolar_detail::gather_rows(qf, group, c0, np, w);
       search::KnnResult res;
       try {
-        res = index_->query(batch.data(), np, k);
+        res = index().query(batch.data(), np, k);
       } catch (const search::SearchError& e) {
-        throw Error(cat("micropolar closest-point search (", index_->name(), "): ", e.what()));
+        throw Error(cat("micropolar closest-point search (", index().name(), "): ", e.what()));
       }
       std::vector<char> done(static_cast<size_t>(np), 0);
 #pragma omp parallel reduction(+ : evaluated)
@@ -291,7 +286,7 @@ void ParameterFreeAssigner::assign(const std::vector<double>& states, std::vecto
             q2 += double(batch[static_cast<size_t>(p * w + j)]) * batch[static_cast<size_t>(p * w + j)];
           const double found = std::min(best_d[e], prev_d[e]);
           done[static_cast<size_t>(p)] = k >= data_.n || res.id(p, k - 1) < 0 ||
-                                         bound_at(res, p, k - 1, q2) > found || !index_->is_exact();
+                                         bound_at(res, p, k - 1, q2) > found || !index().is_exact();
           if (done[static_cast<size_t>(p)]) {
             // Next call: the shortest halving of this list that would have certified it.
             int64_t kk = k;
@@ -352,7 +347,7 @@ void ParameterFreeAssigner::assign(const std::vector<double>& states, std::vecto
     std::map<int64_t, std::vector<int64_t>> groups;
     std::vector<int64_t> scan;
     for (int64_t e : pending) {
-      if (kq[static_cast<size_t>(e)] > scan_k && index_->is_exact())
+      if (kq[static_cast<size_t>(e)] > scan_k && index().is_exact())
         scan.push_back(e);
       else
         groups[kq[static_cast<size_t>(e)]].push_back(e);
@@ -385,11 +380,18 @@ void ParameterFreeAssigner::assign(const std::vector<double>& states, std::vecto
   stats_.search_ms = ms_since(t0);
 }
 
+void ParameterFreeAssigner::set_tracker(bool enabled, const search::TrackerOptions& options) {
+  require(!enabled,
+          "parameter-free micropolar assigner: the certified tracker serves the fixed metric only (the "
+          "parameter-free search certifies its own candidate lists); use the fixed metric or no tracker");
+  MicropolarIndexedAssigner::set_tracker(false, options);
+}
+
 std::string ParameterFreeAssigner::description() const {
   return cat("parameter-free isotropic micropolar metric (Eq. 6.9), block moduli within a factor ",
              metric_.options().bound_ratio, " of the reference (", moduli_string(metric_.options().reference),
-             "), candidates of index ", index_->name(),
-             index_->is_exact() ? ", certified exact" : ", not certified", history_description());
+             "), candidates of index ", index().name(),
+             index().is_exact() ? ", certified exact" : ", not certified", history_description());
 }
 
 }  // namespace dd

@@ -24,18 +24,16 @@
 namespace grainlab {
 namespace dd {
 
-/// \brief Counters and timing of the last assign() call.
-struct MicropolarAssignStats {
-  int64_t queries = 0;
-  int64_t changed = 0;         ///< material points whose data point changed
+/// \brief Counters and timing of the last assign() call: those of both continua
+///        (queries, changed, search_ms = the whole call, restricted = how the restricted
+///        index queries of the energy history were completed, summed over rounds) and the
+///        candidate lists.
+struct MicropolarAssignStats : AssignmentStats {
   int64_t candidates = 0;      ///< exact distances evaluated (summed over the queries)
   int64_t max_candidates = 0;  ///< largest candidate list of one query
   int rounds = 0;              ///< candidate-list doublings + 1 (parameter-free)
   bool certified = true;       ///< every answer certified exact (exact index kinds)
-  double search_ms = 0;        ///< whole assign() call
-  /// Energy history: how the restricted index queries were completed (summed over rounds).
-  search::RestrictedStats restricted;
-  int64_t scanned = 0;  ///< energy history: queries answered by the exact admissible scan
+  int64_t scanned = 0;         ///< energy history: queries answered by the exact admissible scan
 };
 
 /// \brief Shared part of the two assigners: the data, the metric and an index over the
@@ -46,7 +44,15 @@ class MicropolarIndexedAssigner : public MicropolarAssigner {
   int64_t size() const override { return data_.n; }
   std::vector<double> data_point(int64_t id) const override;
   const MicropolarMetric& metric() const { return metric_; }
-  const search::ClosestPointIndex& index() const { return *index_; }
+  const search::ClosestPointIndex& index() const { return search_.index(); }
+  /// \brief Whether the energy history restricts the candidates.
+  bool restricted() const override { return history_ != nullptr; }
+  /// \brief The certified tracker answers the unrestricted assignments of the fixed
+  ///        metric (FixedMetricAssigner); see IndexSearch::set_tracker.
+  void set_tracker(bool enabled, const search::TrackerOptions& options = {}) override {
+    search_.set_tracker(enabled, options);
+  }
+  const search::TrackerStats& last_tracker_stats() const override { return search_.last_tracker_stats(); }
   /// \brief Counters of the last assign().
   const MicropolarAssignStats& last_stats() const { return stats_; }
   /// \brief Wall time of the index build [ms].
@@ -96,7 +102,7 @@ class MicropolarIndexedAssigner : public MicropolarAssigner {
 
   const MicropolarDataPoints& data_;
   MicropolarMetric metric_;
-  std::unique_ptr<search::ClosestPointIndex> index_;
+  IndexSearch search_{"micropolar closest-point search"};
   bool warm_;
   double build_ms_ = 0;
   MicropolarAssignStats stats_;
@@ -107,9 +113,10 @@ class MicropolarIndexedAssigner : public MicropolarAssigner {
 };
 
 /// \brief Closest point under the fixed (reference) metric; metric output = the reference
-///        moduli for every point. Warm start from the previous ids as the Cauchy
-///        DataAssigner does; the previous point is kept unless the new one is closer by a
-///        relative 1e-9 (equidistant grid points never flip).
+///        moduli for every point. Warm start from the previous ids, or the certified
+///        tracker (set_tracker), as the Cauchy DataAssigner does; the previous point is kept
+///        unless the new one is closer by a relative 1e-9 (equidistant grid points never
+///        flip).
 class FixedMetricAssigner final : public MicropolarIndexedAssigner {
  public:
   /// \brief `metric.bound_ratio` is ignored. `history`: see MicropolarIndexedAssigner.
@@ -142,6 +149,9 @@ class ParameterFreeAssigner final : public MicropolarIndexedAssigner {
   void assign(const std::vector<double>& states, std::vector<int64_t>& ids,
               std::vector<MicropolarModuli>& metric, std::vector<double>& distance) override;
   std::string description() const override;
+  /// \brief Refuses to enable the tracker: the parameter-free search certifies its own
+  ///        candidate lists (the tracker keeps nearest points of the reference metric only).
+  void set_tracker(bool enabled, const search::TrackerOptions& options = {}) override;
 
  private:
   int64_t initial_k_;

@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "ddsolver/core/Assigner.hpp"
+
 namespace grainlab {
 namespace dd {
 
@@ -60,9 +62,8 @@ struct MicropolarModuli {
 ///        the data point closest to its local state and the metric coefficients under
 ///        which that distance is measured (the optimal ones of Eq. 6.9 for the
 ///        parameter-free metric, the fixed ones otherwise).
-class MicropolarAssigner {
+class MicropolarAssigner : public Assigner {
  public:
-  virtual ~MicropolarAssigner() = default;
   /// \brief `states`: M local states, layout().state() values each, row-major.
   ///        `ids`: on entry the previous assignment (-1 where there is none, usable as a
   ///        warm start); on exit the closest data row of each state. `metric`: on exit
@@ -72,12 +73,8 @@ class MicropolarAssigner {
                       std::vector<MicropolarModuli>& metric, std::vector<double>& distance) = 0;
   /// \brief Layout of the states and data points.
   virtual MicropolarLayout layout() const = 0;
-  /// \brief Number of data points.
-  virtual int64_t size() const = 0;
   /// \brief The data point `id` as a state vector (layout().state() values).
   virtual std::vector<double> data_point(int64_t id) const = 0;
-  /// \brief One-line description ("fixed isotropic ...", "parameter-free, ...").
-  virtual std::string description() const = 0;
 };
 
 }  // namespace dd

@@ -56,6 +56,7 @@ RecipeRunSummary run_micropolar_recipe(const DdRecipe& r, const std::string& out
                                                         mp.count());
   }
   std::unique_ptr<MicropolarIndexedAssigner> assigner = make_assigner(r, data, metric, history.get());
+  apply_recipe_tracker(r, *assigner);
   MicropolarSolverOptions so;
   so.initial = r.solver.initial;
   so.max_iterations = r.solver.max_iterations;

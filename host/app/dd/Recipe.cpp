@@ -99,6 +99,10 @@ void parse_cauchy_metric(const Node& metric, MetricRecipe& m) {
       for (int j = 0; j < 6; ++j)
         m.matrix(i, j) = Node::as_number(row.as_array()[static_cast<size_t>(j)], metric.key("matrix"));
     }
+  } else if (m.type == "parameter_free") {
+    throw Error(
+        "[metric] key 'type': 'parameter_free' is the micropolar metric of thesis Eq. 6.9 ([solver] "
+        "continuum = \"micropolar\"); a Cauchy recipe takes isotropic or matrix");
   } else {
     throw Error("[metric] key 'type': unknown metric '" + m.type + "' (known: isotropic, matrix)");
   }
@@ -199,11 +203,19 @@ DdRecipe parse_dd_recipe(const std::string& path) {
     else
       parse_cauchy_metric(metric, r.metric);
 
+    std::string tracker_key = "[search] key 'tracker'";
     if (top.has("search")) {
       const Node s = top.table("search");
-      s.allow({"index", "warm_start", "index_file"});
+      s.allow({"index", "warm_start", "index_file", "tracker", "tracker_list"});
       r.index = s.string_or("index", "flat");
       r.warm_start = s.boolean_or("warm_start", true);
+      r.tracker = s.boolean_or("tracker", false);
+      r.tracker_list = s.integer_or("tracker_list", 16);
+      require(r.tracker_list >= 1, s.key("tracker_list"), " must be >= 1, got ", r.tracker_list);
+      tracker_key = s.key("tracker");
+      require(!r.tracker || !micropolar || r.micropolar.metric_type != "parameter_free", tracker_key,
+              ": the certified tracker serves the fixed metric; the parameter-free search certifies its ",
+              "own candidate lists (use [metric] type = \"fixed\" or tracker = false)");
       if (s.has("index_file")) r.index_file = resolve(r.directory, s.string("index_file"));
       require(!micropolar || r.index_file.empty(), s.key("index_file"),
               ": saved indices hold Cauchy coordinates; a micropolar solve builds its index");
@@ -233,6 +245,10 @@ DdRecipe parse_dd_recipe(const std::string& path) {
               ": a micropolar recipe takes mode \"none\" or \"energy\" (thesis section 6.4); ",
               "\"internal_variables\" is a Cauchy parametrization");
     }
+
+    require(!r.tracker || r.history.mode != HistoryMode::Energy, tracker_key,
+            ": the energy-based history restricts every search to the admissible data points, which ",
+            "the tracker's lists do not follow (use tracker = false)");
 
     if (top.has("solver")) {
       const Node s = top.table("solver");

@@ -57,6 +57,10 @@ struct DdRecipe {
   std::string index = "flat";
   bool warm_start = true;
   std::string index_file;  ///< optional saved index (resolved), from `dd index build`
+  /// [search] tracker: answer the unrestricted assignments through the certified tracker
+  /// (search::ClosestPointTracker, lists of tracker_list candidates); fixed metrics only.
+  bool tracker = false;
+  int64_t tracker_list = 16;
   HistorySpec history;
   SolverOptions solver;
   std::string output_dir;  ///< resolved

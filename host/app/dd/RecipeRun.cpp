@@ -48,6 +48,13 @@ std::unique_ptr<DataAssigner> make_recipe_assigner(const DdRecipe& r, const Data
                                         std::move(idx), r.warm_start);
 }
 
+void apply_recipe_tracker(const DdRecipe& r, Assigner& assigner) {
+  if (!r.tracker) return;
+  search::TrackerOptions options;
+  options.list_size = r.tracker_list;
+  assigner.set_tracker(true, options);
+}
+
 RecipeRunSummary run_dd_recipe(const DdRecipe& r, const std::string& output_dir, std::ostream* log) {
   RecipeRunSummary sum;
   sum.output_dir = prepare_output_dir(output_dir.empty() ? r.output_dir : output_dir);
@@ -60,6 +67,7 @@ RecipeRunSummary run_dd_recipe(const DdRecipe& r, const std::string& output_dir,
   const DataPoints data = read_data_points(r.data_file, r.history, metric);
   const double read_ms = ms_since(t_read);
   std::unique_ptr<DataAssigner> assigner = make_recipe_assigner(r, data, metric);
+  apply_recipe_tracker(r, *assigner);
   FixedPointSolver solver(mp, mesh.node_count() * mesh.dim, dirichlet_dofs(mesh, r.dirichlet), metric,
                           *assigner, r.solver);
   sum.material_points = mp.count();

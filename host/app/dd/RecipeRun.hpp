@@ -40,6 +40,10 @@ std::string index_provenance(const PhaseSpace& space, const DataPoints& data, co
 std::unique_ptr<DataAssigner> make_recipe_assigner(const DdRecipe& r, const DataPoints& data,
                                                    const Metric& metric);
 
+/// \brief With [search] tracker, answer the assigner's unrestricted assignments through
+///        the certified tracker with lists of [search] tracker_list candidates (both continua).
+void apply_recipe_tracker(const DdRecipe& r, Assigner& assigner);
+
 /// \brief Run the recipe, writing outputs to `output_dir` (empty: the recipe's); progress
 ///        lines go to `log` when given.
 RecipeRunSummary run_dd_recipe(const DdRecipe& r, const std::string& output_dir = "",
