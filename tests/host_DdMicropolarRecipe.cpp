@@ -143,12 +143,15 @@ TEST(DdMicropolarRecipe, bad_micropolar_recipes_are_refused_naming_the_key) {
   test::expect_error_containing([&] { parse_dd_recipe(p); }, "[metric] key 'plane'");
   with("bound_ratio = 3.0", "young = 1e9");
   test::expect_error_containing([&] { parse_dd_recipe(p); }, "unknown key 'young'");
-  // The energy history (section 6.4) is a micropolar mode; internal variables are not.
+  // Both history parametrizations are micropolar modes: the energy history (section 6.4)
+  // and the internal variables (Eq. 4.17), the latter with at least one group.
   with("[solver]\ncontinuum", "[history]\nmode = \"energy\"\n[solver]\ncontinuum");
   EXPECT_EQ(parse_dd_recipe(p).history.mode, HistoryMode::Energy);
   with("[solver]\ncontinuum",
        "[history]\nmode = \"internal_variables\"\n[[history.group]]\ncolumns = [\"q\"]\n[solver]\ncontinuum");
-  test::expect_error_containing([&] { parse_dd_recipe(p); }, "[history] key 'mode'");
+  EXPECT_EQ(parse_dd_recipe(p).history.mode, HistoryMode::InternalVariables);
+  with("[solver]\ncontinuum", "[history]\nmode = \"internal_variables\"\n[solver]\ncontinuum");
+  test::expect_error_containing([&] { parse_dd_recipe(p); }, "needs at least one [[history.group]]");
   with("continuum = \"micropolar\"", "continuum = \"cosserat\"");
   test::expect_error_containing([&] { parse_dd_recipe(p); }, "unknown continuum 'cosserat'");
   with("version = 2", "version = 1");

@@ -7,7 +7,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -273,4 +275,58 @@ TEST(MicropolarAssign, FixedMetricTrackerEqualsExhaustiveScan) {
   ParameterFreeAssigner p(data, metric_options(d, 2.0), "flat");
   expect_error_containing([&] { p.set_tracker(true); }, "the certified tracker serves the fixed metric only");
   p.set_tracker(false);
+}
+
+// Internal-variable history (the Cauchy parametrization of thesis Eq. 4.17, for the
+// micropolar continuum): two copies of the data differ only in q (0 and 1); both metrics
+// assign the scan's closest state from the copy whose q matches the material point's
+// converged q, report the Eq. 6.9 distance, and a commit takes the assigned q.
+TEST(MicropolarAssign, InternalVariablesSelectTheMatchingCopy) {
+  const MicropolarDimension d = MicropolarDimension::Plane;
+  const MicropolarDataPoints base = random_micropolar_points(d, 600, 9);
+  const MicropolarDataPoints queries = random_micropolar_points(d, 40, 10);
+  MicropolarDataPoints data = base;
+  data.n = 2 * base.n;
+  data.values.insert(data.values.end(), base.values.begin(), base.values.end());
+  std::vector<double> q(static_cast<size_t>(data.n), 0.0);
+  std::fill(q.begin() + base.n, q.end(), 1.0);
+  HistorySpec spec;
+  spec.mode = HistoryMode::InternalVariables;
+  spec.groups = {{"q", {"q"}, 0.0}};
+  for (double r : {1.0, 4.0}) {
+    const MicropolarMetric metric(metric_options(d, r));
+    std::vector<double> ref_d;
+    const std::vector<int64_t> ref = exhaustive(
+        base, queries.values,
+        [&](const double* z, const double* y) {
+          return r == 1.0 ? metric.fixed_distance(z, y) : metric.optimal_distance(z, y);
+        },
+        ref_d);
+    for (double q0 : {0.0, 1.0}) {
+      MicropolarInternalVariables iv(spec, 1, q, {0.0}, {q0}, 40);
+      std::unique_ptr<MicropolarIndexedAssigner> a;
+      if (r == 1.0)
+        a = std::make_unique<FixedMetricAssigner>(data, metric_options(d, r), "flat", true, nullptr, &iv);
+      else
+        a = std::make_unique<ParameterFreeAssigner>(data, metric_options(d, r), "flat", true, 16, nullptr,
+                                                    &iv);
+      std::vector<int64_t> ids;
+      std::vector<double> dist;
+      std::vector<MicropolarModuli> m;
+      a->assign(queries.values, ids, m, dist);
+      const int64_t offset = q0 == 1.0 ? base.n : 0;
+      for (size_t e = 0; e < ids.size(); ++e) {
+        EXPECT_EQ(ids[e], ref[e] + offset) << "r " << r << " q0 " << q0 << " point " << e;
+        EXPECT_NEAR(dist[e], ref_d[e], 1e-12 * ref_d[e]) << "r " << r << " point " << e;
+      }
+      EXPECT_NE(a->description().find("internal-variable history"), std::string::npos) << a->description();
+      iv.commit(ids);
+      for (int64_t e = 0; e < iv.points(); ++e) EXPECT_EQ(iv.state(e)[0], q0);
+    }
+  }
+  expect_error_containing(
+      [&] {
+        MicropolarInternalVariables(spec, 1, q, {0.0}, {0.0, 1.0}, 4);
+      },
+      "1 weights and 2 initial values");
 }

@@ -1,6 +1,7 @@
 /// \file MicropolarAdmissibleAssign.cpp
 /// \brief MicropolarIndexedAssigner::assign_admissible: the micropolar closest-point
-///        projection restricted by the energy history (thesis section 6.4), both metrics.
+///        projection with a history (the energy history of thesis section 6.4, restricting
+///        the candidates, or the internal variables), both metrics.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -20,7 +21,7 @@ using micropolar_detail::kMaxBatchPairs;
 using micropolar_detail::kScanFraction;
 
 /// Best admissible candidate of one material point: id (ties: lower id), total distance
-/// (state + dissipation term), mechanical part (Eq. 6.9) and block moduli.
+/// (state + history term), mechanical part (Eq. 6.9) and block moduli.
 struct Best {
   int64_t id = -1;
   double total = INFINITY;
@@ -38,17 +39,25 @@ struct Best {
 
 }  // namespace
 
-double MicropolarIndexedAssigner::dissipation_term(int64_t e, int64_t id) const {
-  if (energy_scale_ <= 0) return 0.0;
-  const double d = energy_scale_ * (history_->data_dissipation(id) - history_->state(e).D);
-  return d * d;
+double MicropolarIndexedAssigner::history_term(int64_t e, int64_t id) const {
+  double t = 0;
+  if (energy_scale_ > 0) {
+    const double d = energy_scale_ * (history_->data_dissipation(id) - history_->state(e).D);
+    t += d * d;
+  }
+  for (size_t c = 0; c < internal_weight_.size(); ++c) {
+    const double d = internal_weight_[c] * (internal_->data(id)[c] - internal_->state(e)[c]);
+    t += d * d;
+  }
+  return t;
 }
 
 void MicropolarIndexedAssigner::assign_admissible(const std::vector<double>& states,
                                                   std::vector<int64_t>& ids,
                                                   std::vector<MicropolarModuli>& metric,
                                                   std::vector<double>& distance, int64_t initial_k) {
-  require(history_ != nullptr, "internal: restricted micropolar assignment without a history");
+  require(history_ != nullptr || internal_ != nullptr,
+          "internal: micropolar history assignment without a history");
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<double> qb;
   const std::vector<float> qf = make_queries(states, qb);
@@ -64,10 +73,11 @@ void MicropolarIndexedAssigner::assign_admissible(const std::vector<double>& sta
   stats_.queries = nq;
   stats_.certified = exact;
 
-  const MicropolarEnergyHistory& hist = *history_;
-  auto admissible = [&](int64_t e, int64_t id) { return hist.admissible(e, data_.point(id), id); };
+  // The energy history admits by Eq. 6.31; the internal variables admit every data point.
+  const MicropolarEnergyHistory* hist = history_;
+  auto admissible = [&](int64_t e, int64_t id) { return !hist || hist->admissible(e, data_.point(id), id); };
   // Exact distance of point e to data point id: Eq. 6.9 (fixed or minimised over the
-  // metric; the dissipation term does not depend on the metric) plus the dissipation term.
+  // metric; the history term does not depend on the metric) plus the history term.
   auto offer = [&](int64_t e, int64_t id, double* pb, Best& b) {
     double bx[6], by[6], a[6];
     data_blocks(id, pb);
@@ -79,7 +89,7 @@ void MicropolarIndexedAssigner::assign_admissible(const std::vector<double>& sta
       m = metric_.fixed_from_norms(bx, by);
       std::copy_n(metric_.reference_blocks().begin(), nb, a);
     }
-    b.offer(id, m + dissipation_term(e, id), m, a, nb);
+    b.offer(id, m + history_term(e, id), m, a, nb);
   };
   std::vector<Best> best(static_cast<size_t>(nq)), prev(static_cast<size_t>(nq));
   std::vector<int64_t> pending;

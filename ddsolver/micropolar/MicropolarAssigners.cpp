@@ -33,8 +33,14 @@ MicropolarIndexedAssigner::MicropolarIndexedAssigner(const MicropolarDataPoints&
                                                      const MicropolarMetricOptions& metric,
                                                      const std::string& index_spec, bool warm_start,
                                                      const MicropolarEnergyHistory* history,
-                                                     bool parameter_free)
-    : data_(data), metric_(metric), warm_(warm_start), history_(history), parameter_free_(parameter_free) {
+                                                     bool parameter_free,
+                                                     const MicropolarInternalVariables* internal)
+    : data_(data),
+      metric_(metric),
+      warm_(warm_start),
+      history_(history),
+      internal_(internal),
+      parameter_free_(parameter_free) {
   require(data.dimension == metric.dimension, "micropolar assigner: the data are ",
           data.dimension == MicropolarDimension::Plane ? "2D" : "3D", " states, the metric is ",
           metric.dimension == MicropolarDimension::Plane ? "2D" : "3D");
@@ -52,7 +58,17 @@ MicropolarIndexedAssigner::MicropolarIndexedAssigner(const MicropolarDataPoints&
     require(std::isfinite(wgt) && wgt >= 0, "energy-based history: energy_weight must be >= 0, got ", wgt);
     energy_scale_ = wgt / std::sqrt(metric_.strain_scale());
   }
-  const int di = w + (energy_scale_ > 0 ? 1 : 0);
+  if (internal) {
+    require(!history,
+            "micropolar assigner: one history parametrization at a time (energy or internal variables)");
+    require(internal->data_points() == data.n, "micropolar assigner: the internal variables hold ",
+            internal->data_points(), " data points, the data set ", data.n);
+    // As the Cauchy PhaseSpace: weight <= 0 prices a unit change of q like a unit strain.
+    for (int c = 0; c < internal->components(); ++c)
+      internal_weight_.push_back(internal->weight(c) > 0 ? internal->weight(c)
+                                                         : std::sqrt(metric_.strain_scale()));
+  }
+  const int di = w + history_dims();
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<float> x(static_cast<size_t>(data.n * di));
   double radius = 0;
@@ -62,7 +78,7 @@ MicropolarIndexedAssigner::MicropolarIndexedAssigner(const MicropolarDataPoints&
 #pragma omp for schedule(static)
     for (int64_t i = 0; i < data.n; ++i) {
       metric_.reference_coordinates(data.point(i), c.data());
-      if (di > w) c[static_cast<size_t>(w)] = energy_scale_ * history->data_dissipation(i);
+      history_coordinates(-1, i, c.data() + w);
       double r2 = 0;
       for (int j = 0; j < di; ++j) {
         x[static_cast<size_t>(i * di + j)] = static_cast<float>(c[static_cast<size_t>(j)]);
@@ -80,7 +96,21 @@ MicropolarIndexedAssigner::MicropolarIndexedAssigner(const MicropolarDataPoints&
   build_ms_ = ms_since(t0);
 }
 
+int MicropolarIndexedAssigner::history_dims() const {
+  return (energy_scale_ > 0 ? 1 : 0) + static_cast<int>(internal_weight_.size());
+}
+
+void MicropolarIndexedAssigner::history_coordinates(int64_t e, int64_t id, double* out) const {
+  if (energy_scale_ > 0)
+    *out++ = energy_scale_ * (e >= 0 ? history_->state(e).D : history_->data_dissipation(id));
+  for (size_t c = 0; c < internal_weight_.size(); ++c)
+    out[c] = internal_weight_[c] * (e >= 0 ? internal_->state(e)[c] : internal_->data(id)[c]);
+}
+
 std::string MicropolarIndexedAssigner::history_description() const {
+  if (internal_)
+    return cat("; internal-variable history (", internal_weight_.size(),
+               " components appended to the search)");
   if (!history_) return "";
   return cat("; energy history (admissible data points only, Eq. 6.31",
              energy_scale_ > 0 ? cat(", dissipation coordinate weight ", history_->spec().energy_weight) : "",
@@ -106,6 +136,9 @@ std::vector<float> MicropolarIndexedAssigner::make_queries(const std::vector<dou
   if (history_)
     require(nq == history_->points(), "micropolar assigner: ", nq, " local states for an energy history of ",
             history_->points(), " material points");
+  if (internal_)
+    require(nq == internal_->points(), "micropolar assigner: ", nq,
+            " local states for an internal-variable history of ", internal_->points(), " material points");
   const int di = index().dims();
   blocks.resize(states.size());
   std::vector<float> q(static_cast<size_t>(nq * di));
@@ -117,7 +150,7 @@ std::vector<float> MicropolarIndexedAssigner::make_queries(const std::vector<dou
       const double* s = &states[static_cast<size_t>(e * w)];
       metric_.basis().coordinates(s, &blocks[static_cast<size_t>(e * w)]);
       metric_.reference_coordinates(s, c.data());
-      if (di > w) c[static_cast<size_t>(w)] = energy_scale_ * history_->state(e).D;
+      history_coordinates(e, -1, c.data() + w);
       for (int j = 0; j < di; ++j)
         q[static_cast<size_t>(e * di + j)] = static_cast<float>(c[static_cast<size_t>(j)]);
     }
@@ -141,12 +174,13 @@ void MicropolarIndexedAssigner::prepare_outputs(int64_t nq, std::vector<int64_t>
 
 FixedMetricAssigner::FixedMetricAssigner(const MicropolarDataPoints& data,
                                          const MicropolarMetricOptions& metric, const std::string& index_spec,
-                                         bool warm_start, const MicropolarEnergyHistory* history)
-    : MicropolarIndexedAssigner(data, metric, index_spec, warm_start, history, false) {}
+                                         bool warm_start, const MicropolarEnergyHistory* history,
+                                         const MicropolarInternalVariables* internal)
+    : MicropolarIndexedAssigner(data, metric, index_spec, warm_start, history, false, internal) {}
 
 void FixedMetricAssigner::assign(const std::vector<double>& states, std::vector<int64_t>& ids,
                                  std::vector<MicropolarModuli>& metric, std::vector<double>& distance) {
-  if (history_) return assign_admissible(states, ids, metric, distance, 4);
+  if (history_ || internal_) return assign_admissible(states, ids, metric, distance, 4);
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<double> qb;
   const std::vector<float> qf = make_queries(states, qb);
@@ -198,8 +232,9 @@ ParameterFreeAssigner::ParameterFreeAssigner(const MicropolarDataPoints& data,
                                              const MicropolarMetricOptions& metric,
                                              const std::string& index_spec, bool warm_start,
                                              int64_t initial_candidates,
-                                             const MicropolarEnergyHistory* history)
-    : MicropolarIndexedAssigner(data, metric, index_spec, warm_start, history, true),
+                                             const MicropolarEnergyHistory* history,
+                                             const MicropolarInternalVariables* internal)
+    : MicropolarIndexedAssigner(data, metric, index_spec, warm_start, history, true, internal),
       initial_k_(initial_candidates) {
   require(initial_candidates >= 1, "parameter-free assigner: initial candidate count must be >= 1, got ",
           initial_candidates);
@@ -207,7 +242,7 @@ ParameterFreeAssigner::ParameterFreeAssigner(const MicropolarDataPoints& data,
 
 void ParameterFreeAssigner::assign(const std::vector<double>& states, std::vector<int64_t>& ids,
                                    std::vector<MicropolarModuli>& metric, std::vector<double>& distance) {
-  if (history_) return assign_admissible(states, ids, metric, distance, initial_k_);
+  if (history_ || internal_) return assign_admissible(states, ids, metric, distance, initial_k_);
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<double> qb;
   const std::vector<float> qf = make_queries(states, qb);

@@ -65,21 +65,26 @@ class MicropolarIndexedAssigner : public MicropolarAssigner {
   ///        `history` (same data points, must outlive the assigner) every assignment is
   ///        restricted to the points it admits, and with history->spec().energy_weight > 0
   ///        the index holds the dissipation coordinate w D / sqrt(c) after the state
-  ///        (c = MicropolarMetric::strain_scale(), as the Cauchy PhaseSpace).
+  ///        (c = MicropolarMetric::strain_scale(), as the Cauchy PhaseSpace). With
+  ///        `internal` (same data points, must outlive the assigner; not with `history`)
+  ///        the index holds the weighted internal variables w_c q_c after the state
+  ///        (weight <= 0: sqrt(c), as the Cauchy PhaseSpace) and every assignment is the
+  ///        one of the energy history with every data point admissible.
   ///        `parameter_free`: distances of Eq. 6.9 minimised over the metric (else fixed).
   MicropolarIndexedAssigner(const MicropolarDataPoints& data, const MicropolarMetricOptions& metric,
                             const std::string& index_spec, bool warm_start,
-                            const MicropolarEnergyHistory* history, bool parameter_free);
-  /// \brief Queries in index coordinates (float, index().dims() per state: with the
-  ///        dissipation coordinate, w D_k / sqrt(c) of the point's converged state) and
+                            const MicropolarEnergyHistory* history, bool parameter_free,
+                            const MicropolarInternalVariables* internal = nullptr);
+  /// \brief Queries in index coordinates (float, index().dims() per state: with a history,
+  ///        its coordinates of the point's converged state) and
   ///        block coordinates (double, for the exact distances); refuses a wrong size or a
   ///        non-finite state naming the point.
   std::vector<float> make_queries(const std::vector<double>& states, std::vector<double>& blocks) const;
-  /// \brief The assignment restricted by the energy history (both metrics): for every
+  /// \brief The assignment with a history (energy or internal variables; both metrics): for every
   ///        material point the closest admissible data point, exact on exact index kinds.
   ///        Candidates are the k nearest ADMISSIBLE points under the reference metric
   ///        (query_admissible, exact on exact kinds), re-ranked by the exact distance
-  ///        (reference or parameter-free, plus the dissipation term); a query is certified
+  ///        (reference or parameter-free, plus the history term); a query is certified
   ///        once its k-th candidate's reference distance (minus the float32 margin) over r
   ///        (r = 1 for the fixed metric) exceeds the best, or when fewer than k admissible
   ///        points exist; else k doubles. Lists beyond 1/32 of the data become an exact
@@ -89,10 +94,16 @@ class MicropolarIndexedAssigner : public MicropolarAssigner {
   void assign_admissible(const std::vector<double>& states, std::vector<int64_t>& ids,
                          std::vector<MicropolarModuli>& metric, std::vector<double>& distance,
                          int64_t initial_k);
-  /// \brief Squared dissipation-coordinate distance of data point id from material point
-  ///        e's converged state (0 without the coordinate) [Pa].
-  double dissipation_term(int64_t e, int64_t id) const;
-  /// \brief "" or "; energy history (...)" for description().
+  /// \brief Squared distance of data point id from material point e's converged state in
+  ///        the history coordinates (dissipation coordinate, internal variables; 0 without)
+  ///        [Pa].
+  double history_term(int64_t e, int64_t id) const;
+  /// \brief Number of history coordinates after the state in the index.
+  int history_dims() const;
+  /// \brief The history coordinates of material point e's converged state (e >= 0) or of
+  ///        data point id (e < 0) into out[0 .. history_dims()).
+  void history_coordinates(int64_t e, int64_t id, double* out) const;
+  /// \brief "" or "; energy history (...)" / "; internal-variable history (...)" for description().
   std::string history_description() const;
   /// \brief Block coordinates of data point id.
   void data_blocks(int64_t id, double* out) const { metric_.basis().coordinates(data_.point(id), out); }
@@ -107,6 +118,8 @@ class MicropolarIndexedAssigner : public MicropolarAssigner {
   double build_ms_ = 0;
   MicropolarAssignStats stats_;
   const MicropolarEnergyHistory* history_;
+  const MicropolarInternalVariables* internal_;
+  std::vector<double> internal_weight_;  ///< effective weight of each internal variable [sqrt(Pa)]
   bool parameter_free_;
   double energy_scale_ = 0;    ///< w / sqrt(c) of the dissipation coordinate (0: none)
   double data_sq_radius_ = 0;  ///< largest squared norm of a data point in index coordinates
@@ -119,10 +132,11 @@ class MicropolarIndexedAssigner : public MicropolarAssigner {
 ///        flip).
 class FixedMetricAssigner final : public MicropolarIndexedAssigner {
  public:
-  /// \brief `metric.bound_ratio` is ignored. `history`: see MicropolarIndexedAssigner.
+  /// \brief `metric.bound_ratio` is ignored. `history`, `internal`: see MicropolarIndexedAssigner.
   FixedMetricAssigner(const MicropolarDataPoints& data, const MicropolarMetricOptions& metric,
                       const std::string& index_spec = "flat", bool warm_start = true,
-                      const MicropolarEnergyHistory* history = nullptr);
+                      const MicropolarEnergyHistory* history = nullptr,
+                      const MicropolarInternalVariables* internal = nullptr);
   void assign(const std::vector<double>& states, std::vector<int64_t>& ids,
               std::vector<MicropolarModuli>& metric, std::vector<double>& distance) override;
   std::string description() const override;
@@ -142,10 +156,11 @@ class FixedMetricAssigner final : public MicropolarIndexedAssigner {
 ///        the previous point is kept unless the new one is closer by a relative 1e-9.
 class ParameterFreeAssigner final : public MicropolarIndexedAssigner {
  public:
-  /// \brief `history`: see MicropolarIndexedAssigner.
+  /// \brief `history`, `internal`: see MicropolarIndexedAssigner.
   ParameterFreeAssigner(const MicropolarDataPoints& data, const MicropolarMetricOptions& metric,
                         const std::string& index_spec = "flat", bool warm_start = true,
-                        int64_t initial_candidates = 16, const MicropolarEnergyHistory* history = nullptr);
+                        int64_t initial_candidates = 16, const MicropolarEnergyHistory* history = nullptr,
+                        const MicropolarInternalVariables* internal = nullptr);
   void assign(const std::vector<double>& states, std::vector<int64_t>& ids,
               std::vector<MicropolarModuli>& metric, std::vector<double>& distance) override;
   std::string description() const override;

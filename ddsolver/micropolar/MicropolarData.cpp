@@ -85,6 +85,39 @@ void gather_energy_columns(const MaterialDataSet& ds, const HistorySpec& history
     }
 }
 
+void gather_internal_variables(const MaterialDataSet& ds, const HistorySpec& history,
+                               const std::string& where, int& nq, std::vector<double>& q,
+                               std::vector<double>& weights, std::vector<double>& initial) {
+  require(!history.groups.empty(), where, ": internal-variable history needs at least one group of columns");
+  std::vector<size_t> cols;
+  weights.clear();
+  for (const InternalVariableGroup& g : history.groups) {
+    require(!g.columns.empty(), where, ": internal-variable group '", g.name, "' has no columns");
+    require(std::isfinite(g.weight), where, ": internal-variable group '", g.name,
+            "' has a non-finite weight");
+    for (const std::string& c : g.columns) {
+      cols.push_back(
+          static_cast<size_t>(ds.require_column(c, where + " (internal-variable group '" + g.name + "')")));
+      weights.push_back(g.weight);
+    }
+  }
+  nq = static_cast<int>(cols.size());
+  const size_t nc = static_cast<size_t>(ds.column_count());
+  q.clear();
+  initial.assign(cols.size(), 0.0);
+  int64_t first_rows = 0;
+  for (const Trajectory& t : ds.trajectories)
+    for (size_t r = 0; r < t.values.size() / nc; ++r) {
+      for (size_t c = 0; c < cols.size(); ++c) {
+        q.push_back(t.values[r * nc + cols[c]]);
+        if (r == 0) initial[c] += t.values[cols[c]];
+      }
+      if (r == 0) ++first_rows;
+    }
+  require(first_rows > 0, where, ": the material data set is empty");
+  for (double& v : initial) v /= static_cast<double>(first_rows);
+}
+
 MaterialDataSet micropolar_dataset(const MicropolarDataPoints& points, const MicropolarColumnNames& names) {
   points.validate("micropolar data set");
   MaterialDataSet ds;

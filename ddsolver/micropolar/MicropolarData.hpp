@@ -59,6 +59,16 @@ MicropolarDataPoints gather_micropolar_points(const MaterialDataSet& ds, Micropo
 void gather_energy_columns(const MaterialDataSet& ds, const HistorySpec& history, const std::string& where,
                            std::vector<double>& A, std::vector<double>& D);
 
+/// \brief Internal variables of every data point for the internal-variable history: the
+///        columns of history.groups (group by group) in the row order of
+///        gather_micropolar_points (q, `nq` per point), the spec weight of each component
+///        (`weights`, <= 0: the assigner's default) and the mean of the first rows of all
+///        trajectories (`initial`, the unloaded state every material point starts from).
+///        Throws naming `where` and the group of a missing column, or an empty group.
+void gather_internal_variables(const MaterialDataSet& ds, const HistorySpec& history,
+                               const std::string& where, int& nq, std::vector<double>& q,
+                               std::vector<double>& weights, std::vector<double>& initial);
+
 /// \brief A material data set (one trajectory "grid") holding the points.
 MaterialDataSet micropolar_dataset(const MicropolarDataPoints& points,
                                    const MicropolarColumnNames& names = {});

@@ -1,5 +1,6 @@
 #include "ddsolver/micropolar/MicropolarHistory.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "host/common/Error.hpp"
@@ -54,6 +55,39 @@ void MicropolarEnergyHistory::commit(const std::vector<int64_t>& ids, const std:
     h.z.assign(z1, z1 + S);
     h.A = A1;
     h.D = D_[static_cast<size_t>(id)];
+  }
+}
+
+MicropolarInternalVariables::MicropolarInternalVariables(const HistorySpec& spec, int components,
+                                                         std::vector<double> q, std::vector<double> weights,
+                                                         const std::vector<double>& initial, int64_t points)
+    : spec_(spec), nq_(components), q_(std::move(q)), weights_(std::move(weights)) {
+  require(spec.mode == HistoryMode::InternalVariables, "micropolar internal variables: mode '",
+          history_mode_name(spec.mode), "' (expected 'internal_variables')");
+  require(components >= 1 && !q_.empty() && q_.size() % static_cast<size_t>(components) == 0,
+          "micropolar internal variables: ", q_.size(), " values are not whole points of ", components,
+          " components");
+  require(weights_.size() == static_cast<size_t>(components) && initial.size() == weights_.size(),
+          "micropolar internal variables: ", weights_.size(), " weights and ", initial.size(),
+          " initial values for ", components, " components");
+  for (size_t i = 0; i < q_.size(); ++i)
+    require(std::isfinite(q_[i]), "micropolar internal variables: data point ",
+            i / static_cast<size_t>(components), " has a non-finite internal variable (component ",
+            i % static_cast<size_t>(components), ")");
+  require(points > 0, "micropolar internal variables: no material points");
+  state_.resize(static_cast<size_t>(points) * static_cast<size_t>(components));
+  for (int64_t e = 0; e < points; ++e)
+    std::copy(initial.begin(), initial.end(), state_.begin() + static_cast<std::ptrdiff_t>(e * components));
+}
+
+void MicropolarInternalVariables::commit(const std::vector<int64_t>& ids) {
+  require(static_cast<int64_t>(ids.size()) == points(), "micropolar internal variables: commit of ",
+          ids.size(), " ids for ", points(), " material points");
+  for (size_t e = 0; e < ids.size(); ++e) {
+    require(ids[e] >= 0 && ids[e] < data_points(), "micropolar internal variables: material point ", e,
+            " assigned to data point ", ids[e], " outside [0, ", data_points(), ")");
+    std::copy_n(data(ids[e]), nq_,
+                state_.begin() + static_cast<std::ptrdiff_t>(e * static_cast<size_t>(nq_)));
   }
 }
 

@@ -184,6 +184,14 @@ void MicropolarSolver::global_distances(double& d2, double& z2) const {
 
 void MicropolarSolver::commit_step() {
   if (history_) history_->commit(assignment_, star_);
+  if (internal_) internal_->commit(assignment_);
+}
+
+void MicropolarSolver::set_internal_variables(MicropolarInternalVariables* internal) {
+  require(!internal || internal->points() == mp_.count(),
+          "micropolar data-driven solver: internal variables for ", internal ? internal->points() : 0,
+          " material points, the mesh has ", mp_.count());
+  internal_ = internal;
 }
 
 void MicropolarSolver::set_history(MicropolarEnergyHistory* history) {

@@ -56,8 +56,9 @@ class MicropolarSolver final : public FixedPointIteration {
   void set_initial_assignment(const std::vector<int64_t>& ids,
                               const std::vector<MicropolarModuli>& metric = {});
 
-  /// \brief With a history installed, commit the assigned data points to it (Eq. 6.31
-  ///        increments); without one the step leaves nothing to commit.
+  /// \brief With a history installed, commit the assigned data points to it (energy:
+  ///        Eq. 6.31 increments; internal variables: their q); without one the step leaves
+  ///        nothing to commit.
   void commit_step() override;
   /// \brief Install an energy history (section 6.4) committed by commit_step(); the
   ///        assigner must restrict its candidates with history->admissible(), as
@@ -67,6 +68,12 @@ class MicropolarSolver final : public FixedPointIteration {
   void set_history(MicropolarEnergyHistory* history);
   /// \brief The installed energy history (nullptr: none).
   const MicropolarEnergyHistory* history() const { return history_; }
+  /// \brief Install an internal-variable history committed by commit_step() (the
+  ///        converged q of every material point: those of its assigned data point); the
+  ///        assigner must append them to its search, as FixedMetricAssigner and
+  ///        ParameterFreeAssigner constructed with the same object do (nullptr: none). It
+  ///        must outlive the solver and have material_point_count() points.
+  void set_internal_variables(MicropolarInternalVariables* internal);
 
   /// \brief Layout of the local states.
   MicropolarLayout layout() const { return layout_; }
@@ -114,6 +121,7 @@ class MicropolarSolver final : public FixedPointIteration {
   int factorizations_ = 0;
   double factorization_ms_ = 0;
   MicropolarEnergyHistory* history_ = nullptr;
+  MicropolarInternalVariables* internal_ = nullptr;
 };
 
 /// \brief Called after every step (solved and committed).

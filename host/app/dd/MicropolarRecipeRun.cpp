@@ -21,10 +21,12 @@ namespace {
 
 std::unique_ptr<MicropolarIndexedAssigner> make_assigner(const DdRecipe& r, const MicropolarDataPoints& data,
                                                          const MicropolarMetricOptions& metric,
-                                                         const MicropolarEnergyHistory* history) {
+                                                         const MicropolarEnergyHistory* history,
+                                                         const MicropolarInternalVariables* internal) {
   if (r.micropolar.metric_type == "parameter_free")
-    return std::make_unique<ParameterFreeAssigner>(data, metric, r.index, r.warm_start, 16, history);
-  return std::make_unique<FixedMetricAssigner>(data, metric, r.index, r.warm_start, history);
+    return std::make_unique<ParameterFreeAssigner>(data, metric, r.index, r.warm_start, 16, history,
+                                                   internal);
+  return std::make_unique<FixedMetricAssigner>(data, metric, r.index, r.warm_start, history, internal);
 }
 
 }  // namespace
@@ -55,7 +57,18 @@ RecipeRunSummary run_micropolar_recipe(const DdRecipe& r, const std::string& out
     history = std::make_unique<MicropolarEnergyHistory>(r.history, data.layout(), std::move(A), std::move(D),
                                                         mp.count());
   }
-  std::unique_ptr<MicropolarIndexedAssigner> assigner = make_assigner(r, data, metric, history.get());
+  // Internal-variable history (thesis Eq. 4.17): the [[history.group]] columns of the data
+  // appended to the search, the converged ones of every material point committed per step.
+  std::unique_ptr<MicropolarInternalVariables> internal;
+  if (r.history.mode == HistoryMode::InternalVariables) {
+    int nq = 0;
+    std::vector<double> q, weights, initial;
+    gather_internal_variables(ds, r.history, data_where, nq, q, weights, initial);
+    internal = std::make_unique<MicropolarInternalVariables>(r.history, nq, std::move(q), std::move(weights),
+                                                             initial, mp.count());
+  }
+  std::unique_ptr<MicropolarIndexedAssigner> assigner =
+      make_assigner(r, data, metric, history.get(), internal.get());
   apply_recipe_tracker(r, *assigner);
   MicropolarSolverOptions so;
   so.initial = r.solver.initial;
@@ -71,6 +84,7 @@ RecipeRunSummary run_micropolar_recipe(const DdRecipe& r, const std::string& out
   }
   MicropolarSolver& solver = *solver_ptr;
   solver.set_history(history.get());
+  solver.set_internal_variables(internal.get());
   // The classical reference of the error norms: assembled and factorized once, solved per step.
   std::unique_ptr<MicropolarElasticReference> reference;
   if (r.has_reference)

@@ -241,9 +241,6 @@ DdRecipe parse_dd_recipe(const std::string& path) {
       }
       require(r.history.mode != HistoryMode::InternalVariables || !r.history.groups.empty(),
               "[history] mode 'internal_variables' needs at least one [[history.group]] with columns");
-      require(!micropolar || r.history.mode != HistoryMode::InternalVariables, h.key("mode"),
-              ": a micropolar recipe takes mode \"none\" or \"energy\" (thesis section 6.4); ",
-              "\"internal_variables\" is a Cauchy parametrization");
     }
 
     require(!r.tracker || r.history.mode != HistoryMode::Energy, tracker_key,
