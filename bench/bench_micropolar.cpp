@@ -22,10 +22,10 @@
 #include <string>
 #include <vector>
 
-#include "ddsolver/MicropolarAssigners.hpp"
-#include "ddsolver/MicropolarData.hpp"
-#include "ddsolver/MicropolarElasticity.hpp"
-#include "ddsolver/MicropolarSolver.hpp"
+#include "ddsolver/micropolar/MicropolarAssigners.hpp"
+#include "ddsolver/micropolar/MicropolarData.hpp"
+#include "ddsolver/micropolar/MicropolarElasticity.hpp"
+#include "ddsolver/micropolar/MicropolarSolver.hpp"
 #include "host/common/Error.hpp"
 #include "host/common/ThreadBinding.hpp"
 #include "host/common/Timing.hpp"
@@ -86,7 +86,7 @@ class CountingAssigner final : public MicropolarAssigner {
 
 struct Plate {
   fem::Mesh mesh;
-  fem::MicropolarPoints mp;
+  fem::MaterialPoints mp;
   std::vector<int64_t> fixed;
   Eigen::VectorXd loads, prescribed;
   MicropolarElasticSolution reference;
@@ -151,7 +151,7 @@ nlohmann::json run_one(const Plate& plate, const MicropolarDataPoints& data, boo
   so.max_iterations = o.max_iterations;
   so.initial_metric = metric_of_material(1.0).reference;
   MicropolarSolver solver(plate.mp, plate.fixed, assigner, so);
-  const MicropolarStepResult r = solver.solve_step(0, plate.loads, plate.prescribed);
+  const StepResult r = solver.solve_step(0, plate.loads, plate.prescribed);
   const MicropolarErrors err =
       micropolar_errors(plate.mp.weight, kMaterial, MicropolarDimension::Plane, PlaneCondition::Stress,
                         solver.states(), plate.reference.states);
@@ -187,7 +187,7 @@ nlohmann::json run_one(const Plate& plate, const MicropolarDataPoints& data, boo
   // Per iteration: changed, metric changed, global distance, candidates per query, search ms.
   nlohmann::json history = nlohmann::json::array();
   for (size_t i = 0; i < solver.iterations().size(); ++i) {
-    const MicropolarIterationRecord& it = solver.iterations()[i];
+    const IterationRecord& it = solver.iterations()[i];
     const std::array<double, 2> c =
         i < assigner.per_call.size() ? assigner.per_call[i] : std::array<double, 2>{};
     history.push_back({it.changed, it.metric_changed, it.global_distance, c[0], c[1]});

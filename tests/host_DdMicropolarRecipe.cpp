@@ -10,10 +10,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "ddsolver/MicropolarData.hpp"
-#include "ddsolver/MicropolarElasticity.hpp"
-#include "ddsolver/MicropolarRecipeRun.hpp"
-#include "ddsolver/Recipe.hpp"
+#include "ddsolver/micropolar/MicropolarData.hpp"
+#include "ddsolver/micropolar/MicropolarElasticity.hpp"
+#include "host/app/dd/MicropolarRecipeRun.hpp"
+#include "host/app/dd/Recipe.hpp"
 #include "host/common/Error.hpp"
 #include "host/fem/MicropolarLoads.hpp"
 #include "host/fem/MicropolarPoints.hpp"
@@ -143,12 +143,15 @@ TEST(DdMicropolarRecipe, bad_micropolar_recipes_are_refused_naming_the_key) {
   test::expect_error_containing([&] { parse_dd_recipe(p); }, "[metric] key 'plane'");
   with("bound_ratio = 3.0", "young = 1e9");
   test::expect_error_containing([&] { parse_dd_recipe(p); }, "unknown key 'young'");
-  // The energy history (section 6.4) is a micropolar mode; internal variables are not.
+  // Both history parametrizations are micropolar modes: the energy history (section 6.4)
+  // and the internal variables (Eq. 4.17), the latter with at least one group.
   with("[solver]\ncontinuum", "[history]\nmode = \"energy\"\n[solver]\ncontinuum");
   EXPECT_EQ(parse_dd_recipe(p).history.mode, HistoryMode::Energy);
   with("[solver]\ncontinuum",
        "[history]\nmode = \"internal_variables\"\n[[history.group]]\ncolumns = [\"q\"]\n[solver]\ncontinuum");
-  test::expect_error_containing([&] { parse_dd_recipe(p); }, "[history] key 'mode'");
+  EXPECT_EQ(parse_dd_recipe(p).history.mode, HistoryMode::InternalVariables);
+  with("[solver]\ncontinuum", "[history]\nmode = \"internal_variables\"\n[solver]\ncontinuum");
+  test::expect_error_containing([&] { parse_dd_recipe(p); }, "needs at least one [[history.group]]");
   with("continuum = \"micropolar\"", "continuum = \"cosserat\"");
   test::expect_error_containing([&] { parse_dd_recipe(p); }, "unknown continuum 'cosserat'");
   with("version = 2", "version = 1");
@@ -200,7 +203,7 @@ TEST(DdMicropolarRecipe, spatial_recipe_reproduces_the_classical_solution_in_its
   // theta = 0), computed independently of the recipe run: its states and copies scaled by
   // 0.7 and 1.3 (distractors) are the data set.
   const fem::Mesh mesh = build_recipe_mesh(r);
-  const fem::MicropolarPoints mp = fem::build_micropolar_points(mesh);
+  const fem::MaterialPoints mp = fem::build_micropolar_points(mesh);
   const std::vector<fem::DirichletCondition> bcs = micropolar_dirichlet(r.dirichlet, 3, "r");
   const MicropolarElasticSolution ref = solve_micropolar_elastic(
       mp, r.micropolar.reference, PlaneCondition::Strain, fem::constrained_dofs(mesh, bcs, 6),

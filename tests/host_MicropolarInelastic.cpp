@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "ddsolver/MicropolarAssigners.hpp"
-#include "ddsolver/MicropolarData.hpp"
-#include "ddsolver/MicropolarPlasticData.hpp"
-#include "ddsolver/MicropolarSolver.hpp"
+#include "ddsolver/micropolar/MicropolarAssigners.hpp"
+#include "ddsolver/micropolar/MicropolarData.hpp"
+#include "ddsolver/micropolar/MicropolarSolver.hpp"
+#include "ddsolver/synthetic/MicropolarPlasticData.hpp"
 #include "host/fem/MicropolarPoints.hpp"
 #include "host/fem/StructuredMesh.hpp"
 #include "support/MicropolarTestSupport.hpp"
@@ -197,7 +197,7 @@ struct PatchRun {
 PatchRun run_patch(const MaterialDataSet& ds, const std::vector<double>& path, bool parameter_free,
                    bool history) {
   const fem::Mesh mesh = fem::rectangle_mesh(1.0, 0.5, 1, 1);
-  const fem::MicropolarPoints mp = fem::build_micropolar_points(mesh);
+  const fem::MaterialPoints mp = fem::build_micropolar_points(mesh);
   const std::vector<fem::DirichletCondition> bcs = {
       {"xmin", 0, {0.0}}, {"ymin", 1, {0.0}}, {"xmin", 2, {0.0}}, {"xmax", 0, path}};
   const MicropolarDataPoints data = gather_micropolar_points(ds, kPlane, "patch data");
@@ -233,9 +233,9 @@ PatchRun run_patch(const MaterialDataSet& ds, const std::vector<double>& path, b
   MicropolarSolver solver(mp, fem::constrained_dofs(mesh, bcs, 3), *a, so);
   solver.set_history(&h);  // committed in both runs; restricts the assigner only with `history`
   PatchRun out;
-  const MicropolarRunResult run = run_micropolar_load_steps(
+  const RunResult run = run_load_steps(
       solver, mesh, bcs, {}, {}, static_cast<int>(path.size()),
-      [&](const MicropolarStepResult&, const MicropolarSolver& s) {
+      [&](const StepResult&, const MicropolarSolver& s) {
         out.stress.push_back(s.states()[6]);
         out.plastic.push_back(ep_col[static_cast<size_t>(s.assignment()[0])]);
         out.dissipation.push_back(h.state(0).D_accumulated);

@@ -24,10 +24,10 @@
 #include <string>
 #include <vector>
 
-#include "ddsolver/MicropolarAssigners.hpp"
-#include "ddsolver/MicropolarData.hpp"
-#include "ddsolver/MicropolarMetric.hpp"
-#include "ddsolver/MicropolarSolver.hpp"
+#include "ddsolver/micropolar/MicropolarAssigners.hpp"
+#include "ddsolver/micropolar/MicropolarData.hpp"
+#include "ddsolver/micropolar/MicropolarMetric.hpp"
+#include "ddsolver/micropolar/MicropolarSolver.hpp"
 #include "host/app/lab/LabRun.hpp"
 #include "host/fem/MicropolarPoints.hpp"
 #include "host/fem/StructuredMesh.hpp"
@@ -162,7 +162,7 @@ TEST(TEST_CATEGORY, lab_periodic_shear_data_solve_a_micropolar_boundary_value_pr
   }
   std::printf("data: mean |tau_12 - tau_21| %.4g Pa, mean |sym tau_12| %.4g Pa\n", skew, shear);
   const fem::Mesh mesh = fem::rectangle_mesh(4e-3, 4e-3, 4, 4);
-  const fem::MicropolarPoints mp = fem::build_micropolar_points(mesh);
+  const fem::MaterialPoints mp = fem::build_micropolar_points(mesh);
   const int64_t k0 = n / 2;
   double A[4];
   for (int c = 0; c < 4; ++c) A[c] = 0.5 * (data.point(k0)[c] + data.point(k0 + 1)[c]);
@@ -188,7 +188,7 @@ TEST(TEST_CATEGORY, lab_periodic_shear_data_solve_a_micropolar_boundary_value_pr
   so.initial_metric = mo.reference;
   so.max_iterations = 100;
   dd::MicropolarSolver solver(mp, fixed, assigner, so);
-  const dd::MicropolarStepResult res = solver.solve_step(0, loads, prescribed);
+  const dd::StepResult res = solver.solve_step(0, loads, prescribed);
   std::printf("micropolar solve: %s after %d iterations, global distance %.4g (bound %.4g), %.3g ms\n",
               res.reason.c_str(), res.iterations, res.global_distance,
               1.5 * std::sqrt(mp.volume() * Gm) * d_strain * std::sqrt(1.25), res.solve_ms + res.search_ms);
