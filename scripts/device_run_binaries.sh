@@ -11,9 +11,9 @@
 #   tests     ctest -L 'cuda|cli' (GRAINLAB_RUN_TEST_S, default 240 s; per test
 #             GRAINLAB_RUN_TEST_TIMEOUT, default 150 s; GRAINLAB_RUN_TESTS: ctest -R regex)
 #   sanitize  compute-sanitizer memcheck on each GRAINLAB_RUN_SANITIZE entry
-#             "Exe:gtest-filter" (space separated; default: none), Exe the executable's
-#             group (tests/CMakeLists.txt: Dem, Homog, Lab, or the file's own name), e.g.
-#             'Homog:*static_packing*' runs test_Homog_cuda
+#             "Exe:gtest-filter" (space separated; default: none), Exe the test file's
+#             name (tests/tst<Exe>.hpp), e.g. 'Homogenization:*static_packing*' runs
+#             test_Homogenization_cuda
 #   bench     each line of GRAINLAB_RUN_BENCH ("[NAME=value ...] name args...", '|'
 #             separated; leading NAME=value words set that run's environment, e.g.
 #             GRAINLAB_CONTACT_LAUNCH=1,32,2; default: the programs of docs/performance.md),
@@ -27,7 +27,7 @@
 #             moved at DRAM, L2 and L1, shared-memory wavefronts and instructions; empty: none)
 #   nsys      Nsight Systems timeline statistics (CUDA API calls, kernels, memory copies) of
 #             the bench line GRAINLAB_RUN_NSYS (e.g. "bench_cells --batch 1 --backends device",
-#             or a path in the build such as "tests/test_Lab_cuda --gtest_filter=*servo*";
+#             or a path in the build such as "tests/test_LabServo_cuda --gtest_filter=*servo*";
 #             none by default), collecting GRAINLAB_RUN_NSYS_DURATION seconds (default 45;
 #             the program is stopped then), limit GRAINLAB_RUN_NSYS_S: where a step's time goes
 #   example   `grainlab run` of each recipe in GRAINLAB_RUN_EXAMPLES (space separated, relative
@@ -151,7 +151,7 @@ if [[ "$steps" == *,nsys,* ]] && [ -n "${GRAINLAB_RUN_NSYS:-}" ]; then
   read -r -a args <<< "$GRAINLAB_RUN_NSYS"
   echo "== nsys ${args[*]}" >> "$logs/profile.txt"
   exe="$b/bench/${args[0]}"
-  [[ "${args[0]}" == */* ]] && exe="$b/${args[0]}"  # e.g. tests/test_Lab_cuda --gtest_filter=...
+  [[ "${args[0]}" == */* ]] && exe="$b/${args[0]}"  # e.g. tests/test_LabServo_cuda --gtest_filter=...
   OMP_NUM_THREADS=16 timeout "${GRAINLAB_RUN_NSYS_S:-240}" nsys profile --trace cuda --stats true --duration "${GRAINLAB_RUN_NSYS_DURATION:-45}" \
     --force-overwrite true -o /tmp/grainlab-nsys "$exe" "${args[@]:1}" >> "$logs/profile.txt" 2>&1
   r=$?; step "nsys ${args[0]}" $(( $(date +%s) - t )) $r

@@ -3,9 +3,9 @@
 #  grainlab_add_test(NAME SOURCES...)   host-only test (no execution space): one binary.
 #  tests/tst${NAME}.hpp                 backend test: compiled once per enabled Kokkos backend
 #                                       (Cabana-style translation units with TEST_EXECSPACE /
-#                                       TEST_MEMSPACE), together with the other files of its
-#                                       group (below), registered as ${NAME}_serial,
-#                                       ${NAME}_openmp_1t, ${NAME}_openmp_2t, ${NAME}_cuda.
+#                                       TEST_MEMSPACE) into test_${NAME}_${backend}, registered
+#                                       as ${NAME}_serial, ${NAME}_openmp_1t, ${NAME}_openmp_2t,
+#                                       ${NAME}_cuda.
 include(GoogleTest)
 
 add_library(grainlab_test_main STATIC KokkosTestMain.cpp)
@@ -14,38 +14,33 @@ target_include_directories(grainlab_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 
 set(GRAINLAB_TEST_ENV "OMP_PROC_BIND=false;GRAINLAB_TEST_DATA_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data")
 
+# The libraries every test executable links.
+set(GRAINLAB_TEST_LIBRARIES grainlab::app_lab grainlab::host grainlab::search grainlab::ddsolver)
+
 function(grainlab_add_test name)
   add_executable(test_${name} ${ARGN})
-  target_link_libraries(test_${name} PRIVATE grainlab_test_main grainlab::app_lab grainlab::host grainlab::search
-                        grainlab::ddsolver)
+  target_link_libraries(test_${name} PRIVATE grainlab_test_main ${GRAINLAB_TEST_LIBRARIES})
   grainlab_target_defaults(test_${name})
   add_test(NAME ${name} COMMAND test_${name})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "${GRAINLAB_TEST_ENV};OMP_NUM_THREADS=2" LABELS host)
 endfunction()
 
-# Backend tests that instantiate the same engine templates (DemEngine, LabSession,
-# Homogenizer) share one translation unit per backend: the engine is compiled once per group
-# instead of once per test file, which is most of the build time (docs/performance.md,
-# "Build time"). Each test file keeps its own CTest entries (its own test suite as filter).
-function(grainlab_backend_test_group name out)
-  if(name MATCHES "^(Dem|PeriodicControl)")
-    set(${out} Dem PARENT_SCOPE)
-  elseif(name MATCHES "^Homog")
-    set(${out} Homog PARENT_SCOPE)
-  elseif(name MATCHES "^Lab")
-    set(${out} Lab PARENT_SCOPE)
-  else()
-    set(${out} ${name} PARENT_SCOPE)
-  endif()
-endfunction()
-
-# \brief Register tests/tst${name}.hpp, compiled into the executable test_${group}_${backend}
-#        with its own test suite ${backend}_${name} (TEST_CATEGORY, set per file below), as
-#        CTest entries ${name}_serial, ${name}_openmp_1t, ${name}_openmp_2t, ${name}_cuda.
-function(grainlab_add_backend_test_entries name group)
+# \brief Register tests/tst${name}.hpp on every enabled backend: one executable
+#        test_${name}_${backend} per backend from a generated one-line translation unit (the
+#        engine classes are explicitly instantiated in the libraries, so a test file compiles
+#        alone), with the test suite ${backend}_${name} (TEST_CATEGORY), as CTest entries
+#        ${name}_serial, ${name}_openmp_1t, ${name}_openmp_2t, ${name}_cuda.
+function(grainlab_add_backend_test name)
   foreach(backend ${GRAINLAB_BACKENDS})
     string(TOLOWER ${backend} lower)
-    set(exe test_${group}_${lower})
+    set(exe test_${name}_${lower})
+    set(src ${CMAKE_CURRENT_BINARY_DIR}/generated/${exe}.cpp)
+    file(WRITE ${src}.in "#include <backend/Test${backend}_Category.hpp>\n#undef TEST_CATEGORY\n"
+                         "#define TEST_CATEGORY ${lower}_${name}\n#include <tst${name}.hpp>\n")
+    configure_file(${src}.in ${src} COPYONLY)
+    add_executable(${exe} ${src})
+    target_link_libraries(${exe} PRIVATE grainlab_test_main ${GRAINLAB_TEST_LIBRARIES})
+    grainlab_target_defaults(${exe})
     set(filter --gtest_filter=${lower}_${name}.*)
     if(backend STREQUAL "OPENMP")
       foreach(nt 1 2)
@@ -58,60 +53,31 @@ function(grainlab_add_backend_test_entries name group)
       set_tests_properties(${name}_${lower} PROPERTIES ENVIRONMENT "${GRAINLAB_TEST_ENV};OMP_NUM_THREADS=1"
                            LABELS "${lower}")
       if(backend STREQUAL "CUDA")
-        # One CUDA test at a time (ctest -j runs the others beside it): processes sharing
-        # the GPU are time-sliced, and the lab tests' many small launches then crawl (H200,
-        # four at once: LabServo, LabTriaxial, LabVoidRatio past 150 s; alone 7-34 s).
+        # One CUDA test at a time (ctest -j runs the host tests beside it): processes that
+        # share a GPU are time-sliced, and the lab tests' many small launches then slow down
+        # several-fold.
         set_tests_properties(${name}_${lower} PROPERTIES RESOURCE_LOCK grainlab_gpu)
       endif()
     endif()
+    list(APPEND GRAINLAB_BACKEND_TEST_EXES_${lower} ${exe})
+    set(GRAINLAB_BACKEND_TEST_EXES_${lower} ${GRAINLAB_BACKEND_TEST_EXES_${lower}} PARENT_SCOPE)
   endforeach()
-  # name, executable stem (test_GROUP; append _serial, _openmp, _cuda) and gtest filter, for
-  # the scripts that re-run one test file by hand (scripts/device_cuda_check.sh).
-  file(APPEND ${CMAKE_CURRENT_BINARY_DIR}/backend_test_groups.txt "${name} test_${group} *_${name}.*\n")
-endfunction()
-
-# \brief One executable per backend for the test files of a group; each file's tests form
-#        the suite ${backend}_${name}.
-function(grainlab_add_backend_test_executables group)
-  foreach(backend ${GRAINLAB_BACKENDS})
-    string(TOLOWER ${backend} lower)
-    set(src ${CMAKE_CURRENT_BINARY_DIR}/generated/test_${group}_${lower}.cpp)
-    set(text "#include <backend/Test${backend}_Category.hpp>\n")
-    foreach(name ${ARGN})
-      string(APPEND text "#undef TEST_CATEGORY\n#define TEST_CATEGORY ${lower}_${name}\n#include <tst${name}.hpp>\n")
-    endforeach()
-    file(WRITE ${src}.in "${text}")
-    configure_file(${src}.in ${src} COPYONLY)
-    add_executable(test_${group}_${lower} ${src})
-    target_link_libraries(test_${group}_${lower} PRIVATE grainlab_test_main grainlab::app_lab grainlab::host
-                          grainlab::search grainlab::ddsolver)
-    grainlab_target_defaults(test_${group}_${lower})
-  endforeach()
+  # name, executable stem (append _serial, _openmp, _cuda) and gtest filter, for the scripts
+  # that re-run one test file by hand (scripts/device_cuda_check.sh).
+  file(APPEND ${CMAKE_CURRENT_BINARY_DIR}/backend_test_groups.txt "${name} test_${name} *_${name}.*\n")
 endfunction()
 
 file(GLOB GRAINLAB_BACKEND_TESTS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/tst*.hpp)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/backend_test_groups.txt "")
-set(GRAINLAB_BACKEND_TEST_GROUPS "")
 foreach(t ${GRAINLAB_BACKEND_TESTS})
   string(REGEX REPLACE "^tst(.*)\\.hpp$" "\\1" name ${t})
-  grainlab_backend_test_group(${name} group)
-  list(APPEND GRAINLAB_BACKEND_TEST_GROUPS ${group})
-  list(APPEND GRAINLAB_BACKEND_TESTS_OF_${group} ${name})
-  grainlab_add_backend_test_entries(${name} ${group})
-endforeach()
-list(REMOVE_DUPLICATES GRAINLAB_BACKEND_TEST_GROUPS)
-foreach(group ${GRAINLAB_BACKEND_TEST_GROUPS})
-  grainlab_add_backend_test_executables(${group} ${GRAINLAB_BACKEND_TESTS_OF_${group}})
+  grainlab_add_backend_test(${name})
 endforeach()
 # tests_serial, tests_openmp, tests_cuda: every backend test executable of one backend.
 foreach(backend ${GRAINLAB_BACKENDS})
   string(TOLOWER ${backend} lower)
-  set(exes "")
-  foreach(group ${GRAINLAB_BACKEND_TEST_GROUPS})
-    list(APPEND exes test_${group}_${lower})
-  endforeach()
-  add_custom_target(tests_${lower} DEPENDS ${exes})
+  add_custom_target(tests_${lower} DEPENDS ${GRAINLAB_BACKEND_TEST_EXES_${lower}})
 endforeach()
 
 file(GLOB GRAINLAB_HOST_TESTS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS

@@ -29,6 +29,7 @@
 #include "ddsolver/micropolar/MicropolarMetric.hpp"
 #include "ddsolver/micropolar/MicropolarSolver.hpp"
 #include "host/app/lab/LabRun.hpp"
+#include "host/common/Error.hpp"
 #include "host/fem/MicropolarPoints.hpp"
 #include "host/fem/StructuredMesh.hpp"
 #include "host/homog/CheckpointSampling.hpp"
