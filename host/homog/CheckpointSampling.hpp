@@ -6,20 +6,12 @@
 #pragma once
 
 #include <array>
-#include <cstdio>
 #include <string>
 #include <vector>
 
-#include "host/common/Error.hpp"
-#include "host/dem/DemCheckpoint.hpp"
-#include "host/dem/DemEngine.hpp"
-#include "host/dem/PeriodicStrain.hpp"
-#include "host/fem/MaterialPoints.hpp"
-#include "host/fem/StructuredMesh.hpp"
-#include "host/homog/Homogenizer.hpp"
-#include "host/homog/MaterialRows.hpp"
-#include "host/homog/NodeContacts.hpp"
-#include "host/io/MaterialDataSet.hpp"
+#include "host/common/Vec3d.hpp"
+#include "host/homog/Regions.hpp"
+#include "kernels/KokkosCompat.hpp"
 
 namespace grainlab {
 
@@ -69,84 +61,13 @@ struct SampleReport {
 template <class ExecSpace = Kokkos::DefaultExecutionSpace>
 SampleReport sample_checkpoints(const std::vector<std::string>& checkpoints, const SampleRegionSpec& spec,
                                 const std::string& output, const std::string& reference = "",
-                                const std::string& contacts_prefix = "", int contacts_region = -1) {
-  require(!checkpoints.empty(), "grainlab sample: no checkpoint to sample");
-  const std::string ref_path = reference.empty() ? checkpoints.front() : reference;
-  const DemCheckpoint rc = read_dem_checkpoint(ref_path);
-  const DemEngine<ExecSpace> ref_engine(rc.morphologies, rc.state);
-  const bool periodic = ref_engine.cell(0).periodic != 0;
-  require(!periodic || (spec.kind != "gauss" && ref_engine.n_specimens() == 1), "grainlab sample: '",
-          ref_path,
-          "' holds a periodic specimen: --regions whole (the cell) or boxes:NXxNYxNZ (sub-cells) of a single "
-          "specimen are available, got '",
-          spec.kind, "' with ", ref_engine.n_specimens(), " specimen(s)");
-  const RegionBox ref = periodic ? RegionBox{} : specimen_wall_box(ref_engine, 0);
-  const Mat3d ref_cell = cell_matrix(ref_engine.cell(0));
-  const std::array<int, 3> sub = spec.kind == "boxes" ? spec.cells : std::array<int, 3>{1, 1, 1};
-  RegionSet regions = periodic ? regions_periodic_sub_cells(ref_engine, sub)
-                               : sample_regions(spec, ref, ref_engine.grains_to_host().position);
-  Homogenizer<ExecSpace> homog(ref_engine, regions);
-  // Kinematic columns only when every region has a boundary (at least 4 non-coplanar
-  // grains at the reference); otherwise the rows keep the columns without them.
-  bool kinematics = true;
-  try {
-    homog.set_reference(ref_engine);
-  } catch (const Error& e) {
-    kinematics = false;
-    std::fprintf(stderr, "grainlab sample: no kinematic strain columns: reference checkpoint '%s': %s\n",
-                 ref_path.c_str(), e.what());
-  }
-  dd::MaterialDataSet data;
-  data.columns = dem_material_columns(kinematics);
-  data.provenance = {{"producer", "grainlab sample"}, {"regions", spec.kind}, {"reference", ref_path}};
-  SampleReport rep;
-  rep.output = output;
-  rep.regions = regions.size();
-  require(contacts_region < regions.size(), "grainlab sample: --contacts-region ", contacts_region,
-          " out of range (", regions.size(), " regions)");
-  for (int r = 0; r < regions.size(); ++r)
-    data.add_trajectory("region_" + std::to_string(r), {}, {{"region", std::to_string(r)}});
-  for (const std::string& path : checkpoints) {
-    const DemCheckpoint c = read_dem_checkpoint(path);
-    const DemEngine<ExecSpace> engine(c.morphologies, c.state);
-    require(engine.n_grains() == ref_engine.n_grains(), "grainlab sample: '", path, "' has ",
-            engine.n_grains(), " grains, the reference '", ref_path, "' ", ref_engine.n_grains());
-    require(engine.cell(0).periodic == ref_engine.cell(0).periodic, "grainlab sample: '", path, "' is ",
-            periodic ? "wall-bounded" : "periodic", ", the reference '", ref_path, "' is not");
-    std::array<double, 6> eps{0, 0, 0, 0, 0, 0};
-    if (periodic) {
-      const std::vector<RegionFrame> frames = periodic_sub_cell_frames(engine, sub);
-      for (int r = 0; r < rep.regions; ++r) {
-        const auto geo = frame_geometry(frames[size_t(r)]);
-        homog.set_region_geometry(r, geo.first, geo.second);
-      }
-      eps = periodic_mandel_strain(engine.cell(0), ref_cell);
-    } else {
-      const RegionBox box = specimen_wall_box(engine, 0);
-      const RegionSet now = sample_regions(spec, box, engine.grains_to_host().position);
-      for (int r = 0; r < rep.regions; ++r) homog.set_region_geometry(r, now.volume[r], now.centroid[r]);
-      for (int d = 0; d < 3; ++d)
-        eps[d] = ((box.hi[d] - box.lo[d]) - (ref.hi[d] - ref.lo[d])) / (ref.hi[d] - ref.lo[d]);
-    }
-    const std::vector<MicroState> states = homog.compute(engine);
-    if (!contacts_prefix.empty())
-      write_node_contacts(contacts_prefix + "_" + std::to_string(rep.states) + ".h5",
-                          node_contacts(engine, &regions.grain_region, contacts_region), engine.steps(),
-                          engine.time());
-    for (int r = 0; r < rep.regions; ++r) {
-      std::vector<double> row;
-      try {
-        row = dem_material_row(states[r], eps);
-      } catch (const Error& e) {
-        throw Error(cat("grainlab sample: checkpoint '", path, "': ", e.what()));
-      }
-      auto& v = data.trajectories[static_cast<size_t>(r)].values;
-      v.insert(v.end(), row.begin(), row.end());
-    }
-    ++rep.states;
-  }
-  dd::write_material_dataset(output, data);
-  return rep;
-}
+                                const std::string& contacts_prefix = "", int contacts_region = -1);
+
+#define GRAINLAB_SAMPLE_CHECKPOINTS_EXTERN(Space)                                                      \
+  extern template SampleReport sample_checkpoints<Space>(const std::vector<std::string>&,              \
+                                                         const SampleRegionSpec&, const std::string&, \
+                                                         const std::string&, const std::string&, int);
+GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_SAMPLE_CHECKPOINTS_EXTERN)
+#undef GRAINLAB_SAMPLE_CHECKPOINTS_EXTERN
 
 }  // namespace grainlab

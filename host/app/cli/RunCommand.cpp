@@ -1,10 +1,11 @@
 /// \file RunCommand.cpp
-/// \brief `grainlab run RECIPE [--out DIR] [--check] [--quiet]`.
+/// \brief `grainlab run RECIPE [--out DIR] [--check] [--quiet] [--backend host|device]`.
 #include "host/app/cli/RunCommand.hpp"
 
 #include <iostream>
 #include <memory>
 
+#include "host/app/cli/Backend.hpp"
 #include "host/app/cli/Run.hpp"
 #include "host/app/lab/LabRecipe.hpp"
 #include "host/app/lab/LabRun.hpp"
@@ -15,7 +16,7 @@ namespace cli {
 
 void add_run_command(CLI::App& app) {
   struct Args {
-    std::string recipe, out;
+    std::string recipe, out, backend;
     bool check = false, quiet = false;
   };
   auto a = std::make_shared<Args>();
@@ -26,6 +27,7 @@ void add_run_command(CLI::App& app) {
   run->add_option("-o,--out", a->out, "run folder (default: runs/<[run] name>)");
   run->add_flag("--check", a->check, "only parse and validate the recipe");
   run->add_flag("-q,--quiet", a->quiet, "no progress lines");
+  add_backend_option(run, a->backend);
   run->callback([a] {
     run_in_kokkos([a] {
       const lab::LabRecipe recipe = lab::parse_lab_recipe(a->recipe);
@@ -36,7 +38,8 @@ void add_run_command(CLI::App& app) {
       lab::LabRunOptions o;
       o.directory = a->out.empty() ? "runs/" + recipe.name : a->out;
       o.progress = !a->quiet;
-      const lab::LabRunRecord rec = lab::run_lab_recipe(recipe, o);
+      const lab::LabRunRecord rec = with_backend(
+          a->backend, [&](auto space) { return lab::run_lab_recipe<decltype(space)>(recipe, o); });
       std::cout << "run '" << recipe.name << "' completed in " << format_duration(rec.wall_seconds) << " ("
                 << rec.grains << " grains): " << o.directory << "\n";
       for (const lab::StageRecord& s : rec.stages)

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "host/app/cli/Backend.hpp"
 #include "host/app/cli/Commands.hpp"
 #include "host/app/cli/Run.hpp"
 #include "host/homog/CheckpointSampling.hpp"
@@ -14,7 +15,7 @@ namespace cli {
 void add_sample_command(CLI::App& app) {
   struct Args {
     std::vector<std::string> inputs;
-    std::string regions = "whole", out, reference, contacts;
+    std::string regions = "whole", out, reference, contacts, backend;
     int contacts_region = -1;
   };
   auto a = std::make_shared<Args>();
@@ -36,12 +37,15 @@ void add_sample_command(CLI::App& app) {
                 "also write the per-node contact records of checkpoint k to PREFIX_<k>.h5");
   s->add_option("--contacts-region", a->contacts_region,
                 "restrict --contacts to the pairs touching this region (default: all)");
+  add_backend_option(s, a->backend);
   s->callback([a] {
     run_in_kokkos([a] {
       const SampleRegionSpec spec = parse_sample_regions(a->regions);
       const std::vector<std::string> files = sample_inputs(a->inputs);
-      const SampleReport r =
-          sample_checkpoints(files, spec, a->out, a->reference, a->contacts, a->contacts_region);
+      const SampleReport r = with_backend(a->backend, [&](auto space) {
+        return sample_checkpoints<decltype(space)>(files, spec, a->out, a->reference, a->contacts,
+                                                   a->contacts_region);
+      });
       std::cout << "wrote " << r.output << ": " << r.regions << " regions x " << r.states << " states\n";
       return 0;
     });
