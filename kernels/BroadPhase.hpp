@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -173,9 +172,10 @@ class BroadPhase {
     auto hbox = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), box);
     for (int s = 0; s < ns; ++s)
       for (int k = 0; k < 6; ++k)
-        if (specimen_offset[s + 1] > specimen_offset[s] && !std::isfinite(hbox(s, k)))
-          throw std::runtime_error("grainlab::BroadPhase: a grain position of specimen " + std::to_string(s) +
-                                   " is not finite (the run became unstable: reduce the time step)");
+        if (specimen_offset[s + 1] > specimen_offset[s] && !std::isfinite(hbox(s, k))) {
+          out.nonfinite_specimen = s;  // the caller reports it
+          return out;
+        }
     // Cell size >= 2 r_max + skin so that the 27 neighbouring cells hold every candidate;
     // enlarged where a sparse specimen would otherwise need more cells than ~4 per grain.
     Kokkos::View<double* [4], Kokkos::LayoutRight, memory_space> grid("grainlab::BroadPhase::grid", ns);

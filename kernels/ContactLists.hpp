@@ -26,6 +26,9 @@ struct PairList {
   ///        that supplies the level set, so consecutive pairs probe the same grid (cache
   ///        reuse). Results do not depend on it (every pair is computed independently).
   Kokkos::View<int32_t*, MemorySpace> order;
+  /// \brief Set by BroadPhase::build_pairs to the first specimen holding a non-finite grain
+  ///        position (the list is then not built); -1 otherwise.
+  int nonfinite_specimen = -1;
   /// \brief Periodic image of the second grain (count x 3 integers n): the pair is
   ///        (first, second + h n) with h the specimen's cell matrix (kernels/PeriodicCell.hpp).
   ///        All zero in wall-bounded specimens. Fixed between rebuilds (grains are wrapped

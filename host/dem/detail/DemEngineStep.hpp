@@ -164,6 +164,10 @@ void DemEngine<ExecSpace>::rebuild_lists() {
                                                      morph_.size(), spec_off_, skin_, cells_d_, cells_h_)
                 : BroadPhase<ExecSpace>::build_pairs(grains_.position, radius_, volume_, grains_.morphology,
                                                      morph_.size(), spec_off_, skin_);
+  if (np.nonfinite_specimen >= 0)
+    throw NumericalFailure(cat("DemEngine: at step ", steps_, " a grain position of specimen ",
+                               np.nonfinite_specimen,
+                               " is not finite (the run became unstable: reduce the time step)"));
   auto nwp = BroadPhase<ExecSpace>::build_wall_pairs(grains_.position, radius_, walls_, wall_spec_, spec_off_,
                                                      skin_);
   // History slots: none for frictionless material pairs, else max(minimum, 2 x carried).
