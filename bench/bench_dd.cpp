@@ -13,7 +13,7 @@
 #include <iostream>
 #include <string>
 
-#include "ddsolver/Benchmark.hpp"
+#include "bench/support/DdBench.hpp"
 #include "host/common/ThreadBinding.hpp"
 
 int main(int argc, char** argv) {

@@ -7,7 +7,7 @@
 #include <memory>
 #include <vector>
 
-#include "ddsolver/Benchmark.hpp"
+#include "bench/support/DdBench.hpp"
 #include "host/app/cli/BenchGroup.hpp"
 #include "host/app/cli/Run.hpp"
 #include "host/common/Error.hpp"

@@ -5,7 +5,7 @@ file(GLOB GRAINLAB_APP_DD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 add_library(grainlab_app_dd STATIC ${GRAINLAB_APP_DD_SOURCES})
 add_library(grainlab::app_dd ALIAS grainlab_app_dd)
 set_target_properties(grainlab_app_dd PROPERTIES EXPORT_NAME app_dd POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(grainlab_app_dd PUBLIC grainlab::ddsolver grainlab::search grainlab::host
+target_link_libraries(grainlab_app_dd PUBLIC grainlab::ddsolver grainlab::viz
                       PRIVATE nlohmann_json::nlohmann_json)
 # toml11 is header-only and found in the system include path (not exported).
 grainlab_target_defaults(grainlab_app_dd)
