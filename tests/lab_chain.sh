@@ -38,8 +38,8 @@ TOML
 # backends (bitwise reproducible). A device build (CUDA) adds pair forces to the grains with
 # atomics, whose order varies from run to run (kernels/ForceAccumulationTraits.hpp), so two
 # runs of the same stage differ by round-off grown over the stage's 551 steps: there every
-# number must agree to a relative 1e-8 (measured on an H100: 1.6e-10 at most, in the
-# smallest column, a kinetic energy ratio of 8e-9; most columns to 1e-13) and the
+# number must agree to a relative 1e-8 (on the CUDA backend the largest difference is
+# 1.6e-10, in the smallest column, a kinetic energy ratio of 8e-9; most agree to 1e-13) and the
 # non-numeric fields exactly.
 a="$(grep '^compression,' "$run/timeseries.csv" | tail -1)"
 b="$(grep '^compression,' "$work/continued/timeseries.csv" | tail -1)"

@@ -255,7 +255,7 @@ TEST(TEST_CATEGORY, dem_specimens_of_a_batch_do_not_interact) {
       for (int d = 0; d < 3; ++d) EXPECT_EQ(w1[w][d], wb[w][d]);
   } else {
     // Atomic force scatter (the order of the additions varies from run to run, so even two
-    // runs of the packing alone differ by rounding; seen on an H100): specimen 0 agrees to
+    // runs of the packing alone differ by rounding on the CUDA backend): specimen 0 agrees to
     // rounding with the bounds of test::expect_close_to_rounding (1e-12 m, 1e-8 m/s, and
     // 1e-8 m/s over the 0.5 mm grain radius for the spin); energies and wall forces to
     // 1e-6 relative (the 1e-12 m position bound over contact overlaps of ~1e-6 m).

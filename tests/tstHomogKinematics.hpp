@@ -294,9 +294,9 @@ TEST(TEST_CATEGORY, homog_kinematic_strain_of_a_compressed_specimen_follows_the_
   // measured over 16 CPU realisations (seeds 3-10, 64 and 125 grains, 1% compression) the
   // whole-specimen deviation from the wall strain is -11.0% ... +7.8% (mean -3.8%, standard
   // deviation 4.6%), the octant average's -18.0% ... +15.4% (mean -3.7%, s.d. 9.0%); the
-  // CUDA backend's summation order gives another realisation (7.0% measured on an H100).
-  // Bounds: |mean| + 2.5 s.d. of that spread, on every backend: 15% and 26%. An earlier
-  // bound of 5% came from seed 3 alone and fails for 8 of the 16 realisations.
+  // CUDA backend's summation order gives another realisation (7.0% on the CUDA backend).
+  // Bounds: |mean| + 2.5 s.d. of that spread, on every backend: 15% and 26% (a bound of 5%,
+  // from seed 3 alone, fails for 8 of the 16 realisations).
   EXPECT_NEAR(w.kinematic_strain[8], eps_wall, 0.15 * std::fabs(eps_wall));
   EXPECT_NEAR(avg[8], eps_wall, 0.26 * std::fabs(eps_wall));
   // Lateral walls at rest: the lateral components are not zero in so small a specimen -

@@ -138,8 +138,8 @@ TEST(TEST_CATEGORY, lab_loose_drained_triaxial_contracts_without_peak) {
   // Contraction. The volume change of one 125-grain realisation scatters by about 1% of
   // eps_v: OpenMP, the loose preparation's friction changed by 1e-9 (8 realisations per
   // seed): seed 5 ended at -0.20% to -3.48% (mean -1.47%), seed 4 at -0.90% to -4.95%
-  // (mean -2.46%); an H100 run's seed-5 realisation ended at +0.009% (its preparation at
-  // void ratio 0.921, OpenMP's at 0.974), an H200 run's at -0.31%. Host backends are
+  // (mean -2.46%); on the CUDA backend seed-5 realisations have ended between -0.31% and
+  // +0.135% (their preparation at void ratio about 0.92, OpenMP's at 0.974). Host backends are
   // bitwise reproducible, so there every specimen must end below its start volume (Serial
   // and OpenMP measure -3.84%, -2.35% and -3.48% for seeds 3, 4 and 5 at 10%). On devices
   // each run is a realisation of its own (atomics), so there the ensemble mean must (about

@@ -72,8 +72,8 @@ TEST(TEST_CATEGORY, lab_consolidation_reaches_target_void_ratio) {
     // every trial and the final run are new realisations of the 27-sphere specimen. Its
     // void ratio scatters between runs at the same friction by about the tolerance (OpenMP,
     // two runs with frictions 1e-9 apart: 0.001 to 0.021 at mu = 0.1, 0.25, 0.35), so
-    // reaching 0.01 is a matter of draws (an H100 run: 8 trials from e = 0.97 to 1.16 at
-    // mu = 0.25 to 0.42, the closest 0.0112 away); and the final run, the closest trial
+    // reaching 0.01 is a matter of draws (on the CUDA backend 8 trials have spanned e = 0.97
+    // to 1.16 at mu = 0.25 to 0.42, the closest 0.0112 away); and the final run, the closest trial
     // again, is a realisation of its own (docs/lab.md "Target void ratio"). Asserted there:
     // the report is true to the final state.
     if (!reached) {

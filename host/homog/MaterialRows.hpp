@@ -23,7 +23,7 @@ namespace grainlab {
 ///        Eq. 2.37), row-major, unscaled; with `kinematics` also gam_11..gam_33 (kinematic
 ///        strain, Eq. 6.35), kap_11..kap_33 (curvature, Eq. 6.36) and tau_11..tau_33 (the
 ///        full, non-symmetric Love-Weber stress), row-major: with mu_* the four tensors the
-///        micropolar solver reads (ddsolver/MicropolarData.hpp).
+///        micropolar solver reads (ddsolver/micropolar/MicropolarData.hpp).
 const std::vector<std::string>& dem_material_columns(bool kinematics = false);
 
 /// \brief One row (dem_material_columns(state.kinematics) order) from a homogenized state and the

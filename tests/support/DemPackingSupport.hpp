@@ -94,7 +94,7 @@ constexpr bool bitwise_backend() {
 ///        (each force sum ~1e-16 relative, amplified by the packing's contact dynamics
 ///        over the ~100 steps compared). Bounds: 1e-12 m on positions (1e-9 of the 1 mm
 ///        grain size), 1e-8 m/s on velocities (1e-7 of the 0.1 m/s initial speeds),
-///        1e-9 on quaternion components. Measured on an H100 for the checkpoint tests.
+///        1e-9 on quaternion components; the checkpoint tests stay within them on the CUDA backend.
 inline void expect_close_to_rounding(const DemEngineState& a, const DemEngineState& b) {
   EXPECT_LT(max_abs_difference(a.grains.position, b.grains.position), 1e-12);
   EXPECT_LT(max_abs_difference(a.grains.velocity, b.grains.velocity), 1e-8);
