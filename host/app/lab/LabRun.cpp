@@ -68,12 +68,7 @@ LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& option
   rec.dt = engine.dt();
 
   TimeSeries series(lab_timeseries_columns());
-  dd::MaterialDataSet data;
-  data.columns = dem_material_columns(true);
-  data.provenance = {{"producer", "grainlab run"},
-                     {"recipe", recipe.path},
-                     {"run", recipe.name},
-                     {"seed", std::to_string(recipe.seed)}};
+  dd::MaterialDataSet data = lab_run_material_data(recipe);
   Vec3d reference{0, 0, 0};  // box at the start of the first loading stage (material-data strain)
   bool have_reference = false;
   LabRunOutputs<DemEngine<ExecSpace>> out(recipe, dir, engine, morph, rec, series, data);

@@ -11,6 +11,7 @@
 #include "host/common/Error.hpp"
 #include "host/common/Version.hpp"
 #include "host/dem/DemRun.hpp"
+#include "host/homog/MaterialRows.hpp"
 #include "host/io/AtomicFile.hpp"
 #include "host/lab/LabValidate.hpp"
 
@@ -177,6 +178,16 @@ void finish_lab_outputs(LabRunRecord& rec, const LabRecipe& recipe, const TimeSe
        << s.thermo_residual << "\n";
   for (const TriaxialRecord& t : rec.triaxial) os << "\n" << t.stage << ": " << t.paragraph << "\n";
   write_text_file_atomic(dir + "/summary.txt", os.str());
+}
+
+dd::MaterialDataSet lab_run_material_data(const LabRecipe& recipe) {
+  dd::MaterialDataSet data;
+  data.columns = dem_material_columns(true);
+  data.provenance = {{"producer", "grainlab run"},
+                     {"recipe", recipe.path},
+                     {"run", recipe.name},
+                     {"seed", std::to_string(recipe.seed)}};
+  return data;
 }
 
 std::vector<std::string> lab_timeseries_columns() {

@@ -11,6 +11,7 @@
 #include "host/app/lab/TimeSeries.hpp"
 #include "host/dem/DemTypes.hpp"
 #include "host/homog/MicroState.hpp"
+#include "host/io/MaterialDataSet.hpp"
 #include "host/lab/LabStages.hpp"
 #include "host/lab/TriaxialSummary.hpp"
 
@@ -91,6 +92,9 @@ struct StageEnergyBalance {
 
 /// \brief Columns of timeseries.csv/.h5 (docs/formats/lab-run.md).
 std::vector<std::string> lab_timeseries_columns();
+/// \brief The empty material_data.h5 of a run: the homogenized-state columns and the
+///        provenance of `recipe` (producer, recipe path, run name, seed).
+dd::MaterialDataSet lab_run_material_data(const LabRecipe& recipe);
 /// \brief One time-series row: boundary measures, homogenized state and energies.
 std::vector<double> lab_timeseries_row(const LabSample& s, const MicroState& m, const DemEnergyReport& e,
                                        const StageEnergyBalance& balance);

@@ -102,13 +102,8 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
   base.progress = progress;
 
   TimeSeries series(lab_timeseries_columns());
-  dd::MaterialDataSet data;
-  data.columns = dem_material_columns(true);
-  data.provenance = {{"producer", "grainlab run"},
-                     {"recipe", recipe.path},
-                     {"run", recipe.name},
-                     {"seed", std::to_string(recipe.seed)},
-                     {"boundary", "periodic"}};
+  dd::MaterialDataSet data = lab_run_material_data(recipe);
+  data.provenance.emplace_back("boundary", "periodic");
   Mat3d reference{};  // cell at the start of the first loading stage (material-data strain)
   bool have_reference = false;
   LabRunOutputs<Engine> out(recipe, dir, engine, morph, rec, series, data);
