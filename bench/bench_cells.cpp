@@ -56,17 +56,17 @@ struct CellsBenchOptions {
   uint64_t seed = 1;
 };
 
-Mat3d isotropic_rate(double rate) { return Mat3d{-rate, 0, 0, 0, -rate, 0, 0, 0, -rate}; }
+dem::Mat3d isotropic_rate(double rate) { return dem::Mat3d{-rate, 0, 0, 0, -rate, 0, 0, 0, -rate}; }
 
 // Random periodic cell compressed to o.fraction on the default execution space.
-DemEngineState prepared_cell(const CellsBenchOptions& o, const std::vector<LevelSetGrain>& morph) {
+dem::DemEngineState prepared_cell(const CellsBenchOptions& o, const std::vector<morphology::LevelSetGrain>& morph) {
   lab::PeriodicSpecimenOptions po;
   po.grains = o.grains;
   po.solid_fraction = 0.1;  // bounding spheres of elongated sand grains jam early
   po.seed = o.seed;
-  DemSetup s = lab::periodic_random_setup(morph, po);
+  dem::DemSetup s = lab::periodic_random_setup(morph, po);
   s.config.check_interval = 100;
-  DemEngine<Kokkos::DefaultExecutionSpace> e(morph, s);
+  dem::DemEngine<Kokkos::DefaultExecutionSpace> e(morph, s);
   // Volume ratio 0.1 / fraction over compress_steps steps: rate = -ln(ratio) / (3 T).
   const double T = o.compress_steps * e.dt();
   const double rate = -std::log(po.solid_fraction / o.fraction) / (3.0 * T);
@@ -79,7 +79,7 @@ DemEngineState prepared_cell(const CellsBenchOptions& o, const std::vector<Level
 }
 
 template <class Exec>
-double timed_steps(DemEngine<Exec>& e, int steps, double rate) {
+double timed_steps(dem::DemEngine<Exec>& e, int steps, double rate) {
   for (int s = 0; s < e.n_specimens(); ++s) e.set_cell_velocity_gradient(s, isotropic_rate(rate));
   e.run(2);  // warm-up (first touch, history growth)
   Kokkos::fence();
@@ -90,13 +90,13 @@ double timed_steps(DemEngine<Exec>& e, int steps, double rate) {
 }
 
 template <class Exec>
-nlohmann::json run_backend(const CellsBenchOptions& o, const std::vector<LevelSetGrain>& morph,
-                           const DemEngineState& cell) {
-  DemEngine<Exec> single(morph, cell);
+nlohmann::json run_backend(const CellsBenchOptions& o, const std::vector<morphology::LevelSetGrain>& morph,
+                           const dem::DemEngineState& cell) {
+  dem::DemEngine<Exec> single(morph, cell);
   // A slow compression (1% volumetric strain per 10^4 steps) keeps every cell deforming.
   const double rate = 0.01 / (3.0 * 1e4 * single.dt());
   const double t1 = timed_steps(single, o.steps, rate);
-  DemEngine<Exec> batch(morph, clone_specimen(cell, 0, o.batch));
+  dem::DemEngine<Exec> batch(morph, dem::clone_specimen(cell, 0, o.batch));
   const double tn = timed_steps(batch, o.steps, rate);
 
   const auto a = single.grains_to_host();
@@ -183,13 +183,13 @@ int main(int argc, char** argv) {
       require(b == "host" || b == "device", "bench_cells: unknown backend '", b, "' (host, device)");
     grainlab::default_thread_binding();
     Kokkos::ScopeGuard kokkos(argc, argv);
-    BuildOptions bo;
+    morphology::BuildOptions bo;
     bo.cells_per_diameter = o.cells;
     bo.nodes = o.nodes;
     bo.seed = o.seed;
-    const auto morph = make_sand_population(SandPopulation{}, o.morphologies, o.seed, bo);
+    const auto morph = morphology::make_sand_population(morphology::SandPopulation{}, o.morphologies, o.seed, bo);
     const auto t_prep = std::chrono::steady_clock::now();
-    const DemEngineState cell = prepared_cell(o, morph);
+    const dem::DemEngineState cell = prepared_cell(o, morph);
     const double prep_s = 1e-3 * ms_since(t_prep);
     nlohmann::json all = nlohmann::json::array();
     for (const auto& b : o.backends) {

@@ -54,7 +54,7 @@ Args parse(int argc, char** argv) {
 }
 
 /// FNV-1a over the grid values and node coordinates of one grain.
-uint64_t fingerprint(const grainlab::LevelSetGrain& g) {
+uint64_t fingerprint(const grainlab::morphology::LevelSetGrain& g) {
   uint64_t h = 1469598103934665603ull;
   auto mix = [&h](const void* p, size_t n) {
     const unsigned char* c = static_cast<const unsigned char*>(p);
@@ -73,8 +73,8 @@ double cpu_seconds() {
   return u.ru_utime.tv_sec + 1e-6 * u.ru_utime.tv_usec + u.ru_stime.tv_sec + 1e-6 * u.ru_stime.tv_usec;
 }
 
-double bytes_of(const grainlab::LevelSetGrain& g) {
-  return double(sizeof(grainlab::LevelSetGrain) + g.phi.size() * sizeof(float) +
+double bytes_of(const grainlab::morphology::LevelSetGrain& g) {
+  return double(sizeof(grainlab::morphology::LevelSetGrain) + g.phi.size() * sizeof(float) +
                 g.nodes.size() * sizeof(grainlab::Vec3d) + g.kind.size() + g.parameters.size());
 }
 
@@ -84,14 +84,14 @@ struct Run {
   std::string statistics;
 };
 
-Run run(const Args& a, const grainlab::SandPopulation& pop, int threads) {
-  grainlab::BuildOptions opt;
+Run run(const Args& a, const grainlab::morphology::SandPopulation& pop, int threads) {
+  grainlab::morphology::BuildOptions opt;
   opt.cells_per_diameter = a.cells;
   opt.nodes = a.nodes;
   const double c0 = cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<grainlab::LevelSetGrain> grains =
-      grainlab::make_sand_population(pop, a.grains, a.seed, opt, threads);
+  const std::vector<grainlab::morphology::LevelSetGrain> grains =
+      grainlab::morphology::make_sand_population(pop, a.grains, a.seed, opt, threads);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = cpu_seconds() - c0;
   Run r;
@@ -109,7 +109,7 @@ Run run(const Args& a, const grainlab::SandPopulation& pop, int threads) {
                {"threads", threads},
                {"cpu_seconds", cpu},
                {"cpu_ms_per_grain", 1e3 * cpu / a.grains}};
-  r.statistics = grainlab::to_json(grainlab::library_statistics(grains));
+  r.statistics = grainlab::morphology::to_json(grainlab::morphology::library_statistics(grains));
   return r;
 }
 
@@ -118,7 +118,7 @@ Run run(const Args& a, const grainlab::SandPopulation& pop, int threads) {
 int main(int argc, char** argv) {
   try {
     const Args a = parse(argc, argv);
-    grainlab::SandPopulation pop;
+    grainlab::morphology::SandPopulation pop;
     pop.d_eq_mean = 1e-3;
     pop.d_eq_std = 0.1e-3;
     pop.elongation_mean = 0.75;

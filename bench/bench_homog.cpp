@@ -32,13 +32,13 @@ namespace {
 
 using namespace grainlab;
 
-std::vector<RegionBox> box_grid(const RegionBox& b, int n) {
-  std::vector<RegionBox> out;
+std::vector<homog::RegionBox> box_grid(const homog::RegionBox& b, int n) {
+  std::vector<homog::RegionBox> out;
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
         const int idx[3] = {i, j, k};
-        RegionBox r;
+        homog::RegionBox r;
         for (int d = 0; d < 3; ++d) {
           const double h = (b.hi[d] - b.lo[d]) / n;
           r.lo[d] = b.lo[d] + idx[d] * h;
@@ -59,30 +59,30 @@ template <class Exec>
 nlohmann::json run_case(const bench::DemBenchOptions& o) {
   bench::validate_dem_bench_options(o);
   const int n_grains = o.grains[0];
-  std::vector<LevelSetGrain> morph;
-  DemSetup s = bench::dem_bench_packing<Exec>(o, n_grains, morph);
-  DemEngine<Exec> e(morph, s);
+  std::vector<morphology::LevelSetGrain> morph;
+  dem::DemSetup s = bench::dem_bench_packing<Exec>(o, n_grains, morph);
+  dem::DemEngine<Exec> e(morph, s);
   e.run(2);  // warm-up (first touch, history growth)
-  const RegionBox box = specimen_wall_box(e, 0);
+  const homog::RegionBox box = homog::specimen_wall_box(e, 0);
   struct Case {
     std::string name;
-    Homogenizer<Exec> h;
+    homog::Homogenizer<Exec> h;
     double seconds = 0;
   };
   std::vector<Case> cases;
-  cases.push_back({"whole_specimen", Homogenizer<Exec>(e, regions_whole_specimens(e, {box.volume()})), 0});
-  cases.push_back({"boxes_2x2x2", Homogenizer<Exec>(e, regions_from_boxes(e, box_grid(box, 2))), 0});
-  cases.push_back({"boxes_4x4x4", Homogenizer<Exec>(e, regions_from_boxes(e, box_grid(box, 4))), 0});
+  cases.push_back({"whole_specimen", homog::Homogenizer<Exec>(e, homog::regions_whole_specimens(e, {box.volume()})), 0});
+  cases.push_back({"boxes_2x2x2", homog::Homogenizer<Exec>(e, homog::regions_from_boxes(e, box_grid(box, 2))), 0});
+  cases.push_back({"boxes_4x4x4", homog::Homogenizer<Exec>(e, homog::regions_from_boxes(e, box_grid(box, 4))), 0});
   if (RegionReductionTraits<Exec>::has_team_scratch) {
     // Baseline on devices: the same 64 boxes through the chunked range reduction.
-    HomogenizerOptions range;
+    homog::HomogenizerOptions range;
     range.reduction = RegionReductionMethod::range;
     cases.push_back({"boxes_4x4x4_range_reduction",
-                     Homogenizer<Exec>(e, regions_from_boxes(e, box_grid(box, 4)), range), 0});
+                     homog::Homogenizer<Exec>(e, homog::regions_from_boxes(e, box_grid(box, 4)), range), 0});
   }
   for (auto& c : cases) c.h.compute(e);  // warm-up
   double step_s = 0;
-  std::vector<MicroState> last;
+  std::vector<homog::MicroState> last;
   for (int k = 0; k < o.steps; ++k) {
     Kokkos::fence();
     const auto t0 = std::chrono::steady_clock::now();

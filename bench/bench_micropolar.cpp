@@ -241,13 +241,13 @@ std::string table(const nlohmann::json& runs) {
 }
 
 void plots(const nlohmann::json& runs, const std::string& dir) {
-  std::vector<PlotSeries> dist, err, iters;
+  std::vector<viz::PlotSeries> dist, err, iters;
   int c = 0;
   for (const char* m : {"parameter-free", "fixed"}) {
-    PlotSeries d{std::string(m) + " sum w d", {}, {}, plot_color(c), true};
-    PlotSeries w{std::string(m) + " RMS_W", {}, {}, plot_color(2 * c), true};
-    PlotSeries ws{std::string(m) + " RMS_W*", {}, {}, plot_color(2 * c + 1), true};
-    PlotSeries it{m, {}, {}, plot_color(c), true};
+    viz::PlotSeries d{std::string(m) + " sum w d", {}, {}, viz::plot_color(c), true};
+    viz::PlotSeries w{std::string(m) + " RMS_W", {}, {}, viz::plot_color(2 * c), true};
+    viz::PlotSeries ws{std::string(m) + " RMS_W*", {}, {}, viz::plot_color(2 * c + 1), true};
+    viz::PlotSeries it{m, {}, {}, viz::plot_color(c), true};
     for (const auto& r : runs) {
       if (r["metric"] != m) continue;
       const double n = r["n"].get<int>();
@@ -259,23 +259,23 @@ void plots(const nlohmann::json& runs, const std::string& dir) {
     dist.push_back(d), err.push_back(w), err.push_back(ws), iters.push_back(it);
     ++c;
   }
-  PlotSeries line{"iterations = n", {}, {}, {128, 128, 128}, false};
+  viz::PlotSeries line{"iterations = n", {}, {}, {128, 128, 128}, false};
   for (const auto& p : iters.front().x) line.x.push_back(p), line.y.push_back(p);
   iters.push_back(line);
-  PlotOptions po;
+  viz::PlotOptions po;
   po.log_x = po.log_y = true;
   po.x_label = "points per dimension n";
   po.title = "Global distance vs data set size (|D| = n^6)";
   po.y_label = "sum_e w_e |z^e - z^e*| [J]";
-  write_line_plot(dir + "/distance.png", dist, po);
+  viz::write_line_plot(dir + "/distance.png", dist, po);
   po.title = "RMS errors against the classical solution";
   po.y_label = "RMS_W, RMS_W*";
-  write_line_plot(dir + "/errors.png", err, po);
+  viz::write_line_plot(dir + "/errors.png", err, po);
   po.log_y = false;
   po.log_x = false;
   po.title = "Fixed-point iterations vs points per dimension";
   po.y_label = "iterations";
-  write_line_plot(dir + "/iterations.png", iters, po);
+  viz::write_line_plot(dir + "/iterations.png", iters, po);
 }
 
 }  // namespace
@@ -371,8 +371,8 @@ int main(int argc, char** argv) {
               << ", fixed p = " << out["fit"]["exponent_sum_w_d_fixed"] << "; total " << out["total_s"]
               << " s\n";
     if (!o.out.empty()) {
-      write_text_file_atomic(o.out + "/study.json", out.dump(2) + "\n");
-      write_text_file_atomic(o.out + "/table.md", tab);
+      io::write_text_file_atomic(o.out + "/study.json", out.dump(2) + "\n");
+      io::write_text_file_atomic(o.out + "/table.md", tab);
       plots(runs, o.out);
     }
   } catch (const std::exception& e) {

@@ -19,13 +19,13 @@ int main(int argc, char** argv) {
     std::function<void(const nlohmann::json&)> progress;
     if (!options.output.empty())
       progress = [&](const nlohmann::json& partial) {
-        grainlab::write_text_file_atomic(options.output, partial.dump(2) + "\n");
+        grainlab::io::write_text_file_atomic(options.output, partial.dump(2) + "\n");
       };
     const auto figures = grainlab::bench::run_search_bench(options, progress);
     if (options.output.empty()) {
       std::printf("%s\n", figures.dump(2).c_str());
     } else {
-      grainlab::write_text_file_atomic(options.output, figures.dump(2) + "\n");
+      grainlab::io::write_text_file_atomic(options.output, figures.dump(2) + "\n");
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_search: %s\n", e.what());

@@ -39,7 +39,7 @@ Vec6 uniaxial() {
 }
 
 /// Cycles to peaks 2, 4, 6, 8 x 1e-3 along uniaxial strain, steps of 2.5e-4.
-MaterialDataSet cycles() { return j2_cycle_dataset(j2(), uniaxial(), {2e-3, 4e-3, 6e-3, 8e-3}, kStep); }
+io::MaterialDataSet cycles() { return j2_cycle_dataset(j2(), uniaxial(), {2e-3, 4e-3, 6e-3, 8e-3}, kStep); }
 
 /// Stress of the J2 validation along a path (row k+1 of j2_rows is path step k).
 std::vector<Vec6> validation(const std::vector<Vec6>& path) {
@@ -50,7 +50,7 @@ std::vector<Vec6> validation(const std::vector<Vec6>& path) {
   return s;
 }
 
-std::vector<DriverStep> drive(const MaterialDataSet& ds, const HistorySpec& h,
+std::vector<DriverStep> drive(const io::MaterialDataSet& ds, const HistorySpec& h,
                               const std::vector<Vec6>& path) {
   const Metric metric = Metric::isotropic(j2().young, j2().poisson);
   const DataPoints data = gather_data_points(ds, h, metric, "J2 data");
@@ -67,7 +67,7 @@ HistorySpec energy() {
 }  // namespace
 
 TEST(DdHistory, energy_based_material_point_follows_the_unloading_branch) {
-  const MaterialDataSet ds = cycles();
+  const io::MaterialDataSet ds = cycles();
   const std::vector<Vec6> path = j2_cycle_path(j2(), uniaxial(), 4e-3, kStep);
   const size_t n_load = 16;  // 4e-3 / 2.5e-4 loading steps, then unloading
   ASSERT_GT(path.size(), n_load + 4);
@@ -95,7 +95,7 @@ TEST(DdHistory, energy_based_material_point_follows_the_unloading_branch) {
 }
 
 TEST(DdHistory, energy_based_intermediate_peak_never_returns_along_loading_curve) {
-  const MaterialDataSet ds = cycles();
+  const io::MaterialDataSet ds = cycles();
   // Peak 5e-3 lies between the data peaks 4e-3 and 6e-3: no data trajectory has this
   // unloading branch. The selection may stay at the peak state or jump to a
   // neighbouring unloading branch, but it must never take a loading-curve point below
@@ -121,7 +121,7 @@ TEST(DdHistory, energy_based_intermediate_peak_never_returns_along_loading_curve
 }
 
 TEST(DdHistory, internal_variable_material_point_follows_the_unloading_branch) {
-  const MaterialDataSet ds = cycles();
+  const io::MaterialDataSet ds = cycles();
   const std::vector<Vec6> path = j2_cycle_path(j2(), uniaxial(), 6e-3, kStep);
   const std::vector<Vec6> ref = validation(path);
   // Groups: the equivalent plastic strain alone, and with the plastic strain tensor
@@ -218,7 +218,7 @@ TEST(DdHistory, stress_driven_material_point_finds_the_strain_of_the_data) {
   // Elastic grid data; the imposed stress path passes through data stresses: the
   // stress-driven search (stress coordinates only) returns their strains exactly.
   const Mat6 C = isotropic_stiffness_young(j2().young, j2().poisson);
-  const MaterialDataSet ds = elastic_grid_dataset(C, {0, 5}, {-2e-3, -2e-3}, {2e-3, 2e-3}, 9);
+  const io::MaterialDataSet ds = elastic_grid_dataset(C, {0, 5}, {-2e-3, -2e-3}, {2e-3, 2e-3}, 9);
   const Metric metric = Metric::isotropic(j2().young, j2().poisson);
   const HistorySpec none;
   const DataPoints data = gather_data_points(ds, none, metric, "elastic data");
@@ -243,7 +243,7 @@ TEST(DdHistory, energy_based_path_never_returns_to_a_less_dissipated_state) {
   // and Eq. 4.15 admits it because it releases free energy). With the default
   // monotone_dissipation_column the data's dissipation cannot decrease, so the path stays
   // on the unloaded branch; without it, it jumps back to the less dissipated state.
-  const MaterialDataSet ds = cycles();
+  const io::MaterialDataSet ds = cycles();
   const std::vector<Vec6> path = linear_cycle_path(uniaxial(), 4e-3, 0.0, kStep);
   HistorySpec strict = energy();
   HistorySpec loose = energy();

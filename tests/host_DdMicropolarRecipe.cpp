@@ -214,7 +214,7 @@ TEST(DdMicropolarRecipe, spatial_recipe_reproduces_the_classical_solution_in_its
   for (double scale : {1.0, 0.7, 1.3})
     for (double v : ref.states) data.values.push_back(scale * v);
   data.n = static_cast<int64_t>(data.values.size() / 36);
-  write_material_dataset(dir + "/data.h5", micropolar_dataset(data));
+  io::write_material_dataset(dir + "/data.h5", micropolar_dataset(data));
   const RecipeRunSummary s = run_micropolar_recipe(r);
   ASSERT_TRUE(s.converged);
   ASSERT_EQ(s.errors.size(), 1u);

@@ -69,7 +69,7 @@ poisson = 0.3
 
 TEST(DdRecipe, plate_recipe_runs_and_writes_all_outputs) {
   const std::string dir = tmp_dir();
-  write_material_dataset(dir + "/data.h5",
+  io::write_material_dataset(dir + "/data.h5",
                          elastic_grid_dataset(isotropic_stiffness_young(100e6, 0.3), {0, 1, 5},
                                               {0.0, -0.015, -0.016}, {0.034, 0.003, 0.004}, 13));
   test::write_text(dir + "/plate.toml", kRecipe);
@@ -132,8 +132,8 @@ TEST(DdRecipe, bad_recipes_are_refused_naming_the_key) {
   test::write_text(p, "version = 1\n[mesh\n");
   test::expect_error_containing([&] { parse_dd_recipe(p); }, "cannot read recipe");
   // Energy history on elastic data without a dissipation column.
-  write_material_dataset(dir + "/data.h5", [] {
-    MaterialDataSet ds = elastic_grid_dataset(isotropic_stiffness_young(100e6, 0.3), {0}, {0.0}, {1e-3}, 3);
+  io::write_material_dataset(dir + "/data.h5", [] {
+    io::MaterialDataSet ds = elastic_grid_dataset(isotropic_stiffness_young(100e6, 0.3), {0}, {0.0}, {1e-3}, 3);
     ds.columns[13] = "Diss";
     return ds;
   }());
@@ -143,30 +143,30 @@ TEST(DdRecipe, bad_recipes_are_refused_naming_the_key) {
 }
 
 TEST(DdRecipe, line_plot_renders_axes_and_series) {
-  PlotSeries a;
+  viz::PlotSeries a;
   a.x = {1, 2, 3, 4};
   a.y = {1e-1, 3e-2, 1e-2, 2e-3};
   a.label = "decay";
-  PlotOptions o;
+  viz::PlotOptions o;
   o.title = "test";
   o.log_y = true;
-  const RgbImage img = plot_lines({a}, o);
+  const io::RgbImage img = viz::plot_lines({a}, o);
   EXPECT_EQ(img.width, 800);
   int colored = 0;
   for (size_t i = 0; i + 2 < img.rgb.size(); i += 3)
     if (img.rgb[i] == a.color[0] && img.rgb[i + 1] == a.color[1] && img.rgb[i + 2] == a.color[2]) ++colored;
   EXPECT_GT(colored, 200);  // the curve and its legend sample are drawn
-  PlotSeries empty;
+  viz::PlotSeries empty;
   empty.x = {1};
   empty.y = {-1};  // not plottable on a log axis
-  EXPECT_THROW(plot_lines({empty}, o), Error);
+  EXPECT_THROW(viz::plot_lines({empty}, o), Error);
 }
 
 // [search] tracker: the certified tracker answers the same assignments as the exact flat
 // index, so the run gives the same steps; the combinations it does not serve are refused.
 TEST(DdRecipe, tracker_gives_the_same_run_and_bad_combinations_are_refused) {
   const std::string dir = tmp_dir();
-  write_material_dataset(dir + "/data.h5",
+  io::write_material_dataset(dir + "/data.h5",
                          elastic_grid_dataset(isotropic_stiffness_young(100e6, 0.3), {0, 1, 5},
                                               {0.0, -0.015, -0.016}, {0.034, 0.003, 0.004}, 13));
   test::write_text(dir + "/plain.toml", kRecipe);

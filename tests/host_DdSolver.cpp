@@ -53,7 +53,7 @@ struct Plate {
   }
 
   /// Regular grid over the reference strain range (components 11, 22, sqrt2*12) + 5 %.
-  MaterialDataSet grid(int n) const {
+  io::MaterialDataSet grid(int n) const {
     std::vector<int> comps{0, 1, 5};
     std::vector<double> lo, hi;
     for (int c : comps) {
@@ -74,7 +74,7 @@ struct Plate {
     std::vector<IterationRecord> records;
   };
 
-  Outcome solve(const MaterialDataSet& ds, const SolverOptions& opt = {},
+  Outcome solve(const io::MaterialDataSet& ds, const SolverOptions& opt = {},
                 const std::string& index = "flat") const {
     const Metric metric = Metric::isotropic(kE, kNu);
     const HistorySpec none;
@@ -138,7 +138,7 @@ TEST(DdSolver, exact_fit_data_reproduces_reference_to_round_off) {
   // The data set holds exactly the reference local states (sigma = C eps), one per
   // material point. Started from the elastic predictor (metric = material stiffness),
   // the solver must land on the reference and stay there.
-  const MaterialDataSet ds = elastic_dataset_from_strains(p.C, p.eps_ref);
+  const io::MaterialDataSet ds = elastic_dataset_from_strains(p.C, p.eps_ref);
   SolverOptions opt;
   opt.initial = InitialAssignment::ElasticPredictor;
   const Plate::Outcome o = p.solve(ds, opt);
@@ -293,7 +293,7 @@ TEST(DdSolver, approximate_index_reaches_the_same_solution_quality) {
 TEST(DdSolver, bad_data_is_refused_with_a_clear_message) {
   const Metric metric = Metric::isotropic(kE, kNu);
   const HistorySpec none;
-  auto expect_error = [&](const MaterialDataSet& ds, const std::string& needle, const HistorySpec& h) {
+  auto expect_error = [&](const io::MaterialDataSet& ds, const std::string& needle, const HistorySpec& h) {
     try {
       gather_data_points(ds, h, metric, "data 'x.h5'");
       ADD_FAILURE() << "accepted: " << needle;
@@ -301,14 +301,14 @@ TEST(DdSolver, bad_data_is_refused_with_a_clear_message) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     }
   };
-  MaterialDataSet ok = elastic_grid_dataset(metric.C(), {0}, {0.0}, {1e-3}, 3);
-  MaterialDataSet nan = ok;
+  io::MaterialDataSet ok = elastic_grid_dataset(metric.C(), {0}, {0.0}, {1e-3}, 3);
+  io::MaterialDataSet nan = ok;
   nan.trajectories[0].values[1 * 14 + 7] = std::numeric_limits<double>::quiet_NaN();
   expect_error(nan, "trajectory 'grid' row 1 column 'sig_2'", none);
-  MaterialDataSet missing = ok;
+  io::MaterialDataSet missing = ok;
   missing.columns[3] = "strain_4";
   expect_error(missing, "no column 'eps_4'", none);
-  MaterialDataSet empty = ok;
+  io::MaterialDataSet empty = ok;
   empty.trajectories[0].values.clear();
   expect_error(empty, "empty", none);
   HistorySpec energy;

@@ -15,17 +15,17 @@
 
 namespace {
 
-using grainlab::LatticePackingOptions;
+using grainlab::dem::LatticePackingOptions;
 
 // Two spheres (radii 0.5 mm and 0.3 mm) on coarse grids: the packing only needs volumes
 // and bounding radii.
-const std::vector<grainlab::LevelSetGrain>& spheres() {
-  static const std::vector<grainlab::LevelSetGrain> m = [] {
-    grainlab::BuildOptions b;
+const std::vector<grainlab::morphology::LevelSetGrain>& spheres() {
+  static const std::vector<grainlab::morphology::LevelSetGrain> m = [] {
+    grainlab::morphology::BuildOptions b;
     b.cells_per_diameter = 8;
     b.nodes = 20;
-    return std::vector<grainlab::LevelSetGrain>{grainlab::make_sphere(0.5e-3, b),
-                                                grainlab::make_sphere(0.3e-3, b)};
+    return std::vector<grainlab::morphology::LevelSetGrain>{grainlab::morphology::make_sphere(0.5e-3, b),
+                                                grainlab::morphology::make_sphere(0.3e-3, b)};
   }();
   return m;
 }
@@ -42,11 +42,11 @@ TEST(DemLatticePacking, densest_default_has_no_overlaps_and_a_closed_box) {
   o.seed = 5;
   o.global_damping = 30.0;
   o.gravity = {0, 0, -3.0};
-  const grainlab::DemSetup s = grainlab::lattice_packing_setup(m, o);
+  const grainlab::dem::DemSetup s = grainlab::dem::lattice_packing_setup(m, o);
   ASSERT_EQ(s.grains.size(), 20u);
-  grainlab::validate_dem_setup(s, m);
+  grainlab::dem::validate_dem_setup(s, m);
   const double rmax = std::max(m[0].bounding_radius, m[1].bounding_radius);
-  const grainlab::LatticeGeometry g = grainlab::lattice_geometry(m, o);
+  const grainlab::dem::LatticeGeometry g = grainlab::dem::lattice_geometry(m, o);
   EXPECT_EQ(g.side, 3);
   EXPECT_EQ(g.layers, 3);
   // fraction 0: the densest lattice without overlaps, bounding spheres 0.1 % apart.
@@ -95,19 +95,19 @@ TEST(DemLatticePacking, fraction_sets_the_spacing_and_seed_reproduces) {
   o.grains = 8;
   o.fraction = 0.05;
   o.walls = false;
-  o.morphology_choice = grainlab::LatticeMorphologyChoice::Cyclic;
-  const grainlab::DemSetup a = grainlab::lattice_packing_setup(m, o),
-                           b = grainlab::lattice_packing_setup(m, o);
+  o.morphology_choice = grainlab::dem::LatticeMorphologyChoice::Cyclic;
+  const grainlab::dem::DemSetup a = grainlab::dem::lattice_packing_setup(m, o),
+                           b = grainlab::dem::lattice_packing_setup(m, o);
   const double v_mean = 0.5 * m[0].volume + 0.5 * m[1].volume;
   // Spacing^3 = mean volume / fraction (cbrt round-off: 1e-12 relative).
-  EXPECT_NEAR(grainlab::lattice_geometry(m, o).spacing, std::cbrt(v_mean / 0.05),
+  EXPECT_NEAR(grainlab::dem::lattice_geometry(m, o).spacing, std::cbrt(v_mean / 0.05),
               1e-12 * std::cbrt(v_mean / 0.05));
   EXPECT_TRUE(a.walls.empty());
   o.grains = 27;  // a full cube, whatever the rounding of cbrt(27)
-  EXPECT_EQ(grainlab::lattice_geometry(m, o).side, 3);
-  EXPECT_EQ(grainlab::lattice_geometry(m, o).layers, 3);
+  EXPECT_EQ(grainlab::dem::lattice_geometry(m, o).side, 3);
+  EXPECT_EQ(grainlab::dem::lattice_geometry(m, o).layers, 3);
   o.grains = 28;
-  EXPECT_EQ(grainlab::lattice_geometry(m, o).side, 4);
+  EXPECT_EQ(grainlab::dem::lattice_geometry(m, o).side, 4);
   o.grains = 8;
   for (size_t k = 0; k < a.grains.size(); ++k) {
     EXPECT_EQ(a.grains[k].morphology, int(k % 2));
@@ -115,7 +115,7 @@ TEST(DemLatticePacking, fraction_sets_the_spacing_and_seed_reproduces) {
     EXPECT_EQ(a.grains[k].position, b.grains[k].position);
   }
   o.seed = 2;
-  const grainlab::DemSetup c = grainlab::lattice_packing_setup(m, o);
+  const grainlab::dem::DemSetup c = grainlab::dem::lattice_packing_setup(m, o);
   EXPECT_NE(a.grains[0].orientation, c.grains[0].orientation);
 }
 
@@ -124,9 +124,9 @@ TEST(DemLatticePacking, refuses_overlapping_or_empty_input_with_named_option) {
   LatticePackingOptions o;
   o.grains = 8;
   o.fraction = 0.6;  // spheres: at most (pi/6) (V_mean / V_max-sphere) < 0.52 without overlap
-  auto message = [&](const std::vector<grainlab::LevelSetGrain>& lib) {
+  auto message = [&](const std::vector<grainlab::morphology::LevelSetGrain>& lib) {
     try {
-      grainlab::lattice_packing_setup(lib, o);
+      grainlab::dem::lattice_packing_setup(lib, o);
     } catch (const grainlab::Error& e) {
       return std::string(e.what());
     }

@@ -29,16 +29,16 @@ std::string slurp(const std::string& p) {
 
 TEST(AtomicFile, uncommitted_write_leaves_previous_file_intact) {
   const std::string p = tmp_path("atomic.txt");
-  write_text_file_atomic(p, "first");
+  io::write_text_file_atomic(p, "first");
   {
-    AtomicFile f(p);
+    io::AtomicFile f(p);
     std::ofstream(f.temp_path()) << "partial second version";
     // no commit: simulates a crash/exception during the write
   }
   EXPECT_EQ(slurp(p), "first");
   std::ifstream leftover(p + ".tmp-" + std::to_string(::getpid()));
   EXPECT_FALSE(leftover.good()) << "temporary file must be removed";
-  write_text_file_atomic(p, "second");
+  io::write_text_file_atomic(p, "second");
   EXPECT_EQ(slurp(p), "second");
   std::remove(p.c_str());
 }
@@ -50,8 +50,8 @@ TEST(Hdf5, round_trip_is_exact_and_schema_is_checked) {
   for (size_t i = 0; i < f.size(); ++i) f[i] = 0.001f * static_cast<float>(i) - 3.0f;  // chunked+deflate path
   std::vector<int32_t> ids = {7, 8, 9, -1, 0, 5};
   {
-    auto root = h5::create_file(p);
-    h5::write_schema(root, "grainlab.test", 3);
+    auto root = io::h5::create_file(p);
+    io::h5::write_schema(root, "grainlab.test", 3);
     auto g = root.create_group("grp");
     g.write("d", d);
     g.write("f", f, {100, 100});
@@ -59,10 +59,10 @@ TEST(Hdf5, round_trip_is_exact_and_schema_is_checked) {
     g.write_attr("name", std::string("hello"));
     g.write_attr("pi", 3.25);
   }
-  auto root = h5::open_file(p);
-  EXPECT_NO_THROW(h5::check_schema(root, "grainlab.test", 3));
-  EXPECT_THROW(h5::check_schema(root, "grainlab.test", 4), Error);
-  EXPECT_THROW(h5::check_schema(root, "grainlab.other", 3), Error);
+  auto root = io::h5::open_file(p);
+  EXPECT_NO_THROW(io::h5::check_schema(root, "grainlab.test", 3));
+  EXPECT_THROW(io::h5::check_schema(root, "grainlab.test", 4), Error);
+  EXPECT_THROW(io::h5::check_schema(root, "grainlab.other", 3), Error);
   auto g = root.open_group("grp");
   std::vector<hsize_t> dims;
   EXPECT_EQ(g.read<double>("d"), d);
@@ -83,29 +83,29 @@ TEST(Hdf5, round_trip_is_exact_and_schema_is_checked) {
 TEST(Hdf5, truncated_and_foreign_files_are_refused_with_their_name) {
   const std::string p = tmp_path("trunc.h5");
   {
-    auto root = h5::create_file(p);
-    h5::write_schema(root, "grainlab.test", 1);
+    auto root = io::h5::create_file(p);
+    io::h5::write_schema(root, "grainlab.test", 1);
     root.write("big", std::vector<double>(50000, 1.0));
   }
   std::string bytes = slurp(p);
-  write_text_file_atomic(p, bytes.substr(0, bytes.size() / 3));
+  io::write_text_file_atomic(p, bytes.substr(0, bytes.size() / 3));
   try {
-    auto root = h5::open_file(p);
+    auto root = io::h5::open_file(p);
     root.read<double>("big");
     FAIL() << "expected an error for a truncated file";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
   }
-  write_text_file_atomic(p, "this is not HDF5");
-  EXPECT_THROW(h5::open_file(p), Error);
-  EXPECT_THROW(h5::open_file(p + ".does-not-exist"), Error);
+  io::write_text_file_atomic(p, "this is not HDF5");
+  EXPECT_THROW(io::h5::open_file(p), Error);
+  EXPECT_THROW(io::h5::open_file(p + ".does-not-exist"), Error);
   std::remove(p.c_str());
 }
 
 TEST(Png, encodes_a_valid_image) {
-  RgbImage img(5, 3, 10, 20, 30);
+  io::RgbImage img(5, 3, 10, 20, 30);
   img.set(4, 2, 255, 0, 128);
-  const std::vector<uint8_t> png = encode_png(img);
+  const std::vector<uint8_t> png = io::encode_png(img);
   ASSERT_GT(png.size(), 8u + 25u);
   EXPECT_EQ(std::vector<uint8_t>(png.begin(), png.begin() + 8),
             (std::vector<uint8_t>{0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'}));
@@ -130,15 +130,15 @@ TEST(Png, encodes_a_valid_image) {
 
 TEST(MeshRender, square_facing_the_camera_covers_the_centre_only) {
   // A unit square at the origin in the x-z plane, camera on -y looking at it.
-  RenderMesh m;
+  viz::RenderMesh m;
   m.vertices = {{-0.5, 0, -0.5}, {0.5, 0, -0.5}, {0.5, 0, 0.5}, {-0.5, 0, 0.5}};
   m.triangles = {{0, 1, 2}, {0, 2, 3}};
   m.color = {200, 0, 0};
-  Camera cam;
+  viz::Camera cam;
   cam.eye = {0, -4, 0};
   cam.target = {0, 0, 0};
   cam.fov_deg = 30;  // half-height at distance 4: 4 tan 15deg = 1.07 > 0.5
-  const RgbImage img = render_meshes({m}, cam, 64, 64);
+  const io::RgbImage img = viz::render_meshes({m}, cam, 64, 64);
   const uint8_t* centre = &img.rgb[3 * (32 * 64 + 32)];
   EXPECT_GT(centre[0], 100);
   EXPECT_EQ(centre[1], 0);

@@ -16,11 +16,11 @@ namespace {
 using namespace grainlab;
 using namespace grainlab::lab;
 
-DemSetup box_setup(const Vec3d& lo, const Vec3d& hi) {
-  DemSetup s;
+dem::DemSetup box_setup(const Vec3d& lo, const Vec3d& hi) {
+  dem::DemSetup s;
   for (int a = 0; a < 3; ++a)
     for (int side = 0; side < 2; ++side) {
-      DemWall w;
+      dem::DemWall w;
       w.normal = {0, 0, 0};
       w.normal[a] = side == 0 ? 1.0 : -1.0;
       w.point = {0, 0, 0};
@@ -40,11 +40,11 @@ std::string error_of(const std::function<void()>& f) {
 }
 
 TEST(LabBoundary, wall_box_measures_match_hand_values) {
-  DemSetup s = box_setup({0, 0, 0}, {2e-3, 3e-3, 4e-3});
+  dem::DemSetup s = box_setup({0, 0, 0}, {2e-3, 3e-3, 4e-3});
   std::swap(s.walls[0], s.walls[5]);  // order must not matter
-  const WallBox b = find_wall_box(s, 0);
+  const dem::WallBox b = dem::find_wall_box(s, 0);
   std::vector<Vec3d> pts;
-  for (const DemWall& w : s.walls) pts.push_back(w.point);
+  for (const dem::DemWall& w : s.walls) pts.push_back(w.point);
   // Grains push each wall outward (force on the wall along -n): |F . n| = 1, 3 N on x, 2 N on
   // both y walls, 0.5 and 1.5 N on z. Tangential components must not count.
   std::vector<Vec3d> f(6, Vec3d{0, 0, 0});
@@ -54,7 +54,7 @@ TEST(LabBoundary, wall_box_measures_match_hand_values) {
     f[b.hi[a]][a] = mag[2 * a + 1];
     f[b.lo[a]][(a + 1) % 3] = 7.0;
   }
-  const BoxState m = measure_box(b, s.walls, pts, f);
+  const dem::BoxState m = dem::measure_box(b, s.walls, pts, f);
   EXPECT_DOUBLE_EQ(m.length[0], 2e-3);
   EXPECT_DOUBLE_EQ(m.length[1], 3e-3);
   EXPECT_DOUBLE_EQ(m.length[2], 4e-3);
@@ -65,24 +65,24 @@ TEST(LabBoundary, wall_box_measures_match_hand_values) {
   EXPECT_NEAR(m.wall_stress[0], -2.0 / 12e-6, 1e-12 * 2.0 / 12e-6);
   EXPECT_NEAR(m.wall_stress[1], -2.0 / 8e-6, 1e-12 * 2.0 / 8e-6);
   EXPECT_NEAR(m.wall_stress[2], -1.0 / 6e-6, 1e-12 * 1.0 / 6e-6);
-  const Vec3d e = boundary_strain({1.9e-3, 3e-3, 4.4e-3}, m.length);
+  const Vec3d e = dem::boundary_strain({1.9e-3, 3e-3, 4.4e-3}, m.length);
   EXPECT_NEAR(e[0], -0.05, 1e-12);
   EXPECT_NEAR(e[2], 0.1, 1e-12);
-  EXPECT_NEAR(mean_pressure({-1, -2, -3}), 2.0, 1e-15);
-  EXPECT_NEAR(deviator_stress({-1, -1, -4}), 3.0, 1e-14);  // triaxial: q = |s_a - s_r|
-  EXPECT_NEAR(void_ratio(24e-9, 16e-9), 0.5, 1e-15);
+  EXPECT_NEAR(dem::mean_pressure({-1, -2, -3}), 2.0, 1e-15);
+  EXPECT_NEAR(dem::deviator_stress({-1, -1, -4}), 3.0, 1e-14);  // triaxial: q = |s_a - s_r|
+  EXPECT_NEAR(dem::void_ratio(24e-9, 16e-9), 0.5, 1e-15);
 }
 
 TEST(LabBoundary, wall_box_refuses_non_boxes_naming_the_specimen) {
-  DemSetup s = box_setup({0, 0, 0}, {1, 1, 1});
+  dem::DemSetup s = box_setup({0, 0, 0}, {1, 1, 1});
   s.walls.pop_back();
   EXPECT_NE(error_of([&] {
-              find_wall_box(s, 0);
+              dem::find_wall_box(s, 0);
             }).find("specimen 0 is not a closed box: no wall with inward normal -z"),
             std::string::npos);
-  DemSetup t = box_setup({0, 0, 0}, {1, 1, 1});
+  dem::DemSetup t = box_setup({0, 0, 0}, {1, 1, 1});
   t.walls[3].normal = {0, 0.6, 0.8};
-  EXPECT_NE(error_of([&] { find_wall_box(t, 0); }).find("specimen 0 is not a box: wall 3"),
+  EXPECT_NE(error_of([&] { dem::find_wall_box(t, 0); }).find("specimen 0 is not a box: wall 3"),
             std::string::npos);
 }
 

@@ -125,14 +125,14 @@ TEST(LabTimeSeries, csv_and_hdf5_hold_the_rows) {
   std::getline(in, row);
   EXPECT_EQ(header, "stage,step,p");
   EXPECT_EQ(row, "a,0,1.5");
-  const h5::Location f = h5::open_file("lab_ts.h5");
-  h5::check_schema(f, kTimeSeriesFormat, kTimeSeriesVersion);
+  const io::h5::Location f = io::h5::open_file("lab_ts.h5");
+  io::h5::check_schema(f, kTimeSeriesFormat, kTimeSeriesVersion);
   std::vector<hsize_t> dims;
   const auto v = f.read<double>("values", &dims);
   ASSERT_EQ(dims.size(), 2u);
   EXPECT_EQ(dims[0], 3u);
   EXPECT_EQ(v[5], 3.5);
-  EXPECT_EQ(h5::read_strings(f, "stage_names", 2), (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(io::h5::read_strings(f, "stage_names", 2), (std::vector<std::string>{"a", "b"}));
 }
 
 // Synthetic curve with known figures: sigma_r = 100 kPa; the principal stress ratio rises

@@ -193,9 +193,9 @@ TEST(MicropolarData, PlaneGridObeysElasticLawAndRoundTrips) {
   EXPECT_EQ(cols[11], "mu_32");
   EXPECT_EQ(micropolar_columns(MicropolarDimension::Spatial).size(), 36u);
   const std::string path = tmp_path("grid.h5");
-  write_material_dataset(path, micropolar_dataset(p));
+  io::write_material_dataset(path, micropolar_dataset(p));
   const MicropolarDataPoints back =
-      gather_micropolar_points(read_material_dataset(path), MicropolarDimension::Plane, path);
+      gather_micropolar_points(io::read_material_dataset(path), MicropolarDimension::Plane, path);
   EXPECT_EQ(back.values, p.values);
   std::remove(path.c_str());
 }
@@ -204,11 +204,11 @@ TEST(MicropolarData, PlaneGridObeysElasticLawAndRoundTrips) {
 // width, a NaN data row (named), a non-finite local state (named), a plane-stress metric
 // family, dimension mismatch, previous ids out of range.
 TEST(MicropolarAssign, BadInputRefused) {
-  const MaterialDataSet cauchy =
+  const io::MaterialDataSet cauchy =
       elastic_grid_dataset(isotropic_stiffness_young(1e9, 0.3), {0, 1}, {0, 0}, {1e-3, 1e-3}, 3);
   expect_error_containing([&] { gather_micropolar_points(cauchy, MicropolarDimension::Plane, "plate.h5"); },
                           "plate.h5: material data set has no column 'gam_11': it holds Cauchy states");
-  MaterialDataSet partial = micropolar_dataset(random_micropolar_points(MicropolarDimension::Plane, 5, 1));
+  io::MaterialDataSet partial = micropolar_dataset(random_micropolar_points(MicropolarDimension::Plane, 5, 1));
   partial.columns[10] = "other";  // mu_31 missing
   expect_error_containing([&] { gather_micropolar_points(partial, MicropolarDimension::Plane, "p.h5"); },
                           "p.h5: material data set has no column 'mu_31'");

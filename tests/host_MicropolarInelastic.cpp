@@ -194,7 +194,7 @@ struct PatchRun {
   bool converged = true;
 };
 
-PatchRun run_patch(const MaterialDataSet& ds, const std::vector<double>& path, bool parameter_free,
+PatchRun run_patch(const io::MaterialDataSet& ds, const std::vector<double>& path, bool parameter_free,
                    bool history) {
   const fem::Mesh mesh = fem::rectangle_mesh(1.0, 0.5, 1, 1);
   const fem::MaterialPoints mp = fem::build_micropolar_points(mesh);
@@ -258,7 +258,7 @@ PatchRun run_patch(const MaterialDataSet& ds, const std::vector<double>& path, b
 // the virgin branch (sigma = 0 at e = 0): the history is what selects the unloading branch.
 TEST(MicropolarInelastic, LoadingUnloadingFollowsElasticUnloadingBranch) {
   const MicropolarPlasticLaw law;
-  const MaterialDataSet ds = micropolar_plastic_dataset(law);
+  const io::MaterialDataSet ds = micropolar_plastic_dataset(law);
   std::vector<double> path;
   for (int k = 1; k <= 15; ++k) path.push_back(k * law.strain_step);
   for (int k = 14; k >= 0; --k) path.push_back(k * law.strain_step);

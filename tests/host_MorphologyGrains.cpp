@@ -23,8 +23,8 @@ namespace {
 using grainlab::Vec3d;
 constexpr double kPi = 3.14159265358979323846;
 
-grainlab::BuildOptions cells(double cpd, int nodes) {
-  grainlab::BuildOptions o;
+grainlab::morphology::BuildOptions cells(double cpd, int nodes) {
+  grainlab::morphology::BuildOptions o;
   o.cells_per_diameter = cpd;
   o.nodes = nodes;
   return o;
@@ -33,7 +33,7 @@ grainlab::BuildOptions cells(double cpd, int nodes) {
 double norm(const Vec3d& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
 /// x_shape = centroid + R x_body
-Vec3d to_shape(const grainlab::PrincipalFrame& f, const Vec3d& x) {
+Vec3d to_shape(const grainlab::morphology::PrincipalFrame& f, const Vec3d& x) {
   const auto& r = f.rotation;
   return {f.centroid[0] + r[0] * x[0] + r[1] * x[1] + r[2] * x[2],
           f.centroid[1] + r[3] * x[0] + r[4] * x[1] + r[5] * x[2],
@@ -52,7 +52,7 @@ std::string error_of(const std::function<void()>& f) {
 TEST(MorphologyGrains, sphere_nodes_on_the_analytic_surface_and_uniform) {
   const double r = 0.5e-3;
   const int n = 500;
-  const auto g = grainlab::make_sphere(r, cells(40, n));
+  const auto g = grainlab::morphology::make_sphere(r, cells(40, n));
   const double h = g.grid.spacing;
   EXPECT_NEAR(h, 2 * r / 40, 1e-15);
   ASSERT_EQ(g.nodes.size(), size_t(n));
@@ -100,9 +100,9 @@ TEST(MorphologyGrains, rotated_ellipsoid_frame_and_nodes) {
     return Vec3d{r0[0] * d[0] + r0[3] * d[1] + r0[6] * d[2], r0[1] * d[0] + r0[4] * d[1] + r0[7] * d[2],
                  r0[2] * d[0] + r0[5] * d[1] + r0[8] * d[2]};
   };
-  const auto sdf = [=](const Vec3d& x) { return grainlab::ellipsoid_sdf(local(x), a, b, c); };
+  const auto sdf = [=](const Vec3d& x) { return grainlab::morphology::ellipsoid_sdf(local(x), a, b, c); };
   const Vec3d lo{c0[0] - a, c0[1] - a, c0[2] - a}, hi{c0[0] + a, c0[1] + a, c0[2] + a};
-  const auto built = grainlab::build_grain(sdf, lo, hi, cells(40, 800), "ellipsoid", "{}", "grain 17");
+  const auto built = grainlab::morphology::build_grain(sdf, lo, hi, cells(40, 800), "ellipsoid", "{}", "grain 17");
   const auto& g = built.grain;
   const double h = g.grid.spacing;
   EXPECT_NEAR(h, 2 * std::cbrt(a * b * c) / 40, 0.01 * h);  // d_eq estimated on the coarse pass
@@ -132,8 +132,8 @@ TEST(MorphologyGrains, rotated_ellipsoid_frame_and_nodes) {
 
 TEST(MorphologyGrains, surface_mesh_is_closed_and_outward) {
   const double r = 1.0;
-  const auto g = grainlab::make_sphere(r, cells(20, 100));
-  const grainlab::TriangleMesh mesh = grainlab::extract_surface(g);
+  const auto g = grainlab::morphology::make_sphere(r, cells(20, 100));
+  const grainlab::morphology::TriangleMesh mesh = grainlab::morphology::extract_surface(g);
   ASSERT_GT(mesh.triangles.size(), 1000u);
   std::map<std::pair<int, int>, int> edges;
   for (const auto& t : mesh.triangles)
@@ -159,13 +159,13 @@ TEST(MorphologyGrains, surface_mesh_is_closed_and_outward) {
   const double h = g.grid.spacing;
   for (const auto& v : mesh.vertices) EXPECT_NEAR(norm(v), r, 3 * h * h / (8 * r));
   // Enclosed volume of the inscribed mesh: slightly below the sphere's.
-  const double vol = grainlab::mesh_volume(mesh);
+  const double vol = grainlab::morphology::mesh_volume(mesh);
   EXPECT_LT(vol, 4 * kPi / 3);
   EXPECT_GT(vol, 0.99 * 4 * kPi / 3);
 }
 
 TEST(MorphologyGrains, sphere_and_box_descriptors) {
-  const auto s = grainlab::make_sphere(0.5e-3, cells(40, 200));
+  const auto s = grainlab::morphology::make_sphere(0.5e-3, cells(40, 200));
   EXPECT_NEAR(s.descriptors.equivalent_diameter, 1e-3, 5e-6);
   EXPECT_NEAR(s.descriptors.sphericity, 1.0, 0.005);
   EXPECT_NEAR(s.descriptors.elongation, 1.0, 0.005);
@@ -177,7 +177,7 @@ TEST(MorphologyGrains, sphere_and_box_descriptors) {
 
   std::vector<Vec3d> pts;
   for (int i = 0; i < 8; ++i) pts.push_back({1.0 * (i & 1), 0.7 * ((i >> 1) & 1), 0.4 * ((i >> 2) & 1)});
-  const auto box = grainlab::make_convex_polyhedron(pts, cells(40, 200));
+  const auto box = grainlab::morphology::make_convex_polyhedron(pts, cells(40, 200));
   // Extents of the grid zero set: the box edges are rounded within ~h, the faces exact.
   const double h = box.grid.spacing;
   EXPECT_NEAR(box.descriptors.extents[0], 1.0, 0.1 * h);
@@ -196,13 +196,13 @@ TEST(MorphologyGrains, sphere_and_box_descriptors) {
 }
 
 TEST(MorphologyGrains, generation_is_reproducible) {
-  const auto a = grainlab::make_superellipsoid(1.0, 0.8, 0.6, 0.4, 1.2, cells(20, 100));
-  const auto b = grainlab::make_superellipsoid(1.0, 0.8, 0.6, 0.4, 1.2, cells(20, 100));
+  const auto a = grainlab::morphology::make_superellipsoid(1.0, 0.8, 0.6, 0.4, 1.2, cells(20, 100));
+  const auto b = grainlab::morphology::make_superellipsoid(1.0, 0.8, 0.6, 0.4, 1.2, cells(20, 100));
   EXPECT_EQ(a.phi, b.phi);
   EXPECT_EQ(a.nodes, b.nodes);
   auto o = cells(20, 100);
   o.seed = 2;
-  const auto c = grainlab::make_superellipsoid(1.0, 0.8, 0.6, 0.4, 1.2, o);
+  const auto c = grainlab::morphology::make_superellipsoid(1.0, 0.8, 0.6, 0.4, 1.2, o);
   EXPECT_EQ(a.phi, c.phi);      // the grid does not depend on the node seed
   EXPECT_NE(a.nodes, c.nodes);  // the nodes do
 }
@@ -210,49 +210,49 @@ TEST(MorphologyGrains, generation_is_reproducible) {
 TEST(MorphologyGrains, too_coarse_grid_for_the_node_count_names_the_grain) {
   // 8 cells per diameter: A = pi d^2 = 201 h^2 supports 4 A / h^2 = 804 nodes.
   const std::string m = error_of([] {
-    grainlab::build_grain([](const Vec3d& x) { return grainlab::sphere_sdf(x, 1.0); }, {-1, -1, -1},
+    grainlab::morphology::build_grain([](const Vec3d& x) { return grainlab::morphology::sphere_sdf(x, 1.0); }, {-1, -1, -1},
                           {1, 1, 1}, cells(8, 5000), "sphere", "{}", "grain 17");
   });
   EXPECT_NE(m.find("grain 17"), std::string::npos) << m;
   EXPECT_NE(m.find("5000 surface nodes"), std::string::npos) << m;
   EXPECT_NE(m.find("cells_per_diameter"), std::string::npos) << m;
   // The same request is accepted once the grid is fine enough (40 cells: ~20000 nodes).
-  EXPECT_NO_THROW(grainlab::make_sphere(1.0, cells(40, 5000)));
-  EXPECT_NE(error_of([] { grainlab::make_sphere(1.0, cells(8, 5000)); }).find("sphere"), std::string::npos);
+  EXPECT_NO_THROW(grainlab::morphology::make_sphere(1.0, cells(40, 5000)));
+  EXPECT_NE(error_of([] { grainlab::morphology::make_sphere(1.0, cells(8, 5000)); }).find("sphere"), std::string::npos);
 }
 
 TEST(MorphologyGrains, invalid_input_is_reported) {
-  auto sphere = [](const Vec3d& x) { return grainlab::sphere_sdf(x, 1.0); };
+  auto sphere = [](const Vec3d& x) { return grainlab::morphology::sphere_sdf(x, 1.0); };
   EXPECT_NE(error_of([&] {
-              grainlab::build_grain(sphere, {-1, -1, -1}, {1, 1, 1}, cells(2, 50), "s", "{}", "grain 4");
+              grainlab::morphology::build_grain(sphere, {-1, -1, -1}, {1, 1, 1}, cells(2, 50), "s", "{}", "grain 4");
             }).find("grain 4: cells_per_diameter"),
             std::string::npos);
   EXPECT_NE(error_of([&] {
-              grainlab::build_grain(sphere, {-1, -1, -1}, {1, 1, 1}, cells(20, 0), "s", "{}", "grain 4");
+              grainlab::morphology::build_grain(sphere, {-1, -1, -1}, {1, 1, 1}, cells(20, 0), "s", "{}", "grain 4");
             }).find("grain 4"),
             std::string::npos);
   auto o = cells(20, 50);
   o.margin_cells = 1;
   EXPECT_NE(error_of([&] {
-              grainlab::build_grain(sphere, {-1, -1, -1}, {1, 1, 1}, o, "s", "{}", "grain 4");
+              grainlab::morphology::build_grain(sphere, {-1, -1, -1}, {1, 1, 1}, o, "s", "{}", "grain 4");
             }).find("margin_cells"),
             std::string::npos);
   // A bounding box that cuts the shape.
   const std::string cut = error_of([&] {
-    grainlab::build_grain(sphere, {-0.5, -1, -1}, {0.5, 1, 1}, cells(20, 50), "s", "{}", "grain 4");
+    grainlab::morphology::build_grain(sphere, {-0.5, -1, -1}, {0.5, 1, 1}, cells(20, 50), "s", "{}", "grain 4");
   });
   EXPECT_NE(cut.find("grain 4"), std::string::npos) << cut;
   EXPECT_NE(cut.find("bounding box"), std::string::npos) << cut;
-  EXPECT_THROW(grainlab::make_sphere(-1.0, cells(20, 50)), grainlab::Error);
-  EXPECT_THROW(grainlab::make_superellipsoid(1, 1, 1, 3.0, 1.0, cells(20, 50)), grainlab::Error);
+  EXPECT_THROW(grainlab::morphology::make_sphere(-1.0, cells(20, 50)), grainlab::Error);
+  EXPECT_THROW(grainlab::morphology::make_superellipsoid(1, 1, 1, 3.0, 1.0, cells(20, 50)), grainlab::Error);
 }
 
 TEST(MorphologyGrains, library_statistics) {
-  std::vector<grainlab::LevelSetGrain> lib;
-  lib.push_back(grainlab::make_sphere(1.0, cells(16, 50)));
-  lib.push_back(grainlab::make_ellipsoid(1.5, 1.0, 0.75, cells(16, 50)));
-  lib.push_back(grainlab::make_ellipsoid(1.2, 1.0, 0.9, cells(16, 50)));
-  const grainlab::LibraryStatistics s = grainlab::library_statistics(lib);
+  std::vector<grainlab::morphology::LevelSetGrain> lib;
+  lib.push_back(grainlab::morphology::make_sphere(1.0, cells(16, 50)));
+  lib.push_back(grainlab::morphology::make_ellipsoid(1.5, 1.0, 0.75, cells(16, 50)));
+  lib.push_back(grainlab::morphology::make_ellipsoid(1.2, 1.0, 0.9, cells(16, 50)));
+  const grainlab::morphology::LibraryStatistics s = grainlab::morphology::library_statistics(lib);
   EXPECT_EQ(s.count, 3);
   double mean = 0;
   for (const auto& g : lib) mean += g.descriptors.elongation / 3;
@@ -263,10 +263,10 @@ TEST(MorphologyGrains, library_statistics) {
   EXPECT_NEAR(s.elongation.min, lib[1].descriptors.elongation, 1e-15);
   EXPECT_NEAR(s.elongation.max, lib[0].descriptors.elongation, 1e-15);
   EXPECT_EQ(s.nodes.mean, 50.0);
-  const std::string json = grainlab::to_json(s);
+  const std::string json = grainlab::morphology::to_json(s);
   EXPECT_NE(json.find("\"flatness\""), std::string::npos);
   EXPECT_NE(json.find("\"count\":3"), std::string::npos);
-  EXPECT_THROW(grainlab::library_statistics({}), grainlab::Error);
+  EXPECT_THROW(grainlab::morphology::library_statistics({}), grainlab::Error);
 }
 
 }  // namespace

@@ -36,10 +36,10 @@ bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
 
 /// A hand-made grain: phi of an ellipsoid-like field on a grid with values that use
 /// all mantissa bits, random nodes; properties with awkward (non-round) doubles.
-LevelSetGrain make_grain(std::mt19937_64& rng, std::array<int, 3> dims, const std::string& kind,
+morphology::LevelSetGrain make_grain(std::mt19937_64& rng, std::array<int, 3> dims, const std::string& kind,
                          const std::string& parameters, int nodes) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  LevelSetGrain g;
+  morphology::LevelSetGrain g;
   g.kind = kind;
   g.parameters = parameters;
   g.grid.dims = dims;
@@ -68,15 +68,15 @@ LevelSetGrain make_grain(std::mt19937_64& rng, std::array<int, 3> dims, const st
   return g;
 }
 
-MorphologyLibrary make_library() {
+morphology::MorphologyLibrary make_library() {
   std::mt19937_64 rng(12345);
-  MorphologyLibrary lib;
+  morphology::MorphologyLibrary lib;
   // The first grid exceeds 4096 values, so the chunked + deflate write path is covered.
   lib.grains.push_back(make_grain(rng, {20, 18, 16}, "ellipsoid", R"({"a":3e-05,"b":2e-05,"c":1e-05})", 500));
   lib.grains.push_back(
       make_grain(rng, {5, 4, 3}, "voxel", R"({"label":17,"note":"caf\u00e9 \"quoted\""})", 7));
   lib.grains.push_back(make_grain(rng, {2, 2, 2}, "sand", "", 0));  // no nodes, empty parameters
-  SpecimenGrains s;
+  morphology::SpecimenGrains s;
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int g = 0; g < 5; ++g) {
     s.positions.push_back({u(rng), u(rng) * 1e-3, 1e3 + u(rng)});
@@ -97,7 +97,7 @@ template <class F>
 void tamper(const std::string& path, F&& f) {
   const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   ASSERT_GE(id, 0);
-  h5::Location root(h5::Handle(id), path, "/");
+  io::h5::Location root(io::h5::Handle(id), path, "/");
   f(root);
 }
 
@@ -105,7 +105,7 @@ void tamper(const std::string& path, F&& f) {
 /// contains every one of \p needles.
 void expect_read_error(const std::string& path, const std::vector<std::string>& needles) {
   try {
-    read_morphology_library(path);
+    morphology::read_morphology_library(path);
     ADD_FAILURE() << "expected grainlab::Error reading " << path;
   } catch (const Error& e) {
     for (const std::string& n : needles)
@@ -118,14 +118,14 @@ void expect_read_error(const std::string& path, const std::vector<std::string>& 
 
 TEST(MorphologyLibrary, round_trip_is_bitwise_exact) {
   const std::string p = tmp_path("rt.h5");
-  const MorphologyLibrary lib = make_library();
-  write_morphology_library(p, lib);
-  const MorphologyLibrary back = read_morphology_library(p);
+  const morphology::MorphologyLibrary lib = make_library();
+  morphology::write_morphology_library(p, lib);
+  const morphology::MorphologyLibrary back = morphology::read_morphology_library(p);
   EXPECT_EQ(back.provenance, lib.provenance);
   ASSERT_EQ(back.grains.size(), lib.grains.size());
   for (size_t m = 0; m < lib.grains.size(); ++m) {
     SCOPED_TRACE(m);
-    const LevelSetGrain &a = lib.grains[m], &b = back.grains[m];
+    const morphology::LevelSetGrain &a = lib.grains[m], &b = back.grains[m];
     EXPECT_EQ(b.kind, a.kind);
     EXPECT_EQ(b.parameters, a.parameters);
     EXPECT_TRUE(same_bits(b.grid.origin, a.grid.origin));
@@ -136,7 +136,7 @@ TEST(MorphologyLibrary, round_trip_is_bitwise_exact) {
     EXPECT_TRUE(same_bits(b.volume, a.volume));
     EXPECT_TRUE(same_bits(b.principal_inertia, a.principal_inertia));
     EXPECT_TRUE(same_bits(b.bounding_radius, a.bounding_radius));
-    const ShapeDescriptors &da = a.descriptors, &db = b.descriptors;
+    const morphology::ShapeDescriptors &da = a.descriptors, &db = b.descriptors;
     EXPECT_TRUE(same_bits(db.equivalent_diameter, da.equivalent_diameter));
     EXPECT_TRUE(same_bits(db.surface_area, da.surface_area));
     EXPECT_TRUE(same_bits(db.sphericity, da.sphericity));
@@ -152,20 +152,20 @@ TEST(MorphologyLibrary, round_trip_is_bitwise_exact) {
   EXPECT_EQ(back.specimen->labels, lib.specimen->labels);
 
   // Without a specimen (and without labels in one) the optional parts stay absent.
-  MorphologyLibrary bare = lib;
+  morphology::MorphologyLibrary bare = lib;
   bare.specimen.reset();
-  write_morphology_library(p, bare);
-  EXPECT_FALSE(read_morphology_library(p).specimen.has_value());
-  MorphologyLibrary unlabelled = lib;
+  morphology::write_morphology_library(p, bare);
+  EXPECT_FALSE(morphology::read_morphology_library(p).specimen.has_value());
+  morphology::MorphologyLibrary unlabelled = lib;
   unlabelled.specimen->labels.clear();
-  write_morphology_library(p, unlabelled);
-  EXPECT_TRUE(read_morphology_library(p).specimen->labels.empty());
+  morphology::write_morphology_library(p, unlabelled);
+  EXPECT_TRUE(morphology::read_morphology_library(p).specimen->labels.empty());
   std::remove(p.c_str());
 }
 
 TEST(MorphologyLibrary, truncated_file_is_refused_with_its_name) {
   const std::string p = tmp_path("full.h5"), t = tmp_path("truncated.h5");
-  write_morphology_library(p, make_library());
+  morphology::write_morphology_library(p, make_library());
   std::ifstream is(p, std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(is)), {});
   ASSERT_GT(bytes.size(), 1000u);
@@ -180,59 +180,59 @@ TEST(MorphologyLibrary, truncated_file_is_refused_with_its_name) {
 
 TEST(MorphologyLibrary, wrong_format_or_schema_version_is_refused) {
   const std::string p = tmp_path("version.h5");
-  write_morphology_library(p, make_library());
-  tamper(p, [](const h5::Location& root) { root.write_attr("schema_version", int64_t(2)); });
+  morphology::write_morphology_library(p, make_library());
+  tamper(p, [](const io::h5::Location& root) { root.write_attr("schema_version", int64_t(2)); });
   expect_read_error(p, {p, "schema version 2", "version 1"});
-  tamper(p, [](const h5::Location& root) {
+  tamper(p, [](const io::h5::Location& root) {
     root.write_attr("schema_version", int64_t(1));
     root.write_attr("format", std::string("grainlab.checkpoint"));
   });
-  expect_read_error(p, {p, "grainlab.checkpoint", kMorphologyFormat});
+  expect_read_error(p, {p, "grainlab.checkpoint", morphology::kMorphologyFormat});
   std::remove(p.c_str());
 }
 
 TEST(MorphologyLibrary, tampered_datasets_are_refused_naming_the_key) {
   const std::string p = tmp_path("tamper.h5");
-  const MorphologyLibrary lib = make_library();
+  const morphology::MorphologyLibrary lib = make_library();
   auto rewrite = [&](auto&& edit, const std::vector<std::string>& needles) {
-    write_morphology_library(p, lib);
+    morphology::write_morphology_library(p, lib);
     tamper(p, edit);
     expect_read_error(p, needles);
   };
   // A missing dataset.
-  rewrite([](const h5::Location& r) { H5Ldelete(r.id(), "/morphologies/volume", H5P_DEFAULT); },
+  rewrite([](const io::h5::Location& r) { H5Ldelete(r.id(), "/morphologies/volume", H5P_DEFAULT); },
           {p, "/morphologies/volume"});
-  rewrite([](const h5::Location& r) { H5Ldelete(r.id(), "/morphologies/descriptors/extents", H5P_DEFAULT); },
+  rewrite([](const io::h5::Location& r) { H5Ldelete(r.id(), "/morphologies/descriptors/extents", H5P_DEFAULT); },
           {p, "/morphologies/descriptors/extents"});
   // A wrong shape.
   rewrite(
-      [](const h5::Location& r) {
+      [](const io::h5::Location& r) {
         H5Ldelete(r.id(), "/morphologies/grid_origin", H5P_DEFAULT);
         r.open_group("morphologies").write("grid_origin", std::vector<double>(6, 0.0), {3, 2});
       },
       {p, "/morphologies/grid_origin", "[3, 2]"});
   // Offsets that do not match the concatenated array or the grid dims.
   rewrite(
-      [](const h5::Location& r) {
+      [](const io::h5::Location& r) {
         H5Ldelete(r.id(), "/morphologies/grid_offsets", H5P_DEFAULT);
         r.open_group("morphologies").write("grid_offsets", std::vector<int64_t>{0, 5760, 5700, 5828});
       },
       {p, "/morphologies/grid_offsets", "decreases at morphology 1"});
   rewrite(
-      [](const h5::Location& r) {
+      [](const io::h5::Location& r) {
         H5Ldelete(r.id(), "/morphologies/grid_offsets", H5P_DEFAULT);
         r.open_group("morphologies").write("grid_offsets", std::vector<int64_t>{0, 5761, 5820, 5828});
       },
       {p, "/morphologies/grid_offsets", "morphology 0", "5761"});
   rewrite(
-      [](const h5::Location& r) {
+      [](const io::h5::Location& r) {
         H5Ldelete(r.id(), "/morphologies/node_offsets", H5P_DEFAULT);
         r.open_group("morphologies").write("node_offsets", std::vector<int64_t>{0, 500, 507, 508});
       },
       {p, "/morphologies/node_offsets", "ends at 508"});
   // NaN in phi of morphology 1.
   rewrite(
-      [&](const h5::Location& r) {
+      [&](const io::h5::Location& r) {
         std::vector<float> phi = r.open_group("morphologies").read<float>("phi");
         phi[20 * 18 * 16 + 7] = std::numeric_limits<float>::quiet_NaN();
         H5Ldelete(r.id(), "/morphologies/phi", H5P_DEFAULT);
@@ -241,7 +241,7 @@ TEST(MorphologyLibrary, tampered_datasets_are_refused_naming_the_key) {
       {p, "morphology 1 (kind 'voxel')", "phi[7]", "nan"});
   // Specimen referencing a morphology that does not exist.
   rewrite(
-      [](const h5::Location& r) {
+      [](const io::h5::Location& r) {
         H5Ldelete(r.id(), "/specimen/morphology_ids", H5P_DEFAULT);
         r.open_group("specimen").write("morphology_ids", std::vector<int32_t>{0, 1, 3, 0, 1});
       },
@@ -251,22 +251,22 @@ TEST(MorphologyLibrary, tampered_datasets_are_refused_naming_the_key) {
 
 TEST(MorphologyLibrary, invalid_library_is_not_written) {
   const std::string p = tmp_path("invalid.h5");
-  write_morphology_library(p, make_library());
-  MorphologyLibrary bad = make_library();
+  morphology::write_morphology_library(p, make_library());
+  morphology::MorphologyLibrary bad = make_library();
   bad.grains[2].phi[3] = std::numeric_limits<float>::quiet_NaN();
-  EXPECT_THROW(write_morphology_library(p, bad), Error);
+  EXPECT_THROW(morphology::write_morphology_library(p, bad), Error);
   bad = make_library();
   bad.specimen->quaternions[4] = {1.0, 0.1, 0.0, 0.0};
   try {
-    write_morphology_library(p, bad);
+    morphology::write_morphology_library(p, bad);
     ADD_FAILURE() << "expected an error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("specimen grain 4"), std::string::npos) << e.what();
   }
   bad = make_library();
   bad.grains[0].phi.pop_back();
-  EXPECT_THROW(write_morphology_library(p, bad), Error);
+  EXPECT_THROW(morphology::write_morphology_library(p, bad), Error);
   // The previous, valid file is untouched.
-  EXPECT_EQ(read_morphology_library(p).grains.size(), 3u);
+  EXPECT_EQ(morphology::read_morphology_library(p).grains.size(), 3u);
   std::remove(p.c_str());
 }

@@ -16,8 +16,8 @@
 
 namespace {
 
-grainlab::BuildOptions cells(double cpd, int nodes) {
-  grainlab::BuildOptions o;
+grainlab::morphology::BuildOptions cells(double cpd, int nodes) {
+  grainlab::morphology::BuildOptions o;
   o.cells_per_diameter = cpd;
   o.nodes = nodes;
   return o;
@@ -27,13 +27,13 @@ TEST(MorphologySand, radius_field_has_the_requested_rms_deviation) {
   // Mean over seeds of the RMS relative deviation of r from 1 (quadrature on the table):
   // E[rms^2] = irregularity^2 + roughness^2 for orthonormal harmonics. 20 seeds give a
   // ~6% standard error on the mean of rms^2 (the degree-3..7 band has 55 coefficients).
-  grainlab::RadiusSpectrum sp;
+  grainlab::morphology::RadiusSpectrum sp;
   sp.irregularity = 0.1;
   sp.roughness = 0.03;
   double mean_ms = 0;
   const int seeds = 20;
   for (int s = 0; s < seeds; ++s) {
-    const grainlab::RadiusTable t = grainlab::random_radius_table(sp, 1000 + s);
+    const grainlab::morphology::RadiusTable t = grainlab::morphology::random_radius_table(sp, 1000 + s);
     double ms = 0, w = 0;
     for (int i = 0; i <= t.n_theta(); ++i)
       for (int j = 0; j < t.n_phi(); ++j) {
@@ -46,7 +46,7 @@ TEST(MorphologySand, radius_field_has_the_requested_rms_deviation) {
   const double want = sp.irregularity * sp.irregularity + sp.roughness * sp.roughness;
   EXPECT_NEAR(mean_ms, want, 0.2 * want);
   // The pole rows are constant (continuity of the interpolant there).
-  const grainlab::RadiusTable t = grainlab::random_radius_table(sp, 3);
+  const grainlab::morphology::RadiusTable t = grainlab::morphology::random_radius_table(sp, 3);
   for (int j = 1; j < t.n_phi(); ++j) {
     EXPECT_NEAR(t.at(0, j), t.at(0, 0), 1e-12);
     EXPECT_NEAR(t.at(t.n_theta(), j), t.at(t.n_theta(), 0), 1e-12);
@@ -54,11 +54,11 @@ TEST(MorphologySand, radius_field_has_the_requested_rms_deviation) {
 }
 
 TEST(MorphologySand, grain_reaches_its_targets_and_is_reproducible) {
-  grainlab::SandParameters p;
+  grainlab::morphology::SandParameters p;
   p.d_eq = 0.8e-3;
   p.elongation = 0.7;
   p.flatness = 0.75;
-  const auto g = grainlab::make_sand_grain(p, 7, cells(40, 500));
+  const auto g = grainlab::morphology::make_sand_grain(p, 7, cells(40, 500));
   // The affine stretch is calibrated on the radius table; the grid zero set then gives
   // the descriptors to ~0.1% at 40 cells (1% allowed).
   EXPECT_NEAR(g.descriptors.elongation, p.elongation, 0.01 * p.elongation);
@@ -76,15 +76,15 @@ TEST(MorphologySand, grain_reaches_its_targets_and_is_reproducible) {
   double lo = 1e9, hi = -1e9;
   for (const auto& x : g.nodes) lo = std::min(lo, x[0]), hi = std::max(hi, x[0]);
   EXPECT_NEAR(hi - lo, g.descriptors.extents[0], 0.05 * g.descriptors.extents[0]);
-  const auto again = grainlab::make_sand_grain(p, 7, cells(40, 500));
+  const auto again = grainlab::morphology::make_sand_grain(p, 7, cells(40, 500));
   EXPECT_EQ(g.phi, again.phi);
   EXPECT_EQ(g.nodes, again.nodes);
-  const auto other = grainlab::make_sand_grain(p, 8, cells(40, 500));
+  const auto other = grainlab::morphology::make_sand_grain(p, 8, cells(40, 500));
   EXPECT_NE(g.phi, other.phi);
 }
 
 TEST(MorphologySand, population_reproduces_requested_statistics) {
-  grainlab::SandPopulation pop;
+  grainlab::morphology::SandPopulation pop;
   pop.d_eq_mean = 1e-3;
   pop.d_eq_std = 0.1e-3;
   pop.elongation_mean = 0.7;
@@ -94,9 +94,9 @@ TEST(MorphologySand, population_reproduces_requested_statistics) {
   const int n = 200;
   // Coarse grids keep the test fast; at 12 cells per diameter each grain's elongation and
   // flatness still match its own target within ~3% (checked below at 4%).
-  const auto grains = grainlab::make_sand_population(pop, n, 42, cells(12, 50));
+  const auto grains = grainlab::morphology::make_sand_population(pop, n, 42, cells(12, 50));
   ASSERT_EQ(grains.size(), size_t(n));
-  const grainlab::LibraryStatistics st = grainlab::library_statistics(grains);
+  const grainlab::morphology::LibraryStatistics st = grainlab::morphology::library_statistics(grains);
   // Acceptance: the requested means within 5% over 200 grains.
   EXPECT_NEAR(st.elongation.mean, pop.elongation_mean, 0.05 * pop.elongation_mean);
   EXPECT_NEAR(st.flatness.mean, pop.flatness_mean, 0.05 * pop.flatness_mean);
@@ -105,7 +105,7 @@ TEST(MorphologySand, population_reproduces_requested_statistics) {
   EXPECT_NEAR(st.elongation.std, pop.elongation_std, 0.2 * pop.elongation_std);
   EXPECT_NEAR(st.flatness.std, pop.flatness_std, 0.2 * pop.flatness_std);
   for (int i = 0; i < n; ++i) {
-    const grainlab::SandParameters want = grainlab::sand_population_member(pop, 42, i);
+    const grainlab::morphology::SandParameters want = grainlab::morphology::sand_population_member(pop, 42, i);
     EXPECT_NEAR(grains[i].descriptors.elongation, want.elongation, 0.04 * want.elongation) << "grain " << i;
     EXPECT_NEAR(grains[i].descriptors.flatness, want.flatness, 0.04 * want.flatness) << "grain " << i;
     EXPECT_EQ(grains[i].nodes.size(), 50u);
@@ -113,10 +113,10 @@ TEST(MorphologySand, population_reproduces_requested_statistics) {
 }
 
 TEST(MorphologySand, population_is_identical_for_any_thread_count) {
-  grainlab::SandPopulation pop;
-  const auto one = grainlab::make_sand_population(pop, 6, 5, cells(12, 40), 1);
-  const auto two = grainlab::make_sand_population(pop, 6, 5, cells(12, 40), 2);
-  const auto three = grainlab::make_sand_population(pop, 6, 5, cells(12, 40), 3);
+  grainlab::morphology::SandPopulation pop;
+  const auto one = grainlab::morphology::make_sand_population(pop, 6, 5, cells(12, 40), 1);
+  const auto two = grainlab::morphology::make_sand_population(pop, 6, 5, cells(12, 40), 2);
+  const auto three = grainlab::morphology::make_sand_population(pop, 6, 5, cells(12, 40), 3);
   for (int i = 0; i < 6; ++i) {
     EXPECT_EQ(one[i].phi, two[i].phi) << "grain " << i;
     EXPECT_EQ(one[i].nodes, two[i].nodes) << "grain " << i;
@@ -124,22 +124,22 @@ TEST(MorphologySand, population_is_identical_for_any_thread_count) {
     EXPECT_EQ(one[i].parameters, three[i].parameters) << "grain " << i;
   }
   // Grain i does not depend on how many grains are generated.
-  const auto first = grainlab::make_sand_population(pop, 2, 5, cells(12, 40), 2);
+  const auto first = grainlab::morphology::make_sand_population(pop, 2, 5, cells(12, 40), 2);
   EXPECT_EQ(first[1].phi, one[1].phi);
   EXPECT_NE(one[0].phi, one[1].phi);
 }
 
 TEST(MorphologySand, errors_name_the_grain) {
-  grainlab::SandParameters p;
+  grainlab::morphology::SandParameters p;
   p.elongation = 1.5;
-  EXPECT_THROW(grainlab::make_sand_grain(p, 1, cells(12, 40)), grainlab::Error);
+  EXPECT_THROW(grainlab::morphology::make_sand_grain(p, 1, cells(12, 40)), grainlab::Error);
   p.elongation = 0.8;
   p.irregularity = 0.5;
-  EXPECT_THROW(grainlab::make_sand_grain(p, 1, cells(12, 40)), grainlab::Error);
+  EXPECT_THROW(grainlab::morphology::make_sand_grain(p, 1, cells(12, 40)), grainlab::Error);
   // Too many nodes for a coarse grid: the message names the population member.
-  grainlab::SandPopulation pop;
+  grainlab::morphology::SandPopulation pop;
   try {
-    grainlab::make_sand_population(pop, 3, 1, cells(6, 5000));
+    grainlab::morphology::make_sand_population(pop, 3, 1, cells(6, 5000));
     FAIL() << "5000 nodes at 6 cells per diameter must be rejected";
   } catch (const grainlab::Error& e) {
     const std::string m = e.what();

@@ -55,13 +55,13 @@ double brute_ellipsoid_distance(const Vec3d& p, double a, double b, double c) {
 }
 
 TEST(MorphologyShapes, sphere_sdf_is_exact) {
-  EXPECT_DOUBLE_EQ(grainlab::sphere_sdf({0, 0, 0}, 2.0), -2.0);
-  EXPECT_DOUBLE_EQ(grainlab::sphere_sdf({3, 4, 0}, 2.0), 3.0);
+  EXPECT_DOUBLE_EQ(grainlab::morphology::sphere_sdf({0, 0, 0}, 2.0), -2.0);
+  EXPECT_DOUBLE_EQ(grainlab::morphology::sphere_sdf({3, 4, 0}, 2.0), 3.0);
 }
 
 TEST(MorphologyShapes, ellipsoid_sdf_matches_brute_force) {
   const double a = 1.5, b = 1.0, c = 0.6;
-  grainlab::Rng rng(11);
+  grainlab::morphology::Rng rng(11);
   std::vector<Vec3d> pts;
   for (int i = 0; i < 40; ++i)
     pts.push_back({3 * (2 * rng.uniform() - 1), 2 * (2 * rng.uniform() - 1), 1.5 * (2 * rng.uniform() - 1)});
@@ -82,7 +82,7 @@ TEST(MorphologyShapes, ellipsoid_sdf_matches_brute_force) {
                          {0.1, 0.05, 0}});
   for (const auto& p : pts) {
     Vec3d q;
-    const double s = grainlab::ellipsoid_sdf(p, a, b, c, &q);
+    const double s = grainlab::morphology::ellipsoid_sdf(p, a, b, c, &q);
     // Closest point on the surface, at distance |s|, and the sign of the level function.
     EXPECT_NEAR((q[0] / a) * (q[0] / a) + (q[1] / b) * (q[1] / b) + (q[2] / c) * (q[2] / c), 1.0, 1e-12);
     EXPECT_NEAR(norm(sub(p, q)), std::fabs(s), 1e-12);
@@ -93,19 +93,19 @@ TEST(MorphologyShapes, ellipsoid_sdf_matches_brute_force) {
         << p[0] << " " << p[1] << " " << p[2];
   }
   // Centre: the nearest surface point is the end of the shortest semi-axis.
-  EXPECT_NEAR(grainlab::ellipsoid_sdf({0, 0, 0}, a, b, c), -c, 1e-15);
+  EXPECT_NEAR(grainlab::morphology::ellipsoid_sdf({0, 0, 0}, a, b, c), -c, 1e-15);
   // Equal axes reduce to the sphere.
-  EXPECT_NEAR(grainlab::ellipsoid_sdf({0.3, -0.4, 1.2}, 1, 1, 1), std::sqrt(0.09 + 0.16 + 1.44) - 1, 1e-14);
+  EXPECT_NEAR(grainlab::morphology::ellipsoid_sdf({0.3, -0.4, 1.2}, 1, 1, 1), std::sqrt(0.09 + 0.16 + 1.44) - 1, 1e-14);
 }
 
 TEST(MorphologyShapes, superellipsoid_zero_set_sign_and_unit_gradient) {
   const double a = 1.2, b = 1.0, c = 0.8;
   // e1 = e2 = 1 is the ellipsoid: same sign everywhere, distances agree to first order.
-  grainlab::Rng rng(5);
+  grainlab::morphology::Rng rng(5);
   for (int i = 0; i < 500; ++i) {
     const Vec3d p{2 * (2 * rng.uniform() - 1), 2 * (2 * rng.uniform() - 1), 2 * (2 * rng.uniform() - 1)};
-    const double se = grainlab::superellipsoid_sdf(p, a, b, c, 1.0, 1.0),
-                 el = grainlab::ellipsoid_sdf(p, a, b, c);
+    const double se = grainlab::morphology::superellipsoid_sdf(p, a, b, c, 1.0, 1.0),
+                 el = grainlab::morphology::ellipsoid_sdf(p, a, b, c);
     EXPECT_EQ(se < 0, el < 0);
     // First-order estimate near the surface: the error is O(d^2 / rho) with rho the
     // smallest radius of curvature c^2/a; bound 2 d^2 / rho.
@@ -121,10 +121,10 @@ TEST(MorphologyShapes, superellipsoid_zero_set_sign_and_unit_gradient) {
         auto sp = [](double v, double e) { return std::copysign(std::pow(std::fabs(v), e), v); };
         const Vec3d x{a * sp(std::cos(eta), e1) * sp(std::cos(om), e2),
                       b * sp(std::cos(eta), e1) * sp(std::sin(om), e2), c * sp(std::sin(eta), e1)};
-        EXPECT_NEAR(grainlab::superellipsoid_sdf(x, a, b, c, e1, e2), 0.0, 1e-12);
+        EXPECT_NEAR(grainlab::morphology::superellipsoid_sdf(x, a, b, c, e1, e2), 0.0, 1e-12);
         // Inside along the ray, outside beyond it.
-        EXPECT_LT(grainlab::superellipsoid_sdf({0.9 * x[0], 0.9 * x[1], 0.9 * x[2]}, a, b, c, e1, e2), 0.0);
-        EXPECT_GT(grainlab::superellipsoid_sdf({1.1 * x[0], 1.1 * x[1], 1.1 * x[2]}, a, b, c, e1, e2), 0.0);
+        EXPECT_LT(grainlab::morphology::superellipsoid_sdf({0.9 * x[0], 0.9 * x[1], 0.9 * x[2]}, a, b, c, e1, e2), 0.0);
+        EXPECT_GT(grainlab::morphology::superellipsoid_sdf({1.1 * x[0], 1.1 * x[1], 1.1 * x[2]}, a, b, c, e1, e2), 0.0);
         // phi = f/|grad f| has a unit gradient on the zero set (away from the
         // non-smooth e = 2 creases and the parametric poles).
         if (e1 < 1.9 && e2 < 1.9 && std::fabs(x[0]) > 0.05 && std::fabs(x[1]) > 0.05 &&
@@ -135,8 +135,8 @@ TEST(MorphologyShapes, superellipsoid_zero_set_sign_and_unit_gradient) {
             Vec3d xp = x, xm = x;
             xp[k] += d;
             xm[k] -= d;
-            const double gk = (grainlab::superellipsoid_sdf(xp, a, b, c, e1, e2) -
-                               grainlab::superellipsoid_sdf(xm, a, b, c, e1, e2)) /
+            const double gk = (grainlab::morphology::superellipsoid_sdf(xp, a, b, c, e1, e2) -
+                               grainlab::morphology::superellipsoid_sdf(xm, a, b, c, e1, e2)) /
                               (2 * d);
             g2 += gk * gk;
           }
@@ -163,12 +163,12 @@ TEST(MorphologyShapes, convex_polyhedron_sdf_matches_exact_box_distance) {
   std::vector<Vec3d> pts;
   for (int i = 0; i < 8; ++i)
     pts.push_back({size[0] * (i & 1), size[1] * ((i >> 1) & 1), size[2] * ((i >> 2) & 1)});
-  grainlab::Rng rng(2);
+  grainlab::morphology::Rng rng(2);
   // Interior and face points must not change the hull.
   for (int i = 0; i < 50; ++i)
     pts.push_back({size[0] * rng.uniform(), size[1] * rng.uniform(), size[2] * rng.uniform()});
   for (int i = 0; i < 20; ++i) pts.push_back({size[0] * rng.uniform(), size[1] * rng.uniform(), 0.0});
-  const grainlab::ConvexPolyhedronSdf poly(pts);
+  const grainlab::morphology::ConvexPolyhedronSdf poly(pts);
   EXPECT_NEAR(poly.hull().volume, size[0] * size[1] * size[2], 1e-14);
   for (int i = 0; i < 3000; ++i) {
     // Points in all regions: inside, near faces, edges and vertices.
@@ -180,12 +180,12 @@ TEST(MorphologyShapes, convex_polyhedron_sdf_matches_exact_box_distance) {
 TEST(MorphologyShapes, closest_point_on_triangle_regions) {
   const Vec3d a{0, 0, 0}, b{1, 0, 0}, c{0, 1, 0};
   auto eq = [](const Vec3d& u, const Vec3d& v) { return norm(sub(u, v)) < 1e-15; };
-  EXPECT_TRUE(eq(grainlab::closest_point_on_triangle({0.2, 0.2, 3}, a, b, c), {0.2, 0.2, 0}));  // face
-  EXPECT_TRUE(eq(grainlab::closest_point_on_triangle({-1, -1, 0}, a, b, c), a));                // vertex
-  EXPECT_TRUE(eq(grainlab::closest_point_on_triangle({2, -0.5, 1}, a, b, c), b));               // vertex
-  EXPECT_TRUE(eq(grainlab::closest_point_on_triangle({0.5, -2, 0}, a, b, c), {0.5, 0, 0}));     // edge ab
-  EXPECT_TRUE(eq(grainlab::closest_point_on_triangle({1, 1, 0}, a, b, c), {0.5, 0.5, 0}));      // edge bc
-  EXPECT_TRUE(eq(grainlab::closest_point_on_triangle({-3, 0.25, 0}, a, b, c), {0, 0.25, 0}));   // edge ca
+  EXPECT_TRUE(eq(grainlab::morphology::closest_point_on_triangle({0.2, 0.2, 3}, a, b, c), {0.2, 0.2, 0}));  // face
+  EXPECT_TRUE(eq(grainlab::morphology::closest_point_on_triangle({-1, -1, 0}, a, b, c), a));                // vertex
+  EXPECT_TRUE(eq(grainlab::morphology::closest_point_on_triangle({2, -0.5, 1}, a, b, c), b));               // vertex
+  EXPECT_TRUE(eq(grainlab::morphology::closest_point_on_triangle({0.5, -2, 0}, a, b, c), {0.5, 0, 0}));     // edge ab
+  EXPECT_TRUE(eq(grainlab::morphology::closest_point_on_triangle({1, 1, 0}, a, b, c), {0.5, 0.5, 0}));      // edge bc
+  EXPECT_TRUE(eq(grainlab::morphology::closest_point_on_triangle({-3, 0.25, 0}, a, b, c), {0, 0.25, 0}));   // edge ca
 }
 
 /// Every directed edge has its reverse exactly once (closed, consistently oriented).
@@ -201,7 +201,7 @@ void expect_closed_oriented(const std::vector<std::array<int, 3>>& tris) {
 }
 
 TEST(MorphologyShapes, convex_hull_of_sphere_points) {
-  grainlab::Rng rng(9);
+  grainlab::morphology::Rng rng(9);
   std::vector<Vec3d> pts;
   for (int i = 0; i < 4000; ++i) {
     Vec3d d{rng.normal(), rng.normal(), rng.normal()};
@@ -209,7 +209,7 @@ TEST(MorphologyShapes, convex_hull_of_sphere_points) {
     const double r = i % 4 == 0 ? rng.uniform() : 1.0;  // a quarter strictly inside
     pts.push_back({d[0] / n * r, d[1] / n * r, d[2] / n * r});
   }
-  const grainlab::ConvexHull hull = grainlab::convex_hull(pts);
+  const grainlab::morphology::ConvexHull hull = grainlab::morphology::convex_hull(pts);
   expect_closed_oriented(hull.triangles);
   // Euler: V - E + F = 2 with E = 3F/2.
   EXPECT_EQ(int(hull.vertices.size()) - int(hull.triangles.size()) * 3 / 2 + int(hull.triangles.size()), 2);
@@ -217,8 +217,8 @@ TEST(MorphologyShapes, convex_hull_of_sphere_points) {
   // sphere can stick out of the inscribed polytope too.
   EXPECT_GE(hull.vertices.size(), 3000u);
   EXPECT_LT(hull.vertices.size(), 3020u);
-  grainlab::TriangleMesh mesh{hull.vertices, hull.triangles};
-  EXPECT_NEAR(grainlab::mesh_volume(mesh), hull.volume, 1e-12);
+  grainlab::morphology::TriangleMesh mesh{hull.vertices, hull.triangles};
+  EXPECT_NEAR(grainlab::morphology::mesh_volume(mesh), hull.volume, 1e-12);
   EXPECT_LT(hull.volume, 4 * kPi / 3);
   EXPECT_GT(hull.volume, 0.99 * 4 * kPi / 3);  // inscribed polytope of 3000 points
   // All points on or inside every face plane.
@@ -235,12 +235,12 @@ TEST(MorphologyShapes, convex_hull_of_sphere_points) {
 }
 
 TEST(MorphologyShapes, convex_hull_rejects_degenerate_input) {
-  EXPECT_THROW(grainlab::convex_hull({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}), grainlab::Error);
-  EXPECT_THROW(grainlab::convex_hull({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0.5, 0.2, 0}}),
+  EXPECT_THROW(grainlab::morphology::convex_hull({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}), grainlab::Error);
+  EXPECT_THROW(grainlab::morphology::convex_hull({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0.5, 0.2, 0}}),
                grainlab::Error);
-  EXPECT_THROW(grainlab::convex_hull({{0, 0, 0}, {1, 1, 1}, {2, 2, 2}, {3, 3, 3}}), grainlab::Error);
+  EXPECT_THROW(grainlab::morphology::convex_hull({{0, 0, 0}, {1, 1, 1}, {2, 2, 2}, {3, 3, 3}}), grainlab::Error);
   try {
-    grainlab::ConvexPolyhedronSdf flat({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}}, "grain 3");
+    grainlab::morphology::ConvexPolyhedronSdf flat({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}}, "grain 3");
     FAIL() << "a flat point set must be rejected";
   } catch (const grainlab::Error& e) {
     EXPECT_NE(std::string(e.what()).find("grain 3"), std::string::npos) << e.what();

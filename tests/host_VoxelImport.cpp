@@ -56,7 +56,7 @@ TEST(DistanceTransform, matches_brute_force_on_anisotropic_voxels) {
   std::vector<uint8_t> mask(static_cast<size_t>(n));
   for (auto& m : mask) m = feature(rng) ? 1 : 0;
   mask[5] = 1;  // at least one feature
-  const DistanceTransformResult r = euclidean_distance_transform(mask, dims, h);
+  const morphology::DistanceTransformResult r = morphology::euclidean_distance_transform(mask, dims, h);
   auto coords = [&](int64_t v) {
     return Vec3d{h[0] * double(v % dims[0]), h[1] * double((v / dims[0]) % dims[1]),
                  h[2] * double(v / (dims[0] * dims[1]))};
@@ -77,8 +77,8 @@ TEST(DistanceTransform, matches_brute_force_on_anisotropic_voxels) {
     EXPECT_NEAR(d2(v, r.nearest_feature[size_t(v)]), best, 1e-12 * best + 1e-30) << "voxel " << v;
   }
   // No feature at all: infinite distance, no nearest feature.
-  const DistanceTransformResult none =
-      euclidean_distance_transform(std::vector<uint8_t>(size_t(n), 0), dims, h);
+  const morphology::DistanceTransformResult none =
+      morphology::euclidean_distance_transform(std::vector<uint8_t>(size_t(n), 0), dims, h);
   EXPECT_TRUE(std::isinf(none.squared_distance[17]));
   EXPECT_EQ(none.nearest_feature[17], -1);
 }
@@ -93,7 +93,7 @@ TEST(DistanceTransform, signed_distance_puts_the_zero_set_on_voxel_faces) {
   for (int k = 2; k < 7; ++k)
     for (int j = 3; j < 6; ++j)
       for (int i = 4; i < 8; ++i) inside[idx(i, j, k)] = 1;
-  const std::vector<double> phi = signed_distance_of_mask(inside, dims, h);
+  const std::vector<double> phi = morphology::signed_distance_of_mask(inside, dims, h);
   // Face neighbours across each axis hold -h/2 and +h/2: the trilinear zero set lies
   // on the voxel faces.
   EXPECT_EQ(phi[idx(4, 4, 4)], -0.5);   // inside, nearest outside voxel across x
@@ -107,15 +107,15 @@ TEST(DistanceTransform, signed_distance_puts_the_zero_set_on_voxel_faces) {
   // Off a corner: distance from the voxel centre to the corner of the block's box.
   EXPECT_DOUBLE_EQ(phi[idx(9, 7, 8)], std::sqrt(1.5 * 1.5 + 3.0 * 3.0 + 0.75 * 0.75));
   // No surface: a clear error.
-  EXPECT_THROW(signed_distance_of_mask(std::vector<uint8_t>(inside.size(), 1), dims, h), Error);
-  EXPECT_THROW(signed_distance_of_mask(std::vector<uint8_t>(inside.size(), 0), dims, h), Error);
+  EXPECT_THROW(morphology::signed_distance_of_mask(std::vector<uint8_t>(inside.size(), 1), dims, h), Error);
+  EXPECT_THROW(morphology::signed_distance_of_mask(std::vector<uint8_t>(inside.size(), 0), dims, h), Error);
 }
 
 // ------------------------------------------------------------------ label volume files
 
 namespace {
-LabelVolume small_volume(uint32_t top_label) {
-  LabelVolume v;
+morphology::LabelVolume small_volume(uint32_t top_label) {
+  morphology::LabelVolume v;
   v.dims = {5, 4, 3};
   v.voxel_size = {1.25e-5, 1.0 / 3.0 * 1e-5, 2e-5};  // 1/3 checks full-precision header numbers
   v.origin = {-1e-4, 0.1 / 7.0, 3e-3};
@@ -125,7 +125,7 @@ LabelVolume small_volume(uint32_t top_label) {
   v.labels[7] = top_label;
   return v;
 }
-void expect_same_volume(const LabelVolume& a, const LabelVolume& b) {
+void expect_same_volume(const morphology::LabelVolume& a, const morphology::LabelVolume& b) {
   EXPECT_EQ(a.dims, b.dims);
   EXPECT_EQ(std::memcmp(a.voxel_size.data(), b.voxel_size.data(), sizeof(Vec3d)), 0);
   EXPECT_EQ(std::memcmp(a.origin.data(), b.origin.data(), sizeof(Vec3d)), 0);
@@ -143,35 +143,35 @@ TEST(LabelVolume, raw_and_hdf5_round_trips_are_exact) {
   for (int bytes : {1, 2, 4}) {
     SCOPED_TRACE(bytes);
     const uint32_t top = bytes == 1 ? 255u : bytes == 2 ? 65535u : 4000000000u;
-    const LabelVolume v = small_volume(top);
-    write_label_volume_raw(raw, v, bytes);
-    expect_same_volume(read_label_volume(raw), v);
+    const morphology::LabelVolume v = small_volume(top);
+    morphology::write_label_volume_raw(raw, v, bytes);
+    expect_same_volume(morphology::read_label_volume(raw), v);
     // Header size + exactly one little-endian value of `bytes` bytes per voxel.
     const std::string file = slurp(raw);
     const size_t header = file.find("end\n") + 4;
     EXPECT_EQ(file.size() - header, size_t(v.size()) * size_t(bytes));
     EXPECT_EQ(static_cast<unsigned char>(file[header + 7 * size_t(bytes)]), top & 0xffu);
-    write_label_volume_h5(h5, v);
-    expect_same_volume(read_label_volume(h5), v);
+    morphology::write_label_volume_h5(h5, v);
+    expect_same_volume(morphology::read_label_volume(h5), v);
   }
-  EXPECT_MESSAGE_HAS(error_of([&] { write_label_volume_raw(raw, small_volume(256), 1); }), "label 256");
+  EXPECT_MESSAGE_HAS(error_of([&] { morphology::write_label_volume_raw(raw, small_volume(256), 1); }), "label 256");
   std::remove(raw.c_str());
   std::remove(h5.c_str());
 }
 
 TEST(LabelVolume, bad_files_are_refused_naming_file_and_key) {
   const std::string raw = tmp_path("bad.raw");
-  write_label_volume_raw(raw, small_volume(1000), 2);
+  morphology::write_label_volume_raw(raw, small_volume(1000), 2);
   const std::string good = slurp(raw);
   auto with = [&](const std::string& from, const std::string& to) {
     std::string s = good;
     s.replace(s.find(from), from.size(), to);
     spit(raw, s);
-    return error_of([&] { read_label_volume(raw); });
+    return error_of([&] { morphology::read_label_volume(raw); });
   };
   // Truncated data: names the expected and present byte counts.
   spit(raw, good.substr(0, good.size() - 3));
-  std::string msg = error_of([&] { read_label_volume(raw); });
+  std::string msg = error_of([&] { morphology::read_label_volume(raw); });
   EXPECT_MESSAGE_HAS(msg, raw);
   EXPECT_MESSAGE_HAS(msg, "truncated");
   EXPECT_MESSAGE_HAS(msg, "120 bytes");
@@ -185,14 +185,14 @@ TEST(LabelVolume, bad_files_are_refused_naming_file_and_key) {
   EXPECT_MESSAGE_HAS(with("dims 5 4 3", "dims 5 4 2"), "bytes after the label data");
   // HDF5: schema and dataset keys.
   const std::string h5 = tmp_path("bad.h5");
-  write_label_volume_h5(h5, small_volume(1000));
+  morphology::write_label_volume_h5(h5, small_volume(1000));
   {
     const hid_t id = H5Fopen(h5.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     ASSERT_GE(id, 0);
-    h5::Location root(h5::Handle(id), h5, "/");
+    io::h5::Location root(io::h5::Handle(id), h5, "/");
     H5Ldelete(root.id(), "voxel_size", H5P_DEFAULT);
   }
-  msg = error_of([&] { read_label_volume(h5); });
+  msg = error_of([&] { morphology::read_label_volume(h5); });
   EXPECT_MESSAGE_HAS(msg, h5 + ":/voxel_size");
   std::remove(raw.c_str());
   std::remove(h5.c_str());
@@ -244,7 +244,7 @@ struct Ellipsoid {
 };
 
 /// Voxelize: a voxel gets `label` when its centre is inside the ellipsoid.
-void paint(LabelVolume& v, const Ellipsoid& e, uint32_t label) {
+void paint(morphology::LabelVolume& v, const Ellipsoid& e, uint32_t label) {
   for (int k = 0; k < v.dims[2]; ++k)
     for (int j = 0; j < v.dims[1]; ++j)
       for (int i = 0; i < v.dims[0]; ++i) {
@@ -257,7 +257,7 @@ void paint(LabelVolume& v, const Ellipsoid& e, uint32_t label) {
 /// Label 1: a rotated ellipsoid with semi-axes of 14, 9 and 6 (isotropic) voxels; label 2:
 /// a sphere of radius 5 voxels; label 7: three stray voxels (segmentation noise).
 struct Scene {
-  LabelVolume volume;
+  morphology::LabelVolume volume;
   Ellipsoid ellipsoid, sphere;
 };
 Scene make_scene(const Vec3d& voxel_size) {
@@ -287,16 +287,16 @@ Mat3 rotation_of(const std::array<double, 4>& q) {
           2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
 }
 
-double interpolate(const LevelSetGrain& g, const Vec3d& x_body) {
+double interpolate(const morphology::LevelSetGrain& g, const Vec3d& x_body) {
   LevelSetSample sample{};
   const bool inside_grid =
-      LevelSetInterp::probe(g.phi.data(), make_level_set_header(g.grid), x_body[0], x_body[1], x_body[2],
+      LevelSetInterp::probe(g.phi.data(), morphology::make_level_set_header(g.grid), x_body[0], x_body[1], x_body[2],
                             std::numeric_limits<double>::infinity(), sample);
   return inside_grid ? sample.value : std::numeric_limits<double>::infinity();
 }
 
 /// Checks of an imported ellipsoid against the analytic one; `h` is the largest voxel edge.
-void check_ellipsoid(const LevelSetGrain& g, const Vec3d& position, const std::array<double, 4>& q,
+void check_ellipsoid(const morphology::LevelSetGrain& g, const Vec3d& position, const std::array<double, 4>& q,
                      const Ellipsoid& e, double h) {
   const Mat3 R = rotation_of(q);
   const double exact_volume = 4.0 / 3.0 * M_PI * e.semi_axes[0] * e.semi_axes[1] * e.semi_axes[2];
@@ -335,12 +335,12 @@ void check_ellipsoid(const LevelSetGrain& g, const Vec3d& position, const std::a
 
 TEST(VoxelImport, rotated_ellipsoid_recovers_volume_axes_and_position) {
   const Scene s = make_scene({1e-5, 1e-5, 1e-5});
-  VoxelImportOptions opt;
+  morphology::VoxelImportOptions opt;
   opt.build.cells_per_diameter = 30;
   opt.build.nodes = 300;
   opt.only_labels = {1, 2};
   opt.source = "synthetic ellipsoid + sphere";
-  const MorphologyLibrary lib = import_label_volume(s.volume, opt);
+  const morphology::MorphologyLibrary lib = morphology::import_label_volume(s.volume, opt);
   ASSERT_EQ(lib.grains.size(), 2u);
   ASSERT_TRUE(lib.specimen.has_value());
   EXPECT_EQ(lib.specimen->labels, (std::vector<int64_t>{1, 2}));
@@ -356,15 +356,15 @@ TEST(VoxelImport, rotated_ellipsoid_recovers_volume_axes_and_position) {
   for (int a = 0; a < 3; ++a) EXPECT_NEAR(lib.specimen->positions[1][a], s.sphere.centre[a], 0.1e-5);
   // The imported library is a valid file: write and read back.
   const std::string p = tmp_path("imported.h5");
-  write_morphology_library(p, lib);
-  const MorphologyLibrary back = read_morphology_library(p);
+  morphology::write_morphology_library(p, lib);
+  const morphology::MorphologyLibrary back = morphology::read_morphology_library(p);
   EXPECT_EQ(back.grains[0].phi, lib.grains[0].phi);
   EXPECT_EQ(back.specimen->labels, lib.specimen->labels);
   std::remove(p.c_str());
   // Each label is imported independently (the parallel loop is over labels): label 2
   // alone gives the same grain bit for bit.
   opt.only_labels = {2};
-  const MorphologyLibrary alone = import_label_volume(s.volume, opt);
+  const morphology::MorphologyLibrary alone = morphology::import_label_volume(s.volume, opt);
   EXPECT_EQ(alone.grains[0].phi, lib.grains[1].phi);
   EXPECT_EQ(alone.grains[0].nodes, lib.grains[1].nodes);
   EXPECT_EQ(alone.specimen->positions[0], lib.specimen->positions[1]);
@@ -372,11 +372,11 @@ TEST(VoxelImport, rotated_ellipsoid_recovers_volume_axes_and_position) {
 
 TEST(VoxelImport, anisotropic_voxels_and_requested_spacing) {
   const Scene s = make_scene({1.3e-5, 0.9e-5, 1.1e-5});
-  VoxelImportOptions opt;
+  morphology::VoxelImportOptions opt;
   opt.build.nodes = 200;
   opt.spacing = 0.8e-5;
   opt.only_labels = {1};
-  const MorphologyLibrary lib = import_label_volume(s.volume, opt);
+  const morphology::MorphologyLibrary lib = morphology::import_label_volume(s.volume, opt);
   ASSERT_EQ(lib.grains.size(), 1u);
   EXPECT_NEAR(lib.grains[0].grid.spacing, opt.spacing, 1e-12 * opt.spacing);
   check_ellipsoid(lib.grains[0], lib.specimen->positions[0], lib.specimen->quaternions[0], s.ellipsoid,
@@ -385,34 +385,34 @@ TEST(VoxelImport, anisotropic_voxels_and_requested_spacing) {
 
 TEST(VoxelImport, empty_or_tiny_labels_are_errors_naming_the_label) {
   const Scene s = make_scene({1e-5, 1e-5, 1e-5});
-  VoxelImportOptions opt;
+  morphology::VoxelImportOptions opt;
   // Importing every label hits the three stray voxels of label 7.
-  std::string msg = error_of([&] { import_label_volume(s.volume, opt); });
+  std::string msg = error_of([&] { morphology::import_label_volume(s.volume, opt); });
   EXPECT_MESSAGE_HAS(msg, "label 7");
   EXPECT_MESSAGE_HAS(msg, "only 3 voxels");
   opt.only_labels = {1, 5};
-  msg = error_of([&] { import_label_volume(s.volume, opt); });
+  msg = error_of([&] { morphology::import_label_volume(s.volume, opt); });
   EXPECT_MESSAGE_HAS(msg, "label 5");
   EXPECT_MESSAGE_HAS(msg, "no voxels");
   opt.only_labels = {0};
-  EXPECT_MESSAGE_HAS(error_of([&] { import_label_volume(s.volume, opt); }), "label 0 is background");
+  EXPECT_MESSAGE_HAS(error_of([&] { morphology::import_label_volume(s.volume, opt); }), "label 0 is background");
   opt.only_labels = {2, 2};
-  EXPECT_MESSAGE_HAS(error_of([&] { import_label_volume(s.volume, opt); }), "label 2 is requested twice");
-  LabelVolume empty = s.volume;
+  EXPECT_MESSAGE_HAS(error_of([&] { morphology::import_label_volume(s.volume, opt); }), "label 2 is requested twice");
+  morphology::LabelVolume empty = s.volume;
   std::fill(empty.labels.begin(), empty.labels.end(), 0u);
   opt.only_labels.clear();
-  EXPECT_MESSAGE_HAS(error_of([&] { import_label_volume(empty, opt); }), "no non-zero label");
+  EXPECT_MESSAGE_HAS(error_of([&] { morphology::import_label_volume(empty, opt); }), "no non-zero label");
 }
 
 TEST(VoxelImport, quaternion_from_rotation_inverts_the_rotation_matrix) {
   for (double angle : {0.0, 0.3, 1.7, 3.1, M_PI}) {
     for (const Vec3d& axis : {Vec3d{1, 0, 0}, Vec3d{0, 1, 0}, Vec3d{0, 0, 1}, Vec3d{-1, 2, 0.5}}) {
       const Mat3 R = axis_angle(axis, angle);
-      const std::array<double, 4> q = quaternion_from_rotation(R);
+      const std::array<double, 4> q = morphology::quaternion_from_rotation(R);
       const Mat3 Rq = rotation_of(q);
       EXPECT_GE(q[0], 0.0);
       for (int i = 0; i < 9; ++i) EXPECT_NEAR(Rq[size_t(i)], R[size_t(i)], 1e-14) << angle;
     }
   }
-  EXPECT_THROW(quaternion_from_rotation({1, 0, 0, 0, 1, 0, 0, 0, -1}), Error);  // a reflection
+  EXPECT_THROW(morphology::quaternion_from_rotation({1, 0, 0, 0, 1, 0, 0, 0, -1}), Error);  // a reflection
 }

@@ -31,32 +31,32 @@ using test::expect_close_to_rounding;
 
 /// The packing with a small skin (lists rebuilt every few steps) and the top wall
 /// moving down (wall-driven rebuilds and boundary work).
-DemSetup restart_setup() {
-  DemSetup s = test::dense_frictional_packing(21);
+dem::DemSetup restart_setup() {
+  dem::DemSetup s = test::dense_frictional_packing(21);
   s.config.skin = 1e-6;
   return s;
 }
 
 TEST(TEST_CATEGORY, dem_restart_from_checkpoint_continues_bitwise) {
-  const std::vector<LevelSetGrain> morph = {test::packing_ellipsoid()};
+  const std::vector<morphology::LevelSetGrain> morph = {test::packing_ellipsoid()};
   const int N = 60;
-  DemEngine<TEST_EXECSPACE> a(morph, restart_setup());
+  dem::DemEngine<TEST_EXECSPACE> a(morph, restart_setup());
   a.set_wall_velocity(5, {0.0, 0.0, -0.2});
   a.run(N);
-  const DemEngineState mid = a.save_state();
+  const dem::DemEngineState mid = a.save_state();
   const std::string path = scratch("restart.h5");
-  write_dem_checkpoint(path, mid, morph);
-  const DemCheckpoint ck = read_dem_checkpoint(path);
+  dem::write_dem_checkpoint(path, mid, morph);
+  const dem::DemCheckpoint ck = dem::read_dem_checkpoint(path);
   ASSERT_EQ(ck.morphologies.size(), 1u);
   // The file round trip is lossless, array by array.
   EXPECT_EQ(test::first_state_difference(mid, ck.state), "");
-  DemEngine<TEST_EXECSPACE> b(ck.morphologies, ck.state);
+  dem::DemEngine<TEST_EXECSPACE> b(ck.morphologies, ck.state);
   EXPECT_EQ(test::first_state_difference(mid, b.save_state()), "") << "restore must not alter any array";
   a.run(N);
   b.run(N);
   ASSERT_GT(a.rebuilds(), mid.rebuilds + 5) << "the test needs list rebuilds after the checkpoint";
   ASSERT_GT(a.energies()[0].friction, 0.0) << "the test needs sliding frictional contacts";
-  const DemEngineState ea = a.save_state(), eb = b.save_state();
+  const dem::DemEngineState ea = a.save_state(), eb = b.save_state();
   EXPECT_GT(ea.pair_history.node.size(), 0u);
   if (kBitwise) {
     // Bitwise: positions, orientations, velocities, forces, tallies, lists, histories,
@@ -75,15 +75,15 @@ TEST(TEST_CATEGORY, dem_restart_from_checkpoint_continues_bitwise) {
 }
 
 /// Open a checkpoint for writing with the raw HDF5 API (tests tamper with it).
-h5::Location open_rw(const std::string& path) {
+io::h5::Location open_rw(const std::string& path) {
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   EXPECT_GE(f, 0);
-  return h5::Location(h5::Handle(f), path, "/");
+  return io::h5::Location(io::h5::Handle(f), path, "/");
 }
 
 std::string read_error(const std::string& path) {
   try {
-    read_dem_checkpoint(path);
+    dem::read_dem_checkpoint(path);
   } catch (const Error& e) {
     return e.what();
   }
@@ -91,35 +91,35 @@ std::string read_error(const std::string& path) {
 }
 
 TEST(TEST_CATEGORY, dem_checkpoint_of_other_schema_version_or_damaged_is_refused) {
-  const std::vector<LevelSetGrain> morph = {test::packing_ellipsoid()};
-  DemEngine<TEST_EXECSPACE> e(morph, restart_setup());
+  const std::vector<morphology::LevelSetGrain> morph = {test::packing_ellipsoid()};
+  dem::DemEngine<TEST_EXECSPACE> e(morph, restart_setup());
   e.run(5);
-  const DemEngineState st = e.save_state();
+  const dem::DemEngineState st = e.save_state();
   const std::string path = scratch("version.h5");
   // Another schema version.
-  write_dem_checkpoint(path, st, morph);
+  dem::write_dem_checkpoint(path, st, morph);
   {
-    const h5::Location root = open_rw(path);
+    const io::h5::Location root = open_rw(path);
     ASSERT_GE(H5Adelete(root.id(), "schema_version"), 0);
-    root.write_attr("schema_version", int64_t(kDemCheckpointSchemaVersion + 1));
+    root.write_attr("schema_version", int64_t(dem::kDemCheckpointSchemaVersion + 1));
   }
   std::string msg = read_error(path);
   EXPECT_NE(msg.find(path), std::string::npos) << msg;
   EXPECT_NE(msg.find("version"), std::string::npos) << msg;
   // A missing group.
-  write_dem_checkpoint(path, st, morph);
+  dem::write_dem_checkpoint(path, st, morph);
   {
-    const h5::Location root = open_rw(path);
+    const io::h5::Location root = open_rw(path);
     ASSERT_GE(H5Ldelete(root.id(), "history", H5P_DEFAULT), 0);
   }
   msg = read_error(path);
   EXPECT_NE(msg.find(path), std::string::npos) << msg;
   EXPECT_NE(msg.find("history"), std::string::npos) << msg;
   // A dataset of the wrong shape.
-  write_dem_checkpoint(path, st, morph);
+  dem::write_dem_checkpoint(path, st, morph);
   {
-    const h5::Location root = open_rw(path);
-    const h5::Location g = root.open_group("state").open_group("grains");
+    const io::h5::Location root = open_rw(path);
+    const io::h5::Location g = root.open_group("state").open_group("grains");
     ASSERT_GE(H5Ldelete(g.id(), "velocity", H5P_DEFAULT), 0);
     g.write("velocity", std::vector<double>(2 * size_t(st.n_grains()), 0.0), {hsize_t(st.n_grains()), 2});
   }
@@ -127,10 +127,10 @@ TEST(TEST_CATEGORY, dem_checkpoint_of_other_schema_version_or_damaged_is_refused
   EXPECT_NE(msg.find(path), std::string::npos) << msg;
   EXPECT_NE(msg.find("state/grains/velocity"), std::string::npos) << msg;
   // A list whose CRS offsets do not match the pairs (consistency, not just shape).
-  write_dem_checkpoint(path, st, morph);
+  dem::write_dem_checkpoint(path, st, morph);
   {
-    const h5::Location root = open_rw(path);
-    const h5::Location g = root.open_group("lists").open_group("pairs");
+    const io::h5::Location root = open_rw(path);
+    const io::h5::Location g = root.open_group("lists").open_group("pairs");
     std::vector<int32_t> row = g.read<int32_t>("row_offset");
     row.back() += 1;
     ASSERT_GE(H5Ldelete(g.id(), "row_offset", H5P_DEFAULT), 0);
@@ -149,7 +149,7 @@ std::vector<T> rows(const std::vector<T>& v, size_t r0, size_t n, size_t cols) {
 }
 
 /// Copy c (grains [g0, g0 + n)) of a cloned batch equals the single run bit for bit.
-void expect_copy_bitwise(const DemEngineState& sb, const DemEngineState& s1, size_t g0, size_t n, int c) {
+void expect_copy_bitwise(const dem::DemEngineState& sb, const dem::DemEngineState& s1, size_t g0, size_t n, int c) {
   EXPECT_TRUE(test::same_bits(rows(sb.grains.position, g0, n, 3), s1.grains.position)) << "copy " << c;
   EXPECT_TRUE(test::same_bits(rows(sb.grains.orientation, g0, n, 4), s1.grains.orientation)) << "copy " << c;
   EXPECT_TRUE(test::same_bits(rows(sb.grains.velocity, g0, n, 3), s1.grains.velocity)) << "copy " << c;
@@ -164,13 +164,13 @@ void expect_copy_bitwise(const DemEngineState& sb, const DemEngineState& s1, siz
 }
 
 TEST(TEST_CATEGORY, dem_cloned_specimens_step_bitwise_like_the_original) {
-  const std::vector<LevelSetGrain> morph = {test::packing_ellipsoid()};
-  DemEngine<TEST_EXECSPACE> one(morph, restart_setup());
+  const std::vector<morphology::LevelSetGrain> morph = {test::packing_ellipsoid()};
+  dem::DemEngine<TEST_EXECSPACE> one(morph, restart_setup());
   one.set_wall_velocity(5, {0.0, 0.0, -0.2});
   one.run(30);  // a state with contacts, histories and moved walls
   const int copies = 3, K = 30;
-  const DemEngineState batch_state = clone_specimen(one.save_state(), 0, copies);
-  DemEngine<TEST_EXECSPACE> batch(morph, batch_state);
+  const dem::DemEngineState batch_state = dem::clone_specimen(one.save_state(), 0, copies);
+  dem::DemEngine<TEST_EXECSPACE> batch(morph, batch_state);
   ASSERT_EQ(batch.n_specimens(), copies);
   ASSERT_EQ(batch.n_grains(), copies * one.n_grains());
   ASSERT_EQ(batch.n_pairs(), copies * one.n_pairs());
@@ -178,7 +178,7 @@ TEST(TEST_CATEGORY, dem_cloned_specimens_step_bitwise_like_the_original) {
   one.run(K);
   batch.run(K);
   ASSERT_GT(one.rebuilds(), rebuilds0) << "the test needs list rebuilds after cloning";
-  const DemEngineState s1 = one.save_state(), sb = batch.save_state();
+  const dem::DemEngineState s1 = one.save_state(), sb = batch.save_state();
   const size_t n = size_t(one.n_grains());
   for (int c = 0; c < copies; ++c) {
     const size_t g0 = size_t(c) * n;
@@ -197,7 +197,7 @@ TEST(TEST_CATEGORY, dem_cloned_specimens_step_bitwise_like_the_original) {
     EXPECT_EQ(eb[c].elastic, e1.elastic) << "copy " << c;
     EXPECT_EQ(eb[c].residual, e1.residual) << "copy " << c;
   }
-  EXPECT_THROW(clone_specimen(s1, 1, 2), Error);  // no specimen 1
+  EXPECT_THROW(dem::clone_specimen(s1, 1, 2), Error);  // no specimen 1
 }
 
 }  // namespace

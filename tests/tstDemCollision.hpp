@@ -36,12 +36,12 @@ struct CollisionOutcome {
 };
 
 // Grains a (at the origin) and b (on +x, at `distance`) approach at relative speed v0.
-CollisionOutcome collide(const LevelSetGrain& ga, const std::array<double, 4>& qa, const LevelSetGrain& gb,
-                         const std::array<double, 4>& qb, double distance, double v0, const DemMaterial& mat,
+CollisionOutcome collide(const morphology::LevelSetGrain& ga, const std::array<double, 4>& qa, const morphology::LevelSetGrain& gb,
+                         const std::array<double, 4>& qb, double distance, double v0, const dem::DemMaterial& mat,
                          double dt_safety, bool symmetric) {
-  DemSetup s;
+  dem::DemSetup s;
   s.materials = {mat};
-  DemGrain a, b;
+  dem::DemGrain a, b;
   a.morphology = 0;
   a.orientation = qa;
   a.velocity = {0.5 * v0, 0, 0};
@@ -52,7 +52,7 @@ CollisionOutcome collide(const LevelSetGrain& ga, const std::array<double, 4>& q
   s.grains = {a, b};
   s.config.dt_safety = dt_safety;
   s.config.symmetric_contacts = symmetric;
-  DemEngine<TEST_EXECSPACE> e({ga, gb}, s);
+  dem::DemEngine<TEST_EXECSPACE> e({ga, gb}, s);
   CollisionOutcome out;
   out.dt = e.dt();
   int contact_steps = 0;
@@ -76,7 +76,7 @@ CollisionOutcome collide(const LevelSetGrain& ga, const std::array<double, 4>& q
 
 // Largest overlap (along the line of centres) before a second node of `ga` touches `gb`
 // when both are posed as in collide() and just touching at the contact node.
-double second_node_overlap(const LevelSetGrain& ga, const std::array<double, 4>& qa, const LevelSetGrain& gb,
+double second_node_overlap(const morphology::LevelSetGrain& ga, const std::array<double, 4>& qa, const morphology::LevelSetGrain& gb,
                            double touch_distance, int contact_node) {
   const Quat q{qa[0], qa[1], qa[2], qa[3]};
   double gap = 1e300;
@@ -91,10 +91,10 @@ double second_node_overlap(const LevelSetGrain& ga, const std::array<double, 4>&
 
 TEST(TEST_CATEGORY, dem_sphere_head_on_restitution_and_duration) {
   const double R = 1e-3, rho = 2650.0, kn = 1e4, e_req = 0.5;
-  BuildOptions opt;
+  morphology::BuildOptions opt;
   opt.cells_per_diameter = 40;
   opt.nodes = 500;
-  const LevelSetGrain sphere = make_sphere(R, opt);
+  const morphology::LevelSetGrain sphere = morphology::make_sphere(R, opt);
   // Turn sphere a so that its node nearest to +x lies exactly on the line of centres.
   const int k0 = test::node_closest_to_direction(sphere, {1, 0, 0});
   const Vec3d& p0 = sphere.nodes[k0];
@@ -112,7 +112,7 @@ TEST(TEST_CATEGORY, dem_sphere_head_on_restitution_and_duration) {
   const CollisionOutcome c = collide(sphere, qa, sphere, {1, 0, 0, 0},
                                      touch + 20 * 0.005 * std::sqrt(m / kn) * v0, v0, mat, 0.005, false);
   EXPECT_EQ(c.max_nodes, 1);
-  const double zeta = damping_ratio_from_restitution(e_req);
+  const double zeta = dem::damping_ratio_from_restitution(e_req);
   const double t_ref = M_PI / (omega0 * std::sqrt(1.0 - zeta * zeta));
   // Restitution: the pair dashpot is exact for a constant node count; Verlet with
   // half-step damping velocities is accurate to O(zeta omega dt) ~ 1e-3. Tolerance 1%.
@@ -127,10 +127,10 @@ TEST(TEST_CATEGORY, dem_sphere_head_on_symmetric_mode_agrees) {
   // node of each sphere on the line of centres the pair is again one spring k_n
   // (two half springs), so restitution and duration must match the one-sided run.
   const double R = 1e-3, rho = 2650.0, kn = 1e4, e_req = 0.5;
-  BuildOptions opt;
+  morphology::BuildOptions opt;
   opt.cells_per_diameter = 40;
   opt.nodes = 500;
-  const LevelSetGrain sphere = make_sphere(R, opt);
+  const morphology::LevelSetGrain sphere = morphology::make_sphere(R, opt);
   auto align = [&](const Vec3d& dir) {
     const Vec3d& p = sphere.nodes[test::node_closest_to_direction(sphere, dir)];
     const double r = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
@@ -158,10 +158,10 @@ TEST(TEST_CATEGORY, dem_sphere_head_on_symmetric_mode_agrees) {
 
 TEST(TEST_CATEGORY, dem_ellipsoid_head_on_along_long_axis) {
   const double R = 1e-3, rho = 2650.0, kn = 1e4, e_req = 0.7;
-  BuildOptions opt;
+  morphology::BuildOptions opt;
   opt.cells_per_diameter = 40;
   opt.nodes = 500;
-  LevelSetGrain ell = make_ellipsoid(1.5 * R, 1.0 * R, 0.75 * R, opt);
+  morphology::LevelSetGrain ell = morphology::make_ellipsoid(1.5 * R, 1.0 * R, 0.75 * R, opt);
   // Move the node nearest to the +x tip onto the tip of the level set's long axis.
   const int k0 = test::node_closest_to_direction(ell, {1, 0, 0});
   ell.nodes[k0] = test::surface_point_along(ell, {1, 0, 0});
@@ -178,7 +178,7 @@ TEST(TEST_CATEGORY, dem_ellipsoid_head_on_along_long_axis) {
   const CollisionOutcome c = collide(ell, {1, 0, 0, 0}, ell, {1, 0, 0, 0},
                                      touch + 20 * 0.005 * std::sqrt(m / kn) * v0, v0, mat, 0.005, false);
   EXPECT_EQ(c.max_nodes, 1);
-  const double zeta = damping_ratio_from_restitution(e_req);
+  const double zeta = dem::damping_ratio_from_restitution(e_req);
   const double t_ref = M_PI / (omega0 * std::sqrt(1.0 - zeta * zeta));
   // Same error budget as for the spheres.
   EXPECT_NEAR(c.restitution, e_req, 0.01 * e_req);

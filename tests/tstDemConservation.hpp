@@ -16,9 +16,9 @@ namespace {
 using namespace grainlab;
 
 // Six walls of the box [lo, hi] (normals pointing inwards), frictionless material 0.
-void add_box(DemSetup& s, const Vec3d& lo, const Vec3d& hi, int material) {
+void add_box(dem::DemSetup& s, const Vec3d& lo, const Vec3d& hi, int material) {
   for (int d = 0; d < 3; ++d) {
-    DemWall a, b;
+    dem::DemWall a, b;
     a.material = b.material = material;
     a.point = lo;
     b.point = hi;
@@ -36,12 +36,12 @@ TEST(TEST_CATEGORY, dem_energy_conserved_without_damping_or_friction) {
   // where face neighbours overlap by ~5 um, each turned by a random ~3 degree rotation,
   // in a box of six frictionless walls that also overlap the outer grains; random
   // velocities (0.1 m/s) and spins (100 rad/s) make the contacts open and close.
-  BuildOptions opt;
+  morphology::BuildOptions opt;
   opt.cells_per_diameter = 20;
   opt.nodes = 200;
   const Vec3d semi{1.2e-3, 1.0e-3, 0.8e-3};
-  const std::vector<LevelSetGrain> morph = {make_ellipsoid(semi[0], semi[1], semi[2], opt)};
-  DemSetup s;
+  const std::vector<morphology::LevelSetGrain> morph = {morphology::make_ellipsoid(semi[0], semi[1], semi[2], opt)};
+  dem::DemSetup s;
   s.materials = {test::material(2650.0, 1.0e4, 0.8e4, 0.0, 1.0)};
   const double overlap = 5e-6;
   std::mt19937_64 rng(7);
@@ -50,7 +50,7 @@ TEST(TEST_CATEGORY, dem_energy_conserved_without_damping_or_friction) {
   for (int k = 0; k < n[2]; ++k)
     for (int j = 0; j < n[1]; ++j)
       for (int i = 0; i < n[0]; ++i) {
-        DemGrain g;
+        dem::DemGrain g;
         const int idx[3] = {i, j, k};
         for (int d = 0; d < 3; ++d) g.position[d] = idx[d] * (2.0 * semi[d] - overlap);
         Vec3d ax{u(rng), u(rng), u(rng)};
@@ -71,7 +71,7 @@ TEST(TEST_CATEGORY, dem_energy_conserved_without_damping_or_friction) {
   // 0.005 (omega dt ~ 0.015 for a two-node contact) keeps the sum below 1e-5 of the
   // total; with 0.01 single events of ~1e-4 occur.
   s.config.dt_safety = 0.005;
-  DemEngine<TEST_EXECSPACE> e(morph, s);
+  dem::DemEngine<TEST_EXECSPACE> e(morph, s);
   const double e0 = e.energies()[0].balance();
   ASSERT_GE(e.contact_node_count(), 9) << "set-up error: the packing should start in contact";
   double worst = 0.0;
@@ -93,13 +93,13 @@ TEST(TEST_CATEGORY, dem_energy_conserved_without_damping_or_friction) {
 }
 
 TEST(TEST_CATEGORY, dem_torque_free_asymmetric_grain_conserves_energy_and_momentum) {
-  BuildOptions opt;
+  morphology::BuildOptions opt;
   opt.cells_per_diameter = 16;
   opt.nodes = 100;
-  const LevelSetGrain ell = make_ellipsoid(1.5e-3, 1.0e-3, 0.6e-3, opt);
-  DemSetup s;
+  const morphology::LevelSetGrain ell = morphology::make_ellipsoid(1.5e-3, 1.0e-3, 0.6e-3, opt);
+  dem::DemSetup s;
   s.materials = {test::material(2650.0, 1.0e4, 0.8e4, 0.4, 0.5)};
-  DemGrain g;
+  dem::DemGrain g;
   g.orientation = test::axis_angle({0.6, 0.0, 0.8}, 0.3);
   // Spin mostly about the intermediate axis (unstable: the grain tumbles).
   const Vec3 wb{2.0, 100.0, 3.0};
@@ -107,8 +107,8 @@ TEST(TEST_CATEGORY, dem_torque_free_asymmetric_grain_conserves_energy_and_moment
   g.angular_velocity = {w.x, w.y, w.z};
   s.grains = {g};
   s.config.dt = 1e-5;  // |omega| dt = 1e-3
-  DemEngine<TEST_EXECSPACE> e({ell}, s);
-  auto momentum = [&](const DemHostGrains& h) {
+  dem::DemEngine<TEST_EXECSPACE> e({ell}, s);
+  auto momentum = [&](const dem::DemHostGrains& h) {
     const auto& q = h.orientation[0];
     const Quat qq{q[0], q[1], q[2], q[3]};
     const Vec3 wbody = rotate_inverse(
@@ -146,17 +146,17 @@ TEST(TEST_CATEGORY, dem_settled_column_wall_reactions_equal_weight) {
   // Five flat ellipsoids (semi-axes 1.2, 1.0, 0.6 mm), tilted by up to 5 degrees and
   // offset by up to 50 um, dropped from 0.15 mm gaps into a box 0.1 mm wider than
   // them (open top): they stack and touch the side walls.
-  BuildOptions opt;
+  morphology::BuildOptions opt;
   opt.cells_per_diameter = 20;
   opt.nodes = 200;
-  const std::vector<LevelSetGrain> morph = {make_ellipsoid(1.2e-3, 1.0e-3, 0.6e-3, opt)};
-  DemSetup s;
+  const std::vector<morphology::LevelSetGrain> morph = {morphology::make_ellipsoid(1.2e-3, 1.0e-3, 0.6e-3, opt)};
+  dem::DemSetup s;
   s.materials = {test::material(2650.0, 1.0e3, 0.8e3, 0.5, 0.3)};
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   double weight = 0.0;
   for (int k = 0; k < 5; ++k) {
-    DemGrain g;
+    dem::DemGrain g;
     g.position = {50e-6 * u(rng), 50e-6 * u(rng), 0.75e-3 + 1.35e-3 * k};
     Vec3d ax{u(rng), u(rng), u(rng)};
     const double an = std::sqrt(ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2]);
@@ -171,7 +171,7 @@ TEST(TEST_CATEGORY, dem_settled_column_wall_reactions_equal_weight) {
   // tangential dashpot): gamma = 100/s.
   s.specimens[0].global_damping = 100.0;
   s.config.dt_safety = 0.05;
-  DemEngine<TEST_EXECSPACE> e(morph, s);
+  dem::DemEngine<TEST_EXECSPACE> e(morph, s);
   // Landed by ~30 ms; wall reactions within 0.05% of the weight from ~110 ms on.
   e.run(static_cast<int64_t>(0.13 / e.dt()));
   const auto f = e.wall_forces();

@@ -58,13 +58,13 @@ TEST(TEST_CATEGORY, dem_contact_law_spring_cap_and_history_rotation) {
   // Pair dashpot: critical damping of the pair's total stiffness.
   EXPECT_DOUBLE_EQ(HookeanCoulomb::pair_damping_factor(HookeanCoulomb::Params{1, 1, 0, 0.5}, 2.0, 8.0),
                    2.0 * 0.5 * std::sqrt(2.0 / 8.0));
-  EXPECT_NEAR(damping_ratio_from_restitution(std::exp(-M_PI * 0.3 / std::sqrt(1 - 0.09))), 0.3, 1e-12);
+  EXPECT_NEAR(dem::damping_ratio_from_restitution(std::exp(-M_PI * 0.3 / std::sqrt(1 - 0.09))), 0.3, 1e-12);
 }
 
 TEST(TEST_CATEGORY, dem_tricubic_level_set_interpolates_is_c1_and_accurate) {
   // Sphere of radius R sampled exactly on a grid with R / h = 10.
   const double R = 1e-3, h = 1e-4;
-  LevelSetGrain g;
+  morphology::LevelSetGrain g;
   g.grid.spacing = h;
   g.grid.dims = {31, 31, 31};
   g.grid.origin = {-15 * h, -15 * h, -15 * h};
@@ -76,7 +76,7 @@ TEST(TEST_CATEGORY, dem_tricubic_level_set_interpolates_is_c1_and_accurate) {
         g.phi[g.grid.index(i, j, k)] =
             static_cast<float>(std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) - R);
       }
-  const LevelSetHeader hd = make_level_set_header(g.grid);
+  const LevelSetHeader hd = morphology::make_level_set_header(g.grid);
   LevelSetSample s, a, b;
   // Interpolates: exact at grid points.
   ASSERT_TRUE(LevelSetCubic::sample(g.phi.data(), hd, 3 * h, -2 * h, 7 * h, s));
@@ -176,7 +176,7 @@ TEST(TEST_CATEGORY, dem_broad_phase_matches_brute_force) {
   EXPECT_EQ(col(n), pl.count);
 }
 
-bool same_state(const DemHostGrains& a, const DemHostGrains& b, int first, int count, int b_first) {
+bool same_state(const dem::DemHostGrains& a, const dem::DemHostGrains& b, int first, int count, int b_first) {
   for (int g = 0; g < count; ++g)
     for (int d = 0; d < 3; ++d) {
       if (a.position[first + g][d] != b.position[b_first + g][d]) return false;
@@ -187,11 +187,11 @@ bool same_state(const DemHostGrains& a, const DemHostGrains& b, int first, int c
 }
 
 TEST(TEST_CATEGORY, dem_rebuilds_carry_history_exactly_and_runs_are_reproducible) {
-  const LevelSetGrain ell = test::packing_ellipsoid();
-  const DemSetup s = test::dense_frictional_packing(11);
-  DemSetup tight = s;
+  const morphology::LevelSetGrain ell = test::packing_ellipsoid();
+  const dem::DemSetup s = test::dense_frictional_packing(11);
+  dem::DemSetup tight = s;
   tight.config.skin = 1e-12;  // rebuild after every step in which anything moved
-  DemEngine<TEST_EXECSPACE> a({ell}, s), b({ell}, s), c({ell}, tight);
+  dem::DemEngine<TEST_EXECSPACE> a({ell}, s), b({ell}, s), c({ell}, tight);
   for (int k = 0; k < 150; ++k) {
     a.step();
     b.step();
@@ -211,30 +211,30 @@ TEST(TEST_CATEGORY, dem_rebuilds_carry_history_exactly_and_runs_are_reproducible
       for (int d = 0; d < 3; ++d) EXPECT_EQ(wa[w][d], wc[w][d]);
   } else {
     // Atomic force scatter: the three runs agree to rounding (test::expect_close_to_rounding).
-    const DemEngineState sa = a.save_state();
+    const dem::DemEngineState sa = a.save_state();
     test::expect_close_to_rounding(sa, b.save_state());
     test::expect_close_to_rounding(sa, c.save_state());
   }
 }
 
 TEST(TEST_CATEGORY, dem_specimens_of_a_batch_do_not_interact) {
-  const LevelSetGrain ell = test::packing_ellipsoid();
-  const DemSetup one = test::dense_frictional_packing(11);
+  const morphology::LevelSetGrain ell = test::packing_ellipsoid();
+  const dem::DemSetup one = test::dense_frictional_packing(11);
   // Batch: the same packing twice at the same place (specimen 1 with other velocities
   // and gravity), plus an empty specimen in between.
-  DemSetup batch = one;
-  batch.specimens = {one.specimens[0], DemSpecimen{}, DemSpecimen{}};
+  dem::DemSetup batch = one;
+  batch.specimens = {one.specimens[0], dem::DemSpecimen{}, dem::DemSpecimen{}};
   batch.specimens[2].gravity = {0, 0, 9.81};
-  const DemSetup other = test::dense_frictional_packing(12);
-  for (DemGrain g : other.grains) {
+  const dem::DemSetup other = test::dense_frictional_packing(12);
+  for (dem::DemGrain g : other.grains) {
     g.specimen = 2;
     batch.grains.push_back(g);
   }
-  for (DemWall w : other.walls) {
+  for (dem::DemWall w : other.walls) {
     w.specimen = 2;
     batch.walls.push_back(w);
   }
-  DemEngine<TEST_EXECSPACE> e1({ell}, one), eb({ell}, batch);
+  dem::DemEngine<TEST_EXECSPACE> e1({ell}, one), eb({ell}, batch);
   for (int k = 0; k < 150; ++k) {
     e1.step();
     eb.step();
@@ -290,39 +290,39 @@ TEST(TEST_CATEGORY, dem_every_node_of_a_grain_with_many_clusters_is_tested) {
   // numbers of rounds, may share a team. The contacting nodes counted by the kernels
   // must equal a direct count over all nodes with the same level-set test
   // (contact_sample) and the same wall test, computed here in the same arithmetic: exact.
-  BuildOptions many, few;
+  morphology::BuildOptions many, few;
   many.cells_per_diameter = few.cells_per_diameter = 20;
   many.nodes = 2000;
   few.nodes = 300;
-  const LevelSetGrain a = make_sphere(0.8e-3, many), b = make_sphere(1.0e-3, few),
-                      c = make_sphere(0.9e-3, few);
-  ASSERT_GT(cluster_nodes(a.nodes, kMaxClusterNodes).center.size(), size_t(3 * kCandidateClusters));
-  ASSERT_LE(cluster_nodes(c.nodes, kMaxClusterNodes).center.size(), size_t(kCandidateClusters));
-  DemSetup s;
+  const morphology::LevelSetGrain a = morphology::make_sphere(0.8e-3, many), b = morphology::make_sphere(1.0e-3, few),
+                      c = morphology::make_sphere(0.9e-3, few);
+  ASSERT_GT(dem::cluster_nodes(a.nodes, kMaxClusterNodes).center.size(), size_t(3 * kCandidateClusters));
+  ASSERT_LE(dem::cluster_nodes(c.nodes, kMaxClusterNodes).center.size(), size_t(kCandidateClusters));
+  dem::DemSetup s;
   s.materials = {test::material(2650.0, 1.0e4, 0.8e4, 0.0, 0.5)};
   // Pair A-B: A (a) supplies the nodes, the smaller grain. Pair C-D: C (c) in D (b).
   const Vec3 xa{1.7e-3, 0.1e-3, -0.05e-3}, xb{0.0, 0.0, 0.0}, xd{-5.0e-3, 0.0, 0.0},
       xc{-5.0e-3 + 1.82e-3, 0.05e-3, 0.02e-3};
   auto grain = [](int morphology, const Vec3& x) {
-    DemGrain g;
+    dem::DemGrain g;
     g.morphology = morphology;
     g.position = {x.x, x.y, x.z};
     return g;
   };
   s.grains = {grain(1, xb), grain(0, xa), grain(1, xd), grain(2, xc)};
-  DemWall w;
+  dem::DemWall w;
   w.normal = {-1, 0, 0};
   w.point = {xa.x + 0.8e-3 - 0.06e-3, 0, 0};
   s.walls = {w};
-  DemEngine<TEST_EXECSPACE> e({a, b, c}, s);
+  dem::DemEngine<TEST_EXECSPACE> e({a, b, c}, s);
   e.rebuild();
 
   // Direct count: the node grain's nodes in the other's level set, and A's nodes below the
   // wall's plane; identity orientations, so y = p + (x_node_grain - x_other) exactly.
-  const LevelSetHeader hb = make_level_set_header(b.grid);
+  const LevelSetHeader hb = morphology::make_level_set_header(b.grid);
   const Kokkos::View<const float*, Kokkos::HostSpace, Kokkos::MemoryUnmanaged> phi_b(b.phi.data(),
                                                                                      b.phi.size());
-  auto nodes_inside_b = [&](const LevelSetGrain& g, const Vec3& offset) {
+  auto nodes_inside_b = [&](const morphology::LevelSetGrain& g, const Vec3& offset) {
     int64_t n = 0;
     for (const Vec3d& q : g.nodes) {
       const Vec3 pk{static_cast<float>(q[0]), static_cast<float>(q[1]), static_cast<float>(q[2])};
@@ -349,13 +349,13 @@ TEST(TEST_CATEGORY, dem_moving_wall_does_work_and_reflects_a_sphere) {
   // A wall moving at V hits a resting sphere head-on (frictionless, e = 1): in the wall
   // frame the sphere bounces elastically, so it leaves at 2V, and the wall did work
   // 1/2 m (2V)^2 on it.
-  BuildOptions opt;
+  morphology::BuildOptions opt;
   opt.cells_per_diameter = 20;
   opt.nodes = 300;
-  const LevelSetGrain sph = make_sphere(1.0e-3, opt);
-  DemSetup s;
+  const morphology::LevelSetGrain sph = morphology::make_sphere(1.0e-3, opt);
+  dem::DemSetup s;
   s.materials = {test::material(2650.0, 1.0e4, 0.8e4, 0.0, 1.0)};
-  DemGrain g;
+  dem::DemGrain g;
   // Put the node nearest to -x exactly on the line of motion.
   const int k0 = test::node_closest_to_direction(sph, {-1, 0, 0});
   const Vec3d& p0 = sph.nodes[k0];
@@ -363,13 +363,13 @@ TEST(TEST_CATEGORY, dem_moving_wall_does_work_and_reflects_a_sphere) {
   g.orientation = test::rotation_between({p0[0] / r0, p0[1] / r0, p0[2] / r0}, {-1, 0, 0});
   s.grains = {g};
   const double V = 0.05;
-  DemWall w;
+  dem::DemWall w;
   w.normal = {1, 0, 0};
   w.point = {-r0 - 2e-6, 0, 0};
   w.velocity = {V, 0, 0};
   s.walls = {w};
   s.config.dt_safety = 0.005;
-  DemEngine<TEST_EXECSPACE> e({sph}, s);
+  dem::DemEngine<TEST_EXECSPACE> e({sph}, s);
   bool touched = false;
   for (int k = 0; k < 100000; ++k) {
     e.step();

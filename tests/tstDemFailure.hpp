@@ -28,19 +28,19 @@ std::string scratch_dir(const std::string& name) {
 
 /// The dense packing with dt = 5 sqrt(m_min / k_n) (250 x its usual step): beyond the
 /// Verlet stability limit omega dt < 2 for a single contacting node.
-DemSetup exploding_setup() {
-  DemSetup s = test::dense_frictional_packing(31);
+dem::DemSetup exploding_setup() {
+  dem::DemSetup s = test::dense_frictional_packing(31);
   s.config.dt_safety = 5.0;
   return s;
 }
 
 TEST(TEST_CATEGORY, dem_too_large_time_step_stops_with_named_grains_and_cause) {
-  const std::vector<LevelSetGrain> morph = {test::packing_ellipsoid()};
-  DemEngine<TEST_EXECSPACE> e(morph, exploding_setup());
+  const std::vector<morphology::LevelSetGrain> morph = {test::packing_ellipsoid()};
+  dem::DemEngine<TEST_EXECSPACE> e(morph, exploding_setup());
   bool failed = false;
   try {
     e.run(400);
-  } catch (const DemFailure& f) {
+  } catch (const dem::DemFailure& f) {
     failed = true;
     const std::string msg = f.what();
     EXPECT_NE(msg.find("time step"), std::string::npos) << msg;
@@ -56,9 +56,9 @@ TEST(TEST_CATEGORY, dem_too_large_time_step_stops_with_named_grains_and_cause) {
 }
 
 TEST(TEST_CATEGORY, dem_non_finite_velocity_and_deep_overlap_are_reported) {
-  const std::vector<LevelSetGrain> morph = {test::packing_ellipsoid()};
+  const std::vector<morphology::LevelSetGrain> morph = {test::packing_ellipsoid()};
   {
-    DemEngine<TEST_EXECSPACE> e(morph, test::dense_frictional_packing(41));
+    dem::DemEngine<TEST_EXECSPACE> e(morph, test::dense_frictional_packing(41));
     e.run(2);
     auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), e.grains().velocity);
     v(7, 1) = std::numeric_limits<double>::quiet_NaN();
@@ -66,8 +66,8 @@ TEST(TEST_CATEGORY, dem_non_finite_velocity_and_deep_overlap_are_reported) {
     try {
       e.check_failure();
       ADD_FAILURE() << "a NaN velocity must be detected";
-    } catch (const DemFailure& f) {
-      EXPECT_EQ(f.cause(), DemFailureCause::NonFinite);
+    } catch (const dem::DemFailure& f) {
+      EXPECT_EQ(f.cause(), dem::DemFailureCause::NonFinite);
       ASSERT_FALSE(f.grains().empty());
       EXPECT_EQ(f.grains()[0].grain, 7) << f.what();
       EXPECT_NE(std::string(f.what()).find("grains 7 (specimen 0)"), std::string::npos) << f.what();
@@ -77,17 +77,17 @@ TEST(TEST_CATEGORY, dem_non_finite_velocity_and_deep_overlap_are_reported) {
     // Two ellipsoids (semi-axes 1.2, 1.0, 0.8 mm) 1.2 mm apart along x: the tip node of
     // the first sits at the second's centroid, 0.8 mm deep (0.67 x the bounding radius
     // 1.2 mm, bound 0.5): the first step's check reports the pair.
-    DemSetup s;
+    dem::DemSetup s;
     s.materials = {test::material(2650.0, 1.0e4, 0.8e4, 0.5, 0.5)};
-    DemGrain a, b;
+    dem::DemGrain a, b;
     b.position = {1.2e-3, 0.0, 0.0};
     s.grains = {a, b};
-    DemEngine<TEST_EXECSPACE> e(morph, s);
+    dem::DemEngine<TEST_EXECSPACE> e(morph, s);
     try {
       e.step();
       ADD_FAILURE() << "a deep overlap must be detected";
-    } catch (const DemFailure& f) {
-      EXPECT_EQ(f.cause(), DemFailureCause::Overlap) << f.what();
+    } catch (const dem::DemFailure& f) {
+      EXPECT_EQ(f.cause(), dem::DemFailureCause::Overlap) << f.what();
       ASSERT_EQ(f.grains().size(), 2u) << f.what();
       EXPECT_EQ(f.grains()[0].grain, 0);
       EXPECT_EQ(f.grains()[1].grain, 1);
@@ -95,63 +95,63 @@ TEST(TEST_CATEGORY, dem_non_finite_velocity_and_deep_overlap_are_reported) {
     }
     // The same with the checks off: no exception.
     s.config.check_interval = 0;
-    DemEngine<TEST_EXECSPACE> off(morph, s);
+    dem::DemEngine<TEST_EXECSPACE> off(morph, s);
     EXPECT_NO_THROW(off.step());
   }
 }
 
 TEST(TEST_CATEGORY, dem_run_failure_keeps_last_good_checkpoint_which_restarts) {
-  const std::vector<LevelSetGrain> morph = {test::packing_ellipsoid()};
-  DemRunOptions opt;
+  const std::vector<morphology::LevelSetGrain> morph = {test::packing_ellipsoid()};
+  dem::DemRunOptions opt;
   opt.directory = scratch_dir("run");
   opt.checkpoint_every = 5;
   opt.progress = false;
   // 10 good steps (checkpoints at 5 and 10), then the same run continued with a time
   // step 250 x larger (5 x sqrt(m_min / k_n)) until it fails.
-  DemEngine<TEST_EXECSPACE> good(morph, test::dense_frictional_packing(31));
+  dem::DemEngine<TEST_EXECSPACE> good(morph, test::dense_frictional_packing(31));
   opt.steps = 10;
-  const DemRunReport rep = run_dem(good, morph, opt);
+  const dem::DemRunReport rep = dem::run_dem(good, morph, opt);
   EXPECT_EQ(rep.checkpoints, 2);
-  DemEngineState st = good.save_state();
+  dem::DemEngineState st = good.save_state();
   const double big_dt = 250.0 * st.dt;
   st.dt = big_dt;
-  DemEngine<TEST_EXECSPACE> bad(morph, st);
+  dem::DemEngine<TEST_EXECSPACE> bad(morph, st);
   opt.steps = 400;
   int64_t failed_at = -1;
   try {
-    run_dem(bad, morph, opt);
-  } catch (const DemFailure& f) {
+    dem::run_dem(bad, morph, opt);
+  } catch (const dem::DemFailure& f) {
     failed_at = f.step();
     const std::string msg = f.what();
     EXPECT_NE(msg.find("time step"), std::string::npos) << msg;
     EXPECT_FALSE(f.grains().empty());
   }
   ASSERT_GT(failed_at, 10) << "the continued run must fail";
-  const std::string ck = dem_checkpoint_path(opt.directory);
+  const std::string ck = dem::dem_checkpoint_path(opt.directory);
   EXPECT_TRUE(std::filesystem::exists(opt.directory + "/failure_step" + std::to_string(failed_at) + ".h5"));
   // The newest checkpoint is the last multiple of 5 before the failure (a good state),
   // the previous one 5 steps older; both read back intact.
-  const DemCheckpoint c = read_dem_checkpoint(ck);
+  const dem::DemCheckpoint c = dem::read_dem_checkpoint(ck);
   EXPECT_EQ(c.state.steps, ((failed_at - 1) / 5) * 5);
-  EXPECT_EQ(read_dem_checkpoint(dem_previous_checkpoint_path(opt.directory)).state.steps, c.state.steps - 5);
+  EXPECT_EQ(dem::read_dem_checkpoint(dem::dem_previous_checkpoint_path(opt.directory)).state.steps, c.state.steps - 5);
   // A write that fails (here: an inconsistent state, refused before any file is
   // touched) leaves the checkpoint as it was.
-  DemEngineState broken = c.state;
+  dem::DemEngineState broken = c.state;
   broken.pairs.first.pop_back();
-  EXPECT_THROW(write_rotating_dem_checkpoint(opt.directory, broken, morph), Error);
-  EXPECT_EQ(test::first_state_difference(read_dem_checkpoint(ck).state, c.state), "");
+  EXPECT_THROW(dem::write_rotating_dem_checkpoint(opt.directory, broken, morph), Error);
+  EXPECT_EQ(test::first_state_difference(dem::read_dem_checkpoint(ck).state, c.state), "");
   // Restarting from it with the same large step reproduces the failure at the same step
   // (bitwise continuation on host backends; on GPUs the atomic force scatter differs by
   // rounding, far too little to move the step at which the exponential blow-up crosses
   // the bound), after a clean check of the restored state.
-  DemEngineState again = c.state;
+  dem::DemEngineState again = c.state;
   again.dt = big_dt;
-  DemEngine<TEST_EXECSPACE> r(c.morphologies, again);
+  dem::DemEngine<TEST_EXECSPACE> r(c.morphologies, again);
   EXPECT_NO_THROW(r.check_failure());
   int64_t refailed_at = -1;
   try {
     r.run(400);
-  } catch (const DemFailure& f) {
+  } catch (const dem::DemFailure& f) {
     refailed_at = f.step();
   }
   EXPECT_EQ(refailed_at, failed_at);

@@ -22,23 +22,23 @@ struct InclineRun {
 // downhill tangent at t1 and t2.
 InclineRun incline(double theta, double mu, double t1, double t2) {
   const double hx = 1.5e-3, hy = 1.0e-3, hz = 0.5e-3;
-  const LevelSetGrain block = test::make_box_grain(hx, hy, hz, 1.0e-4, 2.5e-4);
+  const morphology::LevelSetGrain block = test::make_box_grain(hx, hy, hz, 1.0e-4, 2.5e-4);
   const Vec3d n{std::sin(theta), 0.0, std::cos(theta)};
   const Vec3d t{std::cos(theta), 0.0, -std::sin(theta)};
-  DemSetup s;
+  dem::DemSetup s;
   s.materials = {test::material(2650.0, 1.0e3, 0.8e3, mu, 0.3)};
-  DemGrain g;
+  dem::DemGrain g;
   g.position = {hz * n[0], hz * n[1], hz * n[2]};
   g.orientation = test::axis_angle({0, 1, 0}, theta);
   s.grains = {g};
-  DemWall w;
+  dem::DemWall w;
   w.normal = n;
   s.walls = {w};
   s.specimens[0].gravity = {0, 0, -9.81};
   // ~117 nodes of the bottom face carry the block: pair stiffness ~117 k_n, so the
   // safety factor on sqrt(m / k_n) must be ~0.1 / sqrt(117).
   s.config.dt_safety = 0.01;
-  DemEngine<TEST_EXECSPACE> e({block}, s);
+  dem::DemEngine<TEST_EXECSPACE> e({block}, s);
   InclineRun r;
   auto along = [&](const Vec3d& v) { return v[0] * t[0] + v[1] * t[1] + v[2] * t[2]; };
   e.run(static_cast<int64_t>(std::ceil(t1 / e.dt())));

@@ -24,40 +24,40 @@ using namespace grainlab;
 
 constexpr double kR = 1.0e-3;  // sphere radius [m]
 
-LevelSetGrain sphere(int nodes) {
-  BuildOptions opt;
+morphology::LevelSetGrain sphere(int nodes) {
+  morphology::BuildOptions opt;
   opt.cells_per_diameter = 20;
   opt.nodes = nodes;
-  return make_sphere(kR, opt);
+  return morphology::make_sphere(kR, opt);
 }
 
 /// Sphere whose only surface nodes are its six poles (+-x, +-y, +-z): every lattice
 /// contact of a simple cubic packing is then carried by exactly one node.
-LevelSetGrain pole_sphere() {
-  LevelSetGrain g = sphere(50);
+morphology::LevelSetGrain pole_sphere() {
+  morphology::LevelSetGrain g = sphere(50);
   g.nodes = {{kR, 0, 0}, {-kR, 0, 0}, {0, kR, 0}, {0, -kR, 0}, {0, 0, kR}, {0, 0, -kR}};
   return g;
 }
 
-Mat3d diag(double a, double b, double c) { return {a, 0, 0, 0, b, 0, 0, 0, c}; }
+dem::Mat3d diag(double a, double b, double c) { return {a, 0, 0, 0, b, 0, 0, 0, c}; }
 
-DemSpecimen periodic_specimen(const Mat3d& h, const Mat3d& L) {
-  DemSpecimen s;
+dem::DemSpecimen periodic_specimen(const dem::Mat3d& h, const dem::Mat3d& L) {
+  dem::DemSpecimen s;
   s.periodic = true;
   s.cell = h;
   s.velocity_gradient = L;
   return s;
 }
 
-DemGrain grain_at(const Vec3d& x, const Vec3d& v, const Vec3d& w = {0, 0, 0}) {
-  DemGrain g;
+dem::DemGrain grain_at(const Vec3d& x, const Vec3d& v, const Vec3d& w = {0, 0, 0}) {
+  dem::DemGrain g;
   g.position = x;
   g.velocity = v;
   g.angular_velocity = w;
   return g;
 }
 
-Vec3d affine(const Mat3d& L, const Vec3d& x) {
+Vec3d affine(const dem::Mat3d& L, const Vec3d& x) {
   return {L[0] * x[0] + L[1] * x[1] + L[2] * x[2], L[3] * x[0] + L[4] * x[1] + L[5] * x[2],
           L[6] * x[0] + L[7] * x[1] + L[8] * x[2]};
 }
@@ -66,14 +66,14 @@ using test::norm3;
 double dist3(const Vec3d& a, const Vec3d& b) { return norm3({a[0] - b[0], a[1] - b[1], a[2] - b[2]}); }
 
 TEST(TEST_CATEGORY, dem_periodic_pair_across_boundary_equals_pair_inside) {
-  const std::vector<LevelSetGrain> morph = {sphere(300)};
+  const std::vector<morphology::LevelSetGrain> morph = {sphere(300)};
   const double Lc = 8.0 * kR;
-  const Mat3d h = diag(Lc, Lc, Lc);
+  const dem::Mat3d h = diag(Lc, Lc, Lc);
   // Simple shear; the pair crosses the y faces, so its image moves with the extra
   // velocity L h n = -L_xy Lc e_x. (L^2 = 0 keeps L h(t) n constant, so the inside pair,
   // whose velocity offset is fixed at t = 0, stays equivalent over the whole run; a
   // compression would make the two drift apart physically, by O(|L|^2 t).)
-  const Mat3d L = {0, 40.0, 0, 0, 0, 0, 0, 0, 0};
+  const dem::Mat3d L = {0, 40.0, 0, 0, 0, 0, 0, 0, 0};
   const Vec3d w0{0.01, -0.02, 0.0}, w1{-0.015, 0.01, 0.005};  // fluctuation velocities [m/s]
   const Vec3d om0{0, 0, 30.0}, om1{10.0, 0, -20.0};
   // A: grain 0 near y = 0, grain 1 near y = Lc, its image at y1 - Lc.
@@ -82,13 +82,13 @@ TEST(TEST_CATEGORY, dem_periodic_pair_across_boundary_equals_pair_inside) {
   const Vec3d t{0, 4.0 * kR, 0};
   const Vec3d y0 = add(x0, t), y1 = add(add(x1, {0, -Lc, 0}), t);
   auto make = [&](const Vec3d& a, const Vec3d& b) {
-    DemSetup s;
+    dem::DemSetup s;
     s.materials = {test::material(2650.0, 3.0e4, 2.7e4, 0.5, 0.7)};
     s.specimens = {periodic_specimen(h, L)};
     s.grains = {grain_at(a, add(w0, affine(L, a)), om0), grain_at(b, add(w1, affine(L, b)), om1)};
     return s;
   };
-  DemEngine<TEST_EXECSPACE> A(morph, make(x0, x1)), B(morph, make(y0, y1));
+  dem::DemEngine<TEST_EXECSPACE> A(morph, make(x0, x1)), B(morph, make(y0, y1));
   ASSERT_EQ(A.dt(), B.dt());
   double fmax = 0.0, err = 0.0, terr = 0.0;
   int touching = 0;
@@ -120,7 +120,7 @@ TEST(TEST_CATEGORY, dem_periodic_pair_across_boundary_equals_pair_inside) {
 }
 
 TEST(TEST_CATEGORY, dem_periodic_pair_crossing_boundary_keeps_force_and_history) {
-  const std::vector<LevelSetGrain> morph = {sphere(300)};
+  const std::vector<morphology::LevelSetGrain> morph = {sphere(300)};
   const double Lc = 8.0 * kR;
   // Two spheres in contact (overlap 0.05 R, tangential relative velocity: frictional
   // history builds up), moving together along +x fast enough to carry grain 0 through
@@ -131,7 +131,7 @@ TEST(TEST_CATEGORY, dem_periodic_pair_crossing_boundary_keeps_force_and_history)
   const Vec3d x0{Lc - 0.03 * kR, 4.0 * kR, 4.0 * kR};
   const Vec3d x1{x0[0] + 1.95 * kR - Lc, 4.0 * kR, 4.0 * kR};  // wrapped: its image is at +Lc
   auto make = [&](bool periodic) {
-    DemSetup s;
+    dem::DemSetup s;
     s.materials = {test::material(2650.0, 3.0e4, 2.7e4, 0.5, 1.0)};
     if (periodic) {
       s.specimens = {periodic_specimen(diag(Lc, Lc, Lc), diag(0, 0, 0))};
@@ -141,7 +141,7 @@ TEST(TEST_CATEGORY, dem_periodic_pair_crossing_boundary_keeps_force_and_history)
     }
     return s;
   };
-  DemEngine<TEST_EXECSPACE> A(morph, make(true)), B(morph, make(false));
+  dem::DemEngine<TEST_EXECSPACE> A(morph, make(true)), B(morph, make(false));
   ASSERT_EQ(A.dt(), B.dt());
   double fmax = 0.0, ftmax = 0.0, err = 0.0;
   int wraps = 0, images_seen = 0;
@@ -172,19 +172,19 @@ TEST(TEST_CATEGORY, dem_periodic_pair_crossing_boundary_keeps_force_and_history)
 /// Two fixed pole-node spheres along y with overlap delta; the upper one is moved along
 /// x by `u`: returns the normal force and the tangential stiffness of the single-node contact.
 void two_grain_contact(double delta, double u, double& fn, double& kt) {
-  const std::vector<LevelSetGrain> morph = {pole_sphere()};
-  DemSetup s;
+  const std::vector<morphology::LevelSetGrain> morph = {pole_sphere()};
+  dem::DemSetup s;
   s.materials = {test::material(2650.0, 3.0e4, 2.7e4, 0.5, 1.0)};
   s.config.dt = 1.0e-6;  // both grains fixed: no automatic time step
-  DemGrain a = grain_at({0, 0, 0}, {0, 0, 0}), b = grain_at({0, 2.0 * kR - delta, 0}, {0, 0, 0});
+  dem::DemGrain a = grain_at({0, 0, 0}, {0, 0, 0}), b = grain_at({0, 2.0 * kR - delta, 0}, {0, 0, 0});
   a.flags = b.flags = kGrainFixed;
   s.grains = {a, b};
-  DemEngine<TEST_EXECSPACE> e(morph, s);
+  dem::DemEngine<TEST_EXECSPACE> e(morph, s);
   fn = -e.grains_to_host().force[0][1];
   const int steps = 200;
-  DemSetup s2 = s;
+  dem::DemSetup s2 = s;
   s2.grains[1].velocity = {u / (steps * e.dt()), 0, 0};
-  DemEngine<TEST_EXECSPACE> m(morph, s2);
+  dem::DemEngine<TEST_EXECSPACE> m(morph, s2);
   m.run(steps);
   const auto gh = m.grains_to_host();
   const double moved = gh.position[1][0];
@@ -192,7 +192,7 @@ void two_grain_contact(double delta, double u, double& fn, double& kt) {
 }
 
 TEST(TEST_CATEGORY, dem_periodic_simple_shear_of_cubic_lattice_matches_contact_stiffness) {
-  const std::vector<LevelSetGrain> morph = {pole_sphere()};
+  const std::vector<morphology::LevelSetGrain> morph = {pole_sphere()};
   const double delta = 1.0e-3 * kR, d = 2.0 * kR - delta;
   const double gamma_total = 1.0e-4;
   // Independent single-contact stiffness: two grains, the same overlap, a tangential
@@ -210,7 +210,7 @@ TEST(TEST_CATEGORY, dem_periodic_simple_shear_of_cubic_lattice_matches_contact_s
   // run quasi-static from step 0.
   const double side = 3.0 * d;
   const double gdot = 100.0;  // [1/s]
-  DemSetup s;
+  dem::DemSetup s;
   s.materials = {test::material(2650.0, 3.0e4, 2.7e4, 0.5, 1.0)};
   s.specimens = {periodic_specimen(diag(side, side, side), diag(0, 0, 0))};
   for (int k = 0; k < 3; ++k)
@@ -218,17 +218,17 @@ TEST(TEST_CATEGORY, dem_periodic_simple_shear_of_cubic_lattice_matches_contact_s
       for (int i = 0; i < 3; ++i)
         s.grains.push_back(
             grain_at({(i + 0.5) * d, (j + 0.5) * d, (k + 0.5) * d}, {0, 0, 0}, {0, 0, -0.5 * gdot}));
-  DemEngine<TEST_EXECSPACE> e(morph, s);
+  dem::DemEngine<TEST_EXECSPACE> e(morph, s);
   const auto c0 = e.contacts_to_host();
   ASSERT_EQ(c0.first.size(), size_t(81));  // 3 contacts per grain
   for (int n : c0.node_count) ASSERT_EQ(n, 1);
-  const Mat3d s0 = love_weber_stress(c0, e.grains_to_host(), 0, e.cell_volume(0));
+  const dem::Mat3d s0 = dem::love_weber_stress(c0, e.grains_to_host(), 0, e.cell_volume(0));
   e.set_cell_velocity_gradient(0, {0, gdot, 0, 0, 0, 0, 0, 0, 0});
   const int steps = static_cast<int>(std::ceil(gamma_total / (gdot * e.dt())));
   e.run(steps);
   const auto c1 = e.contacts_to_host();
   for (int n : c1.node_count) ASSERT_EQ(n, 1);
-  const Mat3d s1 = love_weber_stress(c1, e.grains_to_host(), 0, e.cell_volume(0));
+  const dem::Mat3d s1 = dem::love_weber_stress(c1, e.grains_to_host(), 0, e.cell_volume(0));
   const PeriodicCell& cell = e.cell(0);
   const double gamma = cell.h[0][1] / cell.h[1][1];
   EXPECT_NEAR(gamma, gdot * steps * e.dt(), 1e-9 * gamma);
@@ -247,8 +247,8 @@ TEST(TEST_CATEGORY, dem_periodic_simple_shear_of_cubic_lattice_matches_contact_s
 
 /// 27 spheres on a slightly perturbed lattice in a periodic cube, frictional and damped,
 /// with random velocities plus a common `drift` [m/s].
-DemSetup agitated_periodic_setup(const Vec3d& drift = {0, 0, 0}) {
-  DemSetup s;
+dem::DemSetup agitated_periodic_setup(const Vec3d& drift = {0, 0, 0}) {
+  dem::DemSetup s;
   s.materials = {test::material(2650.0, 3.0e4, 2.7e4, 0.4, 0.5)};
   const double d = 1.98 * kR, side = 3.0 * d;
   s.specimens = {periodic_specimen(diag(side, side, side), diag(0, 0, 0))};
@@ -267,14 +267,14 @@ DemSetup agitated_periodic_setup(const Vec3d& drift = {0, 0, 0}) {
 }
 
 TEST(TEST_CATEGORY, dem_periodic_energy_balance_under_imposed_velocity_gradient) {
-  const std::vector<LevelSetGrain> morph = {sphere(200)};
-  DemEngine<TEST_EXECSPACE> e(morph, agitated_periodic_setup());
+  const std::vector<morphology::LevelSetGrain> morph = {sphere(200)};
+  dem::DemEngine<TEST_EXECSPACE> e(morph, agitated_periodic_setup());
   // Compression along z with shear in xz, then a change of L half way.
   e.set_cell_velocity_gradient(0, {0, 0, 30.0, 0, 0, 0, 0, 0, -20.0});
   e.run(150);
   e.set_cell_velocity_gradient(0, {-10.0, 0, 0, 0, 15.0, 0, 20.0, 0, -20.0});
   e.run(150);
-  const DemEnergyReport r = e.energies()[0];
+  const dem::DemEnergyReport r = e.energies()[0];
   ASSERT_GT(std::fabs(r.work_boundary), 0.0);
   ASSERT_GT(r.elastic, 0.0);
   ASSERT_GT(r.friction + r.contact_damping, 0.0);
@@ -290,23 +290,23 @@ TEST(TEST_CATEGORY, dem_periodic_energy_balance_under_imposed_velocity_gradient)
 }
 
 TEST(TEST_CATEGORY, dem_periodic_restart_continues_bitwise) {
-  const std::vector<LevelSetGrain> morph = {sphere(200)};
+  const std::vector<morphology::LevelSetGrain> morph = {sphere(200)};
   // The drift carries the last column of grains through the x faces after the restart.
-  DemEngine<TEST_EXECSPACE> e(morph, agitated_periodic_setup({5.0, 0, 0}));
+  dem::DemEngine<TEST_EXECSPACE> e(morph, agitated_periodic_setup({5.0, 0, 0}));
   e.set_cell_velocity_gradient(0, {0, 40.0, 0, 0, 0, 0, 0, 0, -20.0});
   e.run(60);
-  const DemEngineState st = e.save_state();
+  const dem::DemEngineState st = e.save_state();
   const std::string path = ::testing::TempDir() + "grainlab_periodic_restart.h5";
-  write_dem_checkpoint(path, st, morph);
-  const DemCheckpoint ck = read_dem_checkpoint(path);
+  dem::write_dem_checkpoint(path, st, morph);
+  const dem::DemCheckpoint ck = dem::read_dem_checkpoint(path);
   std::remove(path.c_str());
   e.run(80);
-  DemEngine<TEST_EXECSPACE> r1(morph, st), r2(ck.morphologies, ck.state);
+  dem::DemEngine<TEST_EXECSPACE> r1(morph, st), r2(ck.morphologies, ck.state);
   r1.run(80);
   r2.run(80);
-  const DemEngineState a = e.save_state(), b = r1.save_state(), c = r2.save_state();
+  const dem::DemEngineState a = e.save_state(), b = r1.save_state(), c = r2.save_state();
   EXPECT_GT(a.rebuilds, st.rebuilds);  // list rebuilds (and wraps) happened after the restart
-  for (const DemEngineState* x : {&b, &c}) {
+  for (const dem::DemEngineState* x : {&b, &c}) {
     // The cell follows the prescribed L alone: bitwise on every backend.
     EXPECT_TRUE(test::same_bits(a.cell_h, x->cell_h));
     EXPECT_EQ(a.pairs.image, x->pairs.image);
@@ -326,29 +326,29 @@ TEST(TEST_CATEGORY, dem_periodic_restart_continues_bitwise) {
 }
 
 TEST(TEST_CATEGORY, dem_periodic_setup_refusals) {
-  const std::vector<LevelSetGrain> morph = {sphere(50)};
-  DemSetup s;
+  const std::vector<morphology::LevelSetGrain> morph = {sphere(50)};
+  dem::DemSetup s;
   s.materials = {test::material(2650.0, 3.0e4, 2.7e4, 0.4, 0.5)};
   s.specimens = {periodic_specimen(diag(8 * kR, 8 * kR, 8 * kR), diag(0, 0, 0))};
   s.grains = {grain_at({4 * kR, 4 * kR, 4 * kR}, {0, 0, 0})};
-  DemSetup walls = s;
-  walls.walls = {DemWall{}};
+  dem::DemSetup walls = s;
+  walls.walls = {dem::DemWall{}};
   try {
-    DemEngine<TEST_EXECSPACE> e(morph, walls);
+    dem::DemEngine<TEST_EXECSPACE> e(morph, walls);
     ADD_FAILURE() << "walls of a periodic specimen accepted";
   } catch (const Error& x) {
     EXPECT_NE(std::string(x.what()).find("specimen 0 is periodic"), std::string::npos) << x.what();
   }
-  DemSetup thin = s;
+  dem::DemSetup thin = s;
   thin.specimens[0].cell = diag(8 * kR, 3 * kR, 8 * kR);  // below 2 (2 r + skin) = 4.2 R
   try {
-    DemEngine<TEST_EXECSPACE> e(morph, thin);
+    dem::DemEngine<TEST_EXECSPACE> e(morph, thin);
     ADD_FAILURE() << "too thin a cell accepted";
   } catch (const Error& x) {
     EXPECT_NE(std::string(x.what()).find("periodic cell of specimen 0 is too thin"), std::string::npos)
         << x.what();
   }
-  DemEngine<TEST_EXECSPACE> e(morph, s);
+  dem::DemEngine<TEST_EXECSPACE> e(morph, s);
   EXPECT_THROW(e.set_cell_velocity_gradient(1, diag(0, 0, 0)), Error);
   EXPECT_NEAR(e.cell_volume(0), 512 * kR * kR * kR, 1e-12 * 512 * kR * kR * kR);
 }

@@ -143,9 +143,9 @@ int check_data_items(const std::string& xdmf) {
     const size_t colon = ref.find(':');
     EXPECT_NE(colon, std::string::npos) << ref;
     const std::string file = dir + "/" + ref.substr(0, colon), path = ref.substr(colon + 1);
-    const h5::Location root = h5::open_file(file);
+    const io::h5::Location root = io::h5::open_file(file);
     const size_t slash = path.rfind('/');
-    const h5::Location group = root.open_group(path.substr(0, slash));
+    const io::h5::Location group = root.open_group(path.substr(0, slash));
     const std::string name = path.substr(slash + 1);
     EXPECT_TRUE(group.has(name)) << ref;
     const auto shape = group.shape(name);
@@ -175,13 +175,13 @@ Vec3d rotate_by_quaternion(const std::array<double, 4>& q, const Vec3d& v) {
 /// Two spheres and an ellipsoid, frictional, slightly overlapping each other and a wall,
 /// moving sideways: after a few steps the contacts carry normal and tangential force.
 struct SnapshotScene {
-  std::vector<LevelSetGrain> morph;
-  DemSetup setup;
+  std::vector<morphology::LevelSetGrain> morph;
+  dem::DemSetup setup;
   SnapshotScene() {
-    BuildOptions opt;
+    morphology::BuildOptions opt;
     opt.cells_per_diameter = 16;
     opt.nodes = 200;
-    morph = {make_sphere(1.0e-3, opt), make_ellipsoid(1.2e-3, 0.9e-3, 0.8e-3, opt)};
+    morph = {morphology::make_sphere(1.0e-3, opt), morphology::make_ellipsoid(1.2e-3, 0.9e-3, 0.8e-3, opt)};
     setup.materials = {test::material(2650.0, 1.0e4, 0.8e4, 0.5, 0.8)};
     // Overlaps of ~30 um (3% of the radius): the contacts last many steps.
     const auto q1 = test::axis_angle({0.36, 0.48, 0.8}, 1.4);
@@ -191,21 +191,21 @@ struct SnapshotScene {
                                  Vec3d{0.3e-3, 0, std::sqrt(1.97e-3 * 1.97e-3 - 0.09e-6)}};
     const std::array<Vec3d, 3> v{Vec3d{0.01, 0.02, 0}, Vec3d{-0.01, -0.02, 0.01}, Vec3d{0.02, 0, -0.01}};
     for (int g = 0; g < 3; ++g) {
-      DemGrain gr;
+      dem::DemGrain gr;
       gr.position = x[g];
       gr.velocity = v[g];
       gr.morphology = g == 1 ? 1 : 0;
       gr.orientation = g == 1 ? q1 : test::axis_angle({0.36, 0.48, 0.8}, 0.7 * (g + 1));
       setup.grains.push_back(gr);
     }
-    DemWall w;
+    dem::DemWall w;
     w.point = {0, 0, -0.98e-3};
     w.normal = {0, 0, 1};
     setup.walls = {w};
   }
 };
 
-std::vector<Vec3d> read_vec3(const h5::Location& g, const std::string& name, size_t n) {
+std::vector<Vec3d> read_vec3(const io::h5::Location& g, const std::string& name, size_t n) {
   std::vector<hsize_t> dims;
   const auto v = g.read<double>(name, &dims);
   EXPECT_EQ(dims, (std::vector<hsize_t>{n, 3})) << name;
@@ -218,9 +218,9 @@ using test::norm3;
 
 TEST(TEST_CATEGORY, dem_snapshot_hdf5_matches_engine_and_independent_geometry) {
   SnapshotScene sc;
-  DemEngine<TEST_EXECSPACE> e(sc.morph, sc.setup);
+  dem::DemEngine<TEST_EXECSPACE> e(sc.morph, sc.setup);
   e.run(3);
-  const DemSnapshotData d = dem_snapshot_data(e);
+  const dem::DemSnapshotData d = dem::dem_snapshot_data(e);
   ASSERT_GE(d.contacts.first.size(), 2u);  // 0-1 and 0-2 overlap
   ASSERT_EQ(d.wall_point.size(), 1u);
   const std::string dir = snapshot_dir(), base = dir + "/snap";
@@ -231,15 +231,15 @@ TEST(TEST_CATEGORY, dem_snapshot_hdf5_matches_engine_and_independent_geometry) {
   for (const auto& f : std::filesystem::directory_iterator(dir))
     EXPECT_EQ(f.path().string().find(".tmp-"), std::string::npos) << f.path();
 
-  const h5::Location root = h5::open_file(base + ".h5");
-  h5::check_schema(root, kDemSnapshotFormat, kDemSnapshotSchemaVersion);
+  const io::h5::Location root = io::h5::open_file(base + ".h5");
+  io::h5::check_schema(root, dem::kDemSnapshotFormat, dem::kDemSnapshotSchemaVersion);
   EXPECT_EQ(root.read_attr_double("time"), e.time());
   EXPECT_EQ(root.read_attr_int("step"), 3);
   const size_t n = 3;
-  const DemHostGrains h = e.grains_to_host();
+  const dem::DemHostGrains h = e.grains_to_host();
 
   // Grains: stored bit for bit.
-  const h5::Location gr = root.open_group("grains");
+  const io::h5::Location gr = root.open_group("grains");
   const auto pos = read_vec3(gr, "position", n), vel = read_vec3(gr, "velocity", n);
   const auto force = read_vec3(gr, "force", n);
   std::vector<hsize_t> qd;
@@ -263,7 +263,7 @@ TEST(TEST_CATEGORY, dem_snapshot_hdf5_matches_engine_and_independent_geometry) {
 
   // Surface nodes: x + R(q) p with the rotation recomputed as q p q*. The two forms
   // differ by round-off only (a few ulp of 1 mm): 1e-15 m.
-  const h5::Location sf = root.open_group("surface");
+  const io::h5::Location sf = root.open_group("surface");
   const size_t m = 2 * sc.morph[0].nodes.size() + sc.morph[1].nodes.size();
   const auto xs = read_vec3(sf, "position", m);
   const auto sg = sf.read<int32_t>("grain");
@@ -280,9 +280,9 @@ TEST(TEST_CATEGORY, dem_snapshot_hdf5_matches_engine_and_independent_geometry) {
   // Contacts: same pairs as the engine; f = (f.n) n + f_t to 1e-12 |f| (round-off of one
   // dot product and one axpy), f_t perpendicular to n to the same bound; branch vectors
   // are plain differences of the stored positions (exact).
-  const DemHostContacts c = e.contacts_to_host();
+  const dem::DemHostContacts c = e.contacts_to_host();
   const size_t nc = c.first.size();
-  const h5::Location cg = root.open_group("contacts");
+  const io::h5::Location cg = root.open_group("contacts");
   EXPECT_EQ(cg.read<int32_t>("first"), std::vector<int32_t>(c.first.begin(), c.first.end()));
   EXPECT_EQ(cg.read<int32_t>("second"), std::vector<int32_t>(c.second.begin(), c.second.end()));
   const auto cf = read_vec3(cg, "force", nc), cn = read_vec3(cg, "normal", nc),
@@ -314,7 +314,7 @@ TEST(TEST_CATEGORY, dem_snapshot_hdf5_matches_engine_and_independent_geometry) {
   }
   EXPECT_TRUE(some_tangential);  // sliding grains: friction is mobilized
 
-  const h5::Location wg = root.open_group("walls");
+  const io::h5::Location wg = root.open_group("walls");
   const auto wp = read_vec3(wg, "point", 1), wn = read_vec3(wg, "normal", 1);
   EXPECT_EQ(wp[0], e.wall_position(0));
   EXPECT_EQ(wn[0], (Vec3d{0, 0, 1}));
@@ -333,21 +333,21 @@ TEST(TEST_CATEGORY, dem_snapshot_hdf5_matches_engine_and_independent_geometry) {
 
 TEST(TEST_CATEGORY, dem_snapshot_options_and_series_index) {
   SnapshotScene sc;
-  DemEngine<TEST_EXECSPACE> e(sc.morph, sc.setup);
+  dem::DemEngine<TEST_EXECSPACE> e(sc.morph, sc.setup);
   const std::string dir = snapshot_dir();
-  DemSnapshotOptions lean;
+  dem::DemSnapshotOptions lean;
   lean.surface_nodes = false;
   lean.contacts = false;
   std::vector<std::pair<double, std::string>> series;
   for (int s = 0; s < 3; ++s) {
     const std::string base = dir + "/series_" + std::to_string(s);
-    write_dem_snapshot(base, dem_snapshot_data(e), sc.morph, s == 1 ? lean : DemSnapshotOptions{});
+    write_dem_snapshot(base, dem::dem_snapshot_data(e), sc.morph, s == 1 ? lean : dem::DemSnapshotOptions{});
     series.push_back({e.time(), base + ".xdmf"});
     e.run(5);
   }
   // The lean snapshot has neither /surface nor /contacts, and its XDMF does not mention them.
   {
-    const h5::Location root = h5::open_file(dir + "/series_1.h5");
+    const io::h5::Location root = io::h5::open_file(dir + "/series_1.h5");
     EXPECT_FALSE(root.has("surface"));
     EXPECT_FALSE(root.has("contacts"));
     EXPECT_TRUE(root.has("grains"));
@@ -357,7 +357,7 @@ TEST(TEST_CATEGORY, dem_snapshot_options_and_series_index) {
     EXPECT_EQ(check_data_items(dir + "/series_1.xdmf"), (12 + 2) + (3 + 2));
   }
   const std::string index = dir + "/series.xdmf";
-  write_dem_series_index(index, series);
+  dem::write_dem_series_index(index, series);
   const auto elements = parse_xml(slurp(index));
   std::vector<std::string> hrefs;
   for (const XmlElement& el : elements) {
@@ -377,12 +377,12 @@ TEST(TEST_CATEGORY, dem_snapshot_options_and_series_index) {
   // Refused: decreasing times, missing snapshots, snapshots in another directory.
   test::expect_error_containing(
       [&] {
-        write_dem_series_index(index, {series[1], series[0]});
+        dem::write_dem_series_index(index, {series[1], series[0]});
       },
       "must be finite and not decrease");
   test::expect_error_containing(
       [&] {
-        write_dem_series_index(index, {{0.0, dir + "/nope.xdmf"}});
+        dem::write_dem_series_index(index, {{0.0, dir + "/nope.xdmf"}});
       },
       "does not exist");
   std::filesystem::create_directories(dir + "/sub");
@@ -390,26 +390,26 @@ TEST(TEST_CATEGORY, dem_snapshot_options_and_series_index) {
                              std::filesystem::copy_options::overwrite_existing);
   test::expect_error_containing(
       [&] {
-        write_dem_series_index(index, {{0.0, dir + "/sub/a.xdmf"}});
+        dem::write_dem_series_index(index, {{0.0, dir + "/sub/a.xdmf"}});
       },
       "not in the index's directory");
   // No walls and no contacts: empty datasets in the HDF5 file, no grids for them in the XDMF.
-  DemSnapshotData bare = dem_snapshot_data(e);
+  dem::DemSnapshotData bare = dem::dem_snapshot_data(e);
   bare.wall_point.clear();
   bare.wall_normal.clear();
   bare.wall_specimen.clear();
   bare.wall_force.clear();
-  bare.contacts = DemHostContacts{};
+  bare.contacts = dem::DemHostContacts{};
   write_dem_snapshot(dir + "/bare", bare, sc.morph);
   {
-    const h5::Location root = h5::open_file(dir + "/bare.h5");
+    const io::h5::Location root = io::h5::open_file(dir + "/bare.h5");
     EXPECT_EQ(root.open_group("walls").shape("point"), (std::vector<hsize_t>{0, 3}));
     EXPECT_EQ(root.open_group("contacts").shape("force"), (std::vector<hsize_t>{0, 3}));
     EXPECT_EQ(root.read_attr_int("contact_count"), 0);
     EXPECT_EQ(check_data_items(dir + "/bare.xdmf"), (12 + 2) + (2 + 2));
   }
   // A grain whose morphology is not in the library is named.
-  DemSnapshotData bad = dem_snapshot_data(e);
+  dem::DemSnapshotData bad = dem::dem_snapshot_data(e);
   bad.grains.morphology[2] = 7;
   test::expect_error_containing([&] { write_dem_snapshot(dir + "/bad", bad, sc.morph); },
                                 "grain 2 has morphology 7");

@@ -34,15 +34,15 @@ using test::kSpacing;
 // 6 x 5 x 4 spheres on a jittered lattice in the box [0, 6s) x [0, 5s) x [0, 4s), random
 // orientations, no walls, no gravity: the kinematic measures only read positions and
 // orientations, so no contacts are needed.
-DemSetup kinematics_setup(uint64_t seed) {
-  DemSetup s;
+dem::DemSetup kinematics_setup(uint64_t seed) {
+  dem::DemSetup s;
   s.materials = {test::material(2500.0, 1e4, 1e4, 0.0, 0.5)};
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int k = 0; k < 4; ++k)
     for (int j = 0; j < 5; ++j)
       for (int i = 0; i < 6; ++i) {
-        DemGrain g;
+        dem::DemGrain g;
         const int idx[3] = {i, j, k};
         for (int d = 0; d < 3; ++d) g.position[d] = (idx[d] + 0.5 + 0.1 * u(rng)) * kSpacing;
         g.orientation = test::axis_angle({0.48, 0.6, 0.64}, 3.0 * u(rng));
@@ -52,20 +52,20 @@ DemSetup kinematics_setup(uint64_t seed) {
   return s;
 }
 
-RegionBox kinematics_box() {
-  RegionBox b;
+homog::RegionBox kinematics_box() {
+  homog::RegionBox b;
   b.hi = {6 * kSpacing, 5 * kSpacing, 4 * kSpacing};
   return b;
 }
 
 // Box regions (2 x 1 x 2 boxes) and Gauss-point regions (the 8 points of one hexahedron
 // over the box, cells = element octants).
-std::vector<RegionSet> kinematic_region_sets(const std::vector<Vec3d>& x) {
-  const RegionBox box = kinematics_box();
-  std::vector<RegionBox> boxes;
+std::vector<homog::RegionSet> kinematic_region_sets(const std::vector<Vec3d>& x) {
+  const homog::RegionBox box = kinematics_box();
+  std::vector<homog::RegionBox> boxes;
   for (int k = 0; k < 2; ++k)
     for (int i = 0; i < 2; ++i) {
-      RegionBox b;
+      homog::RegionBox b;
       b.lo = {i * 3 * kSpacing, 0.0, k * 2 * kSpacing};
       b.hi = {(i + 1) * 3 * kSpacing, 5 * kSpacing, (k + 1) * 2 * kSpacing};
       boxes.push_back(b);
@@ -82,9 +82,9 @@ std::vector<RegionSet> kinematic_region_sets(const std::vector<Vec3d>& x) {
         pts.push_back(p);
         w.push_back(box.volume() / 8.0);
       }
-  RegionSet gauss = regions_from_gauss_points(x, pts, w);
-  gauss.cells = tensor_grid_cells(pts, box);
-  return {regions_from_boxes(x, boxes), gauss, regions_from_boxes(x, {box})};
+  homog::RegionSet gauss = homog::regions_from_gauss_points(x, pts, w);
+  gauss.cells = homog::tensor_grid_cells(pts, box);
+  return {homog::regions_from_boxes(x, boxes), gauss, homog::regions_from_boxes(x, {box})};
 }
 
 std::array<double, 4> times(const std::array<double, 4>& a, const std::array<double, 4>& b) {
@@ -102,20 +102,20 @@ using test::max_abs_diff;
 using test::permutation_dot;
 
 // Homogenize `moved` against the reference `setup` with the region set `rs`.
-std::vector<MicroState> kinematics_of(const DemSetup& setup, const DemSetup& moved, const RegionSet& rs) {
+std::vector<homog::MicroState> kinematics_of(const dem::DemSetup& setup, const dem::DemSetup& moved, const homog::RegionSet& rs) {
   const auto lib = test::kinematics_library();
-  const DemEngine<Exec> e0(lib, setup), e1(lib, moved);
-  Homogenizer<Exec> h(e0, rs);
+  const dem::DemEngine<Exec> e0(lib, setup), e1(lib, moved);
+  homog::Homogenizer<Exec> h(e0, rs);
   h.set_reference(e0);
   return h.compute(e1);
 }
 
 TEST(TEST_CATEGORY, homog_boundary_area_vectors_satisfy_the_discrete_divergence_theorem) {
-  const DemSetup s = kinematics_setup(11);
+  const dem::DemSetup s = kinematics_setup(11);
   std::vector<Vec3d> x;
-  for (const DemGrain& g : s.grains) x.push_back(g.position);
-  for (const RegionSet& rs : kinematic_region_sets(x)) {
-    const std::vector<Vec3d> b = boundary_area_vectors(rs, x);
+  for (const dem::DemGrain& g : s.grains) x.push_back(g.position);
+  for (const homog::RegionSet& rs : kinematic_region_sets(x)) {
+    const std::vector<Vec3d> b = homog::boundary_area_vectors(rs, x);
     for (int r = 0; r < rs.size(); ++r) {
       double sum[3] = {0, 0, 0}, m[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, area = 0;
       int boundary = 0, members = 0;
@@ -141,7 +141,7 @@ TEST(TEST_CATEGORY, homog_boundary_area_vectors_satisfy_the_discrete_divergence_
         EXPECT_EQ(boundary, members - 24);
       }
       // The total |b| is of the order of the cell's surface (within a factor 2).
-      const RegionBox& c = rs.cells[r];
+      const homog::RegionBox& c = rs.cells[r];
       const double L[3] = {c.hi[0] - c.lo[0], c.hi[1] - c.lo[1], c.hi[2] - c.lo[2]};
       const double surface = 2 * (L[0] * L[1] + L[1] * L[2] + L[0] * L[2]);
       EXPECT_GT(area, 0.5 * surface) << "region " << r;
@@ -151,26 +151,26 @@ TEST(TEST_CATEGORY, homog_boundary_area_vectors_satisfy_the_discrete_divergence_
 }
 
 TEST(TEST_CATEGORY, homog_kinematic_strain_reproduces_an_affine_field_and_uniform_rotation) {
-  const DemSetup s = kinematics_setup(12);
+  const dem::DemSetup s = kinematics_setup(12);
   // Non-symmetric displacement gradient and a uniform microrotation, Eq. 6.1:
   // eps_ij = u_i,j + e_ijk theta_k.
-  const Tensor9 H{1.0e-3, 2.0e-4, -3.0e-4, -5.0e-4, -2.0e-3, 4.0e-4, 1.5e-4, 6.0e-4, 8.0e-4};
+  const homog::Tensor9 H{1.0e-3, 2.0e-4, -3.0e-4, -5.0e-4, -2.0e-3, 4.0e-4, 1.5e-4, 6.0e-4, 8.0e-4};
   const Vec3d theta{3e-3, -2e-3, 1e-3};
-  DemSetup m = s;
-  for (DemGrain& g : m.grains) {
+  dem::DemSetup m = s;
+  for (dem::DemGrain& g : m.grains) {
     const Vec3d X = g.position;
     for (int i = 0; i < 3; ++i)
       g.position[i] = X[i] + H[3 * i] * X[0] + H[3 * i + 1] * X[1] + H[3 * i + 2] * X[2];
     g.orientation = times(rotation_quat(theta), g.orientation);
   }
-  Tensor9 expected = H;
-  const Tensor9 et = permutation_dot(theta);
+  homog::Tensor9 expected = H;
+  const homog::Tensor9 et = permutation_dot(theta);
   for (int k = 0; k < 9; ++k) expected[k] += et[k];
   std::vector<Vec3d> x;
-  for (const DemGrain& g : s.grains) x.push_back(g.position);
-  for (const RegionSet& rs : kinematic_region_sets(x)) {
+  for (const dem::DemGrain& g : s.grains) x.push_back(g.position);
+  for (const homog::RegionSet& rs : kinematic_region_sets(x)) {
     const auto st = kinematics_of(s, m, rs);
-    for (const MicroState& r : st) {
+    for (const homog::MicroState& r : st) {
       ASSERT_TRUE(r.kinematics);
       // Exact up to round-off: the area vectors satisfy sum b = 0 and sum X (x) b = V I
       // exactly, and u = x - X loses ~1e-13 relative to |H| in the subtraction.
@@ -183,23 +183,23 @@ TEST(TEST_CATEGORY, homog_kinematic_strain_reproduces_an_affine_field_and_unifor
 }
 
 TEST(TEST_CATEGORY, homog_rigid_rotation_gives_zero_strain_and_curvature) {
-  const DemSetup s = kinematics_setup(13);
+  const dem::DemSetup s = kinematics_setup(13);
   const Vec3d w{1.2e-3, -0.8e-3, 1.6e-3};  // |w| = 2.15e-3 rad
   const double wn = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
   const Quat qw = quat_from_rotation_vector(Vec3{w[0], w[1], w[2]});
   const Mat3 R = rotation_matrix(qw);
   const Vec3d c{3 * kSpacing, 2.5 * kSpacing, 2 * kSpacing};
-  DemSetup m = s;
-  for (DemGrain& g : m.grains) {
+  dem::DemSetup m = s;
+  for (dem::DemGrain& g : m.grains) {
     const Vec3 y = R * Vec3{g.position[0] - c[0], g.position[1] - c[1], g.position[2] - c[2]};
     g.position = {c[0] + y.x, c[1] + y.y, c[2] + y.z};
     g.orientation = times({qw.w, qw.x, qw.y, qw.z}, g.orientation);
   }
   std::vector<Vec3d> x;
-  for (const DemGrain& g : s.grains) x.push_back(g.position);
-  for (const RegionSet& rs : kinematic_region_sets(x)) {
+  for (const dem::DemGrain& g : s.grains) x.push_back(g.position);
+  for (const homog::RegionSet& rs : kinematic_region_sets(x)) {
     const auto st = kinematics_of(s, m, rs);
-    for (const MicroState& r : st) {
+    for (const homog::MicroState& r : st) {
       // grad u = R - I = W + W^2/2 + O(w^3) and e.theta = -W: eps = W^2/2 + ..., whose
       // entries are at most |w|^2/2 (1 + |w|); the rotation itself is ~|w| = 2e-3.
       EXPECT_LT(max_abs(r.kinematic_strain), 0.51 * wn * wn) << "region " << r.region;
@@ -210,29 +210,29 @@ TEST(TEST_CATEGORY, homog_rigid_rotation_gives_zero_strain_and_curvature) {
   }
   // Without the microrotation term the same displacement would give |eps| ~ |w|.
   const auto st = kinematics_of(s, m, kinematic_region_sets(x)[0]);
-  Tensor9 grad_u = st[0].kinematic_strain;
-  const Tensor9 ew = permutation_dot(st[0].mean_rotation);
+  homog::Tensor9 grad_u = st[0].kinematic_strain;
+  const homog::Tensor9 ew = permutation_dot(st[0].mean_rotation);
   for (int k = 0; k < 9; ++k) grad_u[k] -= ew[k];
   EXPECT_GT(max_abs(grad_u), 0.5 * 1.6e-3);
 }
 
 TEST(TEST_CATEGORY, homog_linear_rotation_field_gives_its_gradient_as_curvature) {
-  const DemSetup s = kinematics_setup(14);
+  const dem::DemSetup s = kinematics_setup(14);
   // theta = K (X - c) [rad], K in 1/m: rotations up to ~1e-3 rad over the box.
-  const Tensor9 K{0.20, -0.05, 0.10, 0.08, -0.15, 0.03, -0.02, 0.12, 0.05};
+  const homog::Tensor9 K{0.20, -0.05, 0.10, 0.08, -0.15, 0.03, -0.02, 0.12, 0.05};
   const Vec3d c{3 * kSpacing, 2.5 * kSpacing, 2 * kSpacing};
-  DemSetup m = s;
-  for (DemGrain& g : m.grains) {
+  dem::DemSetup m = s;
+  for (dem::DemGrain& g : m.grains) {
     const Vec3d Y{g.position[0] - c[0], g.position[1] - c[1], g.position[2] - c[2]};
     Vec3d t;
     for (int i = 0; i < 3; ++i) t[i] = K[3 * i] * Y[0] + K[3 * i + 1] * Y[1] + K[3 * i + 2] * Y[2];
     g.orientation = times(rotation_quat(t), g.orientation);
   }
   std::vector<Vec3d> x;
-  for (const DemGrain& g : s.grains) x.push_back(g.position);
-  for (const RegionSet& rs : kinematic_region_sets(x)) {
+  for (const dem::DemGrain& g : s.grains) x.push_back(g.position);
+  for (const homog::RegionSet& rs : kinematic_region_sets(x)) {
     const auto st = kinematics_of(s, m, rs);
-    for (const MicroState& r : st) {
+    for (const homog::MicroState& r : st) {
       // kappa = (1/V) K sum (X - c) (x) b = K exactly (round-off of the rotation vector
       // extraction, ~1e-16 / 1e-3 relative).
       EXPECT_LT(max_abs_diff(r.curvature, K), 1e-9 * max_abs(K)) << "region " << r.region;
@@ -245,16 +245,16 @@ TEST(TEST_CATEGORY, homog_linear_rotation_field_gives_its_gradient_as_curvature)
 
 TEST(TEST_CATEGORY, homog_kinematic_strain_of_a_compressed_specimen_follows_the_walls) {
   const auto& prep = test::lab_prepared_spheres<Exec>(64, 50e3, 0.0);
-  DemEngine<Exec> e(prep.first, prep.second);
-  const WallBox walls = find_wall_box(e.setup(), 0);
-  const RegionBox box0 = specimen_wall_box(e, 0);
-  RegionSet whole = regions_whole_specimens(e, {box0.volume()});
+  dem::DemEngine<Exec> e(prep.first, prep.second);
+  const dem::WallBox walls = dem::find_wall_box(e.setup(), 0);
+  const homog::RegionBox box0 = homog::specimen_wall_box(e, 0);
+  homog::RegionSet whole = homog::regions_whole_specimens(e, {box0.volume()});
   whole.cells = {box0};
-  std::vector<RegionBox> boxes;
+  std::vector<homog::RegionBox> boxes;
   for (int k = 0; k < 2; ++k)
     for (int j = 0; j < 2; ++j)
       for (int i = 0; i < 2; ++i) {
-        RegionBox b;
+        homog::RegionBox b;
         const int idx[3] = {i, j, k};
         for (int d = 0; d < 3; ++d) {
           const double L = box0.hi[d] - box0.lo[d];
@@ -263,8 +263,8 @@ TEST(TEST_CATEGORY, homog_kinematic_strain_of_a_compressed_specimen_follows_the_
         }
         boxes.push_back(b);
       }
-  RegionSet octants = regions_from_boxes(e, boxes);
-  Homogenizer<Exec> hw(e, whole), ho(e, octants);
+  homog::RegionSet octants = homog::regions_from_boxes(e, boxes);
+  homog::Homogenizer<Exec> hw(e, whole), ho(e, octants);
   hw.set_reference(e);
   ho.set_reference(e);
   // Compress along z by moving the top wall at 5 mm/s, the other walls at rest.
@@ -275,12 +275,12 @@ TEST(TEST_CATEGORY, homog_kinematic_strain_of_a_compressed_specimen_follows_the_
   e.set_wall_velocity(walls.hi[2], {0, 0, -5e-3});
   const double Lz0 = box0.hi[2] - box0.lo[2];
   while (e.wall_position(walls.hi[2])[2] > box0.hi[2] - 0.01 * Lz0) e.step();
-  const RegionBox box1 = specimen_wall_box(e, 0);
+  const homog::RegionBox box1 = homog::specimen_wall_box(e, 0);
   const double eps_wall = (box1.hi[2] - box1.lo[2] - Lz0) / Lz0;
-  const MicroState w = hw.compute(e)[0];
-  Tensor9 avg{};
+  const homog::MicroState w = hw.compute(e)[0];
+  homog::Tensor9 avg{};
   double vsum = 0;
-  for (const MicroState& s : ho.compute(e)) {
+  for (const homog::MicroState& s : ho.compute(e)) {
     for (int k = 0; k < 9; ++k) avg[k] += s.volume * s.kinematic_strain[k];
     vsum += s.volume;
   }
@@ -322,10 +322,10 @@ TEST(TEST_CATEGORY, homog_kinematic_strain_of_a_compressed_specimen_follows_the_
 // tstHomogenization.hpp (homog_axial_compression_develops_vertical_fabric).
 TEST(TEST_CATEGORY, homog_isotropic_random_packing_has_a_fabric_consistent_with_isotropy) {
   const auto& prep = test::lab_prepared_spheres<Exec>(64, 50e3, 0.0);
-  const DemEngine<Exec> e(prep.first, prep.second);
-  const RegionBox box = specimen_wall_box(e, 0);
-  const MicroState s = homogenize(e, regions_whole_specimens(e, {box.volume()}))[0];
-  const Sym6& a = s.alpha_n;
+  const dem::DemEngine<Exec> e(prep.first, prep.second);
+  const homog::RegionBox box = homog::specimen_wall_box(e, 0);
+  const homog::MicroState s = homog::homogenize(e, homog::regions_whole_specimens(e, {box.volume()}))[0];
+  const homog::Sym6& a = s.alpha_n;
   const double norm =
       std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2] + 2.0 * (a[3] * a[3] + a[4] * a[4] + a[5] * a[5]));
   const double noise = std::sqrt(37.5 / s.contacts), bound = std::sqrt(37.5 * 20.5 / (5.0 * s.contacts));

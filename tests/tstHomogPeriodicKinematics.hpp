@@ -33,13 +33,13 @@ using test::max_abs;
 using test::max_abs_diff;
 using test::permutation_dot;
 
-Vec3d times(const Tensor9& A, const Vec3d& x) {
+Vec3d times(const homog::Tensor9& A, const Vec3d& x) {
   return {A[0] * x[0] + A[1] * x[1] + A[2] * x[2], A[3] * x[0] + A[4] * x[1] + A[5] * x[2],
           A[6] * x[0] + A[7] * x[1] + A[8] * x[2]};
 }
 
-Tensor9 matmul(const Tensor9& A, const Tensor9& B) {
-  Tensor9 C{};
+homog::Tensor9 matmul(const homog::Tensor9& A, const homog::Tensor9& B) {
+  homog::Tensor9 C{};
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       for (int k = 0; k < 3; ++k) C[3 * i + j] += A[3 * i + k] * B[3 * k + j];
@@ -49,19 +49,19 @@ Tensor9 matmul(const Tensor9& A, const Tensor9& B) {
 /// The imposed motion: displacement gradient H (F = I + H), translation t, microrotation
 /// theta = w0 + K (X - c) (c the reference cell centre), reference cell h0.
 struct CellMotion {
-  Tensor9 H{};
+  homog::Tensor9 H{};
   Vec3d t{0, 0, 0};
   Vec3d w0{0, 0, 0};
-  Tensor9 K{};
-  Tensor9 h0{6 * kSpacing, 0, 0, 0, 5 * kSpacing, 0, 0, 0, 4 * kSpacing};
+  homog::Tensor9 K{};
+  homog::Tensor9 h0{6 * kSpacing, 0, 0, 0, 5 * kSpacing, 0, 0, 0, 4 * kSpacing};
 };
 
 const Vec3d kOrigin{-1e-3, 2e-3, 0.5e-3};
 
 // 6 x 5 x 4 spheres on a jittered lattice filling the periodic cell h (fractional
 // coordinates of the lattice sites mapped through h), random orientations, no gravity.
-DemSetup periodic_lattice(const Tensor9& h) {
-  DemSetup s;
+dem::DemSetup periodic_lattice(const homog::Tensor9& h) {
+  dem::DemSetup s;
   s.materials = {test::material(2500.0, 1e4, 1e4, 0.0, 0.5)};
   std::mt19937_64 rng(21);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -73,7 +73,7 @@ DemSetup periodic_lattice(const Tensor9& h) {
         Vec3d f;
         for (int d = 0; d < 3; ++d) f[d] = (idx[d] + 0.5 + 0.1 * u(rng)) / n[d];
         const Vec3d y = times(h, f);
-        DemGrain g;
+        dem::DemGrain g;
         for (int d = 0; d < 3; ++d) g.position[d] = kOrigin[d] + y[d];
         g.orientation = test::axis_angle({0.48, 0.6, 0.64}, 3.0 * u(rng));
         s.grains.push_back(g);
@@ -86,8 +86,8 @@ DemSetup periodic_lattice(const Tensor9& h) {
 }
 
 struct CellResult {
-  MicroState state;                ///< region 0 (the cell when split is 1 x 1 x 1)
-  std::vector<MicroState> states;  ///< every region
+  homog::MicroState state;                ///< region 0 (the cell when split is 1 x 1 x 1)
+  std::vector<homog::MicroState> states;  ///< every region
   int crossed = 0;                 ///< grains wrapped back across a face of the deformed cell
   std::vector<Vec3d> area;         ///< boundary area vectors of the reference
 };
@@ -96,18 +96,18 @@ struct CellResult {
 // [0, 1)^3 of the deformed cell, orientations rotated by theta), homogenized with the
 // reference's cell as the region.
 CellResult deform_cell(const CellMotion& m, const std::array<int, 3>& split = {1, 1, 1}) {
-  const std::vector<LevelSetGrain> lib = test::kinematics_library();
-  const DemSetup s0 = periodic_lattice(m.h0);
-  Tensor9 F = m.H;
+  const std::vector<morphology::LevelSetGrain> lib = test::kinematics_library();
+  const dem::DemSetup s0 = periodic_lattice(m.h0);
+  homog::Tensor9 F = m.H;
   for (int d = 0; d < 3; ++d) F[4 * d] += 1.0;
-  DemSetup s1 = s0;
+  dem::DemSetup s1 = s0;
   s1.specimens[0].cell = matmul(F, m.h0);
-  RegionFrame deformed;
+  homog::RegionFrame deformed;
   deformed.origin = kOrigin;
   deformed.h = s1.specimens[0].cell;
   const Vec3d half = times(m.h0, {0.5, 0.5, 0.5});
   CellResult r;
-  for (DemGrain& g : s1.grains) {
+  for (dem::DemGrain& g : s1.grains) {
     const Vec3d Y{g.position[0] - kOrigin[0], g.position[1] - kOrigin[1], g.position[2] - kOrigin[2]};
     const Vec3d FY = times(F, Y);
     Vec3d x;
@@ -127,17 +127,17 @@ CellResult deform_cell(const CellMotion& m, const std::array<int, 3>& split = {1
                    Quat{g.orientation[0], g.orientation[1], g.orientation[2], g.orientation[3]};
     g.orientation = {q.w, q.x, q.y, q.z};
   }
-  const DemEngine<Exec> e0(lib, s0), e1(lib, s1);
+  const dem::DemEngine<Exec> e0(lib, s0), e1(lib, s1);
   const bool whole = split[0] * split[1] * split[2] == 1;
-  Homogenizer<Exec> h(e0, whole ? regions_periodic_cells(e0) : regions_periodic_sub_cells(e0, split));
+  homog::Homogenizer<Exec> h(e0, whole ? homog::regions_periodic_cells(e0) : homog::regions_periodic_sub_cells(e0, split));
   h.set_reference(e0);
   if (whole) {
-    const auto geo = periodic_cell_geometry(e1, 0);
+    const auto geo = homog::periodic_cell_geometry(e1, 0);
     h.set_region_geometry(0, geo.first, geo.second);
   } else {
-    const std::vector<RegionFrame> frames = periodic_sub_cell_frames(e1, split);
+    const std::vector<homog::RegionFrame> frames = homog::periodic_sub_cell_frames(e1, split);
     for (size_t k = 0; k < frames.size(); ++k) {
-      const auto geo = frame_geometry(frames[k]);
+      const auto geo = homog::frame_geometry(frames[k]);
       h.set_region_geometry(static_cast<int>(k), geo.first, geo.second);
     }
   }
@@ -158,9 +158,9 @@ CellMotion shear_and_translation() {
 }
 
 // The expected kinematic strain H + e.theta_bar (theta_bar the volume-weighted mean).
-Tensor9 strain_of(const Tensor9& H, const MicroState& s) {
-  Tensor9 e = H;
-  const Tensor9 spin = permutation_dot(s.mean_rotation);
+homog::Tensor9 strain_of(const homog::Tensor9& H, const homog::MicroState& s) {
+  homog::Tensor9 e = H;
+  const homog::Tensor9 spin = permutation_dot(s.mean_rotation);
   for (int k = 0; k < 9; ++k) e[k] += spin[k];
   return e;
 }
@@ -215,7 +215,7 @@ TEST(TEST_CATEGORY, homog_periodic_sheared_reference_cell_keeps_the_identities) 
   // a factor 2; the surface is sampled on a grid and corrected).
   double area = 0;
   for (const Vec3d& b : r.area) area += test::norm3(b);
-  const Tensor9& h = m.h0;
+  const homog::Tensor9& h = m.h0;
   const auto face = [&](int a, int b) {  // |a_a x a_b|, a_k = column k of h
     const double x = h[3 + a] * h[6 + b] - h[6 + a] * h[3 + b], y = h[6 + a] * h[b] - h[a] * h[6 + b],
                  z = h[a] * h[3 + b] - h[3 + a] * h[b];
@@ -242,7 +242,7 @@ TEST(TEST_CATEGORY, homog_periodic_sub_cells_each_give_the_imposed_gradient) {
   EXPECT_GT(r.crossed, 30);
   double volume = 0;
   int grains = 0;
-  for (const MicroState& s : r.states) {
+  for (const homog::MicroState& s : r.states) {
     ASSERT_TRUE(s.kinematics) << "region " << s.region;
     EXPECT_GT(s.grains, 20) << "region " << s.region;
     volume += s.volume;

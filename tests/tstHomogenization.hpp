@@ -45,9 +45,9 @@ Vec3d crossd(const Vec3d& a, const Vec3d& b) {
 double dotd(const Vec3d& a, const Vec3d& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 // Contacts of the engine's last evaluation, read from host copies of its views.
-std::vector<RefContact> reference_contacts(const DemEngine<Exec>& e) {
+std::vector<RefContact> reference_contacts(const dem::DemEngine<Exec>& e) {
   std::vector<RefContact> out;
-  const auto law = dem_law_table(e.setup());
+  const auto law = dem::dem_law_table(e.setup());
   const int nm = static_cast<int>(e.setup().materials.size());
   const auto gm = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), e.grains().material);
   const auto wm = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), e.walls().material);
@@ -102,11 +102,11 @@ struct RefRegion {
   double stress[9] = {}, couple[9] = {}, fabric[9] = {}, boundary_couple[9] = {};
 };
 
-std::vector<RefRegion> reference_regions(const DemEngine<Exec>& e, const RegionSet& rs,
+std::vector<RefRegion> reference_regions(const dem::DemEngine<Exec>& e, const homog::RegionSet& rs,
                                          const std::vector<RefContact>& cs,
                                          std::vector<std::array<double, 9>>* w) {
   const auto h = e.grains_to_host();
-  const auto vol = grain_volumes(e);
+  const auto vol = homog::grain_volumes(e);
   auto df = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), e.grains().dissipated_friction);
   std::vector<RefRegion> out(rs.size());
   if (w) w->assign(e.n_grains(), std::array<double, 9>{});
@@ -171,15 +171,15 @@ double max_abs(const double* a, int n) {
 
 // ---------------------------------------------------------------- configurations
 
-std::vector<LevelSetGrain> sphere_library(double radius, int nodes) {
-  BuildOptions opt;
+std::vector<morphology::LevelSetGrain> sphere_library(double radius, int nodes) {
+  morphology::BuildOptions opt;
   opt.cells_per_diameter = 20;
   opt.nodes = nodes;
-  return {make_sphere(radius, opt)};
+  return {morphology::make_sphere(radius, opt)};
 }
 
-DemWall axis_wall(int axis, double sign, double position) {
-  DemWall w;
+dem::DemWall axis_wall(int axis, double sign, double position) {
+  dem::DemWall w;
   w.normal = {0, 0, 0};
   w.normal[axis] = sign;
   w.point = {0, 0, 0};
@@ -189,16 +189,16 @@ DemWall axis_wall(int axis, double sign, double position) {
 
 // Four overlapping spheres (R 0.5 mm), two walls; lateral velocities and spins so that
 // tangential forces build up and some contacts slide (mu 0.05).
-DemSetup hand_built_setup() {
+dem::DemSetup hand_built_setup() {
   const double R = 0.5e-3;
-  DemSetup s;
+  dem::DemSetup s;
   s.materials = {test::material(2500.0, 1.0e4, 0.8e4, 0.05, 0.5)};
   // Overlaps of ~15-20 um (cap radius ~0.1 mm: several of the ~90 um spaced nodes engage).
   const double a = 2 * R - 20e-6, zc = R - 15e-6;
   const Vec3d pos[4] = {
       {0, 0, zc}, {a, 0, zc}, {0.5 * a, 0, zc + std::sqrt(a * a - 0.25 * a * a)}, {-a, 0, zc}};
   for (int k = 0; k < 4; ++k) {
-    DemGrain g;
+    dem::DemGrain g;
     g.position = pos[k];
     s.grains.push_back(g);
   }
@@ -217,15 +217,15 @@ DemSetup hand_built_setup() {
 // no gravity), walls pushed in by `squeeze` (fraction of the box size) on the axes in
 // `axes` and relaxed with global damping.
 struct Packing {
-  std::vector<LevelSetGrain> morph;
-  DemSetup setup;
+  std::vector<morphology::LevelSetGrain> morph;
+  dem::DemSetup setup;
 };
 
 Packing lattice_packing(int n, uint64_t seed) {
   const double R = 0.5e-3;
   Packing p;
   p.morph = sphere_library(R, 150);
-  DemSetup& s = p.setup;
+  dem::DemSetup& s = p.setup;
   // Frictionless walls (material 1): the wall stress is then the normal wall force per
   // area; with friction, side-wall shear tractions also carry part of the load.
   s.materials = {test::material(2500.0, 1.0e4, 0.8e4, 0.3, 0.3),
@@ -236,7 +236,7 @@ Packing lattice_packing(int n, uint64_t seed) {
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
-        DemGrain g;
+        dem::DemGrain g;
         g.position = {i * a + 0.02 * R * u(rng), j * a + 0.02 * R * u(rng), k * a + 0.02 * R * u(rng)};
         s.grains.push_back(g);
       }
@@ -244,13 +244,13 @@ Packing lattice_packing(int n, uint64_t seed) {
     s.walls.push_back(axis_wall(d, 1.0, -R - 0.03 * R));
     s.walls.push_back(axis_wall(d, -1.0, (n - 1) * a + R + 0.03 * R));
   }
-  for (DemWall& w : s.walls) w.material = 1;
+  for (dem::DemWall& w : s.walls) w.material = 1;
   s.specimens[0].gravity = {0, 0, 0};
   return p;
 }
 
 // Move walls (2 axis, 2 axis + 1) inward by `shift` on every axis flagged in `axes`.
-void squeeze(DemEngine<Exec>& e, const bool axes[3], double shift) {
+void squeeze(dem::DemEngine<Exec>& e, const bool axes[3], double shift) {
   for (int d = 0; d < 3; ++d) {
     if (!axes[d]) continue;
     Vec3d lo = e.wall_position(2 * d), hi = e.wall_position(2 * d + 1);
@@ -262,8 +262,8 @@ void squeeze(DemEngine<Exec>& e, const bool axes[3], double shift) {
 }
 
 // Wall stress per axis: -(|F_lo| + |F_hi|) / 2 / (face area) (compression negative).
-std::array<double, 3> wall_stress(const DemEngine<Exec>& e) {
-  const RegionBox b = specimen_wall_box(e, 0);
+std::array<double, 3> wall_stress(const dem::DemEngine<Exec>& e) {
+  const homog::RegionBox b = homog::specimen_wall_box(e, 0);
   const auto f = e.wall_forces();
   std::array<double, 3> s{};
   for (int d = 0; d < 3; ++d) {
@@ -277,7 +277,7 @@ std::array<double, 3> wall_stress(const DemEngine<Exec>& e) {
 
 TEST(TEST_CATEGORY, homog_hand_built_configuration_matches_host_computation) {
   const auto morph = sphere_library(0.5e-3, 400);
-  DemEngine<Exec> e(morph, hand_built_setup());
+  dem::DemEngine<Exec> e(morph, hand_built_setup());
   e.run(3);
   const auto cs = reference_contacts(e);
   int walls = 0, grain_pairs = 0, sliding = 0;
@@ -287,13 +287,13 @@ TEST(TEST_CATEGORY, homog_hand_built_configuration_matches_host_computation) {
   ASSERT_EQ(grain_pairs, 4) << "set-up: pairs (0,1), (0,2), (1,2), (0,3) should touch";
   ASSERT_GE(walls, 4) << "set-up: grains 0, 1, 3 on the floor and 3 on the x wall";
   // Regions: {0, 1} -> 0, {2} -> 1, grain 3 in none (its contacts still count for 0).
-  RegionSet rs;
+  homog::RegionSet rs;
   rs.grain_region = {0, 0, 1, -1};
   rs.volume = {1.0e-9, 2.5e-9};
   rs.centroid = {{1e-4, -2e-4, 3e-4}, {5e-4, 1e-4, 1e-3}};
-  HomogenizerOptions opt;
+  homog::HomogenizerOptions opt;
   opt.grain_stress = true;
-  Homogenizer<Exec> hz(e, rs, opt);
+  homog::Homogenizer<Exec> hz(e, rs, opt);
   const auto ms = hz.compute(e);
   std::vector<std::array<double, 9>> w;
   const auto ref = reference_regions(e, rs, cs, &w);
@@ -302,7 +302,7 @@ TEST(TEST_CATEGORY, homog_hand_built_configuration_matches_host_computation) {
   // orders (OpenMP partial sums; the fabric weight path), so results agree to a few ulps.
   const double tol = 1e-12;
   for (int r = 0; r < 2; ++r) {
-    const MicroState& m = ms[r];
+    const homog::MicroState& m = ms[r];
     const RefRegion& R = ref[r];
     const double V = rs.volume[r];
     const double ss = max_abs(R.stress, 9) / V, cc = max_abs(R.couple, 9) / V,
@@ -403,7 +403,7 @@ TEST(TEST_CATEGORY, homog_hand_built_configuration_matches_host_computation) {
   // Whole specimen: the per-grain form equals the pair form sum F_first (x) (x_second -
   // x_first) plus the wall terms F (x) (x_c - x_g), to round-off.
   const double V = 1e-8;
-  const auto whole = homogenize(e, regions_whole_specimens(e, {V}));
+  const auto whole = homog::homogenize(e, homog::regions_whole_specimens(e, {V}));
   const auto h = e.grains_to_host();
   double pair_form[9] = {};
   for (const auto& c : cs) {
@@ -487,13 +487,13 @@ TEST(TEST_CATEGORY, homog_fabric_and_force_fits_on_constructed_normal_sets) {
   Kokkos::deep_copy(in.position, pos);
   std::vector<double> pre, main;
   Homogenization<Exec>::pre_pass(in, 1, pre);
-  const auto ref = homog_reference(pre.data());
+  const auto ref = homog::homog_reference(pre.data());
   Kokkos::View<double**, Kokkos::LayoutRight, Mem> refd("ref", 1, 7);
   auto rh = Kokkos::create_mirror_view(refd);
   for (int k = 0; k < 7; ++k) rh(0, k) = ref[k];
   Kokkos::deep_copy(refd, rh);
   Homogenization<Exec>::main_pass(in, refd, 1, main);
-  const MicroState m = finish_micro_state(0, 1e-6, {0, 0, 0}, pre.data(), main.data());
+  const homog::MicroState m = homog::finish_micro_state(0, 1e-6, {0, 0, 0}, pre.data(), main.data());
   for (int k = 0; k < 6; ++k) {
     EXPECT_NEAR(m.alpha_n[k], 0.0, 2e-3) << k;
     EXPECT_NEAR(m.alpha_fn[k], A[k], 2e-3) << k;
@@ -512,7 +512,7 @@ TEST(TEST_CATEGORY, homog_fabric_and_force_fits_on_constructed_normal_sets) {
   mz[homog::kGrains] = 20;
   mz[homog::kContacts] = 10;
   mz[homog::kSolidVolume] = 1e-7;
-  const MicroState z = finish_micro_state(0, 2e-7, {0, 0, 0}, pz, mz);
+  const homog::MicroState z = homog::finish_micro_state(0, 2e-7, {0, 0, 0}, pz, mz);
   const double expect_z[6] = {-2.5, -2.5, 5.0, 0, 0, 0};
   for (int k = 0; k < 6; ++k) EXPECT_NEAR(z.alpha_n[k], expect_z[k], 1e-14) << k;
   // Six normals +-x, +-y, +-z with equal counts: F = I/3, alpha^n = 0 exactly.
@@ -521,7 +521,7 @@ TEST(TEST_CATEGORY, homog_fabric_and_force_fits_on_constructed_normal_sets) {
   pi[homog::kPreFabric + 0] = 2;
   pi[homog::kPreFabric + 1] = 2;
   pi[homog::kPreFabric + 2] = 2;
-  const MicroState iso = finish_micro_state(0, 2e-7, {0, 0, 0}, pi, mz);
+  const homog::MicroState iso = homog::finish_micro_state(0, 2e-7, {0, 0, 0}, pi, mz);
   for (int k = 0; k < 6; ++k) EXPECT_NEAR(iso.alpha_n[k], 0.0, 1e-15) << k;
   EXPECT_NEAR(z.void_ratio, 1.0, 1e-15);
   EXPECT_NEAR(z.packing_fraction, 0.5, 1e-15);
@@ -532,8 +532,8 @@ TEST(TEST_CATEGORY, homog_static_packing_love_weber_equals_wall_stress_and_regio
   p.setup.config.dt_safety = 0.1;
   // Background damping at a rate of 0.02 / dt: the packing settles within a few hundred
   // steps after each wall move (quasi-static: kinetic energy << elastic energy).
-  p.setup.specimens[0].global_damping = 0.02 / dem_time_step(p.setup, p.morph);
-  DemEngine<Exec> e(p.morph, p.setup);
+  p.setup.specimens[0].global_damping = 0.02 / dem::dem_time_step(p.setup, p.morph);
+  dem::DemEngine<Exec> e(p.morph, p.setup);
   // Isotropic compression: every wall moves in by 2% of a grain radius, four times.
   const bool all[3] = {true, true, true};
   const double R = 0.5e-3;
@@ -545,9 +545,9 @@ TEST(TEST_CATEGORY, homog_static_packing_love_weber_equals_wall_stress_and_regio
   const auto en = e.energies()[0];
   ASSERT_GT(en.elastic, 0.0);
   EXPECT_LT(en.kinetic(), 1e-3 * en.elastic) << "not quasi-static";
-  const RegionBox box = specimen_wall_box(e, 0);
+  const homog::RegionBox box = homog::specimen_wall_box(e, 0);
   const double V = box.volume();
-  const auto spec = homogenize(e, regions_whole_specimens(e, {V}));
+  const auto spec = homog::homogenize(e, homog::regions_whole_specimens(e, {V}));
   const auto ws = wall_stress(e);
   // Static equilibrium (sum_g F_g (x) x_g = 0): the per-grain sum equals the boundary
   // form (1/V) sum over wall contacts f (x) x_c; tolerance 1e-9 of |sigma| (residual
@@ -574,7 +574,7 @@ TEST(TEST_CATEGORY, homog_static_packing_love_weber_equals_wall_stress_and_regio
   // bound 0.2. (A random isotropic packing is not cheap to make here; the formula's
   // isotropic limit is tested on the Fibonacci normal set above.)
   {
-    const Sym6& an = spec[0].alpha_n;
+    const homog::Sym6& an = spec[0].alpha_n;
     const double norm_an = std::sqrt(an[0] * an[0] + an[1] * an[1] + an[2] * an[2] +
                                      2 * (an[3] * an[3] + an[4] * an[4] + an[5] * an[5]));
     EXPECT_EQ(spec[0].contacts, 54.0);
@@ -584,11 +584,11 @@ TEST(TEST_CATEGORY, homog_static_packing_love_weber_equals_wall_stress_and_regio
   // 2 x 2 x 2 boxes tiling the wall box: sum_r V_r sigma_r = sum over all grains of the
   // per-grain terms = V sigma; exact up to round-off because every grain lies in exactly
   // one box and the box volumes add up to V.
-  std::vector<RegionBox> boxes;
+  std::vector<homog::RegionBox> boxes;
   const Vec3d mid{0.5 * (box.lo[0] + box.hi[0]), 0.5 * (box.lo[1] + box.hi[1]),
                   0.5 * (box.lo[2] + box.hi[2])};
   for (int k = 0; k < 8; ++k) {
-    RegionBox b;
+    homog::RegionBox b;
     for (int d = 0; d < 3; ++d) {
       const bool upper = (k >> d) & 1;
       b.lo[d] = upper ? mid[d] : box.lo[d];
@@ -596,16 +596,16 @@ TEST(TEST_CATEGORY, homog_static_packing_love_weber_equals_wall_stress_and_regio
     }
     boxes.push_back(b);
   }
-  const auto byb = homogenize(e, regions_from_boxes(e, boxes));
+  const auto byb = homog::homogenize(e, homog::regions_from_boxes(e, boxes));
   // The two ways of reducing the region sums (kernels/RegionReduction.hpp) agree: on CUDA
   // the team-scratch way (shared-memory atomics, any summation order) against the chunked
   // range reduction, to 1e-12 of each field's largest value (round-off of sums of a few
   // hundred terms); host backends use the range reduction for both.
   {
-    HomogenizerOptions range, team;
+    homog::HomogenizerOptions range, team;
     range.reduction = RegionReductionMethod::range;
     team.reduction = RegionReductionMethod::team_scratch;
-    Homogenizer<Exec> hr(e, regions_from_boxes(e, boxes), range), ht(e, regions_from_boxes(e, boxes), team);
+    homog::Homogenizer<Exec> hr(e, homog::regions_from_boxes(e, boxes), range), ht(e, homog::regions_from_boxes(e, boxes), team);
     hr.compute(e);
     ht.compute(e);
     const auto agree = [](const std::vector<double>& a, const std::vector<double>& b, const int fields) {
@@ -629,12 +629,12 @@ TEST(TEST_CATEGORY, homog_static_packing_love_weber_equals_wall_stress_and_regio
       x[d] = mid[d] + ((k >> d) & 1 ? 1.0 : -1.0) * (box.hi[d] - box.lo[d]) / (2.0 * std::sqrt(3.0));
     gp.push_back(x);
   }
-  const RegionSet gauss = regions_from_gauss_points(e, gp, std::vector<double>(8, V / 8));
-  const auto byg = homogenize(e, gauss);
+  const homog::RegionSet gauss = homog::regions_from_gauss_points(e, gp, std::vector<double>(8, V / 8));
+  const auto byg = homog::homogenize(e, gauss);
   for (const auto* set : {&byb, &byg}) {
     double avg[9] = {}, vsum = 0, e_avg = 0;
     int grains = 0;
-    for (const MicroState& m : *set) {
+    for (const homog::MicroState& m : *set) {
       vsum += m.volume;
       grains += m.grains;
       e_avg += m.volume * m.free_energy;
@@ -646,9 +646,9 @@ TEST(TEST_CATEGORY, homog_static_packing_love_weber_equals_wall_stress_and_regio
     EXPECT_NEAR(e_avg / vsum, spec[0].free_energy, 1e-10 * spec[0].free_energy);
   }
   // Per-grain stress moments add up to V sigma.
-  HomogenizerOptions opt;
+  homog::HomogenizerOptions opt;
   opt.grain_stress = true;
-  Homogenizer<Exec> hz(e, regions_whole_specimens(e, {V}), opt);
+  homog::Homogenizer<Exec> hz(e, homog::regions_whole_specimens(e, {V}), opt);
   const auto again = hz.compute(e);
   auto gs = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), hz.grain_stress());
   double sum[9] = {};
@@ -656,7 +656,7 @@ TEST(TEST_CATEGORY, homog_static_packing_love_weber_equals_wall_stress_and_regio
     for (int k = 0; k < 9; ++k) sum[k] += gs(g, k) / V;
   for (int k = 0; k < 9; ++k) EXPECT_NEAR(sum[k], spec[0].stress[k], 1e-10 * max_abs(sum, 9));
   // Determinism: the same computation twice gives the same bits.
-  EXPECT_EQ(0, std::memcmp(&again[0].stress, &spec[0].stress, sizeof(Tensor9)));
+  EXPECT_EQ(0, std::memcmp(&again[0].stress, &spec[0].stress, sizeof(homog::Tensor9)));
 }
 
 TEST(TEST_CATEGORY, homog_axial_compression_develops_vertical_fabric) {
@@ -667,16 +667,16 @@ TEST(TEST_CATEGORY, homog_axial_compression_develops_vertical_fabric) {
   // normal-force anisotropy's zz part or the fabric's.
   Packing p = lattice_packing(3, 5);
   p.setup.config.dt_safety = 0.1;
-  p.setup.specimens[0].global_damping = 0.02 / dem_time_step(p.setup, p.morph);
-  DemEngine<Exec> e(p.morph, p.setup);
+  p.setup.specimens[0].global_damping = 0.02 / dem::dem_time_step(p.setup, p.morph);
+  dem::DemEngine<Exec> e(p.morph, p.setup);
   const bool z_only[3] = {false, false, true};
   const double R = 0.5e-3;
   for (int k = 0; k < 3; ++k) {
     squeeze(e, z_only, 0.02 * R);
     e.run(300);
   }
-  const RegionBox box = specimen_wall_box(e, 0);
-  const auto m = homogenize(e, regions_whole_specimens(e, {box.volume()}))[0];
+  const homog::RegionBox box = homog::specimen_wall_box(e, 0);
+  const auto m = homog::homogenize(e, homog::regions_whole_specimens(e, {box.volume()}))[0];
   ASSERT_GT(m.contacts, 5.0);
   EXPECT_GT(m.alpha_n[2], 1.0);
   EXPECT_GT(m.alpha_n[2], m.alpha_n[0]);
@@ -689,16 +689,16 @@ TEST(TEST_CATEGORY, homog_is_bitwise_reproducible) {
   // Two engines run identically (fixed thread count) and the same Homogenizer twice: the
   // raw per-region sums and the per-grain stress moments agree bit for bit.
   const auto morph = sphere_library(0.5e-3, 400);
-  DemEngine<Exec> a(morph, hand_built_setup()), b(morph, hand_built_setup());
+  dem::DemEngine<Exec> a(morph, hand_built_setup()), b(morph, hand_built_setup());
   a.run(3);
   b.run(3);
-  RegionSet rs;
+  homog::RegionSet rs;
   rs.grain_region = {0, 1, 1, 0};
   rs.volume = {1e-9, 1e-9};
   rs.centroid = {{0, 0, 0}, {1e-3, 0, 0}};
-  HomogenizerOptions opt;
+  homog::HomogenizerOptions opt;
   opt.grain_stress = true;
-  Homogenizer<Exec> ha(a, rs, opt), hb(b, rs, opt);
+  homog::Homogenizer<Exec> ha(a, rs, opt), hb(b, rs, opt);
   ha.compute(a);
   const std::vector<double> first_main = ha.main_sums(), first_pre = ha.pre_sums();
   ha.compute(a);
@@ -717,31 +717,31 @@ TEST(TEST_CATEGORY, homog_is_bitwise_reproducible) {
 
 TEST(TEST_CATEGORY, homog_rows_append_to_a_material_data_set) {
   const auto morph = sphere_library(0.5e-3, 400);
-  DemEngine<Exec> e(morph, hand_built_setup());
+  dem::DemEngine<Exec> e(morph, hand_built_setup());
   e.run(3);
-  const auto ms = homogenize(e, regions_whole_specimens(e, {1e-8}));
+  const auto ms = homog::homogenize(e, homog::regions_whole_specimens(e, {1e-8}));
   const std::string path = ::testing::TempDir() + "homog_rows_" + std::string(Exec::name()) + ".h5";
   std::remove(path.c_str());
   const std::array<double, 6> eps{-1e-3, -1e-3, -2e-3, 0, 0, 1e-4};
-  EXPECT_EQ(append_dem_material_rows(path, "stage0", ms, {eps}, {{"region", "0"}}, {{"recipe", "test"}}), 1);
-  EXPECT_EQ(append_dem_material_rows(path, "stage0", {ms[0], ms[0]}, {eps, eps}), 3);
-  const dd::MaterialDataSet ds = dd::read_material_dataset(path);
-  ASSERT_EQ(ds.columns, dem_material_columns());
+  EXPECT_EQ(homog::append_dem_material_rows(path, "stage0", ms, {eps}, {{"region", "0"}}, {{"recipe", "test"}}), 1);
+  EXPECT_EQ(homog::append_dem_material_rows(path, "stage0", {ms[0], ms[0]}, {eps, eps}), 3);
+  const io::MaterialDataSet ds = io::read_material_dataset(path);
+  ASSERT_EQ(ds.columns, homog::dem_material_columns());
   ASSERT_EQ(ds.trajectories.size(), 1u);
   ASSERT_EQ(ds.rows(0), 3);
-  const auto row = dem_material_row(ms[0], eps);
+  const auto row = homog::dem_material_row(ms[0], eps);
   for (size_t k = 0; k < row.size(); ++k) EXPECT_EQ(ds.trajectories[0].values[k], row[k]) << ds.columns[k];
   const int sig3 = ds.require_column("sig_3", "test"), sig4 = ds.require_column("sig_4", "test");
   EXPECT_EQ(ds.trajectories[0].values[sig3], ms[0].stress_sym[2]);
   EXPECT_DOUBLE_EQ(ds.trajectories[0].values[sig4], std::sqrt(2.0) * ms[0].stress_sym[3]);
   EXPECT_EQ(ds.trajectories[0].values[ds.require_column("A", "test")], ms[0].free_energy);
   // A region without grains has no void ratio: refused, naming the region and the column.
-  MicroState empty;
+  homog::MicroState empty;
   empty.region = 7;
   empty.volume = 1e-9;
   empty.void_ratio = INFINITY;
   try {
-    dem_material_row(empty, eps);
+    homog::dem_material_row(empty, eps);
     ADD_FAILURE() << "expected a refusal";
   } catch (const Error& ex) {
     EXPECT_NE(std::string(ex.what()).find("region 7"), std::string::npos) << ex.what();
@@ -755,12 +755,12 @@ TEST(TEST_CATEGORY, homog_cumulative_dissipation_is_the_sum_of_increments) {
   // same per-pair friction_increment, split half/half) must equal the sum of the per-step
   // dD over the run, per region, to round-off (1e-12 relative: different summation order).
   const auto morph = sphere_library(0.5e-3, 400);
-  DemEngine<Exec> e(morph, hand_built_setup());
-  RegionSet rs;
+  dem::DemEngine<Exec> e(morph, hand_built_setup());
+  homog::RegionSet rs;
   rs.grain_region = {0, 1, 1, 0};
   rs.volume = {1e-9, 2e-9};
   rs.centroid = {{0, 0, 0}, {1e-3, 0, 0}};
-  Homogenizer<Exec> h(e, rs);
+  homog::Homogenizer<Exec> h(e, rs);
   double sum[2] = {0, 0};
   for (int k = 0; k < 5; ++k) {
     e.step();
@@ -771,7 +771,7 @@ TEST(TEST_CATEGORY, homog_cumulative_dissipation_is_the_sum_of_increments) {
   EXPECT_GT(sum[0] + sum[1], 0.0) << "set-up: contacts should slide";
   for (int r = 0; r < 2; ++r) EXPECT_NEAR(ms[r].dissipation, sum[r], 1e-12 * (sum[0] + sum[1])) << r;
   // Whole specimen: D x V equals the engine's friction tally.
-  const auto whole = homogenize(e, regions_whole_specimens(e, {1e-8}));
+  const auto whole = homog::homogenize(e, homog::regions_whole_specimens(e, {1e-8}));
   EXPECT_NEAR(whole[0].dissipation * 1e-8, e.energies()[0].friction, 1e-12 * e.energies()[0].friction);
 }
 
@@ -782,9 +782,9 @@ TEST(TEST_CATEGORY, homog_mobilized_friction_follows_a_change_of_the_engine_fric
   // (no step between the two computes) doubles every term, so the mean doubles exactly;
   // EXPECT_DOUBLE_EQ (4 ulp) only guards the division of the mean.
   const auto morph = sphere_library(0.5e-3, 400);
-  DemEngine<Exec> e(morph, hand_built_setup());
+  dem::DemEngine<Exec> e(morph, hand_built_setup());
   e.run(3);
-  Homogenizer<Exec> h(e, regions_whole_specimens(e, {1e-8}));
+  homog::Homogenizer<Exec> h(e, homog::regions_whole_specimens(e, {1e-8}));
   const double before = h.compute(e)[0].mobilized_friction;
   ASSERT_GT(before, 0.0) << "set-up: frictional contacts should carry tangential force";
   e.set_material_friction(0, 0.5 * e.setup().materials[0].mu);
@@ -798,11 +798,11 @@ TEST(TEST_CATEGORY, homog_periodic_cell_stress_uses_image_branch_vectors) {
   // compressed through the cell for 40 steps: tangential forces, forces across the
   // boundary with pair shifts h n != 0 and a non-orthogonal cell.
   const double R = 0.5e-3, d = 1.96 * R, side = 3.0 * d;
-  BuildOptions opt;
+  morphology::BuildOptions opt;
   opt.cells_per_diameter = 20;
   opt.nodes = 200;
-  const std::vector<LevelSetGrain> morph = {make_sphere(R, opt)};
-  DemSetup s;
+  const std::vector<morphology::LevelSetGrain> morph = {morphology::make_sphere(R, opt)};
+  dem::DemSetup s;
   s.materials = {test::material(2650.0, 3.0e4, 2.7e4, 0.4, 0.5)};
   s.specimens[0].periodic = true;
   s.specimens[0].cell = {side, 0, 0, 0, side, 0, 0, 0, side};
@@ -811,13 +811,13 @@ TEST(TEST_CATEGORY, homog_periodic_cell_stress_uses_image_branch_vectors) {
   for (int k = 0; k < 3; ++k)
     for (int j = 0; j < 3; ++j)
       for (int i = 0; i < 3; ++i) {
-        DemGrain g;
+        dem::DemGrain g;
         g.position = {(i + 0.5 + 0.01 * u(rng)) * d, (j + 0.5 + 0.01 * u(rng)) * d,
                       (k + 0.5 + 0.01 * u(rng)) * d};
         g.velocity = {0.01 * u(rng), 0.01 * u(rng), 0.01 * u(rng)};
         s.grains.push_back(g);
       }
-  DemEngine<Exec> e(morph, s);
+  dem::DemEngine<Exec> e(morph, s);
   e.set_cell_velocity_gradient(0, {-5.0, 40.0, 0, 0, -5.0, 0, 10.0, 0, -5.0});
   e.run(40);
   const auto c = e.contacts_to_host();
@@ -826,11 +826,11 @@ TEST(TEST_CATEGORY, homog_periodic_cell_stress_uses_image_branch_vectors) {
   for (const Vec3d& sh : c.shift) crossing += (sh[0] != 0 || sh[1] != 0 || sh[2] != 0) ? 1 : 0;
   ASSERT_GT(crossing, 10) << "set-up: contacts across the cell faces expected";
   const double V = e.cell_volume(0);
-  const Mat3d ref = love_weber_stress(c, g, 0, V);
-  HomogenizerOptions o;
+  const dem::Mat3d ref = dem::love_weber_stress(c, g, 0, V);
+  homog::HomogenizerOptions o;
   o.grain_stress = true;
-  Homogenizer<Exec> h(e, regions_periodic_cells(e), o);
-  const MicroState m = h.compute(e)[0];
+  homog::Homogenizer<Exec> h(e, homog::regions_periodic_cells(e), o);
+  const homog::MicroState m = h.compute(e)[0];
   EXPECT_EQ(m.volume, V);
   double scale = 0;
   for (double x : ref) scale = std::max(scale, std::fabs(x));
@@ -846,9 +846,9 @@ TEST(TEST_CATEGORY, homog_periodic_cell_stress_uses_image_branch_vectors) {
   }
   // Without the image correction the stress would be off by O(1): the crossing pairs'
   // naive branch vectors are ~ the cell size.
-  DemHostContacts naive = c;
+  dem::DemHostContacts naive = c;
   for (Vec3d& sh : naive.shift) sh = {0, 0, 0};
-  const Mat3d wrong = love_weber_stress(naive, g, 0, V);
+  const dem::Mat3d wrong = dem::love_weber_stress(naive, g, 0, V);
   double diff = 0;
   for (int k = 0; k < 9; ++k) diff = std::max(diff, std::fabs(wrong[k] - ref[k]));
   EXPECT_GT(diff, 0.1 * scale);
@@ -867,11 +867,11 @@ namespace {
 // the file keeps per pair: nonzero for the pairs that are closing or opening.
 void check_node_contacts(const double restitution, const bool expect_damping) {
   const auto morph = sphere_library(0.5e-3, 400);
-  DemSetup s = hand_built_setup();
+  dem::DemSetup s = hand_built_setup();
   s.materials[0].restitution = restitution;
-  DemEngine<Exec> e(morph, s);
+  dem::DemEngine<Exec> e(morph, s);
   e.run(3);
-  const HostNodeContacts c = node_contacts(e);
+  const homog::HostNodeContacts c = homog::node_contacts(e);
   ASSERT_EQ(c.first.size(), 4u) << "pairs (0,1), (0,2), (1,2), (0,3) touch";
   double fmax = 0, dmax = 0;
   int sliding = 0;

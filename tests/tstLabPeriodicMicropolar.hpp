@@ -65,7 +65,7 @@ TEST(TEST_CATEGORY, lab_periodic_shear_data_solve_a_micropolar_boundary_value_pr
 
   // 2. The material data set. The consolidation (a loading stage too) has its own trajectory; the data set is
   // the shear's.
-  dd::MaterialDataSet ds = dd::read_material_dataset(o.directory + "/material_data.h5");
+  io::MaterialDataSet ds = io::read_material_dataset(o.directory + "/material_data.h5");
   ASSERT_EQ(ds.trajectories.size(), 2u);
   ASSERT_EQ(ds.trajectories[1].name, "shear");
   ds.trajectories.erase(ds.trajectories.begin());
@@ -231,11 +231,11 @@ TEST(TEST_CATEGORY, lab_periodic_shear_data_solve_a_micropolar_boundary_value_pr
   // start (the consolidation's checkpoint) as the reference, the shear's checkpoint gives the
   // kinematic and stress columns of the run's last shear row (the same state and reference:
   // equal up to round-off, 1e-9 relative to the largest entry).
-  const SampleReport sr = sample_checkpoints<TEST_EXECSPACE>(
-      {o.directory + "/checkpoints/3_shear.h5"}, parse_sample_regions("whole"), o.directory + "/sampled.h5",
+  const homog::SampleReport sr = homog::sample_checkpoints<TEST_EXECSPACE>(
+      {o.directory + "/checkpoints/3_shear.h5"}, homog::parse_sample_regions("whole"), o.directory + "/sampled.h5",
       o.directory + "/checkpoints/2_consolidation.h5");
   ASSERT_EQ(sr.states, 1);
-  const dd::MaterialDataSet sampled = dd::read_material_dataset(o.directory + "/sampled.h5");
+  const io::MaterialDataSet sampled = io::read_material_dataset(o.directory + "/sampled.h5");
   ASSERT_EQ(sampled.columns, ds.columns);
   ASSERT_EQ(sampled.trajectories.size(), 1u);
   ASSERT_EQ(static_cast<int>(sampled.trajectories[0].values.size()), nc);
@@ -252,11 +252,11 @@ TEST(TEST_CATEGORY, lab_periodic_shear_data_solve_a_micropolar_boundary_value_pr
   // per sub-cell, and their mean Love-Weber stress (the sub-cells have equal volumes, det h / 4)
   // equals the cell's row (every grain in one sub-cell, the per-grain form is additive:
   // round-off, 1e-9 of the largest entry).
-  const SampleReport sb = sample_checkpoints<TEST_EXECSPACE>(
-      {o.directory + "/checkpoints/3_shear.h5"}, parse_sample_regions("boxes:2x2x1"),
+  const homog::SampleReport sb = homog::sample_checkpoints<TEST_EXECSPACE>(
+      {o.directory + "/checkpoints/3_shear.h5"}, homog::parse_sample_regions("boxes:2x2x1"),
       o.directory + "/sampled_boxes.h5", o.directory + "/checkpoints/2_consolidation.h5");
   ASSERT_EQ(sb.regions, 4);
-  const dd::MaterialDataSet boxes = dd::read_material_dataset(o.directory + "/sampled_boxes.h5");
+  const io::MaterialDataSet boxes = io::read_material_dataset(o.directory + "/sampled_boxes.h5");
   ASSERT_EQ(boxes.trajectories.size(), 4u);
   const int tau = boxes.column_index("tau_11");
   ASSERT_EQ(tau, ds.column_index("tau_11"));  // the sub-cells have kinematic columns too

@@ -121,7 +121,7 @@ TEST(TEST_CATEGORY, lab_periodic_recipe_runs_consolidation_triaxial_and_simple_s
                         "summary.txt", "snapshots/series.xdmf", "plots/q_over_p.png", "plots/stress_path.png",
                         "checkpoints/1_insertion.h5", "checkpoints/5_shear.h5"})
     EXPECT_TRUE(nonempty(o.directory + "/" + f)) << f;
-  const DemCheckpoint c = read_dem_checkpoint(o.directory + "/checkpoints/5_shear.h5");
+  const dem::DemCheckpoint c = dem::read_dem_checkpoint(o.directory + "/checkpoints/5_shear.h5");
   EXPECT_TRUE(c.state.setup.specimens[0].periodic);
   ASSERT_EQ(rec.triaxial.size(), 1u);
   EXPECT_GT(rec.triaxial[0].figures.peak_friction_angle, 0.0);  // sigma_a > sigma_r
@@ -157,7 +157,7 @@ TEST(TEST_CATEGORY, lab_periodic_consolidation_reaches_target_void_ratio) {
   // The void ratio of the stage's final state computed independently of the homogenizer:
   // cell volume det h of the stage's checkpoint over the sum of the grains' morphology
   // volumes, minus one.
-  const DemCheckpoint c = read_dem_checkpoint(o.directory + "/checkpoints/2_to_target.h5");
+  const dem::DemCheckpoint c = dem::read_dem_checkpoint(o.directory + "/checkpoints/2_to_target.h5");
   const std::vector<double>& h = c.state.cell_h;
   ASSERT_EQ(h.size(), 9u);
   const double volume = h[0] * (h[4] * h[8] - h[5] * h[7]) - h[1] * (h[3] * h[8] - h[5] * h[6]) +

@@ -19,34 +19,34 @@ using namespace grainlab;
 using namespace grainlab::lab;
 using Session = LabSession<TEST_EXECSPACE>;
 
-const std::pair<std::vector<LevelSetGrain>, DemEngineState>& packing() {
+const std::pair<std::vector<morphology::LevelSetGrain>, dem::DemEngineState>& packing() {
   return test::lab_prepared_spheres<TEST_EXECSPACE>(64, 50e3, 0.0);
 }
 
 TEST(TEST_CATEGORY, lab_kinetic_energy_ratio_leaves_out_the_rattlers) {
   const auto& p = packing();
-  DemEngine<TEST_EXECSPACE> e(p.first, p.second);
+  dem::DemEngine<TEST_EXECSPACE> e(p.first, p.second);
   e.step();
   auto mv = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), e.grains().mass);
   const std::vector<double> mass(mv.data(), mv.data() + e.n_grains());
   const EquilibriumState eq = equilibrium_ratios(e, mass);
   // The host rattler removal agrees with the Homogenizer's device sweep (same convention,
   // independent code): the same rattler fraction, exactly (ratios of the same integers).
-  const RegionBox box = specimen_wall_box(e, 0);
-  Homogenizer<TEST_EXECSPACE> h(e, regions_whole_specimens(e, {box.volume()}));
-  const MicroState m = h.compute(e)[0];
+  const homog::RegionBox box = homog::specimen_wall_box(e, 0);
+  homog::Homogenizer<TEST_EXECSPACE> h(e, homog::regions_whole_specimens(e, {box.volume()}));
+  const homog::MicroState m = h.compute(e)[0];
   EXPECT_EQ(eq.rattler_fraction, m.rattler_fraction);
   EXPECT_GT(m.rattler_fraction, 0.0);  // the specimen has rattlers, else this tests nothing
   // The host kinetic energy over all grains equals the engine's energy tally (translational
   // + rotational about the principal axes) to round-off: the formula and inertia convention.
-  const DemHostGrains g = e.grains_to_host();
+  const dem::DemHostGrains g = e.grains_to_host();
   const double all = kinetic_energy_of(e, g, mass, std::vector<uint8_t>(e.n_grains(), 1));
-  const DemEnergyReport en = e.energies()[0];
+  const dem::DemEnergyReport en = e.energies()[0];
   ASSERT_GT(en.kinetic(), 0.0);
   EXPECT_NEAR(all, en.kinetic(), 1e-12 * en.kinetic());
   EXPECT_NEAR(eq.kinetic_energy_ratio_all, all / en.elastic, 1e-12 * eq.kinetic_energy_ratio_all);
   // The skeleton's share: the all-grain energy less that of the rattlers.
-  const DemHostContacts ct = e.contacts_to_host();
+  const dem::DemHostContacts ct = e.contacts_to_host();
   std::vector<uint8_t> rattler = skeleton_grains(e, g, ct);
   for (auto& r : rattler) r = r ? 0 : 1;
   const double rattlers = kinetic_energy_of(e, g, mass, rattler);
@@ -127,7 +127,7 @@ TEST(TEST_CATEGORY, lab_constant_volume_compression_keeps_volume) {
 
 TEST(TEST_CATEGORY, lab_engine_setters_switch_friction_gravity_damping) {
   const auto& p = packing();
-  DemEngine<TEST_EXECSPACE> e(p.first, p.second);
+  dem::DemEngine<TEST_EXECSPACE> e(p.first, p.second);
   // The packing was consolidated frictionless: its grain pairs hold no history slots
   // (material 0 is restored to mu = 0.5 at the stage end, but no list rebuild since).
   e.set_material_friction(kLabGrainMaterial, 0.0);
@@ -140,16 +140,16 @@ TEST(TEST_CATEGORY, lab_engine_setters_switch_friction_gravity_damping) {
   // Frictional now: the contacting pairs got slots on demand (widening) and the setup, hence
   // a checkpoint, keeps mu, gravity and damping.
   EXPECT_GT(e.history_slots(), 0);
-  const DemEngineState st = e.save_state();
+  const dem::DemEngineState st = e.save_state();
   EXPECT_EQ(st.setup.materials[kLabGrainMaterial].mu, 0.3);
   EXPECT_TRUE(st.setup.materials[kLabGrainMaterial].friction);
   EXPECT_EQ(st.setup.specimens[0].gravity[2], -9.81);
   EXPECT_EQ(st.setup.specimens[0].global_damping, 5.0);
-  const DemEngine<TEST_EXECSPACE> back(p.first, st);
+  const dem::DemEngine<TEST_EXECSPACE> back(p.first, st);
   EXPECT_EQ(back.setup().materials[kLabGrainMaterial].mu, 0.3);
   // Some contact carries a tangential force now: the total contact force is not along the
   // normal for every contact.
-  const DemHostContacts c = e.contacts_to_host();
+  const dem::DemHostContacts c = e.contacts_to_host();
   double max_tangential = 0.0;
   for (size_t k = 0; k < c.force.size(); ++k) {
     const Vec3d& f = c.force[k];

@@ -56,8 +56,8 @@ TEST(TEST_CATEGORY, lab_consolidation_reaches_target_void_ratio) {
   // The void ratio of the final state, computed independently of the session: wall-to-wall
   // box volume over the grains' volume (morphology volumes), minus one.
   double solid = 0;
-  for (const DemGrain& g : s.engine().setup().grains) solid += in.morphologies[g.morphology].volume;
-  const BoxState b = s.measure();
+  for (const dem::DemGrain& g : s.engine().setup().grains) solid += in.morphologies[g.morphology].volume;
+  const dem::BoxState b = s.measure();
   const double e = b.volume / solid - 1.0;
   EXPECT_NEAR(e, r.final_sample.void_ratio, 1e-12);
   const bool reached = std::fabs(e - 1.04) <= 0.01;

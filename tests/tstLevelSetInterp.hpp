@@ -18,7 +18,7 @@
 namespace {
 
 using grainlab::LevelSetGradient;
-using grainlab::LevelSetGrain;
+using grainlab::morphology::LevelSetGrain;
 using grainlab::LevelSetHeader;
 using grainlab::LevelSetInterp;
 using grainlab::LevelSetSample;
@@ -53,7 +53,7 @@ Probed probe_on_device(const LevelSetGrain& g, const std::vector<Vec3d>& points,
       for (int a = 0; a < 3; ++a) h_x(i, a) = points[i][a];
     Kokkos::deep_copy(x, h_x);
   }
-  const LevelSetHeader header = grainlab::make_level_set_header(g.grid, kPadding);
+  const LevelSetHeader header = grainlab::morphology::make_level_set_header(g.grid, kPadding);
   Kokkos::parallel_for(
       "grainlab::test::level_set_probe", Kokkos::RangePolicy<exec>(0, n), KOKKOS_LAMBDA(const int i) {
         LevelSetSample s;
@@ -85,8 +85,8 @@ double angle_degrees(const std::array<double, 4>& s, const Vec3d& normal) {
   return std::acos(std::min(1.0, c)) * 180.0 / kPi;
 }
 
-grainlab::BuildOptions forty_cells(int nodes) {
-  grainlab::BuildOptions o;
+grainlab::morphology::BuildOptions forty_cells(int nodes) {
+  grainlab::morphology::BuildOptions o;
   o.cells_per_diameter = 40;
   o.nodes = nodes;
   return o;
@@ -94,7 +94,7 @@ grainlab::BuildOptions forty_cells(int nodes) {
 
 TEST(TEST_CATEGORY, level_set_sphere_nodes_value_and_normal) {
   const double radius = 0.5e-3;
-  const LevelSetGrain g = grainlab::make_sphere(radius, forty_cells(1000));
+  const LevelSetGrain g = grainlab::morphology::make_sphere(radius, forty_cells(1000));
   const double h = g.grid.spacing;
   // Contact-style threshold: a surface point's nearest corner is within sqrt(3)/2 h, so
   // threshold h never rejects it.
@@ -103,7 +103,7 @@ TEST(TEST_CATEGORY, level_set_sphere_nodes_value_and_normal) {
   for (size_t i = 0; i < g.nodes.size(); ++i) {
     ASSERT_EQ(p.hit[i], 1) << "node " << i;
     worst_angle = std::max(worst_angle, angle_degrees(p.sample[i], g.nodes[i]));
-    worst_value = std::max(worst_value, std::fabs(p.sample[i][0] - grainlab::sphere_sdf(g.nodes[i], radius)));
+    worst_value = std::max(worst_value, std::fabs(p.sample[i][0] - grainlab::morphology::sphere_sdf(g.nodes[i], radius)));
   }
   // Acceptance: within 1 degree of the analytic normal at 40 cells per diameter
   // (the second-order gradient gives ~0.03 degree here).
@@ -123,7 +123,7 @@ TEST(TEST_CATEGORY, level_set_sphere_nodes_value_and_normal) {
 
 TEST(TEST_CATEGORY, level_set_ellipsoid_nodes_value_and_normal) {
   const double a = 1.5e-3, b = 1.0e-3, c = 0.75e-3;
-  const LevelSetGrain g = grainlab::make_ellipsoid(a, b, c, forty_cells(1000));
+  const LevelSetGrain g = grainlab::morphology::make_ellipsoid(a, b, c, forty_cells(1000));
   const double h = g.grid.spacing;
   // make_ellipsoid with a > b > c keeps the ellipsoid's own axes as the body frame; its
   // centroid offset is a round-off-level grid shift, so body points are tested directly.
@@ -134,7 +134,7 @@ TEST(TEST_CATEGORY, level_set_ellipsoid_nodes_value_and_normal) {
     const Vec3d& x = g.nodes[i];
     const Vec3d normal{x[0] / (a * a), x[1] / (b * b), x[2] / (c * c)};
     worst_angle = std::max(worst_angle, angle_degrees(p.sample[i], normal));
-    worst_value = std::max(worst_value, std::fabs(p.sample[i][0] - grainlab::ellipsoid_sdf(x, a, b, c)));
+    worst_value = std::max(worst_value, std::fabs(p.sample[i][0] - grainlab::morphology::ellipsoid_sdf(x, a, b, c)));
   }
   // Acceptance: 1 degree (no edges on an ellipsoid; smallest radius of curvature
   // c^2/a = 7.2 h here; measured ~0.3 degree).
@@ -145,10 +145,10 @@ TEST(TEST_CATEGORY, level_set_ellipsoid_nodes_value_and_normal) {
 
 TEST(TEST_CATEGORY, level_set_sphere_band_points) {
   const double radius = 0.5e-3;
-  const LevelSetGrain g = grainlab::make_sphere(radius, forty_cells(200));
+  const LevelSetGrain g = grainlab::morphology::make_sphere(radius, forty_cells(200));
   const double h = g.grid.spacing;
   // Random points within one cell of the surface.
-  grainlab::Rng rng(7);
+  grainlab::morphology::Rng rng(7);
   std::vector<Vec3d> pts;
   for (int i = 0; i < 2000; ++i) {
     Vec3d d{rng.normal(), rng.normal(), rng.normal()};
@@ -160,7 +160,7 @@ TEST(TEST_CATEGORY, level_set_sphere_band_points) {
   for (size_t i = 0; i < pts.size(); ++i) {
     ASSERT_EQ(p.hit[i], 1) << "point " << i;
     // Bound h^2/8 * 2/r with r >= R - h = 19 h, plus float storage.
-    EXPECT_NEAR(p.sample[i][0], grainlab::sphere_sdf(pts[i], radius), h / 76.0 + 1e-6 * radius)
+    EXPECT_NEAR(p.sample[i][0], grainlab::morphology::sphere_sdf(pts[i], radius), h / 76.0 + 1e-6 * radius)
         << "point " << i;
     EXPECT_LT(angle_degrees(p.sample[i], pts[i]), 1.0) << "point " << i;
   }
@@ -168,7 +168,7 @@ TEST(TEST_CATEGORY, level_set_sphere_band_points) {
 
 TEST(TEST_CATEGORY, level_set_early_exits_leave_sample_untouched) {
   const double radius = 0.5e-3;
-  const LevelSetGrain g = grainlab::make_sphere(radius, forty_cells(100));
+  const LevelSetGrain g = grainlab::morphology::make_sphere(radius, forty_cells(100));
   const double h = g.grid.spacing;
   const Vec3d o = g.grid.origin;
   const Vec3d top{o[0] + h * (g.grid.dims[0] - 1), o[1] + h * (g.grid.dims[1] - 1),
@@ -196,9 +196,9 @@ TEST(TEST_CATEGORY, level_set_early_exits_leave_sample_untouched) {
 }
 
 TEST(TEST_CATEGORY, level_set_trilinear_gradient_is_derivative_of_value) {
-  const LevelSetGrain g = grainlab::make_ellipsoid(1.2e-3, 1.0e-3, 0.8e-3, forty_cells(100));
+  const LevelSetGrain g = grainlab::morphology::make_ellipsoid(1.2e-3, 1.0e-3, 0.8e-3, forty_cells(100));
   const double h = g.grid.spacing, d = 1e-4 * h;
-  grainlab::Rng rng(3);
+  grainlab::morphology::Rng rng(3);
   std::vector<Vec3d> base, pts;
   for (int i = 0; i < 200; ++i) {
     // Keep x +- d inside one cell so the trilinear polynomial is smooth there.
@@ -234,7 +234,7 @@ TEST(TEST_CATEGORY, level_set_trilinear_gradient_is_derivative_of_value) {
 }
 
 TEST(TEST_CATEGORY, level_set_smooth_gradient_is_continuous_across_cells) {
-  const LevelSetGrain g = grainlab::make_sphere(0.5e-3, forty_cells(100));
+  const LevelSetGrain g = grainlab::morphology::make_sphere(0.5e-3, forty_cells(100));
   const double h = g.grid.spacing;
   std::vector<Vec3d> pts;
   // Pairs straddling the cell face x = origin + h * i, near the surface.
@@ -262,7 +262,7 @@ TEST(TEST_CATEGORY, level_set_smooth_gradient_is_continuous_across_cells) {
 }
 
 TEST(TEST_CATEGORY, level_set_smooth_falls_back_to_trilinear_at_grid_boundary) {
-  const LevelSetGrain g = grainlab::make_sphere(0.5e-3, forty_cells(100));
+  const LevelSetGrain g = grainlab::morphology::make_sphere(0.5e-3, forty_cells(100));
   const double h = g.grid.spacing;
   const Vec3d o = g.grid.origin;
   // Cells touching the boundary layer (i = 0 or i = dims - 2) have no outer neighbour.

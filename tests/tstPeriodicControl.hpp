@@ -27,12 +27,12 @@ constexpr double kRadius = 0.5e-3;  // sphere radius [m]
 constexpr double kDensity = 2500.0;
 constexpr double kPressure = 1.0e5;  // consolidation pressure [Pa]
 
-const std::vector<LevelSetGrain>& spheres() {
-  static const std::vector<LevelSetGrain> m = [] {
-    BuildOptions opt;
+const std::vector<morphology::LevelSetGrain>& spheres() {
+  static const std::vector<morphology::LevelSetGrain> m = [] {
+    morphology::BuildOptions opt;
     opt.cells_per_diameter = 20;
     opt.nodes = 150;
-    return std::vector<LevelSetGrain>{make_sphere(kRadius, opt)};
+    return std::vector<morphology::LevelSetGrain>{morphology::make_sphere(kRadius, opt)};
   }();
   return m;
 }
@@ -48,14 +48,14 @@ lab::PeriodicLabSettings lab_settings() {
 /// 27 frictional spheres (thesis Table 3.1 law: k_n 3e4, k_t 2.7e4 N/m, mu 0.4, e 0.6),
 /// inserted at random at solid fraction 0.3, consolidated to 100 kPa (a fast servo,
 /// I <= 0.02, then I <= 1e-3 until within 1% for 200 steps). Built once per test binary.
-const DemEngineState& consolidated_state() {
-  static const DemEngineState st = [] {
+const dem::DemEngineState& consolidated_state() {
+  static const dem::DemEngineState st = [] {
     lab::PeriodicSpecimenOptions o;
     o.grains = 27;
     o.solid_fraction = 0.3;
     o.material = test::material(kDensity, 3.0e4, 2.7e4, 0.4, 0.6);
     o.seed = 3;
-    DemEngine<Exec> e(spheres(), lab::periodic_random_setup(spheres(), o));
+    dem::DemEngine<Exec> e(spheres(), lab::periodic_random_setup(spheres(), o));
     const auto r = lab::consolidate_periodic_specimen(e, lab_settings(), kPressure, 0.02, 20000);
     EXPECT_TRUE(r.reached);
     std::printf("consolidation: %lld steps, p = %.4g Pa, e = %.4f, Z = %.3g\n", (long long)r.steps,
@@ -67,48 +67,48 @@ const DemEngineState& consolidated_state() {
 
 TEST(TEST_CATEGORY, periodic_servo_law_on_a_hand_made_stiffness) {
   // One servoed component with E = 1e7 Pa, C = 10 Pa s, dt = 1e-6 s: L = alpha e / (E dt + C).
-  CellStiffness k;
+  dem::CellStiffness k;
   k.modulus[0] = 1.0e7;
   k.viscosity[0] = 10.0;
-  PeriodicServoSettings s;
+  dem::PeriodicServoSettings s;
   s.diameter = 1e-3;
   s.density = 2500;
-  PeriodicServoInput in;
+  dem::PeriodicServoInput in;
   in.stiffness = k;
   in.dt = 1e-6;
   in.stress = {-0.9999e5, 0, 0, 0, -1e5, 0, 0, 0, -1e5};
-  CellControl c = cell_control_rates(Mat3d{});
-  c[0] = {CellControlMode::Stress, -1e5};
-  const auto cmd = periodic_servo_command(c, s, in);
+  dem::CellControl c = dem::cell_control_rates(dem::Mat3d{});
+  c[0] = {dem::CellControlMode::Stress, -1e5};
+  const auto cmd = dem::periodic_servo_command(c, s, in);
   const double expect = 0.5 * (-1e5 + 0.9999e5) / (1.0e7 * 1e-6 + 10.0);
   EXPECT_NEAR(cmd.rate[0], expect, 1e-12 * std::fabs(expect));
   EXPECT_FALSE(cmd.capped);
   // Cap: I = 1e-3 at p = 133 333 Pa gives |L| <= 1e-3 / (1e-3 sqrt(2500 / p)).
   in.stress[0] = -2e5;
-  const auto big = periodic_servo_command(c, s, in);
+  const auto big = dem::periodic_servo_command(c, s, in);
   const double p = (2e5 + 1e5 + 1e5) / 3.0;
   EXPECT_NEAR(big.rate_cap, 1e-3 / (1e-3 * std::sqrt(2500.0 / p)), 1e-12);
   EXPECT_NEAR(big.rate[0], big.rate_cap, 1e-12);
   EXPECT_TRUE(big.capped);
   // Prescribed components are scaled down together to the cap, keeping their ratio.
-  const auto pre = periodic_servo_command(cell_control_rates({100, 0, 0, 0, -50, 0, 0, 0, 0}), s, in);
+  const auto pre = dem::periodic_servo_command(dem::cell_control_rates({100, 0, 0, 0, -50, 0, 0, 0, 0}), s, in);
   EXPECT_NEAR(pre.rate[0], pre.rate_cap, 1e-12);
   EXPECT_NEAR(pre.rate[4], -0.5 * pre.rate_cap, 1e-12);
   // Bad settings are refused.
   s.gain_factor = 1.5;
-  EXPECT_THROW(periodic_servo_command(c, s, in), Error);
+  EXPECT_THROW(dem::periodic_servo_command(c, s, in), Error);
 }
 
 TEST(TEST_CATEGORY, periodic_servo_holds_isotropic_target) {
-  DemEngine<Exec> e(spheres(), consolidated_state());
+  dem::DemEngine<Exec> e(spheres(), consolidated_state());
   lab::PeriodicLab<Exec> lab(e, lab_settings());
   const double target = 0.8 * kPressure;
   const auto reach = lab.isotropic(target, 20000);
   ASSERT_TRUE(reach.reached) << "p = " << reach.last.pressure;
   double worst = 0, imax = 0;
   const auto hold =
-      lab.run(cell_control_isotropic(target), 1500, {}, "hold", [&](const lab::PeriodicSample& p) {
-        const Sym6 s = symmetric_part(p.stress);
+      lab.run(dem::cell_control_isotropic(target), 1500, {}, "hold", [&](const lab::PeriodicSample& p) {
+        const homog::Sym6 s = homog::symmetric_part(p.stress);
         for (int d = 0; d < 3; ++d) worst = std::max(worst, std::fabs(s[d] + target) / target);
         for (int d = 3; d < 6; ++d) worst = std::max(worst, std::fabs(s[d]) / target);  // shear stresses -> 0
         imax = std::max(imax, p.inertial_number);
@@ -123,14 +123,14 @@ TEST(TEST_CATEGORY, periodic_servo_holds_isotropic_target) {
 }
 
 TEST(TEST_CATEGORY, periodic_simple_shear_at_constant_normal_stress) {
-  DemEngine<Exec> e(spheres(), consolidated_state());
+  dem::DemEngine<Exec> e(spheres(), consolidated_state());
   lab::PeriodicLab<Exec> lab(e, lab_settings());
   double worst = 0, tau = 0, imax = 0;
   const auto res = lab.run(
-      cell_control_simple_shear(1e300, kPressure), 20000,
+      dem::cell_control_simple_shear(1e300, kPressure), 20000,
       [&](const lab::PeriodicSample& p) { return p.deformation[1] >= 0.01; }, "shear",
       [&](const lab::PeriodicSample& p) {
-        const Sym6 s = symmetric_part(p.stress);
+        const homog::Sym6 s = homog::symmetric_part(p.stress);
         worst = std::max(worst, std::fabs(s[1] + kPressure) / kPressure);
         tau = std::max(tau, s[5]);
         imax = std::max(imax, p.inertial_number);
@@ -149,22 +149,22 @@ TEST(TEST_CATEGORY, periodic_simple_shear_at_constant_normal_stress) {
 }
 
 /// Dissipated energy of the specimen: friction, contact and background damping.
-double dissipated(const DemEnergyReport& r) { return r.friction + r.contact_damping + r.global_damping; }
+double dissipated(const dem::DemEnergyReport& r) { return r.friction + r.contact_damping + r.global_damping; }
 
 /// Thermodynamic check over a path run by `path` on a fresh lab from the consolidated
 /// state: W = sum V sigma : L dt (Love-Weber stress, trapezoidal) against dA + dD + dK.
 template <class Path>
 void check_energy_cycle(const char* name, const Path& path) {
-  DemEngine<Exec> e(spheres(), consolidated_state());
+  dem::DemEngine<Exec> e(spheres(), consolidated_state());
   lab::PeriodicLab<Exec> lab(e, lab_settings());
-  const DemEnergyReport r0 = e.energies()[0];
+  const dem::DemEnergyReport r0 = e.energies()[0];
   double w_peak = 0, imax = 0;
   const auto obs = [&](const lab::PeriodicSample& p) {
     w_peak = std::max(w_peak, p.stress_work);
     imax = std::max(imax, p.inertial_number);
   };
   path(lab, obs);
-  const DemEnergyReport r1 = e.energies()[0];
+  const dem::DemEnergyReport r1 = e.energies()[0];
   const double W = lab.stress_work();
   const double dA = r1.elastic - r0.elastic, dK = r1.kinetic() - r0.kinetic(),
                dD = dissipated(r1) - dissipated(r0);
@@ -212,12 +212,12 @@ TEST(TEST_CATEGORY, periodic_shear_cycle_work_equals_stored_plus_dissipated_ener
 }
 
 TEST(TEST_CATEGORY, periodic_triaxial_holds_lateral_stress_and_mobilizes_deviator) {
-  DemEngine<Exec> e(spheres(), consolidated_state());
+  dem::DemEngine<Exec> e(spheres(), consolidated_state());
   lab::PeriodicLab<Exec> lab(e, lab_settings());
   double worst = 0, qmax = 0;
   const lab::PeriodicSample s0 = lab.sample();
   const auto res = lab.triaxial(kPressure, 0.01, 0.0, 20000, [&](const lab::PeriodicSample& p) {
-    const Sym6 s = symmetric_part(p.stress);
+    const homog::Sym6 s = homog::symmetric_part(p.stress);
     for (int d = 0; d < 2; ++d) worst = std::max(worst, std::fabs(s[d] + kPressure) / kPressure);
     for (int d = 3; d < 6; ++d) worst = std::max(worst, std::fabs(s[d]) / kPressure);
     qmax = std::max(qmax, p.deviatoric);
@@ -236,7 +236,7 @@ TEST(TEST_CATEGORY, periodic_triaxial_holds_lateral_stress_and_mobilizes_deviato
   EXPECT_NEAR(res.last.strain[8], -0.01, 1e-3);
   // Sample consistency: the void ratio follows the cell volume, (1 + e) / (1 + e0) = det F
   // (same solid volume; round-off).
-  const Mat3d& F = res.last.deformation;
+  const dem::Mat3d& F = res.last.deformation;
   const double detF = F[0] * (F[4] * F[8] - F[5] * F[7]) - F[1] * (F[3] * F[8] - F[5] * F[6]) +
                       F[2] * (F[3] * F[7] - F[4] * F[6]);
   EXPECT_NEAR((1 + res.last.void_ratio) / (1 + s0.void_ratio), detF, 1e-12);

@@ -69,7 +69,7 @@ inline double seconds_since(const std::chrono::steady_clock::time_point& t0) {
 // [3] nodes passing its box and coarse grid (fine-grid probes), [4] probes past the
 // nearest-corner exit (8-corner interpolations), [5] contacting nodes (tricubic).
 template <class Exec>
-std::array<double, 6> node_work_on_host(const DemEngine<Exec>& e) {
+std::array<double, 6> node_work_on_host(const dem::DemEngine<Exec>& e) {
   static_assert(Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename Exec::memory_space>::accessible,
                 "grainlab::bench::node_work_on_host reads the engine's views on the host");
   const auto& pl = e.pairs();
@@ -122,11 +122,11 @@ std::array<double, 6> node_work_on_host(const DemEngine<Exec>& e) {
 // The same counts for an engine on any backend: a device engine is counted on a host
 // engine restored from its state (the same candidate lists and configuration).
 template <class Exec>
-std::array<double, 6> node_work(const DemEngine<Exec>& e, const std::vector<LevelSetGrain>& morph) {
+std::array<double, 6> node_work(const dem::DemEngine<Exec>& e, const std::vector<morphology::LevelSetGrain>& morph) {
   if constexpr (Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename Exec::memory_space>::accessible)
     return node_work_on_host(e);
   else
-    return node_work_on_host(DemEngine<Kokkos::DefaultHostExecutionSpace>(morph, e.save_state()));
+    return node_work_on_host(dem::DemEngine<Kokkos::DefaultHostExecutionSpace>(morph, e.save_state()));
 }
 
 // Dense packing: grains with random orientations on a cubic lattice at solid fraction
@@ -134,21 +134,21 @@ std::array<double, 6> node_work(const DemEngine<Exec>& e, const std::vector<Leve
 // are relaxed by an overdamped frictionless run (velocity damped by exp(-1/2) per step)
 // so that the timed run starts from a confined packing in near-equilibrium.
 template <class Exec>
-void relax(const std::vector<LevelSetGrain>& morph, DemSetup& s, int steps) {
-  DemSetup r = s;
+void relax(const std::vector<morphology::LevelSetGrain>& morph, dem::DemSetup& s, int steps) {
+  dem::DemSetup r = s;
   for (auto& m : r.materials) {
     m.friction = false;
     m.restitution = 0.2;
   }
   r.specimens[0].gravity = {0, 0, 0};
   r.config.dt_safety = 0.05;
-  const double dt = dem_time_step(r, morph);
+  const double dt = dem::dem_time_step(r, morph);
   r.config.dt = dt;
   r.specimens[0].global_damping = 0.5 / dt;
   // The lattice starts deliberately overlapping (deeper than the engine's failure bound
   // on penetration): relaxing those overlaps is this run's purpose, so no failure checks.
   r.config.check_interval = 0;
-  DemEngine<Exec> e(morph, r);
+  dem::DemEngine<Exec> e(morph, r);
   e.run(steps);
   const auto h = e.grains_to_host();
   for (size_t g = 0; g < s.grains.size(); ++g) {
@@ -160,31 +160,31 @@ void relax(const std::vector<LevelSetGrain>& morph, DemSetup& s, int steps) {
 }  // namespace detail
 
 template <class Exec>
-DemSetup dem_bench_packing(const DemBenchOptions& o, int n_grains, std::vector<LevelSetGrain>& morph,
+dem::DemSetup dem_bench_packing(const DemBenchOptions& o, int n_grains, std::vector<morphology::LevelSetGrain>& morph,
                            double* build_s, double* pack_s) {
   using namespace detail;
   const auto t_build = std::chrono::steady_clock::now();
-  BuildOptions bo;
+  morphology::BuildOptions bo;
   bo.cells_per_diameter = o.cells;
   bo.nodes = o.nodes;
   bo.seed = o.seed;
-  SandPopulation pop;  // d_eq 1 mm, elongation/flatness 0.8 +- 0.05, irregular, rough
-  morph = make_sand_population(pop, o.morphologies, o.seed, bo);
+  morphology::SandPopulation pop;  // d_eq 1 mm, elongation/flatness 0.8 +- 0.05, irregular, rough
+  morph = morphology::make_sand_population(pop, o.morphologies, o.seed, bo);
   if (build_s) *build_s = seconds_since(t_build);
 
-  LatticePackingOptions lp;  // thesis Table 3.1 materials, gravity, six walls
+  dem::LatticePackingOptions lp;  // thesis Table 3.1 materials, gravity, six walls
   lp.grains = n_grains;
   lp.side = static_cast<int>(std::ceil(std::cbrt(double(n_grains))));  // the bench's own rows (as before)
   lp.fraction = o.fraction;
   lp.allow_overlap = true;  // a compressed start, relaxed below
   lp.seed = o.seed;
-  lp.morphology_choice = LatticeMorphologyChoice::Cyclic;
-  DemSetup s = lattice_packing_setup(morph, lp);
+  lp.morphology_choice = dem::LatticeMorphologyChoice::Cyclic;
+  dem::DemSetup s = dem::lattice_packing_setup(morph, lp);
   // The initial velocities continue the orientation stream of the lattice (seed o.seed,
   // one quaternion per grain), as before the lattice construction moved to
   // host/dem/LatticePacking: same options, same packing, same results.
   std::mt19937_64 rng(o.seed);
-  for (int k = 0; k < n_grains; ++k) random_unit_quaternion(rng);
+  for (int k = 0; k < n_grains; ++k) dem::random_unit_quaternion(rng);
   std::normal_distribution<double> nd(0.0, 1.0);
   const auto t_pack = std::chrono::steady_clock::now();
   relax<Exec>(morph, s, o.relax_steps);
@@ -255,16 +255,16 @@ nlohmann::json run_dem_bench_case(const DemBenchOptions& o, int n_grains) {
   validate_dem_bench_options(o);
   require(n_grains > 0, "bench dem: --grains must be positive (got ", n_grains, ")");
   double build_s = 0, pack_s = 0;
-  std::vector<LevelSetGrain> morph;
-  DemSetup s = dem_bench_packing<Exec>(o, n_grains, morph, &build_s, &pack_s);
+  std::vector<morphology::LevelSetGrain> morph;
+  dem::DemSetup s = dem_bench_packing<Exec>(o, n_grains, morph, &build_s, &pack_s);
   s.config.profile = true;
 
   const auto t_setup = std::chrono::steady_clock::now();
-  DemEngine<Exec> e(morph, s);
+  dem::DemEngine<Exec> e(morph, s);
   const double setup_s = seconds_since(t_setup);
   e.run(2);  // warm-up (first-touch, history growth)
   Kokkos::fence();
-  const DemPhaseTimes before = e.phase_times();
+  const dem::DemPhaseTimes before = e.phase_times();
   const int rebuilds_before = e.rebuilds();
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = process_cpu_seconds();
@@ -272,7 +272,7 @@ nlohmann::json run_dem_bench_case(const DemBenchOptions& o, int n_grains) {
   Kokkos::fence();
   const double wall = seconds_since(t0);
   const double cpu = process_cpu_seconds() - cpu0;
-  const DemPhaseTimes after = e.phase_times();
+  const dem::DemPhaseTimes after = e.phase_times();
   const auto work = node_work(e, morph);
   const double steps_per_s = o.steps / wall;
   const auto contacts = e.contacts_to_host();
@@ -409,7 +409,7 @@ void print_dem_bench_table(std::ostream& os, const nlohmann::json& cases) {
 }
 
 #define GRAINLAB_BENCH_PACKING_INSTANTIATE(Space)                                           \
-  template DemSetup dem_bench_packing<Space>(const DemBenchOptions&, int, std::vector<LevelSetGrain>&, \
+  template dem::DemSetup dem_bench_packing<Space>(const DemBenchOptions&, int, std::vector<morphology::LevelSetGrain>&, \
                                              double*, double*);
 GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_BENCH_PACKING_INSTANTIATE)
 #undef GRAINLAB_BENCH_PACKING_INSTANTIATE

@@ -57,7 +57,7 @@ void validate_dem_bench_options(const DemBenchOptions& o);
 ///        steps on Exec, then small random velocities. Build and relaxation seconds go to
 ///        *build_s and *pack_s when given. Instantiated for every enabled execution space.
 template <class Exec>
-DemSetup dem_bench_packing(const DemBenchOptions& o, int n_grains, std::vector<LevelSetGrain>& morph,
+dem::DemSetup dem_bench_packing(const DemBenchOptions& o, int n_grains, std::vector<morphology::LevelSetGrain>& morph,
                            double* build_s = nullptr, double* pack_s = nullptr);
 
 /// \brief Parse the shared bench options (--grains, --threads, --nodes-per-grain/--nodes,
@@ -93,8 +93,8 @@ nlohmann::json run_dem_bench_children(const DemBenchOptions& o, const std::strin
 void print_dem_bench_table(std::ostream& os, const nlohmann::json& cases);
 
 #define GRAINLAB_BENCH_PACKING_EXTERN(Space)                                                    \
-  extern template DemSetup dem_bench_packing<Space>(const DemBenchOptions&, int,                \
-                                                    std::vector<LevelSetGrain>&, double*, double*);
+  extern template dem::DemSetup dem_bench_packing<Space>(const DemBenchOptions&, int,                \
+                                                    std::vector<morphology::LevelSetGrain>&, double*, double*);
 GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_BENCH_PACKING_EXTERN)
 #undef GRAINLAB_BENCH_PACKING_EXTERN
 

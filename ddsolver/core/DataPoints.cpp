@@ -17,10 +17,10 @@ struct DataPointGather {
   std::vector<int> qcol;
   size_t nc = 0;
 
-  DataPointGather(const MaterialDataSet& layout, const HistorySpec& history, const Metric& metric,
+  DataPointGather(const io::MaterialDataSet& layout, const HistorySpec& history, const Metric& metric,
                   const std::string& where, DataPoints& d)
       : nc(layout.columns.size()) {
-    const std::vector<std::string>& names = cauchy_state_columns();
+    const std::vector<std::string>& names = io::cauchy_state_columns();
     for (int c = 0; c < 12; ++c) col[c] = layout.require_column(names[static_cast<size_t>(c)], where);
     if (history.mode == HistoryMode::Energy) {
       colA = layout.require_column(history.free_energy_column, where + " (energy-based history)");
@@ -41,7 +41,7 @@ struct DataPointGather {
       }
     }
     d.nq = static_cast<int>(qcol.size());
-    for (const Trajectory& tr : layout.trajectories) d.trajectory_names.push_back(tr.name);
+    for (const io::Trajectory& tr : layout.trajectories) d.trajectory_names.push_back(tr.name);
   }
 
   void reserve(DataPoints& d, int64_t total, const std::string& where, size_t trajectories) const {
@@ -78,7 +78,7 @@ struct DataPointGather {
 
 }  // namespace
 
-DataPoints gather_data_points(const MaterialDataSet& ds, const HistorySpec& history, const Metric& metric,
+DataPoints gather_data_points(const io::MaterialDataSet& ds, const HistorySpec& history, const Metric& metric,
                               const std::string& where) {
   ds.validate(where);
   DataPoints d;
@@ -92,11 +92,11 @@ DataPoints gather_data_points(const MaterialDataSet& ds, const HistorySpec& hist
 DataPoints read_data_points(const std::string& path, const HistorySpec& history, const Metric& metric,
                             int64_t block_rows) {
   const std::string where = "material data set '" + path + "'";
-  const MaterialDataSetHeader h = read_material_dataset_header(path);
+  const io::MaterialDataSetHeader h = io::read_material_dataset_header(path);
   DataPoints d;
   const DataPointGather g(h.layout, history, metric, where, d);
   g.reserve(d, h.total_rows(), where, h.layout.trajectories.size());
-  stream_material_rows(path, h, block_rows,
+  io::stream_material_rows(path, h, block_rows,
                        [&](size_t t, int64_t first, int64_t count, const std::vector<double>& values) {
                          g.add(d, t, first, count, values.data());
                        });

@@ -37,7 +37,7 @@ struct DataPoints {
 /// \brief Flatten a validated data set. Requires eps_1..eps_6 and sig_1..sig_6, plus A and
 ///        D (energy mode) or every internal-variable column (internal-variable mode);
 ///        throws naming `where` and the missing column, or if the data set has no rows.
-DataPoints gather_data_points(const MaterialDataSet& ds, const HistorySpec& history, const Metric& metric,
+DataPoints gather_data_points(const io::MaterialDataSet& ds, const HistorySpec& history, const Metric& metric,
                               const std::string& where);
 
 /// \brief The same data points read straight from a data set file, streaming it in blocks

@@ -39,7 +39,7 @@ std::vector<std::string> micropolar_columns(MicropolarDimension d, const Micropo
   return c;
 }
 
-MicropolarDataPoints gather_micropolar_points(const MaterialDataSet& ds, MicropolarDimension d,
+MicropolarDataPoints gather_micropolar_points(const io::MaterialDataSet& ds, MicropolarDimension d,
                                               const std::string& where, const MicropolarColumnNames& names) {
   const std::vector<std::string> cols = micropolar_columns(d, names);
   std::vector<int> idx;
@@ -57,14 +57,14 @@ MicropolarDataPoints gather_micropolar_points(const MaterialDataSet& ds, Micropo
   p.n = ds.total_rows();
   p.values.reserve(static_cast<size_t>(p.n) * cols.size());
   const size_t nc = static_cast<size_t>(ds.column_count());
-  for (const Trajectory& t : ds.trajectories)
+  for (const io::Trajectory& t : ds.trajectories)
     for (size_t r = 0; r < t.values.size() / nc; ++r)
       for (int i : idx) p.values.push_back(t.values[r * nc + static_cast<size_t>(i)]);
   p.validate(where);
   return p;
 }
 
-void gather_energy_columns(const MaterialDataSet& ds, const HistorySpec& history, const std::string& where,
+void gather_energy_columns(const io::MaterialDataSet& ds, const HistorySpec& history, const std::string& where,
                            std::vector<double>& A, std::vector<double>& D) {
   std::string missing, all;
   for (const std::string* c : {&history.free_energy_column, &history.dissipation_column})
@@ -78,14 +78,14 @@ void gather_energy_columns(const MaterialDataSet& ds, const HistorySpec& history
   const size_t nc = static_cast<size_t>(ds.column_count());
   A.clear();
   D.clear();
-  for (const Trajectory& t : ds.trajectories)
+  for (const io::Trajectory& t : ds.trajectories)
     for (size_t r = 0; r < t.values.size() / nc; ++r) {
       A.push_back(t.values[r * nc + ia]);
       D.push_back(t.values[r * nc + id]);
     }
 }
 
-void gather_internal_variables(const MaterialDataSet& ds, const HistorySpec& history,
+void gather_internal_variables(const io::MaterialDataSet& ds, const HistorySpec& history,
                                const std::string& where, int& nq, std::vector<double>& q,
                                std::vector<double>& weights, std::vector<double>& initial) {
   require(!history.groups.empty(), where, ": internal-variable history needs at least one group of columns");
@@ -106,7 +106,7 @@ void gather_internal_variables(const MaterialDataSet& ds, const HistorySpec& his
   q.clear();
   initial.assign(cols.size(), 0.0);
   int64_t first_rows = 0;
-  for (const Trajectory& t : ds.trajectories)
+  for (const io::Trajectory& t : ds.trajectories)
     for (size_t r = 0; r < t.values.size() / nc; ++r) {
       for (size_t c = 0; c < cols.size(); ++c) {
         q.push_back(t.values[r * nc + cols[c]]);
@@ -118,9 +118,9 @@ void gather_internal_variables(const MaterialDataSet& ds, const HistorySpec& his
   for (double& v : initial) v /= static_cast<double>(first_rows);
 }
 
-MaterialDataSet micropolar_dataset(const MicropolarDataPoints& points, const MicropolarColumnNames& names) {
+io::MaterialDataSet micropolar_dataset(const MicropolarDataPoints& points, const MicropolarColumnNames& names) {
   points.validate("micropolar data set");
-  MaterialDataSet ds;
+  io::MaterialDataSet ds;
   ds.columns = micropolar_columns(points.dimension, names);
   ds.provenance = {{"generator", "micropolar"},
                    {"dimension", points.dimension == MicropolarDimension::Plane ? "2" : "3"}};

@@ -49,14 +49,14 @@ std::vector<std::string> micropolar_columns(MicropolarDimension dimension,
 
 /// \brief Every row of every trajectory as one data point. Throws naming `where` and
 ///        the missing column (and saying so when the set holds Cauchy columns only).
-MicropolarDataPoints gather_micropolar_points(const MaterialDataSet& ds, MicropolarDimension dimension,
+MicropolarDataPoints gather_micropolar_points(const io::MaterialDataSet& ds, MicropolarDimension dimension,
                                               const std::string& where,
                                               const MicropolarColumnNames& names = {});
 
 /// \brief Free energy and dissipation of every data point for the energy history: the
 ///        columns history.free_energy_column, history.dissipation_column in the row order of
 ///        gather_micropolar_points. Throws naming `where` and every missing column.
-void gather_energy_columns(const MaterialDataSet& ds, const HistorySpec& history, const std::string& where,
+void gather_energy_columns(const io::MaterialDataSet& ds, const HistorySpec& history, const std::string& where,
                            std::vector<double>& A, std::vector<double>& D);
 
 /// \brief Internal variables of every data point for the internal-variable history: the
@@ -65,12 +65,12 @@ void gather_energy_columns(const MaterialDataSet& ds, const HistorySpec& history
 ///        (`weights`, <= 0: the assigner's default) and the mean of the first rows of all
 ///        trajectories (`initial`, the unloaded state every material point starts from).
 ///        Throws naming `where` and the group of a missing column, or an empty group.
-void gather_internal_variables(const MaterialDataSet& ds, const HistorySpec& history,
+void gather_internal_variables(const io::MaterialDataSet& ds, const HistorySpec& history,
                                const std::string& where, int& nq, std::vector<double>& q,
                                std::vector<double>& weights, std::vector<double>& initial);
 
 /// \brief A material data set (one trajectory "grid") holding the points.
-MaterialDataSet micropolar_dataset(const MicropolarDataPoints& points,
+io::MaterialDataSet micropolar_dataset(const MicropolarDataPoints& points,
                                    const MicropolarColumnNames& names = {});
 
 /// \brief Uniform grid over the plane-stress subspace of the plate benchmark.

@@ -43,7 +43,7 @@ Vec6 ElasticGrid::strain(int64_t p) const {
 
 const std::vector<std::string>& elastic_columns() {
   static const std::vector<std::string> c = [] {
-    std::vector<std::string> v = cauchy_state_columns();
+    std::vector<std::string> v = io::cauchy_state_columns();
     v.push_back("A");
     v.push_back("D");
     return v;
@@ -75,16 +75,16 @@ void elastic_grid_rows(const ElasticGrid& g, int64_t first, int64_t count, std::
     elastic_row(g.C, g.strain(first + r), &out[static_cast<size_t>(r) * nc]);
 }
 
-Attributes elastic_grid_provenance(const ElasticGrid& g) {
+io::Attributes elastic_grid_provenance(const ElasticGrid& g) {
   return {{"generator", "elastic_grid"}, {"points_per_dimension", std::to_string(g.n)}};
 }
 
 int64_t write_elastic_grid_dataset(const std::string& path, const ElasticGrid& g,
-                                   const Attributes& extra_provenance, int64_t block_rows) {
+                                   const io::Attributes& extra_provenance, int64_t block_rows) {
   require(block_rows > 0, "elastic grid: block_rows must be positive, got ", block_rows);
-  Attributes prov = elastic_grid_provenance(g);
+  io::Attributes prov = elastic_grid_provenance(g);
   prov.insert(prov.end(), extra_provenance.begin(), extra_provenance.end());
-  MaterialDataSetWriter w(path, elastic_columns(), prov);
+  io::MaterialDataSetWriter w(path, elastic_columns(), prov);
   w.begin_trajectory("grid");
   std::vector<double> block;
   for (int64_t first = 0; first < g.rows(); first += block_rows) {

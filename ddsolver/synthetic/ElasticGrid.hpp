@@ -51,7 +51,7 @@ void push_elastic_row(const Mat6& C, const Vec6& e, std::vector<double>& v);
 void elastic_grid_rows(const ElasticGrid& g, int64_t first, int64_t count, std::vector<double>& out);
 
 /// \brief Provenance of elastic grid data sets (generator, points per dimension).
-Attributes elastic_grid_provenance(const ElasticGrid& g);
+io::Attributes elastic_grid_provenance(const ElasticGrid& g);
 
 /// \brief Write the grid as a material data set file (one trajectory "grid", the rows,
 ///        columns and provenance of elastic_grid_dataset followed by `extra_provenance`)
@@ -59,7 +59,7 @@ Attributes elastic_grid_provenance(const ElasticGrid& g);
 ///        then rename). Memory: one block (block_rows x 14 doubles, 7.3 MB by default),
 ///        whatever the grid size. Returns the rows written.
 int64_t write_elastic_grid_dataset(const std::string& path, const ElasticGrid& g,
-                                   const Attributes& extra_provenance, int64_t block_rows = 1 << 16);
+                                   const io::Attributes& extra_provenance, int64_t block_rows = 1 << 16);
 
 }  // namespace dd
 }  // namespace grainlab

@@ -12,7 +12,7 @@ double plastic_strain_step(const MicropolarPlasticLaw& law) {
   return law.strain_step * law.young / (law.young + law.hardening);
 }
 
-MaterialDataSet micropolar_plastic_dataset(const MicropolarPlasticLaw& law) {
+io::MaterialDataSet micropolar_plastic_dataset(const MicropolarPlasticLaw& law) {
   require(law.young > 0 && law.yield_stress > 0 && law.hardening >= 0 && law.strain_step > 0,
           "micropolar plastic data: need E > 0, yield stress > 0, hardening >= 0, strain step > 0; got E = ",
           law.young, ", yield stress = ", law.yield_stress, ", hardening = ", law.hardening,
@@ -21,7 +21,7 @@ MaterialDataSet micropolar_plastic_dataset(const MicropolarPlasticLaw& law) {
           "micropolar plastic data: empty strain range [", law.strain_lo, ", ", law.strain_hi,
           "], negative plastic levels ", law.plastic_levels, " or branch_every ", law.branch_every, " < 1");
   const double dep = plastic_strain_step(law);
-  MaterialDataSet ds;
+  io::MaterialDataSet ds;
   ds.columns = micropolar_columns(MicropolarDimension::Plane);
   for (const char* c : {"A", "D", "ep"}) ds.columns.push_back(c);
   std::vector<double> v;

@@ -42,7 +42,7 @@ double plastic_strain_step(const MicropolarPlasticLaw& law);
 ///        (micropolar_columns) plus "A", "D" and "ep"; provenance records the law. Throws
 ///        for E <= 0, sigma_y <= 0, H < 0, de <= 0, an empty strain range, negative levels or
 ///        branch_every < 1.
-MaterialDataSet micropolar_plastic_dataset(const MicropolarPlasticLaw& law);
+io::MaterialDataSet micropolar_plastic_dataset(const MicropolarPlasticLaw& law);
 
 }  // namespace dd
 }  // namespace grainlab

@@ -16,13 +16,13 @@ std::string vec_string(const Vec6& d) {
 
 }  // namespace
 
-MaterialDataSet elastic_grid_dataset(const Mat6& C, const std::vector<int>& components,
+io::MaterialDataSet elastic_grid_dataset(const Mat6& C, const std::vector<int>& components,
                                      const std::vector<double>& lo, const std::vector<double>& hi, int n) {
   const ElasticGrid g(C, components, lo, hi, n);
   require(
       g.rows() <= 50000000, "elastic grid: ", n, "^", components.size(),
       " points exceed the 5e7 limit of an in-memory data set (write_elastic_grid_dataset streams any size)");
-  MaterialDataSet ds;
+  io::MaterialDataSet ds;
   ds.columns = elastic_columns();
   ds.provenance = elastic_grid_provenance(g);
   std::vector<double> v;
@@ -31,8 +31,8 @@ MaterialDataSet elastic_grid_dataset(const Mat6& C, const std::vector<int>& comp
   return ds;
 }
 
-MaterialDataSet elastic_dataset_from_strains(const Mat6& C, const std::vector<Vec6>& strains) {
-  MaterialDataSet ds;
+io::MaterialDataSet elastic_dataset_from_strains(const Mat6& C, const std::vector<Vec6>& strains) {
+  io::MaterialDataSet ds;
   ds.columns = elastic_columns();
   ds.provenance = {{"generator", "elastic_points"}};
   std::vector<double> v;
@@ -81,7 +81,7 @@ double J2MaterialPoint::free_energy() const {
 
 const std::vector<std::string>& j2_columns() {
   static const std::vector<std::string> c = [] {
-    std::vector<std::string> v = cauchy_state_columns();
+    std::vector<std::string> v = io::cauchy_state_columns();
     v.insert(v.end(), {"A", "D", "alpha", "epsp_1", "epsp_2", "epsp_3", "epsp_4", "epsp_5", "epsp_6"});
     return v;
   }();
@@ -131,11 +131,11 @@ std::vector<Vec6> j2_cycle_path(const J2Parameters& p, const Vec6& direction, do
   return path;
 }
 
-MaterialDataSet j2_cycle_dataset(const J2Parameters& p, const Vec6& direction,
+io::MaterialDataSet j2_cycle_dataset(const J2Parameters& p, const Vec6& direction,
                                  const std::vector<double>& peaks, double step) {
   p.validate();
   require(!peaks.empty(), "J2 cycle data set: no peaks given");
-  MaterialDataSet ds;
+  io::MaterialDataSet ds;
   ds.columns = j2_columns();
   ds.provenance = {{"generator", "j2_cycles"},      {"young", cat(p.young)},
                    {"poisson", cat(p.poisson)},     {"yield_stress", cat(p.yield_stress)},
@@ -147,7 +147,7 @@ MaterialDataSet j2_cycle_dataset(const J2Parameters& p, const Vec6& direction,
   return ds;
 }
 
-void add_noise(MaterialDataSet& ds, const std::vector<std::string>& columns, double relative_sd,
+void add_noise(io::MaterialDataSet& ds, const std::vector<std::string>& columns, double relative_sd,
                uint64_t seed) {
   require(std::isfinite(relative_sd) && relative_sd >= 0, "noise: relative standard deviation must be >= 0");
   if (relative_sd == 0) return;

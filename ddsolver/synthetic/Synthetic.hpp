@@ -20,11 +20,11 @@ namespace dd {
 ///        `components` on a regular grid of n points each over [lo[i], hi[i]] (other
 ///        components zero): n^components.size() rows in one trajectory "grid".
 ///        Columns eps_1..6, sig_1..6, A (= W(eps)), D (= 0).
-MaterialDataSet elastic_grid_dataset(const Mat6& C, const std::vector<int>& components,
+io::MaterialDataSet elastic_grid_dataset(const Mat6& C, const std::vector<int>& components,
                                      const std::vector<double>& lo, const std::vector<double>& hi, int n);
 
 /// \brief Linear elastic states at the given strains (one trajectory "points").
-MaterialDataSet elastic_dataset_from_strains(const Mat6& C, const std::vector<Vec6>& strains);
+io::MaterialDataSet elastic_dataset_from_strains(const Mat6& C, const std::vector<Vec6>& strains);
 
 /// \brief J2 plasticity with isotropic linear hardening.
 struct J2Parameters {
@@ -73,12 +73,12 @@ std::vector<Vec6> j2_cycle_path(const J2Parameters& p, const Vec6& direction, do
 
 /// \brief One trajectory per peak ("cycle_<i>"), each j2_cycle_path; attributes
 ///        "peak" and "direction".
-MaterialDataSet j2_cycle_dataset(const J2Parameters& p, const Vec6& direction,
+io::MaterialDataSet j2_cycle_dataset(const J2Parameters& p, const Vec6& direction,
                                  const std::vector<double>& peaks, double step);
 
 /// \brief Add Gaussian noise of standard deviation relative_sd x (RMS of the column over
 ///        the data set) to each named column; seeded.
-void add_noise(MaterialDataSet& ds, const std::vector<std::string>& columns, double relative_sd,
+void add_noise(io::MaterialDataSet& ds, const std::vector<std::string>& columns, double relative_sd,
                uint64_t seed);
 
 }  // namespace dd

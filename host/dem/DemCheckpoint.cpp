@@ -11,13 +11,14 @@
 #include "host/morphology/MorphologyLibrary.hpp"
 
 namespace grainlab {
+namespace dem {
 namespace {
 
 // ------------------------------------------------------------------ shapes
 
 /// Write `data` as rows x cols (a 1-D dataset when cols == 1).
 template <class T>
-void write_rows(const h5::Location& loc, const std::string& name, const std::vector<T>& data, size_t cols) {
+void write_rows(const io::h5::Location& loc, const std::string& name, const std::vector<T>& data, size_t cols) {
   if (cols == 1)
     loc.write(name, data);
   else
@@ -26,30 +27,30 @@ void write_rows(const h5::Location& loc, const std::string& name, const std::vec
 
 /// Read a dataset written by write_rows and require its shape: rows (-1: any) x cols.
 template <class T>
-std::vector<T> read_rows(const h5::Location& loc, const std::string& name, int64_t rows, size_t cols) {
+std::vector<T> read_rows(const io::h5::Location& loc, const std::string& name, int64_t rows, size_t cols) {
   if (!loc.has(name)) throw Error("missing dataset " + loc.where(name));
-  return h5::read_shaped<T>(
+  return io::h5::read_shaped<T>(
       loc, name, cols == 1 ? std::vector<int64_t>{rows} : std::vector<int64_t>{rows, int64_t(cols)});
 }
 
 /// A group path "a/b" opened (read) or created (write) below root, cached.
 class Groups {
  public:
-  Groups(const h5::Location& root, bool create) : root_(root), create_(create) {}
-  const h5::Location& get(const std::string& path) {
+  Groups(const io::h5::Location& root, bool create) : root_(root), create_(create) {}
+  const io::h5::Location& get(const std::string& path) {
     auto it = cache_.find(path);
     if (it != cache_.end()) return it->second;
     const size_t slash = path.rfind('/');
-    const h5::Location& parent = slash == std::string::npos ? root_ : get(path.substr(0, slash));
+    const io::h5::Location& parent = slash == std::string::npos ? root_ : get(path.substr(0, slash));
     const std::string leaf = slash == std::string::npos ? path : path.substr(slash + 1);
-    h5::Location g = create_ && !parent.has(leaf) ? parent.create_group(leaf) : parent.open_group(leaf);
+    io::h5::Location g = create_ && !parent.has(leaf) ? parent.create_group(leaf) : parent.open_group(leaf);
     return cache_.emplace(path, std::move(g)).first->second;
   }
 
  private:
-  const h5::Location& root_;
+  const io::h5::Location& root_;
   bool create_;
-  std::map<std::string, h5::Location> cache_;
+  std::map<std::string, io::h5::Location> cache_;
 };
 
 std::vector<double> flat3(const std::vector<Vec3d>& v) {
@@ -60,10 +61,10 @@ std::vector<double> flat3(const std::vector<Vec3d>& v) {
 
 // ------------------------------------------------------------------ setup
 
-void write_setup(const h5::Location& root, const DemSetup& s) {
-  const h5::Location g = root.create_group("setup");
+void write_setup(const io::h5::Location& root, const DemSetup& s) {
+  const io::h5::Location g = root.create_group("setup");
   {
-    const h5::Location m = g.create_group("materials");
+    const io::h5::Location m = g.create_group("materials");
     std::vector<std::string> names;
     std::vector<double> rho, kn, kt, mu, e;
     std::vector<uint8_t> fr;
@@ -76,7 +77,7 @@ void write_setup(const h5::Location& root, const DemSetup& s) {
       e.push_back(x.restitution);
       fr.push_back(x.friction ? 1 : 0);
     }
-    h5::write_strings(m, "name", names);
+    io::h5::write_strings(m, "name", names);
     m.write("density", rho);
     m.write("kn", kn);
     m.write("kt", kt);
@@ -85,7 +86,7 @@ void write_setup(const h5::Location& root, const DemSetup& s) {
     m.write("friction", fr);
   }
   {
-    const h5::Location p = g.create_group("pair_laws");
+    const io::h5::Location p = g.create_group("pair_laws");
     std::vector<int32_t> a, b;
     std::vector<double> kn, kt, mu, e;
     for (const DemPairLaw& x : s.pair_laws) {
@@ -104,7 +105,7 @@ void write_setup(const h5::Location& root, const DemSetup& s) {
     p.write("restitution", e);
   }
   {
-    const h5::Location gr = g.create_group("grains");
+    const io::h5::Location gr = g.create_group("grains");
     std::vector<Vec3d> x, v, w;
     std::vector<double> q;
     std::vector<int32_t> mo, ma, sp;
@@ -129,7 +130,7 @@ void write_setup(const h5::Location& root, const DemSetup& s) {
     gr.write("flags", fl);
   }
   {
-    const h5::Location wl = g.create_group("walls");
+    const io::h5::Location wl = g.create_group("walls");
     std::vector<Vec3d> p, n, v;
     std::vector<int32_t> sp, ma;
     for (const DemWall& d : s.walls) {
@@ -146,7 +147,7 @@ void write_setup(const h5::Location& root, const DemSetup& s) {
     wl.write("material", ma);
   }
   {
-    const h5::Location sp = g.create_group("specimens");
+    const io::h5::Location sp = g.create_group("specimens");
     std::vector<Vec3d> gr, org;
     std::vector<double> damp, cell, grad;
     std::vector<uint8_t> per;
@@ -165,7 +166,7 @@ void write_setup(const h5::Location& root, const DemSetup& s) {
     write_rows(sp, "cell_origin", flat3(org), 3);
     write_rows(sp, "velocity_gradient", grad, 9);
   }
-  const h5::Location c = g.create_group("config");
+  const io::h5::Location c = g.create_group("config");
   const DemConfig& k = s.config;
   c.write_attr("dt", k.dt);
   c.write_attr("dt_safety", k.dt_safety);
@@ -187,23 +188,23 @@ bool is_schema2_array(const std::string& group, const std::string& name) {
 
 Vec3d row3(const std::vector<double>& v, size_t k) { return {v[3 * k], v[3 * k + 1], v[3 * k + 2]}; }
 
-int64_t attr_int(const h5::Location& loc, const char* name) {
+int64_t attr_int(const io::h5::Location& loc, const char* name) {
   if (!loc.has_attr(name)) throw Error("missing attribute " + loc.where() + "@" + name);
   return loc.read_attr_int(name);
 }
-double attr_double(const h5::Location& loc, const char* name) {
+double attr_double(const io::h5::Location& loc, const char* name) {
   if (!loc.has_attr(name)) throw Error("missing attribute " + loc.where() + "@" + name);
   return loc.read_attr_double(name);
 }
 
-DemSetup read_setup(const h5::Location& root, int64_t version) {
+DemSetup read_setup(const io::h5::Location& root, int64_t version) {
   DemSetup s;
-  const h5::Location g = root.open_group("setup");
+  const io::h5::Location g = root.open_group("setup");
   {
-    const h5::Location m = g.open_group("materials");
+    const io::h5::Location m = g.open_group("materials");
     const auto rho = read_rows<double>(m, "density", -1, 1);
     const int64_t n = int64_t(rho.size());
-    const auto names = h5::read_strings(m, "name", n);
+    const auto names = io::h5::read_strings(m, "name", n);
     const auto kn = read_rows<double>(m, "kn", n, 1), kt = read_rows<double>(m, "kt", n, 1);
     const auto mu = read_rows<double>(m, "mu", n, 1), e = read_rows<double>(m, "restitution", n, 1);
     const auto fr = read_rows<uint8_t>(m, "friction", n, 1);
@@ -212,7 +213,7 @@ DemSetup read_setup(const h5::Location& root, int64_t version) {
       s.materials[k] = DemMaterial{names[k], rho[k], kn[k], kt[k], mu[k], e[k], fr[k] != 0};
   }
   {
-    const h5::Location p = g.open_group("pair_laws");
+    const io::h5::Location p = g.open_group("pair_laws");
     const auto a = read_rows<int32_t>(p, "material_a", -1, 1);
     const int64_t n = int64_t(a.size());
     const auto b = read_rows<int32_t>(p, "material_b", n, 1);
@@ -222,7 +223,7 @@ DemSetup read_setup(const h5::Location& root, int64_t version) {
       s.pair_laws.push_back(DemPairLaw{a[k], b[k], kn[k], kt[k], mu[k], e[k]});
   }
   {
-    const h5::Location gr = g.open_group("grains");
+    const io::h5::Location gr = g.open_group("grains");
     const auto mo = read_rows<int32_t>(gr, "morphology", -1, 1);
     const int64_t n = int64_t(mo.size());
     const auto x = read_rows<double>(gr, "position", n, 3), q = read_rows<double>(gr, "orientation", n, 4);
@@ -244,7 +245,7 @@ DemSetup read_setup(const h5::Location& root, int64_t version) {
     }
   }
   {
-    const h5::Location wl = g.open_group("walls");
+    const io::h5::Location wl = g.open_group("walls");
     const auto sp = read_rows<int32_t>(wl, "specimen", -1, 1);
     const int64_t n = int64_t(sp.size());
     const auto p = read_rows<double>(wl, "point", n, 3), nr = read_rows<double>(wl, "normal", n, 3);
@@ -255,7 +256,7 @@ DemSetup read_setup(const h5::Location& root, int64_t version) {
       s.walls[k] = DemWall{sp[k], row3(p, k), row3(nr, k), row3(v, k), ma[k]};
   }
   {
-    const h5::Location sp = g.open_group("specimens");
+    const io::h5::Location sp = g.open_group("specimens");
     const auto damp = read_rows<double>(sp, "global_damping", -1, 1);
     const auto gr = read_rows<double>(sp, "gravity", int64_t(damp.size()), 3);
     s.specimens.resize(damp.size());
@@ -277,7 +278,7 @@ DemSetup read_setup(const h5::Location& root, int64_t version) {
       }
     }
   }
-  const h5::Location c = g.open_group("config");
+  const io::h5::Location c = g.open_group("config");
   DemConfig& k = s.config;
   k.dt = attr_double(c, "dt");
   k.dt_safety = attr_double(c, "dt_safety");
@@ -298,15 +299,15 @@ DemSetup read_setup(const h5::Location& root, int64_t version) {
 }  // namespace
 
 void write_dem_checkpoint(const std::string& path, const DemEngineState& state,
-                          const std::vector<LevelSetGrain>& morphologies) {
+                          const std::vector<morphology::LevelSetGrain>& morphologies) {
   validate_dem_state(state, "DEM checkpoint for '" + path + "'");
-  AtomicFile file(path);
+  io::AtomicFile file(path);
   {
-    const h5::Location root = h5::create_file(file.temp_path());
-    h5::write_schema(root, kDemCheckpointFormat, kDemCheckpointSchemaVersion);
+    const io::h5::Location root = io::h5::create_file(file.temp_path());
+    io::h5::write_schema(root, kDemCheckpointFormat, kDemCheckpointSchemaVersion);
     write_setup(root, state.setup);
     {
-      const h5::Location st = root.create_group("state");
+      const io::h5::Location st = root.create_group("state");
       st.write_attr("time", state.time);
       st.write_attr("steps", state.steps);
       st.write_attr("dt", state.dt);
@@ -319,24 +320,24 @@ void write_dem_checkpoint(const std::string& path, const DemEngineState& state,
     for_each_dem_state_array(state, [&](const char* group, const char* name, const auto& v, size_t cols) {
       write_rows(groups.get(group), name, v, cols);
     });
-    MorphologyLibrary lib;
+    morphology::MorphologyLibrary lib;
     lib.grains = morphologies;
     lib.provenance = "embedded in a DEM checkpoint";
-    write_morphology_library(root.create_group("morphology"), lib);
+    morphology::write_morphology_library(root.create_group("morphology"), lib);
   }
   file.commit();
 }
 
 DemCheckpoint read_dem_checkpoint(const std::string& path) {
-  const h5::Location root = h5::open_file(path);
+  const io::h5::Location root = io::h5::open_file(path);
   // Version 1 (no periodic cells) is still read: its specimens are wall-bounded.
   const int64_t version = root.has_attr("schema_version") ? root.read_attr_int("schema_version") : -1;
-  h5::check_schema(root, kDemCheckpointFormat, version == 1 ? 1 : kDemCheckpointSchemaVersion);
+  io::h5::check_schema(root, kDemCheckpointFormat, version == 1 ? 1 : kDemCheckpointSchemaVersion);
   DemCheckpoint out;
   DemEngineState& s = out.state;
   s.setup = read_setup(root, version);
   {
-    const h5::Location st = root.open_group("state");
+    const io::h5::Location st = root.open_group("state");
     s.time = attr_double(st, "time");
     s.steps = attr_int(st, "steps");
     s.dt = attr_double(st, "dt");
@@ -360,9 +361,10 @@ DemCheckpoint read_dem_checkpoint(const std::string& path) {
     }
   }
   validate_dem_state(s, "DEM checkpoint '" + path + "'");
-  out.morphologies = read_morphology_library(root.open_group("morphology")).grains;
+  out.morphologies = morphology::read_morphology_library(root.open_group("morphology")).grains;
   validate_dem_setup(s.setup, out.morphologies);
   return out;
 }
 
+}  // namespace dem
 }  // namespace grainlab

@@ -12,6 +12,7 @@
 #include "host/morphology/LevelSetGrain.hpp"
 
 namespace grainlab {
+namespace dem {
 
 /// \brief "format" attribute of a DEM checkpoint.
 constexpr const char* kDemCheckpointFormat = "grainlab.dem_checkpoint";
@@ -22,17 +23,18 @@ constexpr int kDemCheckpointSchemaVersion = 2;
 /// \brief Contents of a checkpoint.
 struct DemCheckpoint {
   DemEngineState state;
-  std::vector<LevelSetGrain> morphologies;
+  std::vector<morphology::LevelSetGrain> morphologies;
 };
 
 /// \brief Write a checkpoint through AtomicFile (temporary name, then rename): a kill
 ///        during the write leaves the previous file at `path` intact.
 void write_dem_checkpoint(const std::string& path, const DemEngineState& state,
-                          const std::vector<LevelSetGrain>& morphologies);
+                          const std::vector<morphology::LevelSetGrain>& morphologies);
 
 /// \brief Read a checkpoint. A different format or schema version, a missing group or
 ///        dataset, a wrong shape or inconsistent arrays: grainlab::Error naming the file
 ///        and the key.
 DemCheckpoint read_dem_checkpoint(const std::string& path);
 
+}  // namespace dem
 }  // namespace grainlab

@@ -11,9 +11,11 @@
 #include "host/dem/detail/DemEngineWalls.hpp"
 
 namespace grainlab {
+namespace dem {
 
 #define GRAINLAB_DEM_ENGINE_INSTANTIATE(Space) template class DemEngine<Space>;
 GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_DEM_ENGINE_INSTANTIATE)
 #undef GRAINLAB_DEM_ENGINE_INSTANTIATE
 
+}  // namespace dem
 }  // namespace grainlab

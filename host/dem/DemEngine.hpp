@@ -31,9 +31,12 @@
 namespace grainlab {
 
 struct FailureScanValue;
-namespace dem_detail {
+
+namespace dem {
+
+namespace detail {
 class Stopwatch;
-}  // namespace dem_detail
+}  // namespace detail
 
 /// \brief LS-DEM engine on ExecSpace with the Hookean-Coulomb law.
 template <class ExecSpace = Kokkos::DefaultExecutionSpace>
@@ -47,13 +50,13 @@ class DemEngine {
 
   /// \brief Validate `setup`, upload morphologies and state, build the candidate lists
   ///        and evaluate the initial forces.
-  DemEngine(const std::vector<LevelSetGrain>& morphologies, const DemSetup& setup);
+  DemEngine(const std::vector<morphology::LevelSetGrain>& morphologies, const DemSetup& setup);
 
   /// \brief Continue a run from a saved state (DemEngine::save_state, a checkpoint):
   ///        re-uploads every array as saved, without rebuilding the lists or
   ///        re-evaluating forces, so that stepping continues bit for bit (fixed backend
   ///        and thread count). `morphologies` must be the library the state was made with.
-  DemEngine(const std::vector<LevelSetGrain>& morphologies, const DemEngineState& st);
+  DemEngine(const std::vector<morphology::LevelSetGrain>& morphologies, const DemEngineState& st);
 
   /// \brief Complete host copy of the engine's state: restoring it with
   ///        DemEngine(morphologies, state) continues the run bit for bit.
@@ -178,7 +181,7 @@ class DemEngine {
 
  private:
   // Upload of the setup (detail/DemEngineUpload.hpp).
-  void upload_state(const std::vector<LevelSetGrain>& morph);
+  void upload_state(const std::vector<morphology::LevelSetGrain>& morph);
   void upload_walls_and_specimens();
   void upload_loads();
   // Periodic cells (detail/DemEnginePeriodic.hpp).
@@ -200,7 +203,7 @@ class DemEngine {
   int launch_pairs(double dt_inc);
   template <bool Symmetric>
   int launch_pairs_for(double dt_inc);
-  void evaluate_forces(double dt_inc, dem_detail::Stopwatch* sw = nullptr);
+  void evaluate_forces(double dt_inc, detail::Stopwatch* sw = nullptr);
   // Failure report (detail/DemEngineStep.hpp, host/dem/DemFailureDiagnosis.cpp).
   [[noreturn]] void throw_failure(const FailureScanValue& v) const;
 
@@ -242,4 +245,5 @@ class DemEngine {
 GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_DEM_ENGINE_EXTERN)
 #undef GRAINLAB_DEM_ENGINE_EXTERN
 
+}  // namespace dem
 }  // namespace grainlab

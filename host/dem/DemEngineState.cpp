@@ -7,6 +7,7 @@
 #include "host/common/Error.hpp"
 
 namespace grainlab {
+namespace dem {
 namespace {
 
 void check_size(const std::string& what, const char* key, size_t have, size_t want) {
@@ -254,4 +255,5 @@ DemEngineState clone_specimen(const DemEngineState& s, int specimen, int copies)
   return c;
 }
 
+}  // namespace dem
 }  // namespace grainlab

@@ -11,6 +11,7 @@
 #include "host/dem/DemTypes.hpp"
 
 namespace grainlab {
+namespace dem {
 
 /// \brief Per-grain arrays (n rows; 3 or 4 columns where noted), GrainState order.
 struct DemGrainArrays {
@@ -159,4 +160,5 @@ void validate_dem_state(const DemEngineState& s, const std::string& what);
 ///        bit for bit like the single specimen.
 DemEngineState clone_specimen(const DemEngineState& s, int specimen, int copies);
 
+}  // namespace dem
 }  // namespace grainlab

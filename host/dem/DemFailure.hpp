@@ -11,6 +11,7 @@
 #include "host/common/Error.hpp"
 
 namespace grainlab {
+namespace dem {
 
 /// \brief What DemEngine::check_failure found.
 enum class DemFailureCause {
@@ -49,4 +50,5 @@ class DemFailure : public NumericalFailure {
   std::vector<DemFailureGrain> grains_;
 };
 
+}  // namespace dem
 }  // namespace grainlab

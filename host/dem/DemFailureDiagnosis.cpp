@@ -13,6 +13,7 @@
 #include "kernels/FailureScan.hpp"
 
 namespace grainlab {
+namespace dem {
 
 void throw_dem_failure(const DemFailureEvidence& e) {
   const DemConfig& cfg = e.config;
@@ -110,4 +111,5 @@ void validate_dem_failure_config(const DemConfig& c) {
           c.max_penetration_fraction);
 }
 
+}  // namespace dem
 }  // namespace grainlab

@@ -11,6 +11,7 @@
 #include "host/dem/DemTypes.hpp"
 
 namespace grainlab {
+namespace dem {
 
 /// \brief Host copies of what the diagnosis reads: the scan result (FailureScanValue)
 ///        and the engine's grain state, laws and clock.
@@ -43,4 +44,5 @@ struct DemFailureEvidence {
 /// \brief Throw grainlab::Error naming the key when the failure-check settings are invalid.
 void validate_dem_failure_config(const DemConfig& c);
 
+}  // namespace dem
 }  // namespace grainlab

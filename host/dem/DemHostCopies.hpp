@@ -10,6 +10,7 @@
 #include "host/dem/DemTypes.hpp"
 
 namespace grainlab {
+namespace dem {
 
 /// \brief Host copy of the grain state (for tests, output and checkpoints).
 struct DemHostGrains {
@@ -31,4 +32,5 @@ struct DemHostContacts {
   std::vector<Vec3d> shift;
 };
 
+}  // namespace dem
 }  // namespace grainlab

@@ -8,6 +8,7 @@
 #include "host/common/Error.hpp"
 
 namespace grainlab {
+namespace dem {
 
 namespace fs = std::filesystem;
 
@@ -17,7 +18,7 @@ std::string dem_previous_checkpoint_path(const std::string& directory) {
 }
 
 std::string write_rotating_dem_checkpoint(const std::string& directory, const DemEngineState& state,
-                                          const std::vector<LevelSetGrain>& morphologies) {
+                                          const std::vector<morphology::LevelSetGrain>& morphologies) {
   const std::string target = dem_checkpoint_path(directory), prev = dem_previous_checkpoint_path(directory);
   const std::string next = directory + "/checkpoint.next.h5", prev_tmp = prev + ".link";
   write_dem_checkpoint(next, state, morphologies);  // complete (and fsynced) before anything is renamed
@@ -35,4 +36,5 @@ std::string write_rotating_dem_checkpoint(const std::string& directory, const De
   return target;
 }
 
+}  // namespace dem
 }  // namespace grainlab

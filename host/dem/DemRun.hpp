@@ -18,6 +18,7 @@
 #include "host/io/AtomicFile.hpp"
 
 namespace grainlab {
+namespace dem {
 
 /// \brief Settings of run_dem().
 struct DemRunOptions {
@@ -49,15 +50,15 @@ std::string dem_previous_checkpoint_path(const std::string& directory);
 ///        a hard link until then), so at every instant checkpoint.h5 is a complete file.
 ///        Returns the checkpoint path.
 std::string write_rotating_dem_checkpoint(const std::string& directory, const DemEngineState& state,
-                                          const std::vector<LevelSetGrain>& morphologies);
+                                          const std::vector<morphology::LevelSetGrain>& morphologies);
 
 /// \brief Step `engine` options.steps times (see the file comment). Checkpoints are taken
 ///        only after a passed DemEngine::check_failure(), so a checkpoint never holds a
 ///        failed state. Rethrows the DemFailure after writing the diagnostic snapshot.
 template <class Engine>
-DemRunReport run_dem(Engine& engine, const std::vector<LevelSetGrain>& morphologies,
+DemRunReport run_dem(Engine& engine, const std::vector<morphology::LevelSetGrain>& morphologies,
                      const DemRunOptions& options) {
-  ensure_directory(options.directory);
+  io::ensure_directory(options.directory);
   DemRunReport report;
   Progress progress("dem run", options.steps);
   auto checkpoint = [&]() {
@@ -99,4 +100,5 @@ DemRunReport run_dem(Engine& engine, const std::vector<LevelSetGrain>& morpholog
   return report;
 }
 
+}  // namespace dem
 }  // namespace grainlab

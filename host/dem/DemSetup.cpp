@@ -8,6 +8,7 @@
 #include "host/common/Error.hpp"
 
 namespace grainlab {
+namespace dem {
 
 double damping_ratio_from_restitution(double e) {
   require(e > 0.0 && e <= 1.0, "DEM material: restitution must be in (0, 1], got ", e);
@@ -52,7 +53,7 @@ namespace {
 bool finite3(const Vec3d& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
 }  // namespace
 
-void validate_dem_setup(const DemSetup& setup, const std::vector<LevelSetGrain>& morphologies) {
+void validate_dem_setup(const DemSetup& setup, const std::vector<morphology::LevelSetGrain>& morphologies) {
   const int nm = static_cast<int>(setup.materials.size());
   const int ns = static_cast<int>(setup.specimens.size());
   const int nmorph = static_cast<int>(morphologies.size());
@@ -111,7 +112,7 @@ void validate_dem_setup(const DemSetup& setup, const std::vector<LevelSetGrain>&
   dem_law_table(setup);  // validates pair_laws
 }
 
-double dem_time_step(const DemSetup& setup, const std::vector<LevelSetGrain>& morphologies) {
+double dem_time_step(const DemSetup& setup, const std::vector<morphology::LevelSetGrain>& morphologies) {
   if (setup.config.dt > 0.0) return setup.config.dt;
   const auto table = dem_law_table(setup);
   const int nm = static_cast<int>(setup.materials.size());
@@ -151,4 +152,5 @@ DemEnergyReport make_energy_report(const SpecimenEnergySums& s, double initial_b
   return r;
 }
 
+}  // namespace dem
 }  // namespace grainlab

@@ -10,6 +10,7 @@
 #include "kernels/EnergyTally.hpp"
 
 namespace grainlab {
+namespace dem {
 
 /// \brief Damping ratio zeta of a linear spring-dashpot whose coefficient of
 ///        restitution is e: e = exp(-pi zeta / sqrt(1 - zeta^2)), 0 < e <= 1.
@@ -27,14 +28,15 @@ std::vector<HookeanCoulomb::Params> dem_law_table(const DemSetup& setup);
 /// \brief Throw grainlab::Error naming the offending grain, wall, material or specimen
 ///        (index and key) when the setup is inconsistent with itself or with the
 ///        morphology library.
-void validate_dem_setup(const DemSetup& setup, const std::vector<LevelSetGrain>& morphologies);
+void validate_dem_setup(const DemSetup& setup, const std::vector<morphology::LevelSetGrain>& morphologies);
 
 /// \brief Automatic time step dt_safety * sqrt(m_min / k_max): m_min the lightest free
 ///        grain, k_max the largest node stiffness of any material pair in use.
-double dem_time_step(const DemSetup& setup, const std::vector<LevelSetGrain>& morphologies);
+double dem_time_step(const DemSetup& setup, const std::vector<morphology::LevelSetGrain>& morphologies);
 
 /// \brief Energy report from the reduced sums and the balance and scale at t = 0.
 DemEnergyReport make_energy_report(const SpecimenEnergySums& sums, double initial_balance,
                                    double initial_scale);
 
+}  // namespace dem
 }  // namespace grainlab

@@ -11,6 +11,7 @@
 #include "host/morphology/VecMath.hpp"
 
 namespace grainlab {
+namespace dem {
 
 namespace {
 
@@ -29,20 +30,20 @@ std::vector<double> flat(const std::vector<Vec3d>& v) {
   return out;
 }
 
-void write_vec3(const h5::Location& g, const std::string& name, const std::vector<Vec3d>& v) {
+void write_vec3(const io::h5::Location& g, const std::string& name, const std::vector<Vec3d>& v) {
   g.write(name, flat(v), {v.size(), 3});
 }
 
 std::vector<int32_t> to_i32(const std::vector<int>& v) { return std::vector<int32_t>(v.begin(), v.end()); }
 
 /// 0, 1, ..., n-1: the Polyvertex connectivity of a point set.
-void write_vertex(const h5::Location& g, size_t n) {
+void write_vertex(const io::h5::Location& g, size_t n) {
   std::vector<int32_t> v(n);
   for (size_t i = 0; i < n; ++i) v[i] = static_cast<int32_t>(i);
   g.write("vertex", v);
 }
 
-void check_grains(const DemHostGrains& g, const std::vector<LevelSetGrain>& morph, const std::string& file) {
+void check_grains(const DemHostGrains& g, const std::vector<morphology::LevelSetGrain>& morph, const std::string& file) {
   const size_t n = g.position.size();
   const bool sizes = g.velocity.size() == n && g.angular_velocity.size() == n && g.force.size() == n &&
                      g.torque.size() == n && g.orientation.size() == n && g.morphology.size() == n &&
@@ -121,14 +122,14 @@ class XdmfWriter {
   std::string h5_;
 };
 
-void write_hdf5(const std::string& path, const DemSnapshotData& d, const std::vector<LevelSetGrain>& morph,
+void write_hdf5(const std::string& path, const DemSnapshotData& d, const std::vector<morphology::LevelSetGrain>& morph,
                 const DemSnapshotOptions& opt, size_t surface_nodes) {
   const DemHostGrains& g = d.grains;
   const size_t n = g.position.size();
-  AtomicFile file(path);
+  io::AtomicFile file(path);
   {
-    const h5::Location root = h5::create_file(file.temp_path());
-    h5::write_schema(root, kDemSnapshotFormat, kDemSnapshotSchemaVersion);
+    const io::h5::Location root = io::h5::create_file(file.temp_path());
+    io::h5::write_schema(root, kDemSnapshotFormat, kDemSnapshotSchemaVersion);
     root.write_attr("time", d.time);
     root.write_attr("step", d.step);
     root.write_attr("dt", d.dt);
@@ -139,7 +140,7 @@ void write_hdf5(const std::string& path, const DemSnapshotData& d, const std::ve
     root.write_attr("has_surface", static_cast<int64_t>(opt.surface_nodes));
     root.write_attr("has_contacts", static_cast<int64_t>(opt.contacts));
 
-    const h5::Location gr = root.create_group("grains");
+    const io::h5::Location gr = root.create_group("grains");
     write_vec3(gr, "position", g.position);
     std::vector<double> q(4 * n);
     for (size_t i = 0; i < n; ++i)
@@ -157,7 +158,7 @@ void write_hdf5(const std::string& path, const DemSnapshotData& d, const std::ve
     std::vector<double> speed(n), radius(n);
     for (size_t i = 0; i < n; ++i) {
       id[i] = static_cast<int32_t>(i);
-      speed[i] = vec::norm(g.velocity[i]);
+      speed[i] = morphology::vec::norm(g.velocity[i]);
       radius[i] = morph[g.morphology[i]].bounding_radius;
     }
     gr.write("id", id);
@@ -168,7 +169,7 @@ void write_hdf5(const std::string& path, const DemSnapshotData& d, const std::ve
     if (opt.surface_nodes) {
       std::vector<int> grain_of, spec_of;
       const auto x = dem_surface_nodes_world(g, morph, &grain_of, &spec_of);
-      const h5::Location s = root.create_group("surface");
+      const io::h5::Location s = root.create_group("surface");
       write_vec3(s, "position", x);
       s.write("grain", to_i32(grain_of));
       s.write("specimen", to_i32(spec_of));
@@ -179,7 +180,7 @@ void write_hdf5(const std::string& path, const DemSnapshotData& d, const std::ve
       const DemHostContacts& c = d.contacts;
       const size_t nc = c.first.size();
       const DemContactNetwork net = dem_contact_network(g, c);
-      const h5::Location cg = root.create_group("contacts");
+      const io::h5::Location cg = root.create_group("contacts");
       cg.write("first", to_i32(c.first));
       cg.write("second", to_i32(c.second));
       std::vector<int32_t> pair(2 * nc);
@@ -201,7 +202,7 @@ void write_hdf5(const std::string& path, const DemSnapshotData& d, const std::ve
       write_vertex(cg, nc);
     }
 
-    const h5::Location w = root.create_group("walls");
+    const io::h5::Location w = root.create_group("walls");
     write_vec3(w, "point", d.wall_point);
     write_vec3(w, "normal", d.wall_normal);
     w.write("specimen", to_i32(d.wall_specimen));
@@ -299,18 +300,18 @@ DemContactNetwork dem_contact_network(const DemHostGrains& grains, const DemHost
     const int a = c.first[k], b = c.second[k];
     require(a >= 0 && a < n && b >= 0 && b < n, "contact network: contact ", k, " joins grains ", a, " and ",
             b, " but there are ", n, " grains");
-    const double fn = vec::dot(c.force[k], c.normal[k]);
+    const double fn = morphology::vec::dot(c.force[k], c.normal[k]);
     net.normal_force[k] = fn;
-    net.tangential_force[k] = vec::axpy(c.force[k], -fn, c.normal[k]);
-    net.branch[k] = vec::sub(grains.position[b], grains.position[a]);
-    net.branch_first[k] = vec::sub(c.point[k], grains.position[a]);
-    net.branch_second[k] = vec::sub(c.point[k], grains.position[b]);
+    net.tangential_force[k] = morphology::vec::axpy(c.force[k], -fn, c.normal[k]);
+    net.branch[k] = morphology::vec::sub(grains.position[b], grains.position[a]);
+    net.branch_first[k] = morphology::vec::sub(c.point[k], grains.position[a]);
+    net.branch_second[k] = morphology::vec::sub(c.point[k], grains.position[b]);
   }
   return net;
 }
 
 std::vector<Vec3d> dem_surface_nodes_world(const DemHostGrains& grains,
-                                           const std::vector<LevelSetGrain>& morph,
+                                           const std::vector<morphology::LevelSetGrain>& morph,
                                            std::vector<int>* grain_of_node,
                                            std::vector<int>* specimen_of_node) {
   const size_t n = grains.position.size();
@@ -328,7 +329,7 @@ std::vector<Vec3d> dem_surface_nodes_world(const DemHostGrains& grains,
   for (size_t i = 0; i < n; ++i) {
     const auto R = rotation_of(grains.orientation[i]);
     for (const Vec3d& p : morph[grains.morphology[i]].nodes) {
-      x.push_back(vec::add(grains.position[i], vec::mul(R, p)));
+      x.push_back(morphology::vec::add(grains.position[i], morphology::vec::mul(R, p)));
       if (grain_of_node) grain_of_node->push_back(static_cast<int>(i));
       if (specimen_of_node) specimen_of_node->push_back(grains.specimen[i]);
     }
@@ -337,7 +338,7 @@ std::vector<Vec3d> dem_surface_nodes_world(const DemHostGrains& grains,
 }
 
 void write_dem_snapshot(const std::string& base, const DemSnapshotData& data,
-                        const std::vector<LevelSetGrain>& morphologies, const DemSnapshotOptions& options) {
+                        const std::vector<morphology::LevelSetGrain>& morphologies, const DemSnapshotOptions& options) {
   const std::string h5_path = base + ".h5", xdmf_path = base + ".xdmf";
   check_grains(data.grains, morphologies, h5_path);
   if (options.contacts) check_contacts(data.contacts, h5_path);
@@ -350,7 +351,7 @@ void write_dem_snapshot(const std::string& base, const DemSnapshotData& data,
     for (int m : data.grains.morphology) surface_nodes += morphologies[m].nodes.size();
   write_hdf5(h5_path, data, morphologies, options, surface_nodes);
   const std::string h5_name = std::filesystem::path(h5_path).filename().string();
-  write_text_file_atomic(xdmf_path, snapshot_xdmf(h5_name, data, options, surface_nodes));
+  io::write_text_file_atomic(xdmf_path, snapshot_xdmf(h5_name, data, options, surface_nodes));
 }
 
 void write_dem_series_index(const std::string& xdmf_path,
@@ -378,7 +379,8 @@ void write_dem_series_index(const std::string& xdmf_path,
        << "\" xpointer=\"xpointer(//Xdmf/Domain/Grid)\"/>\n";
   }
   os << "    </Grid>\n  </Domain>\n</Xdmf>\n";
-  write_text_file_atomic(xdmf_path, os.str());
+  io::write_text_file_atomic(xdmf_path, os.str());
 }
 
+}  // namespace dem
 }  // namespace grainlab

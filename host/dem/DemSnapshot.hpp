@@ -15,6 +15,7 @@
 #include "host/morphology/LevelSetGrain.hpp"
 
 namespace grainlab {
+namespace dem {
 
 /// \brief Schema version of the snapshot files written by write_dem_snapshot().
 constexpr int64_t kDemSnapshotSchemaVersion = 1;
@@ -57,7 +58,7 @@ DemContactNetwork dem_contact_network(const DemHostGrains& grains, const DemHost
 ///        by grain, nodes in morphology order); grain id and specimen per node go to
 ///        *grain_of_node and *specimen_of_node when given.
 std::vector<Vec3d> dem_surface_nodes_world(const DemHostGrains& grains,
-                                           const std::vector<LevelSetGrain>& morphologies,
+                                           const std::vector<morphology::LevelSetGrain>& morphologies,
                                            std::vector<int>* grain_of_node = nullptr,
                                            std::vector<int>* specimen_of_node = nullptr);
 
@@ -90,7 +91,7 @@ DemSnapshotData dem_snapshot_data(const Engine& engine) {
 ///        Throws grainlab::Error naming the file, or the grain whose morphology id is not
 ///        in `morphologies`.
 void write_dem_snapshot(const std::string& base, const DemSnapshotData& data,
-                        const std::vector<LevelSetGrain>& morphologies,
+                        const std::vector<morphology::LevelSetGrain>& morphologies,
                         const DemSnapshotOptions& options = {});
 
 /// \brief Write a temporal-collection XDMF at `xdmf_path` that xi:includes the snapshot
@@ -100,4 +101,5 @@ void write_dem_snapshot(const std::string& base, const DemSnapshotData& data,
 void write_dem_series_index(const std::string& xdmf_path,
                             const std::vector<std::pair<double, std::string>>& time_and_snapshot_xdmf);
 
+}  // namespace dem
 }  // namespace grainlab

@@ -12,6 +12,7 @@
 #include "kernels/GrainPairForces.hpp"
 
 namespace grainlab {
+namespace dem {
 
 /// \brief A grain (or wall) material. Contact parameters of a pair of materials follow
 ///        the mixing rules of dem_pair_law() unless set explicitly in DemSetup::pair_laws.
@@ -139,4 +140,5 @@ struct DemEnergyReport {
   }
 };
 
+}  // namespace dem
 }  // namespace grainlab

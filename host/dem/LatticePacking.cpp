@@ -9,8 +9,9 @@
 #include "host/common/Error.hpp"
 
 namespace grainlab {
+namespace dem {
 
-LatticeGeometry lattice_geometry(const std::vector<LevelSetGrain>& morphologies,
+LatticeGeometry lattice_geometry(const std::vector<morphology::LevelSetGrain>& morphologies,
                                  const LatticePackingOptions& o) {
   require(!morphologies.empty(), "lattice packing: the morphology library is empty");
   require(o.grains >= 1, "lattice packing: --grains must be >= 1 (got ", o.grains, ")");
@@ -59,7 +60,7 @@ namespace {
 
 // No two bounding spheres overlap, and none crosses a wall. Lattice neighbours (the 26
 // index offsets) are the closest pairs; farther nodes are at least twice the spacing away.
-void require_no_overlaps(const DemSetup& s, const std::vector<LevelSetGrain>& morph,
+void require_no_overlaps(const DemSetup& s, const std::vector<morphology::LevelSetGrain>& morph,
                          const LatticeGeometry& g) {
   const int n = static_cast<int>(s.grains.size()), side = g.side;
   for (int k = 0; k < n; ++k) {
@@ -91,7 +92,7 @@ void require_no_overlaps(const DemSetup& s, const std::vector<LevelSetGrain>& mo
 
 }  // namespace
 
-DemSetup lattice_packing_setup(const std::vector<LevelSetGrain>& morphologies,
+DemSetup lattice_packing_setup(const std::vector<morphology::LevelSetGrain>& morphologies,
                                const LatticePackingOptions& o) {
   const LatticeGeometry geo = lattice_geometry(morphologies, o);
   DemSetup s;
@@ -132,4 +133,5 @@ DemSetup lattice_packing_setup(const std::vector<LevelSetGrain>& morphologies,
   return s;
 }
 
+}  // namespace dem
 }  // namespace grainlab

@@ -13,6 +13,7 @@
 #include "host/morphology/LevelSetGrain.hpp"
 
 namespace grainlab {
+namespace dem {
 
 /// \brief How a lattice packing picks the morphology of grain k.
 enum class LatticeMorphologyChoice {
@@ -56,7 +57,7 @@ struct LatticeGeometry {
 
 /// \brief Throw grainlab::Error naming the first option out of range (or, without
 ///        allow_overlap, a fraction too dense for non-overlapping bounding spheres).
-LatticeGeometry lattice_geometry(const std::vector<LevelSetGrain>& morphologies,
+LatticeGeometry lattice_geometry(const std::vector<morphology::LevelSetGrain>& morphologies,
                                  const LatticePackingOptions& options);
 
 /// \brief Unit quaternion (w, x, y, z) uniform on SO(3) (normalised 4D Gaussian).
@@ -69,7 +70,8 @@ std::array<double, 4> random_unit_quaternion(std::mt19937_64& rng);
 ///        Random morphology ids from a second generator std::mt19937_64(seed + 1).
 ///        Without allow_overlap, asserts that no two bounding spheres and no bounding
 ///        sphere and wall overlap (throws grainlab::Error naming the grains otherwise).
-DemSetup lattice_packing_setup(const std::vector<LevelSetGrain>& morphologies,
+DemSetup lattice_packing_setup(const std::vector<morphology::LevelSetGrain>& morphologies,
                                const LatticePackingOptions& options);
 
+}  // namespace dem
 }  // namespace grainlab

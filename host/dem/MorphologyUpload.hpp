@@ -15,9 +15,10 @@
 #include "kernels/DeviceMorphology.hpp"
 
 namespace grainlab {
+namespace dem {
 
 /// \brief Throw grainlab::Error naming morphology m when it cannot be used by the DEM.
-inline void validate_dem_morphology(const LevelSetGrain& g, size_t m) {
+inline void validate_dem_morphology(const morphology::LevelSetGrain& g, size_t m) {
   const auto& gr = g.grid;
   require(gr.dims[0] >= 2 && gr.dims[1] >= 2 && gr.dims[2] >= 2 && gr.spacing > 0.0, "DEM morphology ", m,
           " (", g.kind, "): grid needs >= 2 points per axis and positive spacing (dims ", gr.dims[0], "x",
@@ -33,7 +34,7 @@ inline void validate_dem_morphology(const LevelSetGrain& g, size_t m) {
 
 /// \brief Upload `grains` to MemorySpace (morphology id = index).
 template <class MemorySpace>
-DeviceMorphology<MemorySpace> upload_morphologies(const std::vector<LevelSetGrain>& grains) {
+DeviceMorphology<MemorySpace> upload_morphologies(const std::vector<morphology::LevelSetGrain>& grains) {
   const int n = static_cast<int>(grains.size());
   require(n > 0, "DEM: the morphology library is empty");
   int64_t n_phi = 0;
@@ -51,7 +52,7 @@ DeviceMorphology<MemorySpace> upload_morphologies(const std::vector<LevelSetGrai
   std::vector<MorphologyCull> cull(n);
   std::vector<float> coarse;
   for (int m = 0; m < n; ++m) {
-    const LevelSetGrain& g = grains[m];
+    const morphology::LevelSetGrain& g = grains[m];
     MorphologyCull& c = cull[m];
     for (int k = 0; k < 3; ++k) {
       c.box_lo[k] = 1e300;
@@ -116,8 +117,8 @@ DeviceMorphology<MemorySpace> upload_morphologies(const std::vector<LevelSetGrai
   int64_t po = 0;
   int no = 0, co = 0;
   for (int m = 0; m < n; ++m) {
-    const LevelSetGrain& g = grains[m];
-    const LevelSetHeader h = make_level_set_header(g.grid, po);
+    const morphology::LevelSetGrain& g = grains[m];
+    const LevelSetHeader h = morphology::make_level_set_header(g.grid, po);
     grid(m) = h;
     for (int64_t k = 0; k < g.grid.size(); ++k) phi(po + k) = g.phi[k];
     po += g.grid.size();
@@ -171,4 +172,5 @@ DeviceMorphology<MemorySpace> upload_morphologies(const std::vector<LevelSetGrai
   return dm;
 }
 
+}  // namespace dem
 }  // namespace grainlab

@@ -8,6 +8,7 @@
 #include "host/common/Error.hpp"
 
 namespace grainlab {
+namespace dem {
 
 namespace {
 void split(const std::vector<Vec3d>& nodes, std::vector<int>& idx, int b, int e, int max_per,
@@ -56,4 +57,5 @@ NodeClusters cluster_nodes(const std::vector<Vec3d>& nodes, int max_per_cluster)
   return out;
 }
 
+}  // namespace dem
 }  // namespace grainlab

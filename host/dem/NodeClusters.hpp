@@ -9,6 +9,7 @@
 #include "host/morphology/LevelSetGrain.hpp"
 
 namespace grainlab {
+namespace dem {
 
 /// \brief Clusters of one node set. Reordered node k is original node order[k]; cluster
 ///        c holds reordered nodes [offset[c], offset[c+1]), all within radius[c] of center[c].
@@ -22,4 +23,5 @@ struct NodeClusters {
 /// \brief Cluster `nodes` into groups of at most `max_per_cluster` (deterministic).
 NodeClusters cluster_nodes(const std::vector<Vec3d>& nodes, int max_per_cluster);
 
+}  // namespace dem
 }  // namespace grainlab

@@ -9,6 +9,7 @@
 #include "host/dem/DemEngine.hpp"
 
 namespace grainlab {
+namespace dem {
 
 CellControl cell_control_rates(const Mat3d& L) {
   CellControl c;
@@ -147,4 +148,5 @@ PeriodicServoCommand periodic_servo_command(const CellControl& control, const Pe
   return cmd;
 }
 
+}  // namespace dem
 }  // namespace grainlab

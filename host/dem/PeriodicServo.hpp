@@ -16,6 +16,7 @@
 #include "kernels/ContactLaw.hpp"
 
 namespace grainlab {
+namespace dem {
 
 struct DemHostContacts;
 struct DemHostGrains;
@@ -114,4 +115,5 @@ double periodic_rate_cap(const PeriodicServoSettings& s, double pressure);
 PeriodicServoCommand periodic_servo_command(const CellControl& control, const PeriodicServoSettings& settings,
                                             const PeriodicServoInput& in);
 
+}  // namespace dem
 }  // namespace grainlab

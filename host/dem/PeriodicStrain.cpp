@@ -7,6 +7,7 @@
 #include "host/common/Error.hpp"
 
 namespace grainlab {
+namespace dem {
 
 namespace {
 
@@ -53,4 +54,5 @@ std::array<double, 6> periodic_mandel_strain(const PeriodicCell& cell, const Mat
   return {e[0], e[4], e[8], r2 * e[5], r2 * e[2], r2 * e[1]};
 }
 
+}  // namespace dem
 }  // namespace grainlab

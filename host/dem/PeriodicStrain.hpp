@@ -10,6 +10,7 @@
 #include "kernels/PeriodicCell.hpp"
 
 namespace grainlab {
+namespace dem {
 
 /// \brief Rows of the cell matrix h as a Mat3d (row-major).
 Mat3d cell_matrix(const PeriodicCell& cell);
@@ -24,4 +25,5 @@ Mat3d cell_strain(const PeriodicCell& cell, const Mat3d& h0);
 /// \brief Mandel strain (xx, yy, zz, sqrt2 yz, sqrt2 xz, sqrt2 xy) of the cell since `h0`.
 std::array<double, 6> periodic_mandel_strain(const PeriodicCell& cell, const Mat3d& h0);
 
+}  // namespace dem
 }  // namespace grainlab

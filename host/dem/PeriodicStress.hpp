@@ -9,6 +9,7 @@
 #include "host/dem/DemEngine.hpp"
 
 namespace grainlab {
+namespace dem {
 
 /// \brief Love-Weber stress [Pa] of specimen `specimen` over volume `volume` [m^3]
 ///        (DemEngine::cell_volume for a periodic cell): sigma[3 r + k] = (1/V) sum f_r l_k
@@ -31,4 +32,5 @@ inline Mat3d love_weber_stress(const DemHostContacts& contacts, const DemHostGra
   return s;
 }
 
+}  // namespace dem
 }  // namespace grainlab

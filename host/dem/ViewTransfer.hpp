@@ -13,6 +13,7 @@
 #include "kernels/KokkosCompat.hpp"
 
 namespace grainlab {
+namespace dem {
 
 /// \brief Values per row of View: 1 for rank 1, the static second extent for rank 2.
 template <class View>
@@ -58,4 +59,5 @@ void copy_vector_into(const std::string& what, const std::vector<typename View::
   Kokkos::deep_copy(v, m);
 }
 
+}  // namespace dem
 }  // namespace grainlab

@@ -7,6 +7,7 @@
 #include "host/common/Error.hpp"
 
 namespace grainlab {
+namespace dem {
 
 WallBox find_wall_box(const DemSetup& setup, int specimen) {
   require(specimen >= 0 && specimen < static_cast<int>(setup.specimens.size()), "lab wall box: specimen ",
@@ -75,4 +76,5 @@ double deviator_stress(const Vec3d& s) {
 
 double void_ratio(double box_volume, double grain_volume) { return box_volume / grain_volume - 1.0; }
 
+}  // namespace dem
 }  // namespace grainlab

@@ -11,6 +11,7 @@
 #include "host/morphology/VecMath.hpp"
 
 namespace grainlab {
+namespace dem {
 
 /// \brief Wall indices of one specimen's box: lo[a] has inward normal +e_a (the wall at
 ///        the low end of axis a), hi[a] has -e_a.
@@ -52,4 +53,5 @@ double deviator_stress(const Vec3d& principal_stress);
 /// \brief Void ratio: box volume / total grain volume - 1.
 double void_ratio(double box_volume, double grain_volume);
 
+}  // namespace dem
 }  // namespace grainlab

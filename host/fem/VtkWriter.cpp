@@ -80,7 +80,7 @@ void write_vtu_mesh(const std::string& path, const Mesh& mesh, const std::vector
   os << "        </DataArray>\n        <DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
   for (int64_t e = 0; e < ne; ++e) os << vtk_cell_type(mesh.types[static_cast<size_t>(e)]) << "\n";
   os << "        </DataArray>\n      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
-  write_text_file_atomic(path, os.str());
+  io::write_text_file_atomic(path, os.str());
 }
 
 void write_vtu_points(const std::string& path, const std::vector<double>& xyz,
@@ -98,7 +98,7 @@ void write_vtu_points(const std::string& path, const std::vector<double>& xyz,
   os << "        </DataArray>\n        <DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
   for (int64_t i = 0; i < n; ++i) os << "1\n";
   os << "        </DataArray>\n      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
-  write_text_file_atomic(path, os.str());
+  io::write_text_file_atomic(path, os.str());
 }
 
 void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& entries,
@@ -110,7 +110,7 @@ void write_pvd(const std::string& path, const std::vector<std::pair<double, std:
     os << "    <DataSet timestep=\"" << entries[i].first << "\" part=\"" << (i < parts.size() ? parts[i] : 0)
        << "\" file=\"" << entries[i].second << "\"/>\n";
   os << "  </Collection>\n</VTKFile>\n";
-  write_text_file_atomic(path, os.str());
+  io::write_text_file_atomic(path, os.str());
 }
 
 }  // namespace fem

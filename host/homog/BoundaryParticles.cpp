@@ -10,6 +10,7 @@
 #include "host/common/Error.hpp"
 
 namespace grainlab {
+namespace homog {
 
 namespace {
 
@@ -122,4 +123,5 @@ std::vector<Vec3d> boundary_area_vectors(const RegionSet& regions, const std::ve
   return out;
 }
 
+}  // namespace homog
 }  // namespace grainlab

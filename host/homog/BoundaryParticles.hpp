@@ -14,6 +14,7 @@
 #include "host/homog/Regions.hpp"
 
 namespace grainlab {
+namespace homog {
 
 /// \brief Per grain the outward boundary area vector b = n A [m^2] of its region (zero for
 ///        interior grains and grains of no region), from `positions` (the reference
@@ -27,4 +28,5 @@ namespace grainlab {
 ///        grains do not span three dimensions (fewer than 4 non-coplanar ones).
 std::vector<Vec3d> boundary_area_vectors(const RegionSet& regions, const std::vector<Vec3d>& positions);
 
+}  // namespace homog
 }  // namespace grainlab

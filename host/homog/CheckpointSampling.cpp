@@ -19,6 +19,7 @@
 #include "host/io/MaterialDataSet.hpp"
 
 namespace grainlab {
+namespace homog {
 
 SampleRegionSpec parse_sample_regions(const std::string& spec) {
   SampleRegionSpec s;
@@ -114,8 +115,8 @@ SampleReport sample_checkpoints(const std::vector<std::string>& checkpoints, con
                                 const std::string& contacts_prefix, int contacts_region) {
   require(!checkpoints.empty(), "grainlab sample: no checkpoint to sample");
   const std::string ref_path = reference.empty() ? checkpoints.front() : reference;
-  const DemCheckpoint rc = read_dem_checkpoint(ref_path);
-  const DemEngine<ExecSpace> ref_engine(rc.morphologies, rc.state);
+  const dem::DemCheckpoint rc = dem::read_dem_checkpoint(ref_path);
+  const dem::DemEngine<ExecSpace> ref_engine(rc.morphologies, rc.state);
   const bool periodic = ref_engine.cell(0).periodic != 0;
   require(!periodic || (spec.kind != "gauss" && ref_engine.n_specimens() == 1), "grainlab sample: '",
           ref_path,
@@ -123,7 +124,7 @@ SampleReport sample_checkpoints(const std::vector<std::string>& checkpoints, con
           "specimen are available, got '",
           spec.kind, "' with ", ref_engine.n_specimens(), " specimen(s)");
   const RegionBox ref = periodic ? RegionBox{} : specimen_wall_box(ref_engine, 0);
-  const Mat3d ref_cell = cell_matrix(ref_engine.cell(0));
+  const dem::Mat3d ref_cell = dem::cell_matrix(ref_engine.cell(0));
   const std::array<int, 3> sub = spec.kind == "boxes" ? spec.cells : std::array<int, 3>{1, 1, 1};
   RegionSet regions = periodic ? regions_periodic_sub_cells(ref_engine, sub)
                                : sample_regions(spec, ref, ref_engine.grains_to_host().position);
@@ -138,7 +139,7 @@ SampleReport sample_checkpoints(const std::vector<std::string>& checkpoints, con
     std::fprintf(stderr, "grainlab sample: no kinematic strain columns: reference checkpoint '%s': %s\n",
                  ref_path.c_str(), e.what());
   }
-  dd::MaterialDataSet data;
+  io::MaterialDataSet data;
   data.columns = dem_material_columns(kinematics);
   data.provenance = {{"producer", "grainlab sample"}, {"regions", spec.kind}, {"reference", ref_path}};
   SampleReport rep;
@@ -149,8 +150,8 @@ SampleReport sample_checkpoints(const std::vector<std::string>& checkpoints, con
   for (int r = 0; r < regions.size(); ++r)
     data.add_trajectory("region_" + std::to_string(r), {}, {{"region", std::to_string(r)}});
   for (const std::string& path : checkpoints) {
-    const DemCheckpoint c = read_dem_checkpoint(path);
-    const DemEngine<ExecSpace> engine(c.morphologies, c.state);
+    const dem::DemCheckpoint c = dem::read_dem_checkpoint(path);
+    const dem::DemEngine<ExecSpace> engine(c.morphologies, c.state);
     require(engine.n_grains() == ref_engine.n_grains(), "grainlab sample: '", path, "' has ",
             engine.n_grains(), " grains, the reference '", ref_path, "' ", ref_engine.n_grains());
     require(engine.cell(0).periodic == ref_engine.cell(0).periodic, "grainlab sample: '", path, "' is ",
@@ -162,7 +163,7 @@ SampleReport sample_checkpoints(const std::vector<std::string>& checkpoints, con
         const auto geo = frame_geometry(frames[size_t(r)]);
         homog.set_region_geometry(r, geo.first, geo.second);
       }
-      eps = periodic_mandel_strain(engine.cell(0), ref_cell);
+      eps = dem::periodic_mandel_strain(engine.cell(0), ref_cell);
     } else {
       const RegionBox box = specimen_wall_box(engine, 0);
       const RegionSet now = sample_regions(spec, box, engine.grains_to_host().position);
@@ -187,7 +188,7 @@ SampleReport sample_checkpoints(const std::vector<std::string>& checkpoints, con
     }
     ++rep.states;
   }
-  dd::write_material_dataset(output, data);
+  io::write_material_dataset(output, data);
   return rep;
 }
 
@@ -197,4 +198,5 @@ SampleReport sample_checkpoints(const std::vector<std::string>& checkpoints, con
 GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_SAMPLE_CHECKPOINTS_INSTANTIATE)
 #undef GRAINLAB_SAMPLE_CHECKPOINTS_INSTANTIATE
 
+}  // namespace homog
 }  // namespace grainlab

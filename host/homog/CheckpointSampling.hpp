@@ -14,6 +14,7 @@
 #include "kernels/KokkosCompat.hpp"
 
 namespace grainlab {
+namespace homog {
 
 /// \brief Regions of a specimen's wall box: "whole" (one region), "boxes:NXxNYxNZ" (a grid
 ///        of boxes, grains by centroid) or "gauss:NXxNYxNZ" (the 2x2x2 Gauss points of each
@@ -70,4 +71,5 @@ SampleReport sample_checkpoints(const std::vector<std::string>& checkpoints, con
 GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_SAMPLE_CHECKPOINTS_EXTERN)
 #undef GRAINLAB_SAMPLE_CHECKPOINTS_EXTERN
 
+}  // namespace homog
 }  // namespace grainlab

@@ -10,6 +10,7 @@
 #include "host/dem/WallBox.hpp"
 
 namespace grainlab {
+namespace homog {
 
 template <class ExecSpace>
 Homogenizer<ExecSpace>::Homogenizer(const Engine& engine, const RegionSet& regions,
@@ -77,7 +78,7 @@ void Homogenizer<ExecSpace>::set_reference(const Engine& reference) {
   const int n = reference.n_grains();
   require(n == static_cast<int>(regions_.grain_region.size()), "Homogenizer::set_reference: the engine has ",
           n, " grains, the region set ", regions_.grain_region.size());
-  const DemHostGrains h = reference.grains_to_host();
+  const dem::DemHostGrains h = reference.grains_to_host();
   const std::vector<Vec3d> area = boundary_area_vectors(regions_, h.position);
   const std::vector<double> vol = grain_volumes(reference);
   using In = HomogKinematicInputs<memory_space>;
@@ -162,14 +163,14 @@ bool Homogenizer<ExecSpace>::any_periodic(const Engine& e) {
 }
 
 template <class ExecSpace>
-std::vector<MicroState> homogenize(const DemEngine<ExecSpace>& engine, const RegionSet& regions,
+std::vector<MicroState> homogenize(const dem::DemEngine<ExecSpace>& engine, const RegionSet& regions,
                                    const HomogenizerOptions& options) {
   Homogenizer<ExecSpace> h(engine, regions, options);
   return h.compute(engine);
 }
 
 template <class ExecSpace>
-std::vector<double> grain_volumes(const DemEngine<ExecSpace>& engine) {
+std::vector<double> grain_volumes(const dem::DemEngine<ExecSpace>& engine) {
   auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), engine.morphology().volume);
   auto m = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), engine.grains().morphology);
   std::vector<double> out(engine.n_grains());
@@ -178,7 +179,7 @@ std::vector<double> grain_volumes(const DemEngine<ExecSpace>& engine) {
 }
 
 template <class ExecSpace>
-RegionSet regions_whole_specimens(const DemEngine<ExecSpace>& engine, const std::vector<double>& volumes) {
+RegionSet regions_whole_specimens(const dem::DemEngine<ExecSpace>& engine, const std::vector<double>& volumes) {
   require(static_cast<int>(volumes.size()) == engine.n_specimens(),
           "regions_whole_specimens: ", volumes.size(), " volumes for ", engine.n_specimens(), " specimens");
   const auto h = engine.grains_to_host();
@@ -186,18 +187,18 @@ RegionSet regions_whole_specimens(const DemEngine<ExecSpace>& engine, const std:
 }
 
 template <class ExecSpace>
-RegionSet regions_from_boxes(const DemEngine<ExecSpace>& engine, const std::vector<RegionBox>& boxes) {
+RegionSet regions_from_boxes(const dem::DemEngine<ExecSpace>& engine, const std::vector<RegionBox>& boxes) {
   return regions_from_boxes(engine.grains_to_host().position, boxes);
 }
 
 template <class ExecSpace>
-RegionSet regions_from_gauss_points(const DemEngine<ExecSpace>& engine, const std::vector<Vec3d>& points,
+RegionSet regions_from_gauss_points(const dem::DemEngine<ExecSpace>& engine, const std::vector<Vec3d>& points,
                                     const std::vector<double>& weights) {
   return regions_from_gauss_points(engine.grains_to_host().position, points, weights);
 }
 
 template <class ExecSpace>
-std::pair<double, Vec3d> periodic_cell_geometry(const DemEngine<ExecSpace>& engine, int specimen) {
+std::pair<double, Vec3d> periodic_cell_geometry(const dem::DemEngine<ExecSpace>& engine, int specimen) {
   const PeriodicCell& c = engine.cell(specimen);
   require(c.periodic, "periodic_cell_geometry: specimen ", specimen, " is not periodic");
   const Vec3 m = c.cell_times(0.5, 0.5, 0.5);
@@ -205,7 +206,7 @@ std::pair<double, Vec3d> periodic_cell_geometry(const DemEngine<ExecSpace>& engi
 }
 
 template <class ExecSpace>
-RegionFrame periodic_cell_frame(const DemEngine<ExecSpace>& engine, int specimen) {
+RegionFrame periodic_cell_frame(const dem::DemEngine<ExecSpace>& engine, int specimen) {
   const PeriodicCell& c = engine.cell(specimen);
   require(c.periodic, "periodic_cell_frame: specimen ", specimen, " is not periodic");
   RegionFrame f;
@@ -217,7 +218,7 @@ RegionFrame periodic_cell_frame(const DemEngine<ExecSpace>& engine, int specimen
 }
 
 template <class ExecSpace>
-RegionSet regions_periodic_cells(const DemEngine<ExecSpace>& engine) {
+RegionSet regions_periodic_cells(const dem::DemEngine<ExecSpace>& engine) {
   std::vector<std::pair<double, Vec3d>> geometry(engine.n_specimens());
   std::vector<double> volumes(engine.n_specimens());
   for (int s = 0; s < engine.n_specimens(); ++s) {
@@ -233,7 +234,7 @@ RegionSet regions_periodic_cells(const DemEngine<ExecSpace>& engine) {
 }
 
 template <class ExecSpace>
-std::vector<RegionFrame> periodic_sub_cell_frames(const DemEngine<ExecSpace>& engine,
+std::vector<RegionFrame> periodic_sub_cell_frames(const dem::DemEngine<ExecSpace>& engine,
                                                   const std::array<int, 3>& n) {
   require(n[0] >= 1 && n[1] >= 1 && n[2] >= 1, "periodic_sub_cell_frames: counts must be >= 1 (got ", n[0],
           "x", n[1], "x", n[2], ")");
@@ -264,12 +265,12 @@ std::pair<double, Vec3d> frame_geometry(const RegionFrame& f) {
 }
 
 template <class ExecSpace>
-RegionSet regions_periodic_sub_cells(const DemEngine<ExecSpace>& engine, const std::array<int, 3>& n) {
+RegionSet regions_periodic_sub_cells(const dem::DemEngine<ExecSpace>& engine, const std::array<int, 3>& n) {
   require(engine.n_specimens() == 1, "regions_periodic_sub_cells: needs a single periodic specimen, got ",
           engine.n_specimens(), " specimens");
   const std::vector<RegionFrame> frames = periodic_sub_cell_frames(engine, n);
   const RegionFrame cell = periodic_cell_frame(engine, 0);
-  const DemHostGrains g = engine.grains_to_host();
+  const dem::DemHostGrains g = engine.grains_to_host();
   RegionSet rs;
   rs.grain_region.resize(g.position.size());
   for (size_t p = 0; p < g.position.size(); ++p) {
@@ -289,8 +290,8 @@ RegionSet regions_periodic_sub_cells(const DemEngine<ExecSpace>& engine, const s
 }
 
 template <class ExecSpace>
-RegionBox specimen_wall_box(const DemEngine<ExecSpace>& engine, int specimen) {
-  const WallBox walls = find_wall_box(engine.setup(), specimen);
+RegionBox specimen_wall_box(const dem::DemEngine<ExecSpace>& engine, int specimen) {
+  const dem::WallBox walls = dem::find_wall_box(engine.setup(), specimen);
   RegionBox b;
   for (int d = 0; d < 3; ++d) {
     b.lo[d] = engine.wall_position(walls.lo[d])[d];
@@ -303,4 +304,5 @@ RegionBox specimen_wall_box(const DemEngine<ExecSpace>& engine, int specimen) {
 GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_HOMOGENIZER_INSTANTIATE)
 #undef GRAINLAB_HOMOGENIZER_INSTANTIATE
 
+}  // namespace homog
 }  // namespace grainlab

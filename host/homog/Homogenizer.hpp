@@ -21,6 +21,7 @@
 #include "kernels/KokkosCompat.hpp"
 
 namespace grainlab {
+namespace homog {
 
 /// \brief Settings of a Homogenizer.
 struct HomogenizerOptions {
@@ -39,7 +40,7 @@ template <class ExecSpace>
 class Homogenizer {
  public:
   using memory_space = typename ExecSpace::memory_space;
-  using Engine = DemEngine<ExecSpace>;
+  using Engine = dem::DemEngine<ExecSpace>;
   using GrainStressView = Kokkos::View<double* [9], Kokkos::LayoutRight, memory_space>;
   static_assert(Kokkos::SpaceAccessibility<ExecSpace, memory_space>::accessible,
                 "grainlab::Homogenizer: execution space cannot access its memory space");
@@ -110,36 +111,36 @@ class Homogenizer {
 
 /// \brief One-shot homogenization (builds a Homogenizer; for repeated calls keep one).
 template <class ExecSpace>
-std::vector<MicroState> homogenize(const DemEngine<ExecSpace>& engine, const RegionSet& regions,
+std::vector<MicroState> homogenize(const dem::DemEngine<ExecSpace>& engine, const RegionSet& regions,
                                    const HomogenizerOptions& options = {});
 
 /// \brief Volume of every grain of `engine` [m^3] (its morphology's volume).
 template <class ExecSpace>
-std::vector<double> grain_volumes(const DemEngine<ExecSpace>& engine);
+std::vector<double> grain_volumes(const dem::DemEngine<ExecSpace>& engine);
 
 /// \brief One region per specimen of `engine` (volumes[s] for specimen s).
 template <class ExecSpace>
-RegionSet regions_whole_specimens(const DemEngine<ExecSpace>& engine, const std::vector<double>& volumes);
+RegionSet regions_whole_specimens(const dem::DemEngine<ExecSpace>& engine, const std::vector<double>& volumes);
 
 /// \brief One region per box, grains by their current centroid.
 template <class ExecSpace>
-RegionSet regions_from_boxes(const DemEngine<ExecSpace>& engine, const std::vector<RegionBox>& boxes);
+RegionSet regions_from_boxes(const dem::DemEngine<ExecSpace>& engine, const std::vector<RegionBox>& boxes);
 
 /// \brief One region per Gauss point, grains to their nearest point (current centroids).
 template <class ExecSpace>
-RegionSet regions_from_gauss_points(const DemEngine<ExecSpace>& engine, const std::vector<Vec3d>& points,
+RegionSet regions_from_gauss_points(const dem::DemEngine<ExecSpace>& engine, const std::vector<Vec3d>& points,
                                     const std::vector<double>& weights);
 
 /// \brief Volume det h [m^3] and centre origin + h (1/2, 1/2, 1/2) [m] of the current
 ///        periodic cell of `specimen` (for Homogenizer::set_region_geometry as the cell
 ///        deforms). Throws naming the specimen when it is not periodic.
 template <class ExecSpace>
-std::pair<double, Vec3d> periodic_cell_geometry(const DemEngine<ExecSpace>& engine, int specimen);
+std::pair<double, Vec3d> periodic_cell_geometry(const dem::DemEngine<ExecSpace>& engine, int specimen);
 
 /// \brief The current periodic cell of `specimen` as a RegionFrame (origin, h). Throws
 ///        naming the specimen when it is not periodic.
 template <class ExecSpace>
-RegionFrame periodic_cell_frame(const DemEngine<ExecSpace>& engine, int specimen);
+RegionFrame periodic_cell_frame(const dem::DemEngine<ExecSpace>& engine, int specimen);
 
 /// \brief One region per specimen for a batch of periodic specimens: region s = specimen
 ///        s, volume det h and centroid the cell centre (periodic_cell_geometry), frame the
@@ -147,14 +148,14 @@ RegionFrame periodic_cell_frame(const DemEngine<ExecSpace>& engine, int specimen
 ///        kinematics, so build the set at the reference state). Throws naming the
 ///        specimen when one is not periodic.
 template <class ExecSpace>
-RegionSet regions_periodic_cells(const DemEngine<ExecSpace>& engine);
+RegionSet regions_periodic_cells(const dem::DemEngine<ExecSpace>& engine);
 
 /// \brief The n[0] x n[1] x n[2] sub-cells of the current periodic cell of specimen 0 as
 ///        RegionFrames, region r = i + n[0] (j + n[1] k): origin o + h (i/n0, j/n1, k/n2),
 ///        edges the cell's edges over n (parallelepipeds for a sheared cell). Throws when
 ///        specimen 0 is not periodic or a count is below 1.
 template <class ExecSpace>
-std::vector<RegionFrame> periodic_sub_cell_frames(const DemEngine<ExecSpace>& engine,
+std::vector<RegionFrame> periodic_sub_cell_frames(const dem::DemEngine<ExecSpace>& engine,
                                                   const std::array<int, 3>& n);
 
 /// \brief Volume det h_r and centre origin_r + h_r (1/2, 1/2, 1/2) of a region frame.
@@ -169,13 +170,13 @@ std::pair<double, Vec3d> frame_geometry(const RegionFrame& f);
 ///        (Homogenizer::set_region_geometry with frame_geometry of the current frames).
 ///        The regions are Lagrangian: a grain keeps its region. 1 x 1 x 1 is the cell.
 template <class ExecSpace>
-RegionSet regions_periodic_sub_cells(const DemEngine<ExecSpace>& engine, const std::array<int, 3>& n);
+RegionSet regions_periodic_sub_cells(const dem::DemEngine<ExecSpace>& engine, const std::array<int, 3>& n);
 
 /// \brief Current box of the six axis-aligned walls of `specimen`: lo[d] the plane of its
 ///        wall with normal +e_d, hi[d] that with normal -e_d (the walls found by
 ///        find_wall_box, which throws naming the specimen when they are not a box).
 template <class ExecSpace>
-RegionBox specimen_wall_box(const DemEngine<ExecSpace>& engine, int specimen);
+RegionBox specimen_wall_box(const dem::DemEngine<ExecSpace>& engine, int specimen);
 
 /// \brief Prefix (`template` or `extern template`) applied to the class and to each free
 ///        function above for one execution space: Homogenizer.cpp instantiates them for
@@ -183,22 +184,23 @@ RegionBox specimen_wall_box(const DemEngine<ExecSpace>& engine, int specimen);
 ///        translation unit use those.
 #define GRAINLAB_HOMOGENIZER_TEMPLATES(Prefix, Space)                                                     \
   Prefix class Homogenizer<Space>;                                                                        \
-  Prefix std::vector<MicroState> homogenize<Space>(const DemEngine<Space>&, const RegionSet&,             \
+  Prefix std::vector<MicroState> homogenize<Space>(const dem::DemEngine<Space>&, const RegionSet&,             \
                                                    const HomogenizerOptions&);                            \
-  Prefix std::vector<double> grain_volumes<Space>(const DemEngine<Space>&);                               \
-  Prefix RegionSet regions_whole_specimens<Space>(const DemEngine<Space>&, const std::vector<double>&);   \
-  Prefix RegionSet regions_from_boxes<Space>(const DemEngine<Space>&, const std::vector<RegionBox>&);     \
-  Prefix RegionSet regions_from_gauss_points<Space>(const DemEngine<Space>&, const std::vector<Vec3d>&,   \
+  Prefix std::vector<double> grain_volumes<Space>(const dem::DemEngine<Space>&);                               \
+  Prefix RegionSet regions_whole_specimens<Space>(const dem::DemEngine<Space>&, const std::vector<double>&);   \
+  Prefix RegionSet regions_from_boxes<Space>(const dem::DemEngine<Space>&, const std::vector<RegionBox>&);     \
+  Prefix RegionSet regions_from_gauss_points<Space>(const dem::DemEngine<Space>&, const std::vector<Vec3d>&,   \
                                                     const std::vector<double>&);                          \
-  Prefix std::pair<double, Vec3d> periodic_cell_geometry<Space>(const DemEngine<Space>&, int);            \
-  Prefix RegionFrame periodic_cell_frame<Space>(const DemEngine<Space>&, int);                            \
-  Prefix RegionSet regions_periodic_cells<Space>(const DemEngine<Space>&);                                \
-  Prefix std::vector<RegionFrame> periodic_sub_cell_frames<Space>(const DemEngine<Space>&,                \
+  Prefix std::pair<double, Vec3d> periodic_cell_geometry<Space>(const dem::DemEngine<Space>&, int);            \
+  Prefix RegionFrame periodic_cell_frame<Space>(const dem::DemEngine<Space>&, int);                            \
+  Prefix RegionSet regions_periodic_cells<Space>(const dem::DemEngine<Space>&);                                \
+  Prefix std::vector<RegionFrame> periodic_sub_cell_frames<Space>(const dem::DemEngine<Space>&,                \
                                                                   const std::array<int, 3>&);             \
-  Prefix RegionSet regions_periodic_sub_cells<Space>(const DemEngine<Space>&, const std::array<int, 3>&); \
-  Prefix RegionBox specimen_wall_box<Space>(const DemEngine<Space>&, int);
+  Prefix RegionSet regions_periodic_sub_cells<Space>(const dem::DemEngine<Space>&, const std::array<int, 3>&); \
+  Prefix RegionBox specimen_wall_box<Space>(const dem::DemEngine<Space>&, int);
 #define GRAINLAB_HOMOGENIZER_EXTERN(Space) GRAINLAB_HOMOGENIZER_TEMPLATES(extern template, Space)
 GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_HOMOGENIZER_EXTERN)
 #undef GRAINLAB_HOMOGENIZER_EXTERN
 
+}  // namespace homog
 }  // namespace grainlab

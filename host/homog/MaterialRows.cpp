@@ -8,6 +8,7 @@
 #include "host/common/Error.hpp"
 
 namespace grainlab {
+namespace homog {
 
 namespace {
 
@@ -80,8 +81,8 @@ std::vector<double> dem_material_row(const MicroState& s, const std::array<doubl
 int64_t append_dem_material_rows(const std::string& path, const std::string& trajectory,
                                  const std::vector<MicroState>& states,
                                  const std::vector<std::array<double, 6>>& strains,
-                                 const dd::Attributes& trajectory_attributes,
-                                 const dd::Attributes& provenance) {
+                                 const io::Attributes& trajectory_attributes,
+                                 const io::Attributes& provenance) {
   require(states.size() == strains.size(), "append_dem_material_rows: ", states.size(), " states but ",
           strains.size(), " strains for '", path, "'");
   std::vector<double> values;
@@ -95,13 +96,14 @@ int64_t append_dem_material_rows(const std::string& path, const std::string& tra
     values.insert(values.end(), row.begin(), row.end());
   }
   if (!std::ifstream(path).good()) {
-    dd::MaterialDataSet ds;
+    io::MaterialDataSet ds;
     ds.columns = dem_material_columns(kin);
     ds.provenance = provenance;
     ds.provenance.emplace_back("producer", "grainlab DEM homogenization (host/homog)");
-    dd::write_material_dataset(path, ds);
+    io::write_material_dataset(path, ds);
   }
-  return dd::append_material_rows(path, trajectory, values, trajectory_attributes);
+  return io::append_material_rows(path, trajectory, values, trajectory_attributes);
 }
 
+}  // namespace homog
 }  // namespace grainlab

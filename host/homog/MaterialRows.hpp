@@ -14,6 +14,7 @@
 #include "host/io/MaterialDataSet.hpp"
 
 namespace grainlab {
+namespace homog {
 
 /// \brief Column names of a DEM material data set row, in storage order: eps_1..6,
 ///        sig_1..6 (Mandel), A, D, dD, void_ratio, packing_fraction, fabric_n_1..6,
@@ -38,7 +39,8 @@ std::vector<double> dem_material_row(const MicroState& state, const std::array<d
 int64_t append_dem_material_rows(const std::string& path, const std::string& trajectory,
                                  const std::vector<MicroState>& states,
                                  const std::vector<std::array<double, 6>>& strains,
-                                 const dd::Attributes& trajectory_attributes = {},
-                                 const dd::Attributes& provenance = {});
+                                 const io::Attributes& trajectory_attributes = {},
+                                 const io::Attributes& provenance = {});
 
+}  // namespace homog
 }  // namespace grainlab

@@ -10,6 +10,7 @@
 #include "kernels/HomogenizationKinematics.hpp"
 
 namespace grainlab {
+namespace homog {
 
 namespace {
 
@@ -122,4 +123,5 @@ void finish_kinematics(MicroState& s, double reference_volume, const double* kin
   s.kinematic_strain[2] -= t[1];
 }
 
+}  // namespace homog
 }  // namespace grainlab

@@ -11,6 +11,7 @@
 #include "host/morphology/LevelSetGrain.hpp"
 
 namespace grainlab {
+namespace homog {
 
 /// \brief Full second-order tensor, row-major: t[3 i + j] = T_ij.
 using Tensor9 = std::array<double, 9>;
@@ -95,4 +96,5 @@ std::array<double, 7> homog_reference(const double* pre);
 MicroState finish_micro_state(int region, double volume, const Vec3d& centroid, const double* pre,
                               const double* main);
 
+}  // namespace homog
 }  // namespace grainlab

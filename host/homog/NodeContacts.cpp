@@ -6,17 +6,18 @@
 #include "host/io/Hdf5.hpp"
 
 namespace grainlab {
+namespace homog {
 
 void write_node_contacts(const std::string& path, const HostNodeContacts& c, int64_t step, double time) {
   const hsize_t n = c.size(), np = c.first.size();
   const auto i32 = [](const std::vector<int>& v) { return std::vector<int32_t>(v.begin(), v.end()); };
-  AtomicFile out(path);
+  io::AtomicFile out(path);
   {
-    h5::Location root = h5::create_file(out.temp_path());
-    h5::write_schema(root, "grainlab-node-contacts", 1);
+    io::h5::Location root = io::h5::create_file(out.temp_path());
+    io::h5::write_schema(root, "grainlab-node-contacts", 1);
     root.write_attr("step", step);
     root.write_attr("time", time);
-    h5::Location g = root.create_group("node_contacts");
+    io::h5::Location g = root.create_group("node_contacts");
     g.write("pair", i32(c.pair), {n});
     g.write("node", i32(c.node), {n});
     g.write("node_first", i32(c.node_first), {n});
@@ -27,7 +28,7 @@ void write_node_contacts(const std::string& path, const HostNodeContacts& c, int
     g.write("tangential_force", c.tangential_force, {n, 3});
     g.write("sliding", i32(c.sliding), {n});
     g.write("mobilized_friction", c.mobilized, {n});
-    h5::Location p = root.create_group("pairs");
+    io::h5::Location p = root.create_group("pairs");
     p.write("first", i32(c.first), {np});
     p.write("second", i32(c.second), {np});
     p.write("node_offset", c.node_offset, {np + 1});
@@ -38,4 +39,5 @@ void write_node_contacts(const std::string& path, const HostNodeContacts& c, int
   out.commit();
 }
 
+}  // namespace homog
 }  // namespace grainlab

@@ -13,6 +13,7 @@
 #include "kernels/HomogenizationNodes.hpp"
 
 namespace grainlab {
+namespace homog {
 
 /// \brief Host copy of the per-node records (vectors on the pair's first grain) and of the
 ///        pairs they belong to.
@@ -42,7 +43,7 @@ struct HostNodeContacts {
 ///        evaluation; with `grain_region` and `region` >= 0 only pairs with at least one
 ///        grain in that region.
 template <class ExecSpace>
-HostNodeContacts node_contacts(const DemEngine<ExecSpace>& engine,
+HostNodeContacts node_contacts(const dem::DemEngine<ExecSpace>& engine,
                                const std::vector<int>* grain_region = nullptr, int region = -1);
 
 /// \brief Write `c` to `path` (temp file + rename): group /node_contacts (per node) and
@@ -54,11 +55,11 @@ void write_node_contacts(const std::string& path, const HostNodeContacts& c, int
 namespace detail {
 
 template <class ExecSpace, ContactInterpolation Interp>
-void node_contact_passes(const DemEngine<ExecSpace>& e,
+void node_contact_passes(const dem::DemEngine<ExecSpace>& e,
                          NodeContactRecords<typename ExecSpace::memory_space>& out) {
   using Mem = typename ExecSpace::memory_space;
-  using Law = typename DemEngine<ExecSpace>::Law;
-  const auto table = dem_law_table(e.setup());
+  using Law = typename dem::DemEngine<ExecSpace>::Law;
+  const auto table = dem::dem_law_table(e.setup());
   Kokkos::View<typename Law::Params*, Mem> law("grainlab::NodeContacts::law", table.size());
   auto lh = Kokkos::create_mirror_view(law);
   for (size_t k = 0; k < table.size(); ++k) lh(k) = table[k];
@@ -118,7 +119,7 @@ std::vector<T> to_host_vector(const V& v) {
 }  // namespace detail
 
 template <class ExecSpace>
-HostNodeContacts node_contacts(const DemEngine<ExecSpace>& engine, const std::vector<int>* grain_region,
+HostNodeContacts node_contacts(const dem::DemEngine<ExecSpace>& engine, const std::vector<int>* grain_region,
                                int region) {
   NodeContactRecords<typename ExecSpace::memory_space> rec;
   switch (engine.setup().config.interpolation) {
@@ -189,4 +190,5 @@ HostNodeContacts node_contacts(const DemEngine<ExecSpace>& engine, const std::ve
   return c;
 }
 
+}  // namespace homog
 }  // namespace grainlab

@@ -9,6 +9,7 @@
 #include "host/common/Error.hpp"
 
 namespace grainlab {
+namespace homog {
 
 double RegionFrame::volume() const {
   return h[0] * (h[4] * h[8] - h[5] * h[7]) - h[1] * (h[3] * h[8] - h[5] * h[6]) +
@@ -151,4 +152,5 @@ std::vector<RegionBox> tensor_grid_cells(const std::vector<Vec3d>& points, const
   return cells;
 }
 
+}  // namespace homog
 }  // namespace grainlab

@@ -12,6 +12,7 @@
 #include "host/morphology/LevelSetGrain.hpp"
 
 namespace grainlab {
+namespace homog {
 
 /// \brief Axis-aligned box [lo, hi) [m].
 struct RegionBox {
@@ -83,4 +84,5 @@ RegionSet regions_from_gauss_points(const std::vector<Vec3d>& positions, const s
 ///        points are not a tensor grid, or a point outside the domain.
 std::vector<RegionBox> tensor_grid_cells(const std::vector<Vec3d>& points, const RegionBox& domain);
 
+}  // namespace homog
 }  // namespace grainlab

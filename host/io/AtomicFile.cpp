@@ -13,6 +13,7 @@
 #include "host/common/Error.hpp"
 
 namespace grainlab {
+namespace io {
 
 AtomicFile::AtomicFile(std::string target)
     : target_(std::move(target)), temp_(target_ + ".tmp-" + std::to_string(::getpid())) {
@@ -52,4 +53,5 @@ void ensure_directory(const std::string& directory) {
     throw IoError(cat("cannot create directory '", directory, "': ", ec ? ec.message() : "a file of that name exists"));
 }
 
+}  // namespace io
 }  // namespace grainlab

@@ -5,6 +5,7 @@
 #include <string>
 
 namespace grainlab {
+namespace io {
 
 /// \brief Owns a temporary path next to a target path. Write everything to
 ///        temp_path(), then call commit() to rename it over the target atomically
@@ -37,4 +38,5 @@ void write_text_file_atomic(const std::string& path, const std::string& contents
 /// \brief Create `directory` (and parents) if missing; throws grainlab::Error naming it.
 void ensure_directory(const std::string& directory);
 
+}  // namespace io
 }  // namespace grainlab

@@ -6,6 +6,7 @@
 #include "host/common/Error.hpp"
 
 namespace grainlab {
+namespace io {
 namespace h5 {
 namespace {
 
@@ -339,4 +340,5 @@ std::vector<std::string> read_strings(const Location& loc, const std::string& na
 }
 
 }  // namespace h5
+}  // namespace io
 }  // namespace grainlab

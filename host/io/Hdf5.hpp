@@ -12,6 +12,7 @@
 #include "host/common/Error.hpp"
 
 namespace grainlab {
+namespace io {
 namespace h5 {
 
 /// \brief Owning HDF5 identifier (file, group, dataset, dataspace, type, attribute).
@@ -122,4 +123,5 @@ void write_schema(const Location& root, const std::string& format, int64_t versi
 void check_schema(const Location& root, const std::string& format, int64_t supported_version);
 
 }  // namespace h5
+}  // namespace io
 }  // namespace grainlab

@@ -6,6 +6,7 @@
 #include "host/common/Error.hpp"
 
 namespace grainlab {
+namespace io {
 namespace h5 {
 namespace {
 
@@ -94,4 +95,5 @@ int64_t append_rows(const Location& loc, const std::string& name, const std::vec
 }
 
 }  // namespace h5
+}  // namespace io
 }  // namespace grainlab

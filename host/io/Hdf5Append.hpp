@@ -10,6 +10,7 @@
 #include "host/io/Hdf5.hpp"
 
 namespace grainlab {
+namespace io {
 namespace h5 {
 
 /// \brief Open an existing grainlab HDF5 file read-write (for appending rows); throws a
@@ -31,4 +32,5 @@ int64_t append_rows(const Location& loc, const std::string& name, const std::vec
 bool is_extendible(const Location& loc, const std::string& name);
 
 }  // namespace h5
+}  // namespace io
 }  // namespace grainlab

@@ -11,7 +11,7 @@
 #include "host/io/Hdf5Append.hpp"
 
 namespace grainlab {
-namespace dd {
+namespace io {
 namespace {
 
 const char* kOrderAttr = "index";
@@ -325,5 +325,5 @@ int64_t append_material_rows(const std::string& path, const std::string& name,
   return h5::append_rows(g, "states", values);
 }
 
-}  // namespace dd
+}  // namespace io
 }  // namespace grainlab

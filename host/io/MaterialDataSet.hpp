@@ -15,7 +15,7 @@
 #include <vector>
 
 namespace grainlab {
-namespace dd {
+namespace io {
 
 /// \brief Format name and schema version of material data set files.
 constexpr const char* kMaterialDatasetFormat = "grainlab-material-dataset";
@@ -128,5 +128,5 @@ void stream_material_rows(const std::string& path, const MaterialDataSetHeader& 
 int64_t append_material_rows(const std::string& path, const std::string& name,
                              const std::vector<double>& values, const Attributes& attributes = {});
 
-}  // namespace dd
+}  // namespace io
 }  // namespace grainlab

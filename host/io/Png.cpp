@@ -8,6 +8,7 @@
 #include "host/io/AtomicFile.hpp"
 
 namespace grainlab {
+namespace io {
 
 RgbImage::RgbImage(int w, int h, uint8_t r, uint8_t g, uint8_t b) : width(w), height(h) {
   require(w > 0 && h > 0, "image size must be positive, got ", w, "x", h);
@@ -65,4 +66,5 @@ void write_png(const std::string& path, const RgbImage& img) {
   write_text_file_atomic(path, std::string(bytes.begin(), bytes.end()));
 }
 
+}  // namespace io
 }  // namespace grainlab

@@ -7,6 +7,7 @@
 #include <vector>
 
 namespace grainlab {
+namespace io {
 
 /// \brief An 8-bit RGB image, row-major from the top-left corner.
 struct RgbImage {
@@ -29,4 +30,5 @@ std::vector<uint8_t> encode_png(const RgbImage& img);
 /// \brief Write an image as a PNG file (temporary name, then rename).
 void write_png(const std::string& path, const RgbImage& img);
 
+}  // namespace io
 }  // namespace grainlab

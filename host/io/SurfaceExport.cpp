@@ -7,6 +7,7 @@
 #include "host/io/AtomicFile.hpp"
 
 namespace grainlab {
+namespace io {
 
 void write_surfaces(const std::string& path, const std::string& format,
                     const std::vector<SurfacePatch>& patches) {
@@ -51,4 +52,5 @@ void write_surfaces(const std::string& path, const std::string& format,
   file.commit();
 }
 
+}  // namespace io
 }  // namespace grainlab

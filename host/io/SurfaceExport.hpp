@@ -11,6 +11,7 @@
 
 
 namespace grainlab {
+namespace io {
 
 /// \brief One closed surface in world coordinates, tagged with an id.
 struct SurfacePatch {
@@ -23,4 +24,5 @@ struct SurfacePatch {
 void write_surfaces(const std::string& path, const std::string& format,
                     const std::vector<SurfacePatch>& patches);
 
+}  // namespace io
 }  // namespace grainlab

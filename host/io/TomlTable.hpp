@@ -14,6 +14,7 @@
 #include "host/common/Error.hpp"
 
 namespace grainlab {
+namespace io {
 
 /// \brief One TOML table and where it is in the recipe ("recipe", "[mesh]", "[[stage]] #2").
 class TomlTable {
@@ -99,4 +100,5 @@ class TomlTable {
   std::string where_;
 };
 
+}  // namespace io
 }  // namespace grainlab

@@ -12,8 +12,8 @@ namespace grainlab {
 namespace lab {
 
 template <class ExecSpace>
-std::vector<uint8_t> skeleton_grains(const DemEngine<ExecSpace>& engine, const DemHostGrains& g,
-                                     const DemHostContacts& ct, const int min_contacts) {
+std::vector<uint8_t> skeleton_grains(const dem::DemEngine<ExecSpace>& engine, const dem::DemHostGrains& g,
+                                     const dem::DemHostContacts& ct, const int min_contacts) {
   const int n = engine.n_grains();
   std::vector<int> walls(n, 0);
   const auto& wp = engine.wall_pairs();
@@ -42,7 +42,7 @@ std::vector<uint8_t> skeleton_grains(const DemEngine<ExecSpace>& engine, const D
 }
 
 template <class ExecSpace>
-double kinetic_energy_of(const DemEngine<ExecSpace>& engine, const DemHostGrains& g,
+double kinetic_energy_of(const dem::DemEngine<ExecSpace>& engine, const dem::DemHostGrains& g,
                          const std::vector<double>& mass, const std::vector<uint8_t>& include) {
   auto inertia = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), engine.grains().inertia);
   double kinetic = 0.0;
@@ -60,9 +60,9 @@ double kinetic_energy_of(const DemEngine<ExecSpace>& engine, const DemHostGrains
 }
 
 template <class ExecSpace>
-EquilibriumState equilibrium_ratios(const DemEngine<ExecSpace>& engine, const std::vector<double>& mass) {
+EquilibriumState equilibrium_ratios(const dem::DemEngine<ExecSpace>& engine, const std::vector<double>& mass) {
   EquilibriumState e;
-  const DemHostGrains g = engine.grains_to_host();
+  const dem::DemHostGrains g = engine.grains_to_host();
   const Vec3d grav = engine.setup().specimens[0].gravity;
   double net = 0.0;
   int free = 0;
@@ -76,13 +76,13 @@ EquilibriumState equilibrium_ratios(const DemEngine<ExecSpace>& engine, const st
     net += std::sqrt(f2);
     ++free;
   }
-  const DemHostContacts ct = engine.contacts_to_host();
+  const dem::DemHostContacts ct = engine.contacts_to_host();
   double fc = 0.0;
   for (const Vec3d& f : ct.force) fc += std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
   const double inf = std::numeric_limits<double>::infinity();
   e.unbalanced_force_ratio =
       (ct.force.empty() || fc == 0.0) ? inf : (net / std::max(free, 1)) / (fc / ct.force.size());
-  const DemEnergyReport en = engine.energies()[0];
+  const dem::DemEnergyReport en = engine.energies()[0];
   e.kinetic_energy_ratio_all = en.elastic > 0 ? en.kinetic() / en.elastic : inf;
   const std::vector<uint8_t> on = skeleton_grains(engine, g, ct);
   const double kinetic = kinetic_energy_of(engine, g, mass, on);
@@ -98,11 +98,11 @@ EquilibriumState equilibrium_ratios(const DemEngine<ExecSpace>& engine, const st
 }
 
 #define GRAINLAB_LAB_EQUILIBRIUM_INSTANTIATE(Space)                                                   \
-  template std::vector<uint8_t> skeleton_grains<Space>(const DemEngine<Space>&, const DemHostGrains&, \
-                                                       const DemHostContacts&, int);                  \
-  template double kinetic_energy_of<Space>(const DemEngine<Space>&, const DemHostGrains&,             \
+  template std::vector<uint8_t> skeleton_grains<Space>(const dem::DemEngine<Space>&, const dem::DemHostGrains&, \
+                                                       const dem::DemHostContacts&, int);                  \
+  template double kinetic_energy_of<Space>(const dem::DemEngine<Space>&, const dem::DemHostGrains&,             \
                                            const std::vector<double>&, const std::vector<uint8_t>&);  \
-  template EquilibriumState equilibrium_ratios<Space>(const DemEngine<Space>&, const std::vector<double>&);
+  template EquilibriumState equilibrium_ratios<Space>(const dem::DemEngine<Space>&, const std::vector<double>&);
 GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_LAB_EQUILIBRIUM_INSTANTIATE)
 #undef GRAINLAB_LAB_EQUILIBRIUM_INSTANTIATE
 

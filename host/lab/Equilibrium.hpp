@@ -33,13 +33,13 @@ struct EquilibriumState {
 ///        found by removing rattlers until none is left (the Homogenizer's convention,
 ///        docs/homogenization.md; min_contacts = 2). Fixed grains count as load-bearing.
 template <class ExecSpace>
-std::vector<uint8_t> skeleton_grains(const DemEngine<ExecSpace>& engine, const DemHostGrains& g,
-                                     const DemHostContacts& ct, int min_contacts = 2);
+std::vector<uint8_t> skeleton_grains(const dem::DemEngine<ExecSpace>& engine, const dem::DemHostGrains& g,
+                                     const dem::DemHostContacts& ct, int min_contacts = 2);
 
 /// \brief Kinetic energy 1/2 m v.v + 1/2 w_b . I w_b (w_b = R^T w, body frame; I the
 ///        principal moments) of the free grains of specimen 0 with include[g] = 1 [J].
 template <class ExecSpace>
-double kinetic_energy_of(const DemEngine<ExecSpace>& engine, const DemHostGrains& g,
+double kinetic_energy_of(const dem::DemEngine<ExecSpace>& engine, const dem::DemHostGrains& g,
                          const std::vector<double>& mass, const std::vector<uint8_t>& include);
 
 /// \brief Unbalanced-force ratio (mean |contact force + gravity m g| over the free grains,
@@ -53,7 +53,7 @@ double kinetic_energy_of(const DemEngine<ExecSpace>& engine, const DemHostGrains
 ///        kept in kinetic_energy_ratio_all. `mass`: per grain [kg]. `stress_error` and
 ///        `met` are left for the caller.
 template <class ExecSpace>
-EquilibriumState equilibrium_ratios(const DemEngine<ExecSpace>& engine, const std::vector<double>& mass);
+EquilibriumState equilibrium_ratios(const dem::DemEngine<ExecSpace>& engine, const std::vector<double>& mass);
 
 /// \brief Whether `e` meets the force and energy bounds of `c` and its stress error is
 ///        within c.stress_tolerance.
@@ -77,11 +77,11 @@ inline std::string equilibrium_summary(const EquilibriumState& e, const Equilibr
 }
 
 #define GRAINLAB_LAB_EQUILIBRIUM_EXTERN(Space)                                                               \
-  extern template std::vector<uint8_t> skeleton_grains<Space>(const DemEngine<Space>&, const DemHostGrains&, \
-                                                              const DemHostContacts&, int);                  \
-  extern template double kinetic_energy_of<Space>(const DemEngine<Space>&, const DemHostGrains&,             \
+  extern template std::vector<uint8_t> skeleton_grains<Space>(const dem::DemEngine<Space>&, const dem::DemHostGrains&, \
+                                                              const dem::DemHostContacts&, int);                  \
+  extern template double kinetic_energy_of<Space>(const dem::DemEngine<Space>&, const dem::DemHostGrains&,             \
                                                   const std::vector<double>&, const std::vector<uint8_t>&);  \
-  extern template EquilibriumState equilibrium_ratios<Space>(const DemEngine<Space>&,                        \
+  extern template EquilibriumState equilibrium_ratios<Space>(const dem::DemEngine<Space>&,                        \
                                                              const std::vector<double>&);
 GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_LAB_EQUILIBRIUM_EXTERN)
 #undef GRAINLAB_LAB_EQUILIBRIUM_EXTERN

@@ -39,7 +39,7 @@ class LabSession {
  public:
   /// \brief Axial strain rate of a triaxial stage as a fraction of the inertial-number rate.
   static constexpr double kAxialShare = 0.6;
-  using Engine = DemEngine<ExecSpace>;
+  using Engine = dem::DemEngine<ExecSpace>;
   using Observer = std::function<void(const LabSample&)>;
 
   /// \brief A new specimen from a preparation stage (InsertStage or PluviateStage): builds
@@ -49,7 +49,7 @@ class LabSession {
 
   /// \brief Continue from a saved state (DemEngine::save_state, read_dem_checkpoint) of a
   ///        lab specimen: specimen 0 must be a wall box; material 0 is the grain material.
-  LabSession(const std::vector<LevelSetGrain>& morphologies, const DemEngineState& state);
+  LabSession(const std::vector<morphology::LevelSetGrain>& morphologies, const dem::DemEngineState& state);
 
   /// \brief Run one stage; `observer` gets a LabSample every sample interval and at the
   ///        end; `progress`: a progress line on stderr. Throws grainlab::Error naming the
@@ -67,11 +67,11 @@ class LabSession {
   Engine& engine() { return *engine_; }
   const Engine& engine() const { return *engine_; }
   /// \brief Complete state (a checkpoint of it restarts the session bit for bit).
-  DemEngineState save_state() const;
+  dem::DemEngineState save_state() const;
   /// \brief Engine wall indices of the specimen's six box walls.
-  const WallBox& box() const { return box_; }
+  const dem::WallBox& box() const { return box_; }
   /// \brief Current box measures (lengths, areas, wall stresses, volume).
-  BoxState measure() const;
+  dem::BoxState measure() const;
   /// \brief Current wall-to-wall lengths [m] (wall positions only: no device access).
   Vec3d lengths() const;
   /// \brief Servo gain factor alpha (< 1) used by all stress-controlled stages (default 0.5).
@@ -87,12 +87,12 @@ class LabSession {
   std::string extra(const LabSample& s) const;
   /// \brief Back to a saved state of this specimen; the engine object stays the same (its
   ///        users keep their references).
-  void reset_to(const DemEngineState& state);
+  void reset_to(const dem::DemEngineState& state);
 
   // Servo control of the walls (detail/LabSessionServo.hpp).
   ServoSettings settings(double inertial, double floor) const;
   /// \brief Box measures from the wall loads of the last evaluation.
-  BoxState measure(const WallLoads& loads) const;
+  dem::BoxState measure(const WallLoads& loads) const;
   /// \brief Contacting nodes and touching grains per wall, means of the two walls of each axis.
   void wall_contacts(const WallLoads& loads, Vec3d& nodes, Vec3d& grains) const;
   void set_wall_rates(const Vec3d& rate, const Vec3d& length);
@@ -131,13 +131,13 @@ class LabSession {
   StageReport run_probe(const ProbeStage& s);
   StageReport run_hold(const HoldStage& s);
 
-  std::vector<LevelSetGrain> morph_;
+  std::vector<morphology::LevelSetGrain> morph_;
   std::unique_ptr<Engine> engine_;
-  WallBox box_;
+  dem::WallBox box_;
   std::vector<double> mass_;
   Vec3d ref_length_{1, 1, 1};
   Vec3d integral_{0, 0, 0};
-  BoxState last_box_;
+  dem::BoxState last_box_;
   double d_ = 0, rho_ = 0, m_mean_ = 0, zeta_ = 0, kn_ = 0, grain_volume_ = 0, mu_material_ = 0, alpha_ = 0.5;
   double max_inertial_ = 0, last_inertial_ = 0;
   int pending_ = -1;

@@ -26,7 +26,7 @@ std::array<double, 4> random_orientation(std::mt19937_64& rng) {
 
 }  // namespace
 
-DemSetup periodic_random_setup(const std::vector<LevelSetGrain>& morphologies, const PeriodicSpecimenOptions& opt) {
+dem::DemSetup periodic_random_setup(const std::vector<morphology::LevelSetGrain>& morphologies, const PeriodicSpecimenOptions& opt) {
   require(!morphologies.empty(), "periodic_random_setup: empty morphology library");
   require(opt.grains > 0, "periodic_random_setup: grains must be > 0, got ", opt.grains);
   require(opt.solid_fraction > 0.0 && opt.solid_fraction < 0.5,
@@ -43,7 +43,7 @@ DemSetup periodic_random_setup(const std::vector<LevelSetGrain>& morphologies, c
     solid += morphologies[morph[g]].volume;
   }
   const double side = std::cbrt(solid / opt.solid_fraction);
-  DemSetup s;
+  dem::DemSetup s;
   s.materials = {opt.material};
   s.config.dt_safety = opt.dt_safety;
   s.specimens[0].periodic = true;
@@ -74,7 +74,7 @@ DemSetup periodic_random_setup(const std::vector<LevelSetGrain>& morphologies, c
             " is too dense for random insertion of the bounding spheres; lower it)");
     placed.push_back(x);
     radius.push_back(r);
-    DemGrain dg;
+    dem::DemGrain dg;
     dg.morphology = morph[g];
     dg.position = x;
     dg.orientation = random_orientation(rng);
@@ -86,7 +86,7 @@ DemSetup periodic_random_setup(const std::vector<LevelSetGrain>& morphologies, c
 #define GRAINLAB_PERIODIC_LAB_INSTANTIATE(Space)                    \
   template class PeriodicLab<Space>;                                \
   template PeriodicPathResult consolidate_periodic_specimen<Space>( \
-      DemEngine<Space>&, const PeriodicLabSettings&, double, double, int64_t, const PeriodicObserver&);
+      dem::DemEngine<Space>&, const PeriodicLabSettings&, double, double, int64_t, const PeriodicObserver&);
 GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_PERIODIC_LAB_INSTANTIATE)
 #undef GRAINLAB_PERIODIC_LAB_INSTANTIATE
 

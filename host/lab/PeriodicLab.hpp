@@ -39,7 +39,7 @@ namespace lab {
 struct PeriodicSpecimenOptions {
   int grains = 27;
   double solid_fraction = 0.3;  ///< sum of grain volumes / cell volume (random insertion jams near 0.38)
-  DemMaterial material;         ///< grain material (thesis Table 3.1 defaults in DemMaterial)
+  dem::DemMaterial material;         ///< grain material (thesis Table 3.1 defaults in DemMaterial)
   uint64_t seed = 1;
   int attempts_per_grain = 20000;  ///< random trial points before giving up
   double dt_safety = 0.1;          ///< DemConfig::dt_safety of the setup
@@ -48,17 +48,17 @@ struct PeriodicSpecimenOptions {
 /// \brief DemSetup of one periodic specimen (cell at the origin, L = 0). Throws naming the
 ///        grain when no free place is found (lower solid_fraction) or when the cell is
 ///        thinner than the engine allows.
-DemSetup periodic_random_setup(const std::vector<LevelSetGrain>& morphologies,
+dem::DemSetup periodic_random_setup(const std::vector<morphology::LevelSetGrain>& morphologies,
                                const PeriodicSpecimenOptions& opt);
 
 /// \brief One sample of a periodic loading path.
 struct PeriodicSample {
   int64_t step = 0;            ///< engine steps
   double time = 0;             ///< simulated time [s]
-  Mat3d strain{};              ///< eps = sym(F) - I since the lab's reference cell
-  Mat3d deformation{};         ///< F = h h0^-1
-  Mat3d stress{};              ///< Love-Weber stress, full tensor [Pa] (tension positive)
-  Mat3d rate{};                ///< cell velocity gradient L of the last step [1/s]
+  dem::Mat3d strain{};              ///< eps = sym(F) - I since the lab's reference cell
+  dem::Mat3d deformation{};         ///< F = h h0^-1
+  dem::Mat3d stress{};              ///< Love-Weber stress, full tensor [Pa] (tension positive)
+  dem::Mat3d rate{};                ///< cell velocity gradient L of the last step [1/s]
   double pressure = 0;         ///< p = -tr(sigma)/3 [Pa]
   double deviatoric = 0;       ///< q [Pa]
   double void_ratio = 0;       ///< V / V_solid - 1
@@ -73,7 +73,7 @@ struct PeriodicSample {
   ///        dD of the frictional, contact- and background-damping dissipation, dK of the
   ///        kinetic energy [J] (docs/lab-periodic.md, "Thermodynamic check").
   double work_residual = 0;
-  DemEnergyReport energy;  ///< DemEngine::energies() of the specimen
+  dem::DemEnergyReport energy;  ///< DemEngine::energies() of the specimen
 };
 
 /// \brief Called with every sample (every `observe_every` steps and at path ends).
@@ -81,7 +81,7 @@ using PeriodicObserver = std::function<void(const PeriodicSample&)>;
 
 /// \brief Settings of a PeriodicLab.
 struct PeriodicLabSettings {
-  PeriodicServoSettings servo;  ///< gain, inertial-number bound, d, rho
+  dem::PeriodicServoSettings servo;  ///< gain, inertial-number bound, d, rho
   int specimen = 0;
   int stiffness_interval = 10;     ///< steps between affine-stiffness estimates (host copy of the contacts)
   double stress_tolerance = 0.01;  ///< relative tolerance of "target reached" (of the largest |target|)
@@ -104,7 +104,7 @@ struct PeriodicPathResult {
 template <class ExecSpace>
 class PeriodicLab {
  public:
-  using Engine = DemEngine<ExecSpace>;
+  using Engine = dem::DemEngine<ExecSpace>;
 
   /// \brief Reference cell h0 = the current cell; stress work starts at 0.
   PeriodicLab(Engine& engine, const PeriodicLabSettings& settings);
@@ -119,32 +119,32 @@ class PeriodicLab {
   /// \brief Settings (mutable: e.g. a faster inertial-number bound for preparation).
   PeriodicLabSettings& settings() { return settings_; }
   /// \brief Homogenized state of the specimen at the engine's last evaluation.
-  const MicroState& micro_state() const { return state_; }
+  const homog::MicroState& micro_state() const { return state_; }
   /// \brief Cumulative stress work sum V sigma : L dt [J].
   double stress_work() const { return work_; }
   /// \brief Current affine stiffness estimate.
-  const CellStiffness& stiffness() const { return stiff_; }
+  const dem::CellStiffness& stiffness() const { return stiff_; }
 
   /// \brief The current sample (energies included).
   PeriodicSample sample() const;
 
   /// \brief Inertial number max_ij |L_ij| d sqrt(rho / p) (p floored at 1e-12 Pa).
-  double inertial_number(const Mat3d& L, double pressure) const;
+  double inertial_number(const dem::Mat3d& L, double pressure) const;
 
   /// \brief One controlled step: servo command from the current stress, L set on the
   ///        engine, one engine step, new stress, stress work (trapezoidal). Returns the command.
-  PeriodicServoCommand step(const CellControl& control);
+  dem::PeriodicServoCommand step(const dem::CellControl& control);
 
   /// \brief Run `control` until `stop(sample)` (checked every step on a sample without
   ///        energies) or max_steps; observer every observe_every steps and at the end.
-  PeriodicPathResult run(const CellControl& control, int64_t max_steps,
+  PeriodicPathResult run(const dem::CellControl& control, int64_t max_steps,
                          const std::function<bool(const PeriodicSample&)>& stop, const std::string& label,
                          const PeriodicObserver& observer = {});
 
   /// \brief Servo `control` until every stress-controlled component is within
   ///        stress_tolerance (of the largest |target|) of its target for settle_steps
   ///        consecutive steps, or max_steps.
-  PeriodicPathResult hold(const CellControl& control, int64_t max_steps, const std::string& label,
+  PeriodicPathResult hold(const dem::CellControl& control, int64_t max_steps, const std::string& label,
                           const PeriodicObserver& observer = {});
 
   /// \brief Isotropic compression (or unloading) to `pressure` [Pa], then hold (hold()).
@@ -162,25 +162,25 @@ class PeriodicLab {
                               const PeriodicObserver& observer = {});
 
  private:
-  static Mat3d to_mat(const Sym6& s) { return {s[0], s[5], s[4], s[5], s[1], s[3], s[4], s[3], s[2]}; }
+  static dem::Mat3d to_mat(const homog::Sym6& s) { return {s[0], s[5], s[4], s[5], s[1], s[3], s[4], s[3], s[2]}; }
   static std::string fmt(double x);
   std::string status_line(const PeriodicSample& p) const;
   /// \brief Sample without the energy reduction (for stop criteria and progress).
   PeriodicSample light_sample() const;
   /// \brief V sigma : L at the current state [W].
-  double stress_power(const Mat3d& L) const;
+  double stress_power(const dem::Mat3d& L) const;
   void measure();
   void update_stiffness();
 
   Engine& engine_;
   PeriodicLabSettings settings_;
-  Homogenizer<ExecSpace> homog_;
-  MicroState state_;
-  CellStiffness stiff_;
+  homog::Homogenizer<ExecSpace> homog_;
+  homog::MicroState state_;
+  dem::CellStiffness stiff_;
   std::vector<double> mass_;
   std::vector<HookeanCoulomb::Params> law_;
-  DemEnergyReport energy0_;
-  Mat3d h0_{};
+  dem::DemEnergyReport energy0_;
+  dem::Mat3d h0_{};
   double work_ = 0;
   int since_stiffness_ = 0;
 };
@@ -192,7 +192,7 @@ class PeriodicLab {
 ///        stresses are within settings.stress_tolerance for settings.settle_steps steps.
 ///        Each stage runs at most max_steps. Returns the second stage's result (steps: both).
 template <class ExecSpace>
-PeriodicPathResult consolidate_periodic_specimen(DemEngine<ExecSpace>& engine,
+PeriodicPathResult consolidate_periodic_specimen(dem::DemEngine<ExecSpace>& engine,
                                                  const PeriodicLabSettings& settings, double pressure,
                                                  double preparation_inertial_number, int64_t max_steps,
                                                  const PeriodicObserver& observer = {});
@@ -200,7 +200,7 @@ PeriodicPathResult consolidate_periodic_specimen(DemEngine<ExecSpace>& engine,
 #define GRAINLAB_PERIODIC_LAB_EXTERN(Space)                                \
   extern template class PeriodicLab<Space>;                                \
   extern template PeriodicPathResult consolidate_periodic_specimen<Space>( \
-      DemEngine<Space>&, const PeriodicLabSettings&, double, double, int64_t, const PeriodicObserver&);
+      dem::DemEngine<Space>&, const PeriodicLabSettings&, double, double, int64_t, const PeriodicObserver&);
 GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_PERIODIC_LAB_EXTERN)
 #undef GRAINLAB_PERIODIC_LAB_EXTERN
 

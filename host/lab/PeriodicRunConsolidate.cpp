@@ -13,11 +13,11 @@ namespace lab {
 
 template <class ExecSpace>
 EquilibriumState periodic_consolidation_equilibrium(const PeriodicLab<ExecSpace>& lab,
-                                                    const DemEngine<ExecSpace>& engine,
+                                                    const dem::DemEngine<ExecSpace>& engine,
                                                     const std::vector<double>& mass,
                                                     const ConsolidateStage& con) {
   EquilibriumState eq = equilibrium_ratios(engine, mass);
-  const Sym6 s = symmetric_part(lab.micro_state().stress);
+  const homog::Sym6 s = homog::symmetric_part(lab.micro_state().stress);
   for (int d = 0; d < 6; ++d)
     eq.stress_error =
         std::max(eq.stress_error, std::fabs(s[d] + (d < 3 ? con.pressure : 0.0)) / con.pressure);
@@ -26,7 +26,7 @@ EquilibriumState periodic_consolidation_equilibrium(const PeriodicLab<ExecSpace>
 }
 
 template <class ExecSpace>
-PeriodicConsolidation consolidate_periodic(DemEngine<ExecSpace>& engine, const PeriodicLabSettings& base,
+PeriodicConsolidation consolidate_periodic(dem::DemEngine<ExecSpace>& engine, const PeriodicLabSettings& base,
                                            const ConsolidateStage& con, const std::vector<double>& mass,
                                            double friction, double material_mu, bool rehold,
                                            const std::string& label, const PeriodicObserver& observer) {
@@ -51,7 +51,7 @@ PeriodicConsolidation consolidate_periodic(DemEngine<ExecSpace>& engine, const P
       lab.isotropic(con.pressure, std::max<int64_t>(1, max_steps - used), observer);
   used += res.steps;
   c.max_inertial_number = res.max_inertial_number;
-  const CellControl iso = cell_control_isotropic(con.pressure);
+  const dem::CellControl iso = dem::cell_control_isotropic(con.pressure);
   // Hold until the force and energy ratios are met too (or `budget` steps); with
   // `step_first`, check_every steps before the first check (the measures of a state whose
   // contact law just changed are stale).
@@ -85,13 +85,13 @@ PeriodicConsolidation consolidate_periodic(DemEngine<ExecSpace>& engine, const P
 
 template <class ExecSpace>
 PeriodicConsolidation consolidate_periodic_to_void_ratio(
-    DemEngine<ExecSpace>& engine, const std::vector<LevelSetGrain>& morphologies,
+    dem::DemEngine<ExecSpace>& engine, const std::vector<morphology::LevelSetGrain>& morphologies,
     const PeriodicLabSettings& base, const ConsolidateStage& con, const std::vector<double>& mass,
     double material_mu, const std::string& name, const PeriodicObserver& observer) {
-  using Engine = DemEngine<ExecSpace>;
+  using Engine = dem::DemEngine<ExecSpace>;
   require(con.target_void_ratio > 0, "consolidate_periodic_to_void_ratio: stage '", name,
           "' has no target_void_ratio");
-  const DemEngineState start = engine.save_state();
+  const dem::DemEngineState start = engine.save_state();
   const VoidRatioSearch search =
       search_consolidation_friction(con, material_mu, name, [&](double mu, int index) {
         if (index > 0) engine = Engine(morphologies, start);
@@ -114,13 +114,13 @@ PeriodicConsolidation consolidate_periodic_to_void_ratio(
 
 #define GRAINLAB_PERIODIC_CONSOLIDATION_INSTANTIATE(Space)                                                \
   template EquilibriumState periodic_consolidation_equilibrium<Space>(                                    \
-      const PeriodicLab<Space>&, const DemEngine<Space>&, const std::vector<double>&,                     \
+      const PeriodicLab<Space>&, const dem::DemEngine<Space>&, const std::vector<double>&,                     \
       const ConsolidateStage&);                                                                           \
   template PeriodicConsolidation consolidate_periodic<Space>(                                             \
-      DemEngine<Space>&, const PeriodicLabSettings&, const ConsolidateStage&, const std::vector<double>&, \
+      dem::DemEngine<Space>&, const PeriodicLabSettings&, const ConsolidateStage&, const std::vector<double>&, \
       double, double, bool, const std::string&, const PeriodicObserver&);                                 \
   template PeriodicConsolidation consolidate_periodic_to_void_ratio<Space>(                               \
-      DemEngine<Space>&, const std::vector<LevelSetGrain>&, const PeriodicLabSettings&,                   \
+      dem::DemEngine<Space>&, const std::vector<morphology::LevelSetGrain>&, const PeriodicLabSettings&,                   \
       const ConsolidateStage&, const std::vector<double>&, double, const std::string&,                    \
       const PeriodicObserver&);
 GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_PERIODIC_CONSOLIDATION_INSTANTIATE)

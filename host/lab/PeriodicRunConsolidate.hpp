@@ -38,7 +38,7 @@ struct PeriodicConsolidation {
 ///        relative to the pressure.
 template <class ExecSpace>
 EquilibriumState periodic_consolidation_equilibrium(const PeriodicLab<ExecSpace>& lab,
-                                                    const DemEngine<ExecSpace>& engine,
+                                                    const dem::DemEngine<ExecSpace>& engine,
                                                     const std::vector<double>& mass,
                                                     const ConsolidateStage& con);
 
@@ -54,7 +54,7 @@ EquilibriumState periodic_consolidation_equilibrium(const PeriodicLab<ExecSpace>
 ///        the state stays as it is and the measures of the last check stand). `label`: progress lines;
 ///        `observer`: every sample (every check_every steps).
 template <class ExecSpace>
-PeriodicConsolidation consolidate_periodic(DemEngine<ExecSpace>& engine, const PeriodicLabSettings& base,
+PeriodicConsolidation consolidate_periodic(dem::DemEngine<ExecSpace>& engine, const PeriodicLabSettings& base,
                                            const ConsolidateStage& con, const std::vector<double>& mass,
                                            double friction, double material_mu, bool rehold,
                                            const std::string& label, const PeriodicObserver& observer);
@@ -68,19 +68,19 @@ PeriodicConsolidation consolidate_periodic(DemEngine<ExecSpace>& engine, const P
 ///        result, observed. `met` also needs the target reached; `search` reports the trials.
 template <class ExecSpace>
 PeriodicConsolidation consolidate_periodic_to_void_ratio(
-    DemEngine<ExecSpace>& engine, const std::vector<LevelSetGrain>& morphologies,
+    dem::DemEngine<ExecSpace>& engine, const std::vector<morphology::LevelSetGrain>& morphologies,
     const PeriodicLabSettings& base, const ConsolidateStage& con, const std::vector<double>& mass,
     double material_mu, const std::string& name, const PeriodicObserver& observer);
 
 #define GRAINLAB_PERIODIC_CONSOLIDATION_EXTERN(Space)                                                     \
   extern template EquilibriumState periodic_consolidation_equilibrium<Space>(                             \
-      const PeriodicLab<Space>&, const DemEngine<Space>&, const std::vector<double>&,                     \
+      const PeriodicLab<Space>&, const dem::DemEngine<Space>&, const std::vector<double>&,                     \
       const ConsolidateStage&);                                                                           \
   extern template PeriodicConsolidation consolidate_periodic<Space>(                                      \
-      DemEngine<Space>&, const PeriodicLabSettings&, const ConsolidateStage&, const std::vector<double>&, \
+      dem::DemEngine<Space>&, const PeriodicLabSettings&, const ConsolidateStage&, const std::vector<double>&, \
       double, double, bool, const std::string&, const PeriodicObserver&);                                 \
   extern template PeriodicConsolidation consolidate_periodic_to_void_ratio<Space>(                        \
-      DemEngine<Space>&, const std::vector<LevelSetGrain>&, const PeriodicLabSettings&,                   \
+      dem::DemEngine<Space>&, const std::vector<morphology::LevelSetGrain>&, const PeriodicLabSettings&,                   \
       const ConsolidateStage&, const std::vector<double>&, double, const std::string&,                    \
       const PeriodicObserver&);
 GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_PERIODIC_CONSOLIDATION_EXTERN)

@@ -16,24 +16,24 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-DemSetup box_base(const LabInputs& in, const std::string& name) {
+dem::DemSetup box_base(const LabInputs& in, const std::string& name) {
   require(!in.morphologies.empty(), "lab stage '", name, "': the morphology library is empty");
-  DemSetup s;
+  dem::DemSetup s;
   s.materials.push_back(in.material);
-  DemMaterial wall = in.material;
+  dem::DemMaterial wall = in.material;
   wall.name = in.material.name + "_wall";
   wall.friction = false;
   wall.mu = 0.0;
   s.materials.push_back(wall);
   s.config = in.config;
-  s.specimens = {DemSpecimen{}};
+  s.specimens = {dem::DemSpecimen{}};
   return s;
 }
 
-void add_box_walls(DemSetup& s, const Vec3d& lo, const Vec3d& hi) {
+void add_box_walls(dem::DemSetup& s, const Vec3d& lo, const Vec3d& hi) {
   for (int a = 0; a < 3; ++a)
     for (int side = 0; side < 2; ++side) {
-      DemWall w;
+      dem::DemWall w;
       w.material = kLabWallMaterial;
       w.normal = {0, 0, 0};
       w.normal[a] = side == 0 ? 1.0 : -1.0;
@@ -43,13 +43,13 @@ void add_box_walls(DemSetup& s, const Vec3d& lo, const Vec3d& hi) {
     }
 }
 
-double mean_volume(const std::vector<LevelSetGrain>& m) {
+double mean_volume(const std::vector<morphology::LevelSetGrain>& m) {
   double v = 0.0;
   for (const auto& g : m) v += g.volume / m.size();
   return v;
 }
 
-double max_radius(const std::vector<LevelSetGrain>& m) {
+double max_radius(const std::vector<morphology::LevelSetGrain>& m) {
   double r = 0.0;
   for (const auto& g : m) r = std::max(r, g.bounding_radius);
   return r;
@@ -57,20 +57,20 @@ double max_radius(const std::vector<LevelSetGrain>& m) {
 
 }  // namespace
 
-double mean_grain_diameter(const DemSetup& s, const std::vector<LevelSetGrain>& m) {
+double mean_grain_diameter(const dem::DemSetup& s, const std::vector<morphology::LevelSetGrain>& m) {
   double d = 0.0;
-  for (const DemGrain& g : s.grains) d += std::cbrt(6.0 * m[g.morphology].volume / kPi);
+  for (const dem::DemGrain& g : s.grains) d += std::cbrt(6.0 * m[g.morphology].volume / kPi);
   return s.grains.empty() ? 0.0 : d / s.grains.size();
 }
 
-double total_grain_volume(const DemSetup& s, const std::vector<LevelSetGrain>& m) {
+double total_grain_volume(const dem::DemSetup& s, const std::vector<morphology::LevelSetGrain>& m) {
   double v = 0.0;
-  for (const DemGrain& g : s.grains) v += m[g.morphology].volume;
+  for (const dem::DemGrain& g : s.grains) v += m[g.morphology].volume;
   return v;
 }
 
-DemSetup insertion_setup(const LabInputs& in, const InsertStage& st, const std::string& name) {
-  DemSetup s = box_base(in, name);
+dem::DemSetup insertion_setup(const LabInputs& in, const InsertStage& st, const std::string& name) {
+  dem::DemSetup s = box_base(in, name);
   const int n = st.grains;
   Vec3d box = {st.box[0], st.box[1], st.box[2]};
   if (!(box[0] > 0 && box[1] > 0 && box[2] > 0)) {
@@ -104,9 +104,9 @@ DemSetup insertion_setup(const LabInputs& in, const InsertStage& st, const std::
         free = d2 >= (r + radius[k]) * (r + radius[k]);
       }
       if (!free) continue;
-      DemGrain g;
+      dem::DemGrain g;
       g.position = x;
-      g.orientation = random_unit_quaternion(rng);
+      g.orientation = dem::random_unit_quaternion(rng);
       g.morphology = morph;
       g.material = kLabGrainMaterial;
       s.grains.push_back(g);
@@ -119,8 +119,8 @@ DemSetup insertion_setup(const LabInputs& in, const InsertStage& st, const std::
   return s;
 }
 
-DemSetup pluviation_setup(const LabInputs& in, const PluviateStage& st, const std::string& name) {
-  DemSetup s = box_base(in, name);
+dem::DemSetup pluviation_setup(const LabInputs& in, const PluviateStage& st, const std::string& name) {
+  dem::DemSetup s = box_base(in, name);
   const int n = st.grains;
   const double r = max_radius(in.morphologies);
   const double width = st.width > 0 ? st.width : std::cbrt(n * mean_volume(in.morphologies) / 0.6);
@@ -145,11 +145,11 @@ DemSetup pluviation_setup(const LabInputs& in, const PluviateStage& st, const st
   for (int k = 0; k < n; ++k) {
     const int layer = k / (m * m), i = k % m, j = (k / m) % m;
     const double shift = (layer % 2) * 0.5 * site;
-    DemGrain g;
+    dem::DemGrain g;
     g.position = {x0 + shift + i * site + jitter * u(rng), x0 + shift + j * site + jitter * u(rng),
                   r + jitter + layer * dz + jitter * u(rng)};
     g.velocity = {0, 0, -v0};
-    g.orientation = random_unit_quaternion(rng);
+    g.orientation = dem::random_unit_quaternion(rng);
     g.morphology = pick(rng);
     g.material = kLabGrainMaterial;
     z_top = std::max(z_top, g.position[2]);

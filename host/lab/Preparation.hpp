@@ -18,10 +18,10 @@ namespace lab {
 
 /// \brief What a lab specimen is made of.
 struct LabInputs {
-  std::vector<LevelSetGrain> morphologies;  ///< the library (grains draw morphologies uniformly)
-  DemMaterial material;  ///< grain material (material 0); walls: material 1, its frictionless copy
+  std::vector<morphology::LevelSetGrain> morphologies;  ///< the library (grains draw morphologies uniformly)
+  dem::DemMaterial material;  ///< grain material (material 0); walls: material 1, its frictionless copy
   uint64_t seed = 1;     ///< positions, orientations, morphology choice
-  DemConfig config;      ///< engine settings (time step, skin, interpolation, ...)
+  dem::DemConfig config;      ///< engine settings (time step, skin, interpolation, ...)
 };
 
 /// \brief Index of the grain material and of the (frictionless) wall material in lab setups.
@@ -29,10 +29,10 @@ constexpr int kLabGrainMaterial = 0;
 constexpr int kLabWallMaterial = 1;
 
 /// \brief Mean volume-equivalent diameter cbrt(6 V / pi) of the grains of a setup [m].
-double mean_grain_diameter(const DemSetup& setup, const std::vector<LevelSetGrain>& morphologies);
+double mean_grain_diameter(const dem::DemSetup& setup, const std::vector<morphology::LevelSetGrain>& morphologies);
 
 /// \brief Total grain volume of a setup [m^3].
-double total_grain_volume(const DemSetup& setup, const std::vector<LevelSetGrain>& morphologies);
+double total_grain_volume(const dem::DemSetup& setup, const std::vector<morphology::LevelSetGrain>& morphologies);
 
 /// \brief Random sequential insertion: grains (uniform random morphology and orientation
 ///        from `in.seed`) at uniformly random centres at least their bounding radius inside
@@ -40,7 +40,7 @@ double total_grain_volume(const DemSetup& setup, const std::vector<LevelSetGrain
 ///        the box faces (box from 0 to `stage.box`, or a cube of volume N V_mean /
 ///        solid_fraction). No gravity. Throws grainlab::Error naming the stage when
 ///        `max_attempts` are used up (with the number placed) or the box is too small.
-DemSetup insertion_setup(const LabInputs& in, const InsertStage& stage, const std::string& name);
+dem::DemSetup insertion_setup(const LabInputs& in, const InsertStage& stage, const std::string& name);
 
 /// \brief Pluviation column: a square container [0, W]^2 in x, y (W = stage.width, or
 ///        cbrt(N V_mean / 0.6)) with its floor at z = 0; grains on staggered layers of
@@ -52,7 +52,7 @@ DemSetup insertion_setup(const LabInputs& in, const InsertStage& stage, const st
 ///        v_feed = max(sqrt(2 g h), sqrt(2 g r_max)) (rate 0: the smallest, all grains at
 ///        once). Lateral walls on the container sides, the top wall 2 r_max above the
 ///        highest grain centre; gravity -g e_z.
-DemSetup pluviation_setup(const LabInputs& in, const PluviateStage& stage, const std::string& name);
+dem::DemSetup pluviation_setup(const LabInputs& in, const PluviateStage& stage, const std::string& name);
 
 }  // namespace lab
 }  // namespace grainlab

@@ -25,7 +25,7 @@ double servo_response_time(const ServoSettings& s, double length, double dt) {
 ServoCommand servo_command(const std::array<AxisControl, 3>& c, const ServoSettings& s,
                            const ServoInput& in) {
   ServoCommand out;
-  const double p = mean_pressure(in.box.wall_stress);
+  const double p = dem::mean_pressure(in.box.wall_stress);
   out.rate_cap = inertial_rate_cap(s, p);
   int n_cv = 0;
   for (int a = 0; a < 3; ++a) {

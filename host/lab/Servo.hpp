@@ -40,7 +40,7 @@ struct ServoSettings {
 
 /// \brief What the servo sees at one step.
 struct ServoInput {
-  BoxState box;
+  dem::BoxState box;
   Vec3d wall_nodes{0, 0, 0};   ///< contacting nodes per wall, mean of the two walls of each axis
   Vec3d wall_grains{0, 0, 0};  ///< grains touching a wall, mean of the two walls of each axis
   Vec3d integral{

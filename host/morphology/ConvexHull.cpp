@@ -11,6 +11,7 @@
 #include "host/morphology/VecMath.hpp"
 
 namespace grainlab {
+namespace morphology {
 namespace {
 
 struct Face {
@@ -277,4 +278,5 @@ ConvexHull convex_hull(const std::vector<Vec3d>& points, const char* what, doubl
   return Quickhull(points, eps, what).run();
 }
 
+}  // namespace morphology
 }  // namespace grainlab

@@ -8,6 +8,7 @@
 #include "host/morphology/LevelSetGrain.hpp"
 
 namespace grainlab {
+namespace morphology {
 
 /// \brief Convex hull as a closed triangle mesh. `triangles` index `vertices`
 ///        counter-clockwise seen from outside (outward normals); coplanar facets are
@@ -25,4 +26,5 @@ struct ConvexHull {
 ConvexHull convex_hull(const std::vector<Vec3d>& points, const char* what = "convex hull",
                        double relative_tolerance = 1e-11);
 
+}  // namespace morphology
 }  // namespace grainlab

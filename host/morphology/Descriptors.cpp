@@ -13,6 +13,7 @@
 #include "host/morphology/MassProperties.hpp"
 
 namespace grainlab {
+namespace morphology {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 }
@@ -110,4 +111,5 @@ std::string to_json(const LibraryStatistics& s) {
   return out.dump();
 }
 
+}  // namespace morphology
 }  // namespace grainlab

@@ -9,6 +9,7 @@
 #include "host/morphology/SurfaceMesh.hpp"
 
 namespace grainlab {
+namespace morphology {
 
 /// \brief Descriptors from a grain's volume and surface area (level-set integrals) and
 ///        its zero-set mesh in the principal frame: d_eq = (6V/pi)^(1/3); Wadell
@@ -48,4 +49,5 @@ LibraryStatistics library_statistics(const std::vector<LevelSetGrain>& grains);
 /// \brief The statistics as a JSON object text ({"count": n, "elongation": {"mean": ...}, ...}).
 std::string to_json(const LibraryStatistics& stats);
 
+}  // namespace morphology
 }  // namespace grainlab

@@ -6,6 +6,7 @@
 #include "host/common/Error.hpp"
 
 namespace grainlab {
+namespace morphology {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
@@ -189,4 +190,5 @@ std::vector<double> signed_distance_of_mask(const std::vector<uint8_t>& inside,
   return phi;
 }
 
+}  // namespace morphology
 }  // namespace grainlab

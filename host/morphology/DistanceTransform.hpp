@@ -12,6 +12,7 @@
 #include "host/morphology/LevelSetGrain.hpp"
 
 namespace grainlab {
+namespace morphology {
 
 /// \brief Result of an exact Euclidean distance transform on a voxel grid.
 ///        Arrays are x-fastest, index = i + nx*(j + ny*k).
@@ -50,4 +51,5 @@ DistanceTransformResult euclidean_distance_transform(const std::vector<uint8_t>&
 std::vector<double> signed_distance_of_mask(const std::vector<uint8_t>& inside,
                                             const std::array<int, 3>& dims, const Vec3d& voxel_size);
 
+}  // namespace morphology
 }  // namespace grainlab

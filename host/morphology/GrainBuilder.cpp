@@ -16,6 +16,7 @@
 #include "host/morphology/VecMath.hpp"
 
 namespace grainlab {
+namespace morphology {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -243,4 +244,5 @@ LevelSetGrain make_convex_polyhedron(const std::vector<Vec3d>& points, const Bui
       .grain;
 }
 
+}  // namespace morphology
 }  // namespace grainlab

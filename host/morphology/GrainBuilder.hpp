@@ -13,6 +13,7 @@
 #include "host/morphology/LevelSetGrain.hpp"
 
 namespace grainlab {
+namespace morphology {
 
 /// \brief Resolution and node options common to all generators.
 struct BuildOptions {
@@ -65,4 +66,5 @@ LevelSetGrain make_superellipsoid(double a, double b, double c, double e1, doubl
 /// \brief Convex hull of the points [m] (exact signed distance to faces, edges, vertices).
 LevelSetGrain make_convex_polyhedron(const std::vector<Vec3d>& points, const BuildOptions&);
 
+}  // namespace morphology
 }  // namespace grainlab

@@ -8,6 +8,7 @@
 #include "kernels/LevelSetInterp.hpp"
 
 namespace grainlab {
+namespace morphology {
 
 /// \brief Device header of a grid whose values start at `offset` in a concatenated array.
 inline LevelSetHeader make_level_set_header(const GridGeometry& grid, int64_t offset = 0) {
@@ -22,4 +23,5 @@ inline LevelSetHeader make_level_set_header(const GridGeometry& grid, int64_t of
   return h;
 }
 
+}  // namespace morphology
 }  // namespace grainlab

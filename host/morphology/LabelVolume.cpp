@@ -12,6 +12,7 @@
 #include "host/io/Hdf5.hpp"
 
 namespace grainlab {
+namespace morphology {
 namespace {
 
 constexpr size_t kMaxRawHeaderBytes = 4096;
@@ -153,16 +154,16 @@ LabelVolume read_raw(const std::string& path, std::ifstream& in) {
 // ---------------------------------------------------------------- HDF5 form
 
 LabelVolume read_h5(const std::string& path) {
-  const h5::Location root = h5::open_file(path);
-  h5::check_schema(root, kLabelH5Format, kLabelH5Version);
+  const io::h5::Location root = io::h5::open_file(path);
+  io::h5::check_schema(root, kLabelH5Format, kLabelH5Version);
   LabelVolume vol;
   const std::vector<hsize_t> shape = root.shape("labels");
   require(shape.size() == 3, "dataset ", root.where("labels"), " has rank ", shape.size(),
           "; expected 3 (nz, ny, nx)");
   {
-    h5::Handle ds(H5Dopen2(root.id(), "labels", H5P_DEFAULT));
+    io::h5::Handle ds(H5Dopen2(root.id(), "labels", H5P_DEFAULT));
     require(ds.valid(), "cannot open dataset ", root.where("labels"));
-    h5::Handle type(H5Dget_type(ds.id()));
+    io::h5::Handle type(H5Dget_type(ds.id()));
     const bool ok = H5Tget_class(type.id()) == H5T_INTEGER && H5Tget_sign(type.id()) == H5T_SGN_NONE &&
                     H5Tget_size(type.id()) <= 4;
     require(ok, "dataset ", root.where("labels"), " must hold unsigned integers of 1, 2 or 4 bytes");
@@ -234,7 +235,7 @@ void write_label_volume_raw(const std::string& path, const LabelVolume& volume, 
     for (int byte = 0; byte < bytes_per_label; ++byte)
       raw[v * size_t(bytes_per_label) + size_t(byte)] =
           static_cast<unsigned char>(volume.labels[v] >> (8 * byte));
-  AtomicFile file(path);
+  io::AtomicFile file(path);
   {
     std::ofstream os(file.temp_path(), std::ios::binary);
     require(static_cast<bool>(os), "cannot write '", file.temp_path(), "'");
@@ -252,10 +253,10 @@ void write_label_volume_h5(const std::string& path, const LabelVolume& volume) {
   const uint32_t top = max_label(volume);
   const std::vector<hsize_t> shape = {hsize_t(volume.dims[2]), hsize_t(volume.dims[1]),
                                       hsize_t(volume.dims[0])};
-  AtomicFile file(path);
+  io::AtomicFile file(path);
   {
-    const h5::Location root = h5::create_file(file.temp_path());
-    h5::write_schema(root, kLabelH5Format, kLabelH5Version);
+    const io::h5::Location root = io::h5::create_file(file.temp_path());
+    io::h5::write_schema(root, kLabelH5Format, kLabelH5Version);
     if (top <= std::numeric_limits<uint8_t>::max())
       root.write("labels", std::vector<uint8_t>(volume.labels.begin(), volume.labels.end()), shape);
     else if (top <= std::numeric_limits<uint16_t>::max())
@@ -268,4 +269,5 @@ void write_label_volume_h5(const std::string& path, const LabelVolume& volume) {
   file.commit();
 }
 
+}  // namespace morphology
 }  // namespace grainlab

@@ -12,6 +12,7 @@
 #include "host/morphology/LevelSetGrain.hpp"
 
 namespace grainlab {
+namespace morphology {
 
 /// \brief A labelled voxel volume. Voxel (i,j,k) occupies the box
 ///        [origin + v*(i,j,k), origin + v*(i+1,j+1,k+1)] (v = voxel_size per axis), so
@@ -53,4 +54,5 @@ void write_label_volume_raw(const std::string& path, const LabelVolume& volume, 
 ///        holds the largest label.
 void write_label_volume_h5(const std::string& path, const LabelVolume& volume);
 
+}  // namespace morphology
 }  // namespace grainlab

@@ -11,6 +11,7 @@
 #include "host/common/Vec3d.hpp"
 
 namespace grainlab {
+namespace morphology {
 
 /// \brief Regular grid: point (i,j,k) sits at origin + h*(i,j,k); values stored
 ///        x-fastest, index = i + nx*(j + ny*k).
@@ -51,4 +52,5 @@ struct LevelSetGrain {
   std::string parameters;  ///< generator parameters as JSON text (provenance)
 };
 
+}  // namespace morphology
 }  // namespace grainlab

@@ -10,6 +10,7 @@
 #include "host/common/Error.hpp"
 
 namespace grainlab {
+namespace morphology {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -154,4 +155,5 @@ PrincipalAxes principal_axes(const std::array<double, 9>& inertia) {
   return axes;
 }
 
+}  // namespace morphology
 }  // namespace grainlab

@@ -10,6 +10,7 @@
 #include "host/morphology/LevelSetGrain.hpp"
 
 namespace grainlab {
+namespace morphology {
 
 /// \brief Mass properties per unit density, in the grid's frame.
 struct MassProperties {
@@ -48,4 +49,5 @@ struct PrincipalAxes {
 };
 PrincipalAxes principal_axes(const std::array<double, 9>& inertia);
 
+}  // namespace morphology
 }  // namespace grainlab

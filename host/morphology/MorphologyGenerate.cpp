@@ -8,6 +8,7 @@
 #include "host/morphology/SandGrain.hpp"
 
 namespace grainlab {
+namespace morphology {
 
 namespace {
 BuildOptions build_options(const MorphologySpec& a) {
@@ -106,4 +107,5 @@ std::vector<LevelSetGrain> generate_morphologies(const MorphologySpec& a, const 
   return grains;
 }
 
+}  // namespace morphology
 }  // namespace grainlab

@@ -12,6 +12,7 @@
 #include "host/morphology/LevelSetGrain.hpp"
 
 namespace grainlab {
+namespace morphology {
 
 /// \brief What to generate. Defaults: 100 sand grains, 1 mm, 40 cells per diameter, 500 nodes.
 struct MorphologySpec {
@@ -40,4 +41,5 @@ void validate_morphology_spec(const MorphologySpec& spec, const SpecKeyName& key
 /// \brief Validate, then generate spec.count morphologies (deterministic in the seed).
 std::vector<LevelSetGrain> generate_morphologies(const MorphologySpec& spec, const SpecKeyName& key);
 
+}  // namespace morphology
 }  // namespace grainlab

@@ -8,6 +8,7 @@
 #include "host/io/Hdf5.hpp"
 
 namespace grainlab {
+namespace morphology {
 namespace {
 
 constexpr double kQuaternionNormTolerance = 1e-6;
@@ -87,9 +88,9 @@ std::vector<Vec3d> unflatten3(const std::vector<double>& v) {
 }
 
 /// Offsets of n items into an array of \p total values: 0, non-decreasing, ending at total.
-std::vector<int64_t> read_offsets(const h5::Location& loc, const std::string& name, int64_t n,
+std::vector<int64_t> read_offsets(const io::h5::Location& loc, const std::string& name, int64_t n,
                                   int64_t total) {
-  const std::vector<int64_t> off = h5::read_shaped<int64_t>(loc, name, {n + 1});
+  const std::vector<int64_t> off = io::h5::read_shaped<int64_t>(loc, name, {n + 1});
   require(off[0] == 0, "dataset ", loc.where(name), " must start at 0, starts at ", off[0]);
   for (int64_t m = 0; m < n; ++m)
     require(off[m + 1] >= off[m], "dataset ", loc.where(name), " decreases at morphology ", m, " (", off[m],
@@ -99,32 +100,32 @@ std::vector<int64_t> read_offsets(const h5::Location& loc, const std::string& na
   return off;
 }
 
-void read_morphologies(const h5::Location& root, MorphologyLibrary& lib) {
-  const h5::Location g = root.open_group("morphologies");
-  const std::vector<double> spacing = h5::read_shaped<double>(g, "grid_spacing", {-1});
+void read_morphologies(const io::h5::Location& root, MorphologyLibrary& lib) {
+  const io::h5::Location g = root.open_group("morphologies");
+  const std::vector<double> spacing = io::h5::read_shaped<double>(g, "grid_spacing", {-1});
   const int64_t n = int64_t(spacing.size());
   const int64_t count = root.read_attr_int("morphology_count");
   require(count == n, root.where(), "@morphology_count is ", count, " but ", g.where("grid_spacing"),
           " holds ", n, " morphologies");
-  const std::vector<std::string> kinds = h5::read_strings(g, "kind", n);
-  const std::vector<std::string> params = h5::read_strings(g, "parameters", n);
-  const std::vector<double> origin = h5::read_shaped<double>(g, "grid_origin", {n, 3});
-  const std::vector<int32_t> dims = h5::read_shaped<int32_t>(g, "grid_dims", {n, 3});
-  const std::vector<float> phi = h5::read_shaped<float>(g, "phi", {-1});
+  const std::vector<std::string> kinds = io::h5::read_strings(g, "kind", n);
+  const std::vector<std::string> params = io::h5::read_strings(g, "parameters", n);
+  const std::vector<double> origin = io::h5::read_shaped<double>(g, "grid_origin", {n, 3});
+  const std::vector<int32_t> dims = io::h5::read_shaped<int32_t>(g, "grid_dims", {n, 3});
+  const std::vector<float> phi = io::h5::read_shaped<float>(g, "phi", {-1});
   const std::vector<int64_t> grid_off = read_offsets(g, "grid_offsets", n, int64_t(phi.size()));
-  const std::vector<double> nodes = h5::read_shaped<double>(g, "nodes", {-1, 3});
+  const std::vector<double> nodes = io::h5::read_shaped<double>(g, "nodes", {-1, 3});
   const std::vector<int64_t> node_off = read_offsets(g, "node_offsets", n, int64_t(nodes.size() / 3));
-  const std::vector<double> volume = h5::read_shaped<double>(g, "volume", {n});
-  const std::vector<double> inertia = h5::read_shaped<double>(g, "principal_inertia", {n, 3});
-  const std::vector<double> radius = h5::read_shaped<double>(g, "bounding_radius", {n});
-  const h5::Location d = g.open_group("descriptors");
-  const std::vector<double> d_eq = h5::read_shaped<double>(d, "equivalent_diameter", {n});
-  const std::vector<double> area = h5::read_shaped<double>(d, "surface_area", {n});
-  const std::vector<double> sph = h5::read_shaped<double>(d, "sphericity", {n});
-  const std::vector<double> elong = h5::read_shaped<double>(d, "elongation", {n});
-  const std::vector<double> flat = h5::read_shaped<double>(d, "flatness", {n});
-  const std::vector<double> convex = h5::read_shaped<double>(d, "convexity", {n});
-  const std::vector<double> extents = h5::read_shaped<double>(d, "extents", {n, 3});
+  const std::vector<double> volume = io::h5::read_shaped<double>(g, "volume", {n});
+  const std::vector<double> inertia = io::h5::read_shaped<double>(g, "principal_inertia", {n, 3});
+  const std::vector<double> radius = io::h5::read_shaped<double>(g, "bounding_radius", {n});
+  const io::h5::Location d = g.open_group("descriptors");
+  const std::vector<double> d_eq = io::h5::read_shaped<double>(d, "equivalent_diameter", {n});
+  const std::vector<double> area = io::h5::read_shaped<double>(d, "surface_area", {n});
+  const std::vector<double> sph = io::h5::read_shaped<double>(d, "sphericity", {n});
+  const std::vector<double> elong = io::h5::read_shaped<double>(d, "elongation", {n});
+  const std::vector<double> flat = io::h5::read_shaped<double>(d, "flatness", {n});
+  const std::vector<double> convex = io::h5::read_shaped<double>(d, "convexity", {n});
+  const std::vector<double> extents = io::h5::read_shaped<double>(d, "extents", {n, 3});
 
   lib.grains.resize(static_cast<size_t>(n));
   for (int64_t m = 0; m < n; ++m) {
@@ -156,16 +157,16 @@ void read_morphologies(const h5::Location& root, MorphologyLibrary& lib) {
   }
 }
 
-SpecimenGrains read_specimen(const h5::Location& root) {
-  const h5::Location s = root.open_group("specimen");
+SpecimenGrains read_specimen(const io::h5::Location& root) {
+  const io::h5::Location s = root.open_group("specimen");
   SpecimenGrains out;
-  out.positions = unflatten3(h5::read_shaped<double>(s, "positions", {-1, 3}));
+  out.positions = unflatten3(io::h5::read_shaped<double>(s, "positions", {-1, 3}));
   const int64_t n = int64_t(out.positions.size());
-  const std::vector<double> q = h5::read_shaped<double>(s, "quaternions", {n, 4});
+  const std::vector<double> q = io::h5::read_shaped<double>(s, "quaternions", {n, 4});
   out.quaternions.resize(static_cast<size_t>(n));
   for (int64_t g = 0; g < n; ++g) out.quaternions[g] = {q[4 * g], q[4 * g + 1], q[4 * g + 2], q[4 * g + 3]};
-  out.morphology_ids = h5::read_shaped<int32_t>(s, "morphology_ids", {n});
-  if (s.has("labels")) out.labels = h5::read_shaped<int64_t>(s, "labels", {n});
+  out.morphology_ids = io::h5::read_shaped<int32_t>(s, "morphology_ids", {n});
+  if (s.has("labels")) out.labels = io::h5::read_shaped<int64_t>(s, "labels", {n});
   return out;
 }
 
@@ -178,15 +179,15 @@ void validate_morphology_library(const MorphologyLibrary& library, const std::st
 
 void write_morphology_library(const std::string& path, const MorphologyLibrary& library) {
   validate_morphology_library(library, "morphology library for '" + path + "'");
-  AtomicFile file(path);
+  io::AtomicFile file(path);
   {
-    const h5::Location root = h5::create_file(file.temp_path());
+    const io::h5::Location root = io::h5::create_file(file.temp_path());
     write_morphology_library(root, library);
   }
   file.commit();
 }
 
-void write_morphology_library(const h5::Location& root, const MorphologyLibrary& library) {
+void write_morphology_library(const io::h5::Location& root, const MorphologyLibrary& library) {
   validate_morphology_library(library, "morphology library for '" + root.where() + "'");
   const size_t n = library.grains.size();
   std::vector<std::string> kinds, params;
@@ -219,12 +220,12 @@ void write_morphology_library(const h5::Location& root, const MorphologyLibrary&
   }
   const hsize_t hn = hsize_t(n);
   {
-    h5::write_schema(root, kMorphologyFormat, kMorphologySchemaVersion);
+    io::h5::write_schema(root, kMorphologyFormat, kMorphologySchemaVersion);
     root.write_attr("provenance", library.provenance);
     root.write_attr("morphology_count", int64_t(n));
-    const h5::Location g = root.create_group("morphologies");
-    h5::write_strings(g, "kind", kinds);
-    h5::write_strings(g, "parameters", params);
+    const io::h5::Location g = root.create_group("morphologies");
+    io::h5::write_strings(g, "kind", kinds);
+    io::h5::write_strings(g, "parameters", params);
     g.write("grid_origin", origin, {hn, 3});
     g.write("grid_spacing", spacing);
     g.write("grid_dims", dims, {hn, 3});
@@ -235,7 +236,7 @@ void write_morphology_library(const h5::Location& root, const MorphologyLibrary&
     g.write("volume", volume);
     g.write("principal_inertia", inertia, {hn, 3});
     g.write("bounding_radius", radius);
-    const h5::Location d = g.create_group("descriptors");
+    const io::h5::Location d = g.create_group("descriptors");
     d.write("equivalent_diameter", d_eq);
     d.write("surface_area", area);
     d.write("sphericity", sph);
@@ -245,7 +246,7 @@ void write_morphology_library(const h5::Location& root, const MorphologyLibrary&
     d.write("extents", extents, {hn, 3});
     if (library.specimen) {
       const SpecimenGrains& s = *library.specimen;
-      const h5::Location sg = root.create_group("specimen");
+      const io::h5::Location sg = root.create_group("specimen");
       sg.write("positions", flatten3(s.positions), {hsize_t(s.size()), 3});
       std::vector<double> q;
       for (const auto& x : s.quaternions) q.insert(q.end(), x.begin(), x.end());
@@ -257,12 +258,12 @@ void write_morphology_library(const h5::Location& root, const MorphologyLibrary&
 }
 
 MorphologyLibrary read_morphology_library(const std::string& path) {
-  const h5::Location root = h5::open_file(path);
+  const io::h5::Location root = io::h5::open_file(path);
   return read_morphology_library(root);
 }
 
-MorphologyLibrary read_morphology_library(const h5::Location& root) {
-  h5::check_schema(root, kMorphologyFormat, kMorphologySchemaVersion);
+MorphologyLibrary read_morphology_library(const io::h5::Location& root) {
+  io::h5::check_schema(root, kMorphologyFormat, kMorphologySchemaVersion);
   MorphologyLibrary lib;
   lib.provenance = root.read_attr_string("provenance");
   read_morphologies(root, lib);
@@ -271,4 +272,5 @@ MorphologyLibrary read_morphology_library(const h5::Location& root) {
   return lib;
 }
 
+}  // namespace morphology
 }  // namespace grainlab

@@ -15,9 +15,13 @@
 
 namespace grainlab {
 
+namespace io {
 namespace h5 {
 class Location;
-}
+}  // namespace h5
+}  // namespace io
+
+namespace morphology {
 
 /// \brief "format" attribute of a morphology library file.
 constexpr const char* kMorphologyFormat = "grainlab.morphology";
@@ -56,10 +60,10 @@ void write_morphology_library(const std::string& path, const MorphologyLibrary& 
 /// \brief Validate, then write the library into an open HDF5 group (or file root) of
 ///        another file, with its own format/schema attributes on that group (used to
 ///        embed a library, e.g. in DEM checkpoints).
-void write_morphology_library(const h5::Location& group, const MorphologyLibrary& library);
+void write_morphology_library(const io::h5::Location& group, const MorphologyLibrary& library);
 
 /// \brief Read and validate a library embedded in a group by the overload above.
-MorphologyLibrary read_morphology_library(const h5::Location& group);
+MorphologyLibrary read_morphology_library(const io::h5::Location& group);
 
 /// \brief Read and validate a library. Values come back bit for bit as written. A
 ///        missing dataset, a wrong shape, inconsistent offsets, NaN in phi, a wrong
@@ -67,4 +71,5 @@ MorphologyLibrary read_morphology_library(const h5::Location& group);
 ///        the file and the key (and the morphology, where one is at fault).
 MorphologyLibrary read_morphology_library(const std::string& path);
 
+}  // namespace morphology
 }  // namespace grainlab

@@ -10,6 +10,7 @@
 #include "host/morphology/Random.hpp"
 
 namespace grainlab {
+namespace morphology {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 }
@@ -138,4 +139,5 @@ RadiusTable random_radius_table(const RadiusSpectrum& sp, uint64_t seed, int n_t
   return table;
 }
 
+}  // namespace morphology
 }  // namespace grainlab

@@ -10,6 +10,7 @@
 #include "host/morphology/LevelSetGrain.hpp"
 
 namespace grainlab {
+namespace morphology {
 
 /// \brief Spectrum of the random radius field r(u) = 1 + sum_{l,m} a_lm Y_lm(u) (real,
 ///        orthonormal Y_lm). Degree 1 (a translation) and degree 2 (an affine stretch,
@@ -52,4 +53,5 @@ class RadiusTable {
 RadiusTable random_radius_table(const RadiusSpectrum& spectrum, uint64_t seed, int n_theta = 96,
                                 int n_phi = 192);
 
+}  // namespace morphology
 }  // namespace grainlab

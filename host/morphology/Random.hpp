@@ -7,6 +7,7 @@
 #include <cstdint>
 
 namespace grainlab {
+namespace morphology {
 
 /// \brief SplitMix64 finaliser: a strong 64-bit mixing function.
 inline uint64_t splitmix64(uint64_t x) {
@@ -69,4 +70,5 @@ class Rng {
   bool has_spare_ = false;
 };
 
+}  // namespace morphology
 }  // namespace grainlab

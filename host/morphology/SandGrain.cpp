@@ -17,6 +17,7 @@
 #include "host/morphology/VecMath.hpp"
 
 namespace grainlab {
+namespace morphology {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -275,4 +276,5 @@ std::vector<LevelSetGrain> make_sand_population(const SandPopulation& pop, int c
   return make_sand_population(pop, count, seed, opt, 0);
 }
 
+}  // namespace morphology
 }  // namespace grainlab

@@ -13,6 +13,7 @@
 #include "host/morphology/LevelSetGrain.hpp"
 
 namespace grainlab {
+namespace morphology {
 
 /// \brief One sand grain's targets. elongation = I/L, flatness = S/I of the principal
 ///        extents (after generation, within ~1%); irregularity and roughness are RMS
@@ -55,4 +56,5 @@ std::vector<LevelSetGrain> make_sand_population(const SandPopulation&, int count
 ///        tests and provenance can compare requested and obtained descriptors).
 SandParameters sand_population_member(const SandPopulation&, uint64_t seed, int index);
 
+}  // namespace morphology
 }  // namespace grainlab

@@ -11,6 +11,7 @@
 #include "host/morphology/VecMath.hpp"
 
 namespace grainlab {
+namespace morphology {
 
 double sphere_sdf(const Vec3d& x, double radius) { return vec::norm(x) - radius; }
 
@@ -222,4 +223,5 @@ double ConvexPolyhedronSdf::operator()(const Vec3d& x) const {
   return std::sqrt(best2);
 }
 
+}  // namespace morphology
 }  // namespace grainlab

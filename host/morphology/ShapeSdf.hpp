@@ -9,6 +9,7 @@
 #include "host/morphology/LevelSetGrain.hpp"
 
 namespace grainlab {
+namespace morphology {
 
 /// \brief Exact signed distance to a sphere of radius r centred at the origin.
 double sphere_sdf(const Vec3d& x, double radius);
@@ -48,4 +49,5 @@ class ConvexPolyhedronSdf {
 /// \brief Closest point to p on triangle (a, b, c) (Ericson, Real-Time Collision Detection 5.1.5).
 Vec3d closest_point_on_triangle(const Vec3d& p, const Vec3d& a, const Vec3d& b, const Vec3d& c);
 
+}  // namespace morphology
 }  // namespace grainlab

@@ -9,6 +9,7 @@
 #include "host/morphology/VecMath.hpp"
 
 namespace grainlab {
+namespace morphology {
 namespace {
 
 // Cube corner c has offset (c&1, (c>>1)&1, (c>>2)&1). The six Freudenthal tetrahedra
@@ -147,4 +148,5 @@ double mesh_volume(const TriangleMesh& mesh) {
   return v / 6.0;
 }
 
+}  // namespace morphology
 }  // namespace grainlab

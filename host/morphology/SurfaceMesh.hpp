@@ -9,6 +9,7 @@
 #include "host/morphology/LevelSetGrain.hpp"
 
 namespace grainlab {
+namespace morphology {
 
 /// \brief Indexed triangle mesh; triangles are counter-clockwise seen from outside.
 struct TriangleMesh {
@@ -27,4 +28,5 @@ TriangleMesh extract_surface(const LevelSetGrain& grain);
 /// \brief Enclosed volume of a closed oriented mesh (divergence theorem).
 double mesh_volume(const TriangleMesh& mesh);
 
+}  // namespace morphology
 }  // namespace grainlab

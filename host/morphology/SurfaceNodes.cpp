@@ -13,6 +13,7 @@
 #include "host/morphology/VecMath.hpp"
 
 namespace grainlab {
+namespace morphology {
 
 int max_surface_nodes(double area, double spacing) {
   const double n = 4.0 * area / (spacing * spacing);
@@ -151,4 +152,5 @@ std::vector<Vec3d> place_surface_nodes(const TriangleMesh& mesh, const GridGeome
   return nodes;
 }
 
+}  // namespace morphology
 }  // namespace grainlab

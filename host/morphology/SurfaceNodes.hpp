@@ -12,6 +12,7 @@
 #include "host/morphology/SurfaceMesh.hpp"
 
 namespace grainlab {
+namespace morphology {
 
 /// \brief Largest node count a surface of area `area` supports on a grid of spacing h:
 ///        nodes spread uniformly are about sqrt(area / n) apart, which must stay at or
@@ -36,4 +37,5 @@ std::vector<Vec3d> place_surface_nodes(const TriangleMesh& mesh, const GridGeome
 ///        most 20 steps). Returns the final |phi| (in metres).
 double project_onto_grid_surface(const GridGeometry& grid, const std::vector<float>& phi, Vec3d& x);
 
+}  // namespace morphology
 }  // namespace grainlab

@@ -8,6 +8,7 @@
 #include "host/morphology/LevelSetGrain.hpp"
 
 namespace grainlab {
+namespace morphology {
 namespace vec {
 
 inline Vec3d add(const Vec3d& a, const Vec3d& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
@@ -37,4 +38,5 @@ inline Vec3d mul_transpose(const std::array<double, 9>& m, const Vec3d& x) {
 }
 
 }  // namespace vec
+}  // namespace morphology
 }  // namespace grainlab

@@ -12,6 +12,7 @@
 #include "host/morphology/DistanceTransform.hpp"
 
 namespace grainlab {
+namespace morphology {
 namespace {
 
 /// Background voxels kept around a label's bounding box: one layer carries the surface
@@ -225,4 +226,5 @@ MorphologyLibrary import_label_volume(const LabelVolume& volume, const VoxelImpo
   return lib;
 }
 
+}  // namespace morphology
 }  // namespace grainlab

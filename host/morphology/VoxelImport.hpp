@@ -15,6 +15,7 @@
 #include "host/morphology/MorphologyLibrary.hpp"
 
 namespace grainlab {
+namespace morphology {
 
 /// \brief Options of import_label_volume().
 struct VoxelImportOptions {
@@ -51,4 +52,5 @@ MorphologyLibrary import_label_volume(const LabelVolume& volume, const VoxelImpo
 ///        Throws grainlab::Error when \p rotation is not orthonormal with det +1 (1e-6).
 std::array<double, 4> quaternion_from_rotation(const std::array<double, 9>& rotation);
 
+}  // namespace morphology
 }  // namespace grainlab

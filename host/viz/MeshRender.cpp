@@ -7,6 +7,7 @@
 #include "host/common/Error.hpp"
 
 namespace grainlab {
+namespace viz {
 namespace {
 
 Vec3d sub(const Vec3d& a, const Vec3d& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
@@ -43,7 +44,7 @@ Camera frame_meshes(const std::vector<RenderMesh>& meshes, const Vec3d& view_dir
   return c;
 }
 
-RgbImage render_meshes(const std::vector<RenderMesh>& meshes, const Camera& cam, int width, int height) {
+io::RgbImage render_meshes(const std::vector<RenderMesh>& meshes, const Camera& cam, int width, int height) {
   const int ss = 2;  // supersampling factor
   const int W = width * ss, H = height * ss;
   std::vector<float> depth(static_cast<size_t>(W) * H, std::numeric_limits<float>::infinity());
@@ -100,7 +101,7 @@ RgbImage render_meshes(const std::vector<RenderMesh>& meshes, const Camera& cam,
         }
     }
   }
-  RgbImage img(width, height);
+  io::RgbImage img(width, height);
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x)
       for (int c = 0; c < 3; ++c) {
@@ -113,4 +114,5 @@ RgbImage render_meshes(const std::vector<RenderMesh>& meshes, const Camera& cam,
   return img;
 }
 
+}  // namespace viz
 }  // namespace grainlab

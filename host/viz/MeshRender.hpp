@@ -10,6 +10,7 @@
 #include "host/io/Png.hpp"
 
 namespace grainlab {
+namespace viz {
 
 /// \brief A mesh already placed in the world frame, with its colour.
 struct RenderMesh {
@@ -28,9 +29,10 @@ struct Camera {
 
 /// \brief Rasterise the meshes with a z-buffer; Lambert shading from a key light
 ///        near the camera plus ambient; 2x2 supersampling for smooth edges.
-RgbImage render_meshes(const std::vector<RenderMesh>& meshes, const Camera& camera, int width, int height);
+io::RgbImage render_meshes(const std::vector<RenderMesh>& meshes, const Camera& camera, int width, int height);
 
 /// \brief A camera that frames all given meshes, viewed from direction `view_dir` (world).
 Camera frame_meshes(const std::vector<RenderMesh>& meshes, const Vec3d& view_dir);
 
+}  // namespace viz
 }  // namespace grainlab

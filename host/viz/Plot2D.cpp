@@ -8,6 +8,7 @@
 #include "host/common/Error.hpp"
 
 namespace grainlab {
+namespace viz {
 namespace {
 
 // 5x7 glyphs, 7 rows of 5 columns ('#' = ink). Lower case renders as upper case.
@@ -45,9 +46,9 @@ const std::map<char, const char*>& font() {
   return f;
 }
 
-void put(RgbImage& img, int x, int y, const std::array<uint8_t, 3>& c) { img.set(x, y, c[0], c[1], c[2]); }
+void put(io::RgbImage& img, int x, int y, const std::array<uint8_t, 3>& c) { img.set(x, y, c[0], c[1], c[2]); }
 
-void draw_text(RgbImage& img, int x, int y, const std::string& s, int scale,
+void draw_text(io::RgbImage& img, int x, int y, const std::string& s, int scale,
                const std::array<uint8_t, 3>& c) {
   for (char ch : s) {
     char u = (ch >= 'a' && ch <= 'z') ? static_cast<char>(ch - 'a' + 'A') : ch;
@@ -66,7 +67,7 @@ void draw_text(RgbImage& img, int x, int y, const std::string& s, int scale,
 
 int text_width(const std::string& s, int scale) { return static_cast<int>(s.size()) * 6 * scale; }
 
-void draw_line(RgbImage& img, int x0, int y0, int x1, int y1, const std::array<uint8_t, 3>& c, int thick) {
+void draw_line(io::RgbImage& img, int x0, int y0, int x1, int y1, const std::array<uint8_t, 3>& c, int thick) {
   const int dx = std::abs(x1 - x0), dy = -std::abs(y1 - y0);
   const int sx = x0 < x1 ? 1 : -1, sy = y0 < y1 ? 1 : -1;
   int err = dx + dy;
@@ -132,7 +133,7 @@ std::array<uint8_t, 3> plot_color(int i) {
   return tab10[((i % 10) + 10) % 10];
 }
 
-RgbImage plot_lines(const std::vector<PlotSeries>& series, const PlotOptions& o) {
+io::RgbImage plot_lines(const std::vector<PlotSeries>& series, const PlotOptions& o) {
   require(o.width >= 200 && o.height >= 150, "plot: image must be at least 200 x 150 pixels");
   auto tx = [&](double v) { return o.log_x ? (v > 0 ? std::log10(v) : NAN) : v; };
   auto ty = [&](double v) { return o.log_y ? (v > 0 ? std::log10(v) : NAN) : v; };
@@ -164,7 +165,7 @@ RgbImage plot_lines(const std::vector<PlotSeries>& series, const PlotOptions& o)
   widen(x0, x1, o.log_x);
   widen(y0, y1, o.log_y);
   const std::array<uint8_t, 3> black{0, 0, 0}, grid{225, 225, 225};
-  RgbImage img(o.width, o.height);
+  io::RgbImage img(o.width, o.height);
   const int L = 80, R = o.width - 20, T = 44, B = o.height - 50;
   auto px = [&](double a) { return L + static_cast<int>(std::lround((a - x0) / (x1 - x0) * (R - L))); };
   auto py = [&](double b) { return B - static_cast<int>(std::lround((b - y0) / (y1 - y0) * (B - T))); };
@@ -221,7 +222,8 @@ RgbImage plot_lines(const std::vector<PlotSeries>& series, const PlotOptions& o)
 
 void write_line_plot(const std::string& path, const std::vector<PlotSeries>& series,
                      const PlotOptions& options) {
-  write_png(path, plot_lines(series, options));
+  io::write_png(path, plot_lines(series, options));
 }
 
+}  // namespace viz
 }  // namespace grainlab

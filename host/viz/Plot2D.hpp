@@ -12,6 +12,7 @@
 #include "host/io/Png.hpp"
 
 namespace grainlab {
+namespace viz {
 
 /// \brief One curve: points (x[i], y[i]); non-finite points (and non-positive ones on a
 ///        log axis) break the line.
@@ -34,7 +35,7 @@ struct PlotOptions {
 };
 
 /// \brief Render the series; throws if no series has a plottable point.
-RgbImage plot_lines(const std::vector<PlotSeries>& series, const PlotOptions& options);
+io::RgbImage plot_lines(const std::vector<PlotSeries>& series, const PlotOptions& options);
 
 /// \brief Render and write a PNG (atomically).
 void write_line_plot(const std::string& path, const std::vector<PlotSeries>& series,
@@ -43,4 +44,5 @@ void write_line_plot(const std::string& path, const std::vector<PlotSeries>& ser
 /// \brief A distinct colour for series i (tab10 palette).
 std::array<uint8_t, 3> plot_color(int i);
 
+}  // namespace viz
 }  // namespace grainlab

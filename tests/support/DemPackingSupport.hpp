@@ -24,18 +24,18 @@ namespace grainlab {
 namespace test {
 
 /// \brief Ellipsoid of semi-axes 1.2 x 1.0 x 0.8 mm, 20 cells per diameter, 200 nodes.
-inline LevelSetGrain packing_ellipsoid() {
-  BuildOptions opt;
+inline morphology::LevelSetGrain packing_ellipsoid() {
+  morphology::BuildOptions opt;
   opt.cells_per_diameter = 20;
   opt.nodes = 200;
-  return make_ellipsoid(1.2e-3, 1.0e-3, 0.8e-3, opt);
+  return morphology::make_ellipsoid(1.2e-3, 1.0e-3, 0.8e-3, opt);
 }
 
 /// \brief 3 x 3 x 2 slightly overlapping ellipsoids with random velocities and spins in
 ///        a box of six walls just inside the outer grains (all in contact from the start),
 ///        frictional (mu 0.5) and damped (e 0.5), gravity -z.
-inline DemSetup dense_frictional_packing(uint64_t seed) {
-  DemSetup s;
+inline dem::DemSetup dense_frictional_packing(uint64_t seed) {
+  dem::DemSetup s;
   s.materials = {material(2650.0, 1.0e4, 0.8e4, 0.5, 0.5)};
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -43,7 +43,7 @@ inline DemSetup dense_frictional_packing(uint64_t seed) {
   for (int k = 0; k < 2; ++k)
     for (int j = 0; j < 3; ++j)
       for (int i = 0; i < 3; ++i) {
-        DemGrain g;
+        dem::DemGrain g;
         const int idx[3] = {i, j, k};
         for (int d = 0; d < 3; ++d) g.position[d] = idx[d] * (2.0 * semi[d] - 5e-6);
         g.orientation = axis_angle({0.6, 0.0, 0.8}, 0.05 * u(rng));
@@ -53,7 +53,7 @@ inline DemSetup dense_frictional_packing(uint64_t seed) {
       }
   const int n[3] = {3, 3, 2};
   for (int d = 0; d < 3; ++d) {
-    DemWall lo, hi;
+    dem::DemWall lo, hi;
     lo.normal = {0, 0, 0};
     hi.normal = {0, 0, 0};
     lo.normal[d] = 1.0;
@@ -95,7 +95,7 @@ constexpr bool bitwise_backend() {
 ///        over the ~100 steps compared). Bounds: 1e-12 m on positions (1e-9 of the 1 mm
 ///        grain size), 1e-8 m/s on velocities (1e-7 of the 0.1 m/s initial speeds),
 ///        1e-9 on quaternion components; the checkpoint tests stay within them on the CUDA backend.
-inline void expect_close_to_rounding(const DemEngineState& a, const DemEngineState& b) {
+inline void expect_close_to_rounding(const dem::DemEngineState& a, const dem::DemEngineState& b) {
   EXPECT_LT(max_abs_difference(a.grains.position, b.grains.position), 1e-12);
   EXPECT_LT(max_abs_difference(a.grains.velocity, b.grains.velocity), 1e-8);
   EXPECT_LT(max_abs_difference(a.grains.orientation, b.grains.orientation), 1e-9);
@@ -103,15 +103,15 @@ inline void expect_close_to_rounding(const DemEngineState& a, const DemEngineSta
 
 /// \brief Name of the first array (group/name) whose bytes differ between two saved
 ///        states, or "" when every array, the clock and the bookkeeping agree bit for bit.
-inline std::string first_state_difference(const DemEngineState& a, const DemEngineState& b) {
+inline std::string first_state_difference(const dem::DemEngineState& a, const dem::DemEngineState& b) {
   std::vector<std::string> names;
-  for_each_dem_state_array(a, [&](const char* g, const char* n, const auto&, size_t) {
+  dem::for_each_dem_state_array(a, [&](const char* g, const char* n, const auto&, size_t) {
     names.push_back(std::string(g) + "/" + n);
   });
   std::vector<bool> same;
-  auto collect = [&](const DemEngineState& s) {
+  auto collect = [&](const dem::DemEngineState& s) {
     std::vector<std::vector<uint8_t>> bytes;
-    for_each_dem_state_array(s, [&](const char*, const char*, const auto& v, size_t) {
+    dem::for_each_dem_state_array(s, [&](const char*, const char*, const auto& v, size_t) {
       const uint8_t* p = reinterpret_cast<const uint8_t*>(v.data());
       bytes.emplace_back(p, p + v.size() * sizeof(v[0]));
     });

@@ -24,8 +24,8 @@ inline double norm3(const Vec3d& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1]
 
 /// \brief Level set of `g` at body-frame point x as the contact kernels interpolate it by
 ///        default (tricubic where its stencil fits, else trilinear; +inf outside the grid).
-inline double grain_phi(const LevelSetGrain& g, const Vec3d& x) {
-  const LevelSetHeader h = make_level_set_header(g.grid);
+inline double grain_phi(const morphology::LevelSetGrain& g, const Vec3d& x) {
+  const LevelSetHeader h = morphology::make_level_set_header(g.grid);
   LevelSetSample s;
   if (LevelSetCubic::sample(g.phi.data(), h, x[0], x[1], x[2], s)) return s.value;
   if (!LevelSetInterp::probe(g.phi.data(), h, x[0], x[1], x[2], std::numeric_limits<double>::infinity(), s))
@@ -35,7 +35,7 @@ inline double grain_phi(const LevelSetGrain& g, const Vec3d& x) {
 
 /// \brief Point where the ray from the centroid along unit `dir` crosses the grain's
 ///        interpolated zero set (grain_phi; bisection to 1e-12 of the grid spacing).
-inline Vec3d surface_point_along(const LevelSetGrain& g, const Vec3d& dir) {
+inline Vec3d surface_point_along(const morphology::LevelSetGrain& g, const Vec3d& dir) {
   double lo = 0.0, hi = 2.0 * g.bounding_radius + 2.0 * g.grid.spacing;
   for (int it = 0; it < 200 && hi - lo > 1e-12 * g.grid.spacing; ++it) {
     const double mid = 0.5 * (lo + hi);
@@ -69,7 +69,7 @@ inline std::array<double, 4> axis_angle(const Vec3d& axis, double angle) {
 }
 
 /// \brief Index of the node whose direction from the centroid is closest to unit `dir`.
-inline int node_closest_to_direction(const LevelSetGrain& g, const Vec3d& dir) {
+inline int node_closest_to_direction(const morphology::LevelSetGrain& g, const Vec3d& dir) {
   int best = 0;
   double best_c = -2.0;
   for (size_t k = 0; k < g.nodes.size(); ++k) {
@@ -88,8 +88,8 @@ inline int node_closest_to_direction(const LevelSetGrain& g, const Vec3d& dir) {
 ///        at the origin): exact box signed distance on a grid of spacing h with 3 margin
 ///        cells; nodes on a regular lattice of spacing ~node_spacing on every face
 ///        (edges and corners included once).
-inline LevelSetGrain make_box_grain(double hx, double hy, double hz, double h, double node_spacing) {
-  LevelSetGrain g;
+inline morphology::LevelSetGrain make_box_grain(double hx, double hy, double hz, double h, double node_spacing) {
+  morphology::LevelSetGrain g;
   const double half[3] = {hx, hy, hz};
   for (int d = 0; d < 3; ++d) {
     const int cells = static_cast<int>(std::ceil(2.0 * (half[d] + 3.0 * h) / h));
@@ -127,8 +127,8 @@ inline LevelSetGrain make_box_grain(double hx, double hy, double hz, double h, d
 }
 
 /// \brief One material with the given node stiffness, friction and restitution.
-inline DemMaterial material(double density, double kn, double kt, double mu, double restitution) {
-  DemMaterial m;
+inline dem::DemMaterial material(double density, double kn, double kt, double mu, double restitution) {
+  dem::DemMaterial m;
   m.name = "test";
   m.density = density;
   m.kn = kn;

@@ -22,25 +22,25 @@ inline constexpr double kSpacing = 1.25e-3;
 
 /// \brief The one sphere morphology of those lattices (radius kRadius, a coarse grid: the
 ///        kinematic measures read positions and orientations only).
-inline std::vector<LevelSetGrain> kinematics_library() {
-  BuildOptions opt;
+inline std::vector<morphology::LevelSetGrain> kinematics_library() {
+  morphology::BuildOptions opt;
   opt.cells_per_diameter = 10;
   opt.nodes = 20;
-  return {make_sphere(kRadius, opt)};
+  return {morphology::make_sphere(kRadius, opt)};
 }
 
 /// \brief e_ijk t_k, row-major (the microrotation term of the micropolar strain, Eq. 6.1).
-inline Tensor9 permutation_dot(const Vec3d& t) { return {0, t[2], -t[1], -t[2], 0, t[0], t[1], -t[0], 0}; }
+inline homog::Tensor9 permutation_dot(const Vec3d& t) { return {0, t[2], -t[1], -t[2], 0, t[0], t[1], -t[0], 0}; }
 
 /// \brief max_k |a_k - b_k|.
-inline double max_abs_diff(const Tensor9& a, const Tensor9& b) {
+inline double max_abs_diff(const homog::Tensor9& a, const homog::Tensor9& b) {
   double m = 0;
   for (int k = 0; k < 9; ++k) m = std::max(m, std::fabs(a[k] - b[k]));
   return m;
 }
 
 /// \brief max_k |a_k|.
-inline double max_abs(const Tensor9& a) { return max_abs_diff(a, Tensor9{}); }
+inline double max_abs(const homog::Tensor9& a) { return max_abs_diff(a, homog::Tensor9{}); }
 
 }  // namespace test
 }  // namespace grainlab

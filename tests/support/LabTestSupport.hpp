@@ -20,12 +20,12 @@ namespace test {
 /// \brief The three sphere morphologies and the material of the lab tests.
 inline lab::LabInputs lab_sphere_inputs(double mu, uint64_t seed) {
   lab::LabInputs in;
-  BuildOptions bo;
+  morphology::BuildOptions bo;
   bo.cells_per_diameter = 20;
   bo.nodes = 150;
   for (double r : {0.45e-3, 0.5e-3, 0.55e-3}) {
     ++bo.seed;
-    in.morphologies.push_back(make_sphere(r, bo));
+    in.morphologies.push_back(morphology::make_sphere(r, bo));
   }
   in.material.name = "glass";
   in.material.density = 2500;
@@ -48,11 +48,11 @@ inline lab::LabInputs lab_sphere_inputs(double mu, uint64_t seed) {
 ///        spheres keep the spin they got from the discretised level-set normals: ~95% of
 ///        their kinetic energy), at most 0.012 s.
 template <class ExecSpace>
-const std::pair<std::vector<LevelSetGrain>, DemEngineState>& lab_prepared_spheres(int grains, double pressure,
+const std::pair<std::vector<morphology::LevelSetGrain>, dem::DemEngineState>& lab_prepared_spheres(int grains, double pressure,
                                                                                   double consolidation_mu,
                                                                                   uint64_t seed = 3) {
   static std::map<std::tuple<int, double, double, uint64_t>,
-                  std::pair<std::vector<LevelSetGrain>, DemEngineState>>
+                  std::pair<std::vector<morphology::LevelSetGrain>, dem::DemEngineState>>
       cache;
   const auto key = std::make_tuple(grains, pressure, consolidation_mu, seed);
   auto it = cache.find(key);

@@ -71,7 +71,7 @@ struct GenerateArgs {
 
 /// `dd generate micropolar`: the plane grid of MicropolarData.hpp over the 6 stress and
 /// couple-stress components, strains and curvatures from the isotropic law.
-dd::MaterialDataSet micropolar_grid(const GenerateArgs& a) {
+io::MaterialDataSet micropolar_grid(const GenerateArgs& a) {
   require(
       a.lo.size() == 6 && a.hi.size() == 6,
       "dd generate micropolar: --lo and --hi need 6 values each (sigma11, sigma12, sigma21, sigma22 [Pa], "
@@ -84,7 +84,7 @@ dd::MaterialDataSet micropolar_grid(const GenerateArgs& a) {
   g.n = a.points;
   const dd::PlaneCondition plane =
       a.plane == "strain" ? dd::PlaneCondition::Strain : dd::PlaneCondition::Stress;
-  dd::MaterialDataSet ds = dd::micropolar_dataset(dd::micropolar_plane_grid_points(a.moduli, plane, g));
+  io::MaterialDataSet ds = dd::micropolar_dataset(dd::micropolar_plane_grid_points(a.moduli, plane, g));
   const dd::MicropolarModuli& m = a.moduli;
   for (const auto& kv :
        {std::make_pair("lambda", m.lambda), std::make_pair("mu", m.mu), std::make_pair("kappa", m.kappa),
@@ -96,7 +96,7 @@ dd::MaterialDataSet micropolar_grid(const GenerateArgs& a) {
 
 /// `dd generate micropolar_plastic`: the hardening elastoplastic law of
 /// MicropolarPlasticData.hpp (uniaxial sigma11 in the plane micropolar phase space, A, D).
-dd::MaterialDataSet micropolar_plastic(const GenerateArgs& a) {
+io::MaterialDataSet micropolar_plastic(const GenerateArgs& a) {
   require(
       a.lo.size() == 1 && a.hi.size() == 1,
       "dd generate micropolar_plastic: --lo and --hi take one strain e11 each (multiples of --step), got ",
@@ -129,7 +129,7 @@ int generate(const GenerateArgs& a) {
               << dd::elastic_columns().size() << "\n";
     return 0;
   }
-  dd::MaterialDataSet ds;
+  io::MaterialDataSet ds;
   if (a.kind == "elastic") {
     ds = dd::elastic_grid_dataset(dd::isotropic_stiffness_young(a.young, a.poisson), a.components, a.lo, a.hi,
                                   a.points);
@@ -154,10 +154,10 @@ int generate(const GenerateArgs& a) {
                 "' (known: elastic, j2, micropolar, micropolar_plastic)");
   }
   if (a.noise > 0) {
-    dd::add_noise(ds, dd::cauchy_state_columns(), a.noise, a.seed);
+    dd::add_noise(ds, io::cauchy_state_columns(), a.noise, a.seed);
     ds.provenance.emplace_back("noise_relative_sd", cat(a.noise));
   }
-  dd::write_material_dataset(a.output, ds);
+  io::write_material_dataset(a.output, ds);
   std::cout << "wrote " << a.output << ": " << ds.trajectories.size() << " trajectories, " << ds.total_rows()
             << " rows, columns " << ds.columns.size() << "\n";
   return 0;
@@ -166,9 +166,9 @@ int generate(const GenerateArgs& a) {
 // ---------------------------------------------------------------- info
 int info(const std::string& path) {
   // The header only (schema, columns, shapes): instant for files larger than the memory.
-  const dd::MaterialDataSetHeader h = dd::read_material_dataset_header(path);
-  const dd::MaterialDataSet& ds = h.layout;
-  std::cout << path << ": material data set, schema version " << dd::kMaterialDatasetSchemaVersion
+  const io::MaterialDataSetHeader h = io::read_material_dataset_header(path);
+  const io::MaterialDataSet& ds = h.layout;
+  std::cout << path << ": material data set, schema version " << io::kMaterialDatasetSchemaVersion
             << "\n  columns (" << ds.columns.size() << "):";
   for (const auto& c : ds.columns) std::cout << " " << c;
   std::cout << "\n  trajectories: " << ds.trajectories.size() << ", rows: " << h.total_rows() << "\n";
@@ -225,7 +225,7 @@ int drive(const DriveArgs& a) {
   int c = 0;
   for (int i = 1; i < 6; ++i)
     if (std::abs(dir[i]) > std::abs(dir[c])) c = i;
-  PlotSeries ss, dd_series;
+  viz::PlotSeries ss, dd_series;
   for (size_t k = 0; k < steps.size(); ++k) {
     const dd::DriverStep& s = steps[k];
     csv << k;
@@ -239,21 +239,21 @@ int drive(const DriveArgs& a) {
     dd_series.x.push_back(static_cast<double>(k));
     dd_series.y.push_back(s.D_accumulated);
   }
-  write_text_file_atomic(a.output + "/driver.csv", csv.str());
+  io::write_text_file_atomic(a.output + "/driver.csv", csv.str());
   ss.label = "data-driven path";
   ss.markers = true;
-  PlotOptions o;
+  viz::PlotOptions o;
   o.title = "material-point path";
   o.x_label = cat("strain component ", dd::mandel_component_name(c));
   o.y_label = cat("stress component ", dd::mandel_component_name(c), " [Pa]");
-  write_line_plot(a.output + "/stress_strain.png", {ss}, o);
+  viz::write_line_plot(a.output + "/stress_strain.png", {ss}, o);
   if (data.has_energy()) {
     dd_series.label = "dissipation (Eq. 4.15)";
-    PlotOptions od;
+    viz::PlotOptions od;
     od.title = "dissipation along the path";
     od.x_label = "step";
     od.y_label = "D [Pa]";
-    write_line_plot(a.output + "/dissipation.png", {dd_series}, od);
+    viz::write_line_plot(a.output + "/dissipation.png", {dd_series}, od);
   }
   std::cout << "drove " << steps.size() << " steps through " << data.n << " data points ("
             << dd::history_mode_name(h.mode) << " history); wrote " << a.output << "/driver.csv and plots\n";

@@ -31,25 +31,25 @@ namespace {
 // Refuse a file that is not a DEM checkpoint with a message that says so (before the
 // reader's schema check, whose message names the format keys only).
 void require_dem_checkpoint_file(const std::string& command, const std::string& path) {
-  const h5::Location root = h5::open_file(path);
+  const io::h5::Location root = io::h5::open_file(path);
   const std::string format = root.has_attr("format") ? root.read_attr_string("format") : std::string();
-  require(format == kDemCheckpointFormat, "dem ", command, ": '", path, "' is not a DEM checkpoint (format '",
-          format.empty() ? std::string("none") : format, "', expected '", kDemCheckpointFormat, "')");
+  require(format == dem::kDemCheckpointFormat, "dem ", command, ": '", path, "' is not a DEM checkpoint (format '",
+          format.empty() ? std::string("none") : format, "', expected '", dem::kDemCheckpointFormat, "')");
 }
 
-DemCheckpoint read_checkpoint_for(const std::string& command, const std::string& path) {
+dem::DemCheckpoint read_checkpoint_for(const std::string& command, const std::string& path) {
   require_dem_checkpoint_file(command, path);
-  return read_dem_checkpoint(path);
+  return dem::read_dem_checkpoint(path);
 }
 
 // Run `engine` through run_dem and, when snapshots were written, index them as
 // <dir>/series.xdmf (snapshot times: the engine clock at step s, t0 + (s - s0) dt);
 // `series_path` is set to it ("" when none was written).
 template <class Engine>
-DemRunReport run_with_series(Engine& engine, const std::vector<LevelSetGrain>& morph, const DemRunOptions& o,
+dem::DemRunReport run_with_series(Engine& engine, const std::vector<morphology::LevelSetGrain>& morph, const dem::DemRunOptions& o,
                              bool initial_snapshot, std::string& series_path) {
   series_path.clear();
-  ensure_directory(o.directory);
+  io::ensure_directory(o.directory);
   const int64_t s0 = engine.steps();
   const double t0 = engine.time(), dt = engine.dt();
   std::vector<std::pair<double, std::string>> series;
@@ -57,17 +57,17 @@ DemRunReport run_with_series(Engine& engine, const std::vector<LevelSetGrain>& m
     return o.directory + "/snapshot_step" + std::to_string(s) + ".xdmf";
   };
   if (initial_snapshot && o.snapshot_every > 0) {
-    write_dem_snapshot(o.directory + "/snapshot_step" + std::to_string(s0), dem_snapshot_data(engine), morph);
+    write_dem_snapshot(o.directory + "/snapshot_step" + std::to_string(s0), dem::dem_snapshot_data(engine), morph);
     series.emplace_back(t0, snapshot_xdmf(s0));
   }
-  DemRunReport r = run_dem(engine, morph, o);
+  dem::DemRunReport r = dem::run_dem(engine, morph, o);
   r.snapshots += static_cast<int>(series.size());
   if (o.snapshot_every > 0) {
     for (int64_t s = s0 + 1; s <= engine.steps(); ++s)
       if (s % o.snapshot_every == 0) series.emplace_back(t0 + double(s - s0) * dt, snapshot_xdmf(s));
     if (!series.empty()) {
       series_path = o.directory + "/series.xdmf";
-      write_dem_series_index(series_path, series);
+      dem::write_dem_series_index(series_path, series);
     }
   }
   return r;
@@ -101,41 +101,41 @@ void validate_pack_args(const PackArgs& a) {
 template <class ExecSpace>
 int run_pack(const PackArgs& a) {
   validate_pack_args(a);
-  const MorphologyLibrary lib = read_morphology_library(a.library);
+  const morphology::MorphologyLibrary lib = morphology::read_morphology_library(a.library);
   require(!lib.grains.empty(), "dem pack: morphology library '", a.library, "' holds no morphologies");
-  LatticePackingOptions lp;
+  dem::LatticePackingOptions lp;
   lp.grains = a.grains;
   lp.fraction = a.fraction;
   lp.seed = a.seed;
   lp.gravity = {0, 0, -a.gravity};
   lp.global_damping = a.damping;
   lp.mu = a.mu;
-  const LatticeGeometry geo = lattice_geometry(lib.grains, lp);
-  const DemSetup setup = lattice_packing_setup(lib.grains, lp);
-  DemEngine<ExecSpace> engine(lib.grains, setup);
-  DemRunOptions o;
+  const dem::LatticeGeometry geo = dem::lattice_geometry(lib.grains, lp);
+  const dem::DemSetup setup = dem::lattice_packing_setup(lib.grains, lp);
+  dem::DemEngine<ExecSpace> engine(lib.grains, setup);
+  dem::DemRunOptions o;
   o.steps = a.settle_steps;
   o.directory = a.out;
   o.checkpoint_every = a.checkpoint_every;
   o.snapshot_every = a.snapshot_every;
-  DemRunReport r;
+  dem::DemRunReport r;
   std::string series;
   try {
     r = run_with_series(engine, lib.grains, o, true, series);
-  } catch (const DemFailure& f) {
+  } catch (const dem::DemFailure& f) {
     std::cerr << "grainlab: dem pack: " << f.what() << "\n"
               << "grainlab: diagnostic snapshot " << a.out << "/failure_step" << f.step()
-              << ".h5; last good checkpoint " << dem_checkpoint_path(a.out) << " (if one was written)\n";
+              << ".h5; last good checkpoint " << dem::dem_checkpoint_path(a.out) << " (if one was written)\n";
     return exit_status(ExitCode::numerical_failure);
   }
   if (a.settle_steps == 0) {  // no step taken: the checkpoint holds the lattice itself
-    ensure_directory(a.out);
-    r.last_checkpoint = write_rotating_dem_checkpoint(a.out, engine.save_state(), lib.grains);
+    io::ensure_directory(a.out);
+    r.last_checkpoint = dem::write_rotating_dem_checkpoint(a.out, engine.save_state(), lib.grains);
     ++r.checkpoints;
   }
   // Settling measures: kinetic energy over the work of gravity so far, and the force of
   // the grains on the walls along gravity over their weight (1 at rest on the floor).
-  const DemEnergyReport e = engine.energies()[0];
+  const dem::DemEnergyReport e = engine.energies()[0];
   double weight = 0;
   for (const auto& g : setup.grains)
     weight += setup.materials[g.material].density * lib.grains[g.morphology].volume;
@@ -168,45 +168,45 @@ struct ContinueArgs {
 
 template <class ExecSpace>
 int run_continue(const ContinueArgs& a) {
-  const DemCheckpoint c = read_checkpoint_for("continue", a.checkpoint);
-  DemEngine<ExecSpace> engine(c.morphologies, c.state);
-  DemRunOptions o;
+  const dem::DemCheckpoint c = read_checkpoint_for("continue", a.checkpoint);
+  dem::DemEngine<ExecSpace> engine(c.morphologies, c.state);
+  dem::DemRunOptions o;
   o.steps = a.steps;
   o.directory = a.out;
   o.checkpoint_every = a.checkpoint_every;
   o.snapshot_every = a.snapshot_every;
   try {
     std::string series;
-    const DemRunReport r = run_with_series(engine, c.morphologies, o, false, series);
+    const dem::DemRunReport r = run_with_series(engine, c.morphologies, o, false, series);
     std::cout << "dem continue: " << r.steps_taken << " steps to step " << engine.steps()
               << " (t = " << engine.time() << " s), " << r.checkpoints
               << " checkpoints (last: " << r.last_checkpoint << "), " << r.snapshots << " snapshots"
               << (series.empty() ? std::string() : " (series " + series + ")") << "\n";
-  } catch (const DemFailure& f) {
+  } catch (const dem::DemFailure& f) {
     std::cerr << "grainlab: dem continue: " << f.what() << "\n"
               << "grainlab: diagnostic snapshot " << a.out << "/failure_step" << f.step()
-              << ".h5; last good checkpoint " << dem_checkpoint_path(a.out) << " (if one was written)\n";
+              << ".h5; last good checkpoint " << dem::dem_checkpoint_path(a.out) << " (if one was written)\n";
     return exit_status(ExitCode::numerical_failure);
   }
   return 0;
 }
 
 int run_clone(const std::string& in, int copies, int specimen, const std::string& out) {
-  const DemCheckpoint c = read_checkpoint_for("clone", in);
-  const DemEngineState batch = clone_specimen(c.state, specimen, copies);
-  write_dem_checkpoint(out, batch, c.morphologies);
+  const dem::DemCheckpoint c = read_checkpoint_for("clone", in);
+  const dem::DemEngineState batch = dem::clone_specimen(c.state, specimen, copies);
+  dem::write_dem_checkpoint(out, batch, c.morphologies);
   std::cout << "dem clone: specimen " << specimen << " of " << in << " x " << copies << " -> " << out << " ("
             << batch.n_grains() << " grains)\n";
   return 0;
 }
 
 int run_info(const std::string& path, bool json) {
-  const DemCheckpoint c = read_checkpoint_for("info", path);
-  const DemEngineState& s = c.state;
+  const dem::DemCheckpoint c = read_checkpoint_for("info", path);
+  const dem::DemEngineState& s = c.state;
   nlohmann::json j;
   j["file"] = path;
-  j["format"] = kDemCheckpointFormat;
-  j["schema_version"] = kDemCheckpointSchemaVersion;
+  j["format"] = dem::kDemCheckpointFormat;
+  j["schema_version"] = dem::kDemCheckpointSchemaVersion;
   j["grains"] = s.n_grains();
   j["walls"] = s.setup.walls.size();
   j["specimens"] = s.setup.specimens.size();

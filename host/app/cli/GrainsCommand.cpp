@@ -25,7 +25,7 @@ namespace grainlab {
 namespace cli {
 namespace {
 
-struct GenerateArgs : MorphologySpec {
+struct GenerateArgs : morphology::MorphologySpec {
   std::string output;
 };
 
@@ -73,10 +73,10 @@ std::string format_bytes(double b) {
   return os.str();
 }
 
-std::string format_statistics(const LibraryStatistics& s) {
+std::string format_statistics(const morphology::LibraryStatistics& s) {
   std::ostringstream os;
   os << std::fixed;
-  auto row = [&](const char* name, const DescriptorStatistics& d, double scale, int prec) {
+  auto row = [&](const char* name, const morphology::DescriptorStatistics& d, double scale, int prec) {
     os << "  " << std::left << std::setw(22) << name << std::right << std::setprecision(prec) << " mean "
        << std::setw(9) << scale * d.mean << "  std " << std::setw(9) << scale * d.std << "  min "
        << std::setw(9) << scale * d.min << "  max " << std::setw(9) << scale * d.max << "\n";
@@ -93,7 +93,7 @@ std::string format_statistics(const LibraryStatistics& s) {
 }
 
 int info(const std::string& path, bool json) {
-  const MorphologyLibrary lib = read_morphology_library(path);
+  const morphology::MorphologyLibrary lib = morphology::read_morphology_library(path);
   const auto& g = lib.grains;
   double grid_bytes = 0, node_bytes = 0;
   for (const auto& m : g) {
@@ -107,7 +107,7 @@ int info(const std::string& path, bool json) {
     j["grid_bytes"] = grid_bytes;
     j["node_bytes_float"] = node_bytes;
     j["specimen_grains"] = lib.specimen ? lib.specimen->positions.size() : 0;
-    j["statistics"] = nlohmann::json::parse(to_json(library_statistics(g)));
+    j["statistics"] = nlohmann::json::parse(morphology::to_json(morphology::library_statistics(g)));
     for (const auto& m : g) {
       const auto& d = m.descriptors;
       j["grains"].push_back({{"kind", m.kind},
@@ -142,7 +142,7 @@ int info(const std::string& path, bool json) {
               << std::setw(9) << d.convexity << std::setw(7) << m.nodes.size() << "  " << grid.str() << "\n";
   }
   if (shown < g.size()) std::cout << "  ... (" << g.size() - shown << " more; --json lists all)\n";
-  const LibraryStatistics s = library_statistics(g);
+  const morphology::LibraryStatistics s = morphology::library_statistics(g);
   std::cout << "summary:\n" << format_statistics(s);
   std::cout << "memory: grids " << format_bytes(grid_bytes) << " (float), nodes " << format_bytes(node_bytes)
             << " (float xyz), " << format_bytes((grid_bytes + node_bytes) / std::max<size_t>(1, g.size()))
@@ -152,11 +152,11 @@ int info(const std::string& path, bool json) {
 
 int export_meshes(const std::string& path, const std::string& ids_spec, const std::string& format,
                   const std::string& output, int width) {
-  const MorphologyLibrary lib = read_morphology_library(path);
+  const morphology::MorphologyLibrary lib = morphology::read_morphology_library(path);
   const std::vector<int> ids = parse_ids(ids_spec, static_cast<int>(lib.grains.size()));
   require(!ids.empty(), "--ids selects no morphology");
-  std::vector<TriangleMesh> meshes;
-  for (int id : ids) meshes.push_back(extract_surface(lib.grains[static_cast<size_t>(id)]));
+  std::vector<morphology::TriangleMesh> meshes;
+  for (int id : ids) meshes.push_back(morphology::extract_surface(lib.grains[static_cast<size_t>(id)]));
   // Lay the grains out on a grid, spaced by the largest bounding radius.
   double rmax = 0;
   for (int id : ids) rmax = std::max(rmax, lib.grains[static_cast<size_t>(id)].bounding_radius);
@@ -166,30 +166,30 @@ int export_meshes(const std::string& path, const std::string& ids_spec, const st
     offsets.push_back(
         {2.2 * rmax * static_cast<double>(i % cols), 0.0, -2.2 * rmax * static_cast<double>(i / cols)});
   if (format == "png") {
-    std::vector<RenderMesh> rm;
+    std::vector<viz::RenderMesh> rm;
     const std::array<std::array<uint8_t, 3>, 5> palette = {
         {{196, 164, 116}, {181, 142, 98}, {210, 184, 140}, {160, 130, 100}, {188, 150, 110}}};
     for (size_t i = 0; i < meshes.size(); ++i) {
-      RenderMesh m;
+      viz::RenderMesh m;
       for (const auto& v : meshes[i].vertices)
         m.vertices.push_back({v[0] + offsets[i][0], v[1] + offsets[i][1], v[2] + offsets[i][2]});
       m.triangles = meshes[i].triangles;
       m.color = palette[i % palette.size()];
       rm.push_back(std::move(m));
     }
-    const Camera cam = frame_meshes(rm, {0.35, 1.0, -0.45});
-    write_png(output, render_meshes(rm, cam, width, width * 3 / 4));
+    const viz::Camera cam = viz::frame_meshes(rm, {0.35, 1.0, -0.45});
+    io::write_png(output, viz::render_meshes(rm, cam, width, width * 3 / 4));
   } else if (format == "obj" || format == "vtk") {
-    std::vector<SurfacePatch> patches;
+    std::vector<io::SurfacePatch> patches;
     for (size_t i = 0; i < meshes.size(); ++i) {
-      SurfacePatch p;
+      io::SurfacePatch p;
       p.id = ids[i];
       for (const auto& v : meshes[i].vertices)
         p.vertices.push_back({v[0] + offsets[i][0], v[1] + offsets[i][1], v[2] + offsets[i][2]});
       p.triangles = meshes[i].triangles;
       patches.push_back(std::move(p));
     }
-    write_surfaces(output, format, patches);
+    io::write_surfaces(output, format, patches);
   } else {
     throw Error("--format '" + format + "' is unknown (obj, vtk, png)");
   }
@@ -229,11 +229,11 @@ void add_grains_commands(CLI::App& app) {
   gen->add_option("-o,--output", a->output, "library file (HDF5)")->required();
   gen->callback([a] {
     run_in_kokkos([a] {
-      MorphologyLibrary lib;
-      lib.grains = generate_morphologies(*a, cli_key);
+      morphology::MorphologyLibrary lib;
+      lib.grains = morphology::generate_morphologies(*a, cli_key);
       lib.provenance = "grainlab grains generate --kind " + a->kind + " --count " + std::to_string(a->count) +
                        " --seed " + std::to_string(a->seed);
-      write_morphology_library(a->output, lib);
+      morphology::write_morphology_library(a->output, lib);
       std::cout << "wrote " << a->output << " (" << lib.grains.size() << " " << a->kind << " morphologies)\n";
       return 0;
     });
@@ -241,7 +241,7 @@ void add_grains_commands(CLI::App& app) {
 
   auto imp_in = std::make_shared<std::string>();
   auto imp_out = std::make_shared<std::string>();
-  auto imp = std::make_shared<VoxelImportOptions>();
+  auto imp = std::make_shared<morphology::VoxelImportOptions>();
   auto* im = grains->add_subcommand("import", "Import a labelled voxel volume (segmented XRCT) as a library");
   im->add_option("volume", *imp_in, "labelled volume (grainlab raw or HDF5, see docs/formats)")->required();
   im->add_option("-o,--output", *imp_out, "library file (HDF5)")->required();
@@ -255,10 +255,10 @@ void add_grains_commands(CLI::App& app) {
   im->add_option("--labels", imp->only_labels, "import only these labels")->delimiter(',');
   im->callback([imp_in, imp_out, imp] {
     run_in_kokkos([&] {
-      const LabelVolume vol = read_label_volume(*imp_in);
-      MorphologyLibrary lib = import_label_volume(vol, *imp);
+      const morphology::LabelVolume vol = morphology::read_label_volume(*imp_in);
+      morphology::MorphologyLibrary lib = morphology::import_label_volume(vol, *imp);
       lib.provenance = "grainlab grains import " + *imp_in;
-      write_morphology_library(*imp_out, lib);
+      morphology::write_morphology_library(*imp_out, lib);
       std::cout << "wrote " << *imp_out << " (" << lib.grains.size() << " grains from " << *imp_in << ")\n";
       return 0;
     });

@@ -40,10 +40,10 @@ void add_sample_command(CLI::App& app) {
   add_backend_option(s, a->backend);
   s->callback([a] {
     run_in_kokkos([a] {
-      const SampleRegionSpec spec = parse_sample_regions(a->regions);
-      const std::vector<std::string> files = sample_inputs(a->inputs);
-      const SampleReport r = with_backend(a->backend, [&](auto space) {
-        return sample_checkpoints<decltype(space)>(files, spec, a->out, a->reference, a->contacts,
+      const homog::SampleRegionSpec spec = homog::parse_sample_regions(a->regions);
+      const std::vector<std::string> files = homog::sample_inputs(a->inputs);
+      const homog::SampleReport r = with_backend(a->backend, [&](auto space) {
+        return homog::sample_checkpoints<decltype(space)>(files, spec, a->out, a->reference, a->contacts,
                                                    a->contacts_region);
       });
       std::cout << "wrote " << r.output << ": " << r.regions << " regions x " << r.states << " states\n";

@@ -14,7 +14,7 @@ std::string dirichlet_component_name(int component) {
   return cat(rotation ? "theta_" : "", "xyz"[axis]);
 }
 
-MicropolarModuli parse_micropolar_moduli(const TomlTable& t) {
+MicropolarModuli parse_micropolar_moduli(const io::TomlTable& t) {
   MicropolarModuli m;
   m.lambda = t.number("lambda");
   m.mu = t.number("mu");
@@ -25,14 +25,14 @@ MicropolarModuli parse_micropolar_moduli(const TomlTable& t) {
   return m;
 }
 
-PlaneCondition parse_plane_condition(const TomlTable& t) {
+PlaneCondition parse_plane_condition(const io::TomlTable& t) {
   const std::string p = t.string_or("plane", "strain");
   if (p == "strain") return PlaneCondition::Strain;
   if (p == "stress") return PlaneCondition::Stress;
   throw Error(t.key("plane") + ": must be \"strain\" or \"stress\", got '" + p + "'");
 }
 
-void parse_micropolar_metric(const TomlTable& metric, MicropolarRecipe& out) {
+void parse_micropolar_metric(const io::TomlTable& metric, MicropolarRecipe& out) {
   metric.allow({"type", "plane", "bound_ratio", "lambda", "mu", "kappa", "alpha", "beta", "gamma"});
   out.metric_type = metric.string_or("type", "fixed");
   require(out.metric_type == "fixed" || out.metric_type == "parameter_free", metric.key("type"),

@@ -15,7 +15,9 @@
 
 namespace grainlab {
 
+namespace io {
 class TomlTable;  // host/io/TomlTable.hpp (toml11 stays out of installed headers)
+}  // namespace io
 
 namespace dd {
 
@@ -41,13 +43,13 @@ std::string dirichlet_component_name(int component);
 
 /// \brief The six coefficients of `t` (keys lambda, mu, kappa, beta, gamma required; alpha
 ///        defaults to 0, it does not enter plane problems).
-MicropolarModuli parse_micropolar_moduli(const TomlTable& t);
+MicropolarModuli parse_micropolar_moduli(const io::TomlTable& t);
 
 /// \brief `plane` key of `t`: "strain" (default) or "stress".
-PlaneCondition parse_plane_condition(const TomlTable& t);
+PlaneCondition parse_plane_condition(const io::TomlTable& t);
 
 /// \brief [metric] of a micropolar recipe (keys type, plane, bound_ratio and the moduli).
-void parse_micropolar_metric(const TomlTable& metric, MicropolarRecipe& out);
+void parse_micropolar_metric(const io::TomlTable& metric, MicropolarRecipe& out);
 
 /// \brief The metric options of the solver for a problem of dimension d: the recipe's
 ///        coefficients validated against the constraints after Eq. 6.11 (the message names

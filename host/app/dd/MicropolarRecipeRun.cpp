@@ -46,7 +46,7 @@ RecipeRunSummary run_micropolar_recipe(const DdRecipe& r, const std::string& out
   const std::vector<int64_t> fixed = fem::constrained_dofs(mesh, bcs, nd);
   if (r.has_reference) validate_micropolar_moduli(r.micropolar.reference, d, where + " [reference]");
   const std::string data_where = cat(where, " [data] file '", r.data_file, "'");
-  const MaterialDataSet ds = read_material_dataset(r.data_file);
+  const io::MaterialDataSet ds = io::read_material_dataset(r.data_file);
   const MicropolarDataPoints data = gather_micropolar_points(ds, d, data_where);
   // Energy history (thesis section 6.4): A and D columns of the data, one converged state
   // per material point, restricting the assigner and committed after every load step.
@@ -145,8 +145,8 @@ RecipeRunSummary run_micropolar_recipe(const DdRecipe& r, const std::string& out
   sum.converged = run.converged;
 
   const std::vector<IterationRecord> records(solver.iterations().begin(), solver.iterations().end());
-  write_text_file_atomic(sum.output_dir + "/convergence.csv", convergence_csv(records));
-  write_text_file_atomic(sum.output_dir + "/steps.csv", table.csv());
+  io::write_text_file_atomic(sum.output_dir + "/convergence.csv", convergence_csv(records));
+  io::write_text_file_atomic(sum.output_dir + "/steps.csv", table.csv());
   if (r.write_plots) {
     write_convergence_plot(sum.output_dir + "/convergence.png", records);
     write_reactions_plot(sum.output_dir + "/reactions.png", r, table.reactions());
@@ -165,7 +165,7 @@ RecipeRunSummary run_micropolar_recipe(const DdRecipe& r, const std::string& out
       extras.steps.back().insert(extras.steps.back().end(), {{"rms_strain_kappa", split[k].strain_kappa},
                                                              {"rms_stress_mu", split[k].stress_mu}});
   }
-  write_text_file_atomic(sum.output_dir + "/summary.json", summary_json(r, sum, extras));
+  io::write_text_file_atomic(sum.output_dir + "/summary.json", summary_json(r, sum, extras));
   return sum;
 }
 

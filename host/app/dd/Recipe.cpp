@@ -15,7 +15,7 @@ namespace grainlab {
 namespace dd {
 namespace {
 
-using Node = TomlTable;
+using Node = io::TomlTable;
 
 std::string resolve(const std::string& dir, const std::string& p) {
   if (p.empty() || p[0] == '/') return p;

@@ -12,7 +12,7 @@ namespace grainlab {
 namespace dd {
 
 std::string prepare_output_dir(const std::string& dir) {
-  ensure_directory(dir);
+  io::ensure_directory(dir);
   return dir;
 }
 
@@ -64,14 +64,14 @@ void log_step(std::ostream* log, const StepResult& s) {
 void write_reactions_plot(const std::string& path, const DdRecipe& r,
                           const std::vector<std::vector<double>>& reactions) {
   if (reactions.empty() || reactions.front().size() < 2) return;
-  std::vector<PlotSeries> series;
+  std::vector<viz::PlotSeries> series;
   for (size_t i = 0; i < r.dirichlet.size(); ++i) {
     bool nonzero = false;
     for (double v : reactions[i]) nonzero = nonzero || std::abs(v) > 0;
     if (!nonzero) continue;
-    PlotSeries s;
+    viz::PlotSeries s;
     s.label = cat(r.dirichlet[i].boundary, " ", dirichlet_component_name(r.dirichlet[i].component));
-    s.color = plot_color(static_cast<int>(series.size()));
+    s.color = viz::plot_color(static_cast<int>(series.size()));
     s.markers = true;
     for (size_t k = 0; k < reactions[i].size(); ++k) {
       s.x.push_back(static_cast<double>(k));
@@ -79,12 +79,12 @@ void write_reactions_plot(const std::string& path, const DdRecipe& r,
     }
     series.push_back(s);
   }
-  PlotOptions o;
+  viz::PlotOptions o;
   o.title = "reactions";
   o.x_label = "load step";
   o.y_label = r.is_micropolar() ? "reaction force [N] or moment [N m] (2D: per m)"
                                 : "reaction force [N (per m in 2D)]";
-  if (!series.empty()) write_line_plot(path, series, o);
+  if (!series.empty()) viz::write_line_plot(path, series, o);
 }
 
 std::string summary_json(const DdRecipe& r, const RecipeRunSummary& sum, const SummaryExtras& extras) {

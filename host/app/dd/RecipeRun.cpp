@@ -124,13 +124,13 @@ RecipeRunSummary run_dd_recipe(const DdRecipe& r, const std::string& output_dir,
   const RunResult run = run_load_steps(solver, mesh, r.dirichlet, r.neumann, r.steps, on_step, true);
   sum.converged = run.converged;
 
-  write_text_file_atomic(sum.output_dir + "/convergence.csv", convergence_csv(solver.iterations()));
-  write_text_file_atomic(sum.output_dir + "/steps.csv", table.csv());
+  io::write_text_file_atomic(sum.output_dir + "/convergence.csv", convergence_csv(solver.iterations()));
+  io::write_text_file_atomic(sum.output_dir + "/steps.csv", table.csv());
   if (r.write_plots) {
     write_convergence_plot(sum.output_dir + "/convergence.png", solver.iterations());
     write_reactions_plot(sum.output_dir + "/reactions.png", r, table.reactions());
   }
-  write_text_file_atomic(sum.output_dir + "/summary.json", summary_json(r, sum));
+  io::write_text_file_atomic(sum.output_dir + "/summary.json", summary_json(r, sum));
   return sum;
 }
 

@@ -92,9 +92,9 @@ std::string convergence_csv(const std::vector<IterationRecord>& records) {
 }
 
 void write_convergence_plot(const std::string& path, const std::vector<IterationRecord>& records) {
-  std::map<int, PlotSeries> by_step;
+  std::map<int, viz::PlotSeries> by_step;
   for (const auto& r : records) {
-    PlotSeries& s = by_step[r.step];
+    viz::PlotSeries& s = by_step[r.step];
     s.x.push_back(r.iteration);
     s.y.push_back(r.relative_distance > 0 ? r.relative_distance : NAN);
   }
@@ -105,23 +105,23 @@ void write_convergence_plot(const std::string& path, const std::vector<Iteration
   const size_t shown = std::min<size_t>(10, n);
   for (size_t i = 0; i < shown; ++i) pick.push_back(steps[shown == 1 ? 0 : i * (n - 1) / (shown - 1)]);
   pick.erase(std::unique(pick.begin(), pick.end()), pick.end());
-  std::vector<PlotSeries> series;
+  std::vector<viz::PlotSeries> series;
   bool any = false;
   for (size_t i = 0; i < pick.size(); ++i) {
-    PlotSeries s = by_step[pick[i]];
+    viz::PlotSeries s = by_step[pick[i]];
     s.label = cat("step ", pick[i]);
-    s.color = plot_color(static_cast<int>(i));
+    s.color = viz::plot_color(static_cast<int>(i));
     s.markers = true;
     for (double y : s.y) any = any || std::isfinite(y);
     series.push_back(s);
   }
   if (!any) return;  // exact solution at every iteration: nothing to draw on a log axis
-  PlotOptions o;
+  viz::PlotOptions o;
   o.title = "data-driven convergence";
   o.x_label = "iteration";
   o.y_label = "relative global distance d/|z|";
   o.log_y = true;
-  write_line_plot(path, series, o);
+  viz::write_line_plot(path, series, o);
 }
 
 }  // namespace dd

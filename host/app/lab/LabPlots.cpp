@@ -15,7 +15,7 @@ std::vector<std::string> write_lab_plots(const TimeSeries& ts, const std::vector
     return v;
   };
   if (!compression.empty()) {
-    std::vector<PlotSeries> ratio, vol;
+    std::vector<viz::PlotSeries> ratio, vol;
     int k = 0;
     for (const std::string& s : compression) {
       // Compression positive: axial strain -eps_zz, volumetric strain -eps_v.
@@ -23,34 +23,34 @@ std::vector<std::string> write_lab_plots(const TimeSeries& ts, const std::vector
       const std::vector<double> p = ts.values("p", s), q = ts.values("q", s);
       std::vector<double> qp(p.size());
       for (size_t i = 0; i < p.size(); ++i) qp[i] = p[i] > 0 ? q[i] / p[i] : 0.0;
-      ratio.push_back({s, ea, qp, plot_color(k)});
-      vol.push_back({s, ea, percent(ts.values("eps_v", s), -1.0), plot_color(k)});
+      ratio.push_back({s, ea, qp, viz::plot_color(k)});
+      vol.push_back({s, ea, percent(ts.values("eps_v", s), -1.0), viz::plot_color(k)});
       ++k;
     }
     const std::string a = dir + "/q_over_p.png", b = dir + "/volumetric_strain.png";
-    write_line_plot(a, ratio,
+    viz::write_line_plot(a, ratio,
                     {"Stress ratio", "axial strain [%] (compression +)", "q / p", false, false, 800, 560});
-    write_line_plot(b, vol,
+    viz::write_line_plot(b, vol,
                     {"Volumetric strain", "axial strain [%] (compression +)",
                      "volumetric strain [%] (contraction +)", false, false, 800, 560});
     written.push_back(a);
     written.push_back(b);
   }
-  std::vector<PlotSeries> path, voids;
+  std::vector<viz::PlotSeries> path, voids;
   int k = 0;
   for (const std::string& s : ts.stages()) {
     if (std::find(skip.begin(), skip.end(), s) != skip.end()) continue;
     std::vector<double> p = ts.values("p", s), q = ts.values("q", s);
     for (double& x : p) x *= 1e-3;
     for (double& x : q) x *= 1e-3;
-    path.push_back({s, p, q, plot_color(k)});
-    voids.push_back({s, p, ts.values("void_ratio", s), plot_color(k)});
+    path.push_back({s, p, q, viz::plot_color(k)});
+    voids.push_back({s, p, ts.values("void_ratio", s), viz::plot_color(k)});
     ++k;
   }
   if (!path.empty()) {
     const std::string a = dir + "/stress_path.png", b = dir + "/void_ratio.png";
-    write_line_plot(a, path, {"Stress path", "p [kPa]", "q [kPa]", false, false, 800, 560});
-    write_line_plot(b, voids, {"Compressibility", "p [kPa]", "void ratio e", false, false, 800, 560});
+    viz::write_line_plot(a, path, {"Stress path", "p [kPa]", "q [kPa]", false, false, 800, 560});
+    viz::write_line_plot(b, voids, {"Compressibility", "p [kPa]", "void ratio e", false, false, 800, 560});
     written.push_back(a);
     written.push_back(b);
   }

@@ -21,17 +21,17 @@ std::string resolve(const std::string& dir, const std::string& p) {
   return dir.empty() ? p : dir + "/" + p;
 }
 
-std::array<double, 3> three(const TomlTable& t, const std::string& k, const std::array<double, 3>& d) {
+std::array<double, 3> three(const io::TomlTable& t, const std::string& k, const std::array<double, 3>& d) {
   if (!t.has(k)) return d;
   const std::vector<double> v = t.numbers(k);
   require(v.size() == 3, t.key(k), " must have 3 entries (x, y, z), got ", v.size());
   return {v[0], v[1], v[2]};
 }
 
-EquilibriumCriteria equilibrium(const TomlTable& st) {
+EquilibriumCriteria equilibrium(const io::TomlTable& st) {
   EquilibriumCriteria e;
   if (!st.has("equilibrium")) return e;
-  const TomlTable t = st.table("equilibrium");
+  const io::TomlTable t = st.table("equilibrium");
   t.allow({"unbalanced_force_ratio", "kinetic_energy_ratio", "stress_tolerance", "check_every", "max_time"});
   e.unbalanced_force_ratio = t.number_or("unbalanced_force_ratio", e.unbalanced_force_ratio);
   e.kinetic_energy_ratio = t.number_or("kinetic_energy_ratio", e.kinetic_energy_ratio);
@@ -41,7 +41,7 @@ EquilibriumCriteria equilibrium(const TomlTable& st) {
   return e;
 }
 
-Stage parse_stage(const TomlTable& t, const std::string& type) {
+Stage parse_stage(const io::TomlTable& t, const std::string& type) {
   if (type == "insert") {
     t.allow({"type", "name", "grains", "box", "solid_fraction", "max_attempts"});
     InsertStage s;
@@ -130,7 +130,7 @@ Stage parse_stage(const TomlTable& t, const std::string& type) {
 }
 
 /// Morphology keys shared with `grainlab grains generate` (snake_case here).
-void parse_morphology(const TomlTable& t, const std::string& dir, MorphologyRecipe& m) {
+void parse_morphology(const io::TomlTable& t, const std::string& dir, MorphologyRecipe& m) {
   t.allow({"library", "kind", "count", "seed", "cells_per_diameter", "nodes", "diameter", "diameter_std",
            "radii", "exponents", "vertices", "elongation", "elongation_std", "flatness", "flatness_std",
            "irregularity", "roughness"});
@@ -140,7 +140,7 @@ void parse_morphology(const TomlTable& t, const std::string& dir, MorphologyReci
     m.library = resolve(dir, t.string("library"));
     return;
   }
-  MorphologySpec& s = m.generate;
+  morphology::MorphologySpec& s = m.generate;
   s.kind = t.string_or("kind", s.kind);
   s.count = static_cast<int>(t.integer_or("count", s.count));
   s.seed = static_cast<uint64_t>(t.integer_or("seed", static_cast<int64_t>(s.seed)));
@@ -158,10 +158,10 @@ void parse_morphology(const TomlTable& t, const std::string& dir, MorphologyReci
   s.irregularity = t.number_or("irregularity", s.irregularity);
   s.roughness = t.number_or("roughness", s.roughness);
   const std::string where = t.where();
-  validate_morphology_spec(s, [&](const std::string& k) { return where + " key '" + k + "'"; });
+  morphology::validate_morphology_spec(s, [&](const std::string& k) { return where + " key '" + k + "'"; });
 }
 
-void parse_material(const TomlTable& t, DemMaterial& m) {
+void parse_material(const io::TomlTable& t, dem::DemMaterial& m) {
   t.allow({"density", "kn", "kt", "mu", "restitution"});
   m.density = t.number_or("density", m.density);
   m.kn = t.number_or("kn", m.kn);
@@ -177,7 +177,7 @@ void parse_material(const TomlTable& t, DemMaterial& m) {
   m.friction = m.mu > 0;
 }
 
-void parse_engine(const TomlTable& t, DemConfig& c) {
+void parse_engine(const io::TomlTable& t, dem::DemConfig& c) {
   t.allow({"dt", "dt_safety", "skin", "interpolation", "history_slots", "check_interval"});
   c.dt = t.number_or("dt", c.dt);
   c.dt_safety = t.number_or("dt_safety", c.dt_safety);
@@ -200,7 +200,7 @@ void parse_engine(const TomlTable& t, DemConfig& c) {
   require(c.check_interval >= 0, t.key("check_interval"), " must be >= 0, got ", c.check_interval);
 }
 
-void parse_output(const TomlTable& t, OutputRecipe& o) {
+void parse_output(const io::TomlTable& t, OutputRecipe& o) {
   t.allow({"sample_every", "snapshot_every", "stage_snapshots", "plots", "material_data"});
   o.sample_every = t.integer_or("sample_every", o.sample_every);
   o.snapshot_every = t.integer_or("snapshot_every", o.snapshot_every);
@@ -213,14 +213,14 @@ void parse_output(const TomlTable& t, OutputRecipe& o) {
 
 /// Refuses key `key` of stage table t under the run's boundary (a named function, not a
 /// lambda: nvcc's front end leaves unused typedefs of a capturing lambda, -Wunused-local-typedefs).
-[[noreturn]] void refuse_boundary_key(const TomlTable& t, bool periodic, const std::string& key,
+[[noreturn]] void refuse_boundary_key(const io::TomlTable& t, bool periodic, const std::string& key,
                                       const std::string& why) {
   throw Error(
       cat(t.key(key), ": ", why, " ([run] boundary = ", periodic ? "\"periodic\"" : "\"walls\"", ")"));
 }
 
 /// Stages and keys that only one boundary supports: refused naming the key.
-void check_boundary(const TomlTable& t, const Stage& stage, bool periodic) {
+void check_boundary(const io::TomlTable& t, const Stage& stage, bool periodic) {
   if (!periodic) {
     if (std::holds_alternative<SimpleShearStage>(stage))
       refuse_boundary_key(
@@ -257,13 +257,13 @@ bool valid_name(const std::string& s) {
 
 }  // namespace
 
-std::vector<LevelSetGrain> recipe_morphologies(const LabRecipe& r, DemCheckpoint* start) {
+std::vector<morphology::LevelSetGrain> recipe_morphologies(const LabRecipe& r, dem::DemCheckpoint* start) {
   if (start) {
-    *start = read_dem_checkpoint(r.start);
+    *start = dem::read_dem_checkpoint(r.start);
     if (!r.morphology_given) return start->morphologies;
   }
-  if (!r.morphology.library.empty()) return read_morphology_library(r.morphology.library).grains;
-  return generate_morphologies(r.morphology.generate,
+  if (!r.morphology.library.empty()) return morphology::read_morphology_library(r.morphology.library).grains;
+  return morphology::generate_morphologies(r.morphology.generate,
                                [](const std::string& k) { return "[morphology] key '" + k + "'"; });
 }
 
@@ -298,14 +298,14 @@ LabRecipe parse_lab_recipe(const std::string& path) {
     throw Error(cat("recipe '", path, "': ", e.what()));
   }
   try {
-    const TomlTable top(root, "recipe");
+    const io::TomlTable top(root, "recipe");
     top.allow({"version", "run", "morphology", "material", "engine", "output", "stage"});
     require(top.has("version"), "missing key 'version' (this grainlab reads version ", kLabRecipeVersion,
             ")");
     require(top.integer("version") == kLabRecipeVersion, "version ", top.integer("version"),
             " is not supported; this grainlab reads version ", kLabRecipeVersion, " only");
     if (top.has("run")) {
-      const TomlTable run = top.table("run");
+      const io::TomlTable run = top.table("run");
       run.allow({"name", "seed", "start", "boundary"});
       r.name = run.string_or("name", r.name);
       require(valid_name(r.name), run.key("name"), " must be 1-64 letters, digits, '_', '-', '.', got '",
@@ -326,7 +326,7 @@ LabRecipe parse_lab_recipe(const std::string& path) {
     if (top.has("output")) parse_output(top.table("output"), r.output);
     std::set<std::string> names;
     int index = 0;
-    for (const TomlTable& t : top.tables("stage", "stage")) {
+    for (const io::TomlTable& t : top.tables("stage", "stage")) {
       ++index;
       StageRecipe s;
       s.type = t.string("type");
@@ -363,7 +363,7 @@ LabRecipe parse_lab_recipe(const std::string& path) {
             "checkpoint's morphologies)");
     // Stability of a given time step, estimated from the lightest generated grain.
     if (r.engine.dt > 0 && r.morphology_given && r.morphology.library.empty()) {
-      const MorphologySpec& g = r.morphology.generate;
+      const morphology::MorphologySpec& g = r.morphology.generate;
       const double d_min = std::max(0.25 * g.diameter, g.diameter - 3.0 * g.diameter_std);
       const double m_min = r.material.density * M_PI * d_min * d_min * d_min / 6.0;
       const double limit = std::sqrt(m_min / r.material.kn);

@@ -13,7 +13,9 @@
 #include "host/morphology/MorphologyGenerate.hpp"
 
 namespace grainlab {
+namespace dem {
 struct DemCheckpoint;
+}  // namespace dem
 namespace lab {
 
 /// \brief Recipe schema version read by this build.
@@ -22,7 +24,7 @@ constexpr int64_t kLabRecipeVersion = 1;
 /// \brief [morphology]: a library file, or a generated population.
 struct MorphologyRecipe {
   std::string library;  ///< HDF5 morphology library (resolved against the recipe folder); "" = generate
-  MorphologySpec generate;
+  morphology::MorphologySpec generate;
 };
 
 /// \brief [output]: what the run folder receives.
@@ -51,8 +53,8 @@ struct LabRecipe {
   bool periodic = false;        ///< [run] boundary = "periodic": a periodic cell (PeriodicRun.hpp)
   MorphologyRecipe morphology;
   bool morphology_given = false;  ///< [morphology] present (else a start checkpoint's morphologies)
-  DemMaterial material;           ///< [material] (Table 3.1 defaults, density 2500)
-  DemConfig engine;               ///< [engine]
+  dem::DemMaterial material;           ///< [material] (Table 3.1 defaults, density 2500)
+  dem::DemConfig engine;               ///< [engine]
   OutputRecipe output;
   std::vector<StageRecipe> stages;
 };
@@ -64,7 +66,7 @@ LabRecipe parse_lab_recipe(const std::string& path);
 
 /// \brief Morphologies of a recipe: the start checkpoint's (read into *start when given),
 ///        a library file, or generated from [morphology].
-std::vector<LevelSetGrain> recipe_morphologies(const LabRecipe& recipe, DemCheckpoint* start);
+std::vector<morphology::LevelSetGrain> recipe_morphologies(const LabRecipe& recipe, dem::DemCheckpoint* start);
 
 /// \brief Whether the stage builds a new specimen (insert, pluviate) rather than loading one.
 bool is_preparation(const Stage& stage);

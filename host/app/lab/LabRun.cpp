@@ -48,8 +48,8 @@ LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& option
   const std::string dir = options.directory;
   LabRunRecord rec = begin_lab_run(recipe, dir);
 
-  DemCheckpoint start;
-  const std::vector<LevelSetGrain> morph =
+  dem::DemCheckpoint start;
+  const std::vector<morphology::LevelSetGrain> morph =
       recipe_morphologies(recipe, recipe.start.empty() ? nullptr : &start);
   std::unique_ptr<LabSession<ExecSpace>> session;
   size_t first = 0;
@@ -68,10 +68,10 @@ LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& option
   rec.dt = engine.dt();
 
   TimeSeries series(lab_timeseries_columns());
-  dd::MaterialDataSet data = lab_run_material_data(recipe);
+  io::MaterialDataSet data = lab_run_material_data(recipe);
   Vec3d reference{0, 0, 0};  // box at the start of the first loading stage (material-data strain)
   bool have_reference = false;
-  LabRunOutputs<DemEngine<ExecSpace>> out(recipe, dir, engine, morph, rec, series, data);
+  LabRunOutputs<dem::DemEngine<ExecSpace>> out(recipe, dir, engine, morph, rec, series, data);
 
   for (size_t k = first; k < recipe.stages.size(); ++k) {
     const StageRecipe& st = recipe.stages[k];
@@ -80,11 +80,11 @@ LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& option
       reference = session->measure().length;
       have_reference = true;
     }
-    const BoxState b0 = session->measure();
-    RegionSet whole = regions_whole_specimens(engine, {b0.volume});
-    whole.cells = {specimen_wall_box(engine, 0)};
-    Homogenizer<ExecSpace> homog(engine, whole);
-    dd::Trajectory* traj = nullptr;
+    const dem::BoxState b0 = session->measure();
+    homog::RegionSet whole = homog::regions_whole_specimens(engine, {b0.volume});
+    whole.cells = {homog::specimen_wall_box(engine, 0)};
+    homog::Homogenizer<ExecSpace> homog(engine, whole);
+    io::Trajectory* traj = nullptr;
     if (!prep && recipe.output.material_data) {
       traj = &data.add_trajectory(st.name, {}, {{"stage", st.type}});
       homog.set_reference(engine);  // kinematic strain and curvature (gam_*, kap_*) since the stage start
@@ -95,15 +95,15 @@ LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& option
     const auto observer = [&](const LabSample& s) {
       if (s.step == last_step) return;  // the final sample repeats the last periodic one
       last_step = s.step;
-      const BoxState b = session->measure();
+      const dem::BoxState b = session->measure();
       homog.set_region_geometry(0, b.volume, box_centre(*session));
-      const MicroState m = homog.compute(engine)[0];
-      const DemEnergyReport e = engine.energies()[0];
+      const homog::MicroState m = homog.compute(engine)[0];
+      const dem::DemEnergyReport e = engine.energies()[0];
       balance.add(s.box, m.stress_sym);
       series.append(st.name, lab_timeseries_row(s, m, e, balance));
       if (traj) {
-        const Vec3d eps = boundary_strain(s.box, reference);
-        const std::vector<double> row = dem_material_row(m, {eps[0], eps[1], eps[2], 0.0, 0.0, 0.0});
+        const Vec3d eps = dem::boundary_strain(s.box, reference);
+        const std::vector<double> row = homog::dem_material_row(m, {eps[0], eps[1], eps[2], 0.0, 0.0, 0.0});
         traj->values.insert(traj->values.end(), row.begin(), row.end());
       }
       out.interval_snapshot(st.name, s.step);
@@ -111,7 +111,7 @@ LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& option
     StageReport report;
     try {
       report = session->run(st.stage, st.name, observer, options.progress);
-    } catch (const DemFailure& f) {
+    } catch (const dem::DemFailure& f) {
       out.failure(st.name, f.what(), std::chrono::duration<double>(Clock::now() - t0).count());
       throw;
     }

@@ -26,8 +26,8 @@ template <class Engine>
 class LabRunOutputs {
  public:
   LabRunOutputs(const LabRecipe& recipe, const std::string& dir, const Engine& engine,
-                const std::vector<LevelSetGrain>& morphologies, LabRunRecord& record,
-                const TimeSeries& series, const dd::MaterialDataSet& data)
+                const std::vector<morphology::LevelSetGrain>& morphologies, LabRunRecord& record,
+                const TimeSeries& series, const io::MaterialDataSet& data)
       : recipe_(recipe),
         dir_(dir),
         engine_(engine),
@@ -40,9 +40,9 @@ class LabRunOutputs {
 
   /// \brief Snapshot snapshots/<base>.* of the current state, added to snapshots/series.xdmf.
   void snapshot(const std::string& base) {
-    write_dem_snapshot(dir_ + "/snapshots/" + base, dem_snapshot_data(engine_), morph_);
+    write_dem_snapshot(dir_ + "/snapshots/" + base, dem::dem_snapshot_data(engine_), morph_);
     snapshots_.emplace_back(engine_.time(), dir_ + "/snapshots/" + base + ".xdmf");
-    write_dem_series_index(dir_ + "/snapshots/series.xdmf", snapshots_);
+    dem::write_dem_series_index(dir_ + "/snapshots/series.xdmf", snapshots_);
   }
 
   /// \brief The `[output] snapshot_every` snapshot <stage>_step<N> when `step` reached it.
@@ -55,21 +55,21 @@ class LabRunOutputs {
   /// \brief A failed stage: diagnostic snapshot snapshots/failure_<stage>, the time series
   ///        so far, the manifest with status "failed in stage ...".
   void failure(const std::string& stage, const std::string& what, double wall_seconds) {
-    write_dem_snapshot(dir_ + "/snapshots/failure_" + stage, dem_snapshot_data(engine_), morph_);
+    write_dem_snapshot(dir_ + "/snapshots/failure_" + stage, dem::dem_snapshot_data(engine_), morph_);
     write_series();
     finish_run_record(rec_, dir_, "failed in stage '" + stage + "': " + what, wall_seconds);
   }
 
   /// \brief Stage `k` (0-based) completed: checkpoints/<k+1>_<stage>.h5 of `state`, the end
   ///        snapshot, the time series and material data so far, the stage in the manifest.
-  void stage_end(size_t k, const StageRecipe& stage, const StageReport& report, const DemEngineState& state,
+  void stage_end(size_t k, const StageRecipe& stage, const StageReport& report, const dem::DemEngineState& state,
                  const StageEnergyBalance& balance) {
     const std::string ckpt = dir_ + "/checkpoints/" + std::to_string(k + 1) + "_" + stage.name + ".h5";
-    write_dem_checkpoint(ckpt, state, morph_);
+    dem::write_dem_checkpoint(ckpt, state, morph_);
     if (recipe_.output.stage_snapshots) snapshot(stage.name + "_end");
     write_series();
     if (recipe_.output.material_data && data_.total_rows() > 0)
-      dd::write_material_dataset(dir_ + "/material_data.h5", data_);
+      io::write_material_dataset(dir_ + "/material_data.h5", data_);
     add_stage_record(rec_, stage, report, ckpt, balance.work_lw, balance.residual(engine_.energies()[0]));
     write_run_record(rec_, dir_);
   }
@@ -83,10 +83,10 @@ class LabRunOutputs {
   const LabRecipe& recipe_;
   std::string dir_;
   const Engine& engine_;
-  const std::vector<LevelSetGrain>& morph_;
+  const std::vector<morphology::LevelSetGrain>& morph_;
   LabRunRecord& rec_;
   const TimeSeries& series_;
-  const dd::MaterialDataSet& data_;
+  const io::MaterialDataSet& data_;
   std::vector<std::pair<double, std::string>> snapshots_;
   int64_t next_snapshot_ = -1;
 };

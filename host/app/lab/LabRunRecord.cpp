@@ -57,13 +57,13 @@ LabRunRecord start_run_record(const LabRecipe& recipe, const std::string& direct
 }
 
 void write_run_start(const LabRecipe& recipe, const std::string& directory) {
-  write_text_file_atomic(directory + "/recipe.toml", recipe.text);
+  io::write_text_file_atomic(directory + "/recipe.toml", recipe.text);
 }
 
 LabRunRecord begin_lab_run(const LabRecipe& recipe, const std::string& directory) {
-  ensure_directory(directory);
-  ensure_directory(directory + "/checkpoints");
-  ensure_directory(directory + "/snapshots");
+  io::ensure_directory(directory);
+  io::ensure_directory(directory + "/checkpoints");
+  io::ensure_directory(directory + "/snapshots");
   LabRunRecord r = start_run_record(recipe, directory);
   write_run_start(recipe, directory);
   return r;
@@ -122,7 +122,7 @@ void write_run_record(const LabRunRecord& r, const std::string& directory) {
                              {"dilates", t.figures.dilates},
                              {"summary", t.paragraph}});
   j["outputs"] = r.outputs;
-  write_text_file_atomic(directory + "/manifest.json", j.dump(2) + "\n");
+  io::write_text_file_atomic(directory + "/manifest.json", j.dump(2) + "\n");
 }
 
 void finish_run_record(LabRunRecord& rec, const std::string& directory, const std::string& status,
@@ -165,7 +165,7 @@ void finish_lab_outputs(LabRunRecord& rec, const LabRecipe& recipe, const TimeSe
   if (recipe.output.material_data) rec.outputs.push_back("material_data.h5");
   for (const StageRecord& s : rec.stages) rec.outputs.push_back(s.checkpoint.substr(dir.size() + 1));
   if (recipe.output.plots) {
-    ensure_directory(dir + "/plots");
+    io::ensure_directory(dir + "/plots");
     for (const std::string& f : write_lab_plots(ts, compression, skip, dir + "/plots"))
       rec.outputs.push_back(f.substr(dir.size() + 1));
   }
@@ -177,12 +177,12 @@ void finish_lab_outputs(LabRunRecord& rec, const LabRecipe& recipe, const TimeSe
        << "; energy balance (Love-Weber work vs stored + dissipated + kinetic): residual "
        << s.thermo_residual << "\n";
   for (const TriaxialRecord& t : rec.triaxial) os << "\n" << t.stage << ": " << t.paragraph << "\n";
-  write_text_file_atomic(dir + "/summary.txt", os.str());
+  io::write_text_file_atomic(dir + "/summary.txt", os.str());
 }
 
-dd::MaterialDataSet lab_run_material_data(const LabRecipe& recipe) {
-  dd::MaterialDataSet data;
-  data.columns = dem_material_columns(true);
+io::MaterialDataSet lab_run_material_data(const LabRecipe& recipe) {
+  io::MaterialDataSet data;
+  data.columns = homog::dem_material_columns(true);
   data.provenance = {{"producer", "grainlab run"},
                      {"recipe", recipe.path},
                      {"run", recipe.name},
@@ -245,15 +245,15 @@ std::vector<std::string> lab_timeseries_columns() {
 
 namespace {
 /// \brief |t| = sqrt(t:t) of a symmetric tensor in plain xx..xy components.
-double frobenius_norm(const Sym6& t) {
-  const auto v = mandel(t);
+double frobenius_norm(const homog::Sym6& t) {
+  const auto v = homog::mandel(t);
   double s = 0;
   for (const double x : v) s += x * x;
   return std::sqrt(s);
 }
 }  // namespace
 
-std::vector<double> lab_timeseries_row(const LabSample& s, const MicroState& m, const DemEnergyReport& e,
+std::vector<double> lab_timeseries_row(const LabSample& s, const homog::MicroState& m, const dem::DemEnergyReport& e,
                                        const StageEnergyBalance& b) {
   return {double(s.step),
           s.time,
@@ -307,7 +307,7 @@ std::vector<double> lab_timeseries_row(const LabSample& s, const MicroState& m, 
           b.residual(e)};
 }
 
-void StageEnergyBalance::start(const DemEnergyReport& e) {
+void StageEnergyBalance::start(const dem::DemEnergyReport& e) {
   *this = StageEnergyBalance();
   elastic0 = e.elastic;
   friction0 = e.friction;
@@ -316,7 +316,7 @@ void StageEnergyBalance::start(const DemEnergyReport& e) {
   body0 = e.work_body;
 }
 
-void StageEnergyBalance::add(const Vec3d& box, const Sym6& stress) {
+void StageEnergyBalance::add(const Vec3d& box, const homog::Sym6& stress) {
   if (have_previous) {
     const double v0 = box0[0] * box0[1] * box0[2], v1 = box[0] * box[1] * box[2];
     for (int a = 0; a < 3; ++a) {
@@ -329,7 +329,7 @@ void StageEnergyBalance::add(const Vec3d& box, const Sym6& stress) {
   have_previous = true;
 }
 
-double StageEnergyBalance::residual(const DemEnergyReport& e) const {
+double StageEnergyBalance::residual(const dem::DemEnergyReport& e) const {
   const double dd = (e.friction - friction0) + (e.contact_damping + e.global_damping - damping0);
   const double change = (e.elastic - elastic0) + dd + (e.kinetic() - kinetic0) - (e.work_body - body0);
   const double scale = std::max(std::fabs(work_lw), std::fabs(dd));

@@ -79,24 +79,24 @@ struct StageEnergyBalance {
   double work_lw = 0;  ///< [J]
   double elastic0 = 0, friction0 = 0, damping0 = 0, kinetic0 = 0, body0 = 0;
   Vec3d box0{0, 0, 0};
-  Sym6 stress0{};
+  homog::Sym6 stress0{};
   bool have_previous = false;
   /// \brief Reset at the start of a stage with the engine's energies then.
-  void start(const DemEnergyReport& e);
+  void start(const dem::DemEnergyReport& e);
   /// \brief Add one sample: box lengths [m] and the symmetric Love-Weber stress [Pa].
-  void add(const Vec3d& box, const Sym6& stress);
+  void add(const Vec3d& box, const homog::Sym6& stress);
   /// \brief (work_lw - (dE_elastic + dD_friction + dD_damping + dE_kinetic - W_gravity)) / max(|work_lw|,
   /// |dD|).
-  double residual(const DemEnergyReport& e) const;
+  double residual(const dem::DemEnergyReport& e) const;
 };
 
 /// \brief Columns of timeseries.csv/.h5 (docs/formats/lab-run.md).
 std::vector<std::string> lab_timeseries_columns();
 /// \brief The empty material_data.h5 of a run: the homogenized-state columns and the
 ///        provenance of `recipe` (producer, recipe path, run name, seed).
-dd::MaterialDataSet lab_run_material_data(const LabRecipe& recipe);
+io::MaterialDataSet lab_run_material_data(const LabRecipe& recipe);
 /// \brief One time-series row: boundary measures, homogenized state and energies.
-std::vector<double> lab_timeseries_row(const LabSample& s, const MicroState& m, const DemEnergyReport& e,
+std::vector<double> lab_timeseries_row(const LabSample& s, const homog::MicroState& m, const dem::DemEnergyReport& e,
                                        const StageEnergyBalance& balance);
 
 }  // namespace lab

@@ -27,8 +27,8 @@
 namespace grainlab {
 namespace lab {
 
-DemSetup periodic_recipe_setup(const LabRecipe& recipe, const StageRecipe& stage,
-                               const std::vector<LevelSetGrain>& morphologies) {
+dem::DemSetup periodic_recipe_setup(const LabRecipe& recipe, const StageRecipe& stage,
+                               const std::vector<morphology::LevelSetGrain>& morphologies) {
   const auto* ins = std::get_if<InsertStage>(&stage.stage);
   require(ins, "lab stage '", stage.name, "' (", stage.type,
           "): a periodic specimen is made by an insert stage");
@@ -39,7 +39,7 @@ DemSetup periodic_recipe_setup(const LabRecipe& recipe, const StageRecipe& stage
   o.seed = recipe.seed;
   o.attempts_per_grain = std::max(1, ins->max_attempts / std::max(1, ins->grains));
   o.dt_safety = recipe.engine.dt_safety;
-  DemSetup s;
+  dem::DemSetup s;
   try {
     s = periodic_random_setup(morphologies, o);
   } catch (const Error& e) {
@@ -72,12 +72,12 @@ LabSample periodic_lab_sample(const PeriodicSample& p, const PeriodicCell& cell,
 template <class ExecSpace>
 LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir, bool progress) {
   using Clock = std::chrono::steady_clock;
-  using Engine = DemEngine<ExecSpace>;
+  using Engine = dem::DemEngine<ExecSpace>;
   const auto t0 = Clock::now();
   LabRunRecord rec = begin_lab_run(recipe, dir);
 
-  DemCheckpoint start;
-  const std::vector<LevelSetGrain> morph =
+  dem::DemCheckpoint start;
+  const std::vector<morphology::LevelSetGrain> morph =
       recipe_morphologies(recipe, recipe.start.empty() ? nullptr : &start);
   std::unique_ptr<Engine> owner;
   if (!recipe.start.empty()) {
@@ -91,7 +91,7 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
   Engine& engine = *owner;
   rec.grains = engine.n_grains();
   rec.dt = engine.dt();
-  const DemSetup& setup = engine.setup();
+  const dem::DemSetup& setup = engine.setup();
   std::vector<double> mass(setup.grains.size());
   for (size_t g = 0; g < mass.size(); ++g)
     mass[g] = setup.materials[setup.grains[g].material].density * morph[setup.grains[g].morphology].volume;
@@ -102,9 +102,9 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
   base.progress = progress;
 
   TimeSeries series(lab_timeseries_columns());
-  dd::MaterialDataSet data = lab_run_material_data(recipe);
+  io::MaterialDataSet data = lab_run_material_data(recipe);
   data.provenance.emplace_back("boundary", "periodic");
-  Mat3d reference{};  // cell at the start of the first loading stage (material-data strain)
+  dem::Mat3d reference{};  // cell at the start of the first loading stage (material-data strain)
   bool have_reference = false;
   LabRunOutputs<Engine> out(recipe, dir, engine, morph, rec, series, data);
 
@@ -112,11 +112,11 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
     const StageRecipe& st = recipe.stages[k];
     const bool prep = is_preparation(st.stage);
     if (!prep && !have_reference) {
-      reference = cell_matrix(engine.cell(0));
+      reference = dem::cell_matrix(engine.cell(0));
       have_reference = true;
     }
-    Homogenizer<ExecSpace> homog(engine, regions_periodic_cells(engine));
-    dd::Trajectory* traj = nullptr;
+    homog::Homogenizer<ExecSpace> homog(engine, homog::regions_periodic_cells(engine));
+    io::Trajectory* traj = nullptr;
     if (!prep && recipe.output.material_data) {
       traj = &data.add_trajectory(st.name, {}, {{"stage", st.type}});
       // Kinematic strain and curvature (gam_*, kap_*) since the stage start, as in the
@@ -131,16 +131,16 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
     const auto observer = [&](const PeriodicSample& p) {
       if (p.step == last_step) return;
       last_step = p.step;
-      const auto geo = periodic_cell_geometry(engine, 0);
+      const auto geo = homog::periodic_cell_geometry(engine, 0);
       homog.set_region_geometry(0, geo.first, geo.second);
-      const MicroState m = homog.compute(engine)[0];
-      const DemEnergyReport e = engine.energies()[0];
+      const homog::MicroState m = homog.compute(engine)[0];
+      const dem::DemEnergyReport e = engine.energies()[0];
       balance.work_lw = p.stress_work;  // V sigma : L dt since the stage start (shear included)
       last = periodic_lab_sample(p, engine.cell(0), st.name, equilibrium_ratios(engine, mass));
       series.append(st.name, lab_timeseries_row(last, m, e, balance));
       if (traj) {
         const std::vector<double> row =
-            dem_material_row(m, periodic_mandel_strain(engine.cell(0), reference));
+            homog::dem_material_row(m, dem::periodic_mandel_strain(engine.cell(0), reference));
         traj->values.insert(traj->values.end(), row.begin(), row.end());
       }
       out.interval_snapshot(st.name, p.step);
@@ -151,12 +151,12 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
     const auto w0 = Clock::now();
     const double dt = engine.dt();
     // Steps at the rate cap of pressure p for a strain `strain`, with a margin of 4.
-    const auto steps_for = [&](const PeriodicServoSettings& s, double strain, double p) {
-      return static_cast<int64_t>(4.0 * strain / (periodic_rate_cap(s, p) * dt)) + 10000;
+    const auto steps_for = [&](const dem::PeriodicServoSettings& s, double strain, double p) {
+      return static_cast<int64_t>(4.0 * strain / (dem::periodic_rate_cap(s, p) * dt)) + 10000;
     };
-    const auto every = [&](int64_t given, const PeriodicServoSettings& s, double p) {
+    const auto every = [&](int64_t given, const dem::PeriodicServoSettings& s, double p) {
       return given > 0 ? given
-                       : std::max<int64_t>(1, static_cast<int64_t>(1e-4 / (periodic_rate_cap(s, p) * dt)));
+                       : std::max<int64_t>(1, static_cast<int64_t>(1e-4 / (dem::periodic_rate_cap(s, p) * dt)));
     };
     try {
       PeriodicLabSettings ls = base;
@@ -181,7 +181,7 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
       } else if (const auto* tri = std::get_if<TriaxialStage>(&st.stage)) {
         ls.servo.inertial_number = tri->inertial_number;
         PeriodicLab<ExecSpace> lab(engine, ls);
-        const Sym6 s0 = symmetric_part(lab.micro_state().stress);
+        const homog::Sym6 s0 = homog::symmetric_part(lab.micro_state().stress);
         const double p_lat = tri->lateral_pressure > 0 ? tri->lateral_pressure : -0.5 * (s0[0] + s0[1]);
         require(
             p_lat > 0, "lab stage '", st.name,
@@ -191,7 +191,7 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
         lab.settings().observe_every = static_cast<int>(every(tri->sample_every, ls.servo, p0));
         double worst = 0;
         const auto obs = [&](const PeriodicSample& p) {
-          const Sym6 s = symmetric_part(p.stress);
+          const homog::Sym6 s = homog::symmetric_part(p.stress);
           for (int d = 0; d < 2; ++d) worst = std::max(worst, std::fabs(s[d] + p_lat) / p_lat);
           observer(p);
         };
@@ -209,7 +209,7 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
       } else if (const auto* sh = std::get_if<SimpleShearStage>(&st.stage)) {
         ls.servo.inertial_number = sh->inertial_number;
         PeriodicLab<ExecSpace> lab(engine, ls);
-        const Sym6 s0 = symmetric_part(lab.micro_state().stress);
+        const homog::Sym6 s0 = homog::symmetric_part(lab.micro_state().stress);
         const double pn = sh->normal_pressure > 0 ? sh->normal_pressure : -s0[1];
         require(
             pn > 0, "lab stage '", st.name,
@@ -219,7 +219,7 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
         lab.settings().observe_every = static_cast<int>(every(sh->sample_every, ls.servo, p0));
         double worst = 0, tau = 0, gamma = 0;
         const auto obs = [&](const PeriodicSample& p) {
-          const Sym6 s = symmetric_part(p.stress);
+          const homog::Sym6 s = homog::symmetric_part(p.stress);
           worst = std::max(worst, std::fabs(s[1] + pn) / pn);
           tau = std::max(tau, std::fabs(s[5]));
           gamma = std::max(gamma, p.deformation[1]);
@@ -232,7 +232,7 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
         } else {
           const double g0 = lab.sample().deformation[1];
           res = lab.run(
-              cell_control_simple_shear(1e300, pn), max_steps,
+              dem::cell_control_simple_shear(1e300, pn), max_steps,
               [&](const PeriodicSample& p) { return p.deformation[1] - g0 >= sh->shear_strain; },
               "simple shear to " + std::to_string(sh->shear_strain), obs);
         }
@@ -246,7 +246,7 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
       } else {
         throw Error(cat("lab stage '", st.name, "' (", st.type, "): not available in periodic runs"));
       }
-    } catch (const DemFailure& f) {
+    } catch (const dem::DemFailure& f) {
       out.failure(st.name, f.what(), std::chrono::duration<double>(Clock::now() - t0).count());
       throw;
     }

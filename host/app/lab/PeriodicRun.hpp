@@ -27,8 +27,8 @@ namespace lab {
 
 /// \brief DemSetup of a periodic insert stage: periodic_random_setup with the recipe's
 ///        material, seed and engine settings; `max_attempts` spread over the grains.
-DemSetup periodic_recipe_setup(const LabRecipe& recipe, const StageRecipe& stage,
-                               const std::vector<LevelSetGrain>& morphologies);
+dem::DemSetup periodic_recipe_setup(const LabRecipe& recipe, const StageRecipe& stage,
+                               const std::vector<morphology::LevelSetGrain>& morphologies);
 
 /// \brief The time-series sample of a periodic state: cell diagonal h_ii as the box,
 ///        strain diagonal (since the stage start), Love-Weber normal stresses as the

@@ -58,22 +58,22 @@ void TimeSeries::write_csv(const std::string& path) const {
     }
     os << "\n";
   }
-  write_text_file_atomic(path, os.str());
+  io::write_text_file_atomic(path, os.str());
 }
 
 void TimeSeries::write_hdf5(const std::string& path) const {
-  AtomicFile out(path);
+  io::AtomicFile out(path);
   {
-    const h5::Location root = h5::create_file(out.temp_path());
-    h5::write_schema(root, kTimeSeriesFormat, kTimeSeriesVersion);
+    const io::h5::Location root = io::h5::create_file(out.temp_path());
+    io::h5::write_schema(root, kTimeSeriesFormat, kTimeSeriesVersion);
     root.write_attr("created_by", "grainlab " + version());
     root.write_attr("rows", static_cast<int64_t>(rows()));
     root.write_attr("columns", static_cast<int64_t>(columns_.size()));
     root.write<double>("values", data_,
                        {static_cast<hsize_t>(rows()), static_cast<hsize_t>(columns_.size())});
     root.write<int64_t>("stage_index", stage_of_row_, {static_cast<hsize_t>(rows())});
-    h5::write_strings(root, "column_names", columns_);
-    h5::write_strings(root, "stage_names", stages_);
+    io::h5::write_strings(root, "column_names", columns_);
+    io::h5::write_strings(root, "stage_names", stages_);
     root.write_attr("stages", static_cast<int64_t>(stages_.size()));
   }
   out.commit();

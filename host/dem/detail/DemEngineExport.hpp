@@ -6,6 +6,7 @@
 #include "host/dem/DemEngine.hpp"
 
 namespace grainlab {
+namespace dem {
 
 template <class ExecSpace>
 DemHostGrains DemEngine<ExecSpace>::grains_to_host() const {
@@ -77,4 +78,5 @@ int64_t DemEngine<ExecSpace>::contact_node_count() const {
   return a + b;
 }
 
+}  // namespace dem
 }  // namespace grainlab

@@ -11,6 +11,7 @@
 #include "host/dem/DemEngine.hpp"
 
 namespace grainlab {
+namespace dem {
 
 template <class ExecSpace>
 void DemEngine<ExecSpace>::set_cell_velocity_gradient(int s, const Mat3d& L) {
@@ -191,4 +192,5 @@ void DemEngine<ExecSpace>::restore_cells(const DemEngineState& st) {
   upload_cells();
 }
 
+}  // namespace dem
 }  // namespace grainlab

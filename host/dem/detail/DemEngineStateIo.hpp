@@ -15,7 +15,8 @@
 #include "host/dem/ViewTransfer.hpp"
 
 namespace grainlab {
-namespace dem_detail {
+namespace dem {
+namespace detail {
 
 /// \brief Pair each GrainState view with its DemGrainArrays vector: f(name, view, vector).
 template <class Views, class Arrays, class F>
@@ -107,12 +108,12 @@ void history_to(const ContactHistory<MemorySpace>& h, DemHistoryArrays& a) {
   }
 }
 
-}  // namespace dem_detail
+}  // namespace detail
 
 template <class ExecSpace>
-DemEngine<ExecSpace>::DemEngine(const std::vector<LevelSetGrain>& morphologies, const DemEngineState& st)
+DemEngine<ExecSpace>::DemEngine(const std::vector<morphology::LevelSetGrain>& morphologies, const DemEngineState& st)
     : setup_(st.setup) {
-  using namespace dem_detail;
+  using namespace detail;
   validate_dem_setup(setup_, morphologies);
   validate_dem_state(st, "DemEngine restore");
   validate_dem_failure_config(setup_.config);
@@ -159,7 +160,7 @@ DemEngine<ExecSpace>::DemEngine(const std::vector<LevelSetGrain>& morphologies, 
 
 template <class ExecSpace>
 DemEngineState DemEngine<ExecSpace>::save_state() const {
-  using namespace dem_detail;
+  using namespace detail;
   DemEngineState st;
   st.setup = setup_;
   const auto down = [](const char*, const auto& view, auto& data) { data = view_to_vector(view); };
@@ -186,4 +187,5 @@ DemEngineState DemEngine<ExecSpace>::save_state() const {
   return st;
 }
 
+}  // namespace dem
 }  // namespace grainlab

@@ -22,7 +22,8 @@
 #include "kernels/WallForces.hpp"
 
 namespace grainlab {
-namespace dem_detail {
+namespace dem {
+namespace detail {
 
 /// \brief Tangential-history slots of candidate pair p (first/second index the material
 ///        arrays a/b): none for a frictionless material pair, else max(minimum, 2 x the
@@ -40,7 +41,7 @@ struct HistorySlots {
   }
 };
 
-}  // namespace dem_detail
+}  // namespace detail
 
 template <class ExecSpace>
 void DemEngine<ExecSpace>::check_failure() const {
@@ -101,7 +102,7 @@ void DemEngine<ExecSpace>::throw_failure(const FailureScanValue& v) const {
 template <class ExecSpace>
 void DemEngine<ExecSpace>::step() {
   ProfilingRegion region("grainlab::DemEngine::step");
-  dem_detail::Stopwatch sw(profile_);
+  detail::Stopwatch sw(profile_);
   const double max_d2 = VerletNoSquish<ExecSpace>::first_half(grains_, loads_, dt_);
   move_walls();
   upload_walls();
@@ -171,7 +172,7 @@ void DemEngine<ExecSpace>::rebuild_lists() {
   auto nwp = BroadPhase<ExecSpace>::build_wall_pairs(grains_.position, radius_, walls_, wall_spec_, spec_off_,
                                                      skin_);
   // History slots: none for frictionless material pairs, else max(minimum, 2 x carried).
-  using Slots = dem_detail::HistorySlots<memory_space>;
+  using Slots = detail::HistorySlots<memory_space>;
   const int min_slots = setup_.config.history_slots;
   const int nm = n_mat_;
   auto lt = law_table_;
@@ -227,7 +228,7 @@ int DemEngine<ExecSpace>::launch_pairs_for(double dt_inc) {
 /// Contact forces at the current configuration; the tangential history advances by dt_inc
 /// (0: initial evaluation). Redone with wider history on overflow.
 template <class ExecSpace>
-void DemEngine<ExecSpace>::evaluate_forces(double dt_inc, dem_detail::Stopwatch* sw) {
+void DemEngine<ExecSpace>::evaluate_forces(double dt_inc, detail::Stopwatch* sw) {
   ProfilingRegion region("grainlab::DemEngine::evaluate_forces");
   for (;;) {
     const int need = symmetric_ ? launch_pairs_for<true>(dt_inc) : launch_pairs_for<false>(dt_inc);
@@ -255,4 +256,5 @@ void DemEngine<ExecSpace>::evaluate_forces(double dt_inc, dem_detail::Stopwatch*
   }
 }
 
+}  // namespace dem
 }  // namespace grainlab

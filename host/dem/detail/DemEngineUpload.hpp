@@ -14,7 +14,8 @@
 #include "kernels/Integrator.hpp"
 
 namespace grainlab {
-namespace dem_detail {
+namespace dem {
+namespace detail {
 
 /// \brief Bytes of the allocation behind a view.
 template <class V>
@@ -30,10 +31,10 @@ size_t pair_list_bytes(const PairList<MemorySpace>& l) {
          view_bytes(l.image);
 }
 
-}  // namespace dem_detail
+}  // namespace detail
 
 template <class ExecSpace>
-DemEngine<ExecSpace>::DemEngine(const std::vector<LevelSetGrain>& morphologies, const DemSetup& setup)
+DemEngine<ExecSpace>::DemEngine(const std::vector<morphology::LevelSetGrain>& morphologies, const DemSetup& setup)
     : setup_(setup) {
   validate_dem_setup(setup, morphologies);
   validate_dem_failure_config(setup.config);
@@ -107,7 +108,7 @@ void DemEngine<ExecSpace>::set_global_damping(int s, double gamma) {
 
 template <class ExecSpace>
 size_t DemEngine<ExecSpace>::device_bytes() const {
-  using dem_detail::view_bytes;
+  using detail::view_bytes;
   size_t b =
       size_t(n_) * GrainState<memory_space>::bytes_per_grain() + 2 * sizeof(double) * n_;  // + radius, volume
   b += view_bytes(morph_.phi) + view_bytes(morph_.grid) + view_bytes(morph_.node) +
@@ -115,7 +116,7 @@ size_t DemEngine<ExecSpace>::device_bytes() const {
        view_bytes(morph_.cluster_radius) + view_bytes(morph_.cluster_node_offset) +
        view_bytes(morph_.cluster_offset) + view_bytes(morph_.volume) + view_bytes(morph_.inertia) +
        view_bytes(morph_.bounding_radius);
-  b += dem_detail::pair_list_bytes(pairs_) + 2 * hist_.bytes() +
+  b += detail::pair_list_bytes(pairs_) + 2 * hist_.bytes() +
        size_t(pairs_.count) * PairResults<memory_space>::bytes_per_pair(false);
   b += 4 * sizeof(int32_t) * wpairs_.count + 2 * sizeof(int32_t) * (n_walls() + n_ + 2) + 2 * whist_.bytes() +
        size_t(wpairs_.count) * PairResults<memory_space>::bytes_per_pair(true);
@@ -124,7 +125,7 @@ size_t DemEngine<ExecSpace>::device_bytes() const {
 }
 
 template <class ExecSpace>
-void DemEngine<ExecSpace>::upload_state(const std::vector<LevelSetGrain>& morph) {
+void DemEngine<ExecSpace>::upload_state(const std::vector<morphology::LevelSetGrain>& morph) {
   grains_.allocate(n_);
   radius_ = Kokkos::View<double*, memory_space>("grainlab::DemEngine::radius", n_);
   volume_ = Kokkos::View<double*, memory_space>("grainlab::DemEngine::volume", n_);
@@ -143,7 +144,7 @@ void DemEngine<ExecSpace>::upload_state(const std::vector<LevelSetGrain>& morph)
   auto br = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), morph_.bounding_radius);
   for (int g = 0; g < n_; ++g) {
     const DemGrain& gr = setup_.grains[g];
-    const LevelSetGrain& m = morph[gr.morphology];
+    const morphology::LevelSetGrain& m = morph[gr.morphology];
     const double rho = setup_.materials[gr.material].density;
     for (int d = 0; d < 3; ++d) {
       pos(g, d) = gr.position[d];
@@ -251,4 +252,5 @@ void DemEngine<ExecSpace>::upload_loads() {
   Kokkos::deep_copy(loads_.global_damping, dh);
 }
 
+}  // namespace dem
 }  // namespace grainlab

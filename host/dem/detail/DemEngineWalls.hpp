@@ -11,6 +11,7 @@
 #include "host/dem/DemEngine.hpp"
 
 namespace grainlab {
+namespace dem {
 
 template <class ExecSpace>
 std::vector<Vec3d> DemEngine<ExecSpace>::wall_forces() const {
@@ -85,4 +86,5 @@ double DemEngine<ExecSpace>::max_wall_shift() const {
   return m;
 }
 
+}  // namespace dem
 }  // namespace grainlab

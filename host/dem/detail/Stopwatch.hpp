@@ -7,7 +7,8 @@
 #include "kernels/KokkosCompat.hpp"
 
 namespace grainlab {
-namespace dem_detail {
+namespace dem {
+namespace detail {
 
 /// \brief Lap timer that fences the device before each reading; every lap() is 0 when off.
 class Stopwatch {
@@ -30,5 +31,6 @@ class Stopwatch {
   double last_;
 };
 
-}  // namespace dem_detail
+}  // namespace detail
+}  // namespace dem
 }  // namespace grainlab

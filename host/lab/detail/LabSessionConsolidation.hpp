@@ -50,7 +50,7 @@ bool LabSession<ExecSpace>::consolidate_with_friction(const ConsolidateStage& s,
 template <class ExecSpace>
 StageReport LabSession<ExecSpace>::run_consolidate_to_void_ratio(const ConsolidateStage& s) {
   StageReport r;
-  const DemEngineState start = engine_->save_state();
+  const dem::DemEngineState start = engine_->save_state();
   const Observer observer = observer_;
   const std::string name = stage_name_;
   observer_ = Observer();

@@ -26,7 +26,7 @@ LabSession<ExecSpace>::LabSession(const LabInputs& inputs, const Stage& preparat
     : morph_(inputs.morphologies) {
   validate_lab_inputs(inputs);
   validate_stage(preparation, name);
-  DemSetup setup;
+  dem::DemSetup setup;
   if (const auto* ins = std::get_if<InsertStage>(&preparation))
     setup = insertion_setup(inputs, *ins, name);
   else if (const auto* plu = std::get_if<PluviateStage>(&preparation))
@@ -40,7 +40,7 @@ LabSession<ExecSpace>::LabSession(const LabInputs& inputs, const Stage& preparat
 }
 
 template <class ExecSpace>
-LabSession<ExecSpace>::LabSession(const std::vector<LevelSetGrain>& morphologies, const DemEngineState& state)
+LabSession<ExecSpace>::LabSession(const std::vector<morphology::LevelSetGrain>& morphologies, const dem::DemEngineState& state)
     : morph_(morphologies) {
   engine_ = std::make_unique<Engine>(morph_, state);
   init();
@@ -92,17 +92,17 @@ StageReport LabSession<ExecSpace>::run(const Stage& stage, const std::string& na
 
 template <class ExecSpace>
 LabSample LabSession<ExecSpace>::sample() const {
-  const BoxState b = measure();
+  const dem::BoxState b = measure();
   LabSample s;
   s.stage = stage_name_;
   s.step = engine_->steps();
   s.time = engine_->time();
   s.box = b.length;
-  s.strain = boundary_strain(b.length, ref_length_);
+  s.strain = dem::boundary_strain(b.length, ref_length_);
   s.wall_stress = b.wall_stress;
-  s.p = mean_pressure(b.wall_stress);
-  s.q = deviator_stress(b.wall_stress);
-  s.void_ratio = void_ratio(b.volume, grain_volume_);
+  s.p = dem::mean_pressure(b.wall_stress);
+  s.q = dem::deviator_stress(b.wall_stress);
+  s.void_ratio = dem::void_ratio(b.volume, grain_volume_);
   s.inertial_number = last_inertial_;
   const EquilibriumState e = equilibrium(nullptr, EquilibriumCriteria{});
   s.unbalanced_force_ratio = e.unbalanced_force_ratio;
@@ -111,12 +111,12 @@ LabSample LabSession<ExecSpace>::sample() const {
 }
 
 template <class ExecSpace>
-DemEngineState LabSession<ExecSpace>::save_state() const {
+dem::DemEngineState LabSession<ExecSpace>::save_state() const {
   return engine_->save_state();
 }
 
 template <class ExecSpace>
-BoxState LabSession<ExecSpace>::measure() const {
+dem::BoxState LabSession<ExecSpace>::measure() const {
   return measure(engine_->wall_loads());
 }
 
@@ -125,7 +125,7 @@ EquilibriumState LabSession<ExecSpace>::equilibrium(const std::array<AxisControl
                                                     const EquilibriumCriteria& c) const {
   EquilibriumState e = equilibrium_ratios(*engine_, mass_);
   if (control) {
-    const BoxState b = measure();
+    const dem::BoxState b = measure();
     for (int a = 0; a < 3; ++a)
       if ((*control)[a].mode == AxisMode::Stress)
         e.stress_error = std::max(e.stress_error,
@@ -151,8 +151,8 @@ void LabSession<ExecSpace>::set_gain_factor(double alpha) {
 
 template <class ExecSpace>
 void LabSession<ExecSpace>::init() {
-  const DemSetup& s = engine_->setup();
-  box_ = find_wall_box(s, 0);
+  const dem::DemSetup& s = engine_->setup();
+  box_ = dem::find_wall_box(s, 0);
   require(s.materials.size() >= 1, "lab session: the setup has no material");
   mu_material_ = s.materials[kLabGrainMaterial].mu;
   if (!s.materials[kLabGrainMaterial].friction) mu_material_ = 0.0;
@@ -195,7 +195,7 @@ std::string LabSession<ExecSpace>::extra(const LabSample& s) const {
 }
 
 template <class ExecSpace>
-void LabSession<ExecSpace>::reset_to(const DemEngineState& state) {
+void LabSession<ExecSpace>::reset_to(const dem::DemEngineState& state) {
   *engine_ = Engine(morph_, state);
   integral_ = {0, 0, 0};
 }

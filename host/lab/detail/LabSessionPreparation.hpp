@@ -19,10 +19,10 @@ namespace lab {
 template <class ExecSpace>
 StageReport LabSession<ExecSpace>::run_insert(const InsertStage& s) {
   StageReport r;
-  const BoxState b = measure();
+  const dem::BoxState b = measure();
   r.equilibrium_met = true;
   r.summary = cat("inserted ", s.grains, " grains, solid fraction ", grain_volume_ / b.volume,
-                  ", void ratio ", void_ratio(b.volume, grain_volume_));
+                  ", void ratio ", dem::void_ratio(b.volume, grain_volume_));
   return r;
 }
 
@@ -30,12 +30,12 @@ template <class ExecSpace>
 StageReport LabSession<ExecSpace>::run_pluviate(const PluviateStage& s) {
   StageReport r;
   stage_friction(s.friction);
-  const DemSetup& setup = engine_->setup();
+  const dem::DemSetup& setup = engine_->setup();
   const double g = s.gravity;
-  const BoxState b0 = measure();
+  const dem::BoxState b0 = measure();
   const double fill = grain_volume_ / (0.6 * b0.length[0] * b0.length[1]);
   double z_top = 0.0, r_max = 0.0;
-  for (const DemGrain& gr : setup.grains) {
+  for (const dem::DemGrain& gr : setup.grains) {
     z_top = std::max(z_top, gr.position[2]);
     r_max = std::max(r_max, morph_[gr.morphology].bounding_radius);
   }
@@ -68,7 +68,7 @@ StageReport LabSession<ExecSpace>::run_pluviate(const PluviateStage& s) {
   }
   engine_->set_global_damping(0, 0.0);
   // Top wall down onto the deposit: the highest bounding sphere.
-  const DemHostGrains h = engine_->grains_to_host();
+  const dem::DemHostGrains h = engine_->grains_to_host();
   double top = 0.0;
   for (size_t k = 0; k < h.position.size(); ++k)
     top = std::max(top, h.position[k][2] + morph_[h.morphology[k]].bounding_radius);
@@ -78,10 +78,10 @@ StageReport LabSession<ExecSpace>::run_pluviate(const PluviateStage& s) {
   restore_friction();
   if (progress_on_) prog.finish(cat("deposit height ", top));
   r.equilibrium_met = e.met;
-  const BoxState b = measure();
+  const dem::BoxState b = measure();
   r.summary = cat("pluviated ", setup.grains.size(), " grains (entry speed ", v0, " m/s, damping ", gamma,
                   " 1/s after ", t_land, " s), deposit height ", top, " m, void ratio ",
-                  void_ratio(b.volume, grain_volume_), "; ", equilibrium_summary(e, s.equilibrium));
+                  dem::void_ratio(b.volume, grain_volume_), "; ", equilibrium_summary(e, s.equilibrium));
   return r;
 }
 

@@ -34,13 +34,13 @@ bool LabSession<ExecSpace>::probe_leg(const Vec3d& from, const Vec3d& to, const 
   double f = 0.0;
   while (f < 1.0) {
     const WallLoads loads = engine_->wall_loads();
-    const BoxState b = measure(loads);
+    const dem::BoxState b = measure(loads);
     Vec3d n, ng;
     wall_contacts(loads, n, ng);
     double modulus = std::numeric_limits<double>::infinity();
     for (int a = 0; a < 3; ++a)
       modulus = std::min(modulus, kn_ * std::max(n[a], 1.0) * b.length[a] / b.area[a]);
-    const double cap = inertial_rate_cap(st, mean_pressure(b.wall_stress));
+    const double cap = inertial_rate_cap(st, dem::mean_pressure(b.wall_stress));
     f = std::min(1.0, f + 0.5 * modulus * cap * engine_->dt() / dist);
     for (int a = 0; a < 3; ++a) c[a] = {AxisMode::Stress, -(from[a] + f * (to[a] - from[a]))};
     servo_step(c, st, 0.0);
@@ -89,7 +89,7 @@ template <class ExecSpace>
 StageReport LabSession<ExecSpace>::run_hold(const HoldStage& s) {
   StageReport r;
   gravity_off();
-  const BoxState b = measure();
+  const dem::BoxState b = measure();
   std::array<AxisControl, 3> c;
   double floor = std::numeric_limits<double>::infinity();
   for (int a = 0; a < 3; ++a) {

@@ -32,12 +32,12 @@ ServoSettings LabSession<ExecSpace>::settings(double inertial, double floor) con
 }
 
 template <class ExecSpace>
-BoxState LabSession<ExecSpace>::measure(const WallLoads& loads) const {
+dem::BoxState LabSession<ExecSpace>::measure(const WallLoads& loads) const {
   std::vector<Vec3d> pts(engine_->n_walls()), forces(loads.size());
   for (int w = 0; w < engine_->n_walls(); ++w) pts[w] = engine_->wall_position(w);
   for (size_t w = 0; w < loads.size(); ++w)
     forces[w] = {loads[w].force.x, loads[w].force.y, loads[w].force.z};
-  return measure_box(box_, engine_->setup().walls, pts, forces);
+  return dem::measure_box(box_, engine_->setup().walls, pts, forces);
 }
 
 template <class ExecSpace>
@@ -79,7 +79,7 @@ ServoCommand LabSession<ExecSpace>::servo_step(const std::array<AxisControl, 3>&
   const ServoCommand cmd = servo_command(c, st, in);
   integral_ = cmd.integral;
   set_wall_rates(cmd.strain_rate, in.box.length);
-  const double p = std::max(mean_pressure(in.box.wall_stress), st.pressure_floor);
+  const double p = std::max(dem::mean_pressure(in.box.wall_stress), st.pressure_floor);
   double rmax = 0.0;
   for (int a = 0; a < 3; ++a) rmax = std::max(rmax, std::fabs(cmd.strain_rate[a]));
   last_inertial_ = inertial_number(rmax, d_, rho_, p);

@@ -22,13 +22,13 @@ template <class ExecSpace>
 StageReport LabSession<ExecSpace>::run_triaxial(const TriaxialStage& s) {
   StageReport r;
   gravity_off();
-  const BoxState b0 = measure();
+  const dem::BoxState b0 = measure();
   const double p_lat =
       s.lateral_pressure > 0 ? s.lateral_pressure : -0.5 * (b0.wall_stress[0] + b0.wall_stress[1]);
   require(p_lat > 0, "lab stage '", stage_name_,
           "' (triaxial): the specimen carries no lateral stress to hold; set lateral_pressure > 0 or "
           "consolidate first");
-  const double p_start = std::max(mean_pressure(b0.wall_stress), p_lat);
+  const double p_start = std::max(dem::mean_pressure(b0.wall_stress), p_lat);
   const ServoSettings st = settings(s.inertial_number, p_lat);
   // Axial rate at kAxialShare of the bound with the current p (floored at half the start
   // value): the lateral walls need up to about the axial rate to follow a dense
@@ -52,7 +52,7 @@ StageReport LabSession<ExecSpace>::run_triaxial(const TriaxialStage& s) {
   last_box_ = b0;
   const auto track = [&](int64_t k) {
     if (k % 10 == 0)
-      c[2].target = std::copysign(axial_rate(mean_pressure(last_box_.wall_stress)), c[2].target);
+      c[2].target = std::copysign(axial_rate(dem::mean_pressure(last_box_.wall_stress)), c[2].target);
     servo_step(c, st, v_ref);
     if ((k + 1) % every == 0) {
       const LabSample smp = sample();
@@ -65,7 +65,7 @@ StageReport LabSession<ExecSpace>::run_triaxial(const TriaxialStage& s) {
     }
   };
   int64_t k = 0;
-  while (boundary_strain(lengths(), ref_length_)[2] > -s.axial_strain) track(k++);
+  while (dem::boundary_strain(lengths(), ref_length_)[2] > -s.axial_strain) track(k++);
   const LabSample loaded = sample();
   std::string unload;
   if (s.unload_to >= 0) {

@@ -18,7 +18,7 @@ namespace lab {
 
 template <class ExecSpace>
 PeriodicLab<ExecSpace>::PeriodicLab(Engine& engine, const PeriodicLabSettings& settings)
-    : engine_(engine), settings_(settings), homog_(engine, regions_periodic_cells(engine)) {
+    : engine_(engine), settings_(settings), homog_(engine, homog::regions_periodic_cells(engine)) {
   const int s = settings.specimen;
   require(s >= 0 && s < engine.n_specimens(), "PeriodicLab: specimen ", s, " out of range (",
           engine.n_specimens(), ")");
@@ -27,12 +27,12 @@ PeriodicLab<ExecSpace>::PeriodicLab(Engine& engine, const PeriodicLabSettings& s
           settings.stiffness_interval);
   require(settings.observe_every >= 1, "PeriodicLab: observe_every must be >= 1, got ",
           settings.observe_every);
-  const auto vol = grain_volumes(engine);
+  const auto vol = homog::grain_volumes(engine);
   const auto gh = engine.grains_to_host();
   mass_.resize(vol.size());
   for (size_t g = 0; g < vol.size(); ++g)
     mass_[g] = vol[g] * engine.setup().materials[gh.material[g]].density;
-  law_ = dem_law_table(engine.setup());
+  law_ = dem::dem_law_table(engine.setup());
   set_reference_cell();
   measure();
   update_stiffness();
@@ -48,7 +48,7 @@ void PeriodicLab<ExecSpace>::set_reference_cell() {
 
 template <class ExecSpace>
 void PeriodicLab<ExecSpace>::reload_contact_laws() {
-  law_ = dem_law_table(engine_.setup());
+  law_ = dem::dem_law_table(engine_.setup());
   measure();
   update_stiffness();
 }
@@ -57,7 +57,7 @@ template <class ExecSpace>
 PeriodicSample PeriodicLab<ExecSpace>::sample() const {
   PeriodicSample p = light_sample();
   p.energy = engine_.energies()[settings_.specimen];
-  const auto change = [](const DemEnergyReport& a, const DemEnergyReport& b) {
+  const auto change = [](const dem::DemEnergyReport& a, const dem::DemEnergyReport& b) {
     return (b.elastic - a.elastic) + (b.kinetic() - a.kinetic()) + (b.friction - a.friction) +
            (b.contact_damping - a.contact_damping) + (b.global_damping - a.global_damping);
   };
@@ -66,21 +66,21 @@ PeriodicSample PeriodicLab<ExecSpace>::sample() const {
 }
 
 template <class ExecSpace>
-double PeriodicLab<ExecSpace>::inertial_number(const Mat3d& L, double pressure) const {
+double PeriodicLab<ExecSpace>::inertial_number(const dem::Mat3d& L, double pressure) const {
   double m = 0;
   for (double x : L) m = std::max(m, std::fabs(x));
   return m * settings_.servo.diameter * std::sqrt(settings_.servo.density / std::max(pressure, 1e-12));
 }
 
 template <class ExecSpace>
-PeriodicServoCommand PeriodicLab<ExecSpace>::step(const CellControl& control) {
+dem::PeriodicServoCommand PeriodicLab<ExecSpace>::step(const dem::CellControl& control) {
   const int s = settings_.specimen;
   if (since_stiffness_ >= settings_.stiffness_interval) update_stiffness();
-  PeriodicServoInput in;
-  in.stress = to_mat(symmetric_part(state_.stress));
+  dem::PeriodicServoInput in;
+  in.stress = to_mat(homog::symmetric_part(state_.stress));
   in.stiffness = stiff_;
   in.dt = engine_.dt();
-  const PeriodicServoCommand cmd = periodic_servo_command(control, settings_.servo, in);
+  const dem::PeriodicServoCommand cmd = dem::periodic_servo_command(control, settings_.servo, in);
   engine_.set_cell_velocity_gradient(s, cmd.rate);
   const double p0 = stress_power(cmd.rate);
   engine_.step();
@@ -111,8 +111,8 @@ PeriodicSample PeriodicLab<ExecSpace>::light_sample() const {
   const PeriodicCell& c = engine_.cell(settings_.specimen);
   p.step = engine_.steps();
   p.time = engine_.time();
-  p.strain = cell_strain(c, h0_);
-  p.deformation = cell_deformation_gradient(c, h0_);
+  p.strain = dem::cell_strain(c, h0_);
+  p.deformation = dem::cell_deformation_gradient(c, h0_);
   p.stress = state_.stress;
   for (int r = 0; r < 3; ++r)
     for (int k = 0; k < 3; ++k) p.rate[3 * r + k] = c.L[r][k];
@@ -127,7 +127,7 @@ PeriodicSample PeriodicLab<ExecSpace>::light_sample() const {
 }
 
 template <class ExecSpace>
-double PeriodicLab<ExecSpace>::stress_power(const Mat3d& L) const {
+double PeriodicLab<ExecSpace>::stress_power(const dem::Mat3d& L) const {
   double s = 0;
   for (int q = 0; q < 9; ++q) s += state_.stress[q] * L[q];
   return state_.volume * s;
@@ -135,14 +135,14 @@ double PeriodicLab<ExecSpace>::stress_power(const Mat3d& L) const {
 
 template <class ExecSpace>
 void PeriodicLab<ExecSpace>::measure() {
-  const auto geo = periodic_cell_geometry(engine_, settings_.specimen);
+  const auto geo = homog::periodic_cell_geometry(engine_, settings_.specimen);
   homog_.set_region_geometry(settings_.specimen, geo.first, geo.second);
   state_ = homog_.compute(engine_)[settings_.specimen];
 }
 
 template <class ExecSpace>
 void PeriodicLab<ExecSpace>::update_stiffness() {
-  stiff_ = cell_stiffness(engine_.contacts_to_host(), engine_.grains_to_host(), settings_.specimen,
+  stiff_ = dem::cell_stiffness(engine_.contacts_to_host(), engine_.grains_to_host(), settings_.specimen,
                           engine_.cell_volume(settings_.specimen), law_,
                           static_cast<int>(engine_.setup().materials.size()), mass_);
   since_stiffness_ = 0;

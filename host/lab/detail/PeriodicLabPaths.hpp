@@ -20,7 +20,7 @@ namespace grainlab {
 namespace lab {
 
 template <class ExecSpace>
-PeriodicPathResult PeriodicLab<ExecSpace>::run(const CellControl& control, int64_t max_steps,
+PeriodicPathResult PeriodicLab<ExecSpace>::run(const dem::CellControl& control, int64_t max_steps,
                                                const std::function<bool(const PeriodicSample&)>& stop,
                                                const std::string& label, const PeriodicObserver& observer) {
   require(max_steps >= 0, "PeriodicLab::run: max_steps must be >= 0, got ", max_steps);
@@ -46,18 +46,18 @@ PeriodicPathResult PeriodicLab<ExecSpace>::run(const CellControl& control, int64
 }
 
 template <class ExecSpace>
-PeriodicPathResult PeriodicLab<ExecSpace>::hold(const CellControl& control, int64_t max_steps,
+PeriodicPathResult PeriodicLab<ExecSpace>::hold(const dem::CellControl& control, int64_t max_steps,
                                                 const std::string& label, const PeriodicObserver& observer) {
   double scale = 0;
   for (const auto& c : control)
-    if (c.mode == CellControlMode::Stress) scale = std::max(scale, std::fabs(c.target));
+    if (c.mode == dem::CellControlMode::Stress) scale = std::max(scale, std::fabs(c.target));
   int inside = 0;
   const auto stop = [&](const PeriodicSample& p) {
-    const Sym6 sym = symmetric_part(p.stress);
-    const Mat3d m = to_mat(sym);
+    const homog::Sym6 sym = homog::symmetric_part(p.stress);
+    const dem::Mat3d m = to_mat(sym);
     bool ok = true;
     for (int q = 0; q < 9; ++q)
-      if (control[q].mode == CellControlMode::Stress)
+      if (control[q].mode == dem::CellControlMode::Stress)
         ok = ok && std::fabs(m[q] - control[q].target) <= settings_.stress_tolerance * scale;
     inside = ok ? inside + 1 : 0;
     return inside >= settings_.settle_steps;
@@ -70,7 +70,7 @@ PeriodicPathResult PeriodicLab<ExecSpace>::isotropic(double pressure, int64_t ma
                                                      const PeriodicObserver& observer) {
   require(pressure > 0 && std::isfinite(pressure), "PeriodicLab::isotropic: pressure must be > 0, got ",
           pressure);
-  return hold(cell_control_isotropic(pressure), max_steps, "isotropic p=" + fmt(pressure), observer);
+  return hold(dem::cell_control_isotropic(pressure), max_steps, "isotropic p=" + fmt(pressure), observer);
 }
 
 template <class ExecSpace>
@@ -82,14 +82,14 @@ PeriodicPathResult PeriodicLab<ExecSpace>::simple_shear_cycle(double gamma_max, 
   require(normal_pressure > 0, "PeriodicLab::simple_shear_cycle: normal_pressure must be > 0");
   require(rate > 0 || settings_.servo.cap_prescribed,
           "PeriodicLab::simple_shear_cycle: rate <= 0 (run at the cap) needs servo.cap_prescribed");
-  const double g0 = cell_deformation_gradient(engine_.cell(settings_.specimen), h0_)[1];
+  const double g0 = dem::cell_deformation_gradient(engine_.cell(settings_.specimen), h0_)[1];
   const double r = rate > 0 ? rate : 1e300;  // scaled down to the cap by the servo
   const auto forward = run(
-      cell_control_simple_shear(r, normal_pressure), max_steps,
+      dem::cell_control_simple_shear(r, normal_pressure), max_steps,
       [&](const PeriodicSample& p) { return p.deformation[1] - g0 >= gamma_max; },
       "simple shear to " + fmt(gamma_max), observer);
   PeriodicPathResult back = run(
-      cell_control_simple_shear(-r, normal_pressure), max_steps,
+      dem::cell_control_simple_shear(-r, normal_pressure), max_steps,
       [&](const PeriodicSample& p) { return p.deformation[1] - g0 <= 0.0; }, "simple shear back", observer);
   back.reached = back.reached && forward.reached;
   back.max_inertial_number = std::max(back.max_inertial_number, forward.max_inertial_number);
@@ -104,16 +104,16 @@ PeriodicPathResult PeriodicLab<ExecSpace>::triaxial(double lateral_pressure, dou
   require(axial_strain > 0 && axial_strain < 1, "PeriodicLab::triaxial: axial_strain must be in (0, 1)");
   require(rate > 0 || settings_.servo.cap_prescribed,
           "PeriodicLab::triaxial: rate <= 0 (run at the cap) needs servo.cap_prescribed");
-  const double e0 = cell_strain(engine_.cell(settings_.specimen), h0_)[8];
+  const double e0 = dem::cell_strain(engine_.cell(settings_.specimen), h0_)[8];
   const double r = rate > 0 ? rate : 1e300;
   return run(
-      cell_control_triaxial(-r, lateral_pressure), max_steps,
+      dem::cell_control_triaxial(-r, lateral_pressure), max_steps,
       [&](const PeriodicSample& p) { return e0 - p.strain[8] >= axial_strain; },
       "triaxial to " + fmt(axial_strain), observer);
 }
 
 template <class ExecSpace>
-PeriodicPathResult consolidate_periodic_specimen(DemEngine<ExecSpace>& engine,
+PeriodicPathResult consolidate_periodic_specimen(dem::DemEngine<ExecSpace>& engine,
                                                  const PeriodicLabSettings& settings, double pressure,
                                                  double preparation_inertial_number, int64_t max_steps,
                                                  const PeriodicObserver& observer) {
