@@ -8,7 +8,6 @@
 #include <utility>
 
 #include "ddsolver/cauchy/DataAssigner.hpp"
-#include "ddsolver/micropolar/MicropolarAssignDetail.hpp"
 #include "host/common/Error.hpp"
 #include "host/common/Timing.hpp"
 #include "search/SearchError.hpp"
@@ -22,10 +21,9 @@ std::string moduli_string(const MicropolarModuli& m) {
              " gamma=", m.gamma);
 }
 
-using micropolar_detail::kFloatDistanceMargin;
-using micropolar_detail::kMaxBatchPairs;
-using micropolar_detail::kScanFraction;
-using micropolar_detail::replaces;
+bool replaces(int64_t cand, double d_cand, int64_t cur, double d_cur) {
+  return replaces_assignment(cand, d_cand, cur, d_cur);
+}
 
 }  // namespace
 
@@ -235,183 +233,63 @@ ParameterFreeAssigner::ParameterFreeAssigner(const MicropolarDataPoints& data,
                                              const MicropolarEnergyHistory* history,
                                              const MicropolarInternalVariables* internal)
     : MicropolarIndexedAssigner(data, metric, index_spec, warm_start, history, true, internal),
-      initial_k_(initial_candidates) {
+      search_pf_("micropolar closest-point search", initial_candidates) {
   require(initial_candidates >= 1, "parameter-free assigner: initial candidate count must be >= 1, got ",
           initial_candidates);
 }
 
 void ParameterFreeAssigner::assign(const std::vector<double>& states, std::vector<int64_t>& ids,
                                    std::vector<MicropolarModuli>& metric, std::vector<double>& distance) {
-  if (history_ || internal_) return assign_admissible(states, ids, metric, distance, initial_k_);
+  if (history_ || internal_)
+    return assign_admissible(states, ids, metric, distance, search_pf_.initial_candidates());
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<double> qb;
   const std::vector<float> qf = make_queries(states, qb);
   const int w = layout().state();
   const int nb = metric_.basis().blocks();
   const int64_t nq = static_cast<int64_t>(qf.size()) / w;
-  const double r = metric_.options().bound_ratio;
   prepare_outputs(nq, ids, metric, distance);
   stats_ = MicropolarAssignStats();
   stats_.queries = nq;
   stats_.certified = index().is_exact();
 
   // Best candidate (ties: lower id) and the previous assignment, with their block moduli.
+  constexpr size_t B = kMaxMetricBlocks;
   std::vector<int64_t> best(static_cast<size_t>(nq), -1);
   std::vector<double> best_d(static_cast<size_t>(nq), INFINITY), prev_d(static_cast<size_t>(nq), INFINITY);
-  std::vector<double> best_a(static_cast<size_t>(nq * 6)), prev_a(static_cast<size_t>(nq * 6));
-  auto optimal = [&](int64_t e, int64_t id, double* pb, double* a) {
-    double bx[6], by[6];
+  std::vector<double> best_a(static_cast<size_t>(nq) * B), prev_a(static_cast<size_t>(nq) * B);
+  // Eq. 6.9 minimised over the metric (and the reference distance of the same pair).
+  auto optimal = [&](int64_t e, int64_t id, double* a, double* dref) {
+    double pb[36], bx[6], by[6];
     data_blocks(id, pb);
     metric_.basis().block_norms(&qb[static_cast<size_t>(e * w)], pb, bx, by);
+    if (dref) *dref = metric_.fixed_from_norms(bx, by);
     return metric_.optimal_from_norms(bx, by, a);
   };
-  std::vector<int64_t> pending;
   for (int64_t e = 0; e < nq; ++e) {
-    pending.push_back(e);
     const int64_t cur = ids[static_cast<size_t>(e)];
-    if (warm_ && cur >= 0) {
-      std::vector<double> pb(static_cast<size_t>(w));
-      prev_d[static_cast<size_t>(e)] = optimal(e, cur, pb.data(), &prev_a[static_cast<size_t>(e * 6)]);
-    }
+    if (warm_ && cur >= 0)
+      prev_d[static_cast<size_t>(e)] = optimal(e, cur, &prev_a[static_cast<size_t>(e) * B], nullptr);
   }
-  // Each query starts at the list length that certified it last time (same material
-  // point count), halved when half of that list already sufficed; lists double until
-  // certified. Queries of equal length share one index call.
-  if (static_cast<int64_t>(start_k_.size()) != nq) start_k_.assign(static_cast<size_t>(nq), initial_k_);
-  std::vector<int64_t> kq(static_cast<size_t>(nq));
-  for (int64_t e = 0; e < nq; ++e)
-    kq[static_cast<size_t>(e)] = std::min(start_k_[static_cast<size_t>(e)], data_.n);
-  int64_t evaluated = 0, max_k = 0;
-  auto bound_at = [&](const search::KnnResult& res, int64_t p, int64_t j, double q2) {
-    return (double(res.sq_distance(p, j)) - kFloatDistanceMargin * (q2 + data_sq_radius_)) / r;
-  };
-  auto run_group = [&](int64_t k, const std::vector<int64_t>& group, std::vector<int64_t>& next) {
-    const int64_t chunk = std::max<int64_t>(1, kMaxBatchPairs / k);
-    for (size_t c0 = 0; c0 < group.size(); c0 += static_cast<size_t>(chunk)) {
-      const int64_t np = std::min<int64_t>(chunk, static_cast<int64_t>(group.size() - c0));
-      const std::vector<float> batch = micropolar_detail::gather_rows(qf, group, c0, np, w);
-      search::KnnResult res;
-      try {
-        res = index().query(batch.data(), np, k);
-      } catch (const search::SearchError& e) {
-        throw Error(cat("micropolar closest-point search (", index().name(), "): ", e.what()));
-      }
-      std::vector<char> done(static_cast<size_t>(np), 0);
-#pragma omp parallel reduction(+ : evaluated)
-      {
-        std::vector<double> pb(static_cast<size_t>(w));
-        double a[6];
-#pragma omp for schedule(dynamic, 16)
-        for (int64_t p = 0; p < np; ++p) {
-          const size_t e = static_cast<size_t>(group[c0 + p]);
-          for (int64_t j = 0; j < k; ++j) {
-            const int64_t id = res.id(p, j);
-            if (id < 0) break;
-            ++evaluated;
-            const double d = optimal(static_cast<int64_t>(e), id, pb.data(), a);
-            if (d < best_d[e] || (d == best_d[e] && id < best[e])) {
-              best_d[e] = d;
-              best[e] = id;
-              std::copy_n(a, nb, &best_a[e * 6]);
-            }
-          }
-          // Certified when every point outside the list has d_opt >= d_ref / r > the best.
-          double q2 = 0;
-          for (int j = 0; j < w; ++j)
-            q2 += double(batch[static_cast<size_t>(p * w + j)]) * batch[static_cast<size_t>(p * w + j)];
-          const double found = std::min(best_d[e], prev_d[e]);
-          done[static_cast<size_t>(p)] = k >= data_.n || res.id(p, k - 1) < 0 ||
-                                         bound_at(res, p, k - 1, q2) > found || !index().is_exact();
-          if (done[static_cast<size_t>(p)]) {
-            // Next call: the shortest halving of this list that would have certified it.
-            int64_t kk = k;
-            while (kk / 2 >= initial_k_ && res.id(p, kk / 2 - 1) >= 0 &&
-                   bound_at(res, p, kk / 2 - 1, q2) > found)
-              kk /= 2;
-            start_k_[e] = kk;
-          }
-        }
-      }
-      for (int64_t p = 0; p < np; ++p)
-        if (!done[static_cast<size_t>(p)]) next.push_back(group[c0 + p]);
-    }
-    max_k = std::max(max_k, k);
-  };
-  // Queries whose list would hold more than 1/32 of the data are answered by an exact
-  // scan of d_opt over all points (cheaper than a k-nearest search with such k); the scan
-  // also counts the points with d_ref <= r d_opt (+ margin) to size the next call's list.
-  const int64_t scan_k = std::max<int64_t>(initial_k_, data_.n / kScanFraction);
-  auto scan_group = [&](const std::vector<int64_t>& group) {
-#pragma omp parallel reduction(+ : evaluated)
-    {
-      std::vector<double> pb(static_cast<size_t>(w));
-      double a[6], bx[6], by[6];
-#pragma omp for schedule(dynamic, 1)
-      for (size_t p = 0; p < group.size(); ++p) {
-        const size_t e = static_cast<size_t>(group[p]);
-        const double* q = &qb[e * static_cast<size_t>(w)];
-        std::vector<double> dref(static_cast<size_t>(data_.n));
-        for (int64_t id = 0; id < data_.n; ++id) {
-          data_blocks(id, pb.data());
-          metric_.basis().block_norms(q, pb.data(), bx, by);
-          dref[static_cast<size_t>(id)] = metric_.fixed_from_norms(bx, by);
-          const double d = metric_.optimal_from_norms(bx, by, a);
-          if (d < best_d[e] || (d == best_d[e] && id < best[e])) {
-            best_d[e] = d;
-            best[e] = id;
-            std::copy_n(a, nb, &best_a[e * 6]);
-          }
-        }
-        evaluated += data_.n;
-        double q2 = 0;
-        for (int j = 0; j < w; ++j)
-          q2 += double(qf[e * static_cast<size_t>(w) + j]) * qf[e * static_cast<size_t>(w) + j];
-        const double reach =
-            r * std::min(best_d[e], prev_d[e]) + kFloatDistanceMargin * (q2 + data_sq_radius_);
-        int64_t needed = 1;
-        for (double v : dref) needed += v <= reach;
-        int64_t kk = initial_k_;
-        while (kk < needed && kk < data_.n) kk *= 2;
-        start_k_[e] = std::min(kk, data_.n);
-      }
-    }
-    max_k = data_.n;
-  };
-  while (!pending.empty()) {
-    ++stats_.rounds;
-    std::map<int64_t, std::vector<int64_t>> groups;
-    std::vector<int64_t> scan;
-    for (int64_t e : pending) {
-      if (kq[static_cast<size_t>(e)] > scan_k && index().is_exact())
-        scan.push_back(e);
-      else
-        groups[kq[static_cast<size_t>(e)]].push_back(e);
-    }
-    std::vector<int64_t> next;
-    if (!scan.empty()) scan_group(scan);
-    for (const auto& g : groups) run_group(g.first, g.second, next);
-    for (int64_t e : next) kq[static_cast<size_t>(e)] = std::min(2 * kq[static_cast<size_t>(e)], data_.n);
-    pending.swap(next);
-  }
+  search_pf_.run(index(), qf, w, metric_.options().bound_ratio, data_sq_radius_, nb, optimal, prev_d, best,
+                 best_d, best_a, stats_);
   int64_t changed = 0;
   for (int64_t e = 0; e < nq; ++e) {
     const int64_t cur = ids[static_cast<size_t>(e)];
     const size_t se = static_cast<size_t>(e);
     const double dcur = cur >= 0 && warm_ ? prev_d[se] : INFINITY;
-    const double* a = &prev_a[se * 6];
+    const double* a = &prev_a[se * B];
     if (replaces(best[se], best_d[se], warm_ ? cur : -1, dcur)) {
       changed += best[se] != cur;
       ids[se] = best[se];
       distance[se] = best_d[se];
-      a = &best_a[se * 6];
+      a = &best_a[se * B];
     } else {
       distance[se] = dcur;
     }
     metric[se] = metric_.basis().moduli_from_blocks(a, metric_.options().reference);
   }
   stats_.changed = changed;
-  stats_.candidates = evaluated;
-  stats_.max_candidates = max_k;
   stats_.search_ms = ms_since(t0);
 }
 

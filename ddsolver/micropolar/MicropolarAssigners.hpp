@@ -3,7 +3,8 @@
 ///        FixedMetricAssigner (one isotropic metric for all points, plain Euclidean search
 ///        in the coordinates x' = M^{1/2} x, y' = M^{-1/2} y) and ParameterFreeAssigner
 ///        (the exact closest point under the parameter-free metric of Eq. 6.9, certified
-///        by the bound d_opt >= d_ref / r on candidates of the reference metric).
+///        by the bound d_opt >= d_ref / r on candidates of the reference metric; the
+///        search of core/CertifiedSearch.hpp, shared with the Cauchy DataAssigner).
 ///        Both search any search::ClosestPointIndex built by spec string. With an energy
 ///        history (thesis section 6.4) both return the closest ADMISSIBLE data point
 ///        (Eq. 6.31 with the Cauchy admissibility rule), found by the restricted search of
@@ -15,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "ddsolver/core/CertifiedSearch.hpp"
 #include "ddsolver/micropolar/MicropolarData.hpp"
 #include "ddsolver/micropolar/MicropolarHistory.hpp"
 #include "ddsolver/micropolar/MicropolarMetric.hpp"
@@ -24,17 +26,8 @@
 namespace grainlab {
 namespace dd {
 
-/// \brief Counters and timing of the last assign() call: those of both continua
-///        (queries, changed, search_ms = the whole call, restricted = how the restricted
-///        index queries of the energy history were completed, summed over rounds) and the
-///        candidate lists.
-struct MicropolarAssignStats : AssignmentStats {
-  int64_t candidates = 0;      ///< exact distances evaluated (summed over the queries)
-  int64_t max_candidates = 0;  ///< largest candidate list of one query
-  int rounds = 0;              ///< candidate-list doublings + 1 (parameter-free)
-  bool certified = true;       ///< every answer certified exact (exact index kinds)
-  int64_t scanned = 0;         ///< energy history: queries answered by the exact admissible scan
-};
+/// \brief Counters and timing of the last assign() call (core/CertifiedSearch.hpp).
+using MicropolarAssignStats = CertifiedAssignStats;
 
 /// \brief Shared part of the two assigners: the data, the metric and an index over the
 ///        data in reference-metric coordinates (float32).
@@ -169,8 +162,7 @@ class ParameterFreeAssigner final : public MicropolarIndexedAssigner {
   void set_tracker(bool enabled, const search::TrackerOptions& options = {}) override;
 
  private:
-  int64_t initial_k_;
-  std::vector<int64_t> start_k_;  ///< per material point: list length of the next call
+  ParameterFreeSearch search_pf_;  ///< the certified search and its list lengths per material point
 };
 
 }  // namespace dd

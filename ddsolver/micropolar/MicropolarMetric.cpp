@@ -42,23 +42,16 @@ void tensor2_coordinates(const double* t, double* o) {
   o[3] = (t[1] - t[2]) / kSqrt2;
 }
 
-/// Minimiser of a x + y / a over [lo, hi] (convex in log a): the clamped closed form
-/// sqrt(y / x); `fallback` (the reference) when x = y = 0 and every a is optimal.
-double clamped_minimiser(double x, double y, double fallback, double lo, double hi) {
-  if (x <= 0 && y <= 0) return fallback;
-  if (x <= 0) return hi;
-  if (y <= 0) return lo;
-  return std::min(hi, std::max(lo, std::sqrt(y / x)));
-}
-
 }  // namespace
 
 MicropolarBlockBasis::MicropolarBlockBasis(MicropolarDimension dimension, PlaneCondition plane)
     : dimension_(dimension), plane_(plane), layout_(MicropolarLayout::of(dimension)) {
+  blocks_.half = layout_.half();
+  blocks_.blocks = blocks();
   if (dimension == MicropolarDimension::Spatial)
-    begin_ = {0, 1, 6, 9, 10, 15, 18};
+    blocks_.begin = {0, 1, 6, 9, 10, 15, 18};
   else
-    begin_ = {0, 1, 3, 4, 6, 6, 6};
+    blocks_.begin = {0, 1, 3, 4, 6, 6, 6};
 }
 
 void MicropolarBlockBasis::coordinates(const double* s, double* out) const {
@@ -77,17 +70,7 @@ void MicropolarBlockBasis::coordinates(const double* s, double* out) const {
 }
 
 void MicropolarBlockBasis::block_norms(const double* a, const double* b, double* x, double* y) const {
-  const int h = layout_.half();
-  for (int k = 0; k < blocks(); ++k) {
-    double sx = 0, sy = 0;
-    for (int i = begin_[static_cast<size_t>(k)]; i < begin_[static_cast<size_t>(k) + 1]; ++i) {
-      const double dx = a[i] - b[i], dy = a[h + i] - b[h + i];
-      sx += dx * dx;
-      sy += dy * dy;
-    }
-    x[k] = sx;
-    y[k] = sy;
-  }
+  blocks_.norms(a, b, x, y);
 }
 
 std::array<double, 6> MicropolarBlockBasis::block_moduli(const MicropolarModuli& m) const {
@@ -129,59 +112,53 @@ MicropolarModuli MicropolarBlockBasis::moduli_from_blocks(const double* a,
   return m;
 }
 
-MicropolarMetric::MicropolarMetric(const MicropolarMetricOptions& options)
-    : options_(options), basis_(options.dimension, options.plane) {
+namespace {
+
+static_assert(kMaxMetricBlocks == 6, "the micropolar metric has up to 6 blocks");
+
+/// The block form of the metric: validated in the order of the messages (bound ratio,
+/// then the thesis' constraints), reference block moduli, and in 2D the coupling of the
+/// spherical and deviatoric blocks.
+IsotropicBlockMetric micropolar_block_metric(const MicropolarMetricOptions& options,
+                                             const MicropolarBlockBasis& basis) {
   require(std::isfinite(options.bound_ratio) && options.bound_ratio >= 1.0,
           "micropolar metric: bound ratio r must be finite and >= 1 (r = 1: fixed metric), got ",
           options.bound_ratio);
   validate_micropolar_moduli(options.reference, options.dimension, "micropolar metric: reference moduli");
-  ref_ = basis_.block_moduli(options.reference);
-  for (int b = 0; b < basis_.blocks(); ++b) {
-    lo_[static_cast<size_t>(b)] = ref_[static_cast<size_t>(b)] / options.bound_ratio;
-    hi_[static_cast<size_t>(b)] = ref_[static_cast<size_t>(b)] * options.bound_ratio;
-  }
-  ratio_lo_ = 0;
-  ratio_hi_ = std::numeric_limits<double>::infinity();
+  const std::array<double, 6> ref = basis.block_moduli(options.reference);
+  BlockRatioConstraint ratio;
   if (options.dimension == MicropolarDimension::Plane) {
-    const double rho = ref_[0] / ref_[1];
+    ratio.numerator = 0;
+    ratio.denominator = 1;
+    const double rho = ref[0] / ref[1];
     if (options.plane == PlaneCondition::Strain)
-      ratio_lo_ = std::min(rho, (1.0 + kRatioMargin) / 3.0);
+      ratio.lo = std::min(rho, (1.0 + kRatioMargin) / 3.0);
     else
-      ratio_hi_ = std::max(rho, 3.0 / (1.0 + kRatioMargin));
+      ratio.hi = std::max(rho, 3.0 / (1.0 + kRatioMargin));
   }
+  return IsotropicBlockMetric(basis.block_layout(), ref.data(), options.bound_ratio, ratio,
+                              "micropolar metric");
 }
+
+}  // namespace
+
+MicropolarMetric::MicropolarMetric(const MicropolarMetricOptions& options)
+    : options_(options),
+      basis_(options.dimension, options.plane),
+      blocks_(micropolar_block_metric(options, basis_)) {}
 
 double MicropolarMetric::strain_scale() const {
   double s = 0;
-  for (int b = 0; b < 3; ++b) s += ref_[static_cast<size_t>(b)] * basis_.block_size(b);
+  for (int b = 0; b < 3; ++b) s += blocks_.reference()[static_cast<size_t>(b)] * basis_.block_size(b);
   return s / basis_.layout().strain;
 }
 
 double MicropolarMetric::fixed_from_norms(const double* x, const double* y) const {
-  double d = 0;
-  for (int b = 0; b < basis_.blocks(); ++b)
-    d += ref_[static_cast<size_t>(b)] * x[b] + y[b] / ref_[static_cast<size_t>(b)];
-  return d;
+  return blocks_.fixed_from_norms(x, y);
 }
 
 double MicropolarMetric::optimal_from_norms(const double* x, const double* y, double* a) const {
-  for (int b = 0; b < basis_.blocks(); ++b)
-    a[b] = clamped_minimiser(x[b], y[b], ref_[static_cast<size_t>(b)], lo_[static_cast<size_t>(b)],
-                             hi_[static_cast<size_t>(b)]);
-  const double rho = a[0] / a[1];
-  if (rho < ratio_lo_ || rho > ratio_hi_) {
-    // The coupling constraint is active: a_sph = c a_dev, and the pair's terms
-    // (c x0 + x1) a_dev + (y0 / c + y1) / a_dev form the same one-dimensional problem.
-    const double c = rho < ratio_lo_ ? ratio_lo_ : ratio_hi_;
-    const double lo = std::max(lo_[1], lo_[0] / c), hi = std::min(hi_[1], hi_[0] / c);
-    require(lo <= hi * (1.0 + 1e-12), "internal: micropolar metric bounds miss the ratio constraint");
-    a[1] = clamped_minimiser(c * x[0] + x[1], y[0] / c + y[1], std::min(hi, std::max(lo, ref_[1])), lo,
-                             std::max(lo, hi));
-    a[0] = c * a[1];
-  }
-  double d = 0;
-  for (int b = 0; b < basis_.blocks(); ++b) d += a[b] * x[b] + y[b] / a[b];
-  return d;
+  return blocks_.optimal_from_norms(x, y, a);
 }
 
 double MicropolarMetric::fixed_distance(const double* z, const double* y) const {
@@ -204,14 +181,7 @@ double MicropolarMetric::optimal_distance(const double* z, const double* y, Micr
 
 void MicropolarMetric::reference_coordinates(const double* state, double* out) const {
   basis_.coordinates(state, out);
-  const int h = basis_.layout().half();
-  for (int b = 0; b < basis_.blocks(); ++b) {
-    const double s = std::sqrt(ref_[static_cast<size_t>(b)]);
-    for (int i = basis_.block_begin(b); i < basis_.block_begin(b) + basis_.block_size(b); ++i) {
-      out[i] *= s;
-      out[h + i] /= s;
-    }
-  }
+  blocks_.scale_to_reference(out);
 }
 
 }  // namespace dd

@@ -4,12 +4,15 @@
 ///        under which C and D are multiples of the identity (spherical,
 ///        symmetric-deviatoric and skew parts), the fixed-metric distance, and the
 ///        parameter-free distance minimised over the six coefficients in closed form,
-///        safeguarded by bounds [a_ref / r, a_ref r] around a reference metric.
+///        safeguarded by bounds [a_ref / r, a_ref r] around a reference metric. The
+///        distances and their minimisation are those of core/BlockMetric.hpp (one
+///        implementation for both continua); this file supplies the micropolar blocks.
 ///        Derivation: docs/micropolar.md, section "Metric".
 #pragma once
 
 #include <array>
 
+#include "ddsolver/core/BlockMetric.hpp"
 #include "ddsolver/micropolar/MicropolarState.hpp"
 
 namespace grainlab {
@@ -39,8 +42,10 @@ class MicropolarBlockBasis {
   int curvature_blocks() const { return dimension_ == MicropolarDimension::Spatial ? 3 : 1; }
   /// \brief First coordinate and size of block b (0..blocks()-1) within the kinematic
   ///        half [eps, kappa] of the block coordinates.
-  int block_begin(int b) const { return begin_[static_cast<size_t>(b)]; }
-  int block_size(int b) const { return begin_[static_cast<size_t>(b) + 1] - begin_[static_cast<size_t>(b)]; }
+  int block_begin(int b) const { return blocks_.block_begin(b); }
+  int block_size(int b) const { return blocks_.block_size(b); }
+  /// \brief The blocks within the block coordinates (core/BlockMetric.hpp).
+  const BlockLayout& block_layout() const { return blocks_; }
 
   /// \brief Block coordinates of a state (layout().state() values in, the same number
   ///        out): [eps, kappa, sigma, mu] each mapped to its orthonormal block basis, so
@@ -60,7 +65,7 @@ class MicropolarBlockBasis {
   MicropolarDimension dimension_;
   PlaneCondition plane_;
   MicropolarLayout layout_;
-  std::array<int, 7> begin_{};
+  BlockLayout blocks_;
 };
 
 /// \brief Parameters of the micropolar metric.
@@ -91,7 +96,9 @@ class MicropolarMetric {
   ///        Metric::scale() does.
   double strain_scale() const;
   /// \brief Block moduli of the reference metric.
-  const std::array<double, 6>& reference_blocks() const { return ref_; }
+  const std::array<double, 6>& reference_blocks() const { return blocks_.reference(); }
+  /// \brief The block form of the metric (core/BlockMetric.hpp).
+  const IsotropicBlockMetric& block_metric() const { return blocks_; }
 
   /// \brief Fixed (reference) metric distance of states z, y (layout().state() values).
   double fixed_distance(const double* z, const double* y) const;
@@ -117,9 +124,7 @@ class MicropolarMetric {
  private:
   MicropolarMetricOptions options_;
   MicropolarBlockBasis basis_;
-  std::array<double, 6> ref_{};
-  std::array<double, 6> lo_{}, hi_{};
-  double ratio_lo_ = 0, ratio_hi_ = 0;  ///< 2D bounds on c_sph / c_dev (0 / inf: none)
+  IsotropicBlockMetric blocks_;  ///< reference, bounds and the 2D bounds on c_sph / c_dev
 };
 
 }  // namespace dd
