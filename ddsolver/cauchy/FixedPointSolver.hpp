@@ -3,7 +3,11 @@
 ///        Algorithm 1, core/FixedPointIteration.hpp): local states (eps, sigma) in Mandel
 ///        notation, the metric C for every material point (the matrix
 ///        sum_e w_e B_e^T C B_e factorized once), the DataAssigner's closest-point
-///        projection and the history committed after every load step.
+///        projection and the history committed after every load step. With the
+///        parameter-free metric (DataAssigner::set_parameter_free) every material point has
+///        its own isotropic C_e = 3K_e P_vol + 2G_e P_dev, returned by the assigner, and the
+///        matrix is factorized again only when some point's metric changed since the last
+///        factorization (as the micropolar solver does).
 #pragma once
 
 #include <Eigen/Dense>
@@ -35,7 +39,8 @@ class FixedPointSolver final : public FixedPointIteration {
  public:
   /// \brief Assemble and factorize sum_e w_e B_e^T C B_e (C = metric.C()) with the
   ///        given constrained dofs, once. The assigner (data, index, history) must
-  ///        outlive the solver.
+  ///        outlive the solver. A parameter-free assigner must have `metric` as its
+  ///        reference, the metric of every point before its first assignment.
   FixedPointSolver(const fem::MaterialPoints& mp, int64_t n_dofs, std::vector<int64_t> fixed_dofs,
                    const Metric& metric, DataAssigner& assigner, const SolverOptions& options);
 
@@ -52,8 +57,14 @@ class FixedPointSolver final : public FixedPointIteration {
   const std::vector<Vec6>& strain() const { return eps_; }
   /// \brief Local stresses sigma_e = sigma*_e + C B_e eta (Mandel) [Pa].
   const std::vector<Vec6>& stress() const { return sig_; }
-  /// \brief Local distance |z_e - y_e|_e (Eq. 4.5) of each material point [sqrt(Pa)].
+  /// \brief Local distance |z_e - y_e|_e (Eq. 4.5; parameter-free: under the point's metric
+  ///        of the last assignment) of each material point [sqrt(Pa)].
   std::vector<double> local_distance() const;
+  /// \brief Parameter-free metric: (K, G) of each material point from the last assignment
+  ///        (empty with the fixed metric).
+  const std::vector<CauchyModuli>& point_metric() const { return moduli_; }
+  /// \brief Factorizations so far (the constructor's included).
+  int factorization_count() const { return factorizations_; }
   /// \brief Converged history state of every material point (at the last commit_step()).
   const std::vector<HistoryState>& history() const { return history_; }
   /// \brief Internal nodal forces sum_e w_e B_e^T sigma_e (reactions at constrained dofs).
@@ -63,6 +74,10 @@ class FixedPointSolver final : public FixedPointIteration {
 
  private:
   int64_t data_point_count() const override { return assigner_.data().n; }
+  void assignment_set() override;
+  void update_metric(IterationRecord& rec) override;
+  /// C_e v and C_e^-1 v with the factorized metric of point e.
+  Vec6 apply_metric(int64_t e, const Vec6& v) const;
   void add_data_terms(Eigen::VectorXd& rhs_u, Eigen::VectorXd& rhs_eta) const override;
   void update_local_states(const Eigen::VectorXd& u, const Eigen::VectorXd& eta) override;
   int64_t assign_data_points(IterationRecord& rec) override;
@@ -76,6 +91,11 @@ class FixedPointSolver final : public FixedPointIteration {
   std::vector<double> sqd_;
   std::vector<HistoryState> history_;
   AssignmentObserver observer_;
+  bool point_metric_ = false;           ///< parameter-free: one metric per material point
+  CauchyModuli reference_;              ///< its metric before the first assignment
+  std::vector<CauchyModuli> moduli_;    ///< metric of the last assignment, per point
+  std::vector<CauchyModuli> factored_;  ///< metric of the current factorization, per point
+  int factorizations_ = 1;
 };
 
 /// \brief Called after every step (solved and committed).

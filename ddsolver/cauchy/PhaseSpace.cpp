@@ -95,6 +95,21 @@ double PhaseSpace::squared_distance(const double* query, const DataPoints& data,
   return s;
 }
 
+double PhaseSpace::history_squared_distance(const double* query, const DataPoints& data, int64_t i) const {
+  const double* h = query + mechanical_dims();
+  double s = 0;
+  int o = 0;
+  if (energy_) {
+    const double d = h[o++] - energy_scale_ * data.D[static_cast<size_t>(i)];
+    s += d * d;
+  }
+  for (int c = 0; c < nq_; ++c) {
+    const double d = h[o++] - q_weight_[static_cast<size_t>(c)] * data.q[static_cast<size_t>(i * nq_ + c)];
+    s += d * d;
+  }
+  return s;
+}
+
 std::string PhaseSpace::describe() const {
   const char* st = state_ == StateCoordinates::StrainStress ? "eps'=C^1/2 eps, sig'=C^-1/2 sig"
                    : state_ == StateCoordinates::Strain     ? "eps'=C^1/2 eps"

@@ -40,9 +40,19 @@ class PhaseSpace {
   double squared_distance(const double* query, const DataPoints& data, int64_t i) const;
   /// \brief One-line description of the coordinates (stored with saved indices).
   std::string describe() const;
+  /// \brief Coordinates (double) of data point i (dims() values).
+  void point(const DataPoints& data, int64_t i, double* out) const;
+  /// \brief Number of mechanical coordinates (12, or 6 for one half), before the history ones.
+  int mechanical_dims() const { return state_ == StateCoordinates::StrainStress ? 12 : 6; }
+  /// \brief Squared distance of the history coordinates alone (dissipation coordinate,
+  ///        internal variables; 0 without) between a query and data point i [Pa].
+  double history_squared_distance(const double* query, const DataPoints& data, int64_t i) const;
+  /// \brief Which parts of the mechanical state enter the search.
+  StateCoordinates state() const { return state_; }
+  /// \brief The metric of the coordinates.
+  const Metric& metric() const { return metric_; }
 
  private:
-  void point(const DataPoints& data, int64_t i, double* out) const;
   Metric metric_;
   StateCoordinates state_;
   bool energy_ = false;
