@@ -189,7 +189,46 @@ TEST(DdRecipe, tracker_gives_the_same_run_and_bad_combinations_are_refused) {
                        "index = \"flat\"\ntracker = true\n[history]\nmode = \"energy\"");
   test::expect_error_containing([&] { parse_dd_recipe(p); },
                                 "the energy-based history restricts every search");
-  test::write_replaced(p, kRecipe, "type = \"isotropic\"", "type = \"parameter_free\"");
-  test::expect_error_containing([&] { parse_dd_recipe(p); }, "'parameter_free' is the micropolar metric");
+  test::write_replaced(p, kRecipe, "index = \"flat\"", "index = \"flat\"\ntracker = true");
+  test::write_replaced(p, slurp(p), "type = \"isotropic\"", "type = \"parameter_free\"");
+  test::expect_error_containing([&] { parse_dd_recipe(p); }, "the certified tracker serves the fixed metric");
+  std::filesystem::remove_all(dir);
+}
+
+// [metric] type = "parameter_free" (thesis Eq. 6.9 for the local continuum): the plate
+// recipe runs with bound_ratio = 2 to the accuracy of the fixed metric's run (the same
+// 0.3 bound on the 13-point grid's error); bound_ratio = 1 reproduces the fixed metric's
+// run (same iterations, global distances to round-off of the two evaluations, 1e-10);
+// bad bound ratios are refused naming the key.
+TEST(DdRecipe, parameter_free_metric_recipe_runs_and_bad_keys_are_refused) {
+  const std::string dir = tmp_dir();
+  write_material_dataset(dir + "/data.h5",
+                         elastic_grid_dataset(isotropic_stiffness_young(100e6, 0.3), {0, 1, 5},
+                                              {0.0, -0.015, -0.016}, {0.034, 0.003, 0.004}, 13));
+  const std::string pf = "type = \"parameter_free\"";
+  test::write_text(dir + "/fixed.toml", kRecipe);
+  test::write_replaced(dir + "/pf.toml", kRecipe, "type = \"isotropic\"", pf + "\nbound_ratio = 2.0");
+  test::write_replaced(dir + "/one.toml", kRecipe, "type = \"isotropic\"", pf + "\nbound_ratio = 1.0");
+  const DdRecipe r = parse_dd_recipe(dir + "/pf.toml");
+  EXPECT_EQ(r.metric.type, "parameter_free");
+  EXPECT_EQ(r.metric.bound_ratio, 2.0);
+  const RecipeRunSummary s = run_dd_recipe(r, dir + "/out_pf");
+  ASSERT_TRUE(s.converged);
+  ASSERT_EQ(s.errors.size(), 2u);
+  EXPECT_LT(s.errors[1].strain, 0.3);
+  EXPECT_LT(s.errors[1].stress, 0.3);
+  const RecipeRunSummary a = run_dd_recipe(parse_dd_recipe(dir + "/fixed.toml"), dir + "/out_fixed");
+  const RecipeRunSummary b = run_dd_recipe(parse_dd_recipe(dir + "/one.toml"), dir + "/out_one");
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  for (size_t k = 0; k < a.steps.size(); ++k) {
+    EXPECT_EQ(a.steps[k].iterations, b.steps[k].iterations) << k;
+    EXPECT_NEAR(a.steps[k].global_distance, b.steps[k].global_distance, 1e-10 * a.steps[k].global_distance)
+        << k;
+  }
+  const std::string p = dir + "/bad.toml";
+  test::write_replaced(p, kRecipe, "type = \"isotropic\"", pf + "\nbound_ratio = 0.5");
+  test::expect_error_containing([&] { parse_dd_recipe(p); }, "[metric] key 'bound_ratio' must be >= 1");
+  test::write_replaced(p, kRecipe, "poisson = 0.3\n[search]", "poisson = 0.3\nbound_ratio = 2.0\n[search]");
+  test::expect_error_containing([&] { parse_dd_recipe(p); }, "applies to type = \"parameter_free\" only");
   std::filesystem::remove_all(dir);
 }

@@ -81,13 +81,21 @@ fem::NeumannCondition parse_load(const Node& n, const char* key, bool scalar_is_
   return c;
 }
 
-/// [metric] of a Cauchy recipe: "isotropic" (young, poisson) or "matrix" (6x6 Mandel).
+/// [metric] of a Cauchy recipe: "isotropic" (young, poisson), "matrix" (6x6 Mandel) or
+/// "parameter_free" (reference young, poisson; bound_ratio).
 void parse_cauchy_metric(const Node& metric, MetricRecipe& m) {
-  metric.allow({"type", "young", "poisson", "matrix"});
+  metric.allow({"type", "young", "poisson", "matrix", "bound_ratio"});
   m.type = metric.string_or("type", "isotropic");
-  if (m.type == "isotropic") {
+  require(m.type == "parameter_free" || !metric.has("bound_ratio"), metric.key("bound_ratio"),
+          " applies to type = \"parameter_free\" only");
+  if (m.type == "isotropic" || m.type == "parameter_free") {
     m.young = metric.number("young");
     m.poisson = metric.number("poisson");
+    if (m.type == "parameter_free") {
+      m.bound_ratio = metric.number_or("bound_ratio", 2.0);
+      require(std::isfinite(m.bound_ratio) && m.bound_ratio >= 1.0, metric.key("bound_ratio"),
+              " must be >= 1 (3K and 2G each within [a / r, a r]), got ", m.bound_ratio);
+    }
   } else if (m.type == "matrix") {
     const toml::value& rows = metric.at("matrix");
     require(rows.is_array() && rows.as_array().size() == 6, metric.key("matrix"),
@@ -99,12 +107,9 @@ void parse_cauchy_metric(const Node& metric, MetricRecipe& m) {
       for (int j = 0; j < 6; ++j)
         m.matrix(i, j) = Node::as_number(row.as_array()[static_cast<size_t>(j)], metric.key("matrix"));
     }
-  } else if (m.type == "parameter_free") {
-    throw Error(
-        "[metric] key 'type': 'parameter_free' is the micropolar metric of thesis Eq. 6.9 ([solver] "
-        "continuum = \"micropolar\"); a Cauchy recipe takes isotropic or matrix");
   } else {
-    throw Error("[metric] key 'type': unknown metric '" + m.type + "' (known: isotropic, matrix)");
+    throw Error("[metric] key 'type': unknown metric '" + m.type +
+                "' (known: isotropic, matrix, parameter_free)");
   }
 }
 
@@ -213,9 +218,11 @@ DdRecipe parse_dd_recipe(const std::string& path) {
       r.tracker_list = s.integer_or("tracker_list", 16);
       require(r.tracker_list >= 1, s.key("tracker_list"), " must be >= 1, got ", r.tracker_list);
       tracker_key = s.key("tracker");
-      require(!r.tracker || !micropolar || r.micropolar.metric_type != "parameter_free", tracker_key,
+      const bool parameter_free =
+          micropolar ? r.micropolar.metric_type == "parameter_free" : r.metric.type == "parameter_free";
+      require(!r.tracker || !parameter_free, tracker_key,
               ": the certified tracker serves the fixed metric; the parameter-free search certifies its ",
-              "own candidate lists (use [metric] type = \"fixed\" or tracker = false)");
+              "own candidate lists (use a fixed metric or tracker = false)");
       if (s.has("index_file")) r.index_file = resolve(r.directory, s.string("index_file"));
       require(!micropolar || r.index_file.empty(), s.key("index_file"),
               ": saved indices hold Cauchy coordinates; a micropolar solve builds its index");
@@ -338,7 +345,7 @@ Metric build_recipe_metric(const DdRecipe& r) {
   require(!r.is_micropolar(), "recipe '", r.path, "': [metric] is a micropolar metric (continuum = ",
           "\"micropolar\"); this command needs a Cauchy recipe");
   const std::string where = "recipe '" + r.path + "' [metric]";
-  if (r.metric.type == "isotropic") {
+  if (r.metric.type == "isotropic" || r.metric.type == "parameter_free") {
     try {
       return Metric::isotropic(r.metric.young, r.metric.poisson);
     } catch (const Error& e) {

@@ -35,11 +35,14 @@ struct MeshRecipe {
   std::string file;             ///< gmsh (absolute, resolved against the recipe folder)
 };
 
-/// \brief [metric]: "isotropic" (young, poisson) or "matrix" (6x6 Mandel rows).
+/// \brief [metric]: "isotropic" (young, poisson), "matrix" (6x6 Mandel rows) or
+///        "parameter_free" (reference young, poisson and bound_ratio: thesis Eq. 6.9 for
+///        the local continuum, 3K and 2G minimised within a factor bound_ratio).
 struct MetricRecipe {
   std::string type = "isotropic";
   double young = 0, poisson = 0;
   Mat6 matrix = Mat6::Zero();
+  double bound_ratio = 2.0;  ///< parameter_free
 };
 
 /// \brief A parsed and validated recipe.
@@ -82,7 +85,8 @@ fem::Mesh build_recipe_mesh(const DdRecipe& r);
 ///        (validated; errors name the recipe, [metric] and the coefficient key).
 MicropolarMetricOptions build_recipe_micropolar_metric(const DdRecipe& r, int mesh_dim);
 
-/// \brief The metric described by a Cauchy recipe (validated SPD).
+/// \brief The metric described by a Cauchy recipe (validated SPD; parameter_free: the
+///        isotropic reference).
 Metric build_recipe_metric(const DdRecipe& r);
 
 }  // namespace dd

@@ -27,11 +27,30 @@ std::string index_provenance(const PhaseSpace& space, const DataPoints& data, co
   return cat(space.describe(), "; data ", base_name(data_file), " (", data.n, " points)");
 }
 
+namespace {
+
+/// [metric] type = "parameter_free": the certified search under Eq. 6.9 (local continuum).
+std::unique_ptr<DataAssigner> with_recipe_metric(const DdRecipe& r, std::unique_ptr<DataAssigner> a) {
+  if (r.metric.type == "parameter_free") {
+    ParameterFreeOptions o;
+    o.bound_ratio = r.metric.bound_ratio;
+    try {
+      a->set_parameter_free(o);
+    } catch (const Error& e) {
+      throw Error(cat("recipe '", r.path, "' [metric]: ", e.what()));
+    }
+  }
+  return a;
+}
+
+}  // namespace
+
 std::unique_ptr<DataAssigner> make_recipe_assigner(const DdRecipe& r, const DataPoints& data,
                                                    const Metric& metric) {
   if (r.index_file.empty())
-    return std::make_unique<DataAssigner>(data, metric, r.history, StateCoordinates::StrainStress, r.index,
-                                          r.warm_start);
+    return with_recipe_metric(
+        r, std::make_unique<DataAssigner>(data, metric, r.history, StateCoordinates::StrainStress, r.index,
+                                          r.warm_start));
   const PhaseSpace space(metric, r.history, data, StateCoordinates::StrainStress);
   const std::string expected = index_provenance(space, data, r.data_file);
   search::SavedIndexInfo info;
@@ -44,8 +63,9 @@ std::unique_ptr<DataAssigner> make_recipe_assigner(const DdRecipe& r, const Data
   require(info.transform == expected, "recipe '", r.path, "' [search] index_file '", r.index_file,
           "' was built for other coordinates or data:\n  index: ", info.transform, "\n  recipe: ", expected,
           "\nrebuild it with `grainlab dd index build`");
-  return std::make_unique<DataAssigner>(data, metric, r.history, StateCoordinates::StrainStress,
-                                        std::move(idx), r.warm_start);
+  return with_recipe_metric(
+      r, std::make_unique<DataAssigner>(data, metric, r.history, StateCoordinates::StrainStress,
+                                        std::move(idx), r.warm_start));
 }
 
 void apply_recipe_tracker(const DdRecipe& r, Assigner& assigner) {
