@@ -385,7 +385,7 @@ struct Plate {
   }
 
   /// Regular grid over the reference strain range (components 11, 22, sqrt2*12) + 5 %.
-  MaterialDataSet grid(int n) const {
+  io::MaterialDataSet grid(int n) const {
     std::vector<int> comps{0, 1, 5};
     std::vector<double> lo, hi;
     for (int c : comps) {
@@ -406,7 +406,7 @@ struct Plate {
   };
 
   /// bound_ratio <= 0: the fixed metric.
-  Outcome solve(const MaterialDataSet& ds, double bound_ratio) const {
+  Outcome solve(const io::MaterialDataSet& ds, double bound_ratio) const {
     const Metric metric = Metric::isotropic(kE, kNu);
     const HistorySpec none;
     const DataPoints data = gather_data_points(ds, none, metric, "test data");
@@ -446,7 +446,7 @@ TEST(CauchyParameterFree, PlateConvergesToElasticSolutionWithDataDensity) {
   std::vector<double> h, es, ss;
   double prev_e = 1e300, prev_s = 1e300;
   for (int n : {5, 9, 17, 25}) {
-    const MaterialDataSet ds = p.grid(n);
+    const io::MaterialDataSet ds = p.grid(n);
     const Plate::Outcome f = p.solve(ds, 0);
     const Plate::Outcome o = p.solve(ds, 2.0);
     ASSERT_TRUE(o.step.converged) << "n=" << n << ": " << o.step.reason;
