@@ -114,11 +114,24 @@ LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& option
     } catch (const dem::DemFailure& f) {
       out.failure(st.name, f.what(), std::chrono::duration<double>(Clock::now() - t0).count());
       throw;
+    } catch (const IoError& e) {
+      out.io_failure(st.name, e.what(), std::chrono::duration<double>(Clock::now() - t0).count());
+      throw;
     }
     engine.check_failure();
-    out.stage_end(k, st, report, session->save_state(), balance);
+    try {
+      out.stage_end(k, st, report, session->save_state(), balance);
+    } catch (const IoError& e) {
+      out.io_failure(st.name, e.what(), std::chrono::duration<double>(Clock::now() - t0).count());
+      throw;
+    }
   }
-  finish_lab_outputs(rec, recipe, series, dir);
+  try {
+    finish_lab_outputs(rec, recipe, series, dir);
+  } catch (const IoError& e) {
+    out.io_failure(recipe.stages.back().name, e.what(), std::chrono::duration<double>(Clock::now() - t0).count());
+    throw;
+  }
   finish_run_record(rec, dir, "completed", std::chrono::duration<double>(Clock::now() - t0).count());
   return rec;
 }

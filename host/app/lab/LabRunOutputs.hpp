@@ -60,6 +60,16 @@ class LabRunOutputs {
     finish_run_record(rec_, dir_, "failed in stage '" + stage + "': " + what, wall_seconds);
   }
 
+  /// \brief A write failed (grainlab::IoError: disk full, file size limit): the manifest
+  ///        records the run as failed with the reason, as far as it can still be written
+  ///        (a second failure is ignored; the caller rethrows the first). Never throws.
+  void io_failure(const std::string& stage, const std::string& what, double wall_seconds) noexcept {
+    try {
+      finish_run_record(rec_, dir_, "failed in stage '" + stage + "': " + what, wall_seconds);
+    } catch (...) {
+    }
+  }
+
   /// \brief Stage `k` (0-based) completed: checkpoints/<k+1>_<stage>.h5 of `state`, the end
   ///        snapshot, the time series and material data so far, the stage in the manifest.
   void stage_end(size_t k, const StageRecipe& stage, const StageReport& report, const dem::DemEngineState& state,

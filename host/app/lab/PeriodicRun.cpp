@@ -249,6 +249,9 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
     } catch (const dem::DemFailure& f) {
       out.failure(st.name, f.what(), std::chrono::duration<double>(Clock::now() - t0).count());
       throw;
+    } catch (const IoError& e) {
+      out.io_failure(st.name, e.what(), std::chrono::duration<double>(Clock::now() - t0).count());
+      throw;
     }
     report.stage = st.name;
     report.steps = engine.steps() - steps0;
@@ -256,9 +259,19 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
     report.wall_seconds = std::chrono::duration<double>(Clock::now() - w0).count();
     report.final_sample = last;
     engine.check_failure();
-    out.stage_end(k, st, report, engine.save_state(), balance);
+    try {
+      out.stage_end(k, st, report, engine.save_state(), balance);
+    } catch (const IoError& e) {
+      out.io_failure(st.name, e.what(), std::chrono::duration<double>(Clock::now() - t0).count());
+      throw;
+    }
   }
-  finish_lab_outputs(rec, recipe, series, dir);
+  try {
+    finish_lab_outputs(rec, recipe, series, dir);
+  } catch (const IoError& e) {
+    out.io_failure(recipe.stages.back().name, e.what(), std::chrono::duration<double>(Clock::now() - t0).count());
+    throw;
+  }
   finish_run_record(rec, dir, "completed", std::chrono::duration<double>(Clock::now() - t0).count());
   return rec;
 }
