@@ -2,10 +2,16 @@
 /// \brief Atomic writes, the HDF5 layer (round trip, schema refusal, corrupt files),
 ///        the PNG encoder and the mesh renderer.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <zlib.h>
 
+#include <csignal>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 
@@ -100,6 +106,74 @@ TEST(Hdf5, truncated_and_foreign_files_are_refused_with_their_name) {
   EXPECT_THROW(io::h5::open_file(p), Error);
   EXPECT_THROW(io::h5::open_file(p + ".does-not-exist"), Error);
   std::remove(p.c_str());
+}
+
+namespace {
+/// Run `write` in a forked child whose file size limit is `limit` bytes (SIGXFSZ ignored,
+/// so write() fails with EFBIG as on a full disk). The child exits 4 when `write` throws
+/// grainlab::IoError (its message goes to stderr), 0 when it returns, 5 on another
+/// exception; a crash (also in the exit handlers) shows as a signal. Returns the wait status.
+template <class F>
+int in_limited_child(rlim_t limit, F&& write) {
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::signal(SIGXFSZ, SIG_IGN);
+    const rlimit rl{limit, limit};
+    ::setrlimit(RLIMIT_FSIZE, &rl);
+    int code = 0;
+    try {
+      write();
+    } catch (const IoError& e) {
+      std::fprintf(stderr, "child: %s\n", e.what());
+      code = 4;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "child: unexpected %s\n", e.what());
+      code = 5;
+    }
+    std::exit(code);  // runs the exit handlers (HDF5's must not crash on the failed file)
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return status;
+}
+
+void write_big_h5(const std::string& path, size_t values) {
+  io::AtomicFile file(path);
+  io::h5::Location root = io::h5::create_file(file.temp_path());
+  io::h5::write_schema(root, "grainlab.test", 1);
+  std::vector<double> v(values);
+  for (size_t i = 0; i < values; ++i) v[i] = std::sin(double(i));  // incompressible
+  root.write("big", v);
+  root.close();
+  file.commit();
+}
+}  // namespace
+
+TEST(AtomicFile, failed_hdf5_write_leaves_previous_file_and_exits_cleanly) {
+  const std::string p = tmp_path("limited.h5");
+  write_big_h5(p, 100);
+  const std::string before = slurp(p);
+  // The dataset (800 kB) exceeds the 64 kB limit: the write or the close fails.
+  const int status = in_limited_child(64 * 1024, [&] { write_big_h5(p, 100000); });
+  ASSERT_TRUE(WIFEXITED(status)) << "child ended by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  EXPECT_EQ(WEXITSTATUS(status), 4);
+  EXPECT_EQ(slurp(p), before) << "the previous file must be byte-identical";
+  EXPECT_FALSE(std::filesystem::exists(p + ".tmp-" + std::to_string(::getpid())));
+  for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(p).parent_path()))
+    EXPECT_EQ(entry.path().string().find(p + ".tmp-"), std::string::npos) << entry.path();
+  // Text files through write_text_file_atomic: the same.
+  const std::string t = tmp_path("limited.txt");
+  io::write_text_file_atomic(t, "good");
+  const int text_status =
+      in_limited_child(4096, [&] { io::write_text_file_atomic(t, std::string(100000, 'x')); });
+  ASSERT_TRUE(WIFEXITED(text_status));
+  EXPECT_EQ(WEXITSTATUS(text_status), 4);
+  EXPECT_EQ(slurp(t), "good");
+  // Within the limit the same child writes and exits 0.
+  EXPECT_EQ(in_limited_child(64 * 1024 * 1024, [&] { write_big_h5(p, 1000); }), 0);
+  std::remove(p.c_str());
+  std::remove(t.c_str());
 }
 
 TEST(Png, encodes_a_valid_image) {

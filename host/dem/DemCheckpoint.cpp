@@ -303,7 +303,7 @@ void write_dem_checkpoint(const std::string& path, const DemEngineState& state,
   validate_dem_state(state, "DEM checkpoint for '" + path + "'");
   io::AtomicFile file(path);
   {
-    const io::h5::Location root = io::h5::create_file(file.temp_path());
+    io::h5::Location root = io::h5::create_file(file.temp_path());
     io::h5::write_schema(root, kDemCheckpointFormat, kDemCheckpointSchemaVersion);
     write_setup(root, state.setup);
     {
@@ -324,6 +324,7 @@ void write_dem_checkpoint(const std::string& path, const DemEngineState& state,
     lib.grains = morphologies;
     lib.provenance = "embedded in a DEM checkpoint";
     morphology::write_morphology_library(root.create_group("morphology"), lib);
+    root.close();  // checked: a failed write throws before the rename
   }
   file.commit();
 }

@@ -128,7 +128,7 @@ void write_hdf5(const std::string& path, const DemSnapshotData& d, const std::ve
   const size_t n = g.position.size();
   io::AtomicFile file(path);
   {
-    const io::h5::Location root = io::h5::create_file(file.temp_path());
+    io::h5::Location root = io::h5::create_file(file.temp_path());
     io::h5::write_schema(root, kDemSnapshotFormat, kDemSnapshotSchemaVersion);
     root.write_attr("time", d.time);
     root.write_attr("step", d.step);
@@ -208,7 +208,8 @@ void write_hdf5(const std::string& path, const DemSnapshotData& d, const std::ve
     w.write("specimen", to_i32(d.wall_specimen));
     if (!d.wall_force.empty()) write_vec3(w, "force", d.wall_force);
     write_vertex(w, d.wall_point.size());
-  }  // file closed before the rename
+    root.close();  // checked: a failed write throws before the rename
+  }
   file.commit();
 }
 

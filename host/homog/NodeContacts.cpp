@@ -35,6 +35,7 @@ void write_node_contacts(const std::string& path, const HostNodeContacts& c, int
     p.write("force", c.pair_force, {np, 3});
     p.write("damping_force", c.damping_force, {np, 3});
     p.write("engine_node_count", i32(c.engine_node_count), {np});
+    root.close();
   }
   out.commit();
 }

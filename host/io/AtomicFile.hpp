@@ -23,7 +23,11 @@ class AtomicFile {
   const std::string& temp_path() const { return temp_; }
   /// \brief The final path.
   const std::string& target() const { return target_; }
-  /// \brief fsync the temporary and rename it to the target. Throws on failure.
+  /// \brief fsync the temporary and rename it to the target. Call it only after the writer
+  ///        closed the temporary with every status checked (h5::Location::close(), a
+  ///        checked std::ofstream close): a failed write must throw before commit. A failed
+  ///        fsync, close or rename throws grainlab::IoError naming the target; the
+  ///        temporary is then removed (destructor) and the previous target left untouched.
   void commit();
 
  private:

@@ -11,7 +11,14 @@ namespace h5 {
 namespace {
 
 struct SilenceHdf5 {
-  SilenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+  SilenceHdf5() {
+    // Before any other HDF5 call: HDF5's atexit handler (H5close) dereferences freed memory
+    // when it meets a file whose close failed (a write error, e.g. a full disk), so the
+    // process would end in SIGSEGV. Every file grainlab writes is closed explicitly
+    // (Location::close); files left open at exit (read-only, or failed) need no flush.
+    H5dont_atexit();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
 };
 const SilenceHdf5 silence_hdf5_once;
 
@@ -57,34 +64,84 @@ Handle checked(hid_t id, const std::string& what) {
 
 }  // namespace
 
-void Handle::reset() {
-  if (id_ < 0) return;
-  switch (H5Iget_type(id_)) {
+namespace {
+/// Close an identifier of any kind; the HDF5 status (negative: failed).
+herr_t close_id(hid_t id) {
+  switch (H5Iget_type(id)) {
     case H5I_FILE:
-      H5Fclose(id_);
-      break;
+      return H5Fclose(id);
     case H5I_GROUP:
-      H5Gclose(id_);
-      break;
+      return H5Gclose(id);
     case H5I_DATASET:
-      H5Dclose(id_);
-      break;
+      return H5Dclose(id);
     case H5I_DATASPACE:
-      H5Sclose(id_);
-      break;
+      return H5Sclose(id);
     case H5I_DATATYPE:
-      H5Tclose(id_);
-      break;
+      return H5Tclose(id);
     case H5I_ATTR:
-      H5Aclose(id_);
-      break;
+      return H5Aclose(id);
     case H5I_GENPROP_LST:
-      H5Pclose(id_);
-      break;
+      return H5Pclose(id);
     default:
-      break;
+      return 0;  // already closed (e.g. by a strong file close)
   }
+}
+
+/// The description of the innermost HDF5 error on the current error stack (empty: none).
+std::string hdf5_error_detail() {
+  std::string detail;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_UPWARD,
+      [](unsigned, const H5E_error2_t* e, void* out) -> herr_t {
+        auto& d = *static_cast<std::string*>(out);
+        if (!d.empty() || !e->desc || !*e->desc) return 0;
+        // The file driver's message carries the system error as "error message = '...'".
+        const std::string desc = e->desc, key = "error message = '";
+        const size_t at = desc.find(key);
+        if (at != std::string::npos) {
+          const size_t end = desc.find('\'', at + key.size());
+          d = desc.substr(at + key.size(), end == std::string::npos ? std::string::npos : end - at - key.size());
+        } else {
+          d = desc.substr(0, desc.find('\n'));
+        }
+        return 0;
+      },
+      &detail);
+  return detail;
+}
+}  // namespace
+
+void Handle::reset() noexcept {
+  if (id_ < 0) return;
+  close_id(id_);
   id_ = H5I_INVALID_HID;
+}
+
+void Handle::close(const std::string& what) {
+  if (id_ < 0) return;
+  const hid_t id = id_;
+  id_ = H5I_INVALID_HID;
+  if (close_id(id) < 0) {
+    const std::string detail = hdf5_error_detail();
+    throw IoError(what + (detail.empty() ? "" : " (" + detail + ")"));
+  }
+}
+
+void Location::close() {
+  if (!h_.valid()) return;
+  if (H5Iget_type(h_.id()) == H5I_FILE) {
+    unsigned intent = 0;
+    if (H5Fget_intent(h_.id(), &intent) >= 0 && (intent & H5F_ACC_RDWR) &&
+        H5Fflush(h_.id(), H5F_SCOPE_GLOBAL) < 0) {
+      const std::string detail = hdf5_error_detail();
+      h_.reset();  // fails again: the file stays open inside HDF5 (see SilenceHdf5)
+      throw IoError("cannot write HDF5 file '" + file_ + "': flushing it to disk failed" +
+                    (detail.empty() ? "" : " (" + detail + ")") + " (disk full or file size limit?)");
+    }
+    h_.close("cannot write HDF5 file '" + file_ + "': closing it failed (disk full or file size limit?)");
+  } else {
+    h_.close("cannot close group " + where());
+  }
 }
 
 std::string Location::where(const std::string& name) const {
@@ -127,15 +184,20 @@ void Location::write(const std::string& name, const std::vector<T>& data, std::v
         total *= chunk[i];
       }
     }
-    H5Pset_chunk(dcpl.id(), static_cast<int>(chunk.size()), chunk.data());
-    H5Pset_shuffle(dcpl.id());
-    H5Pset_deflate(dcpl.id(), 1);
+    if (H5Pset_chunk(dcpl.id(), static_cast<int>(chunk.size()), chunk.data()) < 0)
+      throw Error("cannot set the chunk shape of " + where(name));
+    if (H5Pset_shuffle(dcpl.id()) < 0 || H5Pset_deflate(dcpl.id(), 1) < 0)
+      throw Error("cannot set compression of " + where(name));
   }
   Handle ds = checked(
       H5Dcreate2(id(), name.c_str(), native_type<T>(), space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
       "cannot create dataset " + where(name));
-  if (n > 0 && H5Dwrite(ds.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
-    throw IoError("cannot write dataset " + where(name));
+  if (n > 0 && H5Dwrite(ds.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0) {
+    const std::string detail = hdf5_error_detail();
+    throw IoError("cannot write dataset " + where(name) + (detail.empty() ? "" : " (" + detail + ")") +
+                  " (disk full or file size limit?)");
+  }
+  ds.close("cannot write dataset " + where(name) + ": closing it failed (disk full or file size limit?)");
 }
 
 std::vector<hsize_t> Location::shape(const std::string& name) const {
@@ -281,7 +343,11 @@ std::vector<std::string> Location::children() const {
 }
 
 Location create_file(const std::string& path) {
-  Handle f = checked(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
+  // Strong close degree: H5Fclose closes every object of the file that is still open, so
+  // Location::close() releases the file even while group Locations are alive.
+  Handle fapl = checked(H5Pcreate(H5P_FILE_ACCESS), "cannot create a file access list for '" + path + "'");
+  H5Pset_fclose_degree(fapl.id(), H5F_CLOSE_STRONG);
+  Handle f = checked(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()),
                      "cannot create HDF5 file '" + path + "'");
   return Location(std::move(f), path, "/");
 }

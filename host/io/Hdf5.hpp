@@ -34,7 +34,11 @@ class Handle {
   Handle& operator=(const Handle&) = delete;
   hid_t id() const { return id_; }
   bool valid() const { return id_ >= 0; }
-  void reset();
+  /// \brief Close without checking (destructors, unwinding); never throws.
+  void reset() noexcept;
+  /// \brief Close and check: a failed close (of a file: its final flush) throws
+  ///        grainlab::IoError("<what>: ..."). The handle is released either way.
+  void close(const std::string& what);
 
  private:
   hid_t id_ = H5I_INVALID_HID;
@@ -50,6 +54,12 @@ class Location {
   const std::string& path() const { return path_; }
   /// \brief "file:/group/name" for error messages.
   std::string where(const std::string& name = "") const;
+  /// \brief Flush and close, checking every step: for a file opened for writing, every
+  ///        object of the file is flushed (H5Fflush) and the file closed (H5Fclose); a
+  ///        failure (disk full, file size limit) throws grainlab::IoError naming the file.
+  ///        A writer must call this before AtomicFile::commit(); the destructor only
+  ///        releases the handle without checking.
+  void close();
 
   bool has(const std::string& name) const;
   Location create_group(const std::string& name) const;
@@ -104,7 +114,8 @@ std::vector<T> read_shaped(const Location& loc, const std::string& name,
   return data;
 }
 
-/// \brief Create (truncate) a file for writing.
+/// \brief Create (truncate) a file for writing. HDF5's own exit handler is disabled (H5dont_atexit): it crashes on a file whose
+///        close failed, and grainlab closes every file it writes explicitly (Location::close).
 Location create_file(const std::string& path);
 /// \brief Open an existing file read-only; throws a clear error if it is not HDF5.
 Location open_file(const std::string& path);

@@ -41,14 +41,15 @@ void create_extendible_rows(const Location& loc, const std::string& name, int64_
   Handle space =
       checked(H5Screate_simple(2, dims, maxdims), "cannot create dataspace for " + loc.where(name));
   Handle dcpl = checked(H5Pcreate(H5P_DATASET_CREATE), "cannot create property list for " + loc.where(name));
-  H5Pset_chunk(dcpl.id(), 2, chunk);
-  H5Pset_shuffle(dcpl.id());
-  H5Pset_deflate(dcpl.id(), 1);
+  if (H5Pset_chunk(dcpl.id(), 2, chunk) < 0 || H5Pset_shuffle(dcpl.id()) < 0 ||
+      H5Pset_deflate(dcpl.id(), 1) < 0)
+    throw Error("cannot set chunks and compression of " + loc.where(name));
   Handle ds = checked(
       H5Dcreate2(loc.id(), name.c_str(), H5T_NATIVE_DOUBLE, space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
       "cannot create dataset " + loc.where(name));
   if (rows > 0 && H5Dwrite(ds.id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
-    throw IoError("cannot write dataset " + loc.where(name));
+    throw IoError("cannot write dataset " + loc.where(name) + " (disk full or file size limit?)");
+  ds.close("cannot write dataset " + loc.where(name) + ": closing it failed (disk full or file size limit?)");
 }
 
 bool is_extendible(const Location& loc, const std::string& name) {
@@ -89,8 +90,9 @@ int64_t append_rows(const Location& loc, const std::string& name, const std::vec
   Handle mspace =
       checked(H5Screate_simple(2, count, nullptr), "cannot create dataspace for " + loc.where(name));
   if (H5Dwrite(ds.id(), H5T_NATIVE_DOUBLE, mspace.id(), fspace.id(), H5P_DEFAULT, values.data()) < 0)
-    throw IoError("cannot append rows to " + loc.where(name));
-  H5Fflush(ds.id(), H5F_SCOPE_LOCAL);
+    throw IoError("cannot append rows to " + loc.where(name) + " (disk full or file size limit?)");
+  if (H5Fflush(ds.id(), H5F_SCOPE_LOCAL) < 0)
+    throw IoError("cannot append rows to " + loc.where(name) + ": flushing the file failed (disk full or file size limit?)");
   return static_cast<int64_t>(newdims[0]);
 }
 

@@ -203,7 +203,9 @@ void MaterialDataSetWriter::commit() {
   require(w.root != nullptr, w.where, ": writer already committed");
   w.current.reset();
   w.trajs.reset();
-  w.root.reset();  // closes the file
+  // Checked close: a failed write throws here (the temporary is removed, no rename).
+  std::unique_ptr<h5::Location> root = std::move(w.root);
+  root->close();
   w.out.commit();
 }
 
@@ -315,6 +317,7 @@ int64_t append_material_rows(const std::string& path, const std::string& name,
       g.write_attr(a.first, a.second);
     }
     h5::create_extendible_rows(g, "states", static_cast<int64_t>(columns.size()), values);
+    root.close();
     return static_cast<int64_t>(values.size() / columns.size());
   }
   h5::Location g = trajs.open_group(name);
@@ -322,7 +325,9 @@ int64_t append_material_rows(const std::string& path, const std::string& name,
   require(shape.size() == 2 && shape[1] == columns.size(), where, ": trajectory '", name,
           "' has a wrong shape");
   check_rows(columns, where, name, values, static_cast<int64_t>(shape[0]));
-  return h5::append_rows(g, "states", values);
+  const int64_t rows = h5::append_rows(g, "states", values);
+  root.close();
+  return rows;
 }
 
 }  // namespace io

@@ -14,7 +14,7 @@ void write_surfaces(const std::string& path, const std::string& format,
   require(format == "obj" || format == "vtk", "surface export: unknown format '", format, "' (obj, vtk)");
   AtomicFile file(path);
   std::ofstream os(file.temp_path());
-  require(static_cast<bool>(os), "cannot write '", file.temp_path(), "'");
+  if (!os) throw IoError(cat("cannot write '", path, "': cannot create '", file.temp_path(), "'"));
   os << std::setprecision(9);
   size_t nv = 0, nt = 0;
   for (const auto& p : patches) {
@@ -47,8 +47,11 @@ void write_surfaces(const std::string& path, const std::string& format,
     for (const auto& p : patches)
       for (size_t i = 0; i < p.triangles.size(); ++i) os << p.id << "\n";
   }
+  os.flush();
   os.close();
-  require(static_cast<bool>(os), "write to '", file.temp_path(), "' failed (disk full?)");
+  if (!os)
+    throw IoError(cat("cannot write '", path, "': writing '", file.temp_path(),
+                      "' failed (disk full or file size limit?); the previous file is unchanged"));
   file.commit();
 }
 

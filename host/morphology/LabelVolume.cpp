@@ -238,12 +238,15 @@ void write_label_volume_raw(const std::string& path, const LabelVolume& volume, 
   io::AtomicFile file(path);
   {
     std::ofstream os(file.temp_path(), std::ios::binary);
-    require(static_cast<bool>(os), "cannot write '", file.temp_path(), "'");
+    if (!os) throw IoError(cat("cannot write '", path, "': cannot create '", file.temp_path(), "'"));
     const std::string h = header.str();
     os.write(h.data(), static_cast<std::streamsize>(h.size()));
     os.write(reinterpret_cast<const char*>(raw.data()), static_cast<std::streamsize>(raw.size()));
+    os.flush();
     os.close();
-    require(static_cast<bool>(os), "write to '", file.temp_path(), "' failed (disk full?)");
+    if (!os)
+      throw IoError(cat("cannot write '", path, "': writing '", file.temp_path(),
+                        "' failed (disk full or file size limit?); the previous file is unchanged"));
   }
   file.commit();
 }
@@ -255,7 +258,7 @@ void write_label_volume_h5(const std::string& path, const LabelVolume& volume) {
                                       hsize_t(volume.dims[0])};
   io::AtomicFile file(path);
   {
-    const io::h5::Location root = io::h5::create_file(file.temp_path());
+    io::h5::Location root = io::h5::create_file(file.temp_path());
     io::h5::write_schema(root, kLabelH5Format, kLabelH5Version);
     if (top <= std::numeric_limits<uint8_t>::max())
       root.write("labels", std::vector<uint8_t>(volume.labels.begin(), volume.labels.end()), shape);
@@ -265,6 +268,7 @@ void write_label_volume_h5(const std::string& path, const LabelVolume& volume) {
       root.write("labels", volume.labels, shape);
     root.write("voxel_size", std::vector<double>(volume.voxel_size.begin(), volume.voxel_size.end()));
     root.write("origin", std::vector<double>(volume.origin.begin(), volume.origin.end()));
+    root.close();
   }
   file.commit();
 }

@@ -181,8 +181,9 @@ void write_morphology_library(const std::string& path, const MorphologyLibrary& 
   validate_morphology_library(library, "morphology library for '" + path + "'");
   io::AtomicFile file(path);
   {
-    const io::h5::Location root = io::h5::create_file(file.temp_path());
+    io::h5::Location root = io::h5::create_file(file.temp_path());
     write_morphology_library(root, library);
+    root.close();  // checked: a failed write throws before the rename
   }
   file.commit();
 }

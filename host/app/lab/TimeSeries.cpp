@@ -64,7 +64,7 @@ void TimeSeries::write_csv(const std::string& path) const {
 void TimeSeries::write_hdf5(const std::string& path) const {
   io::AtomicFile out(path);
   {
-    const io::h5::Location root = io::h5::create_file(out.temp_path());
+    io::h5::Location root = io::h5::create_file(out.temp_path());
     io::h5::write_schema(root, kTimeSeriesFormat, kTimeSeriesVersion);
     root.write_attr("created_by", "grainlab " + version());
     root.write_attr("rows", static_cast<int64_t>(rows()));
@@ -75,6 +75,7 @@ void TimeSeries::write_hdf5(const std::string& path) const {
     io::h5::write_strings(root, "column_names", columns_);
     io::h5::write_strings(root, "stage_names", stages_);
     root.write_attr("stages", static_cast<int64_t>(stages_.size()));
+    root.close();
   }
   out.commit();
 }
