@@ -176,6 +176,54 @@ TEST(AtomicFile, failed_hdf5_write_leaves_previous_file_and_exits_cleanly) {
   std::remove(t.c_str());
 }
 
+TEST(Hdf5, datasets_carry_a_checksum_and_a_flipped_byte_is_refused) {
+  const std::string p = tmp_path("checksum.h5");
+  {
+    auto root = io::h5::create_file(p);
+    io::h5::write_schema(root, "grainlab.test", 1);
+    root.write("small", std::vector<int32_t>{1, 2, 3});
+    root.write("values", std::vector<double>(64, 1234.5678));
+    root.write("empty", std::vector<double>{});
+    root.close();
+  }
+  {
+    auto root = io::h5::open_file(p);
+    for (const char* name : {"small", "values"}) {
+      const hid_t ds = H5Dopen2(root.id(), name, H5P_DEFAULT);
+      const hid_t dcpl = H5Dget_create_plist(ds);
+      unsigned flags = 0;
+      size_t nelmts = 0;
+      unsigned config = 0;
+      EXPECT_GE(H5Pget_filter_by_id2(dcpl, H5Z_FILTER_FLETCHER32, &flags, &nelmts, nullptr, 0, nullptr, &config),
+                0)
+          << name << " has no Fletcher32 filter";
+      H5Pclose(dcpl);
+      H5Dclose(ds);
+    }
+    EXPECT_TRUE(root.read<double>("empty").empty());
+  }
+  // Flip one byte of the stored values (found by their bit pattern).
+  std::string bytes = slurp(p);
+  const double marker = 1234.5678;
+  const std::string pattern(reinterpret_cast<const char*>(&marker), sizeof marker);
+  const size_t at = bytes.find(pattern);
+  ASSERT_NE(at, std::string::npos);
+  bytes[at + 3] = static_cast<char>(bytes[at + 3] ^ 0x01);
+  {
+    std::ofstream os(p, std::ios::binary | std::ios::trunc);
+    os << bytes;
+  }
+  try {
+    io::h5::open_file(p).read<double>("values");
+    FAIL() << "a flipped byte must be detected";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(p + ":/values"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("checksum"), std::string::npos) << msg;
+  }
+  std::remove(p.c_str());
+}
+
 TEST(Png, encodes_a_valid_image) {
   io::RgbImage img(5, 3, 10, 20, 30);
   img.set(4, 2, 255, 0, 128);

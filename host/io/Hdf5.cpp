@@ -109,6 +109,22 @@ std::string hdf5_error_detail() {
       &detail);
   return detail;
 }
+
+/// Whether the HDF5 error stack reports a failed checksum (Fletcher32).
+bool hdf5_checksum_error() {
+  bool found = false;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_DOWNWARD,
+      [](unsigned, const H5E_error2_t* e, void* out) -> herr_t {
+        const std::string d = e->desc ? e->desc : "";
+        if (d.find("checksum") != std::string::npos || d.find("Fletcher32") != std::string::npos ||
+            d.find("fletcher32") != std::string::npos)
+          *static_cast<bool*>(out) = true;
+        return 0;
+      },
+      &found);
+  return found;
+}
 }  // namespace
 
 void Handle::reset() noexcept {
@@ -173,8 +189,10 @@ void Location::write(const std::string& name, const std::vector<T>& data, std::v
   Handle space = checked(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
                          "cannot create dataspace for " + where(name));
   Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
-  // Chunked + deflate for large arrays (level-set grids compress well).
-  if (n >= 4096) {
+  // Every non-empty dataset is chunked and carries a Fletcher32 checksum per chunk; large
+  // arrays are also shuffled + deflated (level-set grids compress well). Empty datasets
+  // (no data to check) stay contiguous: a chunk cannot be larger than a fixed extent of 0.
+  if (n > 0) {
     std::vector<hsize_t> chunk = dims;
     hsize_t total = n;
     for (size_t i = 0; i < chunk.size() && total > (1u << 18); ++i) {
@@ -186,8 +204,9 @@ void Location::write(const std::string& name, const std::vector<T>& data, std::v
     }
     if (H5Pset_chunk(dcpl.id(), static_cast<int>(chunk.size()), chunk.data()) < 0)
       throw Error("cannot set the chunk shape of " + where(name));
-    if (H5Pset_shuffle(dcpl.id()) < 0 || H5Pset_deflate(dcpl.id(), 1) < 0)
+    if (n >= 4096 && (H5Pset_shuffle(dcpl.id()) < 0 || H5Pset_deflate(dcpl.id(), 1) < 0))
       throw Error("cannot set compression of " + where(name));
+    if (H5Pset_fletcher32(dcpl.id()) < 0) throw Error("cannot set the checksum of " + where(name));
   }
   Handle ds = checked(
       H5Dcreate2(id(), name.c_str(), native_type<T>(), space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
@@ -199,6 +218,15 @@ void Location::write(const std::string& name, const std::vector<T>& data, std::v
   }
   ds.close("cannot write dataset " + where(name) + ": closing it failed (disk full or file size limit?)");
 }
+
+namespace {
+/// The message for a failed H5Dread of dataset `where`.
+std::string read_failure(const std::string& where) {
+  if (hdf5_checksum_error())
+    return "dataset " + where + " fails its checksum (Fletcher32): the file is corrupt (flipped bits)";
+  return "cannot read dataset " + where + " (file truncated or corrupt?)";
+}
+}  // namespace
 
 std::vector<hsize_t> Location::shape(const std::string& name) const {
   if (!has(name)) throw Error("missing dataset " + where(name));
@@ -218,7 +246,7 @@ std::vector<T> Location::read(const std::string& name, std::vector<hsize_t>* dim
   Handle ds = checked(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), "cannot open dataset " + where(name));
   std::vector<T> out(n);
   if (n > 0 && H5Dread(ds.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
-    throw Error("cannot read dataset " + where(name) + " (file truncated or corrupt?)");
+    throw Error(read_failure(where(name)));
   if (dims_out) *dims_out = dims;
   return out;
 }
@@ -240,8 +268,8 @@ void Location::read_rows(const std::string& name, hsize_t first, hsize_t count,
   Handle mem_space =
       checked(H5Screate_simple(2, block, nullptr), "cannot create dataspace for " + where(name));
   if (H5Dread(ds.id(), H5T_NATIVE_DOUBLE, mem_space.id(), file_space.id(), H5P_DEFAULT, out.data()) < 0)
-    throw Error("cannot read rows " + std::to_string(first) + ".." + std::to_string(first + count) +
-                " of dataset " + where(name) + " (file truncated or corrupt?)");
+    throw Error("rows " + std::to_string(first) + ".." + std::to_string(first + count) + ": " +
+                read_failure(where(name)));
 }
 
 #define GRAINLAB_H5_INSTANTIATE(T)                                                                         \

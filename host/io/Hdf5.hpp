@@ -114,7 +114,10 @@ std::vector<T> read_shaped(const Location& loc, const std::string& name,
   return data;
 }
 
-/// \brief Create (truncate) a file for writing. HDF5's own exit handler is disabled (H5dont_atexit): it crashes on a file whose
+/// \brief Create (truncate) a file for writing. Every dataset written through Location::write
+///        (and create_extendible_rows) is chunked with the Fletcher32 checksum filter, so a
+///        flipped bit is detected on read ("checksum mismatch" naming file and dataset).
+///        HDF5's own exit handler is disabled (H5dont_atexit): it crashes on a file whose
 ///        close failed, and grainlab closes every file it writes explicitly (Location::close).
 Location create_file(const std::string& path);
 /// \brief Open an existing file read-only; throws a clear error if it is not HDF5.

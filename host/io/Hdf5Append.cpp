@@ -42,8 +42,8 @@ void create_extendible_rows(const Location& loc, const std::string& name, int64_
       checked(H5Screate_simple(2, dims, maxdims), "cannot create dataspace for " + loc.where(name));
   Handle dcpl = checked(H5Pcreate(H5P_DATASET_CREATE), "cannot create property list for " + loc.where(name));
   if (H5Pset_chunk(dcpl.id(), 2, chunk) < 0 || H5Pset_shuffle(dcpl.id()) < 0 ||
-      H5Pset_deflate(dcpl.id(), 1) < 0)
-    throw Error("cannot set chunks and compression of " + loc.where(name));
+      H5Pset_deflate(dcpl.id(), 1) < 0 || H5Pset_fletcher32(dcpl.id()) < 0)
+    throw Error("cannot set chunks, compression and checksum of " + loc.where(name));
   Handle ds = checked(
       H5Dcreate2(loc.id(), name.c_str(), H5T_NATIVE_DOUBLE, space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
       "cannot create dataset " + loc.where(name));
