@@ -2,12 +2,14 @@
 /// \brief DEM checkpoint / restart / clone: a run restarted from a mid-run checkpoint
 ///        (written to HDF5 and read back) continues bit for bit like the uninterrupted
 ///        run; checkpoints of another schema version, with a missing group or a wrong
-///        shape are refused naming the file and the key; a cloned specimen batch steps
+///        shape, an impossible state (NaN, a grain outside the walls, a non-unit
+///        quaternion) or a flipped bit (checksum) are refused naming the file and the key; a cloned specimen batch steps
 ///        every copy bit for bit like the single specimen.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <string>
 
 #include "host/dem/DemCheckpoint.hpp"
@@ -139,6 +141,98 @@ TEST(TEST_CATEGORY, dem_checkpoint_of_other_schema_version_or_damaged_is_refused
   msg = read_error(path);
   EXPECT_NE(msg.find(path), std::string::npos) << msg;
   EXPECT_NE(msg.find("lists/pairs/row_offset"), std::string::npos) << msg;
+  std::remove(path.c_str());
+}
+
+/// Replace dataset `group/name` of the checkpoint at `path` by `values` (same shape).
+void rewrite(const std::string& path, const std::string& group, const std::string& name,
+             const std::vector<double>& values) {
+  const io::h5::Location root = open_rw(path);
+  io::h5::Location g = root.open_group(group.substr(0, group.find('/')));
+  if (group.find('/') != std::string::npos) g = g.open_group(group.substr(group.find('/') + 1));
+  const std::vector<hsize_t> dims = g.shape(name);
+  ASSERT_GE(H5Ldelete(g.id(), name.c_str(), H5P_DEFAULT), 0);
+  g.write(name, values, dims);
+}
+
+TEST(TEST_CATEGORY, dem_checkpoint_with_impossible_state_or_flipped_bits_is_refused) {
+  const std::vector<morphology::LevelSetGrain> morph = {test::packing_ellipsoid()};
+  dem::DemEngine<TEST_EXECSPACE> e(morph, restart_setup());
+  e.run(5);
+  const dem::DemEngineState st = e.save_state();
+  ASSERT_FALSE(st.setup.walls.empty());
+  const std::string path = scratch("impossible.h5");
+  dem::write_dem_checkpoint(path, st, morph);
+  EXPECT_EQ(read_error(path), "");  // the sound file reads
+  // A NaN position of grain 3.
+  std::vector<double> x = st.grains.position;
+  x[3 * 3 + 1] = std::numeric_limits<double>::quiet_NaN();
+  rewrite(path, "state/grains", "position", x);
+  std::string msg = read_error(path);
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("state/grains/position, grain 3:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("not finite"), std::string::npos) << msg;
+  // An infinite velocity of grain 2.
+  dem::write_dem_checkpoint(path, st, morph);
+  std::vector<double> v = st.grains.velocity;
+  v[3 * 2] = std::numeric_limits<double>::infinity();
+  rewrite(path, "state/grains", "velocity", v);
+  msg = read_error(path);
+  EXPECT_NE(msg.find("state/grains/velocity, grain 2:"), std::string::npos) << msg;
+  // Grain 5 moved 1 m behind wall 0 (along its inward normal).
+  dem::write_dem_checkpoint(path, st, morph);
+  x = st.grains.position;
+  for (int a = 0; a < 3; ++a) x[3 * 5 + a] = st.wall_point[size_t(a)] - st.setup.walls[0].normal[size_t(a)];
+  rewrite(path, "state/grains", "position", x);
+  msg = read_error(path);
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("state/grains/position, grain 5:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("outside wall"), std::string::npos) << msg;
+  // A quaternion of norm 1.001 (grain 4): refused, not renormalised; 1 + 1e-9 is accepted.
+  dem::write_dem_checkpoint(path, st, morph);
+  std::vector<double> q = st.grains.orientation;
+  for (int a = 0; a < 4; ++a) q[4 * 4 + size_t(a)] *= 1.001;
+  rewrite(path, "state/grains", "orientation", q);
+  msg = read_error(path);
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("state/grains/orientation, grain 4:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("norm 1.001"), std::string::npos) << msg;
+  dem::write_dem_checkpoint(path, st, morph);
+  q = st.grains.orientation;
+  for (int a = 0; a < 4; ++a) q[4 * 4 + size_t(a)] *= 1.0 + 1e-9;
+  rewrite(path, "state/grains", "orientation", q);
+  EXPECT_EQ(read_error(path), "");
+  // One flipped bit in the stored bytes of state/grains/velocity: the Fletcher32 checksum.
+  dem::write_dem_checkpoint(path, st, morph);
+  haddr_t address = 0;
+  hsize_t bytes = 0;
+  {
+    const io::h5::Location root = io::h5::open_file(path);
+    const hid_t ds = H5Dopen2(root.open_group("state").open_group("grains").id(), "velocity", H5P_DEFAULT);
+    ASSERT_GE(ds, 0);
+    const hid_t space = H5Dget_space(ds);
+    unsigned mask = 0;
+    hsize_t offset[2] = {0, 0};
+    ASSERT_GE(H5Dget_chunk_info(ds, space, 0, offset, &mask, &address, &bytes), 0);
+    H5Sclose(space);
+    H5Dclose(ds);
+  }
+  ASSERT_GT(bytes, 16u);
+  {
+    std::FILE* f = std::fopen(path.c_str(), "r+b");
+    ASSERT_NE(f, nullptr);
+    const long at = static_cast<long>(address + bytes / 2);
+    ASSERT_EQ(std::fseek(f, at, SEEK_SET), 0);
+    const int c = std::fgetc(f);
+    ASSERT_NE(c, EOF);
+    ASSERT_EQ(std::fseek(f, at, SEEK_SET), 0);
+    std::fputc(c ^ 0x10, f);
+    ASSERT_EQ(std::fclose(f), 0);
+  }
+  msg = read_error(path);
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("state/grains/velocity"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("checksum"), std::string::npos) << msg;
   std::remove(path.c_str());
 }
 

@@ -2,6 +2,7 @@
 /// \brief DEM checkpoint writer and reader (layout: docs/formats/dem-checkpoint.md).
 #include "host/dem/DemCheckpoint.hpp"
 
+#include <cmath>
 #include <map>
 
 #include "host/common/Error.hpp"
@@ -296,7 +297,69 @@ DemSetup read_setup(const io::h5::Location& root, int64_t version) {
   return s;
 }
 
+/// `what` at `file:/dataset`, grain (row) k: the message of a refused state.
+[[noreturn]] void refuse_state(const std::string& file, const std::string& dataset, size_t k,
+                               const std::string& what) {
+  throw Error(cat("DEM checkpoint '", file, "': dataset /", dataset, ", grain ", k, ": ", what,
+                  "; the checkpoint holds an impossible state and is refused"));
+}
+
+/// Every value of rows x cols `v` (dataset `dataset`) finite.
+void require_finite_rows(const std::string& file, const std::string& dataset, const std::vector<double>& v,
+                         size_t cols) {
+  for (size_t i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i]))
+      refuse_state(file, dataset, i / cols, cat("component ", i % cols, " is ", v[i], " (not finite)"));
+}
+
 }  // namespace
+
+void validate_dem_checkpoint_state(const DemEngineState& s, const std::string& file) {
+  const size_t n = s.grains.morphology.size();
+  for (size_t k = 0; k < s.setup.grains.size(); ++k) {
+    const DemGrain& g = s.setup.grains[k];
+    for (int a = 0; a < 3; ++a) {
+      if (!std::isfinite(g.position[a]))
+        refuse_state(file, "setup/grains/position", k, cat("component ", a, " is ", g.position[a], " (not finite)"));
+      if (!std::isfinite(g.velocity[a]))
+        refuse_state(file, "setup/grains/velocity", k, cat("component ", a, " is ", g.velocity[a], " (not finite)"));
+      if (!std::isfinite(g.angular_velocity[a]))
+        refuse_state(file, "setup/grains/angular_velocity", k,
+                     cat("component ", a, " is ", g.angular_velocity[a], " (not finite)"));
+    }
+  }
+  require_finite_rows(file, "state/grains/position", s.grains.position, 3);
+  require_finite_rows(file, "state/grains/velocity", s.grains.velocity, 3);
+  require_finite_rows(file, "state/grains/angular_velocity", s.grains.angular_velocity, 3);
+  require_finite_rows(file, "state/grains/orientation", s.grains.orientation, 4);
+  require_finite_rows(file, "state/walls/point", s.wall_point, 3);
+  for (size_t k = 0; k < n; ++k) {
+    const double* q = &s.grains.orientation[4 * k];
+    const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    if (!(std::abs(norm - 1.0) <= kCheckpointQuaternionTolerance))
+      refuse_state(file, "state/grains/orientation", k,
+                   cat("the orientation quaternion has norm ", norm, " (|norm - 1| must be <= ",
+                       kCheckpointQuaternionTolerance, "; it is not renormalised)"));
+  }
+  // Walls (wall-bounded specimens): every grain centre on the inner side of every wall of
+  // its specimen (normals point into the specimen).
+  const std::vector<DemWall>& walls = s.setup.walls;
+  if (walls.empty() || s.wall_point.size() != 3 * walls.size()) return;
+  for (size_t k = 0; k < n; ++k) {
+    const int sp = s.grains.specimen[k];
+    for (size_t w = 0; w < walls.size(); ++w) {
+      if (walls[w].specimen != sp) continue;
+      const Vec3d& nr = walls[w].normal;
+      double d = 0;
+      for (int a = 0; a < 3; ++a) d += (s.grains.position[3 * k + a] - s.wall_point[3 * w + a]) * nr[a];
+      if (d < 0.0)
+        refuse_state(file, "state/grains/position", k,
+                     cat("the centre (", s.grains.position[3 * k], ", ", s.grains.position[3 * k + 1], ", ",
+                         s.grains.position[3 * k + 2], ") lies ", -d, " m outside wall ", w,
+                         " of specimen ", sp, " (point and normal in state/walls/point, setup/walls/normal)"));
+    }
+  }
+}
 
 void write_dem_checkpoint(const std::string& path, const DemEngineState& state,
                           const std::vector<morphology::LevelSetGrain>& morphologies) {
@@ -362,6 +425,7 @@ DemCheckpoint read_dem_checkpoint(const std::string& path) {
     }
   }
   validate_dem_state(s, "DEM checkpoint '" + path + "'");
+  validate_dem_checkpoint_state(s, path);
   out.morphologies = morphology::read_morphology_library(root.open_group("morphology")).grains;
   validate_dem_setup(s.setup, out.morphologies);
   return out;

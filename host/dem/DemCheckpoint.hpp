@@ -31,8 +31,20 @@ struct DemCheckpoint {
 void write_dem_checkpoint(const std::string& path, const DemEngineState& state,
                           const std::vector<morphology::LevelSetGrain>& morphologies);
 
+/// \brief Largest |norm - 1| of an orientation quaternion a checkpoint may hold (the engine
+///        normalises every step, so a sound file is within 1e-15).
+constexpr double kCheckpointQuaternionTolerance = 1e-6;
+
+/// \brief Refuse an impossible state read from `file`: a position, velocity, angular
+///        velocity, orientation or wall point that is not finite, an orientation quaternion
+///        whose norm differs from 1 by more than kCheckpointQuaternionTolerance (it is not
+///        renormalised), a grain centre outside a wall of its specimen. grainlab::Error
+///        naming the file, the dataset and the grain index.
+void validate_dem_checkpoint_state(const DemEngineState& state, const std::string& file);
+
 /// \brief Read a checkpoint. A different format or schema version, a missing group or
-///        dataset, a wrong shape or inconsistent arrays: grainlab::Error naming the file
+///        dataset, a wrong shape or inconsistent arrays, a dataset failing its checksum, an
+///        impossible state (validate_dem_checkpoint_state): grainlab::Error naming the file
 ///        and the key.
 DemCheckpoint read_dem_checkpoint(const std::string& path);
 
