@@ -370,22 +370,19 @@ std::vector<std::string> Location::children() const {
   return names;
 }
 
-namespace {
-/// Half-rank of the chunk-index B-trees of the files grainlab creates (H5Pset_istore_k).
-constexpr unsigned kChunkBtreeRank = 2;
-}  // namespace
-
 Location create_file(const std::string& path) {
   // Strong close degree: H5Fclose closes every object of the file that is still open, so
   // Location::close() releases the file even while group Locations are alive.
   Handle fapl = checked(H5Pcreate(H5P_FILE_ACCESS), "cannot create a file access list for '" + path + "'");
   H5Pset_fclose_degree(fapl.id(), H5F_CLOSE_STRONG);
-  // Every dataset is chunked (checksums): with the default chunk B-tree rank (32) each
-  // small dataset costs ~2.5 kB of index; rank 2 costs ~0.2 kB and stays readable by every
-  // HDF5 version (superblock 1), unlike the compact 1.10 chunk indexes.
-  Handle fcpl = checked(H5Pcreate(H5P_FILE_CREATE), "cannot create a file creation list for '" + path + "'");
-  H5Pset_istore_k(fcpl.id(), kChunkBtreeRank);
-  Handle f = checked(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id()),
+  // The HDF5 1.10 file format: the superblock, object headers, group links and the chunk
+  // indexes (fixed and extensible arrays) carry checksums of their own, so a corrupt file
+  // is refused by the library instead of being parsed; the Fletcher32 filter of every
+  // dataset covers the data. The compact chunk indexes also keep a small chunked dataset
+  // small. Readable by HDF5 >= 1.10.
+  if (H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V110, H5F_LIBVER_LATEST) < 0)
+    throw IoError("cannot select the HDF5 1.10 file format for '" + path + "'");
+  Handle f = checked(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()),
                      "cannot create HDF5 file '" + path + "'");
   return Location(std::move(f), path, "/");
 }
