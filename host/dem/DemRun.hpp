@@ -3,7 +3,9 @@
 ///        (<dir>/checkpoint.h5, the previous one kept as <dir>/checkpoint.prev.h5),
 ///        periodic snapshots (<dir>/snapshot_step<N>.h5/.xdmf), a progress line, and on
 ///        DemFailure a diagnostic snapshot <dir>/failure_step<N> before rethrowing (the
-///        last good checkpoint is never touched by a failing run).
+///        last good checkpoint is never touched by a failing run). After
+///        install_stop_handlers() a SIGINT/SIGTERM ends the loop after the current step
+///        with a checkpoint, then throws grainlab::Interrupted (exit 130/143).
 #pragma once
 
 #include <cstdint>
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include "host/common/Progress.hpp"
+#include "host/common/StopSignal.hpp"
 #include "host/dem/DemCheckpoint.hpp"
 #include "host/dem/DemFailure.hpp"
 #include "host/dem/DemSnapshot.hpp"
@@ -78,10 +81,16 @@ DemRunReport run_dem(Engine& engine, const std::vector<morphology::LevelSetGrain
         ++report.snapshots;
       }
       const bool last = k + 1 == options.steps;
+      const int sig = stop_requested();
       if ((options.checkpoint_every > 0 && s % options.checkpoint_every == 0) ||
-          (last && options.final_checkpoint))
+          (last && options.final_checkpoint) || sig != 0)
         checkpoint();
       if (options.progress) progress.update(report.steps_taken, engine.time());
+      if (sig != 0) {
+        if (options.progress) progress.finish("interrupted");
+        throw Interrupted(sig, cat("dem run stopped by ", signal_name(sig), " at step ", s, " after ",
+                                   report.steps_taken, " steps; checkpoint ", report.last_checkpoint));
+      }
     }
   } catch (const DemFailure& f) {
     if (options.progress) progress.finish("failed");

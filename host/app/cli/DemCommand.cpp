@@ -4,6 +4,7 @@
 #include "host/app/cli/DemCommand.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -15,8 +16,9 @@
 
 #include "host/app/cli/Backend.hpp"
 #include "host/app/cli/Run.hpp"
-#include "host/common/ExitCodes.hpp"
 #include "host/common/Error.hpp"
+#include "host/common/ExitCodes.hpp"
+#include "host/common/StopSignal.hpp"
 #include "host/dem/DemCheckpoint.hpp"
 #include "host/dem/DemEngine.hpp"
 #include "host/dem/DemRun.hpp"
@@ -33,8 +35,9 @@ namespace {
 void require_dem_checkpoint_file(const std::string& command, const std::string& path) {
   const io::h5::Location root = io::h5::open_file(path);
   const std::string format = root.has_attr("format") ? root.read_attr_string("format") : std::string();
-  require(format == dem::kDemCheckpointFormat, "dem ", command, ": '", path, "' is not a DEM checkpoint (format '",
-          format.empty() ? std::string("none") : format, "', expected '", dem::kDemCheckpointFormat, "')");
+  require(format == dem::kDemCheckpointFormat, "dem ", command, ": '", path,
+          "' is not a DEM checkpoint (format '", format.empty() ? std::string("none") : format,
+          "', expected '", dem::kDemCheckpointFormat, "')");
 }
 
 dem::DemCheckpoint read_checkpoint_for(const std::string& command, const std::string& path) {
@@ -46,8 +49,9 @@ dem::DemCheckpoint read_checkpoint_for(const std::string& command, const std::st
 // <dir>/series.xdmf (snapshot times: the engine clock at step s, t0 + (s - s0) dt);
 // `series_path` is set to it ("" when none was written).
 template <class Engine>
-dem::DemRunReport run_with_series(Engine& engine, const std::vector<morphology::LevelSetGrain>& morph, const dem::DemRunOptions& o,
-                             bool initial_snapshot, std::string& series_path) {
+dem::DemRunReport run_with_series(Engine& engine, const std::vector<morphology::LevelSetGrain>& morph,
+                                  const dem::DemRunOptions& o, bool initial_snapshot,
+                                  std::string& series_path) {
   series_path.clear();
   io::ensure_directory(o.directory);
   const int64_t s0 = engine.steps();
@@ -57,7 +61,8 @@ dem::DemRunReport run_with_series(Engine& engine, const std::vector<morphology::
     return o.directory + "/snapshot_step" + std::to_string(s) + ".xdmf";
   };
   if (initial_snapshot && o.snapshot_every > 0) {
-    write_dem_snapshot(o.directory + "/snapshot_step" + std::to_string(s0), dem::dem_snapshot_data(engine), morph);
+    write_dem_snapshot(o.directory + "/snapshot_step" + std::to_string(s0), dem::dem_snapshot_data(engine),
+                       morph);
     series.emplace_back(t0, snapshot_xdmf(s0));
   }
   dem::DemRunReport r = dem::run_dem(engine, morph, o);
@@ -175,6 +180,7 @@ int run_continue(const ContinueArgs& a) {
   o.directory = a.out;
   o.checkpoint_every = a.checkpoint_every;
   o.snapshot_every = a.snapshot_every;
+  install_stop_handlers();  // SIGINT/SIGTERM: checkpoint after the step, exit 130/143
   try {
     std::string series;
     const dem::DemRunReport r = run_with_series(engine, c.morphologies, o, false, series);
@@ -200,6 +206,67 @@ int run_clone(const std::string& in, int copies, int specimen, const std::string
   return 0;
 }
 
+/// \brief FNV-1a 64 of the bytes of the arrays that define the state's evolution (grains,
+///        candidate lists, contact history and last forces, walls, cells, clock): two
+///        checkpoints with equal digests restart identically (the HDF5 files themselves
+///        differ by their object timestamps).
+class Digest {
+ public:
+  template <class T>
+  void add(const std::vector<T>& v) {
+    add_bytes(v.data(), v.size() * sizeof(T));
+  }
+  template <class T>
+  void add_value(const T& x) {
+    add_bytes(&x, sizeof x);
+  }
+  std::string hex() const {
+    char b[20];
+    std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h_));
+    return b;
+  }
+
+ private:
+  void add_bytes(const void* p, size_t n) {
+    const auto* c = static_cast<const unsigned char*>(p);
+    for (size_t i = 0; i < n; ++i) h_ = (h_ ^ c[i]) * 1099511628211ULL;
+  }
+  uint64_t h_ = 14695981039346656037ULL;
+};
+
+std::string state_digest(const dem::DemEngineState& s) {
+  Digest d;
+  const auto& g = s.grains;
+  for (const auto* v : {&g.position, &g.orientation, &g.velocity, &g.angular_velocity, &g.force, &g.torque,
+                        &g.position_at_build, &g.work_body, &g.work_boundary, &g.dissipated_friction,
+                        &g.dissipated_contact_damping, &g.dissipated_global_damping})
+    d.add(*v);
+  d.add(g.morphology), d.add(g.material), d.add(g.specimen), d.add(g.flags);
+  for (const auto* p : {&s.pairs.first, &s.pairs.second, &s.pairs.row_offset, &s.pairs.col_offset,
+                        &s.pairs.col_pair, &s.pairs.order, &s.pairs.image})
+    d.add(*p);
+  d.add(s.pairs.nodes_from_second);
+  for (const auto* p : {&s.wall_pairs.wall, &s.wall_pairs.grain, &s.wall_pairs.wall_offset,
+                        &s.wall_pairs.grain_offset, &s.wall_pairs.grain_pair})
+    d.add(*p);
+  for (const auto* h : {&s.pair_history, &s.wall_history})
+    d.add(h->offset), d.add(h->count), d.add(h->node), d.add(h->shear);
+  for (const auto* r : {&s.pair_results, &s.wall_results}) {
+    for (const auto* v :
+         {&r->force, &r->torque_first, &r->torque_second, &r->point, &r->normal, &r->elastic_energy,
+          &r->friction_increment, &r->damping_increment, &r->max_penetration, &r->boundary_power})
+      d.add(*v);
+    d.add(r->node_count);
+  }
+  for (const auto* v :
+       {&s.wall_point, &s.wall_velocity, &s.wall_point_at_build, &s.initial_balance, &s.initial_scale,
+        &s.initial_power, &s.cell_h, &s.cell_velocity_gradient, &s.cell_h_at_build, &s.cell_work})
+    d.add(*v);
+  for (const auto& m : s.setup.materials) d.add_value(m.mu);
+  d.add_value(s.rebuilds), d.add_value(s.steps), d.add_value(s.time), d.add_value(s.dt), d.add_value(s.skin);
+  return d.hex();
+}
+
 int run_info(const std::string& path, bool json) {
   const dem::DemCheckpoint c = read_checkpoint_for("info", path);
   const dem::DemEngineState& s = c.state;
@@ -220,6 +287,7 @@ int run_info(const std::string& path, bool json) {
   j["dt"] = s.dt;
   j["skin"] = s.skin;
   j["rebuilds"] = s.rebuilds;
+  j["state_digest"] = state_digest(s);
   if (json) {
     std::cout << j.dump(2) << "\n";
   } else {
@@ -256,7 +324,9 @@ void add_dem_commands(CLI::App& app) {
   pack->add_option("--snapshot-every", pa->snapshot_every, "Snapshot every M steps (0: none)");
   add_backend_option(pack, pa->backend);
   pack->callback([pa] {
-    run_in_kokkos([&] { return with_backend(pa->backend, [&](auto space) { return run_pack<decltype(space)>(*pa); }); });
+    run_in_kokkos([&] {
+      return with_backend(pa->backend, [&](auto space) { return run_pack<decltype(space)>(*pa); });
+    });
   });
 
   auto ca = std::make_shared<ContinueArgs>();
@@ -273,8 +343,9 @@ void add_dem_commands(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   add_backend_option(cont, ca->backend);
   cont->callback([ca] {
-    run_in_kokkos(
-        [&] { return with_backend(ca->backend, [&](auto space) { return run_continue<decltype(space)>(*ca); }); });
+    run_in_kokkos([&] {
+      return with_backend(ca->backend, [&](auto space) { return run_continue<decltype(space)>(*ca); });
+    });
   });
 
   auto in = std::make_shared<std::string>(), out = std::make_shared<std::string>();

@@ -11,6 +11,7 @@
 
 #include "host/common/Error.hpp"
 #include "host/common/ExitCodes.hpp"
+#include "host/common/StopSignal.hpp"
 #include "host/common/ThreadBinding.hpp"
 
 namespace grainlab {
@@ -26,8 +27,10 @@ template <class F>
     rc = f();
   } catch (const std::exception& e) {
     const ExitCode code = exit_code_of(e);
-    std::cerr << (code == ExitCode::internal_error ? "grainlab: internal error: " : "grainlab: error: ")
-              << e.what() << "\n";
+    const char* what = code == ExitCode::internal_error       ? "grainlab: internal error: "
+                       : dynamic_cast<const Interrupted*>(&e) ? "grainlab: interrupted: "
+                                                              : "grainlab: error: ";
+    std::cerr << what << e.what() << "\n";
     rc = exit_status(code);
   }
   Kokkos::finalize();
