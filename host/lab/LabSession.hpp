@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -74,6 +75,15 @@ class LabSession {
   dem::BoxState measure() const;
   /// \brief Current wall-to-wall lengths [m] (wall positions only: no device access).
   Vec3d lengths() const;
+  /// \brief Loop state of the stage in progress at its last sample, when that stage can be
+  ///        resumed mid-stage (consolidation without a target void ratio, triaxial
+  ///        compression); empty otherwise. Together with save_state() at that sample it
+  ///        lets a new session continue the stage bit for bit (resume_stage()). Values are
+  ///        doubles (step counts below 2^53 are exact).
+  const std::map<std::string, double>& stage_cursor() const { return cursor_; }
+  /// \brief The next run() continues the stage whose stage_cursor() was `cursor` (this
+  ///        session built from the save_state() taken with it) instead of starting it.
+  void resume_stage(std::map<std::string, double> cursor) { resume_ = std::move(cursor); }
   /// \brief Servo gain factor alpha (< 1) used by all stress-controlled stages (default 0.5).
   void set_gain_factor(double alpha);
 
@@ -82,6 +92,10 @@ class LabSession {
 
   // Session state and reports (detail/LabSessionCore.hpp).
   void init();
+  /// \brief Set stage_cursor() from the stage's loop variables and the session's state.
+  void mark_cursor(std::map<std::string, double> locals);
+  /// \brief Whether this stage continues from resume_stage(); the cursor is in resume_.
+  bool resuming() const { return !resume_.empty(); }
   void emit(const LabSample& s) const;
   static std::string kpa(double x);
   std::string extra(const LabSample& s) const;
@@ -104,7 +118,7 @@ class LabSession {
   void restore_friction();
   /// \brief Servo with `c` until `crit` holds or max_time passes; samples every check.
   bool hold_to_equilibrium(const std::array<AxisControl, 3>& c, const ServoSettings& st,
-                           const EquilibriumCriteria& crit, EquilibriumState& last);
+                           const EquilibriumCriteria& crit, EquilibriumState& last, bool resumable = false);
 
   // Preparation stages (detail/LabSessionPreparation.hpp).
   StageReport run_insert(const InsertStage& s);
@@ -144,6 +158,11 @@ class LabSession {
   std::string stage_name_;
   bool progress_on_ = true;
   Observer observer_;
+  std::map<std::string, double> cursor_, resume_;
+  int64_t stage_s0_ = 0;
+  double stage_time0_ = 0, stage_wall0_ = 0;
+  int stage_kind_ = -1;
+  std::chrono::steady_clock::time_point stage_t0_;
 };
 
 #define GRAINLAB_LAB_SESSION_EXTERN(Space) extern template class LabSession<Space>;

@@ -20,12 +20,12 @@ StageReport LabSession<ExecSpace>::run_consolidate(const ConsolidateStage& s) {
   if (s.target_void_ratio > 0) return run_consolidate_to_void_ratio(s);
   StageReport r;
   gravity_off();
-  stage_friction(s.friction);
+  if (!resuming()) stage_friction(s.friction);  // a resumed state carries the stage friction
   const std::array<AxisControl, 3> c{AxisControl{AxisMode::Stress, s.pressure},
                                      AxisControl{AxisMode::Stress, s.pressure},
                                      AxisControl{AxisMode::Stress, s.pressure}};
   EquilibriumState e;
-  r.equilibrium_met = hold_to_equilibrium(c, settings(s.inertial_number, s.pressure), s.equilibrium, e);
+  r.equilibrium_met = hold_to_equilibrium(c, settings(s.inertial_number, s.pressure), s.equilibrium, e, true);
   restore_friction();
   const LabSample smp = sample();
   r.summary = cat("consolidated to p = ", smp.p, " Pa (target ", s.pressure, " Pa), void ratio ",

@@ -40,7 +40,8 @@ LabSession<ExecSpace>::LabSession(const LabInputs& inputs, const Stage& preparat
 }
 
 template <class ExecSpace>
-LabSession<ExecSpace>::LabSession(const std::vector<morphology::LevelSetGrain>& morphologies, const dem::DemEngineState& state)
+LabSession<ExecSpace>::LabSession(const std::vector<morphology::LevelSetGrain>& morphologies,
+                                  const dem::DemEngineState& state)
     : morph_(morphologies) {
   engine_ = std::make_unique<Engine>(morph_, state);
   init();
@@ -62,10 +63,30 @@ StageReport LabSession<ExecSpace>::run(const Stage& stage, const std::string& na
   else
     require(pending_ < 0, "lab stage '", name, "': run the preparation stage first");
   const auto t0 = std::chrono::steady_clock::now();
-  const int64_t s0 = engine_->steps();
-  const double time0 = engine_->time();
-  max_inertial_ = 0.0;
-  ref_length_ = measure().length;
+  int64_t s0 = engine_->steps();
+  double time0 = engine_->time(), wall0 = 0.0;
+  cursor_.clear();
+  stage_kind_ = static_cast<int>(stage.index());
+  if (resuming()) {
+    const auto& c = resume_;
+    require(c.count("kind") && static_cast<int>(c.at("kind")) == stage_kind_, "lab stage '", name,
+            "': the resume point belongs to another kind of stage");
+    s0 = static_cast<int64_t>(c.at("s0"));
+    time0 = c.at("time0");
+    wall0 = c.at("wall0");
+    max_inertial_ = c.at("max_inertial");
+    last_inertial_ = c.at("last_inertial");
+    ref_length_ = {c.at("ref_x"), c.at("ref_y"), c.at("ref_z")};
+    integral_ = {c.at("int_x"), c.at("int_y"), c.at("int_z")};
+    last_box_.wall_stress = {c.at("lastbox_x"), c.at("lastbox_y"), c.at("lastbox_z")};
+  } else {
+    max_inertial_ = 0.0;
+    ref_length_ = measure().length;
+  }
+  stage_s0_ = s0;
+  stage_time0_ = time0;
+  stage_wall0_ = wall0;
+  stage_t0_ = t0;
   observer_ = observer;
   stage_name_ = name;
   progress_on_ = progress;
@@ -78,11 +99,13 @@ StageReport LabSession<ExecSpace>::run(const Stage& stage, const std::string& na
   if (const auto* s = std::get_if<HoldStage>(&stage)) r = run_hold(*s);
   stop_walls();
   integral_ = {0, 0, 0};
+  resume_.clear();
+  cursor_.clear();
   if (prep) pending_ = -1;
   r.stage = name;
   r.steps = engine_->steps() - s0;
   r.sim_time = engine_->time() - time0;
-  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.wall_seconds = wall0 + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.final_sample = sample();
   r.max_inertial_number = max_inertial_;
   emit(r.final_sample);
@@ -171,6 +194,22 @@ void LabSession<ExecSpace>::init() {
   m_mean_ = 0.0;
   for (double m : mass_) m_mean_ += m / mass_.size();
   ref_length_ = measure().length;
+}
+
+template <class ExecSpace>
+void LabSession<ExecSpace>::mark_cursor(std::map<std::string, double> c) {
+  c["kind"] = stage_kind_;
+  c["s0"] = static_cast<double>(stage_s0_);
+  c["time0"] = stage_time0_;
+  c["wall0"] =
+      stage_wall0_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_t0_).count();
+  c["max_inertial"] = max_inertial_;
+  c["last_inertial"] = last_inertial_;
+  c["ref_x"] = ref_length_[0], c["ref_y"] = ref_length_[1], c["ref_z"] = ref_length_[2];
+  c["int_x"] = integral_[0], c["int_y"] = integral_[1], c["int_z"] = integral_[2];
+  c["lastbox_x"] = last_box_.wall_stress[0], c["lastbox_y"] = last_box_.wall_stress[1];
+  c["lastbox_z"] = last_box_.wall_stress[2];
+  cursor_ = std::move(c);
 }
 
 template <class ExecSpace>

@@ -108,16 +108,26 @@ void LabSession<ExecSpace>::restore_friction() {
 
 template <class ExecSpace>
 bool LabSession<ExecSpace>::hold_to_equilibrium(const std::array<AxisControl, 3>& c, const ServoSettings& st,
-                                                const EquilibriumCriteria& crit, EquilibriumState& last) {
-  const double t_end = engine_->time() + crit.max_time;
+                                                const EquilibriumCriteria& crit, EquilibriumState& last,
+                                                bool resumable) {
+  // A resumed hold continues after the sample its cursor was marked at: that sample was
+  // recorded, so only its end test is repeated (a pure function of the restored state).
+  bool resumed = resumable && resuming();
+  const double t_end = resumed ? resume_.at("t_end") : engine_->time() + crit.max_time;
   Progress prog("lab " + stage_name_, static_cast<int64_t>(crit.max_time / engine_->dt()));
-  const int64_t s0 = engine_->steps();
+  const int64_t s0 = resumed ? static_cast<int64_t>(resume_.at("hold_s0")) : engine_->steps();
+  if (resumed) resume_.clear();
   for (;;) {
-    for (int k = 0; k < crit.check_every; ++k) servo_step(c, st, 0.0);
+    if (!resumed)
+      for (int k = 0; k < crit.check_every; ++k) servo_step(c, st, 0.0);
     last = equilibrium(&c, crit);
-    const LabSample s = sample();
-    emit(s);
-    if (progress_on_) prog.update(engine_->steps() - s0, engine_->time(), extra(s));
+    if (!resumed) {
+      const LabSample s = sample();
+      if (resumable) mark_cursor({{"t_end", t_end}, {"hold_s0", static_cast<double>(s0)}});
+      emit(s);
+      if (progress_on_) prog.update(engine_->steps() - s0, engine_->time(), extra(s));
+    }
+    resumed = false;
     if (last.met || engine_->time() >= t_end) break;
   }
   if (progress_on_) prog.finish(extra(sample()));

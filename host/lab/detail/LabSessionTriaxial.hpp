@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <string>
 
 #include "host/common/Error.hpp"
@@ -18,17 +19,59 @@
 namespace grainlab {
 namespace lab {
 
+namespace detail {
+/// \brief The numbers of a LabSample as cursor entries "<prefix>.<field>" and back.
+inline void put_sample(std::map<std::string, double>& c, const std::string& p, const LabSample& s) {
+  c[p + ".step"] = static_cast<double>(s.step);
+  c[p + ".time"] = s.time;
+  for (int a = 0; a < 3; ++a) {
+    c[p + ".box" + std::to_string(a)] = s.box[a];
+    c[p + ".strain" + std::to_string(a)] = s.strain[a];
+    c[p + ".wall" + std::to_string(a)] = s.wall_stress[a];
+  }
+  c[p + ".p"] = s.p;
+  c[p + ".q"] = s.q;
+  c[p + ".e"] = s.void_ratio;
+  c[p + ".I"] = s.inertial_number;
+  c[p + ".ufr"] = s.unbalanced_force_ratio;
+  c[p + ".ker"] = s.kinetic_energy_ratio;
+}
+inline LabSample get_sample(const std::map<std::string, double>& c, const std::string& p,
+                            const std::string& stage) {
+  LabSample s;
+  s.stage = stage;
+  s.step = static_cast<int64_t>(c.at(p + ".step"));
+  s.time = c.at(p + ".time");
+  for (int a = 0; a < 3; ++a) {
+    s.box[a] = c.at(p + ".box" + std::to_string(a));
+    s.strain[a] = c.at(p + ".strain" + std::to_string(a));
+    s.wall_stress[a] = c.at(p + ".wall" + std::to_string(a));
+  }
+  s.p = c.at(p + ".p");
+  s.q = c.at(p + ".q");
+  s.void_ratio = c.at(p + ".e");
+  s.inertial_number = c.at(p + ".I");
+  s.unbalanced_force_ratio = c.at(p + ".ufr");
+  s.kinetic_energy_ratio = c.at(p + ".ker");
+  return s;
+}
+}  // namespace detail
+
 template <class ExecSpace>
 StageReport LabSession<ExecSpace>::run_triaxial(const TriaxialStage& s) {
   StageReport r;
   gravity_off();
+  const bool resumed = resuming();
+  const std::map<std::string, double> cur = resume_;
+  resume_.clear();
   const dem::BoxState b0 = measure();
-  const double p_lat =
-      s.lateral_pressure > 0 ? s.lateral_pressure : -0.5 * (b0.wall_stress[0] + b0.wall_stress[1]);
+  const double p_lat = resumed                  ? cur.at("p_lat")
+                       : s.lateral_pressure > 0 ? s.lateral_pressure
+                                                : -0.5 * (b0.wall_stress[0] + b0.wall_stress[1]);
   require(p_lat > 0, "lab stage '", stage_name_,
           "' (triaxial): the specimen carries no lateral stress to hold; set lateral_pressure > 0 or "
           "consolidate first");
-  const double p_start = std::max(dem::mean_pressure(b0.wall_stress), p_lat);
+  const double p_start = resumed ? cur.at("p_start") : std::max(dem::mean_pressure(b0.wall_stress), p_lat);
   const ServoSettings st = settings(s.inertial_number, p_lat);
   // Axial rate at kAxialShare of the bound with the current p (floored at half the start
   // value): the lateral walls need up to about the axial rate to follow a dense
@@ -40,36 +83,58 @@ StageReport LabSession<ExecSpace>::run_triaxial(const TriaxialStage& s) {
   const AxisMode lateral = s.constant_volume ? AxisMode::ConstantVolume : AxisMode::Stress;
   c[0] = {lateral, p_lat};
   c[1] = {lateral, p_lat};
-  c[2] = {AxisMode::StrainRate, -axial_rate(p_start)};
-  const double v_ref = b0.volume;
+  c[2] = {AxisMode::StrainRate, resumed ? cur.at("start_rate") : -axial_rate(p_start)};
+  const double start_rate = c[2].target;
+  const double v_ref = resumed ? cur.at("v_ref") : b0.volume;
   int64_t every = s.sample_every;
   if (every <= 0) every = std::max<int64_t>(1, static_cast<int64_t>(1e-4 / (-c[2].target * engine_->dt())));
   const int64_t total = static_cast<int64_t>(s.axial_strain / (-c[2].target * engine_->dt()));
   Progress prog("lab " + stage_name_, total);
-  const int64_t s0 = engine_->steps();
+  const int64_t s0 = resumed ? static_cast<int64_t>(cur.at("tri_s0")) : engine_->steps();
   LabSample peak;
   double peak_ratio = -1.0;
-  last_box_ = b0;
-  const auto track = [&](int64_t k) {
-    if (k % 10 == 0)
+  LabSample loaded;
+  int phase = 0;  // 0: loading, 1: unloading
+  int64_t k = 0;
+  if (resumed) {
+    c[2].target = cur.at("axial_target");
+    peak_ratio = cur.at("peak_ratio");
+    if (peak_ratio >= 0) peak = detail::get_sample(cur, "peak", stage_name_);
+    phase = static_cast<int>(cur.at("phase"));
+    if (phase == 1) loaded = detail::get_sample(cur, "loaded", stage_name_);
+    k = static_cast<int64_t>(cur.at("k"));
+  } else {
+    last_box_ = b0;
+  }
+  const auto track = [&](int64_t kk) {
+    if (kk % 10 == 0)
       c[2].target = std::copysign(axial_rate(dem::mean_pressure(last_box_.wall_stress)), c[2].target);
     servo_step(c, st, v_ref);
-    if ((k + 1) % every == 0) {
+    if ((kk + 1) % every == 0) {
       const LabSample smp = sample();
-      emit(smp);
       if (smp.p > 0 && smp.q / smp.p > peak_ratio && c[2].target < 0) {
         peak_ratio = smp.q / smp.p;
         peak = smp;
       }
+      std::map<std::string, double> m{
+          {"p_lat", p_lat},           {"p_start", p_start},     {"start_rate", start_rate},
+          {"v_ref", v_ref},           {"tri_s0", double(s0)},   {"axial_target", c[2].target},
+          {"peak_ratio", peak_ratio}, {"phase", double(phase)}, {"k", double(kk + 1)}};
+      if (peak_ratio >= 0) detail::put_sample(m, "peak", peak);
+      if (phase == 1) detail::put_sample(m, "loaded", loaded);
+      mark_cursor(std::move(m));
+      emit(smp);
       if (progress_on_) prog.update(engine_->steps() - s0, engine_->time(), extra(smp));
     }
   };
-  int64_t k = 0;
-  while (dem::boundary_strain(lengths(), ref_length_)[2] > -s.axial_strain) track(k++);
-  const LabSample loaded = sample();
+  if (phase == 0) {
+    while (dem::boundary_strain(lengths(), ref_length_)[2] > -s.axial_strain) track(k++);
+    loaded = sample();
+  }
   std::string unload;
   if (s.unload_to >= 0) {
-    c[2].target = -c[2].target;
+    if (phase == 0) c[2].target = -c[2].target;
+    phase = 1;
     for (;;) {
       const LabSample smp = sample();
       if (smp.p > 0 && smp.q / smp.p <= s.unload_to) break;
