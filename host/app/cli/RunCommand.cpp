@@ -1,43 +1,114 @@
 /// \file RunCommand.cpp
-/// \brief `grainlab run RECIPE [--out DIR] [--check] [--quiet] [--backend host|device]`.
+/// \brief `grainlab run RECIPE [--out DIR] [--force] [--check] [--quiet] [--backend host|device]`
+///        and `grainlab run --resume DIR`.
 #include "host/app/cli/RunCommand.hpp"
 
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "host/app/cli/Backend.hpp"
 #include "host/app/cli/Run.hpp"
 #include "host/app/lab/LabRecipe.hpp"
 #include "host/app/lab/LabRun.hpp"
+#include "host/app/lab/RunFolder.hpp"
 #include "host/common/Progress.hpp"
+#include "host/common/StopSignal.hpp"
 
 namespace grainlab {
 namespace cli {
+namespace {
+
+std::string file_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// \brief The manifest's status ("" when there is none).
+std::string manifest_status(const std::string& dir) {
+  const std::string m = file_text(dir + "/manifest.json");
+  const auto k = m.find("\"status\": \"");
+  if (k == std::string::npos) return "";
+  const auto b = k + 11, e = m.find('"', b);
+  return e == std::string::npos ? "" : m.substr(b, e - b);
+}
+
+}  // namespace
 
 void add_run_command(CLI::App& app) {
   struct Args {
-    std::string recipe, out, backend;
-    bool check = false, quiet = false;
+    std::string recipe, out, backend, resume;
+    bool check = false, quiet = false, force = false;
   };
   auto a = std::make_shared<Args>();
   auto* run = app.add_subcommand(
       "run",
       "Run a lab recipe (TOML, docs/formats/lab-recipe.md): preparation and loading stages of a specimen");
-  run->add_option("recipe", a->recipe, "recipe file")->required();
+  run->add_option("recipe", a->recipe, "recipe file (not with --resume: the run folder's recipe.toml)");
   run->add_option("-o,--out", a->out, "run folder (default: runs/<[run] name>)");
+  run->add_option("--resume", a->resume, "continue the interrupted or killed run in this folder");
+  run->add_flag("--force", a->force, "clear a non-empty run folder (the previous run's files) first");
   run->add_flag("--check", a->check, "only parse and validate the recipe");
   run->add_flag("-q,--quiet", a->quiet, "no progress lines");
   add_backend_option(run, a->backend);
   run->callback([a] {
     run_in_kokkos([a] {
-      const lab::LabRecipe recipe = lab::parse_lab_recipe(a->recipe);
+      require(a->resume.empty() != a->recipe.empty(),
+              "grainlab run: give a RECIPE or --resume DIR (not both)");
+      require(a->resume.empty() || (a->out.empty() && !a->force),
+              "grainlab run --resume DIR: --out and --force do not apply (the run folder is DIR)");
+      lab::LabRecipe recipe;
+      if (!a->resume.empty()) {
+        require(std::filesystem::is_regular_file(a->resume + "/recipe.toml"), "--resume: '", a->resume,
+                "' is not a run folder (no recipe.toml)");
+        recipe = lab::parse_lab_recipe(a->resume + "/recipe.toml");
+      } else {
+        recipe = lab::parse_lab_recipe(a->recipe);
+      }
       if (a->check) {
-        std::cout << a->recipe << ": valid (" << recipe.stages.size() << " stages)\n";
+        std::cout << (a->resume.empty() ? a->recipe : a->resume) << ": valid (" << recipe.stages.size()
+                  << " stages)\n";
         return 0;
       }
       lab::LabRunOptions o;
-      o.directory = a->out.empty() ? "runs/" + recipe.name : a->out;
+      if (!a->resume.empty()) {
+        o.directory = a->resume;
+      } else if (a->out.empty()) {
+        lab::require_safe_run_name(recipe.name);
+        o.directory = "runs/" + recipe.name;
+      } else {
+        o.directory = a->out;
+      }
       o.progress = !a->quiet;
+      lab::RunFolderLock lock(o.directory);
+      const bool resumable = std::filesystem::is_regular_file(o.directory + "/checkpoints/resume.json") &&
+                             manifest_status(o.directory) != "completed";
+      if (!a->resume.empty()) {
+        require(resumable, "--resume: '", o.directory, "' holds no unfinished run to continue (status '",
+                manifest_status(o.directory), "'); start a new run with RECIPE --out DIR --force");
+        o.resume = true;
+      } else if (!lab::run_folder_empty(o.directory)) {
+        if (a->force) {
+          lab::clear_run_folder(o.directory);
+        } else {
+          const bool same = file_text(o.directory + "/recipe.toml") == recipe.text;
+          require(false, "run folder '", o.directory, "' is not empty",
+                  resumable && same
+                      ? cat(": it holds an unfinished run of this recipe (status '",
+                            manifest_status(o.directory), "'); continue it with `grainlab run --resume ",
+                            o.directory, "` or start over with --force")
+                      : std::string(" (a previous run's files); start over there with --force "
+                                    "(clears it) or choose another --out"));
+        }
+      }
+      const int stale = lab::remove_stale_temporaries(o.directory);
+      if (stale > 0 && o.progress)
+        std::cerr << "grainlab run: removed " << stale << " stale temporary file(s) of dead processes\n";
+      install_stop_handlers();
       const lab::LabRunRecord rec = with_backend(
           a->backend, [&](auto space) { return lab::run_lab_recipe<decltype(space)>(recipe, o); });
       std::cout << "run '" << recipe.name << "' completed in " << format_duration(rec.wall_seconds) << " ("

@@ -250,6 +250,7 @@ void check_boundary(const io::TomlTable& t, const Stage& stage, bool periodic) {
 
 bool valid_name(const std::string& s) {
   if (s.empty() || s.size() > 64) return false;
+  if (s.find_first_not_of('.') == std::string::npos) return false;  // "." and "..": not a folder name
   for (char c : s)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) return false;
   return true;
@@ -263,8 +264,8 @@ std::vector<morphology::LevelSetGrain> recipe_morphologies(const LabRecipe& r, d
     if (!r.morphology_given) return start->morphologies;
   }
   if (!r.morphology.library.empty()) return morphology::read_morphology_library(r.morphology.library).grains;
-  return morphology::generate_morphologies(r.morphology.generate,
-                               [](const std::string& k) { return "[morphology] key '" + k + "'"; });
+  return morphology::generate_morphologies(
+      r.morphology.generate, [](const std::string& k) { return "[morphology] key '" + k + "'"; });
 }
 
 bool is_preparation(const Stage& stage) {
@@ -306,9 +307,11 @@ LabRecipe parse_lab_recipe(const std::string& path) {
             " is not supported; this grainlab reads version ", kLabRecipeVersion, " only");
     if (top.has("run")) {
       const io::TomlTable run = top.table("run");
-      run.allow({"name", "seed", "start", "boundary"});
+      run.allow({"name", "seed", "start", "boundary", "checkpoint_every_steps", "checkpoint_every_seconds"});
       r.name = run.string_or("name", r.name);
-      require(valid_name(r.name), run.key("name"), " must be 1-64 letters, digits, '_', '-', '.', got '",
+      require(valid_name(r.name), run.key("name"),
+              " must be 1-64 letters, digits, '_', '-', '.' (not only dots: runs/.. would be the working "
+              "directory), got '",
               r.name, "'");
       const int64_t seed = run.integer_or("seed", 1);
       require(seed >= 0, run.key("seed"), " must be >= 0, got ", seed);
@@ -318,6 +321,14 @@ LabRecipe parse_lab_recipe(const std::string& path) {
       require(boundary == "walls" || boundary == "periodic", run.key("boundary"),
               " must be \"walls\" or \"periodic\", got '", boundary, "'");
       r.periodic = boundary == "periodic";
+      r.checkpoint_every_steps = run.integer_or("checkpoint_every_steps", r.checkpoint_every_steps);
+      require(r.checkpoint_every_steps >= 0, run.key("checkpoint_every_steps"),
+              " must be >= 0 (0: no step-count checkpoints), got ", r.checkpoint_every_steps);
+      r.checkpoint_every_seconds = run.number_or("checkpoint_every_seconds", r.checkpoint_every_seconds);
+      require(std::isfinite(r.checkpoint_every_seconds) && r.checkpoint_every_seconds >= 0 &&
+                  r.checkpoint_every_seconds <= 1e7,
+              run.key("checkpoint_every_seconds"),
+              " must lie in [0, 1e7] s (0: no wall-time checkpoints), got ", r.checkpoint_every_seconds);
     }
     r.morphology_given = top.has("morphology");
     if (r.morphology_given) parse_morphology(top.table("morphology"), r.directory, r.morphology);

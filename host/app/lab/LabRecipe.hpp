@@ -51,10 +51,13 @@ struct LabRecipe {
   uint64_t seed = 1;            ///< [run] seed (insertion, orientations)
   std::string start;            ///< [run] start: checkpoint to start from ("" = a preparation stage first)
   bool periodic = false;        ///< [run] boundary = "periodic": a periodic cell (PeriodicRun.hpp)
+  int64_t checkpoint_every_steps = 0;  ///< [run] mid-stage checkpoint every this many steps (0: off)
+  double checkpoint_every_seconds =
+      300;  ///< [run] mid-stage checkpoint every this many wall seconds (0: off)
   MorphologyRecipe morphology;
   bool morphology_given = false;  ///< [morphology] present (else a start checkpoint's morphologies)
-  dem::DemMaterial material;           ///< [material] (Table 3.1 defaults, density 2500)
-  dem::DemConfig engine;               ///< [engine]
+  dem::DemMaterial material;      ///< [material] (Table 3.1 defaults, density 2500)
+  dem::DemConfig engine;          ///< [engine]
   OutputRecipe output;
   std::vector<StageRecipe> stages;
 };
@@ -66,7 +69,8 @@ LabRecipe parse_lab_recipe(const std::string& path);
 
 /// \brief Morphologies of a recipe: the start checkpoint's (read into *start when given),
 ///        a library file, or generated from [morphology].
-std::vector<morphology::LevelSetGrain> recipe_morphologies(const LabRecipe& recipe, dem::DemCheckpoint* start);
+std::vector<morphology::LevelSetGrain> recipe_morphologies(const LabRecipe& recipe,
+                                                           dem::DemCheckpoint* start);
 
 /// \brief Whether the stage builds a new specimen (insert, pluviate) rather than loading one.
 bool is_preparation(const Stage& stage);

@@ -17,8 +17,9 @@ namespace lab {
 
 /// \brief Settings of run_lab_recipe() that are not part of the recipe.
 struct LabRunOptions {
-  std::string directory;  ///< run folder (created; existing outputs are replaced)
+  std::string directory;  ///< run folder (created; locked and checked by the caller, RunFolder.hpp)
   bool progress = true;   ///< progress lines on stderr
+  bool resume = false;    ///< continue from <directory>/checkpoints/resume.json (walls only)
 };
 
 /// \brief Run `recipe` (see the file comment; `[run] boundary = "periodic"`:

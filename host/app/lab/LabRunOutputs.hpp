@@ -52,6 +52,20 @@ class LabRunOutputs {
     while (next_snapshot_ <= step) next_snapshot_ += recipe_.output.snapshot_every;
   }
 
+  /// \brief The snapshots of the series index and the next interval snapshot step (resume).
+  const std::vector<std::pair<double, std::string>>& snapshots() const { return snapshots_; }
+  int64_t next_snapshot() const { return next_snapshot_; }
+  void restore(std::vector<std::pair<double, std::string>> snapshots, int64_t next_snapshot) {
+    snapshots_ = std::move(snapshots);
+    next_snapshot_ = next_snapshot;
+  }
+  /// \brief The time series and the material data so far (a mid-stage checkpoint).
+  void write_progress() const {
+    write_series();
+    if (recipe_.output.material_data && data_.total_rows() > 0)
+      io::write_material_dataset(dir_ + "/material_data.h5", data_);
+  }
+
   /// \brief A failed stage: diagnostic snapshot snapshots/failure_<stage>, the time series
   ///        so far, the manifest with status "failed in stage ...".
   void failure(const std::string& stage, const std::string& what, double wall_seconds) {
@@ -62,8 +76,8 @@ class LabRunOutputs {
 
   /// \brief Stage `k` (0-based) completed: checkpoints/<k+1>_<stage>.h5 of `state`, the end
   ///        snapshot, the time series and material data so far, the stage in the manifest.
-  void stage_end(size_t k, const StageRecipe& stage, const StageReport& report, const dem::DemEngineState& state,
-                 const StageEnergyBalance& balance) {
+  void stage_end(size_t k, const StageRecipe& stage, const StageReport& report,
+                 const dem::DemEngineState& state, const StageEnergyBalance& balance) {
     const std::string ckpt = dir_ + "/checkpoints/" + std::to_string(k + 1) + "_" + stage.name + ".h5";
     dem::write_dem_checkpoint(ckpt, state, morph_);
     if (recipe_.output.stage_snapshots) snapshot(stage.name + "_end");

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <ctime>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -18,6 +19,17 @@
 namespace grainlab {
 namespace lab {
 namespace {
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(cat("cannot read '", path, "'"));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// \brief A manifest number: JSON has no NaN or infinity (nlohmann writes them as null).
+double num(const nlohmann::json& j) { return j.is_null() ? std::nan("") : j.get<double>(); }
 
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);
@@ -122,7 +134,61 @@ void write_run_record(const LabRunRecord& r, const std::string& directory) {
                              {"dilates", t.figures.dilates},
                              {"summary", t.paragraph}});
   j["outputs"] = r.outputs;
+  if (!r.stopped_stage.empty()) {
+    j["stopped"] = {{"stage", r.stopped_stage}, {"step", r.stopped_step}};
+    if (!r.stopped_signal.empty()) j["stopped"]["signal"] = r.stopped_signal;
+  }
+  if (!r.resume_point.empty()) j["resume_point"] = r.resume_point;
   io::write_text_file_atomic(directory + "/manifest.json", j.dump(2) + "\n");
+}
+
+void read_run_record(LabRunRecord& rec, const std::string& directory) {
+  const std::string path = directory + "/manifest.json";
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(read_text(path));
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(cat("'", path, "' is not a readable run manifest: ", e.what()));
+  }
+  require(j.value("format", "") == kRunManifestFormat && j.value("schema_version", 0) >= 1 &&
+              j.value("schema_version", 0) <= kRunManifestVersion,
+          "'", path, "' is not a grainlab run manifest of schema version <= ", kRunManifestVersion);
+  rec.started_utc = j.value("started_utc", rec.started_utc);
+  rec.wall_seconds = j.contains("wall_seconds") ? num(j["wall_seconds"]) : 0.0;
+  rec.stages.clear();
+  for (const auto& s : j.at("stages")) {
+    StageRecord r;
+    r.name = s.at("name");
+    r.type = s.at("type");
+    const std::string ck = s.at("checkpoint");
+    r.checkpoint = directory + "/checkpoints/" + ck.substr(ck.find_last_of('/') + 1);
+    r.report.stage = r.name;
+    r.report.steps = s.at("steps");
+    r.report.sim_time = num(s.at("sim_time"));
+    r.report.wall_seconds = num(s.at("wall_seconds"));
+    r.report.equilibrium_met = s.at("equilibrium_met");
+    r.report.max_inertial_number = num(s.at("max_inertial_number"));
+    r.report.summary = s.at("summary");
+    r.work_lw = num(s.at("work_lw"));
+    r.thermo_residual = num(s.at("thermo_residual"));
+    const auto& f = s.at("final");
+    LabSample& x = r.report.final_sample;
+    x.stage = r.name;
+    x.step = f.at("step");
+    x.time = num(f.at("time"));
+    for (int a = 0; a < 3; ++a) {
+      x.box[a] = num(f.at("box")[a]);
+      x.strain[a] = num(f.at("strain")[a]);
+      x.wall_stress[a] = num(f.at("wall_stress")[a]);
+    }
+    x.p = num(f.at("p"));
+    x.q = num(f.at("q"));
+    x.void_ratio = num(f.at("void_ratio"));
+    x.inertial_number = num(f.at("inertial_number"));
+    x.unbalanced_force_ratio = num(f.at("unbalanced_force_ratio"));
+    x.kinetic_energy_ratio = num(f.at("kinetic_energy_ratio"));
+    rec.stages.push_back(r);
+  }
 }
 
 void finish_run_record(LabRunRecord& rec, const std::string& directory, const std::string& status,
@@ -253,8 +319,8 @@ double frobenius_norm(const homog::Sym6& t) {
 }
 }  // namespace
 
-std::vector<double> lab_timeseries_row(const LabSample& s, const homog::MicroState& m, const dem::DemEnergyReport& e,
-                                       const StageEnergyBalance& b) {
+std::vector<double> lab_timeseries_row(const LabSample& s, const homog::MicroState& m,
+                                       const dem::DemEnergyReport& e, const StageEnergyBalance& b) {
   return {double(s.step),
           s.time,
           s.box[0],

@@ -20,7 +20,7 @@ namespace lab {
 
 /// \brief Format name and version of manifest.json.
 constexpr const char* kRunManifestFormat = "grainlab.lab_run";
-constexpr int64_t kRunManifestVersion = 1;
+constexpr int64_t kRunManifestVersion = 2;  // 2: status "interrupted", "stopped", "resume_point"
 
 /// \brief One completed stage.
 struct StageRecord {
@@ -49,6 +49,10 @@ struct LabRunRecord {
   std::vector<StageRecord> stages;
   std::vector<TriaxialRecord> triaxial;
   std::vector<std::string> outputs;
+  std::string stopped_stage;   ///< where an interrupted or failed run stopped ("" if not)
+  int64_t stopped_step = -1;   ///< engine step it stopped at (-1: unknown)
+  std::string stopped_signal;  ///< "SIGINT" / "SIGTERM" for an interrupted run
+  std::string resume_point;    ///< latest checkpoint a `--resume` continues from
 };
 
 /// \brief Record with the recipe, versions, backend and start time filled in.
@@ -63,6 +67,9 @@ void add_stage_record(LabRunRecord& rec, const StageRecipe& stage, const StageRe
                       const std::string& checkpoint, double work_lw, double thermo_residual);
 /// \brief Write <dir>/manifest.json atomically.
 void write_run_record(const LabRunRecord& rec, const std::string& directory);
+/// \brief The stages, start time and wall time of <dir>/manifest.json (`--resume`); the
+///        checkpoint paths are re-rooted at `directory`.
+void read_run_record(LabRunRecord& rec, const std::string& directory);
 /// \brief Set status, wall time and finish time; write the manifest.
 void finish_run_record(LabRunRecord& rec, const std::string& directory, const std::string& status,
                        double wall_seconds);
@@ -96,8 +103,8 @@ std::vector<std::string> lab_timeseries_columns();
 ///        provenance of `recipe` (producer, recipe path, run name, seed).
 io::MaterialDataSet lab_run_material_data(const LabRecipe& recipe);
 /// \brief One time-series row: boundary measures, homogenized state and energies.
-std::vector<double> lab_timeseries_row(const LabSample& s, const homog::MicroState& m, const dem::DemEnergyReport& e,
-                                       const StageEnergyBalance& balance);
+std::vector<double> lab_timeseries_row(const LabSample& s, const homog::MicroState& m,
+                                       const dem::DemEnergyReport& e, const StageEnergyBalance& balance);
 
 }  // namespace lab
 }  // namespace grainlab

@@ -1,5 +1,6 @@
 #include "host/app/lab/TimeSeries.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -77,6 +78,28 @@ void TimeSeries::write_hdf5(const std::string& path) const {
     root.write_attr("stages", static_cast<int64_t>(stages_.size()));
   }
   out.commit();
+}
+
+TimeSeries TimeSeries::read_hdf5(const std::string& path) {
+  const io::h5::Location root = io::h5::open_file(path);
+  io::h5::check_schema(root, kTimeSeriesFormat, kTimeSeriesVersion);
+  const int64_t ncol = root.read_attr_int("columns"), nst = root.read_attr_int("stages");
+  TimeSeries t(io::h5::read_strings(root, "column_names", ncol));
+  t.stages_ = io::h5::read_strings(root, "stage_names", nst);
+  t.data_ = root.read<double>("values");
+  t.stage_of_row_ = root.read<int64_t>("stage_index");
+  require(t.data_.size() == t.stage_of_row_.size() * t.columns_.size(), "time series '", path,
+          "': values do not match rows x columns");
+  return t;
+}
+
+void TimeSeries::truncate(size_t n) {
+  require(n <= rows(), "TimeSeries: cannot keep ", n, " of ", rows(), " rows");
+  stage_of_row_.resize(n);
+  data_.resize(n * columns_.size());
+  size_t used = 0;
+  for (int64_t s : stage_of_row_) used = std::max(used, static_cast<size_t>(s) + 1);
+  stages_.resize(used);
 }
 
 }  // namespace lab

@@ -35,6 +35,11 @@ class TimeSeries {
   /// \brief HDF5: /values [rows, columns] float64, /stage_index [rows] int64, column and stage
   ///        names as string lists, schema attributes.
   void write_hdf5(const std::string& path) const;
+  /// \brief Read a file of write_hdf5() (`grainlab run --resume`); throws naming the file
+  ///        when it is not a time series of this schema version.
+  static TimeSeries read_hdf5(const std::string& path);
+  /// \brief Keep the first `n` rows (n <= rows()).
+  void truncate(size_t n);
 
  private:
   std::vector<std::string> columns_;
