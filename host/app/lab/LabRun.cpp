@@ -224,13 +224,18 @@ LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& option
       rec.stopped_step = step;
       rec.stopped_signal = signal_name(sig);
       finish_run_record(rec, dir, "interrupted", elapsed());
-      throw Interrupted(sig, cat("run '", recipe.name, "' stopped by ", signal_name(sig), " in stage '",
-                                 stage, "' at step ", step, "; checkpoint ", dir, "/", rec.resume_point,
-                                 "; continue with: grainlab run --resume ", dir));
+      throw Interrupted(sig,
+                        cat("run '", recipe.name, "' stopped by ", signal_name(sig), " in stage '", stage,
+                            "' at step ", step, "; ",
+                            rec.resume_point.empty() ? std::string("no checkpoint yet (a resume starts over)")
+                                                     : cat("checkpoint ", dir, "/", rec.resume_point),
+                            "; continue with: grainlab run --resume ", dir));
     };
     if (rp.is_null()) {
       write_resume(0, false, "", nullptr, -1);  // nothing to continue from yet: a resume starts over
       rec.resume_point.clear();
+    } else if (!last_resume_ckpt.empty()) {
+      rec.resume_point = "checkpoints/" + last_resume_ckpt;
     }
 
     for (size_t k = first; k < recipe.stages.size(); ++k) {
