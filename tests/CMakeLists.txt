@@ -234,6 +234,19 @@ endif()
 add_test(NAME cli_lab_chain COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lab_chain.sh $<TARGET_FILE:grainlab>
          ${CMAKE_CURRENT_SOURCE_DIR}/data/lab_small.toml ${CMAKE_CURRENT_BINARY_DIR}/cli_lab)
 set_tests_properties(cli_lab_chain PROPERTIES LABELS cli ENVIRONMENT "OMP_NUM_THREADS=2" PROCESSORS 2)
+# Run folders locked and never mixed, kills and interrupts never lose work, exit codes
+# (issue #24 items 2, 6, 10): tests/lab_resume.sh, each case against one uninterrupted run.
+set(_resume ${CMAKE_CURRENT_BINARY_DIR}/cli_run_resume)
+add_test(NAME cli_run_resume_reference COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lab_resume.sh reference
+         $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_SOURCE_DIR}/data/lab_resume.toml ${_resume})
+set_tests_properties(cli_run_resume_reference PROPERTIES FIXTURES_SETUP cli_run_resume LABELS cli
+                     ENVIRONMENT "OMP_NUM_THREADS=1")
+foreach(case folder kill sigint sigterm failure dem_sigint)
+  add_test(NAME cli_run_resume_${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lab_resume.sh ${case}
+           $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_SOURCE_DIR}/data/lab_resume.toml ${_resume})
+  set_tests_properties(cli_run_resume_${case} PROPERTIES FIXTURES_REQUIRED cli_run_resume LABELS cli
+                       ENVIRONMENT "OMP_NUM_THREADS=1")
+endforeach()
 add_test(NAME cli_run_check_demo COMMAND grainlab run ${PROJECT_SOURCE_DIR}/examples/triaxial_demo.toml --check)
 set_tests_properties(cli_run_check_demo PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "valid \\(3 stages\\)")
 set(_bad_recipe ${CMAKE_CURRENT_BINARY_DIR}/cli_lab_bad.toml)

@@ -135,6 +135,41 @@ TEST(LabTimeSeries, csv_and_hdf5_hold_the_rows) {
   EXPECT_EQ(io::h5::read_strings(f, "stage_names", 2), (std::vector<std::string>{"a", "b"}));
 }
 
+TEST(LabTimeSeries, reads_back_and_truncates) {
+  TimeSeries ts({"step", "p"});
+  ts.append("a", {0, 1.5});
+  ts.append("a", {1, 0.1 + 0.2});
+  ts.append("b", {2, 3.5});
+  ts.write_hdf5("lab_ts_back.h5");
+  TimeSeries back = TimeSeries::read_hdf5("lab_ts_back.h5");
+  EXPECT_EQ(back.columns(), ts.columns());
+  EXPECT_EQ(back.stages(), ts.stages());
+  EXPECT_EQ(back.values("p"), ts.values("p"));  // bit for bit
+  back.truncate(2);
+  EXPECT_EQ(back.rows(), 2u);
+  EXPECT_EQ(back.stages(), std::vector<std::string>{"a"});
+  EXPECT_THROW(back.truncate(3), Error);
+}
+
+TEST(LabRecipe, parses_checkpoint_keys_and_refuses_dot_names) {
+  const LabRecipe d = parse_lab_recipe(write_recipe("ck_default", kGood));
+  EXPECT_EQ(d.checkpoint_every_steps, 0);
+  EXPECT_EQ(d.checkpoint_every_seconds, 300.0);
+  const LabRecipe r = parse_lab_recipe(write_recipe(
+      "ck", replace(kGood, "seed = 3", "seed = 3\ncheckpoint_every_steps = 500\ncheckpoint_every_seconds = 60")));
+  EXPECT_EQ(r.checkpoint_every_steps, 500);
+  EXPECT_EQ(r.checkpoint_every_seconds, 60.0);
+  const std::string neg = error_of(replace(kGood, "seed = 3", "seed = 3\ncheckpoint_every_steps = -1"));
+  EXPECT_NE(neg.find("checkpoint_every_steps"), std::string::npos) << neg;
+  const std::string inf = error_of(replace(kGood, "seed = 3", "seed = 3\ncheckpoint_every_seconds = inf"));
+  EXPECT_NE(inf.find("checkpoint_every_seconds"), std::string::npos) << inf;
+  for (const char* name : {"..", "."}) {
+    const std::string e = error_of(replace(kGood, "name = \"t\"", std::string("name = \"") + name + "\""));
+    EXPECT_NE(e.find("not only dots"), std::string::npos) << e;
+  }
+  EXPECT_NO_THROW(parse_lab_recipe(write_recipe("dotted", replace(kGood, "name = \"t\"", "name = \"a.b\""))));
+}
+
 // Synthetic curve with known figures: sigma_r = 100 kPa; the principal stress ratio rises
 // linearly to that of phi = 40 deg at 2% strain and falls to phi = 30 deg at 6%, then stays;
 // eps_v rises with slope 0.5 to 1% strain, then falls with slope -0.6 (sin psi = 0.6 / 2.6).
