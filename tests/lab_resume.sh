@@ -51,6 +51,7 @@ reference)
 folder)
   d="$work/locked"; rm -rf "$d" "$d.log"
   start_and_wait "$d"
+  kill -STOP "$pid"  # frozen while holding the lock: the second run cannot race its end
   out="$("$g" run "$recipe" --out "$d" --quiet 2>&1)"; rc=$?
   kill -9 "$pid"; wait "$pid" 2> /dev/null
   [ "$rc" = 1 ] || fail "second run into a locked folder exited $rc, not 1: $out"
