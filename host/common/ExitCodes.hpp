@@ -4,13 +4,16 @@
 #pragma once
 
 #include <exception>
+#include <string>
 
 namespace grainlab {
 
 /// \brief Why a grainlab program ended.
 enum class ExitCode : int {
   success = 0,            ///< the command did what it was asked
-  bad_input = 1,          ///< a file, key, value, option or grain was refused (message names it)
+  bad_input = 1,          ///< a file, key, value, option or grain was refused (message names it);
+                          ///< also an input too large for this machine's memory (refused up
+                          ///< front with the estimate, or an allocation that failed: "out of memory")
   internal_error = 2,     ///< a bug: an exception that is not a grainlab::Error
   numerical_failure = 3,  ///< the computation failed: DEM blow-up, data-driven solve not converged
   io_failure = 4,         ///< a file could not be opened, read, written or replaced
@@ -23,8 +26,16 @@ constexpr int exit_status(ExitCode code) { return static_cast<int>(code); }
 
 /// \brief The exit code for an exception that ended a command: grainlab::IoError ->
 ///        io_failure, grainlab::NumericalFailure (DemFailure) -> numerical_failure, any other
-///        grainlab::Error (search errors included) -> bad_input, anything else ->
-///        internal_error. Defined in Error.cpp.
+///        grainlab::Error (search errors included) -> bad_input, a failed allocation
+///        (std::bad_alloc, Kokkos allocation failures, std::length_error) -> bad_input,
+///        anything else -> internal_error. Defined in Error.cpp.
 ExitCode exit_code_of(const std::exception& e);
+
+/// \brief Whether `e` is a failed allocation (std::bad_alloc or std::length_error).
+bool is_out_of_memory(const std::exception& e);
+
+/// \brief The message printed for `e`: its what(), or for a failed allocation "out of
+///        memory: ..." with the memory this machine has available.
+std::string error_message(const std::exception& e);
 
 }  // namespace grainlab

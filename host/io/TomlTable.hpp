@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "host/common/Error.hpp"
+#include "host/common/Limits.hpp"
 
 namespace grainlab {
 namespace io {
@@ -55,6 +56,50 @@ class TomlTable {
     return at(k).as_integer();
   }
   int64_t integer_or(const std::string& k, int64_t d) const { return has(k) ? integer(k) : d; }
+  /// \brief Integer key k range-checked in [lo, hi] before it is narrowed to T (never a
+  ///        silent wrap of a 64-bit TOML integer): "<where> key 'k' = v is out of range [lo, hi]".
+  template <class T = int>
+  T int_in(const std::string& k, int64_t lo, int64_t hi) const {
+    return checked_int<T>(integer(k), lo, hi, key(k));
+  }
+  template <class T = int>
+  T int_in_or(const std::string& k, T d, int64_t lo, int64_t hi) const {
+    return has(k) ? int_in<T>(k, lo, hi) : d;
+  }
+  /// \brief Number key k in its plausible range [lo, hi] (docs/formats): refused with the
+  ///        range and the unit otherwise.
+  double number_in(const std::string& k, double lo, double hi, const std::string& unit = "") const {
+    const double d = number(k);
+    require_in_range(d, lo, hi, key(k), unit);
+    return d;
+  }
+  double number_in_or(const std::string& k, double d, double lo, double hi,
+                      const std::string& unit = "") const {
+    return has(k) ? number_in(k, lo, hi, unit) : d;
+  }
+  /// \brief Array of integers, each in [lo, hi]; a float entry is refused unless it is
+  ///        integral (4.0), never truncated: "<key> entry 2 = 4.5 is not an integer".
+  std::vector<int> integers_in(const std::string& k, int64_t lo, int64_t hi) const {
+    require(at(k).is_array(), key(k), " must be an array of integers");
+    std::vector<int> out;
+    int i = 0;
+    for (const auto& x : at(k).as_array()) {
+      ++i;
+      const std::string what = cat(key(k), " entry ", i);
+      int64_t v = 0;
+      if (x.is_integer()) {
+        v = x.as_integer();
+      } else {
+        require(x.is_floating(), what, " must be an integer");
+        const double d = x.as_floating();
+        require(std::isfinite(d) && d == std::floor(d) && std::fabs(d) < 9.0e15, what, " = ", d,
+                " is not an integer");
+        v = static_cast<int64_t>(d);
+      }
+      out.push_back(checked_int<int>(v, lo, hi, what));
+    }
+    return out;
+  }
   std::string string(const std::string& k) const {
     require(at(k).is_string(), key(k), " must be a string");
     return at(k).as_string().str;

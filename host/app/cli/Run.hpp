@@ -27,7 +27,7 @@ template <class F>
   } catch (const std::exception& e) {
     const ExitCode code = exit_code_of(e);
     std::cerr << (code == ExitCode::internal_error ? "grainlab: internal error: " : "grainlab: error: ")
-              << e.what() << "\n";
+              << error_message(e) << "\n";
     rc = exit_status(code);
   }
   Kokkos::finalize();
