@@ -12,6 +12,8 @@
 #include "host/io/Hdf5.hpp"
 #include "host/lab/TriaxialSummary.hpp"
 #include "host/lab/VoidRatioSearch.hpp"
+#include "host/morphology/MorphologyGenerate.hpp"
+#include "host/morphology/MorphologyLibrary.hpp"
 #include "support/TestData.hpp"
 
 namespace {
@@ -281,3 +283,118 @@ TEST(LabVoidRatioSearch, finds_the_friction_of_a_target_on_a_monotonic_curve) {
 }
 
 }  // namespace
+
+namespace {
+void expect_has(const std::string& msg, const std::string& needle) {
+  EXPECT_NE(msg.find(needle), std::string::npos) << "expected '" << needle << "' in: " << msg;
+}
+}  // namespace
+
+// Issue #24 item 4: 64-bit integers are range-checked before they are narrowed.
+TEST(LabRecipe, integer_keys_never_wrap) {
+  // 4294967316 = 2^32 + 20 used to run with 20 grains.
+  expect_has(error_of(replace(kGood, "grains = 20", "grains = 4294967316")),
+             "[[stage]] #1 key 'grains' = 4294967316 is out of range [1, 2147483647]");
+  expect_has(error_of(replace(kGood, "seed = 3", "seed = -1")),
+             "[run] key 'seed' = -1 is out of range [0, 9223372036854775807]");
+  expect_has(error_of(replace(kGood, "nodes = 100", "nodes = 4294967396")),
+             "[morphology] key 'nodes' = 4294967396 is out of range [4, 100000]");
+  expect_has(error_of(replace(kGood, "count = 2", "count = 4294967298")),
+             "[morphology] key 'count' = 4294967298 is out of range [1, 1000000]");
+  expect_has(error_of(replace(kGood, "count = 2", "count = 2\nseed = -5")),
+             "[morphology] key 'seed' = -5 is out of range");
+  expect_has(error_of(replace(kGood, "[material]", "[output]\nsample_every = -1\n[material]")),
+             "[output] key 'sample_every' = -1 is out of range [0, 10000000000]");
+  expect_has(error_of(replace(kGood, "[material]", "[engine]\nhistory_slots = 4294967304\n[material]")),
+             "[engine] key 'history_slots' = 4294967304 is out of range [1, 1024]");
+  expect_has(error_of(replace(kGood, "drop_height = 1e-3",
+                              "drop_height = 1e-3\n[stage.equilibrium]\ncheck_every = 4294967496")),
+             "key 'check_every' = 4294967496 is out of range [1, 2147483647]");
+}
+
+// Issue #24 item 5: huge finite values are refused with their range.
+TEST(LabRecipe, physical_keys_have_a_plausible_range) {
+  expect_has(error_of(replace(kGood, "mu = 0.5", "mu = 0.5\ndensity = 1e300")),
+             "[material] key 'density' = 1e+300 is out of range [1, 100000] kg/m^3");
+  expect_has(error_of(replace(kGood, "mu = 0.5", "mu = 0.5\nkn = 1e300")),
+             "[material] key 'kn' = 1e+300 is out of range [1e-06, 1e+12] N/m");
+  expect_has(error_of(replace(kGood, "mu = 0.5", "mu = 1e300")), "[material] key 'mu' must be in [0, 10]");
+  expect_has(error_of(replace(kGood, "pressure = 5e4", "pressure = 1e300")),
+             "lab stage 'iso' (consolidate): pressure = 1e+300 is out of range; allowed: (0, 1e10] Pa");
+  expect_has(error_of(replace(kGood, "lateral_pressure = 5e4", "lateral_pressure = 1e300")),
+             "lateral_pressure = 1e+300 is out of range; allowed: [0, 1e10] Pa");
+  expect_has(error_of(replace(kGood, "drop_height = 1e-3", "drop_height = 1e-3\nfriction = 1e300")),
+             "friction = 1e+300 is out of range; allowed: [0, 10]");
+  expect_has(error_of(replace(kGood, "drop_height = 1e-3", "drop_height = 1e-3\nsettle_damping = 1e300")),
+             "settle_damping = 1e+300 is out of range");
+  expect_has(error_of(replace(kGood, "drop_height = 1e-3", "drop_height = 1e300")),
+             "drop_height = 1e+300 is out of range; allowed: [0, 1000] m");
+  expect_has(error_of(replace(kGood, "drop_height = 1e-3", "gravity = 1e300")),
+             "gravity = 1e+300 is out of range; allowed: (0, 1e4] m/s^2");
+  const std::string hold =
+      replace(kGood, "[[stage]]\ntype = \"triaxial\"",
+              "[[stage]]\ntype = \"hold\"\ntime = 1e300\n[[stage]]\ntype = \"triaxial\"");
+  expect_has(error_of(hold), "time = 1e+300 is out of range; allowed: (0, 1000] s");
+  // dt = 1e-300 s would take forever: refused; a hold of 1000 s at dt 1e-11 s exceeds the steps.
+  expect_has(error_of(replace(kGood, "[material]", "[engine]\ndt = 1e-300\n[material]")),
+             "[engine] key 'dt' = 1e-300 is out of range: 0 (automatic) or [1e-12, 1] s");
+  const std::string long_hold =
+      replace(replace(hold, "time = 1e300", "time = 1000"), "[material]", "[engine]\ndt = 1e-11\n[material]");
+  expect_has(error_of(long_hold), "exceeds 1e+10 (the most steps a stage may take)");
+  expect_has(error_of(replace(kGood, "[material]", "[engine]\nskin = 1e300\n[material]")),
+             "[engine] key 'skin' = 1e+300 is out of range [0, 1] m");
+  expect_has(error_of(replace(kGood, "diameter = 1e-3", "diameter = 1e300")),
+             "[morphology] key 'diameter' = 1e+300 is out of range [1e-07, 10] m");
+}
+
+// Issue #24 item 3: sizes that cannot fit this machine are refused with the estimate.
+TEST(LabRecipe, absurd_sizes_are_refused_with_the_memory_estimate) {
+  const std::string grains = error_of(replace(kGood, "grains = 20", "grains = 2000000000"));
+  expect_has(grains, "[[stage]] key 'grains' = 2000000000 grains needs about");
+  expect_has(grains, "available");
+  const std::string count = error_of(replace(replace(kGood, "count = 2", "count = 1000000"),
+                                             "cells_per_diameter = 16", "cells_per_diameter = 400"));
+  expect_has(count, "[morphology] key 'count' = 1000000 morphologies of 400 cells per diameter needs about");
+}
+
+// Issue #24 item 7: a library's grains get the stability check of a given dt; --check opens
+// the files a recipe names; a missing file names its key.
+TEST(LabRecipe, library_files_are_opened_and_checked_naming_the_key) {
+  const std::string lib = "lab_recipe_lib.h5";
+  morphology::MorphologySpec spec;
+  spec.kind = "sphere";
+  spec.count = 1;
+  spec.diameter = 1e-3;
+  spec.cells_per_diameter = 12;
+  spec.nodes = 60;
+  morphology::MorphologyLibrary l;
+  l.grains = morphology::generate_morphologies(spec, [](const std::string& k) { return k; });
+  morphology::write_morphology_library(lib, l);
+  const std::string with_lib = replace(
+      replace(kGood, "kind = \"sphere\"\ncount = 2\ndiameter = 1e-3\ncells_per_diameter = 16\nnodes = 100",
+              "library = \"" + lib + "\""),
+      "[material]", "[engine]\ndt = 1e-3\n[material]");
+  const LabRecipe r = parse_lab_recipe(write_recipe("lib", with_lib));  // the library is read later
+  try {
+    check_lab_recipe_files(r);
+    ADD_FAILURE() << "dt above the stability limit accepted with a library";
+  } catch (const Error& e) {
+    expect_has(e.what(), "[engine] key 'dt' = 0.001 s is above the stability limit");
+  }
+  try {
+    recipe_morphologies(r, nullptr);
+    ADD_FAILURE() << "dt above the stability limit accepted with a library";
+  } catch (const Error& e) {
+    expect_has(e.what(), "above the stability limit");
+  }
+  const LabRecipe missing =
+      parse_lab_recipe(write_recipe("missing", replace(with_lib, lib, "no-such-lib.h5")));
+  try {
+    check_lab_recipe_files(missing);
+    ADD_FAILURE() << "a missing library passed the check";
+  } catch (const Error& e) {
+    expect_has(e.what(), "[morphology] key 'library': cannot open");
+    expect_has(e.what(), "no-such-lib.h5");
+  }
+  std::remove(lib.c_str());
+}

@@ -22,12 +22,14 @@ struct Checker {
 };
 
 void check_equilibrium(const Checker& c, const EquilibriumCriteria& e) {
-  c(e.unbalanced_force_ratio > 0, "equilibrium.unbalanced_force_ratio", e.unbalanced_force_ratio, "> 0");
-  c(e.kinetic_energy_ratio > 0, "equilibrium.kinetic_energy_ratio", e.kinetic_energy_ratio, "> 0");
+  c(e.unbalanced_force_ratio > 0 && e.unbalanced_force_ratio <= 1, "equilibrium.unbalanced_force_ratio",
+    e.unbalanced_force_ratio, "(0, 1]");
+  c(e.kinetic_energy_ratio > 0 && e.kinetic_energy_ratio <= 1, "equilibrium.kinetic_energy_ratio",
+    e.kinetic_energy_ratio, "(0, 1]");
   c(e.stress_tolerance > 0 && e.stress_tolerance < 1, "equilibrium.stress_tolerance", e.stress_tolerance,
     "(0, 1)");
   c(e.check_every >= 1, "equilibrium.check_every", e.check_every, ">= 1 step");
-  c(e.max_time > 0, "equilibrium.max_time", e.max_time, "> 0 s");
+  c(e.max_time > 0 && e.max_time <= kMaxTime, "equilibrium.max_time", e.max_time, "(0, 1000] s");
 }
 
 void check_inertial(const Checker& c, double i) {
@@ -35,7 +37,7 @@ void check_inertial(const Checker& c, double i) {
 }
 
 void check_friction(const Checker& c, double f) {
-  c(f < 0 || f >= 0, "friction", f, ">= 0, or < 0 for the material's");
+  c(f <= kMaxFriction, "friction", f, "[0, 10], or < 0 for the material's");
 }
 
 }  // namespace
@@ -43,10 +45,12 @@ void check_friction(const Checker& c, double f) {
 void validate_lab_inputs(const LabInputs& in) {
   const Checker c{"lab material"};
   require(!in.morphologies.empty(), "lab inputs: the morphology library is empty");
-  c(in.material.density > 0, "density", in.material.density, "> 0 kg/m^3");
-  c(in.material.kn > 0, "kn", in.material.kn, "> 0 N/m");
-  c(in.material.kt >= 0, "kt", in.material.kt, ">= 0 N/m");
-  c(in.material.mu >= 0, "friction (mu)", in.material.mu, ">= 0");
+  c(in.material.density >= kDensityRange[0] && in.material.density <= kDensityRange[1], "density",
+    in.material.density, "[1, 1e5] kg/m^3");
+  c(in.material.kn >= kStiffnessRange[0] && in.material.kn <= kStiffnessRange[1], "kn", in.material.kn,
+    "[1e-6, 1e12] N/m");
+  c(in.material.kt >= 0 && in.material.kt <= kStiffnessRange[1], "kt", in.material.kt, "[0, 1e12] N/m");
+  c(in.material.mu >= 0 && in.material.mu <= kMaxFriction, "friction (mu)", in.material.mu, "[0, 10]");
   c(in.material.restitution > 0 && in.material.restitution <= 1, "restitution", in.material.restitution,
     "(0, 1]");
 }
@@ -63,28 +67,33 @@ void validate_stage(const Stage& stage, const std::string& name) {
     c(ins->grains >= 1, "grains", ins->grains, ">= 1");
     const bool given = ins->box[0] > 0 || ins->box[1] > 0 || ins->box[2] > 0;
     if (given)
-      for (int a = 0; a < 3; ++a) c(ins->box[a] > 0, "box", ins->box[a], "all three sides > 0 m (or all 0)");
+      for (int a = 0; a < 3; ++a)
+        c(ins->box[a] > 0 && ins->box[a] <= kMaxLength, "box", ins->box[a],
+          "all three sides in (0, 1000] m (or all 0)");
     else
       c(ins->solid_fraction > 0 && ins->solid_fraction <= 0.35, "solid_fraction", ins->solid_fraction,
         "(0, 0.35] (random sequential insertion jams near 0.38)");
     c(ins->max_attempts >= ins->grains, "max_attempts", ins->max_attempts, ">= grains");
   } else if (const auto* plu = std::get_if<PluviateStage>(&stage)) {
     c(plu->grains >= 1, "grains", plu->grains, ">= 1");
-    c(plu->width >= 0, "width", plu->width, ">= 0 m (0: sized for the grains)");
-    c(plu->drop_height >= 0, "drop_height", plu->drop_height, ">= 0 m");
-    c(plu->rate >= 0, "rate", plu->rate, ">= 0 grains/s (0: all at once)");
-    c(plu->gravity > 0, "gravity", plu->gravity, "> 0 m/s^2");
+    c(plu->width >= 0 && plu->width <= kMaxLength, "width", plu->width,
+      "[0, 1000] m (0: sized for the grains)");
+    c(plu->drop_height >= 0 && plu->drop_height <= kMaxLength, "drop_height", plu->drop_height,
+      "[0, 1000] m");
+    c(plu->rate >= 0 && plu->rate <= kMaxRate, "rate", plu->rate, "[0, 1e9] grains/s (0: all at once)");
+    c(plu->gravity > 0 && plu->gravity <= kMaxGravity, "gravity", plu->gravity, "(0, 1e4] m/s^2");
     check_friction(c, plu->friction);
-    c(plu->settle_damping < 0 || plu->settle_damping >= 0, "settle_damping", plu->settle_damping,
-      "any (< 0: automatic)");
+    c(plu->settle_damping <= kMaxDamping, "settle_damping", plu->settle_damping,
+      "[0, 1e9] 1/s (< 0: automatic)");
     check_equilibrium(c, plu->equilibrium);
   } else if (const auto* con = std::get_if<ConsolidateStage>(&stage)) {
-    c(con->pressure > 0, "pressure", con->pressure, "> 0 Pa (compressive magnitude)");
+    c(con->pressure > 0 && con->pressure <= kMaxPressure, "pressure", con->pressure,
+      "(0, 1e10] Pa (compressive magnitude)");
     check_friction(c, con->friction);
     check_inertial(c, con->inertial_number);
     check_equilibrium(c, con->equilibrium);
-    c(con->target_void_ratio >= 0, "target_void_ratio", con->target_void_ratio,
-      "> 0 (a void ratio), or 0 for no target");
+    c(con->target_void_ratio >= 0 && con->target_void_ratio <= 100, "target_void_ratio",
+      con->target_void_ratio, "(0, 100] (a void ratio), or 0 for no target");
     if (con->target_void_ratio > 0) {
       c(con->friction < 0, "friction", con->friction,
         "unset (< 0) with target_void_ratio: the consolidation friction is what the search sets");
@@ -99,8 +108,8 @@ void validate_stage(const Stage& stage, const std::string& name) {
   } else if (const auto* tri = std::get_if<TriaxialStage>(&stage)) {
     c(tri->axial_strain > 0 && tri->axial_strain < 1, "axial_strain", tri->axial_strain,
       "(0, 1) (compressive magnitude)");
-    c(tri->lateral_pressure >= 0, "lateral_pressure", tri->lateral_pressure,
-      ">= 0 Pa (0: the mean lateral stress at the start)");
+    c(tri->lateral_pressure >= 0 && tri->lateral_pressure <= kMaxPressure, "lateral_pressure",
+      tri->lateral_pressure, "[0, 1e10] Pa (0: the mean lateral stress at the start)");
     check_inertial(c, tri->inertial_number);
     c(tri->sample_every >= 0, "sample_every", tri->sample_every,
       ">= 0 steps (0: every 1e-4 of axial strain)");
@@ -110,18 +119,19 @@ void validate_stage(const Stage& stage, const std::string& name) {
     const double n = std::sqrt(pro->direction[0] * pro->direction[0] + pro->direction[1] * pro->direction[1] +
                                pro->direction[2] * pro->direction[2]);
     c(n > 0, "direction", n, "a non-zero vector (its norm is shown)");
-    c(pro->magnitude > 0, "magnitude", pro->magnitude, "> 0 Pa");
+    c(pro->magnitude > 0 && pro->magnitude <= kMaxPressure, "magnitude", pro->magnitude, "(0, 1e10] Pa");
     check_inertial(c, pro->inertial_number);
     check_equilibrium(c, pro->equilibrium);
   } else if (const auto* sh = std::get_if<SimpleShearStage>(&stage)) {
     c(sh->shear_strain > 0 && sh->shear_strain < 1, "shear_strain", sh->shear_strain, "(0, 1)");
-    c(sh->normal_pressure >= 0, "normal_pressure", sh->normal_pressure,
-      ">= 0 Pa (0: the current normal stress)");
+    c(sh->normal_pressure >= 0 && sh->normal_pressure <= kMaxPressure, "normal_pressure", sh->normal_pressure,
+      "[0, 1e10] Pa (0: the current normal stress)");
     check_inertial(c, sh->inertial_number);
     c(sh->sample_every >= 0, "sample_every", sh->sample_every, ">= 0 steps (0: every 1e-4 of shear strain)");
   } else if (const auto* hol = std::get_if<HoldStage>(&stage)) {
-    c(hol->time > 0, "time", hol->time, "> 0 s");
-    c(hol->pressure >= 0, "pressure", hol->pressure, ">= 0 Pa (0: hold the current wall stresses)");
+    c(hol->time > 0 && hol->time <= kMaxTime, "time", hol->time, "(0, 1000] s");
+    c(hol->pressure >= 0 && hol->pressure <= kMaxPressure, "pressure", hol->pressure,
+      "[0, 1e10] Pa (0: hold the current wall stresses)");
   }
 }
 

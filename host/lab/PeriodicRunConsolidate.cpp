@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "host/common/Error.hpp"
+#include "host/common/Limits.hpp"
 
 namespace grainlab {
 namespace lab {
@@ -37,8 +38,9 @@ PeriodicConsolidation consolidate_periodic(dem::DemEngine<ExecSpace>& engine, co
   ls.stress_tolerance = con.equilibrium.stress_tolerance;
   ls.settle_steps = con.equilibrium.check_every;
   ls.observe_every = con.equilibrium.check_every;
-  const int64_t max_steps =
-      std::max<int64_t>(1, static_cast<int64_t>(con.equilibrium.max_time / engine.dt()));
+  const int64_t max_steps = std::max<int64_t>(
+      1, checked_count(con.equilibrium.max_time / engine.dt(), kMaxSteps,
+                       std::string("periodic consolidation: steps"), "the most steps a stage may take"));
   PeriodicLab<ExecSpace> lab(engine, ls);
   PeriodicConsolidation c;
   int64_t used = 0;

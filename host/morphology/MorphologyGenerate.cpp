@@ -4,6 +4,7 @@
 #include <random>
 
 #include "host/common/Error.hpp"
+#include "host/common/Limits.hpp"
 #include "host/morphology/GrainBuilder.hpp"
 #include "host/morphology/SandGrain.hpp"
 
@@ -26,6 +27,8 @@ void validate_morphology_spec(const MorphologySpec& a, const SpecKeyName& key) {
               a.kind == "polyhedron",
           key("kind"), " '", a.kind, "' is unknown (sphere, ellipsoid, superellipsoid, polyhedron, sand)");
   require(a.count >= 1, key("count"), " must be at least 1, got ", a.count);
+  require(a.count <= kMaxMorphologies, key("count"), " = ", a.count, " is out of range [1, ",
+          kMaxMorphologies, "]");
   require(a.cells_per_diameter >= 4 && a.cells_per_diameter <= 400, key("cells_per_diameter"),
           " must be in [4, 400], got ", a.cells_per_diameter);
   require(a.nodes >= 4 && a.nodes <= 100000, key("nodes"), " must be in [4, 100000], got ", a.nodes);
@@ -44,6 +47,16 @@ void validate_morphology_spec(const MorphologySpec& a, const SpecKeyName& key) {
   require(a.exponents.empty() || a.exponents.size() == 2, key("exponents"), " takes two values e1,e2");
   for (double e : a.exponents) require(e > 0.1 && e <= 4, key("exponents"), " must be in (0.1, 4], got ", e);
   require(a.vertices >= 4, key("vertices"), " must be at least 4, got ", a.vertices);
+  require(a.vertices <= 100000, key("vertices"), " = ", a.vertices, " is out of range [4, 100000]");
+  require_in_range(a.diameter, 1e-7, 10.0, key("diameter"), "m");
+  require_in_range(a.diameter_std, 0.0, 10.0, key("diameter_std"), "m");
+  // Memory before anything is built: a float grid of about (1.25 cells_per_diameter + 4)^3
+  // points and the surface nodes per morphology (a log-normal spread of diameters does not
+  // change the cell count: the spacing follows each grain's diameter).
+  const double side = 1.25 * a.cells_per_diameter + 4.0;
+  const double per = side * side * side * sizeof(float) + a.nodes * 3.0 * sizeof(double);
+  require_memory(a.count * per, cat(key("count"), " = ", a.count, " morphologies of ", a.cells_per_diameter,
+                                    " cells per diameter"));
 }
 
 namespace {

@@ -35,7 +35,12 @@ struct MorphologySpec {
 ///        (the CLI says "--cells-per-diameter", a recipe "[morphology] key 'cells_per_diameter'").
 using SpecKeyName = std::function<std::string(const std::string& snake_case)>;
 
-/// \brief Throw grainlab::Error naming the key (through `key`) of the first value out of range.
+/// \brief The most morphologies one library may be generated with.
+constexpr int kMaxMorphologies = 1000000;
+
+/// \brief Throw grainlab::Error naming the key (through `key`) of the first value out of
+///        its range (the range in the message), or refusing a spec whose estimated memory
+///        exceeds what this machine has available.
 void validate_morphology_spec(const MorphologySpec& spec, const SpecKeyName& key);
 
 /// \brief Validate, then generate spec.count morphologies (deterministic in the seed).

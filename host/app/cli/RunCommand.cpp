@@ -25,13 +25,14 @@ void add_run_command(CLI::App& app) {
       "Run a lab recipe (TOML, docs/formats/lab-recipe.md): preparation and loading stages of a specimen");
   run->add_option("recipe", a->recipe, "recipe file")->required();
   run->add_option("-o,--out", a->out, "run folder (default: runs/<[run] name>)");
-  run->add_flag("--check", a->check, "only parse and validate the recipe");
+  run->add_flag("--check", a->check, "only parse and validate the recipe and the files it names");
   run->add_flag("-q,--quiet", a->quiet, "no progress lines");
   add_backend_option(run, a->backend);
   run->callback([a] {
     run_in_kokkos([a] {
       const lab::LabRecipe recipe = lab::parse_lab_recipe(a->recipe);
       if (a->check) {
+        lab::check_lab_recipe_files(recipe);
         std::cout << a->recipe << ": valid (" << recipe.stages.size() << " stages)\n";
         return 0;
       }

@@ -1,13 +1,17 @@
 #include "host/app/lab/LabRecipe.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <toml.hpp>
 
 #include "host/common/Error.hpp"
+#include "host/common/Limits.hpp"
 #include "host/dem/DemCheckpoint.hpp"
+#include "host/dem/DemLimits.hpp"
 #include "host/io/TomlTable.hpp"
 #include "host/lab/LabValidate.hpp"
 #include "host/morphology/MorphologyLibrary.hpp"
@@ -15,6 +19,8 @@
 namespace grainlab {
 namespace lab {
 namespace {
+
+constexpr int64_t kMaxInt = std::numeric_limits<int>::max();
 
 std::string resolve(const std::string& dir, const std::string& p) {
   if (p.empty() || p[0] == '/') return p;
@@ -36,7 +42,7 @@ EquilibriumCriteria equilibrium(const io::TomlTable& st) {
   e.unbalanced_force_ratio = t.number_or("unbalanced_force_ratio", e.unbalanced_force_ratio);
   e.kinetic_energy_ratio = t.number_or("kinetic_energy_ratio", e.kinetic_energy_ratio);
   e.stress_tolerance = t.number_or("stress_tolerance", e.stress_tolerance);
-  e.check_every = static_cast<int>(t.integer_or("check_every", e.check_every));
+  e.check_every = t.int_in_or("check_every", e.check_every, 1, kMaxInt);
   e.max_time = t.number_or("max_time", e.max_time);
   return e;
 }
@@ -45,17 +51,17 @@ Stage parse_stage(const io::TomlTable& t, const std::string& type) {
   if (type == "insert") {
     t.allow({"type", "name", "grains", "box", "solid_fraction", "max_attempts"});
     InsertStage s;
-    s.grains = static_cast<int>(t.integer("grains"));
+    s.grains = t.int_in("grains", 1, kMaxInt);
     s.box = three(t, "box", s.box);
     s.solid_fraction = t.number_or("solid_fraction", s.solid_fraction);
-    s.max_attempts = static_cast<int>(t.integer_or("max_attempts", s.max_attempts));
+    s.max_attempts = t.int_in_or("max_attempts", s.max_attempts, 1, kMaxInt);
     return s;
   }
   if (type == "pluviate") {
     t.allow({"type", "name", "grains", "width", "drop_height", "rate", "gravity", "friction",
              "settle_damping", "equilibrium"});
     PluviateStage s;
-    s.grains = static_cast<int>(t.integer("grains"));
+    s.grains = t.int_in("grains", 1, kMaxInt);
     s.width = t.number_or("width", s.width);
     s.drop_height = t.number_or("drop_height", s.drop_height);
     s.rate = t.number_or("rate", s.rate);
@@ -81,7 +87,7 @@ Stage parse_stage(const io::TomlTable& t, const std::string& type) {
               v.size());
       s.friction_range = {v[0], v[1]};
     }
-    s.max_trials = static_cast<int>(t.integer_or("max_trials", s.max_trials));
+    s.max_trials = t.int_in_or("max_trials", s.max_trials, -kMaxInt, kMaxInt);
     return s;
   }
   if (type == "triaxial") {
@@ -92,7 +98,7 @@ Stage parse_stage(const io::TomlTable& t, const std::string& type) {
     s.lateral_pressure = t.number_or("lateral_pressure", s.lateral_pressure);
     s.constant_volume = t.boolean_or("constant_volume", s.constant_volume);
     s.inertial_number = t.number_or("inertial_number", s.inertial_number);
-    s.sample_every = t.integer_or("sample_every", s.sample_every);
+    s.sample_every = t.int_in_or<int64_t>("sample_every", s.sample_every, 0, kMaxSteps);
     s.unload_to = t.number_or("unload_to", s.unload_to);
     return s;
   }
@@ -114,7 +120,7 @@ Stage parse_stage(const io::TomlTable& t, const std::string& type) {
     s.normal_pressure = t.number_or("normal_pressure", s.normal_pressure);
     s.reverse = t.boolean_or("reverse", s.reverse);
     s.inertial_number = t.number_or("inertial_number", s.inertial_number);
-    s.sample_every = t.integer_or("sample_every", s.sample_every);
+    s.sample_every = t.int_in_or<int64_t>("sample_every", s.sample_every, 0, kMaxSteps);
     return s;
   }
   if (type == "hold") {
@@ -142,15 +148,15 @@ void parse_morphology(const io::TomlTable& t, const std::string& dir, Morphology
   }
   morphology::MorphologySpec& s = m.generate;
   s.kind = t.string_or("kind", s.kind);
-  s.count = static_cast<int>(t.integer_or("count", s.count));
-  s.seed = static_cast<uint64_t>(t.integer_or("seed", static_cast<int64_t>(s.seed)));
+  s.count = t.int_in_or("count", s.count, 1, morphology::kMaxMorphologies);
+  s.seed = t.int_in_or<uint64_t>("seed", s.seed, 0, std::numeric_limits<int64_t>::max());
   s.cells_per_diameter = t.number_or("cells_per_diameter", s.cells_per_diameter);
-  s.nodes = static_cast<int>(t.integer_or("nodes", s.nodes));
+  s.nodes = t.int_in_or("nodes", s.nodes, 4, 100000);
   s.diameter = t.number_or("diameter", s.diameter);
   s.diameter_std = t.number_or("diameter_std", s.diameter_std);
   if (t.has("radii")) s.radii = t.numbers("radii");
   if (t.has("exponents")) s.exponents = t.numbers("exponents");
-  s.vertices = static_cast<int>(t.integer_or("vertices", s.vertices));
+  s.vertices = t.int_in_or("vertices", s.vertices, 4, 100000);
   s.elongation = t.number_or("elongation", s.elongation);
   s.elongation_std = t.number_or("elongation_std", s.elongation_std);
   s.flatness = t.number_or("flatness", s.flatness);
@@ -172,6 +178,10 @@ void parse_material(const io::TomlTable& t, dem::DemMaterial& m) {
   require(m.kn > 0, t.key("kn"), " must be > 0 [N/m], got ", m.kn);
   require(m.kt >= 0, t.key("kt"), " must be >= 0 [N/m], got ", m.kt);
   require(m.mu >= 0 && m.mu <= 10, t.key("mu"), " must be in [0, 10], got ", m.mu);
+  // Plausible ranges (docs/formats/lab-recipe.md "Ranges").
+  require_in_range(m.density, kDensityRange[0], kDensityRange[1], t.key("density"), "kg/m^3");
+  require_in_range(m.kn, kStiffnessRange[0], kStiffnessRange[1], t.key("kn"), "N/m");
+  require_in_range(m.kt, 0.0, kStiffnessRange[1], t.key("kt"), "N/m");
   require(m.restitution > 0 && m.restitution <= 1, t.key("restitution"), " must be in (0, 1], got ",
           m.restitution);
   m.friction = m.mu > 0;
@@ -182,8 +192,8 @@ void parse_engine(const io::TomlTable& t, dem::DemConfig& c) {
   c.dt = t.number_or("dt", c.dt);
   c.dt_safety = t.number_or("dt_safety", c.dt_safety);
   c.skin = t.number_or("skin", c.skin);
-  c.history_slots = static_cast<int>(t.integer_or("history_slots", c.history_slots));
-  c.check_interval = static_cast<int>(t.integer_or("check_interval", c.check_interval));
+  c.history_slots = t.int_in_or("history_slots", c.history_slots, 1, 1024);
+  c.check_interval = t.int_in_or("check_interval", c.check_interval, 0, kMaxInt);
   const std::string interp = t.string_or("interpolation", "cubic");
   if (interp == "cubic")
     c.interpolation = ContactInterpolation::Cubic;
@@ -192,6 +202,9 @@ void parse_engine(const io::TomlTable& t, dem::DemConfig& c) {
   else
     throw Error(cat(t.key("interpolation"), " must be \"cubic\" or \"trilinear\", got '", interp, "'"));
   require(c.dt >= 0, t.key("dt"), " must be >= 0 [s] (0: automatic), got ", c.dt);
+  require(c.dt == 0 || (c.dt >= kDtRange[0] && c.dt <= kDtRange[1]), t.key("dt"), " = ", c.dt,
+          " is out of range: 0 (automatic) or [", kDtRange[0], ", ", kDtRange[1], "] s");
+  require_in_range(c.skin, 0.0, 1.0, t.key("skin"), "m");
   require(c.dt_safety > 0 && c.dt_safety <= 0.5, t.key("dt_safety"), " must be in (0, 0.5], got ",
           c.dt_safety);
   require(c.skin >= 0, t.key("skin"), " must be >= 0 [m], got ", c.skin);
@@ -202,8 +215,8 @@ void parse_engine(const io::TomlTable& t, dem::DemConfig& c) {
 
 void parse_output(const io::TomlTable& t, OutputRecipe& o) {
   t.allow({"sample_every", "snapshot_every", "stage_snapshots", "plots", "material_data"});
-  o.sample_every = t.integer_or("sample_every", o.sample_every);
-  o.snapshot_every = t.integer_or("snapshot_every", o.snapshot_every);
+  o.sample_every = t.int_in_or<int64_t>("sample_every", o.sample_every, 0, kMaxSteps);
+  o.snapshot_every = t.int_in_or<int64_t>("snapshot_every", o.snapshot_every, 0, kMaxSteps);
   o.stage_snapshots = t.boolean_or("stage_snapshots", o.stage_snapshots);
   o.plots = t.boolean_or("plots", o.plots);
   o.material_data = t.boolean_or("material_data", o.material_data);
@@ -257,14 +270,68 @@ bool valid_name(const std::string& s) {
 
 }  // namespace
 
+namespace {
+
+/// f() with its error message prefixed by the recipe and the key that names the file
+/// (the exception's kind, hence the exit code, kept).
+template <class F>
+auto naming_key(const LabRecipe& r, const std::string& key, F&& f) -> decltype(f()) {
+  const std::string where = cat("recipe '", r.path, "': ", key, ": ");
+  try {
+    return f();
+  } catch (const IoError& e) {
+    throw IoError(where + e.what());
+  } catch (const NumericalFailure&) {
+    throw;
+  } catch (const Error& e) {
+    throw Error(where + e.what());
+  }
+}
+
+/// The stability limit of a given dt, from the lightest grain of mass m_min.
+void check_dt_stability(const LabRecipe& r, double m_min) {
+  if (r.engine.dt <= 0) return;
+  const double limit = std::sqrt(m_min / r.material.kn);
+  require(r.engine.dt <= 0.5 * limit, "recipe '", r.path, "': [engine] key 'dt' = ", r.engine.dt,
+          " s is above the stability limit: it must be <= 0.5 sqrt(m_min / kn) = ", 0.5 * limit,
+          " s for these grains (m_min ~ ", m_min, " kg, kn = ", r.material.kn,
+          " N/m); contacts with several nodes need less. Use dt = 0 (automatic) or dt_safety.");
+}
+
+/// The library's grains, read naming [morphology] key 'library', with the dt check of
+/// its lightest grain.
+std::vector<morphology::LevelSetGrain> library_grains(const LabRecipe& r) {
+  std::vector<morphology::LevelSetGrain> g = naming_key(r, "[morphology] key 'library'", [&] {
+    return morphology::read_morphology_library(r.morphology.library).grains;
+  });
+  require(!g.empty(), "recipe '", r.path, "': [morphology] key 'library': '", r.morphology.library,
+          "' holds no morphologies");
+  double v_min = g.front().volume;
+  for (const auto& m : g) v_min = std::min(v_min, m.volume);
+  check_dt_stability(r, r.material.density * v_min);
+  return g;
+}
+
+}  // namespace
+
 std::vector<morphology::LevelSetGrain> recipe_morphologies(const LabRecipe& r, dem::DemCheckpoint* start) {
   if (start) {
-    *start = dem::read_dem_checkpoint(r.start);
+    *start = naming_key(r, "[run] key 'start'", [&] { return dem::read_dem_checkpoint(r.start); });
     if (!r.morphology_given) return start->morphologies;
   }
-  if (!r.morphology.library.empty()) return morphology::read_morphology_library(r.morphology.library).grains;
+  if (!r.morphology.library.empty()) return library_grains(r);
   return morphology::generate_morphologies(r.morphology.generate,
                                [](const std::string& k) { return "[morphology] key '" + k + "'"; });
+}
+
+void check_lab_recipe_files(const LabRecipe& r) {
+  if (!r.start.empty()) {
+    const dem::DemCheckpoint c =
+        naming_key(r, "[run] key 'start'", [&] { return dem::read_dem_checkpoint(r.start); });
+    int64_t grains = static_cast<int64_t>(c.state.n_grains());
+    require(grains >= 1, "recipe '", r.path, "': [run] key 'start': '", r.start, "' holds no grains");
+  }
+  if (!r.morphology.library.empty()) library_grains(r);
 }
 
 bool is_preparation(const Stage& stage) {
@@ -310,9 +377,7 @@ LabRecipe parse_lab_recipe(const std::string& path) {
       r.name = run.string_or("name", r.name);
       require(valid_name(r.name), run.key("name"), " must be 1-64 letters, digits, '_', '-', '.', got '",
               r.name, "'");
-      const int64_t seed = run.integer_or("seed", 1);
-      require(seed >= 0, run.key("seed"), " must be >= 0, got ", seed);
-      r.seed = static_cast<uint64_t>(seed);
+      r.seed = run.int_in_or<uint64_t>("seed", 1, 0, std::numeric_limits<int64_t>::max());
       if (run.has("start")) r.start = resolve(r.directory, run.string("start"));
       const std::string boundary = run.string_or("boundary", "walls");
       require(boundary == "walls" || boundary == "periodic", run.key("boundary"),
@@ -362,6 +427,7 @@ LabRecipe parse_lab_recipe(const std::string& path) {
             "[morphology] missing (only a recipe that starts from a checkpoint may omit it: it then uses the "
             "checkpoint's morphologies)");
     // Stability of a given time step, estimated from the lightest generated grain.
+    // (A library's grains are checked when it is read: recipe_morphologies, --check.)
     if (r.engine.dt > 0 && r.morphology_given && r.morphology.library.empty()) {
       const morphology::MorphologySpec& g = r.morphology.generate;
       const double d_min = std::max(0.25 * g.diameter, g.diameter - 3.0 * g.diameter_std);
@@ -372,6 +438,24 @@ LabRecipe parse_lab_recipe(const std::string& path) {
               " s for these grains (m_min ~ ", m_min, " kg, kn = ", r.material.kn,
               " N/m); contacts with several nodes need less. Use dt = 0 (automatic) or dt_safety.");
     }
+    // Work and memory before anything runs: the steps a given dt implies for the longest
+    // simulated durations, and the memory of the largest specimen.
+    int64_t max_grains = 0;
+    for (const StageRecipe& st : r.stages) {
+      if (const auto* ins = std::get_if<InsertStage>(&st.stage))
+        max_grains = std::max<int64_t>(max_grains, ins->grains);
+      if (const auto* plu = std::get_if<PluviateStage>(&st.stage))
+        max_grains = std::max<int64_t>(max_grains, plu->grains);
+      if (r.engine.dt > 0)
+        if (const auto* h = std::get_if<HoldStage>(&st.stage))
+          checked_count(h->time / r.engine.dt, kMaxSteps,
+                        cat("[[stage]] '", st.name, "' key 'time' = ", h->time,
+                            " s at [engine] dt = ", r.engine.dt, " s: steps"),
+                        "the most steps a stage may take");
+    }
+    if (max_grains > 0)
+      dem::require_dem_memory(static_cast<double>(max_grains), r.engine.history_slots,
+                              "[[stage]] key 'grains'");
   } catch (const Error& e) {
     throw Error(cat("recipe '", path, "': ", e.what()));
   }

@@ -68,6 +68,11 @@ LabRecipe parse_lab_recipe(const std::string& path);
 ///        a library file, or generated from [morphology].
 std::vector<morphology::LevelSetGrain> recipe_morphologies(const LabRecipe& recipe, dem::DemCheckpoint* start);
 
+/// \brief Open and validate the files the recipe names (`grainlab run --check`): the start
+///        checkpoint and the morphology library, refused naming the key; the stability
+///        limit of a given dt against the library's lightest grain.
+void check_lab_recipe_files(const LabRecipe& recipe);
+
 /// \brief Whether the stage builds a new specimen (insert, pluviate) rather than loading one.
 bool is_preparation(const Stage& stage);
 

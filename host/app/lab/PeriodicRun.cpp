@@ -14,6 +14,7 @@
 #include "host/app/lab/LabRunOutputs.hpp"
 #include "host/app/lab/TimeSeries.hpp"
 #include "host/common/Error.hpp"
+#include "host/common/Limits.hpp"
 #include "host/dem/DemCheckpoint.hpp"
 #include "host/dem/DemRun.hpp"
 #include "host/dem/DemSnapshot.hpp"
@@ -152,11 +153,15 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
     const double dt = engine.dt();
     // Steps at the rate cap of pressure p for a strain `strain`, with a margin of 4.
     const auto steps_for = [&](const dem::PeriodicServoSettings& s, double strain, double p) {
-      return static_cast<int64_t>(4.0 * strain / (dem::periodic_rate_cap(s, p) * dt)) + 10000;
+      return checked_count(4.0 * strain / (dem::periodic_rate_cap(s, p) * dt), kMaxSteps,
+                           std::string("periodic stage: steps"), "the most steps a stage may take") +
+             10000;
     };
     const auto every = [&](int64_t given, const dem::PeriodicServoSettings& s, double p) {
       return given > 0 ? given
-                       : std::max<int64_t>(1, static_cast<int64_t>(1e-4 / (dem::periodic_rate_cap(s, p) * dt)));
+                       : std::max<int64_t>(1, checked_count(1e-4 / (dem::periodic_rate_cap(s, p) * dt),
+                                                            kMaxSteps, std::string("periodic stage: steps"),
+                                                            "the most steps a stage may take"));
     };
     try {
       PeriodicLabSettings ls = base;

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "host/common/Error.hpp"
+#include "host/common/Limits.hpp"
 #include "host/common/Progress.hpp"
 #include "host/lab/LabSession.hpp"
 
@@ -42,8 +43,9 @@ StageReport LabSession<ExecSpace>::run_pluviate(const PluviateStage& s) {
   const double v0 = std::sqrt(2.0 * g * s.drop_height);
   const double fall = std::max(0.0, z_top - fill);
   const double t_land = 1.2 * (-v0 + std::sqrt(v0 * v0 + 2.0 * g * fall)) / g;
-  Progress prog("lab " + stage_name_,
-                static_cast<int64_t>((t_land + s.equilibrium.max_time) / engine_->dt()));
+  Progress prog("lab " + stage_name_, checked_count((t_land + s.equilibrium.max_time) / engine_->dt(),
+                                                    kMaxSteps, cat("lab stage '", stage_name_, "': steps"),
+                                                    "the most steps a stage may take"));
   const int64_t s0 = engine_->steps();
   const double t0 = engine_->time();
   while (engine_->time() - t0 < t_land) {

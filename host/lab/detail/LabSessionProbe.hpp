@@ -13,6 +13,7 @@
 #include <string>
 
 #include "host/common/Error.hpp"
+#include "host/common/Limits.hpp"
 #include "host/common/Progress.hpp"
 #include "host/lab/LabSession.hpp"
 
@@ -98,7 +99,9 @@ StageReport LabSession<ExecSpace>::run_hold(const HoldStage& s) {
     floor = std::min(floor, std::max(target, 1.0));
   }
   const ServoSettings st = settings(1e-3, floor);
-  const int64_t n = static_cast<int64_t>(std::ceil(s.time / engine_->dt()));
+  const int64_t n =
+      checked_count(std::ceil(s.time / engine_->dt()), kMaxSteps, cat("lab stage '", stage_name_, "': steps"),
+                    "the most steps a stage may take");
   Progress prog("lab " + stage_name_, n);
   double worst = 0.0;
   for (int64_t k = 0; k < n; ++k) {

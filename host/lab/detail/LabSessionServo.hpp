@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "host/common/Limits.hpp"
 #include "host/common/Progress.hpp"
 #include "host/lab/LabSession.hpp"
 
@@ -110,7 +111,9 @@ template <class ExecSpace>
 bool LabSession<ExecSpace>::hold_to_equilibrium(const std::array<AxisControl, 3>& c, const ServoSettings& st,
                                                 const EquilibriumCriteria& crit, EquilibriumState& last) {
   const double t_end = engine_->time() + crit.max_time;
-  Progress prog("lab " + stage_name_, static_cast<int64_t>(crit.max_time / engine_->dt()));
+  Progress prog("lab " + stage_name_, checked_count(crit.max_time / engine_->dt(), kMaxSteps,
+                                                    cat("lab stage '", stage_name_, "': steps"),
+                                                    "the most steps a stage may take"));
   const int64_t s0 = engine_->steps();
   for (;;) {
     for (int k = 0; k < crit.check_every; ++k) servo_step(c, st, 0.0);

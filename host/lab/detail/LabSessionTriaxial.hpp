@@ -12,6 +12,7 @@
 #include <string>
 
 #include "host/common/Error.hpp"
+#include "host/common/Limits.hpp"
 #include "host/common/Progress.hpp"
 #include "host/lab/LabSession.hpp"
 
@@ -43,8 +44,13 @@ StageReport LabSession<ExecSpace>::run_triaxial(const TriaxialStage& s) {
   c[2] = {AxisMode::StrainRate, -axial_rate(p_start)};
   const double v_ref = b0.volume;
   int64_t every = s.sample_every;
-  if (every <= 0) every = std::max<int64_t>(1, static_cast<int64_t>(1e-4 / (-c[2].target * engine_->dt())));
-  const int64_t total = static_cast<int64_t>(s.axial_strain / (-c[2].target * engine_->dt()));
+  if (every <= 0)
+    every = std::max<int64_t>(
+        1, checked_count(1e-4 / (-c[2].target * engine_->dt()), kMaxSteps,
+                         cat("lab stage '", stage_name_, "': steps"), "the most steps a stage may take"));
+  const int64_t total =
+      checked_count(s.axial_strain / (-c[2].target * engine_->dt()), kMaxSteps,
+                    cat("lab stage '", stage_name_, "': steps"), "the most steps a stage may take");
   Progress prog("lab " + stage_name_, total);
   const int64_t s0 = engine_->steps();
   LabSample peak;
