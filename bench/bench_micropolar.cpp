@@ -10,6 +10,8 @@
 ///        exponents; a table on stderr; with --out DIR also table.md, study.json and PNG plots.
 ///        Usage: bench_micropolar [--min-n 2] [--max-n 10] [--mesh 8] [--ratio 2] [--index kdtree:leaf=8]
 ///               [--max-iterations 200] [--seed 1] [--out DIR]
+#include <unistd.h>
+
 #include <Kokkos_Core.hpp>
 #include <array>
 #include <chrono>
@@ -17,6 +19,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -27,6 +30,7 @@
 #include "ddsolver/micropolar/MicropolarElasticity.hpp"
 #include "ddsolver/micropolar/MicropolarSolver.hpp"
 #include "host/common/Error.hpp"
+#include "host/common/Limits.hpp"
 #include "host/common/ThreadBinding.hpp"
 #include "host/common/Timing.hpp"
 #include "host/fem/BoundaryConditions.hpp"
@@ -280,6 +284,19 @@ void plots(const nlohmann::json& runs, const std::string& dir) {
 
 }  // namespace
 
+/// A numeric option's value in [lo, hi], or exit 1 naming the option (no silent wrap).
+static int64_t parse_int_or_exit(const std::string& option, const std::string& text, int64_t lo, int64_t hi) {
+  try {
+    return grainlab::parse_int_in(text, lo, hi, "bench_micropolar: " + option);
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << "\n";
+    std::exit(1);
+  }
+}
+static int int_option(const std::string& option, const std::string& text, int64_t lo, int64_t hi) {
+  return static_cast<int>(parse_int_or_exit(option, text, lo, hi));
+}
+
 int main(int argc, char** argv) {
   grainlab::default_thread_binding();
   Kokkos::ScopeGuard kokkos(argc, argv);
@@ -294,19 +311,19 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     if (a == "--min-n")
-      o.min_n = std::atoi(value().c_str());
+      o.min_n = int_option(a, value(), 2, 64);
     else if (a == "--max-n")
-      o.max_n = std::atoi(value().c_str());
+      o.max_n = int_option(a, value(), 2, 64);
     else if (a == "--mesh")
-      o.mesh = std::atoi(value().c_str());
+      o.mesh = int_option(a, value(), 1, 4096);
     else if (a == "--ratio")
       o.ratio = std::atof(value().c_str());
     else if (a == "--index")
       o.index = value();
     else if (a == "--max-iterations")
-      o.max_iterations = std::atoi(value().c_str());
+      o.max_iterations = int_option(a, value(), 1, 100000000);
     else if (a == "--seed")
-      o.seed = std::strtoull(value().c_str(), nullptr, 10);
+      o.seed = static_cast<uint64_t>(parse_int_or_exit(a, value(), 0, std::numeric_limits<int64_t>::max()));
     else if (a == "--out")
       o.out = value();
     else {
@@ -318,6 +335,11 @@ int main(int argc, char** argv) {
   }
   try {
     require(o.min_n >= 2 && o.max_n >= o.min_n, "bench_micropolar: need 2 <= --min-n <= --max-n");
+    // The output folder before the study runs (not after it: a bad --out would lose it).
+    if (!o.out.empty()) {
+      io::ensure_directory(o.out);
+      require(::access(o.out.c_str(), W_OK) == 0, "bench_micropolar: --out '", o.out, "' is not writable");
+    }
     const auto t0 = std::chrono::steady_clock::now();
     const Plate plate = make_plate(o);
     nlohmann::json runs = nlohmann::json::array();

@@ -3,8 +3,10 @@
 #include "host/dem/DemEngineState.hpp"
 
 #include <algorithm>
+#include <limits>
 
 #include "host/common/Error.hpp"
+#include "host/dem/DemLimits.hpp"
 
 namespace grainlab {
 namespace dem {
@@ -161,6 +163,12 @@ DemEngineState clone_specimen(const DemEngineState& s, int specimen, int copies)
   const auto& sp = s.grains.specimen;
   const int g0 = int(std::lower_bound(sp.begin(), sp.end(), specimen) - sp.begin());
   const int g1 = int(std::upper_bound(sp.begin(), sp.end(), specimen) - sp.begin());
+  // The batch's size before anything is copied: grains in an int, memory on this machine.
+  const double total = double(g1 - g0) * double(copies);
+  require(total <= double(std::numeric_limits<int>::max()), "clone_specimen: copies = ", copies, " x ",
+          g1 - g0, " grains = ", total, " grains is out of range [1, ", std::numeric_limits<int>::max(), "]");
+  require_dem_memory(total, s.setup.config.history_slots,
+                     cat("clone_specimen: copies = ", copies, " x ", g1 - g0));
   int w0 = 0, w1 = 0;
   {
     const auto& ws = s.setup.walls;

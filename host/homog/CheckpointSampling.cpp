@@ -8,6 +8,7 @@
 #include <cstdlib>
 
 #include "host/common/Error.hpp"
+#include "host/common/Limits.hpp"
 #include "host/dem/DemCheckpoint.hpp"
 #include "host/dem/DemEngine.hpp"
 #include "host/dem/PeriodicStrain.hpp"
@@ -37,8 +38,7 @@ SampleRegionSpec parse_sample_regions(const std::string& spec) {
     require((d == 2 || x != std::string::npos) && !part.empty() &&
                 part.find_first_not_of("0123456789") == std::string::npos,
             "--regions '", spec, "': expected three positive integers NXxNYxNZ; ", forms);
-    s.cells[d] = std::atoi(part.c_str());
-    require(s.cells[d] >= 1 && s.cells[d] <= 64, "--regions '", spec, "': counts must be in [1, 64]");
+    s.cells[d] = static_cast<int>(parse_int_in(part, 1, 64, cat("--regions '", spec, "': count ", "xyz"[d])));
     if (d < 2) rest = rest.substr(x + 1);
   }
   return s;

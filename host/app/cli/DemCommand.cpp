@@ -15,10 +15,12 @@
 
 #include "host/app/cli/Backend.hpp"
 #include "host/app/cli/Run.hpp"
-#include "host/common/ExitCodes.hpp"
 #include "host/common/Error.hpp"
+#include "host/common/ExitCodes.hpp"
+#include "host/common/Limits.hpp"
 #include "host/dem/DemCheckpoint.hpp"
 #include "host/dem/DemEngine.hpp"
+#include "host/dem/DemLimits.hpp"
 #include "host/dem/DemRun.hpp"
 #include "host/dem/LatticePacking.hpp"
 #include "host/io/Hdf5.hpp"
@@ -88,10 +90,16 @@ void validate_pack_args(const PackArgs& a) {
           ")");
   require(std::isfinite(a.gravity) && a.gravity >= 0, "dem pack: --gravity must be >= 0 m/s^2 (got ",
           a.gravity, ")");
+  require_in_range(a.gravity, 0, 1e4, "dem pack: --gravity", "m/s^2");
   require(std::isfinite(a.damping) && a.damping >= 0, "dem pack: --damping must be >= 0 1/s (got ", a.damping,
           ")");
+  require_in_range(a.damping, 0, 1e9, "dem pack: --damping", "1/s");
   require(std::isfinite(a.mu) && a.mu >= 0, "dem pack: --mu must be >= 0 (got ", a.mu, ")");
+  require_in_range(a.mu, 0, 10, "dem pack: --mu");
   require(a.settle_steps >= 0, "dem pack: --settle-steps must be >= 0 (got ", a.settle_steps, ")");
+  require(a.settle_steps <= kMaxSteps, "dem pack: --settle-steps = ", a.settle_steps, " is out of range [0, ",
+          kMaxSteps, "]");
+  dem::require_dem_memory(a.grains, 8, "dem pack: --grains");
   require(a.checkpoint_every >= 0 && a.snapshot_every >= 0,
           "dem pack: --checkpoint-every and --snapshot-every must be >= 0");
   require(std::filesystem::is_regular_file(a.library), "dem pack: morphology library '", a.library,
@@ -193,6 +201,8 @@ int run_continue(const ContinueArgs& a) {
 
 int run_clone(const std::string& in, int copies, int specimen, const std::string& out) {
   const dem::DemCheckpoint c = read_checkpoint_for("clone", in);
+  // (clone_specimen refuses a batch beyond an int of grains or this machine's memory,
+  // naming the copies, before anything is copied.)
   const dem::DemEngineState batch = dem::clone_specimen(c.state, specimen, copies);
   dem::write_dem_checkpoint(out, batch, c.morphologies);
   std::cout << "dem clone: specimen " << specimen << " of " << in << " x " << copies << " -> " << out << " ("

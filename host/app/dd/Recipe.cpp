@@ -2,11 +2,13 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <toml.hpp>
 
 #include "ddsolver/micropolar/MicropolarElasticity.hpp"
 #include "host/common/Error.hpp"
+#include "host/common/Limits.hpp"
 #include "host/fem/GmshReader.hpp"
 #include "host/fem/StructuredMesh.hpp"
 #include "host/io/TomlTable.hpp"
@@ -16,6 +18,10 @@ namespace dd {
 namespace {
 
 using Node = io::TomlTable;
+
+/// The most cells of a structured mesh along one axis (and of plate_with_hole's n_arc,
+/// n_radial); the mesh's memory is checked against the machine's as well.
+constexpr int64_t kMaxCellsPerAxis = 100000;
 
 std::string resolve(const std::string& dir, const std::string& p) {
   if (p.empty() || p[0] == '/') return p;
@@ -152,16 +158,28 @@ DdRecipe parse_dd_recipe(const std::string& path) {
     m.type = mesh.string("type");
     if (m.type == "rectangle" || m.type == "box") {
       m.size = mesh.numbers("size");
-      for (double c : mesh.numbers("cells")) m.cells.push_back(static_cast<int>(c));
+      m.cells = mesh.integers_in("cells", 1, kMaxCellsPerAxis);
       const size_t d = m.type == "rectangle" ? 2 : 3;
       require(m.size.size() == d && m.cells.size() == d, "[mesh] ", m.type, " needs size and cells with ", d,
               " entries");
+      for (double x : m.size) require_in_range(x, 1e-9, 1e9, mesh.key("size") + " entry", "m");
+      // Memory before the mesh is built: nodes, elements (a tet mesh has 6 per cell) and the
+      // sparse stiffness of about 81 (2D) / 375 (3D, micropolar more) entries per node.
+      double cells = 1, nodes = 1;
+      for (int c : m.cells) {
+        cells *= c;
+        nodes *= c + 1.0;
+      }
+      require_memory(nodes * (d == 2 ? 81.0 : 375.0) * 3.0 * 12.0 + cells * 6.0 * 8.0 * 8.0,
+                     cat(mesh.key("cells"), " = ", cells, " cells (", nodes, " nodes)"));
       m.elements = mesh.string_or("elements", m.type == "rectangle" ? "quad" : "hex");
     } else if (m.type == "plate_with_hole") {
       m.half_width = mesh.number("half_width");
       m.radius = mesh.number("radius");
-      m.n_arc = static_cast<int>(mesh.integer_or("n_arc", 8));
-      m.n_radial = static_cast<int>(mesh.integer_or("n_radial", 8));
+      m.n_arc = mesh.int_in_or("n_arc", 8, 1, kMaxCellsPerAxis);
+      m.n_radial = mesh.int_in_or("n_radial", 8, 1, kMaxCellsPerAxis);
+      require_memory((2.0 * m.n_arc + 1) * (m.n_radial + 1.0) * 81.0 * 3.0 * 12.0,
+                     cat(mesh.key("n_arc"), " x ", mesh.key("n_radial"), " = ", m.n_arc, " x ", m.n_radial));
       m.grading = mesh.number_or("grading", 1.0);
       m.elements = mesh.string_or("elements", "quad");
     } else if (m.type == "gmsh") {
@@ -181,9 +199,8 @@ DdRecipe parse_dd_recipe(const std::string& path) {
     if (top.has("load")) {
       const Node load = top.table("load");
       load.allow({"steps"});
-      r.steps = static_cast<int>(load.integer_or("steps", 1));
+      r.steps = load.int_in_or("steps", 1, 1, 1000000);
     }
-    require(r.steps >= 1 && r.steps <= 1000000, "[load] key 'steps' must be in [1, 1e6], got ", r.steps);
 
     for (const Node& d : top.tables("dirichlet", "dirichlet")) {
       d.allow({"boundary", "component", "value", "values"});
@@ -217,6 +234,7 @@ DdRecipe parse_dd_recipe(const std::string& path) {
       r.tracker = s.boolean_or("tracker", false);
       r.tracker_list = s.integer_or("tracker_list", 16);
       require(r.tracker_list >= 1, s.key("tracker_list"), " must be >= 1, got ", r.tracker_list);
+      checked_int<int64_t>(r.tracker_list, 1, 1000000, s.key("tracker_list"));
       tracker_key = s.key("tracker");
       const bool parameter_free =
           micropolar ? r.micropolar.metric_type == "parameter_free" : r.metric.type == "parameter_free";
@@ -257,14 +275,14 @@ DdRecipe parse_dd_recipe(const std::string& path) {
     if (top.has("solver")) {
       const Node s = top.table("solver");
       s.allow({"continuum", "max_iterations", "distance_tolerance", "initial", "seed"});
-      r.solver.max_iterations = static_cast<int>(s.integer_or("max_iterations", 1000));
+      r.solver.max_iterations = s.int_in_or("max_iterations", 1000, 1, 100000000);
       r.solver.distance_tolerance = s.number_or("distance_tolerance", 0.0);
       try {
         r.solver.initial = parse_initial_assignment(s.string_or("initial", "random"), false);
       } catch (const Error& e) {
         throw Error(cat(s.key("initial"), ": ", e.what()));
       }
-      r.solver.seed = static_cast<uint64_t>(s.integer_or("seed", 1));
+      r.solver.seed = s.int_in_or<uint64_t>("seed", 1, 0, std::numeric_limits<int64_t>::max());
     }
 
     r.output_dir = resolve(r.directory, "output");
