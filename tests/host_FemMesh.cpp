@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 
@@ -181,7 +182,37 @@ TEST(FemMesh, gmsh_bad_files_are_refused_with_a_message) {
   truncated.resize(truncated.find("0.5 1 0"));
   expect_error(truncated, "truncated");
   EXPECT_THROW(read_gmsh(tmp_path("missing.msh")), Error);
+  // Issue #24 items 3 and 9: a node count of -1 (never a length_error or bad_alloc), a
+  // duplicated element, a quad with a repeated node, each refused naming the element.
+  std::string negative = kSquareMsh;
+  negative.replace(negative.find("2 1 0 6"), 7, "2 1 0 -1");
+  expect_error(negative, "node block 1 has -1 nodes (out of range [0, 2000000000])");
+  std::string huge = kSquareMsh;
+  huge.replace(huge.find("2 1 0 6"), 7, "2 1 0 1999999999");
+  ::setenv("GRAINLAB_MEMORY_LIMIT", "100000000", 1);  // 100 MB, whatever the machine has
+  expect_error(huge, "1999999999 nodes needs about");
+  ::unsetenv("GRAINLAB_MEMORY_LIMIT");
+  std::string duplicated = kSquareMsh;
+  duplicated.replace(duplicated.find("4 5 1 5"), 7, "4 6 1 6");
+  duplicated.replace(duplicated.find("2 1 3 2"), 7, "2 1 3 3");
+  duplicated.replace(duplicated.find("5 11 14 15 12"), 13, "5 11 14 15 12\n6 12 15 14 11");
+  expect_error(duplicated, "element 6 duplicates element 5 (the same nodes)");
+  std::string repeated = kSquareMsh;
+  repeated.replace(repeated.find("5 11 14 15 12"), 13, "5 11 14 15 15");
+  expect_error(repeated, "element 5 (type 3) repeats node 15");
   std::remove(p.c_str());
+}
+
+TEST(FemMesh, validate_refuses_an_element_with_a_repeated_node) {
+  Mesh m = rectangle_mesh(1.0, 1.0, 1, 1, false);
+  m.conn[3] = m.conn[2];
+  try {
+    m.validate("test mesh");
+    ADD_FAILURE() << "a degenerate quad was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("element 0 (quad"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("repeats node"), std::string::npos) << e.what();
+  }
 }
 
 TEST(FemMesh, vtu_output_holds_cells_and_fields) {

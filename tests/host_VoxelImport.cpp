@@ -416,3 +416,57 @@ TEST(VoxelImport, quaternion_from_rotation_inverts_the_rotation_matrix) {
   }
   EXPECT_THROW(morphology::quaternion_from_rotation({1, 0, 0, 0, 1, 0, 0, 0, -1}), Error);  // a reflection
 }
+
+namespace {
+/// A 16^3 volume of 1 um voxels: label 3 a cube of 4^3 voxels well inside it, then what
+/// `edit` adds.
+morphology::LabelVolume blob_volume(const std::function<void(morphology::LabelVolume&)>& edit) {
+  morphology::LabelVolume v;
+  v.dims = {16, 16, 16};
+  v.voxel_size = {1e-6, 1e-6, 1e-6};
+  v.origin = {0, 0, 0};
+  v.labels.assign(size_t(v.size()), 0);
+  auto box = [&](uint32_t l, int x0, int y0, int z0, int n) {
+    for (int k = z0; k < z0 + n; ++k)
+      for (int j = y0; j < y0 + n; ++j)
+        for (int i = x0; i < x0 + n; ++i) v.labels[size_t(v.index(i, j, k))] = l;
+  };
+  box(3, 5, 5, 5, 4);
+  edit(v);
+  (void)box;
+  return v;
+}
+}  // namespace
+
+// Issue #24 item 9: a label of two disconnected blobs is not one grain; a grain cut by the
+// image border is imported with a warning naming it.
+TEST(VoxelImport, disconnected_label_is_refused_and_border_labels_warned) {
+  morphology::VoxelImportOptions opt;
+  opt.min_voxels = 8;
+  opt.build.cells_per_diameter = 8;
+  opt.build.nodes = 50;
+  const morphology::LabelVolume two = blob_volume([](morphology::LabelVolume& v) {
+    for (int k = 11; k < 13; ++k)
+      for (int j = 11; j < 13; ++j)
+        for (int i = 11; i < 13; ++i) v.labels[size_t(v.index(i, j, k))] = 3;  // a second blob of 8
+  });
+  const std::string msg = error_of([&] { morphology::import_label_volume(two, opt); });
+  EXPECT_MESSAGE_HAS(msg, "label 3");
+  EXPECT_MESSAGE_HAS(msg, "2 disconnected parts");
+  EXPECT_MESSAGE_HAS(msg, "64, 8 voxels");
+  // Diagonal neighbours (26-connectivity) are one part: imported.
+  const morphology::LabelVolume diagonal =
+      blob_volume([](morphology::LabelVolume& v) { v.labels[size_t(v.index(9, 9, 9))] = 3; });
+  std::vector<std::string> warnings;
+  EXPECT_EQ(morphology::import_label_volume(diagonal, opt, &warnings).grains.size(), 1u);
+  EXPECT_TRUE(warnings.empty());
+  // A grain at the -x and +z faces of the image: a warning naming the label and the faces.
+  const morphology::LabelVolume cut = blob_volume([](morphology::LabelVolume& v) {
+    for (int k = 12; k < 16; ++k)
+      for (int j = 2; j < 6; ++j)
+        for (int i = 0; i < 4; ++i) v.labels[size_t(v.index(i, j, k))] = 9;
+  });
+  EXPECT_EQ(morphology::import_label_volume(cut, opt, &warnings).grains.size(), 2u);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_MESSAGE_HAS(warnings[0], "label 9 touches the image border (-x, +z)");
+}

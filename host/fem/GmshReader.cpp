@@ -9,16 +9,21 @@
 #include <unordered_map>
 
 #include "host/common/Error.hpp"
+#include "host/common/Limits.hpp"
 
 namespace grainlab {
 namespace fem {
 namespace {
+
+/// The most nodes or elements one block of a Gmsh file may declare.
+constexpr int64_t kMaxGmshCount = 2000000000LL;
 
 struct RawElement {
   int dim;
   int gmsh_type;
   std::vector<int> physicals;
   std::vector<int64_t> node_tags;
+  int64_t tag = 0;
 };
 
 /// Linear Gmsh element types: number of nodes and dimension.
@@ -125,6 +130,7 @@ Mesh read_gmsh(const std::string& path) {
   std::unordered_map<int64_t, int64_t> node_index;              // gmsh tag -> raw index
   std::vector<double> xyz;                                      // raw nodes, 3 per node
   std::vector<RawElement> elements;
+  std::map<std::vector<int64_t>, int64_t> seen;  // sorted nodes of 2D/3D elements -> tag
   bool have_format = false;
 
   std::string sec;
@@ -141,6 +147,7 @@ Mesh read_gmsh(const std::string& path) {
       have_format = true;
     } else if (sec == "PhysicalNames") {
       const int n = p.next<int>("count");
+      require(n >= 0, "Gmsh mesh '", path, "': $PhysicalNames count ", n, " is negative");
       for (int i = 0; i < n; ++i) {
         const int d = p.next<int>("dimension");
         const int tag = p.next<int>("tag");
@@ -153,7 +160,10 @@ Mesh read_gmsh(const std::string& path) {
       p.expect_end(sec);
     } else if (sec == "Entities") {
       int counts[4];
-      for (int& c : counts) c = p.next<int>("entity count");
+      for (int& c : counts) {
+        c = p.next<int>("entity count");
+        require(c >= 0, "Gmsh mesh '", path, "': $Entities count ", c, " is negative");
+      }
       for (int d = 0; d < 4; ++d)
         for (int i = 0; i < counts[d]; ++i) {
           const int tag = p.next<int>("entity tag");
@@ -181,6 +191,11 @@ Mesh read_gmsh(const std::string& path) {
         p.next<int>("entity tag");
         const int parametric = p.next<int>("parametric flag");
         const int64_t n = p.next<int64_t>("nodes in block");
+        // The count comes from the file: checked before anything is sized by it.
+        require(n >= 0 && n <= kMaxGmshCount, "Gmsh mesh '", path, "': node block ", b + 1, " has ", n,
+                " nodes (out of range [0, ", kMaxGmshCount, "])");
+        require_memory(static_cast<double>(xyz.size() / 3 + static_cast<size_t>(n)) * 96.0,
+                       cat("Gmsh mesh '", path, "': ", xyz.size() / 3 + static_cast<size_t>(n), " nodes"));
         std::vector<int64_t> tags(static_cast<size_t>(n));
         for (auto& t : tags) t = p.next<int64_t>("node tag");
         for (int64_t t : tags) {
@@ -202,6 +217,8 @@ Mesh read_gmsh(const std::string& path) {
         const int etag = p.next<int>("entity tag");
         const int type = p.next<int>("element type");
         const int64_t n = p.next<int64_t>("elements in block");
+        require(n >= 0 && n <= kMaxGmshCount, "Gmsh mesh '", path, "': element block ", b + 1, " has ", n,
+                " elements (out of range [0, ", kMaxGmshCount, "])");
         int nn = 0, tdim = 0;
         require(linear_type(type, nn, tdim), "Gmsh mesh '", path, "': element type ", type,
                 " is not a linear element (supported: point 15, line 1, triangle 2, quadrangle 3, "
@@ -211,9 +228,22 @@ Mesh read_gmsh(const std::string& path) {
         auto it = entity_phys.find({edim, etag});
         const std::vector<int> phys = it == entity_phys.end() ? std::vector<int>{} : it->second;
         for (int64_t e = 0; e < n; ++e) {
-          p.next<int64_t>("element tag");
-          RawElement r{edim, type, phys, {}};
+          const int64_t etag_e = p.next<int64_t>("element tag");
+          RawElement r{edim, type, phys, {}, etag_e};
           for (int k = 0; k < nn; ++k) r.node_tags.push_back(p.next<int64_t>("element node"));
+          // A repeated node makes a degenerate element whose Gauss points may still have a
+          // positive Jacobian (a quad collapsed to a triangle): refused by its tag.
+          std::vector<int64_t> sorted = r.node_tags;
+          std::sort(sorted.begin(), sorted.end());
+          const auto rep = std::adjacent_find(sorted.begin(), sorted.end());
+          require(rep == sorted.end(), "Gmsh mesh '", path, "': element ", etag_e, " (type ", type,
+                  ") repeats node ", rep == sorted.end() ? 0 : *rep);
+          // The same element twice (same nodes, any order) would be assembled twice.
+          if (edim >= 2) {
+            const auto ins = seen.emplace(sorted, etag_e);
+            require(ins.second, "Gmsh mesh '", path, "': element ", etag_e, " duplicates element ",
+                    ins.first->second, " (the same nodes)");
+          }
           elements.push_back(std::move(r));
         }
       }

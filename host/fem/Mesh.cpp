@@ -83,6 +83,9 @@ void Mesh::validate(const std::string& where) const {
     for (int a = 0; a < npe; ++a) {
       const int64_t n = conn[static_cast<size_t>(o + a)];
       require(n >= 0 && n < nn, where, ": element ", e, " references node ", n, " of ", nn);
+      for (int b = 0; b < a; ++b)
+        require(conn[static_cast<size_t>(o + b)] != n, where, ": element ", e, " (", element_name(t),
+                ") repeats node ", n, " (a degenerate element)");
     }
     double N[8], dN[24];
     for (const GaussPoint& g : gauss_rule(t)) {

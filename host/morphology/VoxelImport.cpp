@@ -101,8 +101,60 @@ VoxelDistanceField label_distance_field(const LabelVolume& v, uint32_t label, co
   return f;
 }
 
+/// Voxel counts of the 26-connected components of one label (largest first), by a
+/// breadth-first flood fill over its bounding box.
+std::vector<int64_t> label_components(const LabelVolume& v, uint32_t label, const LabelStats& s) {
+  const int nx = s.hi[0] - s.lo[0] + 1, ny = s.hi[1] - s.lo[1] + 1, nz = s.hi[2] - s.lo[2] + 1;
+  const auto local = [&](int i, int j, int k) {
+    return size_t(i) + size_t(nx) * (size_t(j) + size_t(ny) * size_t(k));
+  };
+  std::vector<uint8_t> state(size_t(nx) * size_t(ny) * size_t(nz), 0);  // 1: label, 2: visited
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        if (v.labels[size_t(v.index(i + s.lo[0], j + s.lo[1], k + s.lo[2]))] == label)
+          state[local(i, j, k)] = 1;
+  std::vector<int64_t> sizes;
+  std::vector<std::array<int, 3>> stack;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        if (state[local(i, j, k)] != 1) continue;
+        int64_t count = 0;
+        state[local(i, j, k)] = 2;
+        stack.push_back({i, j, k});
+        while (!stack.empty()) {
+          const std::array<int, 3> c = stack.back();
+          stack.pop_back();
+          ++count;
+          for (int dk = -1; dk <= 1; ++dk)
+            for (int dj = -1; dj <= 1; ++dj)
+              for (int di = -1; di <= 1; ++di) {
+                const int a = c[0] + di, b = c[1] + dj, e = c[2] + dk;
+                if (a < 0 || b < 0 || e < 0 || a >= nx || b >= ny || e >= nz) continue;
+                uint8_t& st = state[local(a, b, e)];
+                if (st != 1) continue;
+                st = 2;
+                stack.push_back({a, b, e});
+              }
+        }
+        sizes.push_back(count);
+      }
+  std::sort(sizes.rbegin(), sizes.rend());
+  return sizes;
+}
+
 BuiltGrain import_label(const LabelVolume& v, uint32_t label, const LabelStats& s,
                         const VoxelImportOptions& opt) {
+  const std::vector<int64_t> parts = label_components(v, label, s);
+  if (parts.size() > 1) {
+    std::string sizes;
+    for (size_t p = 0; p < parts.size() && p < 5; ++p) sizes += (p ? ", " : "") + std::to_string(parts[p]);
+    throw Error(
+        cat("is made of ", parts.size(), " disconnected parts (26-connected components of ", sizes,
+            parts.size() > 5 ? ", ..." : "",
+            " voxels), not one grain; split it in the segmentation or leave it out with only_labels"));
+  }
   const VoxelDistanceField field = label_distance_field(v, label, s);
   Vec3d box_min, box_max;
   for (int a = 0; a < 3; ++a) {
@@ -164,7 +216,8 @@ std::array<double, 4> quaternion_from_rotation(const std::array<double, 9>& r) {
   return q;
 }
 
-MorphologyLibrary import_label_volume(const LabelVolume& volume, const VoxelImportOptions& options) {
+MorphologyLibrary import_label_volume(const LabelVolume& volume, const VoxelImportOptions& options,
+                                      std::vector<std::string>* warnings) {
   validate_label_volume(volume, "voxel import");
   require(options.min_voxels >= 1, "voxel import: min_voxels is ", options.min_voxels,
           "; must be at least 1");
@@ -191,6 +244,15 @@ MorphologyLibrary import_label_volume(const LabelVolume& volume, const VoxelImpo
             " voxels; at least min_voxels = ", options.min_voxels,
             " are needed to make a grain (leave it out with only_labels, or merge it in the segmentation)");
     label_stats.push_back(&it->second);
+    const LabelStats& st = it->second;
+    std::string cut;
+    for (int a = 0; a < 3; ++a) {
+      if (st.lo[a] == 0) cut += cut.empty() ? cat("-", "xyz"[a]) : cat(", -", "xyz"[a]);
+      if (st.hi[a] == volume.dims[a] - 1) cut += cut.empty() ? cat("+", "xyz"[a]) : cat(", +", "xyz"[a]);
+    }
+    if (!cut.empty() && warnings)
+      warnings->push_back(cat("voxel import: label ", l, " touches the image border (", cut,
+                              "): the grain is probably cut by it and is closed along the border"));
   }
 
   const int64_t n = int64_t(labels.size());

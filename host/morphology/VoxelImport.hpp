@@ -45,8 +45,12 @@ struct VoxelImportOptions {
 /// its principal frame, with that frame's centroid and rotation in the image. Labels are processed in
 /// parallel (OpenMP); each label's work is independent, so the result does not depend on the thread count.
 /// Label 0 (background) requested, a requested label without voxels, or a label with
-/// fewer than min_voxels voxels throws grainlab::Error naming the label.
-MorphologyLibrary import_label_volume(const LabelVolume& volume, const VoxelImportOptions& options);
+/// fewer than min_voxels voxels throws grainlab::Error naming the label; so does a label
+/// made of several disconnected parts (26-connected components: two blobs are not one
+/// grain). A label whose bounding box touches the image border is imported (closed
+/// along the border) with a warning naming it and the faces, appended to *warnings.
+MorphologyLibrary import_label_volume(const LabelVolume& volume, const VoxelImportOptions& options,
+                                      std::vector<std::string>* warnings = nullptr);
 
 /// \brief Unit quaternion (w, x, y, z), w >= 0, of a proper rotation matrix (row-major).
 ///        Throws grainlab::Error when \p rotation is not orthonormal with det +1 (1e-6).

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
@@ -10,6 +11,7 @@
 #include "host/app/cli/Commands.hpp"
 #include "host/app/cli/Run.hpp"
 #include "host/common/Error.hpp"
+#include "host/common/Limits.hpp"
 #include "host/io/AtomicFile.hpp"
 #include "host/io/SurfaceExport.hpp"
 #include "host/morphology/Descriptors.hpp"
@@ -47,15 +49,15 @@ std::vector<int> parse_ids(const std::string& spec, int count) {
   std::string tok;
   while (std::getline(ss, tok, ',')) {
     const size_t dash = tok.find('-');
-    try {
-      const int lo = std::stoi(tok.substr(0, dash));
-      const int hi = dash == std::string::npos ? lo : std::stoi(tok.substr(dash + 1));
-      for (int i = lo; i <= hi; ++i) {
-        require(i >= 0 && i < count, "--ids: morphology ", i, " does not exist (library has ", count, ")");
-        ids.push_back(i);
-      }
-    } catch (const std::logic_error&) {
-      throw Error("--ids: cannot parse '" + tok + "' (use e.g. 0,3,5-9 or all)");
+    const std::string what = "--ids '" + tok + "' (use e.g. 0,3,5-9 or all)";
+    const int64_t lo = parse_int_in(tok.substr(0, dash), 0, std::numeric_limits<int>::max(), what);
+    const int64_t hi = dash == std::string::npos
+                           ? lo
+                           : parse_int_in(tok.substr(dash + 1), 0, std::numeric_limits<int>::max(), what);
+    require(hi - lo < 10000000, what, ": range ", lo, "-", hi, " is too long");
+    for (int64_t i = lo; i <= hi; ++i) {
+      require(i >= 0 && i < count, "--ids: morphology ", i, " does not exist (library has ", count, ")");
+      ids.push_back(static_cast<int>(i));
     }
   }
   return ids;
@@ -256,7 +258,9 @@ void add_grains_commands(CLI::App& app) {
   im->callback([imp_in, imp_out, imp] {
     run_in_kokkos([&] {
       const morphology::LabelVolume vol = morphology::read_label_volume(*imp_in);
-      morphology::MorphologyLibrary lib = morphology::import_label_volume(vol, *imp);
+      std::vector<std::string> warnings;
+      morphology::MorphologyLibrary lib = morphology::import_label_volume(vol, *imp, &warnings);
+      for (const std::string& w : warnings) std::cerr << "grainlab: warning: " << w << "\n";
       lib.provenance = "grainlab grains import " + *imp_in;
       morphology::write_morphology_library(*imp_out, lib);
       std::cout << "wrote " << *imp_out << " (" << lib.grains.size() << " grains from " << *imp_in << ")\n";
