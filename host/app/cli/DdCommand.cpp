@@ -38,8 +38,14 @@ dd::Vec6 vec6(const std::vector<double>& v, const char* opt) {
 }
 
 // ---------------------------------------------------------------- solve
-int solve(const std::string& recipe, const std::string& output) {
+int solve(const std::string& recipe, const std::string& output, bool check) {
   const dd::DdRecipe r = dd::parse_dd_recipe(recipe);
+  if (check) {
+    dd::check_dd_recipe_files(r);
+    std::cout << recipe << ": valid (mesh, data set" << (r.index_file.empty() ? "" : ", index")
+              << " opened)\n";
+    return 0;
+  }
   const dd::RecipeRunSummary s = r.is_micropolar() ? dd::run_micropolar_recipe(r, output, &std::cout)
                                                    : dd::run_dd_recipe(r, output, &std::cout);
   std::cout << "outputs in " << s.output_dir
@@ -293,8 +299,10 @@ void add_dd_commands(CLI::App& app) {
       "solve", "Solve a boundary value problem from a TOML recipe (docs/formats/dd-recipe.md)");
   solve_cmd->add_option("recipe", *recipe, "Recipe file")->required()->check(CLI::ExistingFile);
   solve_cmd->add_option("-o,--output", *out, "Output folder (default: the recipe's [output] directory)");
+  auto solve_check = std::make_shared<bool>(false);
+  solve_cmd->add_flag("--check", *solve_check, "only parse and validate the recipe and the files it names");
   solve_cmd->callback(
-      [recipe, out] { run_in_kokkos([&] { return solve(*recipe, *out); }); });
+      [recipe, out, solve_check] { run_in_kokkos([&] { return solve(*recipe, *out, *solve_check); }); });
 
   auto g = std::make_shared<GenerateArgs>();
   auto* gen = group->add_subcommand(

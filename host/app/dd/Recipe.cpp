@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <set>
 #include <toml.hpp>
@@ -11,6 +12,7 @@
 #include "host/common/Limits.hpp"
 #include "host/fem/GmshReader.hpp"
 #include "host/fem/StructuredMesh.hpp"
+#include "host/io/MaterialDataSet.hpp"
 #include "host/io/TomlTable.hpp"
 
 namespace grainlab {
@@ -339,8 +341,10 @@ fem::Mesh build_recipe_mesh(const DdRecipe& r) {
   } else {
     try {
       mesh = fem::read_gmsh(m.file);
+    } catch (const IoError& e) {
+      throw IoError(cat("recipe '", r.path, "' [mesh] key 'file': ", e.what()));
     } catch (const Error& e) {
-      throw Error(cat("recipe '", r.path, "' [mesh]: ", e.what()));
+      throw Error(cat("recipe '", r.path, "' [mesh] key 'file': ", e.what()));
     }
   }
   mesh.validate("recipe '" + r.path + "' [mesh]");
@@ -352,6 +356,23 @@ fem::Mesh build_recipe_mesh(const DdRecipe& r) {
     require(mesh.dim == 3 || (n.traction[0] == 0 && n.traction[1] == 0), "recipe '", r.path, "': couple on '",
             n.boundary, "' has x or y components in a 2D mesh (give the plane moment m3 as one number)");
   return mesh;
+}
+
+void check_dd_recipe_files(const DdRecipe& r) {
+  const fem::Mesh mesh = build_recipe_mesh(r);
+  const std::string where = cat("recipe '", r.path, "' [data] key 'file': ");
+  try {
+    const io::MaterialDataSetHeader h = io::read_material_dataset_header(r.data_file);
+    require(h.total_rows() > 0, "'", r.data_file, "' holds no data points");
+  } catch (const IoError& e) {
+    throw IoError(where + e.what());
+  } catch (const Error& e) {
+    throw Error(where + e.what());
+  }
+  if (!r.index_file.empty())
+    require(std::ifstream(r.index_file).good(), "recipe '", r.path,
+            "' [search] key 'index_file': cannot open '", r.index_file, "'");
+  (void)mesh;
 }
 
 MicropolarMetricOptions build_recipe_micropolar_metric(const DdRecipe& r, int mesh_dim) {

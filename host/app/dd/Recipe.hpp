@@ -81,6 +81,11 @@ DdRecipe parse_dd_recipe(const std::string& path);
 /// \brief The mesh described by the recipe (built or imported, validated).
 fem::Mesh build_recipe_mesh(const DdRecipe& r);
 
+/// \brief Open and validate the files a recipe names (`grainlab dd solve --check`): builds
+///        and validates the mesh (a Gmsh file read), reads the material data set's header
+///        and checks the saved index opens; a failure names the key.
+void check_dd_recipe_files(const DdRecipe& r);
+
 /// \brief The micropolar metric of a micropolar recipe for a mesh of dimension mesh_dim
 ///        (validated; errors name the recipe, [metric] and the coefficient key).
 MicropolarMetricOptions build_recipe_micropolar_metric(const DdRecipe& r, int mesh_dim);
