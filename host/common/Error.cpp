@@ -28,9 +28,10 @@ std::string error_message(const std::exception& e) {
   if (!is_out_of_memory(e)) return e.what();
   const double avail = available_memory_bytes();
   return cat("out of memory: an allocation failed (", e.what(),
-             "); the input asks for more memory than this ", "machine has",
-             avail > 0 ? cat(" (", format_memory(avail), " available)") : std::string(),
-             ". Reduce the sizes it names (grains, morphologies, nodes, mesh cells, copies, data points)");
+             "); the input asks for more memory than this process could get",
+             avail > 0 ? cat(" (this machine has ", format_memory(avail), " available)") : std::string(),
+             ". Reduce its sizes (grains, morphologies, cells per diameter, nodes, mesh cells, copies, ",
+             "data points)");
 }
 
 }  // namespace grainlab
