@@ -246,3 +246,24 @@ file(WRITE ${_neg_recipe} "version = 1\n[morphology]\nkind = \"sphere\"\ncount =
 add_test(NAME cli_run_negative_pressure COMMAND ${_fail} "cli_lab_negative.toml.*'iso'.*pressure"
          $<TARGET_FILE:grainlab> run ${_neg_recipe})
 set_tests_properties(cli_run_negative_pressure PROPERTIES LABELS cli)
+
+# Issue #24 items 3, 4, 5, 7 and 9: bad sizes, wrapping integers, huge values, skipped
+# checks and malformed geometry given to the CLI (tests/cli_limits.sh): each exits 1 with a
+# message naming the key, the value and the range (or the estimate and the memory
+# available), never "internal error" or a signal; a border grain gives a warning.
+set(_limits_cases
+  lab_grains_wrap lab_negative_seed sample_regions_wrap dd_cells_not_integer
+  lab_hold_huge lab_density_huge lab_kn_huge lab_pressure_huge lab_friction_huge lab_dt_tiny dem_pack_mu_huge
+  lab_grains_memory grains_count_memory grains_vertices_huge dem_pack_grains_memory dem_clone_copies
+  dem_clone_memory gmsh_negative_nodes oom_is_bad_input
+  lab_library_dt lab_check_missing_library lab_check_missing_start dd_check_missing_data
+  gmsh_duplicate_element gmsh_repeated_node voxel_two_blobs voxel_border_warning)
+if(TARGET bench_micropolar)
+  list(APPEND _limits_cases bench_micropolar_out)
+  set(_limits_bench $<TARGET_FILE:bench_micropolar>)
+endif()
+foreach(case ${_limits_cases})
+  add_test(NAME cli_limits_${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_limits.sh ${case}
+           $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_BINARY_DIR}/cli_limits ${_limits_bench})
+  set_tests_properties(cli_limits_${case} PROPERTIES LABELS cli ENVIRONMENT "OMP_NUM_THREADS=1")
+endforeach()
