@@ -157,7 +157,7 @@ kn = 1e300"
 lab_pressure_huge)
   lab_recipe "grains = 20"
   sed -i 's/pressure = 5e4/pressure = 1e300/' r.toml
-  expect_refusal "lab stage 'iso' \(consolidate\): pressure = 1e\+300 is out of range; allowed: \(0, 1e10\] Pa" "$grainlab" run r.toml --check ;;
+  expect_refusal "lab stage 'iso' \(consolidate\): pressure = 1e\+300 is out of range; allowed: > 0 Pa and <= 1e10 Pa" "$grainlab" run r.toml --check ;;
 lab_friction_huge)
   lab_recipe "grains = 20"
   sed -i 's/pressure = 5e4/pressure = 5e4\nfriction = 1e300/' r.toml
@@ -196,7 +196,7 @@ gmsh_negative_nodes)
   gmsh_square -1
   dd_recipe 'type = "gmsh"
 file = "m.msh"'
-  expect_refusal "\[mesh\] key 'file': Gmsh mesh '.*m.msh': node block 1 has -1 nodes \(out of range \[0, 2000000000\]\)" \
+  expect_refusal "\[mesh\]: key 'file': Gmsh mesh '.*m.msh': node block 1 has -1 nodes \(out of range \[0, 2000000000\]\)" \
     "$grainlab" dd solve d.toml --check ;;
 oom_is_bad_input)
   # An allocation that fails past the estimates (a virtual memory limit below what the

@@ -319,8 +319,9 @@ TEST(LabRecipe, physical_keys_have_a_plausible_range) {
   expect_has(error_of(replace(kGood, "mu = 0.5", "mu = 0.5\nkn = 1e300")),
              "[material] key 'kn' = 1e+300 is out of range [1e-06, 1e+12] N/m");
   expect_has(error_of(replace(kGood, "mu = 0.5", "mu = 1e300")), "[material] key 'mu' must be in [0, 10]");
-  expect_has(error_of(replace(kGood, "pressure = 5e4", "pressure = 1e300")),
-             "lab stage 'iso' (consolidate): pressure = 1e+300 is out of range; allowed: (0, 1e10] Pa");
+  expect_has(
+      error_of(replace(kGood, "pressure = 5e4", "pressure = 1e300")),
+      "lab stage 'iso' (consolidate): pressure = 1e+300 is out of range; allowed: > 0 Pa and <= 1e10 Pa");
   expect_has(error_of(replace(kGood, "lateral_pressure = 5e4", "lateral_pressure = 1e300")),
              "lateral_pressure = 1e+300 is out of range; allowed: [0, 1e10] Pa");
   expect_has(error_of(replace(kGood, "drop_height = 1e-3", "drop_height = 1e-3\nfriction = 1e300")),

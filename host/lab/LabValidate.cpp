@@ -88,7 +88,7 @@ void validate_stage(const Stage& stage, const std::string& name) {
     check_equilibrium(c, plu->equilibrium);
   } else if (const auto* con = std::get_if<ConsolidateStage>(&stage)) {
     c(con->pressure > 0 && con->pressure <= kMaxPressure, "pressure", con->pressure,
-      "(0, 1e10] Pa (compressive magnitude)");
+      "> 0 Pa and <= 1e10 Pa (compressive magnitude)");
     check_friction(c, con->friction);
     check_inertial(c, con->inertial_number);
     check_equilibrium(c, con->equilibrium);

@@ -342,9 +342,9 @@ fem::Mesh build_recipe_mesh(const DdRecipe& r) {
     try {
       mesh = fem::read_gmsh(m.file);
     } catch (const IoError& e) {
-      throw IoError(cat("recipe '", r.path, "' [mesh] key 'file': ", e.what()));
+      throw IoError(cat("recipe '", r.path, "' [mesh]: key 'file': ", e.what()));
     } catch (const Error& e) {
-      throw Error(cat("recipe '", r.path, "' [mesh] key 'file': ", e.what()));
+      throw Error(cat("recipe '", r.path, "' [mesh]: key 'file': ", e.what()));
     }
   }
   mesh.validate("recipe '" + r.path + "' [mesh]");
