@@ -30,7 +30,7 @@ template <class F>
     const char* what = code == ExitCode::internal_error       ? "grainlab: internal error: "
                        : dynamic_cast<const Interrupted*>(&e) ? "grainlab: interrupted: "
                                                               : "grainlab: error: ";
-    std::cerr << what << e.what() << "\n";
+    std::cerr << what << error_message(e) << "\n";
     rc = exit_status(code);
   }
   Kokkos::finalize();

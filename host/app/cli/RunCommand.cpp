@@ -52,7 +52,7 @@ void add_run_command(CLI::App& app) {
   run->add_option("-o,--out", a->out, "run folder (default: runs/<[run] name>)");
   run->add_option("--resume", a->resume, "continue the interrupted or killed run in this folder");
   run->add_flag("--force", a->force, "clear a non-empty run folder (the previous run's files) first");
-  run->add_flag("--check", a->check, "only parse and validate the recipe");
+  run->add_flag("--check", a->check, "only parse and validate the recipe and the files it names");
   run->add_flag("-q,--quiet", a->quiet, "no progress lines");
   add_backend_option(run, a->backend);
   run->callback([a] {
@@ -70,6 +70,7 @@ void add_run_command(CLI::App& app) {
         recipe = lab::parse_lab_recipe(a->recipe);
       }
       if (a->check) {
+        lab::check_lab_recipe_files(recipe);
         std::cout << (a->resume.empty() ? a->recipe : a->resume) << ": valid (" << recipe.stages.size()
                   << " stages)\n";
         return 0;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "host/common/Limits.hpp"
 #include "host/common/Progress.hpp"
 #include "host/lab/LabSession.hpp"
 
@@ -114,7 +115,9 @@ bool LabSession<ExecSpace>::hold_to_equilibrium(const std::array<AxisControl, 3>
   // recorded, so only its end test is repeated (a pure function of the restored state).
   bool resumed = resumable && resuming();
   const double t_end = resumed ? resume_.at("t_end") : engine_->time() + crit.max_time;
-  Progress prog("lab " + stage_name_, static_cast<int64_t>(crit.max_time / engine_->dt()));
+  Progress prog("lab " + stage_name_, checked_count(crit.max_time / engine_->dt(), kMaxSteps,
+                                                    cat("lab stage '", stage_name_, "': steps"),
+                                                    "the most steps a stage may take"));
   const int64_t s0 = resumed ? static_cast<int64_t>(resume_.at("hold_s0")) : engine_->steps();
   if (resumed) resume_.clear();
   for (;;) {
