@@ -144,10 +144,16 @@ TEST(TEST_CATEGORY, dem_checkpoint_of_other_schema_version_or_damaged_is_refused
   std::remove(path.c_str());
 }
 
-/// Replace dataset `group/name` of the checkpoint at `path` by `values` (same shape).
+/// Replace dataset `group/name` of the checkpoint at `path` by `values` (same shape), as an
+/// external tool that writes no state digest would: the digest attribute is removed, so the
+/// read checks the state itself (a file edited with its digest kept is refused as corrupt).
 void rewrite(const std::string& path, const std::string& group, const std::string& name,
              const std::vector<double>& values) {
   const io::h5::Location root = open_rw(path);
+  {
+    const io::h5::Location st = root.open_group("state");
+    if (st.has_attr("state_digest")) ASSERT_GE(H5Adelete(st.id(), "state_digest"), 0);
+  }
   io::h5::Location g = root.open_group(group.substr(0, group.find('/')));
   if (group.find('/') != std::string::npos) g = g.open_group(group.substr(group.find('/') + 1));
   const std::vector<hsize_t> dims = g.shape(name);
@@ -202,6 +208,20 @@ TEST(TEST_CATEGORY, dem_checkpoint_with_impossible_state_or_flipped_bits_is_refu
   for (int a = 0; a < 4; ++a) q[4 * 4 + size_t(a)] *= 1.0 + 1e-9;
   rewrite(path, "state/grains", "orientation", q);
   EXPECT_EQ(read_error(path), "");
+  // A chunk zeroed together with its Fletcher32 checksum passes the filter (the checksum of
+  // zeros is zero); the state digest is what refuses it. Zeroing is done through HDF5 here
+  // (a rewrite that keeps the digest attribute), which is the same state change.
+  dem::write_dem_checkpoint(path, st, morph);
+  {
+    const io::h5::Location root = open_rw(path);
+    const io::h5::Location g = root.open_group("state").open_group("grains");
+    const std::vector<hsize_t> dims = g.shape("angular_velocity");
+    ASSERT_GE(H5Ldelete(g.id(), "angular_velocity", H5P_DEFAULT), 0);
+    g.write("angular_velocity", std::vector<double>(st.grains.angular_velocity.size(), 0.0), dims);
+  }
+  msg = read_error(path);
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("does not match its digest"), std::string::npos) << msg;
   // One flipped bit in the stored bytes of state/grains/velocity: the Fletcher32 checksum.
   dem::write_dem_checkpoint(path, st, morph);
   haddr_t address = 0;

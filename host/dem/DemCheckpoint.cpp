@@ -3,6 +3,7 @@
 #include "host/dem/DemCheckpoint.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include "host/common/Error.hpp"
@@ -361,6 +362,24 @@ void validate_dem_checkpoint_state(const DemEngineState& s, const std::string& f
   }
 }
 
+std::string dem_state_digest(const DemEngineState& state) {
+  uint64_t h = 14695981039346656037ULL;
+  const auto add = [&h](const void* p, size_t n) {
+    const auto* c = static_cast<const unsigned char*>(p);
+    for (size_t i = 0; i < n; ++i) h = (h ^ c[i]) * 1099511628211ULL;
+  };
+  for_each_dem_state_array(state, [&](const char*, const char*, const auto& v, size_t) {
+    add(v.data(), v.size() * sizeof(v[0]));
+  });
+  for (const DemMaterial& m : state.setup.materials) add(&m.mu, sizeof m.mu);
+  const int64_t rebuilds = state.rebuilds;
+  add(&rebuilds, sizeof rebuilds), add(&state.steps, sizeof state.steps), add(&state.time, sizeof state.time);
+  add(&state.dt, sizeof state.dt), add(&state.skin, sizeof state.skin);
+  char b[20];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
+  return b;
+}
+
 void write_dem_checkpoint(const std::string& path, const DemEngineState& state,
                           const std::vector<morphology::LevelSetGrain>& morphologies) {
   validate_dem_state(state, "DEM checkpoint for '" + path + "'");
@@ -376,6 +395,7 @@ void write_dem_checkpoint(const std::string& path, const DemEngineState& state,
       st.write_attr("dt", state.dt);
       st.write_attr("skin", state.skin);
       st.write_attr("rebuilds", int64_t(state.rebuilds));
+      st.write_attr("state_digest", dem_state_digest(state));
     }
     root.create_group("lists");
     root.create_group("history");
@@ -400,6 +420,7 @@ DemCheckpoint read_dem_checkpoint(const std::string& path) {
   DemCheckpoint out;
   DemEngineState& s = out.state;
   s.setup = read_setup(root, version);
+  std::string digest;  // absent in files of older builds
   {
     const io::h5::Location st = root.open_group("state");
     s.time = attr_double(st, "time");
@@ -407,6 +428,7 @@ DemCheckpoint read_dem_checkpoint(const std::string& path) {
     s.dt = attr_double(st, "dt");
     s.skin = attr_double(st, "skin");
     s.rebuilds = static_cast<int>(attr_int(st, "rebuilds"));
+    if (st.has_attr("state_digest")) digest = st.read_attr_string("state_digest");
   }
   Groups groups(root, false);
   for_each_dem_state_array(s, [&](const char* group, const char* name, auto& v, size_t cols) {
@@ -426,6 +448,9 @@ DemCheckpoint read_dem_checkpoint(const std::string& path) {
   }
   validate_dem_state(s, "DEM checkpoint '" + path + "'");
   validate_dem_checkpoint_state(s, path);
+  if (!digest.empty() && digest != dem_state_digest(s))
+    throw Error("DEM checkpoint '" + path + "': the state does not match its digest /state/state_digest (" +
+                digest + " stored, " + dem_state_digest(s) + " read): the file is corrupt");
   out.morphologies = morphology::read_morphology_library(root.open_group("morphology")).grains;
   validate_dem_setup(s.setup, out.morphologies);
   return out;

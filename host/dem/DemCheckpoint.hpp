@@ -45,6 +45,13 @@ void validate_dem_checkpoint_state(const DemEngineState& state, const std::strin
 /// \brief Read a checkpoint. A different format or schema version, a missing group or
 ///        dataset, a wrong shape or inconsistent arrays, a dataset failing its checksum, an
 ///        impossible state (validate_dem_checkpoint_state): grainlab::Error naming the file
+/// \brief 64-bit FNV-1a hash (16 hex digits) of every array and scalar of `state` (grains,
+///        contact lists and history, last forces, walls, cells, clock, friction): equal
+///        digests, equal continuations. Stored in checkpoints (attribute /state/state_digest)
+///        and checked on read, so corrupted data that passes the per-chunk checksums (a
+///        zeroed chunk together with its checksum) is refused; printed by `dem info`.
+std::string dem_state_digest(const DemEngineState& state);
+
 ///        and the key.
 DemCheckpoint read_dem_checkpoint(const std::string& path);
 

@@ -216,66 +216,6 @@ int run_clone(const std::string& in, int copies, int specimen, const std::string
   return 0;
 }
 
-/// \brief FNV-1a 64 of the bytes of the arrays that define the state's evolution (grains,
-///        candidate lists, contact history and last forces, walls, cells, clock): two
-///        checkpoints with equal digests restart identically (the HDF5 files themselves
-///        differ by their object timestamps).
-class Digest {
- public:
-  template <class T>
-  void add(const std::vector<T>& v) {
-    add_bytes(v.data(), v.size() * sizeof(T));
-  }
-  template <class T>
-  void add_value(const T& x) {
-    add_bytes(&x, sizeof x);
-  }
-  std::string hex() const {
-    char b[20];
-    std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h_));
-    return b;
-  }
-
- private:
-  void add_bytes(const void* p, size_t n) {
-    const auto* c = static_cast<const unsigned char*>(p);
-    for (size_t i = 0; i < n; ++i) h_ = (h_ ^ c[i]) * 1099511628211ULL;
-  }
-  uint64_t h_ = 14695981039346656037ULL;
-};
-
-std::string state_digest(const dem::DemEngineState& s) {
-  Digest d;
-  const auto& g = s.grains;
-  for (const auto* v : {&g.position, &g.orientation, &g.velocity, &g.angular_velocity, &g.force, &g.torque,
-                        &g.position_at_build, &g.work_body, &g.work_boundary, &g.dissipated_friction,
-                        &g.dissipated_contact_damping, &g.dissipated_global_damping})
-    d.add(*v);
-  d.add(g.morphology), d.add(g.material), d.add(g.specimen), d.add(g.flags);
-  for (const auto* p : {&s.pairs.first, &s.pairs.second, &s.pairs.row_offset, &s.pairs.col_offset,
-                        &s.pairs.col_pair, &s.pairs.order, &s.pairs.image})
-    d.add(*p);
-  d.add(s.pairs.nodes_from_second);
-  for (const auto* p : {&s.wall_pairs.wall, &s.wall_pairs.grain, &s.wall_pairs.wall_offset,
-                        &s.wall_pairs.grain_offset, &s.wall_pairs.grain_pair})
-    d.add(*p);
-  for (const auto* h : {&s.pair_history, &s.wall_history})
-    d.add(h->offset), d.add(h->count), d.add(h->node), d.add(h->shear);
-  for (const auto* r : {&s.pair_results, &s.wall_results}) {
-    for (const auto* v :
-         {&r->force, &r->torque_first, &r->torque_second, &r->point, &r->normal, &r->elastic_energy,
-          &r->friction_increment, &r->damping_increment, &r->max_penetration, &r->boundary_power})
-      d.add(*v);
-    d.add(r->node_count);
-  }
-  for (const auto* v :
-       {&s.wall_point, &s.wall_velocity, &s.wall_point_at_build, &s.initial_balance, &s.initial_scale,
-        &s.initial_power, &s.cell_h, &s.cell_velocity_gradient, &s.cell_h_at_build, &s.cell_work})
-    d.add(*v);
-  for (const auto& m : s.setup.materials) d.add_value(m.mu);
-  d.add_value(s.rebuilds), d.add_value(s.steps), d.add_value(s.time), d.add_value(s.dt), d.add_value(s.skin);
-  return d.hex();
-}
 
 int run_info(const std::string& path, bool json) {
   const dem::DemCheckpoint c = read_checkpoint_for("info", path);
@@ -297,7 +237,7 @@ int run_info(const std::string& path, bool json) {
   j["dt"] = s.dt;
   j["skin"] = s.skin;
   j["rebuilds"] = s.rebuilds;
-  j["state_digest"] = state_digest(s);
+  j["state_digest"] = dem::dem_state_digest(s);
   if (json) {
     std::cout << j.dump(2) << "\n";
   } else {
