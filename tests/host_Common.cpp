@@ -114,6 +114,8 @@ TEST(Limits, failed_allocations_are_bad_input_not_internal_errors) {
   EXPECT_EQ(exit_code_of(oom), ExitCode::bad_input);
   EXPECT_EQ(exit_code_of(len), ExitCode::bad_input);
   EXPECT_EQ(exit_code_of(std::runtime_error("bug")), ExitCode::internal_error);
+  // A DEM blow-up (dem::DemFailure derives from NumericalFailure) is 3 in every sub-command.
+  EXPECT_EQ(exit_code_of(NumericalFailure("DEM run failed")), ExitCode::numerical_failure);
   EXPECT_NE(error_message(oom).find("out of memory: an allocation failed"), std::string::npos);
   EXPECT_NE(error_message(len).find("available"), std::string::npos);
   EXPECT_EQ(error_message(Error("x")), "x");

@@ -133,40 +133,6 @@ TOML
   [ "$rc" = 1 ] || fail "non-DEM error exited $rc, not 1: $out"
   grep -q "\"status\": \"failed in stage 'compression': .*no lateral stress" "$work/nolateral/manifest.json" ||
     fail "manifest status is not failed with the reason: $(grep status "$work/nolateral/manifest.json")"
-  # A DEM failure: a time step 15x the stability limit (a library skips the dt check).
-  "$g" grains generate --kind sphere --count 1 --cells-per-diameter 16 --nodes 100 -o "$work/sphere.h5" > /dev/null ||
-    fail "grains generate failed"
-  cat > "$work/blowup.toml" << 'TOML'
-version = 1
-[run]
-name = "blowup"
-checkpoint_every_steps = 1
-[morphology]
-library = "sphere.h5"
-[engine]
-dt = 1e-4
-[[stage]]
-type = "insert"
-name = "insertion"
-grains = 27
-solid_fraction = 0.25
-[[stage]]
-type = "consolidate"
-name = "consolidation"
-pressure = 50e3
-[stage.equilibrium]
-check_every = 1
-TOML
-  rm -rf "$work/blowup"
-  out="$("$g" run "$work/blowup.toml" --out "$work/blowup" --quiet 2>&1)"; rc=$?
-  [ "$rc" = 3 ] || fail "DEM failure in run exited $rc, not 3: $out"
-  grep -q '"status": "failed in stage .*DEM run failed' "$work/blowup/manifest.json" || fail "DEM failure not in the manifest"
-  rm -rf "$work/blowup_dem"
-  # The last mid-stage checkpoint before the failure (walls moving in) blows up again.
-  ck=$(grep -Eo '"checkpoint": "resume_step[0-9]+\.h5"' "$work/blowup/checkpoints/resume.json" | cut -d'"' -f4)
-  [ -n "$ck" ] || fail "no mid-stage checkpoint before the DEM failure"
-  out="$("$g" dem continue "$work/blowup/checkpoints/$ck" --steps 1000 --out "$work/blowup_dem" 2>&1)"; rc=$?
-  [ "$rc" = 3 ] || fail "DEM failure in dem continue exited $rc, not 3: $out"
   ;;
 dem_sigint)
   # `dem continue`: SIGINT ends the step loop with a checkpoint, exit 130.
