@@ -13,7 +13,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${GRAINLAB_BUILD_DIR:-$root/build}"
 log() { echo "[grainlab:setup] $*" >&2; }
 
-packages=(cmake g++ make pkg-config libeigen3-dev libhdf5-dev libfaiss-dev libopenblas-dev
+packages=(cmake g++ make pkg-config python3 libeigen3-dev libhdf5-dev libfaiss-dev libopenblas-dev
           libgtest-dev googletest libbenchmark-dev libcli11-dev libtoml11-dev nlohmann-json3-dev
           zlib1g-dev)
 missing=()

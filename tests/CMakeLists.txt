@@ -294,3 +294,14 @@ foreach(case ${_limits_cases})
            $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_BINARY_DIR}/cli_limits ${_limits_bench})
   set_tests_properties(cli_limits_${case} PROPERTIES LABELS cli ENVIRONMENT "OMP_NUM_THREADS=1")
 endforeach()
+
+# Fuzz corpus (tests/fuzz/fuzz_cli.py, docs/testing.md): malformed recipes, meshes, data
+# sets, checkpoints, libraries and label volumes; every case must end in a clean exit.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME cli_fuzz_corpus COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_cli.py
+           --grainlab $<TARGET_FILE:grainlab> --data ${CMAKE_CURRENT_SOURCE_DIR}/data
+           --work ${CMAKE_CURRENT_BINARY_DIR}/cli_fuzz --seed 1 --per-base 24
+           --report ${CMAKE_CURRENT_BINARY_DIR}/cli_fuzz_report.json)
+  set_tests_properties(cli_fuzz_corpus PROPERTIES LABELS cli TIMEOUT 900)
+endif()
