@@ -65,7 +65,7 @@ for f in "${exes[@]}"; do ldd "$f"; done | awk '$2 == "=>" && $3 ~ /^\// {print 
     esac
   done
 {
-  echo "commit $(git -C "$root" rev-parse HEAD 2>/dev/null || echo unknown)$(git -C "$root" diff --quiet 2>/dev/null || echo ' (with uncommitted changes)') of $root"
+  echo "commit $(git -C "$src" rev-parse HEAD 2>/dev/null || echo unknown)$(git -C "$src" diff --quiet 2>/dev/null || echo ' (with uncommitted changes)') of $src"
   echo "build_dir $build"
   echo "source_dir $src"
   echo "packed $(date -u +%Y-%m-%dT%H:%M:%SZ) on $(hostname)"
