@@ -2,15 +2,12 @@
 
 #include <cmath>
 
+#include "ddsolver/core/Mandel.hpp"
 #include "host/common/Error.hpp"
 
 namespace grainlab {
 namespace dd {
 namespace {
-
-constexpr double kSqrt2 = 1.4142135623730951;
-constexpr double kSqrt3 = 1.7320508075688772;
-constexpr double kSqrt6 = 2.449489742783178;
 
 void mandel_coordinates(const Vec6& v, double* o) {
   o[0] = (v[0] + v[1] + v[2]) / kSqrt3;

@@ -7,10 +7,6 @@
 namespace grainlab {
 namespace dd {
 
-namespace {
-const double kSqrt2 = std::sqrt(2.0);
-}
-
 Vec6 to_mandel(const Eigen::Matrix3d& t) {
   Vec6 v;
   v << t(0, 0), t(1, 1), t(2, 2), kSqrt2 * 0.5 * (t(1, 2) + t(2, 1)), kSqrt2 * 0.5 * (t(0, 2) + t(2, 0)),

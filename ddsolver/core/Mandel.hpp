@@ -12,6 +12,12 @@ namespace dd {
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 
+/// \brief sqrt(2) (the Mandel factor of the shear components), sqrt(3) and sqrt(6) (the
+///        spherical and deviatoric unit bases), correctly rounded doubles.
+inline constexpr double kSqrt2 = 1.4142135623730951;
+inline constexpr double kSqrt3 = 1.7320508075688772;
+inline constexpr double kSqrt6 = 2.449489742783178;
+
 /// \brief Symmetric part of t in Mandel notation.
 Vec6 to_mandel(const Eigen::Matrix3d& t);
 /// \brief Isotropic stiffness lambda I(x)I + 2 mu I_sym as a 6x6 Mandel matrix.

@@ -5,15 +5,12 @@
 #include <limits>
 
 #include "ddsolver/micropolar/MicropolarElasticity.hpp"
+#include "ddsolver/core/Mandel.hpp"
 #include "host/common/Error.hpp"
 
 namespace grainlab {
 namespace dd {
 namespace {
-
-constexpr double kSqrt2 = 1.4142135623730951;
-constexpr double kSqrt3 = 1.7320508075688772;
-constexpr double kSqrt6 = 2.449489742783178;
 
 /// Relative margin keeping the 2D ratio c_sph / c_dev strictly inside the thesis'
 /// constraint (plane strain > 1/3, plane stress < 3), so the returned moduli satisfy

@@ -74,14 +74,6 @@ StageEnergyBalance balance_from(const nlohmann::json& j) {
   return b;
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(cat("cannot read '", path, "'"));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 }  // namespace
 
 template <class ExecSpace>
@@ -342,13 +334,7 @@ LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& option
   } catch (const dem::DemFailure&) {
     throw;  // the manifest already says "failed in stage ..." (LabRunOutputs::failure)
   } catch (const std::exception& e) {
-    rec.stopped_stage = current;
-    rec.stopped_step = -1;
-    rec.stopped_signal.clear();
-    try {
-      finish_run_record(rec, dir, cat("failed in stage '", current, "': ", e.what()), elapsed());
-    } catch (const std::exception&) {
-    }
+    record_failed_run(rec, dir, current, e, elapsed());
     throw;
   }
   return rec;

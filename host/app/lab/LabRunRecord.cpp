@@ -18,8 +18,6 @@
 
 namespace grainlab {
 namespace lab {
-namespace {
-
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(cat("cannot read '", path, "'"));
@@ -27,6 +25,19 @@ std::string read_text(const std::string& path) {
   ss << in.rdbuf();
   return ss.str();
 }
+
+void record_failed_run(LabRunRecord& rec, const std::string& directory, const std::string& stage,
+                       const std::exception& error, double wall_seconds) noexcept {
+  try {
+    rec.stopped_stage = stage;
+    rec.stopped_step = -1;
+    rec.stopped_signal.clear();
+    finish_run_record(rec, directory, cat("failed in stage '", stage, "': ", error.what()), wall_seconds);
+  } catch (...) {
+  }
+}
+
+namespace {
 
 /// \brief A manifest number: JSON has no NaN or infinity (nlohmann writes them as null).
 double num(const nlohmann::json& j) { return j.is_null() ? std::nan("") : j.get<double>(); }

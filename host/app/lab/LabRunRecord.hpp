@@ -73,6 +73,14 @@ void read_run_record(LabRunRecord& rec, const std::string& directory);
 /// \brief Set status, wall time and finish time; write the manifest.
 void finish_run_record(LabRunRecord& rec, const std::string& directory, const std::string& status,
                        double wall_seconds);
+/// \brief A run ended by an error other than a DEM failure or an interrupt, in `stage`:
+///        the manifest records "failed in stage '<stage>': <what>" with the stage as where
+///        the run stopped, as far as it can still be written (never throws; the caller
+///        rethrows the error).
+void record_failed_run(LabRunRecord& rec, const std::string& directory, const std::string& stage,
+                       const std::exception& error, double wall_seconds) noexcept;
+/// \brief The whole text of a file (IoError naming it when it cannot be read).
+std::string read_text(const std::string& path);
 /// \brief Plots, triaxial summaries (summary.txt) and the output list of a finished run.
 void finish_lab_outputs(LabRunRecord& rec, const LabRecipe& recipe, const TimeSeries& series,
                         const std::string& directory);

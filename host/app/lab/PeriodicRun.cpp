@@ -290,12 +290,7 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
   } catch (const dem::DemFailure&) {
     throw;  // the manifest already says "failed in stage ..." (LabRunOutputs::failure)
   } catch (const std::exception& e) {
-    rec.stopped_stage = current;
-    try {
-      finish_run_record(rec, dir, cat("failed in stage '", current, "': ", e.what()),
-                        std::chrono::duration<double>(Clock::now() - t0).count());
-    } catch (const std::exception&) {
-    }
+    record_failed_run(rec, dir, current, e, std::chrono::duration<double>(Clock::now() - t0).count());
     throw;
   }
   return rec;
