@@ -90,7 +90,7 @@ void add_run_command(CLI::App& app) {
                              manifest_status(o.directory) != "completed";
       if (!a->resume.empty()) {
         require(!recipe.periodic, "--resume: '", o.directory,
-                "' is a periodic run; continuing periodic runs is not implemented yet (its stage checkpoints "
+                "' is a periodic run; periodic runs have no resume points (its stage checkpoints "
                 "can start a new recipe with [run] start)");
         require(resumable, "--resume: '", o.directory, "' holds no unfinished run to continue (status '",
                 manifest_status(o.directory), "'); start a new run with RECIPE --out DIR --force");

@@ -80,7 +80,7 @@ template <class ExecSpace>
 LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& options) {
   if (recipe.periodic) {
     require(!options.resume,
-            "--resume: continuing periodic runs is not implemented yet; start over with --force");
+            "--resume: periodic runs have no resume points (no mid-stage checkpoints); start over with --force");
     return run_periodic_recipe<ExecSpace>(recipe, options.directory, options.progress);
   }
   using Clock = std::chrono::steady_clock;
