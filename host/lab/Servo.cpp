@@ -44,7 +44,12 @@ ServoCommand servo_command(const std::array<AxisControl, 3>& c, const ServoSetti
         const double v_p = s.gain_factor * (c[a].target - P) * in.box.area[a] / (K * in.dt + C);
         const double tau = servo_response_time(s, in.box.length[a], in.dt);
         const double v_cap = 0.5 * out.rate_cap * in.box.length[a];
-        const double v_i = std::max(-v_cap, std::min(v_cap, in.integral[a] + v_p * in.dt / tau));
+        double v_i = std::max(-v_cap, std::min(v_cap, in.integral[a] + v_p * in.dt / tau));
+        // Conditional integration (anti-windup): while the command is at the cap, an
+        // increment that pushes further into the cap is not integrated, so the integral
+        // does not carry the wall past the target once the error changes sign.
+        const bool at_cap = std::fabs(2.0 * (v_p + v_i) / in.box.length[a]) > out.rate_cap;
+        if (at_cap && (v_i - in.integral[a]) * (v_p + v_i) > 0) v_i = in.integral[a];
         out.integral[a] = v_i;
         double rate = -2.0 * (v_p + v_i) / in.box.length[a];
         if (std::fabs(rate) > out.rate_cap) {
