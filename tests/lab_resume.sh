@@ -14,6 +14,9 @@
 #   dem_sigint `dem continue` stopped by SIGINT: exit 130 and a checkpoint after the last step
 #   failure    a non-DEM error mid-run leaves status "failed" with the reason (exit 1); a DEM
 #              failure exits 3 in `run` and in `dem continue`
+#   stages     (RECIPE: tests/data/lab_resume_stages.toml) SIGKILL mid-stage in each of a
+#              pluviation, a consolidation at a temporary friction, a probe and a hold, a
+#              --resume after each: the end equals an uninterrupted run of the recipe
 set -u
 case="$1"; g="$2"; recipe="$3"; work="$4"
 fail() { echo "lab_resume $case: $*"; exit 1; }
@@ -23,6 +26,11 @@ digest() { "$g" dem info --json "$1" | grep -Eo '"state_digest": "[0-9a-f]+"'; }
 start_and_wait() {
   "$g" run "$recipe" --out "$1" --quiet > "$1.log" 2>&1 &
   pid=$!
+  wait_mid_stage "$@"
+}
+# Wait until the resume point of the run $pid into $1 is a mid-stage checkpoint (of stage
+# $2 when given).
+wait_mid_stage() {
   for _ in $(seq 1 6000); do
     if grep -q '"mid_stage": true' "$1/checkpoints/resume.json" 2> /dev/null &&
        { [ -z "${2:-}" ] || grep -q "\"stage_name\": \"$2\"" "$1/checkpoints/resume.json"; }; then
@@ -133,6 +141,27 @@ TOML
   [ "$rc" = 1 ] || fail "non-DEM error exited $rc, not 1: $out"
   grep -q "\"status\": \"failed in stage 'compression': .*no lateral stress" "$work/nolateral/manifest.json" ||
     fail "manifest status is not failed with the reason: $(grep status "$work/nolateral/manifest.json")"
+  ;;
+stages)
+  rm -rf "$work/stages_ref" "$work/stages"
+  "$g" run "$recipe" --out "$work/stages_ref" --quiet > /dev/null || fail "reference run failed"
+  d="$work/stages"
+  start_and_wait "$d" pluviation
+  for next in consolidation probe hold; do
+    kill -9 "$pid"; wait "$pid" 2> /dev/null
+    "$g" run --resume "$d" --quiet > "$d.log" 2>&1 &
+    pid=$!
+    wait_mid_stage "$d" "$next"
+  done
+  kill -9 "$pid"; wait "$pid" 2> /dev/null
+  "$g" run --resume "$d" --quiet > /dev/null || fail "--resume in the hold failed"
+  for f in 1_pluviation 2_consolidation 3_probe 4_hold; do
+    [ "$(digest "$d/checkpoints/$f.h5")" = "$(digest "$work/stages_ref/checkpoints/$f.h5")" ] ||
+      fail "checkpoint $f of the resumed run differs from the uninterrupted run's"
+  done
+  cmp -s "$d/timeseries.csv" "$work/stages_ref/timeseries.csv" || fail "time series differs from the uninterrupted run's"
+  grep -q '"status": "completed"' "$d/manifest.json" || fail "resumed run not completed"
+  [ "$(grep -c '"checkpoint": "' "$d/manifest.json")" = 4 ] || fail "manifest lacks stages"
   ;;
 dem_sigint)
   # `dem continue`: SIGINT ends the step loop with a checkpoint, exit 130.

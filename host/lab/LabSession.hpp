@@ -76,8 +76,9 @@ class LabSession {
   /// \brief Current wall-to-wall lengths [m] (wall positions only: no device access).
   Vec3d lengths() const;
   /// \brief Loop state of the stage in progress at its last sample, when that stage can be
-  ///        resumed mid-stage (consolidation without a target void ratio, triaxial
-  ///        compression); empty otherwise. Together with save_state() at that sample it
+  ///        resumed mid-stage (every stage but insertion, which takes no steps, and a
+  ///        consolidation to a target void ratio, whose trials are not sampled); empty
+  ///        otherwise. Together with save_state() at that sample it
   ///        lets a new session continue the stage bit for bit (resume_stage()). Values are
   ///        doubles (step counts below 2^53 are exact).
   const std::map<std::string, double>& stage_cursor() const { return cursor_; }
@@ -117,8 +118,12 @@ class LabSession {
   void stage_friction(double f);
   void restore_friction();
   /// \brief Servo with `c` until `crit` holds or max_time passes; samples every check.
+  ///        `locals` (non-null): the hold is resumable; every sample marks a stage cursor
+  ///        of these caller's loop variables and the hold's own, and a resumed session
+  ///        continues the hold from that cursor.
   bool hold_to_equilibrium(const std::array<AxisControl, 3>& c, const ServoSettings& st,
-                           const EquilibriumCriteria& crit, EquilibriumState& last, bool resumable = false);
+                           const EquilibriumCriteria& crit, EquilibriumState& last,
+                           const std::map<std::string, double>* locals = nullptr);
 
   // Preparation stages (detail/LabSessionPreparation.hpp).
   StageReport run_insert(const InsertStage& s);
@@ -126,10 +131,13 @@ class LabSession {
 
   // Consolidation (detail/LabSessionConsolidation.hpp).
   StageReport run_consolidate(const ConsolidateStage& s);
-  /// \brief Consolidation at inter-particle friction `friction`, then the material's
-  ///        friction restored and held to equilibrium again (a lower friction can let the
-  ///        structure collapse). Returns whether both holds met the criteria.
-  bool consolidate_with_friction(const ConsolidateStage& s, double friction, EquilibriumState& e);
+  /// \brief Consolidation at inter-particle friction `friction` (< 0: the material's),
+  ///        then, when it differs, the material's friction restored and held to
+  ///        equilibrium again (a lower friction can let the structure collapse): the state
+  ///        reported is the one at the material's friction. Returns whether both holds met
+  ///        the criteria; `resumable`: the holds mark stage cursors and continue one.
+  bool consolidate_with_friction(const ConsolidateStage& s, double friction, EquilibriumState& e,
+                                 bool resumable = false);
   /// \brief ConsolidateStage::target_void_ratio: friction search over trial
   ///        consolidations from the stage's start state (VoidRatioSearch), then the closest
   ///        trial again as the stage's result (observed; the trials are not).
@@ -140,8 +148,11 @@ class LabSession {
 
   // Stress probes and holds (detail/LabSessionProbe.hpp).
   /// \brief Servo the stress targets from `from` to `to` (tension positive) along the
-  ///        straight path, then hold to equilibrium.
-  bool probe_leg(const Vec3d& from, const Vec3d& to, const ProbeStage& s, EquilibriumState& e);
+  ///        straight path, then hold to equilibrium; ramp and hold are sampled every
+  ///        `s.equilibrium.check_every` steps, each sample marking a cursor of `locals`
+  ///        and the leg's own variables (a resumed session continues the leg).
+  bool probe_leg(const Vec3d& from, const Vec3d& to, const ProbeStage& s, EquilibriumState& e,
+                 std::map<std::string, double> locals);
   StageReport run_probe(const ProbeStage& s);
   StageReport run_hold(const HoldStage& s);
 

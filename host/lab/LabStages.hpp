@@ -65,7 +65,10 @@ struct PluviateStage {
 };
 
 /// \brief Isotropic consolidation (or unloading) to `pressure` [Pa, > 0] on all six walls
-///        by the servo, then hold until `equilibrium`. Gravity is switched off.
+///        by the servo, then hold until `equilibrium`. Gravity is switched off. A
+///        temporary `friction` (>= 0, not the material's) holds only during the first
+///        hold: the material's friction is then restored and the specimen held to
+///        `equilibrium` again, and the stage reports that state.
 ///        Target void ratio (`target_void_ratio` > 0, wall-bounded and periodic runs): the
 ///        inter-particle friction of the consolidation is searched (bracketing secant,
 ///        Illinois variant, on `friction_range`, by default [0, material mu]: a higher

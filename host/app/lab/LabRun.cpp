@@ -128,18 +128,19 @@ LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& option
         }
       }
     }
+    // The specimen the recipe starts from: its start checkpoint, or made by its first stage.
+    const auto start_session = [&](const std::vector<morphology::LevelSetGrain>& m) {
+      if (!recipe.start.empty()) return std::make_unique<LabSession<ExecSpace>>(m, start.state);
+      LabInputs in;
+      in.morphologies = m;
+      in.material = recipe.material;
+      in.seed = recipe.seed;
+      in.config = recipe.engine;
+      return std::make_unique<LabSession<ExecSpace>>(in, recipe.stages[0].stage, recipe.stages[0].name);
+    };
     if (!session) {
       morph = recipe_morphologies(recipe, recipe.start.empty() ? nullptr : &start);
-      if (!recipe.start.empty()) {
-        session = std::make_unique<LabSession<ExecSpace>>(morph, start.state);
-      } else {
-        LabInputs in;
-        in.morphologies = morph;
-        in.material = recipe.material;
-        in.seed = recipe.seed;
-        in.config = recipe.engine;
-        session = std::make_unique<LabSession<ExecSpace>>(in, recipe.stages[0].stage, recipe.stages[0].name);
-      }
+      session = start_session(morph);
     }
     auto& engine = session->engine();
     rec.grains = engine.n_grains();
@@ -238,9 +239,13 @@ LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& option
       // A resumed stage is homogenized against its start state, the previous checkpoint.
       std::unique_ptr<LabSession<ExecSpace>> at_start;
       if (resumed) {
-        const std::string s0 = k > 0 ? rec.stages[k - 1].checkpoint : recipe.start;
-        const dem::DemCheckpoint c = dem::read_dem_checkpoint(s0);
-        at_start = std::make_unique<LabSession<ExecSpace>>(morph, c.state);
+        if (k > 0) {
+          const dem::DemCheckpoint c = dem::read_dem_checkpoint(rec.stages[k - 1].checkpoint);
+          at_start = std::make_unique<LabSession<ExecSpace>>(morph, c.state);
+        } else {
+          if (!recipe.start.empty()) start = dem::read_dem_checkpoint(recipe.start);
+          at_start = start_session(morph);  // the same specimen again (a fixed seed)
+        }
       }
       LabSession<ExecSpace>& s_start = at_start ? *at_start : *session;
       if (!prep && !have_reference) {

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <string>
 
 #include "host/common/Error.hpp"
@@ -19,32 +20,45 @@ template <class ExecSpace>
 StageReport LabSession<ExecSpace>::run_consolidate(const ConsolidateStage& s) {
   if (s.target_void_ratio > 0) return run_consolidate_to_void_ratio(s);
   StageReport r;
-  gravity_off();
-  if (!resuming()) stage_friction(s.friction);  // a resumed state carries the stage friction
-  const std::array<AxisControl, 3> c{AxisControl{AxisMode::Stress, s.pressure},
-                                     AxisControl{AxisMode::Stress, s.pressure},
-                                     AxisControl{AxisMode::Stress, s.pressure}};
   EquilibriumState e;
-  r.equilibrium_met = hold_to_equilibrium(c, settings(s.inertial_number, s.pressure), s.equilibrium, e, true);
-  restore_friction();
+  r.equilibrium_met = consolidate_with_friction(s, s.friction, e, true);
   const LabSample smp = sample();
+  const bool temporary = s.friction >= 0 && s.friction != mu_material_;
   r.summary = cat("consolidated to p = ", smp.p, " Pa (target ", s.pressure, " Pa), void ratio ",
-                  smp.void_ratio, "; ", equilibrium_summary(e, s.equilibrium));
+                  smp.void_ratio,
+                  temporary ? cat(" (at friction ", s.friction, ", then held again at the material's ",
+                                  mu_material_, ")")
+                            : std::string(),
+                  "; ", equilibrium_summary(e, s.equilibrium));
   return r;
 }
 
 template <class ExecSpace>
 bool LabSession<ExecSpace>::consolidate_with_friction(const ConsolidateStage& s, double friction,
-                                                      EquilibriumState& e) {
+                                                      EquilibriumState& e, bool resumable) {
   gravity_off();
-  stage_friction(friction);
+  // Hold 0 at `friction`; hold 1 at the material's friction restored, when they differ. A
+  // resumed state carries the friction of the hold it stopped in.
+  int hold = 0;
+  bool met0 = false;
+  if (resumable && resuming()) {
+    hold = static_cast<int>(resume_.at("hold"));
+    if (hold == 1) met0 = resume_.at("met0") != 0.0;
+  } else {
+    stage_friction(friction);
+  }
   const std::array<AxisControl, 3> c{AxisControl{AxisMode::Stress, s.pressure},
                                      AxisControl{AxisMode::Stress, s.pressure},
                                      AxisControl{AxisMode::Stress, s.pressure}};
   const ServoSettings st = settings(s.inertial_number, s.pressure);
-  const bool met = hold_to_equilibrium(c, st, s.equilibrium, e);
-  restore_friction();
-  return hold_to_equilibrium(c, st, s.equilibrium, e) && met;
+  if (hold == 0) {
+    const std::map<std::string, double> at0{{"hold", 0.0}};
+    met0 = hold_to_equilibrium(c, st, s.equilibrium, e, resumable ? &at0 : nullptr);
+    restore_friction();
+  }
+  if (!(friction >= 0 && friction != mu_material_)) return met0;
+  const std::map<std::string, double> at1{{"hold", 1.0}, {"met0", met0 ? 1.0 : 0.0}};
+  return hold_to_equilibrium(c, st, s.equilibrium, e, resumable ? &at1 : nullptr) && met0;
 }
 
 template <class ExecSpace>

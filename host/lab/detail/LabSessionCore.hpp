@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <variant>
 #include <vector>
@@ -57,8 +58,9 @@ StageReport LabSession<ExecSpace>::run(const Stage& stage, const std::string& na
       "\"periodic\")");
   const bool prep =
       std::holds_alternative<InsertStage>(stage) || std::holds_alternative<PluviateStage>(stage);
-  if (prep)
-    require(pending_ == static_cast<int>(stage.index()), "lab stage '", name, "' (", stage_type_name(stage),
+  if (prep)  // a resumed preparation stage continues in a session made from its checkpoint
+    require(pending_ == static_cast<int>(stage.index()) || resuming(), "lab stage '", name, "' (",
+            stage_type_name(stage),
             "): a preparation stage must be the first stage of a new specimen, of the kind it was made with");
   else
     require(pending_ < 0, "lab stage '", name, "': run the preparation stage first");
@@ -79,6 +81,7 @@ StageReport LabSession<ExecSpace>::run(const Stage& stage, const std::string& na
     ref_length_ = {c.at("ref_x"), c.at("ref_y"), c.at("ref_z")};
     integral_ = {c.at("int_x"), c.at("int_y"), c.at("int_z")};
     last_box_.wall_stress = {c.at("lastbox_x"), c.at("lastbox_y"), c.at("lastbox_z")};
+    mu_material_ = c.at("mu_material");  // the state may carry a stage's temporary friction
   } else {
     max_inertial_ = 0.0;
     ref_length_ = measure().length;
@@ -91,12 +94,19 @@ StageReport LabSession<ExecSpace>::run(const Stage& stage, const std::string& na
   stage_name_ = name;
   progress_on_ = progress;
   StageReport r;
-  if (const auto* s = std::get_if<InsertStage>(&stage)) r = run_insert(*s);
-  if (const auto* s = std::get_if<PluviateStage>(&stage)) r = run_pluviate(*s);
-  if (const auto* s = std::get_if<ConsolidateStage>(&stage)) r = run_consolidate(*s);
-  if (const auto* s = std::get_if<TriaxialStage>(&stage)) r = run_triaxial(*s);
-  if (const auto* s = std::get_if<ProbeStage>(&stage)) r = run_probe(*s);
-  if (const auto* s = std::get_if<HoldStage>(&stage)) r = run_hold(*s);
+  const bool resumed = resuming();
+  try {
+    if (const auto* s = std::get_if<InsertStage>(&stage)) r = run_insert(*s);
+    if (const auto* s = std::get_if<PluviateStage>(&stage)) r = run_pluviate(*s);
+    if (const auto* s = std::get_if<ConsolidateStage>(&stage)) r = run_consolidate(*s);
+    if (const auto* s = std::get_if<TriaxialStage>(&stage)) r = run_triaxial(*s);
+    if (const auto* s = std::get_if<ProbeStage>(&stage)) r = run_probe(*s);
+    if (const auto* s = std::get_if<HoldStage>(&stage)) r = run_hold(*s);
+  } catch (const std::out_of_range&) {
+    if (!resumed) throw;
+    throw Error(cat("lab stage '", name, "': the resume point's stage cursor lacks entries of a ",
+                    stage_type_name(stage), " stage (a resume point of another grainlab version?)"));
+  }
   stop_walls();
   integral_ = {0, 0, 0};
   resume_.clear();
@@ -209,6 +219,7 @@ void LabSession<ExecSpace>::mark_cursor(std::map<std::string, double> c) {
   c["int_x"] = integral_[0], c["int_y"] = integral_[1], c["int_z"] = integral_[2];
   c["lastbox_x"] = last_box_.wall_stress[0], c["lastbox_y"] = last_box_.wall_stress[1];
   c["lastbox_z"] = last_box_.wall_stress[2];
+  c["mu_material"] = mu_material_;
   cursor_ = std::move(c);
 }
 

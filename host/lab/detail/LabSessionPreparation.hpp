@@ -30,42 +30,63 @@ StageReport LabSession<ExecSpace>::run_insert(const InsertStage& s) {
 template <class ExecSpace>
 StageReport LabSession<ExecSpace>::run_pluviate(const PluviateStage& s) {
   StageReport r;
-  stage_friction(s.friction);
+  // Cursor: the phase (0 falling, 1 settling), the fall's start time and duration, the
+  // steps of the fall so far and the end of the settling.
+  bool resumed = resuming();
+  const int phase = resumed ? static_cast<int>(resume_.at("phase")) : 0;
+  if (!resumed) stage_friction(s.friction);  // a resumed state carries the stage friction
   const dem::DemSetup& setup = engine_->setup();
   const double g = s.gravity;
-  const dem::BoxState b0 = measure();
-  const double fill = grain_volume_ / (0.6 * b0.length[0] * b0.length[1]);
-  double z_top = 0.0, r_max = 0.0;
-  for (const dem::DemGrain& gr : setup.grains) {
-    z_top = std::max(z_top, gr.position[2]);
-    r_max = std::max(r_max, morph_[gr.morphology].bounding_radius);
-  }
   const double v0 = std::sqrt(2.0 * g * s.drop_height);
-  const double fall = std::max(0.0, z_top - fill);
-  const double t_land = 1.2 * (-v0 + std::sqrt(v0 * v0 + 2.0 * g * fall)) / g;
+  double t0 = engine_->time(), t_land = 0.0;
+  if (resumed) {
+    t0 = resume_.at("t0");
+    t_land = resume_.at("t_land");
+  } else {
+    const dem::BoxState b0 = measure();
+    const double fill = grain_volume_ / (0.6 * b0.length[0] * b0.length[1]);
+    double z_top = 0.0;
+    for (const dem::DemGrain& gr : setup.grains) z_top = std::max(z_top, gr.position[2]);
+    const double fall = std::max(0.0, z_top - fill);
+    t_land = 1.2 * (-v0 + std::sqrt(v0 * v0 + 2.0 * g * fall)) / g;
+  }
   Progress prog("lab " + stage_name_, checked_count((t_land + s.equilibrium.max_time) / engine_->dt(),
                                                     kMaxSteps, cat("lab stage '", stage_name_, "': steps"),
                                                     "the most steps a stage may take"));
-  const int64_t s0 = engine_->steps();
-  const double t0 = engine_->time();
-  while (engine_->time() - t0 < t_land) {
-    engine_->step();
-    if (progress_on_ && engine_->steps() % 100 == 0)
-      prog.update(engine_->steps() - s0, engine_->time(), "falling");
+  const int64_t s0 = stage_s0_;
+  // The fall, sampled every check_every steps like the settling.
+  if (phase == 0) {
+    int64_t k = resumed ? static_cast<int64_t>(resume_.at("fall_k")) : 0;
+    if (resumed) resume_.clear(), resumed = false;
+    while (engine_->time() - t0 < t_land) {
+      engine_->step();
+      if (++k % s.equilibrium.check_every == 0) {
+        const LabSample smp = sample();
+        mark_cursor({{"phase", 0.0}, {"t0", t0}, {"t_land", t_land}, {"fall_k", static_cast<double>(k)}});
+        emit(smp);
+        if (progress_on_) prog.update(engine_->steps() - s0, engine_->time(), "falling");
+      }
+    }
   }
   const double gamma = s.settle_damping >= 0 ? s.settle_damping : 0.01 * std::sqrt(kn_ / m_mean_);
   engine_->set_global_damping(0, gamma);
   EquilibriumState e;
-  const double t_end = engine_->time() + s.equilibrium.max_time;
+  const double t_end = resumed ? resume_.at("t_end") : engine_->time() + s.equilibrium.max_time;
+  resume_.clear();
   for (;;) {
-    engine_->run(s.equilibrium.check_every);
+    // A resumed settling repeats only the end test of its last sample.
+    if (!resumed) engine_->run(s.equilibrium.check_every);
     e = equilibrium(nullptr, s.equilibrium);
-    const LabSample smp = sample();
-    emit(smp);
-    if (progress_on_)
-      prog.update(
-          engine_->steps() - s0, engine_->time(),
-          cat("settling: unbalanced ", e.unbalanced_force_ratio, " kinetic ", e.kinetic_energy_ratio));
+    if (!resumed) {
+      const LabSample smp = sample();
+      mark_cursor({{"phase", 1.0}, {"t0", t0}, {"t_land", t_land}, {"t_end", t_end}});
+      emit(smp);
+      if (progress_on_)
+        prog.update(
+            engine_->steps() - s0, engine_->time(),
+            cat("settling: unbalanced ", e.unbalanced_force_ratio, " kinetic ", e.kinetic_energy_ratio));
+    }
+    resumed = false;
     if (e.met || engine_->time() >= t_end) break;
   }
   engine_->set_global_damping(0, 0.0);

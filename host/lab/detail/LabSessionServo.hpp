@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -110,9 +111,10 @@ void LabSession<ExecSpace>::restore_friction() {
 template <class ExecSpace>
 bool LabSession<ExecSpace>::hold_to_equilibrium(const std::array<AxisControl, 3>& c, const ServoSettings& st,
                                                 const EquilibriumCriteria& crit, EquilibriumState& last,
-                                                bool resumable) {
+                                                const std::map<std::string, double>* locals) {
   // A resumed hold continues after the sample its cursor was marked at: that sample was
   // recorded, so only its end test is repeated (a pure function of the restored state).
+  const bool resumable = locals != nullptr;
   bool resumed = resumable && resuming();
   const double t_end = resumed ? resume_.at("t_end") : engine_->time() + crit.max_time;
   Progress prog("lab " + stage_name_, checked_count(crit.max_time / engine_->dt(), kMaxSteps,
@@ -126,7 +128,12 @@ bool LabSession<ExecSpace>::hold_to_equilibrium(const std::array<AxisControl, 3>
     last = equilibrium(&c, crit);
     if (!resumed) {
       const LabSample s = sample();
-      if (resumable) mark_cursor({{"t_end", t_end}, {"hold_s0", static_cast<double>(s0)}});
+      if (resumable) {
+        std::map<std::string, double> m = *locals;
+        m["t_end"] = t_end;
+        m["hold_s0"] = static_cast<double>(s0);
+        mark_cursor(std::move(m));
+      }
       emit(s);
       if (progress_on_) prog.update(engine_->steps() - s0, engine_->time(), extra(s));
     }

@@ -16,47 +16,10 @@
 #include "host/common/Limits.hpp"
 #include "host/common/Progress.hpp"
 #include "host/lab/LabSession.hpp"
+#include "host/lab/detail/LabCursor.hpp"
 
 namespace grainlab {
 namespace lab {
-
-namespace detail {
-/// \brief The numbers of a LabSample as cursor entries "<prefix>.<field>" and back.
-inline void put_sample(std::map<std::string, double>& c, const std::string& p, const LabSample& s) {
-  c[p + ".step"] = static_cast<double>(s.step);
-  c[p + ".time"] = s.time;
-  for (int a = 0; a < 3; ++a) {
-    c[p + ".box" + std::to_string(a)] = s.box[a];
-    c[p + ".strain" + std::to_string(a)] = s.strain[a];
-    c[p + ".wall" + std::to_string(a)] = s.wall_stress[a];
-  }
-  c[p + ".p"] = s.p;
-  c[p + ".q"] = s.q;
-  c[p + ".e"] = s.void_ratio;
-  c[p + ".I"] = s.inertial_number;
-  c[p + ".ufr"] = s.unbalanced_force_ratio;
-  c[p + ".ker"] = s.kinetic_energy_ratio;
-}
-inline LabSample get_sample(const std::map<std::string, double>& c, const std::string& p,
-                            const std::string& stage) {
-  LabSample s;
-  s.stage = stage;
-  s.step = static_cast<int64_t>(c.at(p + ".step"));
-  s.time = c.at(p + ".time");
-  for (int a = 0; a < 3; ++a) {
-    s.box[a] = c.at(p + ".box" + std::to_string(a));
-    s.strain[a] = c.at(p + ".strain" + std::to_string(a));
-    s.wall_stress[a] = c.at(p + ".wall" + std::to_string(a));
-  }
-  s.p = c.at(p + ".p");
-  s.q = c.at(p + ".q");
-  s.void_ratio = c.at(p + ".e");
-  s.inertial_number = c.at(p + ".I");
-  s.unbalanced_force_ratio = c.at(p + ".ufr");
-  s.kinetic_energy_ratio = c.at(p + ".ker");
-  return s;
-}
-}  // namespace detail
 
 template <class ExecSpace>
 StageReport LabSession<ExecSpace>::run_triaxial(const TriaxialStage& s) {
