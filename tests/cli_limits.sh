@@ -250,6 +250,12 @@ voxel_two_blobs)
   label_volume '(box(i, j, k, 2, 5) || box(i, j, k, 7, 10)) ? 1 : 0'
   expect_refusal "voxel import, label 1: is made of 2 disconnected parts \(26-connected components of 27, 27 voxels\)" \
     "$grainlab" grains import vol.raw -o lib.h5 --cells-per-diameter 8 --nodes 30 ;;
+label_version_wrap)
+  # Issue #24: the raw header's version 2^32 + 1 was once wrapped to 1 and accepted.
+  label_volume 'box(i, j, k, 2, 6) ? 1 : 0'
+  sed -i '1s/.*/GRAINLAB-LABELS 4294967297/' vol.raw
+  expect_refusal "label file '.*vol.raw' has header version 4294967297; this grainlab reads version 1 only" \
+    "$grainlab" grains import vol.raw -o lib.h5 --cells-per-diameter 8 --nodes 30 ;;
 voxel_border_warning)
   label_volume 'box(i, j, k, 0, 4) ? 2 : 0'
   expect_warning "grainlab: warning: voxel import: label 2 touches the image border \(-x, -y, -z\)" \

@@ -176,6 +176,20 @@ TEST(LabelVolume, bad_files_are_refused_naming_file_and_key) {
   EXPECT_MESSAGE_HAS(msg, "truncated");
   EXPECT_MESSAGE_HAS(msg, "120 bytes");
   EXPECT_MESSAGE_HAS(with("GRAINLAB-LABELS 1", "GRAINLAB-LABELS 2"), "header version 2");
+  // Issue #24: the version token is parsed whole and range-checked before any narrowing
+  // ("1e300" and "1.0" were read as version 1; 2^32 + 1 must never wrap to 1).
+  msg = with("GRAINLAB-LABELS 1", "GRAINLAB-LABELS 4294967297");
+  EXPECT_MESSAGE_HAS(msg, raw);
+  EXPECT_MESSAGE_HAS(msg, "header version 4294967297");
+  EXPECT_MESSAGE_HAS(with("GRAINLAB-LABELS 1", "GRAINLAB-LABELS 18446744073709551617"),
+                     "header version = 18446744073709551617 is out of range");
+  EXPECT_MESSAGE_HAS(with("GRAINLAB-LABELS 1", "GRAINLAB-LABELS 1e300"),
+                     "header version = '1e300' is not an integer");
+  EXPECT_MESSAGE_HAS(with("GRAINLAB-LABELS 1", "GRAINLAB-LABELS 1.0"),
+                     "header version = '1.0' is not an integer");
+  EXPECT_MESSAGE_HAS(with("GRAINLAB-LABELS 1", "GRAINLAB-LABELS 1 2"), "extra text '2'");
+  EXPECT_MESSAGE_HAS(with("dims 5 4 3", "dims 5 4294967297 3"), "dims along y = 4294967297 is out of range");
+  EXPECT_MESSAGE_HAS(with("dims 5 4 3", "dims 5 4 3.5"), "dims along z = '3.5' is not an integer");
   EXPECT_MESSAGE_HAS(with("GRAINLAB-LABELS", "GRAINLAB-LABELZ"), "neither");
   EXPECT_MESSAGE_HAS(with("dtype uint16", "dtype int16"), "'dtype'");
   EXPECT_MESSAGE_HAS(with("endian little", "endian big"), "'endian'");

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "host/common/Error.hpp"
+#include "host/common/Limits.hpp"
 #include "host/io/AtomicFile.hpp"
 #include "host/io/Hdf5.hpp"
 
@@ -72,11 +73,18 @@ RawHeader parse_raw_header(const std::string& path, const std::string& head, Lab
     std::string key;
     is >> key;
     if (line_no == 1) {
-      int version = 0;
       require(key == kLabelRawMagic, "label file '", path, "': first line must start with '", kLabelRawMagic,
               "'");
-      require(static_cast<bool>(is >> version), "label file '", path, "': no version after '", kLabelRawMagic,
+      std::string token, extra;
+      require(static_cast<bool>(is >> token), "label file '", path, "': no version after '", kLabelRawMagic,
               "'");
+      require(!(is >> extra), "label file '", path, "': header line 1 has extra text '", extra,
+              "' after the version");
+      // The whole token as a 64-bit integer, range-checked before any narrowing: neither
+      // "1e300" nor "1.5" (whose leading 1 operator>> used to read) nor an integer beyond
+      // 32 bits such as 4294967297 can become version 1.
+      const int64_t version = parse_int_in(token, 0, std::numeric_limits<int64_t>::max(),
+                                           cat("label file '", path, "': header version"));
       require(version == kLabelRawVersion, "label file '", path, "' has header version ", version,
               "; this grainlab reads version ", kLabelRawVersion, " only");
       continue;
@@ -85,7 +93,15 @@ RawHeader parse_raw_header(const std::string& path, const std::string& head, Lab
     if (key == "end") {
       ended = true;
     } else if (key == "dims") {
-      vol.dims = parse_values<3, int>(is, path, key);
+      for (int a = 0; a < 3; ++a) {
+        std::string token;
+        require(static_cast<bool>(is >> token), "label file '", path, "': header key 'dims' needs 3 numbers");
+        vol.dims[size_t(a)] =
+            static_cast<int>(parse_int_in(token, 1, std::numeric_limits<int>::max(),
+                                          cat("label file '", path, "': dims along ", "xyz"[a])));
+      }
+      std::string extra;
+      require(!(is >> extra), "label file '", path, "': header key 'dims' has extra text '", extra, "'");
       h.has_dims = true;
     } else if (key == "voxel_size") {
       vol.voxel_size = parse_values<3, double>(is, path, key);
