@@ -281,6 +281,7 @@ set_tests_properties(cli_write_failure_grains cli_write_failure_dd cli_write_fai
 set(_limits_cases
   lab_grains_wrap lab_negative_seed sample_regions_wrap dd_cells_not_integer
   lab_hold_huge lab_density_huge lab_kn_huge lab_pressure_huge lab_friction_huge lab_dt_tiny dem_pack_mu_huge
+  dd_dirichlet_huge
   lab_grains_memory grains_count_memory grains_vertices_huge dem_pack_grains_memory dem_clone_copies
   dem_clone_memory gmsh_negative_nodes oom_is_bad_input
   lab_library_dt lab_check_missing_library lab_check_missing_start dd_check_missing_data

@@ -166,6 +166,15 @@ lab_dt_tiny)
   lab_recipe "grains = 20" "[engine]
 dt = 1e-300"
   expect_refusal "\[engine\] key 'dt' = 1e-300 is out of range: 0 \(automatic\) or \[1e-12, 1\] s" "$grainlab" run r.toml --check ;;
+dd_dirichlet_huge)
+  # Issue #24: a displacement of -2^63 m was accepted (the dd recipe had no ranges).
+  "$grainlab" dd generate elastic -o data.h5 >/dev/null || exit 1
+  dd_recipe 'type = "rectangle"
+size = [1.0, 1.0]
+cells = [2, 2]'
+  sed -i 's/^value = 0.0$/value = -9223372036854775808/' d.toml
+  expect_refusal "\[\[dirichlet\]\] #1 key 'value' = -9.223372037e\+18 is out of range \[-1000000000, 1000000000\] m" \
+    "$grainlab" dd solve d.toml --check ;;
 dem_pack_mu_huge)
   small_library
   expect_refusal "dem pack: --mu = 1e\+300 is out of range \[0, 10\]" "$grainlab" dem pack lib.h5 --grains 8 --mu 1e300 --out p ;;

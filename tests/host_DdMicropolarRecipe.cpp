@@ -166,6 +166,27 @@ TEST(DdMicropolarRecipe, bad_micropolar_recipes_are_refused_naming_the_key) {
   with("component = \"theta_z\"", "component = \"theta_x\"");
   test::expect_error_containing([&] { micropolar_dirichlet(parse_dd_recipe(p).dirichlet, 2, "r"); },
                                 "theta_x in a 2D mesh");
+  // Issue #24: plausible ranges (docs/formats/dd-recipe.md "Ranges") before the
+  // constraints: moduli within 1e13 (Pa or N), microrotations within 1e3 rad, couples
+  // (also times their factors) within 1e12.
+  with("lambda = 1.0e9\nmu = 1.0e9\nkappa = 0.5e9\nbeta = 0.5e7\ngamma = 0.5e7\n[solver]",
+       "lambda = 1.0e9\nmu = 1.0e9\nkappa = 0.5e9\nbeta = 1e300\ngamma = 0.5e7\n[solver]");
+  test::expect_error_containing([&] { parse_dd_recipe(p); },
+                                "[metric] key 'beta' = 1e+300 is out of range [-1e+13, 1e+13] N");
+  with("plane = \"stress\"\nlambda = 1.0e9", "plane = \"stress\"\nlambda = -9223372036854775808");
+  test::expect_error_containing(
+      [&] { parse_dd_recipe(p); },
+      "[reference] key 'lambda' = -9.223372037e+18 is out of range [-1e+13, 1e+13] Pa");
+  with("component = \"theta_z\"", "component = \"theta_z\"\nvalue = 4294967297");
+  test::expect_error_containing(
+      [&] { parse_dd_recipe(p); },
+      "[[dirichlet]] #3 key 'value' = 4294967297 is out of range [-1000, 1000] rad");
+  with("couple = 5.0", "couple = 2e12");
+  test::expect_error_containing([&] { parse_dd_recipe(p); },
+                                "[[couple]] #1 key 'couple' = 2e+12 is out of range [-1e+12, 1e+12] N/m");
+  with("couple = 5.0\nfactors = [0.5, 1.0]", "couple = 5.0\nfactors = [0.5, 1e12]");
+  test::expect_error_containing([&] { parse_dd_recipe(p); },
+                                "[[couple]] #1: couple x factor = 5e+12 N/m at load step 1 is out of range");
   // In 3D beta and gamma are constrained separately (in 2D only beta + gamma enters).
   std::string spatial = kPlane;
   auto swap = [&](const std::string& from, const std::string& to) {

@@ -142,6 +142,73 @@ TEST(DdRecipe, bad_recipes_are_refused_naming_the_key) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(DdRecipe, physical_values_outside_their_ranges_are_refused) {
+  // Issue #24: every physical value of a recipe has a plausible range
+  // (docs/formats/dd-recipe.md "Ranges"); a value outside it is refused naming the key,
+  // the value and the range, one inside it (however large) is accepted.
+  const std::string dir = tmp_dir();
+  const std::string p = dir + "/range.toml";
+  auto error_with = [&](const std::string& from, const std::string& to, const std::string& needle) {
+    test::write_replaced(p, kRecipe, from, to);
+    test::expect_error_containing([&] { parse_dd_recipe(p); }, needle);
+  };
+  error_with("value = 0.0", "value = -9223372036854775808",
+             "[[dirichlet]] #1 key 'value' = -9.223372037e+18 is out of range [-1000000000, 1000000000] m");
+  error_with("value = 0.0", "value = 4294967297",
+             "[[dirichlet]] #1 key 'value' = 4294967297 is out of range");
+  error_with("values = [0.0, 0.0]", "values = [0.0, 1e300]",
+             "[[dirichlet]] #2 key 'values' entry 2 = 1e+300 is out of range [-1000000000, 1000000000] m");
+  error_with("traction = [1.0e6, 0.0]", "traction = [1.0e6, -2e12]",
+             "[[neumann]] #1 key 'traction' entry 2 = -2e+12 is out of range [-1e+12, 1e+12] Pa");
+  error_with("factors = [0.5, 1.0]", "factors = [0.5, 1e300]",
+             "[[neumann]] #1 key 'factors' entry 2 = 1e+300 is out of range [-1e+12, 1e+12]");
+  error_with(
+      "factors = [0.5, 1.0]", "factors = [0.5, 2e6]",
+      "[[neumann]] #1: traction x factor = 2e+12 Pa at load step 1 is out of range [-1e+12, 1e+12] Pa");
+  error_with("young = 100e6\npoisson = 0.3\n[search]", "young = 1e300\npoisson = 0.3\n[search]",
+             "[metric] key 'young' = 1e+300 is out of range [1e-06, 1e+13] Pa");
+  error_with("young = 100e6\npoisson = 0.3\n[search]", "young = 100e6\npoisson = -1\n[search]",
+             "[metric] key 'poisson' = -1 is out of range (-1, 0.5)");
+  error_with("[reference]\nyoung = 100e6", "[reference]\nyoung = -5",
+             "[reference] key 'young' = -5 is out of range [1e-06, 1e+13] Pa");
+  error_with("half_width = 1.0", "half_width = 1e300", "[mesh] key 'half_width' = 1e+300 is out of range");
+  error_with("radius = 0.3", "radius = 0", "[mesh] key 'radius' = 0 is out of range [1e-09, 1000000000] m");
+  error_with("grading = 2.0", "grading = 1e-300",
+             "[mesh] key 'grading' = 1e-300 is out of range [0.001, 1000]");
+  error_with("[solver]\n", "[solver]\ndistance_tolerance = 2\n",
+             "[solver] key 'distance_tolerance' = 2 is out of range [0, 1]");
+  error_with("[solver]", "[history]\ndissipation_rel_tol = 1e300\n[solver]",
+             "[history] key 'dissipation_rel_tol' = 1e+300 is out of range [0, 1]");
+  error_with("[solver]", "[history]\ndissipation_abs_tol = -1\n[solver]",
+             "[history] key 'dissipation_abs_tol' = -1 is out of range [0, 1e+12] Pa");
+  error_with("[solver]", "[history]\nenergy_weight = 1e7\n[solver]",
+             "[history] key 'energy_weight' = 10000000 is out of range [0, 1000000]");
+  error_with(
+      "[solver]",
+      "[history]\nmode = \"internal_variables\"\n[[history.group]]\ncolumns = [\"q\"]\nweight = 1e300\n"
+      "[solver]",
+      "[[history.group]] #1 key 'weight' = 1e+300 is out of range [-10000000, 10000000] sqrt(Pa)");
+  error_with("type = \"isotropic\"\nyoung = 100e6\npoisson = 0.3",
+             "type = \"parameter_free\"\nyoung = 100e6\npoisson = 0.3\nbound_ratio = 1e300",
+             "[metric] key 'bound_ratio' = 1e+300 is out of range [1, 1000000]");
+  std::string matrix = "type = \"matrix\"\nmatrix = [";
+  for (int i = 0; i < 6; ++i) {
+    matrix += i ? ", [" : "[";
+    for (int j = 0; j < 6; ++j) matrix += cat(j ? ", " : "", i == j ? (i == 2 ? "1e300" : "1e8") : "0");
+    matrix += "]";
+  }
+  matrix += "]";
+  error_with("type = \"isotropic\"\nyoung = 100e6\npoisson = 0.3", matrix,
+             "[metric] key 'matrix' row 3 entry 3 = 1e+300 is out of range [-1e+13, 1e+13] Pa");
+  // Inside the ranges, however large: accepted.
+  test::write_replaced(p, kRecipe, "young = 100e6\npoisson = 0.3\n[search]",
+                       "young = 4294967297\npoisson = 0.3\n[search]");
+  EXPECT_EQ(parse_dd_recipe(p).metric.young, 4294967297.0);
+  test::write_replaced(p, kRecipe, "factors = [0.5, 1.0]", "factors = [0.5, 1e6]");
+  EXPECT_EQ(parse_dd_recipe(p).neumann.at(0).factors.at(1), 1e6);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(DdRecipe, line_plot_renders_axes_and_series) {
   viz::PlotSeries a;
   a.x = {1, 2, 3, 4};

@@ -1,7 +1,9 @@
 #include "host/app/dd/MicropolarRecipe.hpp"
 
 #include "ddsolver/micropolar/MicropolarElasticity.hpp"
+#include "host/app/dd/Recipe.hpp"
 #include "host/common/Error.hpp"
+#include "host/common/Limits.hpp"
 #include "host/io/TomlTable.hpp"
 
 namespace grainlab {
@@ -15,13 +17,16 @@ std::string dirichlet_component_name(int component) {
 }
 
 MicropolarModuli parse_micropolar_moduli(const io::TomlTable& t) {
+  // Magnitudes within the plausible range first (docs/formats/dd-recipe.md "Ranges"); the
+  // constraints after thesis Eq. 6.11 follow once the dimension is known.
+  const double max = ranges::kModulusMax;
   MicropolarModuli m;
-  m.lambda = t.number("lambda");
-  m.mu = t.number("mu");
-  m.kappa = t.number("kappa");
-  m.alpha = t.number_or("alpha", 0.0);
-  m.beta = t.number("beta");
-  m.gamma = t.number("gamma");
+  m.lambda = t.number_in("lambda", -max, max, "Pa");
+  m.mu = t.number_in("mu", -max, max, "Pa");
+  m.kappa = t.number_in("kappa", -max, max, "Pa");
+  m.alpha = t.number_in_or("alpha", 0.0, -max, max, "N");
+  m.beta = t.number_in("beta", -max, max, "N");
+  m.gamma = t.number_in("gamma", -max, max, "N");
   return m;
 }
 
@@ -44,6 +49,7 @@ void parse_micropolar_metric(const io::TomlTable& metric, MicropolarRecipe& out)
   out.bound_ratio = metric.number_or("bound_ratio", 2.0);
   require(out.bound_ratio >= 1.0, metric.key("bound_ratio"),
           " must be >= 1 (each block modulus within [a / r, a r]), got ", out.bound_ratio);
+  require_in_range(out.bound_ratio, 1.0, ranges::kBoundRatioMax, metric.key("bound_ratio"));
 }
 
 MicropolarMetricOptions micropolar_metric_options(const MicropolarRecipe& r, MicropolarDimension d,

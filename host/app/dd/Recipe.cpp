@@ -56,26 +56,31 @@ int parse_component(const Node& n, bool micropolar) {
 std::array<double, 3> vector3(const Node& n, const char* key, bool scalar_is_z, const char* unit) {
   std::array<double, 3> v{0, 0, 0};
   if (scalar_is_z && !n.at(key).is_array()) {
-    v[2] = n.number(key);
+    v[2] = n.number_in(key, -ranges::kLoadMax, ranges::kLoadMax, unit);
     return v;
   }
   const std::vector<double> t = n.numbers(key);
   require(t.size() == 2 || t.size() == 3, n.key(key), " needs 2 or 3 components [", unit, "]");
-  for (size_t i = 0; i < t.size(); ++i) v[i] = t[i];
+  for (size_t i = 0; i < t.size(); ++i) {
+    require_in_range(t[i], -ranges::kLoadMax, ranges::kLoadMax, cat(n.key(key), " entry ", i + 1), unit);
+    v[i] = t[i];
+  }
   return v;
 }
 
-/// `value` (constant) or `values` (one per load step).
+/// `value` (constant) or `values` (one per load step), each in [-max, max] `unit`.
 std::vector<double> history_values(const Node& n, const char* one, const char* many, double fallback,
-                                   int steps) {
+                                   int steps, double max, const char* unit) {
   require(!(n.has(one) && n.has(many)), n.where(), ": give either '", one, "' or '", many, "', not both");
   if (n.has(many)) {
     std::vector<double> v = n.numbers(many);
     require(static_cast<int>(v.size()) == steps, n.key(many), " has ", v.size(),
             " entries, [load] steps = ", steps);
+    for (size_t i = 0; i < v.size(); ++i)
+      require_in_range(v[i], -max, max, cat(n.key(many), " entry ", i + 1), unit);
     return v;
   }
-  return {n.number_or(one, fallback)};
+  return {n.number_in_or(one, fallback, -max, max, unit)};
 }
 
 /// A [[neumann]] traction or a [[couple]]: boundary, the vector `key`, factor(s).
@@ -85,8 +90,28 @@ fem::NeumannCondition parse_load(const Node& n, const char* key, bool scalar_is_
   fem::NeumannCondition c;
   c.boundary = n.string("boundary");
   c.traction = vector3(n, key, scalar_is_z, unit);
-  c.factors = history_values(n, "factor", "factors", 1.0, steps);
+  c.factors = history_values(n, "factor", "factors", 1.0, steps, ranges::kFactorMax, "");
+  // The applied load of every step, not only its two factors, within the range.
+  for (size_t k = 0; k < c.factors.size(); ++k)
+    for (double t : c.traction)
+      require(std::fabs(t * c.factors[k]) <= ranges::kLoadMax, n.where(), ": ", key,
+              " x factor = ", t * c.factors[k], " ", unit,
+              c.factors.size() > 1 ? cat(" at load step ", k) : std::string(), " is out of range [",
+              -ranges::kLoadMax, ", ", ranges::kLoadMax, "] ", unit);
   return c;
+}
+
+/// `young` of [metric] or [reference] in [1e-6, 1e13] Pa.
+double young_modulus(const Node& n) {
+  return n.number_in("young", ranges::kYoungMin, ranges::kYoungMax, "Pa");
+}
+
+/// `poisson` of [metric] or [reference]: in (-1, 0.5), where the isotropic stiffness is
+/// positive definite.
+double poisson_ratio(const Node& n) {
+  const double nu = n.number("poisson");
+  require(nu > -1.0 && nu < 0.5, n.key("poisson"), " = ", nu, " is out of range (-1, 0.5)");
+  return nu;
 }
 
 /// [metric] of a Cauchy recipe: "isotropic" (young, poisson), "matrix" (6x6 Mandel) or
@@ -97,12 +122,13 @@ void parse_cauchy_metric(const Node& metric, MetricRecipe& m) {
   require(m.type == "parameter_free" || !metric.has("bound_ratio"), metric.key("bound_ratio"),
           " applies to type = \"parameter_free\" only");
   if (m.type == "isotropic" || m.type == "parameter_free") {
-    m.young = metric.number("young");
-    m.poisson = metric.number("poisson");
+    m.young = young_modulus(metric);
+    m.poisson = poisson_ratio(metric);
     if (m.type == "parameter_free") {
       m.bound_ratio = metric.number_or("bound_ratio", 2.0);
       require(std::isfinite(m.bound_ratio) && m.bound_ratio >= 1.0, metric.key("bound_ratio"),
               " must be >= 1 (3K and 2G each within [a / r, a r]), got ", m.bound_ratio);
+      require_in_range(m.bound_ratio, 1.0, ranges::kBoundRatioMax, metric.key("bound_ratio"));
     }
   } else if (m.type == "matrix") {
     const toml::value& rows = metric.at("matrix");
@@ -112,8 +138,11 @@ void parse_cauchy_metric(const Node& metric, MetricRecipe& m) {
       const toml::value& row = rows.as_array()[static_cast<size_t>(i)];
       require(row.is_array() && row.as_array().size() == 6, metric.key("matrix"), " row ", i + 1,
               " must have 6 numbers");
-      for (int j = 0; j < 6; ++j)
+      for (int j = 0; j < 6; ++j) {
         m.matrix(i, j) = Node::as_number(row.as_array()[static_cast<size_t>(j)], metric.key("matrix"));
+        require_in_range(m.matrix(i, j), -ranges::kModulusMax, ranges::kModulusMax,
+                         cat(metric.key("matrix"), " row ", i + 1, " entry ", j + 1), "Pa");
+      }
     }
   } else {
     throw Error("[metric] key 'type': unknown metric '" + m.type +
@@ -164,7 +193,8 @@ DdRecipe parse_dd_recipe(const std::string& path) {
       const size_t d = m.type == "rectangle" ? 2 : 3;
       require(m.size.size() == d && m.cells.size() == d, "[mesh] ", m.type, " needs size and cells with ", d,
               " entries");
-      for (double x : m.size) require_in_range(x, 1e-9, 1e9, mesh.key("size") + " entry", "m");
+      for (double x : m.size)
+        require_in_range(x, ranges::kLengthMin, ranges::kLengthMax, mesh.key("size") + " entry", "m");
       // Memory before the mesh is built: nodes, elements (a tet mesh has 6 per cell) and the
       // sparse stiffness of about 81 (2D) / 375 (3D, micropolar more) entries per node.
       double cells = 1, nodes = 1;
@@ -176,13 +206,13 @@ DdRecipe parse_dd_recipe(const std::string& path) {
                      cat(mesh.key("cells"), " = ", cells, " cells (", nodes, " nodes)"));
       m.elements = mesh.string_or("elements", m.type == "rectangle" ? "quad" : "hex");
     } else if (m.type == "plate_with_hole") {
-      m.half_width = mesh.number("half_width");
-      m.radius = mesh.number("radius");
+      m.half_width = mesh.number_in("half_width", ranges::kLengthMin, ranges::kLengthMax, "m");
+      m.radius = mesh.number_in("radius", ranges::kLengthMin, ranges::kLengthMax, "m");
       m.n_arc = mesh.int_in_or("n_arc", 8, 1, kMaxCellsPerAxis);
       m.n_radial = mesh.int_in_or("n_radial", 8, 1, kMaxCellsPerAxis);
       require_memory((2.0 * m.n_arc + 1) * (m.n_radial + 1.0) * 81.0 * 3.0 * 12.0,
                      cat(mesh.key("n_arc"), " x ", mesh.key("n_radial"), " = ", m.n_arc, " x ", m.n_radial));
-      m.grading = mesh.number_or("grading", 1.0);
+      m.grading = mesh.number_in_or("grading", 1.0, ranges::kGradingMin, ranges::kGradingMax);
       m.elements = mesh.string_or("elements", "quad");
     } else if (m.type == "gmsh") {
       m.file = resolve(r.directory, mesh.string("file"));
@@ -206,8 +236,12 @@ DdRecipe parse_dd_recipe(const std::string& path) {
 
     for (const Node& d : top.tables("dirichlet", "dirichlet")) {
       d.allow({"boundary", "component", "value", "values"});
-      r.dirichlet.push_back({d.string("boundary"), parse_component(d, micropolar),
-                             history_values(d, "value", "values", 0.0, r.steps)});
+      const int component = parse_component(d, micropolar);
+      const bool rotation = component >= kRotationComponent;
+      r.dirichlet.push_back({d.string("boundary"), component,
+                             history_values(d, "value", "values", 0.0, r.steps,
+                                            rotation ? ranges::kRotationMax : ranges::kDisplacementMax,
+                                            rotation ? "rad" : "m")});
     }
     require(!r.dirichlet.empty(), "no [[dirichlet]] condition (rigid-body motion unconstrained)");
     for (const Node& n : top.tables("neumann", "neumann"))
@@ -255,16 +289,18 @@ DdRecipe parse_dd_recipe(const std::string& path) {
       r.history.mode = parse_history_mode(h.string_or("mode", "none"));
       r.history.free_energy_column = h.string_or("free_energy_column", "A");
       r.history.dissipation_column = h.string_or("dissipation_column", "D");
-      r.history.dissipation_rel_tol = h.number_or("dissipation_rel_tol", 1e-3);
-      r.history.dissipation_abs_tol = h.number_or("dissipation_abs_tol", 0.0);
-      r.history.energy_weight = h.number_or("energy_weight", 1.0);
+      r.history.dissipation_rel_tol = h.number_in_or("dissipation_rel_tol", 1e-3, 0.0, 1.0);
+      r.history.dissipation_abs_tol =
+          h.number_in_or("dissipation_abs_tol", 0.0, 0.0, ranges::kAbsTolMax, "Pa");
+      r.history.energy_weight = h.number_in_or("energy_weight", 1.0, 0.0, ranges::kEnergyWeightMax);
       r.history.monotone_dissipation_column = h.boolean_or("monotone_dissipation_column", true);
       require(r.history.dissipation_rel_tol >= 0 && r.history.dissipation_abs_tol >= 0,
               "[history]: dissipation tolerances must be >= 0");
       for (const Node& g : h.tables("group", "history.group")) {
         g.allow({"name", "columns", "weight"});
         r.history.groups.push_back(
-            {g.string_or("name", "group"), g.strings("columns"), g.number_or("weight", 0.0)});
+            {g.string_or("name", "group"), g.strings("columns"),
+             g.number_in_or("weight", 0.0, -ranges::kGroupWeightMax, ranges::kGroupWeightMax, "sqrt(Pa)")});
       }
       require(r.history.mode != HistoryMode::InternalVariables || !r.history.groups.empty(),
               "[history] mode 'internal_variables' needs at least one [[history.group]] with columns");
@@ -278,7 +314,7 @@ DdRecipe parse_dd_recipe(const std::string& path) {
       const Node s = top.table("solver");
       s.allow({"continuum", "max_iterations", "distance_tolerance", "initial", "seed"});
       r.solver.max_iterations = s.int_in_or("max_iterations", 1000, 1, 100000000);
-      r.solver.distance_tolerance = s.number_or("distance_tolerance", 0.0);
+      r.solver.distance_tolerance = s.number_in_or("distance_tolerance", 0.0, 0.0, 1.0);
       try {
         r.solver.initial = parse_initial_assignment(s.string_or("initial", "random"), false);
       } catch (const Error& e) {
@@ -304,8 +340,8 @@ DdRecipe parse_dd_recipe(const std::string& path) {
         r.micropolar.reference_plane = parse_plane_condition(ref);
       } else {
         ref.allow({"young", "poisson"});
-        r.reference_young = ref.number("young");
-        r.reference_poisson = ref.number("poisson");
+        r.reference_young = young_modulus(ref);
+        r.reference_poisson = poisson_ratio(ref);
       }
     }
     // The mesh dimension is known without reading a file: refuse bad moduli now.

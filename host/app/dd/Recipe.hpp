@@ -22,6 +22,25 @@ namespace dd {
 ///        (adds [solver] continuum, micropolar metric, [[couple]], theta components) are read.
 constexpr int64_t kDdRecipeVersion = 2;
 
+/// \brief The plausible ranges of a recipe's physical values (docs/formats/dd-recipe.md
+///        "Ranges"): wide enough for any boundary value problem in SI units, narrow enough
+///        to refuse a value that cannot describe one (a displacement of 9.2e18 m) before
+///        it overflows the solve or ends in an unrelated failure later.
+namespace ranges {
+constexpr double kLengthMin = 1e-9, kLengthMax = 1e9;  ///< mesh sizes, half_width, radius [m]
+constexpr double kDisplacementMax = 1e9;               ///< |[[dirichlet]] value| of x, y, z [m]
+constexpr double kRotationMax = 1e3;                   ///< |[[dirichlet]] value| of theta_* [rad]
+constexpr double kLoadMax = 1e12;    ///< |traction| [Pa or N], |couple| [N/m or N m], also x factor
+constexpr double kFactorMax = 1e12;  ///< |factor| of a [[neumann]] or [[couple]]
+constexpr double kYoungMin = 1e-6, kYoungMax = 1e13;  ///< young of [metric] and [reference] [Pa]
+constexpr double kModulusMax = 1e13;  ///< |[metric] matrix entry| [Pa], |micropolar coefficient| [Pa or N]
+constexpr double kGradingMin = 1e-3, kGradingMax = 1e3;  ///< plate_with_hole grading
+constexpr double kBoundRatioMax = 1e6;                   ///< [metric] bound_ratio in [1, 1e6]
+constexpr double kAbsTolMax = 1e12;                      ///< [history] dissipation_abs_tol [Pa]
+constexpr double kEnergyWeightMax = 1e6;                 ///< [history] energy_weight in [0, 1e6]
+constexpr double kGroupWeightMax = 1e7;                  ///< |[[history.group]] weight| [sqrt(Pa)]
+}  // namespace ranges
+
 /// \brief [mesh]: one of "rectangle", "box", "plate_with_hole", "gmsh".
 struct MeshRecipe {
   std::string type;
