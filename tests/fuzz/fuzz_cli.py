@@ -4,7 +4,8 @@ meshes, DEM checkpoints, morphology libraries and label volumes, each run throug
 command that reads it. Every case must end in a clean exit: no signal, no "internal
 error", no exit code 2, a message on stderr for every non-zero exit, and the time limit
 kept. Cases marked "must fail" (syntax and type errors, cuts inside a token, garbage,
-non-finite or absurd values, cut binary files) must exit non-zero; a byte flipped in a
+non-finite or absurd values, cut binary files) must exit non-zero; a number that lies
+inside its key's documented range (WIDE_RANGES) need not be refused; a byte flipped in a
 binary file must be either detected (a clean non-zero exit) or harmless (the command's
 output equals the one of the intact file).
 
@@ -213,13 +214,52 @@ BAD_VALUES = ['nan', 'inf', '-inf', '1e300', '-1e300', '"text"', '[1, 2]', 'true
               '-9223372036854775808', '4294967297', '{ a = 1 }', '1979-05-27']
 
 
+# The keys of the base recipes whose documented range holds one of the numbers of
+# BAD_VALUES (docs/formats/lab-recipe.md and docs/formats/dd-recipe.md, "Ranges"):
+# (base kind, key) -> (integers only, lo, hi), bounds inclusive (no number of BAD_VALUES
+# lies on an open bound). Such a number in such a key is a valid value, not one that must
+# be refused; the range of every other key holds none of them, so every value of
+# BAD_VALUES given to it must be refused.
+WIDE_RANGES = {
+    ('lab_recipe', 'seed'): (True, 0, 2**63 - 1),          # [run] seed, [morphology] seed
+    ('lab_recipe', 'snapshot_every'): (True, 0, 10**10),   # [output] steps
+    ('lab_recipe', 'sample_every'): (True, 0, 10**10),
+    ('lab_recipe', 'pressure'): (False, 0, 1e10),          # (0, 1e10] Pa
+    ('lab_recipe', 'lateral_pressure'): (False, 0, 1e10),
+    ('lab_recipe', 'normal_pressure'): (False, 0, 1e10),
+    ('dd_recipe', 'seed'): (True, 0, 2**63 - 1),           # [solver] seed
+    ('dd_recipe', 'young'): (False, 1e-6, 1e13),           # [metric], [reference] young [Pa]
+}
+
+
+def in_documented_range(kind, key, v):
+    """Whether the TOML literal v (one of BAD_VALUES) is a value the key accepts: a number
+    inside the key's range of WIDE_RANGES (an integer key takes integer literals only)."""
+    r = WIDE_RANGES.get((kind, key))
+    if r is None:
+        return False
+    integers_only, lo, hi = r
+    try:
+        x = int(v)
+    except ValueError:
+        if integers_only:
+            return False
+        try:
+            x = float(v)
+        except ValueError:
+            return False
+    return lo <= x <= hi  # False for nan and +-inf
+
+
 def toml_lines(text):
     return text.split('\n')
 
 
-def mut_value(text):
-    """A value replaced by one its key cannot accept: a string key gets a non-string, a
-    number key a non-finite or absurd number or a string."""
+def mut_value(text, kind):
+    """A value replaced by one of BAD_VALUES: a string key gets a non-string, a number key
+    a non-finite or absurd number or a string. The third item says whether the value must
+    be refused: always, unless it is a number inside the key's documented range
+    (WIDE_RANGES: a pressure of 4294967297 Pa, a seed of 2^63 - 1)."""
     lines = toml_lines(text)
     idx = [i for i, l in enumerate(lines) if re.match(r'^\s*\w+\s*=\s*[-0-9."]', l)]
     i = rng.choice(idx)
@@ -227,7 +267,8 @@ def mut_value(text):
     choices = [v for v in BAD_VALUES if not (val.startswith('"') and v.startswith('"'))]
     v = rng.choice(choices)
     lines[i] = '%s = %s' % (key, v)
-    return '\n'.join(lines), 'value of %s -> %s' % (key, v)
+    valid = in_documented_range(kind, key, v)
+    return '\n'.join(lines), 'value of %s -> %s%s' % (key, v, ' (in its range)' if valid else ''), not valid
 
 
 def mut_unknown_key(text):
@@ -381,7 +422,8 @@ def mut_msh(text):
     return '\n'.join(lines), what
 
 
-# (family, mutator, "must fail": exit 0 is a failure; else exit 0 must give the intact output)
+# (family, mutator, "must fail": exit 0 is a failure; else exit 0 must give the intact output;
+# mut_value decides per case, see WIDE_RANGES)
 TEXT_MUTATORS = [('value', mut_value, True), ('unknown_key', mut_unknown_key, True), ('syntax', mut_syntax, True),
                  ('cut', mut_cut_token, True), ('garbage', mut_garbage, True), ('drop_table', mut_drop_table, True)]
 BIN_MUTATORS = [('cut', mut_cut_binary, True), ('flip', mut_flip_binary, False), ('zero', mut_zero_block, False)]
@@ -400,8 +442,12 @@ for kind, p in bases:
         for n in range(a.per_base):
             d = os.path.join(WORK, 'cases', '%s_%s_%03d' % (stem, fam, n))
             os.makedirs(d)
+            case_must_fail = must_fail
             if kind in ('lab_recipe', 'dd_recipe'):
-                text, what = fn(raw.decode())
+                if fn is mut_value:  # the key's range decides whether the value must be refused
+                    text, what, case_must_fail = fn(raw.decode(), kind)
+                else:
+                    text, what = fn(raw.decode())
                 data = text if isinstance(text, bytes) else text.encode()
             else:
                 data, what = fn(raw)
@@ -411,7 +457,7 @@ for kind, p in bases:
             if kind == 'dd_recipe':  # the recipe's neighbours, intact
                 for extra in ('mesh.msh', 'data.h5'):
                     shutil.copy(B(extra), d)
-            cases.append((os.path.basename(d), kind, target, p, must_fail, what))
+            cases.append((os.path.basename(d), kind, target, p, case_must_fail, what))
 # Mesh mutations go through the dd recipe that names the mesh.
 for n in range(a.per_base * 2):
     d = os.path.join(WORK, 'cases', 'mesh_%03d' % n)
