@@ -17,12 +17,13 @@ namespace grainlab {
 namespace search {
 namespace detail {
 
-/// \brief Append a FAISS index to an open file.
+/// \brief Append a FAISS index to an open file; a failed write (FAISS checks every fwrite
+///        and names the system's reason) is a grainlab::IoError naming the file.
 inline void write_faiss_index(const faiss::Index& index, std::FILE* file, const std::string& path) {
   try {
     faiss::write_index(&index, file);
   } catch (const faiss::FaissException& e) {
-    fail("search index file '", path, "': FAISS could not write the index: ", e.what());
+    fail_io("search index file '", path, "': FAISS could not write the index: ", e.what());
   }
 }
 

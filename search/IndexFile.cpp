@@ -43,8 +43,8 @@ int64_t parse_int(const std::string& value, const std::string& key, const std::s
 AtomicOutputFile::AtomicOutputFile(std::string path)
     : path_(std::move(path)), temp_(path_ + ".tmp-" + std::to_string(static_cast<long long>(::getpid()))) {
   file_ = std::fopen(temp_.c_str(), "wb");
-  check(file_ != nullptr, "search index file '", path_, "': cannot create temporary '", temp_,
-        "': ", std::strerror(errno));
+  check_io(file_ != nullptr, "search index file '", path_, "': cannot create temporary '", temp_,
+           "': ", std::strerror(errno));
 }
 
 AtomicOutputFile::~AtomicOutputFile() {
@@ -62,12 +62,12 @@ void AtomicOutputFile::commit() {
   file_ = nullptr;
   if (!flushed || !closed) {
     std::remove(temp_.c_str());
-    fail("search index file '", path_, "': writing failed: ", std::strerror(err));
+    fail_io("search index file '", path_, "': writing failed: ", std::strerror(err));
   }
   if (std::rename(temp_.c_str(), path_.c_str()) != 0) {
     const int rerr = errno;
     std::remove(temp_.c_str());
-    fail("search index file '", path_, "': cannot rename temporary into place: ", std::strerror(rerr));
+    fail_io("search index file '", path_, "': cannot rename temporary into place: ", std::strerror(rerr));
   }
 }
 
@@ -82,8 +82,8 @@ InputFile::~InputFile() {
 
 void write_bytes(std::FILE* file, const std::string& path, const void* data, size_t bytes) {
   if (bytes == 0) return;
-  check(std::fwrite(data, 1, bytes, file) == bytes, "search index file '", path,
-        "': write failed: ", std::strerror(errno));
+  check_io(std::fwrite(data, 1, bytes, file) == bytes, "search index file '", path,
+           "': write failed: ", std::strerror(errno));
 }
 
 void read_bytes(std::FILE* file, const std::string& path, void* data, size_t bytes) {

@@ -13,7 +13,8 @@ namespace search {
 
 /// \brief Error raised by the search module: bad index spec or parameter, NaN in the
 ///        data, unreadable or mismatching index file. The message names the spec, the
-///        parameter, the row or the file involved.
+///        parameter, the row or the file involved. A failed write of an index file is a
+///        grainlab::IoError instead (fail_io).
 class SearchError : public grainlab::Error {
  public:
   explicit SearchError(const std::string& what) : grainlab::Error(what) {}
@@ -40,6 +41,20 @@ template <class... Args>
 template <class... Args>
 void check(bool cond, const Args&... args) {
   if (!cond) fail(args...);
+}
+
+/// \brief Throw grainlab::IoError (exit code 4, like every writer's failed write) with the
+///        concatenated message: an index file that could not be created, written, flushed
+///        or renamed into place (full disk, file size limit, missing permission).
+template <class... Args>
+[[noreturn]] void fail_io(const Args&... args) {
+  throw grainlab::IoError(detail::concat(args...));
+}
+
+/// \brief fail_io when cond is false.
+template <class... Args>
+void check_io(bool cond, const Args&... args) {
+  if (!cond) fail_io(args...);
 }
 
 }  // namespace search

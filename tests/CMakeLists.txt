@@ -265,12 +265,14 @@ set_tests_properties(cli_run_negative_pressure PROPERTIES LABELS cli)
 set(_wf bash ${CMAKE_CURRENT_SOURCE_DIR}/write_failure.sh)
 add_test(NAME cli_write_failure_grains COMMAND ${_wf} grains $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_BINARY_DIR}/cli_wf_grains)
 add_test(NAME cli_write_failure_dd COMMAND ${_wf} dd $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_BINARY_DIR}/cli_wf_dd)
+add_test(NAME cli_write_failure_index COMMAND ${_wf} index $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_BINARY_DIR}/cli_wf_index)
 add_test(NAME cli_write_failure_dem COMMAND ${_wf} dem $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_BINARY_DIR}/cli_wf_dem
          ${_dem}_pack/checkpoint.h5)
 set_tests_properties(cli_write_failure_dem PROPERTIES FIXTURES_REQUIRED cli_dem_packed)
 add_test(NAME cli_write_failure_lab COMMAND ${_wf} lab $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_BINARY_DIR}/cli_wf_lab
          ${CMAKE_CURRENT_SOURCE_DIR}/data/lab_small.toml)
-set_tests_properties(cli_write_failure_grains cli_write_failure_dd cli_write_failure_dem cli_write_failure_lab
+set_tests_properties(cli_write_failure_grains cli_write_failure_dd cli_write_failure_index cli_write_failure_dem
+                     cli_write_failure_lab
                      PROPERTIES LABELS cli ENVIRONMENT "OMP_NUM_THREADS=1"
                      PASS_REGULAR_EXPRESSION "exit 4 with a message, previous files intact")
 

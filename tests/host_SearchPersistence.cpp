@@ -1,12 +1,17 @@
 /// \file host_SearchPersistence.cpp
 /// \brief Saving and loading indices: identical answers after a round trip, the
-///        grainlab header (schema version, provenance), and clear refusals of wrong
-///        dimensions, foreign, truncated or newer files.
+///        grainlab header (schema version, provenance), clear refusals of wrong
+///        dimensions, foreign, truncated or newer files, and failed writes as I/O errors
+///        that leave the previous file.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <string>
 
@@ -106,6 +111,53 @@ TEST(SearchPersistence, refuses_wrong_dimension_foreign_truncated_and_newer_file
   EXPECT_NO_THROW(search::load_index(path, d));  // a failed save leaves the old file intact
   std::remove(path.c_str());
   std::remove(bad.c_str());
+}
+
+TEST(SearchPersistence, failed_writes_are_io_errors_and_leave_the_previous_file) {
+  // Issue #24: a failed write of an index file is a grainlab::IoError (exit code 4, as
+  // for every other writer), never a SearchError (exit 1), and the file it would have
+  // replaced stays byte-identical, with no temporary left behind.
+  const int d = 6;
+  const auto data = search_test::random_points(4000, d, 64);
+  for (const char* spec : {"flat", "hnsw:M=8", "bruteforce", "kdtree"}) {
+    SCOPED_TRACE(spec);
+    auto index = search::make_index(spec, d);
+    index->build(data.data(), 4000);
+    auto small = search::make_index(spec, d);
+    small->build(data.data(), 10);
+    const std::string path = temp_path(std::string("fail_") + spec + ".idx");
+    small->save(path);
+    const std::string before = read_all(path);
+    auto expect_io_error = [&](const std::function<void()>& f, const std::string& part) {
+      try {
+        f();
+        ADD_FAILURE() << "no IoError; expected one mentioning '" << part << "'";
+      } catch (const search::SearchError& e) {
+        ADD_FAILURE() << "a SearchError (exit 1), expected an IoError: " << e.what();
+      } catch (const IoError& e) {
+        EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+      }
+    };
+    // A file size limit below the index (SIGXFSZ ignored: write() returns EFBIG, as on a
+    // full disk), restored afterwards.
+    struct rlimit old_limit {};
+    ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old_limit), 0);
+    struct rlimit limit = old_limit;
+    limit.rlim_cur = 16384;
+    void (*old_handler)(int) = std::signal(SIGXFSZ, SIG_IGN);
+    ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &limit), 0);
+    expect_io_error([&] { index->save(path); }, "search index file '" + path + "'");
+    ::setrlimit(RLIMIT_FSIZE, &old_limit);
+    std::signal(SIGXFSZ, old_handler);
+    EXPECT_EQ(read_all(path), before) << "the previous file changed";
+    EXPECT_EQ(search::load_index(path, d)->size(), 10);
+    // A folder that does not exist: the temporary cannot be created.
+    expect_io_error([&] { index->save(temp_path("no-such-folder/x.idx")); }, "cannot create temporary");
+    std::remove(path.c_str());
+  }
+  // No temporary is left behind.
+  for (const auto& e : std::filesystem::directory_iterator(::testing::TempDir()))
+    EXPECT_EQ(e.path().filename().string().find(".idx.tmp-"), std::string::npos) << e.path();
 }
 
 }  // namespace

@@ -4,9 +4,9 @@
 #        EFBIG as on a full disk) must exit with the I/O exit code 4 and a message naming
 #        the file, never with a signal; the file it would have replaced must be
 #        byte-identical afterwards, and no temporary may be left behind.
-#        CASE: grains (grains generate), dd (dd generate), dem (dem continue
-#        --checkpoint-every: checkpoint.h5 and checkpoint.prev.h5), lab (grainlab run: the
-#        manifest must say failed, not completed).
+#        CASE: grains (grains generate), dd (dd generate), index (dd index build: the
+#        search index file), dem (dem continue --checkpoint-every: checkpoint.h5 and
+#        checkpoint.prev.h5), lab (grainlab run: the manifest must say failed, not completed).
 set -u
 case_="$1"; g="$2"; work="$3"; recipe="${4:-}"
 rm -rf "$work"; mkdir -p "$work"
@@ -53,6 +53,35 @@ case "$case_" in
     limited 16 "$g" dd generate j2 -o "$data" --peaks 0.01 --step 1e-5
     expect_io_failure "grainlab: error: .*data\.h5"
     [ "$(sum "$data")" = "$before" ] || fail "$data changed (in-memory writer)"
+    ;;
+  index)
+    # dd index build: the FAISS index file is written through a temporary and renamed.
+    cat > "$work/r.toml" <<TOML
+version = 1
+[mesh]
+type = "rectangle"
+size = [1.0, 1.0]
+cells = [2, 2]
+[[dirichlet]]
+boundary = "xmin"
+component = "x"
+value = 0.0
+[data]
+file = "data.h5"
+[metric]
+young = 100e6
+poisson = 0.3
+[search]
+index = "flat"
+TOML
+    "$g" dd generate elastic -o "$work/data.h5" --points 3 > /dev/null || fail "first generate failed"
+    "$g" dd index build "$work/r.toml" -o "$work/plate.idx" > /dev/null || fail "first index build failed"
+    before=$(sum "$work/plate.idx")
+    "$g" dd generate elastic -o "$work/data.h5" --points 12 > /dev/null || fail "second generate failed"
+    limited 16 "$g" dd index build "$work/r.toml" -o "$work/plate.idx"
+    expect_io_failure "grainlab: error: search index file '.*plate\.idx'"
+    [ "$(sum "$work/plate.idx")" = "$before" ] || fail "plate.idx changed"
+    "$g" dd index info "$work/plate.idx" > /dev/null || fail "plate.idx is no longer readable"
     ;;
   dem)
     ck="$recipe"  # a DEM checkpoint to continue from
