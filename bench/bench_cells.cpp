@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/support/BenchArgs.hpp"
 #include "host/common/Error.hpp"
 #include "host/common/ThreadBinding.hpp"
 #include "host/common/Timing.hpp"
@@ -127,6 +128,8 @@ nlohmann::json run_backend(const CellsBenchOptions& o, const std::vector<morphol
   return j;
 }
 
+/// False on an unknown option or a missing value; a bad value throws grainlab::Error
+/// naming the option (bench/support/BenchArgs.hpp).
 bool parse(int argc, char** argv, CellsBenchOptions& o) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -134,23 +137,23 @@ bool parse(int argc, char** argv, CellsBenchOptions& o) {
     if (i + 1 >= argc) return false;
     const std::string v = argv[++i];
     if (a == "--batch")
-      o.batch = std::atoi(v.c_str());
+      o.batch = bench::int_arg(a, v);
     else if (a == "--grains")
-      o.grains = std::atoi(v.c_str());
+      o.grains = bench::int_arg(a, v);
     else if (a == "--nodes-per-grain" || a == "--nodes")
-      o.nodes = std::atoi(v.c_str());
+      o.nodes = bench::int_arg(a, v, 4, 100000);
     else if (a == "--cells")
-      o.cells = std::atof(v.c_str());
+      o.cells = bench::number_arg(a, v, 4, 400);
     else if (a == "--morphologies")
-      o.morphologies = std::atoi(v.c_str());
+      o.morphologies = bench::int_arg(a, v, 1, 1000000);
     else if (a == "--fraction")
-      o.fraction = std::atof(v.c_str());
+      o.fraction = bench::number_arg(a, v, 0, 1);
     else if (a == "--compress-steps")
-      o.compress_steps = std::atoi(v.c_str());
+      o.compress_steps = bench::int_arg(a, v);
     else if (a == "--steps")
-      o.steps = std::atoi(v.c_str());
+      o.steps = bench::int_arg(a, v);
     else if (a == "--seed")
-      o.seed = std::strtoull(v.c_str(), nullptr, 10);
+      o.seed = bench::seed_arg(a, v);
     else if (a == "--backends") {
       o.backends.clear();
       std::stringstream ss(v);
@@ -165,14 +168,14 @@ bool parse(int argc, char** argv, CellsBenchOptions& o) {
 
 int main(int argc, char** argv) {
   CellsBenchOptions o;
-  if (!parse(argc, argv, o)) {
-    std::cerr
-        << "usage: bench_cells [--batch 256] [--grains 500] [--nodes-per-grain 500] [--cells 30]\n"
-           "                   [--morphologies 16] [--fraction 0.5] [--compress-steps 4000] [--steps 20]\n"
-           "                   [--backends host,device] [--seed 1]\n";
-    return 2;
-  }
   try {
+    if (!parse(argc, argv, o)) {
+      std::cerr
+          << "usage: bench_cells [--batch 256] [--grains 500] [--nodes-per-grain 500] [--cells 30]\n"
+             "                   [--morphologies 16] [--fraction 0.5] [--compress-steps 4000] [--steps 20]\n"
+             "                   [--backends host,device] [--seed 1]\n";
+      return 2;
+    }
     require(o.batch > 0 && o.grains > 0 && o.nodes > 0 && o.steps > 0 && o.compress_steps > 0 &&
                 o.morphologies > 0,
             "bench_cells: --batch, --grains, --nodes-per-grain, --steps, --compress-steps and --morphologies "

@@ -26,8 +26,8 @@ int main(int argc, char** argv) {
       "500]\n"
       "                 [--cells 30] [--morphologies 32] [--steps 20] [--fraction 0.6] [--relax-steps 300]\n"
       "                 [--seed 1]\n";
-  if (!grainlab::bench::parse_dem_bench_args(argc, argv, "bench_dem", usage, o, child)) return 2;
   try {
+    if (!grainlab::bench::parse_dem_bench_args(argc, argv, "bench_dem", usage, o, child)) return 2;
     if (child) {
       int kargc = 1;  // threads come from OMP_NUM_THREADS, set by the parent
       grainlab::default_thread_binding();

@@ -15,7 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "bench/support/BenchArgs.hpp"
 #include "host/common/Error.hpp"
+#include "host/common/ExitCodes.hpp"
 #include "host/morphology/Descriptors.hpp"
 #include "host/morphology/SandGrain.hpp"
 
@@ -35,16 +37,17 @@ Args parse(int argc, char** argv) {
     const std::string key = argv[i];
     grainlab::require(i + 1 < argc, "bench_grains: option ", key, " needs a value");
     const char* v = argv[++i];
+    const std::string what = "bench_grains: " + key;
     if (key == "--grains")
-      a.grains = std::atoi(v);
+      a.grains = grainlab::bench::int_arg(what, v);
     else if (key == "--cells")
-      a.cells = std::atof(v);
+      a.cells = grainlab::bench::number_arg(what, v, 4, 400);
     else if (key == "--nodes")
-      a.nodes = std::atoi(v);
+      a.nodes = grainlab::bench::int_arg(what, v, 4, 100000);
     else if (key == "--threads")
-      a.threads = std::atoi(v);
+      a.threads = grainlab::bench::int_arg(what, v, 1, 4096);
     else if (key == "--seed")
-      a.seed = std::strtoull(v, nullptr, 10);
+      a.seed = grainlab::bench::seed_arg(what, v);
     else
       throw grainlab::Error(grainlab::cat("bench_grains: unknown option ", key));
   }
@@ -148,6 +151,6 @@ int main(int argc, char** argv) {
     return base.prints == par.prints ? 0 : 1;
   } catch (const std::exception& e) {
     std::cerr << e.what() << "\n";
-    return 2;
+    return grainlab::exit_status(grainlab::exit_code_of(e));  // bad options: 1
   }
 }

@@ -143,8 +143,8 @@ int main(int argc, char** argv) {
       "                   [--cells 30]\n"
       "                   [--morphologies 32] [--steps 20] [--fraction 0.6] [--relax-steps 300] "
       "[--seed 1]\n";
-  if (!bench::parse_dem_bench_args(argc, argv, "bench_homog", usage, o, child)) return 2;
   try {
+    if (!bench::parse_dem_bench_args(argc, argv, "bench_homog", usage, o, child)) return 2;
     if (child) {
       int kargc = 1;  // threads come from OMP_NUM_THREADS, set by the parent
       grainlab::default_thread_binding();

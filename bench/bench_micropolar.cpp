@@ -296,6 +296,15 @@ static int64_t parse_int_or_exit(const std::string& option, const std::string& t
 static int int_option(const std::string& option, const std::string& text, int64_t lo, int64_t hi) {
   return static_cast<int>(parse_int_or_exit(option, text, lo, hi));
 }
+/// A number option's value in [lo, hi], or exit 1 naming the option.
+static double number_option(const std::string& option, const std::string& text, double lo, double hi) {
+  try {
+    return grainlab::parse_number_in(text, lo, hi, "bench_micropolar: " + option);
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << "\n";
+    std::exit(1);
+  }
+}
 
 int main(int argc, char** argv) {
   grainlab::default_thread_binding();
@@ -317,7 +326,7 @@ int main(int argc, char** argv) {
     else if (a == "--mesh")
       o.mesh = int_option(a, value(), 1, 4096);
     else if (a == "--ratio")
-      o.ratio = std::atof(value().c_str());
+      o.ratio = number_option(a, value(), 1.0, 1e6);
     else if (a == "--index")
       o.index = value();
     else if (a == "--max-iterations")

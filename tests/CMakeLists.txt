@@ -297,6 +297,15 @@ foreach(case ${_limits_cases})
            $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_BINARY_DIR}/cli_limits ${_limits_bench})
   set_tests_properties(cli_limits_${case} PROPERTIES LABELS cli ENVIRONMENT "OMP_NUM_THREADS=1")
 endforeach()
+# Bad option values of the benchmark programs: exit 1 naming the option, value and range.
+foreach(b dem homog cells grains dd search micropolar)
+  if(TARGET bench_${b})
+    add_test(NAME cli_limits_bench_${b}_args COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_limits.sh
+             bench_${b}_args $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_BINARY_DIR}/cli_limits
+             $<TARGET_FILE:bench_${b}>)
+    set_tests_properties(cli_limits_bench_${b}_args PROPERTIES LABELS cli ENVIRONMENT "OMP_NUM_THREADS=1")
+  endif()
+endforeach()
 
 # Fuzz corpus (tests/fuzz/fuzz_cli.py, docs/testing.md): malformed recipes, meshes, data
 # sets, checkpoints, libraries and label volumes; every case must end in a clean exit.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# \brief cli_limits.sh CASE GRAINLAB WORK [BENCH_MICROPOLAR]: one bad input of issue #24
+# \brief cli_limits.sh CASE GRAINLAB WORK [BENCH]: one bad input of issue #24
 #        (items 3, 4, 5, 7, 9) given to the CLI. A refusal case passes when the command
 #        exits 1 (bad input), its output matches the case's regex (the key, the value and
 #        the range, or the estimate and the memory available) and it names no "internal
@@ -241,6 +241,25 @@ cells = [2, 2]'
 bench_micropolar_out)
   : > a_file
   expect_refusal "cannot create directory 'a_file/out'" "$bench" --min-n 2 --max-n 2 --out a_file/out ;;
+# Issue #24: the benchmark programs parse their option values whole and range-checked
+# (bench/support/BenchArgs.hpp); they once used atoi/atof ("ten" -> 0, 2^32 + 1 -> 1).
+bench_dem_args)
+  expect_refusal "bench_dem: --steps = 'ten' is not an integer \(expected one in \[1, 2147483647\]\)" "$bench" --steps ten
+  expect_refusal "bench_dem: --grains entry 2 = 4294967297 is out of range \[1, 2147483647\]" \
+    "$bench" --grains 1000,4294967297 ;;
+bench_homog_args)
+  expect_refusal "bench_homog: --fraction = '0.6x' is not a number \(expected one in \[0, 1\]\)" "$bench" --fraction 0.6x ;;
+bench_cells_args)
+  expect_refusal "bench_cells: --batch = -3 is out of range \[1, 2147483647\]" "$bench" --batch -3 ;;
+bench_grains_args)
+  expect_refusal "bench_grains: --seed = -1 is out of range \[0, 9223372036854775807\]" "$bench" --seed -1 ;;
+bench_dd_args)
+  expect_refusal "bench_dd: --data-points = '1e5' is not an integer" "$bench" --data-points 1e5 ;;
+bench_search_args)
+  expect_refusal "bench_search: --data = '2.5' is not an integer" "$bench" --data 2.5
+  expect_refusal "bench_search: --dims = 1e\+300 is out of range \[1, 4096\]" "$bench" --dims 1e300 ;;
+bench_micropolar_args)
+  expect_refusal "bench_micropolar: --ratio = 'abc' is not a number" "$bench" --ratio abc ;;
 # Item 9: malformed geometry.
 gmsh_duplicate_element)
   "$grainlab" dd generate elastic -o data.h5 >/dev/null || exit 1

@@ -81,6 +81,23 @@ TEST(Limits, parse_int_in_refuses_junk_overflow_and_range) {
   EXPECT_NE(message_of([] { parse_int_in("", 1, 64, "n"); }).find("is not an integer"), std::string::npos);
 }
 
+TEST(Limits, parse_number_in_refuses_junk_non_finite_and_range) {
+  EXPECT_EQ(parse_number_in("0.25", 0, 1, "--fraction"), 0.25);
+  EXPECT_EQ(parse_number_in("1e6", 1, 1e7, "--data"), 1e6);
+  EXPECT_EQ(message_of([] { parse_number_in("0.6x", 0, 1, "bench_dem: --fraction"); }),
+            "bench_dem: --fraction = '0.6x' is not a number (expected one in [0, 1])");
+  EXPECT_EQ(message_of([] { parse_number_in("", 4, 400, "--cells"); }),
+            "--cells = '' is not a number (expected one in [4, 400])");
+  EXPECT_NE(message_of([] { parse_number_in(" 3", 0, 10, "--x"); }).find("is not a number"),
+            std::string::npos);
+  EXPECT_EQ(message_of([] { parse_number_in("1e400", 0, 1e9, "--move", "m"); }),
+            "--move = inf is out of range [0, 1000000000] m");
+  EXPECT_NE(message_of([] { parse_number_in("nan", 0, 1, "--ratio"); }).find("--ratio = nan is out of range"),
+            std::string::npos);
+  EXPECT_EQ(message_of([] { parse_number_in("-2", 0, 1, "--ratio"); }),
+            "--ratio = -2 is out of range [0, 1]");
+}
+
 TEST(Limits, ranges_and_step_counts_refuse_huge_finite_values) {
   EXPECT_NO_THROW(require_in_range(2500, 1, 1e5, "density", "kg/m^3"));
   EXPECT_EQ(message_of([] { require_in_range(1e300, 1, 1e5, "[material] key 'density'", "kg/m^3"); }),

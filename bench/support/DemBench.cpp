@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/support/BenchArgs.hpp"
 #include "host/common/Error.hpp"
 #include "host/dem/DemEngine.hpp"
 #include "host/dem/LatticePacking.hpp"
@@ -195,13 +196,6 @@ dem::DemSetup dem_bench_packing(const DemBenchOptions& o, int n_grains, std::vec
 
 bool parse_dem_bench_args(int argc, char** argv, const std::string& program, const std::string& usage,
                           DemBenchOptions& o, bool& child) {
-  const auto list = [](const std::string& text) {
-    std::vector<int> v;
-    std::stringstream ss(text);
-    std::string item;
-    while (std::getline(ss, item, ',')) v.push_back(std::atoi(item.c_str()));
-    return v;
-  };
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     const bool has_value = i + 1 < argc;
@@ -215,23 +209,23 @@ bool parse_dem_bench_args(int argc, char** argv, const std::string& program, con
       return false;
     }
     if (arg == "--grains")
-      o.grains = list(value());
+      o.grains = int_list_arg(arg, value());
     else if (arg == "--threads")
-      o.threads = list(value());
+      o.threads = int_list_arg(arg, value(), 1, 4096);
     else if (arg == "--nodes-per-grain" || arg == "--nodes")
-      o.nodes = std::atoi(value().c_str());
+      o.nodes = int_arg(arg, value(), 4, 100000);
     else if (arg == "--cells")
-      o.cells = std::atof(value().c_str());
+      o.cells = number_arg(arg, value(), 4, 400);
     else if (arg == "--morphologies")
-      o.morphologies = std::atoi(value().c_str());
+      o.morphologies = int_arg(arg, value(), 1, 1000000);
     else if (arg == "--steps")
-      o.steps = std::atoi(value().c_str());
+      o.steps = int_arg(arg, value());
     else if (arg == "--fraction")
-      o.fraction = std::atof(value().c_str());
+      o.fraction = number_arg(arg, value(), 0, 1);
     else if (arg == "--relax-steps")
-      o.relax_steps = std::atoi(value().c_str());
+      o.relax_steps = int_arg(arg, value(), 0);
     else if (arg == "--seed")
-      o.seed = std::strtoull(value().c_str(), nullptr, 10);
+      o.seed = seed_arg(arg, value());
     else if (arg == "--backends") {
       o.backends.clear();
       std::stringstream ss(value());

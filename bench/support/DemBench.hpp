@@ -63,7 +63,8 @@ dem::DemSetup dem_bench_packing(const DemBenchOptions& o, int n_grains, std::vec
 /// \brief Parse the shared bench options (--grains, --threads, --nodes-per-grain/--nodes,
 ///        --cells, --morphologies, --steps, --fraction, --relax-steps, --seed, --child;
 ///        --json accepted and ignored). Returns false (after printing `usage` to stderr) on
-///        an unknown option or a missing value.
+///        an unknown option or a missing value; throws grainlab::Error naming the option for
+///        a value that is not a whole integer / number in its range (BenchArgs.hpp).
 bool parse_dem_bench_args(int argc, char** argv, const std::string& program, const std::string& usage,
                           DemBenchOptions& o, bool& child);
 

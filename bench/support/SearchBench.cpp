@@ -13,10 +13,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "bench/support/BenchArgs.hpp"
 #include "host/common/Error.hpp"
 #include "search/ClosestPointIndex.hpp"
 #include "search/ClosestPointTracker.hpp"
@@ -294,50 +296,45 @@ SearchBenchOptions parse_search_bench_args(int argc, char** argv) {
       if (i + 1 >= argc) throw Error("bench_search: flag " + a + " needs a value");
       return argv[++i];
     };
-    auto number = [&]() -> double {
-      const std::string v = value();
-      char* end = nullptr;
-      const double x = std::strtod(v.c_str(), &end);
-      if (end == v.c_str() || *end != '\0')
-        throw Error("bench_search: " + a + " expects a number, got '" + v + "'");
-      return x;
-    };
+    // Counts may be written as numbers ("--data 1e7"), but must be whole and in range.
+    auto count = [&](int64_t lo, int64_t hi) { return count_arg(a, value(), lo, hi); };
+    const int64_t kMaxCount = std::numeric_limits<int32_t>::max();
     if (a == "--data")
-      o.data_points = static_cast<int64_t>(number());
+      o.data_points = count(1, kMaxCount);
     else if (a == "--queries")
-      o.queries = static_cast<int64_t>(number());
+      o.queries = count(1, kMaxCount);
     else if (a == "--dims")
-      o.dims = static_cast<int>(number());
+      o.dims = static_cast<int>(count(1, 4096));
     else if (a == "--indexes")
       o.indexes = split(value());
     else if (a == "--distribution")
       o.distribution = value();
     else if (a == "--exact-sample")
-      o.exact_sample = static_cast<int64_t>(number());
+      o.exact_sample = count(0, kMaxCount);
     else if (a == "--move")
-      o.move = number();
+      o.move = number_arg(a, value(), 0, 1e6);
     else if (a == "--no-fixed-point")
       o.fixed_point = false;
     else if (a == "--no-warm-test")
       o.warm_test = false;
     else if (a == "--material-points")
-      o.material_points = static_cast<int64_t>(number());
+      o.material_points = count(1, kMaxCount);
     else if (a == "--max-iterations")
-      o.max_iterations = static_cast<int>(number());
+      o.max_iterations = static_cast<int>(count(1, 100000000));
     else if (a == "--fixed-point-modes")
       o.fixed_point_modes = split(value());
     else if (a == "--warm-index")
       o.warm_index = value();
     else if (a == "--tracker-list")
-      o.tracker_list = static_cast<int64_t>(number());
+      o.tracker_list = count(1, 1000000);
     else if (a == "--load-index")
       o.load_index = value();
     else if (a == "--save-index")
       o.save_index = value();
     else if (a == "--seed")
-      o.seed = static_cast<uint64_t>(number());
+      o.seed = seed_arg(a, value());
     else if (a == "--build-threads")
-      o.build_threads = static_cast<int>(number());
+      o.build_threads = static_cast<int>(count(0, 4096));
     else if (a == "--output")
       o.output = value();
     else if (a == "--help" || a == "-h") {

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -23,6 +24,19 @@ int64_t parse_int_in(const std::string& text, int64_t lo, int64_t hi, const std:
   const long long v = std::strtoll(text.c_str(), &end, 10);
   require(errno != ERANGE, what, " = ", text, " is out of range [", lo, ", ", hi, "]");
   return checked_int<int64_t>(v, lo, hi, what);
+}
+
+double parse_number_in(const std::string& text, double lo, double hi, const std::string& what,
+                       const std::string& unit) {
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  const double v = std::strtod(begin, &end);
+  const bool whole =
+      !text.empty() && end != begin && *end == '\0' && !std::isspace(static_cast<unsigned char>(text[0]));
+  require(whole, what, " = '", text, "' is not a number (expected one in [", lo, ", ", hi, "]",
+          unit.empty() ? "" : " ", unit, ")");
+  require_in_range(v, lo, hi, what, unit);
+  return v;
 }
 
 void require_in_range(double value, double lo, double hi, const std::string& what, const std::string& unit) {

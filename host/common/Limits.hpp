@@ -38,6 +38,13 @@ T checked_int(int64_t value, int64_t lo, int64_t hi, const std::string& what) {
 ///        out of range, naming `what`.
 int64_t parse_int_in(const std::string& text, int64_t lo, int64_t hi, const std::string& what);
 
+/// \brief Parse the whole of `text` as a finite decimal number in [lo, hi] (an option's
+///        value: "0.25", "1e6"); refuses junk, trailing text, NaN, infinities, overflow and
+///        values out of range: "<what> = '<text>' is not a number ..." or
+///        "<what> = <value> is out of range [lo, hi] <unit>".
+double parse_number_in(const std::string& text, double lo, double hi, const std::string& what,
+                       const std::string& unit = "");
+
 /// \brief Refuses a non-finite `value` or one outside [lo, hi]:
 ///        "<what> = <value> is out of range [lo, hi] <unit>" (the documented plausible range).
 void require_in_range(double value, double lo, double hi, const std::string& what,
