@@ -285,7 +285,7 @@ set(_limits_cases
   lab_hold_huge lab_density_huge lab_kn_huge lab_pressure_huge lab_friction_huge lab_dt_tiny dem_pack_mu_huge
   dd_dirichlet_huge
   lab_grains_memory grains_count_memory grains_vertices_huge dem_pack_grains_memory dem_clone_copies
-  dem_clone_memory gmsh_negative_nodes oom_is_bad_input
+  dem_clone_memory gmsh_negative_nodes oom_is_bad_input dd_generate_points_memory
   lab_library_dt lab_check_missing_library lab_check_missing_start dd_check_missing_data
   gmsh_duplicate_element gmsh_repeated_node voxel_two_blobs voxel_border_warning label_version_wrap)
 if(TARGET bench_micropolar)

@@ -186,6 +186,18 @@ max_attempts = 2000000000"
 grains_count_memory)
   expect_refusal "--count = 1000000 morphologies of 400 cells per diameter needs about .* of memory; this machine has .* available" \
     "$grainlab" grains generate --count 1000000 --cells-per-diameter 400 -o x.h5 ;;
+dd_generate_points_memory)
+  # Issue #24: dd generate --points had no memory estimate before the data set was built.
+  export GRAINLAB_MEMORY_LIMIT=100000000
+  expect_refusal "dd generate elastic: --points 200 \(8000000 rows of 14 values\) needs about .* of memory; this machine has 95.4 MiB available" \
+    "$grainlab" dd generate elastic --noise 0.01 --points 200 -o x.h5
+  expect_refusal "dd generate micropolar: --points 1000 \(1e\+18 rows of 12 values\) needs about .* of memory; this machine has .* available" \
+    "$grainlab" dd generate micropolar --points 1000 -o x.h5
+  expect_refusal "dd generate micropolar_plastic: --points 2000000000 .* needs about .* of memory" \
+    "$grainlab" dd generate micropolar_plastic --points 2000000000 --lo -1e-2 --hi 1e-2 -o x.h5
+  expect_refusal "dd generate micropolar_plastic: --lo / --step = 1e\+300 strain steps is out of range \[-1e9, 1e9\]" \
+    "$grainlab" dd generate micropolar_plastic --lo 1 --hi 1 --step 1e-300 -o x.h5
+  [ ! -e x.h5 ] || { echo "cli_limits $case_name: x.h5 written"; exit 1; } ;;
 grains_vertices_huge)
   expect_refusal "--vertices = 2000000000 is out of range \[4, 100000\]" \
     "$grainlab" grains generate --kind polyhedron --vertices 2000000000 -o x.h5 ;;

@@ -2,6 +2,7 @@
 /// \brief `grainlab dd solve | generate | drive | info | index build | index info`.
 #include "host/app/cli/DdCommand.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -21,6 +22,7 @@
 #include "host/app/cli/Run.hpp"
 #include "host/common/ExitCodes.hpp"
 #include "host/common/Error.hpp"
+#include "host/common/Limits.hpp"
 #include "host/io/AtomicFile.hpp"
 #include "host/io/MaterialDataSet.hpp"
 #include "host/viz/Plot2D.hpp"
@@ -109,6 +111,9 @@ io::MaterialDataSet micropolar_plastic(const GenerateArgs& a) {
       a.lo.size(), " and ", a.hi.size());
   auto steps = [&](double e, const char* opt) {
     const double k = std::round(e / a.step);
+    // Range first: never an undefined double -> int cast of a huge e / step.
+    require(std::isfinite(k) && std::abs(k) <= 1e9, "dd generate micropolar_plastic: ", opt, " / --step = ", k,
+            " strain steps is out of range [-1e9, 1e9]");
     require(std::abs(e - k * a.step) <= 1e-9 * a.step, "dd generate micropolar_plastic: ", opt, " = ", e,
             " is not a multiple of --step ", a.step);
     return static_cast<int>(k);
@@ -124,7 +129,41 @@ io::MaterialDataSet micropolar_plastic(const GenerateArgs& a) {
   return dd::micropolar_plastic_dataset(law);
 }
 
+/// The memory of the data set `dd generate` builds before it writes it, compared with the
+/// memory available before anything is allocated (docs/cli.md "Limits on inputs"): the
+/// rows --points gives (elastic: points^components, micropolar: points^6, micropolar_plastic:
+/// at most (points + 1) levels of the strain range) x their values x 8 bytes. The streamed
+/// elastic grid (no --noise) holds one block of rows whatever the size; j2 depends on
+/// --peaks and --step, not on --points.
+void require_generate_memory(const GenerateArgs& a) {
+  require(a.points >= 1, "dd generate: --points must be >= 1, got ", a.points);
+  double rows = 0, values = 0, copies = 1;
+  if (a.kind == "elastic" && a.noise > 0) {
+    rows = std::pow(static_cast<double>(a.points), static_cast<double>(a.components.size()));
+    values = static_cast<double>(dd::elastic_columns().size());
+  } else if (a.kind == "micropolar") {
+    rows = std::pow(static_cast<double>(a.points), 6.0);
+    values = 12;
+    copies = 2;  // the grid points and the data set's copy
+  } else if (a.kind == "micropolar_plastic" && a.lo.size() == 1 && a.hi.size() == 1 && a.step > 0 &&
+             a.young > 0) {
+    // Per plastic level the strains whose stress stays within the yield limit, at most the
+    // whole strain range; the rows vector may hold twice its size while it grows.
+    const double range = std::floor(std::abs(a.hi[0] - a.lo[0]) / a.step) + 1;
+    const double levels = a.points + 1.0;
+    const double max_limit = std::abs(a.yield_stress) + std::abs(a.hardening) * levels * a.step;
+    rows = levels * std::min(range, 2.0 * max_limit / (a.young * a.step) + 3.0);
+    values = 15;
+    copies = 2;
+  } else {
+    return;
+  }
+  require_memory(rows * values * 8.0 * copies, cat("dd generate ", a.kind, ": --points ", a.points, " (", rows,
+                                                   " rows of ", values, " values)"));
+}
+
 int generate(const GenerateArgs& a) {
+  require_generate_memory(a);
   if (a.kind == "elastic" && a.noise == 0) {
     // Streamed block by block (memory: one block of 65 536 rows), so any grid size fits.
     const dd::ElasticGrid grid(dd::isotropic_stiffness_young(a.young, a.poisson), a.components, a.lo, a.hi,
