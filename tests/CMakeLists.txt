@@ -286,6 +286,7 @@ set(_limits_cases
   dd_dirichlet_huge
   lab_grains_memory grains_count_memory grains_vertices_huge dem_pack_grains_memory dem_clone_copies
   dem_clone_memory gmsh_negative_nodes oom_is_bad_input dd_generate_points_memory
+  dd_path_steps_wrap
   lab_library_dt lab_check_missing_library lab_check_missing_start dd_check_missing_data
   gmsh_duplicate_element gmsh_repeated_node voxel_two_blobs voxel_border_warning label_version_wrap)
 if(TARGET bench_micropolar)

@@ -198,6 +198,13 @@ dd_generate_points_memory)
   expect_refusal "dd generate micropolar_plastic: --lo / --step = 1e\+300 strain steps is out of range \[-1e9, 1e9\]" \
     "$grainlab" dd generate micropolar_plastic --lo 1 --hi 1 --step 1e-300 -o x.h5
   [ ! -e x.h5 ] || { echo "cli_limits $case_name: x.h5 written"; exit 1; } ;;
+dd_path_steps_wrap)
+  # Issue #24: a step of 2^-32 of the peak gave 2^32 steps, wrapped to 1 by an int cast.
+  expect_refusal "J2 cycle: steps peak / step = 4294967296 exceeds 1000000 \(the most steps of one cycle\)" \
+    "$grainlab" dd generate j2 -o j.h5 --peaks 1 --step 2.3283064365386963e-10
+  "$grainlab" dd generate elastic -o data.h5 --points 3 >/dev/null || exit 1
+  expect_refusal "material-point path: steps \|peak\| / step = 4294967296 exceeds 1000000" \
+    "$grainlab" dd drive data.h5 --young 1e8 --peak 1 --step 2.3283064365386963e-10 -o drive ;;
 grains_vertices_huge)
   expect_refusal "--vertices = 2000000000 is out of range \[4, 100000\]" \
     "$grainlab" grains generate --kind polyhedron --vertices 2000000000 -o x.h5 ;;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "host/common/Error.hpp"
+#include "host/common/Limits.hpp"
 
 namespace grainlab {
 namespace dd {
@@ -11,8 +12,11 @@ std::vector<Vec6> linear_cycle_path(const Vec6& direction, double peak, double e
   require(std::isfinite(peak) && std::isfinite(end) && std::isfinite(step) && step > 0,
           "material-point path: need a positive step and finite peak/end");
   require(direction.norm() > 0, "material-point path: zero direction");
-  const int n_up = static_cast<int>(std::llround(std::abs(peak) / step));
-  const int n_down = static_cast<int>(std::llround(std::abs(peak - end) / step));
+  // Checked before the casts: a step of 2^-32 of the peak must not wrap to one step.
+  const int n_up = static_cast<int>(checked_count(std::round(std::abs(peak) / step), 1000000,
+                                                  "material-point path: steps |peak| / step", "at most 1e6"));
+  const int n_down = static_cast<int>(checked_count(std::round(std::abs(peak - end) / step), 1000000,
+                                                    "material-point path: steps |peak - end| / step", "at most 1e6"));
   require(n_up >= 1 && n_up + n_down <= 1000000, "material-point path: ", n_up + n_down,
           " steps (need 1 to 1e6; check peak/end/step)");
   std::vector<Vec6> p;

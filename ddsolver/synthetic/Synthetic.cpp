@@ -5,6 +5,7 @@
 
 #include "ddsolver/synthetic/ElasticGrid.hpp"
 #include "host/common/Error.hpp"
+#include "host/common/Limits.hpp"
 
 namespace grainlab {
 namespace dd {
@@ -111,8 +112,9 @@ std::vector<Vec6> j2_cycle_path(const J2Parameters& p, const Vec6& direction, do
   require(direction.norm() > 0, "J2 cycle: zero strain direction");
   require(peak > 0 && step > 0 && step <= peak, "J2 cycle: need 0 < step <= peak, got step ", step, ", peak ",
           peak);
-  const int n = static_cast<int>(std::llround(peak / step));
-  require(n <= 1000000, "J2 cycle: ", n, " steps exceed the limit of 1e6");
+  // Checked before the cast: a step of 2^-32 of the peak must not wrap to one step.
+  const int n = static_cast<int>(checked_count(std::round(peak / step), 1000000, "J2 cycle: steps peak / step",
+                                               "the most steps of one cycle"));
   J2MaterialPoint mp(p);
   std::vector<Vec6> path;
   for (int i = 1; i <= n; ++i) {
