@@ -260,6 +260,14 @@ add_test(NAME cli_run_negative_pressure COMMAND ${_fail} "cli_lab_negative.toml.
          $<TARGET_FILE:grainlab> run ${_neg_recipe})
 set_tests_properties(cli_run_negative_pressure PROPERTIES LABELS cli)
 
+# A DEM failure inside `grainlab run` on a valid recipe (tests/lab_dem_failure.sh): exit 3
+# naming the grains, the manifest "failed in stage ...", the diagnostic snapshot written.
+add_test(NAME cli_run_dem_failure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lab_dem_failure.sh
+         $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_SOURCE_DIR}/data/lab_dem_failure.toml
+         ${CMAKE_CURRENT_BINARY_DIR}/cli_run_dem_failure)
+set_tests_properties(cli_run_dem_failure PROPERTIES LABELS cli ENVIRONMENT "OMP_NUM_THREADS=1"
+                     PASS_REGULAR_EXPRESSION "exit 3 naming the grains, manifest failed")
+
 # Failed writes (file size limit, SIGXFSZ ignored: tests/write_failure.sh): exit 4 with a
 # message, never a signal; the previous file byte-identical; a lab run not reported completed.
 set(_wf bash ${CMAKE_CURRENT_SOURCE_DIR}/write_failure.sh)
