@@ -263,17 +263,27 @@ add_test(NAME cli_run_negative_pressure COMMAND ${_fail} "cli_lab_negative.toml.
          $<TARGET_FILE:grainlab> run ${_neg_recipe})
 set_tests_properties(cli_run_negative_pressure PROPERTIES LABELS cli)
 
+# A DEM failure inside `grainlab run` on a valid recipe (tests/lab_dem_failure.sh): exit 3
+# naming the grains, the manifest "failed in stage ...", the diagnostic snapshot written.
+add_test(NAME cli_run_dem_failure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lab_dem_failure.sh
+         $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_SOURCE_DIR}/data/lab_dem_failure.toml
+         ${CMAKE_CURRENT_BINARY_DIR}/cli_run_dem_failure)
+set_tests_properties(cli_run_dem_failure PROPERTIES LABELS cli ENVIRONMENT "OMP_NUM_THREADS=1"
+                     PASS_REGULAR_EXPRESSION "exit 3 naming the grains, manifest failed")
+
 # Failed writes (file size limit, SIGXFSZ ignored: tests/write_failure.sh): exit 4 with a
 # message, never a signal; the previous file byte-identical; a lab run not reported completed.
 set(_wf bash ${CMAKE_CURRENT_SOURCE_DIR}/write_failure.sh)
 add_test(NAME cli_write_failure_grains COMMAND ${_wf} grains $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_BINARY_DIR}/cli_wf_grains)
 add_test(NAME cli_write_failure_dd COMMAND ${_wf} dd $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_BINARY_DIR}/cli_wf_dd)
+add_test(NAME cli_write_failure_index COMMAND ${_wf} index $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_BINARY_DIR}/cli_wf_index)
 add_test(NAME cli_write_failure_dem COMMAND ${_wf} dem $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_BINARY_DIR}/cli_wf_dem
          ${_dem}_pack/checkpoint.h5)
 set_tests_properties(cli_write_failure_dem PROPERTIES FIXTURES_REQUIRED cli_dem_packed)
 add_test(NAME cli_write_failure_lab COMMAND ${_wf} lab $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_BINARY_DIR}/cli_wf_lab
          ${CMAKE_CURRENT_SOURCE_DIR}/data/lab_small.toml)
-set_tests_properties(cli_write_failure_grains cli_write_failure_dd cli_write_failure_dem cli_write_failure_lab
+set_tests_properties(cli_write_failure_grains cli_write_failure_dd cli_write_failure_index cli_write_failure_dem
+                     cli_write_failure_lab
                      PROPERTIES LABELS cli ENVIRONMENT "OMP_NUM_THREADS=1"
                      PASS_REGULAR_EXPRESSION "exit 4 with a message, previous files intact")
 
@@ -284,10 +294,12 @@ set_tests_properties(cli_write_failure_grains cli_write_failure_dd cli_write_fai
 set(_limits_cases
   lab_grains_wrap lab_negative_seed sample_regions_wrap dd_cells_not_integer
   lab_hold_huge lab_density_huge lab_kn_huge lab_pressure_huge lab_friction_huge lab_dt_tiny dem_pack_mu_huge
+  dd_dirichlet_huge
   lab_grains_memory grains_count_memory grains_vertices_huge dem_pack_grains_memory dem_clone_copies
-  dem_clone_memory gmsh_negative_nodes oom_is_bad_input
+  dem_clone_memory gmsh_negative_nodes oom_is_bad_input dd_generate_points_memory
+  dd_path_steps_wrap
   lab_library_dt lab_check_missing_library lab_check_missing_start dd_check_missing_data
-  gmsh_duplicate_element gmsh_repeated_node voxel_two_blobs voxel_border_warning)
+  gmsh_duplicate_element gmsh_repeated_node voxel_two_blobs voxel_border_warning label_version_wrap)
 if(TARGET bench_micropolar)
   list(APPEND _limits_cases bench_micropolar_out)
   set(_limits_bench $<TARGET_FILE:bench_micropolar>)
@@ -296,6 +308,15 @@ foreach(case ${_limits_cases})
   add_test(NAME cli_limits_${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_limits.sh ${case}
            $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_BINARY_DIR}/cli_limits ${_limits_bench})
   set_tests_properties(cli_limits_${case} PROPERTIES LABELS cli ENVIRONMENT "OMP_NUM_THREADS=1")
+endforeach()
+# Bad option values of the benchmark programs: exit 1 naming the option, value and range.
+foreach(b dem homog cells grains dd search micropolar)
+  if(TARGET bench_${b})
+    add_test(NAME cli_limits_bench_${b}_args COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_limits.sh
+             bench_${b}_args $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_BINARY_DIR}/cli_limits
+             $<TARGET_FILE:bench_${b}>)
+    set_tests_properties(cli_limits_bench_${b}_args PROPERTIES LABELS cli ENVIRONMENT "OMP_NUM_THREADS=1")
+  endif()
 endforeach()
 
 # Fuzz corpus (tests/fuzz/fuzz_cli.py, docs/testing.md): malformed recipes, meshes, data

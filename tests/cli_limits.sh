@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# \brief cli_limits.sh CASE GRAINLAB WORK [BENCH_MICROPOLAR]: one bad input of issue #24
+# \brief cli_limits.sh CASE GRAINLAB WORK [BENCH]: one bad input of issue #24
 #        (items 3, 4, 5, 7, 9) given to the CLI. A refusal case passes when the command
 #        exits 1 (bad input), its output matches the case's regex (the key, the value and
 #        the range, or the estimate and the memory available) and it names no "internal
@@ -166,6 +166,15 @@ lab_dt_tiny)
   lab_recipe "grains = 20" "[engine]
 dt = 1e-300"
   expect_refusal "\[engine\] key 'dt' = 1e-300 is out of range: 0 \(automatic\) or \[1e-12, 1\] s" "$grainlab" run r.toml --check ;;
+dd_dirichlet_huge)
+  # Issue #24: a displacement of -2^63 m was accepted (the dd recipe had no ranges).
+  "$grainlab" dd generate elastic -o data.h5 >/dev/null || exit 1
+  dd_recipe 'type = "rectangle"
+size = [1.0, 1.0]
+cells = [2, 2]'
+  sed -i 's/^value = 0.0$/value = -9223372036854775808/' d.toml
+  expect_refusal "\[\[dirichlet\]\] #1 key 'value' = -9.223372037e\+18 is out of range \[-1000000000, 1000000000\] m" \
+    "$grainlab" dd solve d.toml --check ;;
 dem_pack_mu_huge)
   small_library
   expect_refusal "dem pack: --mu = 1e\+300 is out of range \[0, 10\]" "$grainlab" dem pack lib.h5 --grains 8 --mu 1e300 --out p ;;
@@ -177,6 +186,25 @@ max_attempts = 2000000000"
 grains_count_memory)
   expect_refusal "--count = 1000000 morphologies of 400 cells per diameter needs about .* of memory; this machine has .* available" \
     "$grainlab" grains generate --count 1000000 --cells-per-diameter 400 -o x.h5 ;;
+dd_generate_points_memory)
+  # Issue #24: dd generate --points had no memory estimate before the data set was built.
+  export GRAINLAB_MEMORY_LIMIT=100000000
+  expect_refusal "dd generate elastic: --points 200 \(8000000 rows of 14 values\) needs about .* of memory; this machine has 95.4 MiB available" \
+    "$grainlab" dd generate elastic --noise 0.01 --points 200 -o x.h5
+  expect_refusal "dd generate micropolar: --points 1000 \(1e\+18 rows of 12 values\) needs about .* of memory; this machine has .* available" \
+    "$grainlab" dd generate micropolar --points 1000 -o x.h5
+  expect_refusal "dd generate micropolar_plastic: --points 2000000000 .* needs about .* of memory" \
+    "$grainlab" dd generate micropolar_plastic --points 2000000000 --lo -1e-2 --hi 1e-2 -o x.h5
+  expect_refusal "dd generate micropolar_plastic: --lo / --step = 1e\+300 strain steps is out of range \[-1e9, 1e9\]" \
+    "$grainlab" dd generate micropolar_plastic --lo 1 --hi 1 --step 1e-300 -o x.h5
+  [ ! -e x.h5 ] || { echo "cli_limits $case_name: x.h5 written"; exit 1; } ;;
+dd_path_steps_wrap)
+  # Issue #24: a step of 2^-32 of the peak gave 2^32 steps, wrapped to 1 by an int cast.
+  expect_refusal "J2 cycle: steps peak / step = 4294967296 exceeds 1000000 \(the most steps of one cycle\)" \
+    "$grainlab" dd generate j2 -o j.h5 --peaks 1 --step 2.3283064365386963e-10
+  "$grainlab" dd generate elastic -o data.h5 --points 3 >/dev/null || exit 1
+  expect_refusal "material-point path: steps \|peak\| / step = 4294967296 exceeds 1000000" \
+    "$grainlab" dd drive data.h5 --young 1e8 --peak 1 --step 2.3283064365386963e-10 -o drive ;;
 grains_vertices_huge)
   expect_refusal "--vertices = 2000000000 is out of range \[4, 100000\]" \
     "$grainlab" grains generate --kind polyhedron --vertices 2000000000 -o x.h5 ;;
@@ -232,6 +260,25 @@ cells = [2, 2]'
 bench_micropolar_out)
   : > a_file
   expect_refusal "cannot create directory 'a_file/out'" "$bench" --min-n 2 --max-n 2 --out a_file/out ;;
+# Issue #24: the benchmark programs parse their option values whole and range-checked
+# (bench/support/BenchArgs.hpp); they once used atoi/atof ("ten" -> 0, 2^32 + 1 -> 1).
+bench_dem_args)
+  expect_refusal "bench_dem: --steps = 'ten' is not an integer \(expected one in \[1, 2147483647\]\)" "$bench" --steps ten
+  expect_refusal "bench_dem: --grains entry 2 = 4294967297 is out of range \[1, 2147483647\]" \
+    "$bench" --grains 1000,4294967297 ;;
+bench_homog_args)
+  expect_refusal "bench_homog: --fraction = '0.6x' is not a number \(expected one in \[0, 1\]\)" "$bench" --fraction 0.6x ;;
+bench_cells_args)
+  expect_refusal "bench_cells: --batch = -3 is out of range \[1, 2147483647\]" "$bench" --batch -3 ;;
+bench_grains_args)
+  expect_refusal "bench_grains: --seed = -1 is out of range \[0, 9223372036854775807\]" "$bench" --seed -1 ;;
+bench_dd_args)
+  expect_refusal "bench_dd: --data-points = '1e5' is not an integer" "$bench" --data-points 1e5 ;;
+bench_search_args)
+  expect_refusal "bench_search: --data = '2.5' is not an integer" "$bench" --data 2.5
+  expect_refusal "bench_search: --dims = 1e\+300 is out of range \[1, 4096\]" "$bench" --dims 1e300 ;;
+bench_micropolar_args)
+  expect_refusal "bench_micropolar: --ratio = 'abc' is not a number" "$bench" --ratio abc ;;
 # Item 9: malformed geometry.
 gmsh_duplicate_element)
   "$grainlab" dd generate elastic -o data.h5 >/dev/null || exit 1
@@ -249,6 +296,12 @@ file = "m.msh"'
 voxel_two_blobs)
   label_volume '(box(i, j, k, 2, 5) || box(i, j, k, 7, 10)) ? 1 : 0'
   expect_refusal "voxel import, label 1: is made of 2 disconnected parts \(26-connected components of 27, 27 voxels\)" \
+    "$grainlab" grains import vol.raw -o lib.h5 --cells-per-diameter 8 --nodes 30 ;;
+label_version_wrap)
+  # Issue #24: the raw header's version 2^32 + 1 was once wrapped to 1 and accepted.
+  label_volume 'box(i, j, k, 2, 6) ? 1 : 0'
+  sed -i '1s/.*/GRAINLAB-LABELS 4294967297/' vol.raw
+  expect_refusal "label file '.*vol.raw' has header version 4294967297; this grainlab reads version 1 only" \
     "$grainlab" grains import vol.raw -o lib.h5 --cells-per-diameter 8 --nodes 30 ;;
 voxel_border_warning)
   label_volume 'box(i, j, k, 0, 4) ? 2 : 0'
