@@ -250,6 +250,9 @@ endforeach()
 add_test(NAME cli_run_resume_stages COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lab_resume.sh stages
          $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_SOURCE_DIR}/data/lab_resume_stages.toml ${_resume})
 set_tests_properties(cli_run_resume_stages PROPERTIES LABELS cli ENVIRONMENT "OMP_NUM_THREADS=1")
+add_test(NAME cli_run_resume_periodic COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lab_resume.sh periodic
+         $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_SOURCE_DIR}/data/lab_periodic.toml ${_resume})
+set_tests_properties(cli_run_resume_periodic PROPERTIES LABELS cli ENVIRONMENT "OMP_NUM_THREADS=1")
 add_test(NAME cli_run_check_demo COMMAND grainlab run ${PROJECT_SOURCE_DIR}/examples/triaxial_demo.toml --check)
 set_tests_properties(cli_run_check_demo PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "valid \\(3 stages\\)")
 set(_bad_recipe ${CMAKE_CURRENT_BINARY_DIR}/cli_lab_bad.toml)

@@ -17,6 +17,9 @@
 #   stages     (RECIPE: tests/data/lab_resume_stages.toml) SIGKILL mid-stage in each of a
 #              pluviation, a consolidation at a temporary friction, a probe and a hold, a
 #              --resume after each: the end equals an uninterrupted run of the recipe
+#   periodic   (RECIPE: tests/data/lab_periodic.toml) SIGKILL after the first loading stage,
+#              --resume, SIGINT in a later stage (exit 130, "interrupted"), --resume: the
+#              end equals an uninterrupted run (periodic stages resume from their start)
 set -u
 case="$1"; g="$2"; recipe="$3"; work="$4"
 fail() { echo "lab_resume $case: $*"; exit 1; }
@@ -40,6 +43,15 @@ wait_mid_stage() {
     sleep 0.01  # a checkpoint every 300 steps: the stage runs on for hundreds of steps after one
   done
   fail "no mid-stage checkpoint in $1"
+}
+# Wait until the resume point of the run $pid into $1 is the start of stage $2.
+wait_stage_start() {
+  for _ in $(seq 1 6000); do
+    grep -q "\"stage_name\": \"$2\"" "$1/checkpoints/resume.json" 2> /dev/null && return 0
+    kill -0 "$pid" 2> /dev/null || fail "run into $1 ended before stage $2: $(cat "$1.log")"
+    sleep 0.01
+  done
+  fail "stage $2 not reached in $1"
 }
 same_as_reference() {
   [ "$(digest "$1/checkpoints/3_compression.h5")" = "$(digest "$work/ref/checkpoints/3_compression.h5")" ] ||
@@ -162,6 +174,31 @@ stages)
   cmp -s "$d/timeseries.csv" "$work/stages_ref/timeseries.csv" || fail "time series differs from the uninterrupted run's"
   grep -q '"status": "completed"' "$d/manifest.json" || fail "resumed run not completed"
   [ "$(grep -c '"checkpoint": "' "$d/manifest.json")" = 4 ] || fail "manifest lacks stages"
+  ;;
+periodic)
+  rm -rf "$work/periodic_ref" "$work/periodic"
+  "$g" run "$recipe" --out "$work/periodic_ref" --quiet > /dev/null || fail "reference run failed"
+  d="$work/periodic"
+  "$g" run "$recipe" --out "$d" --quiet > "$d.log" 2>&1 &
+  pid=$!
+  wait_stage_start "$d" compression
+  kill -9 "$pid"; wait "$pid" 2> /dev/null
+  "$g" run --resume "$d" --quiet > "$d.log" 2>&1 &
+  pid=$!
+  wait_stage_start "$d" back_to_isotropic
+  kill -INT "$pid"; wait "$pid"; rc=$?
+  [ "$rc" = 130 ] || fail "exit $rc after SIGINT, not 130: $(cat "$d.log")"
+  grep -q "stopped by SIGINT in stage .*(the stage's start); continue with: grainlab run --resume" "$d.log" ||
+    fail "no stop message: $(cat "$d.log")"
+  grep -q '"status": "interrupted"' "$d/manifest.json" || fail "manifest status is not interrupted"
+  "$g" run --resume "$d" --quiet > /dev/null || fail "--resume failed"
+  for f in 1_insertion 2_consolidation 3_compression 4_back_to_isotropic 5_shear; do
+    [ "$(digest "$d/checkpoints/$f.h5")" = "$(digest "$work/periodic_ref/checkpoints/$f.h5")" ] ||
+      fail "checkpoint $f of the resumed run differs from the uninterrupted run's"
+  done
+  cmp -s "$d/timeseries.csv" "$work/periodic_ref/timeseries.csv" || fail "time series differs from the uninterrupted run's"
+  grep -q '"status": "completed"' "$d/manifest.json" || fail "resumed run not completed"
+  [ "$(grep -c '"checkpoint": "' "$d/manifest.json")" = 5 ] || fail "manifest lacks stages"
   ;;
 dem_sigint)
   # `dem continue`: SIGINT ends the step loop with a checkpoint, exit 130.

@@ -89,9 +89,6 @@ void add_run_command(CLI::App& app) {
       const bool resumable = std::filesystem::is_regular_file(o.directory + "/checkpoints/resume.json") &&
                              manifest_status(o.directory) != "completed";
       if (!a->resume.empty()) {
-        require(!recipe.periodic, "--resume: '", o.directory,
-                "' is a periodic run; periodic runs have no resume points (its stage checkpoints "
-                "can start a new recipe with [run] start)");
         require(resumable, "--resume: '", o.directory, "' holds no unfinished run to continue (status '",
                 manifest_status(o.directory), "'); start a new run with RECIPE --out DIR --force");
         o.resume = true;

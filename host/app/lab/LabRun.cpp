@@ -20,6 +20,7 @@
 #include "host/app/lab/LabPlots.hpp"
 #include "host/app/lab/LabRunOutputs.hpp"
 #include "host/app/lab/PeriodicRun.hpp"
+#include "host/app/lab/ResumePoint.hpp"
 #include "host/app/lab/TimeSeries.hpp"
 #include "host/common/Error.hpp"
 #include "host/common/StopSignal.hpp"
@@ -47,61 +48,18 @@ Vec3d box_centre(const Session& s) {
   return c;
 }
 
-/// \brief Doubles in resume.json as C99 hex floats ("%a"): exact round trip.
-std::string hexd(double x) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%a", x);
-  return b;
-}
-double unhex(const nlohmann::json& j) { return std::strtod(j.get<std::string>().c_str(), nullptr); }
-
-nlohmann::json balance_json(const StageEnergyBalance& b) {
-  nlohmann::json j;
-  j["work_lw"] = hexd(b.work_lw), j["elastic0"] = hexd(b.elastic0), j["friction0"] = hexd(b.friction0);
-  j["damping0"] = hexd(b.damping0), j["kinetic0"] = hexd(b.kinetic0), j["body0"] = hexd(b.body0);
-  for (int a = 0; a < 3; ++a) j["box0"].push_back(hexd(b.box0[a]));
-  for (int a = 0; a < 6; ++a) j["stress0"].push_back(hexd(b.stress0[a]));
-  j["have_previous"] = b.have_previous;
-  return j;
-}
-StageEnergyBalance balance_from(const nlohmann::json& j) {
-  StageEnergyBalance b;
-  b.work_lw = unhex(j["work_lw"]), b.elastic0 = unhex(j["elastic0"]), b.friction0 = unhex(j["friction0"]);
-  b.damping0 = unhex(j["damping0"]), b.kinetic0 = unhex(j["kinetic0"]), b.body0 = unhex(j["body0"]);
-  for (int a = 0; a < 3; ++a) b.box0[a] = unhex(j["box0"][a]);
-  for (int a = 0; a < 6; ++a) b.stress0[a] = unhex(j["stress0"][a]);
-  b.have_previous = j["have_previous"];
-  return b;
-}
-
 }  // namespace
 
 template <class ExecSpace>
 LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& options) {
-  if (recipe.periodic) {
-    require(!options.resume,
-            "--resume: periodic runs have no resume points (no mid-stage checkpoints); start over with --force");
-    return run_periodic_recipe<ExecSpace>(recipe, options.directory, options.progress);
-  }
+  if (recipe.periodic) return run_periodic_recipe<ExecSpace>(recipe, options.directory, options.progress, options.resume);
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   const std::string dir = options.directory;
-  const std::string resume_json = dir + "/checkpoints/resume.json";
   LabRunRecord rec = begin_lab_run(recipe, dir);
-  double wall_before = 0.0;  // wall time of the runs this one continues
-  nlohmann::json rp;         // the resume point continued from (null: a new run)
-  if (options.resume) {
-    try {
-      rp = nlohmann::json::parse(read_text(resume_json));
-    } catch (const nlohmann::json::exception& e) {
-      throw Error(cat("--resume: '", resume_json, "' is not readable: ", e.what()));
-    }
-    require(rp.value("format", "") == "grainlab.lab_resume" && rp.value("schema_version", 0) == 1,
-            "--resume: '", resume_json, "' is not a resume point of schema version 1");
-    read_run_record(rec, dir);
-    wall_before = rec.wall_seconds;
-    rec.stages.resize(rp.at("stages_done").get<size_t>());
-  }
+  ResumePoint resume(recipe, dir, options.resume, rec);
+  const ResumeProgress& rp = resume.progress();
+  const double wall_before = resume.wall_before();  // wall time of the runs this one continues
   const auto elapsed = [&] { return wall_before + std::chrono::duration<double>(Clock::now() - t0).count(); };
   write_run_record(rec, dir);  // the manifest from the start: status "running"
 
@@ -112,20 +70,14 @@ LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& option
     std::unique_ptr<LabSession<ExecSpace>> session;
     size_t first = 0;
     bool mid = false;
-    if (!rp.is_null()) {
-      first = rp.at("stage").get<size_t>();
-      mid = rp.at("mid_stage").get<bool>();
-      if (!rp.at("checkpoint").get<std::string>().empty()) {
-        const dem::DemCheckpoint c =
-            dem::read_dem_checkpoint(dir + "/checkpoints/" + rp.at("checkpoint").get<std::string>());
+    if (resume.resumed()) {
+      first = rp.stage;
+      mid = rp.mid_stage;
+      if (!rp.checkpoint.empty()) {
+        const dem::DemCheckpoint c = dem::read_dem_checkpoint(dir + "/checkpoints/" + rp.checkpoint);
         morph = c.morphologies;
         session = std::make_unique<LabSession<ExecSpace>>(morph, c.state);
-        if (mid) {
-          std::map<std::string, double> cur;
-          for (auto it = rp.at("cursor").begin(); it != rp.at("cursor").end(); ++it)
-            cur[it.key()] = unhex(it.value());
-          session->resume_stage(std::move(cur));
-        }
+        if (mid) session->resume_stage(rp.cursor);
       }
     }
     // The specimen the recipe starts from: its start checkpoint, or made by its first stage.
@@ -150,67 +102,32 @@ LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& option
     io::MaterialDataSet data = lab_run_material_data(recipe);
     Vec3d reference{0, 0, 0};  // box at the start of the first loading stage (material-data strain)
     bool have_reference = false;
-    if (!rp.is_null()) {
-      const size_t rows = rp.at("rows").get<size_t>();
-      if (rows > 0) {
-        series = TimeSeries::read_hdf5(dir + "/timeseries.h5");
-        series.truncate(rows);
-      }
-      const auto& tr = rp.at("material");
-      if (!tr.empty()) {
-        io::MaterialDataSet d = io::read_material_dataset(dir + "/material_data.h5");
-        require(d.trajectories.size() >= tr.size(),
-                "--resume: material_data.h5 has fewer trajectories than the resume point");
-        d.trajectories.resize(tr.size());
-        for (size_t t = 0; t < tr.size(); ++t) d.trajectories[t].values.resize(tr[t].get<size_t>());
-        data.trajectories = std::move(d.trajectories);
-      }
-      have_reference = rp.at("have_reference");
-      for (int a = 0; a < 3; ++a) reference[a] = unhex(rp.at("reference")[a]);
+    resume.restore_outputs(series, data);
+    if (resume.resumed()) {
+      have_reference = rp.have_reference;
+      for (int a = 0; a < 3 && a < static_cast<int>(rp.reference.size()); ++a) reference[a] = rp.reference[a];
     }
     LabRunOutputs<dem::DemEngine<ExecSpace>> out(recipe, dir, engine, morph, rec, series, data);
-    if (!rp.is_null()) {
-      std::vector<std::pair<double, std::string>> snaps;
-      for (const auto& x : rp.at("snapshots")) snaps.emplace_back(unhex(x[0]), x[1].get<std::string>());
-      out.restore(std::move(snaps), rp.at("next_snapshot").get<int64_t>());
-    }
+    if (resume.resumed()) out.restore(rp.snapshots, rp.next_snapshot);
 
-    // The resume point (checkpoints/resume.json): where `--resume` continues. Written
-    // after the files it names, so that it always describes complete files.
-    std::string last_resume_ckpt = rp.is_null() ? std::string() : rp.value("checkpoint", std::string());
+    // The resume point (checkpoints/resume.json): where `--resume` continues.
     const auto write_resume = [&](size_t stage, bool mid_stage, const std::string& ckpt_name,
                                   const StageEnergyBalance* balance, int64_t last_step) {
-      nlohmann::json j;
-      j["format"] = "grainlab.lab_resume";
-      j["schema_version"] = 1;
-      j["stage"] = stage;
-      j["stage_name"] = stage < recipe.stages.size() ? recipe.stages[stage].name : std::string();
-      j["mid_stage"] = mid_stage;
-      j["checkpoint"] = ckpt_name;
-      j["step"] = engine.steps();
-      j["stages_done"] = rec.stages.size();
-      j["rows"] = series.rows();
-      j["material"] = nlohmann::json::array();
-      for (const io::Trajectory& t : data.trajectories) j["material"].push_back(t.values.size());
-      j["have_reference"] = have_reference;
-      for (int a = 0; a < 3; ++a) j["reference"].push_back(hexd(reference[a]));
-      j["snapshots"] = nlohmann::json::array();
-      for (const auto& sn : out.snapshots()) j["snapshots"].push_back({hexd(sn.first), sn.second});
-      j["next_snapshot"] = out.next_snapshot();
-      j["cursor"] = nlohmann::json::object();
+      ResumeProgress p;
+      p.stage = stage;
+      p.mid_stage = mid_stage;
+      p.checkpoint = ckpt_name;
+      p.step = engine.steps();
+      p.have_reference = have_reference;
+      p.reference = {reference[0], reference[1], reference[2]};
+      p.snapshots = out.snapshots();
+      p.next_snapshot = out.next_snapshot();
       if (mid_stage) {
-        for (const auto& kv : session->stage_cursor()) j["cursor"][kv.first] = hexd(kv.second);
-        j["balance"] = balance_json(*balance);
-        j["last_step"] = last_step;
+        p.cursor = session->stage_cursor();
+        p.balance = *balance;
+        p.last_step = last_step;
       }
-      io::write_text_file_atomic(resume_json, j.dump(1) + "\n");
-      // The previous mid-stage checkpoint is no longer referenced.
-      if (last_resume_ckpt.rfind("resume_step", 0) == 0 && last_resume_ckpt != ckpt_name) {
-        std::error_code ec;
-        std::filesystem::remove(dir + "/checkpoints/" + last_resume_ckpt, ec);
-      }
-      last_resume_ckpt = ckpt_name;
-      rec.resume_point = "checkpoints/" + ckpt_name;
+      resume.write(p, series, data, rec);
     };
     const auto interrupted = [&](const std::string& stage, int64_t step, int sig) {
       rec.stopped_stage = stage;
@@ -224,12 +141,7 @@ LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& option
                                                      : cat("checkpoint ", dir, "/", rec.resume_point),
                             "; continue with: grainlab run --resume ", dir));
     };
-    if (rp.is_null()) {
-      write_resume(0, false, "", nullptr, -1);  // nothing to continue from yet: a resume starts over
-      rec.resume_point.clear();
-    } else if (!last_resume_ckpt.empty()) {
-      rec.resume_point = "checkpoints/" + last_resume_ckpt;
-    }
+    if (!resume.resumed()) write_resume(0, false, "", nullptr, -1);  // nothing to continue from yet
 
     for (size_t k = first; k < recipe.stages.size(); ++k) {
       const StageRecipe& st = recipe.stages[k];
@@ -270,8 +182,8 @@ LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& option
       StageEnergyBalance balance;
       balance.start(engine.energies()[0]);
       if (resumed) {
-        balance = balance_from(rp.at("balance"));
-        last_step = rp.at("last_step").get<int64_t>();
+        balance = rp.balance;
+        last_step = rp.last_step;
       }
       int64_t ck_step = engine.steps();
       auto ck_time = Clock::now();

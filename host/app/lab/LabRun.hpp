@@ -19,7 +19,7 @@ namespace lab {
 struct LabRunOptions {
   std::string directory;  ///< run folder (created; locked and checked by the caller, RunFolder.hpp)
   bool progress = true;   ///< progress lines on stderr
-  bool resume = false;    ///< continue from <directory>/checkpoints/resume.json (walls only)
+  bool resume = false;    ///< continue from <directory>/checkpoints/resume.json
 };
 
 /// \brief Run `recipe` (see the file comment; `[run] boundary = "periodic"`:

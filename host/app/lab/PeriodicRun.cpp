@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "host/app/lab/LabRunOutputs.hpp"
+#include "host/app/lab/ResumePoint.hpp"
 #include "host/app/lab/TimeSeries.hpp"
 #include "host/common/Error.hpp"
 #include "host/common/Limits.hpp"
@@ -72,24 +73,37 @@ LabSample periodic_lab_sample(const PeriodicSample& p, const PeriodicCell& cell,
 }
 
 template <class ExecSpace>
-LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir, bool progress) {
+LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir, bool progress, bool resume_run) {
   using Clock = std::chrono::steady_clock;
   using Engine = dem::DemEngine<ExecSpace>;
   const auto t0 = Clock::now();
   LabRunRecord rec = begin_lab_run(recipe, dir);
+  ResumePoint resume(recipe, dir, resume_run, rec);
+  const ResumeProgress& rp = resume.progress();
+  const auto elapsed = [&] {
+    return resume.wall_before() + std::chrono::duration<double>(Clock::now() - t0).count();
+  };
   write_run_record(rec, dir);  // the manifest from the start: status "running"
   std::string current = "(setup)";
   try {
     dem::DemCheckpoint start;
-    const std::vector<morphology::LevelSetGrain> morph =
-        recipe_morphologies(recipe, recipe.start.empty() ? nullptr : &start);
+    std::vector<morphology::LevelSetGrain> morph;
     std::unique_ptr<Engine> owner;
-    if (!recipe.start.empty()) {
+    // Periodic stages resume from their start: the checkpoint of the stage before.
+    const size_t first = resume.resumed() && !rp.checkpoint.empty() ? rp.stage : 0;
+    if (first > 0) {
+      const dem::DemCheckpoint c = dem::read_dem_checkpoint(dir + "/checkpoints/" + rp.checkpoint);
+      morph = c.morphologies;
+      owner = std::make_unique<Engine>(morph, c.state);
+    } else {
+      morph = recipe_morphologies(recipe, recipe.start.empty() ? nullptr : &start);
+    }
+    if (!owner && !recipe.start.empty()) {
       require(start.state.setup.specimens.size() == 1 && start.state.setup.specimens[0].periodic, "recipe '",
               recipe.path, "': [run] boundary = \"periodic\" needs a periodic start checkpoint; '",
               recipe.start, "' holds a wall-bounded specimen (or several specimens)");
       owner = std::make_unique<Engine>(morph, start.state);
-    } else {
+    } else if (!owner) {
       owner = std::make_unique<Engine>(morph, periodic_recipe_setup(recipe, recipe.stages[0], morph));
     }
     Engine& engine = *owner;
@@ -110,9 +124,30 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
     data.provenance.emplace_back("boundary", "periodic");
     dem::Mat3d reference{};  // cell at the start of the first loading stage (material-data strain)
     bool have_reference = false;
+    if (first > 0) {
+      resume.restore_outputs(series, data);
+      have_reference = rp.have_reference;
+      for (size_t i = 0; i < 9 && i < rp.reference.size(); ++i) reference[i] = rp.reference[i];
+    } else {
+      rec.stages.clear();
+    }
     LabRunOutputs<Engine> out(recipe, dir, engine, morph, rec, series, data);
+    if (first > 0) out.restore(rp.snapshots, rp.next_snapshot);
+    // The resume point (checkpoints/resume.json): the start of the next stage.
+    const auto write_resume = [&](size_t stage, const std::string& checkpoint) {
+      ResumeProgress p;
+      p.stage = stage;
+      p.checkpoint = checkpoint;
+      p.step = engine.steps();
+      p.have_reference = have_reference;
+      for (int i = 0; i < 9; ++i) p.reference.push_back(reference[i]);
+      p.snapshots = out.snapshots();
+      p.next_snapshot = out.next_snapshot();
+      resume.write(p, series, data, rec);
+    };
+    if (first == 0) write_resume(0, "");  // nothing to continue from yet: a resume starts over
 
-    for (size_t k = 0; k < recipe.stages.size(); ++k) {
+    for (size_t k = first; k < recipe.stages.size(); ++k) {
       const StageRecipe& st = recipe.stages[k];
       current = st.name;
       const bool prep = is_preparation(st.stage);
@@ -144,18 +179,19 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
         last = periodic_lab_sample(p, engine.cell(0), st.name, equilibrium_ratios(engine, mass));
         series.append(st.name, lab_timeseries_row(last, m, e, balance));
         if (const int sig = stop_requested()) {
-          // Periodic runs have no mid-stage resume: the time series so far, then the stop.
+          // Periodic stages resume from their start: the time series so far, then the stop.
           series.write_csv(dir + "/timeseries.csv");
           series.write_hdf5(dir + "/timeseries.h5");
           rec.stopped_stage = st.name;
           rec.stopped_step = p.step;
           rec.stopped_signal = signal_name(sig);
-          finish_run_record(rec, dir, "interrupted",
-                            std::chrono::duration<double>(Clock::now() - t0).count());
+          finish_run_record(rec, dir, "interrupted", elapsed());
           throw Interrupted(sig, cat("periodic run '", recipe.name, "' stopped by ", signal_name(sig),
-                                     " in stage '", st.name, "' at step ", p.step,
-                                     " (periodic runs cannot be resumed yet; the stage checkpoints are in ",
-                                     dir, "/checkpoints)"));
+                                     " in stage '", st.name, "' at step ", p.step, "; ",
+                                     rec.resume_point.empty()
+                                         ? std::string("no checkpoint yet (a resume starts over)")
+                                         : cat("checkpoint ", dir, "/", rec.resume_point, " (the stage's start)"),
+                                     "; continue with: grainlab run --resume ", dir));
         }
         if (traj) {
           const std::vector<double> row =
@@ -271,7 +307,7 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
           throw Error(cat("lab stage '", st.name, "' (", st.type, "): not available in periodic runs"));
         }
       } catch (const dem::DemFailure& f) {
-        out.failure(st.name, f.what(), std::chrono::duration<double>(Clock::now() - t0).count());
+        out.failure(st.name, f.what(), elapsed());
         throw;
       }
       report.stage = st.name;
@@ -281,23 +317,27 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
       report.final_sample = last;
       engine.check_failure();
       out.stage_end(k, st, report, engine.save_state(), balance);
+      write_resume(k + 1, std::to_string(k + 1) + "_" + st.name + ".h5");
+      write_run_record(rec, dir);
     }
     current = "(end of run)";
     finish_lab_outputs(rec, recipe, series, dir);
-    finish_run_record(rec, dir, "completed", std::chrono::duration<double>(Clock::now() - t0).count());
+    rec.stopped_stage.clear();
+    rec.stopped_signal.clear();
+    finish_run_record(rec, dir, "completed", elapsed());
   } catch (const Interrupted&) {
     throw;
   } catch (const dem::DemFailure&) {
     throw;  // the manifest already says "failed in stage ..." (LabRunOutputs::failure)
   } catch (const std::exception& e) {
-    record_failed_run(rec, dir, current, e, std::chrono::duration<double>(Clock::now() - t0).count());
+    record_failed_run(rec, dir, current, e, elapsed());
     throw;
   }
   return rec;
 }
 
 #define GRAINLAB_PERIODIC_RUN_INSTANTIATE(Space) \
-  template LabRunRecord run_periodic_recipe<Space>(const LabRecipe&, const std::string&, bool);
+  template LabRunRecord run_periodic_recipe<Space>(const LabRecipe&, const std::string&, bool, bool);
 GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_PERIODIC_RUN_INSTANTIATE)
 #undef GRAINLAB_PERIODIC_RUN_INSTANTIATE
 

@@ -37,12 +37,15 @@ LabSample periodic_lab_sample(const PeriodicSample& p, const PeriodicCell& cell,
                               const EquilibriumState& equilibrium);
 
 /// \brief Run a periodic recipe into `dir` (see the file comment); progress lines on
-///        stderr when `progress`. Returns the record.
+///        stderr when `progress`; `resume`: continue the run in `dir` from its resume
+///        point (host/app/lab/ResumePoint.hpp), the start of the stage it stopped in.
+///        Returns the record.
 template <class ExecSpace = Kokkos::DefaultExecutionSpace>
-LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir, bool progress);
+LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir, bool progress,
+                                 bool resume = false);
 
 #define GRAINLAB_PERIODIC_RUN_EXTERN(Space) \
-  extern template LabRunRecord run_periodic_recipe<Space>(const LabRecipe&, const std::string&, bool);
+  extern template LabRunRecord run_periodic_recipe<Space>(const LabRecipe&, const std::string&, bool, bool);
 GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_PERIODIC_RUN_EXTERN)
 #undef GRAINLAB_PERIODIC_RUN_EXTERN
 
