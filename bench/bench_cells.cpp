@@ -174,7 +174,7 @@ int main(int argc, char** argv) {
           << "usage: bench_cells [--batch 256] [--grains 500] [--nodes-per-grain 500] [--cells 30]\n"
              "                   [--morphologies 16] [--fraction 0.5] [--compress-steps 4000] [--steps 20]\n"
              "                   [--backends host,device] [--seed 1]\n";
-      return 2;
+      return grainlab::bench::kUsageExit;
     }
     require(o.batch > 0 && o.grains > 0 && o.nodes > 0 && o.steps > 0 && o.compress_steps > 0 &&
                 o.morphologies > 0,
@@ -203,8 +203,7 @@ int main(int argc, char** argv) {
     }
     std::cout << all.dump(2) << std::endl;
   } catch (const std::exception& ex) {
-    std::cerr << "bench_cells: " << ex.what() << "\n";
-    return 1;
+    return grainlab::bench::bench_failure("bench_cells", ex);
   }
   return 0;
 }

@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
             << "usage: bench_dd [--data-points N] [--material-points M] [--index NAME] [--compare MODES] "
                "[--exact-sample S] [--validate-sample S] [--tracker-list K] [--max-iterations K]\n"
                "                [--seed S] [--initial random|metric] [--json]\n";
-        return 2;
+        return grainlab::bench::kUsageExit;
       }
     }
     if (o.compare.empty()) {
@@ -70,8 +70,7 @@ int main(int argc, char** argv) {
         std::cout << grainlab::dd::dd_bench_json(r, -1) << std::endl;
     }
   } catch (const std::exception& e) {
-    std::cerr << "bench_dd: " << e.what() << "\n";
-    return 1;
+    return grainlab::bench::bench_failure("bench_dd", e);
   }
   return 0;
 }

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/support/BenchArgs.hpp"
 #include "bench/support/DemBench.hpp"
 #include "host/common/ThreadBinding.hpp"
 
@@ -27,7 +28,8 @@ int main(int argc, char** argv) {
       "                 [--cells 30] [--morphologies 32] [--steps 20] [--fraction 0.6] [--relax-steps 300]\n"
       "                 [--seed 1]\n";
   try {
-    if (!grainlab::bench::parse_dem_bench_args(argc, argv, "bench_dem", usage, o, child)) return 2;
+    if (!grainlab::bench::parse_dem_bench_args(argc, argv, "bench_dem", usage, o, child))
+      return grainlab::bench::kUsageExit;
     if (child) {
       int kargc = 1;  // threads come from OMP_NUM_THREADS, set by the parent
       grainlab::default_thread_binding();
@@ -38,8 +40,7 @@ int main(int argc, char** argv) {
     const std::string self = grainlab::bench::shell_quote(grainlab::bench::self_executable());
     std::cout << grainlab::bench::run_dem_bench_children(o, self).dump(2) << std::endl;
   } catch (const std::exception& ex) {
-    std::cerr << "bench_dem: " << ex.what() << "\n";
-    return 1;
+    return grainlab::bench::bench_failure("bench_dem", ex);
   }
   return 0;
 }

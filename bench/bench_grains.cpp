@@ -150,7 +150,6 @@ int main(int argc, char** argv) {
     std::cout << out.dump(2) << std::endl;
     return base.prints == par.prints ? 0 : 1;
   } catch (const std::exception& e) {
-    std::cerr << e.what() << "\n";
-    return grainlab::exit_status(grainlab::exit_code_of(e));  // bad options: 1
+    return grainlab::bench::bench_failure("bench_grains", e);
   }
 }

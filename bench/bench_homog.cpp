@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/support/BenchArgs.hpp"
 #include "bench/support/DemBench.hpp"
 #include "host/common/ThreadBinding.hpp"
 #include "host/homog/Homogenizer.hpp"
@@ -144,7 +145,8 @@ int main(int argc, char** argv) {
       "                   [--morphologies 32] [--steps 20] [--fraction 0.6] [--relax-steps 300] "
       "[--seed 1]\n";
   try {
-    if (!bench::parse_dem_bench_args(argc, argv, "bench_homog", usage, o, child)) return 2;
+    if (!bench::parse_dem_bench_args(argc, argv, "bench_homog", usage, o, child))
+      return grainlab::bench::kUsageExit;
     if (child) {
       int kargc = 1;  // threads come from OMP_NUM_THREADS, set by the parent
       grainlab::default_thread_binding();
@@ -164,8 +166,7 @@ int main(int argc, char** argv) {
     const std::string self = bench::shell_quote(bench::self_executable());
     std::cout << bench::run_dem_bench_children(o, self).dump(2) << std::endl;
   } catch (const std::exception& ex) {
-    std::cerr << "bench_homog: " << ex.what() << "\n";
-    return 1;
+    return grainlab::bench::bench_failure("bench_homog", ex);
   }
   return 0;
 }

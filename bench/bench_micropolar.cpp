@@ -29,6 +29,7 @@
 #include "ddsolver/micropolar/MicropolarData.hpp"
 #include "ddsolver/micropolar/MicropolarElasticity.hpp"
 #include "ddsolver/micropolar/MicropolarSolver.hpp"
+#include "bench/support/BenchArgs.hpp"
 #include "host/common/Error.hpp"
 #include "host/common/Limits.hpp"
 #include "host/common/ThreadBinding.hpp"
@@ -339,7 +340,7 @@ int main(int argc, char** argv) {
       std::cerr << "usage: bench_micropolar [--min-n 2] [--max-n 10] [--mesh 8] [--ratio 2] [--index "
                    "kdtree:leaf=8] "
                    "[--max-iterations 200] [--seed 1] [--out DIR]\n";
-      return 2;
+      return grainlab::bench::kUsageExit;
     }
   }
   try {
@@ -407,8 +408,7 @@ int main(int argc, char** argv) {
       plots(runs, o.out);
     }
   } catch (const std::exception& e) {
-    std::cerr << "bench_micropolar: " << e.what() << "\n";
-    return 1;
+    return grainlab::bench::bench_failure("bench_micropolar", e);
   }
   return 0;
 }

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "bench/support/BenchArgs.hpp"
 #include "bench/support/SearchBench.hpp"
 #include "host/common/ThreadBinding.hpp"
 #include "host/io/AtomicFile.hpp"
@@ -28,8 +29,7 @@ int main(int argc, char** argv) {
       grainlab::io::write_text_file_atomic(options.output, figures.dump(2) + "\n");
     }
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "bench_search: %s\n", e.what());
-    return 1;
+    return grainlab::bench::bench_failure("bench_search", e);
   }
   return 0;
 }

@@ -258,8 +258,12 @@ size = [1.0, 1.0]
 cells = [2, 2]'
   expect_refusal "\[data\] key 'file': cannot open '.*data.h5'" "$grainlab" dd solve d.toml --check ;;
 bench_micropolar_out)
+  # A folder that cannot be created is a failed write: exit 4 (docs/cli.md), before any work.
   : > a_file
-  expect_refusal "cannot create directory 'a_file/out'" "$bench" --min-n 2 --max-n 2 --out a_file/out ;;
+  out="$("$bench" --min-n 2 --max-n 2 --out a_file/out 2>&1)"; rc=$?
+  echo "$out"
+  [ "$rc" -eq 4 ] || { echo "cli_limits $case_name: exit $rc, expected 4 (io failure)"; exit 1; }
+  echo "$out" | grep -q "cannot create directory 'a_file/out'" || { echo "cli_limits $case_name: no message"; exit 1; } ;;
 # Issue #24: the benchmark programs parse their option values whole and range-checked
 # (bench/support/BenchArgs.hpp); they once used atoi/atof ("ten" -> 0, 2^32 + 1 -> 1).
 bench_dem_args)

@@ -9,12 +9,15 @@
 
 #include <cmath>
 #include <cstdint>
+#include <exception>
+#include <iostream>
 #include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "host/common/Error.hpp"
+#include "host/common/ExitCodes.hpp"
 #include "host/common/Limits.hpp"
 
 namespace grainlab {
@@ -63,6 +66,18 @@ inline std::vector<int> int_list_arg(const std::string& option, const std::strin
     v.push_back(int_arg(cat(option, " entry ", v.size() + 1), item, lo, hi));
   require(!v.empty(), option, " = '", text, "' names no value");
   return v;
+}
+
+/// \brief Exit status of a benchmark program after a usage error (bad input; the
+///        benchmarks have no CLI11 usage codes).
+constexpr int kUsageExit = exit_status(ExitCode::bad_input);
+
+/// \brief Print "<program>: <message>" for the exception `e` that ended a benchmark
+///        program and return its exit status (docs/cli.md "Exit codes": a DEM failure 3,
+///        a failed write 4, bad input 1, anything else 2).
+inline int bench_failure(const char* program, const std::exception& e) {
+  std::cerr << program << ": " << error_message(e) << "\n";
+  return exit_status(exit_code_of(e));
 }
 
 }  // namespace bench
