@@ -15,6 +15,19 @@ for f in manifest.json recipe.toml timeseries.csv timeseries.h5 material_data.h5
 done
 grep -q '"status": "completed"' "$run/manifest.json" || { echo "lab_chain: manifest status is not completed"; exit 1; }
 grep -q '"peak_friction_angle_deg"' "$run/manifest.json" || { echo "lab_chain: no triaxial figures"; exit 1; }
+# One strain convention (extension positive) in the manifest and the time series: the
+# triaxial stage's final volumetric strain is the stage's last eps_v row, its peak axial
+# strain one of the stage's eps_zz rows (both negative in compression).
+python3 - "$run" << 'PY' || { echo "lab_chain: manifest strains differ from the time series"; exit 1; }
+import csv, json, sys
+run = sys.argv[1]
+t = json.load(open(run + "/manifest.json"))["triaxial"][0]
+rows = [r for r in csv.DictReader(open(run + "/timeseries.csv")) if r["stage"] == t["stage"]]
+ev, ez = float(rows[-1]["eps_v"]), [float(r["eps_zz"]) for r in rows]
+assert abs(t["final_volumetric_strain"] - ev) <= 1e-12 * max(1.0, abs(ev)), (t["final_volumetric_strain"], ev)
+assert t["peak_axial_strain"] < 0 and min(abs(t["peak_axial_strain"] - z) for z in ez) <= 1e-12, t["peak_axial_strain"]
+assert t["min_volumetric_strain"] <= 0 and t["min_volumetric_strain"] <= ev + 1e-15
+PY
 # Homogenized data per region from the stored states.
 "$grainlab" sample "$run" --regions boxes:2x2x2 -o "$work/boxes.h5" | tee "$work/sample.log"
 grep -q "8 regions x 3 states" "$work/sample.log" || { echo "lab_chain: unexpected sample output"; exit 1; }

@@ -18,13 +18,14 @@ std::vector<std::string> write_lab_plots(const TimeSeries& ts, const std::vector
     std::vector<viz::PlotSeries> ratio, vol;
     int k = 0;
     for (const std::string& s : compression) {
-      // Compression positive: axial strain -eps_zz, volumetric strain -eps_v.
+      // Axial strain compression positive (-eps_zz); volumetric strain eps_v as in the
+      // time series and the manifest (dilation positive).
       const std::vector<double> ea = percent(ts.values("eps_zz", s), -1.0);
       const std::vector<double> p = ts.values("p", s), q = ts.values("q", s);
       std::vector<double> qp(p.size());
       for (size_t i = 0; i < p.size(); ++i) qp[i] = p[i] > 0 ? q[i] / p[i] : 0.0;
       ratio.push_back({s, ea, qp, viz::plot_color(k)});
-      vol.push_back({s, ea, percent(ts.values("eps_v", s), -1.0), viz::plot_color(k)});
+      vol.push_back({s, ea, percent(ts.values("eps_v", s), 1.0), viz::plot_color(k)});
       ++k;
     }
     const std::string a = dir + "/q_over_p.png", b = dir + "/volumetric_strain.png";
@@ -32,7 +33,7 @@ std::vector<std::string> write_lab_plots(const TimeSeries& ts, const std::vector
                     {"Stress ratio", "axial strain [%] (compression +)", "q / p", false, false, 800, 560});
     viz::write_line_plot(b, vol,
                     {"Volumetric strain", "axial strain [%] (compression +)",
-                     "volumetric strain [%] (contraction +)", false, false, 800, 560});
+                     "volumetric strain eps_v [%] (dilation +)", false, false, 800, 560});
     written.push_back(a);
     written.push_back(b);
   }

@@ -20,7 +20,10 @@ namespace lab {
 
 /// \brief Format name and version of manifest.json.
 constexpr const char* kRunManifestFormat = "grainlab.lab_run";
-constexpr int64_t kRunManifestVersion = 2;  // 2: status "interrupted", "stopped", "resume_point"
+/// Manifest schema: 2 added status "interrupted", "stopped", "resume_point"; 3 gives the
+/// triaxial figures' strains extension positive, as the time series (min_volumetric_strain
+/// replaces max_contraction).
+constexpr int64_t kRunManifestVersion = 3;
 
 /// \brief One completed stage.
 struct StageRecord {
