@@ -3,6 +3,8 @@
 ///        compiled once per enabled backend.
 #include "host/lab/PeriodicLab.hpp"
 
+#include "host/lab/Preparation.hpp"
+
 #include <cmath>
 #include <random>
 
@@ -49,35 +51,28 @@ dem::DemSetup periodic_random_setup(const std::vector<morphology::LevelSetGrain>
   s.specimens[0].periodic = true;
   s.specimens[0].cell = {side, 0, 0, 0, side, 0, 0, 0, side};
   s.specimens[0].cell_origin = {0, 0, 0};
-  std::vector<Vec3d> placed;
-  std::vector<double> radius;
+  const auto image = [side](const Vec3d& d) {  // minimum image in the cubic cell
+    Vec3d m = d;
+    for (int a = 0; a < 3; ++a) m[a] -= side * std::round(d[a] / side);
+    return m;
+  };
   for (int g = 0; g < opt.grains; ++g) {
-    const double r = morphologies[morph[g]].bounding_radius;
-    bool ok = false;
+    bool ok = false, oriented = false;
     Vec3d x{0, 0, 0};
+    std::array<double, 4> q;
     for (int t = 0; t < opt.attempts_per_grain && !ok; ++t) {
       x = {side * u(rng), side * u(rng), side * u(rng)};
-      ok = true;
-      for (size_t q = 0; q < placed.size() && ok; ++q) {
-        double d2 = 0;
-        for (int d = 0; d < 3; ++d) {
-          double dx = x[d] - placed[q][d];
-          dx -= side * std::round(dx / side);  // minimum image in the cubic cell
-          d2 += dx * dx;
-        }
-        const double reach = r + radius[q];
-        ok = d2 > reach * reach;
-      }
+      oriented = false;
+      ok = insertion_place_free(morphologies, s.grains, morph[g], x, image, [&] { return random_orientation(rng); },
+                                q, oriented);
     }
     require(ok, "periodic_random_setup: no free place for grain ", g, " of ", opt.grains, " after ",
             opt.attempts_per_grain, " random trials (solid fraction ", opt.solid_fraction,
             " is too dense for random insertion of the bounding spheres; lower it)");
-    placed.push_back(x);
-    radius.push_back(r);
     dem::DemGrain dg;
     dg.morphology = morph[g];
     dg.position = x;
-    dg.orientation = random_orientation(rng);
+    dg.orientation = oriented ? q : random_orientation(rng);
     s.grains.push_back(dg);
   }
   return s;

@@ -34,8 +34,8 @@ namespace lab {
 
 /// \brief Random periodic specimen: grains of random morphology (uniform over the
 ///        library) and random orientation, inserted one by one at uniformly random points
-///        of a cubic periodic cell where their bounding spheres overlap no other grain's
-///        (minimum image), at rest.
+///        of a cubic periodic cell where they overlap no other grain (minimum image;
+///        insertion_place_free, host/lab/Preparation.hpp), at rest.
 struct PeriodicSpecimenOptions {
   int grains = 27;
   double solid_fraction = 0.3;  ///< sum of grain volumes / cell volume (random insertion jams near 0.38)

@@ -8,6 +8,8 @@
 
 #include "host/common/Error.hpp"
 #include "host/dem/LatticePacking.hpp"
+#include "host/morphology/GrainOverlap.hpp"
+#include "kernels/Quaternion.hpp"
 
 namespace grainlab {
 namespace lab {
@@ -55,6 +57,19 @@ double max_radius(const std::vector<morphology::LevelSetGrain>& m) {
   return r;
 }
 
+/// Whether every surface node of `g` at `x`, orientation `q`, lies in [0, box].
+bool nodes_inside_box(const morphology::LevelSetGrain& g, const std::array<double, 4>& q, const Vec3d& x,
+                      const Vec3d& box) {
+  const Quat u{q[0], q[1], q[2], q[3]};
+  for (const Vec3d& n : g.nodes) {
+    const Vec3 w = rotate(u, Vec3{n[0], n[1], n[2]});
+    const double p[3] = {x[0] + w.x, x[1] + w.y, x[2] + w.z};
+    for (int a = 0; a < 3; ++a)
+      if (p[a] < 0.0 || p[a] > box[a]) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 double mean_grain_diameter(const dem::DemSetup& s, const std::vector<morphology::LevelSetGrain>& m) {
@@ -69,6 +84,32 @@ double total_grain_volume(const dem::DemSetup& s, const std::vector<morphology::
   return v;
 }
 
+bool insertion_place_free(const std::vector<morphology::LevelSetGrain>& morphologies,
+                          const std::vector<dem::DemGrain>& placed, int m, const Vec3d& x,
+                          const std::function<Vec3d(const Vec3d&)>& image,
+                          const std::function<std::array<double, 4>()>& draw, std::array<double, 4>& orientation,
+                          bool& oriented) {
+  const morphology::LevelSetGrain& a = morphologies[m];
+  const bool sphere = morphology::fills_bounding_sphere(a);
+  std::vector<size_t> near;
+  for (size_t k = 0; k < placed.size(); ++k) {
+    const Vec3d d = image({placed[k].position[0] - x[0], placed[k].position[1] - x[1], placed[k].position[2] - x[2]});
+    const double reach = a.bounding_radius + morphologies[placed[k].morphology].bounding_radius;
+    if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] >= reach * reach) continue;
+    if (sphere && morphology::fills_bounding_sphere(morphologies[placed[k].morphology])) return false;
+    near.push_back(k);
+  }
+  if (near.empty()) return true;
+  if (!oriented) orientation = draw();
+  oriented = true;
+  for (size_t k : near) {
+    const Vec3d d = image({placed[k].position[0] - x[0], placed[k].position[1] - x[1], placed[k].position[2] - x[2]});
+    if (morphology::level_sets_overlap(a, orientation, morphologies[placed[k].morphology], placed[k].orientation, d))
+      return false;
+  }
+  return true;
+}
+
 dem::DemSetup insertion_setup(const LabInputs& in, const InsertStage& st, const std::string& name) {
   dem::DemSetup s = box_base(in, name);
   const int n = st.grains;
@@ -80,38 +121,43 @@ dem::DemSetup insertion_setup(const LabInputs& in, const InsertStage& st, const 
   std::mt19937_64 rng(in.seed);
   std::uniform_int_distribution<int> pick(0, static_cast<int>(in.morphologies.size()) - 1);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<Vec3d> centre;
-  std::vector<double> radius;
   int attempts = 0;
-  while (static_cast<int>(centre.size()) < n) {
+  while (static_cast<int>(s.grains.size()) < n) {
     const int morph = pick(rng);
-    const double r = in.morphologies[morph].bounding_radius;
+    const morphology::LevelSetGrain& grain = in.morphologies[morph];
+    const double r = grain.bounding_radius;
+    // Centres inset by the bounding radius for a sphere; an elongated grain's centre only
+    // by half its short extent, with an orientation drawn first and every surface node
+    // inside the box.
+    const bool sphere = morphology::fills_bounding_sphere(grain);
+    const double inset = sphere || !(grain.descriptors.extents[2] > 0) ? r : 0.5 * grain.descriptors.extents[2];
     for (int a = 0; a < 3; ++a)
       require(box[a] > 2.0 * r, "lab stage '", name, "': box side ", "xyz"[a], " = ", box[a],
               " m is smaller than a grain's bounding diameter ", 2.0 * r, " m");
     bool placed = false;
     while (!placed) {
       require(attempts < st.max_attempts, "lab stage '", name, "': random insertion placed only ",
-              centre.size(), " of ", n, " grains in max_attempts = ", st.max_attempts,
+              s.grains.size(), " of ", n, " grains in max_attempts = ", st.max_attempts,
               " attempts; lower solid_fraction or enlarge box");
       ++attempts;
       Vec3d x;
-      for (int a = 0; a < 3; ++a) x[a] = r + u(rng) * (box[a] - 2.0 * r);
-      bool free = true;
-      for (size_t k = 0; k < centre.size() && free; ++k) {
-        double d2 = 0.0;
-        for (int a = 0; a < 3; ++a) d2 += (x[a] - centre[k][a]) * (x[a] - centre[k][a]);
-        free = d2 >= (r + radius[k]) * (r + radius[k]);
+      for (int a = 0; a < 3; ++a) x[a] = inset + u(rng) * (box[a] - 2.0 * inset);
+      std::array<double, 4> q;
+      bool oriented = !sphere;
+      if (oriented) {
+        q = dem::random_unit_quaternion(rng);
+        if (!nodes_inside_box(grain, q, x, box)) continue;
       }
-      if (!free) continue;
+      if (!insertion_place_free(
+              in.morphologies, s.grains, morph, x, [](const Vec3d& d) { return d; },
+              [&] { return dem::random_unit_quaternion(rng); }, q, oriented))
+        continue;
       dem::DemGrain g;
       g.position = x;
-      g.orientation = dem::random_unit_quaternion(rng);
+      g.orientation = oriented ? q : dem::random_unit_quaternion(rng);
       g.morphology = morph;
       g.material = kLabGrainMaterial;
       s.grains.push_back(g);
-      centre.push_back(x);
-      radius.push_back(r);
       placed = true;
     }
   }

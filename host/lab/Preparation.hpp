@@ -5,7 +5,10 @@
 ///        frictionless walls (docs/lab.md, "Preparation").
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <functional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -36,11 +39,26 @@ double total_grain_volume(const dem::DemSetup& setup, const std::vector<morpholo
 
 /// \brief Random sequential insertion: grains (uniform random morphology and orientation
 ///        from `in.seed`) at uniformly random centres at least their bounding radius inside
-///        the box, rejected while their bounding sphere overlaps an earlier one. Six walls on
+///        the box, rejected while they overlap an earlier one (insertion_place_free:
+///        bounding spheres, and level sets for elongated grains, whose centres are inset
+///        by half their short extent with every surface node inside the box). Six walls on
 ///        the box faces (box from 0 to `stage.box`, or a cube of volume N V_mean /
 ///        solid_fraction). No gravity. Throws grainlab::Error naming the stage when
 ///        `max_attempts` are used up (with the number placed) or the box is too small.
 dem::DemSetup insertion_setup(const LabInputs& in, const InsertStage& stage, const std::string& name);
+
+/// \brief Whether a grain of morphology `m` at `x` is free of the grains placed so far
+///        (random sequential insertion, wall-bounded and periodic): bounding spheres first,
+///        which decide alone for two grains that fill them (spheres); where an elongated
+///        grain's bounding sphere overlaps a placed grain's, the level sets decide
+///        (morphology::level_sets_overlap) at `orientation` when `oriented` is set, else
+///        at one drawn by `draw` into `orientation` (and `oriented` set). `image` maps a centre difference to the one
+///        tested (identity in a box, the minimum image in a periodic cell).
+bool insertion_place_free(const std::vector<morphology::LevelSetGrain>& morphologies,
+                          const std::vector<dem::DemGrain>& placed, int m, const Vec3d& x,
+                          const std::function<Vec3d(const Vec3d&)>& image,
+                          const std::function<std::array<double, 4>()>& draw, std::array<double, 4>& orientation,
+                          bool& oriented);
 
 /// \brief Pluviation column: a square container [0, W]^2 in x, y (W = stage.width, or
 ///        cbrt(N V_mean / 0.6)) with its floor at z = 0; grains on staggered layers of
