@@ -161,6 +161,18 @@ set_tests_properties(cli_dem_clone PROPERTIES FIXTURES_REQUIRED cli_dem_packed F
 add_test(NAME cli_dem_clone_info COMMAND grainlab dem info ${_dem}_batch.h5)
 set_tests_properties(cli_dem_clone_info PROPERTIES FIXTURES_REQUIRED cli_dem_cloned LABELS cli
                      PASS_REGULAR_EXPRESSION "grains: 24\n.*specimens: 3\n")
+# `dem pack --restitution` reaches the material (issue #25 item 8), shown by `dem info`;
+# values outside (0, 1] are refused.
+add_test(NAME cli_dem_pack_restitution COMMAND grainlab dem pack ${_dem}_lib.h5 --grains 8 --out ${_dem}_pack_e
+         --settle-steps 10 --restitution 0.3)
+set_tests_properties(cli_dem_pack_restitution PROPERTIES FIXTURES_REQUIRED cli_dem_lib
+                     FIXTURES_SETUP cli_dem_pack_e LABELS cli PASS_REGULAR_EXPRESSION "restitution 0.3")
+add_test(NAME cli_dem_info_restitution COMMAND grainlab dem info --json ${_dem}_pack_e/checkpoint.h5)
+set_tests_properties(cli_dem_info_restitution PROPERTIES FIXTURES_REQUIRED cli_dem_pack_e LABELS cli
+                     PASS_REGULAR_EXPRESSION "\"restitution\": 0.3[,\n]")
+add_test(NAME cli_dem_pack_bad_restitution COMMAND ${_fail} "--restitution must lie in \\(0, 1\\].*got 1.5"
+         $<TARGET_FILE:grainlab> dem pack ${_dem}_lib.h5 --grains 8 --out ${_dem}_bad_e --restitution 1.5)
+set_tests_properties(cli_dem_pack_bad_restitution PROPERTIES FIXTURES_REQUIRED cli_dem_lib LABELS cli)
 add_test(NAME cli_dem_pack_bad_grains COMMAND ${_fail} "--grains must be >= 1 \\(got 0\\)"
          $<TARGET_FILE:grainlab> dem pack ${_dem}_lib.h5 --grains 0 --out ${_dem}_bad)
 add_test(NAME cli_dem_pack_missing_library COMMAND ${_fail} "library '.*no-such-library.h5' does not exist"

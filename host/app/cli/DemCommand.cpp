@@ -83,7 +83,7 @@ dem::DemRunReport run_with_series(Engine& engine, const std::vector<morphology::
 struct PackArgs {
   std::string library, out, backend;
   int grains = 0;
-  double fraction = 0, gravity = 9.81, damping = 50.0, mu = 0.4;
+  double fraction = 0, gravity = 9.81, damping = 50.0, mu = 0.4, restitution = 0.6;
   uint64_t seed = 1;
   int64_t settle_steps = 100000, checkpoint_every = 0, snapshot_every = 0;
 };
@@ -101,6 +101,8 @@ void validate_pack_args(const PackArgs& a) {
   require_in_range(a.damping, 0, 1e9, "dem pack: --damping", "1/s");
   require(std::isfinite(a.mu) && a.mu >= 0, "dem pack: --mu must be >= 0 (got ", a.mu, ")");
   require_in_range(a.mu, 0, 10, "dem pack: --mu");
+  require(std::isfinite(a.restitution) && a.restitution > 0 && a.restitution <= 1,
+          "dem pack: --restitution must lie in (0, 1] (the lab recipe's range; got ", a.restitution, ")");
   require(a.settle_steps >= 0, "dem pack: --settle-steps must be >= 0 (got ", a.settle_steps, ")");
   require(a.settle_steps <= kMaxSteps, "dem pack: --settle-steps = ", a.settle_steps, " is out of range [0, ",
           kMaxSteps, "]");
@@ -123,6 +125,7 @@ int run_pack(const PackArgs& a) {
   lp.gravity = {0, 0, -a.gravity};
   lp.global_damping = a.damping;
   lp.mu = a.mu;
+  lp.restitution = a.restitution;
   const dem::LatticeGeometry geo = dem::lattice_geometry(lib.grains, lp);
   const dem::DemSetup setup = dem::lattice_packing_setup(lib.grains, lp);
   dem::DemEngine<ExecSpace> engine(lib.grains, setup);
@@ -162,7 +165,7 @@ int run_pack(const PackArgs& a) {
             << ")\n"
             << "  settled " << r.steps_taken << " steps, simulated time " << engine.time() << " s (dt "
             << engine.dt() << " s), gravity " << a.gravity << " m/s^2, damping " << a.damping << " 1/s, mu "
-            << a.mu << "\n"
+            << a.mu << ", restitution " << a.restitution << "\n"
             << "  kinetic energy " << e.kinetic() << " J, kinetic / work of gravity "
             << (e.work_body > 0 ? e.kinetic() / e.work_body : 0.0) << "\n"
             << "  wall force (" << wall_sum[0] << ", " << wall_sum[1] << ", " << wall_sum[2] << ") N, weight "
@@ -228,6 +231,15 @@ int run_info(const std::string& path, bool json) {
   j["walls"] = s.setup.walls.size();
   j["specimens"] = s.setup.specimens.size();
   j["materials"] = s.setup.materials.size();
+  j["material_properties"] = nlohmann::json::array();
+  for (const dem::DemMaterial& m : s.setup.materials)
+    j["material_properties"].push_back({{"name", m.name},
+                                        {"density", m.density},
+                                        {"kn", m.kn},
+                                        {"kt", m.kt},
+                                        {"mu", m.mu},
+                                        {"restitution", m.restitution},
+                                        {"friction", m.friction}});
   j["morphologies"] = c.morphologies.size();
   j["candidate_pairs"] = s.pairs.first.size();
   j["wall_pairs"] = s.wall_pairs.wall.size();
@@ -269,6 +281,8 @@ void add_dem_commands(CLI::App& app) {
   pack->add_option("--damping", pa->damping, "Global damping rate during settling [1/s]")
       ->capture_default_str();
   pack->add_option("--mu", pa->mu, "Coulomb friction coefficient")->capture_default_str();
+  pack->add_option("--restitution", pa->restitution, "Coefficient of restitution of the contacts, in (0, 1]")
+      ->capture_default_str();
   pack->add_option("--checkpoint-every", pa->checkpoint_every,
                    "Checkpoint every K steps (0: only at the end)");
   pack->add_option("--snapshot-every", pa->snapshot_every, "Snapshot every M steps (0: none)");
