@@ -324,6 +324,10 @@ foreach(case ${_limits_cases})
            $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_BINARY_DIR}/cli_limits ${_limits_bench})
   set_tests_properties(cli_limits_${case} PROPERTIES LABELS cli ENVIRONMENT "OMP_NUM_THREADS=1")
 endforeach()
+if(GRAINLAB_SANITIZE)
+  set_tests_properties(cli_limits_oom_is_bad_input PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT
+                       "OMP_NUM_THREADS=1;GRAINLAB_SANITIZED=1")
+endif()
 # Bad option values of the benchmark programs: exit 1 naming the option, value and range.
 foreach(b dem homog cells grains dd search micropolar)
   if(TARGET bench_${b})

@@ -230,6 +230,9 @@ oom_is_bad_input)
   # An allocation that fails past the estimates (a virtual memory limit below what the
   # grid needs): "out of memory", exit 1, never "internal error".
   if "$grainlab" --version | grep -q 'Cuda'; then echo "skipped: a CUDA build reserves more address space"; exit 0; fi
+  # AddressSanitizer maps terabytes of shadow memory (impossible under ulimit -v) and aborts
+  # on a failed allocation instead of throwing std::bad_alloc: skipped (CTest code 77).
+  if [ -n "${GRAINLAB_SANITIZED:-}" ]; then echo "skipped: a sanitizer build cannot run under ulimit -v"; exit 77; fi
   ( ulimit -v 400000
     expect_refusal "grainlab: error: out of memory: an allocation failed .*available" \
       "$grainlab" grains generate --kind sphere --count 1 --cells-per-diameter 400 --nodes 100 -o x.h5 ) || exit 1 ;;
