@@ -53,6 +53,18 @@ wait_stage_start() {
   done
   fail "stage $2 not reached in $1"
 }
+# same_stages_as DIR REF STAGE...: DIR completed with the stage checkpoints (same state
+# digests) and the time series of the uninterrupted run REF.
+same_stages_as() {
+  local d="$1" ref="$2"; shift 2
+  for f in "$@"; do
+    [ "$(digest "$d/checkpoints/$f.h5")" = "$(digest "$ref/checkpoints/$f.h5")" ] ||
+      fail "checkpoint $f of the resumed run differs from the uninterrupted run's"
+  done
+  cmp -s "$d/timeseries.csv" "$ref/timeseries.csv" || fail "time series differs from the uninterrupted run's"
+  grep -q '"status": "completed"' "$d/manifest.json" || fail "resumed run not completed"
+  [ "$(grep -c '"checkpoint": "' "$d/manifest.json")" = "$#" ] || fail "manifest lacks stages"
+}
 same_as_reference() {
   [ "$(digest "$1/checkpoints/3_compression.h5")" = "$(digest "$work/ref/checkpoints/3_compression.h5")" ] ||
     fail "final checkpoint of $1 differs from the uninterrupted run's"
@@ -167,13 +179,7 @@ stages)
   done
   kill -9 "$pid"; wait "$pid" 2> /dev/null
   "$g" run --resume "$d" --quiet > /dev/null || fail "--resume in the hold failed"
-  for f in 1_pluviation 2_consolidation 3_probe 4_hold; do
-    [ "$(digest "$d/checkpoints/$f.h5")" = "$(digest "$work/stages_ref/checkpoints/$f.h5")" ] ||
-      fail "checkpoint $f of the resumed run differs from the uninterrupted run's"
-  done
-  cmp -s "$d/timeseries.csv" "$work/stages_ref/timeseries.csv" || fail "time series differs from the uninterrupted run's"
-  grep -q '"status": "completed"' "$d/manifest.json" || fail "resumed run not completed"
-  [ "$(grep -c '"checkpoint": "' "$d/manifest.json")" = 4 ] || fail "manifest lacks stages"
+  same_stages_as "$d" "$work/stages_ref" 1_pluviation 2_consolidation 3_probe 4_hold
   ;;
 periodic)
   rm -rf "$work/periodic_ref" "$work/periodic"
@@ -192,13 +198,7 @@ periodic)
     fail "no stop message: $(cat "$d.log")"
   grep -q '"status": "interrupted"' "$d/manifest.json" || fail "manifest status is not interrupted"
   "$g" run --resume "$d" --quiet > /dev/null || fail "--resume failed"
-  for f in 1_insertion 2_consolidation 3_compression 4_back_to_isotropic 5_shear; do
-    [ "$(digest "$d/checkpoints/$f.h5")" = "$(digest "$work/periodic_ref/checkpoints/$f.h5")" ] ||
-      fail "checkpoint $f of the resumed run differs from the uninterrupted run's"
-  done
-  cmp -s "$d/timeseries.csv" "$work/periodic_ref/timeseries.csv" || fail "time series differs from the uninterrupted run's"
-  grep -q '"status": "completed"' "$d/manifest.json" || fail "resumed run not completed"
-  [ "$(grep -c '"checkpoint": "' "$d/manifest.json")" = 5 ] || fail "manifest lacks stages"
+  same_stages_as "$d" "$work/periodic_ref" 1_insertion 2_consolidation 3_compression 4_back_to_isotropic 5_shear
   ;;
 dem_sigint)
   # `dem continue`: SIGINT ends the step loop with a checkpoint, exit 130.
