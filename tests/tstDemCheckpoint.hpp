@@ -7,6 +7,7 @@
 ///        every copy bit for bit like the single specimen.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
@@ -312,6 +313,50 @@ TEST(TEST_CATEGORY, dem_cloned_specimens_step_bitwise_like_the_original) {
     EXPECT_EQ(eb[c].residual, e1.residual) << "copy " << c;
   }
   EXPECT_THROW(dem::clone_specimen(s1, 1, 2), Error);  // no specimen 1
+}
+
+// Batched campaigns (issue #25 item 7): copies of a wall-bounded specimen, each with its
+// own wall motion, evolve as each would alone (bit for bit on host backends).
+TEST(TEST_CATEGORY, dem_cloned_specimens_on_different_wall_paths_equal_each_alone) {
+  const std::vector<morphology::LevelSetGrain> morph = {test::packing_ellipsoid()};
+  dem::DemEngine<TEST_EXECSPACE> prep(morph, restart_setup());
+  prep.set_wall_velocity(5, {0.0, 0.0, -0.2});
+  prep.run(30);
+  const dem::DemEngineState base = prep.save_state();
+  const int nw = static_cast<int>(base.setup.walls.size());
+  // Per copy: the velocities of the top wall (5) and of the +x wall (1).
+  const std::vector<std::array<Vec3d, 2>> paths = {{Vec3d{0, 0, -0.2}, Vec3d{0, 0, 0}},
+                                                   {Vec3d{0, 0, -0.4}, Vec3d{-0.1, 0, 0}},
+                                                   {Vec3d{0, 0, 0.1}, Vec3d{0.05, 0, 0}}};
+  const int copies = static_cast<int>(paths.size()), K = 40;
+  dem::DemEngine<TEST_EXECSPACE> batch(morph, dem::clone_specimen(base, 0, copies));
+  for (int c = 0; c < copies; ++c) {
+    batch.set_wall_velocity(c * nw + 5, paths[c][0]);
+    batch.set_wall_velocity(c * nw + 1, paths[c][1]);
+  }
+  batch.run(K);
+  const dem::DemEngineState sb = batch.save_state();
+  const std::vector<dem::DemEnergyReport> eb = batch.energies();
+  const size_t n = size_t(base.n_grains());
+  // The paths took the copies apart, else this tests nothing.
+  ASSERT_GT(test::max_abs_difference(rows(sb.grains.position, 0, n, 3), rows(sb.grains.position, n, n, 3)), 1e-9);
+  for (int c = 0; c < copies; ++c) {
+    dem::DemEngine<TEST_EXECSPACE> alone(morph, base);
+    alone.set_wall_velocity(5, paths[c][0]);
+    alone.set_wall_velocity(1, paths[c][1]);
+    alone.run(K);
+    const dem::DemEngineState s1 = alone.save_state();
+    std::printf("copy %d: %d list rebuilds alone, %d in the batch\n", c, s1.rebuilds, sb.rebuilds);
+    const size_t g0 = size_t(c) * n;
+    EXPECT_TRUE(test::same_bits(rows(sb.wall_point, size_t(c) * nw, nw, 3), s1.wall_point)) << "copy " << c;
+    if (!kBitwise) {  // atomic force scatter: copies agree to rounding (see expect_close_to_rounding)
+      EXPECT_LT(test::max_abs_difference(rows(sb.grains.position, g0, n, 3), s1.grains.position), 1e-12);
+      EXPECT_LT(test::max_abs_difference(rows(sb.grains.velocity, g0, n, 3), s1.grains.velocity), 1e-8);
+      continue;
+    }
+    expect_copy_bitwise(sb, s1, g0, n, c);
+    EXPECT_EQ(eb[c].residual, alone.energies()[0].residual) << "copy " << c;
+  }
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 ///        balance under an imposed velocity gradient, bitwise restart, refused setups.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -322,6 +323,60 @@ TEST(TEST_CATEGORY, dem_periodic_restart_continues_bitwise) {
   }
   if (test::bitwise_backend<TEST_EXECSPACE>()) {
     EXPECT_EQ(e.energies()[0].residual, r2.energies()[0].residual);
+  }
+}
+
+// The premise of batched campaigns (issue #25 item 7): specimens of one batch, each on
+// its own path of the cell velocity gradient, evolve as each would alone: bit for bit on
+// host backends; on others within the rounding bounds of the restart test above (atomic
+// force scatter).
+TEST(TEST_CATEGORY, dem_periodic_batch_on_different_paths_equals_each_alone) {
+  const std::vector<morphology::LevelSetGrain> morph = {sphere(200)};
+  dem::DemEngine<TEST_EXECSPACE> prep(morph, agitated_periodic_setup({2.0, 0, 0}));
+  prep.run(40);
+  const dem::DemEngineState base = prep.save_state();
+  // Two legs of 100 steps each: compression along z; simple shear there and back;
+  // expansion, then a deviatoric path.
+  const std::vector<std::array<dem::Mat3d, 2>> paths = {
+      {diag(0, 0, -20.0), diag(0, 0, -20.0)},
+      {dem::Mat3d{0, 40.0, 0, 0, 0, 0, 0, 0, 0}, dem::Mat3d{0, -40.0, 0, 0, 0, 0, 0, 0, 0}},
+      {diag(10.0, 10.0, 10.0), diag(-15.0, 5.0, 5.0)}};
+  const int copies = static_cast<int>(paths.size());
+  dem::DemEngine<TEST_EXECSPACE> batch(morph, dem::clone_specimen(base, 0, copies));
+  for (int leg = 0; leg < 2; ++leg) {
+    for (int s = 0; s < copies; ++s) batch.set_cell_velocity_gradient(s, paths[s][leg]);
+    batch.run(100);
+  }
+  const dem::DemEngineState b = batch.save_state();
+  const std::vector<dem::DemEnergyReport> eb = batch.energies();
+  const size_t n = static_cast<size_t>(base.n_grains());
+  const auto part = [](const std::vector<double>& v, size_t per, size_t s) {
+    return std::vector<double>(v.begin() + s * per, v.begin() + (s + 1) * per);
+  };
+  for (int s = 0; s < copies; ++s) {
+    dem::DemEngine<TEST_EXECSPACE> alone(morph, base);
+    for (int leg = 0; leg < 2; ++leg) {
+      alone.set_cell_velocity_gradient(0, paths[s][leg]);
+      alone.run(100);
+    }
+    const dem::DemEngineState a = alone.save_state();
+    std::printf("specimen %d: %d list rebuilds alone, %d in the batch\n", s, a.rebuilds, b.rebuilds);
+    EXPECT_TRUE(test::same_bits(a.cell_h, part(b.cell_h, 9, s))) << "specimen " << s;
+    const std::vector<double> x = part(b.grains.position, 3 * n, s), v = part(b.grains.velocity, 3 * n, s);
+    ASSERT_GT(test::max_abs_difference(a.grains.position, base.grains.position), 1e-6 * kR);  // it moved
+    if (s > 0)  // and the paths took the copies apart
+      ASSERT_GT(test::max_abs_difference(part(b.grains.position, 3 * n, 0), x), 1e-6 * kR);
+    if (!test::bitwise_backend<TEST_EXECSPACE>()) {
+      EXPECT_LT(test::max_abs_difference(a.grains.position, x), 1e-12) << "specimen " << s;
+      EXPECT_LT(test::max_abs_difference(a.grains.velocity, v), 1e-8) << "specimen " << s;
+      continue;
+    }
+    EXPECT_TRUE(test::same_bits(a.grains.position, x)) << "specimen " << s;
+    EXPECT_TRUE(test::same_bits(a.grains.velocity, v)) << "specimen " << s;
+    EXPECT_TRUE(test::same_bits(a.grains.angular_velocity, part(b.grains.angular_velocity, 3 * n, s)));
+    EXPECT_TRUE(test::same_bits(a.grains.force, part(b.grains.force, 3 * n, s))) << "specimen " << s;
+    EXPECT_TRUE(test::same_bits(a.cell_work, part(b.cell_work, 1, s))) << "specimen " << s;
+    EXPECT_EQ(alone.energies()[0].residual, eb[s].residual) << "specimen " << s;
   }
 }
 
