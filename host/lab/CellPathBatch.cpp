@@ -1,0 +1,127 @@
+/// \file CellPathBatch.cpp
+/// \brief CellPathBatch (host/lab/CellPathBatch.hpp), compiled once per enabled backend.
+#include "host/lab/CellPathBatch.hpp"
+
+#include <algorithm>
+#include <string>
+#include <utility>
+
+#include "host/common/Error.hpp"
+#include "host/dem/PeriodicStrain.hpp"
+
+namespace grainlab {
+namespace lab {
+
+template <class ExecSpace>
+CellPathBatch<ExecSpace>::CellPathBatch(Engine& engine, const std::vector<morphology::LevelSetGrain>& morphologies,
+                                        std::vector<StrainPathTable> paths)
+    : engine_(engine), paths_(std::move(paths)) {
+  const int ns = engine.n_specimens();
+  require(static_cast<int>(paths_.size()) == ns, "cell path batch: ", paths_.size(), " paths for ", ns,
+          " specimens (one path per specimen)");
+  for (int s = 0; s < ns; ++s) {
+    require(engine.setup().specimens[s].periodic, "cell path batch: specimen ", s, " is not periodic");
+    validate_strain_path(paths_[s], cat("cell path batch: path ", s, " ('", paths_[s].name, "')"));
+    segment_steps_.push_back(strain_path_steps(paths_[s], engine.dt()));
+    int64_t n = 0;
+    for (int64_t k : segment_steps_.back()) n += k;
+    end_.push_back(n);
+    total_ = std::max(total_, n);
+    h0_.push_back(dem::cell_matrix(engine.cell(s)));
+  }
+  solid_.assign(ns, 0.0);
+  const dem::DemSetup& setup = engine.setup();
+  for (size_t g = 0; g < setup.grains.size(); ++g)
+    solid_[setup.grains[g].specimen] += morphologies[setup.grains[g].morphology].volume;
+  homog_ = std::make_unique<homog::Homogenizer<ExecSpace>>(engine, homog::regions_periodic_cells(engine));
+  step0_ = engine.steps();
+  time0_ = engine.time();
+}
+
+template <class ExecSpace>
+std::vector<CellPathRow> CellPathBatch<ExecSpace>::sample(int64_t step, const std::vector<uint8_t>& include,
+                                                          const std::vector<uint8_t>& ends) {
+  const int ns = engine_.n_specimens();
+  for (int s = 0; s < ns; ++s) {
+    const auto geo = homog::periodic_cell_geometry(engine_, s);
+    homog_->set_region_geometry(s, geo.first, geo.second);
+  }
+  const std::vector<homog::MicroState> m = homog_->compute(engine_);  // one batched reduction
+  std::vector<CellPathRow> rows;
+  for (int s = 0; s < ns; ++s) {
+    if (!include[s]) continue;
+    CellPathRow r;
+    r.specimen = s;
+    r.step = step;
+    r.time = engine_.time() - time0_;
+    r.strain = dem::cell_strain(engine_.cell(s), h0_[s]);
+    r.stress = m[s].stress_sym;
+    r.pressure = m[s].pressure;
+    r.deviatoric = m[s].deviatoric;
+    r.void_ratio = engine_.cell_volume(s) / solid_[s] - 1.0;
+    r.coordination = m[s].coordination;
+    r.path_end = ends[s] != 0;
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+template <class ExecSpace>
+void CellPathBatch<ExecSpace>::run(int64_t sample_every, const CellPathObserver& observer) {
+  require(sample_every >= 1, "cell path batch: sample_every must be >= 1, got ", sample_every);
+  const int ns = engine_.n_specimens();
+  // Segment k of path s over its whole steps: the table's strain increment exactly (the
+  // rate scaled by the segment's duration over steps x dt).
+  const auto rate = [&](int s, size_t k) {
+    dem::Mat3d L = strain_path_rate(paths_[s], k);
+    const double f = (paths_[s].t[k + 1] - paths_[s].t[k]) / (segment_steps_[s][k] * engine_.dt());
+    for (double& x : L) x *= f;
+    return L;
+  };
+  std::vector<size_t> segment(ns, 0);
+  std::vector<int64_t> next_change(ns);  // step at which specimen s leaves its segment
+  for (int s = 0; s < ns; ++s) {
+    engine_.set_cell_velocity_gradient(s, rate(s, 0));
+    next_change[s] = segment_steps_[s][0];
+  }
+  std::vector<uint8_t> active(ns, 1), none(ns, 0);
+  if (observer) observer(sample(0, active, none));
+  int64_t step = 0;
+  while (step < total_) {
+    // The next event: a segment change (or a path end) of any specimen, or a sample.
+    int64_t next = (step / sample_every + 1) * sample_every;
+    for (int s = 0; s < ns; ++s)
+      if (active[s]) next = std::min(next, next_change[s]);
+    next = std::min(next, total_);
+    engine_.run(next - step);
+    step = next;
+    std::vector<uint8_t> ends(ns, 0);
+    for (int s = 0; s < ns; ++s) {
+      if (!active[s] || next_change[s] != step) continue;
+      if (++segment[s] + 1 < paths_[s].t.size()) {
+        engine_.set_cell_velocity_gradient(s, rate(s, segment[s]));
+        next_change[s] += segment_steps_[s][segment[s]];
+      } else {
+        engine_.set_cell_velocity_gradient(s, dem::Mat3d{});  // path ended: held
+        ends[s] = 1;
+      }
+    }
+    const bool sample_due = step % sample_every == 0;
+    const bool any_end = std::any_of(ends.begin(), ends.end(), [](uint8_t e) { return e != 0; });
+    if (observer && (sample_due || any_end)) {
+      std::vector<uint8_t> include(ns, 0);
+      for (int s = 0; s < ns; ++s) include[s] = ends[s] || (active[s] && sample_due);
+      observer(sample(step, include, ends));
+    }
+    for (int s = 0; s < ns; ++s)
+      if (ends[s]) active[s] = 0;
+  }
+  engine_.check_failure();
+}
+
+#define GRAINLAB_CELL_PATH_BATCH_INSTANTIATE(Space) template class CellPathBatch<Space>;
+GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_CELL_PATH_BATCH_INSTANTIATE)
+#undef GRAINLAB_CELL_PATH_BATCH_INSTANTIATE
+
+}  // namespace lab
+}  // namespace grainlab

@@ -1,0 +1,111 @@
+/// \file StrainPath.cpp
+/// \brief Strain-path tables of periodic cells (see StrainPath.hpp).
+#include "host/lab/StrainPath.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "host/common/Error.hpp"
+#include "host/common/Limits.hpp"
+
+namespace grainlab {
+namespace lab {
+
+namespace {
+
+constexpr const char* kHeader = "t,eps_xx,eps_yy,eps_zz,eps_yz,eps_xz,eps_xy";
+constexpr const char* kColumns[7] = {"t", "eps_xx", "eps_yy", "eps_zz", "eps_yz", "eps_xz", "eps_xy"};
+
+std::string trim(const std::string& s) {
+  const size_t a = s.find_first_not_of(" \t\r");
+  if (a == std::string::npos) return "";
+  return s.substr(a, s.find_last_not_of(" \t\r") - a + 1);
+}
+
+}  // namespace
+
+StrainPathTable read_strain_path_csv(const std::string& path) {
+  std::ifstream in(path);
+  require(in.good(), "strain path '", path, "': cannot open");
+  StrainPathTable p;
+  p.name = std::filesystem::path(path).stem().string();
+  std::string line;
+  int lineno = 0;
+  bool header = false;
+  while (std::getline(in, line)) {
+    ++lineno;
+    line = trim(line);
+    if (line.empty() || line[0] == '#') continue;
+    if (!header) {
+      std::string compact;
+      for (char c : line)
+        if (c != ' ' && c != '\t') compact += c;
+      require(compact == kHeader, "strain path '", path, "' line ", lineno, ": the header must be '", kHeader,
+              "', got '", line, "'");
+      header = true;
+      continue;
+    }
+    require(p.t.size() < kMaxStrainPathRows, "strain path '", path, "': more than ", kMaxStrainPathRows, " rows");
+    std::stringstream ss(line);
+    std::string cell;
+    std::array<double, 7> v{};
+    int c = 0;
+    while (std::getline(ss, cell, ',')) {
+      require(c < 7, "strain path '", path, "' line ", lineno, ": more than 7 columns");
+      v[c] = parse_number_in(trim(cell), -1e300, 1e300,
+                             cat("strain path '", path, "' line ", lineno, " column '", kColumns[c], "'"));
+      ++c;
+    }
+    require(c == 7, "strain path '", path, "' line ", lineno, ": ", c, " columns, expected 7 (", kHeader, ")");
+    p.t.push_back(v[0]);
+    p.eps.push_back({v[1], v[2], v[3], v[4], v[5], v[6]});
+  }
+  require(!in.bad(), "strain path '", path, "': read error");
+  require(header, "strain path '", path, "': no header line '", kHeader, "'");
+  validate_strain_path(p, cat("strain path '", path, "'"));
+  return p;
+}
+
+void validate_strain_path(const StrainPathTable& p, const std::string& what) {
+  require(p.t.size() == p.eps.size(), what, ": ", p.t.size(), " times for ", p.eps.size(), " strains");
+  require(p.t.size() >= 2, what, ": needs at least two rows (a start and an end), got ", p.t.size());
+  require(p.t[0] == 0.0, what, ": the first time must be 0, got ", p.t[0]);
+  for (int c = 0; c < 6; ++c)
+    require(p.eps[0][c] == 0.0, what, ": the first strain must be zero (strain since the path's start); column '",
+            kColumns[c + 1], "' = ", p.eps[0][c]);
+  for (size_t k = 1; k < p.t.size(); ++k) {
+    require(std::isfinite(p.t[k]) && p.t[k] > p.t[k - 1], what, ": times must increase strictly; row ", k + 1,
+            " has t = ", p.t[k], " after ", p.t[k - 1]);
+    for (int c = 0; c < 6; ++c) {
+      require(std::isfinite(p.eps[k][c]) && std::fabs(p.eps[k][c]) <= 1.0, what, ": row ", k + 1, " column '",
+              kColumns[c + 1], "' = ", p.eps[k][c], " is out of range [-1, 1]");
+      const double rate = (p.eps[k][c] - p.eps[k - 1][c]) / (p.t[k] - p.t[k - 1]);
+      require(std::fabs(rate) <= 1e6, what, ": segment ", k, " column '", kColumns[c + 1], "' has a rate of ",
+              rate, " 1/s, out of range [-1e6, 1e6]");
+    }
+  }
+}
+
+dem::Mat3d strain_path_rate(const StrainPathTable& p, size_t k) {
+  require(k + 1 < p.t.size(), "strain_path_rate: segment ", k, " of a path of ", p.t.size() - 1, " segments");
+  const double dt = p.t[k + 1] - p.t[k];
+  std::array<double, 6> d;
+  for (int c = 0; c < 6; ++c) d[c] = (p.eps[k + 1][c] - p.eps[k][c]) / dt;
+  // Voigt order xx, yy, zz, yz, xz, xy into the symmetric row-major matrix.
+  return {d[0], d[5], d[4], d[5], d[1], d[3], d[4], d[3], d[2]};
+}
+
+std::vector<int64_t> strain_path_steps(const StrainPathTable& p, double dt) {
+  require(dt > 0, "strain_path_steps: dt must be > 0, got ", dt);
+  std::vector<int64_t> n;
+  for (size_t k = 0; k + 1 < p.t.size(); ++k)
+    n.push_back(std::max<int64_t>(
+        1, checked_count(std::round((p.t[k + 1] - p.t[k]) / dt), kMaxSteps, cat("strain path '", p.name, "' segment ", k + 1, ": steps"),
+                         "the most steps a stage may take")));
+  return n;
+}
+
+}  // namespace lab
+}  // namespace grainlab

@@ -1,0 +1,46 @@
+/// \file StrainPath.hpp
+/// \brief A prescribed strain history of a periodic cell (docs/lab-periodic.md "Strain
+///        paths"): the cell's strain at times t_0 = 0 < t_1 < ..., linear in between, so
+///        that each segment is a constant rate of deformation D = (eps_k+1 - eps_k) /
+///        (t_k+1 - t_k) imposed as the cell velocity gradient L = D (no spin). Read from a
+///        CSV table, e.g. the strain history of one Gauss point of a finite-element solution.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "host/dem/DemTypes.hpp"
+
+namespace grainlab {
+namespace lab {
+
+/// \brief A strain path: times [s] and strains (tensor components xx, yy, zz, yz, xz, xy,
+///        extension positive, since the path's start; eps(t_0) = 0).
+struct StrainPathTable {
+  std::string name;                          ///< the path's name (the file's stem when read)
+  std::vector<double> t;                     ///< simulated time since the path's start [s]
+  std::vector<std::array<double, 6>> eps;    ///< strain at each time
+};
+
+/// \brief The most rows a strain-path table may have.
+constexpr size_t kMaxStrainPathRows = 10000000;
+
+/// \brief Read a strain-path CSV: '#' comment lines, the header
+///        `t,eps_xx,eps_yy,eps_zz,eps_yz,eps_xz,eps_xy`, then at least two rows with t
+///        strictly increasing from 0 and a zero strain in the first. Every refusal names
+///        the file, the line and the column.
+StrainPathTable read_strain_path_csv(const std::string& path);
+
+/// \brief Check a table (the rules of read_strain_path_csv); `what` names it in messages.
+void validate_strain_path(const StrainPathTable& p, const std::string& what);
+
+/// \brief Velocity gradient (row-major, symmetric) of segment k (rows k, k+1) [1/s].
+dem::Mat3d strain_path_rate(const StrainPathTable& p, size_t k);
+
+/// \brief Engine steps of each segment at time step dt: round(dt_k / dt), at least 1.
+std::vector<int64_t> strain_path_steps(const StrainPathTable& p, double dt);
+
+}  // namespace lab
+}  // namespace grainlab
