@@ -32,12 +32,12 @@
 #include <vector>
 
 #include "bench/support/BenchArgs.hpp"
+#include "bench/support/CellBench.hpp"
 #include "host/common/Error.hpp"
 #include "host/common/ThreadBinding.hpp"
 #include "host/common/Timing.hpp"
 #include "host/dem/DemEngine.hpp"
 #include "host/dem/DemEngineState.hpp"
-#include "host/lab/PeriodicLab.hpp"
 #include "host/morphology/SandGrain.hpp"
 
 namespace {
@@ -58,26 +58,6 @@ struct CellsBenchOptions {
 };
 
 dem::Mat3d isotropic_rate(double rate) { return dem::Mat3d{-rate, 0, 0, 0, -rate, 0, 0, 0, -rate}; }
-
-// Random periodic cell compressed to o.fraction on the default execution space.
-dem::DemEngineState prepared_cell(const CellsBenchOptions& o, const std::vector<morphology::LevelSetGrain>& morph) {
-  lab::PeriodicSpecimenOptions po;
-  po.grains = o.grains;
-  po.solid_fraction = 0.1;  // bounding spheres of elongated sand grains jam early
-  po.seed = o.seed;
-  dem::DemSetup s = lab::periodic_random_setup(morph, po);
-  s.config.check_interval = 100;
-  dem::DemEngine<Kokkos::DefaultExecutionSpace> e(morph, s);
-  // Volume ratio 0.1 / fraction over compress_steps steps: rate = -ln(ratio) / (3 T).
-  const double T = o.compress_steps * e.dt();
-  const double rate = -std::log(po.solid_fraction / o.fraction) / (3.0 * T);
-  e.set_global_damping(0, 0.05 / e.dt());
-  e.set_cell_velocity_gradient(0, isotropic_rate(rate));
-  e.run(o.compress_steps);
-  e.set_cell_velocity_gradient(0, isotropic_rate(0.0));
-  e.run(o.compress_steps / 4);  // let the compression waves settle
-  return e.save_state();
-}
 
 template <class Exec>
 double timed_steps(dem::DemEngine<Exec>& e, int steps, double rate) {
@@ -192,7 +172,12 @@ int main(int argc, char** argv) {
     bo.seed = o.seed;
     const auto morph = morphology::make_sand_population(morphology::SandPopulation{}, o.morphologies, o.seed, bo);
     const auto t_prep = std::chrono::steady_clock::now();
-    const dem::DemEngineState cell = prepared_cell(o, morph);
+    bench::CellBenchSpecimen cs;
+    cs.grains = o.grains;
+    cs.fraction = o.fraction;
+    cs.compress_steps = o.compress_steps;
+    cs.seed = o.seed;
+    const dem::DemEngineState cell = bench::prepared_periodic_cell(cs, morph);
     const double prep_s = 1e-3 * ms_since(t_prep);
     nlohmann::json all = nlohmann::json::array();
     for (const auto& b : o.backends) {

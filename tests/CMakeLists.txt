@@ -129,6 +129,12 @@ add_test(NAME cli_bench_dem_json COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect
          "grains nodes_per_grain node_checks_per_s grain_steps_per_s device_bytes_per_grain threads backend"
          $<TARGET_FILE:grainlab> bench dem --grains 200 --nodes-per-grain 100 --threads 1 --steps 5 --json)
 set_tests_properties(cli_bench_dem_json PROPERTIES LABELS cli PROCESSORS 1)
+# `grainlab bench campaign`: two small cells, every figure of the issue's acceptance (b).
+add_test(NAME cli_bench_campaign_json COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_json_keys.sh
+         "paths grains_per_cell sequential_specimen_steps_per_s batched_specimen_steps_per_s uncontrolled_specimen_steps_per_s batch_speedup control_share rows device"
+         $<TARGET_FILE:grainlab> bench campaign --paths 2 --grains 60 --nodes-per-grain 60 --cells 12
+         --morphologies 2 --steps 50 --compress-steps 500 --backends host --json)
+set_tests_properties(cli_bench_campaign_json PROPERTIES LABELS cli PROCESSORS 1 ENVIRONMENT "OMP_NUM_THREADS=1")
 
 # `grainlab dem`: grains generate -> dem pack -> info (text, JSON) -> continue -> clone
 # -> info of the batch, and bad input refused with a message naming the option or file.

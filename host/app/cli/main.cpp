@@ -7,6 +7,7 @@
 #include <iostream>
 #include <string>
 
+#include "host/app/cli/BenchCampaignCommand.hpp"
 #include "host/app/cli/BenchDdCommand.hpp"
 #include "host/app/cli/BenchDemCommand.hpp"
 #include "host/app/cli/Commands.hpp"
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
   grainlab::cli::add_grains_commands(app);
   grainlab::cli::add_dd_commands(app);
   grainlab::cli::add_bench_dd_command(app);
+  grainlab::cli::add_bench_campaign_command(app);
   grainlab::cli::add_bench_dem_command(app);
   grainlab::cli::add_dem_commands(app);
   grainlab::cli::add_run_command(app);

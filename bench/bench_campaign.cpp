@@ -1,0 +1,94 @@
+/// \file bench_campaign.cpp
+/// \brief Throughput of a campaign of strain paths of periodic unit cells (issue #25,
+///        acceptance (b)): --paths cells, each on its own strain path, stepped together
+///        in one engine by lab::CellPathBatch (controlled: the velocity gradient changes
+///        at segment ends, a batched homogenization every --sample-every steps), against
+///        the same paths run one after another (sequential, the baseline) and against the
+///        same batch stepped without control or samples (uncontrolled: the physics alone,
+///        as bench_cells), all in the same run, on every requested backend.
+///
+/// The driver and the JSON it prints: bench/support/CampaignBench.hpp (shared with
+/// `grainlab bench campaign`). The cell (bench/support/CellBench.hpp) is prepared once on
+/// Kokkos' default execution space.
+///
+/// Usage: bench_campaign [--paths 64] [--grains 2000] [--nodes-per-grain 500] [--cells 30]
+///                       [--morphologies 16] [--fraction 0.55] [--compress-steps 4000]
+///                       [--steps 200] [--strain 1e-3] [--sample-every 50]
+///                       [--backends host,device] [--seed 1]
+///        host threads: OMP_NUM_THREADS.
+#include <Kokkos_Core.hpp>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "bench/support/BenchArgs.hpp"
+#include "bench/support/CampaignBench.hpp"
+#include "host/common/Error.hpp"
+#include "host/common/ThreadBinding.hpp"
+
+namespace {
+
+using namespace grainlab;
+
+/// False on an unknown option or a missing value; a bad value throws grainlab::Error
+/// naming the option (bench/support/BenchArgs.hpp).
+bool parse(int argc, char** argv, bench::CampaignBenchOptions& o) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--json") continue;
+    if (i + 1 >= argc) return false;
+    const std::string v = argv[++i];
+    if (a == "--paths")
+      o.paths = bench::int_arg(a, v, 1, 1000000);
+    else if (a == "--grains")
+      o.grains = bench::int_arg(a, v, 1, 100000000);
+    else if (a == "--nodes-per-grain" || a == "--nodes")
+      o.nodes = bench::int_arg(a, v, 4, 100000);
+    else if (a == "--cells")
+      o.cells = bench::number_arg(a, v, 4, 400);
+    else if (a == "--morphologies")
+      o.morphologies = bench::int_arg(a, v, 1, 1000000);
+    else if (a == "--fraction")
+      o.fraction = bench::number_arg(a, v, 0.3, 0.7);
+    else if (a == "--compress-steps")
+      o.compress_steps = bench::int_arg(a, v);
+    else if (a == "--steps")
+      o.steps = bench::int_arg(a, v);
+    else if (a == "--strain")
+      o.strain = bench::number_arg(a, v, 1e-9, 0.1);
+    else if (a == "--sample-every")
+      o.sample_every = bench::int_arg(a, v);
+    else if (a == "--seed")
+      o.seed = bench::seed_arg(a, v);
+    else if (a == "--backends") {
+      o.backends.clear();
+      std::stringstream ss(v);
+      for (std::string item; std::getline(ss, item, ',');) o.backends.push_back(item);
+    } else
+      return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bench::CampaignBenchOptions o;
+  try {
+    if (!parse(argc, argv, o)) {
+      std::cerr << "usage: bench_campaign [--paths 64] [--grains 2000] [--nodes-per-grain 500] [--cells 30]\n"
+                   "                      [--morphologies 16] [--fraction 0.55] [--compress-steps 4000]\n"
+                   "                      [--steps 200] [--strain 1e-3] [--sample-every 50]\n"
+                   "                      [--backends host,device] [--seed 1]\n";
+      return grainlab::bench::kUsageExit;
+    }
+    grainlab::default_thread_binding();
+    Kokkos::ScopeGuard kokkos(argc, argv);
+    const nlohmann::json all = bench::run_campaign_bench(o);
+    std::cout << all.dump(2) << std::endl;
+  } catch (const std::exception& ex) {
+    return grainlab::bench::bench_failure("bench_campaign", ex);
+  }
+  return 0;
+}

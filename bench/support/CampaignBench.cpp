@@ -1,0 +1,132 @@
+/// \file CampaignBench.cpp
+/// \brief The campaign benchmark (see CampaignBench.hpp).
+#include "bench/support/CampaignBench.hpp"
+
+#include <Kokkos_Core.hpp>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include "bench/support/CellBench.hpp"
+#include "host/common/Error.hpp"
+#include "host/common/Timing.hpp"
+#include "host/dem/DemEngine.hpp"
+#include "host/lab/CellPathBatch.hpp"
+#include "host/morphology/SandGrain.hpp"
+
+namespace grainlab {
+namespace bench {
+
+namespace {
+
+/// Path i: out along a random unit direction of strain space and back, --steps each.
+std::vector<lab::StrainPathTable> make_paths(const CampaignBenchOptions& o, double dt) {
+  std::mt19937_64 rng(o.seed);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  std::vector<lab::StrainPathTable> p(o.paths);
+  for (int i = 0; i < o.paths; ++i) {
+    std::array<double, 6> d;
+    double n = 0.0;
+    for (int c = 0; c < 6; ++c) {
+      d[c] = nd(rng);
+      n += d[c] * d[c] * (c < 3 ? 1.0 : 2.0);  // tensor norm: off-diagonals twice
+    }
+    for (double& x : d) x *= o.strain / std::sqrt(n);
+    p[i].name = "path" + std::to_string(i);
+    p[i].t = {0.0, o.steps * dt, 2.0 * o.steps * dt};
+    p[i].eps = {{0, 0, 0, 0, 0, 0}, d, {0, 0, 0, 0, 0, 0}};
+  }
+  return p;
+}
+
+template <class Exec>
+nlohmann::json run_backend(const CampaignBenchOptions& o, const std::vector<morphology::LevelSetGrain>& morph,
+                           const dem::DemEngineState& cell) {
+  const std::vector<lab::StrainPathTable> paths = make_paths(o, cell.dt);
+  const int64_t per_path = 2LL * o.steps;
+  // Sequential: each path alone, one after another.
+  double t_seq = 0.0;
+  for (int i = 0; i < o.paths; ++i) {
+    dem::DemEngine<Exec> e(morph, cell);
+    lab::CellPathBatch<Exec> b(e, morph, {paths[i]});
+    Kokkos::fence();
+    const auto t0 = std::chrono::steady_clock::now();
+    b.run(o.sample_every, [](const std::vector<lab::CellPathRow>&) {});
+    Kokkos::fence();
+    t_seq += 1e-3 * ms_since(t0);
+  }
+  // Batched: all paths in one engine.
+  dem::DemEngine<Exec> batch(morph, dem::clone_specimen(cell, 0, o.paths));
+  lab::CellPathBatch<Exec> b(batch, morph, paths);
+  int64_t rows = 0;
+  Kokkos::fence();
+  auto t0 = std::chrono::steady_clock::now();
+  b.run(o.sample_every, [&](const std::vector<lab::CellPathRow>& r) { rows += static_cast<int64_t>(r.size()); });
+  Kokkos::fence();
+  const double t_batch = 1e-3 * ms_since(t0);
+  // Uncontrolled: the same batch, each cell at its first segment's rate, no samples.
+  dem::DemEngine<Exec> free_batch(morph, dem::clone_specimen(cell, 0, o.paths));
+  for (int i = 0; i < o.paths; ++i) free_batch.set_cell_velocity_gradient(i, lab::strain_path_rate(paths[i], 0));
+  Kokkos::fence();
+  t0 = std::chrono::steady_clock::now();
+  free_batch.run(per_path);
+  Kokkos::fence();
+  const double t_free = 1e-3 * ms_since(t0);
+
+  const double specimen_steps = double(o.paths) * double(per_path);
+  nlohmann::json j;
+  j["backend"] = backend_name<Exec>();
+  j["device"] = device_description<Exec>();
+  j["threads"] = Kokkos::DefaultHostExecutionSpace().concurrency();
+  j["paths"] = o.paths;
+  j["grains_per_cell"] = o.grains;
+  j["nodes_per_grain"] = o.nodes;
+  j["steps_per_path"] = per_path;
+  j["sample_every"] = o.sample_every;
+  j["dt"] = cell.dt;
+  j["sequential_seconds"] = t_seq;
+  j["batched_seconds"] = t_batch;
+  j["uncontrolled_seconds"] = t_free;
+  j["sequential_specimen_steps_per_s"] = specimen_steps / t_seq;
+  j["batched_specimen_steps_per_s"] = specimen_steps / t_batch;
+  j["uncontrolled_specimen_steps_per_s"] = specimen_steps / t_free;
+  j["batch_speedup"] = t_seq / t_batch;
+  j["control_share"] = t_free / t_batch;
+  j["rows"] = rows;
+  j["device_bytes_per_grain"] = double(batch.device_bytes()) / (double(o.paths) * o.grains);
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json run_campaign_bench(const CampaignBenchOptions& o) {
+  require(o.paths >= 1 && o.grains >= 1 && o.steps >= 1 && o.sample_every >= 1,
+          "bench campaign: --paths, --grains, --steps and --sample-every must be >= 1");
+  for (const auto& b : o.backends)
+    require(b == "host" || b == "device", "bench campaign: unknown backend '", b, "' (host, device)");
+  morphology::BuildOptions bo;
+  bo.cells_per_diameter = o.cells;
+  bo.nodes = o.nodes;
+  bo.seed = o.seed;
+  const auto morph = morphology::make_sand_population(morphology::SandPopulation{}, o.morphologies, o.seed, bo);
+  CellBenchSpecimen cs;
+  cs.grains = o.grains;
+  cs.fraction = o.fraction;
+  cs.compress_steps = o.compress_steps;
+  cs.seed = o.seed;
+  const auto t_prep = std::chrono::steady_clock::now();
+  const dem::DemEngineState cell = prepared_periodic_cell(cs, morph);
+  const double prep_s = 1e-3 * ms_since(t_prep);
+  nlohmann::json all = nlohmann::json::array();
+  for (const auto& b : o.backends) {
+    nlohmann::json j = b == "host" ? run_backend<Kokkos::DefaultHostExecutionSpace>(o, morph, cell)
+                                   : run_backend<Kokkos::DefaultExecutionSpace>(o, morph, cell);
+    j["preparation_s"] = prep_s;
+    all.push_back(j);
+  }
+  return all;
+}
+
+}  // namespace bench
+}  // namespace grainlab

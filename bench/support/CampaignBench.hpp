@@ -1,0 +1,47 @@
+/// \file CampaignBench.hpp
+/// \brief The campaign benchmark shared by bench/bench_campaign and `grainlab bench
+///        campaign` (issue #25, acceptance (b)): --paths periodic cells, each on its own
+///        strain path, stepped together in one engine by lab::CellPathBatch (controlled:
+///        the velocity gradient changes at segment ends, a batched homogenization every
+///        --sample-every steps), against the same paths run one after another (sequential,
+///        the baseline) and against the same batch stepped without control or samples
+///        (uncontrolled: the physics alone, as bench_cells), in the same run, on every
+///        requested backend. Path i is a strain of magnitude --strain along a direction of
+///        strain space drawn from --seed (a symmetric tensor of unit norm), reached in
+///        --steps steps and reversed in as many. One JSON object per backend: backend,
+///        device, threads, paths, grains_per_cell, nodes_per_grain, steps_per_path,
+///        sample_every, dt, the seconds and specimen-steps per second of the sequential,
+///        batched and uncontrolled runs, batch_speedup (batched / sequential),
+///        control_share (batched rate / uncontrolled rate), rows (samples of the batched
+///        run), device_bytes_per_grain, preparation_s.
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace grainlab {
+namespace bench {
+
+/// \brief Options of the campaign benchmark (the defaults: acceptance (b)).
+struct CampaignBenchOptions {
+  int paths = 64;             ///< cells, one strain path each
+  int grains = 2000;          ///< grains per cell
+  int nodes = 500;            ///< surface nodes per grain
+  double cells = 30;          ///< level-set cells per equivalent diameter
+  int morphologies = 16;      ///< distinct sand-like shapes
+  double fraction = 0.55;     ///< solid fraction of the prepared cell
+  int compress_steps = 4000;  ///< steps of its preparatory compression
+  int steps = 200;            ///< steps of each of the two segments
+  double strain = 1e-3;       ///< strain magnitude of every path
+  int sample_every = 50;      ///< steps between samples of the controlled runs
+  std::vector<std::string> backends{"host", "device"};  ///< Kokkos host and default spaces
+  uint64_t seed = 1;  ///< shapes, insertion and path directions
+};
+
+/// \brief Run the benchmark (prepares the cell, then every backend): the JSON array.
+nlohmann::json run_campaign_bench(const CampaignBenchOptions& o);
+
+}  // namespace bench
+}  // namespace grainlab
