@@ -153,7 +153,9 @@ void rewrite(const std::string& path, const std::string& group, const std::strin
   const io::h5::Location root = open_rw(path);
   {
     const io::h5::Location st = root.open_group("state");
-    if (st.has_attr("state_digest")) ASSERT_GE(H5Adelete(st.id(), "state_digest"), 0);
+    if (st.has_attr("state_digest")) {
+      ASSERT_GE(H5Adelete(st.id(), "state_digest"), 0);
+    }
   }
   io::h5::Location g = root.open_group(group.substr(0, group.find('/')));
   if (group.find('/') != std::string::npos) g = g.open_group(group.substr(group.find('/') + 1));

@@ -364,8 +364,9 @@ TEST(TEST_CATEGORY, dem_periodic_batch_on_different_paths_equals_each_alone) {
     EXPECT_TRUE(test::same_bits(a.cell_h, part(b.cell_h, 9, s))) << "specimen " << s;
     const std::vector<double> x = part(b.grains.position, 3 * n, s), v = part(b.grains.velocity, 3 * n, s);
     ASSERT_GT(test::max_abs_difference(a.grains.position, base.grains.position), 1e-6 * kR);  // it moved
-    if (s > 0)  // and the paths took the copies apart
+    if (s > 0) {  // and the paths took the copies apart
       ASSERT_GT(test::max_abs_difference(part(b.grains.position, 3 * n, 0), x), 1e-6 * kR);
+    }
     if (!test::bitwise_backend<TEST_EXECSPACE>()) {
       EXPECT_LT(test::max_abs_difference(a.grains.position, x), 1e-12) << "specimen " << s;
       EXPECT_LT(test::max_abs_difference(a.grains.velocity, v), 1e-8) << "specimen " << s;
