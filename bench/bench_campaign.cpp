@@ -19,7 +19,6 @@
 #include <Kokkos_Core.hpp>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 
 #include "bench/support/BenchArgs.hpp"
@@ -41,31 +40,13 @@ bool parse(int argc, char** argv, bench::CampaignBenchOptions& o) {
     const std::string v = argv[++i];
     if (a == "--paths")
       o.paths = bench::int_arg(a, v, 1, 1000000);
-    else if (a == "--grains")
-      o.grains = bench::int_arg(a, v, 1, 100000000);
-    else if (a == "--nodes-per-grain" || a == "--nodes")
-      o.nodes = bench::int_arg(a, v, 4, 100000);
-    else if (a == "--cells")
-      o.cells = bench::number_arg(a, v, 4, 400);
-    else if (a == "--morphologies")
-      o.morphologies = bench::int_arg(a, v, 1, 1000000);
-    else if (a == "--fraction")
-      o.fraction = bench::number_arg(a, v, 0.3, 0.7);
-    else if (a == "--compress-steps")
-      o.compress_steps = bench::int_arg(a, v);
     else if (a == "--steps")
       o.steps = bench::int_arg(a, v);
     else if (a == "--strain")
       o.strain = bench::number_arg(a, v, 1e-9, 0.1);
     else if (a == "--sample-every")
       o.sample_every = bench::int_arg(a, v);
-    else if (a == "--seed")
-      o.seed = bench::seed_arg(a, v);
-    else if (a == "--backends") {
-      o.backends.clear();
-      std::stringstream ss(v);
-      for (std::string item; std::getline(ss, item, ',');) o.backends.push_back(item);
-    } else
+    else if (!bench::parse_cell_bench_option(a, v, o.cell))
       return false;
   }
   return true;

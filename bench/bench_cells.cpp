@@ -38,23 +38,15 @@
 #include "host/common/Timing.hpp"
 #include "host/dem/DemEngine.hpp"
 #include "host/dem/DemEngineState.hpp"
-#include "host/morphology/SandGrain.hpp"
 
 namespace {
 
 using namespace grainlab;
 
 struct CellsBenchOptions {
-  int batch = 256;        ///< cells in the batch
-  int grains = 500;       ///< grains per cell
-  int nodes = 500;        ///< surface nodes per grain
-  double cells = 30;      ///< level-set cells per equivalent diameter
-  int morphologies = 16;  ///< distinct sand-like shapes
-  double fraction = 0.5;  ///< solid fraction after the preparatory compression
-  int compress_steps = 4000;
-  int steps = 20;  ///< timed steps
-  std::vector<std::string> backends{"host", "device"};
-  uint64_t seed = 1;
+  int batch = 256;  ///< cells in the batch
+  int steps = 20;   ///< timed steps
+  bench::CellBenchSpecimen cell;  ///< the cell, its grains and the backends
 };
 
 dem::Mat3d isotropic_rate(double rate) { return dem::Mat3d{-rate, 0, 0, 0, -rate, 0, 0, 0, -rate}; }
@@ -83,28 +75,25 @@ nlohmann::json run_backend(const CellsBenchOptions& o, const std::vector<morphol
   const auto a = single.grains_to_host();
   const auto b = batch.grains_to_host();
   double diff = 0;
-  for (int g = 0; g < o.grains; ++g)
+  for (int g = 0; g < o.cell.grains; ++g)
     for (int d = 0; d < 3; ++d) diff = std::max(diff, std::abs(a.position[g][d] - b.position[g][d]));
 
-  nlohmann::json j;
-  j["backend"] = backend_name<Exec>();
-  j["device"] = device_description<Exec>();
-  j["threads"] = Kokkos::DefaultHostExecutionSpace().concurrency();
+  nlohmann::json j = bench::cell_bench_backend_fields<Exec>();
   j["batch"] = o.batch;
-  j["grains_per_cell"] = o.grains;
-  j["nodes_per_grain"] = o.nodes;
-  j["cells_per_diameter"] = o.cells;
+  j["grains_per_cell"] = o.cell.grains;
+  j["nodes_per_grain"] = o.cell.nodes;
+  j["cells_per_diameter"] = o.cell.cells;
   j["steps"] = o.steps;
   j["dt"] = single.dt();
   j["single_seconds"] = t1;
   j["batch_seconds"] = tn;
   j["single_cell_steps_per_s"] = o.steps / t1;
   j["batch_cell_steps_per_s"] = double(o.batch) * o.steps / tn;
-  j["batch_grain_steps_per_s"] = double(o.batch) * o.grains * o.steps / tn;
+  j["batch_grain_steps_per_s"] = double(o.batch) * o.cell.grains * o.steps / tn;
   j["batch_speedup"] = (double(o.batch) * o.steps / tn) / (o.steps / t1);
-  j["candidate_pairs_per_grain"] = double(single.n_pairs()) / o.grains;
+  j["candidate_pairs_per_grain"] = double(single.n_pairs()) / o.cell.grains;
   j["copy0_max_position_difference_m"] = diff;
-  j["device_bytes_per_grain"] = double(batch.device_bytes()) / (double(o.batch) * o.grains);
+  j["device_bytes_per_grain"] = double(batch.device_bytes()) / (double(o.batch) * o.cell.grains);
   return j;
 }
 
@@ -118,27 +107,9 @@ bool parse(int argc, char** argv, CellsBenchOptions& o) {
     const std::string v = argv[++i];
     if (a == "--batch")
       o.batch = bench::int_arg(a, v);
-    else if (a == "--grains")
-      o.grains = bench::int_arg(a, v);
-    else if (a == "--nodes-per-grain" || a == "--nodes")
-      o.nodes = bench::int_arg(a, v, 4, 100000);
-    else if (a == "--cells")
-      o.cells = bench::number_arg(a, v, 4, 400);
-    else if (a == "--morphologies")
-      o.morphologies = bench::int_arg(a, v, 1, 1000000);
-    else if (a == "--fraction")
-      o.fraction = bench::number_arg(a, v, 0, 1);
-    else if (a == "--compress-steps")
-      o.compress_steps = bench::int_arg(a, v);
     else if (a == "--steps")
       o.steps = bench::int_arg(a, v);
-    else if (a == "--seed")
-      o.seed = bench::seed_arg(a, v);
-    else if (a == "--backends") {
-      o.backends.clear();
-      std::stringstream ss(v);
-      for (std::string item; std::getline(ss, item, ',');) o.backends.push_back(item);
-    } else
+    else if (!bench::parse_cell_bench_option(a, v, o.cell))
       return false;
   }
   return true;
@@ -156,36 +127,15 @@ int main(int argc, char** argv) {
              "                   [--backends host,device] [--seed 1]\n";
       return grainlab::bench::kUsageExit;
     }
-    require(o.batch > 0 && o.grains > 0 && o.nodes > 0 && o.steps > 0 && o.compress_steps > 0 &&
-                o.morphologies > 0,
-            "bench_cells: --batch, --grains, --nodes-per-grain, --steps, --compress-steps and --morphologies "
-            "must be positive");
-    require(o.fraction > 0.3 && o.fraction < 0.7, "bench_cells: --fraction must lie in (0.3, 0.7) (got ",
-            o.fraction, ")");
-    for (const auto& b : o.backends)
-      require(b == "host" || b == "device", "bench_cells: unknown backend '", b, "' (host, device)");
     grainlab::default_thread_binding();
     Kokkos::ScopeGuard kokkos(argc, argv);
-    morphology::BuildOptions bo;
-    bo.cells_per_diameter = o.cells;
-    bo.nodes = o.nodes;
-    bo.seed = o.seed;
-    const auto morph = morphology::make_sand_population(morphology::SandPopulation{}, o.morphologies, o.seed, bo);
+    const auto morph = bench::cell_bench_morphologies(o.cell);
     const auto t_prep = std::chrono::steady_clock::now();
-    bench::CellBenchSpecimen cs;
-    cs.grains = o.grains;
-    cs.fraction = o.fraction;
-    cs.compress_steps = o.compress_steps;
-    cs.seed = o.seed;
-    const dem::DemEngineState cell = bench::prepared_periodic_cell(cs, morph);
+    const dem::DemEngineState cell = bench::prepared_periodic_cell(o.cell, morph);
     const double prep_s = 1e-3 * ms_since(t_prep);
-    nlohmann::json all = nlohmann::json::array();
-    for (const auto& b : o.backends) {
-      nlohmann::json j = b == "host" ? run_backend<Kokkos::DefaultHostExecutionSpace>(o, morph, cell)
-                                     : run_backend<Kokkos::DefaultExecutionSpace>(o, morph, cell);
-      j["preparation_s"] = prep_s;
-      all.push_back(j);
-    }
+    const nlohmann::json all = bench::run_cell_bench_backends(o.cell, prep_s, [&](auto exec) {
+      return run_backend<decltype(exec)>(o, morph, cell);
+    });
     std::cout << all.dump(2) << std::endl;
   } catch (const std::exception& ex) {
     return grainlab::bench::bench_failure("bench_cells", ex);

@@ -13,7 +13,6 @@
 #include "host/common/Timing.hpp"
 #include "host/dem/DemEngine.hpp"
 #include "host/lab/CellPathBatch.hpp"
-#include "host/morphology/SandGrain.hpp"
 
 namespace grainlab {
 namespace bench {
@@ -22,7 +21,7 @@ namespace {
 
 /// Path i: out along a random unit direction of strain space and back, --steps each.
 std::vector<lab::StrainPathTable> make_paths(const CampaignBenchOptions& o, double dt) {
-  std::mt19937_64 rng(o.seed);
+  std::mt19937_64 rng(o.cell.seed);
   std::normal_distribution<double> nd(0.0, 1.0);
   std::vector<lab::StrainPathTable> p(o.paths);
   for (int i = 0; i < o.paths; ++i) {
@@ -75,13 +74,10 @@ nlohmann::json run_backend(const CampaignBenchOptions& o, const std::vector<morp
   const double t_free = 1e-3 * ms_since(t0);
 
   const double specimen_steps = double(o.paths) * double(per_path);
-  nlohmann::json j;
-  j["backend"] = backend_name<Exec>();
-  j["device"] = device_description<Exec>();
-  j["threads"] = Kokkos::DefaultHostExecutionSpace().concurrency();
+  nlohmann::json j = cell_bench_backend_fields<Exec>();
   j["paths"] = o.paths;
-  j["grains_per_cell"] = o.grains;
-  j["nodes_per_grain"] = o.nodes;
+  j["grains_per_cell"] = o.cell.grains;
+  j["nodes_per_grain"] = o.cell.nodes;
   j["steps_per_path"] = per_path;
   j["sample_every"] = o.sample_every;
   j["dt"] = cell.dt;
@@ -94,38 +90,21 @@ nlohmann::json run_backend(const CampaignBenchOptions& o, const std::vector<morp
   j["batch_speedup"] = t_seq / t_batch;
   j["control_share"] = t_free / t_batch;
   j["rows"] = rows;
-  j["device_bytes_per_grain"] = double(batch.device_bytes()) / (double(o.paths) * o.grains);
+  j["device_bytes_per_grain"] = double(batch.device_bytes()) / (double(o.paths) * o.cell.grains);
   return j;
 }
 
 }  // namespace
 
 nlohmann::json run_campaign_bench(const CampaignBenchOptions& o) {
-  require(o.paths >= 1 && o.grains >= 1 && o.steps >= 1 && o.sample_every >= 1,
+  require(o.paths >= 1 && o.cell.grains >= 1 && o.steps >= 1 && o.sample_every >= 1,
           "bench campaign: --paths, --grains, --steps and --sample-every must be >= 1");
-  for (const auto& b : o.backends)
-    require(b == "host" || b == "device", "bench campaign: unknown backend '", b, "' (host, device)");
-  morphology::BuildOptions bo;
-  bo.cells_per_diameter = o.cells;
-  bo.nodes = o.nodes;
-  bo.seed = o.seed;
-  const auto morph = morphology::make_sand_population(morphology::SandPopulation{}, o.morphologies, o.seed, bo);
-  CellBenchSpecimen cs;
-  cs.grains = o.grains;
-  cs.fraction = o.fraction;
-  cs.compress_steps = o.compress_steps;
-  cs.seed = o.seed;
+  const auto morph = cell_bench_morphologies(o.cell);
   const auto t_prep = std::chrono::steady_clock::now();
-  const dem::DemEngineState cell = prepared_periodic_cell(cs, morph);
+  const dem::DemEngineState cell = prepared_periodic_cell(o.cell, morph);
   const double prep_s = 1e-3 * ms_since(t_prep);
-  nlohmann::json all = nlohmann::json::array();
-  for (const auto& b : o.backends) {
-    nlohmann::json j = b == "host" ? run_backend<Kokkos::DefaultHostExecutionSpace>(o, morph, cell)
-                                   : run_backend<Kokkos::DefaultExecutionSpace>(o, morph, cell);
-    j["preparation_s"] = prep_s;
-    all.push_back(j);
-  }
-  return all;
+  return run_cell_bench_backends(o.cell, prep_s,
+                                 [&](auto exec) { return run_backend<decltype(exec)>(o, morph, cell); });
 }
 
 }  // namespace bench

@@ -21,23 +21,20 @@
 #include <string>
 #include <vector>
 
+#include "bench/support/CellBench.hpp"
+
 namespace grainlab {
 namespace bench {
 
 /// \brief Options of the campaign benchmark (the defaults: acceptance (b)).
 struct CampaignBenchOptions {
-  int paths = 64;             ///< cells, one strain path each
-  int grains = 2000;          ///< grains per cell
-  int nodes = 500;            ///< surface nodes per grain
-  double cells = 30;          ///< level-set cells per equivalent diameter
-  int morphologies = 16;      ///< distinct sand-like shapes
-  double fraction = 0.55;     ///< solid fraction of the prepared cell
-  int compress_steps = 4000;  ///< steps of its preparatory compression
-  int steps = 200;            ///< steps of each of the two segments
-  double strain = 1e-3;       ///< strain magnitude of every path
-  int sample_every = 50;      ///< steps between samples of the controlled runs
-  std::vector<std::string> backends{"host", "device"};  ///< Kokkos host and default spaces
-  uint64_t seed = 1;  ///< shapes, insertion and path directions
+  int paths = 64;         ///< cells, one strain path each
+  int steps = 200;        ///< steps of each of the two segments
+  double strain = 1e-3;   ///< strain magnitude of every path
+  int sample_every = 50;  ///< steps between samples of the controlled runs
+  /// The cell (2000 grains at solid fraction 0.55), its grains and the backends; its
+  /// seed also draws the path directions.
+  CellBenchSpecimen cell{2000, 500, 30, 16, 0.55, 4000, 1, {"host", "device"}};
 };
 
 /// \brief Run the benchmark (prepares the cell, then every backend): the JSON array.

@@ -20,18 +20,24 @@ void add_bench_campaign_command(CLI::App& app) {
   auto* sub = bench->add_subcommand(
       "campaign", "Strain paths of a batch of periodic cells, batched against one after another");
   sub->add_option("--paths", o->paths, "cells, one strain path each")->check(CLI::Range(1, 1000000));
-  sub->add_option("--grains", o->grains, "grains per cell")->check(CLI::Range(1, 100000000));
-  sub->add_option("--nodes-per-grain", o->nodes, "surface nodes per grain")->check(CLI::Range(4, 100000));
-  sub->add_option("--cells", o->cells, "level-set cells per equivalent diameter")->check(CLI::Range(4.0, 400.0));
-  sub->add_option("--morphologies", o->morphologies, "distinct sand-like shapes")->check(CLI::Range(1, 1000000));
-  sub->add_option("--fraction", o->fraction, "solid fraction of the prepared cell")->check(CLI::Range(0.3, 0.7));
-  sub->add_option("--compress-steps", o->compress_steps, "steps of the preparatory compression")
+  sub->add_option("--grains", o->cell.grains, "grains per cell")->check(CLI::Range(1, 100000000));
+  sub->add_option("--nodes-per-grain", o->cell.nodes, "surface nodes per grain")
+      ->check(CLI::Range(4, 100000));
+  sub->add_option("--cells", o->cell.cells, "level-set cells per equivalent diameter")
+      ->check(CLI::Range(4.0, 400.0));
+  sub->add_option("--morphologies", o->cell.morphologies, "distinct sand-like shapes")
+      ->check(CLI::Range(1, 1000000));
+  sub->add_option("--fraction", o->cell.fraction, "solid fraction of the prepared cell")
+      ->check(CLI::Range(0.3, 0.7));
+  sub->add_option("--compress-steps", o->cell.compress_steps, "steps of the preparatory compression")
       ->check(CLI::Range(1, 2147483647));
-  sub->add_option("--steps", o->steps, "steps of each of a path's two segments")->check(CLI::Range(1, 2147483647));
+  sub->add_option("--steps", o->steps, "steps of each of a path's two segments")
+      ->check(CLI::Range(1, 2147483647));
   sub->add_option("--strain", o->strain, "strain magnitude of every path")->check(CLI::Range(1e-9, 0.1));
-  sub->add_option("--sample-every", o->sample_every, "steps between samples")->check(CLI::Range(1, 2147483647));
-  sub->add_option("--backends", o->backends, "host and/or device")->delimiter(',');
-  sub->add_option("--seed", o->seed, "shapes, insertion and path directions");
+  sub->add_option("--sample-every", o->sample_every, "steps between samples")
+      ->check(CLI::Range(1, 2147483647));
+  sub->add_option("--backends", o->cell.backends, "host and/or device")->delimiter(',');
+  sub->add_option("--seed", o->cell.seed, "shapes, insertion and path directions");
   sub->add_flag("--json", *json, "print the figures as JSON (the default output is JSON too)");
   sub->callback([o] {
     run_in_kokkos([&] {
