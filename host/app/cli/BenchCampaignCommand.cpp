@@ -39,7 +39,7 @@ void add_bench_campaign_command(CLI::App& app) {
   sub->add_option("--backends", o->cell.backends, "host and/or device")->delimiter(',');
   sub->add_option("--seed", o->cell.seed, "shapes, insertion and path directions");
   sub->add_flag("--json", *json, "print the figures as JSON (the default output is JSON too)");
-  sub->callback([o] {
+  sub->callback([o, json] {  // the flag's storage lives as long as the callback
     run_in_kokkos([&] {
       std::cout << bench::run_campaign_bench(*o).dump(2) << std::endl;
       return 0;
