@@ -25,7 +25,6 @@ CellPathBatch<ExecSpace>::CellPathBatch(Engine& engine, const std::vector<morpho
     segment_steps_.push_back(strain_path_steps(paths_[s], engine.dt()));
     int64_t n = 0;
     for (int64_t k : segment_steps_.back()) n += k;
-    end_.push_back(n);
     total_ = std::max(total_, n);
     h0_.push_back(dem::cell_matrix(engine.cell(s)));
   }
@@ -34,7 +33,6 @@ CellPathBatch<ExecSpace>::CellPathBatch(Engine& engine, const std::vector<morpho
   for (size_t g = 0; g < setup.grains.size(); ++g)
     solid_[setup.grains[g].specimen] += morphologies[setup.grains[g].morphology].volume;
   homog_ = std::make_unique<homog::Homogenizer<ExecSpace>>(engine, homog::regions_periodic_cells(engine));
-  step0_ = engine.steps();
   time0_ = engine.time();
 }
 

@@ -64,12 +64,10 @@ class CellPathBatch {
   Engine& engine_;
   std::vector<StrainPathTable> paths_;
   std::vector<std::vector<int64_t>> segment_steps_;  ///< per path, steps of each segment
-  std::vector<int64_t> end_;                         ///< per path, its last step
   std::vector<dem::Mat3d> h0_;                       ///< cells at the start
   std::vector<double> solid_;                        ///< grain volume per specimen [m^3]
   std::unique_ptr<homog::Homogenizer<ExecSpace>> homog_;
   int64_t total_ = 0;
-  int64_t step0_ = 0;
   double time0_ = 0;
 };
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <utility>
 
 #include "host/common/Error.hpp"
 #include "host/dem/LatticePacking.hpp"
@@ -91,22 +92,20 @@ bool insertion_place_free(const std::vector<morphology::LevelSetGrain>& morpholo
                           bool& oriented) {
   const morphology::LevelSetGrain& a = morphologies[m];
   const bool sphere = morphology::fills_bounding_sphere(a);
-  std::vector<size_t> near;
+  std::vector<std::pair<size_t, Vec3d>> near;  // placed grains within reach, their centre differences
   for (size_t k = 0; k < placed.size(); ++k) {
     const Vec3d d = image({placed[k].position[0] - x[0], placed[k].position[1] - x[1], placed[k].position[2] - x[2]});
     const double reach = a.bounding_radius + morphologies[placed[k].morphology].bounding_radius;
     if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] >= reach * reach) continue;
     if (sphere && morphology::fills_bounding_sphere(morphologies[placed[k].morphology])) return false;
-    near.push_back(k);
+    near.emplace_back(k, d);
   }
   if (near.empty()) return true;
   if (!oriented) orientation = draw();
   oriented = true;
-  for (size_t k : near) {
-    const Vec3d d = image({placed[k].position[0] - x[0], placed[k].position[1] - x[1], placed[k].position[2] - x[2]});
+  for (const auto& [k, d] : near)
     if (morphology::level_sets_overlap(a, orientation, morphologies[placed[k].morphology], placed[k].orientation, d))
       return false;
-  }
   return true;
 }
 

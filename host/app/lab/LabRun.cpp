@@ -134,12 +134,8 @@ LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& option
       rec.stopped_step = step;
       rec.stopped_signal = signal_name(sig);
       finish_run_record(rec, dir, "interrupted", elapsed());
-      throw Interrupted(sig,
-                        cat("run '", recipe.name, "' stopped by ", signal_name(sig), " in stage '", stage,
-                            "' at step ", step, "; ",
-                            rec.resume_point.empty() ? std::string("no checkpoint yet (a resume starts over)")
-                                                     : cat("checkpoint ", dir, "/", rec.resume_point),
-                            "; continue with: grainlab run --resume ", dir));
+      throw Interrupted(sig, cat("run '", recipe.name, "' stopped by ", signal_name(sig), " in stage '", stage,
+                                 "' at step ", step, "; ", resume_hint(rec, dir)));
     };
     if (!resume.resumed()) write_resume(0, false, "", nullptr, -1);  // nothing to continue from yet
 
@@ -235,7 +231,7 @@ LabRunRecord run_lab_recipe(const LabRecipe& recipe, const LabRunOptions& option
       }
       engine.check_failure();
       out.stage_end(k, st, report, session->save_state(), balance);
-      write_resume(k + 1, false, std::to_string(k + 1) + "_" + st.name + ".h5", nullptr, -1);
+      write_resume(k + 1, false, stage_checkpoint_name(k, st), nullptr, -1);
       write_run_record(rec, dir);
       mid = false;
       if (const int sig = stop_requested())

@@ -12,6 +12,7 @@
 
 #include "host/app/lab/LabRecipe.hpp"
 #include "host/app/lab/LabRunRecord.hpp"
+#include "host/app/lab/ResumePoint.hpp"
 #include "host/app/lab/TimeSeries.hpp"
 #include "host/dem/DemCheckpoint.hpp"
 #include "host/dem/DemSnapshot.hpp"
@@ -78,7 +79,7 @@ class LabRunOutputs {
   ///        snapshot, the time series and material data so far, the stage in the manifest.
   void stage_end(size_t k, const StageRecipe& stage, const StageReport& report,
                  const dem::DemEngineState& state, const StageEnergyBalance& balance) {
-    const std::string ckpt = dir_ + "/checkpoints/" + std::to_string(k + 1) + "_" + stage.name + ".h5";
+    const std::string ckpt = dir_ + "/checkpoints/" + stage_checkpoint_name(k, stage);
     dem::write_dem_checkpoint(ckpt, state, morph_);
     if (recipe_.output.stage_snapshots) snapshot(stage.name + "_end");
     write_series();

@@ -97,14 +97,14 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
       owner = std::make_unique<Engine>(morph, c.state);
     } else {
       morph = recipe_morphologies(recipe, recipe.start.empty() ? nullptr : &start);
-    }
-    if (!owner && !recipe.start.empty()) {
-      require(start.state.setup.specimens.size() == 1 && start.state.setup.specimens[0].periodic, "recipe '",
-              recipe.path, "': [run] boundary = \"periodic\" needs a periodic start checkpoint; '",
-              recipe.start, "' holds a wall-bounded specimen (or several specimens)");
-      owner = std::make_unique<Engine>(morph, start.state);
-    } else if (!owner) {
-      owner = std::make_unique<Engine>(morph, periodic_recipe_setup(recipe, recipe.stages[0], morph));
+      if (recipe.start.empty()) {
+        owner = std::make_unique<Engine>(morph, periodic_recipe_setup(recipe, recipe.stages[0], morph));
+      } else {
+        require(start.state.setup.specimens.size() == 1 && start.state.setup.specimens[0].periodic, "recipe '",
+                recipe.path, "': [run] boundary = \"periodic\" needs a periodic start checkpoint; '",
+                recipe.start, "' holds a wall-bounded specimen (or several specimens)");
+        owner = std::make_unique<Engine>(morph, start.state);
+      }
     }
     Engine& engine = *owner;
     rec.grains = engine.n_grains();
@@ -188,10 +188,7 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
           finish_run_record(rec, dir, "interrupted", elapsed());
           throw Interrupted(sig, cat("periodic run '", recipe.name, "' stopped by ", signal_name(sig),
                                      " in stage '", st.name, "' at step ", p.step, "; ",
-                                     rec.resume_point.empty()
-                                         ? std::string("no checkpoint yet (a resume starts over)")
-                                         : cat("checkpoint ", dir, "/", rec.resume_point, " (the stage's start)"),
-                                     "; continue with: grainlab run --resume ", dir));
+                                     resume_hint(rec, dir, " (the stage's start)")));
         }
         if (traj) {
           const std::vector<double> row =
@@ -317,7 +314,7 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
       report.final_sample = last;
       engine.check_failure();
       out.stage_end(k, st, report, engine.save_state(), balance);
-      write_resume(k + 1, std::to_string(k + 1) + "_" + st.name + ".h5");
+      write_resume(k + 1, stage_checkpoint_name(k, st));
       write_run_record(rec, dir);
     }
     current = "(end of run)";

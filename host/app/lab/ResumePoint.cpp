@@ -45,6 +45,16 @@ StageEnergyBalance balance_from(const nlohmann::json& j) {
 
 }  // namespace
 
+std::string stage_checkpoint_name(size_t k, const StageRecipe& stage) {
+  return std::to_string(k + 1) + "_" + stage.name + ".h5";
+}
+
+std::string resume_hint(const LabRunRecord& rec, const std::string& dir, const std::string& note) {
+  return cat(rec.resume_point.empty() ? std::string("no checkpoint yet (a resume starts over)")
+                                      : cat("checkpoint ", dir, "/", rec.resume_point, note),
+             "; continue with: grainlab run --resume ", dir);
+}
+
 ResumePoint::ResumePoint(const LabRecipe& recipe, const std::string& dir, bool resume, LabRunRecord& rec)
     : recipe_(recipe), dir_(dir), json_(dir + "/checkpoints/resume.json"), resumed_(resume) {
   if (!resume) return;

@@ -36,6 +36,13 @@ struct ResumeProgress {
   int64_t last_step = -1;                ///< step of the stage's last sample (mid-stage only)
 };
 
+/// \brief File name in checkpoints/ of the checkpoint of stage `k` (0-based): <k+1>_<name>.h5.
+std::string stage_checkpoint_name(size_t k, const StageRecipe& stage);
+
+/// \brief "checkpoint DIR/<resume point>" (or that a resume starts over, when the run has
+///        none yet; `note` appended to the checkpoint), then how to continue the run.
+std::string resume_hint(const LabRunRecord& rec, const std::string& dir, const std::string& note = "");
+
 /// \brief The resume point of run folder `dir`: read by a resumed run, written at the
 ///        start, at every stage end and at every mid-stage checkpoint.
 class ResumePoint {
