@@ -110,8 +110,9 @@ class BroadPhase {
   ///        nodes (ties: the first grain)
   /// \param morphology per-grain morphology id (groups the processing order), n_morph ids
   /// \param cells, cells_host per-specimen cells (device and host copies; empty host
-  ///        vector: no periodic specimen). In a periodic specimen the grains must lie in
-  ///        the cell (fractional coordinates in [0, 1), see PeriodicKernels::wrap) and every
+  ///        vector: no periodic specimen). In a periodic specimen a grain is binned by its
+  ///        fractional coordinates modulo 1 (so a grain a little outside the cell is found
+  ///        as its image, see PeriodicKernels::wrap) and every
   ///        cell width must be >= 2 (2 r_max + skin) (checked by the caller); pairs are
   ///        minimum images and PairList::image holds their shifts.
   static PairList<memory_space> build_pairs(
@@ -228,9 +229,13 @@ class BroadPhase {
           if (any_periodic && cl(s).periodic) {
             const Vec3 f = cl(s).fractional(Vec3{pos(i, 0), pos(i, 1), pos(i, 2)});
             const double fv[3] = {f.x, f.y, f.z};
+            // Bins of the fractional coordinates modulo 1: a grain a little outside the
+            // cell (its specimen not wrapped at this build) is binned as its image.
             for (int k = 0; k < 3; ++k) {
-              const int ck = static_cast<int>(kmath::floor(fv[k] * dims(s, k)));
-              c[k] = ck < 0 ? 0 : (ck >= dims(s, k) ? dims(s, k) - 1 : ck);
+              const double b = kmath::floor(fv[k] * dims(s, k));
+              const int d = dims(s, k);
+              const int ck = b > -1.0e9 && b < 1.0e9 ? static_cast<int>(b) % d : 0;
+              c[k] = ck < 0 ? ck + d : ck;
             }
             cell_of(i) = dims(s, 3) + c[0] + dims(s, 0) * (c[1] + dims(s, 1) * c[2]);
             return;
