@@ -289,7 +289,9 @@ struct GrainPairForces {
     f.id_base =
         d == 0 ? 0 : morph.node_offset(grains.morphology(i) + 1) - morph.node_offset(grains.morphology(i));
     f.c0 = morph.cluster_offset(ma);
-    f.c1 = spheres_overlap ? morph.cluster_offset(ma + 1) : f.c0;
+    // A frozen specimen's pairs (both grains frozen) have no clusters: no contact.
+    const bool frozen = grains.flags(i) & kGrainFrozen;
+    f.c1 = spheres_overlap && !frozen ? morph.cluster_offset(ma + 1) : f.c0;
     f.a_is_first = a_is_first;
     return f;
   }

@@ -12,6 +12,10 @@ namespace grainlab {
 /// \brief Bits of GrainState::flags.
 enum GrainFlags : uint32_t {
   kGrainFixed = 1u,  ///< kinematics prescribed: moves with its velocity and angular velocity, forces ignored
+  /// \brief Frozen with its specimen (DemEngine::set_specimen_frozen): not integrated, its
+  ///        pairs not evaluated (no contacts, history dropped): a finished specimen of a
+  ///        batch costs almost nothing until the batch ends.
+  kGrainFrozen = 2u,
 };
 
 /// \brief Per-grain state on the device (SoA). Positions, velocities and accumulators

@@ -79,6 +79,7 @@ struct VerletNoSquish {
     Kokkos::parallel_reduce(
         "grainlab::Integrator::first_half", Kokkos::RangePolicy<ExecSpace>(0, n),
         KOKKOS_LAMBDA(const int g, double& md2) {
+          if (st.flags(g) & kGrainFrozen) return;
           Vec3 x{st.position(g, 0), st.position(g, 1), st.position(g, 2)};
           Vec3 v{st.velocity(g, 0), st.velocity(g, 1), st.velocity(g, 2)};
           Vec3 om{st.angular_velocity(g, 0), st.angular_velocity(g, 1), st.angular_velocity(g, 2)};
@@ -156,6 +157,7 @@ struct VerletNoSquish {
     Kokkos::parallel_for(
         "grainlab::Integrator::second_half", Kokkos::RangePolicy<ExecSpace>(0, n),
         KOKKOS_LAMBDA(const int g) {
+          if (st.flags(g) & kGrainFrozen) return;
           Vec3 F{0.0, 0.0, 0.0}, T{0.0, 0.0, 0.0};
           if (gather) {
             double fric = 0.0, damp = 0.0, work = 0.0;

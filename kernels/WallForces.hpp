@@ -68,7 +68,7 @@ struct WallForces {
     const double dist = dot(x - wp, wn);
     const typename Law::Params prm = law_table(grains.material(g) * n_materials + walls.material(w));
     PairContactSums sums;
-    if (dist < morph.bounding_radius(mg)) {
+    if (dist < morph.bounding_radius(mg) && !(grains.flags(g) & kGrainFrozen)) {  // frozen: no contact
       const Quat q{grains.orientation(g, 0), grains.orientation(g, 1), grains.orientation(g, 2),
                    grains.orientation(g, 3)};
       const Mat3 R = rotation_matrix(q);
