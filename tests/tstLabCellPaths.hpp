@@ -3,7 +3,8 @@
 ///        every cell reaches its path's strain (F = exp of the integrated rate, analytic
 ///        for these coaxial and shear paths), rows come at the samples and path ends,
 ///        void ratios agree with det h, stresses respond with the right sign, and every
-///        cell of the batch gives the rows of the same path run alone.
+///        cell of the batch gives the rows of the same path run alone; a batch stopped at a
+///        sample continues from its cursor to the same rows, and an ended cell is frozen.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -132,6 +133,92 @@ TEST(TEST_CATEGORY, lab_cell_paths_batch_reaches_each_path_and_equals_it_alone) 
     }
   }
   std::printf("batch against alone: largest stress difference %.3g of the largest pressure\n", worst);
+}
+
+/// Stops a batch at a sample (what a signal or a kill does to a campaign).
+struct StopAt {
+  int64_t step;
+};
+
+TEST(TEST_CATEGORY, lab_cell_paths_continue_from_a_cursor_and_freeze_ended_cells) {
+  const std::vector<morphology::LevelSetGrain> m = spheres();
+  const dem::DemEngineState base = base_cell(m);
+  const double dt = base.dt;
+  const std::vector<lab::StrainPathTable> paths = {
+      path({0, 800 * dt}, {{0, 0, 0, 0, 0, 0}, {0, 0, -0.01, 0, 0, 0}}),
+      path({0, 300 * dt, 500 * dt}, {{0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0.004}, {0, 0, 0, 0, 0, 0.002}})};
+  using Rows = std::vector<lab::CellPathRow>;
+  const auto collect = [](Rows& into) {
+    return [&into](const Rows& r) { into.insert(into.end(), r.begin(), r.end()); };
+  };
+  // Uninterrupted; the grains of the shear cell when its path ends (step 500).
+  Rows whole;
+  std::vector<Vec3d> at_end, after;
+  {
+    Engine e(m, dem::clone_specimen(base, 0, 2));
+    lab::CellPathBatch<TEST_EXECSPACE> b(e, m, paths);
+    b.run(100, [&](const Rows& r) {
+      collect(whole)(r);
+      for (const auto& x : r)
+        if (x.specimen == 1 && x.path_end) at_end = e.grains_to_host().position;
+    });
+    after = e.grains_to_host().position;
+  }
+  // The ended cell is frozen: its grains do not move in the 300 steps after its end, while
+  // the other cell's do.
+  const int n1 = base.n_grains();
+  ASSERT_EQ(at_end.size(), after.size());
+  double moved_other = 0.0;
+  for (size_t g = 0; g < after.size(); ++g) {
+    if (static_cast<int>(g) >= n1) {
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(after[g][k], at_end[g][k]) << "frozen grain " << g;
+    } else {
+      moved_other = std::max(moved_other, std::fabs(after[g][2] - at_end[g][2]));
+    }
+  }
+  EXPECT_GT(moved_other, 0.0);
+  // Stopped at step 400 (a sample), saved with its cursor, continued by a new batch from
+  // the saved state: the same rows (cells bit for bit on every backend, stresses on the
+  // host backends; the continuation on devices within the atomic scatter's rounding).
+  Rows first, rest;
+  dem::DemEngineState saved;
+  lab::CellPathCursor cursor;
+  {
+    Engine e(m, dem::clone_specimen(base, 0, 2));
+    lab::CellPathBatch<TEST_EXECSPACE> b(e, m, paths);
+    try {
+      b.run(100, [&](const Rows& r) {
+        collect(first)(r);
+        if (b.cursor().step == 400) {
+          saved = e.save_state();
+          cursor = b.cursor();
+          throw StopAt{400};
+        }
+      });
+      FAIL() << "the batch did not stop at step 400";
+    } catch (const StopAt&) {
+    }
+  }
+  EXPECT_EQ(cursor.step, 400);
+  Engine e2(m, saved);
+  lab::CellPathBatch<TEST_EXECSPACE> b2(e2, m, paths, &cursor);
+  b2.run(100, collect(rest));
+  first.insert(first.end(), rest.begin(), rest.end());
+  ASSERT_EQ(first.size(), whole.size());
+  const bool bitwise = test::bitwise_backend<TEST_EXECSPACE>();
+  for (size_t k = 0; k < whole.size(); ++k) {
+    EXPECT_EQ(first[k].specimen, whole[k].specimen);
+    EXPECT_EQ(first[k].step, whole[k].step);
+    EXPECT_EQ(first[k].path_end, whole[k].path_end);
+    EXPECT_EQ(first[k].segment, whole[k].segment);
+    for (int c = 0; c < 9; ++c) EXPECT_EQ(first[k].strain[c], whole[k].strain[c]) << "row " << k;
+    for (int c = 0; c < 6; ++c) {
+      if (bitwise)
+        EXPECT_EQ(first[k].stress[c], whole[k].stress[c]) << "row " << k;
+      else
+        EXPECT_NEAR(first[k].stress[c], whole[k].stress[c], 1e-6 * std::fabs(whole[k].pressure)) << "row " << k;
+    }
+  }
 }
 
 TEST(TEST_CATEGORY, lab_cell_paths_refuse_bad_batches) {

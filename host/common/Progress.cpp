@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace grainlab {
@@ -49,14 +50,15 @@ void Progress::print(int64_t done, double sim_time, const std::string& extra, bo
     std::snprintf(buf, sizeof buf, "done in %s", format_duration(t).c_str());
     line += buf;
   } else {
-    const double rate = t > 0 ? done / t : 0.0;
+    const double rate = t > 0 ? std::max<int64_t>(0, done - done_before_) / t : 0.0;
     if (total_ > 0) {
       const double eta = rate > 0 ? (total_ - done) / rate : -1.0;
-      std::snprintf(buf, sizeof buf, "step %lld/%lld (%.1f%%)  %.3g steps/s  ETA %s",
+      std::snprintf(buf, sizeof buf, "%s %lld/%lld (%.1f%%)  %.3g %s/s  ETA %s", unit_ == "steps" ? "step" : unit_.c_str(),
                     static_cast<long long>(done), static_cast<long long>(total_), 100.0 * done / total_, rate,
-                    format_duration(eta).c_str());
+                    unit_.c_str(), format_duration(eta).c_str());
     } else {
-      std::snprintf(buf, sizeof buf, "step %lld  %.3g steps/s", static_cast<long long>(done), rate);
+      std::snprintf(buf, sizeof buf, "%s %lld  %.3g %s/s", unit_ == "steps" ? "step" : unit_.c_str(),
+                    static_cast<long long>(done), rate, unit_.c_str());
     }
     line += buf;
     if (sim_time >= 0) {

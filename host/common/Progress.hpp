@@ -15,6 +15,11 @@ class Progress {
  public:
   /// \param label what runs ("pluviation", "grains generate"); \param total steps (0 = unknown)
   Progress(std::string label, int64_t total, double min_interval_s = 0.5);
+  /// \brief What a step is called in the line ("steps", "specimen-steps").
+  void set_unit(std::string unit) { unit_ = std::move(unit); }
+  /// \brief `done` steps were complete before this process started (a resumed run): the
+  ///        rate and the ETA count only the steps done since.
+  void set_done_before(int64_t done) { done_before_ = done; }
   /// \brief Report that `done` steps are complete at simulated time `sim_time` (< 0: none);
   ///        `extra` is appended (e.g. "q/p=0.71"). Cheap when called every step.
   void update(int64_t done, double sim_time = -1.0, const std::string& extra = "");
@@ -27,6 +32,8 @@ class Progress {
   void print(int64_t done, double sim_time, const std::string& extra, bool final_line);
   std::string label_;
   int64_t total_;
+  int64_t done_before_ = 0;
+  std::string unit_ = "steps";
   double min_interval_;
   bool tty_;
   std::chrono::steady_clock::time_point start_, last_;

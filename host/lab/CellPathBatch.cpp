@@ -14,7 +14,7 @@ namespace lab {
 
 template <class ExecSpace>
 CellPathBatch<ExecSpace>::CellPathBatch(Engine& engine, const std::vector<morphology::LevelSetGrain>& morphologies,
-                                        std::vector<StrainPathTable> paths)
+                                        std::vector<StrainPathTable> paths, const CellPathCursor* resume)
     : engine_(engine), paths_(std::move(paths)) {
   const int ns = engine.n_specimens();
   require(static_cast<int>(paths_.size()) == ns, "cell path batch: ", paths_.size(), " paths for ", ns,
@@ -25,6 +25,7 @@ CellPathBatch<ExecSpace>::CellPathBatch(Engine& engine, const std::vector<morpho
     segment_steps_.push_back(strain_path_steps(paths_[s], engine.dt()));
     int64_t n = 0;
     for (int64_t k : segment_steps_.back()) n += k;
+    path_total_.push_back(n);
     total_ = std::max(total_, n);
     h0_.push_back(dem::cell_matrix(engine.cell(s)));
   }
@@ -34,11 +35,30 @@ CellPathBatch<ExecSpace>::CellPathBatch(Engine& engine, const std::vector<morpho
     solid_[setup.grains[g].specimen] += morphologies[setup.grains[g].morphology].volume;
   homog_ = std::make_unique<homog::Homogenizer<ExecSpace>>(engine, homog::regions_periodic_cells(engine));
   time0_ = engine.time();
+  if (resume) {
+    require(static_cast<int>(resume->h0.size()) == ns && resume->step >= 0 && resume->step <= total_,
+            "cell path batch: the resume cursor (step ", resume->step, ", ", resume->h0.size(),
+            " cells) does not belong to this batch (", ns, " specimens, ", total_, " steps)");
+    step_ = resume->step;
+    time0_ = resume->time0;
+    h0_ = resume->h0;
+  }
 }
 
 template <class ExecSpace>
-std::vector<CellPathRow> CellPathBatch<ExecSpace>::sample(int64_t step, const std::vector<uint8_t>& include,
-                                                          const std::vector<uint8_t>& ends) {
+dem::Mat3d CellPathBatch<ExecSpace>::rate(int s, size_t k) const {
+  // Segment k of path s over its whole steps: the table's strain increment exactly (the
+  // rate scaled by the segment's duration over steps x dt).
+  dem::Mat3d L = strain_path_rate(paths_[s], k);
+  const double f = (paths_[s].t[k + 1] - paths_[s].t[k]) / (segment_steps_[s][k] * engine_.dt());
+  for (double& x : L) x *= f;
+  return L;
+}
+
+template <class ExecSpace>
+std::vector<CellPathRow> CellPathBatch<ExecSpace>::sample(const std::vector<uint8_t>& include,
+                                                          const std::vector<uint8_t>& ends,
+                                                          const std::vector<size_t>& segment) {
   const int ns = engine_.n_specimens();
   for (int s = 0; s < ns; ++s) {
     const auto geo = homog::periodic_cell_geometry(engine_, s);
@@ -50,7 +70,7 @@ std::vector<CellPathRow> CellPathBatch<ExecSpace>::sample(int64_t step, const st
     if (!include[s]) continue;
     CellPathRow r;
     r.specimen = s;
-    r.step = step;
+    r.step = step_;
     r.time = engine_.time() - time0_;
     r.strain = dem::cell_strain(engine_.cell(s), h0_[s]);
     r.stress = m[s].stress_sym;
@@ -59,6 +79,8 @@ std::vector<CellPathRow> CellPathBatch<ExecSpace>::sample(int64_t step, const st
     r.void_ratio = engine_.cell_volume(s) / solid_[s] - 1.0;
     r.coordination = m[s].coordination;
     r.path_end = ends[s] != 0;
+    r.segment = static_cast<int>(std::min(segment[s], segment_steps_[s].size() - 1)) + 1;
+    r.micro = m[s];
     rows.push_back(r);
   }
   return rows;
@@ -68,51 +90,58 @@ template <class ExecSpace>
 void CellPathBatch<ExecSpace>::run(int64_t sample_every, const CellPathObserver& observer) {
   require(sample_every >= 1, "cell path batch: sample_every must be >= 1, got ", sample_every);
   const int ns = engine_.n_specimens();
-  // Segment k of path s over its whole steps: the table's strain increment exactly (the
-  // rate scaled by the segment's duration over steps x dt).
-  const auto rate = [&](int s, size_t k) {
-    dem::Mat3d L = strain_path_rate(paths_[s], k);
-    const double f = (paths_[s].t[k + 1] - paths_[s].t[k]) / (segment_steps_[s][k] * engine_.dt());
-    for (double& x : L) x *= f;
-    return L;
-  };
+  // Where every path stands at step_ (0, or the step of a resumed checkpoint): its
+  // segment, the step it leaves it, or its end (held at L = 0).
   std::vector<size_t> segment(ns, 0);
-  std::vector<int64_t> next_change(ns);  // step at which specimen s leaves its segment
-  for (int s = 0; s < ns; ++s) {
-    engine_.set_cell_velocity_gradient(s, rate(s, 0));
-    next_change[s] = segment_steps_[s][0];
-  }
+  std::vector<int64_t> next_change(ns, 0);
   std::vector<uint8_t> active(ns, 1), none(ns, 0);
-  if (observer) observer(sample(0, active, none));
-  int64_t step = 0;
-  while (step < total_) {
+  for (int s = 0; s < ns; ++s) {
+    int64_t end = 0;
+    size_t k = 0;
+    for (; k < segment_steps_[s].size(); ++k) {
+      end += segment_steps_[s][k];
+      if (step_ < end) break;
+    }
+    segment[s] = k;
+    if (k < segment_steps_[s].size()) {
+      engine_.set_cell_velocity_gradient(s, rate(s, k));
+      next_change[s] = end;
+    } else {
+      engine_.set_cell_velocity_gradient(s, dem::Mat3d{});
+      if (freeze_) engine_.set_specimen_frozen(s, true);
+      active[s] = 0;
+    }
+  }
+  if (observer && step_ == 0) observer(sample(active, none, segment));
+  while (step_ < total_) {
     // The next event: a segment change (or a path end) of any specimen, or a sample.
-    int64_t next = (step / sample_every + 1) * sample_every;
+    int64_t next = (step_ / sample_every + 1) * sample_every;
     for (int s = 0; s < ns; ++s)
       if (active[s]) next = std::min(next, next_change[s]);
     next = std::min(next, total_);
-    engine_.run(next - step);
-    step = next;
+    engine_.run(next - step_);
+    step_ = next;
     std::vector<uint8_t> ends(ns, 0);
     for (int s = 0; s < ns; ++s) {
-      if (!active[s] || next_change[s] != step) continue;
-      if (++segment[s] + 1 < paths_[s].t.size()) {
+      if (!active[s] || next_change[s] != step_) continue;
+      if (++segment[s] < segment_steps_[s].size()) {
         engine_.set_cell_velocity_gradient(s, rate(s, segment[s]));
         next_change[s] += segment_steps_[s][segment[s]];
       } else {
-        engine_.set_cell_velocity_gradient(s, dem::Mat3d{});  // path ended: held
+        engine_.set_cell_velocity_gradient(s, dem::Mat3d{});  // path ended: frozen
+        if (freeze_) engine_.set_specimen_frozen(s, true);
         ends[s] = 1;
       }
     }
-    const bool sample_due = step % sample_every == 0;
+    for (int s = 0; s < ns; ++s)
+      if (ends[s]) active[s] = 0;
+    const bool sample_due = step_ % sample_every == 0;
     const bool any_end = std::any_of(ends.begin(), ends.end(), [](uint8_t e) { return e != 0; });
     if (observer && (sample_due || any_end)) {
       std::vector<uint8_t> include(ns, 0);
       for (int s = 0; s < ns; ++s) include[s] = ends[s] || (active[s] && sample_due);
-      observer(sample(step, include, ends));
+      observer(sample(include, ends, segment));
     }
-    for (int s = 0; s < ns; ++s)
-      if (ends[s]) active[s] = 0;
   }
   engine_.check_failure();
 }

@@ -5,9 +5,11 @@
 ///        where its path changes segment; the Love-Weber stress of every cell comes from
 ///        one batched Homogenizer reduction per sample. Segment k runs round(dt_k / dt)
 ///        steps at the rate that gives the table's strain increment exactly. A specimen
-///        whose path has ended is held at L = 0 (its grains still move) until the longest
-///        path ends. Compiled once per enabled backend
-///        in host/lab/CellPathBatch.cpp (`extern template` below).
+///        whose path has ended is frozen (DemEngine::set_specimen_frozen: not integrated,
+///        its pairs not evaluated) until the longest path ends. A batch can stop at any sample and continue later from a checkpoint
+///        of the engine and its cursor (CellPathCursor), with the same steps and rows as
+///        an uninterrupted run. Compiled once per enabled backend in
+///        host/lab/CellPathBatch.cpp (`extern template` below).
 #pragma once
 
 #include <cstdint>
@@ -36,6 +38,17 @@ struct CellPathRow {
   double void_ratio = 0;    ///< det h / V_solid - 1
   double coordination = 0;  ///< Z
   bool path_end = false;    ///< the sample at the end of this specimen's path
+  int segment = 0;          ///< the path segment the cell is in (1-based; the last one at the end)
+  homog::MicroState micro;  ///< the homogenized state of the cell (stress, fabric, energies)
+};
+
+/// \brief Where a batch stands: the steps done since its start, the start time and the
+///        cells at the start (the strain reference). Saved with an engine checkpoint, it
+///        lets a new CellPathBatch continue the same paths from that step.
+struct CellPathCursor {
+  int64_t step = 0;            ///< steps since the batch started
+  double time0 = 0;            ///< engine time at the batch's start [s]
+  std::vector<dem::Mat3d> h0;  ///< cell matrix of every specimen at the batch's start
 };
 
 /// \brief Called with the rows of every sample: one per specimen still on its path, and
@@ -49,17 +62,29 @@ class CellPathBatch {
   using Engine = dem::DemEngine<ExecSpace>;
   /// \brief Every specimen of `engine` periodic, one path per specimen (each validated);
   ///        strains are measured from the cells as they are now.
+  ///        With `resume` (the cursor of a checkpoint of this batch, `engine` restored from
+  ///        that checkpoint), the batch continues from the cursor's step.
   CellPathBatch(Engine& engine, const std::vector<morphology::LevelSetGrain>& morphologies,
-                std::vector<StrainPathTable> paths);
+                std::vector<StrainPathTable> paths, const CellPathCursor* resume = nullptr);
   /// \brief Steps of the longest path.
   int64_t total_steps() const { return total_; }
+  /// \brief Steps of path s.
+  int64_t path_steps(int s) const { return path_total_[s]; }
+  /// \brief Whether a cell is frozen at its path's end (default), or held at L = 0 and
+  ///        still stepped (the comparison of bench_campaign --length-spread).
+  void set_freeze_ended(bool freeze) { freeze_ = freeze; }
+  /// \brief The batch's cursor now (in an observer: at the sample's step).
+  CellPathCursor cursor() const { return {step_, time0_, h0_}; }
   /// \brief Step the batch until every path has ended; the observer gets a sample at the
-  ///        start, every `sample_every` steps (>= 1) and at each path's end.
+  ///        start (not when resumed: that sample came before the checkpoint), every
+  ///        `sample_every` steps (>= 1) and at each path's end. Samples fall on the
+  ///        multiples of `sample_every` counted from the batch's start.
   void run(int64_t sample_every, const CellPathObserver& observer);
 
  private:
-  std::vector<CellPathRow> sample(int64_t step, const std::vector<uint8_t>& include,
-                                  const std::vector<uint8_t>& ends);
+  std::vector<CellPathRow> sample(const std::vector<uint8_t>& include, const std::vector<uint8_t>& ends,
+                                  const std::vector<size_t>& segment);
+  dem::Mat3d rate(int s, size_t k) const;
 
   Engine& engine_;
   std::vector<StrainPathTable> paths_;
@@ -67,8 +92,11 @@ class CellPathBatch {
   std::vector<dem::Mat3d> h0_;                       ///< cells at the start
   std::vector<double> solid_;                        ///< grain volume per specimen [m^3]
   std::unique_ptr<homog::Homogenizer<ExecSpace>> homog_;
+  std::vector<int64_t> path_total_;                  ///< per path, its steps
   int64_t total_ = 0;
+  int64_t step_ = 0;
   double time0_ = 0;
+  bool freeze_ = true;
 };
 
 #define GRAINLAB_CELL_PATH_BATCH_EXTERN(Space) extern template class CellPathBatch<Space>;

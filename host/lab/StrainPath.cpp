@@ -9,6 +9,7 @@
 
 #include "host/common/Error.hpp"
 #include "host/common/Limits.hpp"
+#include "host/io/AtomicFile.hpp"
 
 namespace grainlab {
 namespace lab {
@@ -95,6 +96,49 @@ dem::Mat3d strain_path_rate(const StrainPathTable& p, size_t k) {
   for (int c = 0; c < 6; ++c) d[c] = (p.eps[k + 1][c] - p.eps[k][c]) / dt;
   // Voigt order xx, yy, zz, yz, xz, xy into the symmetric row-major matrix.
   return {d[0], d[5], d[4], d[5], d[1], d[3], d[4], d[3], d[2]};
+}
+
+void write_strain_path_csv(const std::string& path, const StrainPathTable& p) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "# strain path '" << p.name << "' (docs/formats/strain-path.md)\n" << kHeader << "\n";
+  for (size_t i = 0; i < p.t.size(); ++i) {
+    out << p.t[i];
+    for (double x : p.eps[i]) out << "," << x;
+    out << "\n";
+  }
+  io::write_text_file_atomic(path, out.str());
+}
+
+ProbePlane probe_plane(const std::string& name, const std::string& what) {
+  if (name == "rendulic") return ProbePlane::rendulic;
+  if (name == "deviatoric") return ProbePlane::deviatoric;
+  throw Error(cat(what, " must be \"rendulic\" or \"deviatoric\", got '", name, "'"));
+}
+
+StrainPathTable strain_probe_path(std::string name, ProbePlane plane, double angle_deg, double magnitude,
+                                  double duration, bool unload) {
+  const double pi = std::acos(-1.0), a = angle_deg * pi / 180.0;
+  std::array<double, 6> e{};  // extension positive (the table's convention)
+  if (plane == ProbePlane::rendulic) {
+    e[2] = -magnitude * std::sin(a);
+    e[0] = e[1] = -magnitude * std::cos(a) / std::sqrt(2.0);
+  } else {
+    const double r = std::sqrt(2.0 / 3.0) * magnitude;
+    e[2] = -r * std::cos(a);
+    e[0] = -r * std::cos(a - 2.0 * pi / 3.0);
+    e[1] = -r * std::cos(a + 2.0 * pi / 3.0);
+  }
+  StrainPathTable p;
+  p.name = std::move(name);
+  p.t = {0.0, duration};
+  p.eps = {std::array<double, 6>{}, e};
+  if (unload) {
+    p.t.push_back(2.0 * duration);
+    p.eps.push_back(std::array<double, 6>{});
+  }
+  validate_strain_path(p, cat("strain probe '", p.name, "'"));
+  return p;
 }
 
 std::vector<int64_t> strain_path_steps(const StrainPathTable& p, double dt) {

@@ -33,11 +33,34 @@ constexpr size_t kMaxStrainPathRows = 10000000;
 ///        the file, the line and the column.
 StrainPathTable read_strain_path_csv(const std::string& path);
 
+/// \brief Write a table in the format read_strain_path_csv reads (17 significant digits,
+///        atomically: temporary name, then rename).
+void write_strain_path_csv(const std::string& path, const StrainPathTable& p);
+
 /// \brief Check a table (the rules of read_strain_path_csv); `what` names it in messages.
 void validate_strain_path(const StrainPathTable& p, const std::string& what);
 
 /// \brief Velocity gradient (row-major, symmetric) of segment k (rows k, k+1) [1/s].
 dem::Mat3d strain_path_rate(const StrainPathTable& p, size_t k);
+
+/// \brief The plane of a strain probe set (docs/formats/campaign-recipe.md "Strain probes").
+enum class ProbePlane {
+  rendulic,   ///< axisymmetric about z: axial and radial strain, angle from radial compression
+  deviatoric  ///< the deviatoric (pi) plane at constant volume: Lode angle from axial compression
+};
+
+/// \brief "rendulic" / "deviatoric" to ProbePlane; throws naming `what` and the value.
+ProbePlane probe_plane(const std::string& name, const std::string& what);
+
+/// \brief A strain probe: a straight strain increment of norm |d eps| = `magnitude` in the
+///        direction `angle_deg` of `plane` (compression positive, see ProbePlane), reached
+///        at t = `duration`; with `unload`, straight back to zero strain at 2 `duration`.
+///        Rendulic: d eps_a = m sin(angle), d eps_r = m cos(angle) / sqrt 2 (a = z; 90 deg:
+///        axial compression at zero lateral strain, 35.26 deg: isotropic compression).
+///        Deviatoric: principal strains (z, x, y) = sqrt(2/3) m cos(angle - 2 pi k / 3),
+///        k = 0, 1, 2 (0 deg: axial compression).
+StrainPathTable strain_probe_path(std::string name, ProbePlane plane, double angle_deg, double magnitude,
+                                  double duration, bool unload);
 
 /// \brief Engine steps of each segment at time step dt: round(dt_k / dt), at least 1.
 std::vector<int64_t> strain_path_steps(const StrainPathTable& p, double dt);
