@@ -90,6 +90,21 @@ inline std::string device_description<Kokkos::Cuda>() {
 }
 #endif
 
+/// \brief Free memory of the execution space's device [bytes]; -1 for host backends (the
+///        caller takes the host's available memory then).
+template <class ExecSpace>
+inline double device_free_memory_bytes() {
+  return -1.0;
+}
+#if defined(KOKKOS_ENABLE_CUDA)
+template <>
+inline double device_free_memory_bytes<Kokkos::Cuda>() {
+  size_t free = 0, total = 0;
+  if (cudaMemGetInfo(&free, &total) != cudaSuccess) return -1.0;
+  return static_cast<double>(free);
+}
+#endif
+
 /// \brief Apply M(Space) to every execution space this build enables (Serial, OpenMP,
 ///        Cuda). Kernel-owning classes use it for their explicit instantiations: one per
 ///        enabled backend in a .cpp, matched by `extern template` in the header.

@@ -271,6 +271,15 @@ set_tests_properties(cli_run_resume_stages PROPERTIES LABELS cli ENVIRONMENT "OM
 add_test(NAME cli_run_resume_periodic COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lab_resume.sh periodic
          $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_SOURCE_DIR}/data/lab_periodic.toml ${_resume})
 set_tests_properties(cli_run_resume_periodic PROPERTIES LABELS cli ENVIRONMENT "OMP_NUM_THREADS=1")
+# `grainlab campaign` (tests/campaign.sh): recipe checks, batch = alone bit for bit, resume
+# after SIGKILL and SIGINT. One thread: the host reductions are bitwise only at a fixed
+# thread count.
+foreach(_case check batch resume)
+  add_test(NAME cli_campaign_${_case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign.sh ${_case}
+           $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_SOURCE_DIR}/data/campaign/campaign.toml
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_campaign_${_case})
+  set_tests_properties(cli_campaign_${_case} PROPERTIES LABELS cli ENVIRONMENT "OMP_NUM_THREADS=1")
+endforeach()
 add_test(NAME cli_run_check_demo COMMAND grainlab run ${PROJECT_SOURCE_DIR}/examples/triaxial_demo.toml --check)
 set_tests_properties(cli_run_check_demo PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "valid \\(3 stages\\)")
 set(_bad_recipe ${CMAKE_CURRENT_BINARY_DIR}/cli_lab_bad.toml)

@@ -21,16 +21,9 @@ namespace grainlab {
 namespace cli {
 namespace {
 
-std::string file_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 /// \brief The manifest's status ("" when there is none).
 std::string manifest_status(const std::string& dir) {
-  const std::string m = file_text(dir + "/manifest.json");
+  const std::string m = lab::file_text(dir + "/manifest.json");
   const auto k = m.find("\"status\": \"");
   if (k == std::string::npos) return "";
   const auto b = k + 11, e = m.find('"', b);
@@ -76,37 +69,16 @@ void add_run_command(CLI::App& app) {
         return 0;
       }
       lab::LabRunOptions o;
-      if (!a->resume.empty()) {
-        o.directory = a->resume;
-      } else if (a->out.empty()) {
-        lab::require_safe_run_name(recipe.name);
-        o.directory = "runs/" + recipe.name;
-      } else {
-        o.directory = a->out;
-      }
+      o.directory = lab::run_folder_path(a->resume, a->out, recipe.name);
       o.progress = !a->quiet;
       lab::RunFolderLock lock(o.directory);
-      const bool resumable = std::filesystem::is_regular_file(o.directory + "/checkpoints/resume.json") &&
-                             manifest_status(o.directory) != "completed";
-      if (!a->resume.empty()) {
-        require(resumable, "--resume: '", o.directory, "' holds no unfinished run to continue (status '",
-                manifest_status(o.directory), "'); start a new run with RECIPE --out DIR --force");
-        o.resume = true;
-      } else if (!lab::run_folder_empty(o.directory)) {
-        if (a->force) {
-          lab::clear_run_folder(o.directory);
-        } else {
-          const bool same = file_text(o.directory + "/recipe.toml") == recipe.text;
-          require(false, "run folder '", o.directory, "' is not empty",
-                  resumable && same
-                      ? cat(": it holds an unfinished run of this recipe (status '",
-                            manifest_status(o.directory), "'); continue it with `grainlab run --resume ",
-                            o.directory, "` or start over with --force")
-                      : std::string(" (a previous run's files); start over there with --force "
-                                    "(clears it) or choose another --out"));
-        }
-      }
-      const int stale = lab::remove_stale_temporaries(o.directory);
+      lab::RunFolderState folder;
+      folder.status = manifest_status(o.directory);
+      folder.resumable =
+          std::filesystem::is_regular_file(o.directory + "/checkpoints/resume.json") && folder.status != "completed";
+      folder.same_recipe = lab::file_text(o.directory + "/recipe.toml") == recipe.text;
+      o.resume = !a->resume.empty();
+      const int stale = lab::prepare_run_folder(o.directory, o.resume, a->force, folder);
       if (stale > 0 && o.progress)
         std::cerr << "grainlab run: removed " << stale << " stale temporary file(s) of dead processes\n";
       install_stop_handlers();

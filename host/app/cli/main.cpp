@@ -10,6 +10,7 @@
 #include "host/app/cli/BenchCampaignCommand.hpp"
 #include "host/app/cli/BenchDdCommand.hpp"
 #include "host/app/cli/BenchDemCommand.hpp"
+#include "host/app/cli/CampaignCommand.hpp"
 #include "host/app/cli/Commands.hpp"
 #include "host/app/cli/DdCommand.hpp"
 #include "host/app/cli/DemCommand.hpp"
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
   grainlab::cli::add_bench_dem_command(app);
   grainlab::cli::add_dem_commands(app);
   grainlab::cli::add_run_command(app);
+  grainlab::cli::add_campaign_command(app);
   grainlab::cli::add_sample_command(app);
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;

@@ -37,17 +37,17 @@ void record_failed_run(LabRunRecord& rec, const std::string& directory, const st
   }
 }
 
-namespace {
-
-/// \brief A manifest number: JSON has no NaN or infinity (nlohmann writes them as null).
-double num(const nlohmann::json& j) { return j.is_null() ? std::nan("") : j.get<double>(); }
-
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
   return buf;
 }
+
+namespace {
+
+/// \brief A manifest number: JSON has no NaN or infinity (nlohmann writes them as null).
+double num(const nlohmann::json& j) { return j.is_null() ? std::nan("") : j.get<double>(); }
 
 nlohmann::json sample_json(const LabSample& s) {
   return {{"step", s.step},

@@ -41,6 +41,9 @@ struct TriaxialRecord {
   std::string paragraph;
 };
 
+/// \brief The time now, UTC, as "YYYY-MM-DDTHH:MM:SSZ" (manifest timestamps).
+std::string utc_now();
+
 /// \brief What a run did (written as manifest.json).
 struct LabRunRecord {
   std::string recipe, name, directory, started_utc, finished_utc, status = "running";

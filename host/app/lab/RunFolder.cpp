@@ -9,6 +9,8 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "host/common/Error.hpp"
@@ -108,6 +110,39 @@ void require_safe_run_name(const std::string& name) {
           "run name '", name,
           "' would not be a folder below the output root 'runs/' (\"..\" is the working directory); choose "
           "another [run] name or give --out");
+}
+
+std::string run_folder_path(const std::string& resume, const std::string& out, const std::string& name) {
+  if (!resume.empty()) return resume;
+  if (!out.empty()) return out;
+  require_safe_run_name(name);
+  return "runs/" + name;
+}
+
+std::string file_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+int prepare_run_folder(const std::string& dir, bool resume, bool force, const RunFolderState& st) {
+  if (resume) {
+    require(st.resumable, "--resume: '", dir, "' holds no unfinished ", st.what, " to continue (status '", st.status,
+            "'); start a new ", st.what, " with RECIPE --out DIR --force");
+  } else if (!run_folder_empty(dir)) {
+    if (force) {
+      clear_run_folder(dir);
+    } else {
+      require(false, "run folder '", dir, "' is not empty",
+              st.resumable && st.same_recipe
+                  ? cat(": it holds an unfinished ", st.what, " of this recipe (status '", st.status,
+                        "'); continue it with `", st.command, " --resume ", dir, "` or start over with --force")
+                  : std::string(" (a previous run's files); start over there with --force (clears it) or choose "
+                                "another --out"));
+    }
+  }
+  return remove_stale_temporaries(dir);
 }
 
 }  // namespace lab

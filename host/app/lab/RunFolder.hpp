@@ -38,5 +38,27 @@ int remove_stale_temporaries(const std::string& dir);
 ///        ".", "..", or containing '/' or '\\'): `runs/..` would be the working directory.
 void require_safe_run_name(const std::string& name);
 
+/// \brief The folder of a run: `resume` when given, else `out`, else runs/<name> (the
+///        name checked by require_safe_run_name).
+std::string run_folder_path(const std::string& resume, const std::string& out, const std::string& name);
+
+/// \brief The text of a file ("" when it cannot be read).
+std::string file_text(const std::string& path);
+
+/// \brief What a locked folder holds, for prepare_run_folder.
+struct RunFolderState {
+  std::string what = "run";          ///< "run" or "campaign" (messages)
+  std::string command = "grainlab run";  ///< the sub-command (messages)
+  std::string status;                ///< the manifest's status ("" when there is none)
+  bool resumable = false;            ///< an unfinished run with a resume point
+  bool same_recipe = false;          ///< its recipe is the one given now
+};
+
+/// \brief Make the locked folder `dir` ready: a resume needs a resumable run; a new run
+///        needs an empty folder, which `force` clears, else it is refused pointing to
+///        `--resume` (an unfinished run of the same recipe) or to `--force`. Then the
+///        stale temporaries are removed; returns how many.
+int prepare_run_folder(const std::string& dir, bool resume, bool force, const RunFolderState& state);
+
 }  // namespace lab
 }  // namespace grainlab

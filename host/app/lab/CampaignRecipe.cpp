@@ -1,0 +1,202 @@
+/// \file CampaignRecipe.cpp
+/// \brief Campaign recipes (see CampaignRecipe.hpp).
+#include "host/app/lab/CampaignRecipe.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <toml.hpp>
+
+#include "host/app/lab/LabRecipe.hpp"
+#include "host/common/Error.hpp"
+#include "host/common/Limits.hpp"
+#include "host/io/TomlTable.hpp"
+
+namespace grainlab {
+namespace lab {
+namespace {
+
+std::string resolve(const std::string& dir, const std::string& p) {
+  if (p.empty() || p[0] == '/') return p;
+  return dir.empty() ? p : dir + "/" + p;
+}
+
+/// A path or specimen name: one file-name component of letters, digits, '_', '-', '.'.
+bool valid_path_name(const std::string& s) {
+  if (s.empty() || s.size() > 64 || s.find_first_not_of('.') == std::string::npos) return false;
+  for (char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) return false;
+  return true;
+}
+
+std::string number_text(double x) {
+  std::ostringstream o;
+  o.precision(17);
+  o << x;
+  return o.str();
+}
+
+void parse_path(const io::TomlTable& t, const std::string& dir, std::vector<CampaignPath>& out) {
+  t.allow({"name", "csv"});
+  const std::string file = resolve(dir, t.string("csv"));
+  CampaignPath p;
+  try {
+    p.table = read_strain_path_csv(file);
+  } catch (const IoError& e) {
+    throw IoError(cat(t.key("csv"), ": ", e.what()));
+  } catch (const Error& e) {
+    throw Error(cat(t.key("csv"), ": ", e.what()));
+  }
+  p.table.name = t.string_or("name", p.table.name);
+  p.attributes = {{"source", "csv"}, {"file", file}};
+  out.push_back(std::move(p));
+}
+
+void parse_probes(const io::TomlTable& t, std::vector<CampaignPath>& out) {
+  t.allow({"name", "plane", "count", "angles", "first_angle", "magnitude", "duration", "unload"});
+  const std::string set = t.string_or("name", "probe");
+  const ProbePlane plane = probe_plane(t.string_or("plane", "rendulic"), t.key("plane"));
+  const double magnitude = t.number_in("magnitude", 1e-9, 0.5);
+  const double duration = t.number_in("duration", 1e-9, 1e3, "s");
+  const bool unload = t.boolean_or("unload", true);
+  std::vector<double> angles;
+  if (t.has("angles")) {
+    require(!t.has("count") && !t.has("first_angle"), t.where(),
+            ": give either 'angles' or 'count' (with 'first_angle'), not both");
+    angles = t.numbers("angles");
+    require(!angles.empty() && angles.size() <= 100000, t.key("angles"), " must have 1 to 100000 entries, got ",
+            angles.size());
+  } else {
+    const int n = t.int_in("count", 1, 100000);
+    const double first = t.number_in_or("first_angle", 0.0, -360.0, 360.0, "deg");
+    for (int i = 0; i < n; ++i) angles.push_back(first + 360.0 * i / n);
+  }
+  const int width = angles.size() > 100 ? (angles.size() > 1000 ? 4 : 3) : 2;
+  for (size_t i = 0; i < angles.size(); ++i) {
+    char index[32];
+    std::snprintf(index, sizeof index, "%0*zu", width, i);
+    CampaignPath p;
+    p.table = strain_probe_path(set + "_" + index, plane, angles[i], magnitude, duration, unload);
+    p.attributes = {{"source", "probes"},
+                    {"set", set},
+                    {"plane", plane == ProbePlane::rendulic ? "rendulic" : "deviatoric"},
+                    {"angle_deg", number_text(angles[i])},
+                    {"magnitude", number_text(magnitude)},
+                    {"unload", unload ? "true" : "false"}};
+    out.push_back(std::move(p));
+  }
+}
+
+}  // namespace
+
+CampaignRecipe parse_campaign_recipe(const std::string& path, const std::string& directory) {
+  CampaignRecipe r;
+  r.path = path;
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw IoError(cat("campaign recipe '", path, "': cannot open"));
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    r.text = ss.str();
+  }
+  const auto slash = path.find_last_of('/');
+  r.directory = !directory.empty() ? directory : slash == std::string::npos ? std::string(".") : path.substr(0, slash);
+  toml::value root;
+  try {
+    std::istringstream in(r.text);
+    root = toml::parse(in, path);
+  } catch (const std::exception& e) {
+    throw Error(cat("campaign recipe '", path, "': ", e.what()));
+  }
+  const auto where = [&](const Error& e) { return cat("campaign recipe '", path, "': ", e.what()); };
+  try {
+    const io::TomlTable top(root, "recipe");
+    top.allow({"version", "campaign", "base", "batch", "output", "path", "probes"});
+    require(top.has("version"), "missing key 'version' (this grainlab reads version ", kCampaignRecipeVersion,
+            ")");
+    require(top.integer("version") == kCampaignRecipeVersion, "version ", top.integer("version"),
+            " is not supported; this grainlab reads version ", kCampaignRecipeVersion, " only");
+    if (top.has("campaign")) {
+      const io::TomlTable c = top.table("campaign");
+      c.allow({"name"});
+      r.name = c.string_or("name", r.name);
+      require(valid_path_name(r.name), c.key("name"),
+              " must be 1-64 letters, digits, '_', '-', '.' (not only dots), got '", r.name, "'");
+    }
+    const io::TomlTable base = top.table("base");
+    base.allow({"checkpoint", "checkpoints", "recipe"});
+    const int given = int(base.has("checkpoint")) + int(base.has("checkpoints")) + int(base.has("recipe"));
+    require(given == 1, base.where(), ": give exactly one of 'checkpoint', 'checkpoints' or 'recipe'");
+    if (base.has("checkpoint")) r.base_checkpoints.push_back(resolve(r.directory, base.string("checkpoint")));
+    if (base.has("checkpoints")) {
+      for (const std::string& c : base.strings("checkpoints")) r.base_checkpoints.push_back(resolve(r.directory, c));
+      require(!r.base_checkpoints.empty() && r.base_checkpoints.size() <= 10000, base.key("checkpoints"),
+              " must name 1 to 10000 checkpoints, got ", r.base_checkpoints.size());
+    }
+    for (const std::string& c : r.base_checkpoints)
+      if (!std::filesystem::is_regular_file(c))
+        throw IoError(cat(base.where(), ": checkpoint '", c, "' does not exist"));
+    if (base.has("recipe")) {
+      r.base_recipe = resolve(r.directory, base.string("recipe"));
+      if (!std::filesystem::is_regular_file(r.base_recipe))
+        throw IoError(cat(base.key("recipe"), ": '", r.base_recipe, "' does not exist"));
+    }
+    if (top.has("batch")) {
+      const io::TomlTable b = top.table("batch");
+      b.allow({"size", "memory_fraction"});
+      r.batch_size = b.int_in_or("size", 0, 0, 1000000);
+      r.memory_fraction = b.number_in_or("memory_fraction", r.memory_fraction, 0.01, 0.95);
+    }
+    if (top.has("output")) {
+      const io::TomlTable o = top.table("output");
+      o.allow({"sample_every", "checkpoint_every_steps", "checkpoint_every_seconds", "plots", "material_data"});
+      r.sample_every = o.int_in_or<int64_t>("sample_every", r.sample_every, 1, kMaxSteps);
+      r.checkpoint_every_steps = o.int_in_or<int64_t>("checkpoint_every_steps", 0, 0, kMaxSteps);
+      r.checkpoint_every_seconds = o.number_in_or("checkpoint_every_seconds", r.checkpoint_every_seconds, 0, 1e7, "s");
+      r.plots = o.boolean_or("plots", r.plots);
+      r.material_data = o.boolean_or("material_data", r.material_data);
+    }
+    for (const io::TomlTable& t : top.tables("path", "path")) parse_path(t, r.directory, r.paths);
+    for (const io::TomlTable& t : top.tables("probes", "probes")) parse_probes(t, r.paths);
+    require(!r.paths.empty(), "no loading paths: add [[path]] tables (strain-path CSV) or [[probes]] sets");
+    std::set<std::string> names;
+    for (const CampaignPath& p : r.paths) {
+      require(valid_path_name(p.table.name), "path name '", p.table.name,
+              "' must be 1-64 letters, digits, '_', '-', '.' (not only dots); set 'name'");
+      require(names.insert(p.table.name).second, "two paths are named '", p.table.name,
+              "': path names must be unique (set 'name')");
+    }
+    const int64_t n = static_cast<int64_t>(r.paths.size()) * campaign_base_count(r);
+    require(n <= kMaxCampaignSpecimens, n, " specimens (paths x base states) are more than a campaign may hold (",
+            kMaxCampaignSpecimens, ")");
+  } catch (const IoError& e) {
+    throw IoError(where(e));
+  } catch (const Error& e) {
+    throw Error(where(e));
+  }
+  if (!r.base_recipe.empty()) {
+    const LabRecipe base = parse_lab_recipe(r.base_recipe);
+    require(base.periodic, "campaign recipe '", path, "': [base] recipe '", r.base_recipe,
+            "' must make a periodic cell ([run] boundary = \"periodic\")");
+    check_lab_recipe_files(base);
+  }
+  return r;
+}
+
+int campaign_base_count(const CampaignRecipe& r) {
+  return r.base_checkpoints.empty() ? 1 : static_cast<int>(r.base_checkpoints.size());
+}
+
+std::vector<CampaignSpecimen> campaign_specimens(const CampaignRecipe& r) {
+  std::vector<CampaignSpecimen> out;
+  const int nb = campaign_base_count(r);
+  for (int b = 0; b < nb; ++b)
+    for (size_t p = 0; p < r.paths.size(); ++p)
+      out.push_back({nb > 1 ? cat(r.paths[p].table.name, "@b", b) : r.paths[p].table.name, static_cast<int>(p), b});
+  return out;
+}
+
+}  // namespace lab
+}  // namespace grainlab

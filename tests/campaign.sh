@@ -1,0 +1,97 @@
+#!/usr/bin/env bash
+# \brief campaign.sh CASE GRAINLAB RECIPE WORK: `grainlab campaign` (docs/lab.md
+#        "Campaigns", docs/formats/campaign-recipe.md, campaign-run.md). RECIPE is
+#        tests/data/campaign/campaign.toml (two strain-path tables and four Rendulic strain
+#        probes from the base state of base.toml, batches of 4). CASE:
+#   check   --check counts the specimens; a typo key, 'angles' with 'count', a bad CSV and
+#           a missing base are refused (exit 1 / 4) naming the file and key
+#   batch   the campaign in batches of 4 and in batches of 1 (every specimen alone): the
+#           same time series bit for bit (host, 1 thread); the outputs (summary with a row
+#           per specimen, material data with a trajectory per specimen, plots) are there
+#   resume  SIGKILL inside a batch, --resume; SIGINT inside the next batch (exit 130,
+#           status "interrupted"), --resume: the end equals an uninterrupted campaign
+set -u
+case="$1"; g="$2"; recipe="$3"; work="$4"
+data="$(dirname "$recipe")"
+fail() { echo "campaign $case: $*"; exit 1; }
+mkdir -p "$work"
+refused() {  # refused CODE PATTERN ARGS...: the command exits CODE with PATTERN on stderr
+  local want="$1" pat="$2"; shift 2
+  out="$("$g" "$@" 2>&1)"; rc=$?
+  [ "$rc" = "$want" ] || fail "exit $rc, not $want: $*: $out"
+  echo "$out" | grep -Eq "$pat" || fail "message lacks /$pat/: $out"
+}
+case "$case" in
+check)
+  "$g" campaign "$recipe" --check | grep -q "valid (6 specimens: 6 paths x 1 base state(s))" || fail "--check"
+  cp "$data"/*.csv "$data"/base.toml "$work/"
+  sed 's/^sample_every = 100/sampel_every = 100/' "$recipe" > "$work/typo.toml"
+  refused 1 "typo.toml.*\[output\]: unknown key 'sampel_every'" campaign "$work/typo.toml" --check
+  sed 's/^count = 4/count = 4\nangles = [0, 90]/' "$recipe" > "$work/both.toml"
+  refused 1 "both.toml.*\[\[probes\]\] #1: give either 'angles' or 'count'" campaign "$work/both.toml" --check
+  printf 't,eps_xx,eps_yy,eps_zz,eps_yz,eps_xz,eps_xy\n0,0,0,0,0,0,0\n0,0,0,-1e-3,0,0,0\n' > "$work/shear.csv"
+  cp "$recipe" "$work/badcsv.toml"
+  refused 1 "badcsv.toml.*\[\[path\]\] #2 key 'csv'.*shear.csv.*times must increase strictly" campaign "$work/badcsv.toml" --check
+  sed 's#^recipe = "base.toml"#checkpoint = "missing.h5"#' "$recipe" > "$work/nobase.toml"
+  refused 4 "nobase.toml.*\[base\]: checkpoint '.*missing.h5' does not exist" campaign "$work/nobase.toml" --check
+  ;;
+batch)
+  rm -rf "$work/b4" "$work/b1"
+  rm -rf "$work/data"; cp -r "$data" "$work/data"
+  sed 's/^size = 4/size = 1/' "$recipe" > "$work/data/one.toml"
+  "$g" campaign "$recipe" --out "$work/b4" --quiet > /dev/null || fail "campaign in batches of 4 failed"
+  "$g" campaign "$work/data/one.toml" --out "$work/b1" --quiet > /dev/null || fail "campaign in batches of 1 failed"
+  grep -q '"status": "completed"' "$work/b4/campaign.json" || fail "not completed"
+  [ "$(grep -c '"index"' "$work/b4/campaign.json")" = 2 ] || fail "6 specimens in batches of 4 are not 2 batches"
+  [ "$(grep -c '"index"' "$work/b1/campaign.json")" = 6 ] || fail "6 specimens in batches of 1 are not 6 batches"
+  cmp -s "$work/b4/timeseries.csv" "$work/b1/timeseries.csv" ||
+    fail "specimens in a batch of 4 differ from the same specimens alone"
+  [ "$(($(wc -l < "$work/b4/summary.csv") - 1))" = 6 ] || fail "summary.csv has not 6 specimens"
+  for f in timeseries.h5 summary.json material_data.h5 plots/stress_path.png plots/deviatoric_response.png \
+           plots/volumetric_strain.png paths/probe_00.csv paths/pure_shear.csv; do
+    [ -s "$work/b4/$f" ] || fail "no $f"
+  done
+  "$g" dd info "$work/b4/material_data.h5" | grep -q "trajectories: 6" || fail "material data lacks trajectories"
+  # Every probe returns to zero strain (load, then unload to the start).
+  awk -F, 'NR > 1 && $1 ~ /^probe/ { e = $10 < 0 ? -$10 : $10; if (e > 1e-9) bad = 1 } END { exit bad }' \
+    "$work/b4/summary.csv" || fail "a probe did not return to zero strain"
+  [ -z "$(ls "$work/b4/checkpoints")" ] || fail "checkpoints of finished batches left behind"
+  ;;
+resume)
+  rm -rf "$work/ref" "$work/r"
+  "$g" campaign "$recipe" --out "$work/ref" --quiet > /dev/null || fail "reference campaign failed"
+  d="$work/r"
+  wait_for() {  # wait_for FILE: until FILE exists while the campaign $pid runs
+    for _ in $(seq 1 6000); do
+      [ -e "$1" ] && return 0
+      kill -0 "$pid" 2> /dev/null || fail "campaign ended before $1: $(cat "$d.log")"
+      sleep 0.01
+    done
+    fail "no $1"
+  }
+  "$g" campaign "$recipe" --out "$d" --quiet > "$d.log" 2>&1 &
+  pid=$!
+  wait_for "$d/checkpoints/batch_0.json"
+  kill -9 "$pid"; wait "$pid" 2> /dev/null
+  grep -q '"status": "running"' "$d/campaign.json" || fail "campaign.json of the killed campaign is not 'running'"
+  out="$("$g" campaign "$recipe" --out "$d" --quiet 2>&1)"; rc=$?
+  [ "$rc" = 1 ] && echo "$out" | grep -q "unfinished campaign of this recipe.*--resume" || fail "reuse not refused ($rc): $out"
+  "$g" campaign --resume "$d" --quiet > "$d.log" 2>&1 &
+  pid=$!
+  wait_for "$d/checkpoints/batch_1.json"
+  kill -INT "$pid"; wait "$pid"; rc=$?
+  [ "$rc" = 130 ] || fail "exit $rc after SIGINT, not 130: $(cat "$d.log")"
+  grep -q "stopped by SIGINT in batch 1 at step [0-9]*; checkpoint .*continue with: grainlab campaign --resume" "$d.log" ||
+    fail "no stop message: $(cat "$d.log")"
+  grep -q '"status": "interrupted"' "$d/campaign.json" || fail "campaign.json status is not interrupted"
+  "$g" campaign --resume "$d" --quiet > /dev/null || fail "--resume failed"
+  grep -q '"status": "completed"' "$d/campaign.json" || fail "resumed campaign not completed"
+  for f in timeseries.csv summary.csv; do
+    cmp -s "$d/$f" "$work/ref/$f" || fail "$f of the resumed campaign differs from the uninterrupted one's"
+  done
+  out="$("$g" campaign --resume "$d" 2>&1)"; rc=$?
+  [ "$rc" = 1 ] && echo "$out" | grep -q "no unfinished campaign" || fail "completed campaign resumed ($rc): $out"
+  ;;
+*) fail "unknown case" ;;
+esac
+echo "campaign $case: ok"
