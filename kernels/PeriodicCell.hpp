@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "kernels/ContactLists.hpp"
+#include "kernels/GrainState.hpp"
 #include "kernels/Vec3.hpp"
 
 namespace grainlab {
@@ -191,23 +192,22 @@ struct PeriodicKernels {
   }
 
   /// \brief Wrap the grains of periodic specimens back into their cells: n = floor(s),
-  ///        x -= h n, v -= L h n (the image moves with the affine velocity of its offset).
-  ///        With `only` (one flag per specimen), only the specimens flagged.
+  ///        x -= h n, v -= L h n (the image moves with the affine velocity of its offset);
+  ///        frozen grains (kGrainFrozen) are left where they are.
   static void wrap(const CellView& cells, const Vec3View& position, const Vec3View& velocity,
                    const Kokkos::View<int32_t*, memory_space>& grain_specimen,
-                   const Kokkos::View<uint8_t*, memory_space>& only = Kokkos::View<uint8_t*, memory_space>()) {
+                   const Kokkos::View<uint32_t*, memory_space>& grain_flags) {
     const int n = static_cast<int>(position.extent(0));
     if (n == 0) return;
     auto cl = cells;
     auto x = position;
     auto v = velocity;
     auto sp = grain_specimen;
-    auto on = only;
-    const bool masked = only.extent(0) > 0;
+    auto fl = grain_flags;
     Kokkos::parallel_for(
         "grainlab::PeriodicCell::wrap", Kokkos::RangePolicy<ExecSpace>(0, n), KOKKOS_LAMBDA(const int g) {
           const PeriodicCell& c = cl(sp(g));
-          if (!c.periodic || (masked && !on(sp(g)))) return;
+          if (!c.periodic || (fl(g) & kGrainFrozen)) return;
           const Vec3 s = c.fractional(Vec3{x(g, 0), x(g, 1), x(g, 2)});
           const int m0 = static_cast<int>(kmath::floor(s.x)), m1 = static_cast<int>(kmath::floor(s.y)),
                     m2 = static_cast<int>(kmath::floor(s.z));
@@ -220,54 +220,6 @@ struct PeriodicKernels {
           v(g, 0) -= u.x;
           v(g, 1) -= u.y;
           v(g, 2) -= u.z;
-        });
-  }
-
-  /// \brief Per specimen, the largest squared displacement |x - x_build|^2 of its grains
-  ///        (one team per specimen; specimen s owns grains [offset(s), offset(s+1))).
-  static std::vector<double> max_displacement2(const Kokkos::View<int32_t*, memory_space>& specimen_offset,
-                                               const Vec3View& position, const Vec3View& position_at_build) {
-    const int ns = static_cast<int>(specimen_offset.extent(0)) - 1;
-    std::vector<double> out(ns > 0 ? ns : 0, 0.0);
-    if (ns <= 0) return out;
-    Kokkos::View<double*, memory_space> d2("grainlab::PeriodicCell::max_displacement2", ns);
-    auto so = specimen_offset;
-    auto x = position;
-    auto x0 = position_at_build;
-    Kokkos::parallel_for(
-        "grainlab::PeriodicCell::max_displacement2", Kokkos::TeamPolicy<ExecSpace>(ns, Kokkos::AUTO),
-        KOKKOS_LAMBDA(const member_type& team) {
-          const int s = team.league_rank();
-          double m = 0.0;
-          Kokkos::parallel_reduce(
-              Kokkos::TeamThreadRange(team, so(s), so(s + 1)),
-              [&](const int g, double& acc) {
-                const double ex = x(g, 0) - x0(g, 0), ey = x(g, 1) - x0(g, 1), ez = x(g, 2) - x0(g, 2);
-                const double e2 = ex * ex + ey * ey + ez * ez;
-                if (e2 > acc) acc = e2;
-              },
-              Kokkos::Max<double>(m));
-          Kokkos::single(Kokkos::PerTeam(team), [&]() { d2(s) = m; });
-        });
-    auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), d2);
-    for (int s = 0; s < ns; ++s) out[s] = h(s);
-    return out;
-  }
-
-  /// \brief x_build = x for the grains of the specimens flagged in `only`.
-  static void reset_build_positions(const Kokkos::View<int32_t*, memory_space>& grain_specimen,
-                                    const Kokkos::View<uint8_t*, memory_space>& only, const Vec3View& position,
-                                    const Vec3View& position_at_build) {
-    const int n = static_cast<int>(position.extent(0));
-    auto sp = grain_specimen;
-    auto on = only;
-    auto x = position;
-    auto x0 = position_at_build;
-    Kokkos::parallel_for(
-        "grainlab::PeriodicCell::reset_build_positions", Kokkos::RangePolicy<ExecSpace>(0, n),
-        KOKKOS_LAMBDA(const int g) {
-          if (!on(sp(g))) return;
-          for (int k = 0; k < 3; ++k) x0(g, k) = x(g, k);
         });
   }
 

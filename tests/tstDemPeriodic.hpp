@@ -135,6 +135,7 @@ TEST(TEST_CATEGORY, dem_periodic_pair_crossing_boundary_keeps_force_and_history)
     dem::DemSetup s;
     s.materials = {test::material(2650.0, 3.0e4, 2.7e4, 0.5, 1.0)};
     if (periodic) {
+      s.config.wrap_interval = 10;  // wrapped within the 40 steps of the crossing
       s.specimens = {periodic_specimen(diag(Lc, Lc, Lc), diag(0, 0, 0))};
       s.grains = {grain_at(x0, v0), grain_at(x1, v1)};
     } else {

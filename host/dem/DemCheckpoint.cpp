@@ -178,6 +178,7 @@ void write_setup(const io::h5::Location& root, const DemSetup& s) {
   c.write_attr("history_slots", int64_t(k.history_slots));
   c.write_attr("profile", int64_t(k.profile ? 1 : 0));
   c.write_attr("check_interval", int64_t(k.check_interval));
+  c.write_attr("wrap_interval", int64_t(k.wrap_interval));
   c.write_attr("max_step_fraction", k.max_step_fraction);
   c.write_attr("max_penetration_fraction", k.max_penetration_fraction);
 }
@@ -293,6 +294,8 @@ DemSetup read_setup(const io::h5::Location& root, int64_t version) {
   k.history_slots = static_cast<int>(attr_int(c, "history_slots"));
   k.profile = attr_int(c, "profile") != 0;
   k.check_interval = static_cast<int>(attr_int(c, "check_interval"));
+  if (c.has_attr("wrap_interval"))  // absent in checkpoints of earlier versions: the default
+    k.wrap_interval = static_cast<int>(attr_int(c, "wrap_interval"));
   k.max_step_fraction = attr_double(c, "max_step_fraction");
   k.max_penetration_fraction = attr_double(c, "max_penetration_fraction");
   return s;

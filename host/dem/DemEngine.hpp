@@ -117,6 +117,7 @@ class DemEngine {
   ///        contact history is dropped while frozen: a frozen specimen's state is its state
   ///        when frozen, not a continuation (the end of a path in a batch).
   void set_specimen_frozen(int s, bool frozen);
+
   /// \brief Prescribe the velocity gradient L [1/s] (row-major) of the periodic cell of
   ///        specimen s from the next step on. The change of the affine velocity field is
   ///        added to the free grains, v += (L_new - L_old) (x - origin), so the imposed
@@ -194,8 +195,6 @@ class DemEngine {
   void upload_cells();
   void advance_cells();
   double max_cell_shift() const;
-  double cell_shift(int s) const;
-  std::vector<uint8_t> own_rebuild_need(double half) const;
   void check_cell_widths() const;
   void update_pair_shifts();
   void save_cells(DemEngineState& st) const;
@@ -205,7 +204,7 @@ class DemEngine {
   void upload_walls() const;
   double max_wall_shift() const;
   // Candidate lists and forces (detail/DemEngineStep.hpp).
-  void rebuild_lists(const std::vector<uint8_t>* periodic_need = nullptr);
+  void rebuild_lists(bool wrap);
   template <bool Symmetric, ContactInterpolation Interp>
   int launch_pairs(double dt_inc);
   template <bool Symmetric>

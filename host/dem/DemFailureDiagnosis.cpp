@@ -105,6 +105,7 @@ void throw_dem_failure(const DemFailureEvidence& e) {
 void validate_dem_failure_config(const DemConfig& c) {
   require(c.check_interval >= 0, "DEM setup: config.check_interval must be >= 0 (0: no checks), got ",
           c.check_interval);
+  require(c.wrap_interval >= 1, "DEM setup: config.wrap_interval must be >= 1 step, got ", c.wrap_interval);
   require(c.max_step_fraction > 0.0, "DEM setup: config.max_step_fraction must be > 0, got ",
           c.max_step_fraction);
   require(c.max_penetration_fraction > 0.0, "DEM setup: config.max_penetration_fraction must be > 0, got ",

@@ -41,7 +41,8 @@ struct DemFailureEvidence {
 ///        limit sqrt(m_min / k_n) of the listed grains.
 [[noreturn]] void throw_dem_failure(const DemFailureEvidence& e);
 
-/// \brief Throw grainlab::Error naming the key when the failure-check settings are invalid.
+/// \brief Throw grainlab::Error naming the key when the failure-check settings (or the
+///        periodic wrap interval) are invalid.
 void validate_dem_failure_config(const DemConfig& c);
 
 }  // namespace dem

@@ -96,6 +96,11 @@ struct DemConfig {
   /// \brief Overlap bound: a node penetration deeper than this fraction of the smaller
   ///        bounding radius of the pair stops the run.
   double max_penetration_fraction = 0.5;
+  /// \brief Periodic grains are wrapped into their cells at the steps whose count is a
+  ///        multiple of this (>= 1); other list rebuilds do not wrap. A wrap rounds
+  ///        positions, so wrapping at fixed steps (not at the rebuilds a batch shares)
+  ///        keeps every specimen of a batch bit for bit on its path alone.
+  int wrap_interval = 1000;
 };
 
 /// \brief Wall-clock seconds spent in each phase of DemEngine::step() (config.profile).

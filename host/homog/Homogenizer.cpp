@@ -276,8 +276,10 @@ RegionSet regions_periodic_sub_cells(const dem::DemEngine<ExecSpace>& engine, co
   for (size_t p = 0; p < g.position.size(); ++p) {
     const Vec3d s = cell.fractional(g.position[p]);
     int idx[3];
-    for (int d = 0; d < 3; ++d)
-      idx[d] = std::min(std::max(static_cast<int>(std::floor(s[d] * n[d])), 0), n[d] - 1);
+    for (int d = 0; d < 3; ++d) {  // modulo the cell: a grain a little outside it is its image
+      const double f = s[d] - std::floor(s[d]);
+      idx[d] = std::min(static_cast<int>(std::floor(f * n[d])), n[d] - 1);
+    }
     rs.grain_region[p] = idx[0] + n[0] * (idx[1] + n[1] * idx[2]);
   }
   for (const RegionFrame& f : frames) {

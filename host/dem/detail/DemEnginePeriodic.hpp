@@ -111,44 +111,23 @@ void DemEngine<ExecSpace>::advance_cells() {
 
 /// Half the largest change since the last build of sum_k |a_k| (cell vectors): the image
 /// shift h n (|n_k| <= 1) of a pair moved at most twice this.
-/// How far the cell of specimen s moved a grain at most since the last list build: half
-/// the sum of the column changes of h (0 for a wall-bounded specimen).
-template <class ExecSpace>
-double DemEngine<ExecSpace>::cell_shift(int s) const {
-  if (!cells_h_[s].periodic) return 0.0;
-  double sum = 0.0;
-  for (int k = 0; k < 3; ++k) {
-    double e2 = 0.0;
-    for (int r = 0; r < 3; ++r) {
-      const double e = cells_h_[s].h[r][k] - cells_at_build_[s].h[r][k];
-      e2 += e * e;
-    }
-    sum += std::sqrt(e2);
-  }
-  return 0.5 * sum;
-}
-
 template <class ExecSpace>
 double DemEngine<ExecSpace>::max_cell_shift() const {
   double m = 0.0;
-  for (size_t s = 0; s < cells_h_.size(); ++s) m = std::max(m, cell_shift(static_cast<int>(s)));
+  for (size_t s = 0; s < cells_h_.size(); ++s) {
+    if (!cells_h_[s].periodic) continue;
+    double sum = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      double e2 = 0.0;
+      for (int r = 0; r < 3; ++r) {
+        const double e = cells_h_[s].h[r][k] - cells_at_build_[s].h[r][k];
+        e2 += e * e;
+      }
+      sum += std::sqrt(e2);
+    }
+    m = std::max(m, 0.5 * sum);
+  }
   return m;
-}
-
-/// Per specimen, whether its own grains and cell call for a list build (the criterion of
-/// step() applied to the specimen alone). In a batch a build is global, but a periodic
-/// specimen is wrapped, and its build references reset, only when it needs the build
-/// itself: it is wrapped at the steps it would be wrapped at alone, so a batch steps each
-/// specimen bit for bit like the specimen alone (wrapping rounds positions).
-template <class ExecSpace>
-std::vector<uint8_t> DemEngine<ExecSpace>::own_rebuild_need(double half) const {
-  const int ns = n_specimens();
-  const std::vector<double> d2 =
-      PeriodicKernels<ExecSpace>::max_displacement2(spec_off_d_, grains_.position, grains_.position_at_build);
-  std::vector<uint8_t> need(ns, 1);
-  for (int s = 0; s < ns; ++s)
-    if (cells_h_[s].periodic) need[s] = d2[s] > half * half || std::sqrt(d2[s]) + cell_shift(s) > half;
-  return need;
 }
 
 /// Every width of a periodic cell must be >= 2 (2 r_max + skin): then the minimum image of

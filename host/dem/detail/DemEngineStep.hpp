@@ -109,15 +109,13 @@ void DemEngine<ExecSpace>::step() {
   if (any_periodic_) advance_cells();
   times_.integrate_first += sw.lap();
   const double half = 0.5 * skin_;
-  if (max_d2 > half * half || max_wall_shift() > half ||
-      (any_periodic_ && std::sqrt(max_d2) + max_cell_shift() > half)) {
-    if (any_periodic_ && n_specimens() > 1) {
-      const std::vector<uint8_t> need = own_rebuild_need(half);
-      rebuild_lists(&need);
-    } else {
-      rebuild_lists();
-    }
-  }
+  // Periodic grains are wrapped into their cells at fixed steps, not at the rebuilds a
+  // batch shares: every specimen of a batch is wrapped where it would be alone.
+  if (any_periodic_ && steps_ % setup_.config.wrap_interval == 0)
+    rebuild_lists(true);
+  else if (max_d2 > half * half || max_wall_shift() > half ||
+           (any_periodic_ && std::sqrt(max_d2) + max_cell_shift() > half))
+    rebuild_lists(false);
   times_.rebuild += sw.lap();
   evaluate_forces(dt_, &sw);
   VerletNoSquish<ExecSpace>::second_half(grains_, loads_, pairs_, pres_, wpairs_, wres_, dt_, true);
@@ -133,7 +131,7 @@ void DemEngine<ExecSpace>::step() {
 template <class ExecSpace>
 void DemEngine<ExecSpace>::rebuild() {
   upload_walls();
-  rebuild_lists();
+  rebuild_lists(true);
   evaluate_forces(0.0);
   VerletNoSquish<ExecSpace>::second_half(grains_, loads_, pairs_, pres_, wpairs_, wres_, 0.0, false);
 }
@@ -159,22 +157,15 @@ std::vector<DemEnergyReport> DemEngine<ExecSpace>::energies() const {
 }
 
 template <class ExecSpace>
-void DemEngine<ExecSpace>::rebuild_lists(const std::vector<uint8_t>* periodic_need) {
+void DemEngine<ExecSpace>::rebuild_lists(bool wrap) {
   ProfilingRegion region("grainlab::DemEngine::rebuild_lists");
-  // periodic_need (one flag per specimen, own_rebuild_need): wrap and reset the build
-  // references of the flagged specimens only; none given: all.
-  Kokkos::View<uint8_t*, memory_space> need;
-  if (periodic_need) {
-    need = Kokkos::View<uint8_t*, memory_space>("grainlab::DemEngine::rebuild_need", periodic_need->size());
-    auto h = Kokkos::create_mirror_view(need);
-    for (size_t s = 0; s < periodic_need->size(); ++s) h(s) = (*periodic_need)[s];
-    Kokkos::deep_copy(need, h);
-  }
   if (any_periodic_) {
     check_cell_widths();
-    PeriodicKernels<ExecSpace>::wrap(cells_d_, grains_.position, grains_.velocity, grains_.specimen, need);
-    for (size_t s = 0; s < cells_h_.size(); ++s)
-      if (!periodic_need || (*periodic_need)[s]) cells_at_build_[s] = cells_h_[s];
+    // A wrap rounds positions: only at the fixed wrap steps (step()), construction and
+    // rebuild(). The lists do not need it (the broadphase bins modulo the cell).
+    if (wrap) PeriodicKernels<ExecSpace>::wrap(cells_d_, grains_.position, grains_.velocity, grains_.specimen,
+                                                grains_.flags);
+    cells_at_build_ = cells_h_;
   }
   auto np = any_periodic_
                 ? BroadPhase<ExecSpace>::build_pairs(grains_.position, radius_, volume_, grains_.morphology,
@@ -209,11 +200,7 @@ void DemEngine<ExecSpace>::rebuild_lists(const std::vector<uint8_t>* periodic_ne
   pres_ = PairResults<memory_space>(pairs_.count, false);
   wres_ = PairResults<memory_space>(wpairs_.count, true);
   pair_shift_ = typename GrainState<memory_space>::Vec3View("grainlab::DemEngine::pair_shift", pairs_.count);
-  if (periodic_need)
-    PeriodicKernels<ExecSpace>::reset_build_positions(grains_.specimen, need, grains_.position,
-                                                      grains_.position_at_build);
-  else
-    Kokkos::deep_copy(grains_.position_at_build, grains_.position);
+  Kokkos::deep_copy(grains_.position_at_build, grains_.position);
   for (int w = 0; w < n_walls(); ++w)
     for (int d = 0; d < 3; ++d) wall_point_at_build_[size_t(w) * 3 + d] = wall_point_h_(w, d);
   ++rebuilds_;

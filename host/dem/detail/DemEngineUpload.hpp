@@ -56,7 +56,7 @@ DemEngine<ExecSpace>::DemEngine(const std::vector<morphology::LevelSetGrain>& mo
   upload_cells_from_setup();
   hist_ = ContactHistory<memory_space>::empty();
   whist_ = ContactHistory<memory_space>::empty();
-  rebuild_lists();
+  rebuild_lists(true);
   evaluate_forces(0.0);
   VerletNoSquish<ExecSpace>::second_half(grains_, loads_, pairs_, pres_, wpairs_, wres_, 0.0, false);
   const auto e0 = EnergyTally<ExecSpace>::specimens(grains_, spec_off_d_, wall_spec_off_d_, pairs_, pres_,
