@@ -170,6 +170,15 @@ struct GrainPairForces {
     const ContactTeamScratch scratch =
         open_contact_scratch<ExecSpace>(team, scratch_bytes(), scratch_candidates_offset(), team_pairs, n,
                                         [&](const int q) { history_out.count(pairs.order(first + q)) = 0; });
+    if constexpr (!Traits::pair_sums_in_scratch) {
+      // Host backends, one pair: a frozen specimen's pair has no contact (no frame, no
+      // node tests; on devices its frame has no clusters, make_frame).
+      const int p = pairs.order(first);
+      if (grains.flags(pairs.first(p)) & kGrainFrozen) {
+        finish(p, PairContactSums{});
+        return;
+      }
+    }
     DirectionFrame local_frame;  // host backends: the one pair's frame
     DirectionFrame* frames = &local_frame;
     if constexpr (Traits::pair_sums_in_scratch)
