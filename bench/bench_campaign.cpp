@@ -13,7 +13,7 @@
 ///
 /// Usage: bench_campaign [--paths 64] [--grains 2000] [--nodes-per-grain 500] [--cells 30]
 ///                       [--morphologies 16] [--fraction 0.55] [--compress-steps 4000]
-///                       [--steps 200] [--strain 1e-3] [--sample-every 50]
+///                       [--steps 200] [--strain 1e-3] [--sample-every 50] [--length-spread 0]
 ///                       [--backends host,device] [--seed 1]
 ///        host threads: OMP_NUM_THREADS.
 #include <Kokkos_Core.hpp>
@@ -46,6 +46,8 @@ bool parse(int argc, char** argv, bench::CampaignBenchOptions& o) {
       o.strain = bench::number_arg(a, v, 1e-9, 0.1);
     else if (a == "--sample-every")
       o.sample_every = bench::int_arg(a, v);
+    else if (a == "--length-spread")
+      o.length_spread = bench::number_arg(a, v, 0, 100);
     else if (!bench::parse_cell_bench_option(a, v, o.cell))
       return false;
   }
@@ -60,7 +62,7 @@ int main(int argc, char** argv) {
     if (!parse(argc, argv, o)) {
       std::cerr << "usage: bench_campaign [--paths 64] [--grains 2000] [--nodes-per-grain 500] [--cells 30]\n"
                    "                      [--morphologies 16] [--fraction 0.55] [--compress-steps 4000]\n"
-                   "                      [--steps 200] [--strain 1e-3] [--sample-every 50]\n"
+                   "                      [--steps 200] [--strain 1e-3] [--sample-every 50] [--length-spread 0]\n"
                    "                      [--backends host,device] [--seed 1]\n";
       return grainlab::bench::kUsageExit;
     }

@@ -33,7 +33,8 @@ std::vector<lab::StrainPathTable> make_paths(const CampaignBenchOptions& o, doub
     }
     for (double& x : d) x *= o.strain / std::sqrt(n);
     p[i].name = "path" + std::to_string(i);
-    p[i].t = {0.0, o.steps * dt, 2.0 * o.steps * dt};
+    const double k = std::round(o.steps * (1.0 + o.length_spread * i / std::max(1, o.paths - 1)));
+    p[i].t = {0.0, k * dt, 2.0 * k * dt};
     p[i].eps = {{0, 0, 0, 0, 0, 0}, d, {0, 0, 0, 0, 0, 0}};
   }
   return p;
@@ -43,7 +44,14 @@ template <class Exec>
 nlohmann::json run_backend(const CampaignBenchOptions& o, const std::vector<morphology::LevelSetGrain>& morph,
                            const dem::DemEngineState& cell) {
   const std::vector<lab::StrainPathTable> paths = make_paths(o, cell.dt);
-  const int64_t per_path = 2LL * o.steps;
+  double specimen_steps = 0.0;  // steps of every path, summed
+  int64_t longest = 0;
+  for (const auto& p : paths) {
+    int64_t n = 0;
+    for (int64_t k : lab::strain_path_steps(p, cell.dt)) n += k;
+    specimen_steps += double(n);
+    longest = std::max(longest, n);
+  }
   // Sequential: each path alone, one after another.
   double t_seq = 0.0;
   for (int i = 0; i < o.paths; ++i) {
@@ -64,21 +72,34 @@ nlohmann::json run_backend(const CampaignBenchOptions& o, const std::vector<morp
   b.run(o.sample_every, [&](const std::vector<lab::CellPathRow>& r) { rows += static_cast<int64_t>(r.size()); });
   Kokkos::fence();
   const double t_batch = 1e-3 * ms_since(t0);
+  // Held: the same batch with its ended cells stepped on at L = 0 (not frozen).
+  double t_held = 0.0;
+  if (o.length_spread > 0) {
+    dem::DemEngine<Exec> held(morph, dem::clone_specimen(cell, 0, o.paths));
+    lab::CellPathBatch<Exec> h(held, morph, paths);
+    h.set_freeze_ended(false);
+    Kokkos::fence();
+    t0 = std::chrono::steady_clock::now();
+    h.run(o.sample_every, [](const std::vector<lab::CellPathRow>&) {});
+    Kokkos::fence();
+    t_held = 1e-3 * ms_since(t0);
+  }
   // Uncontrolled: the same batch, each cell at its first segment's rate, no samples.
   dem::DemEngine<Exec> free_batch(morph, dem::clone_specimen(cell, 0, o.paths));
   for (int i = 0; i < o.paths; ++i) free_batch.set_cell_velocity_gradient(i, lab::strain_path_rate(paths[i], 0));
   Kokkos::fence();
   t0 = std::chrono::steady_clock::now();
-  free_batch.run(per_path);
+  free_batch.run(longest);
   Kokkos::fence();
   const double t_free = 1e-3 * ms_since(t0);
 
-  const double specimen_steps = double(o.paths) * double(per_path);
   nlohmann::json j = cell_bench_backend_fields<Exec>();
   j["paths"] = o.paths;
   j["grains_per_cell"] = o.cell.grains;
   j["nodes_per_grain"] = o.cell.nodes;
-  j["steps_per_path"] = per_path;
+  j["steps_per_path"] = 2LL * o.steps;
+  j["length_spread"] = o.length_spread;
+  j["specimen_steps"] = specimen_steps;
   j["sample_every"] = o.sample_every;
   j["dt"] = cell.dt;
   j["sequential_seconds"] = t_seq;
@@ -86,9 +107,14 @@ nlohmann::json run_backend(const CampaignBenchOptions& o, const std::vector<morp
   j["uncontrolled_seconds"] = t_free;
   j["sequential_specimen_steps_per_s"] = specimen_steps / t_seq;
   j["batched_specimen_steps_per_s"] = specimen_steps / t_batch;
-  j["uncontrolled_specimen_steps_per_s"] = specimen_steps / t_free;
+  j["uncontrolled_specimen_steps_per_s"] = double(o.paths) * double(longest) / t_free;
   j["batch_speedup"] = t_seq / t_batch;
-  j["control_share"] = t_free / t_batch;
+  j["control_share"] = j["batched_specimen_steps_per_s"].get<double>() / j["uncontrolled_specimen_steps_per_s"].get<double>();
+  if (o.length_spread > 0) {
+    j["held_seconds"] = t_held;
+    j["held_specimen_steps_per_s"] = specimen_steps / t_held;
+    j["freeze_speedup"] = t_held / t_batch;
+  }
   j["rows"] = rows;
   j["device_bytes_per_grain"] = double(batch.device_bytes()) / (double(o.paths) * o.cell.grains);
   return j;

@@ -13,7 +13,10 @@
 ///        sample_every, dt, the seconds and specimen-steps per second of the sequential,
 ///        batched and uncontrolled runs, batch_speedup (batched / sequential),
 ///        control_share (batched rate / uncontrolled rate), rows (samples of the batched
-///        run), device_bytes_per_grain, preparation_s.
+///        run), device_bytes_per_grain, preparation_s. With --length-spread F > 0 path i
+///        runs --steps x (1 + F i / (paths - 1)) per segment, and the batch is also run
+///        with its ended cells held at L = 0 instead of frozen (held_seconds,
+///        held_specimen_steps_per_s, freeze_speedup = held / frozen time).
 #pragma once
 
 #include <cstdint>
@@ -32,6 +35,9 @@ struct CampaignBenchOptions {
   int steps = 200;        ///< steps of each of the two segments
   double strain = 1e-3;   ///< strain magnitude of every path
   int sample_every = 50;  ///< steps between samples of the controlled runs
+  /// Path i runs steps x (1 + length_spread x i / (paths - 1)) per segment: paths of
+  /// different lengths, whose ended cells the batch freezes (0: all of --steps).
+  double length_spread = 0;
   /// The cell (2000 grains at solid fraction 0.55), its grains and the backends; its
   /// seed also draws the path directions.
   CellBenchSpecimen cell{2000, 500, 30, 16, 0.55, 4000, 1, {"host", "device"}};

@@ -36,6 +36,9 @@ void add_bench_campaign_command(CLI::App& app) {
   sub->add_option("--strain", o->strain, "strain magnitude of every path")->check(CLI::Range(1e-9, 0.1));
   sub->add_option("--sample-every", o->sample_every, "steps between samples")
       ->check(CLI::Range(1, 2147483647));
+  sub->add_option("--length-spread", o->length_spread,
+                  "path i runs --steps x (1 + F i / (paths - 1)): paths of different lengths, also run held")
+      ->check(CLI::Range(0.0, 100.0));
   sub->add_option("--backends", o->cell.backends, "host and/or device")->delimiter(',');
   sub->add_option("--seed", o->cell.seed, "shapes, insertion and path directions");
   sub->add_flag("--json", *json, "print the figures as JSON (the default output is JSON too)");
