@@ -112,8 +112,11 @@ struct FailureScan {
     return out;
   }
 
+  /// \brief Grain i, pair or wall pair i - n_grains (frozen grains are not scanned: a
+  ///        stopped specimen, DemEngine::quarantine_specimen, is not a failure again).
   KOKKOS_INLINE_FUNCTION void operator()(const int i, FailureScanValue& acc) const {
     if (i < n_grains) {
+      if (grains.flags(i) & kGrainFrozen) return;
       const double x[3] = {grains.position(i, 0), grains.position(i, 1), grains.position(i, 2)};
       const double q[4] = {grains.orientation(i, 0), grains.orientation(i, 1), grains.orientation(i, 2),
                            grains.orientation(i, 3)};
@@ -126,11 +129,13 @@ struct FailureScan {
     double depth, r;
     if (i < n_grains + n_pairs) {
       const int p = i - n_grains;
+      if (grains.flags(pairs.first(p)) & kGrainFrozen) return;
       depth = pair_results.max_penetration(p);
       const double ra = radius(pairs.first(p)), rb = radius(pairs.second(p));
       r = ra < rb ? ra : rb;
     } else {
       const int q = i - n_grains - n_pairs;
+      if (grains.flags(wall_pairs.grain(q)) & kGrainFrozen) return;
       depth = wall_results.max_penetration(q);
       r = radius(wall_pairs.grain(q));
     }

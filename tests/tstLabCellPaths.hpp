@@ -4,7 +4,8 @@
 ///        for these coaxial and shear paths), rows come at the samples and path ends,
 ///        void ratios agree with det h, stresses respond with the right sign, and every
 ///        cell of the batch gives the rows of the same path run alone; a batch stopped at a
-///        sample continues from its cursor to the same rows, and an ended cell is frozen.
+///        sample continues from its cursor to the same rows, an ended cell is frozen, and a
+///        failing cell is stopped while the others finish as alone.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -219,6 +220,60 @@ TEST(TEST_CATEGORY, lab_cell_paths_continue_from_a_cursor_and_freeze_ended_cells
         EXPECT_NEAR(first[k].stress[c], whole[k].stress[c], 1e-6 * std::fabs(whole[k].pressure)) << "row " << k;
     }
   }
+}
+
+TEST(TEST_CATEGORY, lab_cell_paths_stop_a_failing_cell_and_finish_the_others) {
+  const std::vector<morphology::LevelSetGrain> m = spheres();
+  const dem::DemEngineState base = base_cell(m);
+  const double dt = base.dt;
+  // Path 1 compresses its cell by 25% in 40 steps: node penetrations beyond the bound of
+  // 0.2 of the radius set here (path 0's stay near 0.1 at 0.5 MPa).
+  const std::vector<lab::StrainPathTable> paths = {
+      path({0, 600 * dt}, {{0, 0, 0, 0, 0, 0}, {0, 0, -0.01, 0, 0, 0}}),
+      path({0, 40 * dt, 600 * dt}, {{0, 0, 0, 0, 0, 0}, {0, 0, -0.25, 0, 0, 0}, {0, 0, -0.25, 0, 0, 0}})};
+  using Rows = std::vector<lab::CellPathRow>;
+  dem::DemEngineState two = dem::clone_specimen(base, 0, 2);
+  two.setup.config.max_penetration_fraction = 0.2;
+  Engine e(m, two);
+  lab::CellPathBatch<TEST_EXECSPACE> b(e, m, paths);
+  std::vector<int> reported;
+  b.set_failure_handler([&](int s, const dem::DemFailure& f) {
+    reported.push_back(s);
+    std::printf("cell %d stopped: %s\n", s, f.what());
+    EXPECT_GT(f.step(), base.steps);
+  });
+  Rows rows[2];
+  b.run(100, [&](const Rows& r) {
+    for (const auto& x : r) rows[x.specimen].push_back(x);
+  });
+  ASSERT_EQ(reported, std::vector<int>{1});
+  EXPECT_EQ(b.failed()[0], 0);
+  EXPECT_EQ(b.failed()[1], 1);
+  EXPECT_FALSE(rows[1].empty());
+  EXPECT_FALSE(rows[1].back().path_end);  // stopped before its end: no end row
+  ASSERT_EQ(rows[0].size(), 7u);          // steps 0, 100, ..., 600
+  EXPECT_TRUE(rows[0].back().path_end);
+  // The surviving cell against its path alone: cells bit for bit on every backend; the
+  // grains on the host backends (the stopped cell is frozen), so the stresses there too.
+  Engine alone(m, base);
+  lab::CellPathBatch<TEST_EXECSPACE> one(alone, m, {paths[0]});
+  Rows r1;
+  one.run(100, [&](const Rows& r) { r1.insert(r1.end(), r.begin(), r.end()); });
+  ASSERT_EQ(r1.size(), rows[0].size());
+  const bool bitwise = test::bitwise_backend<TEST_EXECSPACE>() && TEST_EXECSPACE().concurrency() == 1;
+  for (size_t k = 0; k < r1.size(); ++k) {
+    for (int c = 0; c < 9; ++c) EXPECT_EQ(r1[k].strain[c], rows[0][k].strain[c]) << "row " << k;
+    for (int c = 0; c < 6; ++c) {
+      if (bitwise)
+        EXPECT_EQ(r1[k].stress[c], rows[0][k].stress[c]) << "row " << k;
+      else
+        EXPECT_NEAR(r1[k].stress[c], rows[0][k].stress[c], 1e-6 * std::fabs(r1[k].pressure)) << "row " << k;
+    }
+  }
+  // Without a handler the failure ends the run.
+  Engine e2(m, two);
+  lab::CellPathBatch<TEST_EXECSPACE> b2(e2, m, paths);
+  EXPECT_THROW(b2.run(100, {}), dem::DemFailure);
 }
 
 TEST(TEST_CATEGORY, lab_cell_paths_refuse_bad_batches) {

@@ -117,6 +117,11 @@ class DemEngine {
   ///        contact history is dropped while frozen: a frozen specimen's state is its state
   ///        when frozen, not a continuation (the end of a path in a batch).
   void set_specimen_frozen(int s, bool frozen);
+  /// \brief Stop specimen s after a failure (DemFailure naming it) so that the others go
+  ///        on: its grains go back to their positions at the last list build (finite), at
+  ///        rest, orientations kept where finite (else the identity), and the specimen is
+  ///        frozen. Its state is no longer physical; take a diagnostic snapshot first.
+  void quarantine_specimen(int s);
 
   /// \brief Prescribe the velocity gradient L [1/s] (row-major) of the periodic cell of
   ///        specimen s from the next step on. The change of the affine velocity field is

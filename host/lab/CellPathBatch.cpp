@@ -35,13 +35,18 @@ CellPathBatch<ExecSpace>::CellPathBatch(Engine& engine, const std::vector<morpho
     solid_[setup.grains[g].specimen] += morphologies[setup.grains[g].morphology].volume;
   homog_ = std::make_unique<homog::Homogenizer<ExecSpace>>(engine, homog::regions_periodic_cells(engine));
   time0_ = engine.time();
+  failed_.assign(ns, 0);
   if (resume) {
     require(static_cast<int>(resume->h0.size()) == ns && resume->step >= 0 && resume->step <= total_,
             "cell path batch: the resume cursor (step ", resume->step, ", ", resume->h0.size(),
             " cells) does not belong to this batch (", ns, " specimens, ", total_, " steps)");
+    require(resume->failed.empty() || static_cast<int>(resume->failed.size()) == ns,
+            "cell path batch: the resume cursor lists ", resume->failed.size(), " failure flags for ", ns,
+            " specimens");
     step_ = resume->step;
     time0_ = resume->time0;
     h0_ = resume->h0;
+    if (!resume->failed.empty()) failed_ = resume->failed;
   }
 }
 
@@ -103,7 +108,9 @@ void CellPathBatch<ExecSpace>::run(int64_t sample_every, const CellPathObserver&
       if (step_ < end) break;
     }
     segment[s] = k;
-    if (k < segment_steps_[s].size()) {
+    if (failed_[s]) {
+      active[s] = 0;  // stopped after a failure (its engine state frozen)
+    } else if (k < segment_steps_[s].size()) {
       engine_.set_cell_velocity_gradient(s, rate(s, k));
       next_change[s] = end;
     } else {
@@ -119,8 +126,27 @@ void CellPathBatch<ExecSpace>::run(int64_t sample_every, const CellPathObserver&
     for (int s = 0; s < ns; ++s)
       if (active[s]) next = std::min(next, next_change[s]);
     next = std::min(next, total_);
-    engine_.run(next - step_);
-    step_ = next;
+    const int64_t before = engine_.steps();
+    try {
+      engine_.run(next - step_);
+    } catch (const dem::DemFailure& f) {
+      if (!on_failure_) throw;
+      std::vector<int> stop;
+      for (const dem::DemFailureGrain& g : f.grains())
+        if (g.specimen >= 0 && g.specimen < ns && !failed_[g.specimen] &&
+            std::find(stop.begin(), stop.end(), g.specimen) == stop.end())
+          stop.push_back(g.specimen);
+      if (stop.empty()) throw;
+      for (int s : stop) {
+        on_failure_(s, f);
+        engine_.set_cell_velocity_gradient(s, dem::Mat3d{});
+        engine_.quarantine_specimen(s);
+        failed_[s] = 1;
+        active[s] = 0;
+      }
+    }
+    step_ += engine_.steps() - before;
+    if (step_ < next) continue;  // stopped at a failure: the others go on from here
     std::vector<uint8_t> ends(ns, 0);
     for (int s = 0; s < ns; ++s) {
       if (!active[s] || next_change[s] != step_) continue;

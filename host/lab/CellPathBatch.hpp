@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "host/dem/DemEngine.hpp"
+#include "host/dem/DemFailure.hpp"
 #include "host/homog/Homogenizer.hpp"
 #include "host/lab/StrainPath.hpp"
 #include "host/morphology/LevelSetGrain.hpp"
@@ -49,7 +50,13 @@ struct CellPathCursor {
   int64_t step = 0;            ///< steps since the batch started
   double time0 = 0;            ///< engine time at the batch's start [s]
   std::vector<dem::Mat3d> h0;  ///< cell matrix of every specimen at the batch's start
+  std::vector<uint8_t> failed;  ///< per specimen, 1 when it failed and was stopped (empty: none)
 };
+
+/// \brief Called when specimen `specimen` of the batch failed (`failure` names it), before
+///        it is stopped (DemEngine::quarantine_specimen): the place for its report and a
+///        diagnostic snapshot of the engine.
+using CellPathFailureHandler = std::function<void(int specimen, const dem::DemFailure& failure)>;
 
 /// \brief Called with the rows of every sample: one per specimen still on its path, and
 ///        the final row of each path that ends at this step.
@@ -73,12 +80,18 @@ class CellPathBatch {
   /// \brief Whether a cell is frozen at its path's end (default), or held at L = 0 and
   ///        still stepped (the comparison of bench_campaign --length-spread).
   void set_freeze_ended(bool freeze) { freeze_ = freeze; }
+  /// \brief With a handler, a specimen that fails (DemFailure) is reported to it and
+  ///        stopped, and the others go on; without one (default) the failure ends run().
+  void set_failure_handler(CellPathFailureHandler handler) { on_failure_ = std::move(handler); }
+  /// \brief Per specimen, whether it failed and was stopped.
+  const std::vector<uint8_t>& failed() const { return failed_; }
   /// \brief The batch's cursor now (in an observer: at the sample's step).
-  CellPathCursor cursor() const { return {step_, time0_, h0_}; }
+  CellPathCursor cursor() const { return {step_, time0_, h0_, failed_}; }
   /// \brief Step the batch until every path has ended; the observer gets a sample at the
   ///        start (not when resumed: that sample came before the checkpoint), every
   ///        `sample_every` steps (>= 1) and at each path's end. Samples fall on the
-  ///        multiples of `sample_every` counted from the batch's start.
+  ///        multiples of `sample_every` counted from the batch's start. A stopped (failed)
+  ///        specimen has no more rows.
   void run(int64_t sample_every, const CellPathObserver& observer);
 
  private:
@@ -97,6 +110,8 @@ class CellPathBatch {
   int64_t step_ = 0;
   double time0_ = 0;
   bool freeze_ = true;
+  std::vector<uint8_t> failed_;
+  CellPathFailureHandler on_failure_;
 };
 
 #define GRAINLAB_CELL_PATH_BATCH_EXTERN(Space) extern template class CellPathBatch<Space>;

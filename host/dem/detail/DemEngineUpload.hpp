@@ -120,6 +120,34 @@ void DemEngine<ExecSpace>::set_specimen_frozen(int s, bool frozen) {
 }
 
 template <class ExecSpace>
+void DemEngine<ExecSpace>::quarantine_specimen(int s) {
+  require(s >= 0 && s < n_specimens(), "DemEngine::quarantine_specimen: specimen ", s, " out of range (",
+          n_specimens(), ")");
+  auto x = grains_.position;
+  auto x0 = grains_.position_at_build;
+  auto v = grains_.velocity;
+  auto w = grains_.angular_velocity;
+  auto q = grains_.orientation;
+  Kokkos::parallel_for(
+      "grainlab::DemEngine::quarantine_specimen", Kokkos::RangePolicy<ExecSpace>(spec_off_[s], spec_off_[s + 1]),
+      KOKKOS_LAMBDA(const int g) {
+        bool finite = true;
+        for (int k = 0; k < 4; ++k) finite = finite && q(g, k) - q(g, k) == 0.0;  // false for NaN and inf
+        for (int k = 0; k < 3; ++k) {
+          x(g, k) = x0(g, k);
+          v(g, k) = 0.0;
+          w(g, k) = 0.0;
+        }
+        if (!finite) {
+          q(g, 0) = 1.0;
+          q(g, 1) = q(g, 2) = q(g, 3) = 0.0;
+        }
+      });
+  Kokkos::fence();
+  set_specimen_frozen(s, true);
+}
+
+template <class ExecSpace>
 size_t DemEngine<ExecSpace>::device_bytes() const {
   using detail::view_bytes;
   size_t b =
