@@ -10,6 +10,9 @@
 #           per specimen, material data with a trajectory per specimen, plots) are there
 #   resume  SIGKILL inside a batch, --resume; SIGINT inside the next batch (exit 130,
 #           status "interrupted"), --resume: the end equals an uninterrupted campaign
+#   failure a batch with a path no cell survives (explode.csv): that specimen is reported
+#           (exit 3, campaign.json "failures", status "failed", a diagnostic snapshot) and
+#           stopped; the others finish with the rows of a campaign without it, bit for bit
 set -u
 case="$1"; g="$2"; recipe="$3"; work="$4"
 data="$(dirname "$recipe")"
@@ -91,6 +94,26 @@ resume)
   done
   out="$("$g" campaign --resume "$d" 2>&1)"; rc=$?
   [ "$rc" = 1 ] && echo "$out" | grep -q "no unfinished campaign" || fail "completed campaign resumed ($rc): $out"
+  ;;
+failure)
+  rm -rf "$work/data" "$work/with" "$work/without"; cp -r "$data" "$work/data"
+  awk '/^\[\[probes\]\]/ { exit } { print }' "$recipe" |
+    sed 's/^size = 4/size = 3/; s/^csv = "shear.csv"/csv = "explode.csv"\n[[path]]\ncsv = "shear.csv"/' > "$work/data/with.toml"
+  grep -v "^\[\[probes\]\]" "$work/data/with.toml" |
+    awk '/^csv = "explode.csv"/ { skip = 1; next } skip && /^\[\[path\]\]/ { skip = 0; next } { print }' > "$work/data/without.toml"
+  out="$("$g" campaign "$work/data/with.toml" --out "$work/with" --quiet 2>&1)"; rc=$?
+  [ "$rc" = 3 ] || fail "exit $rc, not 3, with a failing specimen: $out"
+  echo "$out" | grep -q "1 specimen(s) failed and were stopped.*: explode" || fail "failure not reported: $out"
+  grep -q '"status": "completed"' "$work/with/campaign.json" || fail "campaign with a failure not completed"
+  grep -A6 '"failures"' "$work/with/campaign.json" | grep -q "overlap beyond bound\|not finite\|runaway" ||
+    fail "campaign.json lacks the failure"
+  grep -q "^explode,explode,0,0,1,failed," "$work/with/summary.csv" || fail "summary does not mark explode failed"
+  [ -s "$work/with/failures/explode.h5" ] && [ -s "$work/with/failures/explode.xdmf" ] || fail "no diagnostic snapshot"
+  "$g" campaign "$work/data/without.toml" --out "$work/without" --quiet > /dev/null || fail "campaign without it failed"
+  for n in compression pure_shear; do
+    cmp -s <(grep "^$n," "$work/with/timeseries.csv") <(grep "^$n," "$work/without/timeseries.csv") ||
+      fail "$n beside a failing specimen differs from $n without it"
+  done
   ;;
 *) fail "unknown case" ;;
 esac

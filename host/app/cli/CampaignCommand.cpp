@@ -15,6 +15,7 @@
 #include "host/app/lab/CampaignRecipe.hpp"
 #include "host/app/lab/CampaignRun.hpp"
 #include "host/app/lab/RunFolder.hpp"
+#include "host/common/ExitCodes.hpp"
 #include "host/common/Progress.hpp"
 #include "host/common/StopSignal.hpp"
 
@@ -99,7 +100,12 @@ void add_campaign_command(CLI::App& app) {
         std::cout << " (" << static_cast<long long>(res.specimen_steps_per_second) << " specimen-steps/s)";
       std::cout << ": " << o.directory
                 << "\noutputs: campaign.json, timeseries.h5/.csv, material_data.h5, summary.csv/.json, plots/*.png\n";
-      return 0;
+      if (res.failed.empty()) return 0;
+      std::cerr << "grainlab campaign: " << res.failed.size() << " specimen(s) failed and were stopped (the others "
+                << "completed; campaign.json \"failures\", snapshots in " << o.directory << "/failures/):";
+      for (const std::string& n : res.failed) std::cerr << " " << n;
+      std::cerr << "\n";
+      return exit_status(ExitCode::numerical_failure);
     });
   });
 }

@@ -32,6 +32,7 @@
 #include "host/dem/DemEngine.hpp"
 #include "host/dem/DemEngineState.hpp"
 #include "host/dem/DemFailure.hpp"
+#include "host/dem/DemSnapshot.hpp"
 #include "host/dem/PeriodicStrain.hpp"
 #include "host/homog/MaterialRows.hpp"
 #include "host/io/AtomicFile.hpp"
@@ -278,6 +279,8 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
                   "': its rows are not those of batch ", k);
           series.specimens[s].values = std::move(so_far.specimens[s].values);
           series.specimens[s].material = std::move(so_far.specimens[s].material);
+          series.specimens[s].status = so_far.specimens[s].status;  // "failed" stays
+          series.specimens[s].attributes = so_far.specimens[s].attributes;
         }
         CellPathCursor cur;
         cur.step = c.at("step").get<int64_t>();
@@ -287,6 +290,7 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
           for (int e = 0; e < 9; ++e) a[e] = h.at(e).get<double>();
           cur.h0.push_back(a);
         }
+        for (const json& f : c.value("failed", json::array())) cur.failed.push_back(f.get<int>() != 0 ? 1 : 0);
         engine = std::make_unique<Engine>(ck.morphologies, ck.state);
         batch = std::make_unique<CellPathBatch<ExecSpace>>(*engine, ck.morphologies, paths, &cur);
       } else {
@@ -315,7 +319,12 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
         const CellPathCursor cur = batch->cursor();
         json h0 = json::array();
         for (const dem::Mat3d& a : cur.h0) h0.push_back(std::vector<double>(a.begin(), a.end()));
-        write_json(cursor_path, {{"batch", k}, {"step", cur.step}, {"time0", cur.time0}, {"h0", h0}, {"files", stem}});
+        write_json(cursor_path, {{"batch", k},
+                                 {"step", cur.step},
+                                 {"time0", cur.time0},
+                                 {"h0", h0},
+                                 {"failed", cur.failed},
+                                 {"files", stem}});
         if (!last_files.empty()) {
           remove_file(dir + "/checkpoints/" + last_files + ".h5");
           remove_file(dir + "/checkpoints/" + last_files + ".rows.h5");
@@ -325,6 +334,28 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
         last_ck_step = step;
       };
       int ended = 0;
+      // A specimen that fails is reported (manifest, its series, a diagnostic snapshot of
+      // the batch at the failure in failures/<specimen>) and stopped; the others go on.
+      batch->set_failure_handler([&](int s, const dem::DemFailure& f) {
+        SpecimenSeries& x = series.specimens[s];
+        io::ensure_directory(dir + "/failures");
+        const std::string snap = "failures/" + x.name;
+        dem::write_dem_snapshot(dir + "/" + snap, dem::dem_snapshot_data(*engine), base.morphologies);
+        x.status = "failed";
+        x.attributes.emplace_back("failure", f.what());
+        x.attributes.emplace_back("failure_engine_step", std::to_string(f.step()));
+        json failures = json::array();  // one entry per specimen (a resumed batch may fail again)
+        for (const json& e : m.value("failures", json::array()))
+          if (e.value("specimen", "") != x.name) failures.push_back(e);
+        failures.push_back({{"specimen", x.name}, {"batch", k}, {"engine_step", f.step()},
+                            {"message", f.what()}, {"snapshot", snap}});
+        m["failures"] = failures;
+        save();
+        ++ended;
+        if (o.progress)
+          std::cerr << "campaign '" << r.name << "': specimen '" << x.name << "' failed (" << f.what()
+                    << "); stopped, diagnostic snapshot " << dir << "/" << snap << "; the others go on\n";
+      });
       const auto wb = Clock::now();
       const auto observer = [&](const std::vector<CellPathRow>& rows) {
         const std::vector<dem::DemEnergyReport> energies = engine->energies();
@@ -369,7 +400,8 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
       batch_steps += done_in_batch(batch->total_steps()) - batch_done_before;
       done_total += done_in_batch(batch->total_steps()) - batch_done_before;
       finished += ns;
-      for (SpecimenSeries& x : series.specimens) x.status = "completed";
+      for (SpecimenSeries& x : series.specimens)
+        if (x.status != "failed") x.status = "completed";
       write_campaign_series(cat(dir, "/batches/batch_", k, ".h5"), series);
       bj["status"] = "completed";
       bj["engine_steps"] = batch->total_steps();
@@ -402,6 +434,7 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
     }
     if (o.progress) progress.finish(cat(nsp, " specimens in ", nb, " batch(es)"));
     res.wall_seconds = elapsed();
+    for (const json& f : m.value("failures", json::array())) res.failed.push_back(f.at("specimen").get<std::string>());
     res.specimen_steps_per_second = batch_wall > 0 ? batch_steps / batch_wall : 0.0;
     m["status"] = "completed";
     m["finished_utc"] = utc_now();

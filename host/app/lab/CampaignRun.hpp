@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "host/app/lab/CampaignRecipe.hpp"
 #include "kernels/KokkosCompat.hpp"
@@ -38,6 +39,7 @@ struct CampaignResult {
   int64_t specimen_steps = 0;     ///< steps of all specimens' paths
   double wall_seconds = 0;        ///< wall time of the whole campaign (every resumed part)
   double specimen_steps_per_second = 0;  ///< specimen_steps / the wall time of the batches
+  std::vector<std::string> failed;        ///< specimens that failed and were stopped
 };
 
 /// \brief Check the base states of `recipe` without running anything: every base
