@@ -10,6 +10,9 @@
 #           per specimen, material data with a trajectory per specimen, plots) are there
 #   resume  SIGKILL inside a batch, --resume; SIGINT inside the next batch (exit 130,
 #           status "interrupted"), --resume: the end equals an uninterrupted campaign
+#   sizing  [batch] size = 0: one batch of 6 in the machine's memory; with
+#           GRAINLAB_MEMORY_LIMIT set so that 2.5 specimens' measured bytes fill
+#           memory_fraction of it, 3 batches of 2; the same time series bit for bit
 #   failure a batch with a path no cell survives (explode.csv): that specimen is reported
 #           (exit 3, campaign.json "failures", status "failed", a diagnostic snapshot) and
 #           stopped; the others finish with the rows of a campaign without it, bit for bit
@@ -94,6 +97,21 @@ resume)
   done
   out="$("$g" campaign --resume "$d" 2>&1)"; rc=$?
   [ "$rc" = 1 ] && echo "$out" | grep -q "no unfinished campaign" || fail "completed campaign resumed ($rc): $out"
+  ;;
+sizing)
+  rm -rf "$work/data" "$work/free" "$work/tight"; cp -r "$data" "$work/data"
+  sed 's/^size = 4/size = 0/' "$recipe" > "$work/data/auto.toml"
+  "$g" campaign "$work/data/auto.toml" --out "$work/free" --quiet > /dev/null || fail "campaign failed"
+  j="$work/free/campaign.json"
+  grep -q '"chosen_by": "memory"' "$j" && grep -q '"batch_size": 6' "$j" || fail "not one batch of 6 from memory: $(grep -A10 batch_sizing "$j")"
+  bytes=$(grep -Eo '"bytes_per_specimen": [0-9.e+]+' "$j" | grep -Eo '[0-9.e+]+$')
+  limit=$(awk -v b="$bytes" 'BEGIN { printf "%.0f", 2.5 * b / 0.5 }')
+  GRAINLAB_MEMORY_LIMIT=$limit "$g" campaign "$work/data/auto.toml" --out "$work/tight" --quiet > /dev/null ||
+    fail "campaign with GRAINLAB_MEMORY_LIMIT=$limit failed"
+  j="$work/tight/campaign.json"
+  grep -q '"batch_size": 2' "$j" && [ "$(grep -c '"index"' "$j")" = 3 ] ||
+    fail "not 3 batches of 2 with $limit bytes: $(grep -A10 batch_sizing "$j")"
+  cmp -s "$work/free/timeseries.csv" "$work/tight/timeseries.csv" || fail "batches of 2 differ from one batch of 6"
   ;;
 failure)
   rm -rf "$work/data" "$work/with" "$work/without"; cp -r "$data" "$work/data"
