@@ -7,6 +7,7 @@
 #include <cmath>
 #include <initializer_list>
 #include <set>
+#include <sstream>
 #include <string>
 #include <toml.hpp>
 #include <vector>
@@ -144,6 +145,24 @@ class TomlTable {
   const toml::value& v_;
   std::string where_;
 };
+
+/// \brief Parse `text`, the contents of the file `path`, as TOML; a syntax error throws
+///        grainlab::Error "<what> '<path>': <the parser's message>".
+inline toml::value parse_toml_text(const std::string& text, const std::string& path, const std::string& what) {
+  try {
+    std::istringstream in(text);
+    return toml::parse(in, path);
+  } catch (const std::exception& e) {
+    throw Error(cat(what, " '", path, "': ", e.what()));
+  }
+}
+
+/// \brief Require the key 'version' of `top` to be `version`, the one this grainlab reads.
+inline void require_version(const TomlTable& top, int64_t version) {
+  require(top.has("version"), "missing key 'version' (this grainlab reads version ", version, ")");
+  require(top.integer("version") == version, "version ", top.integer("version"),
+          " is not supported; this grainlab reads version ", version, " only");
+}
 
 }  // namespace io
 }  // namespace grainlab

@@ -103,21 +103,12 @@ CampaignRecipe parse_campaign_recipe(const std::string& path, const std::string&
   }
   const auto slash = path.find_last_of('/');
   r.directory = !directory.empty() ? directory : slash == std::string::npos ? std::string(".") : path.substr(0, slash);
-  toml::value root;
-  try {
-    std::istringstream in(r.text);
-    root = toml::parse(in, path);
-  } catch (const std::exception& e) {
-    throw Error(cat("campaign recipe '", path, "': ", e.what()));
-  }
+  const toml::value root = io::parse_toml_text(r.text, path, "campaign recipe");
   const auto where = [&](const Error& e) { return cat("campaign recipe '", path, "': ", e.what()); };
   try {
     const io::TomlTable top(root, "recipe");
     top.allow({"version", "campaign", "base", "batch", "output", "path", "probes"});
-    require(top.has("version"), "missing key 'version' (this grainlab reads version ", kCampaignRecipeVersion,
-            ")");
-    require(top.integer("version") == kCampaignRecipeVersion, "version ", top.integer("version"),
-            " is not supported; this grainlab reads version ", kCampaignRecipeVersion, " only");
+    io::require_version(top, kCampaignRecipeVersion);
     if (top.has("campaign")) {
       const io::TomlTable c = top.table("campaign");
       c.allow({"name"});

@@ -358,20 +358,11 @@ LabRecipe parse_lab_recipe(const std::string& path) {
   r.material.kt = 2.7e4;
   r.material.mu = 0.4;
   r.material.restitution = 0.6;
-  toml::value root;
-  try {
-    std::istringstream in(r.text);
-    root = toml::parse(in, path);
-  } catch (const std::exception& e) {
-    throw Error(cat("recipe '", path, "': ", e.what()));
-  }
+  const toml::value root = io::parse_toml_text(r.text, path, "recipe");
   try {
     const io::TomlTable top(root, "recipe");
     top.allow({"version", "run", "morphology", "material", "engine", "output", "stage"});
-    require(top.has("version"), "missing key 'version' (this grainlab reads version ", kLabRecipeVersion,
-            ")");
-    require(top.integer("version") == kLabRecipeVersion, "version ", top.integer("version"),
-            " is not supported; this grainlab reads version ", kLabRecipeVersion, " only");
+    io::require_version(top, kLabRecipeVersion);
     if (top.has("run")) {
       const io::TomlTable run = top.table("run");
       run.allow({"name", "seed", "start", "boundary", "checkpoint_every_steps", "checkpoint_every_seconds"});
