@@ -2,12 +2,17 @@
 /// \brief Strain-path tables of periodic cells (host/lab/StrainPath.hpp): a table is read
 ///        exactly, its segment rates are the strain increments over the durations, its
 ///        steps round the durations, and every malformed table is refused naming the
-///        file, the line and the column.
+///        file, the line and the column; strain-path sets (HDF5) are read back exactly,
+///        refused naming the file and the path, and feed campaign recipes ([[path]] h5,
+///        select); generated strain probes have the norm and direction asked for.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <fstream>
 #include <string>
 
+#include "host/app/lab/CampaignRecipe.hpp"
 #include "host/common/Error.hpp"
 #include "host/lab/StrainPath.hpp"
 #include "support/ScratchDir.hpp"
@@ -69,6 +74,86 @@ TEST(LabStrainPath, malformed_tables_are_refused_naming_file_line_and_column) {
   expect_refused(std::string(kHead) + "0,0,0,0,0,0,0\n1e-12,0,0,0.1,0,0,0\n", "rate of");
   expect_refused(std::string(kHead), "at least two rows");
   expect_refused("", "no header line");
+}
+
+lab::StrainPathTable gauss_point(const std::string& name, double e) {
+  lab::StrainPathTable p;
+  p.name = name;
+  p.t = {0.0, 1e-3, 2.5e-3};
+  p.eps = {{0, 0, 0, 0, 0, 0}, {e, 0, -2 * e, 0, 0, 0.5 * e}, {e, 0.25 * e, -e, 0, 1e-5, 0}};
+  return p;
+}
+
+TEST(LabStrainPath, a_set_of_paths_is_written_read_back_and_feeds_a_campaign) {
+  const std::string file = (test::process_scratch_dir("strain_path") / "gauss.h5").string();
+  const std::vector<lab::StrainPathTable> set = {gauss_point("gp0", 1e-3), gauss_point("gp1", -2e-3),
+                                                 gauss_point("gp2", 5e-4)};
+  lab::write_strain_paths_hdf5(file, set);
+  const std::vector<lab::StrainPathTable> back = lab::read_strain_paths_hdf5(file);
+  ASSERT_EQ(back.size(), set.size());
+  for (size_t k = 0; k < set.size(); ++k) {
+    EXPECT_EQ(back[k].name, set[k].name);
+    EXPECT_EQ(back[k].t, set[k].t);  // exact: float64 throughout
+    EXPECT_EQ(back[k].eps, set[k].eps);
+  }
+  // A campaign takes the whole set, or the paths it selects, in the file's order.
+  const std::string dir = test::process_scratch_dir("strain_path").string();
+  const auto recipe = [&](const std::string& name, const std::string& path_table) {
+    const std::string r = dir + "/" + name;
+    std::ofstream(r) << "version = 1\n[base]\ncheckpoint = \"" << file << "\"\n[[path]]\n" << path_table;
+    return r;
+  };
+  const lab::CampaignRecipe all = lab::parse_campaign_recipe(recipe("all.toml", "h5 = \"gauss.h5\"\n"));
+  ASSERT_EQ(all.paths.size(), 3u);
+  EXPECT_EQ(all.paths[2].table.name, "gp2");
+  EXPECT_EQ(all.paths[1].table.eps, set[1].eps);
+  const lab::CampaignRecipe two =
+      lab::parse_campaign_recipe(recipe("two.toml", "h5 = \"gauss.h5\"\nselect = [\"gp2\", \"gp0\"]\n"));
+  ASSERT_EQ(two.paths.size(), 2u);
+  EXPECT_EQ(two.paths[0].table.name, "gp0");
+  EXPECT_EQ(two.paths[1].table.name, "gp2");
+  try {
+    lab::parse_campaign_recipe(recipe("missing.toml", "h5 = \"gauss.h5\"\nselect = [\"gp9\"]\n"));
+    ADD_FAILURE() << "a missing selection was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("has no path 'gp9'"), std::string::npos) << e.what();
+  }
+  // A bad path in a set is refused naming the file and the path.
+  std::vector<lab::StrainPathTable> bad = set;
+  bad[1].eps[0][2] = 1e-4;  // a path starts from zero strain
+  EXPECT_THROW(lab::write_strain_paths_hdf5(file + ".bad", bad), Error);
+  bad[1].eps[0][2] = 0.0;
+  bad[2].name = "gp0";  // names are unique
+  EXPECT_THROW(lab::write_strain_paths_hdf5(file + ".bad", bad), Error);
+}
+
+TEST(LabStrainPath, strain_probes_have_the_norm_and_direction_asked_for) {
+  const double m = 1e-3;
+  const auto norm = [](const std::array<double, 6>& e) {
+    return std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2] + 2 * (e[3] * e[3] + e[4] * e[4] + e[5] * e[5]));
+  };
+  // Rendulic 90 deg: axial compression at zero lateral strain; 35.26 deg: isotropic.
+  const auto axial = lab::strain_probe_path("a", lab::ProbePlane::rendulic, 90.0, m, 1e-3, true);
+  ASSERT_EQ(axial.t.size(), 3u);
+  EXPECT_NEAR(axial.eps[1][2], -m, 1e-18);
+  EXPECT_NEAR(axial.eps[1][0], 0.0, 1e-18);
+  EXPECT_EQ(axial.eps[2], (std::array<double, 6>{}));  // unloaded back to zero strain
+  const auto iso =
+      lab::strain_probe_path("i", lab::ProbePlane::rendulic, std::atan(1.0 / std::sqrt(2.0)) * 180.0 / std::acos(-1.0),
+                             m, 1e-3, false);
+  ASSERT_EQ(iso.t.size(), 2u);
+  EXPECT_NEAR(iso.eps[1][0], iso.eps[1][2], 1e-18);
+  EXPECT_NEAR(norm(iso.eps[1]), m, 1e-18);
+  // Deviatoric: zero volume change, norm m, 0 deg the axial-compression direction.
+  for (double a : {0.0, 45.0, 130.0, 275.0}) {
+    const auto d = lab::strain_probe_path("d", lab::ProbePlane::deviatoric, a, m, 1e-3, false);
+    EXPECT_NEAR(d.eps[1][0] + d.eps[1][1] + d.eps[1][2], 0.0, 1e-18) << a;
+    EXPECT_NEAR(norm(d.eps[1]), m, 1e-18) << a;
+  }
+  const auto tc = lab::strain_probe_path("tc", lab::ProbePlane::deviatoric, 0.0, m, 1e-3, false);
+  EXPECT_LT(tc.eps[1][2], 0.0);
+  EXPECT_NEAR(tc.eps[1][0], tc.eps[1][1], 1e-18);
+  EXPECT_THROW(lab::probe_plane("octahedral", "plane"), Error);
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 /// \brief Strain-path tables of periodic cells (see StrainPath.hpp).
 #include "host/lab/StrainPath.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -9,7 +11,9 @@
 
 #include "host/common/Error.hpp"
 #include "host/common/Limits.hpp"
+#include "host/common/Version.hpp"
 #include "host/io/AtomicFile.hpp"
+#include "host/io/Hdf5.hpp"
 
 namespace grainlab {
 namespace lab {
@@ -96,6 +100,69 @@ dem::Mat3d strain_path_rate(const StrainPathTable& p, size_t k) {
   for (int c = 0; c < 6; ++c) d[c] = (p.eps[k + 1][c] - p.eps[k][c]) / dt;
   // Voigt order xx, yy, zz, yz, xz, xy into the symmetric row-major matrix.
   return {d[0], d[5], d[4], d[5], d[1], d[3], d[4], d[3], d[2]};
+}
+
+std::vector<StrainPathTable> read_strain_paths_hdf5(const std::string& path) {
+  const io::h5::Location root = io::h5::open_file(path);
+  io::h5::check_schema(root, kStrainPathsFormat, kStrainPathsVersion);
+  const int64_t n = root.read_attr_int("paths");
+  require(n >= 1 && n <= kMaxStrainPaths, "strain-path set '", path, "': ", n, " paths (1 to ", kMaxStrainPaths,
+          " allowed)");
+  const std::vector<std::string> names = io::h5::read_strings(root, "path_names", n);
+  const io::h5::Location all = root.open_group("paths");
+  std::vector<StrainPathTable> out;
+  for (const std::string& name : names) {
+    const std::string what = cat("strain-path set '", path, "', path '", name, "'");
+    require(all.has(name), what, ": no group /paths/", name);
+    const io::h5::Location g = all.open_group(name);
+    StrainPathTable p;
+    p.name = name;
+    p.t = io::h5::read_shaped<double>(g, "t", {-1});
+    require(p.t.size() >= 2 && p.t.size() <= kMaxStrainPathRows, what, ": ", p.t.size(), " rows (2 to ",
+            kMaxStrainPathRows, " allowed)");
+    const std::vector<double> e =
+        io::h5::read_shaped<double>(g, "eps", {static_cast<int64_t>(p.t.size()), 6});
+    p.eps.resize(p.t.size());
+    for (size_t r = 0; r < p.t.size(); ++r)
+      for (int c = 0; c < 6; ++c) p.eps[r][c] = e[6 * r + c];
+    validate_strain_path(p, what);
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+void write_strain_paths_hdf5(const std::string& path, const std::vector<StrainPathTable>& paths) {
+  require(!paths.empty() && static_cast<int64_t>(paths.size()) <= kMaxStrainPaths, "strain-path set '", path,
+          "': ", paths.size(), " paths (1 to ", kMaxStrainPaths, " allowed)");
+  std::vector<std::string> names;
+  for (const StrainPathTable& p : paths) {
+    validate_strain_path(p, cat("strain-path set '", path, "', path '", p.name, "'"));
+    bool ok = !p.name.empty() && p.name.size() <= 64 && p.name.find_first_not_of('.') != std::string::npos;
+    for (char c : p.name) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.');
+    require(ok, "strain-path set '", path, "': path name '", p.name,
+            "' must be 1-64 letters, digits, '_', '-', '.' (not only dots)");
+    require(std::find(names.begin(), names.end(), p.name) == names.end(), "strain-path set '", path,
+            "': two paths are named '", p.name, "'");
+    names.push_back(p.name);
+  }
+  io::AtomicFile out(path);
+  {
+    io::h5::Location root = io::h5::create_file(out.temp_path());
+    io::h5::write_schema(root, kStrainPathsFormat, kStrainPathsVersion);
+    root.write_attr("created_by", "grainlab " + version());
+    root.write_attr("paths", static_cast<int64_t>(paths.size()));
+    io::h5::write_strings(root, "path_names", names);
+    const io::h5::Location all = root.create_group("paths");
+    for (const StrainPathTable& p : paths) {
+      const io::h5::Location g = all.create_group(p.name);
+      std::vector<double> e;
+      for (const auto& row : p.eps) e.insert(e.end(), row.begin(), row.end());
+      g.write<double>("t", p.t, {static_cast<hsize_t>(p.t.size())});
+      g.write<double>("eps", e, {static_cast<hsize_t>(p.t.size()), 6});
+    }
+    root.close();
+  }
+  out.commit();
 }
 
 void write_strain_path_csv(const std::string& path, const StrainPathTable& p) {

@@ -33,6 +33,22 @@ constexpr size_t kMaxStrainPathRows = 10000000;
 ///        the file, the line and the column.
 StrainPathTable read_strain_path_csv(const std::string& path);
 
+/// \brief Format name and schema version of strain-path set files (HDF5).
+constexpr const char* kStrainPathsFormat = "grainlab.strain_paths";
+constexpr int64_t kStrainPathsVersion = 1;
+/// \brief The most paths one strain-path set file may hold.
+constexpr int64_t kMaxStrainPaths = 10000000;
+
+/// \brief Read a strain-path set (HDF5, docs/formats/strain-path.md "Sets of paths"):
+///        many paths in one file, e.g. the strain histories of every Gauss point of a
+///        finite-element solution. Each path is checked by the rules of the CSV tables;
+///        a refusal names the file and the path.
+std::vector<StrainPathTable> read_strain_paths_hdf5(const std::string& path);
+
+/// \brief Write a strain-path set (temporary name, then rename); names as path names
+///        (1-64 letters, digits, '_', '-', '.'; unique), every table checked first.
+void write_strain_paths_hdf5(const std::string& path, const std::vector<StrainPathTable>& paths);
+
 /// \brief Write a table in the format read_strain_path_csv reads (17 significant digits,
 ///        atomically: temporary name, then rename).
 void write_strain_path_csv(const std::string& path, const StrainPathTable& p);

@@ -2,6 +2,7 @@
 /// \brief Campaign recipes (see CampaignRecipe.hpp).
 #include "host/app/lab/CampaignRecipe.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -39,7 +40,35 @@ std::string number_text(double x) {
 }
 
 void parse_path(const io::TomlTable& t, const std::string& dir, std::vector<CampaignPath>& out) {
-  t.allow({"name", "csv"});
+  t.allow({"name", "csv", "h5", "select"});
+  require(t.has("csv") != t.has("h5"), t.where(), ": give either 'csv' (one path) or 'h5' (a set of paths)");
+  if (t.has("h5")) {
+    require(!t.has("name"), t.where(), ": 'name' applies to a 'csv' path; the paths of an 'h5' set keep their names");
+    const std::string file = resolve(dir, t.string("h5"));
+    std::vector<StrainPathTable> set;
+    try {
+      set = read_strain_paths_hdf5(file);
+    } catch (const IoError& e) {
+      throw IoError(cat(t.key("h5"), ": ", e.what()));
+    } catch (const Error& e) {
+      throw Error(cat(t.key("h5"), ": ", e.what()));
+    }
+    std::vector<std::string> select = t.has("select") ? t.strings("select") : std::vector<std::string>{};
+    for (const std::string& want : select) {
+      bool found = false;
+      for (const StrainPathTable& p : set) found = found || p.name == want;
+      require(found, t.key("select"), ": '", file, "' has no path '", want, "'");
+    }
+    for (StrainPathTable& p : set) {
+      if (!select.empty() && std::find(select.begin(), select.end(), p.name) == select.end()) continue;
+      CampaignPath c;
+      c.table = std::move(p);
+      c.attributes = {{"source", "h5"}, {"file", file}};
+      out.push_back(std::move(c));
+    }
+    return;
+  }
+  require(!t.has("select"), t.where(), ": 'select' applies to an 'h5' set");
   const std::string file = resolve(dir, t.string("csv"));
   CampaignPath p;
   try {
