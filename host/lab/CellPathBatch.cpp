@@ -96,7 +96,7 @@ void CellPathBatch<ExecSpace>::run(int64_t sample_every, const CellPathObserver&
   require(sample_every >= 1, "cell path batch: sample_every must be >= 1, got ", sample_every);
   const int ns = engine_.n_specimens();
   // Where every path stands at step_ (0, or the step of a resumed checkpoint): its
-  // segment, the step it leaves it, or its end (held at L = 0).
+  // segment, the step it leaves it, or its end (L = 0, frozen unless set_freeze_ended(false)).
   std::vector<size_t> segment(ns, 0);
   std::vector<int64_t> next_change(ns, 0);
   std::vector<uint8_t> active(ns, 1), none(ns, 0);
