@@ -230,7 +230,8 @@ class BroadPhase {
             const Vec3 f = cl(s).fractional(Vec3{pos(i, 0), pos(i, 1), pos(i, 2)});
             const double fv[3] = {f.x, f.y, f.z};
             // Bins of the fractional coordinates modulo 1: a grain a little outside the
-            // cell (its specimen not wrapped at this build) is binned as its image.
+            // cell (grains are wrapped at fixed steps, not at every build) is binned as
+            // its image.
             for (int k = 0; k < 3; ++k) {
               const double b = kmath::floor(fv[k] * dims(s, k));
               const int d = dims(s, k);

@@ -298,8 +298,9 @@ struct GrainPairForces {
     f.id_base =
         d == 0 ? 0 : morph.node_offset(grains.morphology(i) + 1) - morph.node_offset(grains.morphology(i));
     f.c0 = morph.cluster_offset(ma);
-    // A frozen specimen's pairs (both grains frozen) have no clusters: no contact.
-    const bool frozen = grains.flags(i) & kGrainFrozen;
+    // Devices: a frozen specimen's pairs (both grains frozen) have no clusters, no
+    // contact (host backends return before the frame, operator()).
+    const bool frozen = Traits::pair_sums_in_scratch && (grains.flags(i) & kGrainFrozen);
     f.c1 = spheres_overlap && !frozen ? morph.cluster_offset(ma + 1) : f.c0;
     f.a_is_first = a_is_first;
     return f;

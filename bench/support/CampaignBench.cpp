@@ -47,8 +47,7 @@ nlohmann::json run_backend(const CampaignBenchOptions& o, const std::vector<morp
   double specimen_steps = 0.0;  // steps of every path, summed
   int64_t longest = 0;
   for (const auto& p : paths) {
-    int64_t n = 0;
-    for (int64_t k : lab::strain_path_steps(p, cell.dt)) n += k;
+    const int64_t n = lab::strain_path_total_steps(p, cell.dt);
     specimen_steps += double(n);
     longest = std::max(longest, n);
   }

@@ -6,10 +6,11 @@
 ///        one batched Homogenizer reduction per sample. Segment k runs round(dt_k / dt)
 ///        steps at the rate that gives the table's strain increment exactly. A specimen
 ///        whose path has ended is frozen (DemEngine::set_specimen_frozen: not integrated,
-///        its pairs not evaluated) until the longest path ends. A batch can stop at any sample and continue later from a checkpoint
-///        of the engine and its cursor (CellPathCursor), with the same steps and rows as
-///        an uninterrupted run. Compiled once per enabled backend in
-///        host/lab/CellPathBatch.cpp (`extern template` below).
+///        its pairs not evaluated) until the longest path ends. A batch can stop at any
+///        sample and continue later from a checkpoint of the engine and its cursor
+///        (CellPathCursor), with the same steps and rows as an uninterrupted run.
+///        Compiled once per enabled backend in host/lab/CellPathBatch.cpp (`extern
+///        template` below).
 #pragma once
 
 #include <cstdint>

@@ -3,7 +3,6 @@
 #include "host/lab/StrainPath.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +10,7 @@
 
 #include "host/common/Error.hpp"
 #include "host/common/Limits.hpp"
+#include "host/common/Names.hpp"
 #include "host/common/Version.hpp"
 #include "host/io/AtomicFile.hpp"
 #include "host/io/Hdf5.hpp"
@@ -137,9 +137,7 @@ void write_strain_paths_hdf5(const std::string& path, const std::vector<StrainPa
   std::vector<std::string> names;
   for (const StrainPathTable& p : paths) {
     validate_strain_path(p, cat("strain-path set '", path, "', path '", p.name, "'"));
-    bool ok = !p.name.empty() && p.name.size() <= 64 && p.name.find_first_not_of('.') != std::string::npos;
-    for (char c : p.name) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.');
-    require(ok, "strain-path set '", path, "': path name '", p.name,
+    require(is_plain_name(p.name), "strain-path set '", path, "': path name '", p.name,
             "' must be 1-64 letters, digits, '_', '-', '.' (not only dots)");
     require(std::find(names.begin(), names.end(), p.name) == names.end(), "strain-path set '", path,
             "': two paths are named '", p.name, "'");
@@ -215,6 +213,12 @@ std::vector<int64_t> strain_path_steps(const StrainPathTable& p, double dt) {
     n.push_back(std::max<int64_t>(
         1, checked_count(std::round((p.t[k + 1] - p.t[k]) / dt), kMaxSteps, cat("strain path '", p.name, "' segment ", k + 1, ": steps"),
                          "the most steps a stage may take")));
+  return n;
+}
+
+int64_t strain_path_total_steps(const StrainPathTable& p, double dt) {
+  int64_t n = 0;
+  for (int64_t k : strain_path_steps(p, dt)) n += k;
   return n;
 }
 

@@ -81,5 +81,8 @@ StrainPathTable strain_probe_path(std::string name, ProbePlane plane, double ang
 /// \brief Engine steps of each segment at time step dt: round(dt_k / dt), at least 1.
 std::vector<int64_t> strain_path_steps(const StrainPathTable& p, double dt);
 
+/// \brief Engine steps of the whole path at time step dt (strain_path_steps, summed).
+int64_t strain_path_total_steps(const StrainPathTable& p, double dt);
+
 }  // namespace lab
 }  // namespace grainlab

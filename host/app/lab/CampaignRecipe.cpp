@@ -13,6 +13,7 @@
 #include "host/app/lab/LabRecipe.hpp"
 #include "host/common/Error.hpp"
 #include "host/common/Limits.hpp"
+#include "host/common/Names.hpp"
 #include "host/io/TomlTable.hpp"
 
 namespace grainlab {
@@ -22,14 +23,6 @@ namespace {
 std::string resolve(const std::string& dir, const std::string& p) {
   if (p.empty() || p[0] == '/') return p;
   return dir.empty() ? p : dir + "/" + p;
-}
-
-/// A path or specimen name: one file-name component of letters, digits, '_', '-', '.'.
-bool valid_path_name(const std::string& s) {
-  if (s.empty() || s.size() > 64 || s.find_first_not_of('.') == std::string::npos) return false;
-  for (char c : s)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) return false;
-  return true;
 }
 
 std::string number_text(double x) {
@@ -142,7 +135,7 @@ CampaignRecipe parse_campaign_recipe(const std::string& path, const std::string&
       const io::TomlTable c = top.table("campaign");
       c.allow({"name"});
       r.name = c.string_or("name", r.name);
-      require(valid_path_name(r.name), c.key("name"),
+      require(is_plain_name(r.name), c.key("name"),
               " must be 1-64 letters, digits, '_', '-', '.' (not only dots), got '", r.name, "'");
     }
     const io::TomlTable base = top.table("base");
@@ -183,7 +176,7 @@ CampaignRecipe parse_campaign_recipe(const std::string& path, const std::string&
     require(!r.paths.empty(), "no loading paths: add [[path]] tables (strain-path CSV) or [[probes]] sets");
     std::set<std::string> names;
     for (const CampaignPath& p : r.paths) {
-      require(valid_path_name(p.table.name), "path name '", p.table.name,
+      require(is_plain_name(p.table.name), "path name '", p.table.name,
               "' must be 1-64 letters, digits, '_', '-', '.' (not only dots); set 'name'");
       require(names.insert(p.table.name).second, "two paths are named '", p.table.name,
               "': path names must be unique (set 'name')");

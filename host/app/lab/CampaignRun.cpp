@@ -67,13 +67,6 @@ dem::DemCheckpoint read_base(const std::string& path) {
   return c;
 }
 
-/// The campaign's specimen-steps: specimen i runs its path's steps at its base's dt.
-int64_t path_steps(const StrainPathTable& t, double dt) {
-  int64_t n = 0;
-  for (int64_t k : strain_path_steps(t, dt)) n += k;
-  return n;
-}
-
 void remove_file(const std::string& path) {
   std::error_code ec;
   fs::remove(path, ec);
@@ -158,21 +151,29 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
     std::vector<std::string> bases = r.base_checkpoints;
     if (!r.base_recipe.empty()) bases = {run_base_recipe<ExecSpace>(r, dir, o.progress)};
     m["base_checkpoints"] = bases;
-    // Every base read once: its time step (the steps of its paths) and its checks.
+    // Every base read once: its time step (the steps of its paths) and its checks. The
+    // base of the batch that runs is kept (base 0 first: it also sizes the batches).
     std::vector<double> dt(bases.size());
-    std::map<int, dem::DemCheckpoint> cache;  // the base of the batch that runs
-    for (size_t b = 0; b < bases.size(); ++b) dt[b] = read_base(bases[b]).state.dt;
+    int kept = -1;
+    dem::DemCheckpoint base;
+    for (size_t b = 0; b < bases.size(); ++b) {
+      dem::DemCheckpoint c = read_base(bases[b]);
+      dt[b] = c.state.dt;
+      if (b == 0) {
+        base = std::move(c);
+        kept = 0;
+      }
+    }
     std::vector<int64_t> steps_of(nsp);
     for (int i = 0; i < nsp; ++i) {
-      steps_of[i] = path_steps(r.paths[specimens[i].path].table, dt[specimens[i].base]);
+      steps_of[i] = strain_path_total_steps(r.paths[specimens[i].path].table, dt[specimens[i].base]);
       res.specimen_steps += steps_of[i];
     }
     m["specimen_steps"] = res.specimen_steps;
     if (!m.contains("batches")) {
       // Batch size: the device memory one specimen measurably takes (an engine of the
       // base state), against the free memory of the device (or the host).
-      const dem::DemCheckpoint c0 = read_base(bases[0]);
-      Engine one(c0.morphologies, c0.state);
+      Engine one(base.morphologies, base.state);
       const double bytes = static_cast<double>(one.device_bytes());
       double free = device_free_memory_bytes<ExecSpace>();
       const bool device = free >= 0;
@@ -243,11 +244,10 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
         idx.push_back(index_of.at(n));
       }
       const int ns = static_cast<int>(idx.size());
-      if (!cache.count(b)) {
-        cache.clear();
-        cache.emplace(b, read_base(bases[b]));
+      if (kept != b) {
+        base = read_base(bases[b]);
+        kept = b;
       }
-      const dem::DemCheckpoint& base = cache.at(b);
       std::vector<StrainPathTable> paths;
       CampaignSeries series;
       series.material_columns = material_columns;
@@ -311,6 +311,11 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
       // (the commit point); the files of the checkpoint before are removed after.
       auto last_ck_wall = Clock::now();
       int64_t last_ck_step = step_start;
+      const auto remove_checkpoint = [&](const std::string& stem) {
+        if (stem.empty()) return;
+        remove_file(dir + "/checkpoints/" + stem + ".h5");
+        remove_file(dir + "/checkpoints/" + stem + ".rows.h5");
+      };
       const auto checkpoint = [&](int64_t step) {
         const std::string stem = cat("batch_", k, "_step", step);
         if (stem == last_files) return;
@@ -325,10 +330,7 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
                                  {"h0", h0},
                                  {"failed", cur.failed},
                                  {"files", stem}});
-        if (!last_files.empty()) {
-          remove_file(dir + "/checkpoints/" + last_files + ".h5");
-          remove_file(dir + "/checkpoints/" + last_files + ".rows.h5");
-        }
+        remove_checkpoint(last_files);
         last_files = stem;
         last_ck_wall = Clock::now();
         last_ck_step = step;
@@ -358,6 +360,7 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
       });
       const auto wb = Clock::now();
       const auto observer = [&](const std::vector<CellPathRow>& rows) {
+        const CellPathCursor cur = batch->cursor();  // at the sample's step
         const std::vector<dem::DemEnergyReport> energies = engine->energies();
         for (const CellPathRow& row : rows) {
           SpecimenSeries& x = series.specimens[row.specimen];
@@ -365,12 +368,12 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
           x.values.insert(x.values.end(), v.begin(), v.end());
           if (!material_columns.empty()) {
             const std::vector<double> mr = homog::dem_material_row(
-                row.micro, dem::periodic_mandel_strain(engine->cell(row.specimen), batch->cursor().h0[row.specimen]));
+                row.micro, dem::periodic_mandel_strain(engine->cell(row.specimen), cur.h0[row.specimen]));
             x.material.insert(x.material.end(), mr.begin(), mr.end());
           }
           if (row.path_end) ++ended;
         }
-        const int64_t step = batch->cursor().step;
+        const int64_t step = cur.step;
         if (o.progress)
           progress.update(done_total - batch_done_before + done_in_batch(step), -1.0,
                           cat("specimens ", finished + ended, "/", nsp, ", batch ", k + 1, "/", nb));
@@ -397,8 +400,9 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
       }
       const double w = std::chrono::duration<double>(Clock::now() - wb).count();
       batch_wall += w;
-      batch_steps += done_in_batch(batch->total_steps()) - batch_done_before;
-      done_total += done_in_batch(batch->total_steps()) - batch_done_before;
+      const int64_t done_here = done_in_batch(batch->total_steps()) - batch_done_before;
+      batch_steps += done_here;
+      done_total += done_here;
       finished += ns;
       for (SpecimenSeries& x : series.specimens)
         if (x.status != "failed") x.status = "completed";
@@ -408,10 +412,7 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
       bj["wall_seconds"] = bj.value("wall_seconds", 0.0) + w;
       save();  // the batch is done: its checkpoint files go
       remove_file(cursor_path);
-      if (!last_files.empty()) {
-        remove_file(dir + "/checkpoints/" + last_files + ".h5");
-        remove_file(dir + "/checkpoints/" + last_files + ".rows.h5");
-      }
+      remove_checkpoint(last_files);
       // The campaign's results so far: every completed batch.
       current = "(outputs)";
       CampaignSeries all;

@@ -10,6 +10,7 @@
 
 #include "host/common/Error.hpp"
 #include "host/common/Limits.hpp"
+#include "host/common/Names.hpp"
 #include "host/dem/DemCheckpoint.hpp"
 #include "host/dem/DemLimits.hpp"
 #include "host/io/TomlTable.hpp"
@@ -261,14 +262,6 @@ void check_boundary(const io::TomlTable& t, const Stage& stage, bool periodic) {
   }
 }
 
-bool valid_name(const std::string& s) {
-  if (s.empty() || s.size() > 64) return false;
-  if (s.find_first_not_of('.') == std::string::npos) return false;  // "." and "..": not a folder name
-  for (char c : s)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) return false;
-  return true;
-}
-
 }  // namespace
 
 namespace {
@@ -367,7 +360,7 @@ LabRecipe parse_lab_recipe(const std::string& path) {
       const io::TomlTable run = top.table("run");
       run.allow({"name", "seed", "start", "boundary", "checkpoint_every_steps", "checkpoint_every_seconds"});
       r.name = run.string_or("name", r.name);
-      require(valid_name(r.name), run.key("name"),
+      require(is_plain_name(r.name), run.key("name"),
               " must be 1-64 letters, digits, '_', '-', '.' (not only dots: runs/.. would be the working "
               "directory), got '",
               r.name, "'");
@@ -399,7 +392,7 @@ LabRecipe parse_lab_recipe(const std::string& path) {
       s.type = t.string("type");
       s.stage = parse_stage(t, s.type);
       s.name = t.string_or("name", cat(index, "_", s.type));
-      require(valid_name(s.name), t.key("name"), " must be 1-64 letters, digits, '_', '-', '.', got '",
+      require(is_plain_name(s.name), t.key("name"), " must be 1-64 letters, digits, '_', '-', '.', got '",
               s.name, "'");
       require(names.insert(s.name).second, t.key("name"), ": stage name '", s.name, "' is used twice");
       validate_stage(s.stage, s.name);

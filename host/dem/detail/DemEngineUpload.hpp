@@ -110,12 +110,13 @@ template <class ExecSpace>
 void DemEngine<ExecSpace>::set_specimen_frozen(int s, bool frozen) {
   require(s >= 0 && s < n_specimens(), "DemEngine::set_specimen_frozen: specimen ", s, " out of range (",
           n_specimens(), ")");
+  const uint32_t set = frozen ? uint32_t(kGrainFrozen) : 0u, keep = ~uint32_t(kGrainFrozen);
   for (int g = spec_off_[s]; g < spec_off_[s + 1]; ++g)  // the setup's flags match the state's
-    setup_.grains[g].flags = frozen ? (setup_.grains[g].flags | kGrainFrozen) : (setup_.grains[g].flags & ~uint32_t(kGrainFrozen));
+    setup_.grains[g].flags = (setup_.grains[g].flags & keep) | set;
   auto flags = grains_.flags;
   Kokkos::parallel_for(
       "grainlab::DemEngine::set_specimen_frozen", Kokkos::RangePolicy<ExecSpace>(spec_off_[s], spec_off_[s + 1]),
-      KOKKOS_LAMBDA(const int g) { flags(g) = frozen ? (flags(g) | kGrainFrozen) : (flags(g) & ~uint32_t(kGrainFrozen)); });
+      KOKKOS_LAMBDA(const int g) { flags(g) = (flags(g) & keep) | set; });
   Kokkos::fence();
 }
 
