@@ -109,4 +109,11 @@ struct HookeanCoulomb {
   KOKKOS_INLINE_FUNCTION static double max_stiffness(const Params& p) { return p.kn > p.kt ? p.kn : p.kt; }
 };
 
+/// \brief Reduced mass of a pair; a fixed grain counts as infinitely heavy.
+KOKKOS_INLINE_FUNCTION double effective_mass(double m1, bool fixed1, double m2, bool fixed2) {
+  if (fixed1 && !fixed2) return m2;
+  if (fixed2 && !fixed1) return m1;
+  return m1 * m2 / (m1 + m2);
+}
+
 }  // namespace grainlab

@@ -74,13 +74,6 @@ KOKKOS_INLINE_FUNCTION bool contact_sample(const GridPtr& phi, const LevelSetHea
   return s.value < 0.0;
 }
 
-/// \brief Reduced mass of a pair; a fixed grain counts as infinitely heavy.
-KOKKOS_INLINE_FUNCTION double effective_mass(double m1, bool fixed1, double m2, bool fixed2) {
-  if (fixed1 && !fixed2) return m2;
-  if (fixed2 && !fixed1) return m1;
-  return m1 * m2 / (m1 + m2);
-}
-
 /// \brief Look up node `id` in the `n` old slots starting at `base`; returns its shear
 ///        history or zero.
 template <class History>

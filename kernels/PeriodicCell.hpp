@@ -223,37 +223,63 @@ struct PeriodicKernels {
         });
   }
 
-  /// \brief v += dL (x - origin) for the free grains [g0, g1) (change of the affine
-  ///        field when L changes by dL); returns the change of their translational
-  ///        kinetic energy [J] (work done by the cell on the specimen).
-  static double add_affine_velocity(const PeriodicCell& cell, const double dL[3][3], int g0, int g1,
-                                    const Vec3View& position, const Vec3View& velocity,
-                                    const Kokkos::View<double*, memory_space>& mass,
-                                    const Kokkos::View<uint32_t*, memory_space>& flags, uint32_t fixed_flag) {
-    double dk = 0.0;
-    if (g1 <= g0) return dk;
-    PeriodicCell d = cell;  // carries dL in its L slot
-    for (int r = 0; r < 3; ++r)
-      for (int k = 0; k < 3; ++k) d.L[r][k] = dL[r][k];
+  /// \brief For every specimen s whose `change(s)` is periodic with a non-zero L slot
+  ///        (carrying the change dL of its velocity gradient; origin that of the cell):
+  ///        v += dL (x - origin) for its free grains [specimen_offset(s),
+  ///        specimen_offset(s+1)) (the change of the affine field when L changes by dL).
+  ///        Returns per specimen the change of their translational kinetic energy [J]
+  ///        (work done by the cell on the specimen). One team per specimen, its grains
+  ///        summed in order by the team: deterministic. `work_scratch` as in
+  ///        shifts_and_power.
+  static std::vector<double> add_affine_velocity(const CellView& change,
+                                                 const Kokkos::View<int32_t*, memory_space>& specimen_offset,
+                                                 const Vec3View& position, const Vec3View& velocity,
+                                                 const Kokkos::View<double*, memory_space>& mass,
+                                                 const Kokkos::View<uint32_t*, memory_space>& flags,
+                                                 uint32_t fixed_flag,
+                                                 Kokkos::View<double*, memory_space>& work_scratch) {
+    const int ns = static_cast<int>(specimen_offset.extent(0)) - 1;
+    std::vector<double> out(ns > 0 ? ns : 0, 0.0);
+    if (ns <= 0) return out;
+    if (work_scratch.extent(0) != size_t(ns))
+      work_scratch = Kokkos::View<double*, memory_space>(
+          Kokkos::view_alloc(Kokkos::WithoutInitializing, "grainlab::PeriodicCell::affine_work"), ns);
+    auto work = work_scratch;
+    auto so = specimen_offset;
+    auto cl = change;
     auto x = position;
     auto v = velocity;
     auto m = mass;
     auto fl = flags;
-    Kokkos::parallel_reduce(
-        "grainlab::PeriodicCell::add_affine_velocity", Kokkos::RangePolicy<ExecSpace>(g0, g1),
-        KOKKOS_LAMBDA(const int g, double& acc) {
-          if (fl(g) & fixed_flag) return;
-          const Vec3 u =
-              d.gradient_times(Vec3{x(g, 0) - d.origin[0], x(g, 1) - d.origin[1], x(g, 2) - d.origin[2]});
-          const Vec3 v0{v(g, 0), v(g, 1), v(g, 2)};
-          const Vec3 v1 = v0 + u;
-          acc += 0.5 * m(g) * (norm2(v1) - norm2(v0));
-          v(g, 0) = v1.x;
-          v(g, 1) = v1.y;
-          v(g, 2) = v1.z;
-        },
-        dk);
-    return dk;
+    Kokkos::parallel_for(
+        "grainlab::PeriodicCell::add_affine_velocity", Kokkos::TeamPolicy<ExecSpace>(ns, Kokkos::AUTO),
+        KOKKOS_LAMBDA(const member_type& team) {
+          const int s = team.league_rank();
+          const PeriodicCell d = cl(s);
+          bool zero = true;
+          for (int r = 0; r < 3; ++r)
+            for (int k = 0; k < 3; ++k) zero = zero && d.L[r][k] == 0.0;
+          double dk = 0.0;
+          if (d.periodic && !zero)
+            Kokkos::parallel_reduce(
+                Kokkos::TeamThreadRange(team, so(s), so(s + 1)),
+                [&](const int g, double& acc) {
+                  if (fl(g) & fixed_flag) return;
+                  const Vec3 u = d.gradient_times(
+                      Vec3{x(g, 0) - d.origin[0], x(g, 1) - d.origin[1], x(g, 2) - d.origin[2]});
+                  const Vec3 v0{v(g, 0), v(g, 1), v(g, 2)};
+                  const Vec3 v1 = v0 + u;
+                  acc += 0.5 * m(g) * (norm2(v1) - norm2(v0));
+                  v(g, 0) = v1.x;
+                  v(g, 1) = v1.y;
+                  v(g, 2) = v1.z;
+                },
+                dk);
+          Kokkos::single(Kokkos::PerTeam(team), [&]() { work(s) = dk; });
+        });
+    auto hw = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), work);
+    for (int s = 0; s < ns; ++s) out[s] = hw(s);
+    return out;
   }
 };
 

@@ -178,8 +178,11 @@ TEST(TEST_CATEGORY, lab_periodic_consolidation_reaches_target_void_ratio) {
         << r.summary;
   // The trials: the two ends of the bracket [0, material mu] first, then at least one
   // secant trial between them (the target is inside the bracket). Physics: a higher
-  // consolidation friction holds a looser structure, so the void ratio grows
-  // monotonically with the friction over all trials.
+  // consolidation friction holds a looser structure, so the void ratio grows with the
+  // friction over all trials, up to the scatter of one 100-grain consolidation: runs that
+  // differ only in rounding (Serial against two OpenMP threads) gave e = 0.681 and 0.660
+  // at the same secant friction (0.34), so two trials closer than 0.025 in e are not
+  // ordered by the physics.
   std::vector<std::pair<double, double>> t = search_trials(r.summary);
   ASSERT_GE(t.size(), 3u) << r.summary;
   EXPECT_EQ(t[0].first, 0.0);
@@ -187,7 +190,7 @@ TEST(TEST_CATEGORY, lab_periodic_consolidation_reaches_target_void_ratio) {
   EXPECT_LT(t[0].second, want.target_void_ratio) << r.summary;
   EXPECT_GT(t[1].second, want.target_void_ratio) << r.summary;
   std::sort(t.begin(), t.end());
-  for (size_t k = 1; k < t.size(); ++k) EXPECT_GE(t[k].second, t[k - 1].second) << r.summary;
+  for (size_t k = 1; k < t.size(); ++k) EXPECT_GE(t[k].second, t[k - 1].second - 0.025) << r.summary;
   EXPECT_EQ(c.state.setup.materials[0].mu, recipe.material.mu);  // material friction restored
   // The next stage continues from the reached state: a target below the frictionless void
   // ratio of that state is out of reach; the search stops after the two ends of the

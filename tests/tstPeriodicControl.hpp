@@ -17,53 +17,19 @@
 #include "host/lab/PeriodicLab.hpp"
 #include "host/morphology/GrainBuilder.hpp"
 #include "support/DemTestSupport.hpp"
+#include "support/PeriodicCellSupport.hpp"
 
 namespace {
 
 using namespace grainlab;
 using Exec = TEST_EXECSPACE;
 
-constexpr double kRadius = 0.5e-3;  // sphere radius [m]
-constexpr double kDensity = 2500.0;
-constexpr double kPressure = 1.0e5;  // consolidation pressure [Pa]
-
-const std::vector<morphology::LevelSetGrain>& spheres() {
-  static const std::vector<morphology::LevelSetGrain> m = [] {
-    morphology::BuildOptions opt;
-    opt.cells_per_diameter = 20;
-    opt.nodes = 150;
-    return std::vector<morphology::LevelSetGrain>{morphology::make_sphere(kRadius, opt)};
-  }();
-  return m;
-}
-
-lab::PeriodicLabSettings lab_settings() {
-  lab::PeriodicLabSettings s;
-  s.servo.diameter = 2.0 * kRadius;
-  s.servo.density = kDensity;
-  s.progress = false;
-  return s;
-}
-
-/// 27 frictional spheres (thesis Table 3.1 law: k_n 3e4, k_t 2.7e4 N/m, mu 0.4, e 0.6),
-/// inserted at random at solid fraction 0.3, consolidated to 100 kPa (a fast servo,
-/// I <= 0.02, then I <= 1e-3 until within 1% for 200 steps). Built once per test binary.
-const dem::DemEngineState& consolidated_state() {
-  static const dem::DemEngineState st = [] {
-    lab::PeriodicSpecimenOptions o;
-    o.grains = 27;
-    o.solid_fraction = 0.3;
-    o.material = test::material(kDensity, 3.0e4, 2.7e4, 0.4, 0.6);
-    o.seed = 3;
-    dem::DemEngine<Exec> e(spheres(), lab::periodic_random_setup(spheres(), o));
-    const auto r = lab::consolidate_periodic_specimen(e, lab_settings(), kPressure, 0.02, 20000);
-    EXPECT_TRUE(r.reached);
-    std::printf("consolidation: %lld steps, p = %.4g Pa, e = %.4f, Z = %.3g\n", (long long)r.steps,
-                r.last.pressure, r.last.void_ratio, r.last.coordination);
-    return e.save_state();
-  }();
-  return st;
-}
+using test::kDensity;
+using test::kPressure;
+using test::kRadius;
+const std::vector<morphology::LevelSetGrain>& spheres() { return test::periodic_spheres(); }
+lab::PeriodicLabSettings lab_settings() { return test::periodic_lab_settings(); }
+const dem::DemEngineState& consolidated_state() { return test::consolidated_periodic_cell<Exec>(); }
 
 TEST(TEST_CATEGORY, periodic_servo_law_on_a_hand_made_stiffness) {
   // One servoed component with E = 1e7 Pa, C = 10 Pa s, dt = 1e-6 s: L = alpha e / (E dt + C).

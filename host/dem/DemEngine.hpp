@@ -130,6 +130,11 @@ class DemEngine {
   ///        work of the cell (in energies().work_boundary), as is the change of the
   ///        cell's power at the current forces (trapezoidal rule across the change).
   void set_cell_velocity_gradient(int s, const Mat3d& L);
+  /// \brief set_cell_velocity_gradient for every specimen at once (L[s] for specimen s;
+  ///        a specimen that is not periodic must get L = 0): one kernel for the affine
+  ///        velocities of all specimens whose L changes, one upload of the cells and one
+  ///        update of the pair shifts, whatever the number of specimens.
+  void set_cell_velocity_gradients(const std::vector<Mat3d>& L);
   /// \brief Current cell of specimen s (h, h^-1, L, origin, periodic flag).
   const PeriodicCell& cell(int s) const;
   /// \brief Volume det h of the periodic cell of specimen s [m^3] (0 if not periodic).
@@ -237,7 +242,8 @@ class DemEngine {
   std::vector<double> initial_balance_, initial_scale_, initial_power_;
   // Device scratch of per-step reductions (allocated once, not every step).
   mutable typename EnergyTally<ExecSpace>::WallLoadScratch wall_load_scratch_;
-  Kokkos::View<double*, memory_space> cell_power_scratch_;
+  Kokkos::View<double*, memory_space> cell_power_scratch_, affine_work_scratch_;
+  Kokkos::View<PeriodicCell*, memory_space> cell_change_d_;  ///< per specimen dL of a velocity-gradient change
   // Periodic cells (one per specimen; periodic == 0 for wall-bounded ones).
   std::vector<PeriodicCell> cells_h_, cells_at_build_;
   Kokkos::View<PeriodicCell*, memory_space> cells_d_;

@@ -6,7 +6,6 @@
 #include <cmath>
 
 #include "host/common/Error.hpp"
-#include "host/dem/DemEngine.hpp"
 
 namespace grainlab {
 namespace dem {
@@ -48,47 +47,6 @@ CellControl cell_control_simple_shear(double shear_rate, double normal_pressure)
   c[1] = {CellControlMode::StrainRate, shear_rate};
   c[4] = {CellControlMode::Stress, -normal_pressure};
   return c;
-}
-
-CellStiffness cell_stiffness(const DemHostContacts& contacts, const DemHostGrains& grains, int specimen,
-                             double volume, const std::vector<HookeanCoulomb::Params>& law, int n_materials,
-                             const std::vector<double>& grain_mass) {
-  require(volume > 0.0 && std::isfinite(volume), "cell_stiffness: volume of specimen ", specimen,
-          " must be positive and finite, got ", volume);
-  require(grain_mass.size() == grains.position.size(), "cell_stiffness: ", grain_mass.size(), " masses for ",
-          grains.position.size(), " grains");
-  CellStiffness s;
-  for (size_t c = 0; c < contacts.first.size(); ++c) {
-    const int a = contacts.first[c], b = contacts.second[c];
-    if (grains.specimen[size_t(a)] != specimen) continue;
-    const HookeanCoulomb::Params& p =
-        law[size_t(grains.material[size_t(a)]) * size_t(n_materials) + size_t(grains.material[size_t(b)])];
-    const double nodes = contacts.node_count[c];
-    const double kn = p.kn * nodes, kt = (p.mu > 0.0 ? p.kt : 0.0) * nodes;
-    const double ma = grain_mass[size_t(a)], mb = grain_mass[size_t(b)];
-    const double m_eff = (ma > 0 && mb > 0) ? ma * mb / (ma + mb) : std::max(ma, mb);
-    const double cn = 2.0 * p.damping_ratio * std::sqrt(m_eff * kn);
-    const Vec3d sh = c < contacts.shift.size() ? contacts.shift[c] : Vec3d{0, 0, 0};
-    double l[3], n[3];
-    for (int d = 0; d < 3; ++d) {
-      l[d] = grains.position[size_t(b)][d] + sh[d] - grains.position[size_t(a)][d];
-      n[d] = contacts.normal[c][d];
-    }
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j)
-        for (int k = 0; k < 3; ++k)
-          for (int m = 0; m < 3; ++m) {
-            const double ll = l[j] * l[m], nn = n[i] * n[k];
-            s.modulus[27 * i + 9 * j + 3 * k + m] += ll * ((i == k ? kt : 0.0) + (kn - kt) * nn);
-            s.viscosity[27 * i + 9 * j + 3 * k + m] += ll * cn * nn;
-          }
-    ++s.contacts;
-  }
-  for (int q = 0; q < 81; ++q) {
-    s.modulus[q] /= volume;
-    s.viscosity[q] /= volume;
-  }
-  return s;
 }
 
 double periodic_rate_cap(const PeriodicServoSettings& s, double pressure) {
@@ -136,7 +94,7 @@ PeriodicServoCommand periodic_servo_command(const CellControl& control, const Pe
     }
     // Symmetric targets act on the symmetric stress: sigma_ij and sigma_ji are the same
     // component, so an off-diagonal pair both servoed share the response.
-    const double err = control[q].target - in.stress[q];
+    const double err = control[q].target - 0.5 * (in.stress[q] + in.stress[3 * j + i]);
     const double denom = e_sum * in.dt + g_sum;
     double L = denom > 0.0 ? settings.gain_factor * err / denom : (err > 0 ? cap : (err < 0 ? -cap : 0.0));
     if (std::fabs(L) > cap) {

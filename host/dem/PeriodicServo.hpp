@@ -18,9 +18,6 @@
 namespace grainlab {
 namespace dem {
 
-struct DemHostContacts;
-struct DemHostGrains;
-
 /// \brief How one component of the cell velocity gradient is driven.
 enum class CellControlMode {
   StrainRate,  ///< L_ij = target [1/s]
@@ -70,22 +67,17 @@ struct PeriodicServoSettings {
 ///        sums, c_n its normal dashpot, l the branch vector to the second grain's image,
 ///        n the contact normal). An upper bound of the actual stiffness (the grains'
 ///        non-affine relaxation only lowers it), so a gain from it does not overshoot.
+///        Measured for every specimen of an engine at once by cell_response
+///        (host/dem/CellResponse.hpp).
 struct CellStiffness {
   std::array<double, 81> modulus{};    ///< E_ijkl, index 27 i + 9 j + 3 k + l [Pa]
   std::array<double, 81> viscosity{};  ///< C_ijkl [Pa s]
   int contacts = 0;                    ///< contacts summed
 };
 
-/// \brief CellStiffness of specimen `specimen` over volume V from host copies of its
-///        contacts and grains; `law` = dem_law_table(setup) (index material_a *
-///        n_materials + material_b), `grain_mass` per grain [kg].
-CellStiffness cell_stiffness(const DemHostContacts& contacts, const DemHostGrains& grains, int specimen,
-                             double volume, const std::vector<HookeanCoulomb::Params>& law, int n_materials,
-                             const std::vector<double>& grain_mass);
-
 /// \brief What the servo sees at one step.
 struct PeriodicServoInput {
-  Mat3d stress{};  ///< symmetric Love-Weber stress [Pa], row-major, tension positive
+  Mat3d stress{};  ///< Love-Weber stress [Pa], row-major, tension positive (its symmetric part is servoed)
   CellStiffness stiffness;
   double dt = 0;  ///< time step [s]
 };

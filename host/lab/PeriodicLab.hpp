@@ -83,7 +83,7 @@ using PeriodicObserver = std::function<void(const PeriodicSample&)>;
 struct PeriodicLabSettings {
   dem::PeriodicServoSettings servo;  ///< gain, inertial-number bound, d, rho
   int specimen = 0;
-  int stiffness_interval = 10;     ///< steps between affine-stiffness estimates (host copy of the contacts)
+  int stiffness_interval = 10;     ///< steps between affine-stiffness estimates (dem::cell_response)
   double stress_tolerance = 0.01;  ///< relative tolerance of "target reached" (of the largest |target|)
   int settle_steps = 200;          ///< consecutive steps within tolerance that end a stress-target stage
   int observe_every = 1;           ///< sample interval for the observer [steps]
@@ -111,10 +111,9 @@ class PeriodicLab {
 
   /// \brief Make the current cell the strain reference h0.
   void set_reference_cell();
-  /// \brief Re-read the contact laws of the engine's setup after a change of the
-  ///        engine's material friction (DemEngine::set_material_friction): the affine
-  ///        stiffness (K_t is 0 without friction). The homogenizer reads the engine's laws
-  ///        itself. Reference cell and stress work are kept.
+  /// \brief Measure the stress and the affine stiffness again after a change of the
+  ///        engine's material friction (DemEngine::set_material_friction: K_t is 0 without
+  ///        friction). Reference cell and stress work are kept.
   void reload_contact_laws();
   /// \brief Settings (mutable: e.g. a faster inertial-number bound for preparation).
   PeriodicLabSettings& settings() { return settings_; }
@@ -177,8 +176,6 @@ class PeriodicLab {
   homog::Homogenizer<ExecSpace> homog_;
   homog::MicroState state_;
   dem::CellStiffness stiff_;
-  std::vector<double> mass_;
-  std::vector<HookeanCoulomb::Params> law_;
   dem::DemEnergyReport energy0_;
   dem::Mat3d h0_{};
   double work_ = 0;

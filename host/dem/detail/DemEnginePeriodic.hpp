@@ -18,21 +18,56 @@ void DemEngine<ExecSpace>::set_cell_velocity_gradient(int s, const Mat3d& L) {
   require(s >= 0 && s < n_specimens(), "DemEngine::set_cell_velocity_gradient: specimen ", s,
           " out of range (", n_specimens(), ")");
   require(cells_h_[s].periodic, "DemEngine::set_cell_velocity_gradient: specimen ", s, " is not periodic");
-  for (double x : L)
-    require(std::isfinite(x), "DemEngine::set_cell_velocity_gradient: specimen ", s,
-            ": velocity gradient is not finite");
-  double dL[3][3];
-  for (int r = 0; r < 3; ++r)
-    for (int k = 0; k < 3; ++k) dL[r][k] = L[3 * r + k] - cells_h_[s].L[r][k];
-  cell_work_[s] += PeriodicKernels<ExecSpace>::add_affine_velocity(
-      cells_h_[s], dL, spec_off_[s], spec_off_[s + 1], grains_.position, grains_.velocity, grains_.mass,
-      grains_.flags, kGrainFixed);
-  const double p_old = cell_power_[s];
-  for (int r = 0; r < 3; ++r)
-    for (int k = 0; k < 3; ++k) cells_h_[s].L[r][k] = L[3 * r + k];
+  std::vector<Mat3d> all(cells_h_.size());
+  for (size_t q = 0; q < cells_h_.size(); ++q)
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) all[q][3 * r + k] = cells_h_[q].L[r][k];
+  all[s] = L;
+  set_cell_velocity_gradients(all);
+}
+
+template <class ExecSpace>
+void DemEngine<ExecSpace>::set_cell_velocity_gradients(const std::vector<Mat3d>& L) {
+  const int ns = n_specimens();
+  require(static_cast<int>(L.size()) == ns, "DemEngine::set_cell_velocity_gradients: ", L.size(),
+          " velocity gradients for ", ns, " specimens");
+  auto change = Kokkos::create_mirror_view(cell_change_d_);
+  if (static_cast<int>(cell_change_d_.extent(0)) != ns) {
+    cell_change_d_ = Kokkos::View<PeriodicCell*, memory_space>("grainlab::DemEngine::cell_change", ns);
+    change = Kokkos::create_mirror_view(cell_change_d_);
+  }
+  bool any = false;
+  for (int s = 0; s < ns; ++s) {
+    bool zero = true;
+    for (int q = 0; q < 9; ++q) {
+      require(std::isfinite(L[s][q]), "DemEngine::set_cell_velocity_gradients: specimen ", s,
+              ": velocity gradient is not finite");
+      zero = zero && L[s][q] == 0.0;
+    }
+    require(cells_h_[s].periodic || zero, "DemEngine::set_cell_velocity_gradients: specimen ", s,
+            " is not periodic but gets a non-zero velocity gradient");
+    change(s) = cells_h_[s];
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) {
+        change(s).L[r][k] = L[s][3 * r + k] - cells_h_[s].L[r][k];
+        any = any || change(s).L[r][k] != 0.0;
+      }
+  }
+  if (!any) return;
+  Kokkos::deep_copy(cell_change_d_, change);
+  const std::vector<double> dk = PeriodicKernels<ExecSpace>::add_affine_velocity(
+      cell_change_d_, spec_off_d_, grains_.position, grains_.velocity, grains_.mass, grains_.flags, kGrainFixed,
+      affine_work_scratch_);
+  const std::vector<double> p_old = cell_power_;
+  for (int s = 0; s < ns; ++s) {
+    cell_work_[s] += dk[s];
+    if (!cells_h_[s].periodic) continue;
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) cells_h_[s].L[r][k] = L[s][3 * r + k];
+  }
   upload_cells();
   update_pair_shifts();
-  cell_work_[s] += 0.5 * dt_ * (cell_power_[s] - p_old);
+  for (int s = 0; s < ns; ++s) cell_work_[s] += 0.5 * dt_ * (cell_power_[s] - p_old[s]);
 }
 
 template <class ExecSpace>

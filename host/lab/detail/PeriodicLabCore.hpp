@@ -11,6 +11,7 @@
 #include <string>
 
 #include "host/common/Error.hpp"
+#include "host/dem/CellResponse.hpp"
 #include "host/lab/PeriodicLab.hpp"
 
 namespace grainlab {
@@ -27,12 +28,6 @@ PeriodicLab<ExecSpace>::PeriodicLab(Engine& engine, const PeriodicLabSettings& s
           settings.stiffness_interval);
   require(settings.observe_every >= 1, "PeriodicLab: observe_every must be >= 1, got ",
           settings.observe_every);
-  const auto vol = homog::grain_volumes(engine);
-  const auto gh = engine.grains_to_host();
-  mass_.resize(vol.size());
-  for (size_t g = 0; g < vol.size(); ++g)
-    mass_[g] = vol[g] * engine.setup().materials[gh.material[g]].density;
-  law_ = dem::dem_law_table(engine.setup());
   set_reference_cell();
   measure();
   update_stiffness();
@@ -48,7 +43,6 @@ void PeriodicLab<ExecSpace>::set_reference_cell() {
 
 template <class ExecSpace>
 void PeriodicLab<ExecSpace>::reload_contact_laws() {
-  law_ = dem::dem_law_table(engine_.setup());
   measure();
   update_stiffness();
 }
@@ -142,9 +136,7 @@ void PeriodicLab<ExecSpace>::measure() {
 
 template <class ExecSpace>
 void PeriodicLab<ExecSpace>::update_stiffness() {
-  stiff_ = dem::cell_stiffness(engine_.contacts_to_host(), engine_.grains_to_host(), settings_.specimen,
-                          engine_.cell_volume(settings_.specimen), law_,
-                          static_cast<int>(engine_.setup().materials.size()), mass_);
+  stiff_ = dem::cell_response(engine_, true)[settings_.specimen].stiffness;
   since_stiffness_ = 0;
 }
 
