@@ -13,6 +13,10 @@
 #   sizing  [batch] size = 0: one batch of 6 in the machine's memory; with
 #           GRAINLAB_MEMORY_LIMIT set so that 2.5 specimens' measured bytes fill
 #           memory_fraction of it, 3 batches of 2; the same time series bit for bit
+#   mixed   mixed control: a drained triaxial table (triaxial.csv: eps_zz prescribed, the
+#           other stresses held) and two Rendulic stress probes beside the strain paths; in
+#           batches of 4 and of 1 bit for bit, the held stresses within 1% of the start
+#           pressure, and SIGKILL + --resume equal to the uninterrupted campaign
 #   failure a batch with a path no cell survives (explode.csv): that specimen is reported
 #           (exit 3, campaign.json "failures", status "failed", a diagnostic snapshot) and
 #           stopped; the others finish with the rows of a campaign without it, bit for bit
@@ -112,6 +116,37 @@ sizing)
   grep -q '"batch_size": 2' "$j" && [ "$(grep -c '"index"' "$j")" = 3 ] ||
     fail "not 3 batches of 2 with $limit bytes: $(grep -A10 batch_sizing "$j")"
   cmp -s "$work/free/timeseries.csv" "$work/tight/timeseries.csv" || fail "batches of 2 differ from one batch of 6"
+  ;;
+mixed)
+  rm -rf "$work/data" "$work/m4" "$work/m1" "$work/mr"; cp -r "$data" "$work/data"
+  { awk '/^\[\[probes\]\]/ { exit } { print }' "$recipe"
+    printf '[[path]]\ncsv = "triaxial.csv"\n[[probes]]\nname = "sprobe"\ncontrol = "stress"\n'
+    printf 'count = 2\nfirst_angle = 60\nmagnitude = 2e3\nduration = 1e-3\n'; } > "$work/data/mixed.toml"
+  sed 's/^size = 4/size = 1/' "$work/data/mixed.toml" > "$work/data/mixed1.toml"
+  "$g" campaign "$work/data/mixed.toml" --check | grep -q "valid (5 specimens" || fail "--check of the mixed recipe"
+  "$g" campaign "$work/data/mixed.toml" --out "$work/m4" --quiet > /dev/null || fail "mixed campaign failed"
+  "$g" campaign "$work/data/mixed1.toml" --out "$work/m1" --quiet > /dev/null || fail "mixed campaign alone failed"
+  cmp -s "$work/m4/timeseries.csv" "$work/m1/timeseries.csv" ||
+    fail "mixed paths in a batch of 4 differ from the same paths alone"
+  # Held stresses (columns sig_xx 12, sig_yy 13, sig_yz 15, sig_xz 16, sig_xy 17; p 18):
+  # every row of the triaxial cell within 1% of the start pressure of the start values.
+  awk -F, '$1 == "triaxial" { if (!n++) { for (c = 12; c <= 17; ++c) s[c] = $c; p = $18; next }
+             for (c = 12; c <= 17; ++c) if (c != 14) { d = $c - s[c]; if (d < 0) d = -d; if (d > w) w = d } }
+           END { if (n < 10 || w > 0.01 * p) { print "rows " n ", worst " w " Pa of p " p; exit 1 } }' \
+    "$work/m4/timeseries.csv" || fail "the triaxial cell did not hold its lateral and shear stresses"
+  grep -q '^t,sig_xx,sig_yy,sig_zz,sig_yz,sig_xz,sig_xy$' "$work/m4/paths/sprobe_00.csv" ||
+    fail "the run folder's table of a stress probe lacks its stress columns"
+  d="$work/mr"
+  "$g" campaign "$work/data/mixed.toml" --out "$d" --quiet > "$d.log" 2>&1 &
+  pid=$!
+  for _ in $(seq 1 6000); do
+    [ -e "$d/checkpoints/batch_0.json" ] && break
+    kill -0 "$pid" 2> /dev/null || fail "campaign ended before its first checkpoint: $(cat "$d.log")"
+    sleep 0.01
+  done
+  kill -9 "$pid"; wait "$pid" 2> /dev/null
+  "$g" campaign --resume "$d" --quiet > /dev/null || fail "--resume of the mixed campaign failed"
+  cmp -s "$d/timeseries.csv" "$work/m4/timeseries.csv" || fail "the resumed mixed campaign differs"
   ;;
 failure)
   rm -rf "$work/data" "$work/with" "$work/without"; cp -r "$data" "$work/data"

@@ -4,7 +4,8 @@
 ///        steps round the durations, and every malformed table is refused naming the
 ///        file, the line and the column; strain-path sets (HDF5) are read back exactly,
 ///        refused naming the file and the path, and feed campaign recipes ([[path]] h5,
-///        select); generated strain probes have the norm and direction asked for.
+///        select); mixed tables (sig_ columns) are read and written back exactly;
+///        generated strain and stress probes have the norm and direction asked for.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -69,11 +70,56 @@ TEST(LabStrainPath, malformed_tables_are_refused_naming_file_line_and_column) {
   expect_refused(std::string(kHead) + "0,0,0,0,0,0,0\n1e-3,0,0,0,0,0\n", "line 3: 6 columns, expected 7");
   expect_refused(std::string(kHead) + "0,0,0,0,0,0,0\n0,0,0,-1e-3,0,0,0\n", "times must increase strictly");
   expect_refused(std::string(kHead) + "1e-3,0,0,0,0,0,0\n2e-3,0,0,0,0,0,0\n", "the first time must be 0");
-  expect_refused(std::string(kHead) + "0,0,0,1e-3,0,0,0\n1e-3,0,0,0,0,0,0\n", "the first strain must be zero");
+  expect_refused(std::string(kHead) + "0,0,0,1e-3,0,0,0\n1e-3,0,0,0,0,0,0\n", "the first row must be zero");
   expect_refused(std::string(kHead) + "0,0,0,0,0,0,0\n1e-3,0,0,2,0,0,0\n", "out of range [-1, 1]");
   expect_refused(std::string(kHead) + "0,0,0,0,0,0,0\n1e-12,0,0,0.1,0,0,0\n", "rate of");
   expect_refused(std::string(kHead), "at least two rows");
   expect_refused("", "no header line");
+  // Mixed tables: every component once, in order, as eps_ or sig_.
+  expect_refused("t,sig_xx,eps_yy,eps_zz,eps_yz,eps_xz\n0,0,0,0,0,0\n", "the header must be");
+  expect_refused("t,eps_yy,eps_xx,eps_zz,eps_yz,eps_xz,eps_xy\n0,0,0,0,0,0,0\n", "the header must be");
+  expect_refused("t,sig_xx,sig_yy,eps_zz,eps_yz,eps_xz,eps_xy\n0,0,0,0,0,0,0\n1e-3,2e9,0,0,0,0,0\n",
+                 "row 2 column 'sig_xx' = 2000000000 is out of range");
+  expect_refused("t,sig_xx,sig_yy,eps_zz,eps_yz,eps_xz,eps_xy\n0,0,5,0,0,0,0\n1e-3,0,0,0,0,0,0\n",
+                 "column 'sig_yy' = 5");
+}
+
+TEST(LabStrainPath, a_mixed_table_names_its_stress_columns_and_round_trips) {
+  // A drained triaxial path: eps_zz prescribed, the lateral and shear stresses held.
+  const std::string path =
+      write("triaxial.csv", "t, sig_xx, sig_yy, eps_zz, sig_yz, sig_xz, sig_xy\n"
+                            "0, 0, 0, 0, 0, 0, 0\n"
+                            "2e-3, -5e3, -5e3, -2e-3, 0, 0, 0\n");
+  const lab::StrainPathTable p = lab::read_strain_path_csv(path);
+  EXPECT_TRUE(p.mixed());
+  EXPECT_EQ(p.stress, (std::array<uint8_t, 6>{1, 1, 0, 1, 1, 1}));
+  ASSERT_EQ(p.sig.size(), 2u);
+  EXPECT_EQ(p.sig[1][0], -5e3);
+  EXPECT_EQ(p.eps[1][2], -2e-3);
+  EXPECT_EQ(p.eps[1][0], 0.0);  // a stress column leaves the strain column at zero
+  const dem::Mat3d L = lab::strain_path_rate(p, 0);
+  EXPECT_DOUBLE_EQ(L[8], -1.0);
+  EXPECT_EQ(L[0], 0.0);  // stress-controlled: no prescribed rate
+  // CSV and HDF5 write it back as read.
+  const std::string again = write("again.csv", "");
+  lab::write_strain_path_csv(again, p);
+  const lab::StrainPathTable q = lab::read_strain_path_csv(again);
+  EXPECT_EQ(q.stress, p.stress);
+  EXPECT_EQ(q.sig, p.sig);
+  EXPECT_EQ(q.eps, p.eps);
+  const std::string h5 = (test::process_scratch_dir("strain_path") / "mixed.h5").string();
+  lab::StrainPathTable strain_only;
+  strain_only.name = "strain";
+  strain_only.t = {0, 1e-3};
+  strain_only.eps = {{0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 1e-3}};
+  lab::write_strain_paths_hdf5(h5, {q, strain_only});
+  const std::vector<lab::StrainPathTable> back = lab::read_strain_paths_hdf5(h5);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].stress, p.stress);
+  EXPECT_EQ(back[0].sig, p.sig);
+  EXPECT_EQ(back[0].eps, p.eps);
+  EXPECT_FALSE(back[1].mixed());
+  EXPECT_TRUE(back[1].sig.empty());
 }
 
 lab::StrainPathTable gauss_point(const std::string& name, double e) {
@@ -133,27 +179,40 @@ TEST(LabStrainPath, strain_probes_have_the_norm_and_direction_asked_for) {
     return std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2] + 2 * (e[3] * e[3] + e[4] * e[4] + e[5] * e[5]));
   };
   // Rendulic 90 deg: axial compression at zero lateral strain; 35.26 deg: isotropic.
-  const auto axial = lab::strain_probe_path("a", lab::ProbePlane::rendulic, 90.0, m, 1e-3, true);
+  const auto axial = lab::probe_path("a", lab::ProbeControl::strain, lab::ProbePlane::rendulic, 90.0, m, 1e-3, true);
   ASSERT_EQ(axial.t.size(), 3u);
   EXPECT_NEAR(axial.eps[1][2], -m, 1e-18);
   EXPECT_NEAR(axial.eps[1][0], 0.0, 1e-18);
   EXPECT_EQ(axial.eps[2], (std::array<double, 6>{}));  // unloaded back to zero strain
   const auto iso =
-      lab::strain_probe_path("i", lab::ProbePlane::rendulic, std::atan(1.0 / std::sqrt(2.0)) * 180.0 / std::acos(-1.0),
+      lab::probe_path("i", lab::ProbeControl::strain, lab::ProbePlane::rendulic, std::atan(1.0 / std::sqrt(2.0)) * 180.0 / std::acos(-1.0),
                              m, 1e-3, false);
   ASSERT_EQ(iso.t.size(), 2u);
   EXPECT_NEAR(iso.eps[1][0], iso.eps[1][2], 1e-18);
   EXPECT_NEAR(norm(iso.eps[1]), m, 1e-18);
   // Deviatoric: zero volume change, norm m, 0 deg the axial-compression direction.
   for (double a : {0.0, 45.0, 130.0, 275.0}) {
-    const auto d = lab::strain_probe_path("d", lab::ProbePlane::deviatoric, a, m, 1e-3, false);
+    const auto d = lab::probe_path("d", lab::ProbeControl::strain, lab::ProbePlane::deviatoric, a, m, 1e-3, false);
     EXPECT_NEAR(d.eps[1][0] + d.eps[1][1] + d.eps[1][2], 0.0, 1e-18) << a;
     EXPECT_NEAR(norm(d.eps[1]), m, 1e-18) << a;
   }
-  const auto tc = lab::strain_probe_path("tc", lab::ProbePlane::deviatoric, 0.0, m, 1e-3, false);
+  const auto tc = lab::probe_path("tc", lab::ProbeControl::strain, lab::ProbePlane::deviatoric, 0.0, m, 1e-3, false);
   EXPECT_LT(tc.eps[1][2], 0.0);
   EXPECT_NEAR(tc.eps[1][0], tc.eps[1][1], 1e-18);
   EXPECT_THROW(lab::probe_plane("octahedral", "plane"), Error);
+  // Stress probes: the same directions in stress space, all six components servoed.
+  const double ds = 5e3;
+  const auto sa = lab::probe_path("sa", lab::ProbeControl::stress, lab::ProbePlane::rendulic, 90.0, ds, 1e-3, true);
+  EXPECT_EQ(sa.stress, (std::array<uint8_t, 6>{1, 1, 1, 1, 1, 1}));
+  ASSERT_EQ(sa.sig.size(), 3u);
+  EXPECT_NEAR(sa.sig[1][2], -ds, 1e-9);  // axial loading at constant lateral stress
+  EXPECT_NEAR(sa.sig[1][0], 0.0, 1e-9);
+  EXPECT_EQ(sa.sig[2], (std::array<double, 6>{}));
+  EXPECT_EQ(sa.eps[1], (std::array<double, 6>{}));
+  const auto sd = lab::probe_path("sd", lab::ProbeControl::stress, lab::ProbePlane::deviatoric, 45.0, ds, 1e-3, false);
+  EXPECT_NEAR(sd.sig[1][0] + sd.sig[1][1] + sd.sig[1][2], 0.0, 1e-9);  // constant mean stress
+  EXPECT_NEAR(norm(sd.sig[1]), ds, 1e-9);
+  EXPECT_THROW(lab::probe_control("mixed", "control"), Error);
 }
 
 }  // namespace

@@ -404,15 +404,24 @@ void write_schema(const Location& root, const std::string& format, int64_t versi
 }
 
 void check_schema(const Location& root, const std::string& format, int64_t supported_version) {
+  check_schema(root, format, supported_version, supported_version);
+}
+
+int64_t check_schema(const Location& root, const std::string& format, int64_t oldest, int64_t newest) {
   if (!root.has_attr("format") || !root.has_attr("schema_version"))
     throw Error("'" + root.file() + "' is not a grainlab " + format +
                 " file (no format/schema_version attributes)");
   const std::string f = root.read_attr_string("format");
   if (f != format) throw Error("'" + root.file() + "' holds '" + f + "', expected '" + format + "'");
   const int64_t v = root.read_attr_int("schema_version");
-  if (v != supported_version)
-    throw Error(cat("'", root.file(), "' has ", format, " schema version ", v,
-                    "; this grainlab reads version ", supported_version, " only"));
+  if (v < oldest || v > newest) {
+    if (oldest == newest)
+      throw Error(cat("'", root.file(), "' has ", format, " schema version ", v, "; this grainlab reads version ",
+                      newest, " only"));
+    throw Error(cat("'", root.file(), "' has ", format, " schema version ", v, "; this grainlab reads versions ",
+                    oldest, " to ", newest));
+  }
+  return v;
 }
 
 void write_strings(const Location& loc, const std::string& name, const std::vector<std::string>& strings) {

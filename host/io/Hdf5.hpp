@@ -135,6 +135,9 @@ std::vector<std::string> read_strings(const Location& loc, const std::string& na
 void write_schema(const Location& root, const std::string& format, int64_t version);
 /// \brief Refuse a file whose "format" differs or whose "schema_version" is not supported.
 void check_schema(const Location& root, const std::string& format, int64_t supported_version);
+/// \brief Refuse a file whose "format" differs or whose "schema_version" lies outside
+///        [oldest, newest]; returns the file's version.
+int64_t check_schema(const Location& root, const std::string& format, int64_t oldest, int64_t newest);
 
 }  // namespace h5
 }  // namespace io

@@ -3,10 +3,12 @@
 #include "host/lab/CellPathBatch.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <utility>
 
 #include "host/common/Error.hpp"
+#include "host/dem/CellResponse.hpp"
 #include "host/dem/PeriodicStrain.hpp"
 
 namespace grainlab {
@@ -36,6 +38,26 @@ CellPathBatch<ExecSpace>::CellPathBatch(Engine& engine, const std::vector<morpho
   homog_ = std::make_unique<homog::Homogenizer<ExecSpace>>(engine, homog::regions_periodic_cells(engine));
   time0_ = engine.time();
   failed_.assign(ns, 0);
+  // Servo defaults per specimen: mean volume-equivalent diameter and mean density.
+  servo_.assign(ns, dem::PeriodicServoSettings{});
+  std::vector<double> dsum(ns, 0.0), rsum(ns, 0.0), count(ns, 0.0);
+  for (const dem::DemGrain& g : setup.grains) {
+    dsum[g.specimen] += std::cbrt(6.0 * morphologies[g.morphology].volume / std::acos(-1.0));
+    rsum[g.specimen] += setup.materials[g.material].density;
+    count[g.specimen] += 1.0;
+  }
+  for (int s = 0; s < ns; ++s) {
+    if (count[s] > 0) {
+      servo_[s].diameter = dsum[s] / count[s];
+      servo_[s].density = rsum[s] / count[s];
+    }
+    servo_[s].cap_prescribed = false;
+    mixed_.push_back(paths_[s].mixed() ? 1 : 0);
+  }
+  stiffness_.assign(ns, dem::CellStiffness{});
+  const bool any_mixed = std::any_of(mixed_.begin(), mixed_.end(), [](uint8_t m) { return m != 0; });
+  if (any_mixed && !resume)
+    for (const dem::CellResponse& r : dem::cell_response(engine, false)) stress0_.push_back(r.stress);
   if (resume) {
     require(static_cast<int>(resume->h0.size()) == ns && resume->step >= 0 && resume->step <= total_,
             "cell path batch: the resume cursor (step ", resume->step, ", ", resume->h0.size(),
@@ -47,7 +69,59 @@ CellPathBatch<ExecSpace>::CellPathBatch(Engine& engine, const std::vector<morpho
     time0_ = resume->time0;
     h0_ = resume->h0;
     if (!resume->failed.empty()) failed_ = resume->failed;
+    require(!any_mixed || static_cast<int>(resume->stress0.size()) == ns, "cell path batch: the resume cursor lists ",
+            resume->stress0.size(), " start stresses for ", ns, " specimens on mixed paths");
+    if (any_mixed) stress0_ = resume->stress0;
   }
+}
+
+template <class ExecSpace>
+void CellPathBatch<ExecSpace>::set_stiffness_interval(int steps) {
+  require(steps >= 1, "cell path batch: stiffness_interval must be >= 1, got ", steps);
+  stiffness_interval_ = steps;
+}
+
+template <class ExecSpace>
+dem::CellControl CellPathBatch<ExecSpace>::control(int s, size_t k, int64_t segment_begin, int64_t step_end) const {
+  const StrainPathTable& p = paths_[s];
+  dem::CellControl c = dem::cell_control_rates(rate(s, k));
+  const double f = double(step_end - segment_begin) / double(segment_steps_[s][k]);
+  constexpr int I[6] = {0, 1, 2, 1, 0, 0}, J[6] = {0, 1, 2, 2, 2, 1};
+  for (int u = 0; u < 6; ++u) {
+    if (!p.stress[u]) continue;
+    const int i = I[u], j = J[u];
+    const double start = 0.5 * (stress0_[s][3 * i + j] + stress0_[s][3 * j + i]);
+    c[3 * i + j] = {dem::CellControlMode::Stress, start + p.sig[k][u] + f * (p.sig[k + 1][u] - p.sig[k][u])};
+    if (i != j) c[3 * j + i] = {dem::CellControlMode::StrainRate, 0.0};  // no spin from the servo
+  }
+  return c;
+}
+
+template <class ExecSpace>
+void CellPathBatch<ExecSpace>::servo_step(const std::vector<uint8_t>& active, const std::vector<size_t>& segment,
+                                          const std::vector<int64_t>& next_change, bool refresh) {
+  const int ns = engine_.n_specimens();
+  const std::vector<dem::CellResponse> r = dem::cell_response(engine_, refresh);  // one batched reduction
+  if (refresh) {
+    for (int s = 0; s < ns; ++s) stiffness_[s] = r[s].stiffness;
+    last_stiffness_ = step_;
+  }
+  std::vector<dem::Mat3d> L(ns);
+  for (int s = 0; s < ns; ++s) {
+    const PeriodicCell& c = engine_.cell(s);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) L[s][3 * i + j] = c.L[i][j];
+    if (!active[s] || !mixed_[s]) continue;
+    const size_t k = segment[s];
+    dem::PeriodicServoInput in;
+    in.stress = r[s].stress;
+    in.stiffness = stiffness_[s];
+    in.dt = engine_.dt();
+    L[s] = dem::periodic_servo_command(control(s, k, next_change[s] - segment_steps_[s][k], step_ + 1), servo_[s],
+                                       in)
+               .rate;
+  }
+  engine_.set_cell_velocity_gradients(L);
 }
 
 template <class ExecSpace>
@@ -95,8 +169,23 @@ template <class ExecSpace>
 void CellPathBatch<ExecSpace>::run(int64_t sample_every, const CellPathObserver& observer) {
   require(sample_every >= 1, "cell path batch: sample_every must be >= 1, got ", sample_every);
   const int ns = engine_.n_specimens();
+  // Velocity gradients of all cells, set in one call where any changes.
+  std::vector<dem::Mat3d> L(ns);
+  for (int s = 0; s < ns; ++s)
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) L[s][3 * i + j] = engine_.cell(s).L[i][j];
+  bool changed = false;
+  const auto set_rate = [&](int s, const dem::Mat3d& rate) {
+    changed = changed || rate != L[s];
+    L[s] = rate;
+  };
+  const auto apply = [&]() {
+    if (changed) engine_.set_cell_velocity_gradients(L);
+    changed = false;
+  };
   // Where every path stands at step_ (0, or the step of a resumed checkpoint): its
   // segment, the step it leaves it, or its end (L = 0, frozen unless set_freeze_ended(false)).
+  // Mixed cells get their velocity gradient from the servo before every step.
   std::vector<size_t> segment(ns, 0);
   std::vector<int64_t> next_change(ns, 0);
   std::vector<uint8_t> active(ns, 1), none(ns, 0);
@@ -111,21 +200,39 @@ void CellPathBatch<ExecSpace>::run(int64_t sample_every, const CellPathObserver&
     if (failed_[s]) {
       active[s] = 0;  // stopped after a failure (its engine state frozen)
     } else if (k < segment_steps_[s].size()) {
-      engine_.set_cell_velocity_gradient(s, rate(s, k));
+      if (!mixed_[s]) set_rate(s, rate(s, k));
       next_change[s] = end;
     } else {
-      engine_.set_cell_velocity_gradient(s, dem::Mat3d{});
-      if (freeze_) engine_.set_specimen_frozen(s, true);
+      set_rate(s, dem::Mat3d{});
       active[s] = 0;
     }
   }
+  apply();
+  for (int s = 0; s < ns; ++s)
+    if (!failed_[s] && !active[s] && freeze_) engine_.set_specimen_frozen(s, true);
   if (observer && step_ == 0) observer(sample(active, none, segment));
   while (step_ < total_) {
-    // The next event: a segment change (or a path end) of any specimen, or a sample.
+    // The next event: a segment change (or a path end) of any specimen, or a sample; the
+    // next step while a mixed cell is active.
     int64_t next = (step_ / sample_every + 1) * sample_every;
+    bool servo_now = false;
     for (int s = 0; s < ns; ++s)
-      if (active[s]) next = std::min(next, next_change[s]);
+      if (active[s]) {
+        next = std::min(next, next_change[s]);
+        servo_now = servo_now || mixed_[s];
+      }
     next = std::min(next, total_);
+    if (servo_now) {
+      next = step_ + 1;
+      // The stiffness is measured on a grid of steps that does not depend on the other
+      // specimens of the batch, and that holds the regular samples (where a batch is
+      // stopped and continued); and at the first servo step of a batch that has none.
+      servo_step(active, segment, next_change,
+                 last_stiffness_ < 0 || step_ % stiffness_interval_ == 0 || step_ % sample_every == 0);
+      for (int s = 0; s < ns; ++s)
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) L[s][3 * i + j] = engine_.cell(s).L[i][j];
+    }
     const int64_t before = engine_.steps();
     try {
       engine_.run(next - step_);
@@ -139,7 +246,8 @@ void CellPathBatch<ExecSpace>::run(int64_t sample_every, const CellPathObserver&
       if (stop.empty()) throw;
       for (int s : stop) {
         on_failure_(s, f);
-        engine_.set_cell_velocity_gradient(s, dem::Mat3d{});
+        set_rate(s, dem::Mat3d{});
+        apply();
         engine_.quarantine_specimen(s);
         failed_[s] = 1;
         active[s] = 0;
@@ -151,16 +259,19 @@ void CellPathBatch<ExecSpace>::run(int64_t sample_every, const CellPathObserver&
     for (int s = 0; s < ns; ++s) {
       if (!active[s] || next_change[s] != step_) continue;
       if (++segment[s] < segment_steps_[s].size()) {
-        engine_.set_cell_velocity_gradient(s, rate(s, segment[s]));
+        if (!mixed_[s]) set_rate(s, rate(s, segment[s]));
         next_change[s] += segment_steps_[s][segment[s]];
       } else {
-        engine_.set_cell_velocity_gradient(s, dem::Mat3d{});  // path ended: frozen
-        if (freeze_) engine_.set_specimen_frozen(s, true);
+        set_rate(s, dem::Mat3d{});  // path ended: frozen
         ends[s] = 1;
       }
     }
+    apply();
     for (int s = 0; s < ns; ++s)
-      if (ends[s]) active[s] = 0;
+      if (ends[s]) {
+        if (freeze_) engine_.set_specimen_frozen(s, true);
+        active[s] = 0;
+      }
     const bool sample_due = step_ % sample_every == 0;
     const bool any_end = std::any_of(ends.begin(), ends.end(), [](uint8_t e) { return e != 0; });
     if (observer && (sample_due || any_end)) {

@@ -1,16 +1,21 @@
 /// \file CellPathBatch.hpp
-/// \brief A batch of periodic cells, each on its own strain path (StrainPath.hpp), stepped
-///        together in one DemEngine (docs/lab-periodic.md "Strain paths"): specimen s of
-///        the engine follows path s. The host sets a specimen's velocity gradient only
-///        where its path changes segment; the Love-Weber stress of every cell comes from
-///        one batched Homogenizer reduction per sample. Segment k runs round(dt_k / dt)
-///        steps at the rate that gives the table's strain increment exactly. A specimen
-///        whose path has ended is frozen (DemEngine::set_specimen_frozen: not integrated,
-///        its pairs not evaluated) until the longest path ends. A batch can stop at any
-///        sample and continue later from a checkpoint of the engine and its cursor
-///        (CellPathCursor), with the same steps and rows as an uninterrupted run.
-///        Compiled once per enabled backend in host/lab/CellPathBatch.cpp (`extern
-///        template` below).
+/// \brief A batch of periodic cells, each on its own path (StrainPath.hpp), stepped
+///        together in one DemEngine (docs/lab-periodic.md "Strain and mixed paths"): specimen s of
+///        the engine follows path s. Strain-controlled components: the host sets a
+///        specimen's velocity gradient only where its path changes segment; segment k runs
+///        round(dt_k / dt) steps at the rate that gives the table's strain increment
+///        exactly. Stress-controlled components (mixed paths): every step, one batched
+///        reduction measures the stress of every cell (and every stiffness_interval steps
+///        the affine stiffness; dem::cell_response), the servo law (PeriodicServo.hpp)
+///        gives each mixed cell its velocity gradient towards its own target, and one
+///        call sets the velocity gradients of all cells (DemEngine::set_cell_velocity_gradients).
+///        The Love-Weber stress of the samples comes from one batched Homogenizer
+///        reduction per sample. A specimen whose path has ended is frozen
+///        (DemEngine::set_specimen_frozen: not integrated, its pairs not evaluated) until
+///        the longest path ends. A batch can stop at a regular sample (a multiple of
+///        sample_every) and continue later from a checkpoint of the engine and its cursor
+///        (CellPathCursor), with the same steps and rows as an uninterrupted run. Compiled once per enabled backend in
+///        host/lab/CellPathBatch.cpp (`extern template` below).
 #pragma once
 
 #include <cstdint>
@@ -20,6 +25,7 @@
 
 #include "host/dem/DemEngine.hpp"
 #include "host/dem/DemFailure.hpp"
+#include "host/dem/PeriodicServo.hpp"
 #include "host/homog/Homogenizer.hpp"
 #include "host/lab/StrainPath.hpp"
 #include "host/morphology/LevelSetGrain.hpp"
@@ -52,6 +58,9 @@ struct CellPathCursor {
   double time0 = 0;            ///< engine time at the batch's start [s]
   std::vector<dem::Mat3d> h0;  ///< cell matrix of every specimen at the batch's start
   std::vector<uint8_t> failed;  ///< per specimen, 1 when it failed and was stopped (empty: none)
+  /// \brief Per specimen the cell's stress at the batch's start (the reference of the
+  ///        stress-controlled components; empty when no path is mixed) [Pa].
+  std::vector<dem::Mat3d> stress0;
 };
 
 /// \brief Called when specimen `specimen` of the batch failed (`failure` names it), before
@@ -87,7 +96,17 @@ class CellPathBatch {
   /// \brief Per specimen, whether it failed and was stopped.
   const std::vector<uint8_t>& failed() const { return failed_; }
   /// \brief The batch's cursor now (in an observer: at the sample's step).
-  CellPathCursor cursor() const { return {step_, time0_, h0_, failed_}; }
+  CellPathCursor cursor() const { return {step_, time0_, h0_, failed_, stress0_}; }
+  /// \brief Servo settings of specimen s (mixed paths). By default: gain 0.5, inertial
+  ///        number 1e-3, pressure floor 1 kPa, d the mean volume-equivalent diameter and
+  ///        rho the mean density of its grains, prescribed components not capped (the
+  ///        table's strain rates are imposed as given).
+  dem::PeriodicServoSettings& servo(int s) { return servo_.at(size_t(s)); }
+  /// \brief Steps between the affine-stiffness measures of the servo: it is measured at
+  ///        the multiples of this interval (default 10) and of sample_every, so that a
+  ///        batch continued from a regular sample measures where an uninterrupted one did,
+  ///        and a cell measures where it would alone.
+  void set_stiffness_interval(int steps);
   /// \brief Step the batch until every path has ended; the observer gets a sample at the
   ///        start (not when resumed: that sample came before the checkpoint), every
   ///        `sample_every` steps (>= 1) and at each path's end. Samples fall on the
@@ -99,6 +118,12 @@ class CellPathBatch {
   std::vector<CellPathRow> sample(const std::vector<uint8_t>& include, const std::vector<uint8_t>& ends,
                                   const std::vector<size_t>& segment);
   dem::Mat3d rate(int s, size_t k) const;
+  /// \brief Control of mixed cell s in segment k for the step that ends at `step_end`
+  ///        (steps since the batch's start): stress targets interpolated at that step.
+  dem::CellControl control(int s, size_t k, int64_t segment_begin, int64_t step_end) const;
+  /// \brief One servo update of the active mixed cells (refresh: measure the stiffness).
+  void servo_step(const std::vector<uint8_t>& active, const std::vector<size_t>& segment,
+                  const std::vector<int64_t>& next_change, bool refresh);
 
   Engine& engine_;
   std::vector<StrainPathTable> paths_;
@@ -113,6 +138,12 @@ class CellPathBatch {
   bool freeze_ = true;
   std::vector<uint8_t> failed_;
   CellPathFailureHandler on_failure_;
+  std::vector<uint8_t> mixed_;                  ///< per specimen, its path has stress components
+  std::vector<dem::Mat3d> stress0_;             ///< stress at the batch's start (mixed batches)
+  std::vector<dem::PeriodicServoSettings> servo_;
+  std::vector<dem::CellStiffness> stiffness_;  ///< last affine stiffness per specimen
+  int stiffness_interval_ = 10;
+  int64_t last_stiffness_ = -1;  ///< step of the last stiffness measure
 };
 
 #define GRAINLAB_CELL_PATH_BATCH_EXTERN(Space) extern template class CellPathBatch<Space>;

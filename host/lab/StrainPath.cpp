@@ -21,7 +21,41 @@ namespace lab {
 namespace {
 
 constexpr const char* kHeader = "t,eps_xx,eps_yy,eps_zz,eps_yz,eps_xz,eps_xy";
-constexpr const char* kColumns[7] = {"t", "eps_xx", "eps_yy", "eps_zz", "eps_yz", "eps_xz", "eps_xy"};
+constexpr const char* kComponents[6] = {"xx", "yy", "zz", "yz", "xz", "xy"};
+
+/// The column name of component c of a table: eps_.. or sig_...
+std::string column(const StrainPathTable& p, int c) {
+  return std::string(p.stress[c] ? "sig_" : "eps_") + kComponents[c];
+}
+
+/// The header line of a table.
+std::string header_of(const StrainPathTable& p) {
+  std::string h = "t";
+  for (int c = 0; c < 6; ++c) h += "," + column(p, c);
+  return h;
+}
+
+/// Parse a compact header into the stress flags; false when it is not one.
+bool parse_header(const std::string& compact, std::array<uint8_t, 6>& stress) {
+  std::stringstream ss(compact);
+  std::string cell;
+  int c = -1;
+  while (std::getline(ss, cell, ',')) {
+    if (c == -1) {
+      if (cell != "t") return false;
+    } else {
+      if (c >= 6) return false;
+      if (cell == std::string("eps_") + kComponents[c])
+        stress[c] = 0;
+      else if (cell == std::string("sig_") + kComponents[c])
+        stress[c] = 1;
+      else
+        return false;
+    }
+    ++c;
+  }
+  return c == 6 && compact.back() != ',';
+}
 
 std::string trim(const std::string& s) {
   const size_t a = s.find_first_not_of(" \t\r");
@@ -47,8 +81,9 @@ StrainPathTable read_strain_path_csv(const std::string& path) {
       std::string compact;
       for (char c : line)
         if (c != ' ' && c != '\t') compact += c;
-      require(compact == kHeader, "strain path '", path, "' line ", lineno, ": the header must be '", kHeader,
-              "', got '", line, "'");
+      require(parse_header(compact, p.stress), "strain path '", path, "' line ", lineno, ": the header must be 't' and the ",
+              "components xx, yy, zz, yz, xz, xy in this order, each as eps_.. (strain) or sig_.. (stress), e.g. '",
+              kHeader, "', got '", line, "'");
       header = true;
       continue;
     }
@@ -60,12 +95,17 @@ StrainPathTable read_strain_path_csv(const std::string& path) {
     while (std::getline(ss, cell, ',')) {
       require(c < 7, "strain path '", path, "' line ", lineno, ": more than 7 columns");
       v[c] = parse_number_in(trim(cell), -1e300, 1e300,
-                             cat("strain path '", path, "' line ", lineno, " column '", kColumns[c], "'"));
+                             cat("strain path '", path, "' line ", lineno, " column '",
+                                 c == 0 ? std::string("t") : column(p, c - 1), "'"));
       ++c;
     }
-    require(c == 7, "strain path '", path, "' line ", lineno, ": ", c, " columns, expected 7 (", kHeader, ")");
+    require(c == 7, "strain path '", path, "' line ", lineno, ": ", c, " columns, expected 7 (", header_of(p),
+            ")");
     p.t.push_back(v[0]);
-    p.eps.push_back({v[1], v[2], v[3], v[4], v[5], v[6]});
+    std::array<double, 6> e{}, g{};
+    for (int k = 0; k < 6; ++k) (p.stress[k] ? g : e)[k] = v[k + 1];
+    p.eps.push_back(e);
+    if (p.mixed()) p.sig.push_back(g);
   }
   require(!in.bad(), "strain path '", path, "': read error");
   require(header, "strain path '", path, "': no header line '", kHeader, "'");
@@ -75,20 +115,27 @@ StrainPathTable read_strain_path_csv(const std::string& path) {
 
 void validate_strain_path(const StrainPathTable& p, const std::string& what) {
   require(p.t.size() == p.eps.size(), what, ": ", p.t.size(), " times for ", p.eps.size(), " strains");
+  require(p.mixed() ? p.sig.size() == p.t.size() : p.sig.empty(), what, ": ", p.sig.size(),
+          " rows of stress for ", p.t.size(), " times and ", p.mixed() ? "" : "no ", "stress-controlled components");
   require(p.t.size() >= 2, what, ": needs at least two rows (a start and an end), got ", p.t.size());
   require(p.t[0] == 0.0, what, ": the first time must be 0, got ", p.t[0]);
-  for (int c = 0; c < 6; ++c)
-    require(p.eps[0][c] == 0.0, what, ": the first strain must be zero (strain since the path's start); column '",
-            kColumns[c + 1], "' = ", p.eps[0][c]);
+  const auto value = [&](size_t k, int c) { return p.stress[c] ? p.sig[k][c] : p.eps[k][c]; };
+  for (int c = 0; c < 6; ++c) {
+    require(p.stress[c] <= 1, what, ": stress flag of component ", kComponents[c], " must be 0 or 1");
+    require(value(0, c) == 0.0, what, ": the first row must be zero (the change since the path's start); column '",
+            column(p, c), "' = ", value(0, c));
+  }
   for (size_t k = 1; k < p.t.size(); ++k) {
     require(std::isfinite(p.t[k]) && p.t[k] > p.t[k - 1], what, ": times must increase strictly; row ", k + 1,
             " has t = ", p.t[k], " after ", p.t[k - 1]);
     for (int c = 0; c < 6; ++c) {
-      require(std::isfinite(p.eps[k][c]) && std::fabs(p.eps[k][c]) <= 1.0, what, ": row ", k + 1, " column '",
-              kColumns[c + 1], "' = ", p.eps[k][c], " is out of range [-1, 1]");
+      const double x = value(k, c), bound = p.stress[c] ? kMaxPathStress : 1.0;
+      require(std::isfinite(x) && std::fabs(x) <= bound, what, ": row ", k + 1, " column '", column(p, c), "' = ", x,
+              " is out of range [", -bound, ", ", bound, "]");
+      if (p.stress[c]) continue;
       const double rate = (p.eps[k][c] - p.eps[k - 1][c]) / (p.t[k] - p.t[k - 1]);
-      require(std::fabs(rate) <= 1e6, what, ": segment ", k, " column '", kColumns[c + 1], "' has a rate of ",
-              rate, " 1/s, out of range [-1e6, 1e6]");
+      require(std::fabs(rate) <= 1e6, what, ": segment ", k, " column '", column(p, c), "' has a rate of ", rate,
+              " 1/s, out of range [-1e6, 1e6]");
     }
   }
 }
@@ -97,14 +144,14 @@ dem::Mat3d strain_path_rate(const StrainPathTable& p, size_t k) {
   require(k + 1 < p.t.size(), "strain_path_rate: segment ", k, " of a path of ", p.t.size() - 1, " segments");
   const double dt = p.t[k + 1] - p.t[k];
   std::array<double, 6> d;
-  for (int c = 0; c < 6; ++c) d[c] = (p.eps[k + 1][c] - p.eps[k][c]) / dt;
+  for (int c = 0; c < 6; ++c) d[c] = p.stress[c] ? 0.0 : (p.eps[k + 1][c] - p.eps[k][c]) / dt;
   // Voigt order xx, yy, zz, yz, xz, xy into the symmetric row-major matrix.
   return {d[0], d[5], d[4], d[5], d[1], d[3], d[4], d[3], d[2]};
 }
 
 std::vector<StrainPathTable> read_strain_paths_hdf5(const std::string& path) {
   const io::h5::Location root = io::h5::open_file(path);
-  io::h5::check_schema(root, kStrainPathsFormat, kStrainPathsVersion);
+  const int64_t version = io::h5::check_schema(root, kStrainPathsFormat, 1, kStrainPathsVersion);
   const int64_t n = root.read_attr_int("paths");
   require(n >= 1 && n <= kMaxStrainPaths, "strain-path set '", path, "': ", n, " paths (1 to ", kMaxStrainPaths,
           " allowed)");
@@ -125,6 +172,19 @@ std::vector<StrainPathTable> read_strain_paths_hdf5(const std::string& path) {
     p.eps.resize(p.t.size());
     for (size_t r = 0; r < p.t.size(); ++r)
       for (int c = 0; c < 6; ++c) p.eps[r][c] = e[6 * r + c];
+    if (version >= 2 && g.has("stress_controlled")) {
+      const std::vector<int32_t> flags = io::h5::read_shaped<int32_t>(g, "stress_controlled", {6});
+      for (int c = 0; c < 6; ++c) {
+        require(flags[c] == 0 || flags[c] == 1, what, ": stress_controlled[", c, "] = ", flags[c], " (0 or 1 allowed)");
+        p.stress[c] = static_cast<uint8_t>(flags[c]);
+      }
+      const std::vector<double> sg =
+          io::h5::read_shaped<double>(g, "sig", {static_cast<int64_t>(p.t.size()), 6});
+      p.sig.resize(p.t.size());
+      for (size_t r = 0; r < p.t.size(); ++r)
+        for (int c = 0; c < 6; ++c) p.sig[r][c] = sg[6 * r + c];
+      if (!p.mixed()) p.sig.clear();
+    }
     validate_strain_path(p, what);
     out.push_back(std::move(p));
   }
@@ -157,6 +217,12 @@ void write_strain_paths_hdf5(const std::string& path, const std::vector<StrainPa
       for (const auto& row : p.eps) e.insert(e.end(), row.begin(), row.end());
       g.write<double>("t", p.t, {static_cast<hsize_t>(p.t.size())});
       g.write<double>("eps", e, {static_cast<hsize_t>(p.t.size()), 6});
+      if (p.mixed()) {
+        std::vector<double> sg;
+        for (const auto& row : p.sig) sg.insert(sg.end(), row.begin(), row.end());
+        g.write<double>("sig", sg, {static_cast<hsize_t>(p.t.size()), 6});
+        g.write<int32_t>("stress_controlled", std::vector<int32_t>(p.stress.begin(), p.stress.end()), {6});
+      }
     }
     root.close();
   }
@@ -166,10 +232,10 @@ void write_strain_paths_hdf5(const std::string& path, const std::vector<StrainPa
 void write_strain_path_csv(const std::string& path, const StrainPathTable& p) {
   std::ostringstream out;
   out.precision(17);
-  out << "# strain path '" << p.name << "' (docs/formats/strain-path.md)\n" << kHeader << "\n";
+  out << "# strain path '" << p.name << "' (docs/formats/strain-path.md)\n" << header_of(p) << "\n";
   for (size_t i = 0; i < p.t.size(); ++i) {
     out << p.t[i];
-    for (double x : p.eps[i]) out << "," << x;
+    for (int c = 0; c < 6; ++c) out << "," << (p.stress[c] ? p.sig[i][c] : p.eps[i][c]);
     out << "\n";
   }
   io::write_text_file_atomic(path, out.str());
@@ -181,10 +247,16 @@ ProbePlane probe_plane(const std::string& name, const std::string& what) {
   throw Error(cat(what, " must be \"rendulic\" or \"deviatoric\", got '", name, "'"));
 }
 
-StrainPathTable strain_probe_path(std::string name, ProbePlane plane, double angle_deg, double magnitude,
-                                  double duration, bool unload) {
+ProbeControl probe_control(const std::string& name, const std::string& what) {
+  if (name == "strain") return ProbeControl::strain;
+  if (name == "stress") return ProbeControl::stress;
+  throw Error(cat(what, " must be \"strain\" or \"stress\", got '", name, "'"));
+}
+
+StrainPathTable probe_path(std::string name, ProbeControl control, ProbePlane plane, double angle_deg,
+                           double magnitude, double duration, bool unload) {
   const double pi = std::acos(-1.0), a = angle_deg * pi / 180.0;
-  std::array<double, 6> e{};  // extension positive (the table's convention)
+  std::array<double, 6> e{};  // extension (tension) positive, the table's convention
   if (plane == ProbePlane::rendulic) {
     e[2] = -magnitude * std::sin(a);
     e[0] = e[1] = -magnitude * std::cos(a) / std::sqrt(2.0);
@@ -197,12 +269,19 @@ StrainPathTable strain_probe_path(std::string name, ProbePlane plane, double ang
   StrainPathTable p;
   p.name = std::move(name);
   p.t = {0.0, duration};
-  p.eps = {std::array<double, 6>{}, e};
+  p.eps = {std::array<double, 6>{}, std::array<double, 6>{}};
+  if (control == ProbeControl::stress) {
+    p.stress = {1, 1, 1, 1, 1, 1};  // the shear stresses held at their start values
+    p.sig = {std::array<double, 6>{}, e};
+  } else {
+    p.eps[1] = e;
+  }
   if (unload) {
     p.t.push_back(2.0 * duration);
     p.eps.push_back(std::array<double, 6>{});
+    if (p.mixed()) p.sig.push_back(std::array<double, 6>{});
   }
-  validate_strain_path(p, cat("strain probe '", p.name, "'"));
+  validate_strain_path(p, cat("probe '", p.name, "'"));
   return p;
 }
 

@@ -77,10 +77,12 @@ void parse_path(const io::TomlTable& t, const std::string& dir, std::vector<Camp
 }
 
 void parse_probes(const io::TomlTable& t, std::vector<CampaignPath>& out) {
-  t.allow({"name", "plane", "count", "angles", "first_angle", "magnitude", "duration", "unload"});
+  t.allow({"name", "control", "plane", "count", "angles", "first_angle", "magnitude", "duration", "unload"});
   const std::string set = t.string_or("name", "probe");
+  const ProbeControl control = probe_control(t.string_or("control", "strain"), t.key("control"));
   const ProbePlane plane = probe_plane(t.string_or("plane", "rendulic"), t.key("plane"));
-  const double magnitude = t.number_in("magnitude", 1e-9, 0.5);
+  const double magnitude = control == ProbeControl::strain ? t.number_in("magnitude", 1e-9, 0.5)
+                                                           : t.number_in("magnitude", 1e-3, kMaxPathStress, "Pa");
   const double duration = t.number_in("duration", 1e-9, 1e3, "s");
   const bool unload = t.boolean_or("unload", true);
   std::vector<double> angles;
@@ -100,9 +102,10 @@ void parse_probes(const io::TomlTable& t, std::vector<CampaignPath>& out) {
     char index[32];
     std::snprintf(index, sizeof index, "%0*zu", width, i);
     CampaignPath p;
-    p.table = strain_probe_path(set + "_" + index, plane, angles[i], magnitude, duration, unload);
+    p.table = probe_path(set + "_" + index, control, plane, angles[i], magnitude, duration, unload);
     p.attributes = {{"source", "probes"},
                     {"set", set},
+                    {"control", control == ProbeControl::strain ? "strain" : "stress"},
                     {"plane", plane == ProbePlane::rendulic ? "rendulic" : "deviatoric"},
                     {"angle_deg", number_text(angles[i])},
                     {"magnitude", number_text(magnitude)},

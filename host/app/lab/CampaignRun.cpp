@@ -291,6 +291,11 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
           cur.h0.push_back(a);
         }
         for (const json& f : c.value("failed", json::array())) cur.failed.push_back(f.get<int>() != 0 ? 1 : 0);
+        for (const json& h : c.value("stress0", json::array())) {
+          dem::Mat3d a{};
+          for (int e = 0; e < 9; ++e) a[e] = h.at(e).get<double>();
+          cur.stress0.push_back(a);
+        }
         engine = std::make_unique<Engine>(ck.morphologies, ck.state);
         batch = std::make_unique<CellPathBatch<ExecSpace>>(*engine, ck.morphologies, paths, &cur);
       } else {
@@ -322,12 +327,14 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
         dem::write_dem_checkpoint(dir + "/checkpoints/" + stem + ".h5", engine->save_state(), base.morphologies);
         write_campaign_series(dir + "/checkpoints/" + stem + ".rows.h5", series);
         const CellPathCursor cur = batch->cursor();
-        json h0 = json::array();
+        json h0 = json::array(), stress0 = json::array();
         for (const dem::Mat3d& a : cur.h0) h0.push_back(std::vector<double>(a.begin(), a.end()));
+        for (const dem::Mat3d& a : cur.stress0) stress0.push_back(std::vector<double>(a.begin(), a.end()));
         write_json(cursor_path, {{"batch", k},
                                  {"step", cur.step},
                                  {"time0", cur.time0},
                                  {"h0", h0},
+                                 {"stress0", stress0},
                                  {"failed", cur.failed},
                                  {"files", stem}});
         remove_checkpoint(last_files);
@@ -380,8 +387,10 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
         const bool due = (r.checkpoint_every_steps > 0 && step - last_ck_step >= r.checkpoint_every_steps) ||
                          (r.checkpoint_every_seconds > 0 &&
                           std::chrono::duration<double>(Clock::now() - last_ck_wall).count() >= r.checkpoint_every_seconds);
-        const int sig = stop_requested();
-        if (sig || (due && step < batch->total_steps())) checkpoint(step);
+        // Checkpoints and stops fall on the sample grid (not on the extra samples at path
+        // ends), where a continued batch repeats the uninterrupted one (CellPathBatch).
+        const int sig = step % r.sample_every == 0 ? stop_requested() : 0;
+        if (sig || (due && step % r.sample_every == 0 && step < batch->total_steps())) checkpoint(step);
         if (sig) {
           m["status"] = "interrupted";
           m["stopped"] = {{"batch", k}, {"step", step}, {"signal", signal_name(sig)}};
