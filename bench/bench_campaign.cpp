@@ -14,7 +14,7 @@
 /// Usage: bench_campaign [--paths 64] [--grains 2000] [--nodes-per-grain 500] [--cells 30]
 ///                       [--morphologies 16] [--fraction 0.55] [--compress-steps 4000]
 ///                       [--steps 200] [--strain 1e-3] [--sample-every 50] [--length-spread 0]
-///                       [--backends host,device] [--seed 1]
+///                       [--control strain] [--backends host,device] [--seed 1]
 ///        host threads: OMP_NUM_THREADS.
 #include <Kokkos_Core.hpp>
 #include <iostream>
@@ -48,6 +48,10 @@ bool parse(int argc, char** argv, bench::CampaignBenchOptions& o) {
       o.sample_every = bench::int_arg(a, v);
     else if (a == "--length-spread")
       o.length_spread = bench::number_arg(a, v, 0, 100);
+    else if (a == "--control") {
+      if (v != "strain" && v != "mixed") throw Error(cat("--control must be strain or mixed, got '", v, "'"));
+      o.control = v;
+    }
     else if (!bench::parse_cell_bench_option(a, v, o.cell))
       return false;
   }
@@ -63,7 +67,7 @@ int main(int argc, char** argv) {
       std::cerr << "usage: bench_campaign [--paths 64] [--grains 2000] [--nodes-per-grain 500] [--cells 30]\n"
                    "                      [--morphologies 16] [--fraction 0.55] [--compress-steps 4000]\n"
                    "                      [--steps 200] [--strain 1e-3] [--sample-every 50] [--length-spread 0]\n"
-                   "                      [--backends host,device] [--seed 1]\n";
+                   "                      [--control strain] [--backends host,device] [--seed 1]\n";
       return grainlab::bench::kUsageExit;
     }
     grainlab::default_thread_binding();

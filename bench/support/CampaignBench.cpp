@@ -36,6 +36,11 @@ std::vector<lab::StrainPathTable> make_paths(const CampaignBenchOptions& o, doub
     const double k = std::round(o.steps * (1.0 + o.length_spread * i / std::max(1, o.paths - 1)));
     p[i].t = {0.0, k * dt, 2.0 * k * dt};
     p[i].eps = {{0, 0, 0, 0, 0, 0}, d, {0, 0, 0, 0, 0, 0}};
+    if (o.control == "mixed") {  // eps_zz of magnitude --strain, the other stresses held
+      p[i].eps[1] = {0, 0, d[2] < 0 ? -o.strain : o.strain, 0, 0, 0};
+      p[i].stress = {1, 1, 0, 1, 1, 1};
+      p[i].sig.assign(3, std::array<double, 6>{});
+    }
   }
   return p;
 }
@@ -98,6 +103,7 @@ nlohmann::json run_backend(const CampaignBenchOptions& o, const std::vector<morp
   j["nodes_per_grain"] = o.cell.nodes;
   j["steps_per_path"] = 2LL * o.steps;
   j["length_spread"] = o.length_spread;
+  j["control"] = o.control;
   j["specimen_steps"] = specimen_steps;
   j["sample_every"] = o.sample_every;
   j["dt"] = cell.dt;
@@ -124,6 +130,8 @@ nlohmann::json run_backend(const CampaignBenchOptions& o, const std::vector<morp
 nlohmann::json run_campaign_bench(const CampaignBenchOptions& o) {
   require(o.paths >= 1 && o.cell.grains >= 1 && o.steps >= 1 && o.sample_every >= 1,
           "bench campaign: --paths, --grains, --steps and --sample-every must be >= 1");
+  require(o.control == "strain" || o.control == "mixed", "bench campaign: --control must be strain or mixed, got '",
+          o.control, "'");
   const auto morph = cell_bench_morphologies(o.cell);
   const auto t_prep = std::chrono::steady_clock::now();
   const dem::DemEngineState cell = prepared_periodic_cell(o.cell, morph);

@@ -16,7 +16,11 @@
 ///        run), device_bytes_per_grain, preparation_s. With --length-spread F > 0 path i
 ///        runs --steps x (1 + F i / (paths - 1)) per segment, and the batch is also run
 ///        with its ended cells held at L = 0 instead of frozen (held_seconds,
-///        held_specimen_steps_per_s, freeze_speedup = held / frozen time).
+///        held_specimen_steps_per_s, freeze_speedup = held / frozen time). With
+///        --control mixed every path is mixed (docs/lab-periodic.md "Strain and mixed
+///        paths"): eps_zz along the path (its direction's zz component at magnitude
+///        --strain, sign drawn), the other five stress components servoed to their start
+///        values every step (drained triaxial compression or extension).
 #pragma once
 
 #include <cstdint>
@@ -38,6 +42,9 @@ struct CampaignBenchOptions {
   /// Path i runs steps x (1 + length_spread x i / (paths - 1)) per segment: paths of
   /// different lengths, whose ended cells the batch freezes (0: all of --steps).
   double length_spread = 0;
+  /// "strain": every component strain-controlled; "mixed": eps_zz prescribed, the other
+  /// stress components held (a servo update of every cell every step).
+  std::string control = "strain";
   /// The cell (2000 grains at solid fraction 0.55), its grains and the backends; its
   /// seed also draws the path directions.
   CellBenchSpecimen cell{2000, 500, 30, 16, 0.55, 4000, 1, {"host", "device"}};

@@ -39,6 +39,8 @@ void add_bench_campaign_command(CLI::App& app) {
   sub->add_option("--length-spread", o->length_spread,
                   "path i runs --steps x (1 + F i / (paths - 1)): paths of different lengths, also run held")
       ->check(CLI::Range(0.0, 100.0));
+  sub->add_option("--control", o->control, "strain: strain paths; mixed: eps_zz prescribed, the other stresses held")
+      ->check(CLI::IsMember({"strain", "mixed"}));
   sub->add_option("--backends", o->cell.backends, "host and/or device")->delimiter(',');
   sub->add_option("--seed", o->cell.seed, "shapes, insertion and path directions");
   sub->add_flag("--json", *json, "print the figures as JSON (the default output is JSON too)");
