@@ -215,4 +215,37 @@ TEST(LabStrainPath, strain_probes_have_the_norm_and_direction_asked_for) {
   EXPECT_THROW(lab::probe_control("mixed", "control"), Error);
 }
 
+TEST(LabStrainPath, a_probe_grid_of_stress_levels_loads_every_level_at_one_rate) {
+  const std::string dir = test::process_scratch_dir("strain_path").string();
+  const std::string base = dir + "/grid_base.h5";
+  std::ofstream(base) << "";  // the recipe only names it here
+  const auto recipe = [&](const std::string& name, const std::string& probes) {
+    const std::string r = dir + "/" + name;
+    std::ofstream(r) << "version = 1\n[base]\ncheckpoint = \"grid_base.h5\"\n[[probes]]\n" << probes;
+    return r;
+  };
+  const lab::CampaignRecipe g = lab::parse_campaign_recipe(recipe(
+      "grid.toml", "control = \"stress\"\nangles = [90, 270]\nmagnitudes = [5e3, 1e4, 2e4]\nduration = 2e-3\n"));
+  ASSERT_EQ(g.paths.size(), 6u);  // angles x levels, angle-major
+  EXPECT_EQ(g.paths[0].table.name, "probe_00_m00");
+  EXPECT_EQ(g.paths[5].table.name, "probe_01_m02");
+  // Level k reaches its magnitude at the rate of the largest: duration 2e-3 s x m_k / 2e4.
+  EXPECT_NEAR(g.paths[0].table.t[1], 0.5e-3, 1e-18);
+  EXPECT_NEAR(g.paths[2].table.t[1], 2e-3, 1e-18);
+  EXPECT_NEAR(g.paths[1].table.sig[1][2], -1e4, 1e-9);  // 90 deg: axial loading
+  EXPECT_NEAR(g.paths[4].table.sig[1][2], 1e4, 1e-9);   // 270 deg: axial unloading
+  for (const auto& p : g.paths) EXPECT_TRUE(p.table.mixed());
+  const auto refused = [&](const std::string& name, const std::string& probes, const std::string& message) {
+    try {
+      lab::parse_campaign_recipe(recipe(name, probes));
+      ADD_FAILURE() << "accepted: " << probes;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  };
+  refused("both.toml", "count = 2\nmagnitude = 1e-3\nmagnitudes = [1e-3]\nduration = 1e-3\n",
+          "either 'magnitude' or 'magnitudes'");
+  refused("big.toml", "count = 2\nmagnitudes = [1e-3, 0.9]\nduration = 1e-3\n", "0.9 is out of range");
+}
+
 }  // namespace

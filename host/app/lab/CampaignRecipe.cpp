@@ -77,12 +77,29 @@ void parse_path(const io::TomlTable& t, const std::string& dir, std::vector<Camp
 }
 
 void parse_probes(const io::TomlTable& t, std::vector<CampaignPath>& out) {
-  t.allow({"name", "control", "plane", "count", "angles", "first_angle", "magnitude", "duration", "unload"});
+  t.allow({"name", "control", "plane", "count", "angles", "first_angle", "magnitude", "magnitudes", "duration",
+           "unload"});
   const std::string set = t.string_or("name", "probe");
   const ProbeControl control = probe_control(t.string_or("control", "strain"), t.key("control"));
   const ProbePlane plane = probe_plane(t.string_or("plane", "rendulic"), t.key("plane"));
-  const double magnitude = control == ProbeControl::strain ? t.number_in("magnitude", 1e-9, 0.5)
-                                                           : t.number_in("magnitude", 1e-3, kMaxPathStress, "Pa");
+  const double lo = control == ProbeControl::strain ? 1e-9 : 1e-3;
+  const double hi = control == ProbeControl::strain ? 0.5 : kMaxPathStress;
+  const std::string unit = control == ProbeControl::strain ? "" : "Pa";
+  // One magnitude, or a grid of levels (each probe of the set at every level, at the
+  // loading rate of the largest: its duration is `duration`, the others in proportion).
+  std::vector<double> magnitudes;
+  if (t.has("magnitudes")) {
+    require(!t.has("magnitude"), t.where(), ": give either 'magnitude' or 'magnitudes', not both");
+    magnitudes = t.numbers("magnitudes");
+    require(!magnitudes.empty() && magnitudes.size() <= 1000, t.key("magnitudes"),
+            " must have 1 to 1000 entries, got ", magnitudes.size());
+    for (double m : magnitudes)
+      require(m >= lo && m <= hi, t.key("magnitudes"), ": ", m, " is out of range [", lo, ", ", hi, "]",
+              unit.empty() ? "" : " ", unit);
+  } else {
+    magnitudes = {t.number_in("magnitude", lo, hi, unit)};
+  }
+  const double largest = *std::max_element(magnitudes.begin(), magnitudes.end());
   const double duration = t.number_in("duration", 1e-9, 1e3, "s");
   const bool unload = t.boolean_or("unload", true);
   std::vector<double> angles;
@@ -97,21 +114,28 @@ void parse_probes(const io::TomlTable& t, std::vector<CampaignPath>& out) {
     const double first = t.number_in_or("first_angle", 0.0, -360.0, 360.0, "deg");
     for (int i = 0; i < n; ++i) angles.push_back(first + 360.0 * i / n);
   }
-  const int width = angles.size() > 100 ? (angles.size() > 1000 ? 4 : 3) : 2;
-  for (size_t i = 0; i < angles.size(); ++i) {
-    char index[32];
-    std::snprintf(index, sizeof index, "%0*zu", width, i);
-    CampaignPath p;
-    p.table = probe_path(set + "_" + index, control, plane, angles[i], magnitude, duration, unload);
-    p.attributes = {{"source", "probes"},
-                    {"set", set},
-                    {"control", control == ProbeControl::strain ? "strain" : "stress"},
-                    {"plane", plane == ProbePlane::rendulic ? "rendulic" : "deviatoric"},
-                    {"angle_deg", number_text(angles[i])},
-                    {"magnitude", number_text(magnitude)},
-                    {"unload", unload ? "true" : "false"}};
-    out.push_back(std::move(p));
-  }
+  require(angles.size() * magnitudes.size() <= 1000000, t.where(), ": ", angles.size(), " angles x ",
+          magnitudes.size(), " magnitudes is more than 10^6 probes");
+  const auto digits = [](size_t n) { return n > 100 ? (n > 1000 ? 4 : 3) : 2; };
+  for (size_t i = 0; i < angles.size(); ++i)
+    for (size_t k = 0; k < magnitudes.size(); ++k) {
+      char index[48];
+      if (magnitudes.size() == 1)
+        std::snprintf(index, sizeof index, "%0*zu", digits(angles.size()), i);
+      else
+        std::snprintf(index, sizeof index, "%0*zu_m%0*zu", digits(angles.size()), i, digits(magnitudes.size()), k);
+      CampaignPath p;
+      p.table = probe_path(set + "_" + index, control, plane, angles[i], magnitudes[k],
+                           duration * magnitudes[k] / largest, unload);
+      p.attributes = {{"source", "probes"},
+                      {"set", set},
+                      {"control", control == ProbeControl::strain ? "strain" : "stress"},
+                      {"plane", plane == ProbePlane::rendulic ? "rendulic" : "deviatoric"},
+                      {"angle_deg", number_text(angles[i])},
+                      {"magnitude", number_text(magnitudes[k])},
+                      {"unload", unload ? "true" : "false"}};
+      out.push_back(std::move(p));
+    }
 }
 
 }  // namespace
