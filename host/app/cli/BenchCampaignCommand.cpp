@@ -18,7 +18,7 @@ void add_bench_campaign_command(CLI::App& app) {
   auto o = std::make_shared<bench::CampaignBenchOptions>();
   auto json = std::make_shared<bool>(false);
   auto* sub = bench->add_subcommand(
-      "campaign", "Strain paths of a batch of periodic cells, batched against one after another");
+      "campaign", "Strain or mixed paths of a batch of periodic cells, batched against one after another");
   sub->add_option("--paths", o->paths, "cells, one strain path each")->check(CLI::Range(1, 1000000));
   sub->add_option("--grains", o->cell.grains, "grains per cell")->check(CLI::Range(1, 100000000));
   sub->add_option("--nodes-per-grain", o->cell.nodes, "surface nodes per grain")
