@@ -49,7 +49,10 @@ Mat3d cell_strain(const PeriodicCell& cell, const Mat3d& h0) {
 }
 
 std::array<double, 6> periodic_mandel_strain(const PeriodicCell& cell, const Mat3d& h0) {
-  const Mat3d e = cell_strain(cell, h0);
+  return mandel_strain(cell_strain(cell, h0));
+}
+
+std::array<double, 6> mandel_strain(const Mat3d& e) {
   const double r2 = std::sqrt(2.0);
   return {e[0], e[4], e[8], r2 * e[5], r2 * e[2], r2 * e[1]};
 }

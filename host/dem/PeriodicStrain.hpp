@@ -22,6 +22,10 @@ Mat3d cell_deformation_gradient(const PeriodicCell& cell, const Mat3d& h0);
 /// \brief Small-strain tensor of the cell, eps = sym(F) - I with F = h h0^-1 (row-major).
 Mat3d cell_strain(const PeriodicCell& cell, const Mat3d& h0);
 
+/// \brief Mandel form (xx, yy, zz, sqrt2 yz, sqrt2 xz, sqrt2 xy) of a symmetric strain
+///        tensor (row-major).
+std::array<double, 6> mandel_strain(const Mat3d& e);
+
 /// \brief Mandel strain (xx, yy, zz, sqrt2 yz, sqrt2 xz, sqrt2 xy) of the cell since `h0`.
 std::array<double, 6> periodic_mandel_strain(const PeriodicCell& cell, const Mat3d& h0);
 

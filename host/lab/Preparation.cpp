@@ -73,15 +73,21 @@ bool nodes_inside_box(const morphology::LevelSetGrain& g, const std::array<doubl
 
 }  // namespace
 
-double mean_grain_diameter(const dem::DemSetup& s, const std::vector<morphology::LevelSetGrain>& m) {
+double mean_grain_diameter(const dem::DemSetup& s, const std::vector<morphology::LevelSetGrain>& m, int specimen) {
   double d = 0.0;
-  for (const dem::DemGrain& g : s.grains) d += std::cbrt(6.0 * m[g.morphology].volume / kPi);
-  return s.grains.empty() ? 0.0 : d / s.grains.size();
+  size_t n = 0;
+  for (const dem::DemGrain& g : s.grains)
+    if (specimen < 0 || g.specimen == specimen) {
+      d += std::cbrt(6.0 * m[g.morphology].volume / kPi);
+      ++n;
+    }
+  return n == 0 ? 0.0 : d / n;
 }
 
-double total_grain_volume(const dem::DemSetup& s, const std::vector<morphology::LevelSetGrain>& m) {
+double total_grain_volume(const dem::DemSetup& s, const std::vector<morphology::LevelSetGrain>& m, int specimen) {
   double v = 0.0;
-  for (const dem::DemGrain& g : s.grains) v += m[g.morphology].volume;
+  for (const dem::DemGrain& g : s.grains)
+    if (specimen < 0 || g.specimen == specimen) v += m[g.morphology].volume;
   return v;
 }
 

@@ -31,11 +31,14 @@ struct LabInputs {
 constexpr int kLabGrainMaterial = 0;
 constexpr int kLabWallMaterial = 1;
 
-/// \brief Mean volume-equivalent diameter cbrt(6 V / pi) of the grains of a setup [m].
-double mean_grain_diameter(const dem::DemSetup& setup, const std::vector<morphology::LevelSetGrain>& morphologies);
+/// \brief Mean volume-equivalent diameter cbrt(6 V / pi) of the grains of a setup [m]
+///        (of specimen `specimen` only when >= 0).
+double mean_grain_diameter(const dem::DemSetup& setup, const std::vector<morphology::LevelSetGrain>& morphologies,
+                           int specimen = -1);
 
-/// \brief Total grain volume of a setup [m^3].
-double total_grain_volume(const dem::DemSetup& setup, const std::vector<morphology::LevelSetGrain>& morphologies);
+/// \brief Total grain volume of a setup [m^3] (of specimen `specimen` only when >= 0).
+double total_grain_volume(const dem::DemSetup& setup, const std::vector<morphology::LevelSetGrain>& morphologies,
+                          int specimen = -1);
 
 /// \brief Random sequential insertion: grains (uniform random morphology and orientation
 ///        from `in.seed`) at uniformly random centres at least their bounding radius inside

@@ -5,8 +5,32 @@
 #include <algorithm>
 #include <cmath>
 
+#include "host/lab/Preparation.hpp"
+
 namespace grainlab {
 namespace lab {
+
+ServoSettings wall_servo_settings(const dem::DemSetup& setup, const std::vector<morphology::LevelSetGrain>& m,
+                                  const dem::WallBox& box) {
+  ServoSettings st;
+  std::vector<double> mass;
+  int material = -1;
+  for (const dem::DemGrain& g : setup.grains)
+    if (g.specimen == box.specimen) {
+      if (material < 0) material = g.material;
+      mass.push_back(setup.materials[g.material].density * m[g.morphology].volume);
+    }
+  if (material < 0) return st;
+  const dem::DemMaterial& gm = setup.materials[material];
+  st.density = gm.density;
+  st.kn = gm.kn;
+  const double lne = std::log(std::min(gm.restitution, setup.materials[setup.walls[box.lo[0]].material].restitution));
+  st.damping_ratio = -lne / std::sqrt(M_PI * M_PI + lne * lne);
+  st.diameter = mean_grain_diameter(setup, m, box.specimen);
+  st.grain_mass = 0.0;
+  for (double x : mass) st.grain_mass += x / mass.size();
+  return st;
+}
 
 double inertial_rate_cap(const ServoSettings& s, double p) {
   const double pf = std::max(p, s.pressure_floor);

@@ -7,8 +7,11 @@
 #pragma once
 
 #include <array>
+#include <vector>
 
+#include "host/dem/DemSetup.hpp"
 #include "host/dem/WallBox.hpp"
+#include "host/morphology/LevelSetGrain.hpp"
 
 namespace grainlab {
 namespace lab {
@@ -56,6 +59,14 @@ struct ServoCommand {
   bool capped = false;         ///< some stress-controlled axis hit the cap
   Vec3d integral{0, 0, 0};     ///< integral velocity state to pass to the next step [m/s]
 };
+
+/// \brief Servo settings of the wall box `box` from its specimen's grains (defaults
+///        otherwise): density and node stiffness of the first grain's material, the
+///        damping ratio of the grain-wall restitution (the smaller of the grain's and the
+///        lo[0] wall's), the mean volume-equivalent diameter and the mean mass of the
+///        specimen's grains.
+ServoSettings wall_servo_settings(const dem::DemSetup& setup, const std::vector<morphology::LevelSetGrain>& morphologies,
+                                  const dem::WallBox& box);
 
 /// \brief Strain-rate bound I_max / (d sqrt(rho / max(p, p_floor))).
 double inertial_rate_cap(const ServoSettings& s, double p);

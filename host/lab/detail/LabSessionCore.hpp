@@ -189,20 +189,16 @@ void LabSession<ExecSpace>::init() {
   require(s.materials.size() >= 1, "lab session: the setup has no material");
   mu_material_ = s.materials[kLabGrainMaterial].mu;
   if (!s.materials[kLabGrainMaterial].friction) mu_material_ = 0.0;
-  rho_ = s.materials[kLabGrainMaterial].density;
-  kn_ = s.materials[kLabGrainMaterial].kn;
-  {
-    const double lne = std::log(std::min(s.materials[kLabGrainMaterial].restitution,
-                                         s.materials[s.walls[box_.lo[0]].material].restitution));
-    zeta_ = -lne / std::sqrt(M_PI * M_PI + lne * lne);
-  }
-  d_ = mean_grain_diameter(s, morph_);
+  const ServoSettings w = wall_servo_settings(s, morph_, box_);
+  rho_ = w.density;
+  kn_ = w.kn;
+  zeta_ = w.damping_ratio;
+  d_ = w.diameter;
+  m_mean_ = w.grain_mass;
   grain_volume_ = total_grain_volume(s, morph_);
   mass_.resize(s.grains.size());
   for (size_t k = 0; k < s.grains.size(); ++k)
     mass_[k] = s.materials[s.grains[k].material].density * morph_[s.grains[k].morphology].volume;
-  m_mean_ = 0.0;
-  for (double m : mass_) m_mean_ += m / mass_.size();
   ref_length_ = measure().length;
 }
 
