@@ -1,7 +1,7 @@
 /// \file bench_campaign.cpp
 /// \brief Throughput of a campaign of strain paths of periodic unit cells (issue #25,
 ///        acceptance (b)): --paths cells, each on its own strain path, stepped together
-///        in one engine by lab::CellPathBatch (controlled: the velocity gradient changes
+///        in one engine by lab::PathBatch (controlled: the velocity gradient changes
 ///        at segment ends, a batched homogenization every --sample-every steps), against
 ///        the same paths run one after another (sequential, the baseline) and against the
 ///        same batch stepped without control or samples (uncontrolled: the physics alone,
@@ -14,7 +14,8 @@
 /// Usage: bench_campaign [--paths 64] [--grains 2000] [--nodes-per-grain 500] [--cells 30]
 ///                       [--morphologies 16] [--fraction 0.55] [--compress-steps 4000]
 ///                       [--steps 200] [--strain 1e-3] [--sample-every 50] [--length-spread 0]
-///                       [--control strain] [--backends host,device] [--seed 1]
+///                       [--control strain] [--boundary periodic] [--probe-fraction 0.1]
+///                       [--backends host,device] [--seed 1]
 ///        host threads: OMP_NUM_THREADS.
 #include <Kokkos_Core.hpp>
 #include <iostream>
@@ -51,7 +52,11 @@ bool parse(int argc, char** argv, bench::CampaignBenchOptions& o) {
     else if (a == "--control") {
       if (v != "strain" && v != "mixed") throw Error(cat("--control must be strain or mixed, got '", v, "'"));
       o.control = v;
-    }
+    } else if (a == "--boundary") {
+      if (v != "periodic" && v != "walls") throw Error(cat("--boundary must be periodic or walls, got '", v, "'"));
+      o.boundary = v;
+    } else if (a == "--probe-fraction")
+      o.probe_fraction = bench::number_arg(a, v, 1e-4, 0.9);
     else if (!bench::parse_cell_bench_option(a, v, o.cell))
       return false;
   }
@@ -67,7 +72,8 @@ int main(int argc, char** argv) {
       std::cerr << "usage: bench_campaign [--paths 64] [--grains 2000] [--nodes-per-grain 500] [--cells 30]\n"
                    "                      [--morphologies 16] [--fraction 0.55] [--compress-steps 4000]\n"
                    "                      [--steps 200] [--strain 1e-3] [--sample-every 50] [--length-spread 0]\n"
-                   "                      [--control strain] [--backends host,device] [--seed 1]\n";
+                   "                      [--control strain] [--boundary periodic] [--probe-fraction 0.1]\n"
+                   "                      [--backends host,device] [--seed 1]\n";
       return grainlab::bench::kUsageExit;
     }
     grainlab::default_thread_binding();

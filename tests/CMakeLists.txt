@@ -135,6 +135,12 @@ add_test(NAME cli_bench_campaign_json COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e
          $<TARGET_FILE:grainlab> bench campaign --paths 2 --grains 60 --nodes-per-grain 60 --cells 12
          --morphologies 2 --steps 50 --compress-steps 500 --backends host --json)
 set_tests_properties(cli_bench_campaign_json PROPERTIES LABELS cli PROCESSORS 1 ENVIRONMENT "OMP_NUM_THREADS=1")
+# The same for wall boxes on stress probes (acceptance (a)).
+add_test(NAME cli_bench_campaign_walls_json COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_json_keys.sh
+         "boundary start_pressure probe_norm sequential_specimen_steps_per_s batched_specimen_steps_per_s uncontrolled_specimen_steps_per_s batch_speedup control_share rows"
+         $<TARGET_FILE:grainlab> bench campaign --boundary walls --paths 2 --grains 60 --nodes-per-grain 60 --cells 12
+         --morphologies 2 --steps 50 --compress-steps 500 --backends host --json)
+set_tests_properties(cli_bench_campaign_walls_json PROPERTIES LABELS cli PROCESSORS 1 ENVIRONMENT "OMP_NUM_THREADS=1")
 
 # `grainlab dem`: grains generate -> dem pack -> info (text, JSON) -> continue -> clone
 # -> info of the batch, and bad input refused with a message naming the option or file.
@@ -274,7 +280,7 @@ set_tests_properties(cli_run_resume_periodic PROPERTIES LABELS cli ENVIRONMENT "
 # `grainlab campaign` (tests/campaign.sh): recipe checks, batch = alone bit for bit, resume
 # after SIGKILL and SIGINT. One thread: the host reductions are bitwise only at a fixed
 # thread count.
-foreach(_case check batch resume sizing mixed failure)
+foreach(_case check batch resume sizing mixed walls failure)
   add_test(NAME cli_campaign_${_case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign.sh ${_case}
            $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_SOURCE_DIR}/data/campaign/campaign.toml
            ${CMAKE_CURRENT_BINARY_DIR}/cli_campaign_${_case})

@@ -17,6 +17,10 @@
 #           other stresses held) and two Rendulic stress probes beside the strain paths; in
 #           batches of 4 and of 1 bit for bit, the held stresses within 1% of the start
 #           pressure, and SIGKILL + --resume equal to the uninterrupted campaign
+#   walls   wall boxes (base_walls.toml: 27 spheres consolidated in a box): an oedometric
+#           and a drained triaxial table and two stress probes; a shearing table refused
+#           at --check naming it; batches of 4 and of 1 bit for bit; SIGKILL + --resume
+#           equal to the uninterrupted campaign
 #   failure a batch with a path no cell survives (explode.csv): that specimen is reported
 #           (exit 3, campaign.json "failures", status "failed", a diagnostic snapshot) and
 #           stopped; the others finish with the rows of a campaign without it, bit for bit
@@ -147,6 +151,34 @@ mixed)
   kill -9 "$pid"; wait "$pid" 2> /dev/null
   "$g" campaign --resume "$d" --quiet > /dev/null || fail "--resume of the mixed campaign failed"
   cmp -s "$d/timeseries.csv" "$work/m4/timeseries.csv" || fail "the resumed mixed campaign differs"
+  ;;
+walls)
+  rm -rf "$work/data" "$work/w4" "$work/w1" "$work/wr"; cp -r "$data" "$work/data"
+  printf 'version = 1\n[campaign]\nname = "walls"\n[base]\nrecipe = "base_walls.toml"\n[batch]\nsize = 4\n' > "$work/data/walls.toml"
+  printf '[output]\nsample_every = 100\ncheckpoint_every_steps = 400\n[[path]]\ncsv = "compression.csv"\n' >> "$work/data/walls.toml"
+  printf '[[path]]\ncsv = "triaxial.csv"\n[[probes]]\nname = "sprobe"\ncontrol = "stress"\ncount = 2\n' >> "$work/data/walls.toml"
+  printf 'first_angle = 60\nmagnitude = 2e3\nduration = 1e-3\n' >> "$work/data/walls.toml"
+  sed 's/^size = 4/size = 1/' "$work/data/walls.toml" > "$work/data/walls1.toml"
+  "$g" campaign "$work/data/walls.toml" --check | grep -q "valid (4 specimens" || fail "--check of the wall recipe"
+  sed 's/^csv = "compression.csv"/csv = "shear.csv"/' "$work/data/walls.toml" > "$work/data/shearbox.toml"
+  refused 1 "shearbox.toml.*path 'shear'.*wall box.*neither shears nor holds a shear stress" campaign "$work/data/shearbox.toml" --check
+  "$g" campaign "$work/data/walls.toml" --out "$work/w4" --quiet > /dev/null || fail "wall campaign failed"
+  "$g" campaign "$work/data/walls1.toml" --out "$work/w1" --quiet > /dev/null || fail "wall campaign alone failed"
+  cmp -s "$work/w4/timeseries.csv" "$work/w1/timeseries.csv" || fail "wall boxes in a batch of 4 differ from alone"
+  [ "$(($(wc -l < "$work/w4/summary.csv") - 1))" = 4 ] || fail "summary.csv has not 4 specimens"
+  for f in material_data.h5 plots/stress_path.png paths/sprobe_00.csv; do [ -s "$work/w4/$f" ] || fail "no $f"; done
+  d="$work/wr"
+  "$g" campaign "$work/data/walls.toml" --out "$d" --quiet > "$d.log" 2>&1 &
+  pid=$!
+  for _ in $(seq 1 6000); do
+    [ -e "$d/checkpoints/batch_0.json" ] && break
+    kill -0 "$pid" 2> /dev/null || fail "campaign ended before its first checkpoint: $(cat "$d.log")"
+    sleep 0.01
+  done
+  kill -9 "$pid"; wait "$pid" 2> /dev/null
+  grep -q '"integral"' "$d/checkpoints/batch_0.json" || fail "the cursor lacks the wall servo states"
+  "$g" campaign --resume "$d" --quiet > /dev/null || fail "--resume of the wall campaign failed"
+  cmp -s "$d/timeseries.csv" "$work/w4/timeseries.csv" || fail "the resumed wall campaign differs"
   ;;
 failure)
   rm -rf "$work/data" "$work/with" "$work/without"; cp -r "$data" "$work/data"

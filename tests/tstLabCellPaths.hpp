@@ -1,5 +1,5 @@
 /// \file tstLabCellPaths.hpp
-/// \brief A batch of periodic cells, each on its own strain path (host/lab/CellPathBatch):
+/// \brief A batch of periodic cells, each on its own strain path (host/lab/PathBatch):
 ///        every cell reaches its path's strain (F = exp of the integrated rate, analytic
 ///        for these coaxial and shear paths), rows come at the samples and path ends,
 ///        void ratios agree with det h, stresses respond with the right sign, and every
@@ -14,7 +14,7 @@
 
 #include "host/dem/DemEngine.hpp"
 #include "host/dem/DemEngineState.hpp"
-#include "host/lab/CellPathBatch.hpp"
+#include "host/lab/PathBatch.hpp"
 #include "host/lab/PeriodicLab.hpp"
 #include "host/morphology/GrainBuilder.hpp"
 #include "support/DemPackingSupport.hpp"
@@ -69,10 +69,10 @@ TEST(TEST_CATEGORY, lab_cell_paths_batch_reaches_each_path_and_equals_it_alone) 
       path({0, 300 * dt, 700 * dt}, {{0, 0, 0, 0, 0, 0}, {-0.004, 0, 0, 0, 0, 0}, {-0.004, 0.003, 0, 0, 0, 0}})};
   const int ns = static_cast<int>(paths.size());
   Engine batch(m, dem::clone_specimen(base, 0, ns));
-  lab::CellPathBatch<TEST_EXECSPACE> b(batch, m, paths);
+  lab::PathBatch<TEST_EXECSPACE> b(batch, m, paths);
   EXPECT_EQ(b.total_steps(), 800);
-  std::vector<std::vector<lab::CellPathRow>> rows(ns);
-  b.run(100, [&](const std::vector<lab::CellPathRow>& r) {
+  std::vector<std::vector<lab::PathRow>> rows(ns);
+  b.run(100, [&](const std::vector<lab::PathRow>& r) {
     for (const auto& x : r) rows[x.specimen].push_back(x);
   });
   // Rows at steps 0, 100, ... and at each path's end (800, 600, 700: all on the grid).
@@ -115,9 +115,9 @@ TEST(TEST_CATEGORY, lab_cell_paths_batch_reaches_each_path_and_equals_it_alone) 
   double worst = 0.0;
   for (int s = 0; s < ns; ++s) {
     Engine alone(m, base);
-    lab::CellPathBatch<TEST_EXECSPACE> one(alone, m, {paths[s]});
-    std::vector<lab::CellPathRow> r1;
-    one.run(100, [&](const std::vector<lab::CellPathRow>& r) { r1.insert(r1.end(), r.begin(), r.end()); });
+    lab::PathBatch<TEST_EXECSPACE> one(alone, m, {paths[s]});
+    std::vector<lab::PathRow> r1;
+    one.run(100, [&](const std::vector<lab::PathRow>& r) { r1.insert(r1.end(), r.begin(), r.end()); });
     ASSERT_EQ(r1.size(), rows[s].size()) << "path " << s;
     double scale = 0.0;
     for (const auto& x : r1) scale = std::max(scale, std::fabs(x.pressure));
@@ -148,7 +148,7 @@ TEST(TEST_CATEGORY, lab_cell_paths_continue_from_a_cursor_and_freeze_ended_cells
   const std::vector<lab::StrainPathTable> paths = {
       path({0, 800 * dt}, {{0, 0, 0, 0, 0, 0}, {0, 0, -0.01, 0, 0, 0}}),
       path({0, 300 * dt, 500 * dt}, {{0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0.004}, {0, 0, 0, 0, 0, 0.002}})};
-  using Rows = std::vector<lab::CellPathRow>;
+  using Rows = std::vector<lab::PathRow>;
   const auto collect = [](Rows& into) {
     return [&into](const Rows& r) { into.insert(into.end(), r.begin(), r.end()); };
   };
@@ -157,7 +157,7 @@ TEST(TEST_CATEGORY, lab_cell_paths_continue_from_a_cursor_and_freeze_ended_cells
   std::vector<Vec3d> at_end, after;
   {
     Engine e(m, dem::clone_specimen(base, 0, 2));
-    lab::CellPathBatch<TEST_EXECSPACE> b(e, m, paths);
+    lab::PathBatch<TEST_EXECSPACE> b(e, m, paths);
     b.run(100, [&](const Rows& r) {
       collect(whole)(r);
       for (const auto& x : r)
@@ -183,10 +183,10 @@ TEST(TEST_CATEGORY, lab_cell_paths_continue_from_a_cursor_and_freeze_ended_cells
   // host backends; the continuation on devices within the atomic scatter's rounding).
   Rows first, rest;
   dem::DemEngineState saved;
-  lab::CellPathCursor cursor;
+  lab::PathCursor cursor;
   {
     Engine e(m, dem::clone_specimen(base, 0, 2));
-    lab::CellPathBatch<TEST_EXECSPACE> b(e, m, paths);
+    lab::PathBatch<TEST_EXECSPACE> b(e, m, paths);
     try {
       b.run(100, [&](const Rows& r) {
         collect(first)(r);
@@ -202,7 +202,7 @@ TEST(TEST_CATEGORY, lab_cell_paths_continue_from_a_cursor_and_freeze_ended_cells
   }
   EXPECT_EQ(cursor.step, 400);
   Engine e2(m, saved);
-  lab::CellPathBatch<TEST_EXECSPACE> b2(e2, m, paths, &cursor);
+  lab::PathBatch<TEST_EXECSPACE> b2(e2, m, paths, &cursor);
   b2.run(100, collect(rest));
   first.insert(first.end(), rest.begin(), rest.end());
   ASSERT_EQ(first.size(), whole.size());
@@ -231,11 +231,11 @@ TEST(TEST_CATEGORY, lab_cell_paths_stop_a_failing_cell_and_finish_the_others) {
   const std::vector<lab::StrainPathTable> paths = {
       path({0, 600 * dt}, {{0, 0, 0, 0, 0, 0}, {0, 0, -0.01, 0, 0, 0}}),
       path({0, 40 * dt, 600 * dt}, {{0, 0, 0, 0, 0, 0}, {0, 0, -0.25, 0, 0, 0}, {0, 0, -0.25, 0, 0, 0}})};
-  using Rows = std::vector<lab::CellPathRow>;
+  using Rows = std::vector<lab::PathRow>;
   dem::DemEngineState two = dem::clone_specimen(base, 0, 2);
   two.setup.config.max_penetration_fraction = 0.2;
   Engine e(m, two);
-  lab::CellPathBatch<TEST_EXECSPACE> b(e, m, paths);
+  lab::PathBatch<TEST_EXECSPACE> b(e, m, paths);
   std::vector<int> reported;
   b.set_failure_handler([&](int s, const dem::DemFailure& f) {
     reported.push_back(s);
@@ -256,7 +256,7 @@ TEST(TEST_CATEGORY, lab_cell_paths_stop_a_failing_cell_and_finish_the_others) {
   // The surviving cell against its path alone: cells bit for bit on every backend; the
   // grains on the host backends (the stopped cell is frozen), so the stresses there too.
   Engine alone(m, base);
-  lab::CellPathBatch<TEST_EXECSPACE> one(alone, m, {paths[0]});
+  lab::PathBatch<TEST_EXECSPACE> one(alone, m, {paths[0]});
   Rows r1;
   one.run(100, [&](const Rows& r) { r1.insert(r1.end(), r.begin(), r.end()); });
   ASSERT_EQ(r1.size(), rows[0].size());
@@ -272,7 +272,7 @@ TEST(TEST_CATEGORY, lab_cell_paths_stop_a_failing_cell_and_finish_the_others) {
   }
   // Without a handler the failure ends the run.
   Engine e2(m, two);
-  lab::CellPathBatch<TEST_EXECSPACE> b2(e2, m, paths);
+  lab::PathBatch<TEST_EXECSPACE> b2(e2, m, paths);
   EXPECT_THROW(b2.run(100, {}), dem::DemFailure);
 }
 
@@ -281,10 +281,10 @@ TEST(TEST_CATEGORY, lab_cell_paths_refuse_bad_batches) {
   const dem::DemEngineState base = base_cell(m);
   Engine e(m, dem::clone_specimen(base, 0, 2));
   const lab::StrainPathTable p = path({0, 1e-3}, {{0, 0, 0, 0, 0, 0}, {0, 0, -0.01, 0, 0, 0}});
-  EXPECT_THROW(lab::CellPathBatch<TEST_EXECSPACE>(e, m, {p}), Error);  // one path for two specimens
+  EXPECT_THROW(lab::PathBatch<TEST_EXECSPACE>(e, m, {p}), Error);  // one path for two specimens
   lab::StrainPathTable q = p;
   q.eps[0][2] = 1e-3;  // a path must start from zero strain
-  EXPECT_THROW(lab::CellPathBatch<TEST_EXECSPACE>(e, m, {p, q}), Error);
+  EXPECT_THROW(lab::PathBatch<TEST_EXECSPACE>(e, m, {p, q}), Error);
 }
 
 }  // namespace

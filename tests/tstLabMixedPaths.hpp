@@ -1,5 +1,5 @@
 /// \file tstLabMixedPaths.hpp
-/// \brief Mixed stress / strain paths of a batch of periodic cells (host/lab/CellPathBatch):
+/// \brief Mixed stress / strain paths of a batch of periodic cells (host/lab/PathBatch):
 ///        the batched device measure of stress and affine stiffness (dem::cell_response)
 ///        against the same sums over host copies of the contacts; the batched setting of
 ///        all cells' velocity gradients against one call per cell; a batch of a drained
@@ -17,7 +17,7 @@
 #include "host/dem/DemEngine.hpp"
 #include "host/dem/DemEngineState.hpp"
 #include "host/dem/DemHostCopies.hpp"
-#include "host/lab/CellPathBatch.hpp"
+#include "host/lab/PathBatch.hpp"
 #include "support/DemPackingSupport.hpp"
 #include "support/PeriodicCellSupport.hpp"
 
@@ -26,7 +26,7 @@ namespace {
 using namespace grainlab;
 using Exec = TEST_EXECSPACE;
 using Engine = dem::DemEngine<Exec>;
-using Rows = std::vector<lab::CellPathRow>;
+using Rows = std::vector<lab::PathRow>;
 
 /// Two clones of the consolidated cell, the second sheared a little: two different cells.
 dem::DemEngineState two_cells() {
@@ -160,7 +160,7 @@ TEST(TEST_CATEGORY, lab_mixed_paths_hold_their_targets_and_equal_them_alone) {
   const std::vector<lab::StrainPathTable> paths = campaign_paths(base.dt);
   const int ns = static_cast<int>(paths.size());
   Engine batch(m, dem::clone_specimen(base, 0, ns));
-  lab::CellPathBatch<Exec> b(batch, m, paths);
+  lab::PathBatch<Exec> b(batch, m, paths);
   std::vector<Rows> rows(ns);
   b.run(100, [&](const Rows& r) {
     for (const auto& x : r) rows[x.specimen].push_back(x);
@@ -197,7 +197,7 @@ TEST(TEST_CATEGORY, lab_mixed_paths_hold_their_targets_and_equal_them_alone) {
   double worst_s = 0, worst_e = 0;
   for (int s = 0; s < ns; ++s) {
     Engine alone(m, base);
-    lab::CellPathBatch<Exec> one(alone, m, {paths[s]});
+    lab::PathBatch<Exec> one(alone, m, {paths[s]});
     Rows r1;
     one.run(100, [&](const Rows& r) { r1.insert(r1.end(), r.begin(), r.end()); });
     ASSERT_EQ(r1.size(), rows[s].size()) << "path " << s;
@@ -205,11 +205,15 @@ TEST(TEST_CATEGORY, lab_mixed_paths_hold_their_targets_and_equal_them_alone) {
       EXPECT_EQ(r1[k].step, rows[s][k].step);
       for (int c = 0; c < 9; ++c) {
         worst_e = std::max(worst_e, std::fabs(r1[k].strain[c] - rows[s][k].strain[c]));
-        if (one_thread) EXPECT_EQ(r1[k].strain[c], rows[s][k].strain[c]) << "path " << s << " row " << k;
+        if (one_thread) {
+          EXPECT_EQ(r1[k].strain[c], rows[s][k].strain[c]) << "path " << s << " row " << k;
+        }
       }
       for (int c = 0; c < 6; ++c) {
         worst_s = std::max(worst_s, std::fabs(r1[k].stress[c] - rows[s][k].stress[c]) / p0);
-        if (one_thread) EXPECT_EQ(r1[k].stress[c], rows[s][k].stress[c]) << "path " << s << " row " << k;
+        if (one_thread) {
+          EXPECT_EQ(r1[k].stress[c], rows[s][k].stress[c]) << "path " << s << " row " << k;
+        }
       }
     }
   }
@@ -228,14 +232,14 @@ TEST(TEST_CATEGORY, lab_mixed_paths_continue_from_a_cursor) {
   Rows whole, first, rest;
   {
     Engine e(m, dem::clone_specimen(base, 0, 3));
-    lab::CellPathBatch<Exec> b(e, m, paths);
+    lab::PathBatch<Exec> b(e, m, paths);
     b.run(100, [&](const Rows& r) { whole.insert(whole.end(), r.begin(), r.end()); });
   }
   dem::DemEngineState saved;
-  lab::CellPathCursor cursor;
+  lab::PathCursor cursor;
   {
     Engine e(m, dem::clone_specimen(base, 0, 3));
-    lab::CellPathBatch<Exec> b(e, m, paths);
+    lab::PathBatch<Exec> b(e, m, paths);
     try {
       b.run(100, [&](const Rows& r) {
         first.insert(first.end(), r.begin(), r.end());
@@ -251,7 +255,7 @@ TEST(TEST_CATEGORY, lab_mixed_paths_continue_from_a_cursor) {
   }
   ASSERT_EQ(cursor.stress0.size(), 3u);
   Engine e2(m, saved);
-  lab::CellPathBatch<Exec> b2(e2, m, paths, &cursor);
+  lab::PathBatch<Exec> b2(e2, m, paths, &cursor);
   b2.run(100, [&](const Rows& r) { rest.insert(rest.end(), r.begin(), r.end()); });
   first.insert(first.end(), rest.begin(), rest.end());
   ASSERT_EQ(first.size(), whole.size());
@@ -270,10 +274,10 @@ TEST(TEST_CATEGORY, lab_mixed_paths_continue_from_a_cursor) {
     }
   }
   // A cursor without the start stresses is refused for mixed paths.
-  lab::CellPathCursor bad = cursor;
+  lab::PathCursor bad = cursor;
   bad.stress0.clear();
   Engine e3(m, saved);
-  EXPECT_THROW(lab::CellPathBatch<Exec>(e3, m, paths, &bad), Error);
+  EXPECT_THROW(lab::PathBatch<Exec>(e3, m, paths, &bad), Error);
 }
 
 }  // namespace

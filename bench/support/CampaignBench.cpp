@@ -12,15 +12,24 @@
 #include "host/common/Error.hpp"
 #include "host/common/Timing.hpp"
 #include "host/dem/DemEngine.hpp"
-#include "host/lab/CellPathBatch.hpp"
+#include "host/dem/WallBox.hpp"
+#include "host/lab/PathBatch.hpp"
 
 namespace grainlab {
 namespace bench {
 
 namespace {
 
-/// Path i: out along a random unit direction of strain space and back, --steps each.
-std::vector<lab::StrainPathTable> make_paths(const CampaignBenchOptions& o, double dt) {
+/// Path i: out along a random unit direction of strain space and back, --steps each
+/// (cells); a Rendulic stress probe of norm probe_fraction x p0 (walls).
+std::vector<lab::StrainPathTable> make_paths(const CampaignBenchOptions& o, double dt, double p0) {
+  if (o.boundary == "walls") {
+    std::vector<lab::StrainPathTable> p;
+    for (int i = 0; i < o.paths; ++i)
+      p.push_back(lab::probe_path("probe" + std::to_string(i), lab::ProbeControl::stress, lab::ProbePlane::rendulic,
+                                  360.0 * i / o.paths, o.probe_fraction * p0, o.steps * dt, true));
+    return p;
+  }
   std::mt19937_64 rng(o.cell.seed);
   std::normal_distribution<double> nd(0.0, 1.0);
   std::vector<lab::StrainPathTable> p(o.paths);
@@ -45,10 +54,21 @@ std::vector<lab::StrainPathTable> make_paths(const CampaignBenchOptions& o, doub
   return p;
 }
 
+/// Mean wall pressure of a prepared box [Pa].
+double box_pressure(const std::vector<morphology::LevelSetGrain>& morph, const dem::DemEngineState& state) {
+  dem::DemEngine<Kokkos::DefaultExecutionSpace> e(morph, state);
+  const auto loads = e.wall_loads();
+  std::vector<Vec3d> points(e.n_walls()), forces(loads.size());
+  for (int w = 0; w < e.n_walls(); ++w) points[w] = e.wall_position(w);
+  for (size_t w = 0; w < loads.size(); ++w) forces[w] = {loads[w].force.x, loads[w].force.y, loads[w].force.z};
+  return dem::mean_pressure(
+      dem::measure_box(dem::find_wall_box(e.setup(), 0), e.setup().walls, points, forces).wall_stress);
+}
+
 template <class Exec>
 nlohmann::json run_backend(const CampaignBenchOptions& o, const std::vector<morphology::LevelSetGrain>& morph,
-                           const dem::DemEngineState& cell) {
-  const std::vector<lab::StrainPathTable> paths = make_paths(o, cell.dt);
+                           const dem::DemEngineState& cell, double p0) {
+  const std::vector<lab::StrainPathTable> paths = make_paths(o, cell.dt, p0);
   double specimen_steps = 0.0;  // steps of every path, summed
   int64_t longest = 0;
   for (const auto& p : paths) {
@@ -60,37 +80,38 @@ nlohmann::json run_backend(const CampaignBenchOptions& o, const std::vector<morp
   double t_seq = 0.0;
   for (int i = 0; i < o.paths; ++i) {
     dem::DemEngine<Exec> e(morph, cell);
-    lab::CellPathBatch<Exec> b(e, morph, {paths[i]});
+    lab::PathBatch<Exec> b(e, morph, {paths[i]});
     Kokkos::fence();
     const auto t0 = std::chrono::steady_clock::now();
-    b.run(o.sample_every, [](const std::vector<lab::CellPathRow>&) {});
+    b.run(o.sample_every, [](const std::vector<lab::PathRow>&) {});
     Kokkos::fence();
     t_seq += 1e-3 * ms_since(t0);
   }
   // Batched: all paths in one engine.
   dem::DemEngine<Exec> batch(morph, dem::clone_specimen(cell, 0, o.paths));
-  lab::CellPathBatch<Exec> b(batch, morph, paths);
+  lab::PathBatch<Exec> b(batch, morph, paths);
   int64_t rows = 0;
   Kokkos::fence();
   auto t0 = std::chrono::steady_clock::now();
-  b.run(o.sample_every, [&](const std::vector<lab::CellPathRow>& r) { rows += static_cast<int64_t>(r.size()); });
+  b.run(o.sample_every, [&](const std::vector<lab::PathRow>& r) { rows += static_cast<int64_t>(r.size()); });
   Kokkos::fence();
   const double t_batch = 1e-3 * ms_since(t0);
   // Held: the same batch with its ended cells stepped on at L = 0 (not frozen).
   double t_held = 0.0;
   if (o.length_spread > 0) {
     dem::DemEngine<Exec> held(morph, dem::clone_specimen(cell, 0, o.paths));
-    lab::CellPathBatch<Exec> h(held, morph, paths);
+    lab::PathBatch<Exec> h(held, morph, paths);
     h.set_freeze_ended(false);
     Kokkos::fence();
     t0 = std::chrono::steady_clock::now();
-    h.run(o.sample_every, [](const std::vector<lab::CellPathRow>&) {});
+    h.run(o.sample_every, [](const std::vector<lab::PathRow>&) {});
     Kokkos::fence();
     t_held = 1e-3 * ms_since(t0);
   }
   // Uncontrolled: the same batch, each cell at its first segment's rate, no samples.
   dem::DemEngine<Exec> free_batch(morph, dem::clone_specimen(cell, 0, o.paths));
-  for (int i = 0; i < o.paths; ++i) free_batch.set_cell_velocity_gradient(i, lab::strain_path_rate(paths[i], 0));
+  if (o.boundary != "walls")
+    for (int i = 0; i < o.paths; ++i) free_batch.set_cell_velocity_gradient(i, lab::strain_path_rate(paths[i], 0));
   Kokkos::fence();
   t0 = std::chrono::steady_clock::now();
   free_batch.run(longest);
@@ -103,7 +124,12 @@ nlohmann::json run_backend(const CampaignBenchOptions& o, const std::vector<morp
   j["nodes_per_grain"] = o.cell.nodes;
   j["steps_per_path"] = 2LL * o.steps;
   j["length_spread"] = o.length_spread;
-  j["control"] = o.control;
+  j["control"] = o.boundary == "walls" ? "stress" : o.control;
+  j["boundary"] = o.boundary;
+  if (o.boundary == "walls") {
+    j["start_pressure"] = p0;
+    j["probe_norm"] = o.probe_fraction * p0;
+  }
   j["specimen_steps"] = specimen_steps;
   j["sample_every"] = o.sample_every;
   j["dt"] = cell.dt;
@@ -132,12 +158,18 @@ nlohmann::json run_campaign_bench(const CampaignBenchOptions& o) {
           "bench campaign: --paths, --grains, --steps and --sample-every must be >= 1");
   require(o.control == "strain" || o.control == "mixed", "bench campaign: --control must be strain or mixed, got '",
           o.control, "'");
+  require(o.boundary == "periodic" || o.boundary == "walls", "bench campaign: --boundary must be periodic or walls, got '",
+          o.boundary, "'");
+  const bool walls = o.boundary == "walls";
   const auto morph = cell_bench_morphologies(o.cell);
   const auto t_prep = std::chrono::steady_clock::now();
-  const dem::DemEngineState cell = prepared_periodic_cell(o.cell, morph);
+  const dem::DemEngineState cell = walls ? prepared_wall_box(o.cell, morph) : prepared_periodic_cell(o.cell, morph);
+  const double p0 = walls ? box_pressure(morph, cell) : 0.0;
+  require(!walls || p0 > 0.0, "bench campaign: the prepared box carries no load (p = ", p0,
+          " Pa); raise --fraction or --compress-steps");
   const double prep_s = 1e-3 * ms_since(t_prep);
   return run_cell_bench_backends(o.cell, prep_s,
-                                 [&](auto exec) { return run_backend<decltype(exec)>(o, morph, cell); });
+                                 [&](auto exec) { return run_backend<decltype(exec)>(o, morph, cell, p0); });
 }
 
 }  // namespace bench

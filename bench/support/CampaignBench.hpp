@@ -1,7 +1,7 @@
 /// \file CampaignBench.hpp
 /// \brief The campaign benchmark shared by bench/bench_campaign and `grainlab bench
 ///        campaign` (issue #25, acceptance (b)): --paths periodic cells, each on its own
-///        strain path, stepped together in one engine by lab::CellPathBatch (controlled:
+///        strain path, stepped together in one engine by lab::PathBatch (controlled:
 ///        the velocity gradient changes at segment ends, a batched homogenization every
 ///        --sample-every steps), against the same paths run one after another (sequential,
 ///        the baseline) and against the same batch stepped without control or samples
@@ -20,7 +20,12 @@
 ///        --control mixed every path is mixed (docs/lab-periodic.md "Strain and mixed
 ///        paths"): eps_zz along the path (its direction's zz component at magnitude
 ///        --strain, sign drawn), the other five stress components servoed to their start
-///        values every step (drained triaxial compression or extension).
+///        values every step (drained triaxial compression or extension). With
+///        --boundary walls the specimens are wall boxes (bench/support/CellBench.hpp
+///        prepared_wall_box) and path i is a Rendulic stress probe at 360 i / --paths deg of
+///        norm --probe-fraction x the start pressure (start_pressure in the JSON), loaded
+///        in --steps and unloaded in as many, every box servoed every step; the
+///        uncontrolled run holds the walls at rest.
 #pragma once
 
 #include <cstdint>
@@ -45,6 +50,11 @@ struct CampaignBenchOptions {
   /// "strain": every component strain-controlled; "mixed": eps_zz prescribed, the other
   /// stress components held (a servo update of every cell every step).
   std::string control = "strain";
+  /// "periodic": cells (acceptance (b)); "walls": wall boxes on stress probes
+  /// (acceptance (a): path i a Rendulic stress probe at 360 i / paths deg of norm
+  /// --probe-fraction x the box's start pressure, loaded in --steps and unloaded).
+  std::string boundary = "periodic";
+  double probe_fraction = 0.1;  ///< walls: probe norm / start pressure
   /// The cell (2000 grains at solid fraction 0.55), its grains and the backends; its
   /// seed also draws the path directions.
   CellBenchSpecimen cell{2000, 500, 30, 16, 0.55, 4000, 1, {"host", "device"}};

@@ -2,13 +2,16 @@
 /// \brief The prepared periodic cell of the batch benchmarks (see CellBench.hpp).
 #include "bench/support/CellBench.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "bench/support/BenchArgs.hpp"
 #include "host/common/Error.hpp"
 #include "host/dem/DemEngine.hpp"
+#include "host/dem/WallBox.hpp"
 #include "host/lab/PeriodicLab.hpp"
+#include "host/lab/Preparation.hpp"
 #include "host/morphology/SandGrain.hpp"
 
 namespace grainlab {
@@ -66,6 +69,40 @@ dem::DemEngineState prepared_periodic_cell(const CellBenchSpecimen& c,
   e.set_cell_velocity_gradient(0, dem::Mat3d{-rate, 0, 0, 0, -rate, 0, 0, 0, -rate});
   e.run(c.compress_steps);
   e.set_cell_velocity_gradient(0, dem::Mat3d{});
+  e.run(c.compress_steps / 4);  // let the compression waves settle
+  return e.save_state();
+}
+
+dem::DemEngineState prepared_wall_box(const CellBenchSpecimen& c,
+                                      const std::vector<morphology::LevelSetGrain>& morphologies) {
+  lab::LabInputs in;
+  in.morphologies = morphologies;
+  in.seed = c.seed;
+  lab::InsertStage ins;
+  ins.grains = c.grains;
+  ins.solid_fraction = 0.2;  // a loose start: the compression makes the state
+  dem::DemSetup s = lab::insertion_setup(in, ins, "bench insertion");
+  s.config.check_interval = 100;
+  dem::DemEngine<Kokkos::DefaultExecutionSpace> e(morphologies, s);
+  const dem::WallBox box = dem::find_wall_box(e.setup(), 0);
+  // Volume ratio 0.2 / fraction over compress_steps steps: each axis at the true strain
+  // rate -ln(ratio) / (3 T), its walls moving at half the rate times the current length.
+  const double T = c.compress_steps * e.dt();
+  const double rate = -std::log(ins.solid_fraction / c.fraction) / (3.0 * T);
+  e.set_global_damping(0, 0.05 / e.dt());
+  const int chunk = 100;
+  for (int done = 0; done < c.compress_steps; done += chunk) {
+    for (int a = 0; a < 3; ++a) {
+      const double L = e.wall_position(box.hi[a])[a] - e.wall_position(box.lo[a])[a];
+      Vec3d lo{0, 0, 0}, hi{0, 0, 0};
+      lo[a] = 0.5 * rate * L;
+      hi[a] = -0.5 * rate * L;
+      e.set_wall_velocity(box.lo[a], lo);
+      e.set_wall_velocity(box.hi[a], hi);
+    }
+    e.run(std::min(chunk, c.compress_steps - done));
+  }
+  for (int w = 0; w < e.n_walls(); ++w) e.set_wall_velocity(w, {0, 0, 0});
   e.run(c.compress_steps / 4);  // let the compression waves settle
   return e.save_state();
 }

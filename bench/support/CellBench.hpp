@@ -45,6 +45,14 @@ std::vector<morphology::LevelSetGrain> cell_bench_morphologies(const CellBenchSp
 dem::DemEngineState prepared_periodic_cell(const CellBenchSpecimen& c,
                                            const std::vector<morphology::LevelSetGrain>& morphologies);
 
+/// \brief The prepared wall box, on Kokkos' default execution space: `c.grains` grains
+///        inserted at random into a box at solid fraction 0.2 (lab insertion, thesis
+///        Table 3.1 law), its six walls moved in at a constant strain rate to solid
+///        fraction `c.fraction` over `c.compress_steps` steps with background damping,
+///        then a quarter of them at rest.
+dem::DemEngineState prepared_wall_box(const CellBenchSpecimen& c,
+                                      const std::vector<morphology::LevelSetGrain>& morphologies);
+
 /// \brief backend, device and threads of an execution space, the first fields of every
 ///        batch benchmark's JSON object.
 template <class Exec>

@@ -1,6 +1,6 @@
-/// \file CellPathBatch.cpp
-/// \brief CellPathBatch (host/lab/CellPathBatch.hpp), compiled once per enabled backend.
-#include "host/lab/CellPathBatch.hpp"
+/// \file PathBatch.cpp
+/// \brief PathBatch (host/lab/PathBatch.hpp), compiled once per enabled backend.
+#include "host/lab/PathBatch.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,122 +10,135 @@
 #include "host/common/Error.hpp"
 #include "host/dem/CellResponse.hpp"
 #include "host/dem/PeriodicStrain.hpp"
+#include "host/lab/Preparation.hpp"
 
 namespace grainlab {
 namespace lab {
 
+namespace {
+
+/// Voigt component u (xx, yy, zz, yz, xz, xy) as row-major indices (i, j), i <= j.
+constexpr int kI[6] = {0, 1, 2, 1, 0, 0}, kJ[6] = {0, 1, 2, 2, 2, 1};
+
+dem::Mat3d diag(const Vec3d& v) { return {v[0], 0, 0, 0, v[1], 0, 0, 0, v[2]}; }
+
+}  // namespace
+
 template <class ExecSpace>
-CellPathBatch<ExecSpace>::CellPathBatch(Engine& engine, const std::vector<morphology::LevelSetGrain>& morphologies,
-                                        std::vector<StrainPathTable> paths, const CellPathCursor* resume)
+PathBatch<ExecSpace>::PathBatch(Engine& engine, const std::vector<morphology::LevelSetGrain>& morphologies,
+                                std::vector<StrainPathTable> paths, const PathCursor* resume)
     : engine_(engine), paths_(std::move(paths)) {
   const int ns = engine.n_specimens();
-  require(static_cast<int>(paths_.size()) == ns, "cell path batch: ", paths_.size(), " paths for ", ns,
+  const dem::DemSetup& setup = engine.setup();
+  require(static_cast<int>(paths_.size()) == ns, "path batch: ", paths_.size(), " paths for ", ns,
           " specimens (one path per specimen)");
+  require(ns >= 1, "path batch: the engine has no specimen");
+  walls_ = !setup.specimens[0].periodic;
   for (int s = 0; s < ns; ++s) {
-    require(engine.setup().specimens[s].periodic, "cell path batch: specimen ", s, " is not periodic");
-    validate_strain_path(paths_[s], cat("cell path batch: path ", s, " ('", paths_[s].name, "')"));
+    require(setup.specimens[s].periodic != walls_, "path batch: specimen ", s, " is ",
+            walls_ ? "periodic" : "wall-bounded", ", specimen 0 is not: a batch holds one kind");
+    const std::string what = cat("path batch: path ", s, " ('", paths_[s].name, "')");
+    validate_strain_path(paths_[s], what);
+    if (walls_) {
+      box_.push_back(dem::find_wall_box(setup, s));  // throws naming the specimen
+      validate_box_path(paths_[s], what);
+    }
     segment_steps_.push_back(strain_path_steps(paths_[s], engine.dt()));
     int64_t n = 0;
     for (int64_t k : segment_steps_.back()) n += k;
     path_total_.push_back(n);
     total_ = std::max(total_, n);
-    h0_.push_back(dem::cell_matrix(engine.cell(s)));
-  }
-  solid_.assign(ns, 0.0);
-  const dem::DemSetup& setup = engine.setup();
-  for (size_t g = 0; g < setup.grains.size(); ++g)
-    solid_[setup.grains[g].specimen] += morphologies[setup.grains[g].morphology].volume;
-  homog_ = std::make_unique<homog::Homogenizer<ExecSpace>>(engine, homog::regions_periodic_cells(engine));
-  time0_ = engine.time();
-  failed_.assign(ns, 0);
-  // Servo defaults per specimen: mean volume-equivalent diameter and mean density.
-  servo_.assign(ns, dem::PeriodicServoSettings{});
-  std::vector<double> dsum(ns, 0.0), rsum(ns, 0.0), count(ns, 0.0);
-  for (const dem::DemGrain& g : setup.grains) {
-    dsum[g.specimen] += std::cbrt(6.0 * morphologies[g.morphology].volume / std::acos(-1.0));
-    rsum[g.specimen] += setup.materials[g.material].density;
-    count[g.specimen] += 1.0;
-  }
-  for (int s = 0; s < ns; ++s) {
-    if (count[s] > 0) {
-      servo_[s].diameter = dsum[s] / count[s];
-      servo_[s].density = rsum[s] / count[s];
-    }
-    servo_[s].cap_prescribed = false;
+    solid_.push_back(total_grain_volume(setup, morphologies, s));
     mixed_.push_back(paths_[s].mixed() ? 1 : 0);
   }
-  stiffness_.assign(ns, dem::CellStiffness{});
   const bool any_mixed = std::any_of(mixed_.begin(), mixed_.end(), [](uint8_t m) { return m != 0; });
-  if (any_mixed && !resume)
-    for (const dem::CellResponse& r : dem::cell_response(engine, false)) stress0_.push_back(r.stress);
+  std::vector<dem::BoxState> b;
+  if (walls_) {
+    b = boxes();
+    std::vector<double> volumes;
+    for (int s = 0; s < ns; ++s) {
+      h0_.push_back(diag(b[s].length));
+      volumes.push_back(b[s].volume);
+    }
+    homog_ = std::make_unique<homog::Homogenizer<ExecSpace>>(engine, homog::regions_whole_specimens(engine, volumes));
+  } else {
+    for (int s = 0; s < ns; ++s) h0_.push_back(dem::cell_matrix(engine.cell(s)));
+    homog_ = std::make_unique<homog::Homogenizer<ExecSpace>>(engine, homog::regions_periodic_cells(engine));
+  }
+  time0_ = engine.time();
+  failed_.assign(ns, 0);
+  // Servo defaults per specimen (mixed paths).
+  for (int s = 0; s < ns; ++s) {
+    if (walls_) {
+      wall_servo_.push_back(wall_servo_settings(setup, morphologies, box_[s]));
+    } else {
+      dem::PeriodicServoSettings st;
+      st.diameter = mean_grain_diameter(setup, morphologies, s);
+      double rho = 0.0, count = 0.0;
+      for (const dem::DemGrain& g : setup.grains)
+        if (g.specimen == s) {
+          rho += setup.materials[g.material].density;
+          count += 1.0;
+        }
+      if (count > 0) st.density = rho / count;
+      st.cap_prescribed = false;
+      servo_.push_back(st);
+    }
+  }
+  stiffness_.assign(walls_ ? 0 : ns, dem::CellStiffness{});
+  if (any_mixed && !resume) {
+    if (walls_) {
+      for (int s = 0; s < ns; ++s) stress0_.push_back(diag(b[s].wall_stress));
+      integral_.assign(ns, Vec3d{0, 0, 0});
+    } else {
+      for (const dem::CellResponse& r : dem::cell_response(engine, false)) stress0_.push_back(r.stress);
+    }
+  }
   if (resume) {
     require(static_cast<int>(resume->h0.size()) == ns && resume->step >= 0 && resume->step <= total_,
-            "cell path batch: the resume cursor (step ", resume->step, ", ", resume->h0.size(),
-            " cells) does not belong to this batch (", ns, " specimens, ", total_, " steps)");
+            "path batch: the resume cursor (step ", resume->step, ", ", resume->h0.size(),
+            " specimens) does not belong to this batch (", ns, " specimens, ", total_, " steps)");
     require(resume->failed.empty() || static_cast<int>(resume->failed.size()) == ns,
-            "cell path batch: the resume cursor lists ", resume->failed.size(), " failure flags for ", ns,
-            " specimens");
+            "path batch: the resume cursor lists ", resume->failed.size(), " failure flags for ", ns, " specimens");
     step_ = resume->step;
     time0_ = resume->time0;
     h0_ = resume->h0;
     if (!resume->failed.empty()) failed_ = resume->failed;
-    require(!any_mixed || static_cast<int>(resume->stress0.size()) == ns, "cell path batch: the resume cursor lists ",
+    require(!any_mixed || static_cast<int>(resume->stress0.size()) == ns, "path batch: the resume cursor lists ",
             resume->stress0.size(), " start stresses for ", ns, " specimens on mixed paths");
+    require(!any_mixed || !walls_ || static_cast<int>(resume->integral.size()) == ns,
+            "path batch: the resume cursor lists ", resume->integral.size(), " wall servo states for ", ns,
+            " boxes on mixed paths");
     if (any_mixed) stress0_ = resume->stress0;
+    if (any_mixed && walls_) integral_ = resume->integral;
   }
+  pending_.assign(ns, dem::Mat3d{});
+  if (!walls_)
+    for (int s = 0; s < ns; ++s)
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) pending_[s][3 * i + j] = engine.cell(s).L[i][j];
 }
 
 template <class ExecSpace>
-void CellPathBatch<ExecSpace>::set_stiffness_interval(int steps) {
-  require(steps >= 1, "cell path batch: stiffness_interval must be >= 1, got ", steps);
+void PathBatch<ExecSpace>::set_stiffness_interval(int steps) {
+  require(steps >= 1, "path batch: stiffness_interval must be >= 1, got ", steps);
   stiffness_interval_ = steps;
 }
 
 template <class ExecSpace>
-dem::CellControl CellPathBatch<ExecSpace>::control(int s, size_t k, int64_t segment_begin, int64_t step_end) const {
-  const StrainPathTable& p = paths_[s];
-  dem::CellControl c = dem::cell_control_rates(rate(s, k));
-  const double f = double(step_end - segment_begin) / double(segment_steps_[s][k]);
-  constexpr int I[6] = {0, 1, 2, 1, 0, 0}, J[6] = {0, 1, 2, 2, 2, 1};
-  for (int u = 0; u < 6; ++u) {
-    if (!p.stress[u]) continue;
-    const int i = I[u], j = J[u];
-    const double start = 0.5 * (stress0_[s][3 * i + j] + stress0_[s][3 * j + i]);
-    c[3 * i + j] = {dem::CellControlMode::Stress, start + p.sig[k][u] + f * (p.sig[k + 1][u] - p.sig[k][u])};
-    if (i != j) c[3 * j + i] = {dem::CellControlMode::StrainRate, 0.0};  // no spin from the servo
-  }
-  return c;
+std::vector<dem::BoxState> PathBatch<ExecSpace>::boxes(WallLoads* loads_out) const {
+  const WallLoads loads = engine_.wall_loads();  // one reduction over every wall
+  std::vector<Vec3d> points(engine_.n_walls()), forces(loads.size());
+  for (int w = 0; w < engine_.n_walls(); ++w) points[w] = engine_.wall_position(w);
+  for (size_t w = 0; w < loads.size(); ++w) forces[w] = {loads[w].force.x, loads[w].force.y, loads[w].force.z};
+  std::vector<dem::BoxState> out;
+  for (const dem::WallBox& b : box_) out.push_back(dem::measure_box(b, engine_.setup().walls, points, forces));
+  if (loads_out) *loads_out = loads;
+  return out;
 }
 
 template <class ExecSpace>
-void CellPathBatch<ExecSpace>::servo_step(const std::vector<uint8_t>& active, const std::vector<size_t>& segment,
-                                          const std::vector<int64_t>& next_change, bool refresh) {
-  const int ns = engine_.n_specimens();
-  const std::vector<dem::CellResponse> r = dem::cell_response(engine_, refresh);  // one batched reduction
-  if (refresh) {
-    for (int s = 0; s < ns; ++s) stiffness_[s] = r[s].stiffness;
-    last_stiffness_ = step_;
-  }
-  std::vector<dem::Mat3d> L(ns);
-  for (int s = 0; s < ns; ++s) {
-    const PeriodicCell& c = engine_.cell(s);
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) L[s][3 * i + j] = c.L[i][j];
-    if (!active[s] || !mixed_[s]) continue;
-    const size_t k = segment[s];
-    dem::PeriodicServoInput in;
-    in.stress = r[s].stress;
-    in.stiffness = stiffness_[s];
-    in.dt = engine_.dt();
-    L[s] = dem::periodic_servo_command(control(s, k, next_change[s] - segment_steps_[s][k], step_ + 1), servo_[s],
-                                       in)
-               .rate;
-  }
-  engine_.set_cell_velocity_gradients(L);
-}
-
-template <class ExecSpace>
-dem::Mat3d CellPathBatch<ExecSpace>::rate(int s, size_t k) const {
+dem::Mat3d PathBatch<ExecSpace>::rate(int s, size_t k) const {
   // Segment k of path s over its whole steps: the table's strain increment exactly (the
   // rate scaled by the segment's duration over steps x dt).
   dem::Mat3d L = strain_path_rate(paths_[s], k);
@@ -135,27 +148,147 @@ dem::Mat3d CellPathBatch<ExecSpace>::rate(int s, size_t k) const {
 }
 
 template <class ExecSpace>
-std::vector<CellPathRow> CellPathBatch<ExecSpace>::sample(const std::vector<uint8_t>& include,
-                                                          const std::vector<uint8_t>& ends,
-                                                          const std::vector<size_t>& segment) {
+double PathBatch<ExecSpace>::stress_target(int s, size_t k, int u, int64_t segment_begin, int64_t step_end) const {
+  const StrainPathTable& p = paths_[s];
+  const double f = double(step_end - segment_begin) / double(segment_steps_[s][k]);
+  const int i = kI[u], j = kJ[u];
+  const double start = 0.5 * (stress0_[s][3 * i + j] + stress0_[s][3 * j + i]);
+  return start + p.sig[k][u] + f * (p.sig[k + 1][u] - p.sig[k][u]);
+}
+
+template <class ExecSpace>
+dem::CellControl PathBatch<ExecSpace>::cell_control(int s, size_t k, int64_t segment_begin, int64_t step_end) const {
+  dem::CellControl c = dem::cell_control_rates(rate(s, k));
+  for (int u = 0; u < 6; ++u) {
+    if (!paths_[s].stress[u]) continue;
+    const int i = kI[u], j = kJ[u];
+    c[3 * i + j] = {dem::CellControlMode::Stress, stress_target(s, k, u, segment_begin, step_end)};
+    if (i != j) c[3 * j + i] = {dem::CellControlMode::StrainRate, 0.0};  // no spin from the servo
+  }
+  return c;
+}
+
+template <class ExecSpace>
+void PathBatch<ExecSpace>::prescribe(int s, const dem::Mat3d& D) {
+  if (!walls_) {
+    pending_changed_ = pending_changed_ || D != pending_[s];
+    pending_[s] = D;
+    return;
+  }
+  // Engineering strain rates of the box: each wall of axis a moves at 0.5 D_aa L0_a, so
+  // that the length changes by the table's increment times L0.
+  for (int a = 0; a < 3; ++a) {
+    const double v = 0.5 * D[4 * a] * h0_[s][4 * a];
+    Vec3d lo{0, 0, 0}, hi{0, 0, 0};
+    lo[a] = -v;
+    hi[a] = v;
+    engine_.set_wall_velocity(box_[s].lo[a], lo);
+    engine_.set_wall_velocity(box_[s].hi[a], hi);
+  }
+}
+
+template <class ExecSpace>
+void PathBatch<ExecSpace>::apply_rates() {
+  if (pending_changed_) engine_.set_cell_velocity_gradients(pending_);
+  pending_changed_ = false;
+}
+
+template <class ExecSpace>
+void PathBatch<ExecSpace>::servo_step(const std::vector<uint8_t>& active, const std::vector<size_t>& segment,
+                                      const std::vector<int64_t>& next_change, bool refresh) {
   const int ns = engine_.n_specimens();
+  const auto begin = [&](int s) { return next_change[s] - segment_steps_[s][segment[s]]; };
+  if (walls_) {
+    WallLoads loads;
+    const std::vector<dem::BoxState> b = boxes(&loads);  // one wall-load reduction for every box
+    for (int s = 0; s < ns; ++s) {
+      if (!active[s] || !mixed_[s]) continue;
+      const size_t k = segment[s];
+      const dem::Mat3d D = rate(s, k);
+      std::array<AxisControl, 3> c;
+      ServoInput in;
+      in.box = b[s];
+      for (int a = 0; a < 3; ++a) {
+        if (paths_[s].stress[a])  // compressive target pressure of the axis
+          c[a] = {AxisMode::Stress, -stress_target(s, k, a, begin(s), step_ + 1)};
+        else  // the table's engineering rate as the true rate of the current length
+          c[a] = {AxisMode::StrainRate, D[4 * a] * h0_[s][4 * a] / b[s].length[a]};
+        const auto& lo = loads[box_[s].lo[a]];
+        const auto& hi = loads[box_[s].hi[a]];
+        in.wall_nodes[a] = 0.5 * (double(lo.nodes) + double(hi.nodes));
+        in.wall_grains[a] = 0.5 * (double(lo.grains) + double(hi.grains));
+      }
+      in.integral = integral_[s];
+      in.dt = engine_.dt();
+      const ServoCommand cmd = servo_command(c, wall_servo_[s], in);
+      integral_[s] = cmd.integral;
+      for (int a = 0; a < 3; ++a) {
+        const double v = 0.5 * cmd.strain_rate[a] * b[s].length[a];
+        Vec3d lo{0, 0, 0}, hi{0, 0, 0};
+        lo[a] = -v;
+        hi[a] = v;
+        engine_.set_wall_velocity(box_[s].lo[a], lo);
+        engine_.set_wall_velocity(box_[s].hi[a], hi);
+      }
+    }
+    return;
+  }
+  const std::vector<dem::CellResponse> r = dem::cell_response(engine_, refresh);  // one batched reduction
+  if (refresh) {
+    for (int s = 0; s < ns; ++s) stiffness_[s] = r[s].stiffness;
+    last_stiffness_ = step_;
+  }
   for (int s = 0; s < ns; ++s) {
-    const auto geo = homog::periodic_cell_geometry(engine_, s);
-    homog_->set_region_geometry(s, geo.first, geo.second);
+    if (!active[s] || !mixed_[s]) continue;
+    dem::PeriodicServoInput in;
+    in.stress = r[s].stress;
+    in.stiffness = stiffness_[s];
+    in.dt = engine_.dt();
+    prescribe(s, dem::periodic_servo_command(cell_control(s, segment[s], begin(s), step_ + 1), servo_[s], in).rate);
+  }
+  apply_rates();
+}
+
+template <class ExecSpace>
+std::vector<PathRow> PathBatch<ExecSpace>::sample(const std::vector<uint8_t>& include,
+                                                  const std::vector<uint8_t>& ends,
+                                                  const std::vector<size_t>& segment) {
+  const int ns = engine_.n_specimens();
+  std::vector<dem::BoxState> b;
+  if (walls_) b = boxes();
+  std::vector<double> volume(ns);
+  for (int s = 0; s < ns; ++s) {
+    if (walls_) {
+      const homog::RegionBox rb = homog::specimen_wall_box(engine_, s);
+      Vec3d c;
+      for (int d = 0; d < 3; ++d) c[d] = 0.5 * (rb.lo[d] + rb.hi[d]);
+      volume[s] = b[s].volume;
+      homog_->set_region_geometry(s, volume[s], c);
+    } else {
+      const auto geo = homog::periodic_cell_geometry(engine_, s);
+      volume[s] = geo.first;
+      homog_->set_region_geometry(s, geo.first, geo.second);
+    }
   }
   const std::vector<homog::MicroState> m = homog_->compute(engine_);  // one batched reduction
-  std::vector<CellPathRow> rows;
+  std::vector<PathRow> rows;
   for (int s = 0; s < ns; ++s) {
     if (!include[s]) continue;
-    CellPathRow r;
+    PathRow r;
     r.specimen = s;
     r.step = step_;
     r.time = engine_.time() - time0_;
-    r.strain = dem::cell_strain(engine_.cell(s), h0_[s]);
+    if (walls_) {
+      const Vec3d e = dem::boundary_strain(b[s].length, {h0_[s][0], h0_[s][4], h0_[s][8]});
+      r.strain = diag(e);
+      r.wall_stress = b[s].wall_stress;
+    } else {
+      r.strain = dem::cell_strain(engine_.cell(s), h0_[s]);
+    }
     r.stress = m[s].stress_sym;
     r.pressure = m[s].pressure;
     r.deviatoric = m[s].deviatoric;
-    r.void_ratio = engine_.cell_volume(s) / solid_[s] - 1.0;
+    r.void_ratio = volume[s] / solid_[s] - 1.0;
     r.coordination = m[s].coordination;
     r.path_end = ends[s] != 0;
     r.segment = static_cast<int>(std::min(segment[s], segment_steps_[s].size() - 1)) + 1;
@@ -166,26 +299,13 @@ std::vector<CellPathRow> CellPathBatch<ExecSpace>::sample(const std::vector<uint
 }
 
 template <class ExecSpace>
-void CellPathBatch<ExecSpace>::run(int64_t sample_every, const CellPathObserver& observer) {
-  require(sample_every >= 1, "cell path batch: sample_every must be >= 1, got ", sample_every);
+void PathBatch<ExecSpace>::run(int64_t sample_every, const PathObserver& observer) {
+  require(sample_every >= 1, "path batch: sample_every must be >= 1, got ", sample_every);
   const int ns = engine_.n_specimens();
-  // Velocity gradients of all cells, set in one call where any changes.
-  std::vector<dem::Mat3d> L(ns);
-  for (int s = 0; s < ns; ++s)
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) L[s][3 * i + j] = engine_.cell(s).L[i][j];
-  bool changed = false;
-  const auto set_rate = [&](int s, const dem::Mat3d& rate) {
-    changed = changed || rate != L[s];
-    L[s] = rate;
-  };
-  const auto apply = [&]() {
-    if (changed) engine_.set_cell_velocity_gradients(L);
-    changed = false;
-  };
   // Where every path stands at step_ (0, or the step of a resumed checkpoint): its
-  // segment, the step it leaves it, or its end (L = 0, frozen unless set_freeze_ended(false)).
-  // Mixed cells get their velocity gradient from the servo before every step.
+  // segment, the step it leaves it, or its end (at rest, frozen unless
+  // set_freeze_ended(false)). Mixed specimens get their rates from the servo before
+  // every step.
   std::vector<size_t> segment(ns, 0);
   std::vector<int64_t> next_change(ns, 0);
   std::vector<uint8_t> active(ns, 1), none(ns, 0);
@@ -200,20 +320,20 @@ void CellPathBatch<ExecSpace>::run(int64_t sample_every, const CellPathObserver&
     if (failed_[s]) {
       active[s] = 0;  // stopped after a failure (its engine state frozen)
     } else if (k < segment_steps_[s].size()) {
-      if (!mixed_[s]) set_rate(s, rate(s, k));
+      if (!mixed_[s]) prescribe(s, rate(s, k));
       next_change[s] = end;
     } else {
-      set_rate(s, dem::Mat3d{});
+      prescribe(s, dem::Mat3d{});
       active[s] = 0;
     }
   }
-  apply();
+  apply_rates();
   for (int s = 0; s < ns; ++s)
     if (!failed_[s] && !active[s] && freeze_) engine_.set_specimen_frozen(s, true);
   if (observer && step_ == 0) observer(sample(active, none, segment));
   while (step_ < total_) {
     // The next event: a segment change (or a path end) of any specimen, or a sample; the
-    // next step while a mixed cell is active.
+    // next step while a mixed specimen is active.
     int64_t next = (step_ / sample_every + 1) * sample_every;
     bool servo_now = false;
     for (int s = 0; s < ns; ++s)
@@ -224,14 +344,11 @@ void CellPathBatch<ExecSpace>::run(int64_t sample_every, const CellPathObserver&
     next = std::min(next, total_);
     if (servo_now) {
       next = step_ + 1;
-      // The stiffness is measured on a grid of steps that does not depend on the other
-      // specimens of the batch, and that holds the regular samples (where a batch is
-      // stopped and continued); and at the first servo step of a batch that has none.
+      // The cell stiffness is measured on a grid of steps that does not depend on the
+      // other specimens of the batch, and that holds the regular samples (where a batch
+      // is stopped and continued); and at the first servo step of a batch that has none.
       servo_step(active, segment, next_change,
                  last_stiffness_ < 0 || step_ % stiffness_interval_ == 0 || step_ % sample_every == 0);
-      for (int s = 0; s < ns; ++s)
-        for (int i = 0; i < 3; ++i)
-          for (int j = 0; j < 3; ++j) L[s][3 * i + j] = engine_.cell(s).L[i][j];
     }
     const int64_t before = engine_.steps();
     try {
@@ -246,8 +363,8 @@ void CellPathBatch<ExecSpace>::run(int64_t sample_every, const CellPathObserver&
       if (stop.empty()) throw;
       for (int s : stop) {
         on_failure_(s, f);
-        set_rate(s, dem::Mat3d{});
-        apply();
+        prescribe(s, dem::Mat3d{});
+        apply_rates();
         engine_.quarantine_specimen(s);
         failed_[s] = 1;
         active[s] = 0;
@@ -259,14 +376,14 @@ void CellPathBatch<ExecSpace>::run(int64_t sample_every, const CellPathObserver&
     for (int s = 0; s < ns; ++s) {
       if (!active[s] || next_change[s] != step_) continue;
       if (++segment[s] < segment_steps_[s].size()) {
-        if (!mixed_[s]) set_rate(s, rate(s, segment[s]));
+        if (!mixed_[s]) prescribe(s, rate(s, segment[s]));
         next_change[s] += segment_steps_[s][segment[s]];
       } else {
-        set_rate(s, dem::Mat3d{});  // path ended: frozen
+        prescribe(s, dem::Mat3d{});  // path ended: at rest, frozen
         ends[s] = 1;
       }
     }
-    apply();
+    apply_rates();
     for (int s = 0; s < ns; ++s)
       if (ends[s]) {
         if (freeze_) engine_.set_specimen_frozen(s, true);
@@ -283,9 +400,9 @@ void CellPathBatch<ExecSpace>::run(int64_t sample_every, const CellPathObserver&
   engine_.check_failure();
 }
 
-#define GRAINLAB_CELL_PATH_BATCH_INSTANTIATE(Space) template class CellPathBatch<Space>;
-GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_CELL_PATH_BATCH_INSTANTIATE)
-#undef GRAINLAB_CELL_PATH_BATCH_INSTANTIATE
+#define GRAINLAB_PATH_BATCH_INSTANTIATE(Space) template class PathBatch<Space>;
+GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_PATH_BATCH_INSTANTIATE)
+#undef GRAINLAB_PATH_BATCH_INSTANTIATE
 
 }  // namespace lab
 }  // namespace grainlab

@@ -1,21 +1,25 @@
-/// \file CellPathBatch.hpp
-/// \brief A batch of periodic cells, each on its own path (StrainPath.hpp), stepped
-///        together in one DemEngine (docs/lab-periodic.md "Strain and mixed paths"): specimen s of
-///        the engine follows path s. Strain-controlled components: the host sets a
-///        specimen's velocity gradient only where its path changes segment; segment k runs
+/// \file PathBatch.hpp
+/// \brief A batch of specimens, each on its own path (StrainPath.hpp), stepped together in
+///        one DemEngine (docs/lab-periodic.md "Strain and mixed paths", docs/lab.md
+///        "Campaigns"): specimen s of the engine follows path s. The specimens are all
+///        periodic cells or all wall boxes (six axis-aligned walls each).
+///        Strain-controlled components: the host sets a specimen's velocity gradient (cells)
+///        or wall velocities (boxes) only where its path changes segment; segment k runs
 ///        round(dt_k / dt) steps at the rate that gives the table's strain increment
-///        exactly. Stress-controlled components (mixed paths): every step, one batched
-///        reduction measures the stress of every cell (and every stiffness_interval steps
-///        the affine stiffness; dem::cell_response), the servo law (PeriodicServo.hpp)
-///        gives each mixed cell its velocity gradient towards its own target, and one
-///        call sets the velocity gradients of all cells (DemEngine::set_cell_velocity_gradients).
-///        The Love-Weber stress of the samples comes from one batched Homogenizer
-///        reduction per sample. A specimen whose path has ended is frozen
-///        (DemEngine::set_specimen_frozen: not integrated, its pairs not evaluated) until
-///        the longest path ends. A batch can stop at a regular sample (a multiple of
-///        sample_every) and continue later from a checkpoint of the engine and its cursor
-///        (CellPathCursor), with the same steps and rows as an uninterrupted run. Compiled once per enabled backend in
-///        host/lab/CellPathBatch.cpp (`extern template` below).
+///        exactly. Stress-controlled components (mixed paths): every step one batched
+///        measure of every specimen (cells: the Love-Weber stress, and every
+///        stiffness_interval steps the affine stiffness, dem::cell_response; boxes: the
+///        wall loads, DemEngine::wall_loads) feeds the servo law of each mixed specimen
+///        towards its own target (cells: PeriodicServo.hpp; boxes: Servo.hpp), and the
+///        cells' velocity gradients are set in one call
+///        (DemEngine::set_cell_velocity_gradients). The homogenized state of the samples
+///        comes from one batched Homogenizer reduction per sample. A specimen whose path
+///        has ended is frozen (DemEngine::set_specimen_frozen: not integrated, its pairs
+///        not evaluated) until the longest path ends. A batch can stop at a regular sample
+///        (a multiple of sample_every) and continue later from a checkpoint of the engine
+///        and its cursor (PathCursor), with the same steps and rows as an uninterrupted
+///        run. Compiled once per enabled backend in host/lab/PathBatch.cpp (`extern
+///        template` below).
 #pragma once
 
 #include <cstdint>
@@ -26,7 +30,9 @@
 #include "host/dem/DemEngine.hpp"
 #include "host/dem/DemFailure.hpp"
 #include "host/dem/PeriodicServo.hpp"
+#include "host/dem/WallBox.hpp"
 #include "host/homog/Homogenizer.hpp"
+#include "host/lab/Servo.hpp"
 #include "host/lab/StrainPath.hpp"
 #include "host/morphology/LevelSetGrain.hpp"
 #include "kernels/KokkosCompat.hpp"
@@ -34,76 +40,90 @@
 namespace grainlab {
 namespace lab {
 
-/// \brief One sample of one cell of the batch.
-struct CellPathRow {
-  int specimen = 0;         ///< specimen = path index
-  int64_t step = 0;         ///< steps since the batch started
-  double time = 0;          ///< simulated time since the batch started [s]
-  dem::Mat3d strain{};      ///< cell strain sym(F) - I since the start (row-major)
-  homog::Sym6 stress{};     ///< symmetric Love-Weber stress [Pa], tension positive
-  double pressure = 0;      ///< p = -tr(sigma)/3 [Pa]
-  double deviatoric = 0;    ///< q [Pa]
-  double void_ratio = 0;    ///< det h / V_solid - 1
-  double coordination = 0;  ///< Z
-  bool path_end = false;    ///< the sample at the end of this specimen's path
-  int segment = 0;          ///< the path segment the cell is in (1-based; the last one at the end)
-  homog::MicroState micro;  ///< the homogenized state of the cell (stress, fabric, energies)
+/// \brief One sample of one specimen of the batch.
+struct PathRow {
+  int specimen = 0;  ///< specimen = path index
+  int64_t step = 0;  ///< steps since the batch started
+  double time = 0;   ///< simulated time since the batch started [s]
+  /// \brief Strain since the start (row-major): cells sym(F) - I; boxes the boundary
+  ///        strain (L - L0) / L0 on the diagonal.
+  dem::Mat3d strain{};
+  homog::Sym6 stress{};           ///< symmetric Love-Weber stress [Pa], tension positive
+  Vec3d wall_stress{0, 0, 0};     ///< boxes: the wall stresses sigma_aa [Pa], tension positive (cells: 0)
+  double pressure = 0;            ///< p = -tr(sigma)/3 [Pa]
+  double deviatoric = 0;          ///< q [Pa]
+  double void_ratio = 0;          ///< volume (det h or the box) / V_solid - 1
+  double coordination = 0;        ///< Z
+  bool path_end = false;          ///< the sample at the end of this specimen's path
+  int segment = 0;                ///< the path segment the specimen is in (1-based; the last one at the end)
+  homog::MicroState micro;        ///< the homogenized state of the specimen (stress, fabric, energies)
 };
 
-/// \brief Where a batch stands: the steps done since its start, the start time and the
-///        cells at the start (the strain reference). Saved with an engine checkpoint, it
-///        lets a new CellPathBatch continue the same paths from that step.
-struct CellPathCursor {
-  int64_t step = 0;            ///< steps since the batch started
-  double time0 = 0;            ///< engine time at the batch's start [s]
-  std::vector<dem::Mat3d> h0;  ///< cell matrix of every specimen at the batch's start
+/// \brief Where a batch stands. Saved with an engine checkpoint, it lets a new PathBatch
+///        continue the same paths from that step.
+struct PathCursor {
+  int64_t step = 0;   ///< steps since the batch started
+  double time0 = 0;   ///< engine time at the batch's start [s]
+  /// \brief Per specimen the strain reference: the cell matrix at the batch's start, or
+  ///        for a box diag(L0) of its lengths at the start [m].
+  std::vector<dem::Mat3d> h0;
   std::vector<uint8_t> failed;  ///< per specimen, 1 when it failed and was stopped (empty: none)
-  /// \brief Per specimen the cell's stress at the batch's start (the reference of the
-  ///        stress-controlled components; empty when no path is mixed) [Pa].
+  /// \brief Per specimen the stress at the batch's start (the reference of the
+  ///        stress-controlled components; boxes: the wall stresses on the diagonal; empty
+  ///        when no path is mixed) [Pa].
   std::vector<dem::Mat3d> stress0;
+  /// \brief Boxes on mixed paths: per specimen the wall servo's integral velocity state
+  ///        (ServoCommand::integral) [m/s]; empty otherwise.
+  std::vector<Vec3d> integral;
 };
 
 /// \brief Called when specimen `specimen` of the batch failed (`failure` names it), before
 ///        it is stopped (DemEngine::quarantine_specimen): the place for its report and a
 ///        diagnostic snapshot of the engine.
-using CellPathFailureHandler = std::function<void(int specimen, const dem::DemFailure& failure)>;
+using PathFailureHandler = std::function<void(int specimen, const dem::DemFailure& failure)>;
 
 /// \brief Called with the rows of every sample: one per specimen still on its path, and
 ///        the final row of each path that ends at this step.
-using CellPathObserver = std::function<void(const std::vector<CellPathRow>&)>;
+using PathObserver = std::function<void(const std::vector<PathRow>&)>;
 
-/// \brief Drives the periodic specimens of `engine` along `paths` (one per specimen).
+/// \brief Drives the specimens of `engine` along `paths` (one per specimen).
 template <class ExecSpace>
-class CellPathBatch {
+class PathBatch {
  public:
   using Engine = dem::DemEngine<ExecSpace>;
-  /// \brief Every specimen of `engine` periodic, one path per specimen (each validated);
-  ///        strains are measured from the cells as they are now.
-  ///        With `resume` (the cursor of a checkpoint of this batch, `engine` restored from
-  ///        that checkpoint), the batch continues from the cursor's step.
-  CellPathBatch(Engine& engine, const std::vector<morphology::LevelSetGrain>& morphologies,
-                std::vector<StrainPathTable> paths, const CellPathCursor* resume = nullptr);
+  /// \brief One path per specimen (each validated; a box's path has no shear: its yz, xz,
+  ///        xy columns are strain-controlled and zero); strains are measured from the
+  ///        specimens as they are now. With `resume` (the cursor of a checkpoint of this
+  ///        batch, `engine` restored from that checkpoint), the batch continues from the
+  ///        cursor's step.
+  PathBatch(Engine& engine, const std::vector<morphology::LevelSetGrain>& morphologies,
+            std::vector<StrainPathTable> paths, const PathCursor* resume = nullptr);
+  /// \brief Whether the specimens are wall boxes (else periodic cells).
+  bool walls() const { return walls_; }
   /// \brief Steps of the longest path.
   int64_t total_steps() const { return total_; }
   /// \brief Steps of path s.
   int64_t path_steps(int s) const { return path_total_[s]; }
-  /// \brief Whether a cell is frozen at its path's end (default), or held at L = 0 and
-  ///        still stepped (the comparison of bench_campaign --length-spread).
+  /// \brief Whether a specimen is frozen at its path's end (default), or held (L = 0, walls
+  ///        at rest) and still stepped (the comparison of bench_campaign --length-spread).
   void set_freeze_ended(bool freeze) { freeze_ = freeze; }
   /// \brief With a handler, a specimen that fails (DemFailure) is reported to it and
   ///        stopped, and the others go on; without one (default) the failure ends run().
-  void set_failure_handler(CellPathFailureHandler handler) { on_failure_ = std::move(handler); }
+  void set_failure_handler(PathFailureHandler handler) { on_failure_ = std::move(handler); }
   /// \brief Per specimen, whether it failed and was stopped.
   const std::vector<uint8_t>& failed() const { return failed_; }
   /// \brief The batch's cursor now (in an observer: at the sample's step).
-  CellPathCursor cursor() const { return {step_, time0_, h0_, failed_, stress0_}; }
-  /// \brief Servo settings of specimen s (mixed paths). By default: gain 0.5, inertial
-  ///        number 1e-3, pressure floor 1 kPa, d the mean volume-equivalent diameter and
-  ///        rho the mean density of its grains, prescribed components not capped (the
-  ///        table's strain rates are imposed as given).
+  PathCursor cursor() const { return {step_, time0_, h0_, failed_, stress0_, integral_}; }
+  /// \brief Servo settings of cell s (mixed paths). By default: gain 0.5, inertial number
+  ///        1e-3, pressure floor 1 kPa, d the mean volume-equivalent diameter and rho the
+  ///        mean density of its grains, prescribed components not capped (the table's
+  ///        strain rates are imposed as given).
   dem::PeriodicServoSettings& servo(int s) { return servo_.at(size_t(s)); }
-  /// \brief Steps between the affine-stiffness measures of the servo: it is measured at
-  ///        the multiples of this interval (default 10) and of sample_every, so that a
+  /// \brief Wall servo settings of box s (mixed paths): wall_servo_settings of its grains,
+  ///        gain 0.5, inertial number 1e-3, pressure floor 1 kPa.
+  ServoSettings& wall_servo(int s) { return wall_servo_.at(size_t(s)); }
+  /// \brief Steps between the affine-stiffness measures of the cell servo: it is measured
+  ///        at the multiples of this interval (default 10) and of sample_every, so that a
   ///        batch continued from a regular sample measures where an uninterrupted one did,
   ///        and a cell measures where it would alone.
   void set_stiffness_interval(int steps);
@@ -112,43 +132,63 @@ class CellPathBatch {
   ///        `sample_every` steps (>= 1) and at each path's end. Samples fall on the
   ///        multiples of `sample_every` counted from the batch's start. A stopped (failed)
   ///        specimen has no more rows.
-  void run(int64_t sample_every, const CellPathObserver& observer);
+  void run(int64_t sample_every, const PathObserver& observer);
 
  private:
-  std::vector<CellPathRow> sample(const std::vector<uint8_t>& include, const std::vector<uint8_t>& ends,
-                                  const std::vector<size_t>& segment);
+  std::vector<PathRow> sample(const std::vector<uint8_t>& include, const std::vector<uint8_t>& ends,
+                              const std::vector<size_t>& segment);
+  /// \brief Strain rate of the strain-controlled components of segment k of path s
+  ///        (row-major; scaled to give the table's increment over the segment's steps).
   dem::Mat3d rate(int s, size_t k) const;
-  /// \brief Control of mixed cell s in segment k for the step that ends at `step_end`
-  ///        (steps since the batch's start): stress targets interpolated at that step.
-  dem::CellControl control(int s, size_t k, int64_t segment_begin, int64_t step_end) const;
-  /// \brief One servo update of the active mixed cells (refresh: measure the stiffness).
+  /// \brief Stress target of component u (Voigt) of mixed specimen s in segment k at the
+  ///        end of the step that ends at `step_end`: start stress + interpolated change.
+  double stress_target(int s, size_t k, int u, int64_t segment_begin, int64_t step_end) const;
+  /// \brief Control of mixed cell s in segment k for the step that ends at `step_end`.
+  dem::CellControl cell_control(int s, size_t k, int64_t segment_begin, int64_t step_end) const;
+  /// \brief Prescribe the strain rate D (row-major) of specimen s: cells collect it for
+  ///        apply_rates(); boxes move their walls at 0.5 D_aa L0_a at once.
+  void prescribe(int s, const dem::Mat3d& D);
+  /// \brief Set the collected velocity gradients of the cells (one engine call).
+  void apply_rates();
+  /// \brief One servo update of the active mixed specimens (cells: refresh measures the
+  ///        stiffness).
   void servo_step(const std::vector<uint8_t>& active, const std::vector<size_t>& segment,
                   const std::vector<int64_t>& next_change, bool refresh);
+  using WallLoads = std::vector<typename EnergyTally<ExecSpace>::WallLoad>;
+  /// \brief Current box measures of every box (one wall-load reduction; the loads of every
+  ///        wall to `loads` when given).
+  std::vector<dem::BoxState> boxes(WallLoads* loads = nullptr) const;
 
   Engine& engine_;
+  bool walls_ = false;
   std::vector<StrainPathTable> paths_;
   std::vector<std::vector<int64_t>> segment_steps_;  ///< per path, steps of each segment
-  std::vector<dem::Mat3d> h0_;                       ///< cells at the start
+  std::vector<dem::Mat3d> h0_;                       ///< strain references (cells or diag(L0))
   std::vector<double> solid_;                        ///< grain volume per specimen [m^3]
+  std::vector<dem::WallBox> box_;                    ///< boxes: their walls
   std::unique_ptr<homog::Homogenizer<ExecSpace>> homog_;
-  std::vector<int64_t> path_total_;                  ///< per path, its steps
+  std::vector<int64_t> path_total_;  ///< per path, its steps
   int64_t total_ = 0;
   int64_t step_ = 0;
   double time0_ = 0;
   bool freeze_ = true;
   std::vector<uint8_t> failed_;
-  CellPathFailureHandler on_failure_;
-  std::vector<uint8_t> mixed_;                  ///< per specimen, its path has stress components
-  std::vector<dem::Mat3d> stress0_;             ///< stress at the batch's start (mixed batches)
+  PathFailureHandler on_failure_;
+  std::vector<uint8_t> mixed_;      ///< per specimen, its path has stress components
+  std::vector<dem::Mat3d> stress0_;  ///< stress at the batch's start (mixed batches)
+  std::vector<Vec3d> integral_;      ///< boxes on mixed paths: wall servo integral state
   std::vector<dem::PeriodicServoSettings> servo_;
-  std::vector<dem::CellStiffness> stiffness_;  ///< last affine stiffness per specimen
+  std::vector<ServoSettings> wall_servo_;
+  std::vector<dem::CellStiffness> stiffness_;  ///< last affine stiffness per cell
+  std::vector<dem::Mat3d> pending_;            ///< cells: velocity gradients to set
+  bool pending_changed_ = false;
   int stiffness_interval_ = 10;
   int64_t last_stiffness_ = -1;  ///< step of the last stiffness measure
 };
 
-#define GRAINLAB_CELL_PATH_BATCH_EXTERN(Space) extern template class CellPathBatch<Space>;
-GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_CELL_PATH_BATCH_EXTERN)
-#undef GRAINLAB_CELL_PATH_BATCH_EXTERN
+#define GRAINLAB_PATH_BATCH_EXTERN(Space) extern template class PathBatch<Space>;
+GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_PATH_BATCH_EXTERN)
+#undef GRAINLAB_PATH_BATCH_EXTERN
 
 }  // namespace lab
 }  // namespace grainlab

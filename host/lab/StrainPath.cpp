@@ -140,6 +140,15 @@ void validate_strain_path(const StrainPathTable& p, const std::string& what) {
   }
 }
 
+void validate_box_path(const StrainPathTable& p, const std::string& what) {
+  for (int c = 3; c < 6; ++c)
+    for (size_t k = 0; k < p.t.size(); ++k) {
+      const double x = p.stress[c] ? p.sig[k][c] : p.eps[k][c];
+      require(x == 0.0, what, ": a wall box neither shears nor holds a shear stress; row ", k + 1, " column '",
+              column(p, c), "' = ", x, " must be 0");
+    }
+}
+
 dem::Mat3d strain_path_rate(const StrainPathTable& p, size_t k) {
   require(k + 1 < p.t.size(), "strain_path_rate: segment ", k, " of a path of ", p.t.size() - 1, " segments");
   const double dt = p.t[k + 1] - p.t[k];

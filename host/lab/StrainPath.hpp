@@ -76,6 +76,11 @@ void write_strain_path_csv(const std::string& path, const StrainPathTable& p);
 /// \brief Check a table (the rules of read_strain_path_csv); `what` names it in messages.
 void validate_strain_path(const StrainPathTable& p, const std::string& what);
 
+/// \brief Check that a (valid) table suits a wall box: its yz, xz, xy columns are zero,
+///        strain or stress (six walls neither shear nor hold a shear stress: a box ignores
+///        them); `what` names it in messages.
+void validate_box_path(const StrainPathTable& p, const std::string& what);
+
 /// \brief Velocity gradient (row-major, symmetric) of the strain-controlled components of
 ///        segment k (rows k, k+1) [1/s]; zero in the stress-controlled ones.
 dem::Mat3d strain_path_rate(const StrainPathTable& p, size_t k);

@@ -41,6 +41,10 @@ void add_bench_campaign_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 100.0));
   sub->add_option("--control", o->control, "strain: strain paths; mixed: eps_zz prescribed, the other stresses held")
       ->check(CLI::IsMember({"strain", "mixed"}));
+  sub->add_option("--boundary", o->boundary, "periodic: cells on strain or mixed paths; walls: boxes on stress probes")
+      ->check(CLI::IsMember({"periodic", "walls"}));
+  sub->add_option("--probe-fraction", o->probe_fraction, "walls: probe norm over the start pressure")
+      ->check(CLI::Range(1e-4, 0.9));
   sub->add_option("--backends", o->cell.backends, "host and/or device")->delimiter(',');
   sub->add_option("--seed", o->cell.seed, "shapes, insertion and path directions");
   sub->add_flag("--json", *json, "print the figures as JSON (the default output is JSON too)");

@@ -45,7 +45,7 @@ void add_campaign_command(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "campaign",
       "Run a campaign (TOML, docs/formats/campaign-recipe.md): many strain, stress or mixed paths of periodic "
-      "cells cloned from base states, stepped together in batches");
+      "cells or wall boxes cloned from base states, stepped together in batches");
   sub->add_option("recipe", a->recipe, "campaign recipe (not with --resume: the folder's campaign.toml)");
   sub->add_option("-o,--out", a->out, "run folder (default: runs/<[campaign] name>)");
   sub->add_option("--resume", a->resume, "continue the interrupted or killed campaign in this folder");

@@ -218,9 +218,11 @@ CampaignRecipe parse_campaign_recipe(const std::string& path, const std::string&
   }
   if (!r.base_recipe.empty()) {
     const LabRecipe base = parse_lab_recipe(r.base_recipe);
-    require(base.periodic, "campaign recipe '", path, "': [base] recipe '", r.base_recipe,
-            "' must make a periodic cell ([run] boundary = \"periodic\")");
     check_lab_recipe_files(base);
+    if (!base.periodic)  // a wall box: every path without shear
+      for (const CampaignPath& p : r.paths)
+        validate_box_path(p.table, cat("campaign recipe '", path, "': path '", p.table.name, "' (the [base] recipe '",
+                                       r.base_recipe, "' makes a wall box)"));
   }
   return r;
 }

@@ -34,9 +34,10 @@
 #include "host/dem/DemFailure.hpp"
 #include "host/dem/DemSnapshot.hpp"
 #include "host/dem/PeriodicStrain.hpp"
+#include "host/dem/WallBox.hpp"
 #include "host/homog/MaterialRows.hpp"
 #include "host/io/AtomicFile.hpp"
-#include "host/lab/CellPathBatch.hpp"
+#include "host/lab/PathBatch.hpp"
 
 namespace grainlab {
 namespace lab {
@@ -58,12 +59,18 @@ json read_json(const std::string& path) {
 
 void write_json(const std::string& path, const json& j) { io::write_text_file_atomic(path, j.dump(2) + "\n"); }
 
-/// A base checkpoint: one periodic specimen, or a refusal naming the file.
+/// A base checkpoint: one periodic cell or one wall box, or a refusal naming the file.
 dem::DemCheckpoint read_base(const std::string& path) {
   dem::DemCheckpoint c = dem::read_dem_checkpoint(path);
-  require(c.state.setup.specimens.size() == 1 && c.state.setup.specimens[0].periodic, "campaign base state '",
-          path, "' must hold one periodic cell; it holds ", c.state.setup.specimens.size(), " specimen(s)",
-          c.state.setup.specimens.empty() || c.state.setup.specimens[0].periodic ? "" : ", wall-bounded");
+  require(c.state.setup.specimens.size() == 1, "campaign base state '", path,
+          "' must hold one specimen (a periodic cell or a wall box); it holds ", c.state.setup.specimens.size());
+  if (!c.state.setup.specimens[0].periodic) {
+    try {
+      dem::find_wall_box(c.state.setup, 0);
+    } catch (const Error& e) {
+      throw Error(cat("campaign base state '", path, "' is neither a periodic cell nor a wall box: ", e.what()));
+    }
+  }
   return c;
 }
 
@@ -156,9 +163,16 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
     std::vector<double> dt(bases.size());
     int kept = -1;
     dem::DemCheckpoint base;
+    bool walls = false;
     for (size_t b = 0; b < bases.size(); ++b) {
       dem::DemCheckpoint c = read_base(bases[b]);
       dt[b] = c.state.dt;
+      const bool box = !c.state.setup.specimens[0].periodic;
+      require(b == 0 || box == walls, "campaign base state '", bases[b], "' is ", box ? "a wall box" : "a periodic cell",
+              ", base state '", bases[0], "' is not: the base states of a campaign are of one kind");
+      walls = box;
+      if (box)  // every path must suit a wall box (no shear), before any work
+        for (const CampaignPath& p : r.paths) validate_box_path(p.table, cat("path '", p.table.name, "'"));
       if (b == 0) {
         base = std::move(c);
         kept = 0;
@@ -265,7 +279,7 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
         series.specimens.push_back(std::move(x));
       }
       std::unique_ptr<Engine> engine;
-      std::unique_ptr<CellPathBatch<ExecSpace>> batch;
+      std::unique_ptr<PathBatch<ExecSpace>> batch;
       std::string last_files;  // stem of the batch's newest checkpoint files
       if (fs::is_regular_file(cursor_path)) {
         const json c = read_json(cursor_path);
@@ -282,7 +296,7 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
           series.specimens[s].status = so_far.specimens[s].status;  // "failed" stays
           series.specimens[s].attributes = so_far.specimens[s].attributes;
         }
-        CellPathCursor cur;
+        PathCursor cur;
         cur.step = c.at("step").get<int64_t>();
         cur.time0 = c.at("time0").get<double>();
         for (const json& h : c.at("h0")) {
@@ -296,11 +310,13 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
           for (int e = 0; e < 9; ++e) a[e] = h.at(e).get<double>();
           cur.stress0.push_back(a);
         }
+        for (const json& h : c.value("integral", json::array()))
+          cur.integral.push_back({h.at(0).get<double>(), h.at(1).get<double>(), h.at(2).get<double>()});
         engine = std::make_unique<Engine>(ck.morphologies, ck.state);
-        batch = std::make_unique<CellPathBatch<ExecSpace>>(*engine, ck.morphologies, paths, &cur);
+        batch = std::make_unique<PathBatch<ExecSpace>>(*engine, ck.morphologies, paths, &cur);
       } else {
         engine = std::make_unique<Engine>(base.morphologies, dem::clone_specimen(base.state, 0, ns));
-        batch = std::make_unique<CellPathBatch<ExecSpace>>(*engine, base.morphologies, paths);
+        batch = std::make_unique<PathBatch<ExecSpace>>(*engine, base.morphologies, paths);
       }
       bj["status"] = "running";
       save();
@@ -326,15 +342,17 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
         if (stem == last_files) return;
         dem::write_dem_checkpoint(dir + "/checkpoints/" + stem + ".h5", engine->save_state(), base.morphologies);
         write_campaign_series(dir + "/checkpoints/" + stem + ".rows.h5", series);
-        const CellPathCursor cur = batch->cursor();
-        json h0 = json::array(), stress0 = json::array();
+        const PathCursor cur = batch->cursor();
+        json h0 = json::array(), stress0 = json::array(), integral = json::array();
         for (const dem::Mat3d& a : cur.h0) h0.push_back(std::vector<double>(a.begin(), a.end()));
         for (const dem::Mat3d& a : cur.stress0) stress0.push_back(std::vector<double>(a.begin(), a.end()));
+        for (const Vec3d& a : cur.integral) integral.push_back(std::vector<double>(a.begin(), a.end()));
         write_json(cursor_path, {{"batch", k},
                                  {"step", cur.step},
                                  {"time0", cur.time0},
                                  {"h0", h0},
                                  {"stress0", stress0},
+                                 {"integral", integral},
                                  {"failed", cur.failed},
                                  {"files", stem}});
         remove_checkpoint(last_files);
@@ -366,16 +384,15 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
                     << "); stopped, diagnostic snapshot " << dir << "/" << snap << "; the others go on\n";
       });
       const auto wb = Clock::now();
-      const auto observer = [&](const std::vector<CellPathRow>& rows) {
-        const CellPathCursor cur = batch->cursor();  // at the sample's step
+      const auto observer = [&](const std::vector<PathRow>& rows) {
+        const PathCursor cur = batch->cursor();  // at the sample's step
         const std::vector<dem::DemEnergyReport> energies = engine->energies();
-        for (const CellPathRow& row : rows) {
+        for (const PathRow& row : rows) {
           SpecimenSeries& x = series.specimens[row.specimen];
           const std::vector<double> v = campaign_row(row, energies[row.specimen]);
           x.values.insert(x.values.end(), v.begin(), v.end());
           if (!material_columns.empty()) {
-            const std::vector<double> mr = homog::dem_material_row(
-                row.micro, dem::periodic_mandel_strain(engine->cell(row.specimen), cur.h0[row.specimen]));
+            const std::vector<double> mr = homog::dem_material_row(row.micro, dem::mandel_strain(row.strain));
             x.material.insert(x.material.end(), mr.begin(), mr.end());
           }
           if (row.path_end) ++ended;
@@ -388,7 +405,7 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
                          (r.checkpoint_every_seconds > 0 &&
                           std::chrono::duration<double>(Clock::now() - last_ck_wall).count() >= r.checkpoint_every_seconds);
         // Checkpoints and stops fall on the sample grid (not on the extra samples at path
-        // ends), where a continued batch repeats the uninterrupted one (CellPathBatch).
+        // ends), where a continued batch repeats the uninterrupted one (PathBatch).
         const int sig = step % r.sample_every == 0 ? stop_requested() : 0;
         if (sig || (due && step % r.sample_every == 0 && step < batch->total_steps())) checkpoint(step);
         if (sig) {
@@ -436,7 +453,7 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
       oo.provenance = {{"producer", "grainlab campaign"},
                        {"campaign", r.name},
                        {"grainlab_version", version()},
-                       {"boundary", "periodic"},
+                       {"boundary", walls ? "walls" : "periodic"},
                        {"base_states", std::to_string(bases.size())}};
       m["outputs"] = write_campaign_outputs(dir, all, oo);
       m["specimens_done"] = all.specimens.size();

@@ -2,7 +2,8 @@
 /// \brief `grainlab campaign RECIPE --out DIR` (docs/lab.md "Campaigns",
 ///        docs/formats/campaign-recipe.md, docs/formats/campaign-run.md): every strain path
 ///        of the recipe from every base state, the specimens cloned from the base and run
-///        as batches of periodic cells in one engine each (host/lab/CellPathBatch.hpp). The
+///        as batches of periodic cells or wall boxes in one engine each
+///        (host/lab/PathBatch.hpp). The
 ///        batch size comes from the memory a specimen measurably takes and the free memory
 ///        of the device (or the host); batches run one after another, each written as it
 ///        ends. Progress for the whole campaign; checkpoints inside a batch, so a killed or
@@ -43,7 +44,7 @@ struct CampaignResult {
 };
 
 /// \brief Check the base states of `recipe` without running anything: every base
-///        checkpoint is a periodic cell of one specimen.
+///        checkpoint is one specimen, a periodic cell or a wall box.
 void check_campaign_bases(const CampaignRecipe& recipe);
 
 /// \brief Run (or, with options.resume, continue) the campaign `recipe` into

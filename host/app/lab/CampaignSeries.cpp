@@ -22,7 +22,7 @@ const std::vector<std::string>& campaign_columns() {
   return c;
 }
 
-std::vector<double> campaign_row(const CellPathRow& r, const dem::DemEnergyReport& e) {
+std::vector<double> campaign_row(const PathRow& r, const dem::DemEnergyReport& e) {
   // Strain components from the row-major cell strain (tensor components, extension +).
   const std::array<double, 6> eps = {r.strain[0], r.strain[4], r.strain[8], r.strain[5], r.strain[2], r.strain[1]};
   const double ev = eps[0] + eps[1] + eps[2];

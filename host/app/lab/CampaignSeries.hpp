@@ -12,7 +12,7 @@
 
 #include "host/dem/DemTypes.hpp"
 #include "host/io/MaterialDataSet.hpp"
-#include "host/lab/CellPathBatch.hpp"
+#include "host/lab/PathBatch.hpp"
 
 namespace grainlab {
 namespace lab {
@@ -47,7 +47,7 @@ struct CampaignSeries {
 
 /// \brief The row of campaign_columns() of one sample: the cell-path row and the specimen's
 ///        energies at the same step.
-std::vector<double> campaign_row(const CellPathRow& row, const dem::DemEnergyReport& energy);
+std::vector<double> campaign_row(const PathRow& row, const dem::DemEnergyReport& energy);
 
 /// \brief Write `series` to `path` (temporary name, then rename).
 void write_campaign_series(const std::string& path, const CampaignSeries& series);
