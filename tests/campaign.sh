@@ -35,6 +35,21 @@ refused() {  # refused CODE PATTERN ARGS...: the command exits CODE with PATTERN
   [ "$rc" = "$want" ] || fail "exit $rc, not $want: $*: $out"
   echo "$out" | grep -Eq "$pat" || fail "message lacks /$pat/: $out"
 }
+wait_for() {  # wait_for FILE: until FILE exists while the campaign $pid (log $d.log) runs
+  for _ in $(seq 1 6000); do
+    [ -e "$1" ] && return 0
+    kill -0 "$pid" 2> /dev/null || fail "campaign ended before $1: $(cat "$d.log")"
+    sleep 0.01
+  done
+  fail "no $1"
+}
+killed_at_first_checkpoint() {  # killed_at_first_checkpoint RECIPE DIR: SIGKILL at batch 0's checkpoint
+  d="$2"
+  "$g" campaign "$1" --out "$d" --quiet > "$d.log" 2>&1 &
+  pid=$!
+  wait_for "$d/checkpoints/batch_0.json"
+  kill -9 "$pid"; wait "$pid" 2> /dev/null
+}
 case "$case" in
 check)
   "$g" campaign "$recipe" --check | grep -q "valid (6 specimens: 6 paths x 1 base state(s))" || fail "--check"
@@ -74,19 +89,7 @@ batch)
 resume)
   rm -rf "$work/ref" "$work/r"
   "$g" campaign "$recipe" --out "$work/ref" --quiet > /dev/null || fail "reference campaign failed"
-  d="$work/r"
-  wait_for() {  # wait_for FILE: until FILE exists while the campaign $pid runs
-    for _ in $(seq 1 6000); do
-      [ -e "$1" ] && return 0
-      kill -0 "$pid" 2> /dev/null || fail "campaign ended before $1: $(cat "$d.log")"
-      sleep 0.01
-    done
-    fail "no $1"
-  }
-  "$g" campaign "$recipe" --out "$d" --quiet > "$d.log" 2>&1 &
-  pid=$!
-  wait_for "$d/checkpoints/batch_0.json"
-  kill -9 "$pid"; wait "$pid" 2> /dev/null
+  killed_at_first_checkpoint "$recipe" "$work/r"
   grep -q '"status": "running"' "$d/campaign.json" || fail "campaign.json of the killed campaign is not 'running'"
   out="$("$g" campaign "$recipe" --out "$d" --quiet 2>&1)"; rc=$?
   [ "$rc" = 1 ] && echo "$out" | grep -q "unfinished campaign of this recipe.*--resume" || fail "reuse not refused ($rc): $out"
@@ -140,15 +143,7 @@ mixed)
     "$work/m4/timeseries.csv" || fail "the triaxial cell did not hold its lateral and shear stresses"
   grep -q '^t,sig_xx,sig_yy,sig_zz,sig_yz,sig_xz,sig_xy$' "$work/m4/paths/sprobe_00.csv" ||
     fail "the run folder's table of a stress probe lacks its stress columns"
-  d="$work/mr"
-  "$g" campaign "$work/data/mixed.toml" --out "$d" --quiet > "$d.log" 2>&1 &
-  pid=$!
-  for _ in $(seq 1 6000); do
-    [ -e "$d/checkpoints/batch_0.json" ] && break
-    kill -0 "$pid" 2> /dev/null || fail "campaign ended before its first checkpoint: $(cat "$d.log")"
-    sleep 0.01
-  done
-  kill -9 "$pid"; wait "$pid" 2> /dev/null
+  killed_at_first_checkpoint "$work/data/mixed.toml" "$work/mr"
   "$g" campaign --resume "$d" --quiet > /dev/null || fail "--resume of the mixed campaign failed"
   cmp -s "$d/timeseries.csv" "$work/m4/timeseries.csv" || fail "the resumed mixed campaign differs"
   ;;
@@ -167,15 +162,7 @@ walls)
   cmp -s "$work/w4/timeseries.csv" "$work/w1/timeseries.csv" || fail "wall boxes in a batch of 4 differ from alone"
   [ "$(($(wc -l < "$work/w4/summary.csv") - 1))" = 4 ] || fail "summary.csv has not 4 specimens"
   for f in material_data.h5 plots/stress_path.png paths/sprobe_00.csv; do [ -s "$work/w4/$f" ] || fail "no $f"; done
-  d="$work/wr"
-  "$g" campaign "$work/data/walls.toml" --out "$d" --quiet > "$d.log" 2>&1 &
-  pid=$!
-  for _ in $(seq 1 6000); do
-    [ -e "$d/checkpoints/batch_0.json" ] && break
-    kill -0 "$pid" 2> /dev/null || fail "campaign ended before its first checkpoint: $(cat "$d.log")"
-    sleep 0.01
-  done
-  kill -9 "$pid"; wait "$pid" 2> /dev/null
+  killed_at_first_checkpoint "$work/data/walls.toml" "$work/wr"
   grep -q '"integral"' "$d/checkpoints/batch_0.json" || fail "the cursor lacks the wall servo states"
   "$g" campaign --resume "$d" --quiet > /dev/null || fail "--resume of the wall campaign failed"
   cmp -s "$d/timeseries.csv" "$work/w4/timeseries.csv" || fail "the resumed wall campaign differs"

@@ -18,6 +18,7 @@
 #include "host/lab/PeriodicLab.hpp"
 #include "host/morphology/GrainBuilder.hpp"
 #include "support/DemPackingSupport.hpp"
+#include "support/PathBatchSupport.hpp"
 
 namespace {
 
@@ -136,11 +137,6 @@ TEST(TEST_CATEGORY, lab_cell_paths_batch_reaches_each_path_and_equals_it_alone) 
   std::printf("batch against alone: largest stress difference %.3g of the largest pressure\n", worst);
 }
 
-/// Stops a batch at a sample (what a signal or a kill does to a campaign).
-struct StopAt {
-  int64_t step;
-};
-
 TEST(TEST_CATEGORY, lab_cell_paths_continue_from_a_cursor_and_freeze_ended_cells) {
   const std::vector<morphology::LevelSetGrain> m = spheres();
   const dem::DemEngineState base = base_cell(m);
@@ -181,45 +177,8 @@ TEST(TEST_CATEGORY, lab_cell_paths_continue_from_a_cursor_and_freeze_ended_cells
   // Stopped at step 400 (a sample), saved with its cursor, continued by a new batch from
   // the saved state: the same rows (cells bit for bit on every backend, stresses on the
   // host backends; the continuation on devices within the atomic scatter's rounding).
-  Rows first, rest;
-  dem::DemEngineState saved;
-  lab::PathCursor cursor;
-  {
-    Engine e(m, dem::clone_specimen(base, 0, 2));
-    lab::PathBatch<TEST_EXECSPACE> b(e, m, paths);
-    try {
-      b.run(100, [&](const Rows& r) {
-        collect(first)(r);
-        if (b.cursor().step == 400) {
-          saved = e.save_state();
-          cursor = b.cursor();
-          throw StopAt{400};
-        }
-      });
-      FAIL() << "the batch did not stop at step 400";
-    } catch (const StopAt&) {
-    }
-  }
-  EXPECT_EQ(cursor.step, 400);
-  Engine e2(m, saved);
-  lab::PathBatch<TEST_EXECSPACE> b2(e2, m, paths, &cursor);
-  b2.run(100, collect(rest));
-  first.insert(first.end(), rest.begin(), rest.end());
-  ASSERT_EQ(first.size(), whole.size());
-  const bool bitwise = test::bitwise_backend<TEST_EXECSPACE>();
-  for (size_t k = 0; k < whole.size(); ++k) {
-    EXPECT_EQ(first[k].specimen, whole[k].specimen);
-    EXPECT_EQ(first[k].step, whole[k].step);
-    EXPECT_EQ(first[k].path_end, whole[k].path_end);
-    EXPECT_EQ(first[k].segment, whole[k].segment);
-    for (int c = 0; c < 9; ++c) EXPECT_EQ(first[k].strain[c], whole[k].strain[c]) << "row " << k;
-    for (int c = 0; c < 6; ++c) {
-      if (bitwise)
-        EXPECT_EQ(first[k].stress[c], whole[k].stress[c]) << "row " << k;
-      else
-        EXPECT_NEAR(first[k].stress[c], whole[k].stress[c], 1e-6 * std::fabs(whole[k].pressure)) << "row " << k;
-    }
-  }
+  const test::StoppedBatch<TEST_EXECSPACE> sc = test::stop_and_continue<TEST_EXECSPACE>(m, base, 2, paths, 100, 400);
+  test::expect_continued_rows(sc, 0.0, true);
 }
 
 TEST(TEST_CATEGORY, lab_cell_paths_stop_a_failing_cell_and_finish_the_others) {

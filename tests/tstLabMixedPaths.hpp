@@ -19,6 +19,7 @@
 #include "host/dem/DemHostCopies.hpp"
 #include "host/lab/PathBatch.hpp"
 #include "support/DemPackingSupport.hpp"
+#include "support/PathBatchSupport.hpp"
 #include "support/PeriodicCellSupport.hpp"
 
 namespace {
@@ -222,57 +223,16 @@ TEST(TEST_CATEGORY, lab_mixed_paths_hold_their_targets_and_equal_them_alone) {
   EXPECT_LT(worst_e, 1e-9);
 }
 
-/// Stops a batch at a sample.
-struct StopAt {};
-
 TEST(TEST_CATEGORY, lab_mixed_paths_continue_from_a_cursor) {
   const auto& m = test::periodic_spheres();
   const dem::DemEngineState& base = test::consolidated_periodic_cell<Exec>();
   const std::vector<lab::StrainPathTable> paths = campaign_paths(base.dt);
-  Rows whole, first, rest;
-  {
-    Engine e(m, dem::clone_specimen(base, 0, 3));
-    lab::PathBatch<Exec> b(e, m, paths);
-    b.run(100, [&](const Rows& r) { whole.insert(whole.end(), r.begin(), r.end()); });
-  }
-  dem::DemEngineState saved;
-  lab::PathCursor cursor;
-  {
-    Engine e(m, dem::clone_specimen(base, 0, 3));
-    lab::PathBatch<Exec> b(e, m, paths);
-    try {
-      b.run(100, [&](const Rows& r) {
-        first.insert(first.end(), r.begin(), r.end());
-        if (b.cursor().step == 700) {  // mid-segment for every path, not a stiffness step
-          saved = e.save_state();
-          cursor = b.cursor();
-          throw StopAt{};
-        }
-      });
-      FAIL() << "the batch did not stop at step 700";
-    } catch (const StopAt&) {
-    }
-  }
+  // Stopped at step 700: mid-segment for every path, not a stiffness step.
+  const test::StoppedBatch<Exec> sc = test::stop_and_continue<Exec>(m, base, 3, paths, 100, 700);
+  const lab::PathCursor& cursor = sc.cursor;
+  const dem::DemEngineState& saved = sc.saved;
   ASSERT_EQ(cursor.stress0.size(), 3u);
-  Engine e2(m, saved);
-  lab::PathBatch<Exec> b2(e2, m, paths, &cursor);
-  b2.run(100, [&](const Rows& r) { rest.insert(rest.end(), r.begin(), r.end()); });
-  first.insert(first.end(), rest.begin(), rest.end());
-  ASSERT_EQ(first.size(), whole.size());
-  // Same thread count in both: bitwise on host backends; on devices the atomic force
-  // scatter's rounding, amplified as above.
-  const bool bitwise = test::bitwise_backend<Exec>();
-  const double p0 = test::kPressure;
-  for (size_t k = 0; k < whole.size(); ++k) {
-    EXPECT_EQ(first[k].specimen, whole[k].specimen);
-    EXPECT_EQ(first[k].step, whole[k].step);
-    for (int c = 0; c < 6; ++c) {
-      if (bitwise)
-        EXPECT_EQ(first[k].stress[c], whole[k].stress[c]) << "row " << k;
-      else
-        EXPECT_NEAR(first[k].stress[c], whole[k].stress[c], 1e-6 * p0) << "row " << k;
-    }
-  }
+  test::expect_continued_rows(sc, test::kPressure, false);
   // A cursor without the start stresses is refused for mixed paths.
   lab::PathCursor bad = cursor;
   bad.stress0.clear();

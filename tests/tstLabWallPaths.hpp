@@ -18,6 +18,7 @@
 #include "host/lab/PathBatch.hpp"
 #include "support/DemPackingSupport.hpp"
 #include "support/LabTestSupport.hpp"
+#include "support/PathBatchSupport.hpp"
 
 namespace {
 
@@ -132,53 +133,13 @@ TEST(TEST_CATEGORY, lab_wall_paths_hold_their_targets_and_equal_them_alone) {
   EXPECT_LT(worst_e, 1e-9);
 }
 
-/// Stops a batch at a sample.
-struct StopAt {};
-
 TEST(TEST_CATEGORY, lab_wall_paths_continue_from_a_cursor) {
   const auto& m = box().first;
   const dem::DemEngineState& base = box().second;
   const std::vector<lab::StrainPathTable> paths = wall_paths(base.dt);
-  Rows whole, first, rest;
-  {
-    Engine e(m, dem::clone_specimen(base, 0, 3));
-    whole = run_batch(paths, e);
-  }
-  dem::DemEngineState saved;
-  lab::PathCursor cursor;
-  {
-    Engine e(m, dem::clone_specimen(base, 0, 3));
-    lab::PathBatch<Exec> b(e, m, paths);
-    try {
-      b.run(100, [&](const Rows& r) {
-        first.insert(first.end(), r.begin(), r.end());
-        if (b.cursor().step == 700) {
-          saved = e.save_state();
-          cursor = b.cursor();
-          throw StopAt{};
-        }
-      });
-      FAIL() << "the batch did not stop at step 700";
-    } catch (const StopAt&) {
-    }
-  }
-  ASSERT_EQ(cursor.integral.size(), 3u);
-  Engine e2(m, saved);
-  lab::PathBatch<Exec> b2(e2, m, paths, &cursor);
-  b2.run(100, [&](const Rows& r) { rest.insert(rest.end(), r.begin(), r.end()); });
-  first.insert(first.end(), rest.begin(), rest.end());
-  ASSERT_EQ(first.size(), whole.size());
-  const bool bitwise = test::bitwise_backend<Exec>();
-  for (size_t k = 0; k < whole.size(); ++k) {
-    EXPECT_EQ(first[k].specimen, whole[k].specimen);
-    EXPECT_EQ(first[k].step, whole[k].step);
-    for (int a = 0; a < 3; ++a) {
-      if (bitwise)
-        EXPECT_EQ(first[k].wall_stress[a], whole[k].wall_stress[a]) << "row " << k;
-      else
-        EXPECT_NEAR(first[k].wall_stress[a], whole[k].wall_stress[a], 1e-6 * kP0) << "row " << k;
-    }
-  }
+  const test::StoppedBatch<Exec> sc = test::stop_and_continue<Exec>(m, base, 3, paths, 100, 700);
+  ASSERT_EQ(sc.cursor.integral.size(), 3u);
+  test::expect_continued_rows(sc, kP0, false);
   // A wall box path that shears is refused naming the path.
   std::vector<lab::StrainPathTable> shear = paths;
   shear[2].eps[1][5] = 1e-3;
