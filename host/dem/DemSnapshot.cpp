@@ -288,6 +288,57 @@ std::string snapshot_xdmf(const std::string& h5_name, const DemSnapshotData& d, 
 
 }  // namespace
 
+DemSnapshotData dem_snapshot_of_specimen(const DemSnapshotData& all, int specimen) {
+  DemSnapshotData d;
+  d.time = all.time;
+  d.step = all.step;
+  d.dt = all.dt;
+  const DemHostGrains& g = all.grains;
+  std::vector<int> index(g.specimen.size(), -1);
+  for (size_t k = 0; k < g.specimen.size(); ++k) {
+    if (g.specimen[k] != specimen) continue;
+    index[k] = static_cast<int>(d.grains.specimen.size());
+    const auto take = [k](auto& to, const auto& from) {
+      if (k < from.size()) to.push_back(from[k]);
+    };
+    take(d.grains.position, g.position);
+    take(d.grains.velocity, g.velocity);
+    take(d.grains.angular_velocity, g.angular_velocity);
+    take(d.grains.force, g.force);
+    take(d.grains.torque, g.torque);
+    take(d.grains.orientation, g.orientation);
+    take(d.grains.morphology, g.morphology);
+    take(d.grains.material, g.material);
+    take(d.grains.specimen, g.specimen);
+    take(d.grains.flags, g.flags);
+  }
+  require(!d.grains.specimen.empty(), "dem_snapshot_of_specimen: specimen ", specimen, " has no grain");
+  const DemHostContacts& c = all.contacts;
+  for (size_t k = 0; k < c.first.size(); ++k) {
+    const int a = index[size_t(c.first[k])], b = index[size_t(c.second[k])];
+    if (a < 0 || b < 0) continue;
+    const auto take = [k](auto& to, const auto& from) {
+      if (k < from.size()) to.push_back(from[k]);
+    };
+    d.contacts.first.push_back(a);
+    d.contacts.second.push_back(b);
+    take(d.contacts.node_count, c.node_count);
+    take(d.contacts.force, c.force);
+    take(d.contacts.point, c.point);
+    take(d.contacts.normal, c.normal);
+    take(d.contacts.elastic_energy, c.elastic_energy);
+    take(d.contacts.shift, c.shift);
+  }
+  for (size_t w = 0; w < all.wall_specimen.size(); ++w) {
+    if (all.wall_specimen[w] != specimen) continue;
+    d.wall_point.push_back(all.wall_point[w]);
+    d.wall_normal.push_back(all.wall_normal[w]);
+    d.wall_specimen.push_back(specimen);
+    if (w < all.wall_force.size()) d.wall_force.push_back(all.wall_force[w]);
+  }
+  return d;
+}
+
 DemContactNetwork dem_contact_network(const DemHostGrains& grains, const DemHostContacts& c) {
   const size_t nc = c.first.size();
   const int n = static_cast<int>(grains.position.size());

@@ -86,6 +86,12 @@ DemSnapshotData dem_snapshot_data(const Engine& engine) {
   return d;
 }
 
+/// \brief The part of `all` that belongs to specimen `specimen`: its grains (renumbered in
+///        order, their specimen index kept), the contacts between them (first and second
+///        renumbered) and its walls. E.g. the diagnostic snapshot of one failed specimen of
+///        a large batch. Throws naming the specimen when it has no grain.
+DemSnapshotData dem_snapshot_of_specimen(const DemSnapshotData& all, int specimen);
+
 /// \brief Write `<base>.h5` (schema kDemSnapshotSchemaVersion) and `<base>.xdmf` (XDMF 3,
 ///        HDF5 paths relative to the XDMF file), each through AtomicFile (temp + rename).
 ///        Throws grainlab::Error naming the file, or the grain whose morphology id is not

@@ -362,12 +362,13 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
       };
       int ended = 0;
       // A specimen that fails is reported (manifest, its series, a diagnostic snapshot of
-      // the batch at the failure in failures/<specimen>) and stopped; the others go on.
+      // it at the failure in failures/<specimen>) and stopped; the others go on.
       batch->set_failure_handler([&](int s, const dem::DemFailure& f) {
         SpecimenSeries& x = series.specimens[s];
         io::ensure_directory(dir + "/failures");
         const std::string snap = "failures/" + x.name;
-        dem::write_dem_snapshot(dir + "/" + snap, dem::dem_snapshot_data(*engine), base.morphologies);
+        dem::write_dem_snapshot(dir + "/" + snap, dem::dem_snapshot_of_specimen(dem::dem_snapshot_data(*engine), s),
+                                base.morphologies);
         x.status = "failed";
         x.attributes.emplace_back("failure", f.what());
         x.attributes.emplace_back("failure_engine_step", std::to_string(f.step()));
