@@ -86,9 +86,17 @@ TEST(TEST_CATEGORY, cell_response_equals_the_sums_over_host_contacts) {
       EXPECT_NEAR(r[s].stiffness.modulus[q], E[q], 1e-12 * emax) << "specimen " << s << " E " << q;
       EXPECT_NEAR(r[s].stiffness.viscosity[q], C[q], 1e-12 * cmax) << "specimen " << s << " C " << q;
     }
-    // The stress alone comes from the same sums as with the stiffness.
+    // The stress alone comes from the same sums as with the stiffness: bit for bit on the
+    // host backends (the same range reduction); on devices the reductions of 10 and of 82
+    // fields per specimen are laid out otherwise (regions per launch, shared-memory
+    // atomics), so they agree to rounding: 1e-12 of the largest component.
     const std::vector<dem::CellResponse> light = dem::cell_response(e, false);
-    for (int q = 0; q < 9; ++q) EXPECT_EQ(light[s].stress[q], r[s].stress[q]);
+    for (int q = 0; q < 9; ++q) {
+      if (test::bitwise_backend<Exec>())
+        EXPECT_EQ(light[s].stress[q], r[s].stress[q]);
+      else
+        EXPECT_NEAR(light[s].stress[q], r[s].stress[q], 1e-12 * smax);
+    }
     std::printf("specimen %d: %d contacts, p = %.4g Pa, E_xxxx = %.4g Pa\n", s, contacts,
                 -(stress[0] + stress[4] + stress[8]) / 3.0, E[0]);
   }
