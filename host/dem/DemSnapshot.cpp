@@ -293,41 +293,39 @@ DemSnapshotData dem_snapshot_of_specimen(const DemSnapshotData& all, int specime
   d.time = all.time;
   d.step = all.step;
   d.dt = all.dt;
+  // Appends from[k] to `to` (arrays a copy may leave empty stay empty).
+  const auto take = [](auto& to, const auto& from, size_t k) {
+    if (k < from.size()) to.push_back(from[k]);
+  };
   const DemHostGrains& g = all.grains;
   std::vector<int> index(g.specimen.size(), -1);
   for (size_t k = 0; k < g.specimen.size(); ++k) {
     if (g.specimen[k] != specimen) continue;
     index[k] = static_cast<int>(d.grains.specimen.size());
-    const auto take = [k](auto& to, const auto& from) {
-      if (k < from.size()) to.push_back(from[k]);
-    };
-    take(d.grains.position, g.position);
-    take(d.grains.velocity, g.velocity);
-    take(d.grains.angular_velocity, g.angular_velocity);
-    take(d.grains.force, g.force);
-    take(d.grains.torque, g.torque);
-    take(d.grains.orientation, g.orientation);
-    take(d.grains.morphology, g.morphology);
-    take(d.grains.material, g.material);
-    take(d.grains.specimen, g.specimen);
-    take(d.grains.flags, g.flags);
+    take(d.grains.position, g.position, k);
+    take(d.grains.velocity, g.velocity, k);
+    take(d.grains.angular_velocity, g.angular_velocity, k);
+    take(d.grains.force, g.force, k);
+    take(d.grains.torque, g.torque, k);
+    take(d.grains.orientation, g.orientation, k);
+    take(d.grains.morphology, g.morphology, k);
+    take(d.grains.material, g.material, k);
+    take(d.grains.specimen, g.specimen, k);
+    take(d.grains.flags, g.flags, k);
   }
   require(!d.grains.specimen.empty(), "dem_snapshot_of_specimen: specimen ", specimen, " has no grain");
   const DemHostContacts& c = all.contacts;
   for (size_t k = 0; k < c.first.size(); ++k) {
     const int a = index[size_t(c.first[k])], b = index[size_t(c.second[k])];
     if (a < 0 || b < 0) continue;
-    const auto take = [k](auto& to, const auto& from) {
-      if (k < from.size()) to.push_back(from[k]);
-    };
     d.contacts.first.push_back(a);
     d.contacts.second.push_back(b);
-    take(d.contacts.node_count, c.node_count);
-    take(d.contacts.force, c.force);
-    take(d.contacts.point, c.point);
-    take(d.contacts.normal, c.normal);
-    take(d.contacts.elastic_energy, c.elastic_energy);
-    take(d.contacts.shift, c.shift);
+    take(d.contacts.node_count, c.node_count, k);
+    take(d.contacts.force, c.force, k);
+    take(d.contacts.point, c.point, k);
+    take(d.contacts.normal, c.normal, k);
+    take(d.contacts.elastic_energy, c.elastic_energy, k);
+    take(d.contacts.shift, c.shift, k);
   }
   for (size_t w = 0; w < all.wall_specimen.size(); ++w) {
     if (all.wall_specimen[w] != specimen) continue;
