@@ -13,6 +13,7 @@
 #include "host/common/Timing.hpp"
 #include "host/dem/DemEngine.hpp"
 #include "host/dem/WallBox.hpp"
+#include "host/lab/BoxControl.hpp"
 #include "host/lab/PathBatch.hpp"
 
 namespace grainlab {
@@ -57,12 +58,7 @@ std::vector<lab::StrainPathTable> make_paths(const CampaignBenchOptions& o, doub
 /// Mean wall pressure of a prepared box [Pa].
 double box_pressure(const std::vector<morphology::LevelSetGrain>& morph, const dem::DemEngineState& state) {
   dem::DemEngine<Kokkos::DefaultExecutionSpace> e(morph, state);
-  const auto loads = e.wall_loads();
-  std::vector<Vec3d> points(e.n_walls()), forces(loads.size());
-  for (int w = 0; w < e.n_walls(); ++w) points[w] = e.wall_position(w);
-  for (size_t w = 0; w < loads.size(); ++w) forces[w] = {loads[w].force.x, loads[w].force.y, loads[w].force.z};
-  return dem::mean_pressure(
-      dem::measure_box(dem::find_wall_box(e.setup(), 0), e.setup().walls, points, forces).wall_stress);
+  return dem::mean_pressure(lab::measure_boxes(e, {dem::find_wall_box(e.setup(), 0)}, e.wall_loads())[0].wall_stress);
 }
 
 template <class Exec>

@@ -10,6 +10,7 @@
 #include "host/common/Error.hpp"
 #include "host/dem/DemEngine.hpp"
 #include "host/dem/WallBox.hpp"
+#include "host/lab/BoxControl.hpp"
 #include "host/lab/PeriodicLab.hpp"
 #include "host/lab/Preparation.hpp"
 #include "host/morphology/SandGrain.hpp"
@@ -92,14 +93,9 @@ dem::DemEngineState prepared_wall_box(const CellBenchSpecimen& c,
   e.set_global_damping(0, 0.05 / e.dt());
   const int chunk = 100;
   for (int done = 0; done < c.compress_steps; done += chunk) {
-    for (int a = 0; a < 3; ++a) {
-      const double L = e.wall_position(box.hi[a])[a] - e.wall_position(box.lo[a])[a];
-      Vec3d lo{0, 0, 0}, hi{0, 0, 0};
-      lo[a] = 0.5 * rate * L;
-      hi[a] = -0.5 * rate * L;
-      e.set_wall_velocity(box.lo[a], lo);
-      e.set_wall_velocity(box.hi[a], hi);
-    }
+    Vec3d L;
+    for (int a = 0; a < 3; ++a) L[a] = e.wall_position(box.hi[a])[a] - e.wall_position(box.lo[a])[a];
+    lab::set_box_wall_rates(e, box, {-rate, -rate, -rate}, L);
     e.run(std::min(chunk, c.compress_steps - done));
   }
   for (int w = 0; w < e.n_walls(); ++w) e.set_wall_velocity(w, {0, 0, 0});

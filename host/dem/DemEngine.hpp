@@ -135,6 +135,8 @@ class DemEngine {
   ///        velocities of all specimens whose L changes, one upload of the cells and one
   ///        update of the pair shifts, whatever the number of specimens.
   void set_cell_velocity_gradients(const std::vector<Mat3d>& L);
+  /// \brief The velocity gradient L of every specimen's cell (row-major; zero when not periodic).
+  std::vector<Mat3d> cell_velocity_gradients() const;
   /// \brief Current cell of specimen s (h, h^-1, L, origin, periodic flag).
   const PeriodicCell& cell(int s) const;
   /// \brief Volume det h of the periodic cell of specimen s [m^3] (0 if not periodic).
@@ -244,6 +246,7 @@ class DemEngine {
   mutable typename EnergyTally<ExecSpace>::WallLoadScratch wall_load_scratch_;
   Kokkos::View<double*, memory_space> cell_power_scratch_, affine_work_scratch_;
   Kokkos::View<PeriodicCell*, memory_space> cell_change_d_;  ///< per specimen dL of a velocity-gradient change
+  typename Kokkos::View<PeriodicCell*, memory_space>::HostMirror cell_change_h_;
   // Periodic cells (one per specimen; periodic == 0 for wall-bounded ones).
   std::vector<PeriodicCell> cells_h_, cells_at_build_;
   Kokkos::View<PeriodicCell*, memory_space> cells_d_;

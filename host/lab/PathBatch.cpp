@@ -10,6 +10,7 @@
 #include "host/common/Error.hpp"
 #include "host/dem/CellResponse.hpp"
 #include "host/dem/PeriodicStrain.hpp"
+#include "host/lab/BoxControl.hpp"
 #include "host/lab/Preparation.hpp"
 
 namespace grainlab {
@@ -112,11 +113,7 @@ PathBatch<ExecSpace>::PathBatch(Engine& engine, const std::vector<morphology::Le
     if (any_mixed) stress0_ = resume->stress0;
     if (any_mixed && walls_) integral_ = resume->integral;
   }
-  pending_.assign(ns, dem::Mat3d{});
-  if (!walls_)
-    for (int s = 0; s < ns; ++s)
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) pending_[s][3 * i + j] = engine.cell(s).L[i][j];
+  pending_ = engine.cell_velocity_gradients();  // zero for boxes
 }
 
 template <class ExecSpace>
@@ -128,13 +125,8 @@ void PathBatch<ExecSpace>::set_stiffness_interval(int steps) {
 template <class ExecSpace>
 std::vector<dem::BoxState> PathBatch<ExecSpace>::boxes(WallLoads* loads_out) const {
   const WallLoads loads = engine_.wall_loads();  // one reduction over every wall
-  std::vector<Vec3d> points(engine_.n_walls()), forces(loads.size());
-  for (int w = 0; w < engine_.n_walls(); ++w) points[w] = engine_.wall_position(w);
-  for (size_t w = 0; w < loads.size(); ++w) forces[w] = {loads[w].force.x, loads[w].force.y, loads[w].force.z};
-  std::vector<dem::BoxState> out;
-  for (const dem::WallBox& b : box_) out.push_back(dem::measure_box(b, engine_.setup().walls, points, forces));
   if (loads_out) *loads_out = loads;
-  return out;
+  return measure_boxes(engine_, box_, loads);
 }
 
 template <class ExecSpace>
@@ -177,14 +169,7 @@ void PathBatch<ExecSpace>::prescribe(int s, const dem::Mat3d& D) {
   }
   // Engineering strain rates of the box: each wall of axis a moves at 0.5 D_aa L0_a, so
   // that the length changes by the table's increment times L0.
-  for (int a = 0; a < 3; ++a) {
-    const double v = 0.5 * D[4 * a] * h0_[s][4 * a];
-    Vec3d lo{0, 0, 0}, hi{0, 0, 0};
-    lo[a] = -v;
-    hi[a] = v;
-    engine_.set_wall_velocity(box_[s].lo[a], lo);
-    engine_.set_wall_velocity(box_[s].hi[a], hi);
-  }
+  set_box_wall_rates(engine_, box_[s], {D[0], D[4], D[8]}, {h0_[s][0], h0_[s][4], h0_[s][8]});
 }
 
 template <class ExecSpace>
@@ -213,23 +198,13 @@ void PathBatch<ExecSpace>::servo_step(const std::vector<uint8_t>& active, const 
           c[a] = {AxisMode::Stress, -stress_target(s, k, a, begin(s), step_ + 1)};
         else  // the table's engineering rate as the true rate of the current length
           c[a] = {AxisMode::StrainRate, D[4 * a] * h0_[s][4 * a] / b[s].length[a]};
-        const auto& lo = loads[box_[s].lo[a]];
-        const auto& hi = loads[box_[s].hi[a]];
-        in.wall_nodes[a] = 0.5 * (double(lo.nodes) + double(hi.nodes));
-        in.wall_grains[a] = 0.5 * (double(lo.grains) + double(hi.grains));
       }
+      box_wall_contacts(box_[s], loads, in.wall_nodes, in.wall_grains);
       in.integral = integral_[s];
       in.dt = engine_.dt();
       const ServoCommand cmd = servo_command(c, wall_servo_[s], in);
       integral_[s] = cmd.integral;
-      for (int a = 0; a < 3; ++a) {
-        const double v = 0.5 * cmd.strain_rate[a] * b[s].length[a];
-        Vec3d lo{0, 0, 0}, hi{0, 0, 0};
-        lo[a] = -v;
-        hi[a] = v;
-        engine_.set_wall_velocity(box_[s].lo[a], lo);
-        engine_.set_wall_velocity(box_[s].hi[a], hi);
-      }
+      set_box_wall_rates(engine_, box_[s], cmd.strain_rate, b[s].length);
     }
     return;
   }
@@ -259,9 +234,9 @@ std::vector<PathRow> PathBatch<ExecSpace>::sample(const std::vector<uint8_t>& in
   std::vector<double> volume(ns);
   for (int s = 0; s < ns; ++s) {
     if (walls_) {
-      const homog::RegionBox rb = homog::specimen_wall_box(engine_, s);
       Vec3d c;
-      for (int d = 0; d < 3; ++d) c[d] = 0.5 * (rb.lo[d] + rb.hi[d]);
+      for (int d = 0; d < 3; ++d)
+        c[d] = 0.5 * (engine_.wall_position(box_[s].lo[d])[d] + engine_.wall_position(box_[s].hi[d])[d]);
       volume[s] = b[s].volume;
       homog_->set_region_geometry(s, volume[s], c);
     } else {

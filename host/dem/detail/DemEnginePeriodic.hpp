@@ -18,12 +18,18 @@ void DemEngine<ExecSpace>::set_cell_velocity_gradient(int s, const Mat3d& L) {
   require(s >= 0 && s < n_specimens(), "DemEngine::set_cell_velocity_gradient: specimen ", s,
           " out of range (", n_specimens(), ")");
   require(cells_h_[s].periodic, "DemEngine::set_cell_velocity_gradient: specimen ", s, " is not periodic");
-  std::vector<Mat3d> all(cells_h_.size());
-  for (size_t q = 0; q < cells_h_.size(); ++q)
-    for (int r = 0; r < 3; ++r)
-      for (int k = 0; k < 3; ++k) all[q][3 * r + k] = cells_h_[q].L[r][k];
+  std::vector<Mat3d> all = cell_velocity_gradients();
   all[s] = L;
   set_cell_velocity_gradients(all);
+}
+
+template <class ExecSpace>
+std::vector<Mat3d> DemEngine<ExecSpace>::cell_velocity_gradients() const {
+  std::vector<Mat3d> L(cells_h_.size());
+  for (size_t q = 0; q < cells_h_.size(); ++q)
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) L[q][3 * r + k] = cells_h_[q].L[r][k];
+  return L;
 }
 
 template <class ExecSpace>
@@ -31,11 +37,11 @@ void DemEngine<ExecSpace>::set_cell_velocity_gradients(const std::vector<Mat3d>&
   const int ns = n_specimens();
   require(static_cast<int>(L.size()) == ns, "DemEngine::set_cell_velocity_gradients: ", L.size(),
           " velocity gradients for ", ns, " specimens");
-  auto change = Kokkos::create_mirror_view(cell_change_d_);
-  if (static_cast<int>(cell_change_d_.extent(0)) != ns) {
+  if (static_cast<int>(cell_change_d_.extent(0)) != ns) {  // once: a call every step allocates nothing
     cell_change_d_ = Kokkos::View<PeriodicCell*, memory_space>("grainlab::DemEngine::cell_change", ns);
-    change = Kokkos::create_mirror_view(cell_change_d_);
+    cell_change_h_ = Kokkos::create_mirror_view(cell_change_d_);
   }
+  const auto& change = cell_change_h_;
   bool any = false;
   for (int s = 0; s < ns; ++s) {
     bool zero = true;

@@ -14,6 +14,7 @@
 
 #include "host/common/Limits.hpp"
 #include "host/common/Progress.hpp"
+#include "host/lab/BoxControl.hpp"
 #include "host/lab/LabSession.hpp"
 
 namespace grainlab {
@@ -35,31 +36,17 @@ ServoSettings LabSession<ExecSpace>::settings(double inertial, double floor) con
 
 template <class ExecSpace>
 dem::BoxState LabSession<ExecSpace>::measure(const WallLoads& loads) const {
-  std::vector<Vec3d> pts(engine_->n_walls()), forces(loads.size());
-  for (int w = 0; w < engine_->n_walls(); ++w) pts[w] = engine_->wall_position(w);
-  for (size_t w = 0; w < loads.size(); ++w)
-    forces[w] = {loads[w].force.x, loads[w].force.y, loads[w].force.z};
-  return dem::measure_box(box_, engine_->setup().walls, pts, forces);
+  return measure_boxes(*engine_, {box_}, loads)[0];
 }
 
 template <class ExecSpace>
 void LabSession<ExecSpace>::wall_contacts(const WallLoads& loads, Vec3d& nodes, Vec3d& grains) const {
-  for (int a = 0; a < 3; ++a) {
-    nodes[a] = 0.5 * (double(loads[box_.lo[a]].nodes) + double(loads[box_.hi[a]].nodes));
-    grains[a] = 0.5 * (double(loads[box_.lo[a]].grains) + double(loads[box_.hi[a]].grains));
-  }
+  box_wall_contacts(box_, loads, nodes, grains);
 }
 
 template <class ExecSpace>
 void LabSession<ExecSpace>::set_wall_rates(const Vec3d& rate, const Vec3d& length) {
-  for (int a = 0; a < 3; ++a) {
-    const double v = 0.5 * rate[a] * length[a];
-    Vec3d lo{0, 0, 0}, hi{0, 0, 0};
-    lo[a] = -v;
-    hi[a] = v;
-    engine_->set_wall_velocity(box_.lo[a], lo);
-    engine_->set_wall_velocity(box_.hi[a], hi);
-  }
+  set_box_wall_rates(*engine_, box_, rate, length);
 }
 
 template <class ExecSpace>
