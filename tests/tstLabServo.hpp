@@ -11,6 +11,7 @@
 #include "host/homog/Homogenizer.hpp"
 #include "host/lab/Equilibrium.hpp"
 #include "host/lab/LabSession.hpp"
+#include "support/EquilibriumReference.hpp"
 #include "support/LabTestSupport.hpp"
 
 namespace {
@@ -23,35 +24,64 @@ const std::pair<std::vector<morphology::LevelSetGrain>, dem::DemEngineState>& pa
   return test::lab_prepared_spheres<TEST_EXECSPACE>(64, 50e3, 0.0);
 }
 
-TEST(TEST_CATEGORY, lab_kinetic_energy_ratio_leaves_out_the_rattlers) {
+TEST(TEST_CATEGORY, lab_equilibrium_measures_equal_a_host_reference_and_leave_out_rattlers) {
   const auto& p = packing();
   dem::DemEngine<TEST_EXECSPACE> e(p.first, p.second);
   e.step();
-  auto mv = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), e.grains().mass);
-  const std::vector<double> mass(mv.data(), mv.data() + e.n_grains());
-  const EquilibriumState eq = equilibrium_ratios(e, mass);
-  // The host rattler removal agrees with the Homogenizer's device sweep (same convention,
-  // independent code): the same rattler fraction, exactly (ratios of the same integers).
+  const EquilibriumState eq = equilibrium_ratios(e);
+  // The device rattler sweep agrees with the Homogenizer's (the same kernel) and with a
+  // sequential host removal (independent code): the same rattler fraction, exactly (ratios
+  // of the same integers).
   const homog::RegionBox box = homog::specimen_wall_box(e, 0);
   homog::Homogenizer<TEST_EXECSPACE> h(e, homog::regions_whole_specimens(e, {box.volume()}));
   const homog::MicroState m = h.compute(e)[0];
   EXPECT_EQ(eq.rattler_fraction, m.rattler_fraction);
   EXPECT_GT(m.rattler_fraction, 0.0);  // the specimen has rattlers, else this tests nothing
+  const dem::DemHostGrains g = e.grains_to_host();
+  const dem::DemHostContacts ct = e.contacts_to_host();
+  const std::vector<uint8_t> on = test::host_skeleton(e, ct);
+  int rattlers = 0;
+  for (uint8_t x : on) rattlers += x ? 0 : 1;
+  EXPECT_EQ(eq.rattler_fraction, double(rattlers) / double(e.n_grains()));
   // The host kinetic energy over all grains equals the engine's energy tally (translational
   // + rotational about the principal axes) to round-off: the formula and inertia convention.
-  const dem::DemHostGrains g = e.grains_to_host();
-  const double all = kinetic_energy_of(e, g, mass, std::vector<uint8_t>(e.n_grains(), 1));
+  const double all = test::host_kinetic_energy(e, g, std::vector<uint8_t>(e.n_grains(), 1));
   const dem::DemEnergyReport en = e.energies()[0];
   ASSERT_GT(en.kinetic(), 0.0);
   EXPECT_NEAR(all, en.kinetic(), 1e-12 * en.kinetic());
   EXPECT_NEAR(eq.kinetic_energy_ratio_all, all / en.elastic, 1e-12 * eq.kinetic_energy_ratio_all);
-  // The skeleton's share: the all-grain energy less that of the rattlers.
-  const dem::DemHostContacts ct = e.contacts_to_host();
-  std::vector<uint8_t> rattler = skeleton_grains(e, g, ct);
-  for (auto& r : rattler) r = r ? 0 : 1;
-  const double rattlers = kinetic_energy_of(e, g, mass, rattler);
-  EXPECT_NEAR(eq.kinetic_energy_ratio * en.elastic, all - rattlers, 1e-12 * all);
+  // The skeleton's share: the kinetic energy of the host skeleton (round-off of sums in
+  // another order: 1e-12 relative).
+  const double skeleton = test::host_kinetic_energy(e, g, on);
+  EXPECT_NEAR(eq.kinetic_energy_ratio * en.elastic, skeleton, 1e-12 * all);
   EXPECT_LT(eq.kinetic_energy_ratio, eq.kinetic_energy_ratio_all);
+  const double ufr = test::host_unbalanced_force_ratio(e, g, ct);
+  EXPECT_NEAR(eq.unbalanced_force_ratio, ufr, 1e-12 * ufr);
+}
+
+TEST(TEST_CATEGORY, lab_equilibrium_measures_of_a_batch_are_per_specimen) {
+  // Three clones, specimen 1 given a velocity kick: every specimen's measures equal the
+  // host reference of that specimen; the kicked one alone has a larger kinetic energy.
+  const auto& p = packing();
+  dem::DemEngineState st = dem::clone_specimen(p.second, 0, 3);
+  for (size_t k = 0; k < st.grains.specimen.size(); ++k)
+    if (st.grains.specimen[k] == 1) st.grains.velocity[3 * k] += 0.05;
+  dem::DemEngine<TEST_EXECSPACE> e(p.first, st);
+  e.step();
+  const std::vector<EquilibriumState> eq = specimen_equilibrium(e);
+  ASSERT_EQ(eq.size(), 3u);
+  const dem::DemHostGrains g = e.grains_to_host();
+  const dem::DemHostContacts ct = e.contacts_to_host();
+  const std::vector<uint8_t> on = test::host_skeleton(e, ct);
+  const std::vector<dem::DemEnergyReport> en = e.energies();
+  for (int s = 0; s < 3; ++s) {
+    const double ke = test::host_kinetic_energy(e, g, on, s);
+    EXPECT_NEAR(eq[s].kinetic_energy_ratio * en[s].elastic, ke, 1e-12 * ke) << "specimen " << s;
+    const double ufr = test::host_unbalanced_force_ratio(e, g, ct, s);
+    EXPECT_NEAR(eq[s].unbalanced_force_ratio, ufr, 1e-12 * ufr) << "specimen " << s;
+  }
+  EXPECT_GT(eq[1].kinetic_energy_ratio, 10.0 * eq[0].kinetic_energy_ratio);
+  EXPECT_NEAR(eq[2].kinetic_energy_ratio, eq[0].kinetic_energy_ratio, 1e-9 * eq[0].kinetic_energy_ratio);
 }
 
 TEST(TEST_CATEGORY, lab_servo_holds_50kpa_within_one_percent) {

@@ -159,7 +159,6 @@ class LabSession {
   std::vector<morphology::LevelSetGrain> morph_;
   std::unique_ptr<Engine> engine_;
   dem::WallBox box_;
-  std::vector<double> mass_;
   Vec3d ref_length_{1, 1, 1};
   Vec3d integral_{0, 0, 0};
   dem::BoxState last_box_;

@@ -15,9 +15,8 @@ namespace lab {
 template <class ExecSpace>
 EquilibriumState periodic_consolidation_equilibrium(const PeriodicLab<ExecSpace>& lab,
                                                     const dem::DemEngine<ExecSpace>& engine,
-                                                    const std::vector<double>& mass,
                                                     const ConsolidateStage& con) {
-  EquilibriumState eq = equilibrium_ratios(engine, mass);
+  EquilibriumState eq = equilibrium_ratios(engine);
   const homog::Sym6 s = homog::symmetric_part(lab.micro_state().stress);
   for (int d = 0; d < 6; ++d)
     eq.stress_error =
@@ -28,7 +27,7 @@ EquilibriumState periodic_consolidation_equilibrium(const PeriodicLab<ExecSpace>
 
 template <class ExecSpace>
 PeriodicConsolidation consolidate_periodic(dem::DemEngine<ExecSpace>& engine, const PeriodicLabSettings& base,
-                                           const ConsolidateStage& con, const std::vector<double>& mass,
+                                           const ConsolidateStage& con,
                                            double friction, double material_mu, bool rehold,
                                            const std::string& label, const PeriodicObserver& observer) {
   const int64_t steps0 = engine.steps();
@@ -65,7 +64,7 @@ PeriodicConsolidation consolidate_periodic(dem::DemEngine<ExecSpace>& engine, co
         spent += h.steps;
         c.max_inertial_number = std::max(c.max_inertial_number, h.max_inertial_number);
       }
-      eq = periodic_consolidation_equilibrium(lab, engine, mass, con);
+      eq = periodic_consolidation_equilibrium(lab, engine, con);
       if (eq.met || spent >= budget) return eq;
     }
   };
@@ -88,7 +87,7 @@ PeriodicConsolidation consolidate_periodic(dem::DemEngine<ExecSpace>& engine, co
 template <class ExecSpace>
 PeriodicConsolidation consolidate_periodic_to_void_ratio(
     dem::DemEngine<ExecSpace>& engine, const std::vector<morphology::LevelSetGrain>& morphologies,
-    const PeriodicLabSettings& base, const ConsolidateStage& con, const std::vector<double>& mass,
+    const PeriodicLabSettings& base, const ConsolidateStage& con,
     double material_mu, const std::string& name, const PeriodicObserver& observer) {
   using Engine = dem::DemEngine<ExecSpace>;
   require(con.target_void_ratio > 0, "consolidate_periodic_to_void_ratio: stage '", name,
@@ -97,7 +96,7 @@ PeriodicConsolidation consolidate_periodic_to_void_ratio(
   const VoidRatioSearch search =
       search_consolidation_friction(con, material_mu, name, [&](double mu, int index) {
         if (index > 0) engine = Engine(morphologies, start);
-        const PeriodicConsolidation t = consolidate_periodic(engine, base, con, mass, mu, material_mu, true,
+        const PeriodicConsolidation t = consolidate_periodic(engine, base, con, mu, material_mu, true,
                                                              cat(name, " trial ", index + 1, " mu=", mu), {});
         VoidRatioTrial trial;
         trial.friction = mu;
@@ -107,7 +106,7 @@ PeriodicConsolidation consolidate_periodic_to_void_ratio(
         return trial;
       });
   engine = Engine(morphologies, start);
-  PeriodicConsolidation c = consolidate_periodic(engine, base, con, mass, search.best().friction, material_mu,
+  PeriodicConsolidation c = consolidate_periodic(engine, base, con, search.best().friction, material_mu,
                                                  true, name, observer);
   c.met = c.met && void_ratio_reached(con, c.last.void_ratio);
   c.search = void_ratio_search_summary(con, search, c.last.void_ratio, material_mu);
@@ -116,14 +115,13 @@ PeriodicConsolidation consolidate_periodic_to_void_ratio(
 
 #define GRAINLAB_PERIODIC_CONSOLIDATION_INSTANTIATE(Space)                                                \
   template EquilibriumState periodic_consolidation_equilibrium<Space>(                                    \
-      const PeriodicLab<Space>&, const dem::DemEngine<Space>&, const std::vector<double>&,                     \
-      const ConsolidateStage&);                                                                           \
+      const PeriodicLab<Space>&, const dem::DemEngine<Space>&, const ConsolidateStage&);                                                                           \
   template PeriodicConsolidation consolidate_periodic<Space>(                                             \
-      dem::DemEngine<Space>&, const PeriodicLabSettings&, const ConsolidateStage&, const std::vector<double>&, \
+      dem::DemEngine<Space>&, const PeriodicLabSettings&, const ConsolidateStage&, \
       double, double, bool, const std::string&, const PeriodicObserver&);                                 \
   template PeriodicConsolidation consolidate_periodic_to_void_ratio<Space>(                               \
       dem::DemEngine<Space>&, const std::vector<morphology::LevelSetGrain>&, const PeriodicLabSettings&,                   \
-      const ConsolidateStage&, const std::vector<double>&, double, const std::string&,                    \
+      const ConsolidateStage&, double, const std::string&,                    \
       const PeriodicObserver&);
 GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_PERIODIC_CONSOLIDATION_INSTANTIATE)
 #undef GRAINLAB_PERIODIC_CONSOLIDATION_INSTANTIATE

@@ -39,7 +39,6 @@ struct PeriodicConsolidation {
 template <class ExecSpace>
 EquilibriumState periodic_consolidation_equilibrium(const PeriodicLab<ExecSpace>& lab,
                                                     const dem::DemEngine<ExecSpace>& engine,
-                                                    const std::vector<double>& mass,
                                                     const ConsolidateStage& con);
 
 /// \brief Isotropic consolidation of the periodic specimen 0 of `engine` to
@@ -55,7 +54,7 @@ EquilibriumState periodic_consolidation_equilibrium(const PeriodicLab<ExecSpace>
 ///        `observer`: every sample (every check_every steps).
 template <class ExecSpace>
 PeriodicConsolidation consolidate_periodic(dem::DemEngine<ExecSpace>& engine, const PeriodicLabSettings& base,
-                                           const ConsolidateStage& con, const std::vector<double>& mass,
+                                           const ConsolidateStage& con,
                                            double friction, double material_mu, bool rehold,
                                            const std::string& label, const PeriodicObserver& observer);
 
@@ -69,19 +68,18 @@ PeriodicConsolidation consolidate_periodic(dem::DemEngine<ExecSpace>& engine, co
 template <class ExecSpace>
 PeriodicConsolidation consolidate_periodic_to_void_ratio(
     dem::DemEngine<ExecSpace>& engine, const std::vector<morphology::LevelSetGrain>& morphologies,
-    const PeriodicLabSettings& base, const ConsolidateStage& con, const std::vector<double>& mass,
+    const PeriodicLabSettings& base, const ConsolidateStage& con,
     double material_mu, const std::string& name, const PeriodicObserver& observer);
 
 #define GRAINLAB_PERIODIC_CONSOLIDATION_EXTERN(Space)                                                     \
   extern template EquilibriumState periodic_consolidation_equilibrium<Space>(                             \
-      const PeriodicLab<Space>&, const dem::DemEngine<Space>&, const std::vector<double>&,                     \
-      const ConsolidateStage&);                                                                           \
+      const PeriodicLab<Space>&, const dem::DemEngine<Space>&, const ConsolidateStage&);                                                                           \
   extern template PeriodicConsolidation consolidate_periodic<Space>(                                      \
-      dem::DemEngine<Space>&, const PeriodicLabSettings&, const ConsolidateStage&, const std::vector<double>&, \
+      dem::DemEngine<Space>&, const PeriodicLabSettings&, const ConsolidateStage&, \
       double, double, bool, const std::string&, const PeriodicObserver&);                                 \
   extern template PeriodicConsolidation consolidate_periodic_to_void_ratio<Space>(                        \
       dem::DemEngine<Space>&, const std::vector<morphology::LevelSetGrain>&, const PeriodicLabSettings&,                   \
-      const ConsolidateStage&, const std::vector<double>&, double, const std::string&,                    \
+      const ConsolidateStage&, double, const std::string&,                    \
       const PeriodicObserver&);
 GRAINLAB_FOR_EACH_EXECUTION_SPACE(GRAINLAB_PERIODIC_CONSOLIDATION_EXTERN)
 #undef GRAINLAB_PERIODIC_CONSOLIDATION_EXTERN

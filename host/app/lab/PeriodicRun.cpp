@@ -110,9 +110,6 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
     rec.grains = engine.n_grains();
     rec.dt = engine.dt();
     const dem::DemSetup& setup = engine.setup();
-    std::vector<double> mass(setup.grains.size());
-    for (size_t g = 0; g < mass.size(); ++g)
-      mass[g] = setup.materials[setup.grains[g].material].density * morph[setup.grains[g].morphology].volume;
     const double mu_material = setup.materials[0].friction ? setup.materials[0].mu : 0.0;
     PeriodicLabSettings base;
     base.servo.diameter = mean_grain_diameter(setup, morph);
@@ -176,7 +173,7 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
         const homog::MicroState m = homog.compute(engine)[0];
         const dem::DemEnergyReport e = engine.energies()[0];
         balance.work_lw = p.stress_work;  // V sigma : L dt since the stage start (shear included)
-        last = periodic_lab_sample(p, engine.cell(0), st.name, equilibrium_ratios(engine, mass));
+        last = periodic_lab_sample(p, engine.cell(0), st.name, equilibrium_ratios(engine));
         series.append(st.name, lab_timeseries_row(last, m, e, balance));
         if (const int sig = stop_requested()) {
           // Periodic stages resume from their start: the time series so far, then the stop.
@@ -225,9 +222,9 @@ LabRunRecord run_periodic_recipe(const LabRecipe& recipe, const std::string& dir
                                engine.cell(0).h[0][0], " m, void ratio ", last.void_ratio);
         } else if (const auto* con = std::get_if<ConsolidateStage>(&st.stage)) {
           const PeriodicConsolidation c =
-              con->target_void_ratio > 0 ? consolidate_periodic_to_void_ratio(engine, morph, ls, *con, mass,
+              con->target_void_ratio > 0 ? consolidate_periodic_to_void_ratio(engine, morph, ls, *con,
                                                                               mu_material, st.name, observer)
-                                         : consolidate_periodic(engine, ls, *con, mass, con->friction,
+                                         : consolidate_periodic(engine, ls, *con, con->friction,
                                                                 mu_material, false, st.name, observer);
           report.equilibrium_met = c.met;
           report.max_inertial_number = c.max_inertial_number;

@@ -156,7 +156,7 @@ dem::BoxState LabSession<ExecSpace>::measure() const {
 template <class ExecSpace>
 EquilibriumState LabSession<ExecSpace>::equilibrium(const std::array<AxisControl, 3>* control,
                                                     const EquilibriumCriteria& c) const {
-  EquilibriumState e = equilibrium_ratios(*engine_, mass_);
+  EquilibriumState e = equilibrium_ratios(*engine_);
   if (control) {
     const dem::BoxState b = measure();
     for (int a = 0; a < 3; ++a)
@@ -196,9 +196,6 @@ void LabSession<ExecSpace>::init() {
   d_ = w.diameter;
   m_mean_ = w.grain_mass;
   grain_volume_ = total_grain_volume(s, morph_);
-  mass_.resize(s.grains.size());
-  for (size_t k = 0; k < s.grains.size(); ++k)
-    mass_[k] = s.materials[s.grains[k].material].density * morph_[s.grains[k].morphology].volume;
   ref_length_ = measure().length;
 }
 
