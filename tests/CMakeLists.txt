@@ -280,7 +280,7 @@ set_tests_properties(cli_run_resume_periodic PROPERTIES LABELS cli ENVIRONMENT "
 # `grainlab campaign` (tests/campaign.sh): recipe checks, batch = alone bit for bit, resume
 # after SIGKILL and SIGINT. One thread: the host reductions are bitwise only at a fixed
 # thread count.
-foreach(_case check batch resume sizing mixed walls failure)
+foreach(_case check batch resume sizing mixed walls settle failure)
   add_test(NAME cli_campaign_${_case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign.sh ${_case}
            $<TARGET_FILE:grainlab> ${CMAKE_CURRENT_SOURCE_DIR}/data/campaign/campaign.toml
            ${CMAKE_CURRENT_BINARY_DIR}/cli_campaign_${_case})

@@ -21,6 +21,14 @@
 #           and a drained triaxial table and two stress probes; a shearing table refused
 #           at --check naming it; batches of 4 and of 1 bit for bit; SIGKILL + --resume
 #           equal to the uninterrupted campaign
+#   settle  stress probes that settle after loading and unloading ([[probes]] settle, an
+#           [equilibrium] table): a bad [equilibrium] key and a negative settle refused at
+#           --check; batches of 2 and of 1 bit for bit; every settle segment met the
+#           criteria before its longest duration (summary.json "settle"), so the batch ran
+#           fewer engine steps than its bound; SIGKILL + --resume equal to the
+#           uninterrupted campaign. Kinetic-energy bound 0.1: these frictional spheres keep
+#           rolling modes no contact damping removes (the skeleton's ratio levels off at
+#           about 0.025 while the unbalanced-force ratio falls below 1e-5)
 #   failure a batch with a path no cell survives (explode.csv): that specimen is reported
 #           (exit 3, campaign.json "failures", status "failed", a diagnostic snapshot) and
 #           stopped; the others finish with the rows of a campaign without it, bit for bit
@@ -166,6 +174,41 @@ walls)
   grep -q '"integral"' "$d/checkpoints/batch_0.json" || fail "the cursor lacks the wall servo states"
   "$g" campaign --resume "$d" --quiet > /dev/null || fail "--resume of the wall campaign failed"
   cmp -s "$d/timeseries.csv" "$work/w4/timeseries.csv" || fail "the resumed wall campaign differs"
+  ;;
+settle)
+  rm -rf "$work/data" "$work/s2" "$work/s1" "$work/sr"; cp -r "$data" "$work/data"
+  { awk '/^\[\[path\]\]/ { exit } { print }' "$recipe" | sed 's/^size = 4/size = 2/; s/^checkpoint_every_steps = 400/checkpoint_every_steps = 200/'
+    printf '[equilibrium]\ncheck_every = 100\nunbalanced_force_ratio = 1e-3\nkinetic_energy_ratio = 0.1\n'
+    printf '[[probes]]\nname = "sprobe"\ncontrol = "stress"\ncount = 2\nfirst_angle = 60\nmagnitude = 2e3\n'
+    printf 'duration = 5e-4\nsettle = 0.005\n'; } > "$work/data/settle.toml"
+  sed 's/^size = 2/size = 1/' "$work/data/settle.toml" > "$work/data/settle1.toml"
+  "$g" campaign "$work/data/settle.toml" --check | grep -q "valid (2 specimens" || fail "--check of the settle recipe"
+  sed 's/^check_every = 100/chek_every = 100/' "$work/data/settle.toml" > "$work/data/typo.toml"
+  refused 1 "typo.toml.*\[equilibrium\]: unknown key 'chek_every'" campaign "$work/data/typo.toml" --check
+  sed 's/^settle = 0.005/settle = -1/' "$work/data/settle.toml" > "$work/data/negative.toml"
+  refused 1 "negative.toml.*settle.*out of range" campaign "$work/data/negative.toml" --check
+  "$g" campaign "$work/data/settle.toml" --out "$work/s2" --quiet > /dev/null || fail "settle campaign failed"
+  "$g" campaign "$work/data/settle1.toml" --out "$work/s1" --quiet > /dev/null || fail "settle campaign alone failed"
+  cmp -s "$work/s2/timeseries.csv" "$work/s1/timeseries.csv" || fail "settling probes in a batch of 2 differ from alone"
+  python3 - "$work/s2" <<'PY' || fail "settle segments"
+import json, sys
+d = sys.argv[1]
+s = json.load(open(d + "/summary.json"))
+specimens = s["specimens"] if isinstance(s, dict) else s
+for x in specimens:
+    st = x.get("settle", {})
+    assert sorted(st) == ["2", "4"], (x["name"], st)
+    assert all(v.startswith("met at step") for v in st.values()), st
+m = json.load(open(d + "/campaign.json"))
+steps = m["batches"][0]["engine_steps"]
+assert 0 < steps < m["specimen_steps"] // 2, (steps, m["specimen_steps"])
+PY
+  grep -q '^t,sig_xx,sig_yy,sig_zz,sig_yz,sig_xz,sig_xy,settle$' "$work/s2/paths/sprobe_00.csv" ||
+    fail "the run folder's table of a settling probe lacks its settle column"
+  killed_at_first_checkpoint "$work/data/settle.toml" "$work/sr"
+  grep -q '"segment_end"' "$d/checkpoints/batch_0.json" || fail "the cursor lacks the segment schedule"
+  "$g" campaign --resume "$d" --quiet > /dev/null || fail "--resume of the settle campaign failed"
+  cmp -s "$d/timeseries.csv" "$work/s2/timeseries.csv" || fail "the resumed settle campaign differs"
   ;;
 failure)
   rm -rf "$work/data" "$work/with" "$work/without"; cp -r "$data" "$work/data"

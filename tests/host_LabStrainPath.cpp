@@ -122,6 +122,45 @@ TEST(LabStrainPath, a_mixed_table_names_its_stress_columns_and_round_trips) {
   EXPECT_TRUE(back[1].sig.empty());
 }
 
+TEST(LabStrainPath, settle_rows_are_read_checked_and_round_trip) {
+  // Compression, a settle of at most 5 ms, then unloading: the settle row repeats the row
+  // before it.
+  const std::string path = write("settle.csv", "t, eps_xx, eps_yy, eps_zz, eps_yz, eps_xz, eps_xy, settle\n"
+                                               "0, 0, 0, 0, 0, 0, 0, 0\n"
+                                               "1e-3, 0, 0, -1e-3, 0, 0, 0, 0\n"
+                                               "6e-3, 0, 0, -1e-3, 0, 0, 0, 1\n"
+                                               "7e-3, 0, 0, 0, 0, 0, 0, 0\n");
+  const lab::StrainPathTable p = lab::read_strain_path_csv(path);
+  EXPECT_EQ(p.settle, (std::vector<uint8_t>{0, 0, 1, 0}));
+  EXPECT_FALSE(p.settles(0));
+  EXPECT_TRUE(p.settles(1));
+  EXPECT_FALSE(p.settles(2));
+  EXPECT_EQ(lab::strain_path_rate(p, 1)[8], 0.0);  // a hold
+  const std::string again = write("settle_again.csv", "");
+  lab::write_strain_path_csv(again, p);
+  EXPECT_EQ(lab::read_strain_path_csv(again).settle, p.settle);
+  const std::string h5 = (test::process_scratch_dir("strain_path") / "settle.h5").string();
+  lab::write_strain_paths_hdf5(h5, {p});
+  EXPECT_EQ(lab::read_strain_paths_hdf5(h5).at(0).settle, p.settle);
+  const std::string head = "t,eps_xx,eps_yy,eps_zz,eps_yz,eps_xz,eps_xy,settle\n";
+  expect_refused(head + "0,0,0,0,0,0,0,0\n1e-3,0,0,-1e-3,0,0,0,1\n", "row 2 settles, so it must repeat row 1");
+  expect_refused(head + "0,0,0,0,0,0,0,1\n1e-3,0,0,0,0,0,0,0\n", "the first row cannot settle");
+  expect_refused(head + "0,0,0,0,0,0,0,0\n1e-3,0,0,0,0,0,0,2\n", "line 3 column 'settle'");
+  expect_refused(head + "0,0,0,0,0,0,0,0\n1e-3,0,0,0,0,0,0\n", "line 3: 7 columns, expected 8");
+  expect_refused("t,eps_xx,eps_yy,eps_zz,eps_yz,eps_xz,eps_xy,hold\n0,0,0,0,0,0,0,0\n", "the header must be");
+  // A probe with settles: after its loading and after its unloading.
+  const lab::StrainPathTable q =
+      lab::probe_path("q", lab::ProbeControl::stress, lab::ProbePlane::rendulic, 90.0, 5e3, 1e-3, true, 4e-3);
+  EXPECT_EQ(q.t, (std::vector<double>{0, 1e-3, 5e-3, 6e-3, 10e-3}));
+  EXPECT_EQ(q.settle, (std::vector<uint8_t>{0, 0, 1, 0, 1}));
+  EXPECT_EQ(q.sig[2], q.sig[1]);
+  EXPECT_EQ(q.sig[4], q.sig[3]);
+  EXPECT_DOUBLE_EQ(q.sig[1][2], -5e3);
+  EXPECT_EQ(lab::probe_path("r", lab::ProbeControl::strain, lab::ProbePlane::rendulic, 90.0, 1e-3, 1e-3, false)
+                .settle.size(),
+            0u);
+}
+
 lab::StrainPathTable gauss_point(const std::string& name, double e) {
   lab::StrainPathTable p;
   p.name = name;

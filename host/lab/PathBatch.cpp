@@ -11,6 +11,7 @@
 #include "host/dem/CellResponse.hpp"
 #include "host/dem/PeriodicStrain.hpp"
 #include "host/lab/BoxControl.hpp"
+#include "host/lab/Equilibrium.hpp"
 #include "host/lab/Preparation.hpp"
 
 namespace grainlab {
@@ -113,7 +114,66 @@ PathBatch<ExecSpace>::PathBatch(Engine& engine, const std::vector<morphology::Le
     if (any_mixed) stress0_ = resume->stress0;
     if (any_mixed && walls_) integral_ = resume->integral;
   }
+  // Where every path stands: from the cursor's schedule, or from the step (no settle
+  // segment has ended early: every segment took its steps).
+  segment_.assign(ns, 0);
+  next_change_.assign(ns, 0);
+  if (resume && !resume->segment.empty()) {
+    require(static_cast<int>(resume->segment.size()) == ns && static_cast<int>(resume->segment_end.size()) == ns,
+            "path batch: the resume cursor lists ", resume->segment.size(), " segments and ",
+            resume->segment_end.size(), " segment ends for ", ns, " specimens");
+    for (int s = 0; s < ns; ++s) {
+      const int64_t k = resume->segment[s], n = static_cast<int64_t>(segment_steps_[s].size());
+      require(k >= 0 && k <= n && resume->segment_end[s] >= 0 && resume->segment_end[s] <= total_ &&
+                  (k == n || resume->segment_end[s] > step_),
+              "path batch: the resume cursor puts specimen ", s, " in segment ", k, " (ending at step ",
+              resume->segment_end[s], ") at step ", step_, "; its path has ", n, " segments");
+      segment_[s] = static_cast<size_t>(k);
+      next_change_[s] = resume->segment_end[s];
+    }
+  } else {
+    for (int s = 0; s < ns; ++s) {
+      int64_t end = 0;
+      size_t k = 0;
+      for (; k < segment_steps_[s].size(); ++k) {
+        end += segment_steps_[s][k];
+        if (step_ < end) break;
+      }
+      segment_[s] = k;
+      next_change_[s] = end;
+      if (resume)
+        for (size_t j = 0; j < segment_steps_[s].size(); ++j)
+          require(!paths_[s].settles(j), "path batch: the resume cursor has no segment schedule, and path ", s,
+                  " ('", paths_[s].name, "') has settle segments");
+    }
+  }
   pending_ = engine.cell_velocity_gradients();  // zero for boxes
+}
+
+template <class ExecSpace>
+PathCursor PathBatch<ExecSpace>::cursor() const {
+  PathCursor c{step_, time0_, h0_, failed_, stress0_, integral_, {}, {}};
+  for (size_t s = 0; s < segment_.size(); ++s) {
+    c.segment.push_back(static_cast<int64_t>(segment_[s]));
+    c.segment_end.push_back(next_change_[s]);
+  }
+  return c;
+}
+
+template <class ExecSpace>
+bool PathBatch<ExecSpace>::finished() const {
+  for (int s = 0; s < engine_.n_specimens(); ++s)
+    if (!ended(s)) return false;
+  return true;
+}
+
+template <class ExecSpace>
+void PathBatch<ExecSpace>::set_equilibrium(const EquilibriumCriteria& c) {
+  require(c.check_every >= 1, "path batch: equilibrium check_every must be >= 1, got ", c.check_every);
+  require(c.unbalanced_force_ratio > 0 && c.kinetic_energy_ratio > 0 && c.stress_tolerance > 0,
+          "path batch: the equilibrium bounds must be > 0 (unbalanced force ratio ", c.unbalanced_force_ratio,
+          ", kinetic energy ratio ", c.kinetic_energy_ratio, ", stress tolerance ", c.stress_tolerance, ")");
+  equilibrium_ = c;
 }
 
 template <class ExecSpace>
@@ -179,16 +239,15 @@ void PathBatch<ExecSpace>::apply_rates() {
 }
 
 template <class ExecSpace>
-void PathBatch<ExecSpace>::servo_step(const std::vector<uint8_t>& active, const std::vector<size_t>& segment,
-                                      const std::vector<int64_t>& next_change, bool refresh) {
+void PathBatch<ExecSpace>::servo_step(const std::vector<uint8_t>& active, bool refresh) {
   const int ns = engine_.n_specimens();
-  const auto begin = [&](int s) { return next_change[s] - segment_steps_[s][segment[s]]; };
+  const auto begin = [&](int s) { return segment_begin(s); };
   if (walls_) {
     WallLoads loads;
     const std::vector<dem::BoxState> b = boxes(&loads);  // one wall-load reduction for every box
     for (int s = 0; s < ns; ++s) {
       if (!active[s] || !mixed_[s]) continue;
-      const size_t k = segment[s];
+      const size_t k = segment_[s];
       const dem::Mat3d D = rate(s, k);
       std::array<AxisControl, 3> c;
       ServoInput in;
@@ -219,15 +278,14 @@ void PathBatch<ExecSpace>::servo_step(const std::vector<uint8_t>& active, const 
     in.stress = r[s].stress;
     in.stiffness = stiffness_[s];
     in.dt = engine_.dt();
-    prescribe(s, dem::periodic_servo_command(cell_control(s, segment[s], begin(s), step_ + 1), servo_[s], in).rate);
+    prescribe(s, dem::periodic_servo_command(cell_control(s, segment_[s], begin(s), step_ + 1), servo_[s], in).rate);
   }
   apply_rates();
 }
 
 template <class ExecSpace>
 std::vector<PathRow> PathBatch<ExecSpace>::sample(const std::vector<uint8_t>& include,
-                                                  const std::vector<uint8_t>& ends,
-                                                  const std::vector<size_t>& segment) {
+                                                  const std::vector<uint8_t>& ends) {
   const int ns = engine_.n_specimens();
   std::vector<dem::BoxState> b;
   if (walls_) b = boxes();
@@ -266,7 +324,7 @@ std::vector<PathRow> PathBatch<ExecSpace>::sample(const std::vector<uint8_t>& in
     r.void_ratio = volume[s] / solid_[s] - 1.0;
     r.coordination = m[s].coordination;
     r.path_end = ends[s] != 0;
-    r.segment = static_cast<int>(std::min(segment[s], segment_steps_[s].size() - 1)) + 1;
+    r.segment = static_cast<int>(std::min(segment_[s], segment_steps_[s].size() - 1)) + 1;
     r.micro = m[s];
     rows.push_back(r);
   }
@@ -274,56 +332,89 @@ std::vector<PathRow> PathBatch<ExecSpace>::sample(const std::vector<uint8_t>& in
 }
 
 template <class ExecSpace>
+std::vector<EquilibriumState> PathBatch<ExecSpace>::settle_measures(const std::vector<uint8_t>& which) const {
+  const int ns = engine_.n_specimens();
+  std::vector<EquilibriumState> eq = specimen_equilibrium(engine_);  // one batched measure
+  bool any_mixed = false;
+  for (int s = 0; s < ns; ++s) any_mixed = any_mixed || (which[s] && mixed_[s]);
+  std::vector<dem::BoxState> b;
+  std::vector<dem::CellResponse> r;
+  if (any_mixed) {
+    if (walls_)
+      b = boxes();
+    else
+      r = dem::cell_response(engine_, false);
+  }
+  for (int s = 0; s < ns; ++s) {
+    if (!which[s]) {
+      eq[s] = EquilibriumState{};
+      continue;
+    }
+    EquilibriumState& e = eq[s];
+    if (mixed_[s]) {
+      // The stress error of the stress-controlled components, relative to the larger of
+      // |p target| and the servo's pressure floor.
+      const size_t k = segment_[s];
+      std::array<double, 6> target{}, now{};
+      double p = 0.0;
+      for (int u = 0; u < 6; ++u) {
+        target[u] = stress_target(s, k, u, segment_begin(s), step_);
+        if (u < 3) p -= target[u] / 3.0;
+        const int i = kI[u], j = kJ[u];
+        now[u] = walls_ ? (u < 3 ? b[s].wall_stress[u] : 0.0) : 0.5 * (r[s].stress[3 * i + j] + r[s].stress[3 * j + i]);
+      }
+      const double scale = std::max(std::fabs(p), walls_ ? wall_servo_[s].pressure_floor : servo_[s].pressure_floor);
+      for (int u = 0; u < 6; ++u)
+        if (paths_[s].stress[u]) e.stress_error = std::max(e.stress_error, std::fabs(now[u] - target[u]) / scale);
+    }
+    e.met = equilibrium_met(e, equilibrium_);
+  }
+  return eq;
+}
+
+template <class ExecSpace>
 void PathBatch<ExecSpace>::run(int64_t sample_every, const PathObserver& observer) {
   require(sample_every >= 1, "path batch: sample_every must be >= 1, got ", sample_every);
   const int ns = engine_.n_specimens();
-  // Where every path stands at step_ (0, or the step of a resumed checkpoint): its
-  // segment, the step it leaves it, or its end (at rest, frozen unless
-  // set_freeze_ended(false)). Mixed specimens get their rates from the servo before
-  // every step.
-  std::vector<size_t> segment(ns, 0);
-  std::vector<int64_t> next_change(ns, 0);
+  // Every path where it stands (segment_, next_change_): in a segment, or ended (at rest,
+  // frozen unless set_freeze_ended(false)). Mixed specimens get their rates from the
+  // servo before every step.
   std::vector<uint8_t> active(ns, 1), none(ns, 0);
   for (int s = 0; s < ns; ++s) {
-    int64_t end = 0;
-    size_t k = 0;
-    for (; k < segment_steps_[s].size(); ++k) {
-      end += segment_steps_[s][k];
-      if (step_ < end) break;
-    }
-    segment[s] = k;
-    if (failed_[s]) {
-      active[s] = 0;  // stopped after a failure (its engine state frozen)
-    } else if (k < segment_steps_[s].size()) {
-      if (!mixed_[s]) prescribe(s, rate(s, k));
-      next_change[s] = end;
-    } else {
+    active[s] = ended(s) ? 0 : 1;
+    if (active[s] && !mixed_[s])
+      prescribe(s, rate(s, segment_[s]));
+    else if (!active[s] && !failed_[s])
       prescribe(s, dem::Mat3d{});
-      active[s] = 0;
-    }
   }
   apply_rates();
   for (int s = 0; s < ns; ++s)
     if (!failed_[s] && !active[s] && freeze_) engine_.set_specimen_frozen(s, true);
-  if (observer && step_ == 0) observer(sample(active, none, segment));
-  while (step_ < total_) {
-    // The next event: a segment change (or a path end) of any specimen, or a sample; the
-    // next step while a mixed specimen is active.
+  if (observer && step_ == 0) observer(sample(active, none));
+  const int64_t check = equilibrium_.check_every;
+  // The next settle check of specimen s (in a settle segment): on the grid of check_every
+  // steps from the segment's start.
+  const auto next_check = [&](int s) {
+    const int64_t b = segment_begin(s);
+    return b + ((step_ - b) / check + 1) * check;
+  };
+  while (std::any_of(active.begin(), active.end(), [](uint8_t a) { return a != 0; })) {
+    // The next event: a segment change (or a path end) of any specimen, a settle check or
+    // a sample; the next step while a mixed specimen is active.
     int64_t next = (step_ / sample_every + 1) * sample_every;
     bool servo_now = false;
     for (int s = 0; s < ns; ++s)
       if (active[s]) {
-        next = std::min(next, next_change[s]);
+        next = std::min(next, next_change_[s]);
+        if (paths_[s].settles(segment_[s])) next = std::min(next, next_check(s));
         servo_now = servo_now || mixed_[s];
       }
-    next = std::min(next, total_);
     if (servo_now) {
       next = step_ + 1;
       // The cell stiffness is measured on a grid of steps that does not depend on the
       // other specimens of the batch, and that holds the regular samples (where a batch
       // is stopped and continued); and at the first servo step of a batch that has none.
-      servo_step(active, segment, next_change,
-                 last_stiffness_ < 0 || step_ % stiffness_interval_ == 0 || step_ % sample_every == 0);
+      servo_step(active, last_stiffness_ < 0 || step_ % stiffness_interval_ == 0 || step_ % sample_every == 0);
     }
     const int64_t before = engine_.steps();
     try {
@@ -347,12 +438,30 @@ void PathBatch<ExecSpace>::run(int64_t sample_every, const PathObserver& observe
     }
     step_ += engine_.steps() - before;
     if (step_ < next) continue;  // stopped at a failure: the others go on from here
+    // Settle segments: the checks on their grid, and the ends of those that ran their
+    // longest, measured in one batched measure.
+    std::vector<uint8_t> due(ns, 0), measure(ns, 0);
+    bool any_measure = false;
+    for (int s = 0; s < ns; ++s) {
+      if (!active[s] || !paths_[s].settles(segment_[s])) continue;
+      due[s] = step_ < next_change_[s] && (step_ - segment_begin(s)) % check == 0;
+      measure[s] = due[s] || step_ == next_change_[s];
+      any_measure = any_measure || measure[s];
+    }
+    if (any_measure) {
+      const std::vector<EquilibriumState> eq = settle_measures(measure);
+      for (int s = 0; s < ns; ++s) {
+        if (!measure[s] || (!eq[s].met && step_ != next_change_[s])) continue;  // not settled yet
+        settle_records_.push_back({s, static_cast<int>(segment_[s]) + 1, step_, step_ - segment_begin(s), eq[s].met, eq[s]});
+        next_change_[s] = step_;  // the segment ends now
+      }
+    }
     std::vector<uint8_t> ends(ns, 0);
     for (int s = 0; s < ns; ++s) {
-      if (!active[s] || next_change[s] != step_) continue;
-      if (++segment[s] < segment_steps_[s].size()) {
-        if (!mixed_[s]) prescribe(s, rate(s, segment[s]));
-        next_change[s] += segment_steps_[s][segment[s]];
+      if (!active[s] || next_change_[s] != step_) continue;
+      if (++segment_[s] < segment_steps_[s].size()) {
+        if (!mixed_[s]) prescribe(s, rate(s, segment_[s]));
+        next_change_[s] = step_ + segment_steps_[s][segment_[s]];
       } else {
         prescribe(s, dem::Mat3d{});  // path ended: at rest, frozen
         ends[s] = 1;
@@ -369,7 +478,7 @@ void PathBatch<ExecSpace>::run(int64_t sample_every, const PathObserver& observe
     if (observer && (sample_due || any_end)) {
       std::vector<uint8_t> include(ns, 0);
       for (int s = 0; s < ns; ++s) include[s] = ends[s] || (active[s] && sample_due);
-      observer(sample(include, ends, segment));
+      observer(sample(include, ends));
     }
   }
   engine_.check_failure();

@@ -15,7 +15,11 @@
 ///        (DemEngine::set_cell_velocity_gradients). The homogenized state of the samples
 ///        comes from one batched Homogenizer reduction per sample. A specimen whose path
 ///        has ended is frozen (DemEngine::set_specimen_frozen: not integrated, its pairs
-///        not evaluated) until the longest path ends. A batch can stop at a regular sample
+///        not evaluated) until the last path ends. A settle segment of a path (a hold,
+///        StrainPathTable::settle) ends when its specimen meets the equilibrium criteria
+///        (set_equilibrium; checked every check_every steps from the segment's start, from
+///        one batched measure of every specimen, specimen_equilibrium) or at its longest
+///        duration: specimens leave such segments, and end their paths, at their own steps. A batch can stop at a regular sample
 ///        (a multiple of sample_every) and continue later from a checkpoint of the engine
 ///        and its cursor (PathCursor), with the same steps and rows as an uninterrupted
 ///        run. Compiled once per enabled backend in host/lab/PathBatch.cpp (`extern
@@ -32,6 +36,8 @@
 #include "host/dem/PeriodicServo.hpp"
 #include "host/dem/WallBox.hpp"
 #include "host/homog/Homogenizer.hpp"
+#include "host/lab/Equilibrium.hpp"
+#include "host/lab/LabStages.hpp"
 #include "host/lab/Servo.hpp"
 #include "host/lab/StrainPath.hpp"
 #include "host/morphology/LevelSetGrain.hpp"
@@ -75,6 +81,20 @@ struct PathCursor {
   /// \brief Boxes on mixed paths: per specimen the wall servo's integral velocity state
   ///        (ServoCommand::integral) [m/s]; empty otherwise.
   std::vector<Vec3d> integral;
+  /// \brief Per specimen the segment it is in (0-based; the number of segments once its
+  ///        path has ended) and the step that segment ends at the latest. Empty in a cursor
+  ///        of a batch without settle segments: then both follow from `step`.
+  std::vector<int64_t> segment, segment_end;
+};
+
+/// \brief The end of one settle segment of one specimen.
+struct SettleRecord {
+  int specimen = 0;
+  int segment = 0;       ///< 1-based, as PathRow::segment
+  int64_t step = 0;      ///< batch step at which the segment ended
+  int64_t steps = 0;     ///< steps the segment took
+  bool met = false;      ///< the criteria were met (else the segment ran its longest duration)
+  EquilibriumState state;  ///< the measures at its end (stress_error of the stress-controlled components)
 };
 
 /// \brief Called when specimen `specimen` of the batch failed (`failure` names it), before
@@ -100,10 +120,22 @@ class PathBatch {
             std::vector<StrainPathTable> paths, const PathCursor* resume = nullptr);
   /// \brief Whether the specimens are wall boxes (else periodic cells).
   bool walls() const { return walls_; }
-  /// \brief Steps of the longest path.
+  /// \brief Steps of the longest path (settle segments at their longest).
   int64_t total_steps() const { return total_; }
-  /// \brief Steps of path s.
+  /// \brief Steps of path s (settle segments at their longest).
   int64_t path_steps(int s) const { return path_total_[s]; }
+  /// \brief Whether path s has ended (or its specimen failed).
+  bool ended(int s) const { return failed_[s] || segment_[s] >= segment_steps_[s].size(); }
+  /// \brief Whether every path has ended.
+  bool finished() const;
+  /// \brief The settle segments ended so far by this object (in order; a batch continued
+  ///        from a cursor lists those after the cursor's step).
+  const std::vector<SettleRecord>& settle_records() const { return settle_records_; }
+  /// \brief Criteria that end the settle segments (unbalanced-force and kinetic-energy
+  ///        ratios; stress error of the stress-controlled components relative to the
+  ///        larger of |p target| and the servo's pressure floor; check_every); max_time is
+  ///        not used (a segment's duration is its longest). Defaults: EquilibriumCriteria.
+  void set_equilibrium(const EquilibriumCriteria& c);
   /// \brief Whether a specimen is frozen at its path's end (default), or held (L = 0, walls
   ///        at rest) and still stepped (the comparison of bench_campaign --length-spread).
   void set_freeze_ended(bool freeze) { freeze_ = freeze; }
@@ -113,7 +145,7 @@ class PathBatch {
   /// \brief Per specimen, whether it failed and was stopped.
   const std::vector<uint8_t>& failed() const { return failed_; }
   /// \brief The batch's cursor now (in an observer: at the sample's step).
-  PathCursor cursor() const { return {step_, time0_, h0_, failed_, stress0_, integral_}; }
+  PathCursor cursor() const;
   /// \brief Servo settings of cell s (mixed paths). By default: gain 0.5, inertial number
   ///        1e-3, pressure floor 1 kPa, d the mean volume-equivalent diameter and rho the
   ///        mean density of its grains, prescribed components not capped (the table's
@@ -135,8 +167,12 @@ class PathBatch {
   void run(int64_t sample_every, const PathObserver& observer);
 
  private:
-  std::vector<PathRow> sample(const std::vector<uint8_t>& include, const std::vector<uint8_t>& ends,
-                              const std::vector<size_t>& segment);
+  std::vector<PathRow> sample(const std::vector<uint8_t>& include, const std::vector<uint8_t>& ends);
+  /// \brief First step of the segment specimen s is in.
+  int64_t segment_begin(int s) const { return next_change_[s] - segment_steps_[s][segment_[s]]; }
+  /// \brief Equilibrium measures now of the specimens of `which` (one batched measure;
+  ///        with stress_error and met; the others default).
+  std::vector<EquilibriumState> settle_measures(const std::vector<uint8_t>& which) const;
   /// \brief Strain rate of the strain-controlled components of segment k of path s
   ///        (row-major; scaled to give the table's increment over the segment's steps).
   dem::Mat3d rate(int s, size_t k) const;
@@ -152,8 +188,7 @@ class PathBatch {
   void apply_rates();
   /// \brief One servo update of the active mixed specimens (cells: refresh measures the
   ///        stiffness).
-  void servo_step(const std::vector<uint8_t>& active, const std::vector<size_t>& segment,
-                  const std::vector<int64_t>& next_change, bool refresh);
+  void servo_step(const std::vector<uint8_t>& active, bool refresh);
   using WallLoads = std::vector<typename EnergyTally<ExecSpace>::WallLoad>;
   /// \brief Current box measures of every box (one wall-load reduction; the loads of every
   ///        wall to `loads` when given).
@@ -183,6 +218,10 @@ class PathBatch {
   std::vector<dem::Mat3d> pending_;            ///< cells: velocity gradients to set
   bool pending_changed_ = false;
   int stiffness_interval_ = 10;
+  std::vector<size_t> segment_;       ///< per specimen its segment (segments: path ended)
+  std::vector<int64_t> next_change_;  ///< per specimen the step its segment ends (at the latest)
+  EquilibriumCriteria equilibrium_;
+  std::vector<SettleRecord> settle_records_;
   int64_t last_stiffness_ = -1;  ///< step of the last stiffness measure
 };
 

@@ -32,19 +32,25 @@ std::string column(const StrainPathTable& p, int c) {
 std::string header_of(const StrainPathTable& p) {
   std::string h = "t";
   for (int c = 0; c < 6; ++c) h += "," + column(p, c);
+  if (!p.settle.empty()) h += ",settle";
   return h;
 }
 
-/// Parse a compact header into the stress flags; false when it is not one.
-bool parse_header(const std::string& compact, std::array<uint8_t, 6>& stress) {
+/// Parse a compact header into the stress flags and whether it has the settle column;
+/// false when it is not a header.
+bool parse_header(const std::string& compact, std::array<uint8_t, 6>& stress, bool& settle) {
   std::stringstream ss(compact);
   std::string cell;
   int c = -1;
+  settle = false;
   while (std::getline(ss, cell, ',')) {
     if (c == -1) {
       if (cell != "t") return false;
+    } else if (c == 6) {
+      if (cell != "settle") return false;
+      settle = true;
     } else {
-      if (c >= 6) return false;
+      if (c > 6) return false;
       if (cell == std::string("eps_") + kComponents[c])
         stress[c] = 0;
       else if (cell == std::string("sig_") + kComponents[c])
@@ -54,7 +60,7 @@ bool parse_header(const std::string& compact, std::array<uint8_t, 6>& stress) {
     }
     ++c;
   }
-  return c == 6 && compact.back() != ',';
+  return (c == 6 || (c == 7 && settle)) && compact.back() != ',';
 }
 
 std::string trim(const std::string& s) {
@@ -72,7 +78,9 @@ StrainPathTable read_strain_path_csv(const std::string& path) {
   p.name = std::filesystem::path(path).stem().string();
   std::string line;
   int lineno = 0;
-  bool header = false;
+  bool header = false, settle = false;
+  int columns = 7;
+  std::string head;
   while (std::getline(in, line)) {
     ++lineno;
     line = trim(line);
@@ -81,26 +89,31 @@ StrainPathTable read_strain_path_csv(const std::string& path) {
       std::string compact;
       for (char c : line)
         if (c != ' ' && c != '\t') compact += c;
-      require(parse_header(compact, p.stress), "strain path '", path, "' line ", lineno, ": the header must be 't' and the ",
-              "components xx, yy, zz, yz, xz, xy in this order, each as eps_.. (strain) or sig_.. (stress), e.g. '",
+      require(parse_header(compact, p.stress, settle), "strain path '", path, "' line ", lineno,
+              ": the header must be 't' and the components xx, yy, zz, yz, xz, xy in this order, each as eps_.. "
+              "(strain) or sig_.. (stress), optionally followed by 'settle', e.g. '",
               kHeader, "', got '", line, "'");
       header = true;
+      columns = settle ? 8 : 7;
+      head = compact;
       continue;
     }
     require(p.t.size() < kMaxStrainPathRows, "strain path '", path, "': more than ", kMaxStrainPathRows, " rows");
     std::stringstream ss(line);
     std::string cell;
-    std::array<double, 7> v{};
+    std::array<double, 8> v{};
     int c = 0;
     while (std::getline(ss, cell, ',')) {
-      require(c < 7, "strain path '", path, "' line ", lineno, ": more than 7 columns");
-      v[c] = parse_number_in(trim(cell), -1e300, 1e300,
-                             cat("strain path '", path, "' line ", lineno, " column '",
-                                 c == 0 ? std::string("t") : column(p, c - 1), "'"));
+      require(c < columns, "strain path '", path, "' line ", lineno, ": more than ", columns, " columns");
+      const std::string name = c == 0 ? std::string("t") : c == 7 ? std::string("settle") : column(p, c - 1);
+      v[c] = c == 7 ? double(parse_int_in(trim(cell), 0, 1, cat("strain path '", path, "' line ", lineno,
+                                                                 " column 'settle'")))
+                    : parse_number_in(trim(cell), -1e300, 1e300,
+                                      cat("strain path '", path, "' line ", lineno, " column '", name, "'"));
       ++c;
     }
-    require(c == 7, "strain path '", path, "' line ", lineno, ": ", c, " columns, expected 7 (", header_of(p),
-            ")");
+    require(c == columns, "strain path '", path, "' line ", lineno, ": ", c, " columns, expected ", columns, " (", head, ")");
+    if (settle) p.settle.push_back(static_cast<uint8_t>(v[7]));
     p.t.push_back(v[0]);
     std::array<double, 6> e{}, g{};
     for (int k = 0; k < 6; ++k) (p.stress[k] ? g : e)[k] = v[k + 1];
@@ -118,6 +131,8 @@ void validate_strain_path(const StrainPathTable& p, const std::string& what) {
   require(p.mixed() ? p.sig.size() == p.t.size() : p.sig.empty(), what, ": ", p.sig.size(),
           " rows of stress for ", p.t.size(), " times and ", p.mixed() ? "" : "no ", "stress-controlled components");
   require(p.t.size() >= 2, what, ": needs at least two rows (a start and an end), got ", p.t.size());
+  require(p.settle.empty() || p.settle.size() == p.t.size(), what, ": ", p.settle.size(), " settle flags for ",
+          p.t.size(), " rows");
   require(p.t[0] == 0.0, what, ": the first time must be 0, got ", p.t[0]);
   const auto value = [&](size_t k, int c) { return p.stress[c] ? p.sig[k][c] : p.eps[k][c]; };
   for (int c = 0; c < 6; ++c) {
@@ -125,9 +140,17 @@ void validate_strain_path(const StrainPathTable& p, const std::string& what) {
     require(value(0, c) == 0.0, what, ": the first row must be zero (the change since the path's start); column '",
             column(p, c), "' = ", value(0, c));
   }
+  require(p.settle.empty() || p.settle[0] == 0, what, ": the first row cannot settle (column 'settle' = ",
+          p.settle.empty() ? 0 : int(p.settle[0]), ")");
   for (size_t k = 1; k < p.t.size(); ++k) {
     require(std::isfinite(p.t[k]) && p.t[k] > p.t[k - 1], what, ": times must increase strictly; row ", k + 1,
             " has t = ", p.t[k], " after ", p.t[k - 1]);
+    if (!p.settle.empty()) {
+      require(p.settle[k] <= 1, what, ": row ", k + 1, " column 'settle' = ", int(p.settle[k]), " (0 or 1 allowed)");
+      for (int c = 0; c < 6 && p.settle[k]; ++c)
+        require(value(k, c) == value(k - 1, c), what, ": row ", k + 1, " settles, so it must repeat row ", k,
+                "; column '", column(p, c), "' = ", value(k, c), " after ", value(k - 1, c));
+    }
     for (int c = 0; c < 6; ++c) {
       const double x = value(k, c), bound = p.stress[c] ? kMaxPathStress : 1.0;
       require(std::isfinite(x) && std::fabs(x) <= bound, what, ": row ", k + 1, " column '", column(p, c), "' = ", x,
@@ -194,6 +217,13 @@ std::vector<StrainPathTable> read_strain_paths_hdf5(const std::string& path) {
         for (int c = 0; c < 6; ++c) p.sig[r][c] = sg[6 * r + c];
       if (!p.mixed()) p.sig.clear();
     }
+    if (version >= 3 && g.has("settle")) {
+      const std::vector<int32_t> st = io::h5::read_shaped<int32_t>(g, "settle", {static_cast<int64_t>(p.t.size())});
+      for (size_t r = 0; r < st.size(); ++r) {
+        require(st[r] == 0 || st[r] == 1, what, ": settle[", r, "] = ", st[r], " (0 or 1 allowed)");
+        p.settle.push_back(static_cast<uint8_t>(st[r]));
+      }
+    }
     validate_strain_path(p, what);
     out.push_back(std::move(p));
   }
@@ -232,6 +262,9 @@ void write_strain_paths_hdf5(const std::string& path, const std::vector<StrainPa
         g.write<double>("sig", sg, {static_cast<hsize_t>(p.t.size()), 6});
         g.write<int32_t>("stress_controlled", std::vector<int32_t>(p.stress.begin(), p.stress.end()), {6});
       }
+      if (!p.settle.empty())
+        g.write<int32_t>("settle", std::vector<int32_t>(p.settle.begin(), p.settle.end()),
+                         {static_cast<hsize_t>(p.t.size())});
     }
     root.close();
   }
@@ -245,6 +278,7 @@ void write_strain_path_csv(const std::string& path, const StrainPathTable& p) {
   for (size_t i = 0; i < p.t.size(); ++i) {
     out << p.t[i];
     for (int c = 0; c < 6; ++c) out << "," << (p.stress[c] ? p.sig[i][c] : p.eps[i][c]);
+    if (!p.settle.empty()) out << "," << int(p.settle[i]);
     out << "\n";
   }
   io::write_text_file_atomic(path, out.str());
@@ -263,7 +297,7 @@ ProbeControl probe_control(const std::string& name, const std::string& what) {
 }
 
 StrainPathTable probe_path(std::string name, ProbeControl control, ProbePlane plane, double angle_deg,
-                           double magnitude, double duration, bool unload) {
+                           double magnitude, double duration, bool unload, double settle) {
   const double pi = std::acos(-1.0), a = angle_deg * pi / 180.0;
   std::array<double, 6> e{};  // extension (tension) positive, the table's convention
   if (plane == ProbePlane::rendulic) {
@@ -285,10 +319,22 @@ StrainPathTable probe_path(std::string name, ProbeControl control, ProbePlane pl
   } else {
     p.eps[1] = e;
   }
+  // A settle row repeats the last one, at most `settle` later.
+  const auto add_settle = [&]() {
+    if (!(settle > 0)) return;
+    p.settle.resize(p.t.size(), 0);
+    p.t.push_back(p.t.back() + settle);
+    p.eps.push_back(p.eps.back());
+    if (p.mixed()) p.sig.push_back(p.sig.back());
+    p.settle.push_back(1);
+  };
+  add_settle();
   if (unload) {
-    p.t.push_back(2.0 * duration);
+    p.t.push_back(p.t.back() + duration);
     p.eps.push_back(std::array<double, 6>{});
     if (p.mixed()) p.sig.push_back(std::array<double, 6>{});
+    if (!p.settle.empty()) p.settle.push_back(0);
+    add_settle();
   }
   validate_strain_path(p, cat("probe '", p.name, "'"));
   return p;

@@ -32,12 +32,19 @@ struct StrainPathTable {
   std::array<uint8_t, 6> stress{};
   /// \brief Stress change at each time [Pa] (stress-controlled components; empty when none).
   std::vector<std::array<double, 6>> sig;
+  /// \brief Per row (empty: none), 1 where the segment that ends at this row is a settle
+  ///        segment: a hold (the row repeats the row before) that ends as soon as the
+  ///        specimen meets the equilibrium criteria, or at the latest after t_k - t_k-1
+  ///        (PathBatch::set_equilibrium). The first row is 0.
+  std::vector<uint8_t> settle;
   /// \brief Whether any component is stress-controlled.
   bool mixed() const {
     for (uint8_t c : stress)
       if (c) return true;
     return false;
   }
+  /// \brief Whether segment k (rows k, k + 1) is a settle segment.
+  bool settles(size_t k) const { return k + 1 < settle.size() && settle[k + 1] != 0; }
 };
 
 /// \brief Largest |stress change| of a path table [Pa].
@@ -48,14 +55,15 @@ constexpr size_t kMaxStrainPathRows = 10000000;
 
 /// \brief Read a strain-path CSV (docs/formats/strain-path.md): '#' comment lines, the
 ///        header `t` and the six components xx, yy, zz, yz, xz, xy in this order, each as
-///        `eps_..` (strain-controlled) or `sig_..` (stress-controlled), then at least two
-///        rows with t strictly increasing from 0 and zeros in the first. Every refusal
+///        `eps_..` (strain-controlled) or `sig_..` (stress-controlled), optionally a last
+///        column `settle` (0 or 1), then at least two rows with t strictly increasing from
+///        0 and zeros in the first. Every refusal
 ///        names the file, the line and the column.
 StrainPathTable read_strain_path_csv(const std::string& path);
 
 /// \brief Format name and schema version of strain-path set files (HDF5).
 constexpr const char* kStrainPathsFormat = "grainlab.strain_paths";
-constexpr int64_t kStrainPathsVersion = 2;
+constexpr int64_t kStrainPathsVersion = 3;
 /// \brief The most paths one strain-path set file may hold.
 constexpr int64_t kMaxStrainPaths = 10000000;
 
@@ -113,8 +121,10 @@ ProbeControl probe_control(const std::string& name, const std::string& what);
 ///        sqrt(2/3) m cos(angle - 2 pi k / 3), k = 0, 1, 2 (0 deg: axial compression) at
 ///        constant volume (strain) or constant mean stress (stress). Stress probes servo
 ///        all six stress components: the shear stresses stay at their start values.
+///        With `settle` > 0 the probe settles (a settle segment of at most `settle` s)
+///        after its loading and after its unloading.
 StrainPathTable probe_path(std::string name, ProbeControl control, ProbePlane plane, double angle_deg,
-                           double magnitude, double duration, bool unload);
+                           double magnitude, double duration, bool unload, double settle = 0.0);
 
 /// \brief Engine steps of each segment at time step dt: round(dt_k / dt), at least 1.
 std::vector<int64_t> strain_path_steps(const StrainPathTable& p, double dt);

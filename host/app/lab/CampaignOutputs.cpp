@@ -52,6 +52,10 @@ nlohmann::json specimen_summary(const SpecimenSeries& s) {
   j["trajectory_id"] = s.trajectory_id;
   j["status"] = s.status;
   j["rows"] = s.rows();
+  nlohmann::json settle = nlohmann::json::object();  // settle segments: how each ended
+  for (const auto& kv : s.attributes)
+    if (kv.first.rfind("settle_segment_", 0) == 0) settle[kv.first.substr(15)] = kv.second;
+  if (!settle.empty()) j["settle"] = settle;
   if (s.rows() == 0) return j;
   const size_t nc = campaign_columns().size(), last = (s.rows() - 1) * nc;
   j["steps"] = static_cast<int64_t>(s.values[last + column("step")]);

@@ -78,7 +78,7 @@ void parse_path(const io::TomlTable& t, const std::string& dir, std::vector<Camp
 
 void parse_probes(const io::TomlTable& t, std::vector<CampaignPath>& out) {
   t.allow({"name", "control", "plane", "count", "angles", "first_angle", "magnitude", "magnitudes", "duration",
-           "unload"});
+           "unload", "settle"});
   const std::string set = t.string_or("name", "probe");
   const ProbeControl control = probe_control(t.string_or("control", "strain"), t.key("control"));
   const ProbePlane plane = probe_plane(t.string_or("plane", "rendulic"), t.key("plane"));
@@ -102,6 +102,7 @@ void parse_probes(const io::TomlTable& t, std::vector<CampaignPath>& out) {
   const double largest = *std::max_element(magnitudes.begin(), magnitudes.end());
   const double duration = t.number_in("duration", 1e-9, 1e3, "s");
   const bool unload = t.boolean_or("unload", true);
+  const double settle = t.number_in_or("settle", 0.0, 0.0, 1e3, "s");
   std::vector<double> angles;
   if (t.has("angles")) {
     require(!t.has("count") && !t.has("first_angle"), t.where(),
@@ -126,14 +127,15 @@ void parse_probes(const io::TomlTable& t, std::vector<CampaignPath>& out) {
         std::snprintf(index, sizeof index, "%0*zu_m%0*zu", digits(angles.size()), i, digits(magnitudes.size()), k);
       CampaignPath p;
       p.table = probe_path(set + "_" + index, control, plane, angles[i], magnitudes[k],
-                           duration * magnitudes[k] / largest, unload);
+                           duration * magnitudes[k] / largest, unload, settle);
       p.attributes = {{"source", "probes"},
                       {"set", set},
                       {"control", control == ProbeControl::strain ? "strain" : "stress"},
                       {"plane", plane == ProbePlane::rendulic ? "rendulic" : "deviatoric"},
                       {"angle_deg", number_text(angles[i])},
                       {"magnitude", number_text(magnitudes[k])},
-                      {"unload", unload ? "true" : "false"}};
+                      {"unload", unload ? "true" : "false"},
+                      {"settle_s", number_text(settle)}};
       out.push_back(std::move(p));
     }
 }
@@ -156,7 +158,8 @@ CampaignRecipe parse_campaign_recipe(const std::string& path, const std::string&
   const auto where = [&](const Error& e) { return cat("campaign recipe '", path, "': ", e.what()); };
   try {
     const io::TomlTable top(root, "recipe");
-    top.allow({"version", "campaign", "base", "batch", "output", "path", "probes"});
+    top.allow({"version", "campaign", "base", "batch", "output", "path", "probes", "equilibrium"});
+    r.equilibrium = parse_equilibrium_criteria(top, false);
     io::require_version(top, kCampaignRecipeVersion);
     if (top.has("campaign")) {
       const io::TomlTable c = top.table("campaign");

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "host/io/MaterialDataSet.hpp"
+#include "host/lab/LabStages.hpp"
 #include "host/lab/StrainPath.hpp"
 
 namespace grainlab {
@@ -42,6 +43,8 @@ struct CampaignRecipe {
   bool plots = true;                           ///< [output] plots
   bool material_data = true;                   ///< [output] material_data
   std::vector<CampaignPath> paths;             ///< [[path]] then [[probes]], in recipe order
+  /// \brief [equilibrium]: the criteria that end the paths' settle segments.
+  EquilibriumCriteria equilibrium;
 };
 
 /// \brief One specimen of a campaign: path `path` from base state `base`.

@@ -312,18 +312,23 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
         }
         for (const json& h : c.value("integral", json::array()))
           cur.integral.push_back({h.at(0).get<double>(), h.at(1).get<double>(), h.at(2).get<double>()});
+        for (const json& h : c.value("segment", json::array())) cur.segment.push_back(h.get<int64_t>());
+        for (const json& h : c.value("segment_end", json::array())) cur.segment_end.push_back(h.get<int64_t>());
         engine = std::make_unique<Engine>(ck.morphologies, ck.state);
         batch = std::make_unique<PathBatch<ExecSpace>>(*engine, ck.morphologies, paths, &cur);
       } else {
         engine = std::make_unique<Engine>(base.morphologies, dem::clone_specimen(base.state, 0, ns));
         batch = std::make_unique<PathBatch<ExecSpace>>(*engine, base.morphologies, paths);
       }
+      batch->set_equilibrium(r.equilibrium);
       bj["status"] = "running";
       save();
       const int64_t step_start = batch->cursor().step;
+      // Specimen-steps done at `step`: a path that has ended counts all its steps (a settle
+      // segment that ended early counts at its longest: the campaign's total is the bound).
       const auto done_in_batch = [&](int64_t step) {
         int64_t d = 0;
-        for (int s = 0; s < ns; ++s) d += std::min(step, batch->path_steps(s));
+        for (int s = 0; s < ns; ++s) d += batch->ended(s) ? batch->path_steps(s) : std::min(step, batch->path_steps(s));
         return d;
       };
       const int64_t batch_done_before = done_in_batch(step_start);
@@ -354,6 +359,8 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
                                  {"stress0", stress0},
                                  {"integral", integral},
                                  {"failed", cur.failed},
+                                 {"segment", cur.segment},
+                                 {"segment_end", cur.segment_end},
                                  {"files", stem}});
         remove_checkpoint(last_files);
         last_files = stem;
@@ -384,8 +391,25 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
           std::cerr << "campaign '" << r.name << "': specimen '" << x.name << "' failed (" << f.what()
                     << "); stopped, diagnostic snapshot " << dir << "/" << snap << "; the others go on\n";
       });
+      // The settle segments that ended since the last sample, into their specimens'
+      // attributes (saved with the rows of every checkpoint).
+      size_t settles_seen = 0;
+      const auto record_settles = [&]() {
+        const std::vector<SettleRecord>& all = batch->settle_records();
+        for (; settles_seen < all.size(); ++settles_seen) {
+          const SettleRecord& x = all[settles_seen];
+          char text[240];
+          std::snprintf(text, sizeof text,
+                        "%s at step %lld after %lld steps: unbalanced force ratio %.3g, kinetic energy ratio %.3g, "
+                        "stress error %.3g",
+                        x.met ? "met" : "not met", static_cast<long long>(x.step), static_cast<long long>(x.steps),
+                        x.state.unbalanced_force_ratio, x.state.kinetic_energy_ratio, x.state.stress_error);
+          series.specimens[x.specimen].attributes.emplace_back(cat("settle_segment_", x.segment), text);
+        }
+      };
       const auto wb = Clock::now();
       const auto observer = [&](const std::vector<PathRow>& rows) {
+        record_settles();
         const PathCursor cur = batch->cursor();  // at the sample's step
         const std::vector<dem::DemEnergyReport> energies = engine->energies();
         for (const PathRow& row : rows) {
@@ -408,7 +432,7 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
         // Checkpoints and stops fall on the sample grid (not on the extra samples at path
         // ends), where a continued batch repeats the uninterrupted one (PathBatch).
         const int sig = step % r.sample_every == 0 ? stop_requested() : 0;
-        if (sig || (due && step % r.sample_every == 0 && step < batch->total_steps())) checkpoint(step);
+        if (sig || (due && step % r.sample_every == 0 && !batch->finished())) checkpoint(step);
         if (sig) {
           m["status"] = "interrupted";
           m["stopped"] = {{"batch", k}, {"step", step}, {"signal", signal_name(sig)}};
@@ -425,6 +449,7 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
         save();
         throw;
       }
+      record_settles();
       const double w = std::chrono::duration<double>(Clock::now() - wb).count();
       batch_wall += w;
       const int64_t done_here = done_in_batch(batch->total_steps()) - batch_done_before;
@@ -435,7 +460,7 @@ CampaignResult run_campaign(const CampaignRecipe& r, const CampaignRunOptions& o
         if (x.status != "failed") x.status = "completed";
       write_campaign_series(cat(dir, "/batches/batch_", k, ".h5"), series);
       bj["status"] = "completed";
-      bj["engine_steps"] = batch->total_steps();
+      bj["engine_steps"] = batch->cursor().step;
       bj["wall_seconds"] = bj.value("wall_seconds", 0.0) + w;
       save();  // the batch is done: its checkpoint files go
       remove_file(cursor_path);

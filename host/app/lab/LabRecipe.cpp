@@ -35,19 +35,6 @@ std::array<double, 3> three(const io::TomlTable& t, const std::string& k, const 
   return {v[0], v[1], v[2]};
 }
 
-EquilibriumCriteria equilibrium(const io::TomlTable& st) {
-  EquilibriumCriteria e;
-  if (!st.has("equilibrium")) return e;
-  const io::TomlTable t = st.table("equilibrium");
-  t.allow({"unbalanced_force_ratio", "kinetic_energy_ratio", "stress_tolerance", "check_every", "max_time"});
-  e.unbalanced_force_ratio = t.number_or("unbalanced_force_ratio", e.unbalanced_force_ratio);
-  e.kinetic_energy_ratio = t.number_or("kinetic_energy_ratio", e.kinetic_energy_ratio);
-  e.stress_tolerance = t.number_or("stress_tolerance", e.stress_tolerance);
-  e.check_every = t.int_in_or("check_every", e.check_every, 1, kMaxInt);
-  e.max_time = t.number_or("max_time", e.max_time);
-  return e;
-}
-
 Stage parse_stage(const io::TomlTable& t, const std::string& type) {
   if (type == "insert") {
     t.allow({"type", "name", "grains", "box", "solid_fraction", "max_attempts"});
@@ -69,7 +56,7 @@ Stage parse_stage(const io::TomlTable& t, const std::string& type) {
     s.gravity = t.number_or("gravity", s.gravity);
     s.friction = t.number_or("friction", s.friction);
     s.settle_damping = t.number_or("settle_damping", s.settle_damping);
-    s.equilibrium = equilibrium(t);
+    s.equilibrium = parse_equilibrium_criteria(t);
     return s;
   }
   if (type == "consolidate") {
@@ -79,7 +66,7 @@ Stage parse_stage(const io::TomlTable& t, const std::string& type) {
     s.pressure = t.number("pressure");
     s.friction = t.number_or("friction", s.friction);
     s.inertial_number = t.number_or("inertial_number", s.inertial_number);
-    s.equilibrium = equilibrium(t);
+    s.equilibrium = parse_equilibrium_criteria(t);
     s.target_void_ratio = t.number_or("target_void_ratio", s.target_void_ratio);
     s.void_ratio_tolerance = t.number_or("void_ratio_tolerance", s.void_ratio_tolerance);
     if (t.has("friction_range")) {
@@ -110,7 +97,7 @@ Stage parse_stage(const io::TomlTable& t, const std::string& type) {
     s.magnitude = t.number("magnitude");
     s.unload = t.boolean_or("unload", s.unload);
     s.inertial_number = t.number_or("inertial_number", s.inertial_number);
-    s.equilibrium = equilibrium(t);
+    s.equilibrium = parse_equilibrium_criteria(t);
     return s;
   }
   if (type == "simple_shear") {
@@ -263,6 +250,22 @@ void check_boundary(const io::TomlTable& t, const Stage& stage, bool periodic) {
 }
 
 }  // namespace
+
+EquilibriumCriteria parse_equilibrium_criteria(const io::TomlTable& parent, bool with_max_time) {
+  EquilibriumCriteria e;
+  if (!parent.has("equilibrium")) return e;
+  const io::TomlTable t = parent.table("equilibrium");
+  if (with_max_time)
+    t.allow({"unbalanced_force_ratio", "kinetic_energy_ratio", "stress_tolerance", "check_every", "max_time"});
+  else
+    t.allow({"unbalanced_force_ratio", "kinetic_energy_ratio", "stress_tolerance", "check_every"});
+  e.unbalanced_force_ratio = t.number_in_or("unbalanced_force_ratio", e.unbalanced_force_ratio, 1e-12, 1e3, "");
+  e.kinetic_energy_ratio = t.number_in_or("kinetic_energy_ratio", e.kinetic_energy_ratio, 1e-30, 1e6, "");
+  e.stress_tolerance = t.number_in_or("stress_tolerance", e.stress_tolerance, 1e-12, 10.0, "");
+  e.check_every = t.int_in_or("check_every", e.check_every, 1, kMaxInt);
+  if (with_max_time) e.max_time = t.number_in_or("max_time", e.max_time, 1e-12, 1e6, "s");
+  return e;
+}
 
 namespace {
 

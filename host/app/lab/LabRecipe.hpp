@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "host/dem/DemTypes.hpp"
+#include "host/io/TomlTable.hpp"
 #include "host/lab/LabStages.hpp"
 #include "host/morphology/MorphologyGenerate.hpp"
 
@@ -61,6 +62,11 @@ struct LabRecipe {
   OutputRecipe output;
   std::vector<StageRecipe> stages;
 };
+
+/// \brief The criteria of the `equilibrium` table of `parent` (defaults where it or a key
+///        is absent); `with_max_time`: the table may set max_time. Bounded values, unknown
+///        keys refused, each error naming the key.
+EquilibriumCriteria parse_equilibrium_criteria(const io::TomlTable& parent, bool with_max_time = true);
 
 /// \brief Parse and validate `path`. Throws grainlab::Error naming the file, the table and
 ///        the key (unknown keys, wrong types, values out of range with the allowed range).
