@@ -19,8 +19,9 @@
 #           pressure, and SIGKILL + --resume equal to the uninterrupted campaign
 #   walls   wall boxes (base_walls.toml: 27 spheres consolidated in a box): an oedometric
 #           and a drained triaxial table and two stress probes; a shearing table refused
-#           at --check naming it; batches of 4 and of 1 bit for bit; SIGKILL + --resume
-#           equal to the uninterrupted campaign
+#           at --check naming it; batches of 4 and of 1 bit for bit; the wall stresses
+#           within 1% of p of the homogenized stress; SIGKILL + --resume equal to the
+#           uninterrupted campaign
 #   settle  stress probes that settle after loading and unloading ([[probes]] settle, an
 #           [equilibrium] table): a bad [equilibrium] key and a negative settle refused at
 #           --check; batches of 2 and of 1 bit for bit; every settle segment met the
@@ -169,6 +170,14 @@ walls)
   "$g" campaign "$work/data/walls1.toml" --out "$work/w1" --quiet > /dev/null || fail "wall campaign alone failed"
   cmp -s "$work/w4/timeseries.csv" "$work/w1/timeseries.csv" || fail "wall boxes in a batch of 4 differ from alone"
   [ "$(($(wc -l < "$work/w4/summary.csv") - 1))" = 4 ] || fail "summary.csv has not 4 specimens"
+  # The wall stresses (columns wall_sig_xx 34 .. wall_sig_zz 36) against the homogenized
+  # stress over the box (sig_xx 12 .. sig_zz 14; p 18): two measures of one stress, within
+  # 1% of p at every row (measured 0.31%: the grains' wall contacts against the contact
+  # network's Love-Weber sum over the box volume).
+  head -1 "$work/w4/timeseries.csv" | grep -q ',wall_sig_xx,wall_sig_yy,wall_sig_zz$' || fail "no wall stress columns"
+  awk -F, 'NR > 1 { for (a = 0; a < 3; ++a) { d = $(34 + a) - $(12 + a); if (d < 0) d = -d; if (d / $18 > w) w = d / $18 } }
+           END { if (w > 0.01) { print "worst " w " of p"; exit 1 } }' "$work/w4/timeseries.csv" ||
+    fail "wall stresses and the homogenized stress over the box disagree"
   for f in material_data.h5 plots/stress_path.png paths/sprobe_00.csv; do [ -s "$work/w4/$f" ] || fail "no $f"; done
   killed_at_first_checkpoint "$work/data/walls.toml" "$work/wr"
   grep -q '"integral"' "$d/checkpoints/batch_0.json" || fail "the cursor lacks the wall servo states"

@@ -18,7 +18,7 @@ const std::vector<std::string>& campaign_columns() {
       "eps_xy",    "eps_v",     "eps_q",     "sig_xx",    "sig_yy",     "sig_zz",     "sig_yz",
       "sig_xz",    "sig_xy",    "p",         "q",         "void_ratio", "coordination", "mechanical_coordination",
       "fabric_xx", "fabric_yy", "fabric_zz", "fabric_yz", "fabric_xz",  "fabric_xy",  "kinetic_energy",
-      "elastic_energy", "friction_dissipation", "segment", "path_end"};
+      "elastic_energy", "friction_dissipation", "segment", "path_end", "wall_sig_xx", "wall_sig_yy", "wall_sig_zz"};
   return c;
 }
 
@@ -45,6 +45,7 @@ std::vector<double> campaign_row(const PathRow& r, const dem::DemEnergyReport& e
   row.push_back(e.friction);
   row.push_back(r.segment);
   row.push_back(r.path_end ? 1.0 : 0.0);
+  row.insert(row.end(), r.wall_stress.begin(), r.wall_stress.end());
   return row;
 }
 

@@ -19,7 +19,7 @@ namespace lab {
 
 /// \brief Format name and schema version of campaign series files.
 constexpr const char* kCampaignSeriesFormat = "grainlab.campaign_series";
-constexpr int64_t kCampaignSeriesVersion = 1;
+constexpr int64_t kCampaignSeriesVersion = 2;
 
 /// \brief The time-series columns of a campaign specimen, in storage order.
 const std::vector<std::string>& campaign_columns();
