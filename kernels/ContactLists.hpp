@@ -106,6 +106,10 @@ struct PairResults {
   Vec3View torque_second;  ///< about second's centroid (grain pairs only) [N m]
   Vec3View point;          ///< mean contact point (world) [m]; undefined when node_count == 0
   Vec3View normal;         ///< unit mean normal acting on first (from second / wall towards first)
+  /// \brief Symmetric part of the first moment sum_k sym(f_k (x) (x_k - x_first)) of the
+  ///        node forces on first about its centroid (xx, yy, zz, yz, xz, xy; damping
+  ///        included, as in force) [N m]; the antisymmetric part follows from torque_first.
+  Kokkos::View<double* [6], Kokkos::LayoutRight, MemorySpace> moment_first;
   Kokkos::View<int32_t*, MemorySpace> node_count;  ///< contacting nodes
   ScalarView elastic_energy;                       ///< stored in the pair's springs [J]
   ScalarView friction_increment;                   ///< slip dissipation during the last step [J]
@@ -121,6 +125,7 @@ struct PairResults {
         torque_second("grainlab::PairResults::torque_second", wall_pairs ? 0 : n),
         point("grainlab::PairResults::point", n),
         normal("grainlab::PairResults::normal", n),
+        moment_first("grainlab::PairResults::moment_first", n),
         node_count("grainlab::PairResults::node_count", n),
         elastic_energy("grainlab::PairResults::elastic_energy", n),
         friction_increment("grainlab::PairResults::friction_increment", n),
@@ -129,7 +134,7 @@ struct PairResults {
         max_penetration("grainlab::PairResults::max_penetration", n) {}
   /// \brief Device bytes per pair.
   static constexpr size_t bytes_per_pair(bool wall_pairs) {
-    return sizeof(double) * (5 * 3 + 4 + (wall_pairs ? 1 : 0)) + sizeof(int32_t) -
+    return sizeof(double) * (5 * 3 + 6 + 4 + (wall_pairs ? 1 : 0)) + sizeof(int32_t) -
            (wall_pairs ? 3 * sizeof(double) : 0);
   }
 };

@@ -370,16 +370,20 @@ struct GrainPairForces {
     const double meff = effective_mass(grains.mass(i), grains.flags(i) & kGrainFixed, grains.mass(j),
                                        grains.flags(j) & kGrainFixed);
     const double F = Law::pair_damping_factor(prm, meff, s.stiffness);
-    double f[3], ti[3], tj[3];
+    double w[9];
+    s.first_moment(F, w);
+    const Vec3 f{s.force[0] - F * s.damp_force[0], s.force[1] - F * s.damp_force[1], s.force[2] - F * s.damp_force[2]};
+    // The second grain's arms are the first's less l = x_second (its image) - x_first.
+    Vec3 l = Vec3{grains.position(j, 0), grains.position(j, 1), grains.position(j, 2)} - xi;
+    if constexpr (Periodic) l += image_offset(p, i).x;
+    const Vec3 ti = PairContactSums::axial(w), tj = cross(l, f) - ti;
+    const double fv[3] = {f.x, f.y, f.z}, tiv[3] = {ti.x, ti.y, ti.z}, tjv[3] = {tj.x, tj.y, tj.z};
     for (int d = 0; d < 3; ++d) {
-      f[d] = s.force[d] - F * s.damp_force[d];
-      ti[d] = s.torque_first[d] - F * s.damp_torque_first[d];
-      tj[d] = s.torque_second[d] - F * s.damp_torque_second[d];
-      results.force(p, d) = f[d];
-      results.torque_first(p, d) = ti[d];
-      results.torque_second(p, d) = tj[d];
+      results.force(p, d) = fv[d];
+      results.torque_first(p, d) = tiv[d];
+      results.torque_second(p, d) = tjv[d];
     }
-    s.write_summary(results, p, xi, F, dt);
+    s.write_summary(results, p, xi, F, dt, w);
   }
 };
 

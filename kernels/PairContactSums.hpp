@@ -1,7 +1,7 @@
 /// \file PairContactSums.hpp
-/// \brief Team-reduction value of one contact pair: elastic force and torques, the
-///        pair's damping sums (scaled once the pair's stiffness is known), mean contact
-///        point and normal, energies.
+/// \brief Team-reduction value of one contact pair: elastic force and first moment of
+///        force (which holds the torque), the pair's damping sums (scaled once the pair's
+///        stiffness is known), mean contact point and normal, energies.
 #pragma once
 
 #include "kernels/Vec3.hpp"
@@ -28,13 +28,16 @@ struct NodeTerms {
 /// The viscous force of node k is -F k_k (v_rel,k . n_k) n_k with a pair factor F that
 /// depends on sum_k k_k, so the node loop accumulates the unscaled sums damp_* and the
 /// pair applies -F damp_* afterwards.
+///
+/// The first moment w = sum_k f_k (x) r_k (row-major, f on first, r from first's centroid)
+/// holds the torque on first, t = r x f summed: t_x = w_zy - w_yz, t_y = w_xz - w_zx,
+/// t_z = w_yx - w_xy (axial()); the second grain's torque follows as -t + l x f with
+/// l = x_second - x_first (its image), since its arms are r - l.
 struct PairContactSums {
-  double force[3];          ///< elastic + frictional force on first [N]
-  double torque_first[3];   ///< [N m]
-  double torque_second[3];  ///< [N m]
-  double damp_force[3];     ///< sum k (v.n) n, on first
-  double damp_torque_first[3];
-  double damp_torque_second[3];
+  double force[3];        ///< elastic + frictional force on first [N]
+  double damp_force[3];   ///< sum k (v.n) n, on first
+  double moment[9];       ///< sum f (x) r on first, row-major [N m]
+  double damp_moment[9];  ///< sum k (v.n) n (x) r, on first
   double stiffness;       ///< sum of nodes' normal stiffness [N/m]
   double damp_power;      ///< sum k (v.n)^2
   double point[3];        ///< sum of contact points relative to first's centroid [m]
@@ -46,11 +49,8 @@ struct PairContactSums {
 
   KOKKOS_INLINE_FUNCTION PairContactSums() { clear(); }
   KOKKOS_INLINE_FUNCTION void clear() {
-    for (int d = 0; d < 3; ++d) {
-      force[d] = torque_first[d] = torque_second[d] = 0.0;
-      damp_force[d] = damp_torque_first[d] = damp_torque_second[d] = 0.0;
-      point[d] = normal[d] = 0.0;
-    }
+    for (int d = 0; d < 3; ++d) force[d] = damp_force[d] = point[d] = normal[d] = 0.0;
+    for (int k = 0; k < 9; ++k) moment[k] = damp_moment[k] = 0.0;
     stiffness = damp_power = elastic_energy = friction = max_depth = 0.0;
     count = 0;
   }
@@ -66,31 +66,24 @@ struct PairContactSums {
   ///        of a team (device team scratch; ForceAccumulationTraits::pair_sums_in_scratch).
   template <bool Atomic = false>
   KOKKOS_INLINE_FUNCTION void add_node(const NodeTerms& t) {
-    const Vec3 &f = t.force, &r_a = t.r_a, &r_b = t.r_b, &n = t.normal;
-    const Vec3 ta = cross(r_a, f), tb = cross(r_b, -f);
+    const Vec3 &f = t.force, &n = t.normal;
     const double dv = t.stiffness * t.vn;
-    const Vec3 dta = dv * cross(r_a, n), dtb = (-dv) * cross(r_b, n);
     const bool a_is_first = t.a_is_first;
     const double s = a_is_first ? 1.0 : -1.0;
-    const Vec3& tf = a_is_first ? ta : tb;
-    const Vec3& ts = a_is_first ? tb : ta;
-    const Vec3& dtf = a_is_first ? dta : dtb;
-    const Vec3& dts = a_is_first ? dtb : dta;
-    const Vec3& rf = a_is_first ? r_a : r_b;
-    const double fv[3] = {f.x, f.y, f.z}, nv[3] = {n.x, n.y, n.z};
-    const double tfv[3] = {tf.x, tf.y, tf.z}, tsv[3] = {ts.x, ts.y, ts.z};
-    const double dtfv[3] = {dtf.x, dtf.y, dtf.z}, dtsv[3] = {dts.x, dts.y, dts.z},
+    const Vec3& rf = a_is_first ? t.r_a : t.r_b;
+    const double fv[3] = {s * f.x, s * f.y, s * f.z}, nv[3] = {s * n.x, s * n.y, s * n.z},
                  rfv[3] = {rf.x, rf.y, rf.z};
     for (int d = 0; d < 3; ++d) {
-      accumulate<Atomic>(force[d], s * fv[d]);
-      accumulate<Atomic>(torque_first[d], tfv[d]);
-      accumulate<Atomic>(torque_second[d], tsv[d]);
-      accumulate<Atomic>(damp_force[d], s * dv * nv[d]);
-      accumulate<Atomic>(damp_torque_first[d], dtfv[d]);
-      accumulate<Atomic>(damp_torque_second[d], dtsv[d]);
+      accumulate<Atomic>(force[d], fv[d]);
+      accumulate<Atomic>(damp_force[d], dv * nv[d]);
       accumulate<Atomic>(point[d], rfv[d]);
-      accumulate<Atomic>(normal[d], s * nv[d]);
+      accumulate<Atomic>(normal[d], nv[d]);
     }
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        accumulate<Atomic>(moment[3 * i + j], fv[i] * rfv[j]);
+        accumulate<Atomic>(damp_moment[3 * i + j], dv * nv[i] * rfv[j]);
+      }
     accumulate<Atomic>(stiffness, t.stiffness);
     accumulate<Atomic>(damp_power, t.stiffness * t.vn * t.vn);
     accumulate<Atomic>(elastic_energy, t.energy);
@@ -102,6 +95,15 @@ struct PairContactSums {
       if (t.depth > max_depth) max_depth = t.depth;
       count += 1;
     }
+  }
+
+  /// \brief The pair's first moment on first with its damping, w = moment - F damp_moment.
+  KOKKOS_INLINE_FUNCTION void first_moment(const double F, double* w) const {
+    for (int k = 0; k < 9; ++k) w[k] = moment[k] - F * damp_moment[k];
+  }
+  /// \brief The torque sum r x f held in a first moment w (row-major).
+  KOKKOS_INLINE_FUNCTION static Vec3 axial(const double* w) {
+    return Vec3{w[7] - w[5], w[2] - w[6], w[3] - w[1]};
   }
 
  private:
@@ -119,13 +121,13 @@ struct PairContactSums {
   KOKKOS_INLINE_FUNCTION static void add_into(A& a, const B& o) {
     for (int d = 0; d < 3; ++d) {
       a.force[d] += o.force[d];
-      a.torque_first[d] += o.torque_first[d];
-      a.torque_second[d] += o.torque_second[d];
       a.damp_force[d] += o.damp_force[d];
-      a.damp_torque_first[d] += o.damp_torque_first[d];
-      a.damp_torque_second[d] += o.damp_torque_second[d];
       a.point[d] += o.point[d];
       a.normal[d] += o.normal[d];
+    }
+    for (int k = 0; k < 9; ++k) {
+      a.moment[k] += o.moment[k];
+      a.damp_moment[k] += o.damp_moment[k];
     }
     a.stiffness += o.stiffness;
     a.damp_power += o.damp_power;
@@ -137,11 +139,12 @@ struct PairContactSums {
 
   /// \brief Write the pair summary shared by grain-grain and grain-wall results: mean
   ///        contact point (world, from the first grain's centroid x), unit mean normal,
-  ///        node count, elastic energy, slip dissipation, the damping dissipation
-  ///        F * damp_power * dt of this step and the largest node penetration.
+  ///        node count, the symmetric part of the first moment w (first_moment), elastic
+  ///        energy, slip dissipation, the damping dissipation F * damp_power * dt of this
+  ///        step and the largest node penetration.
   template <class Results>
-  KOKKOS_INLINE_FUNCTION void write_summary(const Results& results, int p, const Vec3& x, double F,
-                                            double dt) const {
+  KOKKOS_INLINE_FUNCTION void write_summary(const Results& results, int p, const Vec3& x, double F, double dt,
+                                            const double* w) const {
     const double nn = kmath::sqrt(normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]);
     const double inv_c = count > 0 ? 1.0 / count : 0.0;
     const double xc[3] = {x.x, x.y, x.z};
@@ -149,6 +152,12 @@ struct PairContactSums {
       results.point(p, d) = xc[d] + point[d] * inv_c;
       results.normal(p, d) = nn > 0.0 ? normal[d] / nn : 0.0;
     }
+    results.moment_first(p, 0) = w[0];
+    results.moment_first(p, 1) = w[4];
+    results.moment_first(p, 2) = w[8];
+    results.moment_first(p, 3) = 0.5 * (w[5] + w[7]);
+    results.moment_first(p, 4) = 0.5 * (w[2] + w[6]);
+    results.moment_first(p, 5) = 0.5 * (w[1] + w[3]);
     results.node_count(p) = count;
     results.elastic_energy(p) = elastic_energy;
     results.friction_increment(p) = friction;

@@ -122,14 +122,16 @@ struct WallForces {
   KOKKOS_INLINE_FUNCTION void finish(int p, int g, const Vec3& x, const Vec3& wv,
                                      const typename Law::Params& prm, const PairContactSums& s) const {
     const double F = Law::pair_damping_factor(prm, grains.mass(g), s.stiffness);
-    double f[3], t[3];
+    double f[3], w[9];
+    s.first_moment(F, w);
+    const Vec3 t = PairContactSums::axial(w);
+    const double tv[3] = {t.x, t.y, t.z};
     for (int d = 0; d < 3; ++d) {
       f[d] = s.force[d] - F * s.damp_force[d];
-      t[d] = s.torque_first[d] - F * s.damp_torque_first[d];
       results.force(p, d) = f[d];
-      results.torque_first(p, d) = t[d];
+      results.torque_first(p, d) = tv[d];
     }
-    s.write_summary(results, p, x, F, dt);
+    s.write_summary(results, p, x, F, dt, w);
     results.boundary_power(p) = f[0] * wv.x + f[1] * wv.y + f[2] * wv.z;
   }
 };

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
@@ -162,6 +163,43 @@ void rewrite(const std::string& path, const std::string& group, const std::strin
   const std::vector<hsize_t> dims = g.shape(name);
   ASSERT_GE(H5Ldelete(g.id(), name.c_str(), H5P_DEFAULT), 0);
   g.write(name, values, dims);
+}
+
+TEST(TEST_CATEGORY, dem_checkpoint_of_schema_2_is_read_with_moments_from_contact_points) {
+  // A schema-2 file has no pair first moments: they are filled from the mean contact points
+  // (exact for a one-node contact), and the next force evaluation writes exact ones, so the
+  // run continues exactly as from the schema-3 file.
+  const std::vector<morphology::LevelSetGrain> morph = {test::packing_ellipsoid()};
+  dem::DemEngine<TEST_EXECSPACE> e(morph, restart_setup());
+  e.run(5);
+  const dem::DemEngineState st = e.save_state();
+  const std::string path = scratch("schema2.h5");
+  dem::write_dem_checkpoint(path, st, morph);
+  {
+    const io::h5::Location root = open_rw(path);
+    ASSERT_GE(H5Adelete(root.id(), "schema_version"), 0);
+    root.write_attr("schema_version", int64_t(2));
+    const io::h5::Location state = root.open_group("state");
+    ASSERT_GE(H5Adelete(state.id(), "state_digest"), 0);  // of the schema-3 arrays
+    for (const char* g : {"pair_results", "wall_results"})
+      ASSERT_GE(H5Ldelete(state.open_group(g).id(), "moment_first", H5P_DEFAULT), 0);
+  }
+  const dem::DemCheckpoint old = dem::read_dem_checkpoint(path);
+  const auto& r = old.state.pair_results;
+  ASSERT_EQ(r.moment_first.size(), st.pair_results.moment_first.size());
+  int one_node = 0;
+  for (size_t p = 0; p < r.node_count.size(); ++p) {
+    if (r.node_count[p] != 1) continue;
+    ++one_node;
+    for (int k = 0; k < 6; ++k)
+      EXPECT_NEAR(r.moment_first[6 * p + k], st.pair_results.moment_first[6 * p + k],
+                  1e-12 * (std::fabs(st.pair_results.moment_first[6 * p + k]) + 1e-30));
+  }
+  std::printf("%d one-node contacts of %zu candidate pairs\n", one_node, r.node_count.size());
+  dem::DemEngine<TEST_EXECSPACE> a(morph, st), b(old.morphologies, old.state);
+  a.step();
+  b.step();
+  EXPECT_EQ(test::first_state_difference(a.save_state(), b.save_state()), "");
 }
 
 TEST(TEST_CATEGORY, dem_checkpoint_with_impossible_state_or_flipped_bits_is_refused) {

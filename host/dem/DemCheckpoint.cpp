@@ -189,6 +189,33 @@ bool is_schema2_array(const std::string& group, const std::string& name) {
          (group == "state/specimens" && name.compare(0, 4, "cell") == 0);
 }
 
+/// Arrays added in schema version 3 (first moments of the pair forces): absent from
+/// files of versions 1 and 2.
+bool is_schema3_array(const std::string& name) { return name == "moment_first"; }
+
+/// The first moments of the pair forces of a file without them (schema 1 and 2), from its
+/// mean contact points: sym(f (x) (x_c - x_first)), exact for a one-node contact; the
+/// next force evaluation writes exact ones.
+void fill_moments(const DemEngineState& s, const std::vector<int32_t>& first, DemPairResultArrays& r) {
+  const size_t n = r.node_count.size();
+  r.moment_first.assign(6 * n, 0.0);
+  for (size_t p = 0; p < n; ++p) {
+    if (r.node_count[p] <= 0) continue;
+    double f[3], a[3];
+    for (int d = 0; d < 3; ++d) {
+      f[d] = r.force[3 * p + d];
+      a[d] = r.point[3 * p + d] - s.grains.position[3 * size_t(first[p]) + d];
+    }
+    double* m = r.moment_first.data() + 6 * p;
+    m[0] = f[0] * a[0];
+    m[1] = f[1] * a[1];
+    m[2] = f[2] * a[2];
+    m[3] = 0.5 * (f[1] * a[2] + f[2] * a[1]);
+    m[4] = 0.5 * (f[0] * a[2] + f[2] * a[0]);
+    m[5] = 0.5 * (f[0] * a[1] + f[1] * a[0]);
+  }
+}
+
 Vec3d row3(const std::vector<double>& v, size_t k) { return {v[3 * k], v[3 * k + 1], v[3 * k + 2]}; }
 
 int64_t attr_int(const io::h5::Location& loc, const char* name) {
@@ -417,9 +444,10 @@ void write_dem_checkpoint(const std::string& path, const DemEngineState& state,
 
 DemCheckpoint read_dem_checkpoint(const std::string& path) {
   const io::h5::Location root = io::h5::open_file(path);
-  // Version 1 (no periodic cells) is still read: its specimens are wall-bounded.
+  // Versions 1 (no periodic cells: its specimens are wall-bounded) and 2 (no first moments
+  // of the pair forces) are still read.
   const int64_t version = root.has_attr("schema_version") ? root.read_attr_int("schema_version") : -1;
-  io::h5::check_schema(root, kDemCheckpointFormat, version == 1 ? 1 : kDemCheckpointSchemaVersion);
+  io::h5::check_schema(root, kDemCheckpointFormat, 1, kDemCheckpointSchemaVersion);
   DemCheckpoint out;
   DemEngineState& s = out.state;
   s.setup = read_setup(root, version);
@@ -437,8 +465,14 @@ DemCheckpoint read_dem_checkpoint(const std::string& path) {
   for_each_dem_state_array(s, [&](const char* group, const char* name, auto& v, size_t cols) {
     using T = typename std::decay_t<decltype(v)>::value_type;
     if (version == 1 && is_schema2_array(group, name)) return;
+    if (version <= 2 && is_schema3_array(name)) return;
     v = read_rows<T>(groups.get(group), name, -1, cols);
   });
+  const std::string read_digest = dem_state_digest(s);  // of the arrays as stored
+  if (version <= 2) {
+    fill_moments(s, s.pairs.first, s.pair_results);
+    fill_moments(s, s.wall_pairs.grain, s.wall_results);
+  }
   if (version == 1) {  // no periodic cell: zero images, the setup's (unused) cells, no cell work
     s.pairs.image.assign(3 * s.pairs.first.size(), 0);
     for (const DemSpecimen& d : s.setup.specimens) {
@@ -451,9 +485,9 @@ DemCheckpoint read_dem_checkpoint(const std::string& path) {
   }
   validate_dem_state(s, "DEM checkpoint '" + path + "'");
   validate_dem_checkpoint_state(s, path);
-  if (!digest.empty() && digest != dem_state_digest(s))
+  if (!digest.empty() && digest != read_digest)
     throw Error("DEM checkpoint '" + path + "': the state does not match its digest /state/state_digest (" +
-                digest + " stored, " + dem_state_digest(s) + " read): the file is corrupt");
+                digest + " stored, " + read_digest + " read): the file is corrupt");
   out.morphologies = morphology::read_morphology_library(root.open_group("morphology")).grains;
   validate_dem_setup(s.setup, out.morphologies);
   return out;

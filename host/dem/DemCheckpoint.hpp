@@ -1,5 +1,5 @@
 /// \file DemCheckpoint.hpp
-/// \brief DEM checkpoint file (HDF5, format "grainlab.dem_checkpoint", schema version 2;
+/// \brief DEM checkpoint file (HDF5, format "grainlab.dem_checkpoint", schema version 3;
 ///        docs/formats/dem-checkpoint.md): the complete DemEngineState (setup, grain
 ///        state, candidate lists, tangential histories, last pair results, clock) and the
 ///        morphology library, so that a restarted run continues bit for bit.
@@ -17,8 +17,10 @@ namespace dem {
 /// \brief "format" attribute of a DEM checkpoint.
 constexpr const char* kDemCheckpointFormat = "grainlab.dem_checkpoint";
 /// \brief The schema version this grainlab writes and reads (2: periodic cells and pair
-///        images; version-1 files are still read, as wall-bounded specimens).
-constexpr int kDemCheckpointSchemaVersion = 2;
+///        images; 3: first moments of the pair forces). Version-1 files are still read, as
+///        wall-bounded specimens; version-1 and -2 files get first moments from their mean
+///        contact points (exact for one-node contacts) until the next force evaluation.
+constexpr int kDemCheckpointSchemaVersion = 3;
 
 /// \brief Contents of a checkpoint.
 struct DemCheckpoint {

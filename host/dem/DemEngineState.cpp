@@ -51,6 +51,7 @@ void check_results(const std::string& what, const char* group, const DemPairResu
   s("torque_second", r.torque_second.size(), wall_pairs ? 0 : 3 * pairs);
   s("point", r.point.size(), 3 * pairs);
   s("normal", r.normal.size(), 3 * pairs);
+  s("moment_first", r.moment_first.size(), 6 * pairs);
   s("node_count", r.node_count.size(), pairs);
   s("elastic_energy", r.elastic_energy.size(), pairs);
   s("friction_increment", r.friction_increment.size(), pairs);
@@ -73,6 +74,7 @@ void append_results(DemPairResultArrays& d, const DemPairResultArrays& s, size_t
   if (!wall_pairs) append_rows(d.torque_second, s.torque_second, r0, r1, 3);
   append_rows(d.point, s.point, r0, r1, 3);
   append_rows(d.normal, s.normal, r0, r1, 3);
+  append_rows(d.moment_first, s.moment_first, r0, r1, 6);
   append_rows(d.node_count, s.node_count, r0, r1, 1);
   append_rows(d.elastic_energy, s.elastic_energy, r0, r1, 1);
   append_rows(d.friction_increment, s.friction_increment, r0, r1, 1);

@@ -48,6 +48,7 @@ struct DemHistoryArrays {
 struct DemPairResultArrays {
   std::vector<double> force, torque_first, torque_second, point,
       normal;  ///< pairs x 3 (torque_second: grain pairs)
+  std::vector<double> moment_first;  ///< pairs x 6 (PairResults::moment_first)
   std::vector<int32_t> node_count;
   std::vector<double> elastic_energy, friction_increment, damping_increment, max_penetration;
   std::vector<double> boundary_power;  ///< wall pairs only
@@ -106,6 +107,7 @@ void for_each_dem_state_array(State& s, F&& f) {
     f(group, "torque_second", r.torque_second, 3);
     f(group, "point", r.point, 3);
     f(group, "normal", r.normal, 3);
+    f(group, "moment_first", r.moment_first, 6);
     f(group, "node_count", r.node_count, 1);
     f(group, "elastic_energy", r.elastic_energy, 1);
     f(group, "friction_increment", r.friction_increment, 1);

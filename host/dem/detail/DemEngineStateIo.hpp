@@ -70,6 +70,7 @@ void visit_results(Views& v, Arrays& a, const F& f) {
   f("result_torque_second", v.torque_second, a.torque_second);
   f("result_point", v.point, a.point);
   f("result_normal", v.normal, a.normal);
+  f("result_moment_first", v.moment_first, a.moment_first);
   f("result_node_count", v.node_count, a.node_count);
   f("result_elastic_energy", v.elastic_energy, a.elastic_energy);
   f("result_friction_increment", v.friction_increment, a.friction_increment);
