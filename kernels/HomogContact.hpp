@@ -25,8 +25,8 @@ enum MainField : int {
   kFrictionCumulative = 2,  ///< sum of the grains' cumulative frictional dissipation [J]
   kNonRattlers = 3,         ///< grains that are not rattlers
   kNonRattlerContacts = 4,  ///< sum over non-rattlers of their contacts with non-rattlers
-  kStress = 5,              ///< 9: sum f_i (x_c - x_g)_j over grain-side contacts [N m]
-  kCouple = 14,             ///< 9: sum ((x_c - c) x f)_i (x_c - x_g)_j [N m^2]
+  kStress = 5,              ///< 9: sum over grain sides and their nodes of f_i (x_k - x_g)_j [N m]
+  kCouple = 14,             ///< 9: sum over grain sides of (sum_k (x_k - c) x f_k)_i (x_c - x_g)_j [N m^2]
   kStrongStress = 23,       ///< 9: the kStress terms of contacts with f_n > <f_n>
   kContacts = 32,           ///< grain-grain contacts (half per side)
   kWallContacts = 33,       ///< grain-wall contacts
@@ -39,8 +39,9 @@ enum MainField : int {
   kChiNormal = 40,          ///< 6: sum w f_n n (x) n (Guo & Zhao 2013 estimator)
   kChiTangential = 46,      ///< 6: sum w sym(f_t (x) n)
   /// \brief 9: boundary-form couple stress sums (Eq. 6.34): over grain sides whose other
-  ///        side is outside the region (another region, none, or a wall),
-  ///        ((x_c - x_g) x f)_i (x_g - c)_j [N m^2]
+  ///        side is outside the region (another region, none, or a wall), of the contact
+  ///        moment about the grain's centroid, t_i (x_g - c)_j, t = sum_k (x_k - x_g) x f_k
+  ///        (the pair's torque) [N m^2]
   kBoundaryCouple = 52,
   kMainFields = 61
 };
@@ -78,6 +79,26 @@ struct HomogAccumulate {
     return 1.0 / (d > floor ? d : floor);
   }
 };
+
+/// \brief The full first moment w = sum_k f_k (x) (x_k - x_first) (row-major) of pair p of
+///        `results` (a PairResults) on its first grain (or the grain of a wall pair), from
+///        its symmetric part moment_first and its antisymmetric part, -1/2 eps . torque_first
+///        (w_ij - w_ji = -eps_ijk t_k).
+template <class Results>
+KOKKOS_INLINE_FUNCTION void pair_first_moment(const Results& results, const int p, double* w) {
+  const double tx = results.torque_first(p, 0), ty = results.torque_first(p, 1), tz = results.torque_first(p, 2);
+  const double s[6] = {results.moment_first(p, 0), results.moment_first(p, 1), results.moment_first(p, 2),
+                       results.moment_first(p, 3), results.moment_first(p, 4), results.moment_first(p, 5)};
+  w[0] = s[0];
+  w[4] = s[1];
+  w[8] = s[2];
+  w[5] = s[3] - 0.5 * tx;  // yz
+  w[7] = s[3] + 0.5 * tx;  // zy
+  w[2] = s[4] + 0.5 * ty;  // xz
+  w[6] = s[4] - 0.5 * ty;  // zx
+  w[1] = s[5] - 0.5 * tz;  // xy
+  w[3] = s[5] + 0.5 * tz;  // yx
+}
 
 /// \brief Base of the per-region runtime-size array reductions (value_type = double[],
 ///        value_count = regions of this launch x fields): the chunk of regions

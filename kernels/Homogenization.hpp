@@ -108,16 +108,23 @@ struct HomogMainPass : homog::RegionArrayReduction {
     return Vec3{in.region_centroid(region, 0), in.region_centroid(region, 1), in.region_centroid(region, 2)};
   }
 
-  /// \brief Stress, couple-stress and strong-stress terms of the force f acting on grain g
-  ///        at contact point xc (region r global, rl chunk-local).
+  /// \brief Stress, couple-stress and strong-stress terms of one grain side of a contact
+  ///        on grain g (region r global): its force f, its first moment w (sum f_k (x)
+  ///        (x_k - x_g) over the contact's nodes, row-major) and torque t about x_g, and its
+  ///        mean contact point xc (the arm of the body-form couple stress, which cancels
+  ///        between the two sides of a contact within the region).
   ///        `boundary`: the contact crosses the region boundary (Eq. 6.34 term).
-  KOKKOS_INLINE_FUNCTION void grain_side(double* a, const int g, const int r, const Vec3& f, const Vec3& xc,
-                                         const bool strong, const bool boundary) const {
-    const Vec3 xg = centroid(g), branch = xc - xg, c = region_centre(r);
-    homog::HomogAccumulate::outer9(a + homog::kStress, f, branch, 1.0);
-    homog::HomogAccumulate::outer9(a + homog::kCouple, cross(xc - c, f), branch, 1.0);
-    if (strong) homog::HomogAccumulate::outer9(a + homog::kStrongStress, f, branch, 1.0);
-    if (boundary) homog::HomogAccumulate::outer9(a + homog::kBoundaryCouple, cross(branch, f), xg - c, 1.0);
+  KOKKOS_INLINE_FUNCTION void grain_side(double* a, const int g, const int r, const Vec3& f, const double* w,
+                                         const Vec3& t, const Vec3& xc, const bool strong,
+                                         const bool boundary) const {
+    const Vec3 xg = centroid(g), c = region_centre(r);
+    for (int k = 0; k < 9; ++k) a[homog::kStress + k] += w[k];
+    if (strong)
+      for (int k = 0; k < 9; ++k) a[homog::kStrongStress + k] += w[k];
+    // The side's moment about c, sum (x_k - c) x f_k = (x_g - c) x f + t: exact for any
+    // number of contacting nodes.
+    homog::HomogAccumulate::outer9(a + homog::kCouple, cross(xg - c, f) + t, xc - xg, 1.0);
+    if (boundary) homog::HomogAccumulate::outer9(a + homog::kBoundaryCouple, t, xg - c, 1.0);
   }
 
   /// \brief The distinct regions item adds to (rg: global ids); returns their count.
@@ -160,6 +167,16 @@ struct HomogMainPass : homog::RegionArrayReduction {
       const Vec3 xc{pr.point(p, 0), pr.point(p, 1), pr.point(p, 2)};
       const homog::ContactForceSplit split(f, n);
       const int ga = in.pairs.first(p), gb = in.pairs.second(p);
+      // First moments of the two sides: w_a from the pair's sums, w_b = f (x) l - w_a
+      // (l = x_b + h n - x_a), so that the sides sum to f (x) l (Eq. 2.27).
+      double wa[9], wb[9];
+      homog::pair_first_moment(pr, p, wa);
+      const Vec3 l = centroid(gb) + in.shift(p) - centroid(ga);
+      const double fv[3] = {f.x, f.y, f.z}, lv[3] = {l.x, l.y, l.z};
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) wb[3 * i + j] = fv[i] * lv[j] - wa[3 * i + j];
+      const Vec3 ta{pr.torque_first(p, 0), pr.torque_first(p, 1), pr.torque_first(p, 2)};
+      const Vec3 tb{pr.torque_second(p, 0), pr.torque_second(p, 1), pr.torque_second(p, 2)};
       const double mu = in.laws(in.material(ga) * in.n_materials + in.material(gb)).mu;
       const double ft = norm(split.ft);
       const int grain[2] = {ga, gb};
@@ -171,8 +188,8 @@ struct HomogMainPass : homog::RegionArrayReduction {
         const bool strong = split.fn > ref[0];
         // The second grain's side sees the contact point relative to its image x_b + h n:
         // x_c - h n - x_b (Eq. 2.38), so the two sides sum to f (x) (x_b + h n - x_a).
-        grain_side(a, grain[s], rg, s == 0 ? f : -f, s == 0 ? xc : xc - in.shift(p), strong,
-                   in.region(grain[1 - s]) != rg);
+        grain_side(a, grain[s], rg, s == 0 ? f : -f, s == 0 ? wa : wb, s == 0 ? ta : tb,
+                   s == 0 ? xc : xc - in.shift(p), strong, in.region(grain[1 - s]) != rg);
         a[homog::kContacts] += 0.5;
         a[homog::kElastic] += 0.5 * pr.elastic_energy(p);
         a[homog::kFrictionIncrement] += 0.5 * pr.friction_increment(p);
@@ -198,7 +215,10 @@ struct HomogMainPass : homog::RegionArrayReduction {
     const Vec3 f{wr.force(p, 0), wr.force(p, 1), wr.force(p, 2)};
     const Vec3 n{wr.normal(p, 0), wr.normal(p, 1), wr.normal(p, 2)};
     const Vec3 xc{wr.point(p, 0), wr.point(p, 1), wr.point(p, 2)};
-    grain_side(a, g, rg, f, xc, dot(f, n) > reference(local(rg), 0), true);
+    double w[9];
+    homog::pair_first_moment(wr, p, w);
+    const Vec3 t{wr.torque_first(p, 0), wr.torque_first(p, 1), wr.torque_first(p, 2)};
+    grain_side(a, g, rg, f, w, t, xc, dot(f, n) > reference(local(rg), 0), true);
     a[homog::kWallContacts] += 1.0;
     a[homog::kElastic] += wr.elastic_energy(p);
     a[homog::kFrictionIncrement] += wr.friction_increment(p);
@@ -236,34 +256,43 @@ struct HomogRattlerSweep {
   }
 };
 
-/// \brief Per-grain stress moment W_g = sum over the contacts c of g of f_c (x) (x_c - x_g)
-///        (row-major, [N m]; the grain's average stress is W_g / V_g, Eq. 2.26), gathered
-///        in the fixed CRS order: row pairs, column pairs, wall pairs.
+/// \brief Per-grain stress moment W_g = sum over the contacts c of g and their nodes k of
+///        f_k (x) (x_k - x_g) (row-major, [N m]; the grain's average stress is W_g / V_g,
+///        Eq. 2.26): from the pairs' first moments (PairResults::moment_first and the
+///        torques), exact for any number of contacting nodes; gathered in the fixed CRS
+///        order: row pairs, column pairs, wall pairs.
 template <class MemorySpace>
 struct HomogGrainStress {
   HomogInputs<MemorySpace> in;
   Kokkos::View<double* [9], Kokkos::LayoutRight, MemorySpace> out;
   KOKKOS_INLINE_FUNCTION void operator()(const int g) const {
-    double w[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-    const Vec3 xg{in.position(g, 0), in.position(g, 1), in.position(g, 2)};
+    double w[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, m[9];
     const auto& pl = in.pairs;
     const auto& pr = in.pair_results;
-    const Vec3 zero{0.0, 0.0, 0.0};
-    const auto add = [&](const PairResults<MemorySpace>& res, const int p, const double sign,
-                         const Vec3& sh) {
-      if (res.node_count(p) <= 0) return;
-      const Vec3 f{sign * res.force(p, 0), sign * res.force(p, 1), sign * res.force(p, 2)};
-      const Vec3 xc{res.point(p, 0), res.point(p, 1), res.point(p, 2)};
-      homog::HomogAccumulate::outer9(w, f, xc - sh - xg, 1.0);
-    };
-    for (int p = pl.row_offset(g); p < pl.row_offset(g + 1); ++p) add(pr, p, 1.0, zero);
+    for (int p = pl.row_offset(g); p < pl.row_offset(g + 1); ++p) {
+      if (pr.node_count(p) <= 0) continue;
+      homog::pair_first_moment(pr, p, m);
+      for (int k = 0; k < 9; ++k) w[k] += m[k];
+    }
     for (int c = pl.col_offset(g); c < pl.col_offset(g + 1); ++c) {
       const int p = pl.col_pair(c);
-      add(pr, p, -1.0, in.shift(p));  // g is the second grain: contact point relative to its image
+      if (pr.node_count(p) <= 0) continue;
+      // g is the second grain: f (x) l - w_first, l = x_g + h n - x_first.
+      homog::pair_first_moment(pr, p, m);
+      const int a = pl.first(p);
+      const Vec3 s = in.shift(p);
+      const double l[3] = {in.position(g, 0) + s.x - in.position(a, 0), in.position(g, 1) + s.y - in.position(a, 1),
+                           in.position(g, 2) + s.z - in.position(a, 2)};
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) w[3 * i + j] += pr.force(p, i) * l[j] - m[3 * i + j];
     }
     const auto& wl = in.wall_pairs;
-    for (int k = wl.grain_offset(g); k < wl.grain_offset(g + 1); ++k)
-      add(in.wall_results, wl.grain_pair(k), 1.0, zero);
+    for (int k = wl.grain_offset(g); k < wl.grain_offset(g + 1); ++k) {
+      const int p = wl.grain_pair(k);
+      if (in.wall_results.node_count(p) <= 0) continue;
+      homog::pair_first_moment(in.wall_results, p, m);
+      for (int q = 0; q < 9; ++q) w[q] += m[q];
+    }
     for (int k = 0; k < 9; ++k) out(g, k) = w[k];
   }
 };

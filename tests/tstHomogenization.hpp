@@ -35,8 +35,20 @@ using Exec = TEST_EXECSPACE;
 struct RefContact {
   int a = -1, b = -1;   // b = -1: wall contact of grain a
   Vec3d f{}, x{}, n{};  // force on a, mean contact point, normal acting on a
+  Vec3d ta{}, tb{};     // torques about a's and b's centroids (the pair's node sums)
+  Vec3d shift{};        // h n of b's image (periodic)
+  double wa[9] = {};    // first moment sum_k f_k (x) (x_k - x_a) on a, row-major
   double energy = 0, slip = 0, mu = 0;
 };
+
+// The full first moment from its symmetric part s (xx, yy, zz, yz, xz, xy) and the torque
+// t: w - w^T = -eps . t (w_xy - w_yx = -t_z, ...), written out independently of the kernel.
+void full_moment(const double* s, const Vec3d& t, double* w) {
+  const double sym[3][3] = {{s[0], s[5], s[4]}, {s[5], s[1], s[3]}, {s[4], s[3], s[2]}};
+  const double skew[3][3] = {{0, -0.5 * t[2], 0.5 * t[1]}, {0.5 * t[2], 0, -0.5 * t[0]}, {-0.5 * t[1], 0.5 * t[0], 0}};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) w[3 * i + j] = sym[i][j] + skew[i][j];
+}
 
 Vec3d sub(const Vec3d& a, const Vec3d& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 Vec3d crossd(const Vec3d& a, const Vec3d& b) {
@@ -55,18 +67,27 @@ std::vector<RefContact> reference_contacts(const dem::DemEngine<Exec>& e) {
   const auto pr = e.pair_results();
   auto slip = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pr.friction_increment);
   auto cnt = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pr.node_count);
-  std::vector<double> slips;
+  auto mom = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pr.moment_first);
+  auto tf = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pr.torque_first);
+  auto ts = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pr.torque_second);
+  std::vector<int> in_contact;
   for (int p = 0; p < e.n_pairs(); ++p)
-    if (cnt(p) > 0) slips.push_back(slip(p));
+    if (cnt(p) > 0) in_contact.push_back(p);
   for (size_t k = 0; k < c.first.size(); ++k) {
+    const int p = in_contact[k];
     RefContact r;
     r.a = c.first[k];
     r.b = c.second[k];
     r.f = c.force[k];
     r.x = c.point[k];
     r.n = c.normal[k];
+    r.shift = c.shift[k];
+    r.ta = {tf(p, 0), tf(p, 1), tf(p, 2)};
+    r.tb = {ts(p, 0), ts(p, 1), ts(p, 2)};
+    const double sm[6] = {mom(p, 0), mom(p, 1), mom(p, 2), mom(p, 3), mom(p, 4), mom(p, 5)};
+    full_moment(sm, r.ta, r.wa);
     r.energy = c.elastic_energy[k];
-    r.slip = slips[k];
+    r.slip = slip(p);
     r.mu = law[gm(r.a) * nm + gm(r.b)].mu;
     out.push_back(r);
   }
@@ -80,6 +101,8 @@ std::vector<RefContact> reference_contacts(const dem::DemEngine<Exec>& e) {
   auto wn = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), wr.normal);
   auto we = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), wr.elastic_energy);
   auto ws = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), wr.friction_increment);
+  auto wmo = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), wr.moment_first);
+  auto wt = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), wr.torque_first);
   for (int p = 0; p < wl.count; ++p) {
     if (wc(p) == 0) continue;
     RefContact r;
@@ -87,6 +110,9 @@ std::vector<RefContact> reference_contacts(const dem::DemEngine<Exec>& e) {
     r.f = {wf(p, 0), wf(p, 1), wf(p, 2)};
     r.x = {wp(p, 0), wp(p, 1), wp(p, 2)};
     r.n = {wn(p, 0), wn(p, 1), wn(p, 2)};
+    r.ta = {wt(p, 0), wt(p, 1), wt(p, 2)};
+    const double sm[6] = {wmo(p, 0), wmo(p, 1), wmo(p, 2), wmo(p, 3), wmo(p, 4), wmo(p, 5)};
+    full_moment(sm, r.ta, r.wa);
     r.energy = we(p);
     r.slip = ws(p);
     r.mu = law[gm(r.a) * nm + wm(ww(p))].mu;
@@ -95,7 +121,10 @@ std::vector<RefContact> reference_contacts(const dem::DemEngine<Exec>& e) {
   return out;
 }
 
-// Per-region quantities computed directly from the contact list (per-grain form).
+// Per-region quantities computed directly from the contact list (per-grain form): each
+// side's first moment (a: the pair's; b: f (x) l - w_a, l = x_b + h n - x_a), its moment
+// about the region centroid (x_g - c) x f + t with the mean contact point as the body-form
+// arm, and its torque t for the boundary form.
 struct RefRegion {
   double grains = 0, contacts = 0, walls = 0, energy = 0, slip = 0, sliding = 0, mob = 0, mob_n = 0, fn = 0,
          dissipated = 0, solid = 0;
@@ -123,22 +152,34 @@ std::vector<RefRegion> reference_regions(const dem::DemEngine<Exec>& e, const ho
       const int g = s == 0 ? c.a : c.b;
       const double sign = s == 0 ? 1.0 : -1.0;
       const Vec3d f{sign * c.f[0], sign * c.f[1], sign * c.f[2]};
-      const Vec3d l = sub(c.x, h.position[g]);
-      if (w)
+      double ws[9];
+      if (s == 0) {
+        for (int k = 0; k < 9; ++k) ws[k] = c.wa[k];
+      } else {
+        const Vec3d lab{h.position[c.b][0] + c.shift[0] - h.position[c.a][0],
+                        h.position[c.b][1] + c.shift[1] - h.position[c.a][1],
+                        h.position[c.b][2] + c.shift[2] - h.position[c.a][2]};
         for (int i = 0; i < 3; ++i)
-          for (int j = 0; j < 3; ++j) (*w)[g][3 * i + j] += f[i] * l[j];
+          for (int j = 0; j < 3; ++j) ws[3 * i + j] = c.f[i] * lab[j] - c.wa[3 * i + j];
+      }
+      const Vec3d t = s == 0 ? c.ta : c.tb;
+      const Vec3d xc = s == 0 ? c.x : sub(c.x, c.shift);
+      const Vec3d arm = sub(xc, h.position[g]);
+      if (w)
+        for (int k = 0; k < 9; ++k) (*w)[g][k] += ws[k];
       const int r = rs.grain_region[g];
       if (r < 0) continue;
       RefRegion& R = out[r];
-      const Vec3d m = crossd(sub(c.x, rs.centroid[r]), f);
+      const Vec3d mc = crossd(sub(h.position[g], rs.centroid[r]), f);
+      const Vec3d m{mc[0] + t[0], mc[1] + t[1], mc[2] + t[2]};
       // Boundary contact of region r: the other side is a wall or a grain outside r.
       const bool boundary = c.b < 0 || rs.grain_region[s == 0 ? c.b : c.a] != r;
-      const Vec3d lf = crossd(l, f), xp = sub(h.position[g], rs.centroid[r]);
+      const Vec3d xp = sub(h.position[g], rs.centroid[r]);
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
-          R.stress[3 * i + j] += f[i] * l[j];
-          R.couple[3 * i + j] += 0.5 * m[i] * l[j];
-          if (boundary) R.boundary_couple[3 * i + j] += lf[i] * xp[j];
+          R.stress[3 * i + j] += ws[3 * i + j];
+          R.couple[3 * i + j] += 0.5 * m[i] * arm[j];
+          if (boundary) R.boundary_couple[3 * i + j] += t[i] * xp[j];
         }
       const double share = c.b < 0 ? 1.0 : 0.5;
       R.energy += share * c.energy;
@@ -346,9 +387,12 @@ TEST(TEST_CATEGORY, homog_hand_built_configuration_matches_host_computation) {
         const int g = s == 0 ? c.a : c.b;
         if (rs.grain_region[g] != r || !(fn > mean_fn)) continue;
         if (c.b >= 0) n_strong += 0.5;
-        const Vec3d l = sub(c.x, h.position[g]);
+        // The side's first moment: the pair's (a), f (x) l - w_a (b).
         for (int i = 0; i < 3; ++i)
-          for (int j = 0; j < 3; ++j) strong[3 * i + j] += (s == 0 ? 1.0 : -1.0) * c.f[i] * l[j] / V;
+          for (int j = 0; j < 3; ++j) {
+            const double lab = s == 0 ? 0.0 : h.position[c.b][j] + c.shift[j] - h.position[c.a][j];
+            strong[3 * i + j] += (s == 0 ? c.wa[3 * i + j] : c.f[i] * lab - c.wa[3 * i + j]) / V;
+          }
       }
     }
     EXPECT_NEAR(m.strong_fraction, n_strong / R.contacts, 1e-15);
@@ -401,15 +445,16 @@ TEST(TEST_CATEGORY, homog_hand_built_configuration_matches_host_computation) {
   EXPECT_EQ(ms[0].rattler_fraction, 0.0);
   EXPECT_NEAR(ms[0].mechanical_coordination, (3.0 + 2.0) / 2.0, 1e-15);  // grain 0: 1, 2, 3; grain 1: 0, 2
   // Whole specimen: the per-grain form equals the pair form sum F_first (x) (x_second -
-  // x_first) plus the wall terms F (x) (x_c - x_g), to round-off.
+  // x_first) plus the wall terms (their first moments), to round-off: the grain-grain
+  // contacts' arms cancel.
   const double V = 1e-8;
   const auto whole = homog::homogenize(e, homog::regions_whole_specimens(e, {V}));
   const auto h = e.grains_to_host();
   double pair_form[9] = {};
   for (const auto& c : cs) {
-    const Vec3d l = c.b < 0 ? sub(c.x, h.position[c.a]) : sub(h.position[c.b], h.position[c.a]);
+    const Vec3d l = c.b < 0 ? Vec3d{0, 0, 0} : sub(h.position[c.b], h.position[c.a]);
     for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) pair_form[3 * i + j] += c.f[i] * l[j] / V;
+      for (int j = 0; j < 3; ++j) pair_form[3 * i + j] += (c.b < 0 ? c.wa[3 * i + j] : c.f[i] * l[j]) / V;
   }
   const double sc = max_abs(pair_form, 9);
   for (int k = 0; k < 9; ++k) EXPECT_NEAR(whole[0].stress[k], pair_form[k], tol * sc) << "component " << k;
@@ -550,15 +595,17 @@ TEST(TEST_CATEGORY, homog_static_packing_love_weber_equals_wall_stress_and_regio
   const auto spec = homog::homogenize(e, homog::regions_whole_specimens(e, {V}));
   const auto ws = wall_stress(e);
   // Static equilibrium (sum_g F_g (x) x_g = 0): the per-grain sum equals the boundary
-  // form (1/V) sum over wall contacts f (x) x_c; tolerance 1e-9 of |sigma| (residual
-  // grain forces are ~1e-11 of the contact forces after the relaxation).
+  // form (1/V) sum over the wall contacts' nodes f_k (x) x_k (= w + f (x) x_g, the wall
+  // pair's first moment about the origin); tolerance 1e-9 of |sigma| (residual grain
+  // forces are ~1e-11 of the contact forces after the relaxation).
   {
     const auto cs = reference_contacts(e);
+    const auto hg = e.grains_to_host();
     double bf[9] = {};
     for (const auto& c : cs)
       if (c.b < 0)
         for (int i = 0; i < 3; ++i)
-          for (int j = 0; j < 3; ++j) bf[3 * i + j] += c.f[i] * c.x[j] / V;
+          for (int j = 0; j < 3; ++j) bf[3 * i + j] += (c.wa[3 * i + j] + c.f[i] * hg.position[c.a][j]) / V;
     for (int k = 0; k < 9; ++k) EXPECT_NEAR(spec[0].stress[k], bf[k], 1e-9 * max_abs(bf, 9)) << k;
   }
   // Love-Weber stress = wall stress (static equilibrium) within 2%: residual unbalanced
