@@ -112,7 +112,9 @@ TEST(TEST_CATEGORY, lab_settle_segments_end_at_equilibrium_per_specimen_and_equa
   // The paths end where their last settle ended (the strain paths) or their unloading's
   // settle ended (the probe); the segments settle at their own steps.
   for (const lab::PathRow& r : batch.rows)
-    if (r.path_end) EXPECT_EQ(r.step, end_step[r.specimen]) << "specimen " << r.specimen;
+    if (r.path_end) {
+      EXPECT_EQ(r.step, end_step[r.specimen]) << "specimen " << r.specimen;
+    }
   std::vector<int64_t> settled_at;
   for (const lab::SettleRecord& r : batch.settles) settled_at.push_back(r.step);
   std::sort(settled_at.begin(), settled_at.end());
@@ -156,10 +158,10 @@ TEST(TEST_CATEGORY, lab_settle_segments_continue_from_a_cursor) {
   const dem::DemEngineState& base = test::consolidated_periodic_cell<Exec>();
   std::vector<lab::StrainPathTable> paths = settle_paths(base.dt);
   paths.resize(2);
-  // Stopped at step 300: specimen 0 in its settle segment, specimen 1 still loading (the
-  // support's batches use the default criteria: a check every 200 steps from the start
-  // of each settle segment).
-  const test::StoppedBatch<Exec> sc = test::stop_and_continue<Exec>(m, base, 2, paths, 100, 300);
+  // Stopped at step 300: specimen 0 in its settle segment (checked every 100 steps from
+  // step 200), specimen 1 still loading.
+  const test::StoppedBatch<Exec> sc = test::stop_and_continue<Exec>(
+      m, base, 2, paths, 100, 300, [](lab::PathBatch<Exec>& b) { b.set_equilibrium(criteria()); });
   ASSERT_EQ(sc.cursor.segment.size(), 2u);
   EXPECT_EQ(sc.cursor.segment[0], 1);  // in its settle segment
   EXPECT_EQ(sc.cursor.segment[1], 0);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -21,7 +22,8 @@ namespace test {
 ///        every `every` steps): uninterrupted (`whole`), and stopped at the sample of step
 ///        `stop` (what a kill does to a campaign), saved with its cursor, continued by a
 ///        new batch from the saved state (`continued`: the rows before the stop and after
-///        it); `cursor` is the cursor at the stop.
+///        it); `cursor` is the cursor at the stop. `configure` (when given) sets up each of
+///        the three batches before it runs (e.g. its equilibrium criteria).
 template <class Exec>
 struct StoppedBatch {
   std::vector<lab::PathRow> whole, continued;
@@ -32,7 +34,8 @@ struct StoppedBatch {
 template <class Exec>
 StoppedBatch<Exec> stop_and_continue(const std::vector<morphology::LevelSetGrain>& m, const dem::DemEngineState& base,
                                      int copies, const std::vector<lab::StrainPathTable>& paths, int64_t every,
-                                     int64_t stop) {
+                                     int64_t stop,
+                                     const std::function<void(lab::PathBatch<Exec>&)>& configure = {}) {
   using Engine = dem::DemEngine<Exec>;
   using Rows = std::vector<lab::PathRow>;
   struct StopAt {};
@@ -40,11 +43,13 @@ StoppedBatch<Exec> stop_and_continue(const std::vector<morphology::LevelSetGrain
   {
     Engine e(m, dem::clone_specimen(base, 0, copies));
     lab::PathBatch<Exec> b(e, m, paths);
+    if (configure) configure(b);
     b.run(every, [&](const Rows& r) { out.whole.insert(out.whole.end(), r.begin(), r.end()); });
   }
   {
     Engine e(m, dem::clone_specimen(base, 0, copies));
     lab::PathBatch<Exec> b(e, m, paths);
+    if (configure) configure(b);
     try {
       b.run(every, [&](const Rows& r) {
         out.continued.insert(out.continued.end(), r.begin(), r.end());
@@ -62,6 +67,7 @@ StoppedBatch<Exec> stop_and_continue(const std::vector<morphology::LevelSetGrain
   EXPECT_EQ(out.cursor.step, stop);
   Engine e2(m, out.saved);
   lab::PathBatch<Exec> b2(e2, m, paths, &out.cursor);
+  if (configure) configure(b2);
   b2.run(every, [&](const Rows& r) { out.continued.insert(out.continued.end(), r.begin(), r.end()); });
   return out;
 }
