@@ -100,6 +100,15 @@ KOKKOS_INLINE_FUNCTION void pair_first_moment(const Results& results, const int 
   w[3] = s[5] + 0.5 * tz;  // yx
 }
 
+/// \brief The first moment of the second grain's side of a pair, w_b = f (x) l - w_a
+///        (f on the first grain, w_a its side's first moment, l = x_second + h n - x_first):
+///        its arms are the first side's less l, and its forces -f_k.
+KOKKOS_INLINE_FUNCTION void second_side_moment(const Vec3& f, const Vec3& l, const double* wa, double* wb) {
+  const double fv[3] = {f.x, f.y, f.z}, lv[3] = {l.x, l.y, l.z};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) wb[3 * i + j] = fv[i] * lv[j] - wa[3 * i + j];
+}
+
 /// \brief Base of the per-region runtime-size array reductions (value_type = double[],
 ///        value_count = regions of this launch x fields): the chunk of regions
 ///        [region_begin, region_begin + region_count) and Kokkos' init/join.

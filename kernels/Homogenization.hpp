@@ -171,10 +171,7 @@ struct HomogMainPass : homog::RegionArrayReduction {
       // (l = x_b + h n - x_a), so that the sides sum to f (x) l (Eq. 2.27).
       double wa[9], wb[9];
       homog::pair_first_moment(pr, p, wa);
-      const Vec3 l = centroid(gb) + in.shift(p) - centroid(ga);
-      const double fv[3] = {f.x, f.y, f.z}, lv[3] = {l.x, l.y, l.z};
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) wb[3 * i + j] = fv[i] * lv[j] - wa[3 * i + j];
+      homog::second_side_moment(f, centroid(gb) + in.shift(p) - centroid(ga), wa, wb);
       const Vec3 ta{pr.torque_first(p, 0), pr.torque_first(p, 1), pr.torque_first(p, 2)};
       const Vec3 tb{pr.torque_second(p, 0), pr.torque_second(p, 1), pr.torque_second(p, 2)};
       const double mu = in.laws(in.material(ga) * in.n_materials + in.material(gb)).mu;
@@ -266,7 +263,7 @@ struct HomogGrainStress {
   HomogInputs<MemorySpace> in;
   Kokkos::View<double* [9], Kokkos::LayoutRight, MemorySpace> out;
   KOKKOS_INLINE_FUNCTION void operator()(const int g) const {
-    double w[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, m[9];
+    double w[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, m[9], mb[9];
     const auto& pl = in.pairs;
     const auto& pr = in.pair_results;
     for (int p = pl.row_offset(g); p < pl.row_offset(g + 1); ++p) {
@@ -277,14 +274,13 @@ struct HomogGrainStress {
     for (int c = pl.col_offset(g); c < pl.col_offset(g + 1); ++c) {
       const int p = pl.col_pair(c);
       if (pr.node_count(p) <= 0) continue;
-      // g is the second grain: f (x) l - w_first, l = x_g + h n - x_first.
+      // g is the second grain (l = x_g + h n - x_first).
       homog::pair_first_moment(pr, p, m);
       const int a = pl.first(p);
-      const Vec3 s = in.shift(p);
-      const double l[3] = {in.position(g, 0) + s.x - in.position(a, 0), in.position(g, 1) + s.y - in.position(a, 1),
-                           in.position(g, 2) + s.z - in.position(a, 2)};
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) w[3 * i + j] += pr.force(p, i) * l[j] - m[3 * i + j];
+      const Vec3 xg{in.position(g, 0), in.position(g, 1), in.position(g, 2)};
+      const Vec3 xa{in.position(a, 0), in.position(a, 1), in.position(a, 2)};
+      homog::second_side_moment(Vec3{pr.force(p, 0), pr.force(p, 1), pr.force(p, 2)}, xg + in.shift(p) - xa, m, mb);
+      for (int k = 0; k < 9; ++k) w[k] += mb[k];
     }
     const auto& wl = in.wall_pairs;
     for (int k = wl.grain_offset(g); k < wl.grain_offset(g + 1); ++k) {

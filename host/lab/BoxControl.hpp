@@ -1,6 +1,6 @@
 /// \file BoxControl.hpp
 /// \brief The wall boxes of a running engine: their measures from one wall-load reduction
-///        and the wall velocities of given strain rates. Shared by the wall-box session
+///        and the wall velocities of given strain rates. Shared by the wall-box lab
 ///        (LabSession), the batches of boxes (PathBatch) and the benchmarks.
 #pragma once
 

@@ -1,6 +1,6 @@
 /// \file Equilibrium.hpp
 /// \brief Static-equilibrium measures of a lab specimen (docs/lab.md, "Equilibrium"),
-///        shared by the wall-box session (LabSession) and the periodic runs:
+///        shared by the wall-box lab (LabSession) and the periodic runs:
 ///        the unbalanced-force ratio and the kinetic-energy ratio of every specimen of a
 ///        batch, and their one-line report.
 ///        The function templates are compiled once per enabled backend in

@@ -241,7 +241,6 @@ void PathBatch<ExecSpace>::apply_rates() {
 template <class ExecSpace>
 void PathBatch<ExecSpace>::servo_step(const std::vector<uint8_t>& active, bool refresh) {
   const int ns = engine_.n_specimens();
-  const auto begin = [&](int s) { return segment_begin(s); };
   if (walls_) {
     WallLoads loads;
     const std::vector<dem::BoxState> b = boxes(&loads);  // one wall-load reduction for every box
@@ -254,7 +253,7 @@ void PathBatch<ExecSpace>::servo_step(const std::vector<uint8_t>& active, bool r
       in.box = b[s];
       for (int a = 0; a < 3; ++a) {
         if (paths_[s].stress[a])  // compressive target pressure of the axis
-          c[a] = {AxisMode::Stress, -stress_target(s, k, a, begin(s), step_ + 1)};
+          c[a] = {AxisMode::Stress, -stress_target(s, k, a, segment_begin(s), step_ + 1)};
         else  // the table's engineering rate as the true rate of the current length
           c[a] = {AxisMode::StrainRate, D[4 * a] * h0_[s][4 * a] / b[s].length[a]};
       }
@@ -278,7 +277,7 @@ void PathBatch<ExecSpace>::servo_step(const std::vector<uint8_t>& active, bool r
     in.stress = r[s].stress;
     in.stiffness = stiffness_[s];
     in.dt = engine_.dt();
-    prescribe(s, dem::periodic_servo_command(cell_control(s, segment_[s], begin(s), step_ + 1), servo_[s], in).rate);
+    prescribe(s, dem::periodic_servo_command(cell_control(s, segment_[s], segment_begin(s), step_ + 1), servo_[s], in).rate);
   }
   apply_rates();
 }
